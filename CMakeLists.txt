@@ -1,0 +1,100 @@
+cmake_minimum_required(VERSION 3.25)
+project(revisit VERSION 0.1.0 LANGUAGES CXX)
+
+option(REVISIT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(REVISIT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+option(REVISIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+find_package(Threads REQUIRED)
+
+# Warnings and rounding-mode safety on our own targets only.
+function(revisit_target_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  # CGAL's interval filters and our directed roundings need the compiler to respect the
+  # rounding mode.
+  target_compile_options(${target} PUBLIC -frounding-math)
+  if(REVISIT_SANITIZE)
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# ---- core: kernel types, Error, Certainty, InOut, the parsed Map --------------------------
+add_library(revisit_core STATIC src/core/map.cpp)
+target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
+revisit_target_options(revisit_core)
+
+# ---- geometry: certified directions, sectors, disks, hulls/pockets, erosion (CGAL) --------
+add_library(revisit_geometry STATIC
+  src/geometry/directions.cpp
+  src/geometry/polygon_ops.cpp
+  src/geometry/shapes.cpp)
+target_link_libraries(revisit_geometry PUBLIC revisit_core CGAL::CGAL PkgConfig::MPFR)
+target_precompile_headers(revisit_geometry PRIVATE include/revisit/core/kernel.h)
+revisit_target_options(revisit_geometry)
+
+# ---- sensor: visibility area of eq. 3 and the range-only ring ------------------------------
+add_library(revisit_sensor STATIC src/sensor/visibility.cpp)
+target_link_libraries(revisit_sensor PUBLIC revisit_geometry)
+target_precompile_headers(revisit_sensor REUSE_FROM revisit_geometry)
+revisit_target_options(revisit_sensor)
+
+# ---- registration: slices over heading cells, A2D, uncertain landmarks ---------------------
+add_library(revisit_registration STATIC src/registration/registration.cpp)
+target_link_libraries(revisit_registration PUBLIC revisit_sensor)
+target_precompile_headers(revisit_registration REUSE_FROM revisit_geometry)
+revisit_target_options(revisit_registration)
+
+# ---- interval: outward-rounded intervals, box tests, SIVIA paver (no CGAL inside) ----------
+set(REVISIT_INTERVAL_SOURCES
+  src/interval/interval.cpp
+  src/interval/paver.cpp
+  src/interval/box_tests.cpp)
+add_library(revisit_interval STATIC ${REVISIT_INTERVAL_SOURCES})
+target_link_libraries(revisit_interval PUBLIC revisit_core PkgConfig::MPFR)
+target_include_directories(revisit_interval SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
+revisit_target_options(revisit_interval)
+
+# ---- io: map reader, GeoJSON and SVG writers, atomic outputs, unit conversions -------------
+set(REVISIT_IO_SOURCES
+  src/io/map_reader.cpp
+  src/io/geojson.cpp
+  src/io/svg.cpp
+  src/io/output.cpp)
+add_library(revisit_io STATIC ${REVISIT_IO_SOURCES})
+target_link_libraries(revisit_io PUBLIC revisit_core PRIVATE revisit_geometry nlohmann_json::nlohmann_json)
+revisit_target_options(revisit_io)
+
+# ---- the revisit executable ------------------------------------------------------------------
+add_executable(revisit src/cli/main.cpp src/cli/commands.cpp)
+target_link_libraries(revisit PRIVATE revisit_registration revisit_io revisit_interval CLI11::CLI11)
+target_precompile_headers(revisit REUSE_FROM revisit_geometry)
+revisit_target_options(revisit)
+
+if(REVISIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(REVISIT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,79 @@
+// revisit::Map — the parsed map file (DESIGN.md §6), plain values, no CGAL.
+// Shared by every module, including the CGAL-free `interval` and `sim` modules.
+// Coordinates are local ENU metres (x East, y North); angles are as the user gives them
+// (degrees, headings clockwise from North). Conversions to internal angles live in io.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace revisit {
+
+/// A point of the local frame, metres (x East, y North).
+struct Vec2 {
+  double x = 0;
+  double y = 0;
+};
+
+/// Forward-looking sonar of eq. 3. `half_aperture_deg` is the HALF width θ3 (ROS and IMC
+/// give the full width).
+struct Sensor {
+  double range_min_m = 0;
+  double range_max_m = 0;
+  double half_aperture_deg = 0;
+};
+
+/// Straight-line motion with a constant heading error δ ∈ [−α, α] and uncertain speed.
+struct Motion {
+  double heading_error_deg = 0;              ///< α, the half width
+  double speed_mps = 1;                      ///< commanded speed v_d
+  double speed_error = 0;                    ///< α_v: speed ∈ v_d·[1 − α_v, 1 + α_v]
+  std::optional<double> max_leg_length_m;    ///< unbounded when absent (the paper)
+};
+
+/// A charted landmark: a point (one vertex) or a simple polygon (counter-clockwise, ≥ 3
+/// vertices), optionally with a position error radius around its charted position.
+struct Landmark {
+  std::string id;
+  std::vector<Vec2> shape;          ///< one point, or the polygon's vertices (CCW)
+  double position_error_m = 0;      ///< true position anywhere within this radius
+  bool is_point() const { return shape.size() == 1; }
+};
+
+/// Geodetic origin of the local frame (WGS-84 degrees).
+struct GeoOrigin {
+  double lat_deg = 0;
+  double lon_deg = 0;
+};
+
+/// The start: a point with an optional uncertainty radius, or a polygon.
+struct Start {
+  std::vector<Vec2> shape;          ///< one point, or a polygon (CCW)
+  double radius_m = 0;              ///< for a point start: uncertainty disk radius
+  bool is_point() const { return shape.size() == 1; }
+};
+
+/// An area the vehicle must not cross (a polygon, CCW).
+struct Obstacle {
+  std::string id;
+  std::vector<Vec2> polygon;
+};
+
+/// The whole map file.
+struct Map {
+  std::string name;
+  std::string source;               ///< file it was read from (for error messages)
+  std::optional<GeoOrigin> origin;
+  Sensor sensor;
+  Motion motion;
+  std::vector<Landmark> landmarks;
+  Landmark target;
+  Start start;
+  std::vector<Obstacle> obstacles;
+
+  /// The landmark (or the target) with this id; throws revisit::Error if there is none.
+  const Landmark& landmark(const std::string& id) const;
+};
+
+}  // namespace revisit

@@ -1,0 +1,83 @@
+// Exact operations on polygon sets, compiled once (src/geometry/polygon_ops.cpp) so that
+// other translation units never instantiate CGAL's boolean or Minkowski machinery.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "revisit/core/kernel.h"
+#include "revisit/core/map.h"
+#include "revisit/core/plain_polygon.h"
+
+namespace revisit::geometry {
+
+/// The exact rational value of a double point (every finite double is a rational).
+Point exact_point(const Vec2& p);
+
+/// What is wrong with a user polygon (non-finite coordinate, fewer than 3 vertices, a
+/// repeated vertex, self-intersecting, zero area), or nothing. Checked exactly on the given
+/// doubles. Either orientation is accepted.
+std::optional<std::string> polygon_problem(const std::vector<Vec2>& vertices);
+
+/// A simple counter-clockwise polygon from user vertices (a clockwise input is reversed);
+/// throws Error if polygon_problem() finds something.
+Polygon make_polygon(const std::vector<Vec2>& vertices);
+
+/// Exact area of a polygon set (holes subtracted).
+FT area(const PolygonSet& set);
+/// The area rounded to a double, for printing and reports only.
+double area_approx(const PolygonSet& set);
+
+/// Exact containment test: a ⊆ b (a \ b is empty; boundaries count as inside).
+bool is_subset(const PolygonSet& a, const PolygonSet& b);
+
+/// Exact set operations (values in, value out).
+PolygonSet join(const PolygonSet& a, const PolygonSet& b);
+PolygonSet join_all(const std::vector<PolygonSet>& sets);  ///< bulk union (fast)
+PolygonSet intersection(const PolygonSet& a, const PolygonSet& b);
+PolygonSet difference(const PolygonSet& a, const PolygonSet& b);
+PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b);
+
+/// Exact translation by v, and point reflection z ↦ −z (a rotation by π: exact).
+PolygonSet translated(const PolygonSet& set, const Vector& v);
+PolygonSet reflected(const PolygonSet& set);
+
+/// How minkowski_sum computes: reduced convolution (default, fastest) or CGAL's small-side
+/// angle-bisector decomposition (a second, independent method for tests).
+enum class MinkowskiMethod { ReducedConvolution, Decomposition };
+
+/// Exact Minkowski sum a ⊕ b of a set and a simple polygon (union over a's components).
+PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b,
+                         MinkowskiMethod method = MinkowskiMethod::ReducedConvolution);
+
+/// Convex hull of all vertices of the set (a convex counter-clockwise polygon).
+Polygon convex_hull(const PolygonSet& set);
+
+/// A pocket of a simple polygon F: a component of hull(F) \ F with its lid (the hull edge
+/// that closes it).
+struct Pocket {
+  Polygon region;  ///< the pocket, counter-clockwise
+  Segment lid;     ///< the hull edge closing it
+};
+/// The pockets of a simple polygon (empty for a convex one).
+std::vector<Pocket> pockets(const Polygon& simple);
+
+/// Inner approximation of the erosion X ⊖ disk(r) = {x : disk(x, r) ⊆ X}: removes the
+/// dilation of the complement by the *outer* disk polygon, so it never keeps too much.
+PolygonSet erode_inner(const PolygonSet& set, double radius_m, double tol_m);
+/// Outer approximation of the dilation X ⊕ disk(r) (Minkowski sum with the outer disk).
+PolygonSet dilate_outer(const PolygonSet& set, double radius_m, double tol_m);
+
+/// Axis-aligned bounding box of a set as (xmin, ymin, xmax, ymax) in doubles rounded
+/// outward; nothing for an empty set.
+std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set);
+
+/// An exact axis-aligned box polygon.
+Polygon box_polygon(const FT& xmin, const FT& ymin, const FT& xmax, const FT& ymax);
+
+/// Doubles for writers (nearest rounding; a display copy, never used to certify).
+PlainPolygonSet to_plain(const PolygonSet& set);
+
+}  // namespace revisit::geometry

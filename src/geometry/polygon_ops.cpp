@@ -1,0 +1,267 @@
+// Exact polygon-set operations: the one translation unit that instantiates CGAL's booleans
+// and Minkowski sums (they take about a minute to compile).
+#include "revisit/geometry/polygon_ops.h"
+
+#include <CGAL/Polygon_triangulation_decomposition_2.h>
+#include <CGAL/Small_side_angle_bisector_decomposition_2.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/minkowski_sum_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+#include "revisit/core/error.h"
+#include "revisit/geometry/shapes.h"
+
+namespace revisit::geometry {
+
+Point exact_point(const Vec2& p) {
+  // FT(double) is exact: every finite double is a dyadic rational.
+  return Point(FT(p.x), FT(p.y));
+}
+
+std::optional<std::string> polygon_problem(const std::vector<Vec2>& vertices) {
+  if (vertices.size() < 3)
+    return "a polygon needs at least 3 vertices (got " + std::to_string(vertices.size()) + ")";
+  for (const Vec2& v : vertices)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) return "a vertex is not a finite number";
+  Polygon polygon;
+  for (const Vec2& v : vertices) polygon.push_back(exact_point(v));
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    for (std::size_t j = i + 1; j < vertices.size(); ++j)
+      if (polygon[i] == polygon[j])
+        return "vertices " + std::to_string(i) + " and " + std::to_string(j) +
+               " are the same point (remove the repeat; do not close the ring)";
+  if (!polygon.is_simple()) return "the polygon intersects itself (edges cross or touch)";
+  if (polygon.area() == 0) return "the polygon has zero area";
+  return std::nullopt;
+}
+
+Polygon make_polygon(const std::vector<Vec2>& vertices) {
+  if (auto problem = polygon_problem(vertices)) throw Error(*problem);
+  Polygon polygon;
+  for (const Vec2& v : vertices) polygon.push_back(exact_point(v));
+  if (polygon.is_clockwise_oriented()) polygon.reverse_orientation();
+  return polygon;
+}
+
+FT area(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  FT total = 0;
+  for (const PolygonWithHoles& p : parts) {
+    total += p.outer_boundary().area();
+    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) total += h->area();  // holes are CW
+  }
+  return total;
+}
+
+double area_approx(const PolygonSet& set) { return CGAL::to_double(area(set)); }
+
+bool is_subset(const PolygonSet& a, const PolygonSet& b) {
+  PolygonSet rest = a;
+  rest.difference(b);
+  return rest.is_empty();
+}
+
+PolygonSet join(const PolygonSet& a, const PolygonSet& b) {
+  PolygonSet r = a;
+  r.join(b);
+  return r;
+}
+
+PolygonSet join_all(const std::vector<PolygonSet>& sets) {
+  std::vector<PolygonWithHoles> parts;
+  for (const PolygonSet& s : sets) s.polygons_with_holes(std::back_inserter(parts));
+  PolygonSet r;
+  if (!parts.empty()) r.join(parts.begin(), parts.end());
+  return r;
+}
+
+PolygonSet intersection(const PolygonSet& a, const PolygonSet& b) {
+  PolygonSet r = a;
+  r.intersection(b);
+  return r;
+}
+
+PolygonSet difference(const PolygonSet& a, const PolygonSet& b) {
+  PolygonSet r = a;
+  r.difference(b);
+  return r;
+}
+
+PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b) {
+  PolygonSet r = a;
+  r.symmetric_difference(b);
+  return r;
+}
+
+namespace {
+
+template <class F>
+Polygon map_polygon(const Polygon& p, F f) {
+  Polygon out;
+  for (const Point& v : p.vertices()) out.push_back(f(v));
+  return out;
+}
+
+template <class F>
+PolygonSet map_set(const PolygonSet& set, F f) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  std::vector<PolygonWithHoles> mapped;
+  for (const PolygonWithHoles& p : parts) {
+    PolygonWithHoles q(map_polygon(p.outer_boundary(), f));
+    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.add_hole(map_polygon(*h, f));
+    mapped.push_back(q);
+  }
+  PolygonSet r;
+  // Translations and point reflections keep components disjoint and orientations intact,
+  // so the mapped pieces can be inserted without a union.
+  for (const PolygonWithHoles& q : mapped) r.insert(q);
+  return r;
+}
+
+}  // namespace
+
+PolygonSet translated(const PolygonSet& set, const Vector& v) {
+  return map_set(set, [&](const Point& p) { return p + v; });
+}
+
+PolygonSet reflected(const PolygonSet& set) {
+  return map_set(set, [](const Point& p) { return Point(-p.x(), -p.y()); });
+}
+
+PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {
+  std::vector<PolygonWithHoles> parts;
+  a.polygons_with_holes(std::back_inserter(parts));
+  std::vector<PolygonWithHoles> sums;
+  sums.reserve(parts.size());
+  for (const PolygonWithHoles& p : parts) {
+    if (method == MinkowskiMethod::ReducedConvolution) {
+      sums.push_back(CGAL::minkowski_sum_2(p, b));
+    } else if (p.has_holes()) {
+      sums.push_back(
+          CGAL::minkowski_sum_2(p, b, CGAL::Polygon_triangulation_decomposition_2<Kernel>()));
+    } else {
+      sums.push_back(CGAL::minkowski_sum_2(
+          p.outer_boundary(), b, CGAL::Small_side_angle_bisector_decomposition_2<Kernel>()));
+    }
+  }
+  PolygonSet r;
+  if (!sums.empty()) r.join(sums.begin(), sums.end());
+  return r;
+}
+
+Polygon convex_hull(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  std::vector<Point> points;
+  for (const PolygonWithHoles& p : parts)
+    points.insert(points.end(), p.outer_boundary().vertices_begin(),
+                  p.outer_boundary().vertices_end());
+  Polygon hull;
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull.container()));
+  return hull;
+}
+
+std::vector<Pocket> pockets(const Polygon& simple) {
+  const Polygon hull = convex_hull(PolygonSet(simple));
+  PolygonSet gaps(hull);
+  gaps.difference(simple);
+  std::vector<PolygonWithHoles> parts;
+  gaps.polygons_with_holes(std::back_inserter(parts));
+  std::vector<Pocket> result;
+  for (const PolygonWithHoles& part : parts) {
+    // A pocket is bounded by F's chain and a piece of one hull edge. We give it the whole
+    // hull edge as its lid: a longer lid only makes WBACK(lid) larger, so BACK (which
+    // removes pocket ∩ WBACK(lid)) can only get smaller — the sound direction.
+    const Polygon& boundary = part.outer_boundary();
+    std::optional<Segment> lid;
+    for (auto e = boundary.edges_begin(); e != boundary.edges_end() && !lid; ++e)
+      for (auto h = hull.edges_begin(); h != hull.edges_end() && !lid; ++h)
+        if (h->has_on(e->source()) && h->has_on(e->target())) lid = *h;
+    if (!lid) throw Error("internal: a pocket of a polygon has no hull edge as lid");
+    result.push_back({boundary, *lid});
+  }
+  return result;
+}
+
+namespace {
+
+PolygonSet domain_around(const PolygonSet& set, double margin) {
+  auto box = bounding_box(set);
+  return PolygonSet(box_polygon(FT((*box)[0] - margin), FT((*box)[1] - margin),
+                                FT((*box)[2] + margin), FT((*box)[3] + margin)));
+}
+
+}  // namespace
+
+PolygonSet erode_inner(const PolygonSet& set, double radius_m, double tol_m) {
+  if (set.is_empty() || radius_m <= 0) return set;
+  // X ⊖ D = X \ ((Dom \ X) ⊕ D), with a domain box wide enough that the outside of X near
+  // every boundary point is in Dom \ X. The outer disk makes the removed band wider: inner.
+  PolygonSet outside = domain_around(set, 2 * radius_m + 1);
+  outside.difference(set);
+  const Polygon d = disk(Point(0, 0), radius_m, tol_m).outer;
+  return difference(set, minkowski_sum(outside, d));
+}
+
+PolygonSet dilate_outer(const PolygonSet& set, double radius_m, double tol_m) {
+  if (set.is_empty() || radius_m <= 0) return set;
+  return minkowski_sum(set, disk(Point(0, 0), radius_m, tol_m).outer);
+}
+
+std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  if (parts.empty()) return std::nullopt;
+  std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const PolygonWithHoles& p : parts)
+    for (const Point& v : p.outer_boundary().vertices()) {
+      // to_interval encloses the exact value: taking its ends rounds the box outward.
+      const auto x = CGAL::to_interval(v.x());
+      const auto y = CGAL::to_interval(v.y());
+      b[0] = std::min(b[0], x.first);
+      b[1] = std::min(b[1], y.first);
+      b[2] = std::max(b[2], x.second);
+      b[3] = std::max(b[3], y.second);
+    }
+  return b;
+}
+
+Polygon box_polygon(const FT& xmin, const FT& ymin, const FT& xmax, const FT& ymax) {
+  Polygon p;
+  p.push_back(Point(xmin, ymin));
+  p.push_back(Point(xmax, ymin));
+  p.push_back(Point(xmax, ymax));
+  p.push_back(Point(xmin, ymax));
+  return p;
+}
+
+namespace {
+
+std::vector<Vec2> plain_ring(const Polygon& p) {
+  std::vector<Vec2> ring;
+  ring.reserve(p.size());
+  for (const Point& v : p.vertices()) ring.push_back({CGAL::to_double(v.x()), CGAL::to_double(v.y())});
+  return ring;
+}
+
+}  // namespace
+
+PlainPolygonSet to_plain(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  PlainPolygonSet out;
+  for (const PolygonWithHoles& p : parts) {
+    PlainPolygon q;
+    q.outer = plain_ring(p.outer_boundary());  // CGAL keeps outer boundaries CCW
+    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.holes.push_back(plain_ring(*h));
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+}  // namespace revisit::geometry

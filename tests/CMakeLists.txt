@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module (tests/test_<module>.cpp).
+function(revisit_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    REVISIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" REVISIT_BINARY="$<TARGET_FILE:revisit>")
+  revisit_target_options(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+revisit_test(test_geometry revisit_geometry)
+revisit_test(test_registration revisit_registration)
+revisit_test(test_interval revisit_interval)
+revisit_test(test_io revisit_io revisit_geometry)
+revisit_test(test_cli revisit_core)
+add_dependencies(test_cli revisit)
