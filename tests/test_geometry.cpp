@@ -1,1 +1,187 @@
-// (being written)
+// geometry: certified directions, sectors, rings, disks, hulls and pockets, erosion.
+#include <gtest/gtest.h>
+#include <mpfr.h>
+
+#include <cmath>
+#include <random>
+
+#include "revisit/geometry/directions.h"
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/shapes.h"
+#include "raw_sensor.h"
+
+namespace revisit::geometry {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// atan2(v) − angle·π/180 reduced to (−π, π], at 256 bits, rounded to a double.
+double angle_error_rad(const RationalDirection& v, const mpq_class& angle_deg) {
+  mpfr_t y, x, a, pi, t;
+  for (mpfr_t* m : {&y, &x, &a, &pi, &t}) mpfr_init2(*m, 256);
+  mpfr_set_q(y, v.y.get_mpq_t(), MPFR_RNDN);
+  mpfr_set_q(x, v.x.get_mpq_t(), MPFR_RNDN);
+  mpfr_atan2(a, y, x, MPFR_RNDN);
+  mpfr_const_pi(pi, MPFR_RNDN);
+  mpfr_mul_q(t, pi, angle_deg.get_mpq_t(), MPFR_RNDN);
+  mpfr_div_ui(t, t, 180, MPFR_RNDN);
+  mpfr_sub(a, a, t, MPFR_RNDN);
+  mpfr_mul_ui(t, pi, 2, MPFR_RNDN);
+  mpfr_remainder(a, a, t, MPFR_RNDN);  // into [−π, π]
+  const double d = mpfr_get_d(a, MPFR_RNDN);
+  for (mpfr_t* m : {&y, &x, &a, &pi, &t}) mpfr_clear(*m);
+  return d;
+}
+
+TEST(CertifiedDirection, BracketsTheAngleAtRandomAnglesAndSpecialOnes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-720, 720);
+  std::vector<mpq_class> angles = {0, 90, 180, 270, 360, -90, 45, mpq_class(1, 3), mpq_class(-1, 7)};
+  for (int i = 0; i < 1000; ++i) angles.emplace_back(angle(rng));
+  const double slack = direction_slack_deg() * kPi / 180;
+  for (const mpq_class& a : angles) {
+    const double below = angle_error_rad(certified_direction(a, AngleBound::Below), a);
+    const double above = angle_error_rad(certified_direction(a, AngleBound::Above), a);
+    EXPECT_LT(below, 0) << a;
+    EXPECT_GE(below, -slack) << a;
+    EXPECT_GT(above, 0) << a;
+    EXPECT_LE(above, slack) << a;
+  }
+}
+
+struct SectorCase {
+  double rmin, rmax, aperture_deg, start_deg;
+};
+
+class SectorTest : public ::testing::TestWithParam<SectorCase> {};
+
+double perimeter(const SectorCase& c) {
+  const double arcs = c.aperture_deg * kPi / 180 * (c.rmin + c.rmax);
+  return arcs + (c.aperture_deg < 360 ? 2 * (c.rmax - c.rmin) : 0);
+}
+
+TEST_P(SectorTest, InnerInsideOuterAndAreasBracketTheTruth) {
+  const SectorCase c = GetParam();
+  const double exact = (c.rmax * c.rmax - c.rmin * c.rmin) * c.aperture_deg * kPi / 360;
+  double previous_gap = 0;
+  for (double tol : {0.1, 0.025, 0.00625}) {
+    const auto s = annular_sector(c.rmin, c.rmax, mpq_class(c.start_deg),
+                                  mpq_class(c.start_deg) + mpq_class(c.aperture_deg), tol);
+    ASSERT_TRUE(is_subset(s.inner, s.outer));
+    const double in = area_approx(s.inner), out = area_approx(s.outer);
+    EXPECT_LE(in, exact);
+    EXPECT_GE(out, exact);
+    const double gap = out - in;
+    EXPECT_LE(gap, 2 * tol * perimeter(c)) << "tol " << tol;
+    if (previous_gap > 0) EXPECT_LE(gap, previous_gap / 2) << "tol " << tol;  // ~1/4 expected
+    previous_gap = gap;
+  }
+}
+
+TEST_P(SectorTest, RandomPointsAreClassifiedConsistentlyWithTheDefinition) {
+  const SectorCase c = GetParam();
+  const auto s = annular_sector(c.rmin, c.rmax, mpq_class(c.start_deg),
+                                mpq_class(c.start_deg) + mpq_class(c.aperture_deg), 0.01);
+  const Sensor sensor{c.rmin, c.rmax, c.aperture_deg / 2};
+  const testing::Real axis = (c.start_deg + c.aperture_deg / 2) * testing::kPiL / 180;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-1.1 * c.rmax, 1.1 * c.rmax);
+  int inside = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec2 z{coord(rng), coord(rng)};
+    const bool truth = testing::sees_point(sensor, {0, 0}, axis, {z.x, z.y});
+    const Point p = exact_point(z);
+    if (locate(s.inner, p) == Certainty::Inside) EXPECT_TRUE(truth) << z.x << " " << z.y;
+    if (locate(s.outer, p) == Certainty::Outside) EXPECT_FALSE(truth) << z.x << " " << z.y;
+    inside += truth;
+  }
+  EXPECT_GT(inside, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Apertures, SectorTest,
+                         ::testing::Values(SectorCase{2, 15, 10, -5}, SectorCase{4, 20, 40, 70},
+                                           SectorCase{2, 15, 180, 200}, SectorCase{2, 15, 300, 10},
+                                           SectorCase{2, 15, 360, 0}, SectorCase{0, 15, 40, 25},
+                                           SectorCase{0, 15, 300, -100}, SectorCase{0, 10, 360, 0}));
+
+TEST(Sector, EmptyBearingIntervalGivesEmptySets) {
+  const auto s = annular_sector(2, 15, 30, 30, 0.01);
+  EXPECT_TRUE(s.inner.is_empty());
+  EXPECT_TRUE(s.outer.is_empty());
+}
+
+TEST(Ring, KeepsItsHoleAndBracketsTheArea) {
+  const auto r = ring(2, 15, 0.01);
+  const double exact = kPi * (15 * 15 - 2 * 2);
+  EXPECT_LE(area_approx(r.inner), exact);
+  EXPECT_GE(area_approx(r.outer), exact);
+  EXPECT_TRUE(is_subset(r.inner, r.outer));
+  EXPECT_EQ(locate(r.outer, Point(0, 0)), Certainty::Outside);
+  EXPECT_EQ(locate(r.inner, Point(1.99, 0)), Certainty::Outside);
+}
+
+TEST(Disk, BracketsTheDisk) {
+  const auto d = disk(Point(3, -2), 5, 0.001);
+  const double exact = kPi * 25;
+  EXPECT_LE(CGAL::to_double(d.inner.area()), exact);
+  EXPECT_GE(CGAL::to_double(d.outer.area()), exact);
+  EXPECT_LE(CGAL::to_double(d.outer.area() - d.inner.area()), 2 * 0.001 * 2 * kPi * 5);
+  EXPECT_TRUE(is_subset(PolygonSet(d.inner), PolygonSet(d.outer)));
+  for (const Point& v : d.inner.vertices())
+    EXPECT_LE(CGAL::squared_distance(v, Point(3, -2)), FT(25));
+}
+
+std::vector<Vec2> c_shape() {
+  return {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}};
+}
+
+TEST(HullAndPockets, CShapeHasOnePocketClosedByItsLid) {
+  const Polygon f = make_polygon(c_shape());
+  const auto p = pockets(f);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].region.area(), FT(8));  // the 4 × 2 slot
+  EXPECT_EQ(convex_hull(PolygonSet(f)).area(), FT(36));
+  const Segment lid(Point(6, 0), Point(6, 6));  // the hull edge across the slot's mouth
+  EXPECT_TRUE(p[0].lid == lid || p[0].lid == lid.opposite());
+  EXPECT_TRUE(pockets(make_polygon({{0, 0}, {1, 0}, {0, 1}})).empty());
+}
+
+TEST(Erosion, SquareErodesToTheSmallerSquareFromInside) {
+  const PolygonSet square(make_polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  const PolygonSet eroded = erode_inner(square, 1, 0.01);
+  const PolygonSet truth(make_polygon({{1, 1}, {9, 1}, {9, 9}, {1, 9}}));
+  EXPECT_TRUE(is_subset(eroded, truth));
+  EXPECT_GE(area_approx(eroded), 64 - 2 * 0.01 * 32);
+  const PolygonSet dilated = dilate_outer(square, 1, 0.01);
+  EXPECT_GE(area_approx(dilated), 100 + 40 + kPi);
+  EXPECT_TRUE(is_subset(square, dilated));
+}
+
+TEST(PolygonProblem, NamesWhatIsWrong) {
+  EXPECT_FALSE(polygon_problem(c_shape()));
+  EXPECT_TRUE(polygon_problem({{0, 0}, {1, 1}}));
+  EXPECT_TRUE(polygon_problem({{0, 0}, {2, 2}, {2, 0}, {0, 2}}));  // bow tie
+  EXPECT_TRUE(polygon_problem({{0, 0}, {1, 0}, {2, 0}}));          // zero area
+  EXPECT_TRUE(polygon_problem({{0, 0}, {1, 0}, {1, 1}, {0, 0}}));  // closed ring repeat
+  EXPECT_TRUE(polygon_problem({{0, 0}, {NAN, 0}, {1, 1}}));
+  // Clockwise is accepted and reversed.
+  EXPECT_EQ(make_polygon({{0, 0}, {0, 1}, {1, 0}}).orientation(), CGAL::COUNTERCLOCKWISE);
+}
+
+TEST(Minkowski, ReducedConvolutionAgreesWithDecomposition) {
+  const auto sector = annular_sector(2, 15, 60, 110, 0.01);
+  const std::vector<std::vector<Vec2>> shapes = {
+      c_shape(),
+      {{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}};  // a star
+  for (const auto& shape : shapes) {
+    const Polygon b = make_polygon(shape);
+    const PolygonSet a = reflected(sector.outer);
+    const PolygonSet rc = minkowski_sum(a, b, MinkowskiMethod::ReducedConvolution);
+    const PolygonSet dec = minkowski_sum(a, b, MinkowskiMethod::Decomposition);
+    EXPECT_TRUE(symmetric_difference(rc, dec).is_empty());
+    EXPECT_GT(area_approx(rc), 0);
+  }
+}
+
+}  // namespace
+}  // namespace revisit::geometry

@@ -65,6 +65,14 @@ bool is_subset(const PolygonSet& a, const PolygonSet& b) {
   return rest.is_empty();
 }
 
+Certainty locate(const PolygonSet& set, const Point& p) {
+  switch (set.oriented_side(p)) {
+    case CGAL::ON_POSITIVE_SIDE: return Certainty::Inside;
+    case CGAL::ON_NEGATIVE_SIDE: return Certainty::Outside;
+    default: return Certainty::Unknown;
+  }
+}
+
 PolygonSet join(const PolygonSet& a, const PolygonSet& b) {
   PolygonSet r = a;
   r.join(b);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "revisit/core/certainty.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
 #include "revisit/core/plain_polygon.h"
@@ -32,6 +33,9 @@ double area_approx(const PolygonSet& set);
 
 /// Exact containment test: a ⊆ b (a \ b is empty; boundaries count as inside).
 bool is_subset(const PolygonSet& a, const PolygonSet& b);
+
+/// Exact point location: Inside (interior), Outside, or Unknown when on the boundary.
+Certainty locate(const PolygonSet& set, const Point& p);
 
 /// Exact set operations (values in, value out).
 PolygonSet join(const PolygonSet& a, const PolygonSet& b);

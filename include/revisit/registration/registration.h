@@ -1,0 +1,37 @@
+// Registration maps (paper §III, eq. 8 and 13; DESIGN.md §2.2): the positions from which the
+// sonar detects a landmark, as certified polygon pairs — per heading cell (slices) and
+// projected over all headings (A2D, method 2).
+#pragma once
+
+#include <gmpxx.h>
+
+#include "revisit/core/certainty.h"
+#include "revisit/core/kernel.h"
+#include "revisit/core/map.h"
+
+namespace revisit::registration {
+
+/// A cell of internal headings [lo_deg, hi_deg] (degrees counter-clockwise from East).
+struct HeadingCell {
+  mpq_class lo_deg;
+  mpq_class hi_deg;
+};
+
+/// The landmark's charted shape as an exact set (a polygon; empty for a point landmark).
+PolygonSet landmark_shape(const Landmark& landmark);
+
+/// The registration slice of `landmark` over `cell`:
+///  * inner ⊆ P_in(Θ)  = {x : for EVERY heading of the cell, V(x, θ) meets the landmark,
+///                         wherever it truly is within its position error};
+///  * outer ⊇ P_out(Θ) = {x : for SOME heading of the cell, V(x, θ) may meet it}.
+/// P_in = B ⊕ (−S), S the sector of bearings [θb − θ3, θa + θ3] (empty if the cell is wider
+/// than the aperture); P_out = B ⊕ (−S'), S' of bearings [θa − θ3, θb + θ3]. A position
+/// error e erodes S by a disk (inner) or dilates it (outer).
+InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark,
+                                     const HeadingCell& cell, double tol_m);
+
+/// A2D (eq. 38): positions from which the landmark is within [Rmin, Rmax] at some bearing
+/// (the range-only ring of method 2): A2D = B ⊕ (−Ring).
+InOut<PolygonSet> projection_2d(const Sensor& sensor, const Landmark& landmark, double tol_m);
+
+}  // namespace revisit::registration
