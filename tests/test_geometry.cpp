@@ -91,8 +91,12 @@ TEST_P(SectorTest, RandomPointsAreClassifiedConsistentlyWithTheDefinition) {
     const Vec2 z{coord(rng), coord(rng)};
     const bool truth = testing::sees_point(sensor, {0, 0}, axis, {z.x, z.y});
     const Point p = exact_point(z);
-    if (locate(s.inner, p) == Certainty::Inside) EXPECT_TRUE(truth) << z.x << " " << z.y;
-    if (locate(s.outer, p) == Certainty::Outside) EXPECT_FALSE(truth) << z.x << " " << z.y;
+    if (locate(s.inner, p) == Certainty::Inside) {
+      EXPECT_TRUE(truth) << z.x << " " << z.y;
+    }
+    if (locate(s.outer, p) == Certainty::Outside) {
+      EXPECT_FALSE(truth) << z.x << " " << z.y;
+    }
     inside += truth;
   }
   EXPECT_GT(inside, 0);
