@@ -1,1 +1,69 @@
-// (being written)
+// Deterministic SIVIA paver (see paver.h).
+#include "revisit/interval/paver.h"
+
+#include <cmath>
+#include <string>
+
+#include "revisit/core/error.h"
+
+namespace revisit::interval {
+
+Paving pave(const Box& domain, double eps, const BoxTest& test) {
+  if (!(eps > 0) || !std::isfinite(eps)) {
+    throw Error("interval::pave: eps must be a positive number of metres (got " +
+                std::to_string(eps) + ")");
+  }
+  if (!(domain.xmin <= domain.xmax) || !(domain.ymin <= domain.ymax) ||
+      !std::isfinite(domain.xmin) || !std::isfinite(domain.xmax) ||
+      !std::isfinite(domain.ymin) || !std::isfinite(domain.ymax)) {
+    throw Error("interval::pave: the domain must be a finite box with xmin ≤ xmax and "
+                "ymin ≤ ymax");
+  }
+  if (!test) throw Error("interval::pave: no box test given");
+
+  Paving out;
+  // An explicit stack (not recursion) keeps deep pavings safe; pushing the upper half first
+  // makes the lower half come out first.
+  std::vector<Box> stack{domain};
+  while (!stack.empty()) {
+    const Box b = stack.back();
+    stack.pop_back();
+    ++out.tests;
+    const Certainty c = test(b);
+    if (c == Certainty::Inside) {
+      out.inside.push_back(b);
+      out.inside_area_m2 += b.area();
+      continue;
+    }
+    if (c == Certainty::Outside) {
+      out.outside.push_back(b);
+      out.outside_area_m2 += b.area();
+      continue;
+    }
+    const bool split_x = b.width() >= b.height();
+    // The midpoint is rounded to nearest; any double strictly between the ends is a valid
+    // cut (both halves are closed and share it), so rounding costs nothing. If the box is
+    // too thin to have such a double, it cannot be split and stays Unknown.
+    const double lo = split_x ? b.xmin : b.ymin;
+    const double hi = split_x ? b.xmax : b.ymax;
+    const double mid = lo + (hi - lo) / 2;
+    if (b.max_side() <= eps || !(lo < mid && mid < hi)) {
+      out.unknown.push_back(b);
+      out.unknown_area_m2 += b.area();
+      continue;
+    }
+    Box first = b, second = b;
+    if (split_x) {
+      first.xmax = mid;
+      second.xmin = mid;
+    } else {
+      first.ymax = mid;
+      second.ymin = mid;
+    }
+    stack.push_back(second);
+    stack.push_back(first);
+  }
+  return out;
+}
+
+}  // namespace revisit::interval
