@@ -1,1 +1,646 @@
-// (being written)
+// Tests of the io module: map reader (bad maps as data, good maps, the default map), atomic
+// outputs, GeoJSON and SVG writers, and the heading/angle conversion.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <queue>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "revisit/core/error.h"
+#include "revisit/io/geojson.h"
+#include "revisit/io/map_reader.h"
+#include "revisit/io/output.h"
+#include "revisit/io/svg.h"
+#include "revisit/io/units.h"
+
+namespace fs = std::filesystem;
+using namespace revisit;
+
+namespace {
+
+const std::string kSourceDir = REVISIT_SOURCE_DIR;
+const std::string kBadDir = kSourceDir + "/tests/data/bad/";
+const std::string kGoodDir = kSourceDir + "/tests/data/good/";
+
+/// The message of the revisit::Error thrown by f, or "" (with a test failure) if none.
+std::string error_message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a non-revisit exception: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "did not throw";
+  return "";
+}
+
+double twice_signed_area(const std::vector<Vec2>& ring) {
+  double sum = 0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[(i + 1) % ring.size()];
+    sum += a.x * b.y - b.x * a.y;
+  }
+  return sum;
+}
+
+// ---- bad maps: one row per file ----------------------------------------------------------
+
+struct BadMap {
+  const char* file;     ///< in tests/data/bad/
+  const char* feature;  ///< the feature path the message must name
+  const char* what;     ///< what is wrong (or the fix), as the message must say it
+};
+
+const BadMap kBadMaps[] = {
+    {"missing_sensor.json", "sensor: ", "is missing"},
+    {"range_min_ge_max.json", "sensor.range_min_m", "must be < range_max_m (got 20 ≥ 15)"},
+    {"half_aperture_zero.json", "sensor.half_aperture_deg", "(0, 180] degrees (got 0)"},
+    {"half_aperture_200.json", "sensor.half_aperture_deg", "(got 200)"},
+    {"self_intersecting.json", "landmarks[1] (id \"L2\").polygon", "intersects itself"},
+    {"duplicate_id.json", "landmarks[1] (id \"L1\").id", "duplicate id \"L1\" (already used by landmarks[0]"},
+    {"nan_1e999.json", "sensor.range_max_m (line 4, column", "1e999 is not finite"},
+    {"nan_in_polygon.json", "landmarks[1].polygon[2][0] (line 6", "not finite"},
+    {"unknown_key_typo.json", "sensor.range_max: unknown key", "did you mean range_max_m?"},
+    {"unknown_top_level_key.json", "obstacle: unknown key", "did you mean obstacles?"},
+    {"broken_json.json", "line 4, column 10 (near sensor)", "invalid JSON"},
+    {"wrong_type.json", "motion.speed_mps", "must be a number (got the string \"1.0\"); write it without quotes: 1.0"},
+    {"empty_landmarks.json", "landmarks: ", "the list is empty"},
+    {"negative_range.json", "sensor.range_min_m", "must be ≥ 0 (got -1)"},
+    {"heading_error_95.json", "motion.heading_error_deg", "[0, 90) degrees (got 95)"},
+    {"point_and_polygon.json", "landmarks[0] (id \"L1\")", "has both point and polygon"},
+    {"zero_area_polygon.json", "landmarks[1] (id \"L2\").polygon", "zero area"},
+    {"speed_error_one.json", "motion.speed_error", "must be in [0, 1) (got 1)"},
+    {"speed_zero.json", "motion.speed_mps", "must be > 0 (got 0)"},
+    {"lat_out_of_range.json", "origin.lat", "[-90, 90]"},
+    {"lon_out_of_range.json", "origin.lon", "[-180, 180]"},
+    {"coordinate_too_large.json", "landmarks[0] (id \"L1\").point", "more than 1e7 m"},
+    {"start_neither.json", "start: ", "has neither point nor polygon"},
+    {"negative_position_error.json", "landmarks[0] (id \"L1\").position_error_m", "must be ≥ 0"},
+    {"zero_max_leg.json", "motion.max_leg_length_m", "must be > 0"},
+    {"missing_id.json", "landmarks[1].id", "is missing"},
+    {"target_id_clash.json", "target (id \"L2\").id", "duplicate id \"L2\""},
+    {"radius_with_polygon.json", "start.radius_m", "only applies to a point start"},
+    {"closed_ring.json", "landmarks[1] (id \"L2\").polygon", "same point"},
+    {"point_wrong_arity.json", "target (id \"T\").point", "must be a point [x, y]"},
+    {"obstacle_without_polygon.json", "obstacles[0] (id \"O1\").polygon", "is missing"},
+    {"missing_motion_field.json", "motion.speed_error", "is missing"},
+    {"numeric_id.json", "landmarks[0].id", "must be a string (got the number 7)"},
+    {"not_an_object.json", "(top level)", "must be a JSON object"},
+    {"duplicate_key.json", "sensor.range_max_m", "appears twice"},
+};
+
+class BadMapTest : public ::testing::TestWithParam<BadMap> {};
+
+TEST_P(BadMapTest, IsRejectedWithFileFeatureAndFix) {
+  const BadMap& c = GetParam();
+  const std::string path = kBadDir + c.file;
+  const std::string message = error_message([&] { io::read_map(path); });
+  // "<file>: <feature>: <what is wrong>; <how to fix>"
+  EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
+  EXPECT_NE(message.find(c.feature), std::string::npos) << message;
+  EXPECT_NE(message.find(c.what), std::string::npos) << message;
+  EXPECT_NE(message.find("; ", path.size()), std::string::npos) << "no fix in: " << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, BadMapTest, ::testing::ValuesIn(kBadMaps),
+                         [](const ::testing::TestParamInfo<BadMap>& info) {
+                           std::string name = info.param.file;
+                           name = name.substr(0, name.find('.'));
+                           return name;
+                         });
+
+TEST(BadMaps, EveryFileHasARowAndEveryRowAFile) {
+  std::set<std::string> files;
+  for (const auto& entry : fs::directory_iterator(kBadDir)) files.insert(entry.path().filename());
+  std::set<std::string> rows;
+  for (const BadMap& c : kBadMaps) rows.insert(c.file);
+  EXPECT_EQ(files, rows);
+  EXPECT_GE(rows.size(), 15u);
+}
+
+TEST(MapReader, MissingFileNamesThePath) {
+  const std::string path = kBadDir + "does_not_exist.json";
+  const std::string message = error_message([&] { io::read_map(path); });
+  EXPECT_NE(message.find(path + ": cannot open"), std::string::npos) << message;
+}
+
+TEST(MapReader, ParseMapUsesTheSourceName) {
+  const std::string message = error_message([] { io::parse_map("{\"name\": 3}", "inline"); });
+  EXPECT_EQ(message.rfind("inline: name: must be a string", 0), 0u) << message;
+}
+
+TEST(MapReader, ObstacleIdsShareTheLandmarkIdSpace) {
+  const std::string text = R"({"name": "m",
+    "sensor": {"range_min_m": 2, "range_max_m": 15, "half_aperture_deg": 20},
+    "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1},
+    "landmarks": [{"id": "A", "point": [0, 0]}], "target": {"id": "T", "point": [0, -10]},
+    "start": {"point": [0, 10]}, "obstacles": [{"id": "A", "polygon": [[5, 5], [6, 5], [6, 6]]}]})";
+  const std::string message = error_message([&] { io::parse_map(text, "m.json"); });
+  EXPECT_NE(message.find("m.json: obstacles[0] (id \"A\").id: duplicate id"), std::string::npos)
+      << message;
+}
+
+TEST(MapReader, UnrelatedUnknownKeyListsTheAllowedKeys) {
+  const std::string text = R"({"name": "m", "zzzzzzzzzzzz": 1})";
+  const std::string message = error_message([&] { io::parse_map(text, "m.json"); });
+  EXPECT_NE(message.find("zzzzzzzzzzzz: unknown key"), std::string::npos) << message;
+  EXPECT_EQ(message.find("did you mean"), std::string::npos) << message;
+  EXPECT_NE(message.find("landmarks"), std::string::npos) << message;
+}
+
+// ---- good maps ---------------------------------------------------------------------------
+
+TEST(MapReader, GoodMapWithEveryOptionalFeature) {
+  const Map map = io::read_map(kGoodDir + "every_feature.json");
+  EXPECT_EQ(map.name, "every optional feature");
+  EXPECT_EQ(map.source, kGoodDir + "every_feature.json");
+  ASSERT_TRUE(map.origin.has_value());
+  EXPECT_DOUBLE_EQ(map.origin->lat_deg, 48.3904);
+  EXPECT_DOUBLE_EQ(map.origin->lon_deg, -4.4861);
+  EXPECT_DOUBLE_EQ(map.sensor.range_min_m, 1.5);
+  EXPECT_DOUBLE_EQ(map.sensor.range_max_m, 20);
+  EXPECT_DOUBLE_EQ(map.sensor.half_aperture_deg, 65);
+  EXPECT_DOUBLE_EQ(map.motion.heading_error_deg, 3.5);
+  EXPECT_DOUBLE_EQ(map.motion.speed_mps, 1.2);
+  EXPECT_DOUBLE_EQ(map.motion.speed_error, 0.05);
+  ASSERT_TRUE(map.motion.max_leg_length_m.has_value());
+  EXPECT_DOUBLE_EQ(*map.motion.max_leg_length_m, 80);
+
+  ASSERT_EQ(map.landmarks.size(), 3u);
+  const Landmark& p1 = map.landmarks[0];
+  EXPECT_EQ(p1.id, "P1");
+  ASSERT_TRUE(p1.is_point());
+  EXPECT_DOUBLE_EQ(p1.shape[0].x, 10.25);
+  EXPECT_DOUBLE_EQ(p1.shape[0].y, -3.5);
+  EXPECT_DOUBLE_EQ(p1.position_error_m, 0.75);
+
+  // Given clockwise [[0,0],[0,4],[2,2],[4,4],[4,0]]: stored reversed, counter-clockwise.
+  const Landmark& cw = map.landmarks[1];
+  EXPECT_EQ(cw.id, "CW");
+  const std::vector<std::pair<double, double>> expected = {{4, 0}, {4, 4}, {2, 2}, {0, 4}, {0, 0}};
+  ASSERT_EQ(cw.shape.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(cw.shape[i].x, expected[i].first) << i;
+    EXPECT_EQ(cw.shape[i].y, expected[i].second) << i;
+  }
+  EXPECT_GT(twice_signed_area(cw.shape), 0);
+  EXPECT_DOUBLE_EQ(cw.position_error_m, 0);
+
+  const Landmark& ccw = map.landmarks[2];  // already counter-clockwise: kept as given
+  ASSERT_EQ(ccw.shape.size(), 4u);
+  EXPECT_EQ(ccw.shape[0].x, 20);
+  EXPECT_EQ(ccw.shape[1].x, 24);
+
+  EXPECT_EQ(map.target.id, "T");
+  ASSERT_EQ(map.target.shape.size(), 3u);
+  EXPECT_GT(twice_signed_area(map.target.shape), 0);
+  EXPECT_DOUBLE_EQ(map.target.position_error_m, 0.5);
+
+  ASSERT_TRUE(map.start.is_point());
+  EXPECT_DOUBLE_EQ(map.start.shape[0].y, 30);
+  EXPECT_DOUBLE_EQ(map.start.radius_m, 2.5);
+
+  ASSERT_EQ(map.obstacles.size(), 1u);
+  EXPECT_EQ(map.obstacles[0].id, "O1");
+  EXPECT_EQ(map.obstacles[0].polygon.size(), 4u);
+  EXPECT_GT(twice_signed_area(map.obstacles[0].polygon), 0);
+
+  EXPECT_EQ(&map.landmark("T"), &map.target);
+  EXPECT_EQ(&map.landmark("CW"), &map.landmarks[1]);
+}
+
+TEST(MapReader, GoodMapWithPolygonStartAndDefaults) {
+  const Map map = io::read_map(kGoodDir + "start_polygon.json");
+  EXPECT_FALSE(map.origin.has_value());
+  EXPECT_FALSE(map.motion.max_leg_length_m.has_value());
+  EXPECT_FALSE(map.start.is_point());
+  EXPECT_EQ(map.start.shape.size(), 3u);
+  EXPECT_DOUBLE_EQ(map.start.radius_m, 0);
+  EXPECT_TRUE(map.obstacles.empty());
+  EXPECT_DOUBLE_EQ(map.landmarks[0].position_error_m, 0);
+}
+
+/// Centroid of the vertices: enough to measure spacing in a test.
+Vec2 centre(const std::vector<Vec2>& shape) {
+  Vec2 c;
+  for (const Vec2& p : shape) {
+    c.x += p.x;
+    c.y += p.y;
+  }
+  c.x /= static_cast<double>(shape.size());
+  c.y /= static_cast<double>(shape.size());
+  return c;
+}
+
+TEST(DefaultMap, HasThePaperLikeScenario) {
+  const Map map = io::read_map(kSourceDir + "/maps/default.json");
+  EXPECT_DOUBLE_EQ(map.sensor.range_min_m, 2);
+  EXPECT_DOUBLE_EQ(map.sensor.range_max_m, 15);
+  EXPECT_DOUBLE_EQ(map.sensor.half_aperture_deg, 20);
+  EXPECT_DOUBLE_EQ(map.motion.heading_error_deg, 5);
+  EXPECT_DOUBLE_EQ(map.motion.speed_mps, 1);
+  EXPECT_DOUBLE_EQ(map.motion.speed_error, 0.1);
+
+  std::size_t points = 0;
+  std::vector<const Landmark*> shapes;
+  for (const Landmark& l : map.landmarks) {
+    if (l.is_point())
+      ++points;
+    else
+      shapes.push_back(&l);
+  }
+  EXPECT_GE(points, 15u);
+  EXPECT_LE(points, 25u);
+  ASSERT_EQ(shapes.size(), 1u);
+  const std::vector<Vec2>& s = shapes[0]->shape;
+  EXPECT_GE(s.size(), 10u);
+  EXPECT_LE(s.size(), 16u);
+  std::size_t reflex = 0;  // a counter-clockwise polygon is non-convex iff it turns right somewhere
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Vec2& a = s[i];
+    const Vec2& b = s[(i + 1) % s.size()];
+    const Vec2& c = s[(i + 2) % s.size()];
+    if ((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x) < 0) ++reflex;
+  }
+  EXPECT_GT(reflex, 0u);
+
+  ASSERT_TRUE(map.landmarks.front().is_point());
+  ASSERT_TRUE(map.start.is_point());
+  ASSERT_TRUE(map.target.is_point());
+  const Vec2 start = map.start.shape[0];
+  const Vec2 target = map.target.shape[0];
+  EXPECT_LT(std::hypot(map.landmarks.front().shape[0].x - start.x,
+                       map.landmarks.front().shape[0].y - start.y),
+            map.sensor.range_max_m);
+  double ymin = 1e9, ymax = -1e9, xmin = 1e9, xmax = -1e9;
+  for (const Landmark& l : map.landmarks)
+    for (const Vec2& p : l.shape)
+      ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y), xmin = std::min(xmin, p.x),
+      xmax = std::max(xmax, p.x);
+  EXPECT_LT(target.y, ymin);  // target at the bottom, start at the top
+  EXPECT_GT(start.y, ymax);
+  EXPECT_LE(xmax - xmin, 70);
+  EXPECT_GE(start.y - target.y, 100);
+  EXPECT_LE(start.y - target.y, 130);
+
+  // Not crowded: landmarks at least 8 m apart. Plan-able: a chain of hops shorter than the
+  // maximum range leads from the start through landmarks to the target.
+  std::vector<Vec2> nodes{start};
+  for (const Landmark& l : map.landmarks) nodes.push_back(centre(l.shape));
+  nodes.push_back(target);
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    for (std::size_t j = i + 1; j < nodes.size(); ++j)
+      EXPECT_GE(std::hypot(nodes[i].x - nodes[j].x, nodes[i].y - nodes[j].y), 8) << i << " " << j;
+  std::vector<bool> reached(nodes.size(), false);
+  std::queue<std::size_t> todo;
+  todo.push(0);
+  reached[0] = true;
+  while (!todo.empty()) {
+    const std::size_t i = todo.front();
+    todo.pop();
+    for (std::size_t j = 0; j < nodes.size(); ++j)
+      if (!reached[j] && std::hypot(nodes[i].x - nodes[j].x, nodes[i].y - nodes[j].y) <
+                             map.sensor.range_max_m) {
+        reached[j] = true;
+        todo.push(j);
+      }
+  }
+  EXPECT_TRUE(reached.back());
+}
+
+// ---- atomic outputs ----------------------------------------------------------------------
+
+class OutputDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() /
+            ("revisit_test_io_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  static std::vector<std::string> listing(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  static std::string contents(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  fs::path root_;
+};
+
+TEST_F(OutputDirTest, NothingIsLeftWhenNotCommitted) {
+  const fs::path out = root_ / "a" / "b";
+  {
+    io::OutputDir dir(out.string());
+    EXPECT_TRUE(fs::is_directory(out));
+    dir.write("plan.json", "{}");
+    dir.write("figure.svg", "<svg/>");
+    EXPECT_EQ(dir.pending(), (std::vector<std::string>{"plan.json", "figure.svg"}));
+    EXPECT_FALSE(fs::exists(out / "plan.json"));  // not before commit
+  }
+  EXPECT_FALSE(fs::exists(root_ / "a"));  // the folders it created are gone too
+  EXPECT_TRUE(listing(root_).empty());
+}
+
+TEST_F(OutputDirTest, ExistingFolderAndFilesAreUntouchedWhenNotCommitted) {
+  { std::ofstream(root_ / "plan.json") << "old"; }
+  {
+    io::OutputDir dir(root_.string());
+    dir.write("plan.json", "new");
+    dir.write("other.json", "x");
+  }
+  EXPECT_EQ(listing(root_), (std::vector<std::string>{"plan.json"}));
+  EXPECT_EQ(contents(root_ / "plan.json"), "old");
+}
+
+TEST_F(OutputDirTest, CommitLeavesExactlyTheFiles) {
+  const fs::path out = root_ / "out";
+  {
+    io::OutputDir dir(out.string() + "/");
+    dir.write("plan.json", "first");
+    dir.write("plan.json", "{\"status\": \"found\"}");  // rewritten: the last content wins
+    dir.write("layers.local.geojson", std::string(100000, 'x'));
+    dir.commit();
+    EXPECT_TRUE(dir.pending().empty());
+    EXPECT_EQ(dir.final_path("plan.json"), out / "plan.json");
+  }
+  EXPECT_EQ(listing(out), (std::vector<std::string>{"layers.local.geojson", "plan.json"}));
+  EXPECT_EQ(contents(out / "plan.json"), "{\"status\": \"found\"}");
+  EXPECT_EQ(contents(out / "layers.local.geojson").size(), 100000u);
+}
+
+TEST_F(OutputDirTest, UncreatableFolderIsNamedInTheError) {
+  { std::ofstream(root_ / "file") << "x"; }
+  const std::string bad = (root_ / "file" / "sub").string();
+  const std::string message = error_message([&] { io::OutputDir dir(bad); });
+  EXPECT_NE(message.find(bad), std::string::npos) << message;
+  EXPECT_NE(message.find("cannot create"), std::string::npos) << message;
+}
+
+TEST_F(OutputDirTest, NamesWithFoldersAreRefused) {
+  io::OutputDir dir(root_.string());
+  EXPECT_THROW(dir.write("../escape.json", "x"), Error);
+  EXPECT_THROW(dir.write("", "x"), Error);
+  EXPECT_FALSE(fs::exists(root_.parent_path() / "escape.json"));
+}
+
+// ---- GeoJSON -------------------------------------------------------------------------------
+
+TEST(GeoJson, ParsesBackWithClosedOrientedRingsFrameAndProperties) {
+  io::FeatureCollection fc;
+  fc.set_name("layers");
+  fc.set_origin(GeoOrigin{48.39, -4.49});
+  PlainPolygon square;
+  square.outer = {{0, 0}, {0, 10}, {10, 10}, {10, 0}};           // clockwise on purpose
+  square.holes = {{{2, 2}, {8, 2}, {8, 8}, {2, 8}}};             // counter-clockwise on purpose
+  PlainPolygon tiny;
+  tiny.outer = {{20, 0}, {20.1, 0}, {20, 0.1 + 0.2}};              // 0.30000000000000004
+  fc.add_polygon_set({square, tiny}, {{"layer", "regmap"}, {"side", "inner"},
+                                      {"landmark_id", "L4"}, {"heading_deg", 45.5},
+                                      {"cell_deg", 2.5}, {"count", std::size_t{3}}});
+  fc.add_point({1.5, -2}, {{"layer", "landmark"}, {"label", "L<1>&\"x\""}});
+  fc.add_line({{0, 0}, {3, 4}, {6, 0}}, {{"layer", "leg"}, {"from", "L1"}, {"to", "L2"}});
+  fc.add_polygon_set({}, {{"layer", "backf"}, {"bad", std::nan("")}});
+  EXPECT_EQ(fc.size(), 4u);
+
+  const nlohmann::json j = nlohmann::json::parse(fc.to_string());
+  EXPECT_EQ(j["type"], "FeatureCollection");
+  EXPECT_EQ(j["name"], "layers");
+  EXPECT_EQ(j["revisit:frame"], "local-enu-metres");
+  EXPECT_DOUBLE_EQ(j["revisit:origin"]["lat"].get<double>(), 48.39);
+  EXPECT_DOUBLE_EQ(j["revisit:origin"]["lon"].get<double>(), -4.49);
+  ASSERT_EQ(j["features"].size(), 4u);
+
+  const nlohmann::json& f0 = j["features"][0];
+  EXPECT_EQ(f0["type"], "Feature");
+  EXPECT_EQ(f0["geometry"]["type"], "MultiPolygon");
+  EXPECT_EQ(f0["properties"]["layer"], "regmap");
+  EXPECT_EQ(f0["properties"]["side"], "inner");
+  EXPECT_EQ(f0["properties"]["landmark_id"], "L4");
+  EXPECT_DOUBLE_EQ(f0["properties"]["heading_deg"].get<double>(), 45.5);
+  EXPECT_DOUBLE_EQ(f0["properties"]["cell_deg"].get<double>(), 2.5);
+  EXPECT_TRUE(f0["properties"]["count"].is_number_integer());
+  EXPECT_EQ(f0["properties"]["count"], 3);
+  const nlohmann::json& polygons = f0["geometry"]["coordinates"];
+  ASSERT_EQ(polygons.size(), 2u);
+  ASSERT_EQ(polygons[0].size(), 2u);  // exterior + one hole
+  for (const auto& polygon : polygons)
+    for (std::size_t r = 0; r < polygon.size(); ++r) {
+      const nlohmann::json& ring = polygon[r];
+      ASSERT_GE(ring.size(), 4u);
+      EXPECT_EQ(ring.front(), ring.back()) << "ring not closed";
+      std::vector<Vec2> open;
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i)
+        open.push_back({ring[i][0].get<double>(), ring[i][1].get<double>()});
+      if (r == 0)
+        EXPECT_GT(twice_signed_area(open), 0) << "exterior must be counter-clockwise";
+      else
+        EXPECT_LT(twice_signed_area(open), 0) << "hole must be clockwise";
+    }
+  // Coordinates read back to the very same doubles.
+  bool found = false;
+  for (const auto& v : polygons[1][0]) found = found || v[1].get<double>() == 0.1 + 0.2;
+  EXPECT_TRUE(found);
+
+  const nlohmann::json& f1 = j["features"][1];
+  EXPECT_EQ(f1["geometry"]["type"], "Point");
+  EXPECT_EQ(f1["geometry"]["coordinates"], nlohmann::json::array({1.5, -2.0}));
+  EXPECT_EQ(f1["properties"]["label"], "L<1>&\"x\"");
+
+  const nlohmann::json& f2 = j["features"][2];
+  EXPECT_EQ(f2["geometry"]["type"], "LineString");
+  EXPECT_EQ(f2["geometry"]["coordinates"].size(), 3u);
+  EXPECT_EQ(f2["properties"]["from"], "L1");
+  EXPECT_EQ(f2["properties"]["to"], "L2");
+
+  const nlohmann::json& f3 = j["features"][3];
+  EXPECT_TRUE(f3["geometry"]["coordinates"].empty());
+  EXPECT_TRUE(f3["properties"]["bad"].is_null());  // NaN has no JSON literal
+}
+
+TEST(GeoJson, NoOriginMemberWithoutOriginAndBadInputThrows) {
+  io::FeatureCollection fc;
+  const nlohmann::json j = nlohmann::json::parse(fc.to_string());
+  EXPECT_FALSE(j.contains("revisit:origin"));
+  EXPECT_EQ(j["revisit:frame"], "local-enu-metres");
+  EXPECT_TRUE(j["features"].empty());
+  EXPECT_THROW(fc.add_line({{0, 0}}, {}), Error);
+  EXPECT_THROW(fc.add_point({std::nan(""), 0}, {}), Error);
+  EXPECT_THROW(fc.add_polygon_set({PlainPolygon{{{0, 0}, {1, 1}}, {}}}, {}), Error);
+}
+
+// ---- units -------------------------------------------------------------------------------
+
+TEST(Units, HeadingToInternalAngle) {
+  const std::vector<std::pair<double, mpq_class>> cases = {
+      {0, 90}, {90, 0}, {180, -90}, {270, 180}, {359, 91}, {360, 90}, {-90, 180}, {45, 45},
+      {135, -45}, {0.1, mpq_class(90) - mpq_class(0.1)}};
+  for (const auto& [heading, internal] : cases)
+    EXPECT_EQ(io::internal_angle_deg(heading), internal) << "heading " << heading;
+}
+
+TEST(Units, InternalAngleToHeading) {
+  EXPECT_EQ(io::heading_deg_from_internal(90), 0.0);
+  EXPECT_EQ(io::heading_deg_from_internal(0), 90.0);
+  EXPECT_EQ(io::heading_deg_from_internal(180), 270.0);
+  EXPECT_EQ(io::heading_deg_from_internal(-180), 270.0);
+  EXPECT_EQ(io::heading_deg_from_internal(-90), 180.0);
+  EXPECT_EQ(io::heading_deg_from_internal(450), 0.0);
+  EXPECT_EQ(io::heading_deg_from_internal(91), 359.0);
+  // A hair below North rounds to 360 as a double: it must come out as 0.
+  const mpq_class hair = mpq_class(1, 1000000000) * mpq_class(1, 1000000000);  // 1e-18 degree
+  EXPECT_EQ(io::heading_deg_from_internal(mpq_class(90) + hair), 0.0);
+}
+
+TEST(Units, HeadingsRoundTripExactly) {
+  for (double h = 0; h < 360; h += 0.7) {
+    const double back = io::heading_deg_from_internal(io::internal_angle_deg(h));
+    EXPECT_EQ(back, h) << h;
+    const mpq_class theta = io::internal_angle_deg(h);
+    EXPECT_GT(theta, -180);
+    EXPECT_LE(theta, 180);
+  }
+  EXPECT_THROW(io::internal_angle_deg(std::nan("")), Error);
+  EXPECT_THROW(io::internal_angle_deg(INFINITY), Error);
+}
+
+// ---- SVG -----------------------------------------------------------------------------------
+
+/// Checks that start and end tags nest (a small well-formedness test, no XML library here).
+bool tags_balanced(const std::string& svg, std::string& why) {
+  std::vector<std::string> stack;
+  const std::regex tag(R"(<(/?)([A-Za-z][A-Za-z0-9]*)([^>]*?)(/?)>)");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), tag); it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    if (m[1] == "/") {
+      if (stack.empty() || stack.back() != m[2]) {
+        why = "unexpected </" + m[2].str() + ">";
+        return false;
+      }
+      stack.pop_back();
+    } else if (m[4] != "/") {
+      stack.push_back(m[2]);
+    }
+  }
+  why = stack.empty() ? "" : "unclosed <" + stack.back() + ">";
+  return stack.empty();
+}
+
+TEST(Svg, WellFormedFigureWithEveryElement) {
+  io::SvgFigure fig({-10, -20, 50, 100}, 600);
+  fig.set_title("Default map & <plan>");
+  PlainPolygon ring;
+  ring.outer = {{0, 0}, {20, 0}, {20, 20}, {0, 20}};
+  ring.holes = {{{5, 5}, {5, 15}, {15, 15}, {15, 5}}};
+  io::Style fill;
+  fill.fill = "#3b7dd8";
+  fill.fill_opacity = 0.3;
+  fill.stroke = "#1f4e8c";
+  fill.stroke_width_px = 0.8;
+  fig.add_polygon_set({ring}, fill);
+  fig.add_polygon({{30, 30}, {35, 30}, {32, 34}}, fill);
+  io::Style outline;
+  outline.dash = "4 3";
+  fig.add_circle({10, 50}, 15, outline);
+  fig.add_polyline({{0, 0}, {10, 10}, {20, 5}}, outline);
+  fig.add_arrow({0, 90}, {10, 60}, io::Style{"none", "#d62728", 1.5, 1, 1, ""});
+  for (io::Marker m : {io::Marker::Dot, io::Marker::Square, io::Marker::Triangle,
+                       io::Marker::Diamond, io::Marker::Cross})
+    fig.add_marker({40, 40}, m, 7, "#2ca02c");
+  fig.add_text({40, 40}, "L1 <&>");
+  fig.add_scale_bar();
+  fig.add_legend_entry("#2ca02c", "point landmark");
+  fig.add_legend_entry(fill, "registration map (inner)");
+  for (int i = 0; i < 8; ++i) fig.add_legend_entry("#888888", "a long legend entry " + std::to_string(i));
+
+  const std::string svg = fig.to_string();
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  const std::string tail = "</svg>\n";
+  ASSERT_GE(svg.size(), tail.size());
+  EXPECT_EQ(svg.substr(svg.size() - tail.size()), tail);
+  std::string why;
+  EXPECT_TRUE(tags_balanced(svg, why)) << why;
+  EXPECT_NE(svg.find("fill-rule=\"evenodd\""), std::string::npos);
+  EXPECT_NE(svg.find("L1 &lt;&amp;&gt;"), std::string::npos);   // escaped
+  EXPECT_EQ(svg.find("<plan>"), std::string::npos);
+  EXPECT_NE(svg.find(">10 m</text>"), std::string::npos);      // round length ≤ 60 m / 4
+  EXPECT_NE(svg.find("#ffffff"), std::string::npos);           // white background
+  EXPECT_NE(svg.find("a long legend entry 7"), std::string::npos);
+}
+
+TEST(Svg, FlipsYAndScales) {
+  io::SvgFigure fig({0, 0, 100, 50}, 532);  // 500 px of plot + 2 × 16 px margins
+  EXPECT_DOUBLE_EQ(fig.scale_px_per_m(), 5.0);
+  const Vec2 top_left = fig.to_pixel({0, 50});
+  const Vec2 bottom_right = fig.to_pixel({100, 0});
+  EXPECT_DOUBLE_EQ(top_left.x, 0);
+  EXPECT_DOUBLE_EQ(top_left.y, 0);
+  EXPECT_DOUBLE_EQ(bottom_right.x, 500);
+  EXPECT_DOUBLE_EQ(bottom_right.y, 250);
+  EXPECT_LT(fig.to_pixel({0, 40}).y, fig.to_pixel({0, 10}).y);  // North is up
+  EXPECT_THROW(io::SvgFigure({0, 0, 0, 10}, 500), Error);
+  EXPECT_THROW(io::SvgFigure({0, 0, 10, 10}, 10), Error);
+}
+
+TEST(Svg, DefaultMapFigure) {
+  // The figure a command would draw for the default map; written to $REVISIT_IO_FIGURE when
+  // set, to look at it.
+  const Map map = io::read_map(kSourceDir + "/maps/default.json");
+  io::SvgFigure fig({-5, -5, 65, 125}, 520);
+  fig.set_title("maps/default.json");
+  io::Style ring;
+  ring.stroke = "#2ca02c";
+  ring.stroke_width_px = 0.6;
+  ring.stroke_opacity = 0.6;
+  io::Style shape;
+  shape.fill = "#1f77b4";
+  shape.fill_opacity = 0.6;
+  shape.stroke = "#1f4e8c";
+  for (const Landmark& l : map.landmarks) {
+    if (l.is_point()) {
+      fig.add_circle(l.shape[0], map.sensor.range_max_m, ring);
+      fig.add_marker(l.shape[0], io::Marker::Dot, 6, "#2ca02c");
+    } else {
+      fig.add_polygon(l.shape, shape);
+    }
+    fig.add_text(centre(l.shape), l.id);
+  }
+  fig.add_marker(map.target.shape[0], io::Marker::Dot, 8, "#d62728");
+  fig.add_text(map.target.shape[0], map.target.id);
+  fig.add_marker(map.start.shape[0], io::Marker::Triangle, 10, "#1f77b4");
+  fig.add_scale_bar();
+  fig.add_legend_entry("#2ca02c", "point landmark (R_max circle)");
+  fig.add_legend_entry(shape, "shape landmark");
+  fig.add_legend_entry("#d62728", "target");
+  fig.add_legend_entry("#1f77b4", "start");
+  const std::string svg = fig.to_string();
+  std::string why;
+  EXPECT_TRUE(tags_balanced(svg, why)) << why;
+  if (const char* out = std::getenv("REVISIT_IO_FIGURE")) std::ofstream(out) << svg;
+}
+
+}  // namespace

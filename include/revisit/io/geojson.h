@@ -1,0 +1,85 @@
+// revisit::io GeoJSON — a FeatureCollection builder for local-metre layers (DESIGN.md §1, §6):
+// coordinates are local ENU metres [x, y], and the collection says so with a top-level
+// "revisit:frame": "local-enu-metres" member (plus "revisit:origin" when the map has one).
+// Polygons are written with closed rings, counter-clockwise exteriors and clockwise holes
+// (RFC 7946 winding), whatever the winding they were given in.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "revisit/core/map.h"
+#include "revisit/core/plain_polygon.h"
+
+namespace revisit::io {
+
+/// A feature property value: a string, an integer or a real number. Implicit from string
+/// literals and arithmetic types, so that `{{"layer", "regmap"}, {"heading_deg", 45.0}}` works.
+class PropertyValue {
+ public:
+  /// A string value.
+  PropertyValue(std::string value) : value_(std::move(value)) {}
+  /// A string value from a literal (not a bool, which a pointer would otherwise become).
+  PropertyValue(const char* value) : value_(std::string(value)) {}
+  /// A real value; NaN and infinities are written as null (JSON has no literal for them).
+  PropertyValue(double value) : value_(value) {}
+  /// An integer value (counts, indices).
+  template <class T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, int> = 0>
+  PropertyValue(T value) : value_(static_cast<std::int64_t>(value)) {}
+
+  /// The stored alternative.
+  const std::variant<std::string, double, std::int64_t>& value() const { return value_; }
+
+ private:
+  std::variant<std::string, double, std::int64_t> value_;
+};
+
+/// Feature properties in the order they are written (layer, side, landmark_id, heading_deg,
+/// cell_deg, from, to, label… — DESIGN.md §6; callers may add any key).
+using Properties = std::vector<std::pair<std::string, PropertyValue>>;
+
+/// A GeoJSON FeatureCollection in local ENU metres.
+class FeatureCollection {
+ public:
+  /// An empty collection.
+  FeatureCollection() = default;
+
+  /// Names the collection (GIS tools show it as the layer name).
+  void set_name(std::string name) { name_ = std::move(name); }
+  /// Records the geodetic origin of the local frame as the "revisit:origin" member.
+  void set_origin(const GeoOrigin& origin) { origin_ = origin; }
+
+  /// Adds a MultiPolygon feature (metres); an empty set gives an empty MultiPolygon. Throws
+  /// revisit::Error for a ring of fewer than 3 vertices or a non-finite coordinate.
+  void add_polygon_set(const PlainPolygonSet& set, Properties properties);
+  /// Adds a Point feature (metres).
+  void add_point(const Vec2& point, Properties properties);
+  /// Adds a LineString feature (metres, at least 2 points).
+  void add_line(const std::vector<Vec2>& points, Properties properties);
+
+  /// Number of features added.
+  std::size_t size() const { return features_.size(); }
+
+  /// The GeoJSON text (coordinates round-trip to the same doubles).
+  std::string to_string() const;
+
+ private:
+  enum class Kind { MultiPolygon, Point, LineString };
+  struct Feature {
+    Kind kind;
+    std::vector<std::vector<std::vector<Vec2>>> polygons;  ///< closed, oriented rings
+    std::vector<Vec2> points;                              ///< Point or LineString
+    Properties properties;
+  };
+
+  std::string name_;
+  std::optional<GeoOrigin> origin_;
+  std::vector<Feature> features_;
+};
+
+}  // namespace revisit::io

@@ -1,0 +1,59 @@
+// revisit::io atomic outputs — every output file of a run is first written to a temporary
+// file in its final folder and renamed into place on commit(), so a failed run leaves nothing
+// half-written (DESIGN.md §9), and no new file at all if it fails before commit().
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace revisit::io {
+
+/// An output folder whose files appear together on commit(). Not thread-safe: write from one
+/// thread (build contents in parallel, write them at the end).
+class OutputDir {
+ public:
+  /// Opens (creating it and its parents if missing) the folder `directory`; throws
+  /// revisit::Error naming the folder if it cannot be created or written into.
+  explicit OutputDir(const std::string& directory);
+  /// Removes every temporary not committed, and the folders this object created if they
+  /// are still empty (a run that failed before commit() leaves no trace).
+  ~OutputDir();
+
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+
+  /// Writes `content` to a temporary file that becomes `name` (a plain file name, no folder)
+  /// on commit(); writing the same name twice keeps the last content. Throws revisit::Error
+  /// naming the file if it cannot be written.
+  void write(const std::string& name, const std::string& content);
+
+  /// Renames every pending temporary to its final name (replacing an existing file
+  /// atomically, one file at a time); throws revisit::Error if a rename fails.
+  void commit();
+
+  /// The folder.
+  const std::filesystem::path& path() const { return directory_; }
+  /// Where `name` will be (or is, once committed).
+  std::filesystem::path final_path(const std::string& name) const { return directory_ / name; }
+  /// Final names written but not yet committed, in order of first write.
+  std::vector<std::string> pending() const;
+
+ private:
+  struct Pending {
+    std::string name;
+    std::filesystem::path temporary;
+  };
+
+  std::filesystem::path temporary_path(const std::string& name);
+  void remove_created_folders() noexcept;
+
+  std::filesystem::path directory_;
+  std::vector<std::filesystem::path> created_;  ///< folders we created, outermost first
+  std::vector<Pending> pending_;
+  bool committed_ = false;
+  unsigned long counter_ = 0;
+};
+
+}  // namespace revisit::io

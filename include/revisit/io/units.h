@@ -1,0 +1,63 @@
+// revisit::io units — the ONE place where user headings (degrees clockwise from North, the
+// compass convention of DESIGN.md §1) become internal angles (degrees counter-clockwise from
+// East, the paper's θ) and back. Header-only; exact rationals so that no rounding sneaks in
+// at the boundary (every finite double is a rational, and θ = 90 − ψ is exact).
+#pragma once
+
+#include <gmpxx.h>
+
+#include <cmath>
+#include <string>
+
+#include "revisit/core/error.h"
+
+namespace revisit::io {
+
+namespace detail {
+
+/// Floor of a rational as an integer rational (GMP's mpz_fdiv_q rounds towards −∞).
+inline mpq_class floor_rational(const mpq_class& q) {
+  mpz_class quotient;
+  mpz_fdiv_q(quotient.get_mpz_t(), q.get_num_mpz_t(), q.get_den_mpz_t());
+  return mpq_class(quotient);
+}
+
+/// The double nearest to q (mpq_get_d alone truncates towards zero).
+inline double nearest_double(const mpq_class& q) {
+  const double truncated = q.get_d();
+  const double away = std::nextafter(truncated, sgn(q) < 0 ? -HUGE_VAL : HUGE_VAL);
+  if (!std::isfinite(away)) return truncated;
+  const mpq_class error_truncated = abs(q - mpq_class(truncated));
+  const mpq_class error_away = abs(mpq_class(away) - q);
+  return error_away < error_truncated ? away : truncated;
+}
+
+}  // namespace detail
+
+/// Internal angle θ (degrees counter-clockwise from East) of a user heading ψ (degrees
+/// clockwise from North): exactly 90 − ψ, normalised to (−180, 180] (so 270 → 180, 0 → 90).
+/// Any finite ψ is accepted (−90 ≡ 270); throws revisit::Error for NaN or infinity.
+inline mpq_class internal_angle_deg(double heading_deg) {
+  if (!std::isfinite(heading_deg))
+    throw Error("heading_deg: not a finite number; give a heading in degrees clockwise from North");
+  mpq_class theta = mpq_class(90) - mpq_class(heading_deg);  // mpq_class(double) is exact
+  // θ − 360·⌈(θ − 180)/360⌉ lies in (−180, 180]; ⌈a⌉ = −⌊−a⌋.
+  const mpq_class turns = -detail::floor_rational(-(theta - 180) / 360);
+  theta -= 360 * turns;
+  theta.canonicalize();
+  return theta;
+}
+
+/// User heading ψ = 90 − θ (degrees clockwise from North, normalised to [0, 360)) of an exact
+/// internal angle θ (degrees counter-clockwise from East), rounded to the nearest double
+/// (exact when ψ is a double, so headings round-trip).
+inline double heading_deg_from_internal(const mpq_class& internal_deg) {
+  mpq_class psi = mpq_class(90) - internal_deg;
+  psi -= 360 * detail::floor_rational(psi / 360);  // exact reduction into [0, 360)
+  psi.canonicalize();
+  const double heading = detail::nearest_double(psi);
+  // A value just below 360 may round up to 360.0 as a double: that is North, i.e. 0.
+  return heading >= 360.0 ? 0.0 : heading;
+}
+
+}  // namespace revisit::io
