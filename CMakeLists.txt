@@ -65,6 +65,15 @@ target_link_libraries(revisit_registration PUBLIC revisit_sensor)
 target_precompile_headers(revisit_registration REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_registration)
 
+# ---- motion: heading grid, cones, WBACK/BACK, first-hit sets, BACKF, departure sets ------
+add_library(revisit_motion STATIC
+  src/motion/headings.cpp
+  src/motion/backprojection.cpp
+  src/motion/leg.cpp)
+target_link_libraries(revisit_motion PUBLIC revisit_registration)
+target_precompile_headers(revisit_motion REUSE_FROM revisit_geometry)
+revisit_target_options(revisit_motion)
+
 # ---- interval: outward-rounded intervals, box tests, SIVIA paver (no CGAL inside) ----------
 set(REVISIT_INTERVAL_SOURCES
   src/interval/interval.cpp
@@ -87,7 +96,7 @@ revisit_target_options(revisit_io)
 
 # ---- the revisit executable ------------------------------------------------------------------
 add_executable(revisit src/cli/main.cpp src/cli/commands.cpp)
-target_link_libraries(revisit PRIVATE revisit_registration revisit_io revisit_interval CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_motion revisit_io revisit_interval CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
 

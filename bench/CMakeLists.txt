@@ -1,1 +1,9 @@
+find_package(benchmark REQUIRED)
 
+function(revisit_bench name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark_main)
+  revisit_target_options(${name})
+endfunction()
+
+revisit_bench(bench_registration revisit_registration)

@@ -13,6 +13,7 @@ endfunction()
 
 revisit_test(test_geometry revisit_geometry)
 revisit_test(test_registration revisit_registration)
+revisit_test(test_motion revisit_motion)
 revisit_test(test_interval revisit_interval)
 revisit_test(test_io revisit_io revisit_geometry)
 revisit_test(test_cli revisit_core)

@@ -73,7 +73,9 @@ TEST_P(SectorTest, InnerInsideOuterAndAreasBracketTheTruth) {
     EXPECT_GE(out, exact);
     const double gap = out - in;
     EXPECT_LE(gap, 2 * tol * perimeter(c)) << "tol " << tol;
-    if (previous_gap > 0) EXPECT_LE(gap, previous_gap / 2) << "tol " << tol;  // ~1/4 expected
+    if (previous_gap > 0) {
+      EXPECT_LE(gap, previous_gap / 2) << "tol " << tol;  // about 1/4 expected
+    }
     previous_gap = gap;
   }
 }
@@ -145,9 +147,27 @@ TEST(HullAndPockets, CShapeHasOnePocketClosedByItsLid) {
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p[0].region.area(), FT(8));  // the 4 × 2 slot
   EXPECT_EQ(convex_hull(PolygonSet(f)).area(), FT(36));
-  const Segment lid(Point(6, 0), Point(6, 6));  // the hull edge across the slot's mouth
+  const Segment lid(Point(6, 2), Point(6, 4));  // the slot's mouth, on the hull edge x = 6
   EXPECT_TRUE(p[0].lid == lid || p[0].lid == lid.opposite());
   EXPECT_TRUE(pockets(make_polygon({{0, 0}, {1, 0}, {0, 1}})).empty());
+}
+
+TEST(HullAndPockets, StarPocketsTouchingAtCornersStaySeparate) {
+  // Regression: CGAL gives hull \ F as one face when pockets touch at hull vertices.
+  const Polygon star = make_polygon({{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}});
+  const auto p = pockets(star);
+  ASSERT_EQ(p.size(), 4u);
+  FT total = 0;
+  for (const Pocket& k : p) {
+    EXPECT_EQ(k.region.orientation(), CGAL::COUNTERCLOCKWISE);
+    EXPECT_EQ(k.region.area(), FT(3));
+    EXPECT_EQ(CGAL::squared_distance(k.lid.source(), k.lid.target()), FT(36));
+    total += k.region.area();
+  }
+  EXPECT_EQ(total + star.area(), convex_hull(PolygonSet(star)).area());
+  // A chain vertex lying on a hull edge splits a pocket in two.
+  const Polygon w = make_polygon({{0, 0}, {4, 0}, {4, 4}, {3, 2}, {2, 4}, {1, 2}, {0, 4}});
+  EXPECT_EQ(pockets(w).size(), 2u);
 }
 
 TEST(Erosion, SquareErodesToTheSmallerSquareFromInside) {

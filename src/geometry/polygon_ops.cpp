@@ -175,23 +175,33 @@ Polygon convex_hull(const PolygonSet& set) {
 }
 
 std::vector<Pocket> pockets(const Polygon& simple) {
-  const Polygon hull = convex_hull(PolygonSet(simple));
-  PolygonSet gaps(hull);
-  gaps.difference(simple);
-  std::vector<PolygonWithHoles> parts;
-  gaps.polygons_with_holes(std::back_inserter(parts));
+  // Walk F's boundary: the vertices on the hull's boundary split it into chains; a chain
+  // with vertices strictly inside the hull, closed by the segment between its two ends
+  // (which lies on one hull edge: no hull vertex can sit between two consecutive on-hull
+  // vertices of F), is a pocket. Built from F itself rather than from hull \ F, because
+  // CGAL returns pockets that touch at a vertex as one face (a hull with F as a hole).
+  Polygon f = simple;
+  if (f.is_clockwise_oriented()) f.reverse_orientation();
+  const Polygon hull = convex_hull(PolygonSet(f));
+  const std::size_t n = f.size();
+  std::vector<bool> on_hull(n, false);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto e = hull.edges_begin(); e != hull.edges_end() && !on_hull[i]; ++e)
+      on_hull[i] = e->has_on(f[i]);
+  std::size_t start = 0;
+  while (!on_hull[start]) ++start;  // a hull vertex is a vertex of F
   std::vector<Pocket> result;
-  for (const PolygonWithHoles& part : parts) {
-    // A pocket is bounded by F's chain and a piece of one hull edge. We give it the whole
-    // hull edge as its lid: a longer lid only makes WBACK(lid) larger, so BACK (which
-    // removes pocket ∩ WBACK(lid)) can only get smaller — the sound direction.
-    const Polygon& boundary = part.outer_boundary();
-    std::optional<Segment> lid;
-    for (auto e = boundary.edges_begin(); e != boundary.edges_end() && !lid; ++e)
-      for (auto h = hull.edges_begin(); h != hull.edges_end() && !lid; ++h)
-        if (h->has_on(e->source()) && h->has_on(e->target())) lid = *h;
-    if (!lid) throw Error("internal: a pocket of a polygon has no hull edge as lid");
-    result.push_back({boundary, *lid});
+  for (std::size_t done = 0; done < n;) {
+    const std::size_t from = (start + done) % n;
+    std::size_t steps = 1;
+    while (!on_hull[(from + steps) % n]) ++steps;
+    if (steps > 1) {
+      // F is counter-clockwise, so the pocket lies to the right of the chain: reverse it.
+      Polygon region;
+      for (std::size_t k = steps + 1; k-- > 0;) region.push_back(f[(from + k) % n]);
+      result.push_back({region, Segment(f[from], f[(from + steps) % n])});
+    }
+    done += steps;
   }
   return result;
 }

@@ -59,11 +59,11 @@ PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b,
 /// Convex hull of all vertices of the set (a convex counter-clockwise polygon).
 Polygon convex_hull(const PolygonSet& set);
 
-/// A pocket of a simple polygon F: a component of hull(F) \ F with its lid (the hull edge
-/// that closes it).
+/// A pocket of a simple polygon F: a component of hull(F) \ F with its lid (the piece of
+/// a hull edge that closes it).
 struct Pocket {
   Polygon region;  ///< the pocket, counter-clockwise
-  Segment lid;     ///< the hull edge closing it
+  Segment lid;     ///< the segment of the hull boundary closing it
 };
 /// The pockets of a simple polygon (empty for a convex one).
 std::vector<Pocket> pockets(const Polygon& simple);

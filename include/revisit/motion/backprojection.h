@@ -1,0 +1,43 @@
+// Weak and strong directional backprojections over a heading cell, and the "reach the goal
+// first" set G_j of DESIGN.md §2.4–§2.5 (paper eq. 20–35), as certified polygon sets.
+#pragma once
+
+#include "revisit/core/kernel.h"
+#include "revisit/registration/registration.h"
+
+namespace revisit::motion {
+
+/// How far the vehicle may travel on a leg: every set is truncated at this length L (a
+/// strong backprojection promises a hit within L, a weak one covers every ray up to L).
+/// Unbounded legs (the paper) use twice the working domain's diameter, so the truncation is
+/// invisible inside the domain (a sweep needs ≤ diam(D) to reach a goal's hull and ≤
+/// diam(hull) more to meet it). Bounded legs (max_leg_length_m) use that length.
+struct Reach {
+  double length_m = 0;   ///< 2·diam(domain) (unbounded) or the maximum leg length
+  bool bounded = false;  ///< true when length_m is a hard limit on the leg
+};
+
+/// The cone C(Θ) = {t·u(φ) : φ ∈ Θ, 0 ≤ t ≤ length} enclosed in a triangle
+/// (0, K·d_a, K·d_b) with widened rational directions (d_a just clockwise of θa, d_b just
+/// counter-clockwise of θb) and K such that the far edge is at distance ≥ length (checked
+/// exactly): an outer set of the truncated cone.
+Polygon cone_triangle(const registration::HeadingCell& cell, double length_m);
+
+/// Outer approximation of WBACK(A, Θ) = {x : ∃φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}
+/// = A ⊕ (−C(Θ)). Give it an outer set A to get a set that is safe to forbid.
+PolygonSet weak_backprojection(const PolygonSet& a, const registration::HeadingCell& cell,
+                               const Reach& reach);
+
+/// Inner approximation of BACK(A, Θ) = {x : ∀φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}, per
+/// connected component by the hull-and-pockets formula (exact for convex components, sound
+/// for any), then joined. Give it an inner set A to get a set that is safe to guarantee.
+PolygonSet strong_backprojection(const PolygonSet& a, const registration::HeadingCell& cell,
+                                 const Reach& reach);
+
+/// G_j: inner approximation of the positions from which every ray with a direction in Θ
+/// meets `goal_inner` and meets no point of `forbidden_outer` before (or at) its first
+/// point of `goal_inner`. See the proof at its definition.
+PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
+                         const registration::HeadingCell& cell, const Reach& reach);
+
+}  // namespace revisit::motion

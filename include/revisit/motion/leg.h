@@ -1,0 +1,110 @@
+// One leg of a plan (DESIGN.md §2.5–§2.6, paper §IV-C, IV-D-1): from a departure landmark
+// (or the start) at a commanded heading, every trajectory is certain to detect the goal
+// landmark before any other. BACKF = ⋂_j G_j over the cells of the heading cone, departure
+// sets for both methods, and the link set D = Dep ∩ BACKF.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "revisit/core/certainty.h"
+#include "revisit/core/kernel.h"
+#include "revisit/core/map.h"
+#include "revisit/motion/backprojection.h"
+#include "revisit/motion/headings.h"
+
+namespace revisit::motion {
+
+/// How the vehicle leaves a landmark (paper §IV-D-1).
+enum class DepartureMethod {
+  SeeWhileLeaving = 1,  ///< method 1: leave at the commanded heading while seeing it
+  TurnOnTheSpot = 2,    ///< method 2: see it (range only), turn on the spot, leave
+};
+
+/// The map prepared for leg computations: landmark indices (the target is the last one),
+/// the working domain, and caches of registration slices and projections. Thread-safe:
+/// every const method may be called from several threads.
+class Scene {
+ public:
+  /// Throws Error on a bad grid or tolerance.
+  Scene(const Map& map, const HeadingGrid& grid, double tol_m);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  const Map& map() const { return map_; }
+  const HeadingGrid& grid() const { return grid_; }
+  double tol_m() const { return tol_; }
+  /// Rays: twice the domain diameter, or the map's max_leg_length_m (bounded).
+  const Reach& reach() const { return reach_; }
+  /// Working domain D: bounding box of the map enlarged by 1.1·range_max (xmin, ymin, xmax, ymax).
+  const std::array<double, 4>& domain() const { return domain_; }
+
+  /// Landmarks then the target: count, access, lookup (throws Error for an unknown id).
+  int landmark_count() const { return static_cast<int>(landmarks_.size()); }
+  const Landmark& landmark(int i) const { return landmarks_[i]; }
+  int index_of(const std::string& id) const;
+  int target_index() const { return landmark_count() - 1; }
+
+  /// Registration slice of landmark i over grid cell k (any integer; cached per reduced k).
+  const InOut<PolygonSet>& slice(int i, long k) const;
+  /// A2D of landmark i (cached).
+  const InOut<PolygonSet>& projection(int i) const;
+  /// The obstacles (exact, as given).
+  const PolygonSet& obstacles() const { return obstacles_; }
+  /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
+  const PolygonSet& start_outer() const { return start_outer_; }
+  /// True if the start is a single point (then start_point() is it).
+  bool start_is_point() const;
+  Point start_point() const;
+
+ private:
+  const Map& map_;
+  HeadingGrid grid_;
+  double tol_;
+  Reach reach_;
+  std::array<double, 4> domain_{};
+  std::vector<Landmark> landmarks_;
+  PolygonSet obstacles_;
+  PolygonSet start_outer_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> slices_;
+  mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
+};
+
+/// What to compute for one leg.
+struct LegQuery {
+  std::optional<int> from;   ///< departure landmark; nothing = the start
+  int to = 0;                ///< goal landmark
+  long cell = 0;             ///< commanded heading = centre of this grid cell
+  DepartureMethod method = DepartureMethod::SeeWhileLeaving;
+  double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
+  bool keep_layers = false;  ///< also fill back/wback for figures (slower)
+};
+
+/// The sets of one leg. Guarantees come from `backf` and `departure` (inner sets).
+struct LegSets {
+  PolygonSet backf;      ///< ⋂_j G_j within the leg's region (inner)
+  PolygonSet departure;  ///< the link set D = Dep ∩ BACKF (inner); empty when no link
+  PolygonSet dep;        ///< Dep alone (method 1: ⋂_j P_in; method 2: A2D_in) (inner)
+  PolygonSet back;       ///< ⋂_j BACK(goal) without forbidden areas (keep_layers only)
+  PolygonSet wback;      ///< ⋃_j WBACK(O_front_j): what the forbidden areas remove (keep_layers)
+  PolygonSet forbidden;  ///< ⋃_j O_out_j used (keep_layers only)
+  std::vector<int> forbidden_landmarks;  ///< indices of the landmarks taken as forbidden
+  bool start_inside = false;  ///< from = start: the whole start set lies in BACKF
+};
+
+/// Cheap necessary condition for a link at the commanded heading of `cell`: the whole cone
+/// [θd − α, θd + α] points from a disk enclosing `from`'s A2D_out towards a disk enclosing
+/// `to`'s A2D_out. False means the link certainly does not exist (sound pruning).
+bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell);
+
+/// Computes the sets of a leg. With `from` given, the work stops early once D is empty.
+LegSets compute_leg(const Scene& scene, const LegQuery& query);
+
+}  // namespace revisit::motion

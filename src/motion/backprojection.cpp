@@ -1,0 +1,164 @@
+#include "revisit/motion/backprojection.h"
+
+#include <cmath>
+#include <iterator>
+#include <vector>
+
+#include <CGAL/convex_hull_2.h>
+
+#include "revisit/core/error.h"
+#include "revisit/geometry/directions.h"
+#include "revisit/geometry/polygon_ops.h"
+
+namespace revisit::motion {
+namespace {
+
+using geometry::AngleBound;
+using geometry::RationalDirection;
+using registration::HeadingCell;
+
+Vector to_vector(const RationalDirection& d) {
+  // Certified directions have dyadic coordinates of ≤ 33 bits: exact doubles.
+  return Vector(FT(d.x.get_d()), FT(d.y.get_d()));
+}
+
+/// The two widened directions of a cell: d_a clockwise of θa, d_b counter-clockwise of θb.
+std::pair<Vector, Vector> widened(const HeadingCell& cell) {
+  return {to_vector(geometry::certified_direction(cell.lo_deg, AngleBound::Below)),
+          to_vector(geometry::certified_direction(cell.hi_deg, AngleBound::Above))};
+}
+
+double dyadic_up(double v) { return std::ldexp(std::ceil(std::ldexp(v, 20)), -20); }
+double dyadic_down(double v) { return std::ldexp(std::floor(std::ldexp(v, 20)), -20); }
+
+Polygon convex_hull_of(std::vector<Point> points) {
+  Polygon hull;
+  CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull.container()));
+  return hull;
+}
+
+/// A factor K with |K·d| ≤ length (checked exactly): sweeping H by K·d never claims a ray
+/// longer than allowed.
+FT scale_at_most(const Vector& d, double length) {
+  const FT limit2 = FT(length) * FT(length);
+  double k = dyadic_down(length / std::sqrt(CGAL::to_double(d.squared_length())) * (1 - 1e-9));
+  for (int i = 0; i < 8 && FT(k) * FT(k) * d.squared_length() > limit2; ++i) k = dyadic_down(k * (1 - 1e-6));
+  if (FT(k) * FT(k) * d.squared_length() > limit2) throw Error("internal: sweep length");
+  return FT(k);
+}
+
+/// Upper bound of the diameter of a convex polygon (exact squared distances, then a square
+/// root rounded up by a relative margin far above double rounding).
+double diameter_upper(const Polygon& hull) {
+  FT best = 0;
+  for (const Point& p : hull.vertices())
+    for (const Point& q : hull.vertices()) best = CGAL::max(best, CGAL::squared_distance(p, q));
+  return std::sqrt(CGAL::to_interval(best).second) * (1 + 1e-12);
+}
+
+/// Sweep(H, −d) = hull(H ∪ (H − K·d)) = {h − s·d : h ∈ H, s ∈ [0, K]} for a convex H.
+Polygon backward_sweep(const Polygon& hull, const Vector& d, const FT& k) {
+  std::vector<Point> points(hull.vertices_begin(), hull.vertices_end());
+  for (const Point& p : hull.vertices()) points.push_back(p - k * d);
+  return convex_hull_of(std::move(points));
+}
+
+/// Strong backprojection of one connected component (a polygon with holes).
+PolygonSet component_back(const PolygonWithHoles& component, const HeadingCell& cell,
+                          const Reach& reach) {
+  const Polygon& outer = component.outer_boundary();
+  const Polygon hull = geometry::convex_hull(PolygonSet(outer));
+  // Every point of A reaches A at t = 0.
+  PolygonSet own(component);
+  // From outside H the ray needs ≤ sweep to reach H, then ≤ diam(H) inside H to meet F:
+  // every claimed ray meets A within the reach (so BACK ⊆ WBACK, both truncated at L).
+  const double sweep = reach.length_m - diameter_upper(hull);
+  if (sweep <= 0) return own;
+  const auto [da, db] = widened(cell);
+  // For a convex H, the rays from x that meet H form one interval of directions; if the
+  // two extreme directions of the (widened) cell meet H, every direction between does.
+  PolygonSet back(backward_sweep(hull, da, scale_at_most(da, sweep)));
+  back.intersection(backward_sweep(hull, db, scale_at_most(db, sweep)));
+  // A ray that meets H from outside meets F, unless it enters a pocket through its lid —
+  // impossible: it would have to cross the lid's line twice. A ray starting inside a
+  // pocket meets F unless it leaves through the lid: remove those points (a longer lid or
+  // a wider cone only removes more).
+  std::vector<PolygonSet> leaky;
+  const Polygon fan = cone_triangle(cell, reach.length_m);
+  for (const geometry::Pocket& pocket : geometry::pockets(outer)) {
+    std::vector<Point> corners;
+    for (const Point& lid_end : {pocket.lid.source(), pocket.lid.target()})
+      for (const Point& c : fan.vertices()) corners.push_back(Point(lid_end.x() - c.x(), lid_end.y() - c.y()));
+    // lid ⊕ (−C): a Minkowski sum of two convex sets is the hull of the pairwise sums.
+    PolygonSet through_lid(convex_hull_of(std::move(corners)));
+    through_lid.intersection(pocket.region);
+    leaky.push_back(std::move(through_lid));
+  }
+  if (!leaky.empty()) back.difference(geometry::join_all(leaky));
+  back.join(own);
+  return back;
+}
+
+}  // namespace
+
+Polygon cone_triangle(const HeadingCell& cell, double length_m) {
+  const auto [da, db] = widened(cell);
+  const double width = mpq_class(cell.hi_deg - cell.lo_deg).get_d() * M_PI / 180 + 1e-6;
+  if (width >= M_PI / 2) throw Error("internal: cone cells must be narrower than 90 degrees");
+  const FT length2 = FT(length_m) * FT(length_m);
+  double k = dyadic_up(length_m / std::cos(width / 2) * (1 + 1e-9));
+  for (int i = 0; i < 8; ++i) {
+    const Point a = Point(0, 0) + FT(k) * da, b = Point(0, 0) + FT(k) * db;
+    // The far edge ab must stay at distance ≥ length from the apex (exact).
+    const FT cross = a.x() * b.y() - a.y() * b.x();
+    if (cross > 0 && cross * cross >= length2 * CGAL::squared_distance(a, b)) {
+      Polygon t;
+      t.push_back(Point(0, 0));
+      t.push_back(a);
+      t.push_back(b);
+      return t;
+    }
+    k = dyadic_up(k * (1 + 1e-6));
+  }
+  throw Error("internal: could not certify a cone triangle");
+}
+
+PolygonSet weak_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach) {
+  if (a.is_empty()) return a;
+  PolygonSet reversed = geometry::reflected(PolygonSet(cone_triangle(cell, reach.length_m)));
+  std::vector<PolygonWithHoles> tri;
+  reversed.polygons_with_holes(std::back_inserter(tri));
+  return geometry::minkowski_sum(a, tri.front().outer_boundary());
+}
+
+PolygonSet strong_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach) {
+  std::vector<PolygonWithHoles> components;
+  a.polygons_with_holes(std::back_inserter(components));
+  std::vector<PolygonSet> backs;
+  for (const PolygonWithHoles& c : components) backs.push_back(component_back(c, cell, reach));
+  // The union of the components' BACKs is sound (each point reaches its own component).
+  return geometry::join_all(backs);
+}
+
+PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
+                         const HeadingCell& cell, const Reach& reach) {
+  // Claim: every ray from x ∈ G = BACK(A, Θ) \ WBACK(O_front, Θ) with a direction φ ∈ Θ
+  // meets A (= goal_inner) and meets no point of O (= forbidden_outer) before or at its
+  // first point a of A.
+  // Proof: x ∈ BACK(A, Θ) (an inner set), so the ray meets A; let a be its first point.
+  // Suppose it met y ∈ O with y before a or y = a. The ray from y in the same direction φ
+  // reaches a, so y ∈ WBACK(A, Θ); hence y ∈ O_front = O ∩ WBACK(A, Θ). The ray from x
+  // reaches y, so x ∈ WBACK(O_front, Θ) and x ∉ G: a contradiction. (A simultaneous
+  // detection y = a lies in O ∩ A ⊆ O_front, so ties are excluded too.)
+  // Rounding: BACK is an inner set (narrower by widened sweeps); both WBACKs are outer
+  // sets (widened cones, longer than any ray that matters), so O_front and the removed
+  // WBACK(O_front) can only be too large: G can only be too small. Sound.
+  PolygonSet back = strong_backprojection(goal_inner, cell, reach);
+  if (back.is_empty() || forbidden_outer.is_empty()) return back;
+  PolygonSet front = geometry::intersection(forbidden_outer, weak_backprojection(goal_inner, cell, reach));
+  if (front.is_empty()) return back;
+  back.difference(weak_backprojection(front, cell, reach));
+  return back;
+}
+
+}  // namespace revisit::motion

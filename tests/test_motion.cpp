@@ -1,0 +1,307 @@
+// motion: heading grid, WBACK/BACK, the first-hit rule (paper Fig. 6), BACKF, departure
+// sets (paper Fig. 7), each checked with ray tests from the definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "revisit/core/error.h"
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/shapes.h"
+#include "revisit/motion/backprojection.h"
+#include "revisit/motion/headings.h"
+#include "revisit/motion/leg.h"
+#include "raw_rays.h"
+
+namespace revisit::motion {
+namespace {
+
+using geometry::area_approx;
+using geometry::is_subset;
+using geometry::locate;
+using registration::HeadingCell;
+using testing::P2;
+using testing::Real;
+
+const Reach kReach{200, false};
+constexpr Real kDeg = testing::kPiL / 180;
+
+PolygonSet polygon(const std::vector<Vec2>& v) { return PolygonSet(geometry::make_polygon(v)); }
+
+PolygonSet disk_goal(double x, double y, double r) {
+  return PolygonSet(geometry::disk(Point(x, y), r, 0.01).inner);
+}
+
+std::vector<Vec2> c_shape() { return {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}}; }
+
+/// Up to n random points of `set` (rejection sampling in its box, fixed seed).
+std::vector<Vec2> sample_inside(const PolygonSet& set, int n, unsigned seed) {
+  std::vector<Vec2> points;
+  const auto b = *geometry::bounding_box(set);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]);
+  for (int tries = 0; tries < 50 * n && static_cast<int>(points.size()) < n; ++tries) {
+    const Vec2 p{ux(rng), uy(rng)};
+    if (locate(set, geometry::exact_point(p)) == Certainty::Inside) points.push_back(p);
+  }
+  return points;
+}
+
+/// Directions sampled over the cell, both ends included (radians).
+std::vector<Real> directions(const HeadingCell& cell, int n = 24) {
+  std::vector<Real> d;
+  const Real lo = cell.lo_deg.get_d() * kDeg, hi = cell.hi_deg.get_d() * kDeg;
+  for (int k = 0; k <= n; ++k) d.push_back(lo + (hi - lo) * k / n);
+  return d;
+}
+
+struct GoalCase {
+  const char* name;
+  PolygonSet (*make)();
+};
+
+class BackprojectionTest : public ::testing::TestWithParam<GoalCase> {};
+
+TEST_P(BackprojectionTest, StrongPointsHitAndPointsOutsideWeakMiss) {
+  const PolygonSet goal = GetParam().make();
+  const HeadingCell cell{mpq_class(200), mpq_class(205)};
+  const PolygonSet back = strong_backprojection(goal, cell, kReach);
+  const PolygonSet wback = weak_backprojection(goal, cell, kReach);
+  ASSERT_TRUE(is_subset(goal, back));  // t = 0
+  ASSERT_TRUE(is_subset(back, wback));
+  const PlainPolygonSet raw = geometry::to_plain(goal);
+  const auto inside = sample_inside(back, 10000, 1);
+  ASSERT_GE(inside.size(), 10000u);
+  for (const Vec2& x : inside)
+    for (Real phi : directions(cell))
+      ASSERT_LE(testing::first_hit(raw, {x.x, x.y}, phi), kReach.length_m)
+          << GetParam().name << ": (" << x.x << ", " << x.y << ") misses at " << phi / kDeg;
+
+  // Points outside WBACK_out: no direction of the cell meets the goal.
+  const auto b = *geometry::bounding_box(wback);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> ux(b[0] - 20, b[2] + 20), uy(b[1] - 20, b[3] + 20);
+  int outside = 0;
+  for (int i = 0; i < 20000 && outside < 5000; ++i) {
+    const Vec2 x{ux(rng), uy(rng)};
+    if (locate(wback, geometry::exact_point(x)) != Certainty::Outside) continue;
+    ++outside;
+    for (Real phi : directions(cell))
+      ASSERT_GT(testing::first_hit(raw, {x.x, x.y}, phi), kReach.length_m)
+          << GetParam().name << ": (" << x.x << ", " << x.y << ") outside WBACK hits at " << phi / kDeg;
+  }
+  EXPECT_GT(outside, 1000);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Goals, BackprojectionTest,
+    ::testing::Values(
+        GoalCase{"disk", [] { return disk_goal(0, 0, 3); }},
+        GoalCase{"annular sector",
+                 [] { return geometry::annular_sector(2, 15, 60, 100, 0.01).inner; }},
+        GoalCase{"star", [] { return polygon({{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}); }},
+        GoalCase{"C shape", [] { return polygon(c_shape()); }},
+        GoalCase{"square with a hole",
+                 [] {
+                   return geometry::difference(polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}),
+                                               polygon({{3, 3}, {7, 3}, {7, 7}, {3, 7}}));
+                 }},
+        GoalCase{"two components",
+                 [] { return geometry::join(disk_goal(0, 0, 2), disk_goal(0, 12, 2)); }}),
+    [](const auto& info) {
+      std::string n = info.param.name;
+      for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return n;
+    });
+
+TEST(StrongBackprojection, TwoExtremeDirectionsAreWrongForACShape) {
+  // The paper's eq. 28 keeps x when the two extreme rays meet A. Inside the C's slot,
+  // facing its mouth, both extreme rays hit the arms while the middle ray leaves.
+  const PolygonSet c = polygon(c_shape());
+  const PlainPolygonSet raw = geometry::to_plain(c);
+  const HeadingCell cell{-30, 30};
+  const P2 x{4, 3};
+  EXPECT_TRUE(std::isfinite(testing::first_hit(raw, x, -30 * kDeg)));
+  EXPECT_TRUE(std::isfinite(testing::first_hit(raw, x, 30 * kDeg)));
+  EXPECT_FALSE(std::isfinite(testing::first_hit(raw, x, 0)));
+  EXPECT_EQ(locate(strong_backprojection(c, cell, kReach), Point(4, 3)), Certainty::Outside);
+  // Facing the slot's back wall instead, the arms and the wall catch every ray: kept.
+  EXPECT_EQ(locate(strong_backprojection(c, {150, 210}, kReach), Point(4, 3)), Certainty::Inside);
+}
+
+TEST(StrongBackprojection, HolesAreInside) {
+  const PolygonSet ring = geometry::difference(polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}),
+                                               polygon({{3, 3}, {7, 3}, {7, 7}, {3, 7}}));
+  EXPECT_EQ(locate(strong_backprojection(ring, {0, 5}, kReach), Point(5, 5)), Certainty::Inside);
+}
+
+TEST(StrongBackprojection, BoundedLegsStayWithinTheLength) {
+  const PolygonSet goal = disk_goal(0, 0, 2);
+  const HeadingCell cell{0, 5};
+  const PolygonSet back = strong_backprojection(goal, cell, Reach{30, true});
+  const PlainPolygonSet raw = geometry::to_plain(goal);
+  for (const Vec2& x : sample_inside(back, 2000, 3))
+    for (Real phi : directions(cell)) ASSERT_LE(testing::first_hit(raw, {x.x, x.y}, phi), 30);
+  EXPECT_EQ(locate(back, Point(-15, 0)), Certainty::Inside);
+  EXPECT_EQ(locate(back, Point(-40, 0)), Certainty::Outside);
+}
+
+/// BACKF with a fixed goal and forbidden set for every cell of the cone of `k`.
+PolygonSet backf(const PolygonSet& goal, const PolygonSet& forbidden, const HeadingGrid& grid, long k) {
+  PolygonSet result;
+  bool first = true;
+  for (long j : grid.cone_cells(k)) {
+    PolygonSet g = first_hit_set(goal, forbidden, grid.cell(j), kReach);
+    result = first ? g : geometry::intersection(result, g);
+    first = false;
+  }
+  return result;
+}
+
+/// The first-hit ray test: for every direction of the cone, the goal is met, strictly
+/// before any forbidden point (a tie is a failure).
+void expect_first_hit(const PolygonSet& set, const PolygonSet& goal, const PolygonSet& forbidden,
+                      const HeadingGrid& grid, long k, int n) {
+  const PlainPolygonSet g = geometry::to_plain(goal), o = geometry::to_plain(forbidden);
+  const Real theta = grid.commanded_deg(k).get_d(), alpha = grid.heading_error_deg().get_d();
+  const auto points = sample_inside(set, n, 5);
+  ASSERT_GE(points.size(), static_cast<std::size_t>(n));
+  for (const Vec2& x : points)
+    for (int s = 0; s <= 40; ++s) {
+      const Real phi = (theta - alpha + 2 * alpha * s / 40) * kDeg;
+      const Real ta = testing::first_hit(g, {x.x, x.y}, phi), to = testing::first_hit(o, {x.x, x.y}, phi);
+      ASSERT_TRUE(std::isfinite(ta) && ta < to)
+          << "(" << x.x << ", " << x.y << ") at " << phi / kDeg << ": goal " << ta << ", forbidden " << to;
+    }
+}
+
+TEST(ForbiddenAreas, PaperFigure6BehindDoesNotEmptyInFrontRemoves) {
+  // Commanded 45° (internal): the vehicle moves North-East towards the goal at the origin.
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  const long k = 17;  // centre 43.75°
+  const PolygonSet goal = disk_goal(0, 0, 3);
+  const PolygonSet behind = disk_goal(9, 9, 3);      // beyond the goal on the course
+  const PolygonSet in_front = disk_goal(-14, -9, 3);  // between some starts and the goal
+  const PolygonSet back = backf(goal, PolygonSet(), grid, k);
+
+  // Eq. 35 alone (BACK \ WBACK(O)) loses almost everything to the area behind.
+  PolygonSet eq35 = back;
+  for (long j : grid.cone_cells(k)) eq35 = geometry::difference(eq35, weak_backprojection(behind, grid.cell(j), kReach));
+  EXPECT_LT(area_approx(eq35), 0.05 * area_approx(back));
+  // The first-hit rule keeps it all.
+  const PolygonSet with_behind = backf(goal, behind, grid, k);
+  EXPECT_TRUE(geometry::symmetric_difference(with_behind, back).is_empty());
+
+  // An area in front removes what it must — and what remains passes the first-hit test.
+  const PolygonSet with_front = backf(goal, geometry::join(behind, in_front), grid, k);
+  EXPECT_LT(area_approx(with_front), area_approx(back) - 10);
+  EXPECT_TRUE(is_subset(with_front, back));
+  EXPECT_EQ(locate(with_front, Point(-30, -22)), Certainty::Outside);  // in front's shadow
+  expect_first_hit(with_front, goal, geometry::join(behind, in_front), grid, k, 10000);
+}
+
+TEST(ForbiddenAreas, ForbiddenTouchingTheGoalIsATieAndIsExcluded) {
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  const PolygonSet goal = polygon({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  const PolygonSet touching = polygon({{-3, 1}, {0, 1}, {0, 3}, {-3, 3}});  // shares an edge
+  const PolygonSet set = backf(goal, touching, grid, 0);  // commanded 1.25°: eastwards
+  EXPECT_EQ(locate(set, Point(-10, 2)), Certainty::Outside);
+  expect_first_hit(set, goal, touching, grid, 0, 3000);
+}
+
+TEST(Monotonicity, LargerErrorMoreForbiddenFinerCells) {
+  const PolygonSet goal = disk_goal(0, 0, 3);
+  const PolygonSet o1 = disk_goal(-14, -9, 2), o2 = disk_goal(-8, -11, 1.5);
+  const HeadingGrid a5(mpq_class(5, 2), 5), a8(mpq_class(5, 2), 8);
+  const long k = 17;
+  const PolygonSet base = backf(goal, o1, a5, k);
+  EXPECT_TRUE(is_subset(backf(goal, o1, a8, k), base));
+  EXPECT_LT(area_approx(backf(goal, o1, a8, k)), area_approx(base));
+  EXPECT_TRUE(is_subset(backf(goal, geometry::join(o1, o2), a5, k), base));
+  EXPECT_LT(area_approx(backf(goal, geometry::join(o1, o2), a5, k)), area_approx(base));
+  // Cells of w/5 share the commanded heading (43.75° is the centre of cell 87 of 0.5°).
+  const HeadingGrid fine(mpq_class(1, 2), 5);
+  ASSERT_EQ(fine.commanded_deg(87), a5.commanded_deg(k));
+  EXPECT_TRUE(is_subset(base, backf(goal, o1, fine, 87)));
+}
+
+TEST(HeadingGrid, ConeCellsCoverTheCone) {
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  EXPECT_EQ(grid.count(), 144);
+  const auto cells = grid.cone_cells(0);  // 1.25° ± 5° = [−3.75, 6.25]
+  ASSERT_EQ(cells.size(), 5u);
+  EXPECT_EQ(grid.cell(cells.front()).lo_deg, mpq_class(-5));
+  EXPECT_EQ(grid.cell(cells.back()).hi_deg, mpq_class(15, 2));
+  EXPECT_EQ(grid.reduce(-2), 142);
+  EXPECT_THROW(HeadingGrid(7, 5), revisit::Error);
+}
+
+Map two_landmark_map() {
+  Map m;
+  m.name = "fig7";
+  m.sensor = {2, 15, 20};
+  m.motion = {5, 1, 0.1, std::nullopt};
+  m.landmarks = {{"A", {{0, 0}}, 0}};
+  m.target = {"B", {{12, 14}}, 0};
+  m.start = {{{-30, -30}}, 0};
+  return m;
+}
+
+TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
+  const Map m = two_landmark_map();
+  const HeadingGrid grid(4, 5);  // commanded 50° = centre of cell 12 (the paper's θd)
+  ASSERT_EQ(grid.commanded_deg(12), mpq_class(50));
+  Scene scene(m, grid, 0.01);
+  LegQuery q{0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true};
+  const LegSets one = compute_leg(scene, q);
+  q.method = DepartureMethod::TurnOnTheSpot;
+  const LegSets two = compute_leg(scene, q);
+  ASSERT_FALSE(one.departure.is_empty());
+  ASSERT_FALSE(two.departure.is_empty());
+  EXPECT_GT(area_approx(two.departure), area_approx(one.departure));
+  // (Not a containment: the sector's chords and the ring's chords are placed differently.)
+
+  // Method 1: every point sees A at every heading of the cone (raw eq. 3), lies in BACKF,
+  // and every course reaches B's inner slice.
+  const auto points = sample_inside(one.departure, 2000, 8);
+  ASSERT_FALSE(points.empty());
+  for (const Vec2& x : points) {
+    EXPECT_NE(locate(one.backf, geometry::exact_point(x)), Certainty::Outside);
+    for (int s = 0; s <= 20; ++s) {
+      const Real theta = (45 + 10.0L * s / 20) * kDeg;
+      ASSERT_TRUE(testing::sees_point(m.sensor, {x.x, x.y}, theta, {0, 0}));
+    }
+  }
+}
+
+TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
+  const Map m = two_landmark_map();
+  const HeadingGrid grid(4, 5);
+  Scene scene(m, grid, 0.01);
+  const LegSets fast = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, false});
+  const LegSets full = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true});
+  EXPECT_TRUE(geometry::symmetric_difference(fast.departure, full.departure).is_empty());
+  // A relocation error shrinks the link set.
+  const LegSets eroded = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, false});
+  EXPECT_TRUE(is_subset(eroded.departure, full.departure));
+  EXPECT_LT(area_approx(eroded.departure), area_approx(full.departure));
+}
+
+TEST(Departure, PruningNeverRejectsAWorkingHeading) {
+  Map m = two_landmark_map();
+  m.target.shape = {{30, 35}};  // 46 m away: far enough for the disk test to prune
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  Scene scene(m, grid, 0.01);
+  int kept = 0;
+  for (long k = 0; k < grid.count(); ++k) {
+    const bool may = heading_may_link(scene, 0, 1, k);
+    kept += may;
+    if (!may) {
+      EXPECT_TRUE(compute_leg(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, false}).departure.is_empty()) << k;
+    }
+  }
+  EXPECT_LT(kept, grid.count());
+}
+
+}  // namespace
+}  // namespace revisit::motion
