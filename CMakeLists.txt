@@ -95,7 +95,12 @@ target_link_libraries(revisit_io PUBLIC revisit_core PRIVATE revisit_geometry nl
 revisit_target_options(revisit_io)
 
 # ---- the revisit executable ------------------------------------------------------------------
-add_executable(revisit src/cli/main.cpp src/cli/commands.cpp)
+set(REVISIT_CLI_SOURCES
+  src/cli/main.cpp
+  src/cli/common.cpp
+  src/cli/cmd_regmap.cpp
+  src/cli/cmd_backproject.cpp)
+add_executable(revisit ${REVISIT_CLI_SOURCES})
 target_link_libraries(revisit PRIVATE revisit_motion revisit_io revisit_interval CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)

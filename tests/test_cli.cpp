@@ -1,1 +1,107 @@
-// (being written)
+// The revisit executable end to end: exit codes, messages, files written atomically.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = REVISIT_SOURCE_DIR;
+const std::string kBinary = REVISIT_BINARY;
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string command = kBinary + " " + args + " 2>&1";
+  Result r{-1, {}};
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_cli_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(Cli, RegmapOnTheDefaultMapWritesBothFilesAndPrintsAreas) {
+  const fs::path out = fresh_dir("regmap");
+  const Result r = run("regmap " + kSource + "/maps/default.json --landmark S1 --heading-deg 30 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("P_in"), std::string::npos);
+  EXPECT_NE(r.output.find("P_out"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "regmap.local.geojson"));
+  EXPECT_TRUE(fs::exists(out / "regmap.svg"));
+  std::ifstream in(out / "regmap.local.geojson");
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* needle : {"\"layer\":\"regmap\"", "\"side\":\"inner\"", "\"side\":\"outer\"",
+                             "\"landmark_id\":\"S1\"", "\"heading_deg\":30", "\"cell_deg\":2.5", "revisit:frame"})
+    EXPECT_NE(text.str().find(needle), std::string::npos) << needle;
+}
+
+TEST(Cli, BackprojectWritesTheLayers) {
+  const fs::path out = fresh_dir("backproject");
+  const Result r = run("backproject " + kSource + "/maps/default.json --to L2 --from L1 --heading-deg 148.75 --out " +
+                       out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("BACKF"), std::string::npos);
+  std::ifstream in(out / "backproject.local.geojson");
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* needle : {"\"layer\":\"back\"", "\"layer\":\"wback\"", "\"layer\":\"backf\"", "\"layer\":\"departure\""})
+    EXPECT_NE(text.str().find(needle), std::string::npos) << needle;
+  EXPECT_TRUE(fs::exists(out / "backproject.svg"));
+}
+
+TEST(Cli, EveryBadMapExitsTwoNamingTheFileAndLeavesNothing) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource + "/tests/data/bad")) {
+    const fs::path out = fresh_dir("bad");
+    const Result r = run("regmap " + entry.path().string() + " --landmark L1 --heading-deg 0 --out " + out.string());
+    EXPECT_EQ(r.code, 2) << entry.path() << "\n" << r.output;
+    EXPECT_NE(r.output.find(entry.path().filename().string()), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << entry.path();
+    ++count;
+  }
+  EXPECT_GE(count, 15);
+}
+
+TEST(Cli, BadArgumentsExitTwo) {
+  const std::string map = kSource + "/maps/default.json";
+  const fs::path out = fresh_dir("args");
+  for (const std::string& args :
+       {"regmap " + map + " --landmark NOPE --heading-deg 0 --out " + out.string(),
+        "regmap " + map + " --landmark L1 --heading-deg 0 --cell-deg 7 --out " + out.string(),
+        "regmap " + map + " --landmark L1 --heading-deg 0 --tol-m -1 --out " + out.string(),
+        "regmap " + map + " --landmark L1 --out " + out.string(),
+        "backproject " + map + " --to L2 --from L2 --heading-deg 0 --out " + out.string(),
+        "backproject " + map + " --to L2 --heading-deg 0 --method 3 --out " + out.string(),
+        "frobnicate " + map, std::string("regmap /nonexistent/map.json --landmark L1 --heading-deg 0")}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  EXPECT_NE(run("regmap " + map + " --landmark NOPE --heading-deg 0").output.find("L1"), std::string::npos);
+}
+
+TEST(Cli, UnwritableOutputFolderExitsTwo) {
+  const Result r = run("regmap " + kSource + "/maps/default.json --landmark L1 --heading-deg 0 --out /proc/revisit");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/proc/revisit"), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -1,1 +1,30 @@
-int main() { return 0; }
+// revisit — certified revisit plans for a compass-and-sonar AUV (the command line).
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+#include "revisit/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"revisit: certified revisit plans for an AUV with a compass and a forward-looking sonar"};
+  app.require_subcommand(1);
+  revisit::cli::Runner run;
+  revisit::cli::add_regmap(app, run);
+  revisit::cli::add_backproject(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help prints and exits 0; every usage error exits 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    return run();
+  } catch (const revisit::Error& e) {
+    std::cerr << "revisit: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    // Not the user's fault: a bug. Say so rather than pretend the input was bad.
+    std::cerr << "revisit: internal error (please report it with the map): " << e.what() << "\n";
+    return 3;
+  }
+}

@@ -1,0 +1,45 @@
+// Helpers shared by the subcommands: option parsing, layers and figures.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "revisit/core/certainty.h"
+#include "revisit/core/kernel.h"
+#include "revisit/core/map.h"
+#include "revisit/io/geojson.h"
+#include "revisit/io/svg.h"
+
+namespace revisit::cli {
+
+/// The exact rational of a user value in degrees (a double is a rational).
+mpq_class exact_deg(double deg);
+
+/// A heading cell width flag: positive, at most 45°, dividing 360 (throws Error naming the flag).
+mpq_class cell_width(double cell_deg, const std::string& flag);
+
+/// A figure style: fill colour, stroke colour, stroke width (px), fill opacity.
+io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity);
+
+/// Number for printing: 3 decimals.
+std::string fixed(double v, int decimals = 3);
+
+/// The landmark as features and drawn on a figure.
+void add_landmark_feature(io::FeatureCollection& layers, const Landmark& l, const std::string& role);
+void draw_landmark(io::SvgFigure& fig, const Landmark& l, const std::string& colour, bool label);
+
+/// A figure box around a set of boxes (xmin, ymin, xmax, ymax), with a margin in metres.
+std::array<double, 4> figure_box(const std::vector<std::array<double, 4>>& boxes, double margin);
+
+/// Up to n points of the set's interior (deterministic: a grid scan from the box centre).
+std::vector<Vec2> interior_points(const PolygonSet& set, int n);
+
+/// The FLS sector at a pose for drawing (outer polygon, doubles).
+PlainPolygonSet sector_at(const Sensor& s, const Vec2& pose, const mpq_class& heading_deg);
+
+/// Distance along the ray from p at internal angle phi (radians) to the set's first point
+/// (0 inside), or a negative number when it misses: display only, in doubles.
+double ray_hit(const PlainPolygonSet& set, const Vec2& p, double phi);
+
+}  // namespace revisit::cli
