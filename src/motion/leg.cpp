@@ -86,32 +86,57 @@ bool Scene::start_is_point() const { return map_.start.is_point() && map_.start.
 
 Point Scene::start_point() const { return geometry::exact_point(map_.start.shape.front()); }
 
-const InOut<PolygonSet>& Scene::slice(int i, long k) const {
-  const std::pair<int, long> key{i, grid_.reduce(k)};
+template <class Key, class Value, class Compute>
+const Value& Scene::cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key,
+                           Compute compute) const {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = slices_.find(key);
-    if (it != slices_.end()) return *it->second;
+    auto it = cache.find(key);
+    if (it != cache.end()) return *it->second;
   }
   // Computed outside the lock; a race computes the same value twice and keeps the first.
-  auto value = std::make_unique<InOut<PolygonSet>>(
-      registration::registration_slice(map_.sensor, landmarks_[i], grid_.cell(key.second), tol_));
+  auto value = std::make_unique<Value>(compute());
   std::lock_guard<std::mutex> lock(mutex_);
-  auto [it, inserted] = slices_.emplace(key, std::move(value));
-  return *it->second;
+  return *cache.emplace(key, std::move(value)).first->second;
+}
+
+const InOut<PolygonSet>& Scene::slice(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return cached(slices_, std::pair<int, long>{i, cell}, [&] {
+    return registration::registration_slice(map_.sensor, landmarks_[i], grid_.cell(cell), tol_);
+  });
 }
 
 const InOut<PolygonSet>& Scene::projection(int i) const {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = projections_.find(i);
-    if (it != projections_.end()) return *it->second;
-  }
-  auto value = std::make_unique<InOut<PolygonSet>>(
-      registration::projection_2d(map_.sensor, landmarks_[i], tol_));
-  std::lock_guard<std::mutex> lock(mutex_);
-  auto [it, inserted] = projections_.emplace(i, std::move(value));
-  return *it->second;
+  return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_); });
+}
+
+const PolygonSet& Scene::goal_back(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return cached(backs_, std::pair<int, long>{i, cell}, [&] {
+    // Clipping to the domain only removes points: still an inner set.
+    return geometry::intersection(strong_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_),
+                                  box_set(domain_, 0));
+  });
+}
+
+const PolygonSet& Scene::goal_wback(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return cached(wbacks_, std::pair<int, long>{i, cell},
+                [&] { return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_); });
+}
+
+const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const {
+  if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
+  const long cell = grid_.reduce(k);
+  return cached(departures_, std::pair<int, long>{i, cell}, [&] {
+    // Method 1: the departure landmark is seen at departure whatever the true heading.
+    const std::vector<long> cone = grid_.cone_cells(cell);
+    PolygonSet dep = slice(i, cone.front()).inner;
+    for (std::size_t j = 1; j < cone.size() && !dep.is_empty(); ++j)
+      dep = geometry::intersection(dep, slice(i, cone[j]).inner);
+    return dep;
+  });
 }
 
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {
@@ -143,6 +168,73 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
   return true;
 }
 
+namespace {
+
+/// Necessary condition for a link: the course at θd itself (δ = 0) goes from a departure
+/// point x to a point a of the goal's slice of θd's cell, so θd is the direction of some
+/// a − x, a vector of the difference box `to − from`. Doubles with slack (1e-9 rad, and the
+/// boxes are rounded outward): it may keep a hopeless heading, never drop a working one.
+bool direction_possible(const Box& from, const Box& to, double theta_rad) {
+  const double x0 = to[0] - from[2], x1 = to[2] - from[0], y0 = to[1] - from[3], y1 = to[3] - from[1];
+  const double slack = 1e-6 * (1 + std::fabs(x0) + std::fabs(x1) + std::fabs(y0) + std::fabs(y1));
+  if (x0 <= slack && x1 >= -slack && y0 <= slack && y1 >= -slack) return true;  // contains 0
+  const double centre = std::atan2((y0 + y1) / 2, (x0 + x1) / 2);
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (double x : {x0, x1})
+    for (double y : {y0, y1}) {
+      const double off = std::remainder(std::atan2(y, x) - centre, 2 * M_PI);
+      lo = std::min(lo, off);
+      hi = std::max(hi, off);
+    }
+  const double off = std::remainder(theta_rad - centre, 2 * M_PI);
+  return off >= lo - 1e-9 && off <= hi + 1e-9;
+}
+
+/// O_out for cell j: the outer slices of the forbidden landmarks and the obstacles, within
+/// `box`. Points of O outside the box are never met by the trajectories that matter (they
+/// run inside the box), so leaving them out is sound.
+PolygonSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, long j, const Box& box) {
+  std::vector<PolygonSet> parts;
+  for (int i : forbidden) {
+    if (!overlap(box_of(scene.projection(i).outer), box)) continue;  // A2D_out ⊇ every slice
+    const PolygonSet& o = scene.slice(i, j).outer;
+    if (overlap(box_of(o), box)) parts.push_back(o);
+  }
+  if (!scene.obstacles().is_empty()) parts.push_back(scene.obstacles());
+  if (parts.empty()) return PolygonSet();
+  return geometry::intersection(geometry::join_all(parts), box_set(box, 0));
+}
+
+/// The link path: D = region ∩ ⋂_j G_j without materialising the G_j. Since G_j =
+/// BACK_j \ WBACK(O_front_j), first intersect with every (cheap, convex-hull based) BACK_j,
+/// then remove the shadows WBACK(O_front_j); stop as soon as nothing is left.
+PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
+                    const std::vector<int>& forbidden, PolygonSet running) {
+  const HeadingGrid& grid = scene.grid();
+  for (long j : cells) {
+    const PolygonSet& back = scene.goal_back(q.to, j);
+    if (!overlap(box_of(running), box_of(back))) return PolygonSet();
+    running = geometry::intersection(running, back);
+    if (running.is_empty()) return running;
+  }
+  for (long j : cells) {
+    const PolygonSet& goal = scene.slice(q.to, j).inner;
+    // The first-hit argument (see first_hit_set) only involves segments from a point of
+    // `running` to a point of the goal: they stay in the hull of both, inside this box.
+    const Box box = merge(box_of(running), box_of(goal));
+    const PolygonSet o_out = forbidden_in(scene, forbidden, j, Box{box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1});
+    if (o_out.is_empty()) continue;
+    const registration::HeadingCell cell = grid.cell(j);
+    const PolygonSet front = geometry::intersection(o_out, scene.goal_wback(q.to, j));
+    if (front.is_empty()) continue;
+    running = geometry::difference(running, weak_backprojection(front, cell, scene.reach()));
+    if (running.is_empty()) return running;
+  }
+  return running;
+}
+
+}  // namespace
+
 LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   LegSets out;
   const HeadingGrid& grid = scene.grid();
@@ -154,67 +246,61 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   // departure region and the goal's A2D_out — inside this box. Landmarks and obstacles
   // that stay outside it can never be met first.
   const Box to_box = box_of(scene.projection(q.to).outer);
+  const Point s = scene.start_point();
+  const Box start_box = merge(box_of(scene.start_outer()),
+                              Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()), CGAL::to_double(s.x()),
+                                  CGAL::to_double(s.y())});
   Box leg_box;
-  if (q.from) {
-    leg_box = merge(box_of(scene.projection(*q.from).outer), to_box);
-  } else if (q.keep_layers) {
-    leg_box = scene.domain();
-  } else {
-    const Point s = scene.start_point();
-    const double sx = CGAL::to_double(s.x()), sy = CGAL::to_double(s.y());
-    leg_box = merge(merge(box_of(scene.start_outer()), Box{sx, sy, sx, sy}), to_box);
-  }
-  const PolygonSet region_box = box_set(leg_box, r + 1);
+  if (q.from) leg_box = merge(box_of(scene.projection(*q.from).outer), to_box);
+  else if (q.keep_layers) leg_box = scene.domain();
+  else leg_box = merge(start_box, to_box);
 
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (i == q.to || (q.from && i == *q.from)) continue;
     if (overlap(box_of(scene.projection(i).outer), leg_box)) out.forbidden_landmarks.push_back(i);
   }
-
   if (q.from) {
-    if (q.method == DepartureMethod::TurnOnTheSpot) {
-      out.dep = scene.projection(*q.from).inner;
-    } else {
-      // Method 1: the departure landmark is seen at departure whatever the true heading.
-      out.dep = scene.slice(*q.from, cells.front()).inner;
-      for (std::size_t j = 1; j < cells.size() && !out.dep.is_empty(); ++j)
-        out.dep = geometry::intersection(out.dep, scene.slice(*q.from, cells[j]).inner);
-    }
+    out.dep = scene.departure(*q.from, q.cell, q.method);
     if (out.dep.is_empty()) return out;
   }
 
-  // With a departure set and nothing else to show, intersect as we go and stop at empty.
-  const bool full = q.keep_layers || !q.from || r > 0;
-  PolygonSet running = full ? region_box : out.dep;
-  bool first_cell = true;
-  for (long j : cells) {
-    const registration::HeadingCell cell = grid.cell(j);
-    const PolygonSet& goal = scene.slice(q.to, j).inner;
-    std::vector<PolygonSet> forbidden;
-    for (int i : out.forbidden_landmarks) forbidden.push_back(scene.slice(i, j).outer);
-    forbidden.push_back(scene.obstacles());
-    PolygonSet o_out = geometry::intersection(geometry::join_all(forbidden), region_box);
-    running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach()));
-    if (q.keep_layers) {
+  if (!q.keep_layers) {
+    // Only the link is wanted: work inside the departure set (or around the start). With a
+    // relocation error, BACKF is needed a little beyond Dep to be eroded (r plus a metre).
+    PolygonSet region;
+    if (!q.from) region = box_set(start_box, 1);
+    else if (r > 0) region = box_set(box_of(out.dep), r + 1);
+    else region = out.dep;
+    const double theta = grid.commanded_deg(q.cell).get_d() * M_PI / 180;
+    if (!direction_possible(box_of(region), box_of(scene.slice(q.to, q.cell).inner), theta)) return out;
+    PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, std::move(region));
+    if (q.from) {
+      out.departure = r > 0 ? geometry::intersection(out.dep, geometry::erode_inner(link, r, scene.tol_m())) : link;
+    } else {
+      out.backf = std::move(link);
+    }
+  } else {
+    // Every layer, for figures: the full G_j within the leg box.
+    const PolygonSet region_box = box_set(leg_box, r + 1);
+    PolygonSet running = region_box;
+    bool first_cell = true;
+    for (long j : cells) {
+      const registration::HeadingCell cell = grid.cell(j);
+      const PolygonSet& goal = scene.slice(q.to, j).inner;
+      const PolygonSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, leg_box);
+      running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach()));
       const PolygonSet back = geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
       out.back = first_cell ? back : geometry::intersection(out.back, back);
       const PolygonSet front = geometry::intersection(o_out, weak_backprojection(goal, cell, scene.reach()));
-      out.wback = geometry::join(out.wback, geometry::intersection(
-                                                weak_backprojection(front, cell, scene.reach()), region_box));
+      out.wback = geometry::join(out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach()), region_box));
       out.forbidden = geometry::join(out.forbidden, o_out);
+      first_cell = false;
     }
-    first_cell = false;
-    if (running.is_empty() && !q.keep_layers) break;
-  }
-
-  if (full) {
     out.backf = running;
     if (q.from) {
       const PolygonSet target = r > 0 ? geometry::erode_inner(out.backf, r, scene.tol_m()) : out.backf;
       out.departure = geometry::intersection(out.dep, target);
     }
-  } else {
-    out.departure = running;
   }
   if (!q.from) {
     out.start_inside = scene.start_outer().is_empty()

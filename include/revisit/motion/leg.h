@@ -55,6 +55,13 @@ class Scene {
   const InOut<PolygonSet>& slice(int i, long k) const;
   /// A2D of landmark i (cached).
   const InOut<PolygonSet>& projection(int i) const;
+  /// BACK of landmark i's inner slice over cell k, within the domain (inner; cached).
+  const PolygonSet& goal_back(int i, long k) const;
+  /// WBACK of landmark i's inner slice over cell k (outer; cached): where O_front lives.
+  const PolygonSet& goal_wback(int i, long k) const;
+  /// Dep of landmark i at the commanded heading of cell k (inner; cached): method 1
+  /// ⋂_j P_in over the cone's cells, method 2 A2D_in.
+  const PolygonSet& departure(int i, long k, DepartureMethod method) const;
   /// The obstacles (exact, as given).
   const PolygonSet& obstacles() const { return obstacles_; }
   /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
@@ -72,9 +79,15 @@ class Scene {
   std::vector<Landmark> landmarks_;
   PolygonSet obstacles_;
   PolygonSet start_outer_;
+  template <class Key, class Value, class Compute>
+  const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
+
   mutable std::mutex mutex_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> backs_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> wbacks_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> departures_;
 };
 
 /// What to compute for one leg.
