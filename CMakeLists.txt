@@ -78,11 +78,20 @@ revisit_target_options(revisit_motion)
 set(REVISIT_INTERVAL_SOURCES
   src/interval/interval.cpp
   src/interval/paver.cpp
-  src/interval/box_tests.cpp)
+  src/interval/box_tests.cpp
+  src/interval/ray_tests.cpp)
 add_library(revisit_interval STATIC ${REVISIT_INTERVAL_SOURCES})
 target_link_libraries(revisit_interval PUBLIC revisit_core PkgConfig::MPFR)
 target_include_directories(revisit_interval SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 revisit_target_options(revisit_interval)
+
+# ---- check: polygon pairs vs interval pavings, paving files, the sets to check (CGAL) ------
+add_library(revisit_check STATIC
+  src/check/crosscheck.cpp
+  src/check/sets.cpp)
+target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
+target_precompile_headers(revisit_check REUSE_FROM revisit_geometry)
+revisit_target_options(revisit_check)
 
 # ---- io: map reader, GeoJSON and SVG writers, atomic outputs, unit conversions -------------
 set(REVISIT_IO_SOURCES
@@ -99,9 +108,12 @@ set(REVISIT_CLI_SOURCES
   src/cli/main.cpp
   src/cli/common.cpp
   src/cli/cmd_regmap.cpp
-  src/cli/cmd_backproject.cpp)
+  src/cli/cmd_backproject.cpp
+  src/cli/cmd_pave.cpp
+  src/cli/cmd_check.cpp
+  src/cli/set_options.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_motion revisit_io revisit_interval CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_check revisit_motion revisit_io revisit_interval CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
 

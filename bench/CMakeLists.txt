@@ -7,3 +7,4 @@ function(revisit_bench name)
 endfunction()
 
 revisit_bench(bench_registration revisit_registration)
+revisit_bench(bench_paving revisit_registration revisit_interval)

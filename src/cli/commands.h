@@ -14,5 +14,7 @@ using Runner = std::function<int()>;
 
 void add_regmap(CLI::App& app, Runner& run);
 void add_backproject(CLI::App& app, Runner& run);
+void add_pave(CLI::App& app, Runner& run);
+void add_check(CLI::App& app, Runner& run);
 
 }  // namespace revisit::cli

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   revisit::cli::Runner run;
   revisit::cli::add_regmap(app, run);
   revisit::cli::add_backproject(app, run);
+  revisit::cli::add_pave(app, run);
+  revisit::cli::add_check(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

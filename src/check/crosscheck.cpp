@@ -1,0 +1,184 @@
+// The polygon-vs-paving cross-check and paving files (see crosscheck.h).
+#include "revisit/check/crosscheck.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "revisit/core/error.h"
+#include "revisit/geometry/polygon_ops.h"
+
+namespace revisit::check {
+
+namespace {
+
+using interval::Box;
+
+bool has_area(const Box& b) { return b.xmin < b.xmax && b.ymin < b.ymax; }
+
+// The box as an exact polygon set: its corners are doubles, hence exact rationals.
+PolygonSet box_set(const Box& b) {
+  return PolygonSet(geometry::box_polygon(FT(b.xmin), FT(b.ymin), FT(b.xmax), FT(b.ymax)));
+}
+
+// The union of the boxes with an area (degenerate boxes have no interior: the regularised
+// rules cannot be broken by them).
+PolygonSet union_of(const std::vector<Box>& boxes) {
+  std::vector<PolygonSet> sets;
+  sets.reserve(boxes.size());
+  for (const Box& b : boxes)
+    if (has_area(b)) sets.push_back(box_set(b));
+  return geometry::join_all(sets);
+}
+
+using Bounds = std::array<double, 4>;  // xmin, ymin, xmax, ymax (geometry::bounding_box)
+
+// Bounding boxes of the components of a set, rounded outward (only used to skip boxes that
+// cannot touch a component; the decision itself is exact).
+std::vector<Bounds> component_bounds(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  std::vector<Bounds> out;
+  for (const PolygonWithHoles& p : parts) {
+    const auto b = geometry::bounding_box(PolygonSet(p));
+    if (b) out.push_back(*b);
+  }
+  return out;
+}
+
+bool may_touch(const Box& b, const std::vector<Bounds>& parts) {
+  for (const Bounds& p : parts)
+    if (b.xmin <= p[2] && p[0] <= b.xmax && b.ymin <= p[3] && p[1] <= b.ymax) return true;
+  return false;
+}
+
+// The boxes whose interior meets `bad` (a regularised set: positive area where non-empty),
+// with the area of that part.
+void collect(const std::vector<Box>& boxes, const PolygonSet& bad, Violation v,
+             std::vector<Contradiction>& out) {
+  if (bad.is_empty()) return;
+  const std::vector<Bounds> parts = component_bounds(bad);
+  for (const Box& b : boxes) {
+    if (!has_area(b) || !may_touch(b, parts)) continue;
+    const PolygonSet part = geometry::intersection(box_set(b), bad);
+    if (!part.is_empty()) out.push_back({b, v, geometry::area_approx(part)});
+  }
+}
+
+double sum_area(const std::vector<Box>& boxes) {
+  double a = 0;
+  for (const Box& b : boxes) a += b.area();
+  return a;
+}
+
+[[noreturn]] void fail(const std::string& source, int line, const std::string& what) {
+  throw Error(source + ":" + std::to_string(line) + ": " + what +
+              "; expected `xmin xmax ymin ymax in|out|boundary` (metres)");
+}
+
+}  // namespace
+
+CrossCheck cross_check(const InOut<PolygonSet>& pair, const interval::Paving& paving) {
+  CrossCheck r;
+  r.inner_area_m2 = geometry::area_approx(pair.inner);
+  r.outer_area_m2 = geometry::area_approx(pair.outer);
+  r.inside_area_m2 = sum_area(paving.inside);
+  r.inside_or_unknown_area_m2 = r.inside_area_m2 + sum_area(paving.unknown);
+  r.inner_in_outer = geometry::is_subset(pair.inner, pair.outer);
+  // Inside ⊆ X ⊆ X_out: whatever of the Inside boxes lies outside X_out is a contradiction.
+  // One exact difference on the union decides it; only if it is not empty are the boxes
+  // examined one by one.
+  collect(paving.inside, geometry::difference(union_of(paving.inside), pair.outer),
+          Violation::InsideNotInOuter, r.contradictions);
+  // Outside ∩ X = ∅ and X_in ⊆ X: the Outside boxes must not meet the interior of X_in
+  // (regularised intersection: touching along an edge or at a corner is not a meeting).
+  collect(paving.outside, geometry::intersection(union_of(paving.outside), pair.inner),
+          Violation::OutsideMeetsInner, r.contradictions);
+  return r;
+}
+
+std::string describe(Violation v) {
+  return v == Violation::InsideNotInOuter ? "inside box not in X_out" : "outside box meets X_in";
+}
+
+std::string format_paving(const interval::Paving& paving, const std::string& comment) {
+  std::string out;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) out += "# " + line + "\n";
+  out += "# xmin xmax ymin ymax label  (metres, local ENU; in | out | boundary)\n";
+  char buf[160];
+  auto emit = [&](const std::vector<Box>& boxes, const char* label) {
+    for (const Box& b : boxes) {
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %s\n", b.xmin, b.xmax, b.ymin,
+                    b.ymax, label);
+      out += buf;
+    }
+  };
+  emit(paving.inside, "in");
+  emit(paving.outside, "out");
+  emit(paving.unknown, "boundary");
+  return out;
+}
+
+interval::Paving parse_paving(const std::string& text, const std::string& source) {
+  interval::Paving p;
+  std::istringstream in(text);
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    std::vector<std::string> f{std::istream_iterator<std::string>(fields),
+                               std::istream_iterator<std::string>()};
+    if (f.empty()) continue;
+    if (f.size() != 5)
+      fail(source, number, "expected 5 fields, found " + std::to_string(f.size()));
+    double v[4];
+    for (int i = 0; i < 4; ++i) {
+      const char* s = f[i].c_str();
+      char* end = nullptr;
+      errno = 0;
+      v[i] = std::strtod(s, &end);
+      if (end == s || *end != '\0') fail(source, number, "'" + f[i] + "' is not a number");
+      if (!std::isfinite(v[i]) || errno == ERANGE)
+        fail(source, number, "'" + f[i] + "' is not a finite number");
+    }
+    const Box b{v[0], v[1], v[2], v[3]};
+    if (!(b.xmin <= b.xmax) || !(b.ymin <= b.ymax))
+      fail(source, number, "xmin > xmax or ymin > ymax (the order is xmin xmax ymin ymax)");
+    const std::string& label = f[4];
+    if (label == "in") {
+      p.inside.push_back(b);
+      p.inside_area_m2 += b.area();
+    } else if (label == "out") {
+      p.outside.push_back(b);
+      p.outside_area_m2 += b.area();
+    } else if (label == "boundary") {
+      p.unknown.push_back(b);
+      p.unknown_area_m2 += b.area();
+    } else {
+      fail(source, number, "unknown label '" + label + "' (use in, out or boundary)");
+    }
+  }
+  if (p.inside.empty() && p.outside.empty() && p.unknown.empty())
+    throw Error(source + ": no box in the paving file; expected lines `xmin xmax ymin ymax "
+                "in|out|boundary`");
+  return p;
+}
+
+interval::Paving read_paving(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw Error(path + ": cannot open the paving file");
+  std::stringstream text;
+  text << file.rdbuf();
+  return parse_paving(text.str(), path);
+}
+
+}  // namespace revisit::check

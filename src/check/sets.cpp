@@ -1,0 +1,295 @@
+// The sets of `revisit pave` / `revisit check`, as references and as polygon pairs (see sets.h).
+#include "revisit/check/sets.h"
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "revisit/core/error.h"
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/interval/box_tests.h"
+#include "revisit/interval/ray_tests.h"
+#include "revisit/io/units.h"
+#include "revisit/motion/backprojection.h"
+#include "revisit/motion/headings.h"
+#include "revisit/motion/leg.h"
+#include "revisit/registration/registration.h"
+#include "revisit/sensor/visibility.h"
+
+namespace revisit::check {
+
+namespace {
+
+using interval::Box;
+using interval::BoxSet;
+using interval::BoxTest;
+using interval::Quantifier;
+
+// Margin (metres) around the sets' bounds in the paving domain, so the paving shows a ring
+// of Outside boxes; for back/wback/backf it also covers the leg region's 1 m margin.
+constexpr double kMargin = 2;
+
+// The double equal to the rational q; throws when there is none (the box tests take exact
+// doubles, and rounding an angle would make the reference check a different set).
+double exact_double(const mpq_class& q, const std::string& what) {
+  const double d = q.get_d();
+  if (mpq_class(d) != q)
+    throw Error(what + " (" + std::to_string(d) + " deg) is not an exact double; give a "
+                "heading and a cell width with few decimals (e.g. 30, 148.75, 2.5)");
+  return d;
+}
+
+mpq_class checked_cell_width(double cell_deg, bool must_divide_360) {
+  if (!std::isfinite(cell_deg) || !(cell_deg > 0) || !(cell_deg <= 45))
+    throw Error("--cell-deg: must be a number of degrees in (0, 45] (got " +
+                std::to_string(cell_deg) + ")");
+  const mpq_class w(cell_deg);
+  if (must_divide_360 && mpq_class(mpq_class(360) / w).get_den() != 1)
+    throw Error("--cell-deg: " + std::to_string(cell_deg) +
+                " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
+  return w;
+}
+
+Box enlarged(const Box& b, double m) { return {b.xmin - m, b.xmax + m, b.ymin - m, b.ymax + m}; }
+
+interval::HeadingCell to_interval_cell(const registration::HeadingCell& c) {
+  return {exact_double(c.lo_deg, "heading cell start"), exact_double(c.hi_deg, "heading cell end")};
+}
+
+// The grid, the commanded cell and the cone's cells of a motion set (like revisit
+// backproject: the cell containing the heading; its centre is the commanded heading).
+struct Leg {
+  motion::HeadingGrid grid;
+  long k;
+};
+
+Leg leg_of(const Map& map, const SetQuery& q) {
+  motion::HeadingGrid grid(checked_cell_width(q.cell_deg, true), mpq_class(map.motion.heading_error_deg));
+  const mpq_class theta = io::internal_angle_deg(q.heading_deg);
+  mpq_class ratio = theta / grid.cell_deg();
+  mpz_class k;
+  mpz_fdiv_q(k.get_mpz_t(), ratio.get_num_mpz_t(), ratio.get_den_mpz_t());
+  return {grid, k.get_si()};
+}
+
+void require(const std::string& value, const char* flag, SetKind kind) {
+  if (value.empty())
+    throw Error(std::string(flag) + ": required for --set " + set_kind_name(kind));
+}
+
+}  // namespace
+
+SetKind parse_set_kind(const std::string& name) {
+  for (SetKind k : {SetKind::Visibility, SetKind::Regmap, SetKind::A2d, SetKind::Back,
+                    SetKind::Wback, SetKind::Backf})
+    if (set_kind_name(k) == name) return k;
+  throw Error("--set: unknown set '" + name + "'; use visibility, regmap, a2d, back, wback or backf");
+}
+
+std::string set_kind_name(SetKind kind) {
+  switch (kind) {
+    case SetKind::Visibility: return "visibility";
+    case SetKind::Regmap: return "regmap";
+    case SetKind::A2d: return "a2d";
+    case SetKind::Back: return "back";
+    case SetKind::Wback: return "wback";
+    case SetKind::Backf: return "backf";
+  }
+  return "?";
+}
+
+SetProblem build_references(const Map& map, const SetQuery& q) {
+  SetProblem p;
+  p.query = q;
+  const Sensor& s = map.sensor;
+  switch (q.kind) {
+    case SetKind::Visibility: {
+      // V of eq. 3 at the pose (0, 0, θ): the paper's Fig. 2 at the local origin.
+      const mpq_class theta = io::internal_angle_deg(q.heading_deg);
+      p.theta_deg = exact_double(theta, "--heading-deg as an internal angle");
+      p.heading_deg = q.heading_deg;
+      p.description = "visibility area V at pose (0, 0), heading " + std::to_string(q.heading_deg) + " deg";
+      p.references.push_back({"V", interval::visibility(s, {0, 0, p.theta_deg})});
+      const double r = s.range_max_m + kMargin;
+      p.domain = {-r, r, -r, r};
+      return p;
+    }
+    case SetKind::Regmap: {
+      require(q.landmark, "--landmark", q.kind);
+      const Landmark& l = map.landmark(q.landmark);
+      const mpq_class theta = io::internal_angle_deg(q.heading_deg);
+      const mpq_class w = checked_cell_width(q.cell_deg, false);
+      p.theta_deg = exact_double(theta, "--heading-deg as an internal angle");
+      p.heading_deg = q.heading_deg;
+      const interval::HeadingCell cell{exact_double(theta - w / 2, "heading cell start"),
+                                       exact_double(theta + w / 2, "heading cell end")};
+      p.cells = {cell};
+      p.description = "registration slice of " + l.id + " over the heading cell " +
+                      std::to_string(q.heading_deg) + " +/- " + std::to_string(q.cell_deg / 2) + " deg";
+      // Two references, both between the polygons: P_in (seen at every heading of the cell)
+      // tests the inner polygon tightly, P_out (at some heading) the outer one.
+      p.references.push_back({"P_in", interval::slice(s, l, cell, Quantifier::ForAll)});
+      p.references.push_back({"P_out", interval::slice(s, l, cell, Quantifier::Exists)});
+      p.domain = enlarged(interval::slice_bounds(s, l), kMargin);
+      return p;
+    }
+    case SetKind::A2d: {
+      require(q.landmark, "--landmark", q.kind);
+      const Landmark& l = map.landmark(q.landmark);
+      p.description = "A2D (range-only registration map) of " + l.id;
+      p.references.push_back({"A2D", interval::a2d(s, l)});
+      p.domain = enlarged(interval::slice_bounds(s, l), kMargin);
+      return p;
+    }
+    case SetKind::Back:
+    case SetKind::Wback:
+    case SetKind::Backf:
+      break;
+  }
+
+  require(q.to, "--to", q.kind);
+  const Leg leg = leg_of(map, q);
+  const motion::Scene scene(map, leg.grid, q.tol_m);
+  const int to = scene.index_of(q.to);
+  int from = -1;
+  if (q.kind == SetKind::Backf && !q.from.empty()) {
+    from = scene.index_of(q.from);
+    if (from == to) throw Error("--from and --to name the same landmark '" + q.to + "'");
+  }
+  const mpq_class commanded = leg.grid.commanded_deg(leg.k);
+  p.theta_deg = exact_double(commanded, "commanded heading");
+  p.heading_deg = io::heading_deg_from_internal(commanded);
+  p.reach_m = scene.reach().length_m;
+  const auto& d = scene.domain();
+  p.domain = enlarged({d[0], d[2], d[1], d[3]}, kMargin);
+
+  const Landmark& goal = scene.landmark(to);
+  const Box goal_bounds = interval::slice_bounds(s, goal);
+  std::vector<BoxTest> per_cell;
+  for (long j : leg.grid.cone_cells(leg.k)) {
+    const interval::HeadingCell cell = to_interval_cell(leg.grid.cell(j));
+    p.cells.push_back(cell);
+    if (q.kind == SetKind::Wback) {
+      // Positions from which some course of the cell may detect the goal: WBACK of P_out.
+      const BoxSet may_see{interval::slice(s, goal, cell, Quantifier::Exists), goal_bounds};
+      per_cell.push_back(interval::weak_backprojection(may_see, cell, p.reach_m));
+      continue;
+    }
+    // The goal A_j = P_in(goal, Θ_j): positions that see it at every heading of the cell.
+    const BoxSet sees{interval::slice(s, goal, cell, Quantifier::ForAll), goal_bounds};
+    if (q.kind == SetKind::Back) {
+      per_cell.push_back(interval::strong_backprojection(sees, cell, p.reach_m));
+      continue;
+    }
+    // O_j: every other landmark's P_out over the cell (all of them, not only the nearby
+    // ones the polygon code keeps: the definition has no "nearby") and the obstacles.
+    std::vector<BoxSet> forbidden;
+    for (int i = 0; i < scene.landmark_count(); ++i) {
+      if (i == to || i == from) continue;
+      const Landmark& l = scene.landmark(i);
+      forbidden.push_back({interval::slice(s, l, cell, Quantifier::Exists), interval::slice_bounds(s, l)});
+    }
+    for (const Obstacle& o : map.obstacles) forbidden.push_back(interval::polygon_set(o.polygon));
+    per_cell.push_back(interval::first_hit_set(sees, interval::union_of(forbidden), cell, p.reach_m));
+  }
+  const std::string cone = std::to_string(p.cells.size()) + " cells of " + std::to_string(q.cell_deg) +
+                           " deg, rays of " + std::to_string(p.reach_m) + " m";
+  const std::string heading = " at commanded heading " + std::to_string(p.heading_deg) + " deg (" + cone + ")";
+  switch (q.kind) {
+    case SetKind::Back:
+      p.description = "BACK of " + goal.id + heading;
+      p.references.push_back({"BACK", interval::all_of(per_cell)});
+      break;
+    case SetKind::Wback:
+      p.description = "WBACK of " + goal.id + "'s outer slices" + heading;
+      p.references.push_back({"WBACK", interval::any_of(per_cell)});
+      break;
+    default:
+      p.description = "BACKF of " + goal.id + " from " + (from >= 0 ? scene.landmark(from).id : "the start") + heading;
+      p.references.push_back({"BACKF", interval::all_of(per_cell)});
+      break;
+  }
+  return p;
+}
+
+InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
+  const SetQuery& q = p.query;
+  const Sensor& s = map.sensor;
+  switch (q.kind) {
+    case SetKind::Visibility:
+      return sensor::visibility_area(s, Point(0, 0), mpq_class(p.theta_deg), q.tol_m);
+    case SetKind::Regmap: {
+      const registration::HeadingCell cell{mpq_class(p.cells[0].theta_a_deg), mpq_class(p.cells[0].theta_b_deg)};
+      return registration::registration_slice(s, map.landmark(q.landmark), cell, q.tol_m);
+    }
+    case SetKind::A2d:
+      return registration::projection_2d(s, map.landmark(q.landmark), q.tol_m);
+    default:
+      break;
+  }
+  const Leg leg = leg_of(map, q);
+  const motion::Scene scene(map, leg.grid, q.tol_m);
+  const int to = scene.index_of(q.to);
+  const std::vector<long> cells = leg.grid.cone_cells(leg.k);
+  // Both sides are clipped to the paving domain: inner ∩ D ⊆ X ∩ D ⊆ outer ∩ D is what a
+  // paving of D can check, and the areas then compare like with like (a WBACK or BACK with
+  // rays of 2·diam(D) reaches far outside D).
+  const PolygonSet domain(geometry::box_polygon(FT(p.domain.xmin), FT(p.domain.ymin), FT(p.domain.xmax),
+                                                FT(p.domain.ymax)));
+  InOut<PolygonSet> pair;
+  if (q.kind == SetKind::Wback) {
+    // Outer: WBACK of the goal's outer slices (widened cones). Inner: BACK of its inner
+    // slices — every point of BACK(A_in) reaches A_in ⊆ P_in ⊆ P_out in every direction.
+    std::vector<PolygonSet> outer, inner;
+    for (long j : cells) {
+      const registration::HeadingCell cell = leg.grid.cell(j);
+      outer.push_back(motion::weak_backprojection(scene.slice(to, j).outer, cell, scene.reach()));
+      inner.push_back(motion::strong_backprojection(scene.slice(to, j).inner, cell, scene.reach()));
+    }
+    pair.outer = geometry::intersection(geometry::join_all(outer), domain);
+    pair.inner = geometry::intersection(geometry::join_all(inner), domain);
+    return pair;
+  }
+  // Back / backf: the inner side is compute_leg's (the sets revisit backproject shows); the
+  // polygon code certifies them only from inside, so the outer side is the loose but
+  // certified ⋂_j WBACK(A_out_j, Θ_j): a point of BACK reaches A_j ⊆ A_out_j in direction φa.
+  motion::LegQuery lq;
+  lq.to = to;
+  lq.cell = leg.k;
+  lq.keep_layers = true;
+  if (q.kind == SetKind::Backf && !q.from.empty()) lq.from = scene.index_of(q.from);
+  const motion::LegSets sets = motion::compute_leg(scene, lq);
+  pair.inner = geometry::intersection(q.kind == SetKind::Back ? sets.back : sets.backf, domain);
+  pair.outer = domain;
+  for (long j : cells) {
+    const PolygonSet w = motion::weak_backprojection(scene.slice(to, j).outer, leg.grid.cell(j), scene.reach());
+    pair.outer = geometry::intersection(pair.outer, w);
+  }
+  return pair;
+}
+
+std::string set_help() {
+  return
+      "Sets (--set), each both as certified polygons (inner, outer) and as a paving from its definition:\n"
+      "  visibility  V of eq. 3 at the pose (0, 0) with heading --heading-deg (the paper's Fig. 2).\n"
+      "  regmap      registration slice of --landmark over the cell --heading-deg +/- --cell-deg/2 (as\n"
+      "              `revisit regmap`). Two references: P_in (seen at EVERY heading of the cell) and\n"
+      "              P_out (at SOME heading); inner <= P_in <= P_out <= outer.\n"
+      "  a2d         A2D of --landmark: positions within [Rmin, Rmax] of it (range only, any heading).\n"
+      "  back        BACK of --to at the commanded heading (centre of the --cell-deg grid cell holding\n"
+      "              --heading-deg, as `revisit backproject`): positions from which every course of every\n"
+      "              cone cell reaches the goal's P_in of that cell within the reach.\n"
+      "  wback       union over the cone cells of WBACK(P_out(--to, cell), cell): positions from which some\n"
+      "              course may detect the goal. Polygons: outer = WBACK of the outer slices, inner = BACK of\n"
+      "              the inner slices.\n"
+      "  backf       BACKF of --to (from --from, default the start): every course reaches the goal's P_in\n"
+      "              and detects no other landmark (P_out, all of them) nor obstacle before it.\n"
+      "              back/backf polygons: inner from motion::compute_leg; outer = intersection of the\n"
+      "              cells' WBACK of the goal's outer slices (loose: the polygon side is inner-only).\n"
+      "  Paving domain: bounds of the slices + 2 m (visibility: Rmax + 2 m around the origin; back,\n"
+      "  wback, backf: the map's working domain + 2 m).\n";
+}
+
+}  // namespace revisit::check
