@@ -74,6 +74,12 @@ target_link_libraries(revisit_motion PUBLIC revisit_registration)
 target_precompile_headers(revisit_motion REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_motion)
 
+# ---- planning: landmark graph, lazy parallel edge evaluation, Boost.Graph A* ------------
+add_library(revisit_planning STATIC src/planning/planner.cpp)
+target_link_libraries(revisit_planning PUBLIC revisit_motion Threads::Threads)
+target_precompile_headers(revisit_planning REUSE_FROM revisit_geometry)
+revisit_target_options(revisit_planning)
+
 # ---- interval: outward-rounded intervals, box tests, SIVIA paver (no CGAL inside) ----------
 set(REVISIT_INTERVAL_SOURCES
   src/interval/interval.cpp
@@ -111,9 +117,10 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_backproject.cpp
   src/cli/cmd_pave.cpp
   src/cli/cmd_check.cpp
-  src/cli/set_options.cpp)
+  src/cli/set_options.cpp
+  src/cli/cmd_plan.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_check revisit_motion revisit_io revisit_interval CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
 

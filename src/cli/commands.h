@@ -16,5 +16,6 @@ void add_regmap(CLI::App& app, Runner& run);
 void add_backproject(CLI::App& app, Runner& run);
 void add_pave(CLI::App& app, Runner& run);
 void add_check(CLI::App& app, Runner& run);
+void add_plan(CLI::App& app, Runner& run);
 
 }  // namespace revisit::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   revisit::cli::add_backproject(app, run);
   revisit::cli::add_pave(app, run);
   revisit::cli::add_check(app, run);
+  revisit::cli::add_plan(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -87,6 +87,14 @@ PolygonSet join_all(const std::vector<PolygonSet>& sets) {
   return r;
 }
 
+PolygonSet join_all(const std::vector<const PolygonSet*>& sets) {
+  std::vector<PolygonWithHoles> parts;
+  for (const PolygonSet* s : sets) s->polygons_with_holes(std::back_inserter(parts));
+  PolygonSet r;
+  if (!parts.empty()) r.join(parts.begin(), parts.end());
+  return r;
+}
+
 PolygonSet intersection(const PolygonSet& a, const PolygonSet& b) {
   PolygonSet r = a;
   r.intersection(b);
@@ -232,20 +240,19 @@ PolygonSet dilate_outer(const PolygonSet& set, double radius_m, double tol_m) {
 }
 
 std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set) {
-  std::vector<PolygonWithHoles> parts;
-  set.polygons_with_holes(std::back_inserter(parts));
-  if (parts.empty()) return std::nullopt;
+  // The arrangement's vertices are those of every boundary: no need to extract polygons.
+  const auto& arr = set.arrangement();
+  if (set.is_empty() || arr.number_of_vertices() == 0) return std::nullopt;
   std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  for (const PolygonWithHoles& p : parts)
-    for (const Point& v : p.outer_boundary().vertices()) {
-      // to_interval encloses the exact value: taking its ends rounds the box outward.
-      const auto x = CGAL::to_interval(v.x());
-      const auto y = CGAL::to_interval(v.y());
-      b[0] = std::min(b[0], x.first);
-      b[1] = std::min(b[1], y.first);
-      b[2] = std::max(b[2], x.second);
-      b[3] = std::max(b[3], y.second);
-    }
+  for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
+    // The lazy point's interval approximation encloses the exact value: taking its ends
+    // rounds the box outward (and reading it allocates nothing).
+    const auto& a = CGAL::approx(v->point());
+    b[0] = std::min(b[0], a.x().inf());
+    b[1] = std::min(b[1], a.y().inf());
+    b[2] = std::max(b[2], a.x().sup());
+    b[3] = std::max(b[3], a.y().sup());
+  }
   return b;
 }
 

@@ -40,6 +40,59 @@ PolygonSet box_set(const Box& b, double margin) {
                                           FT(b[2] + margin), FT(b[3] + margin)));
 }
 
+/// A convex polygon in doubles, counter-clockwise: only for quick rejections.
+using ConvexRing = std::vector<Vec2>;
+
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+/// Convex hull (Andrew's monotone chain) of a set's vertices, in doubles.
+ConvexRing plain_hull(const PolygonSet& set) {
+  std::vector<Vec2> p;
+  for (const PlainPolygon& poly : geometry::to_plain(set)) p.insert(p.end(), poly.outer.begin(), poly.outer.end());
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (p.size() < 3) return p;
+  ConvexRing h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// Clips a convex polygon by a convex clipper (Sutherland–Hodgman).
+ConvexRing clip(const ConvexRing& subject, const ConvexRing& clipper) {
+  ConvexRing out = subject;
+  for (std::size_t i = 0; i < clipper.size() && !out.empty(); ++i) {
+    const Vec2 a = clipper[i], b = clipper[(i + 1) % clipper.size()];
+    ConvexRing in;
+    in.swap(out);
+    for (std::size_t j = 0; j < in.size(); ++j) {
+      const Vec2 p = in[j], q = in[(j + 1) % in.size()];
+      const double cp = cross(a, b, p), cq = cross(a, b, q);
+      if (cp >= 0) out.push_back(p);
+      if ((cp >= 0) != (cq >= 0)) {
+        const double t = cp / (cp - cq);
+        out.push_back({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)});
+      }
+    }
+  }
+  return out;
+}
+
+double ring_area(const ConvexRing& r) {
+  double a = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  return a / 2;
+}
+
 }  // namespace
 
 Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m)
@@ -111,6 +164,10 @@ const InOut<PolygonSet>& Scene::projection(int i) const {
   return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_); });
 }
 
+const std::array<double, 4>& Scene::reach_box(int i) const {
+  return cached(reach_boxes_, i, [&] { return box_of(projection(i).outer); });
+}
+
 const PolygonSet& Scene::goal_back(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(backs_, std::pair<int, long>{i, cell}, [&] {
@@ -139,18 +196,28 @@ const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const 
   });
 }
 
+const std::vector<Vec2>& Scene::goal_back_hull(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return cached(back_hulls_, std::pair<int, long>{i, cell}, [&] { return plain_hull(goal_back(i, cell)); });
+}
+
+const std::vector<Vec2>& Scene::departure_hull(int i, long k, DepartureMethod method) const {
+  const long key = method == DepartureMethod::TurnOnTheSpot ? -1 : grid_.reduce(k);
+  return cached(departure_hulls_, std::pair<int, long>{i, key}, [&] { return plain_hull(departure(i, k, method)); });
+}
+
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {
   // Enclosing disks (centre, radius) of A2D_out(from) (or the start) and A2D_out(to).
   auto disk_of = [](const Box& b) {
     const double cx = (b[0] + b[2]) / 2, cy = (b[1] + b[3]) / 2;
     return std::array<double, 3>{cx, cy, std::hypot(b[2] - b[0], b[3] - b[1]) / 2};
   };
-  const Box from_box = from ? box_of(scene.projection(*from).outer)
+  const Box from_box = from ? scene.reach_box(*from)
                             : merge(box_of(scene.start_outer()),
                                     Box{CGAL::to_double(scene.start_point().x()), CGAL::to_double(scene.start_point().y()),
                                         CGAL::to_double(scene.start_point().x()), CGAL::to_double(scene.start_point().y())});
   const auto f = disk_of(from_box);
-  const auto t = disk_of(box_of(scene.projection(to).outer));
+  const auto t = disk_of(scene.reach_box(to));
   const double dx = t[0] - f[0], dy = t[1] - f[1], dist = std::hypot(dx, dy);
   // 1 mm and 1e-9 rad of slack: a wrongly kept heading costs time, a wrongly pruned one a link.
   const double reach = f[2] + t[2] + 1e-3;
@@ -170,39 +237,21 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
 
 namespace {
 
-/// Necessary condition for a link: the course at θd itself (δ = 0) goes from a departure
-/// point x to a point a of the goal's slice of θd's cell, so θd is the direction of some
-/// a − x, a vector of the difference box `to − from`. Doubles with slack (1e-9 rad, and the
-/// boxes are rounded outward): it may keep a hopeless heading, never drop a working one.
-bool direction_possible(const Box& from, const Box& to, double theta_rad) {
-  const double x0 = to[0] - from[2], x1 = to[2] - from[0], y0 = to[1] - from[3], y1 = to[3] - from[1];
-  const double slack = 1e-6 * (1 + std::fabs(x0) + std::fabs(x1) + std::fabs(y0) + std::fabs(y1));
-  if (x0 <= slack && x1 >= -slack && y0 <= slack && y1 >= -slack) return true;  // contains 0
-  const double centre = std::atan2((y0 + y1) / 2, (x0 + x1) / 2);
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (double x : {x0, x1})
-    for (double y : {y0, y1}) {
-      const double off = std::remainder(std::atan2(y, x) - centre, 2 * M_PI);
-      lo = std::min(lo, off);
-      hi = std::max(hi, off);
-    }
-  const double off = std::remainder(theta_rad - centre, 2 * M_PI);
-  return off >= lo - 1e-9 && off <= hi + 1e-9;
-}
-
 /// O_out for cell j: the outer slices of the forbidden landmarks and the obstacles, within
 /// `box`. Points of O outside the box are never met by the trajectories that matter (they
 /// run inside the box), so leaving them out is sound.
 PolygonSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, long j, const Box& box) {
-  std::vector<PolygonSet> parts;
+  std::vector<const PolygonSet*> parts;
   for (int i : forbidden) {
-    if (!overlap(box_of(scene.projection(i).outer), box)) continue;  // A2D_out ⊇ every slice
+    if (!overlap(scene.reach_box(i), box)) continue;  // A2D_out ⊇ every slice
     const PolygonSet& o = scene.slice(i, j).outer;
-    if (overlap(box_of(o), box)) parts.push_back(o);
+    if (overlap(box_of(o), box)) parts.push_back(&o);
   }
-  if (!scene.obstacles().is_empty()) parts.push_back(scene.obstacles());
+  if (!scene.obstacles().is_empty()) parts.push_back(&scene.obstacles());
   if (parts.empty()) return PolygonSet();
-  return geometry::intersection(geometry::join_all(parts), box_set(box, 0));
+  PolygonSet o_out = geometry::join_all(parts);
+  o_out.intersection(box_set(box, 0));
+  return o_out;
 }
 
 /// The link path: D = region ∩ ⋂_j G_j without materialising the G_j. Since G_j =
@@ -214,7 +263,7 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
   for (long j : cells) {
     const PolygonSet& back = scene.goal_back(q.to, j);
     if (!overlap(box_of(running), box_of(back))) return PolygonSet();
-    running = geometry::intersection(running, back);
+    running.intersection(back);  // in place: no copy of the arrangement
     if (running.is_empty()) return running;
   }
   for (long j : cells) {
@@ -227,7 +276,7 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     const registration::HeadingCell cell = grid.cell(j);
     const PolygonSet front = geometry::intersection(o_out, scene.goal_wback(q.to, j));
     if (front.is_empty()) continue;
-    running = geometry::difference(running, weak_backprojection(front, cell, scene.reach()));
+    running.difference(weak_backprojection(front, cell, scene.reach()));
     if (running.is_empty()) return running;
   }
   return running;
@@ -245,19 +294,19 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   // from a departure point to a point of the goal's slices, so within the hull of the
   // departure region and the goal's A2D_out — inside this box. Landmarks and obstacles
   // that stay outside it can never be met first.
-  const Box to_box = box_of(scene.projection(q.to).outer);
+  const Box to_box = scene.reach_box(q.to);
   const Point s = scene.start_point();
   const Box start_box = merge(box_of(scene.start_outer()),
                               Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()), CGAL::to_double(s.x()),
                                   CGAL::to_double(s.y())});
   Box leg_box;
-  if (q.from) leg_box = merge(box_of(scene.projection(*q.from).outer), to_box);
+  if (q.from) leg_box = merge(scene.reach_box(*q.from), to_box);
   else if (q.keep_layers) leg_box = scene.domain();
   else leg_box = merge(start_box, to_box);
 
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (i == q.to || (q.from && i == *q.from)) continue;
-    if (overlap(box_of(scene.projection(i).outer), leg_box)) out.forbidden_landmarks.push_back(i);
+    if (overlap(scene.reach_box(i), leg_box)) out.forbidden_landmarks.push_back(i);
   }
   if (q.from) {
     out.dep = scene.departure(*q.from, q.cell, q.method);
@@ -271,8 +320,14 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
     if (!q.from) region = box_set(start_box, 1);
     else if (r > 0) region = box_set(box_of(out.dep), r + 1);
     else region = out.dep;
-    const double theta = grid.commanded_deg(q.cell).get_d() * M_PI / 180;
-    if (!direction_possible(box_of(region), box_of(scene.slice(q.to, q.cell).inner), theta)) return out;
+    // Quick rejection in doubles: hull(region) ∩ ⋂_j hull(BACK_j) ⊇ D. When it has no area,
+    // D has none either (up to rounding, which can only drop a link of ~1e-9 m²: a loss of
+    // completeness, never of soundness).
+    ConvexRing rest = q.from ? scene.departure_hull(*q.from, q.cell, q.method) : plain_hull(region);
+    for (long j : cells) {
+      rest = clip(rest, scene.goal_back_hull(q.to, j));
+      if (rest.size() < 3 || ring_area(rest) < 1e-9) return out;
+    }
     PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, std::move(region));
     if (q.from) {
       out.departure = r > 0 ? geometry::intersection(out.dep, geometry::erode_inner(link, r, scene.tol_m())) : link;

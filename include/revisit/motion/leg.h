@@ -55,13 +55,19 @@ class Scene {
   const InOut<PolygonSet>& slice(int i, long k) const;
   /// A2D of landmark i (cached).
   const InOut<PolygonSet>& projection(int i) const;
+  /// Bounding box of A2D_out of landmark i (which holds every slice of it; cached).
+  const std::array<double, 4>& reach_box(int i) const;
   /// BACK of landmark i's inner slice over cell k, within the domain (inner; cached).
   const PolygonSet& goal_back(int i, long k) const;
+  /// Convex hull of goal_back(i, k) in doubles (cached): for quick rejections only.
+  const std::vector<Vec2>& goal_back_hull(int i, long k) const;
   /// WBACK of landmark i's inner slice over cell k (outer; cached): where O_front lives.
   const PolygonSet& goal_wback(int i, long k) const;
   /// Dep of landmark i at the commanded heading of cell k (inner; cached): method 1
   /// ⋂_j P_in over the cone's cells, method 2 A2D_in.
   const PolygonSet& departure(int i, long k, DepartureMethod method) const;
+  /// Convex hull of departure(i, k, method) in doubles (cached): for quick rejections only.
+  const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
   /// The obstacles (exact, as given).
   const PolygonSet& obstacles() const { return obstacles_; }
   /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
@@ -85,9 +91,13 @@ class Scene {
   mutable std::mutex mutex_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
+  mutable std::map<int, std::unique_ptr<std::array<double, 4>>> reach_boxes_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> backs_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> wbacks_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> departures_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
+  // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
+  mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
 };
 
 /// What to compute for one leg.

@@ -1,0 +1,241 @@
+// revisit plan: a certified plan to revisit the target (paper §IV-D-2 and §V, Fig. 8).
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "common.h"
+#include "revisit/core/error.h"
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/io/map_reader.h"
+#include "revisit/io/output.h"
+#include "revisit/planning/planner.h"
+
+namespace revisit::cli {
+namespace {
+
+struct PlanCliOptions {
+  std::string map;
+  int method = 1;
+  std::string out = "out/plan";
+  double heading_cell_deg = 2.5;
+  int k = 8;
+  double tol_m = 0.01;
+  int threads = 0;
+  bool full_graph = false;
+  double relocation_error_m = 0;
+};
+
+nlohmann::json multipolygon(const PlainPolygonSet& set) {
+  nlohmann::json coordinates = nlohmann::json::array();
+  auto ring = [](const std::vector<Vec2>& r) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const Vec2& v : r) j.push_back({v.x, v.y});
+    if (!r.empty()) j.push_back({r.front().x, r.front().y});  // GeoJSON rings are closed
+    return j;
+  };
+  for (const PlainPolygon& p : set) {
+    nlohmann::json poly = nlohmann::json::array({ring(p.outer)});
+    for (const auto& h : p.holes) poly.push_back(ring(h));
+    coordinates.push_back(poly);
+  }
+  return {{"type", "MultiPolygon"}, {"coordinates", coordinates}};
+}
+
+std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
+
+/// The start leg's departure: the start set, or the start point.
+nlohmann::json start_geometry(const motion::Scene& scene) {
+  if (!scene.start_outer().is_empty()) return multipolygon(geometry::to_plain(scene.start_outer()));
+  const Vec2 s = scene.map().start.shape.front();
+  return {{"type", "Point"}, {"coordinates", {s.x, s.y}}};
+}
+
+std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+  const Map& m = scene.map();
+  nlohmann::json j;
+  j["status"] = plan.status == planning::PlanStatus::Found ? "found" : "no_plan";
+  if (plan.status != planning::PlanStatus::Found) j["reason"] = plan.reason;
+  j["method"] = o.method;
+  j["map"] = {{"name", m.name}, {"file", o.map}};
+  nlohmann::json motion = {{"heading_error_deg", m.motion.heading_error_deg},
+                           {"speed_mps", m.motion.speed_mps},
+                           {"speed_error", m.motion.speed_error}};
+  if (m.motion.max_leg_length_m) motion["max_leg_length_m"] = *m.motion.max_leg_length_m;
+  j["parameters"] = {{"heading_cell_deg", o.heading_cell_deg},
+                     {"k", o.k},
+                     {"tol_m", o.tol_m},
+                     {"relocation_error_m", o.relocation_error_m},
+                     {"full_graph", o.full_graph},
+                     {"sensor",
+                      {{"range_min_m", m.sensor.range_min_m},
+                       {"range_max_m", m.sensor.range_max_m},
+                       {"half_aperture_deg", m.sensor.half_aperture_deg}}},
+                     {"motion", motion}};
+  nlohmann::json legs = nlohmann::json::array();
+  for (const planning::Leg& leg : plan.legs) {
+    legs.push_back({{"from", node_id(scene, leg.from)},
+                    {"to", node_id(scene, leg.to)},
+                    {"heading_deg", leg.heading_deg},
+                    {"departure", leg.from < 0 ? start_geometry(scene) : multipolygon(geometry::to_plain(leg.departure))},
+                    {"departure_area_m2", leg.departure_area_m2},
+                    {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
+                    {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});
+  }
+  j["legs"] = legs;
+  j["cost_m"] = plan.cost_m;
+  j["edges"] = {{"candidate", plan.candidate_edges}, {"evaluated", plan.evaluated_edges}};
+  return j.dump(2) + "\n";
+}
+
+void print_table(const motion::Scene& scene, const planning::Plan& plan) {
+  std::printf("%-8s %-8s %12s %14s %19s %19s\n", "from", "to", "heading_deg", "departure_m2", "distance_m",
+              "duration_s");
+  for (const planning::Leg& leg : plan.legs)
+    std::printf("%-8s %-8s %12.2f %14.3f %8.1f .. %7.1f %8.1f .. %7.1f\n", node_id(scene, leg.from).c_str(),
+                node_id(scene, leg.to).c_str(), leg.heading_deg, leg.departure_area_m2, leg.distance_m[0],
+                leg.distance_m[1], leg.duration_s[0], leg.duration_s[1]);
+  std::printf("total cost %.1f m over %zu legs (%d of %d candidate edges evaluated)\n", plan.cost_m,
+              plan.legs.size(), plan.evaluated_edges, plan.candidate_edges);
+}
+
+Vec2 node_point(const motion::Scene& scene, int i) {
+  return i < 0 ? scene.map().start.shape.front() : planning::centroid(scene.landmark(i));
+}
+
+std::string layers_json(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+  io::FeatureCollection layers;
+  layers.set_name("plan " + scene.map().name);
+  if (scene.map().origin) layers.set_origin(*scene.map().origin);
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    const Landmark& l = scene.landmark(i);
+    add_landmark_feature(layers, l, i == scene.target_index() ? "target" : "landmark");
+    for (const auto& [side, set] : {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
+      layers.add_polygon_set(geometry::to_plain(*set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
+  }
+  for (const planning::Leg& leg : plan.legs) {
+    const io::Properties p{{"from", node_id(scene, leg.from)}, {"to", node_id(scene, leg.to)},
+                           {"heading_deg", leg.heading_deg}, {"cell_deg", o.heading_cell_deg}};
+    if (leg.from >= 0) {
+      io::Properties d{{"layer", "departure"}, {"side", "inner"}};
+      d.insert(d.end(), p.begin(), p.end());
+      layers.add_polygon_set(geometry::to_plain(leg.departure), d);
+    }
+    io::Properties l{{"layer", "leg"}};
+    l.insert(l.end(), p.begin(), p.end());
+    layers.add_line({node_point(scene, leg.from), node_point(scene, leg.to)}, l);
+  }
+  if (o.full_graph)
+    for (const planning::EdgeResult& e : plan.edges)
+      if (e.valid) {
+        const double theta = scene.grid().commanded_deg(e.cell).get_d();
+        layers.add_line({node_point(scene, e.from), node_point(scene, e.to)},
+                        {{"layer", "edge"}, {"from", node_id(scene, e.from)}, {"to", node_id(scene, e.to)},
+                         {"heading_deg", std::fmod(std::fmod(90 - theta, 360) + 360, 360)}});
+      }
+  return layers.to_string();
+}
+
+std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+  const Map& m = scene.map();
+  std::vector<std::array<double, 4>> boxes;
+  for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(*geometry::bounding_box(scene.projection(i).outer));
+  const Vec2 s = m.start.shape.front();
+  boxes.push_back({s.x, s.y, s.x, s.y});
+  io::SvgFigure fig(figure_box(boxes, 2), 900);
+  fig.set_title("Plan on " + m.name + " (method " + std::to_string(o.method) + "): " +
+                (plan.status == planning::PlanStatus::Found ? std::to_string(plan.legs.size()) + " legs, " +
+                                                                  fixed(plan.cost_m, 1) + " m"
+                                                            : "no plan"));
+  const io::Style ring = paint("none", "#9a9a9a", 0.5, 0);
+  const io::Style contour = paint("none", "#2ca02c", 1.2, 0);
+  const io::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.45);
+  io::Style edge = paint("none", "#1f77b4", 0.8, 0);
+  edge.stroke_opacity = 0.6;
+  const io::Style leg = paint("none", "#d62728", 2.2, 0);
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    const Landmark& l = scene.landmark(i);
+    if (l.is_point()) {
+      fig.add_circle(l.shape.front(), m.sensor.range_min_m, ring);
+      fig.add_circle(l.shape.front(), m.sensor.range_max_m, ring);
+    } else {
+      fig.add_polygon_set(geometry::to_plain(scene.projection(i).outer), contour);
+    }
+  }
+  for (const planning::EdgeResult& e : plan.edges)
+    if (e.valid && o.full_graph) fig.add_arrow(node_point(scene, e.from), node_point(scene, e.to), edge, 6);
+  for (const planning::Leg& l : plan.legs)
+    if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
+  for (const planning::Leg& l : plan.legs) fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
+  for (int i = 0; i < scene.landmark_count(); ++i)
+    draw_landmark(fig, scene.landmark(i), i == scene.target_index() ? "#d62728" : "#2ca02c", true);
+  fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
+  fig.add_text(s, "start");
+  fig.add_legend_entry(ring, "Rmin and Rmax circles of the point landmarks");
+  fig.add_legend_entry(contour, "shape landmark's visibility contour (A2D outer)");
+  if (o.full_graph) fig.add_legend_entry(edge, "valid edges (certified links)");
+  fig.add_legend_entry(departure, "departure sets of the plan's legs");
+  fig.add_legend_entry(leg, "the plan");
+  fig.add_scale_bar();
+  return fig.to_string();
+}
+
+int run_plan(const PlanCliOptions& o) {
+  const Map map = io::read_map(o.map);
+  if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
+  if (o.threads < 0) throw Error("--threads: must be 0 (all cores) or a positive count");
+  if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
+  if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
+    throw Error("--relocation-error-m: must be a non-negative number of metres");
+  const motion::HeadingGrid grid(cell_width(o.heading_cell_deg, "--heading-cell-deg"), exact_deg(map.motion.heading_error_deg));
+  motion::Scene scene(map, grid, o.tol_m);
+  io::OutputDir out(o.out);
+
+  planning::PlanOptions options;
+  options.method = o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+  options.k = o.k;
+  options.threads = o.threads;
+  options.full_graph = o.full_graph;
+  options.relocation_error_m = o.relocation_error_m;
+  options.progress = [](int evaluated, int valid, double seconds) {
+    std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
+  };
+  const auto started = std::chrono::steady_clock::now();
+  const planning::Plan plan = planning::plan(scene, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (seconds > 1) std::fprintf(stderr, "\n");
+
+  out.write("plan.json", plan_json(scene, plan, o));
+  out.write("layers.local.geojson", layers_json(scene, plan, o));
+  out.write("plan.svg", plan_svg(scene, plan, o));
+  out.commit();
+  if (plan.status == planning::PlanStatus::Found) {
+    print_table(scene, plan);
+  } else {
+    std::printf("no plan at this resolution: %s\n", plan.reason.c_str());
+  }
+  std::printf("planned in %.2f s; wrote %s, layers.local.geojson, plan.svg\n", seconds,
+              out.final_path("plan.json").string().c_str());
+  return plan.status == planning::PlanStatus::Found ? 0 : 1;
+}
+
+}  // namespace
+
+void add_plan(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<PlanCliOptions>();
+  CLI::App* sub = app.add_subcommand("plan", "A certified plan to revisit the map's target, or a certified no-plan");
+  sub->add_option("map", o->map, "map file (JSON)")->required();
+  sub->add_option("--method", o->method, "departure method: 1 leave while seeing, 2 turn on the spot")->capture_default_str();
+  sub->add_option("--out", o->out, "output folder")->capture_default_str();
+  sub->add_option("--heading-cell-deg", o->heading_cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
+  sub->add_option("--k", o->k, "candidate edges per landmark: the K nearest, plus the target")->capture_default_str();
+  sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
+  sub->add_option("--threads", o->threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
+  sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge (draws the graph like Fig. 8)");
+  sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
+  sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
+}
+
+}  // namespace revisit::cli

@@ -1,0 +1,361 @@
+#include "revisit/planning/planner.h"
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/astar_search.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "revisit/core/error.h"
+#include "revisit/geometry/polygon_ops.h"
+
+namespace revisit::planning {
+namespace {
+
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
+                                    boost::property<boost::edge_index_t, std::size_t>>;
+using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// Runs job(i, worker) for i in [0, n) on `workers` threads (worker 0 is the calling
+/// thread); rethrows the first exception.
+void run_parallel(std::size_t n, int workers, const std::function<void(std::size_t, int)>& job) {
+  if (n == 0) return;
+  workers = std::max(1, std::min<int>(workers, static_cast<int>(n)));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&](int worker) {
+    for (std::size_t i; (i = next++) < n;) {
+      try {
+        job(i, worker);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < workers; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+/// The lazy edge store: candidate edges with optimistic weights (centroid distances), made
+/// exact (the distance, or +∞ for no link) the first time the search leaves their source.
+///
+/// Each worker thread has a Scene of its own: CGAL's polygon sets are not safe to share
+/// between threads (an overlay reading a cached set from two threads crashed), so no CGAL
+/// object is ever used by two threads at once. Exact results do not depend on which Scene
+/// computed them, so the plan is the same whatever the thread count.
+class EdgeStore {
+ public:
+  EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
+    scenes_.push_back(&scene);
+    for (int t = 1; t < threads(); ++t) {
+      owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m()));
+      scenes_.push_back(owned_.back().get());
+    }
+  }
+
+  std::vector<std::pair<int, int>> edges;  ///< (from, to) in node numbering: 0 start, i + 1 landmark i
+  std::vector<double> weight;
+  std::vector<std::optional<EdgeResult>> result;
+  std::vector<std::vector<std::size_t>> out;  ///< per node: its candidate edge indices
+  int valid = 0;
+  Clock::time_point started = Clock::now();
+
+  void evaluate(const std::vector<std::size_t>& which) {
+    std::vector<std::size_t> todo;
+    for (std::size_t e : which)
+      if (!result[e]) todo.push_back(e);
+    run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
+      const auto [from, to] = edges[todo[i]];
+      result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_);
+    });
+    for (std::size_t e : todo) {
+      valid += result[e]->valid;
+      if (!result[e]->valid) weight[e] = kInfinity;
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    if (options_.progress && seconds > 1) options_.progress(evaluated(), valid, seconds);
+  }
+
+  int evaluated() const {
+    return static_cast<int>(std::count_if(result.begin(), result.end(), [](const auto& r) { return r.has_value(); }));
+  }
+
+ private:
+  int threads() const {
+    if (options_.threads > 0) return options_.threads;
+    return std::max(1u, std::thread::hardware_concurrency());
+  }
+  const PlanOptions& options_;
+  std::vector<const motion::Scene*> scenes_;
+  std::vector<std::unique_ptr<motion::Scene>> owned_;
+};
+
+struct TargetReached {};
+
+/// Evaluates a vertex's out-edges when the search expands it; stops at the target.
+class LazyVisitor : public boost::default_astar_visitor {
+ public:
+  LazyVisitor(EdgeStore* store, Vertex target) : store_(store), target_(target) {}
+  void examine_vertex(Vertex u, const Graph&) {
+    if (u == target_) throw TargetReached{};
+    store_->evaluate(store_->out[u]);
+  }
+
+ private:
+  EdgeStore* store_;
+  Vertex target_;
+};
+
+/// Straight distance to the target's centroid: never more than the remaining cost.
+class DistanceToTarget : public boost::astar_heuristic<Graph, double> {
+ public:
+  DistanceToTarget(const std::vector<Vec2>* points, Vertex target) : points_(points), target_(target) {}
+  double operator()(Vertex v) const {
+    const Vec2 a = (*points_)[v], b = (*points_)[target_];
+    return std::hypot(a.x - b.x, a.y - b.y);
+  }
+
+ private:
+  const std::vector<Vec2>* points_;
+  Vertex target_;
+};
+
+std::vector<Vec2> vertices_of(const PlainPolygonSet& set) {
+  std::vector<Vec2> v;
+  for (const PlainPolygon& p : set) v.insert(v.end(), p.outer.begin(), p.outer.end());
+  return v;
+}
+
+double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
+  double t = dd > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / dd : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(a.x + t * dx - p.x, a.y + t * dy - p.y);
+}
+
+/// Smallest distance between two sets of polygons (0 if they meet), doubles: a report.
+double min_distance(const PolygonSet& a, const PolygonSet& b) {
+  if (!geometry::intersection(a, b).is_empty()) return 0;
+  const PlainPolygonSet pa = geometry::to_plain(a), pb = geometry::to_plain(b);
+  double best = kInfinity;
+  auto rings = [](const PlainPolygonSet& s) {
+    std::vector<std::vector<Vec2>> r;
+    for (const PlainPolygon& p : s) {
+      r.push_back(p.outer);
+      r.insert(r.end(), p.holes.begin(), p.holes.end());
+    }
+    return r;
+  };
+  // Between disjoint polygons the closest pair has a vertex of one of them.
+  for (const auto& [x, y] : {std::pair{rings(pa), rings(pb)}, std::pair{rings(pb), rings(pa)}})
+    for (const auto& rx : x)
+      for (const Vec2& v : rx)
+        for (const auto& ry : y)
+          for (std::size_t i = 0; i < ry.size(); ++i)
+            best = std::min(best, segment_point_distance(ry[i], ry[(i + 1) % ry.size()], v));
+  return best;
+}
+
+/// Distance bounds from the leg's departure region to the goal's detection.
+std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to, long cell) {
+  std::vector<PolygonSet> inner, outer;
+  for (long j : scene.grid().cone_cells(cell)) {
+    inner.push_back(scene.slice(to, j).inner);
+    outer.push_back(scene.slice(to, j).outer);
+  }
+  // At the latest when the course enters the goal's inner slice of its cell: within the
+  // farthest pair of vertices of the departure region and of the inner slices' hull.
+  const std::vector<Vec2> d = vertices_of(geometry::to_plain(from_set));
+  const Polygon hull = geometry::convex_hull(geometry::join_all(inner));
+  double far = 0;
+  for (const Vec2& p : d)
+    for (const Point& q : hull.vertices())
+      far = std::max(far, std::hypot(p.x - CGAL::to_double(q.x()), p.y - CGAL::to_double(q.y())));
+  if (scene.reach().bounded) far = std::min(far, scene.reach().length_m);
+  // Not before it enters an outer slice.
+  return {min_distance(from_set, geometry::join_all(outer)), far};
+}
+
+}  // namespace
+
+Vec2 centroid(const Landmark& l) {
+  if (l.is_point()) return l.shape.front();
+  double a = 0, cx = 0, cy = 0;
+  for (std::size_t i = 0; i < l.shape.size(); ++i) {
+    const Vec2 p = l.shape[i], q = l.shape[(i + 1) % l.shape.size()];
+    const double c = p.x * q.y - q.x * p.y;
+    a += c;
+    cx += (p.x + q.x) * c;
+    cy += (p.y + q.y) * c;
+  }
+  return {cx / (3 * a), cy / (3 * a)};
+}
+
+EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options) {
+  EdgeResult best;
+  best.from = from;
+  best.to = to;
+  const std::optional<int> departure = from < 0 ? std::nullopt : std::optional<int>(from);
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    if (!motion::heading_may_link(scene, departure, to, k)) continue;
+    motion::LegQuery q;
+    q.from = departure;
+    q.to = to;
+    q.cell = k;
+    q.method = options.method;
+    q.relocation_error_m = options.relocation_error_m;
+    motion::LegSets leg = motion::compute_leg(scene, q);
+    if (!departure) {
+      // From the start: the whole start set must lie in BACKF; prefer the roomiest BACKF
+      // around it (its area near the start) so the choice is deterministic and robust.
+      if (!leg.start_inside) continue;
+      const double area = geometry::area_approx(leg.backf);
+      if (!best.valid || area > best.departure_area_m2) {
+        best.valid = true;
+        best.cell = k;
+        best.departure_area_m2 = area;
+      }
+      continue;
+    }
+    if (leg.departure.is_empty()) continue;
+    const double area = geometry::area_approx(leg.departure);
+    if (!best.valid || area > best.departure_area_m2) {
+      best.valid = true;
+      best.cell = k;
+      best.departure_area_m2 = area;
+      best.departure = std::move(leg.departure);
+    }
+  }
+  return best;
+}
+
+Plan plan(const motion::Scene& scene, const PlanOptions& options) {
+  if (options.k < 1) throw Error("--k: must be at least 1");
+  const int n = scene.landmark_count();
+  const int target = n;  // node of the target (scene index n − 1)
+  std::vector<Vec2> points(n + 1);
+  points[0] = scene.map().start.shape.size() == 1 ? scene.map().start.shape.front()
+                                                  : centroid(Landmark{"start", scene.map().start.shape, 0});
+  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i));
+
+  EdgeStore store(scene, options);
+  store.out.resize(n + 1);
+  for (int u = 0; u < n + 1; ++u) {
+    if (u == target) continue;  // the search ends there
+    std::vector<std::pair<double, int>> near;
+    for (int v = 1; v <= n; ++v)
+      if (v != u) near.push_back({std::hypot(points[u].x - points[v].x, points[u].y - points[v].y), v});
+    std::sort(near.begin(), near.end());
+    std::vector<int> chosen;
+    for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < options.k; ++i)
+      chosen.push_back(near[i].second);
+    if (std::find(chosen.begin(), chosen.end(), target) == chosen.end()) chosen.push_back(target);
+    for (int v : chosen) {
+      store.out[u].push_back(store.edges.size());
+      store.edges.push_back({u, v});
+      store.weight.push_back(std::hypot(points[u].x - points[v].x, points[u].y - points[v].y));
+    }
+  }
+  store.result.resize(store.edges.size());
+
+  Graph g(n + 1);
+  for (std::size_t e = 0; e < store.edges.size(); ++e)
+    boost::add_edge(store.edges[e].first, store.edges[e].second, e, g);
+  if (options.full_graph) {
+    std::vector<std::size_t> all(store.edges.size());
+    for (std::size_t e = 0; e < all.size(); ++e) all[e] = e;
+    store.evaluate(all);
+  }
+
+  std::vector<Vertex> predecessor(n + 1);
+  std::vector<double> distance(n + 1, kInfinity);
+  bool reached = false;
+  try {
+    boost::astar_search(
+        g, Vertex(0), DistanceToTarget(&points, target),
+        boost::visitor(LazyVisitor(&store, target))
+            .weight_map(boost::make_iterator_property_map(store.weight.begin(), boost::get(boost::edge_index, g)))
+            .predecessor_map(boost::make_iterator_property_map(predecessor.begin(), boost::get(boost::vertex_index, g)))
+            .distance_map(boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, g)))
+            .distance_inf(kInfinity));
+  } catch (const TargetReached&) {
+    reached = true;
+  }
+
+  Plan result;
+  result.candidate_edges = static_cast<int>(store.edges.size());
+  result.evaluated_edges = store.evaluated();
+  for (std::size_t e = 0; e < store.edges.size(); ++e)
+    if (store.result[e]) result.edges.push_back(*store.result[e]);
+
+  if (!reached || !std::isfinite(distance[target])) {
+    result.status = PlanStatus::NoPlan;
+    bool start_links = false;
+    for (std::size_t e : store.out[0]) start_links = start_links || (store.result[e] && store.result[e]->valid);
+    if (!start_links) {
+      result.reason = "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
+                      "commanded heading (" + std::to_string(store.out[0].size()) + " candidates)";
+    } else {
+      int reachable = 0, closest = -1;
+      double closest_d = kInfinity;
+      for (int v = 1; v <= n; ++v)
+        if (std::isfinite(distance[v])) {
+          ++reachable;
+          const double d = std::hypot(points[v].x - points[target].x, points[v].y - points[target].y);
+          if (d < closest_d) closest_d = d, closest = v;
+        }
+      result.reason = "no chain of certified links reaches the target: " + std::to_string(reachable) +
+                      " landmarks are reachable from the start, none links to the target" +
+                      (closest > 0 ? " (the nearest reachable, " + scene.landmark(closest - 1).id + ", is " +
+                                         std::to_string(static_cast<int>(std::round(closest_d))) + " m from it)"
+                                   : std::string());
+    }
+    return result;
+  }
+
+  std::vector<int> path{target};
+  while (path.back() != 0) path.push_back(static_cast<int>(predecessor[path.back()]));
+  std::reverse(path.begin(), path.end());
+  const double v = scene.map().motion.speed_mps, ev = scene.map().motion.speed_error;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int u = path[i], w = path[i + 1];
+    const std::size_t e = *std::find_if(store.out[u].begin(), store.out[u].end(),
+                                        [&](std::size_t x) { return store.edges[x].second == w; });
+    const EdgeResult& r = *store.result[e];
+    Leg leg;
+    leg.from = u - 1;
+    leg.to = w - 1;
+    leg.cell = r.cell;
+    const double theta = scene.grid().commanded_deg(r.cell).get_d();
+    leg.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
+    leg.departure = r.departure;
+    leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
+    PolygonSet from_set = u == 0 ? scene.start_outer() : r.departure;
+    if (from_set.is_empty()) {
+      const Point s = scene.start_point();
+      from_set = PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));
+    }
+    leg.distance_m = distance_bounds(scene, from_set, leg.to, leg.cell);
+    leg.duration_s = {leg.distance_m[0] / (v * (1 + ev)), leg.distance_m[1] / (v * (1 - ev))};
+    result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
+    result.legs.push_back(std::move(leg));
+  }
+  result.status = PlanStatus::Found;
+  return result;
+}
+
+}  // namespace revisit::planning
