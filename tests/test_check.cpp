@@ -19,6 +19,7 @@
 #include "revisit/interval/box_tests.h"
 #include "revisit/interval/paver.h"
 #include "revisit/interval/ray_tests.h"
+#include "revisit/io/map_reader.h"
 
 namespace {
 
@@ -94,15 +95,16 @@ std::vector<Case> catalogue() {
   auto leg_map = [](const Sensor& s, std::vector<Landmark> others, std::vector<revisit::Obstacle> obstacles = {}) {
     return make_map(s, 2, std::move(others), point("T", 0, 0), {0, 16}, std::move(obstacles));
   };
+  const Map default_map = revisit::io::read_map(std::string(REVISIT_SOURCE_DIR) + "/maps/default.json");
   const revisit::Obstacle wall{"W", {{-6, 9}, {-2, 9}, {-2, 10}, {-6, 10}}};
   return {
-      {"visibility_fig2", fig2, query(SetKind::Visibility, 90), 0.25, ""},
-      {"visibility_reflex_aperture", reflex, query(SetKind::Visibility, 37.5), 0.125, ""},
-      {"regmap_point", regmaps, query(SetKind::Regmap, 30, "P"), 0.25, ""},
-      {"regmap_point_position_error", regmaps, query(SetKind::Regmap, 300, "E"), 0.25, ""},
-      {"regmap_polygon_c_shape", regmaps, query(SetKind::Regmap, 200, "C"), 0.25, ""},
-      {"a2d_point", regmaps, query(SetKind::A2d, 0, "P"), 0.25, ""},
-      {"a2d_polygon_c_shape", regmaps, query(SetKind::A2d, 0, "C"), 0.25, ""},
+      {"visibility_fig2", fig2, query(SetKind::Visibility, 90), 0.05, ""},
+      {"visibility_reflex_aperture", reflex, query(SetKind::Visibility, 37.5), 0.05, ""},
+      {"regmap_point", regmaps, query(SetKind::Regmap, 30, "P"), 0.05, ""},
+      {"regmap_point_position_error", regmaps, query(SetKind::Regmap, 300, "E"), 0.1, ""},
+      {"regmap_polygon_c_shape", regmaps, query(SetKind::Regmap, 200, "C"), 0.1, ""},
+      {"a2d_point", regmaps, query(SetKind::A2d, 0, "P"), 0.1, ""},
+      {"a2d_polygon_c_shape", regmaps, query(SetKind::A2d, 0, "C"), 0.1, ""},
       {"wback_point_goal", leg_map(kConvex, {}), query(SetKind::Wback, 180, "", "T"), 0.25, ""},
       {"back_convex_goal", leg_map(kConvex, {}), query(SetKind::Back, 180, "", "T"), 0.25, ""},
       {"back_c_shaped_goal", leg_map(kCGoal, {}), query(SetKind::Back, 180, "", "T"), 0.25, ""},
@@ -111,6 +113,8 @@ std::vector<Case> catalogue() {
       {"backf_forbidden_behind", leg_map(kConvex, {point("B", 0.5, -8)}), query(SetKind::Backf, 180, "", "T"), 0.25, ""},
       {"backf_obstacle_and_departure", leg_map(kConvex, {point("D", 0, 14), point("F", 3, 9)}, {wall}),
        query(SetKind::Backf, 180, "", "T", "D"), 0.25, ""},
+      // A real leg of the default map (21 landmarks, revisit backproject's example).
+      {"backf_default_map_L1_to_L2", default_map, query(SetKind::Backf, 148.75, "", "L2", "L1"), 0.5, ""},
   };
 }
 
@@ -183,6 +187,29 @@ TEST(CrossCheck, APolygonShiftedByTwentyCentimetresIsCaught) {
   EXPECT_FALSE(b.inner_in_outer);
   std::printf("[ corrupted ] inner shifted: %zu contradictions; outer shifted: %zu\n", a.contradictions.size(),
               b.contradictions.size());
+}
+
+TEST(CrossCheck, BackClaimedAsBackfIsCaughtInTheForbiddenShadow) {
+  // BACK ignores the landmark F lying between the approach and the goal; claiming it as the
+  // inner BACKF must break the rule "no Outside box meets X_in" inside F's shadow.
+  const Map m = make_map(kConvex, 2, {point("F", 1, 8)}, point("T", 0, 0), {0, 16});
+  const SetProblem backf = build_references(m, query(SetKind::Backf, 180, "", "T"));
+  const SetProblem back = build_references(m, query(SetKind::Back, 180, "", "T"));
+  const iv::Paving paving = iv::pave(backf.domain, 0.25, backf.references[0].test);
+  const InOut<PolygonSet> honest = build_polygons(m, backf);
+  const InOut<PolygonSet> wrong{build_polygons(m, back).inner, honest.outer};
+  EXPECT_TRUE(cross_check(honest, paving).agrees());
+  const CrossCheck r = cross_check(wrong, paving);
+  ASSERT_FALSE(r.contradictions.empty());
+  double area = 0;
+  for (const Contradiction& k : r.contradictions) {
+    EXPECT_EQ(k.violation, Violation::OutsideMeetsInner);
+    // The shadow of F lies north of the goal's slice and south of F's detection range.
+    EXPECT_GT(k.box.ymax, 0);
+    area += k.area_m2;
+  }
+  EXPECT_GT(area, 1.0);
+  std::printf("[ shadow ] BACK as BACKF: %zu contradictions, %.2f m2\n", r.contradictions.size(), area);
 }
 
 TEST(CrossCheck, ReportsTheFourAreas) {

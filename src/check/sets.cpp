@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "revisit/core/error.h"
@@ -74,6 +75,13 @@ Leg leg_of(const Map& map, const SetQuery& q) {
   return {grid, k.get_si()};
 }
 
+// A number for descriptions: up to 10 significant digits, no trailing zeros.
+std::string num(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 void require(const std::string& value, const char* flag, SetKind kind) {
   if (value.empty())
     throw Error(std::string(flag) + ": required for --set " + set_kind_name(kind));
@@ -110,7 +118,7 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       const mpq_class theta = io::internal_angle_deg(q.heading_deg);
       p.theta_deg = exact_double(theta, "--heading-deg as an internal angle");
       p.heading_deg = q.heading_deg;
-      p.description = "visibility area V at pose (0, 0), heading " + std::to_string(q.heading_deg) + " deg";
+      p.description = "visibility area V at pose (0, 0), heading " + num(q.heading_deg) + " deg";
       p.references.push_back({"V", interval::visibility(s, {0, 0, p.theta_deg})});
       const double r = s.range_max_m + kMargin;
       p.domain = {-r, r, -r, r};
@@ -127,7 +135,7 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
                                        exact_double(theta + w / 2, "heading cell end")};
       p.cells = {cell};
       p.description = "registration slice of " + l.id + " over the heading cell " +
-                      std::to_string(q.heading_deg) + " +/- " + std::to_string(q.cell_deg / 2) + " deg";
+                      num(q.heading_deg) + " +/- " + num(q.cell_deg / 2) + " deg";
       // Two references, both between the polygons: P_in (seen at every heading of the cell)
       // tests the inner polygon tightly, P_out (at some heading) the outer one.
       p.references.push_back({"P_in", interval::slice(s, l, cell, Quantifier::ForAll)});
@@ -194,9 +202,9 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
     for (const Obstacle& o : map.obstacles) forbidden.push_back(interval::polygon_set(o.polygon));
     per_cell.push_back(interval::first_hit_set(sees, interval::union_of(forbidden), cell, p.reach_m));
   }
-  const std::string cone = std::to_string(p.cells.size()) + " cells of " + std::to_string(q.cell_deg) +
-                           " deg, rays of " + std::to_string(p.reach_m) + " m";
-  const std::string heading = " at commanded heading " + std::to_string(p.heading_deg) + " deg (" + cone + ")";
+  const std::string cone = std::to_string(p.cells.size()) + " cells of " + num(q.cell_deg) + " deg, rays of " +
+                           num(std::round(p.reach_m * 10) / 10) + " m";
+  const std::string heading = " at commanded heading " + num(p.heading_deg) + " deg (" + cone + ")";
   switch (q.kind) {
     case SetKind::Back:
       p.description = "BACK of " + goal.id + heading;

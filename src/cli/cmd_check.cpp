@@ -59,13 +59,13 @@ int run_check(const CheckOptions& o) {
   auto start = std::chrono::steady_clock::now();
   std::cerr << "revisit: computing the polygons ...\n";
   const InOut<PolygonSet> pair = check::build_polygons(map, problem);
-  std::cout << "  polygons: " << fixed(seconds_since(start), 2) << " s\n";
+  std::cout << "  polygons: " << fixed(seconds_since(start), 3) << " s\n";
   if (!external) {
     for (const check::Reference& ref : problem.references) {
       std::cerr << "revisit: paving " << ref.name << " ...\n";
       start = std::chrono::steady_clock::now();
       pavings.emplace_back(ref.name, interval::pave(problem.domain, eps, ref.test));
-      std::cout << "  paving " << ref.name << " (eps " << eps << " m): " << fixed(seconds_since(start), 2) << " s\n";
+      std::cout << "  paving " << ref.name << " (eps " << eps << " m): " << fixed(seconds_since(start), 3) << " s\n";
     }
   }
 
@@ -123,6 +123,8 @@ int run_check(const CheckOptions& o) {
     fig.add_polygon_set(geometry::to_plain(pair.outer), outer);
     fig.add_polygon_set(geometry::to_plain(pair.inner), inner);
     fig.add_polygon_set(bad, red);
+    for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);
+    draw_landmark(fig, map.target, "#d62728", true);
     add_paving_legend(fig);
     fig.add_legend_entry(inner, "X_in (inner polygon)");
     fig.add_legend_entry(outer, "X_out (outer polygon)");

@@ -36,7 +36,7 @@ int run_pave(SetOptions o) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "  " << ref.name << ": " << paving.inside.size() + paving.outside.size() + paving.unknown.size()
               << " boxes (in " << paving.inside.size() << ", out " << paving.outside.size() << ", boundary "
-              << paving.unknown.size() << "), " << paving.tests << " box tests, " << fixed(seconds, 2) << " s\n"
+              << paving.unknown.size() << "), " << paving.tests << " box tests, " << fixed(seconds, 3) << " s\n"
               << "    Inside " << fixed(paving.inside_area_m2) << " m2, Unknown " << fixed(paving.unknown_area_m2)
               << " m2, Inside+Unknown " << fixed(paving.inside_area_m2 + paving.unknown_area_m2) << " m2\n";
     const std::string stem = paving_stem(problem, ref);
