@@ -47,10 +47,8 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 
-/// Convex hull (Andrew's monotone chain) of a set's vertices, in doubles.
-ConvexRing plain_hull(const PolygonSet& set) {
-  std::vector<Vec2> p;
-  for (const PlainPolygon& poly : geometry::to_plain(set)) p.insert(p.end(), poly.outer.begin(), poly.outer.end());
+/// Convex hull (Andrew's monotone chain) of points, in doubles.
+ConvexRing plain_hull_of(std::vector<Vec2> p) {
   std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   if (p.size() < 3) return p;
   ConvexRing h(2 * p.size());
@@ -65,6 +63,13 @@ ConvexRing plain_hull(const PolygonSet& set) {
   }
   h.resize(k - 1);
   return h;
+}
+
+/// Convex hull of a set's vertices, in doubles.
+ConvexRing plain_hull(const PolygonSet& set) {
+  std::vector<Vec2> p;
+  for (const PlainPolygon& poly : geometry::to_plain(set)) p.insert(p.end(), poly.outer.begin(), poly.outer.end());
+  return plain_hull_of(std::move(p));
 }
 
 /// Clips a convex polygon by a convex clipper (Sutherland–Hodgman).
@@ -196,14 +201,43 @@ const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const 
   });
 }
 
+const std::vector<Vec2>& Scene::slice_hull(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return cached(slice_hulls_, std::pair<int, long>{i, cell}, [&] { return plain_hull(slice(i, cell).inner); });
+}
+
 const std::vector<Vec2>& Scene::goal_back_hull(int i, long k) const {
   const long cell = grid_.reduce(k);
-  return cached(back_hulls_, std::pair<int, long>{i, cell}, [&] { return plain_hull(goal_back(i, cell)); });
+  return cached(back_hulls_, std::pair<int, long>{i, cell}, [&] {
+    // BACK ⊆ Sweep(H, −u(φa)) ∩ Sweep(H, −u(φb)) (H the slice's hull, the sweeps as long as
+    // the reach). Sweeping along directions a little INSIDE the cell (1e-6 rad) gives a
+    // larger intersection, which absorbs the doubles' rounding: still a superset.
+    const ConvexRing& h = slice_hull(i, cell);
+    const registration::HeadingCell c = grid_.cell(cell);
+    ConvexRing result;
+    bool first = true;
+    for (double phi : {c.lo_deg.get_d() * M_PI / 180 + 1e-6, c.hi_deg.get_d() * M_PI / 180 - 1e-6}) {
+      std::vector<Vec2> points = h;
+      for (const Vec2& p : h)
+        points.push_back({p.x - reach_.length_m * std::cos(phi), p.y - reach_.length_m * std::sin(phi)});
+      ConvexRing sweep = plain_hull_of(points);
+      result = first ? sweep : clip(result, sweep);
+      first = false;
+    }
+    return result;
+  });
 }
 
 const std::vector<Vec2>& Scene::departure_hull(int i, long k, DepartureMethod method) const {
   const long key = method == DepartureMethod::TurnOnTheSpot ? -1 : grid_.reduce(k);
-  return cached(departure_hulls_, std::pair<int, long>{i, key}, [&] { return plain_hull(departure(i, k, method)); });
+  return cached(departure_hulls_, std::pair<int, long>{i, key}, [&] {
+    if (method == DepartureMethod::TurnOnTheSpot) return plain_hull(projection(i).inner);
+    // ⋂_j hull(P_in,j) is convex and holds every P_in,j's intersection, hence Dep's hull.
+    const std::vector<long> cone = grid_.cone_cells(key);
+    ConvexRing result = slice_hull(i, cone.front());
+    for (std::size_t j = 1; j < cone.size() && result.size() >= 3; ++j) result = clip(result, slice_hull(i, cone[j]));
+    return result;
+  });
 }
 
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {
@@ -284,6 +318,26 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
 
 }  // namespace
 
+double link_area_bound(const Scene& scene, const LegQuery& q) {
+  // hull(Dep) ∩ ⋂_j hull(BACK_j) ⊇ D, all convex and in doubles. When it has no area, D
+  // has none either (up to rounding: only a link of ~1e-9 m² can be lost that way).
+  ConvexRing rest;
+  if (q.from) {
+    rest = scene.departure_hull(*q.from, q.cell, q.method);
+  } else {
+    const Point s = scene.start_point();
+    Box b = merge(box_of(scene.start_outer()), Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()),
+                                                    CGAL::to_double(s.x()), CGAL::to_double(s.y())});
+    rest = {{b[0] - 1, b[1] - 1}, {b[2] + 1, b[1] - 1}, {b[2] + 1, b[3] + 1}, {b[0] - 1, b[3] + 1}};
+  }
+  for (long j : scene.grid().cone_cells(q.cell)) {
+    rest = clip(rest, scene.goal_back_hull(q.to, j));
+    if (rest.size() < 3) return 0;
+  }
+  const double area = ring_area(rest);
+  return area < 1e-9 ? 0 : area;
+}
+
 LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   LegSets out;
   const HeadingGrid& grid = scene.grid();
@@ -320,14 +374,7 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
     if (!q.from) region = box_set(start_box, 1);
     else if (r > 0) region = box_set(box_of(out.dep), r + 1);
     else region = out.dep;
-    // Quick rejection in doubles: hull(region) ∩ ⋂_j hull(BACK_j) ⊇ D. When it has no area,
-    // D has none either (up to rounding, which can only drop a link of ~1e-9 m²: a loss of
-    // completeness, never of soundness).
-    ConvexRing rest = q.from ? scene.departure_hull(*q.from, q.cell, q.method) : plain_hull(region);
-    for (long j : cells) {
-      rest = clip(rest, scene.goal_back_hull(q.to, j));
-      if (rest.size() < 3 || ring_area(rest) < 1e-9) return out;
-    }
+    if (link_area_bound(scene, q) <= 0) return out;
     PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, std::move(region));
     if (q.from) {
       out.departure = r > 0 ? geometry::intersection(out.dep, geometry::erode_inner(link, r, scene.tol_m())) : link;

@@ -210,26 +210,39 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   best.from = from;
   best.to = to;
   const std::optional<int> departure = from < 0 ? std::nullopt : std::optional<int>(from);
-  for (long k = 0; k < scene.grid().count(); ++k) {
-    if (!motion::heading_may_link(scene, departure, to, k)) continue;
+  auto query = [&](long k) {
     motion::LegQuery q;
     q.from = departure;
     q.to = to;
     q.cell = k;
     q.method = options.method;
     q.relocation_error_m = options.relocation_error_m;
-    motion::LegSets leg = motion::compute_leg(scene, q);
+    return q;
+  };
+  // Candidate headings with an upper bound of their link's area (doubles, cheap).
+  std::vector<std::pair<double, long>> candidates;
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    if (!motion::heading_may_link(scene, departure, to, k)) continue;
+    const double bound = motion::link_area_bound(scene, query(k));
+    if (bound > 0) candidates.push_back({bound, k});
+  }
+  // Largest bound first (ties: lowest cell), so the result does not depend on anything
+  // but the input.
+  std::sort(candidates.begin(), candidates.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  for (const auto& [bound, k] : candidates) {
+    // Branch and bound: no remaining heading can beat the best exact area found so far
+    // (the bound is inflated a little for rounding; it only decides when to stop).
+    if (best.valid && departure && best.departure_area_m2 >= bound * (1 + 1e-9)) break;
+    motion::LegSets leg = motion::compute_leg(scene, query(k));
     if (!departure) {
-      // From the start: the whole start set must lie in BACKF; prefer the roomiest BACKF
-      // around it (its area near the start) so the choice is deterministic and robust.
+      // From the start the whole start set must lie in BACKF: the first heading (largest
+      // room around the start) that certifies it is taken.
       if (!leg.start_inside) continue;
-      const double area = geometry::area_approx(leg.backf);
-      if (!best.valid || area > best.departure_area_m2) {
-        best.valid = true;
-        best.cell = k;
-        best.departure_area_m2 = area;
-      }
-      continue;
+      best.valid = true;
+      best.cell = k;
+      best.departure_area_m2 = geometry::area_approx(leg.backf);
+      break;
     }
     if (leg.departure.is_empty()) continue;
     const double area = geometry::area_approx(leg.departure);

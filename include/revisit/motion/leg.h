@@ -59,14 +59,17 @@ class Scene {
   const std::array<double, 4>& reach_box(int i) const;
   /// BACK of landmark i's inner slice over cell k, within the domain (inner; cached).
   const PolygonSet& goal_back(int i, long k) const;
-  /// Convex hull of goal_back(i, k) in doubles (cached): for quick rejections only.
+  /// Convex hull of landmark i's inner slice over cell k, in doubles (cached).
+  const std::vector<Vec2>& slice_hull(int i, long k) const;
+  /// A convex superset of goal_back(i, k) in doubles, from the slice's hull alone (cached):
+  /// for quick rejections only.
   const std::vector<Vec2>& goal_back_hull(int i, long k) const;
   /// WBACK of landmark i's inner slice over cell k (outer; cached): where O_front lives.
   const PolygonSet& goal_wback(int i, long k) const;
   /// Dep of landmark i at the commanded heading of cell k (inner; cached): method 1
   /// ⋂_j P_in over the cone's cells, method 2 A2D_in.
   const PolygonSet& departure(int i, long k, DepartureMethod method) const;
-  /// Convex hull of departure(i, k, method) in doubles (cached): for quick rejections only.
+  /// A convex superset of departure(i, k, method) in doubles (cached): quick rejections.
   const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
   /// The obstacles (exact, as given).
   const PolygonSet& obstacles() const { return obstacles_; }
@@ -95,6 +98,7 @@ class Scene {
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> backs_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> wbacks_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> departures_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
   // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
@@ -126,6 +130,12 @@ struct LegSets {
 /// [θd − α, θd + α] points from a disk enclosing `from`'s A2D_out towards a disk enclosing
 /// `to`'s A2D_out. False means the link certainly does not exist (sound pruning).
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell);
+
+/// An upper bound of area(D) from convex hulls in doubles (no exact work): 0 means the
+/// link certainly does not exist at this heading (up to slivers of ~1e-9 m², whose loss
+/// costs completeness, never soundness). For a leg from the start, the area of the start
+/// region that may lie in BACKF.
+double link_area_bound(const Scene& scene, const LegQuery& query);
 
 /// Computes the sets of a leg. With `from` given, the work stops early once D is empty.
 LegSets compute_leg(const Scene& scene, const LegQuery& query);
