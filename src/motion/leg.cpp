@@ -253,12 +253,16 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
   const auto f = disk_of(from_box);
   const auto t = disk_of(scene.reach_box(to));
   const double dx = t[0] - f[0], dy = t[1] - f[1], dist = std::hypot(dx, dy);
+  const double alpha = scene.grid().heading_error_deg().get_d() * M_PI / 180;
+  // Two courses 2α apart from x both meet the goal's disk (centre c, radius R) only if the
+  // disk subtends at least 2α from x: |x − c| ≤ R / sin α. The departure points lie within
+  // the first disk, so |x − c| ≥ dist − f[2].
+  if (alpha > 0 && dist - f[2] > t[2] / std::sin(alpha) * (1 + 1e-9) + 1e-3) return false;
   // 1 mm and 1e-9 rad of slack: a wrongly kept heading costs time, a wrongly pruned one a link.
   const double reach = f[2] + t[2] + 1e-3;
   if (dist <= reach) return true;
   const double spread = std::asin(reach / dist) + 1e-9;
   const double centre = std::atan2(dy, dx);
-  const double alpha = scene.grid().heading_error_deg().get_d() * M_PI / 180;
   const double theta = scene.grid().commanded_deg(cell).get_d() * M_PI / 180;
   // Every course θd + δ, |δ| ≤ α, must point from some point of the first disk into the
   // second: in particular both extreme courses lie within `spread` of the centre line.

@@ -285,6 +285,36 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   }
   store.result.resize(store.edges.size());
 
+  // A certified quick answer: when no candidate edge into the target has a single heading
+  // that may link (a sound geometric necessary condition), no search can reach it.
+  bool target_reachable = false;
+  for (int u = 0; u < n + 1 && !target_reachable; ++u)
+    for (std::size_t e : store.out[u])
+      if (store.edges[e].second == target)
+        for (long k = 0; k < scene.grid().count() && !target_reachable; ++k) {
+          motion::LegQuery q;
+          q.from = u == 0 ? std::nullopt : std::optional<int>(u - 1);
+          q.to = n - 1;
+          q.cell = k;
+          q.method = options.method;
+          target_reachable = motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0;
+        }
+  if (!target_reachable) {
+    Plan none;
+    none.candidate_edges = static_cast<int>(store.edges.size());
+    int nearest = -1;
+    double nearest_d = kInfinity;
+    for (int v = 1; v < n; ++v) {
+      const double d = std::hypot(points[v].x - points[target].x, points[v].y - points[target].y);
+      if (d < nearest_d) nearest_d = d, nearest = v;
+    }
+    none.reason = "the target is out of reach: no landmark (nor the start) can see it at any commanded heading" +
+                  (nearest > 0 ? " (the nearest landmark, " + scene.landmark(nearest - 1).id + ", is " +
+                                     std::to_string(static_cast<int>(std::round(nearest_d))) + " m away)"
+                               : std::string());
+    return none;
+  }
+
   Graph g(n + 1);
   for (std::size_t e = 0; e < store.edges.size(); ++e)
     boost::add_edge(store.edges[e].first, store.edges[e].second, e, g);

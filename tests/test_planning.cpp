@@ -1,0 +1,131 @@
+// planning: plans on the default map for both methods, certified no-plans, laziness and
+// determinism across thread counts.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/io/map_reader.h"
+#include "revisit/planning/planner.h"
+
+namespace revisit::planning {
+namespace {
+
+using motion::DepartureMethod;
+
+const std::string kSource = REVISIT_SOURCE_DIR;
+
+Map default_map() { return io::read_map(kSource + "/maps/default.json"); }
+
+motion::HeadingGrid grid_for(const Map& m) { return motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg)); }
+
+Plan plan_with(const Map& m, DepartureMethod method, int threads = 2, bool full = false, int k = 8) {
+  motion::Scene scene(m, grid_for(m), 0.01);
+  PlanOptions o;
+  o.method = method;
+  o.threads = threads;
+  o.full_graph = full;
+  o.k = k;
+  return plan(scene, o);
+}
+
+/// The properties every found plan must have.
+void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
+  ASSERT_EQ(p.status, PlanStatus::Found) << p.reason;
+  ASSERT_FALSE(p.legs.empty());
+  motion::Scene scene(m, grid_for(m), 0.01);
+  EXPECT_EQ(p.legs.front().from, -1);
+  EXPECT_EQ(p.legs.back().to, scene.target_index());
+  for (std::size_t i = 0; i + 1 < p.legs.size(); ++i) EXPECT_EQ(p.legs[i].to, p.legs[i + 1].from);
+  // The first leg: the start lies in BACKF of its goal at its heading.
+  const Leg& first = p.legs.front();
+  EXPECT_TRUE(motion::compute_leg(scene, {std::nullopt, first.to, first.cell, method, 0, false}).start_inside);
+  for (const Leg& leg : p.legs) {
+    EXPECT_LE(leg.distance_m[0], leg.distance_m[1]);
+    EXPECT_LE(leg.duration_s[0], leg.duration_s[1]);
+    if (leg.from < 0) continue;
+    EXPECT_FALSE(leg.departure.is_empty());
+    EXPECT_GT(leg.departure_area_m2, 0);
+    if (method == DepartureMethod::SeeWhileLeaving) {
+      // It lies in the departure landmark's inner registration slices over the whole cone.
+      for (long j : scene.grid().cone_cells(leg.cell))
+        EXPECT_TRUE(geometry::is_subset(leg.departure, scene.slice(leg.from, j).inner));
+    } else {
+      EXPECT_TRUE(geometry::is_subset(leg.departure, scene.projection(leg.from).inner));
+    }
+    // And it is a certified link: recomputing it gives the same set.
+    const auto again = motion::compute_leg(scene, {leg.from, leg.to, leg.cell, method, 0, false});
+    EXPECT_TRUE(geometry::symmetric_difference(again.departure, leg.departure).is_empty());
+  }
+}
+
+TEST(Planner, DefaultMapBothMethodsFindSoundPlansAndMethod2CostsNoMore) {
+  const Map m = default_map();
+  const Plan one = plan_with(m, DepartureMethod::SeeWhileLeaving);
+  expect_sound_plan(m, one, DepartureMethod::SeeWhileLeaving);
+  const Plan two = plan_with(m, DepartureMethod::TurnOnTheSpot);
+  expect_sound_plan(m, two, DepartureMethod::TurnOnTheSpot);
+  EXPECT_LE(two.cost_m, one.cost_m + 1e-9);
+  EXPECT_LT(one.evaluated_edges, one.candidate_edges);
+  std::printf("default map: method 1 cost %.1f m (%zu legs, %d/%d edges), method 2 cost %.1f m (%zu legs, %d/%d edges)\n",
+              one.cost_m, one.legs.size(), one.evaluated_edges, one.candidate_edges, two.cost_m, two.legs.size(),
+              two.evaluated_edges, two.candidate_edges);
+}
+
+TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {
+  Map m = default_map();
+  m.target.shape = {{400, -300}};
+  const auto started = std::chrono::steady_clock::now();
+  const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_EQ(p.status, PlanStatus::NoPlan);
+  EXPECT_NE(p.reason.find("target"), std::string::npos) << p.reason;
+  EXPECT_LT(p.evaluated_edges, 5) << "a hopeless target must be found out before the search";
+  EXPECT_LT(seconds, 20);  // generous: a statement about "quickly", not a benchmark
+}
+
+TEST(Planner, StartReachingNoLandmarkIsACertifiedNoPlan) {
+  Map m = default_map();
+  m.start.shape = {{-300, 400}};
+  const Plan p = plan_with(m, DepartureMethod::SeeWhileLeaving);
+  EXPECT_EQ(p.status, PlanStatus::NoPlan);
+  EXPECT_NE(p.reason.find("start reaches no landmark"), std::string::npos) << p.reason;
+}
+
+TEST(Planner, TargetBehindAWallOfIndistinguishableLandmarksHasNoPlan) {
+  // The target sits in the middle of a tight ring of point landmarks: whatever the heading,
+  // a ring landmark is met before the target (or together with it).
+  Map m;
+  m.name = "walled";
+  m.sensor = {2, 15, 20};
+  m.motion = {5, 1, 0.1, std::nullopt};
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * M_PI * i / 16;
+    m.landmarks.push_back({"W" + std::to_string(i), {{6 * std::cos(a), 6 * std::sin(a)}}, 0});
+  }
+  m.landmarks.push_back({"A", {{0, 30}}, 0});
+  m.target = {"T", {{0, 0}}, 0};
+  m.start = {{{0, 40}}, 0};
+  const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot, 2, false, 4);
+  EXPECT_EQ(p.status, PlanStatus::NoPlan) << "cost " << p.cost_m;
+  EXPECT_FALSE(p.reason.empty());
+}
+
+TEST(Planner, OneAndTwoThreadsGiveTheSamePlan) {
+  Map m = default_map();
+  const Plan a = plan_with(m, DepartureMethod::SeeWhileLeaving, 1);
+  const Plan b = plan_with(m, DepartureMethod::SeeWhileLeaving, 2);
+  ASSERT_EQ(a.legs.size(), b.legs.size());
+  EXPECT_EQ(a.cost_m, b.cost_m);
+  EXPECT_EQ(a.evaluated_edges, b.evaluated_edges);
+  for (std::size_t i = 0; i < a.legs.size(); ++i) {
+    EXPECT_EQ(a.legs[i].to, b.legs[i].to);
+    EXPECT_EQ(a.legs[i].cell, b.legs[i].cell);
+    EXPECT_TRUE(geometry::symmetric_difference(a.legs[i].departure, b.legs[i].departure).is_empty());
+  }
+}
+
+}  // namespace
+}  // namespace revisit::planning
