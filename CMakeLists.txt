@@ -24,6 +24,9 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+# Debian's libgeographiclib-dev ships a pkg-config file (its FindGeographicLib.cmake only sets
+# variables, no imported target).
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 find_package(Threads REQUIRED)
 
 # Warnings and rounding-mode safety on our own targets only.
@@ -104,9 +107,11 @@ set(REVISIT_IO_SOURCES
   src/io/map_reader.cpp
   src/io/geojson.cpp
   src/io/svg.cpp
-  src/io/output.cpp)
+  src/io/output.cpp
+  src/io/geo.cpp)
 add_library(revisit_io STATIC ${REVISIT_IO_SOURCES})
-target_link_libraries(revisit_io PUBLIC revisit_core PRIVATE revisit_geometry nlohmann_json::nlohmann_json)
+target_link_libraries(revisit_io PUBLIC revisit_core
+  PRIVATE revisit_geometry nlohmann_json::nlohmann_json PkgConfig::GEOGRAPHICLIB)
 revisit_target_options(revisit_io)
 
 # ---- the revisit executable ------------------------------------------------------------------
@@ -115,6 +120,8 @@ set(REVISIT_CLI_SOURCES
   src/cli/common.cpp
   src/cli/cmd_regmap.cpp
   src/cli/cmd_backproject.cpp
+  src/cli/cmd_validate.cpp
+  src/cli/cmd_import.cpp
   src/cli/cmd_pave.cpp
   src/cli/cmd_check.cpp
   src/cli/set_options.cpp

@@ -21,3 +21,12 @@ add_dependencies(test_check revisit)
 revisit_test(test_io revisit_io revisit_geometry)
 revisit_test(test_cli revisit_core)
 add_dependencies(test_cli revisit)
+
+# Bad maps and bad command lines against the executable, and against its sanitizer build
+# (ASan + UBSan) when ${REVISIT_ASAN_BINARY} exists: scripts/test builds only the `revisit`
+# target there (-DREVISIT_SANITIZE=ON), since a sanitized build of every CGAL test is too slow.
+set(REVISIT_ASAN_BINARY "${PROJECT_SOURCE_DIR}/build-asan/revisit" CACHE FILEPATH
+    "revisit built with -DREVISIT_SANITIZE=ON, for test_bad_input (skipped when missing)")
+revisit_test(test_bad_input revisit_core)
+target_compile_definitions(test_bad_input PRIVATE REVISIT_ASAN_BINARY="${REVISIT_ASAN_BINARY}")
+add_dependencies(test_bad_input revisit)

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "rfc7946_check.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -102,6 +104,58 @@ TEST(Cli, UnwritableOutputFolderExitsTwo) {
   const Result r = run("regmap " + kSource + "/maps/default.json --landmark L1 --heading-deg 0 --out /proc/revisit");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/proc/revisit"), std::string::npos) << r.output;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The command that made maps/keywest.json (also in maps/README.md).
+std::string keywest_import(const std::string& out) {
+  const std::string data = kSource + "/maps/data/keywest";
+  return "import-csv " + data + "/landmarks.csv --areas " + data + "/obstruction_areas.geojson" +
+         " --name keywest --origin-lat 24.542070 --origin-lon -81.814640" +
+         " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --out " + out;
+}
+
+TEST(Cli, ImportCsvReproducesTheKeyWestMapAndValidateDescribesIt) {
+  const fs::path out = fresh_dir("import");
+  const Result r = run(keywest_import((out / "keywest.json").string()));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(file_text(out / "keywest.json"), file_text(kSource + "/maps/keywest.json"))
+      << "maps/keywest.json is no longer what its documented import command makes";
+  const Result v = run("validate " + kSource + "/maps/keywest.json");
+  ASSERT_EQ(v.code, 0) << v.output;
+  for (const char* needle : {"landmarks: 67 (67 points, 0 polygons", "target:    WRECKS_02261104C63D1CCC",
+                             "obstacles: 3", "origin:    lat 24.5420700, lon -81.8146400", "spacing:"})
+    EXPECT_NE(v.output.find(needle), std::string::npos) << needle << "\n" << v.output;
+}
+
+TEST(Cli, RegmapOnAGeoreferencedMapAlsoWritesAnRfc7946Layer) {
+  const fs::path out = fresh_dir("regmap_geo");
+  const Result r = run("regmap " + kSource + "/maps/keywest.json --landmark OBSTRN_0226267F3B821CCC --heading-deg 90 --out " +
+                       out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out / "regmap.local.geojson"));
+  ASSERT_TRUE(fs::exists(out / "regmap.geojson"));
+  const std::vector<std::string> problems = rfc7946::problems(file_text(out / "regmap.geojson"));
+  EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  EXPECT_NE(file_text(out / "regmap.geojson").find("\"layer\":\"regmap\""), std::string::npos);
+}
+
+TEST(Cli, ValidateListsEveryProblemAndExitsTwo) {
+  const std::string map = kSource + "/tests/data/bad/many_problems.json";
+  const Result r = run("validate " + map);
+  EXPECT_EQ(r.code, 2) << r.output;
+  std::size_t lines = 0;
+  for (std::size_t at = r.output.find("revisit: error: " + map); at != std::string::npos;
+       at = r.output.find("revisit: error: " + map, at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 5u) << r.output;
+  EXPECT_NE(r.output.find("not a valid map (5 problems)"), std::string::npos) << r.output;
 }
 
 }  // namespace

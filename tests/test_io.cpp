@@ -12,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <queue>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -19,11 +20,13 @@
 #include <vector>
 
 #include "revisit/core/error.h"
+#include "revisit/io/geo.h"
 #include "revisit/io/geojson.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
 #include "revisit/io/svg.h"
 #include "revisit/io/units.h"
+#include "rfc7946_check.h"
 
 namespace fs = std::filesystem;
 using namespace revisit;
@@ -102,7 +105,26 @@ const BadMap kBadMaps[] = {
     {"numeric_id.json", "landmarks[0].id", "must be a string (got the number 7)"},
     {"not_an_object.json", "(top level)", "must be a JSON object"},
     {"duplicate_key.json", "sensor.range_max_m", "appears twice"},
+    {"huge_coordinate_1e9.json", "start.point", "more than 1e7 m"},
+    {"start_in_obstacle.json", "start: ", "lies inside obstacle \"reef\""},
+    {"start_disk_meets_obstacle.json", "start: ", "start disk (centre [0, 20], radius_m 3) meets obstacle \"reef\""},
+    {"target_missing.json", "target: ", "is missing"},
+    {"heading_error_90.json", "motion.heading_error_deg", "[0, 90) degrees (got 90)"},
+    {"lonlat_without_origin.json", "landmarks[1] (id \"L2\").lonlat", "needs the map's origin"},
+    {"lonlat_swapped.json", "landmarks[1] (id \"W1\").lonlat", "did you swap them?"},
+    {"lonlat_latitude_95.json", "obstacles[0] (id \"O1\").lonlat_polygon[2][1]", "latitude must be in [-90, 90]"},
+    {"lonlat_too_far.json", "landmarks[1] (id \"W1\").lonlat", "km from the origin, more than the 100 km"},
+    {"landmarks_not_array.json", "landmarks: ", "must be an array of landmarks (got an object)"},
+    {"negative_range_max.json", "sensor.range_max_m", "must be > 0 (got -15)"},
+    {"name_empty.json", "name: ", "is empty"},
+    {"obstacle_self_intersecting.json", "obstacles[0] (id \"bowtie\").polygon", "intersects itself"},
+    {"polygon_two_vertices.json", "landmarks[1] (id \"L2\").polygon", "at least 3 vertices (got 2)"},
+    {"empty_file.json", "line 1", "invalid JSON"},
+    {"many_problems.json", "sensor.half_aperture_deg", "(got 0)"},
 };
+
+/// Every bad map but this one has exactly one problem (so its message is one line).
+const std::string kManyProblems = "many_problems.json";
 
 class BadMapTest : public ::testing::TestWithParam<BadMap> {};
 
@@ -131,6 +153,40 @@ TEST(BadMaps, EveryFileHasARowAndEveryRowAFile) {
   for (const BadMap& c : kBadMaps) rows.insert(c.file);
   EXPECT_EQ(files, rows);
   EXPECT_GE(rows.size(), 15u);
+}
+
+TEST(BadMaps, EachHasExactlyOneProblemExceptTheMultiProblemOne) {
+  for (const BadMap& c : kBadMaps) {
+    if (c.file == kManyProblems) continue;
+    const io::MapDiagnosis d = io::diagnose_map(kBadDir + c.file);
+    EXPECT_FALSE(d.map.has_value()) << c.file;
+    EXPECT_EQ(d.problems.size(), 1u) << c.file << ":\n" << ::testing::PrintToString(d.problems);
+  }
+}
+
+TEST(MapReader, EveryProblemIsListedOnePerLine) {
+  const std::string path = kBadDir + kManyProblems;
+  const io::MapDiagnosis d = io::diagnose_map(path);
+  ASSERT_FALSE(d.map.has_value());
+  // In file order: half aperture 0, speed -1, duplicate id L1, a one-number target point,
+  // and the typo start.pointt (once: not also "the start has no point").
+  const std::vector<std::string> expected = {
+      "sensor.half_aperture_deg: must be in (0, 180] degrees (got 0)",
+      "motion.speed_mps: must be > 0 (got -1)",
+      "landmarks[1] (id \"L1\").id: duplicate id \"L1\"",
+      "target (id \"T\").point: must be a point [x, y]",
+      "start.pointt: unknown key \"pointt\"; did you mean point?"};
+  ASSERT_EQ(d.problems.size(), expected.size()) << ::testing::PrintToString(d.problems);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(d.problems[i].rfind(path + ": ", 0), 0u) << d.problems[i];
+    EXPECT_NE(d.problems[i].find(expected[i]), std::string::npos) << d.problems[i];
+    EXPECT_NE(d.problems[i].find("; ", path.size()), std::string::npos) << "no fix in: " << d.problems[i];
+  }
+  // read_map throws one Error listing the same lines.
+  const std::string message = error_message([&] { io::read_map(path); });
+  std::string joined;
+  for (const std::string& p : d.problems) joined += (joined.empty() ? "" : "\n") + p;
+  EXPECT_EQ(message, joined);
 }
 
 TEST(MapReader, MissingFileNamesThePath) {
@@ -164,6 +220,32 @@ TEST(MapReader, UnrelatedUnknownKeyListsTheAllowedKeys) {
 }
 
 // ---- good maps ---------------------------------------------------------------------------
+
+TEST(MapReader, LonLatPositionsBecomeLocalMetresThroughTheOrigin) {
+  const std::string text = R"({"name": "geo", "origin": {"lat": 24.55, "lon": -81.8},
+    "sensor": {"range_min_m": 2, "range_max_m": 15, "half_aperture_deg": 20},
+    "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1},
+    "landmarks": [{"id": "W", "lonlat": [-81.7994, 24.5512]}, {"id": "P", "point": [3, 4]},
+                  {"id": "A", "lonlat_polygon": [[-81.801, 24.551], [-81.800, 24.551], [-81.8005, 24.5515]]}],
+    "target": {"id": "T", "lonlat": [-81.8, 24.55]},
+    "start": {"lonlat": [-81.802, 24.548], "radius_m": 2},
+    "obstacles": [{"id": "O", "lonlat_polygon": [[-81.803, 24.547], [-81.803, 24.5465], [-81.8025, 24.5465]]}]})";
+  const Map map = io::parse_map(text, "geo.json");
+  const io::LocalFrame frame(*map.origin);
+  const Vec2 w = frame.to_local({-81.7994, 24.5512});
+  EXPECT_EQ(map.landmarks[0].shape[0].x, w.x);
+  EXPECT_EQ(map.landmarks[0].shape[0].y, w.y);
+  EXPECT_NEAR(w.x, 0.0006 * 111319.49 * std::cos(24.55 * M_PI / 180), 1.0);  // East, about 60.7 m
+  EXPECT_NEAR(w.y, 0.0012 * 110772.0, 1.0);                                // North, about 133 m
+  EXPECT_DOUBLE_EQ(map.landmarks[1].shape[0].x, 3);
+  ASSERT_EQ(map.landmarks[2].shape.size(), 3u);
+  EXPECT_GT(twice_signed_area(map.landmarks[2].shape), 0);
+  EXPECT_NEAR(map.target.shape[0].x, 0, 1e-9);  // the origin itself
+  EXPECT_NEAR(map.target.shape[0].y, 0, 1e-9);
+  EXPECT_LT(map.start.shape[0].x, 0);
+  ASSERT_EQ(map.obstacles[0].polygon.size(), 3u);
+  EXPECT_GT(twice_signed_area(map.obstacles[0].polygon), 0);  // given clockwise, stored CCW
+}
 
 TEST(MapReader, GoodMapWithEveryOptionalFeature) {
   const Map map = io::read_map(kGoodDir + "every_feature.json");
@@ -491,6 +573,172 @@ TEST(GeoJson, NoOriginMemberWithoutOriginAndBadInputThrows) {
   EXPECT_THROW(fc.add_line({{0, 0}}, {}), Error);
   EXPECT_THROW(fc.add_point({std::nan(""), 0}, {}), Error);
   EXPECT_THROW(fc.add_polygon_set({PlainPolygon{{{0, 0}, {1, 1}}, {}}}, {}), Error);
+}
+
+// ---- geo-referencing ----------------------------------------------------------------------
+
+TEST(Geo, RoundTripLocalToWgs84ToLocalWithinOneMillimetreOver5Km) {
+  const io::LocalFrame frame(GeoOrigin{24.542070, -81.814640});
+  std::mt19937_64 random(20240607);
+  std::uniform_real_distribution<double> radius(0, 5000), angle(-M_PI, M_PI);
+  double worst = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double r = radius(random), a = angle(random);
+    const Vec2 p{r * std::cos(a), r * std::sin(a)};
+    const io::LonLat g = frame.to_wgs84(p);
+    const Vec2 back = frame.to_local(g);
+    worst = std::max(worst, std::hypot(back.x - p.x, back.y - p.y));
+  }
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(worst, 1e-6) << "the Newton step should reach micrometres";
+}
+
+TEST(Geo, RoundTripHoldsAtHighLatitudeAndAcrossTheAntimeridian) {
+  for (const GeoOrigin& origin : {GeoOrigin{78.2, 15.6}, GeoOrigin{-65.0, 179.99}, GeoOrigin{0, 0}}) {
+    const io::LocalFrame frame(origin);
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> coordinate(-5000, 5000);
+    for (int i = 0; i < 2000; ++i) {
+      const Vec2 p{coordinate(random), coordinate(random)};
+      const io::LonLat g = frame.to_wgs84(p);
+      EXPECT_GE(g.lon_deg, -180);
+      EXPECT_LE(g.lon_deg, 180);
+      const Vec2 back = frame.to_local(g);
+      ASSERT_LT(std::hypot(back.x - p.x, back.y - p.y), 1e-3) << origin.lat_deg << " " << p.x << " " << p.y;
+    }
+  }
+}
+
+TEST(Geo, OneArcMinuteAtTheEquatorHasItsKnownLength) {
+  // WGS-84: one minute of latitude at the equator is 1842.90 m of meridian, one minute of
+  // longitude 1855.32 m of equator (the tangent plane differs by micrometres at this range).
+  const io::LocalFrame frame(GeoOrigin{0, 0});
+  const Vec2 north = frame.to_local({0, 1.0 / 60});
+  const Vec2 east = frame.to_local({1.0 / 60, 0});
+  EXPECT_NEAR(north.y, 1842.90, 0.01);
+  EXPECT_NEAR(north.x, 0, 1e-9);
+  EXPECT_NEAR(east.x, 1855.32, 0.01);
+  EXPECT_NEAR(east.y, 0, 1e-9);
+}
+
+TEST(Geo, BadPositionsAndFarPointsThrow) {
+  EXPECT_THROW(io::LocalFrame(GeoOrigin{91, 0}), Error);
+  EXPECT_THROW(io::LocalFrame(GeoOrigin{0, std::nan("")}), Error);
+  const io::LocalFrame frame(GeoOrigin{24.5, -81.8});
+  EXPECT_THROW(frame.to_local({-81.8, 95}), Error);
+  EXPECT_THROW(frame.to_local({100, 24.5}), Error);  // the far side of the Earth
+  EXPECT_THROW(frame.to_wgs84({2e6, 0}), Error);
+  EXPECT_THROW(frame.to_wgs84({std::nan(""), 0}), Error);
+}
+
+/// Polygon with a hole (both given with the "wrong" winding), a point and a line, in metres.
+io::FeatureCollection sample_layers() {
+  io::FeatureCollection fc;
+  fc.set_name("sample");
+  PlainPolygon square;
+  square.outer = {{0, 0}, {0, 4000}, {4000, 4000}, {4000, 0}};      // clockwise on purpose
+  square.holes = {{{1000, 1000}, {3000, 1000}, {3000, 3000}, {1000, 3000}}};  // CCW on purpose
+  PlainPolygon sliver;  // thin: orientation must survive the projection
+  sliver.outer = {{-2000, -2000}, {-1000, -2000}, {-1000, -1999.999}};
+  fc.add_polygon_set({square, sliver}, {{"layer", "regmap"}, {"side", "inner"}});
+  fc.add_point({-3000, 2500}, {{"layer", "landmark"}, {"landmark_id", "W1"}});
+  fc.add_line({{0, 0}, {-4500, 1000}}, {{"layer", "leg"}});
+  return fc;
+}
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(GeoJson, Rfc7946LayerIsValidAndMapsBackToTheLocalLayer) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_test_geo_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const GeoOrigin origin{24.542070, -81.814640};
+  const io::FeatureCollection fc = sample_layers();
+  {
+    io::OutputDir out(dir.string());
+    const std::vector<std::string> names = io::write_layers(out, "layers", fc, origin);
+    EXPECT_EQ(names, (std::vector<std::string>{"layers.local.geojson", "layers.geojson"}));
+    out.commit();
+  }
+  const std::string geo = file_text(dir / "layers.geojson");
+  const std::string local = file_text(dir / "layers.local.geojson");
+  EXPECT_EQ(local, fc.to_string());
+  const std::vector<std::string> problems = rfc7946::problems(geo);
+  EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  // The checker is not blind: the local layer breaks it (its frame member; metres as degrees).
+  EXPECT_FALSE(rfc7946::problems(local).empty());
+
+  // Same features, same properties, positions that map back to the local ones within 1 mm.
+  const nlohmann::json g = nlohmann::json::parse(geo), l = nlohmann::json::parse(local);
+  EXPECT_EQ(g["name"], "sample");
+  ASSERT_EQ(g["features"].size(), l["features"].size());
+  const io::LocalFrame frame(origin);
+  std::size_t compared = 0;
+  std::function<void(const nlohmann::json&, const nlohmann::json&)> compare = [&](const nlohmann::json& a,
+                                                                                  const nlohmann::json& b) {
+    ASSERT_EQ(a.size(), b.size());
+    if (a.size() == 2 && a[0].is_number()) {  // a position
+      const Vec2 back = frame.to_local({a[0].get<double>(), a[1].get<double>()});
+      EXPECT_LT(std::hypot(back.x - b[0].get<double>(), back.y - b[1].get<double>()), 1e-3);
+      ++compared;
+      return;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) compare(a[i], b[i]);
+  };
+  for (std::size_t i = 0; i < g["features"].size(); ++i) {
+    EXPECT_EQ(g["features"][i]["properties"], l["features"][i]["properties"]);
+    EXPECT_EQ(g["features"][i]["geometry"]["type"], l["features"][i]["geometry"]["type"]);
+    compare(g["features"][i]["geometry"]["coordinates"], l["features"][i]["geometry"]["coordinates"]);
+  }
+  EXPECT_EQ(compared, 5u + 5u + 4u + 1u + 2u);
+  fs::remove_all(dir);
+}
+
+TEST(GeoJson, WithoutAnOriginOnlyTheLocalLayerIsWritten) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_test_geo_local_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  {
+    io::OutputDir out(dir.string());
+    EXPECT_EQ(io::write_layers(out, "x", sample_layers(), std::nullopt), std::vector<std::string>{"x.local.geojson"});
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / "x.local.geojson"));
+  EXPECT_FALSE(fs::exists(dir / "x.geojson"));
+  fs::remove_all(dir);
+}
+
+TEST(GeoJson, Rfc7946CheckerCatchesBrokenFiles) {
+  const auto with = [](const std::string& geometry) {
+    return R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry": )" +
+           geometry + "}]}";
+  };
+  EXPECT_TRUE(rfc7946::problems(with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,0]]]})")).empty());
+  for (const std::string& bad : {
+           with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,1]]]})"),         // not closed
+           with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,1],[1,0],[0,0]]]})"),         // clockwise
+           with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[0,0]]]})"),               // 3 positions
+           with(R"({"type": "Polygon", "coordinates": [[[0,0],[4,0],[4,4],[0,0]],
+                                                       [[1,1],[3,1],[3,2],[1,1]]]})"),        // CCW hole
+           with(R"({"type": "Point", "coordinates": [200, 10]})"),                             // lon range
+           with(R"({"type": "Point", "coordinates": [10, -91]})"),                             // lat range
+           with(R"({"type": "LineString", "coordinates": [[0, 0]]})"),                         // 1 position
+           with(R"({"type": "Circle", "coordinates": [0, 0]})"),                               // no such type
+           with(R"({"type": "Point", "coordinates": [0, 0], "properties": {}})"),              // foreign in geometry
+           std::string(R"({"type": "FeatureCollection", "crs": {}, "features": []})"),
+           std::string(R"({"type": "FeatureCollection", "revisit:frame": "local-enu-metres", "features": []})"),
+           std::string(R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": null}]})")})
+    EXPECT_FALSE(rfc7946::problems(bad).empty()) << bad;
+}
+
+TEST(GeoJson, AntimeridianCrossingIsRefused) {
+  io::FeatureCollection fc;
+  fc.add_line({{-2000, 0}, {2000, 0}}, {{"layer", "leg"}});
+  EXPECT_THROW(fc.to_rfc7946(GeoOrigin{0, 180}), Error);
+  EXPECT_NO_THROW(fc.to_rfc7946(GeoOrigin{0, 179}));
 }
 
 // ---- units -------------------------------------------------------------------------------

@@ -97,7 +97,7 @@ int run_backproject(const BackprojectOptions& o) {
     p.push_back({"method", o.method});
     layers.add_polygon_set(geometry::to_plain(leg.departure), p);
   }
-  out.write("backproject.local.geojson", layers.to_string());
+  io::write_layers(out, "backproject", layers, map.origin);
 
   // The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
   // departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.

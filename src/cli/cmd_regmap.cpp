@@ -59,7 +59,7 @@ int run_regmap(const RegmapOptions& o) {
   for (const auto& [side, set] : {std::pair{"inner", &a2d.inner}, std::pair{"outer", &a2d.outer}})
     layers.add_polygon_set(geometry::to_plain(*set),
                            {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
-  out.write("regmap.local.geojson", layers.to_string());
+  io::write_layers(out, "regmap", layers, map.origin);
 
   // The figure, like the paper's Fig. 3: the inner set light grey, the uncertain band dark
   // grey, the landmark red, a few poses of the inner set with their sonar sectors in blue.

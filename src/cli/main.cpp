@@ -1,6 +1,7 @@
 // revisit — certified revisit plans for a compass-and-sonar AUV (the command line).
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.h"
 #include "revisit/core/error.h"
@@ -11,6 +12,8 @@ int main(int argc, char** argv) {
   revisit::cli::Runner run;
   revisit::cli::add_regmap(app, run);
   revisit::cli::add_backproject(app, run);
+  revisit::cli::add_validate(app, run);
+  revisit::cli::add_import(app, run);
   revisit::cli::add_pave(app, run);
   revisit::cli::add_check(app, run);
   revisit::cli::add_plan(app, run);
@@ -23,7 +26,12 @@ int main(int argc, char** argv) {
   try {
     return run();
   } catch (const revisit::Error& e) {
-    std::cerr << "revisit: error: " << e.what() << "\n";
+    // A bad map lists every problem, one per line: prefix each, so each line reads alone.
+    std::string message = e.what();
+    const std::string prefix = "\nrevisit: error: ";
+    for (auto at = message.find('\n'); at != std::string::npos; at = message.find('\n', at + prefix.size()))
+      message.replace(at, 1, prefix);
+    std::cerr << "revisit: error: " << message << "\n";
     return 2;
   } catch (const std::exception& e) {
     // Not the user's fault: a bug. Say so rather than pretend the input was bad.

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "revisit/core/error.h"
+#include "revisit/io/geo.h"
+#include "revisit/io/output.h"
 
 namespace revisit::io {
 namespace {
@@ -20,12 +23,16 @@ void check_finite(const Vec2& p, const char* what) {
 }
 
 /// Twice the signed area in doubles: only used to choose the winding of a display copy.
+/// Relative to the first vertex, so that lon/lat rings (tiny differences of large numbers)
+/// are as well conditioned as metre rings.
 double twice_signed_area(const std::vector<Vec2>& ring) {
   double sum = 0;
+  const Vec2 o = ring.front();
   for (std::size_t i = 0; i < ring.size(); ++i) {
     const Vec2& a = ring[i];
     const Vec2& b = ring[(i + 1) % ring.size()];
-    sum += (a.x - b.x) * (a.y + b.y);  // trapezoids: better conditioned than x·y products
+    // Trapezoids: better conditioned than x·y products.
+    sum += ((a.x - o.x) - (b.x - o.x)) * ((a.y - o.y) + (b.y - o.y));
   }
   return sum;
 }
@@ -45,12 +52,24 @@ std::vector<Vec2> closed_ring(std::vector<Vec2> ring, bool counter_clockwise) {
   return ring;
 }
 
+/// Where a local point is written: itself (local layers) or its [lon, lat] (RFC 7946).
+using Position = std::function<Vec2(const Vec2&)>;
+
 json coordinates(const Vec2& p) { return json::array({p.x, p.y}); }
 
-json coordinates(const std::vector<Vec2>& points) {
+json coordinates(const std::vector<Vec2>& points, const Position& position) {
   json out = json::array();
-  for (const Vec2& p : points) out.push_back(coordinates(p));
+  for (const Vec2& p : points) out.push_back(coordinates(position(p)));
   return out;
+}
+
+/// A stored (closed, oriented) ring in the output coordinates, re-oriented there: a
+/// projection keeps the winding of any non-degenerate ring, but checking costs nothing.
+json ring_coordinates(const std::vector<Vec2>& ring, bool counter_clockwise, const Position& position) {
+  std::vector<Vec2> mapped;
+  mapped.reserve(ring.size());
+  for (const Vec2& p : ring) mapped.push_back(position(p));
+  return coordinates(closed_ring(std::move(mapped), counter_clockwise), [](const Vec2& p) { return p; });
 }
 
 json to_json(const PropertyValue& value) {
@@ -92,18 +111,35 @@ void FeatureCollection::add_line(const std::vector<Vec2>& points, Properties pro
   features_.push_back(Feature{Kind::LineString, {}, points, std::move(properties)});
 }
 
-std::string FeatureCollection::to_string() const {
-  json header;
-  header["type"] = "FeatureCollection";
-  if (!name_.empty()) header["name"] = name_;
-  header["revisit:frame"] = "local-enu-metres";
-  if (origin_) header["revisit:origin"] = {{"lat", origin_->lat_deg}, {"lon", origin_->lon_deg}};
+namespace {
+
+/// The top-level members, one per line, before "features".
+std::string header_text(const json& header) {
   // One feature per line: readable and diff-friendly, yet compact for big polygon layers.
   // nlohmann prints doubles in the shortest form that reads back to the same double.
   std::string text = "{\n";
   for (const auto& member : header.items())
     text += json(member.key()).dump() + ": " + member.value().dump() + ",\n";
-  text += "\"features\": [";
+  return text;
+}
+
+/// Longitude span of one geometry's positions, to refuse what RFC 7946 wants cut (§3.1.9).
+void check_no_antimeridian(const std::vector<Vec2>& positions, const std::string& what) {
+  if (positions.empty()) return;
+  const auto [lo, hi] = std::minmax_element(positions.begin(), positions.end(),
+                                            [](const Vec2& a, const Vec2& b) { return a.x < b.x; });
+  if (hi->x - lo->x > 180)
+    throw Error("GeoJSON " + what +
+                ": a geometry crosses the antimeridian (longitude ±180) or surrounds a pole, "
+                "which RFC 7946 geometries must be cut at; use the .local.geojson layer instead");
+}
+
+}  // namespace
+
+std::string FeatureCollection::serialise(const std::string& header,
+                                         const std::function<Vec2(const Vec2&)>& position,
+                                         bool geographic) const {
+  std::string text = header + "\"features\": [";
   for (std::size_t i = 0; i < features_.size(); ++i) {
     const Feature& f = features_[i];
     json feature;
@@ -112,13 +148,19 @@ std::string FeatureCollection::to_string() const {
     for (const auto& [key, value] : f.properties) properties[key] = to_json(value);
     feature["properties"] = std::move(properties);
     json geometry;
+    std::vector<Vec2> all;  // the written positions, for the antimeridian check
     switch (f.kind) {
       case Kind::MultiPolygon: {
         geometry["type"] = "MultiPolygon";
         json polygons = json::array();
         for (const auto& rings : f.polygons) {
           json polygon = json::array();
-          for (const auto& ring : rings) polygon.push_back(coordinates(ring));
+          for (std::size_t r = 0; r < rings.size(); ++r) {
+            // Stored rings are exterior first (counter-clockwise), then holes (clockwise).
+            polygon.push_back(ring_coordinates(rings[r], r == 0, position));
+            if (geographic)
+              for (const auto& p : polygon.back()) all.push_back({p[0].get<double>(), p[1].get<double>()});
+          }
           polygons.push_back(std::move(polygon));
         }
         geometry["coordinates"] = std::move(polygons);
@@ -126,18 +168,60 @@ std::string FeatureCollection::to_string() const {
       }
       case Kind::Point:
         geometry["type"] = "Point";
-        geometry["coordinates"] = coordinates(f.points.front());
+        geometry["coordinates"] = coordinates(position(f.points.front()));
         break;
       case Kind::LineString:
         geometry["type"] = "LineString";
-        geometry["coordinates"] = coordinates(f.points);
+        geometry["coordinates"] = coordinates(f.points, position);
+        if (geographic)
+          for (const auto& p : geometry["coordinates"]) all.push_back({p[0].get<double>(), p[1].get<double>()});
         break;
     }
+    if (geographic) check_no_antimeridian(all, "feature " + std::to_string(i) + (name_.empty() ? "" : " of " + name_));
     feature["geometry"] = std::move(geometry);
     text += (i == 0 ? "\n" : ",\n") + feature.dump();
   }
   text += features_.empty() ? "]\n}\n" : "\n]\n}\n";
   return text;
+}
+
+std::string FeatureCollection::to_string() const {
+  json header;
+  header["type"] = "FeatureCollection";
+  if (!name_.empty()) header["name"] = name_;
+  header["revisit:frame"] = "local-enu-metres";
+  if (origin_) header["revisit:origin"] = {{"lat", origin_->lat_deg}, {"lon", origin_->lon_deg}};
+  return serialise(header_text(header), [](const Vec2& p) { return p; }, /*geographic=*/false);
+}
+
+std::string FeatureCollection::to_rfc7946(const GeoOrigin& origin) const {
+  const LocalFrame frame(origin);
+  json header;
+  header["type"] = "FeatureCollection";
+  // "name" is a foreign member RFC 7946 allows (§6.1); GDAL and QGIS show it as the layer name.
+  if (!name_.empty()) header["name"] = name_;
+  return serialise(
+      header_text(header),
+      [&frame](const Vec2& p) {
+        const LonLat g = frame.to_wgs84(p);
+        return Vec2{g.lon_deg, g.lat_deg};
+      },
+      /*geographic=*/true);
+}
+
+std::vector<std::string> write_layers(OutputDir& out, const std::string& stem, const FeatureCollection& layers,
+                                      const std::optional<GeoOrigin>& origin) {
+  std::vector<std::string> names{stem + ".local.geojson"};
+  // Build both texts before writing either, so a refused WGS-84 layer leaves no pending file.
+  const std::string local = layers.to_string();
+  std::string geographic;
+  if (origin) {
+    geographic = layers.to_rfc7946(*origin);
+    names.push_back(stem + ".geojson");
+  }
+  out.write(names[0], local);
+  if (origin) out.write(names[1], geographic);
+  return names;
 }
 
 }  // namespace revisit::io

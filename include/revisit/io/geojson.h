@@ -2,10 +2,12 @@
 // coordinates are local ENU metres [x, y], and the collection says so with a top-level
 // "revisit:frame": "local-enu-metres" member (plus "revisit:origin" when the map has one).
 // Polygons are written with closed rings, counter-clockwise exteriors and clockwise holes
-// (RFC 7946 winding), whatever the winding they were given in.
+// (RFC 7946 winding), whatever the winding they were given in. With a geodetic origin the same
+// collection is also written as an RFC 7946 file in WGS-84 [lon, lat] (write_layers).
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -17,6 +19,8 @@
 #include "revisit/core/plain_polygon.h"
 
 namespace revisit::io {
+
+class OutputDir;
 
 /// A feature property value: a string, an integer or a real number. Implicit from string
 /// literals and arithmetic types, so that `{{"layer", "regmap"}, {"heading_deg", 45.0}}` works.
@@ -68,6 +72,14 @@ class FeatureCollection {
   /// The GeoJSON text (coordinates round-trip to the same doubles).
   std::string to_string() const;
 
+  /// The same features as RFC 7946 GeoJSON: WGS-84 [lon, lat] through the local frame at
+  /// `origin` (io/geo.h), rings closed with counter-clockwise exteriors and clockwise holes
+  /// in lon/lat, no "revisit:frame"/"revisit:origin" members. Coordinates keep full double
+  /// precision (1e-14°, nanometres), so a reader gets the local metres back within 1 mm.
+  /// Throws revisit::Error if a point is farther than 1000 km from the origin or a geometry
+  /// crosses the antimeridian (RFC 7946 §3.1.9 wants it cut there; use the local layer).
+  std::string to_rfc7946(const GeoOrigin& origin) const;
+
  private:
   enum class Kind { MultiPolygon, Point, LineString };
   struct Feature {
@@ -77,9 +89,21 @@ class FeatureCollection {
     Properties properties;
   };
 
+  /// The collection with `header` (the opening brace and top-level members) and every
+  /// position mapped by `position`; `geographic` adds the antimeridian check.
+  std::string serialise(const std::string& header, const std::function<Vec2(const Vec2&)>& position,
+                        bool geographic) const;
+
   std::string name_;
   std::optional<GeoOrigin> origin_;
   std::vector<Feature> features_;
 };
+
+/// Writes `<stem>.local.geojson` (local metres) and, when `origin` is given, `<stem>.geojson`
+/// (RFC 7946, WGS-84) into `out` (committed with the other files of the run); returns the
+/// file names written. Throws revisit::Error as FeatureCollection::to_rfc7946 does.
+std::vector<std::string> write_layers(OutputDir& out, const std::string& stem,
+                                      const FeatureCollection& layers,
+                                      const std::optional<GeoOrigin>& origin);
 
 }  // namespace revisit::io

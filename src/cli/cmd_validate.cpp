@@ -1,0 +1,141 @@
+// revisit validate: checks a map and prints what it contains, or every problem it has.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "commands.h"
+#include "common.h"
+#include "revisit/core/error.h"
+#include "revisit/io/geo.h"
+#include "revisit/io/map_reader.h"
+
+namespace revisit::cli {
+namespace {
+
+struct ValidateOptions {
+  std::string map;
+};
+
+/// Centre of a landmark for spacing statistics: the point, or the polygon's area centroid
+/// (doubles: a report, not a certified quantity).
+Vec2 centre(const std::vector<Vec2>& shape) {
+  if (shape.size() == 1) return shape.front();
+  double a = 0, cx = 0, cy = 0;
+  const Vec2 o = shape.front();  // relative to a vertex: well conditioned far from the origin
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    const Vec2 p{shape[i].x - o.x, shape[i].y - o.y};
+    const Vec2& n = shape[(i + 1) % shape.size()];
+    const Vec2 q{n.x - o.x, n.y - o.y};
+    const double cross = p.x * q.y - q.x * p.y;
+    a += cross;
+    cx += (p.x + q.x) * cross;
+    cy += (p.y + q.y) * cross;
+  }
+  return {o.x + cx / (3 * a), o.y + cy / (3 * a)};
+}
+
+/// Bounding box (xmin, ymin, xmax, ymax) that grows with points.
+struct Extent {
+  double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
+  void add(const Vec2& p, double r = 0) {
+    xmin = std::min(xmin, p.x - r);
+    ymin = std::min(ymin, p.y - r);
+    xmax = std::max(xmax, p.x + r);
+    ymax = std::max(ymax, p.y + r);
+  }
+  void add(const std::vector<Vec2>& points) {
+    for (const Vec2& p : points) add(p);
+  }
+};
+
+std::string lonlat_text(const io::LonLat& g) { return "[" + fixed(g.lon_deg, 7) + ", " + fixed(g.lat_deg, 7) + "]"; }
+
+int run_validate(const ValidateOptions& o) {
+  const io::MapDiagnosis diagnosis = io::diagnose_map(o.map);
+  if (!diagnosis.map) {
+    for (const std::string& problem : diagnosis.problems) std::cerr << "revisit: error: " << problem << "\n";
+    std::cerr << "revisit: " << o.map << ": not a valid map (" << diagnosis.problems.size()
+              << (diagnosis.problems.size() == 1 ? " problem" : " problems") << ")\n";
+    return 2;
+  }
+  const Map& map = *diagnosis.map;
+  std::size_t points = 0, polygons = 0, uncertain = 0;
+  for (const Landmark& l : map.landmarks) {
+    (l.is_point() ? points : polygons) += 1;
+    if (l.position_error_m > 0) ++uncertain;
+  }
+  Extent extent;
+  for (const Landmark& l : map.landmarks) extent.add(l.shape);
+  extent.add(map.target.shape);
+  for (const Obstacle& ob : map.obstacles) extent.add(ob.polygon);
+  if (map.start.is_point()) extent.add(map.start.shape.front(), map.start.radius_m);
+  else extent.add(map.start.shape);
+
+  std::cout << o.map << ": valid map \"" << map.name << "\"\n"
+            << "  landmarks: " << map.landmarks.size() << " (" << points << " points, " << polygons
+            << " polygons; " << uncertain << " with a position error)\n"
+            << "  target:    " << map.target.id << " ("
+            << (map.target.is_point() ? "point" : std::to_string(map.target.shape.size()) + "-vertex polygon") << ")\n";
+  if (map.start.is_point())
+    std::cout << "  start:     point [" << fixed(map.start.shape[0].x, 2) << ", " << fixed(map.start.shape[0].y, 2)
+              << "] m, radius " << fixed(map.start.radius_m, 2) << " m\n";
+  else
+    std::cout << "  start:     " << map.start.shape.size() << "-vertex polygon\n";
+  std::cout << "  obstacles: " << map.obstacles.size() << "\n"
+            << "  extent:    x [" << fixed(extent.xmin, 1) << ", " << fixed(extent.xmax, 1) << "] m, y ["
+            << fixed(extent.ymin, 1) << ", " << fixed(extent.ymax, 1) << "] m ("
+            << fixed(extent.xmax - extent.xmin, 1) << " m x " << fixed(extent.ymax - extent.ymin, 1) << " m)\n";
+  if (map.origin) {
+    const io::LocalFrame frame(*map.origin);
+    std::cout << "  origin:    lat " << fixed(map.origin->lat_deg, 7) << ", lon " << fixed(map.origin->lon_deg, 7)
+              << " (WGS-84); extent from " << lonlat_text(frame.to_wgs84({extent.xmin, extent.ymin})) << " to "
+              << lonlat_text(frame.to_wgs84({extent.xmax, extent.ymax})) << " [lon, lat]\n";
+  } else {
+    std::cout << "  origin:    none (layers are written in local metres only)\n";
+  }
+  std::cout << "  sensor:    range " << map.sensor.range_min_m << " to " << map.sensor.range_max_m
+            << " m, half aperture " << map.sensor.half_aperture_deg << " deg (beam "
+            << 2 * map.sensor.half_aperture_deg << " deg)\n"
+            << "  motion:    heading error +/- " << map.motion.heading_error_deg << " deg, speed "
+            << map.motion.speed_mps << " m/s +/- " << 100 * map.motion.speed_error << " %, legs "
+            << (map.motion.max_leg_length_m ? "up to " + fixed(*map.motion.max_leg_length_m, 1) + " m" : std::string("unbounded"))
+            << "\n";
+
+  // Spacing of the relocation chain (landmarks and the target): a leg can only be certified
+  // between features whose registration maps are close, so this is the first thing to know.
+  std::vector<Vec2> centres;
+  for (const Landmark& l : map.landmarks) centres.push_back(centre(l.shape));
+  centres.push_back(centre(map.target.shape));
+  if (centres.size() >= 2) {
+    std::vector<double> nearest;
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < centres.size(); ++j)
+        if (i != j) best = std::min(best, std::hypot(centres[i].x - centres[j].x, centres[i].y - centres[j].y));
+      nearest.push_back(best);
+    }
+    std::sort(nearest.begin(), nearest.end());
+    const double median = nearest.size() % 2 ? nearest[nearest.size() / 2]
+                                             : (nearest[nearest.size() / 2 - 1] + nearest[nearest.size() / 2]) / 2;
+    const auto isolated = std::count_if(nearest.begin(), nearest.end(),
+                                        [&](double d) { return d > map.sensor.range_max_m; });
+    std::cout << "  spacing:   nearest-neighbour distance between landmarks and target (centres) min "
+              << fixed(nearest.front(), 1) << " m, median " << fixed(median, 1) << " m, max "
+              << fixed(nearest.back(), 1) << " m; " << isolated << " of " << nearest.size()
+              << " have no other within range_max_m (" << map.sensor.range_max_m << " m)\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_validate(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "validate", "Check a map: print what it contains, or every problem it has (exit 0 valid, 2 invalid)");
+  sub->add_option("map", o->map, "map file (JSON, DESIGN.md section 6)")->required();
+  sub->callback([&run, o] { run = [o] { return run_validate(*o); }; });
+}
+
+}  // namespace revisit::cli
