@@ -305,3 +305,25 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
 
 }  // namespace
 }  // namespace revisit::motion
+
+namespace revisit::motion {
+namespace {
+
+TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
+  Map m = two_landmark_map();
+  m.landmarks.push_back({"E", {{5, -9}}, 0.7});
+  m.landmarks.push_back({"P", {{20, 0}, {24, 0}, {24, 3}, {22, 1}, {20, 3}}, 0.3});
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  for (double tol : {0.01, 0.3}) {
+    Scene scene(m, grid, tol);
+    for (int i = 0; i < scene.landmark_count(); ++i) {
+      const auto& b = scene.reach_box(i);
+      const PolygonSet box(geometry::box_polygon(FT(b[0]), FT(b[1]), FT(b[2]), FT(b[3])));
+      EXPECT_TRUE(is_subset(scene.projection(i).outer, box)) << scene.landmark(i).id;
+      for (long k : {0L, 17L, 63L, 100L}) EXPECT_TRUE(is_subset(scene.slice(i, k).outer, box)) << scene.landmark(i).id;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace revisit::motion

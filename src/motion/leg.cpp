@@ -118,6 +118,16 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m)
   reach_ = map.motion.max_leg_length_m ? Reach{*map.motion.max_leg_length_m, true}
                                        : Reach{2 * diameter, false};
 
+  // Every slice and A2D of a landmark lies within Rmax + e of it, up to the outer arcs'
+  // excess (≤ tol for the sector, ≤ tol more for the dilation by e) and the grid rounding:
+  // a margin of 2·tol + 1 cm on top covers them.
+  for (const Landmark& l : landmarks_) {
+    Box b = empty_box();
+    for (const Vec2& v : l.shape)
+      extend(b, v.x, v.y, map.sensor.range_max_m + l.position_error_m + 2 * tol_m + 0.01);
+    reach_boxes_.push_back(b);
+  }
+
   std::vector<PolygonSet> obstacle_sets;
   for (const Obstacle& o : map.obstacles) obstacle_sets.emplace_back(geometry::make_polygon(o.polygon));
   obstacles_ = geometry::join_all(obstacle_sets);
@@ -169,8 +179,13 @@ const InOut<PolygonSet>& Scene::projection(int i) const {
   return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_); });
 }
 
-const std::array<double, 4>& Scene::reach_box(int i) const {
-  return cached(reach_boxes_, i, [&] { return box_of(projection(i).outer); });
+const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
+  return cached(leg_forbidden_, std::pair<int, int>{from, to}, [&] {
+    std::vector<int> forbidden;
+    for (int i = 0; i < landmark_count(); ++i)
+      if (i != to && i != from && overlap(reach_boxes_[i], leg_box)) forbidden.push_back(i);
+    return forbidden;
+  });
 }
 
 const PolygonSet& Scene::goal_back(int i, long k) const {
@@ -203,7 +218,31 @@ const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const 
 
 const std::vector<Vec2>& Scene::slice_hull(int i, long k) const {
   const long cell = grid_.reduce(k);
-  return cached(slice_hulls_, std::pair<int, long>{i, cell}, [&] { return plain_hull(slice(i, cell).inner); });
+  return cached(slice_hulls_, std::pair<int, long>{i, cell}, [&] {
+    const Landmark& l = landmarks_[i];
+    const registration::HeadingCell c = grid_.cell(cell);
+    const double half = map_.sensor.half_aperture_deg;
+    const double lo = c.hi_deg.get_d() - half, hi = c.lo_deg.get_d() + half;  // P_in's bearings
+    if (!l.is_point() || hi - lo > 180) return plain_hull(slice(i, cell).inner);
+    if (hi <= lo) return ConvexRing();
+    // A point landmark's P_in is b − S (S ⊆ the annular sector of bearings [lo, hi]; a
+    // position error only shrinks it). Its hull, without any exact work: the outer arc
+    // covered by tangent points (radius Rmax / cos(step/2), plus a micrometre for
+    // rounding) and the inner arc's two ends (the inner arc bulges away from the apex,
+    // inside that hull for an aperture ≤ 180°).
+    const Vec2 b = l.shape.front();
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 10)));
+    const double step = (hi - lo) / n * M_PI / 180;
+    const double rmax = map_.sensor.range_max_m / std::cos(step / 2) + 1e-6, rmin = map_.sensor.range_min_m;
+    std::vector<Vec2> points;
+    for (int s = 0; s <= n; ++s) {
+      const double phi = lo * M_PI / 180 + s * step;
+      points.push_back({b.x - rmax * std::cos(phi), b.y - rmax * std::sin(phi)});
+    }
+    for (double phi : {lo * M_PI / 180, hi * M_PI / 180})
+      points.push_back({b.x - rmin * std::cos(phi), b.y - rmin * std::sin(phi)});
+    return plain_hull_of(std::move(points));
+  });
 }
 
 const std::vector<Vec2>& Scene::goal_back_hull(int i, long k) const {
@@ -231,7 +270,16 @@ const std::vector<Vec2>& Scene::goal_back_hull(int i, long k) const {
 const std::vector<Vec2>& Scene::departure_hull(int i, long k, DepartureMethod method) const {
   const long key = method == DepartureMethod::TurnOnTheSpot ? -1 : grid_.reduce(k);
   return cached(departure_hulls_, std::pair<int, long>{i, key}, [&] {
-    if (method == DepartureMethod::TurnOnTheSpot) return plain_hull(projection(i).inner);
+    if (method == DepartureMethod::TurnOnTheSpot) {
+      const Landmark& l = landmarks_[i];
+      if (!l.is_point()) return plain_hull(projection(i).inner);
+      // A2D of a point is within the disk of radius Rmax: a circumscribed 64-gon holds it.
+      const double r = map_.sensor.range_max_m / std::cos(M_PI / 64) + 1e-6;
+      ConvexRing ring;
+      for (int s = 0; s < 64; ++s)
+        ring.push_back({l.shape[0].x + r * std::cos(2 * M_PI * s / 64), l.shape[0].y + r * std::sin(2 * M_PI * s / 64)});
+      return ring;
+    }
     // ⋂_j hull(P_in,j) is convex and holds every P_in,j's intersection, hence Dep's hull.
     const std::vector<long> cone = grid_.cone_cells(key);
     ConvexRing result = slice_hull(i, cone.front());
@@ -362,9 +410,11 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   else if (q.keep_layers) leg_box = scene.domain();
   else leg_box = merge(start_box, to_box);
 
-  for (int i = 0; i < scene.landmark_count(); ++i) {
-    if (i == q.to || (q.from && i == *q.from)) continue;
-    if (overlap(scene.reach_box(i), leg_box)) out.forbidden_landmarks.push_back(i);
+  if (q.keep_layers && !q.from) {
+    for (int i = 0; i < scene.landmark_count(); ++i)
+      if (i != q.to && overlap(scene.reach_box(i), leg_box)) out.forbidden_landmarks.push_back(i);
+  } else {
+    out.forbidden_landmarks = scene.leg_forbidden(q.from ? *q.from : -1, q.to, leg_box);
   }
   if (q.from) {
     out.dep = scene.departure(*q.from, q.cell, q.method);

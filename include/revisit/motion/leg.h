@@ -55,8 +55,12 @@ class Scene {
   const InOut<PolygonSet>& slice(int i, long k) const;
   /// A2D of landmark i (cached).
   const InOut<PolygonSet>& projection(int i) const;
-  /// Bounding box of A2D_out of landmark i (which holds every slice of it; cached).
-  const std::array<double, 4>& reach_box(int i) const;
+  /// A box around A2D_out of landmark i (so around every slice of it): the landmark's box
+  /// grown by its detection reach, computed without CGAL when the scene is built.
+  const std::array<double, 4>& reach_box(int i) const { return reach_boxes_[i]; }
+  /// The landmarks that may be met first on a leg from `from` (−1: the start) to `to`:
+  /// every other landmark whose reach box meets the leg's box (cached).
+  const std::vector<int>& leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const;
   /// BACK of landmark i's inner slice over cell k, within the domain (inner; cached).
   const PolygonSet& goal_back(int i, long k) const;
   /// Convex hull of landmark i's inner slice over cell k, in doubles (cached).
@@ -94,7 +98,8 @@ class Scene {
   mutable std::mutex mutex_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
-  mutable std::map<int, std::unique_ptr<std::array<double, 4>>> reach_boxes_;
+  std::vector<std::array<double, 4>> reach_boxes_;
+  mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<int>>> leg_forbidden_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> backs_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> wbacks_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> departures_;
