@@ -8,3 +8,5 @@ endfunction()
 
 revisit_bench(bench_registration revisit_registration)
 revisit_bench(bench_paving revisit_registration revisit_interval)
+revisit_bench(bench_planning revisit_planning revisit_io)
+target_compile_definitions(bench_planning PRIVATE REVISIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
