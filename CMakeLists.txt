@@ -102,6 +102,14 @@ target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
 target_precompile_headers(revisit_check REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_check)
 
+# ---- sim: Monte Carlo validation with the raw sensor model, plan.json reader (no CGAL inside)
+add_library(revisit_sim STATIC
+  src/sim/detection.cpp
+  src/sim/plan_file.cpp
+  src/sim/simulate.cpp)
+target_link_libraries(revisit_sim PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
+revisit_target_options(revisit_sim)
+
 # ---- io: map reader, GeoJSON and SVG writers, atomic outputs, unit conversions -------------
 set(REVISIT_IO_SOURCES
   src/io/map_reader.cpp
@@ -125,9 +133,10 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_pave.cpp
   src/cli/cmd_check.cpp
   src/cli/set_options.cpp
-  src/cli/cmd_plan.cpp)
+  src/cli/cmd_plan.cpp
+  src/cli/cmd_simulate.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval revisit_sim CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
 

@@ -26,6 +26,7 @@ struct PlanCliOptions {
   int threads = 0;
   bool full_graph = false;
   double relocation_error_m = 0;
+  int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
 };
 
 nlohmann::json multipolygon(const PlainPolygonSet& set) {
@@ -218,7 +219,10 @@ int run_plan(const PlanCliOptions& o) {
   }
   std::printf("planned in %.2f s; wrote %s, layers.local.geojson, plan.svg\n", seconds,
               out.final_path("plan.json").string().c_str());
-  return plan.status == planning::PlanStatus::Found ? 0 : 1;
+  if (plan.status != planning::PlanStatus::Found) return 1;
+  // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
+  if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
+  return 0;
 }
 
 }  // namespace
@@ -235,6 +239,8 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--threads", o->threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
   sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge (draws the graph like Fig. 8)");
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
+  sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
+      ->check(CLI::NonNegativeNumber);
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
 }
 

@@ -4,7 +4,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
+#include <string>
+
+#include "revisit/core/map.h"
 
 namespace revisit::cli {
 
@@ -19,5 +23,14 @@ void add_import(CLI::App& app, Runner& run);
 void add_pave(CLI::App& app, Runner& run);
 void add_check(CLI::App& app, Runner& run);
 void add_plan(CLI::App& app, Runner& run);
+void add_simulate(CLI::App& app, Runner& run);
+
+/// Simulates the plan file `plan_path` on `map` (read from `map_path`, named in messages),
+/// `samples` trajectories per leg from `seed`; prints the per-leg report and every leg's first
+/// failure, writes simulate.svg and the trajectory layers into `out_dir`. Returns 0 if no
+/// trajectory fails, 1 otherwise (or if the file holds no plan); throws revisit::Error for a
+/// plan file that does not match the map.
+int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
+                       std::uint64_t seed, const std::string& out_dir);
 
 }  // namespace revisit::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   revisit::cli::add_pave(app, run);
   revisit::cli::add_check(app, run);
   revisit::cli::add_plan(app, run);
+  revisit::cli::add_simulate(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

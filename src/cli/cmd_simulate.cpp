@@ -1,0 +1,241 @@
+// revisit simulate: Monte Carlo validation of a plan with the raw sensor model (DESIGN.md §5),
+// drawn like the paper's Fig. 9. Also run by `revisit plan --simulate N`.
+#include <algorithm>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "common.h"
+#include "revisit/core/error.h"
+#include "revisit/io/map_reader.h"
+#include "revisit/io/output.h"
+#include "revisit/sim/plan_file.h"
+#include "revisit/sim/simulate.h"
+
+namespace revisit::cli {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct SimulateCliOptions {
+  std::string map;
+  std::string plan;
+  int samples = 2000;
+  std::uint64_t seed = 1;
+  std::string out = "out/simulate";
+  int leg = -1;                 ///< replay one trajectory of this leg (with --point, --delta-deg)
+  std::vector<double> point;
+  double delta_deg = 0;
+};
+
+std::string g17(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string leg_name(const Map& map, const sim::PlanLeg& leg) {
+  return sim::node_name(map, leg.from) + " -> " + sim::node_name(map, leg.to);
+}
+
+Vec2 point_on(const sim::Trajectory& t, double s) {
+  return {t.departure.x + s * std::cos(t.course_rad), t.departure.y + s * std::sin(t.course_rad)};
+}
+
+io::FeatureCollection trajectory_layers(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report) {
+  io::FeatureCollection layers;
+  layers.set_name("simulate " + map.name);
+  if (map.origin) layers.set_origin(*map.origin);
+  for (const sim::LegReport& r : report.legs) {
+    const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const std::string from = sim::node_name(map, leg.from), to = sim::node_name(map, leg.to);
+    if (!leg.departure.empty())
+      layers.add_polygon_set(leg.departure, {{"layer", "departure"}, {"side", "inner"}, {"from", from}, {"to", to},
+                                             {"heading_deg", leg.heading_deg}});
+    for (const sim::Trajectory& t : r.all) {
+      io::Properties p{{"layer", "trajectory"}, {"from", from}, {"to", to}, {"label", t.ok() ? "ok" : "failure"},
+                       {"heading_deg", leg.heading_deg}, {"delta_deg", t.delta_deg}};
+      if (t.ok()) p.push_back({"detection_m", t.detection_m});
+      else p.push_back({"failure", t.detail});
+      // A trajectory stopped at t = 0 (departure not seen) is drawn as a tiny stub.
+      layers.add_line({t.departure, point_on(t, std::max(t.end_m, 1e-3))}, p);
+    }
+  }
+  return layers;
+}
+
+std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report) {
+  const sim::Sonar sonar = sim::sonar_of(map.sensor);
+  std::vector<std::array<double, 4>> boxes;
+  auto grow = [&](const Vec2& v) { boxes.push_back({v.x, v.y, v.x, v.y}); };
+  for (int i = 0; i < sim::landmark_count(map); ++i)
+    for (const Vec2& v : sim::landmark_at(map, i).shape) grow(v);
+  for (const Vec2& v : map.start.shape) grow(v);
+  for (const sim::LegReport& r : report.legs)
+    for (const sim::Trajectory& t : r.kept) grow(point_on(t, t.end_m));
+  io::SvgFigure fig(figure_box(boxes, map.sensor.range_max_m * 0.5), 900);
+  fig.set_title("Simulation of the plan on " + map.name + " (method " + std::to_string(plan.method) + "): " +
+                std::to_string(report.samples) + " trajectories per leg, " + std::to_string(report.failures()) +
+                " failures");
+  const io::Style ring = paint("none", "#9a9a9a", 0.5, 0);
+  const io::Style obstacle = paint("#7f7f7f", "#404040", 0.8, 0.6);
+  const io::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.35);
+  const io::Style yellow = paint("none", "#e6b800", 1.0, 0);
+  const io::Style failure = paint("none", "#d62728", 1.8, 0);
+  const io::Style sector = paint("#1f5fbf", "#1f5fbf", 0.8, 0.10);
+  const io::Style magenta = paint("none", "#d400d4", 1.2, 0);
+  for (int i = 0; i < sim::landmark_count(map); ++i) {
+    const Landmark& l = sim::landmark_at(map, i);
+    if (l.is_point()) {
+      fig.add_circle(l.shape.front(), map.sensor.range_min_m, ring);
+      fig.add_circle(l.shape.front(), map.sensor.range_max_m, ring);
+    }
+  }
+  for (const Obstacle& o : map.obstacles) fig.add_polygon(o.polygon, obstacle);
+  for (const sim::PlanLeg& leg : plan.legs)
+    if (!leg.departure.empty()) fig.add_polygon_set(leg.departure, departure);
+  for (std::size_t li = 0; li < report.legs.size(); ++li) {
+    const sim::LegReport& r = report.legs[li];
+    for (const sim::Trajectory& t : r.kept) fig.add_polyline({t.departure, point_on(t, t.end_m)}, t.ok() ? yellow : failure);
+    // Relocation (visually guided, assumed by the paper) from each detection pose to the next
+    // leg's first fan point, in magenta.
+    if (li + 1 < report.legs.size()) {
+      const auto& next = report.legs[li + 1].kept;
+      const auto anchor = std::find_if(next.begin(), next.end(), [](const sim::Trajectory& t) { return t.ok(); });
+      if (anchor != next.end())
+        for (const sim::Trajectory& t : r.kept)
+          if (t.ok()) fig.add_polyline({point_on(t, t.end_m), anchor->departure}, magenta);
+    }
+  }
+  for (const sim::LegReport& r : report.legs) {
+    const double alpha = map.motion.heading_error_deg;
+    for (const sim::Trajectory& t : r.kept) {
+      if (!t.ok()) continue;
+      const Vec2 pose = point_on(t, t.end_m);
+      // The sector for the extreme heading errors only, or the figure drowns in blue.
+      if (std::abs(std::abs(t.delta_deg) - alpha) < 1e-9)
+        fig.add_polygon(sim::sector_outline(sonar, pose, t.course_rad), sector);
+      fig.add_marker(pose, io::Marker::Dot, 4, "#1f5fbf");
+    }
+    for (std::size_t k = 0; k < r.departure_points.size(); ++k)
+      fig.add_marker(r.departure_points[k], io::Marker::Dot, 2.5, "#b30000");
+  }
+  for (int i = 0; i < sim::landmark_count(map); ++i)
+    draw_landmark(fig, sim::landmark_at(map, i), i + 1 == sim::landmark_count(map) ? "#d62728" : "#2ca02c", true);
+  fig.add_marker(map.start.shape.front(), io::Marker::Triangle, 12, "#1f5fbf");
+  fig.add_text(map.start.shape.front(), "start");
+  fig.add_legend_entry(departure, "departure sets of the legs");
+  fig.add_legend_entry("#b30000", "departure points (vertices, edge midpoints, random)");
+  fig.add_legend_entry(yellow, "uncertain trajectories (fans of heading error)");
+  fig.add_legend_entry(sector, "pose and sonar sector at the goal's first detection");
+  fig.add_legend_entry(magenta, "relocation to the next departure set");
+  if (report.failures() > 0) fig.add_legend_entry(failure, "failed trajectories");
+  fig.add_legend_entry(ring, "Rmin and Rmax circles of the point landmarks");
+  fig.add_scale_bar();
+  return fig.to_string();
+}
+
+void print_report(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report) {
+  const double v = map.motion.speed_mps, ev = map.motion.speed_error;
+  std::printf("%-4s %-8s %-8s %11s %12s %9s %23s %21s\n", "leg", "from", "to", "heading_deg", "trajectories",
+              "failures", "first detection (m)", "duration (s)");
+  for (const sim::LegReport& r : report.legs) {
+    const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const bool any = std::isfinite(r.min_detection_m);
+    std::printf("%-4d %-8s %-8s %11.2f %12ld %9ld %23s %21s\n", r.leg, sim::node_name(map, leg.from).c_str(),
+                sim::node_name(map, leg.to).c_str(), leg.heading_deg, r.trajectories, r.failures,
+                any ? (fixed(r.min_detection_m, 2) + " .. " + fixed(r.max_detection_m, 2)).c_str() : "-",
+                any ? (fixed(r.min_detection_m / (v * (1 + ev)), 1) + " .. " + fixed(r.max_detection_m / (v * (1 - ev)), 1)).c_str() : "-");
+    if (r.outside_plan_bounds > 0)
+      std::printf("     note: %ld detections outside the plan's distance_m [%s, %s]\n", r.outside_plan_bounds,
+                  fixed(leg.distance_m[0], 2).c_str(), fixed(leg.distance_m[1], 2).c_str());
+  }
+}
+
+void print_failures(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report,
+                    const std::string& map_path, const std::string& plan_path) {
+  for (const sim::LegReport& r : report.legs) {
+    if (!r.first_failure) continue;
+    const sim::Trajectory& t = *r.first_failure;
+    const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    std::printf("FAILURE seed %" PRIu64 " leg %d (%s, heading %s deg): point (%s, %s), delta_deg %s: %s: %s\n",
+                report.seed, r.leg, leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(t.departure.x).c_str(),
+                g17(t.departure.y).c_str(), g17(t.delta_deg).c_str(), sim::outcome_name(t.outcome).c_str(),
+                t.detail.c_str());
+    std::printf("  reproduce: revisit simulate %s %s --leg %d --point %s %s --delta-deg %s\n", map_path.c_str(),
+                plan_path.c_str(), r.leg, g17(t.departure.x).c_str(), g17(t.departure.y).c_str(), g17(t.delta_deg).c_str());
+  }
+}
+
+int run_replay(const Map& map, const sim::PlanFile& plan, const SimulateCliOptions& o) {
+  if (o.leg < 0 || o.leg >= static_cast<int>(plan.legs.size()))
+    throw Error("--leg: the plan has legs 0 to " + std::to_string(static_cast<int>(plan.legs.size()) - 1));
+  if (o.point.size() != 2 || !std::isfinite(o.point[0]) || !std::isfinite(o.point[1]))
+    throw Error("--point: give the departure point as two numbers X Y (local metres)");
+  const double alpha = map.motion.heading_error_deg;
+  if (!(std::abs(o.delta_deg) <= alpha))
+    throw Error("--delta-deg: must be within the compass error [-" + fixed(alpha) + ", " + fixed(alpha) + "] degrees");
+  const sim::Trajectory t = sim::simulate_trajectory(map, plan, o.leg, {o.point[0], o.point[1]}, o.delta_deg);
+  const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
+  std::printf("leg %d (%s), heading %s deg, delta %s deg, course %s deg (internal): %s%s%s\n", o.leg,
+              leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(o.delta_deg).c_str(),
+              g17(t.course_rad * 180 / kPi).c_str(), sim::outcome_name(t.outcome).c_str(),
+              t.ok() ? ", goal detected at " : ": ", t.ok() ? (fixed(t.detection_m, 6) + " m").c_str() : t.detail.c_str());
+  return t.ok() ? 0 : 1;
+}
+
+int run_simulate(const SimulateCliOptions& o) {
+  const Map map = io::read_map(o.map);
+  if (o.samples < 1) throw Error("--samples: must be at least 1 trajectory per leg");
+  const sim::PlanFile plan = sim::read_plan(o.plan, map);
+  if (o.leg >= 0 || !o.point.empty()) return run_replay(map, plan, o);
+  return simulate_plan_file(map, o.map, o.plan, o.samples, o.seed, o.out);
+}
+
+}  // namespace
+
+int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
+                       std::uint64_t seed, const std::string& out_dir) {
+  const sim::PlanFile plan = sim::read_plan(plan_path, map);
+  if (!plan.found) {
+    std::printf("no plan to simulate (%s): %s\n", plan_path.c_str(), plan.reason.c_str());
+    return 1;
+  }
+  io::OutputDir out(out_dir);
+  sim::SimOptions options;
+  options.samples = samples;
+  options.seed = seed;
+  options.keep_all = true;
+  const auto started = std::chrono::steady_clock::now();
+  const sim::SimReport report = sim::simulate(map, plan, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  out.write("simulate.svg", simulate_svg(map, plan, report));
+  io::write_layers(out, "trajectories", trajectory_layers(map, plan, report), map.origin);
+  out.commit();
+  print_report(map, plan, report);
+  print_failures(map, plan, report, map_path, plan_path);
+  std::printf("simulated %ld trajectories in %.2f s (seed %" PRIu64 "): %s; wrote %s, trajectories.local.geojson\n",
+              static_cast<long>(report.samples) * static_cast<long>(report.legs.size()), seconds, seed,
+              report.failures() == 0 ? "no failures" : (std::to_string(report.failures()) + " FAILURES").c_str(),
+              out.final_path("simulate.svg").string().c_str());
+  return report.failures() == 0 ? 0 : 1;
+}
+
+void add_simulate(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<SimulateCliOptions>();
+  CLI::App* sub = app.add_subcommand("simulate", "Validate a plan by simulation with the raw sensor model (Fig. 9)");
+  sub->add_option("map", o->map, "map file (JSON)")->required();
+  sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
+  sub->add_option("--samples", o->samples, "trajectories per leg")->capture_default_str();
+  sub->add_option("--seed", o->seed, "random seed (departure points and heading errors)")->capture_default_str();
+  sub->add_option("--out", o->out, "output folder")->capture_default_str();
+  sub->add_option("--leg", o->leg, "replay one trajectory of this leg (with --point and --delta-deg)");
+  sub->add_option("--point", o->point, "replay: departure point X Y, local metres")->expected(2);
+  sub->add_option("--delta-deg", o->delta_deg, "replay: heading error, degrees (counter-clockwise positive)");
+  sub->callback([&run, o] { run = [o] { return run_simulate(*o); }; });
+}
+
+}  // namespace revisit::cli

@@ -1,0 +1,205 @@
+#include "revisit/sim/plan_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "revisit/core/error.h"
+
+namespace revisit::sim {
+namespace {
+
+using nlohmann::json;
+
+struct Reader {
+  const std::string& source;
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what, const std::string& fix) const {
+    throw Error(source + ": " + where + ": " + what + "; " + fix);
+  }
+
+  const json& member(const json& j, const std::string& where, const std::string& key) const {
+    if (!j.is_object()) fail(where, "is not a JSON object", "check that the file is a plan.json written by `revisit plan`");
+    if (!j.contains(key)) fail(where, "has no \"" + key + "\"", "check that the file is a plan.json written by `revisit plan`");
+    return j.at(key);
+  }
+
+  double number(const json& j, const std::string& where) const {
+    if (!j.is_number()) fail(where, "is not a number", "give a finite number");
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(where, "is not finite", "give a finite number");
+    return v;
+  }
+
+  std::string text(const json& j, const std::string& where) const {
+    if (!j.is_string()) fail(where, "is not a string", "give the id as a JSON string");
+    return j.get<std::string>();
+  }
+
+  Vec2 position(const json& j, const std::string& where) const {
+    if (!j.is_array() || j.size() != 2) fail(where, "is not a position [x, y]", "give local metres [x, y]");
+    return {number(j[0], where + "[0]"), number(j[1], where + "[1]")};
+  }
+
+  std::vector<Vec2> ring(const json& j, const std::string& where) const {
+    if (!j.is_array() || j.size() < 4)
+      fail(where, "is not a closed ring of at least 4 positions", "close the ring (repeat its first position)");
+    std::vector<Vec2> r;
+    for (std::size_t i = 0; i < j.size(); ++i) r.push_back(position(j[i], where + "[" + std::to_string(i) + "]"));
+    if (r.front().x != r.back().x || r.front().y != r.back().y)
+      fail(where, "is not closed (its last position differs from its first)", "repeat the first position at the end");
+    r.pop_back();
+    return r;
+  }
+
+  PlainPolygonSet multipolygon(const json& j, const std::string& where) const {
+    const json& coordinates = member(j, where, "coordinates");
+    if (!coordinates.is_array()) fail(where + ".coordinates", "is not an array of polygons", "write a GeoJSON MultiPolygon");
+    PlainPolygonSet set;
+    for (std::size_t p = 0; p < coordinates.size(); ++p) {
+      const std::string pw = where + ".coordinates[" + std::to_string(p) + "]";
+      const json& rings = coordinates[p];
+      if (!rings.is_array() || rings.empty()) fail(pw, "is not a polygon (an array of rings)", "write a GeoJSON MultiPolygon");
+      PlainPolygon poly;
+      poly.outer = ring(rings[0], pw + "[0]");
+      for (std::size_t h = 1; h < rings.size(); ++h) poly.holes.push_back(ring(rings[h], pw + "[" + std::to_string(h) + "]"));
+      set.push_back(std::move(poly));
+    }
+    return set;
+  }
+};
+
+int index_of(const Map& map, const std::string& id) {
+  for (std::size_t i = 0; i < map.landmarks.size(); ++i)
+    if (map.landmarks[i].id == id) return static_cast<int>(i);
+  if (map.target.id == id) return static_cast<int>(map.landmarks.size());
+  return -2;
+}
+
+}  // namespace
+
+const Landmark& landmark_at(const Map& map, int i) {
+  return i == static_cast<int>(map.landmarks.size()) ? map.target : map.landmarks.at(static_cast<std::size_t>(i));
+}
+
+int landmark_count(const Map& map) { return static_cast<int>(map.landmarks.size()) + 1; }
+
+std::string node_name(const Map& map, int i) { return i < 0 ? "start" : landmark_at(map, i).id; }
+
+PlanFile parse_plan(const std::string& text, const std::string& source, const Map& map) {
+  const Reader r{source};
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(source + ": not valid JSON (" + std::string(e.what()) + "); give a plan.json written by `revisit plan`");
+  }
+  PlanFile plan;
+  const std::string status = r.text(r.member(j, "plan", "status"), "status");
+  if (status != "found" && status != "no_plan") r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + status + "\")", "give a plan.json written by `revisit plan`");
+  plan.found = status == "found";
+  if (j.contains("reason")) plan.reason = r.text(j.at("reason"), "reason");
+  const double method = r.number(r.member(j, "plan", "method"), "method");
+  if (method != 1 && method != 2) r.fail("method", "must be 1 or 2", "give the departure method the plan was made with");
+  plan.method = static_cast<int>(method);
+
+  // The plan must be for this map: same name (if written) and the same sensor and motion.
+  if (j.contains("map") && j.at("map").contains("name")) {
+    const std::string name = r.text(j.at("map").at("name"), "map.name");
+    if (name != map.name)
+      r.fail("map.name", "the plan was made for map \"" + name + "\", not \"" + map.name + "\" (" + map.source + ")",
+             "simulate the plan with the map it was made for");
+  }
+  if (j.contains("parameters")) {
+    const json& p = j.at("parameters");
+    auto same = [&](const char* block, const char* key, double expected) {
+      if (!p.contains(block) || !p.at(block).contains(key)) return;
+      const std::string where = std::string("parameters.") + block + "." + key;
+      const double got = r.number(p.at(block).at(key), where);
+      if (got != expected)
+        r.fail(where, "is " + std::to_string(got) + " but the map says " + std::to_string(expected),
+               "simulate the plan with the map it was made for (or plan again)");
+    };
+    same("sensor", "range_min_m", map.sensor.range_min_m);
+    same("sensor", "range_max_m", map.sensor.range_max_m);
+    same("sensor", "half_aperture_deg", map.sensor.half_aperture_deg);
+    same("motion", "heading_error_deg", map.motion.heading_error_deg);
+    same("motion", "speed_mps", map.motion.speed_mps);
+    same("motion", "speed_error", map.motion.speed_error);
+    if (p.contains("motion")) {
+      const bool has = p.at("motion").contains("max_leg_length_m");
+      if (has != map.motion.max_leg_length_m.has_value())
+        r.fail("parameters.motion.max_leg_length_m", has ? "is set but the map has none" : "is missing but the map sets one",
+               "simulate the plan with the map it was made for (or plan again)");
+      if (has) same("motion", "max_leg_length_m", *map.motion.max_leg_length_m);
+    }
+  }
+
+  const json& legs = r.member(j, "plan", "legs");
+  if (!legs.is_array()) r.fail("legs", "is not an array", "give a plan.json written by `revisit plan`");
+  if (plan.found && legs.empty()) r.fail("legs", "is empty in a found plan", "give a plan.json written by `revisit plan`");
+  const int target = static_cast<int>(map.landmarks.size());
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const std::string w = "legs[" + std::to_string(i) + "]";
+    const json& l = legs[i];
+    PlanLeg leg;
+    const std::string from = r.text(r.member(l, w, "from"), w + ".from");
+    const std::string to = r.text(r.member(l, w, "to"), w + ".to");
+    auto known = [&](const std::string& id, const std::string& where) {
+      const int k = index_of(map, id);
+      if (k == -2) r.fail(where, "unknown landmark id \"" + id + "\" in map " + map.source, "simulate the plan with the map it was made for");
+      return k;
+    };
+    if (i == 0) {
+      if (from != "start") r.fail(w + ".from", "the first leg must leave from \"start\" (got \"" + from + "\")", "give the whole plan");
+      leg.from = -1;
+    } else {
+      leg.from = known(from, w + ".from");
+      if (leg.from != plan.legs.back().to)
+        r.fail(w + ".from", "\"" + from + "\" is not where the previous leg ends (\"" + node_name(map, plan.legs.back().to) + "\")",
+               "give the legs in order");
+    }
+    leg.to = known(to, w + ".to");
+    if (leg.to == leg.from) r.fail(w + ".to", "a leg must go to another landmark", "give a plan.json written by `revisit plan`");
+    if (leg.to == target && i + 1 != legs.size())
+      r.fail(w + ".to", "the target is reached before the last leg", "give a plan.json written by `revisit plan`");
+    if (i + 1 == legs.size() && leg.to != target)
+      r.fail(w + ".to", "the last leg ends at \"" + to + "\", not at the target \"" + map.target.id + "\"", "give the whole plan");
+    leg.heading_deg = r.number(r.member(l, w, "heading_deg"), w + ".heading_deg");
+    const json& dep = r.member(l, w, "departure");
+    const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");
+    if (type == "Point") {
+      if (leg.from >= 0) r.fail(w + ".departure", "is a Point but only the start leg may leave from a point", "write the departure set as a MultiPolygon");
+      leg.departure_point = r.position(r.member(dep, w + ".departure", "coordinates"), w + ".departure.coordinates");
+      const Vec2 s = map.start.shape.front();
+      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.departure_point->x || s.y != leg.departure_point->y)
+        r.fail(w + ".departure", "the start point differs from the map's start", "simulate the plan with the map it was made for");
+    } else if (type == "MultiPolygon") {
+      leg.departure = r.multipolygon(dep, w + ".departure");
+      if (leg.departure.empty()) r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
+    } else {
+      r.fail(w + ".departure.type", "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + type + "\"",
+             "write the departure set as a GeoJSON MultiPolygon in local metres");
+    }
+    if (l.contains("distance_m")) {
+      const json& d = l.at("distance_m");
+      if (!d.is_array() || d.size() != 2) r.fail(w + ".distance_m", "is not [min, max]", "write the bounds as [min, max]");
+      leg.distance_m = {r.number(d[0], w + ".distance_m[0]"), r.number(d[1], w + ".distance_m[1]")};
+    }
+    plan.legs.push_back(std::move(leg));
+  }
+  if (!plan.found && !plan.legs.empty()) r.fail("legs", "a no_plan file has legs", "give a plan.json written by `revisit plan`");
+  return plan;
+}
+
+PlanFile read_plan(const std::string& path, const Map& map) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the plan file; check the path (it is the plan.json of `revisit plan --out DIR`)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_plan(text.str(), path, map);
+}
+
+}  // namespace revisit::sim

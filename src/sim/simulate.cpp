@@ -1,0 +1,299 @@
+#include "revisit/sim/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "revisit/core/error.h"
+
+namespace revisit::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kFanPoints = 3;  ///< random points whose trajectories are kept for figures
+constexpr int kFanSize = 7;    ///< δ values per fan, both extremes included
+constexpr int kMaxKeptFailures = 20;
+
+std::string metres(double v) {
+  if (!std::isfinite(v)) return "never";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f m", v);
+  return buf;
+}
+
+/// SplitMix64: a small, portable generator, so that a seed gives the same points everywhere.
+struct Random {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  /// Uniform in [0, 1).
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+};
+
+/// The true positions of a landmark tried for the goal's and the departure's "wherever it is".
+std::vector<Vec2> error_shifts(double e, int samples) {
+  std::vector<Vec2> shifts{{0, 0}};
+  if (e <= 0) return shifts;
+  const int n = std::max(samples, 8), inner = std::max(n / 4, 4);
+  for (int k = 0; k < n; ++k) shifts.push_back({e * std::cos(2 * kPi * k / n), e * std::sin(2 * kPi * k / n)});
+  for (int k = 0; k < inner; ++k)
+    shifts.push_back({0.5 * e * std::cos(2 * kPi * (k + 0.5) / inner), 0.5 * e * std::sin(2 * kPi * (k + 0.5) / inner)});
+  return shifts;
+}
+
+std::vector<Vec2> shifted(const std::vector<Vec2>& shape, Vec2 w) {
+  std::vector<Vec2> out = shape;
+  for (Vec2& v : out) v = {v.x + w.x, v.y + w.y};
+  return out;
+}
+
+double polygon_area(const std::vector<Vec2>& r) {
+  double a = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  return std::abs(a) / 2;
+}
+
+/// Random interior points only: a point on a hole's edge (probability zero) is left out.
+bool in_plain(const PlainPolygon& p, const Vec2& z) {
+  if (!in_polygon(p.outer, z)) return false;
+  for (const auto& h : p.holes)
+    if (in_polygon(h, z)) return false;
+  return true;
+}
+
+/// Uniform random points of a polygon set (area-weighted choice, rejection in the box).
+class InteriorSampler {
+ public:
+  explicit InteriorSampler(const PlainPolygonSet& set) : set_(set) {
+    double total = 0;
+    for (const PlainPolygon& p : set) {
+      double a = polygon_area(p.outer);
+      for (const auto& h : p.holes) a -= polygon_area(h);
+      total += std::max(a, 0.0);
+      cumulative_.push_back(total);
+      std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+      for (const Vec2& v : p.outer) b = {std::min(b[0], v.x), std::min(b[1], v.y), std::max(b[2], v.x), std::max(b[3], v.y)};
+      boxes_.push_back(b);
+    }
+  }
+  std::optional<Vec2> draw(Random& rng) const {
+    if (cumulative_.empty() || !(cumulative_.back() > 0)) return std::nullopt;
+    const double pick = rng.uniform() * cumulative_.back();
+    const std::size_t i = std::min<std::size_t>(
+        std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin(), set_.size() - 1);
+    const auto& b = boxes_[i];
+    for (int tries = 0; tries < 100000; ++tries) {
+      const Vec2 z{rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])};
+      if (in_plain(set_[i], z)) return z;
+    }
+    return std::nullopt;
+  }
+
+ private:
+  const PlainPolygonSet& set_;
+  std::vector<double> cumulative_;
+  std::vector<std::array<double, 4>> boxes_;
+};
+
+}  // namespace
+
+double earliest_detection(const Sonar& sonar, const Course& course, const Landmark& l) {
+  return first_detection(sonar, course, l.shape, l.position_error_m);
+}
+
+double certain_detection(const Sonar& sonar, const Course& course, const Landmark& l, int error_samples) {
+  double worst = 0;
+  for (const Vec2& w : error_shifts(l.position_error_m, error_samples)) {
+    worst = std::max(worst, first_detection(sonar, course, shifted(l.shape, w), 0));
+    if (!std::isfinite(worst)) break;
+  }
+  return worst;
+}
+
+bool certainly_seen(const Sonar& sonar, const Vec2& x, double theta_rad, const Landmark& l, int error_samples) {
+  for (const Vec2& w : error_shifts(l.position_error_m, error_samples))
+    if (!sees_region(sonar, x, theta_rad, shifted(l.shape, w), 0)) return false;
+  return true;
+}
+
+long SimReport::failures() const {
+  long n = 0;
+  for (const LegReport& l : legs) n += l.failures;
+  return n;
+}
+
+std::string outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::Ok: return "ok";
+    case Outcome::ForbiddenFirst: return "another landmark detected first";
+    case Outcome::Tie: return "tie with another landmark";
+    case Outcome::GoalMissed: return "goal never detected";
+    case Outcome::BeyondMaxLength: return "goal detected beyond max_leg_length_m";
+    case Outcome::Obstacle: return "obstacle entered before the detection";
+    case Outcome::DepartureNotSeen: return "departure landmark not seen at departure";
+  }
+  return "?";
+}
+
+Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_index, const Vec2& x, double delta_deg,
+                               int error_samples) {
+  const PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
+  const Sonar sonar = sonar_of(map.sensor);
+  Trajectory tr;
+  tr.departure = x;
+  tr.delta_deg = delta_deg;
+  // Internal angle θd = 90° − heading; the true course adds δ (constant along the leg).
+  tr.course_rad = (90 - leg.heading_deg + delta_deg) * kPi / 180;
+  const Course course{x, tr.course_rad};
+  const Landmark& goal = landmark_at(map, leg.to);
+
+  if (leg.from >= 0) {
+    const Landmark& dep = landmark_at(map, leg.from);
+    const bool seen = plan.method == 1 ? certainly_seen(sonar, x, tr.course_rad, dep, error_samples)
+                                       : certainly_seen(ring_of(sonar), x, tr.course_rad, dep, error_samples);
+    if (!seen) {
+      tr.outcome = Outcome::DepartureNotSeen;
+      tr.detail = "the departure landmark " + dep.id +
+                  (plan.method == 1 ? " is not in the sonar sector at departure (method 1)"
+                                    : " is not within range at departure (method 2)");
+      tr.end_m = 0;
+      return tr;
+    }
+  }
+
+  const double t_goal = certain_detection(sonar, course, goal, error_samples);
+  tr.detection_m = t_goal;
+  // The earliest thing that goes wrong, if anything does.
+  double fail_at = kNever;
+  auto fail = [&](double t, Outcome o, std::string detail) {
+    if (tr.outcome == Outcome::Ok || t < fail_at) {
+      fail_at = t;
+      tr.outcome = o;
+      tr.detail = std::move(detail);
+    }
+  };
+  for (int i = 0; i < landmark_count(map); ++i) {
+    if (i == leg.from || i == leg.to) continue;
+    const Landmark& l = landmark_at(map, i);
+    const double t = earliest_detection(sonar, course, l);
+    if (!std::isfinite(t) || !(t <= t_goal + kTieTolerance_m)) continue;
+    const bool tie = std::abs(t - t_goal) <= kTieTolerance_m;
+    fail(t, tie ? Outcome::Tie : Outcome::ForbiddenFirst,
+         (tie ? "tie: " + l.id + " and the goal " + goal.id + " both detected at " + metres(t)
+              : l.id + " detected first, at " + metres(t) + " (the goal " + goal.id + " at " + metres(t_goal) + ")"));
+  }
+  for (const Obstacle& o : map.obstacles) {
+    const double t = first_entry(course, o.polygon);
+    if (std::isfinite(t) && t <= t_goal + kTieTolerance_m)
+      fail(t, Outcome::Obstacle, "enters obstacle " + o.id + " at " + metres(t) + " (the goal " + goal.id + " at " + metres(t_goal) + ")");
+  }
+  if (!std::isfinite(t_goal)) {
+    fail(kNever, Outcome::GoalMissed, "the goal " + goal.id + " is never detected (wherever it truly is)");
+  } else if (map.motion.max_leg_length_m && t_goal > *map.motion.max_leg_length_m) {
+    fail(*map.motion.max_leg_length_m, Outcome::BeyondMaxLength,
+         "the goal " + goal.id + " is detected at " + metres(t_goal) + ", beyond max_leg_length_m " +
+             metres(*map.motion.max_leg_length_m));
+  }
+  if (tr.ok()) {
+    tr.end_m = t_goal;
+  } else {
+    // Where to stop drawing a failed trajectory: at the failure, or a sonar range further.
+    tr.end_m = std::isfinite(fail_at) ? fail_at
+                                      : (map.motion.max_leg_length_m ? *map.motion.max_leg_length_m : 4 * map.sensor.range_max_m);
+  }
+  return tr;
+}
+
+std::vector<Vec2> structured_points(const PlanLeg& leg, int limit) {
+  std::vector<Vec2> all;
+  if (leg.departure_point) return {*leg.departure_point};
+  auto ring = [&](const std::vector<Vec2>& r) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const Vec2 a = r[i], b = r[(i + 1) % r.size()];
+      all.push_back(a);
+      all.push_back({(a.x + b.x) / 2, (a.y + b.y) / 2});
+    }
+  };
+  for (const PlainPolygon& p : leg.departure) {
+    ring(p.outer);
+    for (const auto& h : p.holes) ring(h);
+  }
+  if (limit <= 0) return {};
+  if (static_cast<int>(all.size()) <= limit) return all;
+  std::vector<Vec2> spread;
+  for (int k = 0; k < limit; ++k) spread.push_back(all[static_cast<std::size_t>(k) * all.size() / limit]);
+  return spread;
+}
+
+SimReport simulate(const Map& map, const PlanFile& plan, const SimOptions& o) {
+  if (o.samples < 1) throw Error("--samples: must be at least 1 trajectory per leg");
+  if (o.error_samples < 8) throw Error("error_samples: must be at least 8 positions on the error circle");
+  SimReport report;
+  report.seed = o.seed;
+  report.samples = o.samples;
+  const double alpha = map.motion.heading_error_deg;
+  for (std::size_t li = 0; li < plan.legs.size(); ++li) {
+    const PlanLeg& leg = plan.legs[li];
+    LegReport r;
+    r.leg = static_cast<int>(li);
+    r.from = leg.from;
+    r.to = leg.to;
+    r.heading_deg = leg.heading_deg;
+    Random rng{o.seed ^ (0xD1B54A32D192ED03ULL * (li + 1))};
+    const InteriorSampler sampler(leg.departure);
+    auto random_point = [&]() -> Vec2 {
+      if (leg.departure_point) return *leg.departure_point;
+      if (auto z = sampler.draw(rng)) return *z;
+      throw Error("leg " + std::to_string(li) + " (" + node_name(map, leg.from) + " -> " + node_name(map, leg.to) +
+                  "): no interior point found in its departure set (empty or degenerate)");
+    };
+    const std::vector<Vec2> structured = structured_points(leg, o.samples / 4);
+    r.departure_points = structured;
+
+    auto record = [&](const Vec2& x, double delta, bool keep) {
+      Trajectory t = simulate_trajectory(map, plan, r.leg, x, delta, o.error_samples);
+      ++r.trajectories;
+      if (o.keep_all) r.all.push_back(t);
+      if (t.ok()) {
+        r.min_detection_m = std::min(r.min_detection_m, t.detection_m);
+        r.max_detection_m = std::max(r.max_detection_m, t.detection_m);
+        const bool bounds = leg.distance_m[1] > 0;
+        if (bounds && (t.detection_m < leg.distance_m[0] - 1e-6 || t.detection_m > leg.distance_m[1] + 1e-6))
+          ++r.outside_plan_bounds;
+        if (keep) r.kept.push_back(t);
+      } else {
+        ++r.failures;
+        if (!r.first_failure) r.first_failure = t;
+        if (r.failures <= kMaxKeptFailures) r.kept.push_back(t);
+      }
+    };
+    long k = 0;
+    // Every vertex and edge midpoint with both extreme heading errors.
+    for (const Vec2& x : structured)
+      for (double delta : {-alpha, alpha})
+        if (k++ < o.samples) record(x, delta, false);
+    // Then random points: the first few with a fan of δ (kept for the figure), the others with
+    // −α, +α and a random δ.
+    int group = 0;
+    while (k < o.samples) {
+      const Vec2 x = random_point();
+      if (r.departure_points.size() < structured.size() + 200) r.departure_points.push_back(x);
+      if (group < kFanPoints) {
+        for (int f = 0; f < kFanSize && k < o.samples; ++f, ++k) record(x, -alpha + 2 * alpha * f / (kFanSize - 1), true);
+      } else {
+        const double deltas[3] = {-alpha, alpha, rng.uniform(-alpha, alpha)};
+        for (int f = 0; f < 3 && k < o.samples; ++f, ++k) record(x, deltas[f], false);
+      }
+      ++group;
+    }
+    report.legs.push_back(std::move(r));
+  }
+  return report;
+}
+
+}  // namespace revisit::sim
