@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "run_binary.h"
 #include "revisit/check/crosscheck.h"
 #include "revisit/check/sets.h"
 #include "revisit/core/error.h"
@@ -273,22 +274,8 @@ TEST(PavingFile, MalformedLinesNameTheSourceAndLine) {
 
 // ---- the command line ------------------------------------------------------------------
 
-struct CliResult {
-  int code;
-  std::string output;
-};
-
-CliResult run(const std::string& args) {
-  const std::string command = std::string(REVISIT_BINARY) + " " + args + " 2>&1";
-  CliResult r{-1, {}};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CliResult = revisit::testing::RunResult;
+CliResult run(const std::string& args) { return revisit::testing::run_revisit(args); }
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("revisit_check_" + name);

@@ -8,30 +8,17 @@
 #include <sstream>
 #include <string>
 
+#include "run_binary.h"
+
 #include "rfc7946_check.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kSource = REVISIT_SOURCE_DIR;
-const std::string kBinary = REVISIT_BINARY;
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string command = kBinary + " " + args + " 2>&1";
-  Result r{-1, {}};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = revisit::testing::RunResult;
+Result run(const std::string& args) { return revisit::testing::run_revisit(args); }
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("revisit_cli_" + name);
