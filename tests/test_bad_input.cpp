@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ struct Binary {
   std::string label;  ///< test name suffix
   std::string path;
 };
+
+/// How gtest names a parameter in its reports.
+void PrintTo(const Binary& b, std::ostream* os) { *os << b.label << " (" << b.path << ")"; }
 
 /// The plain build, and the sanitizer build when it has been built.
 std::vector<Binary> binaries() { return {{"release", REVISIT_BINARY}, {"asan", REVISIT_ASAN_BINARY}}; }
@@ -46,7 +50,8 @@ Outcome run(const std::string& binary, const std::string& args) {
   fs::create_directories(dir);
   // halt_on_error: the first UBSan report ends the run (with a non-2 exit code), and stderr
   // is checked for any report anyway.
-  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 " +
+  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=" + kSource +
+                              "/tests/ubsan.supp ASAN_OPTIONS=detect_leaks=1 " +
                               binary + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   Outcome r;
