@@ -36,8 +36,11 @@ function(revisit_target_options target)
   # rounding mode.
   target_compile_options(${target} PUBLIC -frounding-math)
   if(REVISIT_SANITIZE)
-    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
-    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+    # UBSan's vptr check flags CGAL's own arrangement iterators (they static_cast the DCEL's
+    # base face to the derived type, an idiom of CGAL's Arr_dcel): not our code, and our code
+    # has no polymorphic downcasts, so that one check is off; every other check stays on.
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined -fno-sanitize=vptr)
   endif()
 endfunction()
 
