@@ -1,5 +1,6 @@
 // Box tests of the paper's sets, from their definitions (see box_tests.h).
 #include "revisit/interval/box_tests.h"
+#include "revisit/interval/paver.h"
 
 #include <algorithm>
 #include <cmath>
@@ -109,25 +110,6 @@ Box bounding_box(const std::vector<Vec2>& pts) {
     b.ymax = std::max(b.ymax, v.y);
   }
   return b;
-}
-
-// Splits q at the midpoint of its widest side; false when it has no double inside.
-bool bisect(const Box& q, Box& first, Box& second) {
-  const bool split_x = q.width() >= q.height();
-  const double lo = split_x ? q.xmin : q.ymin;
-  const double hi = split_x ? q.xmax : q.ymax;
-  const double mid = lo + (hi - lo) / 2;
-  if (!(lo < mid && mid < hi)) return false;
-  first = q;
-  second = q;
-  if (split_x) {
-    first.xmax = mid;
-    second.xmin = mid;
-  } else {
-    first.ymax = mid;
-    second.ymin = mid;
-  }
-  return true;
 }
 
 // Resolution of the landmark bisection, tied to the position box so the Unknown layer of a

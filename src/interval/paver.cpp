@@ -8,6 +8,27 @@
 
 namespace revisit::interval {
 
+bool bisect(const Box& q, Box& first, Box& second) {
+  const bool split_x = q.width() >= q.height();
+  // The midpoint is rounded to nearest; any double strictly between the ends is a valid
+  // cut (both halves are closed and share it), so rounding costs nothing. If the box is
+  // too thin to have such a double, it cannot be split.
+  const double lo = split_x ? q.xmin : q.ymin;
+  const double hi = split_x ? q.xmax : q.ymax;
+  const double mid = lo + (hi - lo) / 2;
+  if (!(lo < mid && mid < hi)) return false;
+  first = q;
+  second = q;
+  if (split_x) {
+    first.xmax = mid;
+    second.xmin = mid;
+  } else {
+    first.ymax = mid;
+    second.ymin = mid;
+  }
+  return true;
+}
+
 Paving pave(const Box& domain, double eps, const BoxTest& test) {
   if (!(eps > 0) || !std::isfinite(eps)) {
     throw Error("interval::pave: eps must be a positive number of metres (got " +
@@ -40,25 +61,11 @@ Paving pave(const Box& domain, double eps, const BoxTest& test) {
       out.outside_area_m2 += b.area();
       continue;
     }
-    const bool split_x = b.width() >= b.height();
-    // The midpoint is rounded to nearest; any double strictly between the ends is a valid
-    // cut (both halves are closed and share it), so rounding costs nothing. If the box is
-    // too thin to have such a double, it cannot be split and stays Unknown.
-    const double lo = split_x ? b.xmin : b.ymin;
-    const double hi = split_x ? b.xmax : b.ymax;
-    const double mid = lo + (hi - lo) / 2;
-    if (b.max_side() <= eps || !(lo < mid && mid < hi)) {
+    Box first, second;
+    if (b.max_side() <= eps || !bisect(b, first, second)) {
       out.unknown.push_back(b);
       out.unknown_area_m2 += b.area();
       continue;
-    }
-    Box first = b, second = b;
-    if (split_x) {
-      first.xmax = mid;
-      second.xmin = mid;
-    } else {
-      first.ymax = mid;
-      second.ymin = mid;
     }
     stack.push_back(second);
     stack.push_back(first);

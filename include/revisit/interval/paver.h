@@ -28,6 +28,10 @@ struct Paving {
   long tests = 0;
 };
 
+/// Splits q at the midpoint of its widest side (x on ties) into first (lower half) and
+/// second; false when that side holds no double strictly inside.
+bool bisect(const Box& q, Box& first, Box& second);
+
 /// Paves `domain` (metres) with `test`: a box the test leaves Unknown is bisected at the
 /// midpoint of its widest side (x on ties) until its max side is ≤ eps (metres, > 0); such a
 /// box is kept as Unknown. Depth-first, lower half first: two calls give identical lists.
