@@ -106,7 +106,7 @@ Vec2 node_point(const motion::Scene& scene, int i) {
   return i < 0 ? scene.map().start.shape.front() : planning::centroid(scene.landmark(i));
 }
 
-std::string layers_json(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
   io::FeatureCollection layers;
   layers.set_name("plan " + scene.map().name);
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
@@ -136,7 +136,7 @@ std::string layers_json(const motion::Scene& scene, const planning::Plan& plan, 
                         {{"layer", "edge"}, {"from", node_id(scene, e.from)}, {"to", node_id(scene, e.to)},
                          {"heading_deg", std::fmod(std::fmod(90 - theta, 360) + 360, 360)}});
       }
-  return layers.to_string();
+  return layers;
 }
 
 std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
@@ -209,7 +209,7 @@ int run_plan(const PlanCliOptions& o) {
   if (seconds > 1) std::fprintf(stderr, "\n");
 
   out.write("plan.json", plan_json(scene, plan, o));
-  out.write("layers.local.geojson", layers_json(scene, plan, o));
+  const std::vector<std::string> layer_files = io::write_layers(out, "layers", plan_layers(scene, plan, o), map.origin);
   out.write("plan.svg", plan_svg(scene, plan, o));
   out.commit();
   if (plan.status == planning::PlanStatus::Found) {
@@ -217,8 +217,9 @@ int run_plan(const PlanCliOptions& o) {
   } else {
     std::printf("no plan at this resolution: %s\n", plan.reason.c_str());
   }
-  std::printf("planned in %.2f s; wrote %s, layers.local.geojson, plan.svg\n", seconds,
-              out.final_path("plan.json").string().c_str());
+  std::string written = out.final_path("plan.json").string();
+  for (const std::string& f : layer_files) written += ", " + f;
+  std::printf("planned in %.2f s; wrote %s, plan.svg\n", seconds, written.c_str());
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
   if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
