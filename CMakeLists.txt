@@ -142,6 +142,8 @@ add_executable(revisit ${REVISIT_CLI_SOURCES})
 target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval revisit_sim CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
+# The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
+add_subdirectory(viz)
 
 if(REVISIT_BUILD_TESTS)
   enable_testing()

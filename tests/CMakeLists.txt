@@ -32,3 +32,15 @@ set(REVISIT_ASAN_BINARY "${PROJECT_SOURCE_DIR}/build-asan/revisit" CACHE FILEPAT
 revisit_test(test_bad_input revisit_core)
 target_compile_definitions(test_bad_input PRIVATE REVISIT_ASAN_BINARY="${REVISIT_ASAN_BINARY}")
 add_dependencies(test_bad_input revisit)
+
+# The browser viewer in headless Chromium, on real runs (tests/viewer/test_viewer.js, Node.js
+# and playwright-core): exit 77 is a skip, when Chromium or viz/node_modules is missing.
+# REVISIT_NODE is found by viz/CMakeLists.txt.
+if(REVISIT_NODE)
+  add_test(NAME test_viewer COMMAND ${REVISIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_viewer.js
+           --revisit $<TARGET_FILE:revisit> --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+else()
+  add_test(NAME test_viewer COMMAND sh -c
+           "echo 'test_viewer: skipped: Node.js not found; bash scripts/install-deps installs it'; exit 77")
+endif()
+set_tests_properties(test_viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

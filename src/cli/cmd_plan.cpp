@@ -12,6 +12,7 @@
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
 #include "revisit/planning/planner.h"
+#include "revisit/viz/html_page.h"
 
 namespace revisit::cli {
 namespace {
@@ -27,6 +28,7 @@ struct PlanCliOptions {
   bool full_graph = false;
   double relocation_error_m = 0;
   int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
+  bool html = false;  ///< also write plan.html, the layers in the browser viewer
 };
 
 nlohmann::json multipolygon(const PlainPolygonSet& set) {
@@ -190,6 +192,8 @@ int run_plan(const PlanCliOptions& o) {
   if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
   if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
     throw Error("--relocation-error-m: must be a non-negative number of metres");
+  // Before any output folder exists: a build without the viewer must not leave half a run.
+  if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
   const motion::HeadingGrid grid(cell_width(o.heading_cell_deg, "--heading-cell-deg"), exact_deg(map.motion.heading_error_deg));
   motion::Scene scene(map, grid, o.tol_m);
   io::OutputDir out(o.out);
@@ -209,8 +213,10 @@ int run_plan(const PlanCliOptions& o) {
   if (seconds > 1) std::fprintf(stderr, "\n");
 
   out.write("plan.json", plan_json(scene, plan, o));
-  const std::vector<std::string> layer_files = io::write_layers(out, "layers", plan_layers(scene, plan, o), map.origin);
+  const io::FeatureCollection layers = plan_layers(scene, plan, o);
+  const std::vector<std::string> layer_files = io::write_layers(out, "layers", layers, map.origin);
   out.write("plan.svg", plan_svg(scene, plan, o));
+  if (o.html) out.write("plan.html", viz::html_page("plan " + map.name, {{layer_files.front(), layers.to_string()}}));
   out.commit();
   if (plan.status == planning::PlanStatus::Found) {
     print_table(scene, plan);
@@ -219,7 +225,7 @@ int run_plan(const PlanCliOptions& o) {
   }
   std::string written = out.final_path("plan.json").string();
   for (const std::string& f : layer_files) written += ", " + f;
-  std::printf("planned in %.2f s; wrote %s, plan.svg\n", seconds, written.c_str());
+  std::printf("planned in %.2f s; wrote %s, plan.svg%s\n", seconds, written.c_str(), o.html ? ", plan.html" : "");
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
   if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
@@ -242,6 +248,7 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
   sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--html", o->html, "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
 }
 

@@ -1,0 +1,111 @@
+// Turns the merged features of a run ({layer: [features]}) into Leaflet overlays: one overlay
+// per `layer` value, each in its own pane so that toggling a layer keeps the stacking order of
+// style.js. Inside an overlay the features are grouped by style variant (and, for registration
+// slices, by heading) into L.geoJSON groups whose SVG paths carry CSS classes naming them:
+// `rv-layer-<layer> rv-variant-<side or label> [rv-heading-<deg>]`.
+(function (root) {
+  'use strict';
+
+  const style = root.Revisit.style;
+
+  // The layer whose features are slices of one heading cell each (the heading slider's).
+  const SLICE_LAYER = 'regmap';
+
+  /** A CSS-class-safe token: 178.75 → "178_75". */
+  function token(value) {
+    return String(value).replace(/[^A-Za-z0-9_-]/g, '_');
+  }
+
+  function escapeHtml(text) {
+    return String(text).replace(/[&<>"']/g, function (c) {
+      return { '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c];
+    });
+  }
+
+  /** The hover text of a feature: its properties, one per line. */
+  function describe(properties) {
+    return Object.keys(properties).map(function (k) {
+      return '<b>' + escapeHtml(k) + '</b> ' + escapeHtml(properties[k]);
+    }).join('<br>');
+  }
+
+  /** Outer sets first: an inner set lies inside its outer one and must be drawn over it. */
+  function sideRank(f) {
+    return f.properties.side === 'outer' ? 0 : 1;
+  }
+
+  /** One L.geoJSON for features sharing a style variant (and heading). */
+  function makeGroup(layer, variant, heading, features, pane) {
+    const className = 'rv-layer-' + token(layer) + ' rv-variant-' + token(variant) +
+      (heading === undefined ? '' : ' rv-heading-' + token(heading));
+    const options = style.styleOf(features[0]);
+    return L.geoJSON(features, {
+      pane: pane,
+      className: className,  // used by L.geoJSON for the lines and polygons it makes
+      style: function () { return options; },
+      pointToLayer: function (f, latlng) {
+        return L.circleMarker(latlng, { pane: pane, className: className, radius: 4 });
+      },
+      onEachFeature: function (f, l) {
+        const id = f.properties.landmark_id;
+        if (layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
+          // Landmark ids are what a user looks for first: always shown beside the point.
+          l.bindTooltip(escapeHtml(id), { permanent: true, direction: 'right', className: 'rv-landmark-label' });
+        } else {
+          l.bindTooltip(describe(f.properties), { sticky: true });
+        }
+      },
+    });
+  }
+
+  /**
+   * Builds the overlays on `map` (panes are created there; nothing is added to the map yet).
+   * Returns {overlays: [{layer, group, count, variants: [{variant, style}]}] in stacking
+   * order, headings: the distinct slice headings (sorted), showHeading(h)}.
+   */
+  function buildOverlays(map, byLayer) {
+    const names = Object.keys(byLayer).sort(function (a, b) { return style.rank(a) - style.rank(b); });
+    const slices = [];  // {heading, group} of the slice layer
+    const overlays = names.map(function (layer, i) {
+      const pane = 'rv-pane-' + token(layer);
+      map.createPane(pane).style.zIndex = String(400 + i);  // above tiles (none), below markers
+      const features = byLayer[layer].slice().sort(function (a, b) { return sideRank(a) - sideRank(b); });
+      const buckets = new Map();  // insertion order keeps outer before inner
+      features.forEach(function (f) {
+        const variant = style.variantOf(f);
+        const heading = layer === SLICE_LAYER && typeof f.properties.heading_deg === 'number'
+          ? f.properties.heading_deg : undefined;
+        const key = variant + '|' + heading;
+        if (!buckets.has(key)) buckets.set(key, { variant: variant, heading: heading, features: [] });
+        buckets.get(key).features.push(f);
+      });
+      const group = L.layerGroup();
+      const variants = new Map();
+      buckets.forEach(function (b) {
+        const g = makeGroup(layer, b.variant, b.heading, b.features, pane);
+        group.addLayer(g);
+        if (b.heading !== undefined) slices.push({ heading: b.heading, group: g, parent: group });
+        if (!variants.has(b.variant)) variants.set(b.variant, style.styleOf(b.features[0]));
+      });
+      return {
+        layer: layer, group: group, count: features.length,
+        variants: Array.from(variants, function (e) { return { variant: e[0], style: e[1] }; }),
+      };
+    });
+    const headings = Array.from(new Set(slices.map(function (s) { return s.heading; })))
+      .sort(function (a, b) { return a - b; });
+    return {
+      overlays: overlays,
+      headings: headings,
+      /** Keeps in the slice layer only the groups of heading `h` (the others stay built). */
+      showHeading: function (h) {
+        slices.forEach(function (s) {
+          if (s.heading === h) s.parent.addLayer(s.group);
+          else s.parent.removeLayer(s.group);
+        });
+      },
+    };
+  }
+
+  root.Revisit.layers = { buildOverlays: buildOverlays, escapeHtml: escapeHtml, token: token };
+})(window);

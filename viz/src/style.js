@@ -1,0 +1,74 @@
+// The colours of every layer, in one table that both the drawing and the legend read, so
+// the legend cannot disagree with the map. Colours follow the SVG figures of the commands
+// (plan.svg, regmap.svg, backproject.svg, simulate.svg, paving-*.svg).
+(function (root) {
+  'use strict';
+
+  // Stacking order, bottom first: big sets under small ones, lines and points on top.
+  const ORDER = ['paving', 'a2d', 'regmap', 'wback', 'back', 'backf', 'departure', 'edge',
+    'trajectory', 'leg', 'landmark'];
+
+  // Per layer, one style per variant: the feature's `side` (inner/outer) or `label`
+  // (target, ok, in, ...); `_` is the layer's default. `text` is the legend's words.
+  const STYLES = {
+    paving: {
+      in: { text: 'paving: inside', color: '#909090', weight: 0.3, fillColor: '#d0d0d0', fillOpacity: 1 },
+      boundary: { text: 'paving: undecided', color: '#505050', weight: 0.3, fillColor: '#6e6e6e', fillOpacity: 1 },
+      out: { text: 'paving: outside', color: '#c8c8c8', weight: 0.3, fillColor: '#ffffff', fillOpacity: 1 },
+      _: { text: 'paving', color: '#909090', weight: 0.3, fillColor: '#d0d0d0', fillOpacity: 1 },
+    },
+    a2d: {
+      outer: { text: 'A2D outer (range only)', color: '#9a9a9a', weight: 0.8, fillColor: '#9a9a9a', fillOpacity: 0.04 },
+      inner: { text: 'A2D inner', color: '#6a6a6a', weight: 0.8, dashArray: '3 3', fill: false },
+    },
+    regmap: {
+      outer: { text: 'registration map outer (some heading)', color: '#444444', weight: 0.6, fillColor: '#6e6e6e', fillOpacity: 0.8 },
+      inner: { text: 'registration map inner (every heading)', color: '#555555', weight: 0.6, fillColor: '#d0d0d0', fillOpacity: 1 },
+    },
+    wback: { _: { text: 'WBACK (some course may detect)', color: '#e08a80', weight: 0.5, fillColor: '#f4b6b0', fillOpacity: 0.6 } },
+    back: { _: { text: 'BACK (every course reaches)', color: '#999999', weight: 0.6, fillColor: '#e6e6e6', fillOpacity: 0.9 } },
+    backf: { _: { text: 'BACKF (goal detected first)', color: '#555555', weight: 0.8, fillColor: '#a9a9a9', fillOpacity: 0.9 } },
+    departure: { _: { text: 'departure set', color: '#1a661a', weight: 1, fillColor: '#2ca02c', fillOpacity: 0.5 } },
+    edge: { _: { text: 'valid edge (certified link)', color: '#1f77b4', weight: 1, opacity: 0.6 } },
+    trajectory: {
+      ok: { text: 'simulated trajectory', color: '#e6b800', weight: 1, opacity: 0.8 },
+      failure: { text: 'failed trajectory', color: '#d62728', weight: 2, opacity: 1 },
+    },
+    leg: { _: { text: 'plan leg', color: '#d62728', weight: 3, opacity: 0.9 } },
+    landmark: {
+      target: { text: 'target', color: '#8c1a1b', weight: 1, fillColor: '#d62728', fillOpacity: 0.9 },
+      goal: { text: 'goal landmark', color: '#8c1a1b', weight: 1, fillColor: '#d62728', fillOpacity: 0.9 },
+      departure: { text: 'departure landmark', color: '#1f5fbf', weight: 1, fillColor: '#1f5fbf', fillOpacity: 0.9 },
+      forbidden: { text: 'forbidden landmark', color: '#b3541e', weight: 1, fillColor: '#e8743b', fillOpacity: 0.9 },
+      _: { text: 'landmark', color: '#1a661a', weight: 1, fillColor: '#2ca02c', fillOpacity: 0.9 },
+    },
+  };
+
+  // A layer we do not know yet is still drawn, in a neutral colour, rather than hidden.
+  const UNKNOWN = { color: '#7f3fbf', weight: 1, fillColor: '#7f3fbf', fillOpacity: 0.2 };
+
+  /** The variant key of a feature in its layer: its side or label if styled, else `_`. */
+  function variantOf(feature) {
+    const styles = STYLES[feature.properties.layer] || {};
+    const p = feature.properties;
+    if (p.side !== undefined && styles[p.side]) return String(p.side);
+    if (p.label !== undefined && styles[p.label]) return String(p.label);
+    return '_';
+  }
+
+  /** The Leaflet path options (and legend text) of a feature. */
+  function styleOf(feature) {
+    const layer = feature.properties.layer;
+    const styles = STYLES[layer];
+    if (!styles) return Object.assign({ text: layer }, UNKNOWN);
+    return styles[variantOf(feature)] || styles._ || Object.assign({ text: layer }, UNKNOWN);
+  }
+
+  /** Position of a layer in the stacking order (unknown layers go just under the lines). */
+  function rank(layer) {
+    const i = ORDER.indexOf(layer);
+    return i >= 0 ? i : ORDER.indexOf('edge') - 0.5;
+  }
+
+  (root.Revisit = root.Revisit || {}).style = { ORDER: ORDER, styleOf: styleOf, variantOf: variantOf, rank: rank };
+})(window);
