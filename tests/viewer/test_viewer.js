@@ -86,8 +86,9 @@ function featureCounts(files) {
   return counts;
 }
 
-/** Opens a page and records everything that would show a broken page. */
-async function open(browser, file) {
+/** Opens a page and records everything that would show a broken page. Requests other than
+ * the page itself, data: URIs and files under `allowedDir` count as problems. */
+async function open(browser, file, allowedDir) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 860 } });
   const problems = [];
   page.on('console', function (m) { if (m.type() === 'error' || m.type() === 'warning') problems.push('console ' + m.type() + ': ' + m.text()); });
@@ -96,11 +97,17 @@ async function open(browser, file) {
   // Self-contained: the page itself and data: URIs, nothing else (no tiles, no CDN, no sibling files).
   const url = 'file://' + file;
   page.on('request', function (r) {
-    if (r.url() !== url && !r.url().startsWith('data:')) problems.push('outside request: ' + r.url());
+    const inside = allowedDir !== undefined && r.url().startsWith('file://' + allowedDir + '/');
+    if (r.url() !== url && !r.url().startsWith('data:') && !inside) problems.push('outside request: ' + r.url());
   });
   await page.goto(url);
-  await page.waitForFunction(function () { return window.revisitViewer !== undefined; }, null, { timeout: 15000 });
+  if (allowedDir === undefined) await drawn(page);
   return { page: page, problems: problems };
+}
+
+/** Waits until the viewer has drawn (a page with layers inlined, or after files are opened). */
+async function drawn(page) {
+  await page.waitForFunction(function () { return window.revisitViewer !== undefined; }, null, { timeout: 15000 });
 }
 
 async function pathCount(page, layer, extraClass) {
@@ -265,6 +272,15 @@ async function testOtherRuns(browser, planJson) {
     'make-page.js refuses plan.json with exit 2 naming the file (got ' + bad.status + ': ' + bad.stderr.trim() + ')');
   check(!fs.existsSync(badOut), 'make-page.js wrote no page for bad input');
 
+  // The WGS-84 twin of a layer file has no local frame: refused, naming the file to use.
+  const wgs84 = path.join(work, 'regmap.geojson');
+  const collection = JSON.parse(fs.readFileSync(files[0], 'utf8'));
+  delete collection['revisit:frame'];
+  fs.writeFileSync(wgs84, JSON.stringify(collection));
+  const bad84 = run(process.execPath, [makePage, wgs84]);
+  check(bad84.status === 2 && bad84.stderr.includes(wgs84) && bad84.stderr.includes('.local.geojson file written beside it'),
+    'make-page.js refuses a WGS-84 layer file with exit 2 (got ' + bad84.status + ': ' + bad84.stderr.trim() + ')');
+
   const html = path.join(work, 'runs.html');
   runOk(process.execPath, [makePage, '--title', 'regmap L1, simulate, pave', '--out', html].concat(files));
   const expected = featureCounts(files);
@@ -310,6 +326,28 @@ async function testOtherRuns(browser, planJson) {
     featureWidth(files[0], 'regmap', 'outer')), 'runs.html');
   checkEqual(problems, [], 'runs.html: no console error, page error or outside request');
   await page.close();
+  return files;
+}
+
+/** viz/index.html as it is, from file://: Leaflet from viz/node_modules, files from the picker. */
+async function testPickerPage(browser, files, planJson) {
+  const viz = path.join(source, 'viz');
+  const { page, problems } = await open(browser, path.join(viz, 'index.html'), viz);
+  check((await page.locator('#rv-message').textContent()).includes('Open the layer files'), 'index.html: asks for files');
+  await page.locator('#rv-open').setInputFiles([planJson]);
+  await page.waitForFunction(function () { return !document.getElementById('rv-message').hidden &&
+    document.getElementById('rv-message').textContent.includes('plan.json'); }, null, { timeout: 5000 });
+  check((await page.locator('#rv-message').textContent()).includes('not a GeoJSON FeatureCollection'),
+    'index.html: a picked plan.json is refused with a message naming it');
+  await page.locator('#rv-open').setInputFiles(files);
+  await drawn(page);
+  const others = featureCounts(files);
+  delete others.regmap;
+  checkEqual(await drawnCounts(page, Object.keys(others)), others, 'index.html: the picked files drawn');
+  checkEqual(await pathCount(page, 'regmap'), 2, 'index.html: the slices of one heading drawn');
+  check(await page.locator('#rv-message').isHidden(), 'index.html: the message is gone');
+  checkEqual(problems, [], 'index.html: no console error, page error or request outside viz/');
+  await page.close();
 }
 
 async function main() {
@@ -322,7 +360,8 @@ async function main() {
   });
   try {
     const planJson = await testPlanPage(browser);
-    await testOtherRuns(browser, planJson);
+    const files = await testOtherRuns(browser, planJson);
+    await testPickerPage(browser, files, planJson);
   } finally {
     await browser.close();
   }
