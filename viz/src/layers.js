@@ -10,6 +10,9 @@
 
   // The layer whose features are slices of one heading cell each (the heading slider's).
   const SLICE_LAYER = 'regmap';
+  // Landmark ids are written beside the points up to this many landmarks; a real chart has
+  // more, with long ids that would cover each other, so there they show on hover only.
+  const MAX_PERMANENT_LABELS = 30;
 
   /** A CSS-class-safe token: 178.75 → "178_75". */
   function token(value) {
@@ -35,7 +38,7 @@
   }
 
   /** One L.geoJSON for features sharing a style variant (and heading). */
-  function makeGroup(layer, variant, heading, features, pane) {
+  function makeGroup(layer, variant, heading, features, pane, permanentLabels) {
     const className = 'rv-layer-' + token(layer) + ' rv-variant-' + token(variant) +
       (heading === undefined ? '' : ' rv-heading-' + token(heading));
     const options = style.styleOf(features[0]);
@@ -48,8 +51,8 @@
       },
       onEachFeature: function (f, l) {
         const id = f.properties.landmark_id;
-        if (layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
-          // Landmark ids are what a user looks for first: always shown beside the point.
+        if (permanentLabels && layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
+          // Landmark ids are what a user looks for first: shown beside the point.
           l.bindTooltip(escapeHtml(id), { permanent: true, direction: 'right', className: 'rv-landmark-label' });
         } else {
           l.bindTooltip(describe(f.properties), { sticky: true });
@@ -66,6 +69,7 @@
   function buildOverlays(map, byLayer) {
     const names = Object.keys(byLayer).sort(function (a, b) { return style.rank(a) - style.rank(b); });
     const slices = [];  // {heading, group} of the slice layer
+    const permanentLabels = (byLayer.landmark || []).length <= MAX_PERMANENT_LABELS;
     const overlays = names.map(function (layer, i) {
       const pane = 'rv-pane-' + token(layer);
       map.createPane(pane).style.zIndex = String(400 + i);  // above tiles (none), below markers
@@ -82,7 +86,7 @@
       const group = L.layerGroup();
       const variants = new Map();
       buckets.forEach(function (b) {
-        const g = makeGroup(layer, b.variant, b.heading, b.features, pane);
+        const g = makeGroup(layer, b.variant, b.heading, b.features, pane, permanentLabels);
         group.addLayer(g);
         if (b.heading !== undefined) slices.push({ heading: b.heading, group: g, parent: group });
         if (!variants.has(b.variant)) variants.set(b.variant, style.styleOf(b.features[0]));
