@@ -76,13 +76,23 @@
   }
 
   function start() {
+    if (typeof L === 'undefined') {
+      // index.html opened before `npm ci`: say what to run rather than show an empty page.
+      showMessage('Leaflet was not found (viz/node_modules/leaflet): run `npm ci` in viz/, then reload.');
+      return;
+    }
     document.getElementById('rv-open').addEventListener('change', function (e) { openPicked(e.target.files); });
     const data = JSON.parse(document.getElementById('revisit-data').textContent);
     if (data === null) {
       showMessage('Open the layer files of a run (*.local.geojson): several files are drawn together.');
       return;
     }
-    show(data.files, data.title);
+    try {
+      show(data.files, data.title);
+    } catch (e) {
+      showMessage(e.message);
+      throw e;  // also a page error: an inlined page that cannot be drawn is a bug of its maker
+    }
   }
 
   document.addEventListener('DOMContentLoaded', start);
