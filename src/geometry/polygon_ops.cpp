@@ -115,6 +115,16 @@ PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b) {
 
 namespace {
 
+/// The same point as a leaf of plain doubles when its coordinates are doubles exactly (their
+/// intervals are single points — an interval always holds the exact value). Such points
+/// compare by their intervals alone, where a chain of lazy constructions would make every
+/// equality test of a boolean operation fall back to exact rational arithmetic.
+Point as_leaf(const Point& p) {
+  const auto x = CGAL::to_interval(p.x()), y = CGAL::to_interval(p.y());
+  if (x.first == x.second && y.first == y.second) return Point(FT(x.first), FT(y.first));
+  return p;
+}
+
 template <class F>
 Polygon map_polygon(const Polygon& p, F f) {
   Polygon out;
@@ -142,11 +152,11 @@ PolygonSet map_set(const PolygonSet& set, F f) {
 }  // namespace
 
 PolygonSet translated(const PolygonSet& set, const Vector& v) {
-  return map_set(set, [&](const Point& p) { return p + v; });
+  return map_set(set, [&](const Point& p) { return as_leaf(p + v); });
 }
 
 PolygonSet reflected(const PolygonSet& set) {
-  return map_set(set, [](const Point& p) { return Point(-p.x(), -p.y()); });
+  return map_set(set, [](const Point& p) { return as_leaf(Point(-p.x(), -p.y())); });
 }
 
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {

@@ -128,6 +128,22 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m)
     reach_boxes_.push_back(b);
   }
 
+  for (const Landmark& l : landmarks_) {
+    int c = -1;
+    if (l.is_point()) {
+      for (std::size_t p = 0; p < prototypes_.size() && c < 0; ++p)
+        if (prototypes_[p].position_error_m == l.position_error_m) c = static_cast<int>(p);
+      if (c < 0) {
+        Landmark origin = l;
+        origin.id = "prototype";
+        origin.shape = {Vec2{0, 0}};
+        c = static_cast<int>(prototypes_.size());
+        prototypes_.push_back(origin);
+      }
+    }
+    point_class_.push_back(c);
+  }
+
   std::vector<PolygonSet> obstacle_sets;
   for (const Obstacle& o : map.obstacles) obstacle_sets.emplace_back(geometry::make_polygon(o.polygon));
   obstacles_ = geometry::join_all(obstacle_sets);
@@ -168,9 +184,41 @@ const Value& Scene::cached(std::map<Key, std::unique_ptr<Value>>& cache, const K
   return *cache.emplace(key, std::move(value)).first->second;
 }
 
+Vector Scene::offset(int i) const { return geometry::exact_point(landmarks_[i].shape.front()) - Point(0, 0); }
+
+const InOut<PolygonSet>& Scene::prototype_slice(int c, long cell) const {
+  return cached(prototype_slices_, std::pair<int, long>{c, cell}, [&] {
+    return registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_);
+  });
+}
+
+const PolygonSet& Scene::prototype_back(int c, long cell) const {
+  return cached(prototype_backs_, std::pair<int, long>{c, cell},
+                [&] { return strong_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_); });
+}
+
+const PolygonSet& Scene::prototype_wback(int c, long cell) const {
+  return cached(prototype_wbacks_, std::pair<int, long>{c, cell},
+                [&] { return weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_); });
+}
+
+const PolygonSet& Scene::prototype_departure(int c, long cell) const {
+  return cached(prototype_departures_, std::pair<int, long>{c, cell}, [&] {
+    const std::vector<long> cone = grid_.cone_cells(cell);
+    PolygonSet dep = prototype_slice(c, cone.front()).inner;
+    for (std::size_t j = 1; j < cone.size() && !dep.is_empty(); ++j)
+      dep = geometry::intersection(dep, prototype_slice(c, cone[j]).inner);
+    return dep;
+  });
+}
+
 const InOut<PolygonSet>& Scene::slice(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(slices_, std::pair<int, long>{i, cell}, [&] {
+    if (point_class_[i] >= 0) {
+      const InOut<PolygonSet>& p = prototype_slice(point_class_[i], cell);
+      return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)), geometry::translated(p.outer, offset(i))};
+    }
     return registration::registration_slice(map_.sensor, landmarks_[i], grid_.cell(cell), tol_);
   });
 }
@@ -191,6 +239,9 @@ const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<
 const PolygonSet& Scene::goal_back(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(backs_, std::pair<int, long>{i, cell}, [&] {
+    // A point landmark's BACK is the translate of its class's; no clipping needed (the
+    // link path intersects it with the departure region anyway).
+    if (point_class_[i] >= 0) return geometry::translated(prototype_back(point_class_[i], cell), offset(i));
     // Clipping to the domain only removes points: still an inner set.
     return geometry::intersection(strong_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_),
                                   box_set(domain_, 0));
@@ -199,14 +250,17 @@ const PolygonSet& Scene::goal_back(int i, long k) const {
 
 const PolygonSet& Scene::goal_wback(int i, long k) const {
   const long cell = grid_.reduce(k);
-  return cached(wbacks_, std::pair<int, long>{i, cell},
-                [&] { return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_); });
+  return cached(wbacks_, std::pair<int, long>{i, cell}, [&] {
+    if (point_class_[i] >= 0) return geometry::translated(prototype_wback(point_class_[i], cell), offset(i));
+    return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_);
+  });
 }
 
 const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const {
   if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
   const long cell = grid_.reduce(k);
   return cached(departures_, std::pair<int, long>{i, cell}, [&] {
+    if (point_class_[i] >= 0) return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
     // Method 1: the departure landmark is seen at departure whatever the true heading.
     const std::vector<long> cone = grid_.cone_cells(cell);
     PolygonSet dep = slice(i, cone.front()).inner;
@@ -223,24 +277,27 @@ const std::vector<Vec2>& Scene::slice_hull(int i, long k) const {
     const registration::HeadingCell c = grid_.cell(cell);
     const double half = map_.sensor.half_aperture_deg;
     const double lo = c.hi_deg.get_d() - half, hi = c.lo_deg.get_d() + half;  // P_in's bearings
-    if (!l.is_point() || hi - lo > 180) return plain_hull(slice(i, cell).inner);
+    if (hi - lo > 180) return plain_hull(slice(i, cell).inner);
     if (hi <= lo) return ConvexRing();
-    // A point landmark's P_in is b − S (S ⊆ the annular sector of bearings [lo, hi]; a
-    // position error only shrinks it). Its hull, without any exact work: the outer arc
-    // covered by tangent points (radius Rmax / cos(step/2), plus a micrometre for
-    // rounding) and the inner arc's two ends (the inner arc bulges away from the apex,
-    // inside that hull for an aperture ≤ 180°).
-    const Vec2 b = l.shape.front();
+    // P_in = B ⊕ (−S) (S ⊆ the annular sector of bearings [lo, hi]; a position error only
+    // shrinks it), so hull(P_in) ⊆ hull(B) ⊕ hull(−S): the pairwise sums of B's vertices
+    // and points whose hull holds −S, without any exact work. −S's hull: the outer arc
+    // covered by tangent points (radius Rmax / cos(step/2), plus a micrometre for rounding)
+    // and the inner arc's two ends (the inner arc bulges away from the apex, inside that
+    // hull for an aperture ≤ 180°).
     const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 10)));
     const double step = (hi - lo) / n * M_PI / 180;
     const double rmax = map_.sensor.range_max_m / std::cos(step / 2) + 1e-6, rmin = map_.sensor.range_min_m;
-    std::vector<Vec2> points;
+    std::vector<Vec2> reversed_sector;
     for (int s = 0; s <= n; ++s) {
       const double phi = lo * M_PI / 180 + s * step;
-      points.push_back({b.x - rmax * std::cos(phi), b.y - rmax * std::sin(phi)});
+      reversed_sector.push_back({-rmax * std::cos(phi), -rmax * std::sin(phi)});
     }
     for (double phi : {lo * M_PI / 180, hi * M_PI / 180})
-      points.push_back({b.x - rmin * std::cos(phi), b.y - rmin * std::sin(phi)});
+      reversed_sector.push_back({-rmin * std::cos(phi), -rmin * std::sin(phi)});
+    std::vector<Vec2> points;
+    for (const Vec2& b : l.shape)
+      for (const Vec2& v : reversed_sector) points.push_back({b.x + v.x, b.y + v.y});
     return plain_hull_of(std::move(points));
   });
 }

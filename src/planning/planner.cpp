@@ -74,13 +74,15 @@ class EdgeStore {
   int valid = 0;
   Clock::time_point started = Clock::now();
 
+  /// The search only needs to know which edges are valid (their cost is the centroid
+  /// distance), so any working heading will do there.
   void evaluate(const std::vector<std::size_t>& which) {
     std::vector<std::size_t> todo;
     for (std::size_t e : which)
       if (!result[e]) todo.push_back(e);
     run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
       const auto [from, to] = edges[todo[i]];
-      result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_);
+      result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
     });
     for (std::size_t e : todo) {
       valid += result[e]->valid;
@@ -88,6 +90,17 @@ class EdgeStore {
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
     if (options_.progress && seconds > 1) options_.progress(evaluated(), valid, seconds);
+  }
+
+  /// The plan's legs: the heading with the largest link set (the same edges, so the
+  /// search's result stands).
+  std::vector<EdgeResult> best_headings(const std::vector<std::size_t>& which) {
+    std::vector<EdgeResult> best(which.size());
+    run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {
+      const auto [from, to] = edges[which[i]];
+      best[i] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::Largest);
+    });
+    return best;
   }
 
   int evaluated() const {
@@ -205,7 +218,8 @@ Vec2 centroid(const Landmark& l) {
   return {cx / (3 * a), cy / (3 * a)};
 }
 
-EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options) {
+EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
+                         HeadingChoice choice) {
   EdgeResult best;
   best.from = from;
   best.to = to;
@@ -252,6 +266,7 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
       best.departure_area_m2 = area;
       best.departure = std::move(leg.departure);
     }
+    if (choice == HeadingChoice::FirstThatWorks) break;
   }
   return best;
 }
@@ -373,12 +388,16 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   std::vector<int> path{target};
   while (path.back() != 0) path.push_back(static_cast<int>(predecessor[path.back()]));
   std::reverse(path.begin(), path.end());
+  std::vector<std::size_t> path_edges;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    path_edges.push_back(*std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
+                                       [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
+  const std::vector<EdgeResult> best = store.best_headings(path_edges);
   const double v = scene.map().motion.speed_mps, ev = scene.map().motion.speed_error;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const int u = path[i], w = path[i + 1];
-    const std::size_t e = *std::find_if(store.out[u].begin(), store.out[u].end(),
-                                        [&](std::size_t x) { return store.edges[x].second == w; });
-    const EdgeResult& r = *store.result[e];
+    const EdgeResult& r = best[i];
+    if (!r.valid) throw Error("internal: a valid edge lost its link when re-evaluated");
     Leg leg;
     leg.from = u - 1;
     leg.to = w - 1;

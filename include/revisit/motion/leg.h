@@ -95,6 +95,23 @@ class Scene {
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
 
+  // Point landmarks with the same position error have the same slices, BACKs, WBACKs and
+  // departure sets up to a translation (every construction is translation-equivariant: the
+  // directions depend on the cell only). They are built once per (error class, cell) for a
+  // landmark at the origin and translated — an exact isometry, so inner stays inner and
+  // outer stays outer. point_class_[i] is the class of landmark i, −1 for a polygon.
+  std::vector<int> point_class_;
+  std::vector<Landmark> prototypes_;  // one point landmark at the origin per error class
+  Vector offset(int i) const;
+  const InOut<PolygonSet>& prototype_slice(int c, long cell) const;
+  const PolygonSet& prototype_back(int c, long cell) const;
+  const PolygonSet& prototype_wback(int c, long cell) const;
+  const PolygonSet& prototype_departure(int c, long cell) const;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> prototype_slices_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_backs_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_wbacks_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_departures_;
+
   mutable std::mutex mutex_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;

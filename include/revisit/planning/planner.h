@@ -29,7 +29,7 @@ struct EdgeResult {
   int from = -1;
   int to = 0;
   bool valid = false;
-  long cell = 0;              ///< grid cell of the best commanded heading (if valid)
+  long cell = 0;              ///< grid cell of the kept commanded heading (if valid)
   double departure_area_m2 = 0;
   PolygonSet departure;       ///< the link set D at that heading (inner; start: empty)
 };
@@ -63,9 +63,18 @@ struct Plan {
 /// Centroid of a landmark (area-weighted for polygons), metres.
 Vec2 centroid(const Landmark& landmark);
 
-/// Evaluates one edge: every commanded heading that may work, keeping the one with the
-/// largest link set (ties: the lowest cell index, so the result is deterministic).
-EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options);
+/// Which working heading an edge evaluation keeps.
+enum class HeadingChoice {
+  FirstThatWorks,  ///< the first in order of the area bound: enough to know the edge is valid
+  Largest,         ///< the one with the largest link set (branch and bound)
+};
+
+/// Evaluates one edge over the commanded headings that may work, in decreasing order of a
+/// cheap upper bound of their link's area (ties: the lowest cell index, so the result is
+/// deterministic), keeping the first that works or the one with the largest link set.
+/// From the start, the first heading whose BACKF holds the whole start set is kept.
+EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
+                         HeadingChoice choice = HeadingChoice::Largest);
 
 /// Searches the landmark graph from the start to the target.
 Plan plan(const motion::Scene& scene, const PlanOptions& options);
