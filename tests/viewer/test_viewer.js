@@ -13,7 +13,7 @@
 'use strict';
 
 const assert = require('assert');
-const { execFileSync, spawnSync } = require('child_process');
+const { spawnSync } = require('child_process');
 const fs = require('fs');
 const path = require('path');
 
@@ -242,8 +242,12 @@ async function testPlanPage(browser) {
   const label = await checkScaleBar(page, measure, 'plan.html');
   await page.screenshot({ path: path.join(work, 'viewer-default.png') });
   // Zooming in changes the scale and it stays right.
+  // Listening before the click (the page handles the two in order); the scale bar listens first.
+  const zoomEnd = page.evaluate(function () {
+    return new Promise(function (resolve) { window.revisitViewer.map.once('zoomend', function () { resolve(); }); });
+  });
   await page.locator('.leaflet-control-zoom-in').click();
-  await page.waitForTimeout(400);  // the zoom animation
+  await zoomEnd;
   const zoomed = await checkScaleBar(page, measure, 'plan.html zoomed in');
   check(zoomed !== label, 'plan.html: the scale bar follows the zoom (' + label + ' then ' + zoomed + ')');
   checkEqual(problems, [], 'plan.html: no console error, page error or outside request');
