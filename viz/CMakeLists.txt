@@ -5,7 +5,7 @@
 # `--html` fails before writing anything, with viewer_missing_reason() saying what to run.
 find_program(REVISIT_NODE NAMES node nodejs DOC "Node.js, to embed the viewer page (viz/make-page.js)")
 set(leaflet_dist ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/leaflet/dist)
-# Two names: were both cases one file, the one written by configure_file when Leaflet is missing
+# Two names: were both cases one file, the one written by file(CONFIGURE) when Leaflet is missing
 # would look newer than its inputs and hide the embedded page once Leaflet is installed.
 set(page_cpp ${CMAKE_CURRENT_BINARY_DIR}/page_template.cpp)
 set(missing_cpp ${CMAKE_CURRENT_BINARY_DIR}/page_template_missing.cpp)

@@ -28,7 +28,8 @@ struct PlanCliOptions {
   bool full_graph = false;
   double relocation_error_m = 0;
   int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
-  bool html = false;  ///< also write plan.html, the layers in the browser viewer
+  /// Also write plan.html, the layers in the browser viewer (viz/).
+  bool html = false;
 };
 
 nlohmann::json multipolygon(const PlainPolygonSet& set) {
@@ -216,7 +217,8 @@ int run_plan(const PlanCliOptions& o) {
   const io::FeatureCollection layers = plan_layers(scene, plan, o);
   const std::vector<std::string> layer_files = io::write_layers(out, "layers", layers, map.origin);
   out.write("plan.svg", plan_svg(scene, plan, o));
-  if (o.html) out.write("plan.html", viz::html_page("plan " + map.name, {{layer_files.front(), layers.to_string()}}));
+  if (o.html)
+    out.write("plan.html", viz::html_page("plan " + map.name, {{layer_files.front(), layers.to_string()}}));
   out.commit();
   if (plan.status == planning::PlanStatus::Found) {
     print_table(scene, plan);
@@ -225,7 +227,8 @@ int run_plan(const PlanCliOptions& o) {
   }
   std::string written = out.final_path("plan.json").string();
   for (const std::string& f : layer_files) written += ", " + f;
-  std::printf("planned in %.2f s; wrote %s, plan.svg%s\n", seconds, written.c_str(), o.html ? ", plan.html" : "");
+  std::printf("planned in %.2f s; wrote %s, plan.svg%s\n", seconds, written.c_str(),
+              o.html ? ", plan.html" : "");
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
   if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
@@ -248,7 +251,8 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
   sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_flag("--html", o->html, "also write plan.html: the layers in the browser viewer, one self-contained page");
+  sub->add_flag("--html", o->html,
+                "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
 }
 

@@ -28,19 +28,23 @@ std::string script_safe(const std::string& json) {
 
 bool viewer_available() { return detail::page_template != nullptr; }
 
-std::string viewer_missing_reason() { return viewer_available() ? std::string() : std::string(detail::missing_reason); }
+std::string viewer_missing_reason() {
+  return viewer_available() ? std::string() : std::string(detail::missing_reason);
+}
 
 std::string html_page(const std::string& title, const std::vector<LayerFile>& files) {
   if (!viewer_available()) throw Error(viewer_missing_reason());
   std::string page = detail::page_template;
   const auto at = page.find(data_marker);
   if (at == std::string::npos || page.find(data_marker, at + 1) != std::string::npos)
-    throw Error("viewer page template: its data element is missing or repeated; this is a bug in viz/make-page.js");
+    throw Error(
+        "viewer page template: its data element is missing or repeated; this is a bug in viz/make-page.js");
   // The layers go in as they were written (already JSON), inside a small envelope built here
   // so that the title and the names are escaped.
   std::string data = R"({"title":)" + nlohmann::json(title).dump() + R"(,"files":[)";
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (files[i].geojson.empty()) throw Error(files[i].name + ": empty layer text; this is a bug in the caller");
+    if (files[i].geojson.empty())
+      throw Error(files[i].name + ": empty layer text; this is a bug in the caller");
     data += (i ? "," : "") + std::string(R"({"name":)") + nlohmann::json(files[i].name).dump() +
             R"(,"collection":)" + files[i].geojson + "}";
   }
