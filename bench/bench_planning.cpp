@@ -44,12 +44,15 @@ double peak_rss_mb() {
 
 void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) {
   planning::Plan p;
+  std::size_t cached = 0;
   for (auto _ : state) {
     motion::Scene scene(m, motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg)), 0.01);
     planning::PlanOptions o;
     o.method = method;
     p = planning::plan(scene, o);
+    cached = scene.cached_sets();
   }
+  state.counters["cached_sets"] = static_cast<double>(cached);
   state.counters["found"] = p.status == planning::PlanStatus::Found;
   state.counters["legs"] = static_cast<double>(p.legs.size());
   state.counters["cost_m"] = p.cost_m;

@@ -184,6 +184,20 @@ const Value& Scene::cached(std::map<Key, std::unique_ptr<Value>>& cache, const K
   return *cache.emplace(key, std::move(value)).first->second;
 }
 
+std::size_t Scene::cached_sets() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return 2 * slices_.size() + backs_.size() + wbacks_.size() + departures_.size();
+}
+
+void Scene::trim_caches(std::size_t max_sets) const {
+  if (cached_sets() <= max_sets) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  slices_.clear();
+  backs_.clear();
+  wbacks_.clear();
+  departures_.clear();
+}
+
 Vector Scene::offset(int i) const { return geometry::exact_point(landmarks_[i].shape.front()) - Point(0, 0); }
 
 const InOut<PolygonSet>& Scene::prototype_slice(int c, long cell) const {

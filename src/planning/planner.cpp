@@ -24,6 +24,10 @@ using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, 
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Exact sets kept in the Scenes' caches during a search, over all worker threads: ~13 KB
+// each on point-landmark maps (measured), so ~800 MB at most; past it a worker's cache is
+// emptied and refilled on demand (the A* frontier moves on, most entries are stale).
+constexpr std::size_t kCachedSetsPerSearch = 60000;
 
 /// Runs job(i, worker) for i in [0, n) on `workers` threads (worker 0 is the calling
 /// thread); rethrows the first exception.
@@ -82,6 +86,8 @@ class EdgeStore {
       if (!result[e]) todo.push_back(e);
     run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
       const auto [from, to] = edges[todo[i]];
+      // Between two edges no reference into the worker's Scene is held.
+      scenes_[worker]->trim_caches(kCachedSetsPerSearch / threads());
       result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
     });
     for (std::size_t e : todo) {

@@ -75,6 +75,13 @@ class Scene {
   const PolygonSet& departure(int i, long k, DepartureMethod method) const;
   /// A convex superset of departure(i, k, method) in doubles (cached): quick rejections.
   const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
+  /// How many exact per-landmark sets are cached (slices count twice: inner and outer).
+  std::size_t cached_sets() const;
+  /// Drops the per-landmark slices, BACKs, WBACKs and departure sets when more than
+  /// `max_sets` are cached; they are rebuilt on demand (point landmarks by translating the
+  /// prototypes, which stay). It bounds the memory of long searches. Not thread-safe: call
+  /// it only while no other thread uses this Scene and no reference into it is held.
+  void trim_caches(std::size_t max_sets) const;
   /// The obstacles (exact, as given).
   const PolygonSet& obstacles() const { return obstacles_; }
   /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
