@@ -316,6 +316,35 @@ const std::vector<Vec2>& Scene::slice_hull(int i, long k) const {
   });
 }
 
+const std::vector<Vec2>& Scene::outer_slice_hull(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return cached(outer_slice_hulls_, std::pair<int, long>{i, cell}, [&] {
+    const Landmark& l = landmarks_[i];
+    const registration::HeadingCell c = grid_.cell(cell);
+    const double half = map_.sensor.half_aperture_deg;
+    const double lo = c.lo_deg.get_d() - half, hi = c.hi_deg.get_d() + half;  // P_out's bearings
+    if (hi - lo > 180) return plain_hull(slice(i, cell).outer);
+    // P_out = B ⊕ (−S'), S' within the sector of bearings [lo, hi] out to Rmax plus the outer
+    // arcs' excess (≤ 2·tol), dilated by the position error e: within hull(apex, outer arc
+    // tangent points) ⊕ the square [−e', e']² (e' = e + 1 cm), summed with B's vertices.
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 10)));
+    const double step = (hi - lo) / n * M_PI / 180;
+    const double r = (map_.sensor.range_max_m + 2 * tol_) / std::cos(step / 2) + 1e-6;
+    const double e = l.position_error_m + 0.01;
+    std::vector<Vec2> sector{{0, 0}};
+    for (int s = 0; s <= n; ++s) {
+      const double phi = lo * M_PI / 180 + s * step;
+      sector.push_back({-r * std::cos(phi), -r * std::sin(phi)});
+    }
+    std::vector<Vec2> points;
+    for (const Vec2& b : l.shape)
+      for (const Vec2& v : sector)
+        for (const Vec2& d : {Vec2{-e, -e}, Vec2{e, -e}, Vec2{e, e}, Vec2{-e, e}})
+          points.push_back({b.x + v.x + d.x, b.y + v.y + d.y});
+    return plain_hull_of(std::move(points));
+  });
+}
+
 const std::vector<Vec2>& Scene::goal_back_hull(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(back_hulls_, std::pair<int, long>{i, cell}, [&] {
@@ -426,14 +455,37 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
   for (long j : cells) {
     const PolygonSet& goal = scene.slice(q.to, j).inner;
     // The first-hit argument (see first_hit_set) only involves segments from a point of
-    // `running` to a point of the goal: they stay in the hull of both, inside this box.
+    // `running` to a point of the goal: they stay in the hull of both, so only the parts of
+    // O inside it matter. The exact clip is a box around it; the selection of the
+    // landmarks whose O may meet it is done in doubles, with a metre of margin for the
+    // rounding of the vertices.
     const Box box = merge(box_of(running), box_of(goal));
-    const PolygonSet o_out = forbidden_in(scene, forbidden, j, Box{box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1});
-    if (o_out.is_empty()) continue;
+    const PolygonSet clip_box = box_set(Box{box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1}, 0);
+    std::vector<Vec2> corridor_points;
+    for (const PolygonSet* set : {static_cast<const PolygonSet*>(&running), &goal})
+      for (const PlainPolygon& poly : geometry::to_plain(*set))
+        for (const Vec2& v : poly.outer)
+          for (const Vec2& d : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}})
+            corridor_points.push_back({v.x + d.x, v.y + d.y});
+    const ConvexRing corridor = plain_hull_of(std::move(corridor_points));
     const registration::HeadingCell cell = grid.cell(j);
-    const PolygonSet front = geometry::intersection(o_out, scene.goal_wback(q.to, j));
-    if (front.is_empty()) continue;
-    running.difference(weak_backprojection(front, cell, scene.reach()));
+    const PolygonSet& goal_wback = scene.goal_wback(q.to, j);
+    // WBACK(O_front) = ⋃_i WBACK(O_i ∩ WBACK(A)) (a Minkowski sum distributes over a
+    // union): one forbidden landmark at a time, so the work stops once nothing is left.
+    auto remove_shadow = [&](const PolygonSet& o) {
+      PolygonSet front = geometry::intersection(o, clip_box);
+      if (front.is_empty()) return;
+      front.intersection(goal_wback);
+      if (front.is_empty()) return;
+      running.difference(weak_backprojection(front, cell, scene.reach()));
+    };
+    for (int i : forbidden) {
+      if (!overlap(scene.reach_box(i), box)) continue;  // A2D_out ⊇ every slice
+      if (clip(corridor, scene.outer_slice_hull(i, j)).empty()) continue;
+      remove_shadow(scene.slice(i, j).outer);
+      if (running.is_empty()) return running;
+    }
+    if (!scene.obstacles().is_empty()) remove_shadow(scene.obstacles());
     if (running.is_empty()) return running;
   }
   return running;

@@ -65,6 +65,9 @@ class Scene {
   const PolygonSet& goal_back(int i, long k) const;
   /// Convex hull of landmark i's inner slice over cell k, in doubles (cached).
   const std::vector<Vec2>& slice_hull(int i, long k) const;
+  /// A convex superset of landmark i's outer slice over cell k in doubles (cached): for
+  /// quick selections only.
+  const std::vector<Vec2>& outer_slice_hull(int i, long k) const;
   /// A convex superset of goal_back(i, k) in doubles, from the slice's hull alone (cached):
   /// for quick rejections only.
   const std::vector<Vec2>& goal_back_hull(int i, long k) const;
@@ -129,6 +132,7 @@ class Scene {
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> departures_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> outer_slice_hulls_;
   // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
 };
