@@ -10,4 +10,5 @@ revisit_bench(bench_registration revisit_registration)
 revisit_bench(bench_paving revisit_registration revisit_interval)
 revisit_bench(bench_planning revisit_planning revisit_io)
 target_compile_definitions(bench_planning PRIVATE REVISIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # field_map.h
 revisit_bench(bench_motion revisit_motion)

@@ -3,38 +3,13 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
-#include <cmath>
-#include <random>
 
 #include "revisit/io/map_reader.h"
 #include "revisit/planning/planner.h"
+#include "field_map.h"
 
 namespace revisit {
 namespace {
-
-/// n point landmarks in a square field at the paper's density (at least 8 m apart), the
-/// start at one corner and the target at the opposite one (seeded: the same map every run).
-Map generated_map(int n, unsigned seed) {
-  Map m;
-  m.name = "generated-" + std::to_string(n);
-  m.sensor = {2, 15, 20};
-  m.motion = {5, 1, 0.1, std::nullopt};
-  const double side = std::sqrt(360.0 * n);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, side);
-  std::vector<Vec2> points;
-  while (static_cast<int>(points.size()) < n + 1) {
-    const Vec2 p{u(rng), u(rng)};
-    bool ok = true;
-    for (const Vec2& q : points) ok = ok && std::hypot(p.x - q.x, p.y - q.y) >= 8;
-    if (ok) points.push_back(p);
-  }
-  std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) { return a.x + a.y < b.x + b.y; });
-  m.target = {"T", {points.front()}, 0};
-  for (int i = 1; i <= n; ++i) m.landmarks.push_back({"L" + std::to_string(i), {points[i]}, 0});
-  m.start = {{{points.back().x + 6, points.back().y + 6}}, 0};
-  return m;
-}
 
 double peak_rss_mb() {
   rusage r{};
@@ -67,7 +42,7 @@ void BM_DefaultMap(benchmark::State& state) {
 BENCHMARK(BM_DefaultMap)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_GeneratedMap(benchmark::State& state) {
-  run(state, generated_map(static_cast<int>(state.range(0)), 42), motion::DepartureMethod::SeeWhileLeaving);
+  run(state, testing::field_map(static_cast<int>(state.range(0)), 42), motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_GeneratedMap)->Arg(100)->Arg(300)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
 

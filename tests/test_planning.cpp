@@ -2,13 +2,16 @@
 // determinism across thread counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <random>
 
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/planning/planner.h"
+#include "field_map.h"
 
 namespace revisit::planning {
 namespace {
@@ -125,6 +128,33 @@ TEST(Planner, OneAndTwoThreadsGiveTheSamePlan) {
     EXPECT_EQ(a.legs[i].cell, b.legs[i].cell);
     EXPECT_TRUE(geometry::symmetric_difference(a.legs[i].departure, b.legs[i].departure).is_empty());
   }
+}
+
+TEST(Planner, LazySearchEvaluatesFarFewerEdgesThanTheFullGraphForTheSameCost) {
+  // 200 point landmarks at the paper's density; one Scene, so the full graph reuses the
+  // slices the lazy search computed (the edges themselves are evaluated again).
+  const Map m = testing::field_map(200, 7);
+  motion::Scene scene(m, grid_for(m), 0.01);
+  PlanOptions o;
+  o.threads = 2;
+  const Plan lazy = plan(scene, o);
+  o.full_graph = true;
+  const Plan full = plan(scene, o);
+  ASSERT_EQ(lazy.status, PlanStatus::Found) << lazy.reason;
+  ASSERT_EQ(full.status, PlanStatus::Found) << full.reason;
+  EXPECT_EQ(full.evaluated_edges, full.candidate_edges);
+  EXPECT_EQ(lazy.candidate_edges, full.candidate_edges);
+  EXPECT_LT(3 * lazy.evaluated_edges, full.evaluated_edges);
+  EXPECT_NEAR(lazy.cost_m, full.cost_m, 1e-9 * full.cost_m);
+  // Every edge the lazy search evaluated has the same verdict in the full graph.
+  for (const EdgeResult& e : lazy.edges) {
+    const auto same = std::find_if(full.edges.begin(), full.edges.end(),
+                                   [&](const EdgeResult& f) { return f.from == e.from && f.to == e.to; });
+    ASSERT_NE(same, full.edges.end());
+    EXPECT_EQ(same->valid, e.valid) << e.from << " -> " << e.to;
+  }
+  std::printf("200 landmarks: lazy %d, full graph %d of %d edges evaluated; cost %.1f m over %zu legs\n",
+              lazy.evaluated_edges, full.evaluated_edges, full.candidate_edges, lazy.cost_m, lazy.legs.size());
 }
 
 }  // namespace
