@@ -49,9 +49,9 @@ Outcome run(const std::string& binary, const std::string& args) {
   const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_io_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   // halt_on_error: the first UBSan report ends the run (with a non-2 exit code), and stderr
-  // is checked for any report anyway.
-  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=" + kSource +
-                              "/tests/ubsan.supp ASAN_OPTIONS=detect_leaks=1 " +
+  // is checked for any report anyway. (The sanitizer build has UBSan's vptr check off for
+  // CGAL's DCEL downcasts: see REVISIT_SANITIZE in CMakeLists.txt.)
+  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 " +
                               binary + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   Outcome r;

@@ -247,7 +247,7 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--k", o->k, "candidate edges per landmark: the K nearest, plus the target")->capture_default_str();
   sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
   sub->add_option("--threads", o->threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
-  sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge (draws the graph like Fig. 8)");
+  sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
   sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
       ->check(CLI::NonNegativeNumber);
