@@ -11,6 +11,7 @@
 #include "revisit/motion/backprojection.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
+#include "revisit/registration/registration.h"
 #include "raw_rays.h"
 
 namespace revisit::motion {
@@ -308,6 +309,84 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
 
 namespace revisit::motion {
 namespace {
+
+/// True when p lies in the convex counter-clockwise ring (doubles, boundary included).
+bool in_convex(const std::vector<Vec2>& ring, const Vec2& p) {
+  if (ring.size() < 3) return false;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2 a = ring[i], b = ring[(i + 1) % ring.size()];
+    if ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) < 0) return false;
+  }
+  return true;
+}
+
+Map mixed_map() {
+  Map m = two_landmark_map();
+  m.landmarks.push_back({"E", {{5, -9}}, 0.7});
+  m.landmarks.push_back({"F", {{-17.25, 3.125}}, 0.7});
+  m.landmarks.push_back({"P", {{20, 0}, {24, 0}, {24, 3}, {22, 1}, {20, 3}}, 0.3});
+  return m;
+}
+
+TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
+  // Point landmarks share their sets up to a translation (per position error): the
+  // translated sets must be exactly the ones built in place.
+  const Map m = mixed_map();
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  Scene scene(m, grid, 0.01);
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    if (!scene.landmark(i).is_point()) continue;
+    for (long k : {0L, 17L, 71L, 100L}) {
+      const auto direct = registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(k), 0.01);
+      const auto& slice = scene.slice(i, k);
+      EXPECT_TRUE(geometry::symmetric_difference(slice.inner, direct.inner).is_empty()) << i << " " << k;
+      EXPECT_TRUE(geometry::symmetric_difference(slice.outer, direct.outer).is_empty()) << i << " " << k;
+      const PolygonSet back = strong_backprojection(direct.inner, grid.cell(k), scene.reach());
+      EXPECT_TRUE(geometry::symmetric_difference(scene.goal_back(i, k), back).is_empty()) << i << " " << k;
+      const PolygonSet wback = weak_backprojection(direct.inner, grid.cell(k), scene.reach());
+      EXPECT_TRUE(geometry::symmetric_difference(scene.goal_wback(i, k), wback).is_empty()) << i << " " << k;
+      PolygonSet dep = direct.inner;
+      for (long j : grid.cone_cells(k))
+        dep = geometry::intersection(dep, registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(j), 0.01).inner);
+      EXPECT_TRUE(geometry::symmetric_difference(scene.departure(i, k, DepartureMethod::SeeWhileLeaving), dep).is_empty());
+    }
+  }
+}
+
+TEST(Scene, DoubleHullsHoldTheirSlices) {
+  // The quick rejections and selections stand on these convex supersets in doubles.
+  const Map m = mixed_map();
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  Scene scene(m, grid, 0.01);
+  for (int i = 0; i < scene.landmark_count(); ++i)
+    for (long k = 0; k < grid.count(); k += 7) {
+      for (const PlainPolygon& p : geometry::to_plain(scene.slice(i, k).inner))
+        for (const Vec2& v : p.outer) EXPECT_TRUE(in_convex(scene.slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
+      int beyond_inner_hull = 0;
+      for (const PlainPolygon& p : geometry::to_plain(scene.slice(i, k).outer))
+        for (const Vec2& v : p.outer) {
+          EXPECT_TRUE(in_convex(scene.outer_slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
+          beyond_inner_hull += !in_convex(scene.slice_hull(i, k), v);
+        }
+      // Not vacuous: the inner slice's hull is tight enough to miss the outer slice.
+      EXPECT_GT(beyond_inner_hull, 0) << scene.landmark(i).id << " " << k;
+    }
+}
+
+TEST(Scene, EmptiedCachesGiveTheSameLinks) {
+  Map m = two_landmark_map();
+  m.landmarks.push_back({"E", {{5, -9}}, 0.7});  // behind the leg: seen, not in the way
+  const HeadingGrid grid(4, 5);
+  Scene scene(m, grid, 0.01);
+  const int b = scene.target_index();
+  const LegSets before = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false});
+  ASSERT_FALSE(before.departure.is_empty());
+  ASSERT_GT(scene.cached_sets(), 0u);
+  scene.trim_caches(0);
+  EXPECT_EQ(scene.cached_sets(), 0u);
+  const LegSets after = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false});
+  EXPECT_TRUE(geometry::symmetric_difference(before.departure, after.departure).is_empty());
+}
 
 TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
   Map m = two_landmark_map();
