@@ -133,6 +133,32 @@ TEST(Cli, RegmapOnAGeoreferencedMapAlsoWritesAnRfc7946Layer) {
   EXPECT_NE(file_text(out / "regmap.geojson").find("\"layer\":\"regmap\""), std::string::npos);
 }
 
+TEST(Cli, PlanFilesAreByteIdenticalWithOneAndTwoThreads) {
+  std::string plan[2], layers[2];
+  for (int t : {1, 2}) {
+    const fs::path out = fresh_dir("plan_threads_" + std::to_string(t));
+    const Result r = run("plan " + kSource + "/maps/default.json --threads " + std::to_string(t) + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("total cost 113.9 m over 6 legs"), std::string::npos) << r.output;
+    plan[t - 1] = file_text(out / "plan.json");
+    layers[t - 1] = file_text(out / "layers.local.geojson");
+  }
+  ASSERT_FALSE(plan[0].empty());
+  EXPECT_TRUE(plan[0] == plan[1]);
+  EXPECT_TRUE(layers[0] == layers[1]);
+}
+
+TEST(Cli, PlanOnAGeoreferencedMapAlsoWritesRfc7946Layers) {
+  const fs::path out = fresh_dir("plan_geo");
+  const Result r = run("plan " + kSource + "/maps/keywest.json --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out / "layers.geojson"));
+  const std::vector<std::string> problems = rfc7946::problems(file_text(out / "layers.geojson"));
+  EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  for (const char* layer : {"\"layer\":\"leg\"", "\"layer\":\"departure\"", "\"layer\":\"a2d\""})
+    EXPECT_NE(file_text(out / "layers.geojson").find(layer), std::string::npos) << layer;
+}
+
 TEST(Cli, ValidateListsEveryProblemAndExitsTwo) {
   const std::string map = kSource + "/tests/data/bad/many_problems.json";
   const Result r = run("validate " + map);

@@ -57,7 +57,12 @@ FT area(const PolygonSet& set) {
   return total;
 }
 
-double area_approx(const PolygonSet& set) { return CGAL::to_double(area(set)); }
+double area_approx(const PolygonSet& set) {
+  // From the exact value: a lazy number's interval may have been narrowed by an earlier
+  // exact evaluation, so rounding the interval would depend on the cache's history (and
+  // so on the thread count); the exact value's nearest double does not.
+  return CGAL::to_double(area(set).exact());
+}
 
 bool is_subset(const PolygonSet& a, const PolygonSet& b) {
   PolygonSet rest = a;

@@ -28,7 +28,7 @@ Polygon make_polygon(const std::vector<Vec2>& vertices);
 
 /// Exact area of a polygon set (holes subtracted).
 FT area(const PolygonSet& set);
-/// The area rounded to a double, for printing and reports only.
+/// The exact area rounded to the nearest double, for choices between sets and reports.
 double area_approx(const PolygonSet& set);
 
 /// Exact containment test: a ⊆ b (a \ b is empty; boundaries count as inside).
