@@ -250,10 +250,13 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   // but the input.
   std::sort(candidates.begin(), candidates.end(),
             [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  // Areas compare exactly (CGAL's filtered comparison: intervals first, exact values only
+  // when they overlap), so the choice never depends on how far earlier work refined them.
+  FT best_area = 0;
   for (const auto& [bound, k] : candidates) {
     // Branch and bound: no remaining heading can beat the best exact area found so far
     // (the bound is inflated a little for rounding; it only decides when to stop).
-    if (best.valid && departure && best.departure_area_m2 >= bound * (1 + 1e-9)) break;
+    if (best.valid && departure && best_area >= FT(bound * (1 + 1e-9))) break;
     motion::LegSets leg = motion::compute_leg(scene, query(k));
     if (!departure) {
       // From the start the whole start set must lie in BACKF: the first heading (largest
@@ -261,19 +264,24 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
       if (!leg.start_inside) continue;
       best.valid = true;
       best.cell = k;
-      best.departure_area_m2 = geometry::area_approx(leg.backf);
       break;
     }
     if (leg.departure.is_empty()) continue;
-    const double area = geometry::area_approx(leg.departure);
-    if (!best.valid || area > best.departure_area_m2) {
+    if (choice == HeadingChoice::FirstThatWorks) {
       best.valid = true;
       best.cell = k;
-      best.departure_area_m2 = area;
+      best.departure = std::move(leg.departure);
+      break;
+    }
+    const FT area = geometry::area(leg.departure);
+    if (!best.valid || area > best_area) {
+      best.valid = true;
+      best.cell = k;
+      best_area = area;
       best.departure = std::move(leg.departure);
     }
-    if (choice == HeadingChoice::FirstThatWorks) break;
   }
+  if (best.valid && departure) best.departure_area_m2 = geometry::area_approx(best.departure);
   return best;
 }
 
