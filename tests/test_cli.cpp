@@ -155,7 +155,8 @@ TEST(Cli, PlanOnAGeoreferencedMapAlsoWritesRfc7946Layers) {
   ASSERT_TRUE(fs::exists(out / "layers.geojson"));
   const std::vector<std::string> problems = rfc7946::problems(file_text(out / "layers.geojson"));
   EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
-  for (const char* layer : {"\"layer\":\"leg\"", "\"layer\":\"departure\"", "\"layer\":\"a2d\""})
+  for (const char* layer : {"\"layer\":\"leg\"", "\"layer\":\"departure\"", "\"layer\":\"a2d\"", "\"layer\":\"obstacle\"",
+                            "\"layer\":\"start\""})
     EXPECT_NE(file_text(out / "layers.geojson").find(layer), std::string::npos) << layer;
 }
 

@@ -119,6 +119,11 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
     for (const auto& [side, set] : {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
       layers.add_polygon_set(geometry::to_plain(*set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
   }
+  for (const Obstacle& o : scene.map().obstacles)
+    layers.add_polygon_set({PlainPolygon{o.polygon, {}}}, {{"layer", "obstacle"}, {"obstacle_id", o.id}});
+  const Start& start = scene.map().start;
+  if (start.is_point()) layers.add_point(start.shape.front(), {{"layer", "start"}, {"radius_m", start.radius_m}});
+  else layers.add_polygon_set({PlainPolygon{start.shape, {}}}, {{"layer", "start"}});
   for (const planning::Leg& leg : plan.legs) {
     const io::Properties p{{"from", node_id(scene, leg.from)}, {"to", node_id(scene, leg.to)},
                            {"heading_deg", leg.heading_deg}, {"cell_deg", o.heading_cell_deg}};
@@ -159,6 +164,8 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   io::Style edge = paint("none", "#1f77b4", 0.8, 0);
   edge.stroke_opacity = 0.6;
   const io::Style leg = paint("none", "#d62728", 2.2, 0);
+  const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
+  for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
   for (int i = 0; i < scene.landmark_count(); ++i) {
     const Landmark& l = scene.landmark(i);
     if (l.is_point()) {
@@ -178,6 +185,7 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(s, "start");
   fig.add_legend_entry(ring, "Rmin and Rmax circles of the point landmarks");
+  if (!m.obstacles.empty()) fig.add_legend_entry(obstacle, "obstacles (never crossed)");
   fig.add_legend_entry(contour, "shape landmark's visibility contour (A2D outer)");
   if (o.full_graph) fig.add_legend_entry(edge, "valid edges (certified links)");
   fig.add_legend_entry(departure, "departure sets of the plan's legs");

@@ -209,7 +209,7 @@ async function testPlanPage(browser) {
   check(!fs.readdirSync(planDir).some(function (f) { return f.startsWith('.'); }), 'no temporary left in the output folder');
 
   const expected = featureCounts([layersFile]);
-  const layers = ['landmark', 'a2d', 'departure', 'leg', 'edge'];
+  const layers = ['landmark', 'a2d', 'departure', 'leg', 'edge', 'start'];
   layers.forEach(function (l) { check(expected[l] > 0, 'the run has ' + l + ' features'); });
 
   const { page, problems } = await open(browser, html);
@@ -231,7 +231,7 @@ async function testPlanPage(browser) {
 
   // The legend lists the drawn styles with the colours of the paths.
   const legend = await page.locator('.rv-legend .rv-legend-text').allTextContents();
-  ['plan leg', 'departure set', 'valid edge (certified link)', 'landmark', 'target', 'A2D outer (range only)', 'A2D inner']
+  ['plan leg', 'departure set', 'valid edge (certified link)', 'landmark', 'target', 'A2D outer (range only)', 'A2D inner', 'start']
     .forEach(function (t) { check(legend.includes(t), 'plan.html: legend lists "' + t + '"'); });
   const legColour = await page.locator('path.rv-layer-leg').first().getAttribute('stroke');
   const swatch = await page.locator('.rv-legend-row:has-text("plan leg") .rv-swatch').evaluate(function (e) { return getComputedStyle(e).borderTopColor; });

@@ -5,8 +5,8 @@
   'use strict';
 
   // Stacking order, bottom first: big sets under small ones, lines and points on top.
-  const ORDER = ['paving', 'a2d', 'regmap', 'wback', 'back', 'backf', 'departure', 'edge',
-    'trajectory', 'leg', 'landmark'];
+  const ORDER = ['paving', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle', 'departure', 'edge',
+    'trajectory', 'leg', 'landmark', 'start'];
 
   // Per layer, one style per variant: the feature's `side` (inner/outer) or `label`
   // (target, ok, in, ...); `_` is the layer's default. `text` is the legend's words.
@@ -35,6 +35,8 @@
       failure: { text: 'failed trajectory', color: '#d62728', weight: 2, opacity: 1 },
     },
     leg: { _: { text: 'plan leg', color: '#d62728', weight: 3, opacity: 0.9 } },
+    obstacle: { _: { text: 'obstacle (never crossed)', color: '#5a3d1e', weight: 1, fillColor: '#8c6d46', fillOpacity: 0.6 } },
+    start: { _: { text: 'start', color: '#000000', weight: 1.5, fillColor: '#ffffff', fillOpacity: 0.9 } },
     landmark: {
       target: { text: 'target', color: '#8c1a1b', weight: 1, fillColor: '#d62728', fillOpacity: 0.9 },
       goal: { text: 'goal landmark', color: '#8c1a1b', weight: 1, fillColor: '#d62728', fillOpacity: 0.9 },
