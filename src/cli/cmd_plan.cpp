@@ -83,7 +83,7 @@ std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, co
     legs.push_back({{"from", node_id(scene, leg.from)},
                     {"to", node_id(scene, leg.to)},
                     {"heading_deg", leg.heading_deg},
-                    {"departure", leg.from < 0 ? start_geometry(scene) : multipolygon(geometry::to_plain(leg.departure))},
+                    {"departure", leg.from < 0 ? start_geometry(scene) : multipolygon(geometry::to_plain_exact(leg.departure))},
                     {"departure_area_m2", leg.departure_area_m2},
                     {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
                     {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});

@@ -282,26 +282,33 @@ Polygon box_polygon(const FT& xmin, const FT& ymin, const FT& xmax, const FT& ym
 
 namespace {
 
-std::vector<Vec2> plain_ring(const Polygon& p) {
+std::vector<Vec2> plain_ring(const Polygon& p, bool from_exact) {
   std::vector<Vec2> ring;
   ring.reserve(p.size());
-  for (const Point& v : p.vertices()) ring.push_back({CGAL::to_double(v.x()), CGAL::to_double(v.y())});
+  for (const Point& v : p.vertices()) {
+    if (from_exact) ring.push_back({CGAL::to_double(v.x().exact()), CGAL::to_double(v.y().exact())});
+    else ring.push_back({CGAL::to_double(v.x()), CGAL::to_double(v.y())});
+  }
   return ring;
 }
 
-}  // namespace
-
-PlainPolygonSet to_plain(const PolygonSet& set) {
+PlainPolygonSet plain_set(const PolygonSet& set, bool from_exact) {
   std::vector<PolygonWithHoles> parts;
   set.polygons_with_holes(std::back_inserter(parts));
   PlainPolygonSet out;
   for (const PolygonWithHoles& p : parts) {
     PlainPolygon q;
-    q.outer = plain_ring(p.outer_boundary());  // CGAL keeps outer boundaries CCW
-    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.holes.push_back(plain_ring(*h));
+    q.outer = plain_ring(p.outer_boundary(), from_exact);  // CGAL keeps outer boundaries CCW
+    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.holes.push_back(plain_ring(*h, from_exact));
     out.push_back(std::move(q));
   }
   return out;
 }
+
+}  // namespace
+
+PlainPolygonSet to_plain(const PolygonSet& set) { return plain_set(set, false); }
+
+PlainPolygonSet to_plain_exact(const PolygonSet& set) { return plain_set(set, true); }
 
 }  // namespace revisit::geometry

@@ -425,8 +425,12 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
       const Point s = scene.start_point();
       from_set = PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));
     }
-    leg.distance_m = distance_bounds(scene, from_set, leg.to, leg.cell);
-    leg.duration_s = {leg.distance_m[0] / (v * (1 + ev)), leg.distance_m[1] / (v * (1 - ev))};
+    // Bounds rounded outward to a millimetre and a millisecond: still bounds, and the last
+    // bits of the doubles they come from (which may depend on earlier exact work) vanish.
+    const std::array<double, 2> d = distance_bounds(scene, from_set, leg.to, leg.cell);
+    leg.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
+    leg.duration_s = {std::floor(leg.distance_m[0] / (v * (1 + ev)) * 1e3) / 1e3,
+                      std::ceil(leg.distance_m[1] / (v * (1 - ev)) * 1e3) / 1e3};
     result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
     result.legs.push_back(std::move(leg));
   }

@@ -82,7 +82,13 @@ std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set);
 /// An exact axis-aligned box polygon.
 Polygon box_polygon(const FT& xmin, const FT& ymin, const FT& xmax, const FT& ymax);
 
-/// Doubles for writers (nearest rounding; a display copy, never used to certify).
+/// Doubles for writers (nearest rounding; a display copy, never used to certify), from the
+/// coordinates' intervals: fast, but an interval narrowed by earlier exact work may move a
+/// last bit.
 PlainPolygonSet to_plain(const PolygonSet& set);
+/// The same rounded from the exact coordinates (evaluated if need be; within an ulp of the
+/// nearest): always the same doubles for
+/// the same set, whatever was computed before — for plan.json and the numbers derived from it.
+PlainPolygonSet to_plain_exact(const PolygonSet& set);
 
 }  // namespace revisit::geometry
