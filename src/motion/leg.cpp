@@ -65,11 +65,42 @@ ConvexRing plain_hull_of(std::vector<Vec2> p) {
   return h;
 }
 
+/// Points whose convex hull holds the arc of radius r over bearings [lo, hi] (degrees, at
+/// most 180° apart) reflected through the origin, as −S is: tangent points on a circle of
+/// radius r / cos(step/2), plus a micrometre for the rounding.
+std::vector<Vec2> reversed_arc_cover(double lo, double hi, double r) {
+  const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 10)));
+  const double step = (hi - lo) / n * M_PI / 180;
+  const double radius = r / std::cos(step / 2) + 1e-6;
+  std::vector<Vec2> points;
+  for (int s = 0; s <= n; ++s) {
+    const double phi = lo * M_PI / 180 + s * step;
+    points.push_back({-radius * std::cos(phi), -radius * std::sin(phi)});
+  }
+  return points;
+}
+
 /// Convex hull of a set's vertices, in doubles.
 ConvexRing plain_hull(const PolygonSet& set) {
   std::vector<Vec2> p;
   for (const PlainPolygon& poly : geometry::to_plain(set)) p.insert(p.end(), poly.outer.begin(), poly.outer.end());
   return plain_hull_of(std::move(p));
+}
+
+/// hull(shape ⊕ points ⊕ [−m, m]²) in doubles: the pairwise sums of a landmark's vertices
+/// and the points (each grown to a square of half-side m when m > 0).
+ConvexRing hull_of_sums(const std::vector<Vec2>& shape, const std::vector<Vec2>& points, double m) {
+  std::vector<Vec2> sums;
+  for (const Vec2& b : shape)
+    for (const Vec2& v : points) {
+      if (m > 0) {
+        for (const Vec2& d : {Vec2{-m, -m}, Vec2{m, -m}, Vec2{m, m}, Vec2{-m, m}})
+          sums.push_back({b.x + v.x + d.x, b.y + v.y + d.y});
+      } else {
+        sums.push_back({b.x + v.x, b.y + v.y});
+      }
+    }
+  return plain_hull_of(std::move(sums));
 }
 
 /// Clips a convex polygon by a convex clipper (Sutherland–Hodgman).
@@ -287,61 +318,35 @@ const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const 
 const std::vector<Vec2>& Scene::slice_hull(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(slice_hulls_, std::pair<int, long>{i, cell}, [&] {
-    const Landmark& l = landmarks_[i];
     const registration::HeadingCell c = grid_.cell(cell);
     const double half = map_.sensor.half_aperture_deg;
     const double lo = c.hi_deg.get_d() - half, hi = c.lo_deg.get_d() + half;  // P_in's bearings
     if (hi - lo > 180) return plain_hull(slice(i, cell).inner);
     if (hi <= lo) return ConvexRing();
     // P_in = B ⊕ (−S) (S ⊆ the annular sector of bearings [lo, hi]; a position error only
-    // shrinks it), so hull(P_in) ⊆ hull(B) ⊕ hull(−S): the pairwise sums of B's vertices
-    // and points whose hull holds −S, without any exact work. −S's hull: the outer arc
-    // covered by tangent points (radius Rmax / cos(step/2), plus a micrometre for rounding)
-    // and the inner arc's two ends (the inner arc bulges away from the apex, inside that
-    // hull for an aperture ≤ 180°).
-    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 10)));
-    const double step = (hi - lo) / n * M_PI / 180;
-    const double rmax = map_.sensor.range_max_m / std::cos(step / 2) + 1e-6, rmin = map_.sensor.range_min_m;
-    std::vector<Vec2> reversed_sector;
-    for (int s = 0; s <= n; ++s) {
-      const double phi = lo * M_PI / 180 + s * step;
-      reversed_sector.push_back({-rmax * std::cos(phi), -rmax * std::sin(phi)});
-    }
+    // shrinks it): −S's hull holds the outer arc's cover and the inner arc's two ends (the
+    // inner arc bulges away from the apex, inside that hull for an aperture ≤ 180°).
+    std::vector<Vec2> reversed_sector = reversed_arc_cover(lo, hi, map_.sensor.range_max_m);
+    const double rmin = map_.sensor.range_min_m;
     for (double phi : {lo * M_PI / 180, hi * M_PI / 180})
       reversed_sector.push_back({-rmin * std::cos(phi), -rmin * std::sin(phi)});
-    std::vector<Vec2> points;
-    for (const Vec2& b : l.shape)
-      for (const Vec2& v : reversed_sector) points.push_back({b.x + v.x, b.y + v.y});
-    return plain_hull_of(std::move(points));
+    return hull_of_sums(landmarks_[i].shape, reversed_sector, 0);
   });
 }
 
 const std::vector<Vec2>& Scene::outer_slice_hull(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(outer_slice_hulls_, std::pair<int, long>{i, cell}, [&] {
-    const Landmark& l = landmarks_[i];
     const registration::HeadingCell c = grid_.cell(cell);
     const double half = map_.sensor.half_aperture_deg;
     const double lo = c.lo_deg.get_d() - half, hi = c.hi_deg.get_d() + half;  // P_out's bearings
     if (hi - lo > 180) return plain_hull(slice(i, cell).outer);
     // P_out = B ⊕ (−S'), S' within the sector of bearings [lo, hi] out to Rmax plus the outer
     // arcs' excess (≤ 2·tol), dilated by the position error e: within hull(apex, outer arc
-    // tangent points) ⊕ the square [−e', e']² (e' = e + 1 cm), summed with B's vertices.
-    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 10)));
-    const double step = (hi - lo) / n * M_PI / 180;
-    const double r = (map_.sensor.range_max_m + 2 * tol_) / std::cos(step / 2) + 1e-6;
-    const double e = l.position_error_m + 0.01;
-    std::vector<Vec2> sector{{0, 0}};
-    for (int s = 0; s <= n; ++s) {
-      const double phi = lo * M_PI / 180 + s * step;
-      sector.push_back({-r * std::cos(phi), -r * std::sin(phi)});
-    }
-    std::vector<Vec2> points;
-    for (const Vec2& b : l.shape)
-      for (const Vec2& v : sector)
-        for (const Vec2& d : {Vec2{-e, -e}, Vec2{e, -e}, Vec2{e, e}, Vec2{-e, e}})
-          points.push_back({b.x + v.x + d.x, b.y + v.y + d.y});
-    return plain_hull_of(std::move(points));
+    // cover) ⊕ the square [−e', e']² (e' = e + 1 cm), summed with B's vertices.
+    std::vector<Vec2> sector = reversed_arc_cover(lo, hi, map_.sensor.range_max_m + 2 * tol_);
+    sector.push_back({0, 0});
+    return hull_of_sums(landmarks_[i].shape, sector, landmarks_[i].position_error_m + 0.01);
   });
 }
 
@@ -461,13 +466,10 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     // rounding of the vertices.
     const Box box = merge(box_of(running), box_of(goal));
     const PolygonSet clip_box = box_set(Box{box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1}, 0);
-    std::vector<Vec2> corridor_points;
+    std::vector<Vec2> vertices;
     for (const PolygonSet* set : {static_cast<const PolygonSet*>(&running), &goal})
-      for (const PlainPolygon& poly : geometry::to_plain(*set))
-        for (const Vec2& v : poly.outer)
-          for (const Vec2& d : {Vec2{-1, -1}, Vec2{1, -1}, Vec2{1, 1}, Vec2{-1, 1}})
-            corridor_points.push_back({v.x + d.x, v.y + d.y});
-    const ConvexRing corridor = plain_hull_of(std::move(corridor_points));
+      for (const PlainPolygon& poly : geometry::to_plain(*set)) vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
+    const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
     const PolygonSet& goal_wback = scene.goal_wback(q.to, j);
     // WBACK(O_front) = ⋃_i WBACK(O_i ∩ WBACK(A)) (a Minkowski sum distributes over a
