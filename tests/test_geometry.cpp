@@ -181,6 +181,54 @@ TEST(Erosion, SquareErodesToTheSmallerSquareFromInside) {
   EXPECT_TRUE(is_subset(square, dilated));
 }
 
+TEST(Margin, SquareErosionAndDilationAreExact) {
+  const PolygonSet square(make_polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  const PolygonSet inner(make_polygon({{0.5, 0.5}, {9.5, 0.5}, {9.5, 9.5}, {0.5, 9.5}}));
+  EXPECT_TRUE(symmetric_difference(erode_square(square, 0.5), inner).is_empty());
+  const PolygonSet outer(make_polygon({{-0.5, -0.5}, {10.5, -0.5}, {10.5, 10.5}, {-0.5, 10.5}}));
+  EXPECT_TRUE(symmetric_difference(dilate_square(square, 0.5), outer).is_empty());
+  // A hole grows under erosion; a sliver thinner than 2m vanishes.
+  PolygonSet holed = square;
+  holed.difference(PolygonSet(make_polygon({{4, 4}, {6, 4}, {6, 6}, {4, 6}})));
+  const PolygonSet eroded = erode_square(holed, 0.5);
+  EXPECT_EQ(locate(eroded, Point(FT(3.6), FT(5))), Certainty::Outside);
+  EXPECT_EQ(locate(eroded, Point(FT(3.4), FT(5))), Certainty::Inside);
+  EXPECT_TRUE(erode_square(PolygonSet(make_polygon({{0, 0}, {10, 0}, {10, 0.9}, {0, 0.9}})), 0.5).is_empty());
+}
+
+/// The exact region of written doubles (outer minus holes).
+PolygonSet region_of(const PlainPolygonSet& written) {
+  PolygonSet r;
+  for (const PlainPolygon& p : written) {
+    PolygonSet part(make_polygon(p.outer));
+    for (const auto& h : p.holes) part.difference(PolygonSet(make_polygon(h)));
+    r.join(part);
+  }
+  return r;
+}
+
+TEST(Margin, WrittenInnerSetsLieInsideAndOuterSetsAround) {
+  // Sectors with irrational arcs, a ring with its hole, a disk: their exact vertices are not
+  // doubles, so nearest rounding would put some written vertices outside an inner set.
+  std::vector<InOut<PolygonSet>> pairs;
+  for (double rmin : {0.0, 2.0})
+    for (int lo : {-170, -20, 35}) pairs.push_back(annular_sector(rmin, 15, mpq_class(lo), mpq_class(lo + 47), 0.01));
+  pairs.push_back(ring(2, 15, 0.01));
+  const auto d = disk(Point(FT(123.456), FT(-78.9)), 7.3, 0.01);
+  pairs.push_back({PolygonSet(d.inner), PolygonSet(d.outer)});
+  for (const auto& pair : pairs) {
+    const PlainPolygonSet in = to_plain_inside(pair.inner), out = to_plain_around(pair.outer);
+    ASSERT_FALSE(in.empty());
+    EXPECT_TRUE(is_subset(region_of(in), pair.inner));
+    EXPECT_TRUE(is_subset(pair.outer, region_of(out)));
+    // Every written vertex of the inner copy is inside (not merely on) the exact set.
+    for (const PlainPolygon& p : in)
+      for (const Vec2& v : p.outer) EXPECT_EQ(locate(pair.inner, exact_point(v)), Certainty::Inside);
+    // And nothing visible is lost: a micrometre-scale difference.
+    EXPECT_NEAR(area_approx(region_of(in)), area_approx(pair.inner), 1e-3);
+  }
+}
+
 TEST(PolygonProblem, NamesWhatIsWrong) {
   EXPECT_FALSE(polygon_problem(c_shape()));
   EXPECT_TRUE(polygon_problem({{0, 0}, {1, 1}}));

@@ -275,6 +275,60 @@ TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
   }
 }
 
+/// The exact square of half-side m around p.
+PolygonSet square_around(const Vec2& p, double m) {
+  return PolygonSet(geometry::box_polygon(FT(p.x - m), FT(p.y - m), FT(p.x + m), FT(p.y + m)));
+}
+
+TEST(Margin, NoBlindRangeKeepsTheApexOutOfInnerSets) {
+  // With range_min_m = 0, the pose ON a landmark "sees" it at distance 0, where there is no
+  // bearing and no detection: P_in, A2D_in and every departure set keep the margin away.
+  Map m = two_landmark_map();
+  m.sensor.range_min_m = 0;
+  m.landmarks.push_back({"C", {{-3, -4}}, 0});  // another landmark, behind A on the way to B
+  const HeadingGrid grid(4, 5);
+  Scene scene(m, grid, 0.01);
+  const double margin = scene.margin_m();
+  const Vec2 a{0, 0};
+  EXPECT_TRUE(geometry::intersection(scene.slice(0, 12).inner, square_around(a, margin / 2)).is_empty());
+  EXPECT_EQ(locate(scene.slice(0, 12).outer, Point(0, 0)), Certainty::Unknown);  // the outer keeps the apex
+  EXPECT_TRUE(geometry::intersection(scene.projection(0).inner, square_around(a, margin / 2)).is_empty());
+  EXPECT_NE(locate(scene.projection(0).outer, Point(0, 0)), Certainty::Outside);
+  for (DepartureMethod method : {DepartureMethod::SeeWhileLeaving, DepartureMethod::TurnOnTheSpot})
+    for (bool layers : {false, true}) {
+      const LegSets leg = compute_leg(scene, {0, 2, 12, method, 0, layers});
+      ASSERT_FALSE(leg.departure.is_empty());
+      // Neither the departure landmark nor the other one, nor anything within the margin.
+      for (const Vec2& l : {a, Vec2{-3, -4}})
+        EXPECT_TRUE(geometry::intersection(leg.departure, square_around(l, margin * 0.999)).is_empty());
+    }
+}
+
+TEST(Margin, AStartOnALandmarkIsNeverInsideBackf) {
+  // No blind range: from the landmark's own position it is seen at once, before any goal.
+  Map m = two_landmark_map();
+  m.sensor.range_min_m = 0;
+  m.start = {{{0, 0}}, 0};
+  Scene scene(m, HeadingGrid(4, 5), 0.01);
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    LegQuery q;
+    q.to = 1;
+    q.cell = k;
+    EXPECT_FALSE(compute_leg(scene, q).start_inside) << "cell " << k;
+  }
+  // Away from A, B straight ahead: the start leg to B works.
+  m.start = {{{12, 0}}, 0};
+  Scene moved(m, HeadingGrid(4, 5), 0.01);
+  bool some = false;
+  for (long k = 0; k < moved.grid().count() && !some; ++k) {
+    LegQuery q;
+    q.to = 1;
+    q.cell = k;
+    some = compute_leg(moved, q).start_inside;
+  }
+  EXPECT_TRUE(some);
+}
+
 TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   const Map m = two_landmark_map();
   const HeadingGrid grid(4, 5);
@@ -343,7 +397,7 @@ TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
       EXPECT_TRUE(geometry::symmetric_difference(slice.outer, direct.outer).is_empty()) << i << " " << k;
       const PolygonSet back = strong_backprojection(direct.inner, grid.cell(k), scene.reach());
       EXPECT_TRUE(geometry::symmetric_difference(scene.goal_back(i, k), back).is_empty()) << i << " " << k;
-      const PolygonSet wback = weak_backprojection(direct.inner, grid.cell(k), scene.reach());
+      const PolygonSet wback = weak_backprojection(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
       EXPECT_TRUE(geometry::symmetric_difference(scene.goal_wback(i, k), wback).is_empty()) << i << " " << k;
       PolygonSet dep = direct.inner;
       for (long j : grid.cone_cells(k))

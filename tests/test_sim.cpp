@@ -51,6 +51,17 @@ std::vector<Vec2> random_polygon(Rng& rng, Vec2 c, double radius) {
   return p;
 }
 
+/// A random simple polygon around c whose every angular gap is below π (4–7 vertices).
+std::vector<Vec2> random_star(Rng& rng, Vec2 c, double radius) {
+  const int n = rng.integer(4, 7);
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * kPi * (i + rng.uniform(-0.3, 0.3)) / n, r = radius * rng.uniform(0.5, 1.0);
+    p.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  return p;
+}
+
 /// Points of the shape dilated by e: its boundary every `step` metres, an interior grid, and
 /// for e > 0 rings of radius e and e/2 around each of them. All lie in the dilated region.
 std::vector<Vec2> region_samples(const std::vector<Vec2>& shape, double e, double step) {
@@ -296,15 +307,27 @@ Map base_map(const std::string& name) {
   return m;
 }
 
-/// A small map at the paper's density (about one landmark per 360 m², 2–15 m sonar, ±5°):
-/// a 30 × 80 m corridor, the start at its top, a point target at its bottom, 6–10 point
-/// landmarks at least 3 m apart, sometimes a shape landmark, sometimes a position error.
+/// A small map at the paper's density (about one landmark per 360 m²): a 30 × 80 m corridor,
+/// the start at its top, the target at its bottom, 5–7 point landmarks at least 3 m apart.
+/// The seed also chooses everything that puts a guarantee on a closed boundary (issue #12):
+/// a sonar with no blind range (half of the maps), half apertures 20–45°, compass errors
+/// 2–8°, position errors, a shape landmark or target, an obstacle, bounded legs, a disk or
+/// polygon start, and the start on a landmark.
 Map generated_map(std::uint64_t seed) {
   Rng rng(seed);
   Map m = base_map("generated-" + std::to_string(seed));
+  const std::uint64_t v = seed % 12;
+  m.sensor.range_min_m = v % 2 == 0 ? 0 : (v % 4 == 1 ? 2 : 0.5);
+  m.sensor.range_max_m = rng.uniform(13, 18);
+  m.sensor.half_aperture_deg = rng.uniform(20, 45);
+  m.motion.heading_error_deg = rng.uniform(2, 8);
+  if (v == 3 || v == 8) m.motion.max_leg_length_m = rng.uniform(35, 50);
   m.start.shape = {{rng.uniform(12, 18), 58}};
+  if (v == 4 || v == 9) m.start.radius_m = rng.uniform(0.5, 1.5);
+  if (v == 5) m.start.shape = random_star(rng, m.start.shape.front(), 1.2);
   m.target.id = "T";
   m.target.shape = {{rng.uniform(10, 20), 4}};
+  if (v == 7) m.target.shape = random_star(rng, m.target.shape.front(), rng.uniform(1, 2.5));
   const int n = rng.integer(5, 7);
   std::vector<Vec2> taken{m.start.shape.front(), m.target.shape.front()};
   auto far_enough = [&](Vec2 p) {
@@ -327,7 +350,19 @@ Map generated_map(std::uint64_t seed) {
     l.id = "S" + l.id.substr(1);
     l.shape = random_polygon(rng, l.shape.front(), rng.uniform(1.5, 3));
   }
-  if (seed % 4 == 1) m.landmarks[static_cast<std::size_t>(rng.integer(0, n - 1))].position_error_m = 0.3;
+  if (seed % 4 == 1) m.landmarks[static_cast<std::size_t>(rng.integer(0, n - 1))].position_error_m = rng.uniform(0.2, 0.5);
+  if (v == 6 || v == 11) {  // an obstacle between two landmarks, away from the others
+    const Vec2 c{rng.uniform(6, 24), rng.uniform(20, 45)};
+    if (far_enough(c))
+      m.obstacles.push_back({"O1", {{c.x - 1, c.y - 0.6}, {c.x + 1, c.y - 0.6}, {c.x + 1, c.y + 0.6}, {c.x - 1, c.y + 0.6}}});
+  }
+  if (v == 10 && m.start.is_point() && m.start.radius_m == 0) {
+    // The vehicle starts on a landmark: with no blind range it is "seen" at distance 0.
+    Landmark l;
+    l.id = "L0";
+    l.shape = m.start.shape;
+    m.landmarks.push_back(l);
+  }
   return m;
 }
 
@@ -343,7 +378,7 @@ PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int m
     leg.to = l.to;
     leg.heading_deg = l.heading_deg;
     leg.distance_m = l.distance_m;
-    if (l.from >= 0) leg.departure = geometry::to_plain(l.departure);
+    if (l.from >= 0) leg.departure = l.written_departure;
     else if (!scene.start_outer().is_empty()) leg.departure = geometry::to_plain(scene.start_outer());
     else leg.departure_point = scene.map().start.shape.front();
     f.legs.push_back(std::move(leg));
@@ -386,7 +421,7 @@ std::string describe(const Map& map, const PlanFile& plan, const SimReport& repo
 }
 
 TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
-  constexpr int kMaps = 30;
+  constexpr int kMaps = 36;
   int found[3] = {0, 0, 0};
   long trajectories = 0, failures = 0;
   double planning_s = 0, simulating_s = 0;

@@ -24,6 +24,7 @@ struct BackprojectOptions {
   double cell_deg = 2.5;
   double tol_m = 0.01;
   double relocation_error_m = 0;
+  double margin_m = kDefaultMargin_m;
   std::string out = "out";
 };
 
@@ -39,7 +40,7 @@ int run_backproject(const BackprojectOptions& o) {
   if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
     throw Error("--relocation-error-m: must be a non-negative number of metres");
   const motion::HeadingGrid grid(cell_width(o.cell_deg, "--cell-deg"), exact_deg(map.motion.heading_error_deg));
-  motion::Scene scene(map, grid, o.tol_m);
+  motion::Scene scene(map, grid, o.tol_m, o.margin_m);
   const int to = scene.index_of(o.to);
   std::optional<int> from;
   if (!o.from.empty()) from = scene.index_of(o.from);
@@ -89,13 +90,13 @@ int run_backproject(const BackprojectOptions& o) {
     return io::Properties{{"layer", layer}, {"side", side},     {"from", from_id},
                           {"to", to_id},    {"heading_deg", heading}, {"cell_deg", o.cell_deg}};
   };
-  layers.add_polygon_set(geometry::to_plain(leg.back), props("back", "inner"));
-  layers.add_polygon_set(geometry::to_plain(leg.wback), props("wback", "outer"));
-  layers.add_polygon_set(geometry::to_plain(leg.backf), props("backf", "inner"));
+  layers.add_polygon_set(written(leg.back, "inner"), props("back", "inner"));
+  layers.add_polygon_set(written(leg.wback, "outer"), props("wback", "outer"));
+  layers.add_polygon_set(written(leg.backf, "inner"), props("backf", "inner"));
   if (from) {
     io::Properties p = props("departure", "inner");
     p.push_back({"method", o.method});
-    layers.add_polygon_set(geometry::to_plain(leg.departure), p);
+    layers.add_polygon_set(written(leg.departure, "inner"), p);
   }
   io::write_layers(out, "backproject", layers, map.origin);
 
@@ -163,6 +164,7 @@ void add_backproject(CLI::App& app, Runner& run) {
   sub->add_option("--method", o->method, "departure method: 1 leave while seeing, 2 turn on the spot")->capture_default_str();
   sub->add_option("--cell-deg", o->cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
   sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
+  add_margin_option(sub, o->margin_m);
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
   sub->callback([&run, o] { run = [o] { return run_backproject(*o); }; });

@@ -24,6 +24,7 @@ struct PlanCliOptions {
   double heading_cell_deg = 2.5;
   int k = 8;
   double tol_m = 0.01;
+  double margin_m = kDefaultMargin_m;
   int threads = 0;
   bool full_graph = false;
   double relocation_error_m = 0;
@@ -71,6 +72,7 @@ std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, co
   j["parameters"] = {{"heading_cell_deg", o.heading_cell_deg},
                      {"k", o.k},
                      {"tol_m", o.tol_m},
+                     {"margin_m", o.margin_m},
                      {"relocation_error_m", o.relocation_error_m},
                      {"full_graph", o.full_graph},
                      {"sensor",
@@ -83,7 +85,7 @@ std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, co
     legs.push_back({{"from", node_id(scene, leg.from)},
                     {"to", node_id(scene, leg.to)},
                     {"heading_deg", leg.heading_deg},
-                    {"departure", leg.from < 0 ? start_geometry(scene) : multipolygon(geometry::to_plain_exact(leg.departure))},
+                    {"departure", leg.from < 0 ? start_geometry(scene) : multipolygon(leg.written_departure)},
                     {"departure_area_m2", leg.departure_area_m2},
                     {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
                     {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});
@@ -130,7 +132,7 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
     if (leg.from >= 0) {
       io::Properties d{{"layer", "departure"}, {"side", "inner"}};
       d.insert(d.end(), p.begin(), p.end());
-      layers.add_polygon_set(geometry::to_plain(leg.departure), d);
+      layers.add_polygon_set(leg.written_departure, d);
     }
     io::Properties l{{"layer", "leg"}};
     l.insert(l.end(), p.begin(), p.end());
@@ -204,7 +206,7 @@ int run_plan(const PlanCliOptions& o) {
   // Before any output folder exists: a build without the viewer must not leave half a run.
   if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
   const motion::HeadingGrid grid(cell_width(o.heading_cell_deg, "--heading-cell-deg"), exact_deg(map.motion.heading_error_deg));
-  motion::Scene scene(map, grid, o.tol_m);
+  motion::Scene scene(map, grid, o.tol_m, o.margin_m);
   io::OutputDir out(o.out);
 
   planning::PlanOptions options;
@@ -254,6 +256,7 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--heading-cell-deg", o->heading_cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
   sub->add_option("--k", o->k, "candidate edges per landmark: the K nearest, plus the target")->capture_default_str();
   sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
+  add_margin_option(sub, o->margin_m);
   sub->add_option("--threads", o->threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
   sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();

@@ -19,6 +19,7 @@ struct RegmapOptions {
   double heading_deg = 0;
   double cell_deg = 2.5;
   double tol_m = 0.01;
+  double margin_m = kDefaultMargin_m;
   std::string out = "out";
 };
 
@@ -26,13 +27,15 @@ int run_regmap(const RegmapOptions& o) {
   const Map map = io::read_map(o.map);
   const Landmark& landmark = map.landmark(o.landmark);
   if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
+  if (!(o.margin_m > 0 && o.margin_m <= 0.5))
+    throw Error("--margin-m: must be in (0, 0.5] metres (got " + fixed(o.margin_m) + ")");
   const mpq_class theta = io::internal_angle_deg(o.heading_deg);
   const mpq_class w = cell_width(o.cell_deg, "--cell-deg");
   const registration::HeadingCell cell{theta - w / 2, theta + w / 2};
   io::OutputDir out(o.out);
 
-  const auto slice = registration::registration_slice(map.sensor, landmark, cell, o.tol_m);
-  const auto a2d = registration::projection_2d(map.sensor, landmark, o.tol_m);
+  const auto slice = registration::registration_slice(map.sensor, landmark, cell, o.tol_m, o.margin_m);
+  const auto a2d = registration::projection_2d(map.sensor, landmark, o.tol_m, o.margin_m);
   const double in = geometry::area_approx(slice.inner), outer = geometry::area_approx(slice.outer);
 
   std::cout << "registration map of " << landmark.id << " ("
@@ -54,11 +57,10 @@ int run_regmap(const RegmapOptions& o) {
     io::Properties p{{"layer", "regmap"}, {"side", side}};
     p.insert(p.end(), common.begin(), common.end());
     p.push_back({"area_m2", geometry::area_approx(*set)});
-    layers.add_polygon_set(geometry::to_plain(*set), p);
+    layers.add_polygon_set(written(*set, side), p);
   }
   for (const auto& [side, set] : {std::pair{"inner", &a2d.inner}, std::pair{"outer", &a2d.outer}})
-    layers.add_polygon_set(geometry::to_plain(*set),
-                           {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
+    layers.add_polygon_set(written(*set, side), {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
   io::write_layers(out, "regmap", layers, map.origin);
 
   // The figure, like the paper's Fig. 3: the inner set light grey, the uncertain band dark
@@ -99,6 +101,7 @@ void add_regmap(CLI::App& app, Runner& run) {
   sub->add_option("--heading-deg", options->heading_deg, "heading, degrees clockwise from North")->required();
   sub->add_option("--cell-deg", options->cell_deg, "width of the heading cell, degrees")->capture_default_str();
   sub->add_option("--tol-m", options->tol_m, "arc tolerance, metres")->capture_default_str();
+  add_margin_option(sub, options->margin_m);
   sub->add_option("--out", options->out, "output folder")->capture_default_str();
   sub->callback([&run, options] { run = [options] { return run_regmap(*options); }; });
 }

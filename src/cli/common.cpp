@@ -11,6 +11,18 @@
 
 namespace revisit::cli {
 
+PlainPolygonSet written(const PolygonSet& set, const std::string& side) {
+  return side == "outer" ? geometry::to_plain_around(set) : geometry::to_plain_inside(set);
+}
+
+void add_margin_option(CLI::App* sub, double& margin_m) {
+  sub->add_option("--margin-m", margin_m,
+                  "how far inside its exact set every guarantee is read, metres (0 < m <= 0.5): the sonar's "
+                  "apex, forbidden shadows and obstacles are kept this far away, departure sets are eroded by it")
+      ->capture_default_str();
+}
+
+
 mpq_class exact_deg(double deg) {
   if (!std::isfinite(deg)) throw Error("an angle is not a finite number of degrees");
   return mpq_class(deg);

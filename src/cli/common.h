@@ -1,6 +1,8 @@
 // Helpers shared by the subcommands: option parsing, layers and figures.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -18,6 +20,13 @@ mpq_class exact_deg(double deg);
 
 /// A heading cell width flag: positive, at most 45°, dividing 360 (throws Error naming the flag).
 mpq_class cell_width(double cell_deg, const std::string& flag);
+
+/// The doubles written for a certified set: an inner set is rounded so that every written
+/// point lies in it, an outer set so that the written polygons hold it (checked exactly).
+PlainPolygonSet written(const PolygonSet& set, const std::string& side);
+
+/// Registers `--margin-m` (how far inside its exact set a guarantee is read).
+void add_margin_option(CLI::App* sub, double& margin_m);
 
 /// A figure style: fill colour, stroke colour, stroke width (px), fill opacity.
 io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity);

@@ -311,4 +311,99 @@ PlainPolygonSet to_plain(const PolygonSet& set) { return plain_set(set, false); 
 
 PlainPolygonSet to_plain_exact(const PolygonSet& set) { return plain_set(set, true); }
 
+Polygon margin_square(double m) { return box_polygon(FT(-m), FT(-m), FT(m), FT(m)); }
+
+PolygonSet erode_square(const PolygonSet& set, double m) {
+  if (set.is_empty() || m <= 0) return set;
+  // X ⊖ Q = X \ ((Dom \ X) ⊕ Q) for a symmetric Q, with Dom wide enough to hold X ⊕ 2Q.
+  PolygonSet outside = domain_around(set, 2 * m + 1);
+  outside.difference(set);
+  return difference(set, minkowski_sum(outside, margin_square(m)));
+}
+
+PolygonSet dilate_square(const PolygonSet& set, double m) {
+  if (set.is_empty() || m <= 0) return set;
+  return minkowski_sum(set, margin_square(m));
+}
+
+namespace {
+
+/// A ring without consecutive repeats (rounding may merge two vertices).
+std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
+  std::vector<Vec2> out;
+  for (const Vec2& v : ring)
+    if (out.empty() || v.x != out.back().x || v.y != out.back().y) out.push_back(v);
+  while (out.size() > 1 && out.front().x == out.back().x && out.front().y == out.back().y) out.pop_back();
+  return out;
+}
+
+/// The exact region a written polygon with holes stands for (outer minus holes), or nothing
+/// if a ring is not simple or a hole leaves the outer ring or meets another hole (then
+/// even-odd and union readings of the doubles could differ).
+std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
+  p.outer = without_repeats(p.outer);
+  if (polygon_problem(p.outer)) return std::nullopt;
+  const PolygonSet outer(make_polygon(p.outer));
+  std::vector<std::vector<Vec2>> kept;
+  PolygonSet holes;
+  for (std::vector<Vec2>& h : p.holes) {
+    h = without_repeats(h);
+    bool good = !polygon_problem(h);
+    PolygonSet hole;
+    if (good) {
+      hole = PolygonSet(make_polygon(h));
+      good = is_subset(hole, outer) && intersection(hole, holes).is_empty();
+    }
+    if (!good) {
+      if (drop_bad_holes) continue;
+      return std::nullopt;
+    }
+    holes.join(hole);
+    kept.push_back(std::move(h));
+  }
+  p.holes = std::move(kept);
+  return difference(outer, holes);
+}
+
+}  // namespace
+
+PlainPolygonSet to_plain_inside(const PolygonSet& set) {
+  for (double eps : {1e-6, 1e-5, 1e-4, 1e-3}) {
+    PlainPolygonSet kept;
+    PolygonSet claimed;
+    FT claimed_area = 0;
+    for (PlainPolygon& p : to_plain_exact(erode_square(set, eps))) {
+      const std::optional<PolygonSet> region = written_region(p, false);
+      if (!region) continue;  // dropping a component only removes points: still inside
+      claimed.join(*region);
+      claimed_area += area(*region);
+      kept.push_back(std::move(p));
+    }
+    // Inside the exact set, and components that do not overlap (union area = sum of areas).
+    if (is_subset(claimed, set) && area(claimed) == claimed_area) return kept;
+  }
+  throw Error("internal: could not write an inner set certified inside its exact set");
+}
+
+PlainPolygonSet to_plain_around(const PolygonSet& set) {
+  for (double eps : {1e-6, 1e-5, 1e-4, 1e-3}) {
+    PlainPolygonSet kept;
+    PolygonSet claimed;
+    FT claimed_area = 0;
+    bool whole = true;
+    for (PlainPolygon& p : to_plain_exact(dilate_square(set, eps))) {
+      const std::optional<PolygonSet> region = written_region(p, true);  // a lost hole only adds points
+      if (!region) {
+        whole = false;
+        break;
+      }
+      claimed.join(*region);
+      claimed_area += area(*region);
+      kept.push_back(std::move(p));
+    }
+    if (whole && is_subset(set, claimed) && area(claimed) == claimed_area) return kept;
+  }
+  throw Error("internal: could not write an outer set certified around its exact set");
+}
+
 }  // namespace revisit::geometry

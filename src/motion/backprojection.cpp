@@ -123,12 +123,20 @@ Polygon cone_triangle(const HeadingCell& cell, double length_m) {
   throw Error("internal: could not certify a cone triangle");
 }
 
-PolygonSet weak_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach) {
+PolygonSet weak_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach,
+                               double margin_m) {
   if (a.is_empty()) return a;
-  PolygonSet reversed = geometry::reflected(PolygonSet(cone_triangle(cell, reach.length_m)));
-  std::vector<PolygonWithHoles> tri;
-  reversed.polygons_with_holes(std::back_inserter(tri));
-  return geometry::minkowski_sum(a, tri.front().outer_boundary());
+  // −C, or −C ⊕ [−m, m]²: a Minkowski sum of two convex polygons is the hull of the
+  // pairwise sums of their vertices.
+  const Polygon cone = cone_triangle(cell, reach.length_m);
+  std::vector<Point> reversed;
+  const Polygon square = margin_m > 0 ? geometry::margin_square(margin_m) : Polygon();
+  for (const Point& c : cone.vertices()) {
+    const Point r(-c.x(), -c.y());
+    if (square.is_empty()) reversed.push_back(r);
+    for (const Point& q : square.vertices()) reversed.push_back(r + (q - Point(0, 0)));
+  }
+  return geometry::minkowski_sum(a, convex_hull_of(std::move(reversed)));
 }
 
 PolygonSet strong_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach) {
@@ -141,7 +149,7 @@ PolygonSet strong_backprojection(const PolygonSet& a, const HeadingCell& cell, c
 }
 
 PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
-                         const HeadingCell& cell, const Reach& reach) {
+                         const HeadingCell& cell, const Reach& reach, double margin_m) {
   // Claim: every ray from x ∈ G = BACK(A, Θ) \ WBACK(O_front, Θ) with a direction φ ∈ Θ
   // meets A (= goal_inner) and meets no point of O (= forbidden_outer) before or at its
   // first point a of A.
@@ -153,11 +161,18 @@ PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidd
   // Rounding: BACK is an inner set (narrower by widened sweeps); both WBACKs are outer
   // sets (widened cones, longer than any ray that matters), so O_front and the removed
   // WBACK(O_front) can only be too large: G can only be too small. Sound.
+  // Margin (closed sets touch what they exclude): O_front is taken with WBACK(A) ⊕ [−m, m]²
+  // and the removed shadow is WBACK(O_front) ⊕ [−m, m]². A point y of O that merely touches
+  // WBACK(A) is interior to the dilated WBACK(A), so (O being the closure of its interior)
+  // O_front holds a neighbourhood piece of y and survives the regularized intersection; and
+  // every x whose ray meets such a y is interior to the dilated shadow, so the regularized
+  // difference cannot keep x on its boundary: what G keeps is at least m away from every
+  // point whose ray meets O before or at A.
   PolygonSet back = strong_backprojection(goal_inner, cell, reach);
   if (back.is_empty() || forbidden_outer.is_empty()) return back;
-  PolygonSet front = geometry::intersection(forbidden_outer, weak_backprojection(goal_inner, cell, reach));
+  PolygonSet front = geometry::intersection(forbidden_outer, weak_backprojection(goal_inner, cell, reach, margin_m));
   if (front.is_empty()) return back;
-  back.difference(weak_backprojection(front, cell, reach));
+  back.difference(weak_backprojection(front, cell, reach, margin_m));
   return back;
 }
 

@@ -131,9 +131,12 @@ double ring_area(const ConvexRing& r) {
 
 }  // namespace
 
-Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m)
-    : map_(map), grid_(grid), tol_(tol_m) {
+Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m, double margin_m)
+    : map_(map), grid_(grid), tol_(tol_m), margin_(margin_m) {
   if (!(tol_m > 0 && std::isfinite(tol_m))) throw Error("--tol-m: must be a positive number of metres");
+  // At most half a metre: the forbidden-landmark selections look a metre around each leg.
+  if (!(margin_m > 0 && margin_m <= 0.5))
+    throw Error("--margin-m: must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
   landmarks_ = map.landmarks;
   landmarks_.push_back(map.target);
 
@@ -186,6 +189,12 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m)
   } else {
     start_outer_ = PolygonSet(geometry::make_polygon(map.start.shape));
   }
+  if (start_outer_.is_empty()) {
+    const Point s = start_point();
+    start_guard_ = PolygonSet(geometry::box_polygon(s.x() - margin_m, s.y() - margin_m, s.x() + margin_m, s.y() + margin_m));
+  } else {
+    start_guard_ = geometry::dilate_square(start_outer_, margin_m);
+  }
 }
 
 Scene::~Scene() = default;
@@ -233,7 +242,7 @@ Vector Scene::offset(int i) const { return geometry::exact_point(landmarks_[i].s
 
 const InOut<PolygonSet>& Scene::prototype_slice(int c, long cell) const {
   return cached(prototype_slices_, std::pair<int, long>{c, cell}, [&] {
-    return registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_);
+    return registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_, margin_);
   });
 }
 
@@ -244,7 +253,7 @@ const PolygonSet& Scene::prototype_back(int c, long cell) const {
 
 const PolygonSet& Scene::prototype_wback(int c, long cell) const {
   return cached(prototype_wbacks_, std::pair<int, long>{c, cell},
-                [&] { return weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_); });
+                [&] { return weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_); });
 }
 
 const PolygonSet& Scene::prototype_departure(int c, long cell) const {
@@ -264,12 +273,12 @@ const InOut<PolygonSet>& Scene::slice(int i, long k) const {
       const InOut<PolygonSet>& p = prototype_slice(point_class_[i], cell);
       return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)), geometry::translated(p.outer, offset(i))};
     }
-    return registration::registration_slice(map_.sensor, landmarks_[i], grid_.cell(cell), tol_);
+    return registration::registration_slice(map_.sensor, landmarks_[i], grid_.cell(cell), tol_, margin_);
   });
 }
 
 const InOut<PolygonSet>& Scene::projection(int i) const {
-  return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_); });
+  return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_, margin_); });
 }
 
 const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
@@ -297,7 +306,7 @@ const PolygonSet& Scene::goal_wback(int i, long k) const {
   const long cell = grid_.reduce(k);
   return cached(wbacks_, std::pair<int, long>{i, cell}, [&] {
     if (point_class_[i] >= 0) return geometry::translated(prototype_wback(point_class_[i], cell), offset(i));
-    return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_);
+    return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_, margin_);
   });
 }
 
@@ -479,7 +488,8 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
       if (front.is_empty()) return;
       front.intersection(goal_wback);
       if (front.is_empty()) return;
-      running.difference(weak_backprojection(front, cell, scene.reach()));
+      // Dilated by the margin (see first_hit_set): nothing kept touches a shadow.
+      running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
     };
     for (int i : forbidden) {
       if (!overlap(scene.reach_box(i), box)) continue;  // A2D_out ⊇ every slice
@@ -556,7 +566,9 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
     if (link_area_bound(scene, q) <= 0) return out;
     PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, std::move(region));
     if (q.from) {
-      out.departure = r > 0 ? geometry::intersection(out.dep, geometry::erode_inner(link, r, scene.tol_m())) : link;
+      PolygonSet d = r > 0 ? geometry::intersection(out.dep, geometry::erode_inner(link, r, scene.tol_m())) : std::move(link);
+      // A guarantee is read a margin inside its exact set, never on its boundary.
+      out.departure = geometry::erode_square(d, scene.margin_m());
     } else {
       out.backf = std::move(link);
     }
@@ -569,24 +581,23 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
       const registration::HeadingCell cell = grid.cell(j);
       const PolygonSet& goal = scene.slice(q.to, j).inner;
       const PolygonSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, leg_box);
-      running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach()));
+      running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()));
       const PolygonSet back = geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
       out.back = first_cell ? back : geometry::intersection(out.back, back);
-      const PolygonSet front = geometry::intersection(o_out, weak_backprojection(goal, cell, scene.reach()));
-      out.wback = geometry::join(out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach()), region_box));
+      const PolygonSet front = geometry::intersection(o_out, weak_backprojection(goal, cell, scene.reach(), scene.margin_m()));
+      out.wback = geometry::join(out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach(), scene.margin_m()), region_box));
       out.forbidden = geometry::join(out.forbidden, o_out);
       first_cell = false;
     }
     out.backf = running;
     if (q.from) {
       const PolygonSet target = r > 0 ? geometry::erode_inner(out.backf, r, scene.tol_m()) : out.backf;
-      out.departure = geometry::intersection(out.dep, target);
+      out.departure = geometry::erode_square(geometry::intersection(out.dep, target), scene.margin_m());
     }
   }
   if (!q.from) {
-    out.start_inside = scene.start_outer().is_empty()
-                           ? geometry::locate(out.backf, scene.start_point()) != Certainty::Outside
-                           : geometry::is_subset(scene.start_outer(), out.backf);
+    // Never on BACKF's boundary: the start grown by the margin must lie in it.
+    out.start_inside = geometry::is_subset(scene.start_guard(), out.backf);
   }
   return out;
 }

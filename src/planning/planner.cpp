@@ -419,6 +419,7 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
     const double theta = scene.grid().commanded_deg(r.cell).get_d();
     leg.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
     leg.departure = r.departure;
+    if (u != 0) leg.written_departure = geometry::to_plain_inside(r.departure);
     leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
     PolygonSet from_set = u == 0 ? scene.start_outer() : r.departure;
     if (from_set.is_empty()) {

@@ -58,14 +58,14 @@ PolygonSet landmark_shape(const Landmark& landmark) {
 }
 
 InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark,
-                                     const HeadingCell& cell, double tol_m) {
+                                     const HeadingCell& cell, double tol_m, double apex_margin_m) {
   const mpq_class half(sensor.half_aperture_deg);
   const double e = landmark.position_error_m;
   InOut<PolygonSet> result;
 
   // P_in: a bearing in [θb − θ3, θa + θ3] is inside V for every heading of the cell.
   // The sector is empty when the cell is wider than the aperture.
-  InOut<PolygonSet> every = sensor::sector_at_origin(sensor, cell.hi_deg - half, cell.lo_deg + half, tol_m);
+  InOut<PolygonSet> every = sensor::sector_at_origin(sensor, cell.hi_deg - half, cell.lo_deg + half, tol_m, apex_margin_m);
   // A position error e: the landmark must be seen wherever it is, so the sector shrinks by
   // a disk of radius e — erode_inner keeps less than the true erosion (inner side).
   PolygonSet s_in = e > 0 ? geometry::erode_inner(every.inner, e, tol_m) : every.inner;
@@ -79,14 +79,17 @@ InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landm
   return result;
 }
 
-InOut<PolygonSet> projection_2d(const Sensor& sensor, const Landmark& landmark, double tol_m) {
+InOut<PolygonSet> projection_2d(const Sensor& sensor, const Landmark& landmark, double tol_m,
+                                double apex_margin_m) {
   const double e = landmark.position_error_m;
   const double rmin = sensor.range_min_m, rmax = sensor.range_max_m;
   InOut<PolygonSet> result;
   // Wherever the landmark truly is (within e), it is within [Rmin + e, Rmax − e] of the
-  // charted shape's ring sweep: inner. It may be seen from anywhere within the ring sweep
-  // with [Rmin − e, Rmax + e]: outer.
-  if (rmax - e > rmin + e) result.inner = ring_sweep(landmark, rmin + e, rmax - e, true, tol_m);
+  // charted shape's ring sweep: inner (and never nearer than the apex margin: at distance 0
+  // there is no detection). It may be seen from anywhere within the ring sweep with
+  // [Rmin − e, Rmax + e]: outer.
+  const double inner_rmin = std::max(rmin + e, apex_margin_m);
+  if (rmax - e > inner_rmin) result.inner = ring_sweep(landmark, inner_rmin, rmax - e, true, tol_m);
   result.outer = ring_sweep(landmark, std::max(0.0, rmin - e), rmax + e, false, tol_m);
   return result;
 }

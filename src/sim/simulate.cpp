@@ -210,24 +210,34 @@ Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_ind
 }
 
 std::vector<Vec2> structured_points(const PlanLeg& leg, int limit) {
-  std::vector<Vec2> all;
   if (leg.departure_point) return {*leg.departure_point};
+  if (limit <= 0) return {};
+  // The vertices first (a guarantee that only holds on a closed boundary fails there first),
+  // then points along every edge at a quarter, half and three quarters of its length.
+  std::vector<Vec2> vertices, along;
   auto ring = [&](const std::vector<Vec2>& r) {
     for (std::size_t i = 0; i < r.size(); ++i) {
       const Vec2 a = r[i], b = r[(i + 1) % r.size()];
-      all.push_back(a);
-      all.push_back({(a.x + b.x) / 2, (a.y + b.y) / 2});
+      vertices.push_back(a);
+      for (double t : {0.5, 0.25, 0.75}) along.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
     }
   };
   for (const PlainPolygon& p : leg.departure) {
     ring(p.outer);
     for (const auto& h : p.holes) ring(h);
   }
-  if (limit <= 0) return {};
-  if (static_cast<int>(all.size()) <= limit) return all;
-  std::vector<Vec2> spread;
-  for (int k = 0; k < limit; ++k) spread.push_back(all[static_cast<std::size_t>(k) * all.size() / limit]);
-  return spread;
+  auto spread = [](const std::vector<Vec2>& all, std::size_t n, std::vector<Vec2>& out) {
+    if (all.size() <= n) {
+      out.insert(out.end(), all.begin(), all.end());
+      return;
+    }
+    for (std::size_t k = 0; k < n; ++k) out.push_back(all[k * all.size() / n]);
+  };
+  std::vector<Vec2> points;
+  const auto n = static_cast<std::size_t>(limit);
+  spread(vertices, n, points);
+  spread(along, n - points.size(), points);
+  return points;
 }
 
 SimReport simulate(const Map& map, const PlanFile& plan, const SimOptions& o) {

@@ -14,4 +14,10 @@ struct InOut {
   T outer;  ///< every point of X is in it
 };
 
+/// How far inside an exact set a guarantee is read, metres (DESIGN.md §10): the default of
+/// `--margin-m`. The exact sets are closed, so their boundaries touch what they exclude (the
+/// sonar's apex, a forbidden landmark, an obstacle); reading a guarantee a margin inside them
+/// never reads it on such a boundary.
+inline constexpr double kDefaultMargin_m = 1e-3;
+
 }  // namespace revisit

@@ -75,6 +75,15 @@ PolygonSet erode_inner(const PolygonSet& set, double radius_m, double tol_m);
 /// Outer approximation of the dilation X ⊕ disk(r) (Minkowski sum with the outer disk).
 PolygonSet dilate_outer(const PolygonSet& set, double radius_m, double tol_m);
 
+/// The square [−m, m]²: it holds the disk of radius m, and margins taken with it are exact
+/// polygon operations on 4 vertices.
+Polygon margin_square(double m);
+/// X ⊖ [−m, m]²: the points whose whole square (so whose disk of radius m) lies in X. Exact;
+/// inner for the erosion by the disk.
+PolygonSet erode_square(const PolygonSet& set, double m);
+/// X ⊕ [−m, m]²: every point within distance m of X, and more. Exact; outer for the disk.
+PolygonSet dilate_square(const PolygonSet& set, double m);
+
 /// Axis-aligned bounding box of a set as (xmin, ymin, xmax, ymax) in doubles rounded
 /// outward; nothing for an empty set.
 std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set);
@@ -90,5 +99,17 @@ PlainPolygonSet to_plain(const PolygonSet& set);
 /// nearest): always the same doubles for
 /// the same set, whatever was computed before — for plan.json and the numbers derived from it.
 PlainPolygonSet to_plain_exact(const PolygonSet& set);
+
+/// Doubles for an INNER set that carries a guarantee: every point of the written polygons lies
+/// in `set`, checked exactly (the polygons are the exact set eroded by a micrometre and rounded
+/// to the nearest doubles; a component whose rounded rings are not simple, or whose holes leave
+/// it, is dropped, which only removes points). The polygons are interior-disjoint and each
+/// hole lies in its outer ring, so even-odd and union readings agree. Throws Error
+/// ("internal: …") in the unexpected case that no erosion up to a millimetre certifies.
+PlainPolygonSet to_plain_inside(const PolygonSet& set);
+/// Doubles for an OUTER set: the written polygons hold `set`, checked exactly (dilated by a
+/// micrometre, then rounded; a hole whose rounded ring is not simple is dropped, which only
+/// adds points).
+PlainPolygonSet to_plain_around(const PolygonSet& set);
 
 }  // namespace revisit::geometry

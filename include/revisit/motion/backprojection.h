@@ -24,9 +24,12 @@ struct Reach {
 Polygon cone_triangle(const registration::HeadingCell& cell, double length_m);
 
 /// Outer approximation of WBACK(A, Θ) = {x : ∃φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}
-/// = A ⊕ (−C(Θ)). Give it an outer set A to get a set that is safe to forbid.
+/// = A ⊕ (−C(Θ)). Give it an outer set A to get a set that is safe to forbid. With
+/// `margin_m` > 0 it is also dilated by the square [−m, m]² (the cone is, before the sum):
+/// every point within m of WBACK is in it, so a set that WBACK is removed from stays a margin
+/// away from it (a regularized difference keeps the boundary of what it removes).
 PolygonSet weak_backprojection(const PolygonSet& a, const registration::HeadingCell& cell,
-                               const Reach& reach);
+                               const Reach& reach, double margin_m = 0);
 
 /// Inner approximation of BACK(A, Θ) = {x : ∀φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}, per
 /// connected component by the hull-and-pockets formula (exact for convex components, sound
@@ -36,8 +39,10 @@ PolygonSet strong_backprojection(const PolygonSet& a, const registration::Headin
 
 /// G_j: inner approximation of the positions from which every ray with a direction in Θ
 /// meets `goal_inner` and meets no point of `forbidden_outer` before (or at) its first
-/// point of `goal_inner`. See the proof at its definition.
+/// point of `goal_inner`, nor passes within `margin_m` of such a point. See the proof at its
+/// definition.
 PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
-                         const registration::HeadingCell& cell, const Reach& reach);
+                         const registration::HeadingCell& cell, const Reach& reach,
+                         double margin_m = kDefaultMargin_m);
 
 }  // namespace revisit::motion

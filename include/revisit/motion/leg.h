@@ -31,8 +31,11 @@ enum class DepartureMethod {
 /// every const method may be called from several threads.
 class Scene {
  public:
-  /// Throws Error on a bad grid or tolerance.
-  Scene(const Map& map, const HeadingGrid& grid, double tol_m);
+  /// Throws Error on a bad grid, tolerance or margin. `margin_m` is how far inside its exact
+  /// set every guarantee is read (core/certainty.h): the sonar's apex is kept that far away,
+  /// forbidden shadows and obstacles are dilated by it, departure sets eroded by it, and the
+  /// start set must lie that far inside BACKF.
+  Scene(const Map& map, const HeadingGrid& grid, double tol_m, double margin_m = kDefaultMargin_m);
   ~Scene();
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
@@ -40,6 +43,7 @@ class Scene {
   const Map& map() const { return map_; }
   const HeadingGrid& grid() const { return grid_; }
   double tol_m() const { return tol_; }
+  double margin_m() const { return margin_; }
   /// Rays: twice the domain diameter, or the map's max_leg_length_m (bounded).
   const Reach& reach() const { return reach_; }
   /// Working domain D: bounding box of the map enlarged by 1.1·range_max (xmin, ymin, xmax, ymax).
@@ -89,6 +93,9 @@ class Scene {
   const PolygonSet& obstacles() const { return obstacles_; }
   /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
   const PolygonSet& start_outer() const { return start_outer_; }
+  /// The start set (or point) dilated by the square of half-side margin_m: what must lie in
+  /// BACKF for a leg from the start.
+  const PolygonSet& start_guard() const { return start_guard_; }
   /// True if the start is a single point (then start_point() is it).
   bool start_is_point() const;
   Point start_point() const;
@@ -97,11 +104,13 @@ class Scene {
   const Map& map_;
   HeadingGrid grid_;
   double tol_;
+  double margin_;
   Reach reach_;
   std::array<double, 4> domain_{};
   std::vector<Landmark> landmarks_;
   PolygonSet obstacles_;
   PolygonSet start_outer_;
+  PolygonSet start_guard_;
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
 
@@ -150,13 +159,13 @@ struct LegQuery {
 /// The sets of one leg. Guarantees come from `backf` and `departure` (inner sets).
 struct LegSets {
   PolygonSet backf;      ///< ⋂_j G_j within the leg's region (inner)
-  PolygonSet departure;  ///< the link set D = Dep ∩ BACKF (inner); empty when no link
+  PolygonSet departure;  ///< the link set (Dep ∩ BACKF) ⊖ margin (inner); empty when no link
   PolygonSet dep;        ///< Dep alone (method 1: ⋂_j P_in; method 2: A2D_in) (inner)
   PolygonSet back;       ///< ⋂_j BACK(goal) without forbidden areas (keep_layers only)
   PolygonSet wback;      ///< ⋃_j WBACK(O_front_j): what the forbidden areas remove (keep_layers)
   PolygonSet forbidden;  ///< ⋃_j O_out_j used (keep_layers only)
   std::vector<int> forbidden_landmarks;  ///< indices of the landmarks taken as forbidden
-  bool start_inside = false;  ///< from = start: the whole start set lies in BACKF
+  bool start_inside = false;  ///< from = start: the start set ⊕ margin lies in BACKF
 };
 
 /// Cheap necessary condition for a link at the commanded heading of `cell`: the whole cone

@@ -41,6 +41,9 @@ struct Leg {
   long cell = 0;                         ///< grid cell; commanded heading = its centre
   double heading_deg = 0;                ///< commanded heading, degrees clockwise from North
   PolygonSet departure;                  ///< where the leg may start (inner; start leg: empty)
+  /// `departure` in doubles as plan.json writes it: every written point lies in it (checked
+  /// exactly, geometry::to_plain_inside), so a margin inside the exact link set.
+  PlainPolygonSet written_departure;
   double departure_area_m2 = 0;
   std::array<double, 2> distance_m{};    ///< travel until the goal's detection: bounds
   std::array<double, 2> duration_s{};    ///< the same at speed v·[1 ± speed_error]

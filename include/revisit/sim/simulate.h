@@ -92,8 +92,9 @@ struct SimReport {
 Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg, const Vec2& departure,
                                double delta_deg, int error_samples = 64);
 
-/// The departure points of a leg before random ones: the start point, or every vertex and edge
-/// midpoint of the departure set (outer rings and holes), at most `limit` of them (evenly spread).
+/// The departure points of a leg before random ones: the start point, or the vertices of the
+/// departure set (outer rings and holes) and then points at 1/4, 1/2 and 3/4 of every edge, at
+/// most `limit` of them (vertices first; each kind evenly spread when there are too many).
 std::vector<Vec2> structured_points(const PlanLeg& leg, int limit);
 
 /// Simulates `options.samples` trajectories per leg (see the file comment). Throws
