@@ -27,6 +27,8 @@ pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 # Debian's libgeographiclib-dev ships a pkg-config file (its FindGeographicLib.cmake only sets
 # variables, no imported target).
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+# S-57 ENC cells are read through GDAL/OGR (CMake's FindGDAL gives GDAL::GDAL).
+find_package(GDAL REQUIRED)
 find_package(Threads REQUIRED)
 
 # Warnings and rounding-mode safety on our own targets only.
@@ -125,6 +127,16 @@ target_link_libraries(revisit_io PUBLIC revisit_core
   PRIVATE revisit_geometry nlohmann_json::nlohmann_json PkgConfig::GEOGRAPHICLIB)
 revisit_target_options(revisit_io)
 
+# ---- chart: S-57 ENC cells through GDAL/OGR (no CGAL inside) --------------------------------
+add_library(revisit_chart STATIC src/io/chart.cpp)
+target_link_libraries(revisit_chart PUBLIC revisit_core PRIVATE GDAL::GDAL)
+revisit_target_options(revisit_chart)
+
+# ---- mission: plans out as vehicle missions (MOOS-IvP behaviours, operator sheet; no CGAL) --
+add_library(revisit_mission STATIC src/io/moos.cpp)
+target_link_libraries(revisit_mission PUBLIC revisit_sim)
+revisit_target_options(revisit_mission)
+
 # ---- the revisit executable ------------------------------------------------------------------
 set(REVISIT_CLI_SOURCES
   src/cli/main.cpp
@@ -133,13 +145,16 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_backproject.cpp
   src/cli/cmd_validate.cpp
   src/cli/cmd_import.cpp
+  src/cli/import_map.cpp
+  src/cli/cmd_import_chart.cpp
+  src/cli/cmd_export.cpp
   src/cli/cmd_pave.cpp
   src/cli/cmd_check.cpp
   src/cli/set_options.cpp
   src/cli/cmd_plan.cpp
   src/cli/cmd_simulate.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval revisit_sim CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
 target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).

@@ -5,18 +5,15 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
 #include "commands.h"
-#include "common.h"
+#include "import_map.h"
 #include "revisit/core/error.h"
 #include "revisit/io/geo.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
 
 namespace revisit::cli {
 namespace {
@@ -28,23 +25,8 @@ struct ImportOptions {
   std::string csv;
   std::optional<double> origin_lat, origin_lon;
   std::string areas;
-  std::string areas_as = "obstacles";
-  std::string target;
-  std::vector<double> start_lonlat, start_m;
-  double start_radius_m = 0;
-  std::string name;
-  double range_min_m = 2, range_max_m = 15, half_aperture_deg = 20;
-  double heading_error_deg = 5, speed_mps = 1, speed_error = 0.1;
-  std::optional<double> max_leg_length_m;
   double position_error_m = 0;
-  std::string out;
-};
-
-/// One charted feature: its id and WGS-84 position (or ring, for an area).
-struct Charted {
-  std::string id;
-  std::vector<io::LonLat> shape;  ///< one position, or an open ring
-  std::string where;              ///< "<file>: line N" or "<file>: features[i]", for messages
+  MapOptions map;
 };
 
 std::string lower(std::string s) {
@@ -181,37 +163,11 @@ std::vector<Charted> read_areas(const std::string& path) {
   return areas;
 }
 
-json lonlat(const io::LonLat& g) { return json::array({g.lon_deg, g.lat_deg}); }
-
-/// The map text: top-level members one per line, one landmark or obstacle per line.
-std::string map_text(const json& head, const std::vector<json>& landmarks, const json& target, const json& start,
-                     const std::vector<json>& obstacles) {
-  std::string text = "{\n";
-  for (const auto& m : head.items()) text += "  " + json(m.key()).dump() + ": " + m.value().dump() + ",\n";
-  const auto list = [&text](const char* key, const std::vector<json>& items) {
-    text += std::string("  \"") + key + "\": [";
-    for (std::size_t i = 0; i < items.size(); ++i) text += (i == 0 ? "\n    " : ",\n    ") + items[i].dump();
-    text += "\n  ],\n";
-  };
-  list("landmarks", landmarks);
-  text += "  \"target\": " + target.dump() + ",\n  \"start\": " + start.dump();
-  if (!obstacles.empty()) {
-    text += ",\n";
-    list("obstacles", obstacles);
-    text.erase(text.size() - 2, 1);  // no comma after the last member
-  } else {
-    text += "\n";
-  }
-  return text + "}\n";
-}
-
 int run_import(const ImportOptions& o) {
-  if (o.areas_as != "obstacles" && o.areas_as != "landmarks")
-    throw Error("--areas-as: must be obstacles or landmarks (got " + o.areas_as + ")");
-  if (o.start_lonlat.empty() == o.start_m.empty())
-    throw Error("--start-lonlat / --start-m: give exactly one: the start as LON LAT (degrees) or X Y (local metres)");
+  check_map_options(o.map);
   std::vector<Charted> points = read_csv(o.csv);
   const std::vector<Charted> areas = o.areas.empty() ? std::vector<Charted>{} : read_areas(o.areas);
+  for (Charted& c : points) c.position_error_m = o.position_error_m;
 
   // Default origin: the south-west corner of the charted points, so local metres are positive.
   GeoOrigin origin;
@@ -222,72 +178,7 @@ int run_import(const ImportOptions& o) {
     if (!o.origin_lon) origin.lon_deg = std::min(origin.lon_deg, c.shape[0].lon_deg);
   }
   const io::LocalFrame frame(origin);  // throws for a bad --origin-lat/--origin-lon
-
-  const auto target_it = std::find_if(points.begin(), points.end(), [&](const Charted& c) { return c.id == o.target; });
-  if (target_it == points.end())
-    throw Error(o.csv + ": --target " + o.target + ": no row has this id; give the id (or name) of a charted feature, e.g. " +
-                points.front().id);
-  const Charted target = *target_it;
-  points.erase(target_it);
-
-  const auto shape_member = [&](const Charted& c, json& item) {
-    if (c.shape.size() == 1) item["lonlat"] = lonlat(c.shape[0]);
-    else {
-      json ring = json::array();
-      for (const io::LonLat& g : c.shape) ring.push_back(lonlat(g));
-      item["lonlat_polygon"] = std::move(ring);
-    }
-  };
-  const auto landmark = [&](const Charted& c) {
-    json item;
-    item["id"] = c.id;
-    shape_member(c, item);
-    if (o.position_error_m != 0) item["position_error_m"] = o.position_error_m;
-    return item;
-  };
-  std::vector<json> landmarks, obstacles;
-  for (const Charted& c : points) landmarks.push_back(landmark(c));
-  for (const Charted& a : areas) {
-    if (o.areas_as == "landmarks") {
-      landmarks.push_back(landmark(a));
-    } else {
-      json item;
-      item["id"] = a.id;
-      shape_member(a, item);
-      obstacles.push_back(std::move(item));
-    }
-  }
-
-  json head;
-  head["name"] = o.name.empty() ? fs::path(o.csv).stem().string() : o.name;
-  head["origin"] = {{"lat", origin.lat_deg}, {"lon", origin.lon_deg}};
-  head["sensor"] = {{"range_min_m", o.range_min_m}, {"range_max_m", o.range_max_m}, {"half_aperture_deg", o.half_aperture_deg}};
-  head["motion"] = {{"heading_error_deg", o.heading_error_deg}, {"speed_mps", o.speed_mps}, {"speed_error", o.speed_error}};
-  if (o.max_leg_length_m) head["motion"]["max_leg_length_m"] = *o.max_leg_length_m;
-  json start;
-  if (!o.start_lonlat.empty()) start["lonlat"] = json::array({o.start_lonlat[0], o.start_lonlat[1]});
-  else start["point"] = json::array({o.start_m[0], o.start_m[1]});
-  if (o.start_radius_m != 0) start["radius_m"] = o.start_radius_m;
-
-  const std::string text = map_text(head, landmarks, landmark(target), start, obstacles);
-  // The map reader is the judge: what it refuses is not written (every problem is listed,
-  // named by the output file and the feature).
-  const io::MapDiagnosis diagnosis = io::diagnose_map_text(text, o.out);
-  if (!diagnosis.map) {
-    std::string message = "the imported map would not be valid:";
-    for (const std::string& p : diagnosis.problems) message += "\n" + p;
-    throw Error(message);
-  }
-  const fs::path out_path(o.out);
-  if (!out_path.has_filename()) throw Error("--out: " + o.out + " is a folder; give the map file name, e.g. maps/mine.json");
-  io::OutputDir dir(out_path.has_parent_path() ? out_path.parent_path().string() : std::string("."));
-  dir.write(out_path.filename().string(), text);
-  dir.commit();
-  const Map& map = *diagnosis.map;
-  std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target.id << ", "
-            << map.obstacles.size() << " obstacles; origin lat " << fixed(origin.lat_deg, 7) << ", lon "
-            << fixed(origin.lon_deg, 7) << "; start at [" << fixed(map.start.shape[0].x, 1) << ", "
-            << fixed(map.start.shape[0].y, 1) << "] m\n";
+  write_imported_map(o.map, origin, std::move(points), areas, o.csv, "row", fs::path(o.csv).stem().string());
   return 0;
 }
 
@@ -298,25 +189,14 @@ void add_import(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand(
       "import-csv", "Make a map file from a chart export: a CSV of points (lon,lat,id|name), optional GeoJSON areas");
   sub->add_option("csv", o->csv, "CSV of charted points: header row with lon, lat and id or name columns")->required();
-  sub->add_option("--out", o->out, "map file to write (JSON)")->required();
-  sub->add_option("--target", o->target, "id (or name) of the CSV row that is the target")->required();
-  sub->add_option("--start-lonlat", o->start_lonlat, "start position: LON LAT (degrees, WGS-84)")->expected(2);
-  sub->add_option("--start-m", o->start_m, "start position: X Y (local metres, East and North of the origin)")->expected(2);
-  sub->add_option("--start-radius-m", o->start_radius_m, "start uncertainty radius, metres")->capture_default_str();
+  sub->add_option("--target", o->map.target, "id (or name) of the CSV row that is the target")->required();
   sub->add_option("--origin-lat", o->origin_lat, "origin latitude, degrees (default: southernmost point)");
   sub->add_option("--origin-lon", o->origin_lon, "origin longitude, degrees (default: westernmost point)");
   sub->add_option("--areas", o->areas, "GeoJSON FeatureCollection of Polygon areas (WGS-84)");
-  sub->add_option("--areas-as", o->areas_as, "what the areas become: obstacles or landmarks")->capture_default_str();
-  sub->add_option("--name", o->name, "map name (default: the CSV file name)");
-  sub->add_option("--range-min-m", o->range_min_m, "sonar blind range, metres")->capture_default_str();
-  sub->add_option("--range-max-m", o->range_max_m, "sonar maximum range, metres")->capture_default_str();
-  sub->add_option("--half-aperture-deg", o->half_aperture_deg, "HALF the sonar beam width, degrees")->capture_default_str();
-  sub->add_option("--heading-error-deg", o->heading_error_deg, "compass error half width, degrees")->capture_default_str();
-  sub->add_option("--speed-mps", o->speed_mps, "commanded speed, m/s")->capture_default_str();
-  sub->add_option("--speed-error", o->speed_error, "relative speed error (0.1 = +/-10 %)")->capture_default_str();
-  sub->add_option("--max-leg-length-m", o->max_leg_length_m, "longest leg, metres (default: unbounded)");
+  sub->add_option("--name", o->map.name, "map name (default: the CSV file name)");
   sub->add_option("--position-error-m", o->position_error_m, "charted position error radius of every landmark, metres")
       ->capture_default_str();
+  add_map_options(*sub, o->map);
   sub->callback([&run, o] { run = [o] { return run_import(*o); }; });
 }
 

@@ -20,6 +20,8 @@ void add_regmap(CLI::App& app, Runner& run);
 void add_backproject(CLI::App& app, Runner& run);
 void add_validate(CLI::App& app, Runner& run);
 void add_import(CLI::App& app, Runner& run);
+void add_import_chart(CLI::App& app, Runner& run);
+void add_export(CLI::App& app, Runner& run);
 void add_pave(CLI::App& app, Runner& run);
 void add_check(CLI::App& app, Runner& run);
 void add_plan(CLI::App& app, Runner& run);

@@ -14,10 +14,12 @@ int main(int argc, char** argv) {
   revisit::cli::add_backproject(app, run);
   revisit::cli::add_validate(app, run);
   revisit::cli::add_import(app, run);
+  revisit::cli::add_import_chart(app, run);
   revisit::cli::add_pave(app, run);
   revisit::cli::add_check(app, run);
   revisit::cli::add_plan(app, run);
   revisit::cli::add_simulate(app, run);
+  revisit::cli::add_export(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

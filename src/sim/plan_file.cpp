@@ -188,6 +188,13 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
       if (!d.is_array() || d.size() != 2) r.fail(w + ".distance_m", "is not [min, max]", "write the bounds as [min, max]");
       leg.distance_m = {r.number(d[0], w + ".distance_m[0]"), r.number(d[1], w + ".distance_m[1]")};
     }
+    if (l.contains("duration_s")) {
+      const json& d = l.at("duration_s");
+      if (!d.is_array() || d.size() != 2) r.fail(w + ".duration_s", "is not [min, max]", "write the bounds as [min, max]");
+      leg.duration_s = {r.number(d[0], w + ".duration_s[0]"), r.number(d[1], w + ".duration_s[1]")};
+      if (!(leg.duration_s[0] >= 0 && leg.duration_s[0] <= leg.duration_s[1]))
+        r.fail(w + ".duration_s", "is not 0 <= min <= max", "give a plan.json written by `revisit plan`");
+    }
     plan.legs.push_back(std::move(leg));
   }
   if (!plan.found && !plan.legs.empty()) r.fail("legs", "a no_plan file has legs", "give a plan.json written by `revisit plan`");

@@ -22,6 +22,7 @@ struct PlanLeg {
   PlainPolygonSet departure;          ///< where the leg may start (local metres); empty for a point start
   std::optional<Vec2> departure_point;  ///< a point start (local metres)
   std::array<double, 2> distance_m{0, 0};  ///< the planner's bounds on the travel to detection
+  std::array<double, 2> duration_s{0, 0};  ///< the same in seconds at speed_mps·[1 ± speed_error]
 };
 
 /// A plan as written in plan.json.

@@ -1,0 +1,93 @@
+// revisit export: a plan.json as a mission for a vehicle — MOOS-IvP behaviours and an
+// operator's sheet (io/moos.h), written atomically.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "commands.h"
+#include "revisit/core/error.h"
+#include "revisit/io/map_reader.h"
+#include "revisit/io/moos.h"
+#include "revisit/io/output.h"
+#include "revisit/sim/plan_file.h"
+
+namespace revisit::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExportOptions {
+  std::string plan;
+  std::string format;
+  std::string map;  ///< default: the map file named in plan.json
+  std::optional<double> depth_m, speed_mps;
+  std::string out;
+};
+
+/// Exit code for a plan file that holds no plan: 1, as `revisit plan` gives for it (a
+/// certified no-plan is an outcome, not bad input).
+constexpr int kNoPlan = 1;
+
+/// The map file the plan names (plan.json's map.file), if it has one.
+std::string map_named_by(const std::string& plan_path) {
+  std::ifstream in(plan_path, std::ios::binary);
+  if (!in) throw Error(plan_path + ": cannot open the plan file; check the path (it is the plan.json of `revisit plan --out DIR`)");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw Error(plan_path + ": not valid JSON; give a plan.json written by `revisit plan`");
+  if (j.is_object() && j.contains("map") && j["map"].is_object() && j["map"].contains("file") && j["map"]["file"].is_string())
+    return j["map"]["file"].get<std::string>();
+  return "";
+}
+
+int run_export(const ExportOptions& o) {
+  if (o.format != "moos-ivp") throw Error("--format " + o.format + ": unknown format; give --format moos-ivp");
+  std::string map_path = o.map;
+  if (map_path.empty()) {
+    map_path = map_named_by(o.plan);
+    if (map_path.empty())
+      throw Error(o.plan + ": map.file: the plan does not name its map; give the map it was made for with --map MAP");
+    std::error_code ec;
+    if (!fs::is_regular_file(map_path, ec))
+      throw Error(o.plan + ": map.file: \"" + map_path + "\" (the map the plan was made with) is not found from here; "
+                  "give the map with --map MAP");
+  }
+  const Map map = io::read_map(map_path);
+  const sim::PlanFile plan = sim::read_plan(o.plan, map);
+  if (!plan.found) {
+    std::cerr << "revisit: " << o.plan << ": status: no_plan (" << (plan.reason.empty() ? "no reason given" : plan.reason)
+              << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
+    return kNoPlan;
+  }
+  const io::Mission mission =
+      io::make_mission(map, plan, o.plan, o.speed_mps.value_or(map.motion.speed_mps), o.depth_m.value_or(0));
+  const std::string bhv = (map.name.empty() ? std::string("mission") : map.name) + ".bhv";
+  io::OutputDir dir(o.out);
+  dir.write(bhv, io::moos_behaviour_file(mission));
+  dir.write("mission.md", io::operator_sheet(mission, bhv));
+  dir.commit();
+  std::cout << "wrote " << dir.final_path(bhv).string() << " (" << mission.legs.size() << " legs, "
+            << 3 * mission.legs.size() + 4 << " behaviours) and " << dir.final_path("mission.md").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_export(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<ExportOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "export", "Export a plan as a vehicle mission: MOOS-IvP behaviours (.bhv) and an operator's sheet (mission.md); "
+                "exit 1, nothing written, for a plan file with status no_plan");
+  sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
+  sub->add_option("--format", o->format, "mission format: moos-ivp")->required();
+  sub->add_option("--map", o->map, "the map the plan was made for (default: the map file named in plan.json)");
+  sub->add_option("--depth-m", o->depth_m, "commanded depth on every leg, metres (default 0)");
+  sub->add_option("--speed-mps", o->speed_mps,
+                  "commanded speed, m/s (default: the map's; another speed rescales the timeouts from the distances)");
+  sub->add_option("--out", o->out, "folder to write <map name>.bhv and mission.md into")->required();
+  sub->callback([&run, o] { run = [o] { return run_export(*o); }; });
+}
+
+}  // namespace revisit::cli

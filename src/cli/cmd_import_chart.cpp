@@ -1,0 +1,255 @@
+// revisit import-chart: turns an S-57 ENC cell (read by GDAL, io/chart.h) into a map file:
+// the charted wrecks, obstructions and underwater rocks of a window as point landmarks, the
+// obstruction areas as obstacles (or landmarks), each point's position error from the zone of
+// confidence it lies in. The map itself is written as by import-csv (import_map.h).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "commands.h"
+#include "import_map.h"
+#include "revisit/core/error.h"
+#include "revisit/io/chart.h"
+
+namespace revisit::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ChartOptions {
+  std::string cell;
+  std::vector<double> window;  ///< LON0 LAT0 LON1 LAT1 (degrees), empty: the whole cell
+  std::optional<double> position_error_m;
+  MapOptions map;
+};
+
+const std::vector<std::string> kPointClasses = {"WRECKS", "OBSTRN", "UWTROC"};
+const std::string kAreaClass = "OBSTRN";
+
+/// A zone of confidence's position error (S-57 CATZOC; IHO S-57 Appendix A, M_QUAL): A1 ±5 m,
+/// A2 ±20 m, B ±50 m, C ±500 m. D (worse than C), U (unassessed) and an unset CATZOC have none.
+std::optional<double> catzoc_error_m(int catzoc) {
+  switch (catzoc) {
+    case 1: return 5.0;
+    case 2: return 20.0;
+    case 3: return 50.0;
+    case 4: return 500.0;
+    default: return std::nullopt;
+  }
+}
+
+std::string catzoc_name(int catzoc) {
+  static const char* names[] = {"not set", "A1", "A2", "B", "C", "D", "U"};
+  return catzoc >= 0 && catzoc <= 6 ? names[catzoc] : "unknown code " + std::to_string(catzoc);
+}
+
+std::string number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+struct Window {
+  double lon0 = -180, lat0 = -90, lon1 = 180, lat1 = 90;
+  bool contains(const io::LonLat& p) const {
+    return p.lon_deg >= lon0 && p.lon_deg <= lon1 && p.lat_deg >= lat0 && p.lat_deg <= lat1;
+  }
+  std::string text() const { return number(lon0) + " " + number(lat0) + " " + number(lon1) + " " + number(lat1); }
+};
+
+Window parse_window(const std::vector<double>& w) {
+  Window r{w[0], w[1], w[2], w[3]};
+  for (double v : w)
+    if (!std::isfinite(v)) throw Error("--window " + r.text() + ": not finite; give LON0 LAT0 LON1 LAT1 in degrees");
+  if (r.lon0 < -180 || r.lon1 > 180 || r.lat0 < -90 || r.lat1 > 90)
+    throw Error("--window " + r.text() +
+                ": outside [-180, 180] x [-90, 90]; give LON0 LAT0 LON1 LAT1 (longitudes first, degrees)");
+  if (!(r.lon0 < r.lon1) || !(r.lat0 < r.lat1))
+    throw Error("--window " + r.text() +
+                ": the south-west corner must come first; give LON0 LAT0 LON1 LAT1 with LON0 < LON1 and LAT0 < LAT1");
+  return r;
+}
+
+/// What happened to the features of one class, for the report on stderr.
+struct ClassCount {
+  int points = 0, areas = 0, outside = 0, lines = 0, empty = 0;
+};
+
+/// The position error of one point from its zones: the largest over every zone that contains
+/// or touches it (a point on a boundary gets the worse zone). Empty with `why` set if a zone
+/// has no error (D, U, not set) or there is none.
+std::optional<double> point_error(const io::ChartFeature& f, std::string& why) {
+  if (f.zones.empty()) {
+    why = "lies in no zone of confidence (M_QUAL), so its position error is unknown";
+    return std::nullopt;
+  }
+  double worst = 0;
+  for (const io::ZoneOfConfidence& z : f.zones) {
+    const std::optional<double> e = catzoc_error_m(z.catzoc);
+    if (!e) {
+      why = "lies in the zone of confidence M_QUAL_" + z.lnam + " with CATZOC " + std::to_string(z.catzoc) + " (" +
+            catzoc_name(z.catzoc) + "), which gives no position error";
+      return std::nullopt;
+    }
+    worst = std::max(worst, *e);
+  }
+  return worst;
+}
+
+int run_import_chart(const ChartOptions& o) {
+  check_map_options(o.map);
+  if (o.position_error_m && !(std::isfinite(*o.position_error_m) && *o.position_error_m >= 0))
+    throw Error("--position-error-m " + number(*o.position_error_m) + ": must be a finite number >= 0 (metres)");
+  const bool windowed = !o.window.empty();
+  const Window window = windowed ? parse_window(o.window) : Window{};
+  const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
+
+  std::map<std::string, ClassCount> counts;
+  std::vector<Charted> points, areas;
+  std::vector<std::string> refused;
+  std::map<double, int> errors_used;
+  std::set<std::string> ids;
+  const auto unique_id = [&ids](const std::string& id) {
+    std::string u = id;
+    for (int k = 2; !ids.insert(u).second; ++k) u = id + "_" + std::to_string(k);
+    return u;
+  };
+  int holes_filled = 0;
+  for (const io::ChartFeature& f : chart.features) {
+    ClassCount& count = counts[f.object_class];
+    if (f.geometry == io::ChartGeometry::Line) {
+      ++count.lines;
+      continue;
+    }
+    if (f.geometry == io::ChartGeometry::None || (f.geometry == io::ChartGeometry::Area && f.object_class != kAreaClass)) {
+      ++count.empty;
+      continue;
+    }
+    if (f.geometry == io::ChartGeometry::Point) {
+      if (!window.contains(f.rings[0][0])) {
+        ++count.outside;
+        continue;
+      }
+      ++count.points;
+      Charted c;
+      c.id = unique_id(f.id());
+      c.shape = f.rings[0];
+      c.where = o.cell + ": " + c.id;
+      std::string why;
+      const std::optional<double> e = o.position_error_m ? o.position_error_m : point_error(f, why);
+      if (!e) {
+        refused.push_back(o.cell + ": " + c.id + ": " + why +
+                          "; give --position-error-m E (metres) to set every landmark's error, or a --window without it");
+        continue;
+      }
+      c.position_error_m = *e;
+      ++errors_used[*e];
+      points.push_back(std::move(c));
+      continue;
+    }
+    // An area: kept whole when a vertex is in the window (an obstacle cut at the window edge
+    // would let a leg cross it).
+    const bool inside = std::any_of(f.rings.begin(), f.rings.end(), [&](const std::vector<io::LonLat>& ring) {
+      return std::any_of(ring.begin(), ring.end(), [&](const io::LonLat& p) { return window.contains(p); });
+    });
+    if (!inside) {
+      ++count.outside;
+      continue;
+    }
+    if (f.holes > 0) {
+      if (o.map.areas_as == "landmarks")
+        throw Error(o.cell + ": " + f.id() + ": the area has " + std::to_string(f.holes) +
+                    " hole(s), which a landmark polygon cannot have; use --areas-as obstacles (holes are then filled, "
+                    "which only forbids more) or a --window without it");
+      holes_filled += f.holes;
+    }
+    ++count.areas;
+    for (std::size_t k = 0; k < f.rings.size(); ++k) {
+      Charted c;
+      c.id = unique_id(f.rings.size() == 1 ? f.id() : f.id() + "_part" + std::to_string(k + 1));
+      c.shape = f.rings[k];
+      c.where = o.cell + ": " + c.id;
+      areas.push_back(std::move(c));
+    }
+  }
+
+  // The report, whatever comes next: what was read, kept and left out.
+  for (const std::string& cls : kPointClasses) {
+    const ClassCount& c = counts[cls];
+    std::cerr << cls << ": " << c.points << " points" << (cls == kAreaClass ? ", " + std::to_string(c.areas) + " areas" : "")
+              << " kept; " << c.outside << " outside the window left out; " << c.lines << " lines skipped";
+    if (c.empty) std::cerr << "; " << c.empty << " without a point or area skipped";
+    std::cerr << "\n";
+  }
+  if (!refused.empty()) {
+    std::string message = o.cell + ": " + std::to_string(refused.size()) +
+                          " point(s) of the window have no known position error; set one with --position-error-m E:";
+    for (const std::string& r : refused) message += "\n" + r;
+    throw Error(message);
+  }
+  if (points.empty())
+    throw Error(o.cell + ": --window " + (windowed ? window.text() : std::string("(whole cell)")) + ": no WRECKS, OBSTRN or UWTROC point " +
+                "in the window (" + std::to_string(chart.features.size()) + " features of these classes in the cell); " +
+                "widen the window, or check that it is LON0 LAT0 LON1 LAT1 in degrees inside the cell");
+  if (o.position_error_m) {
+    std::cerr << "position errors: " << number(*o.position_error_m) << " m for every point (--position-error-m)\n";
+  } else {
+    std::cerr << "position errors from the zones of confidence (" << chart.zone_count << " M_QUAL zones in the cell):";
+    for (const auto& [e, n] : errors_used) {
+      int catzoc = 1;
+      while (catzoc_error_m(catzoc) != e) ++catzoc;
+      std::cerr << " " << number(e) << " m (" << catzoc_name(catzoc) << ") " << n << " points;";
+    }
+    std::cerr << "\n";
+  }
+  if (holes_filled > 0) std::cerr << holes_filled << " hole(s) of obstruction areas filled (obstacles only forbid more)\n";
+
+  // In id order (as the chart exports in maps/data/keywest list them), whatever the cell's order.
+  const auto by_id = [](const Charted& a, const Charted& b) { return a.id < b.id; };
+  std::sort(points.begin(), points.end(), by_id);
+  std::sort(areas.begin(), areas.end(), by_id);
+
+  // The origin: the window's south-west corner (maps/keywest.json's), or, for the whole cell,
+  // that of the features kept.
+  GeoOrigin origin{window.lat0, window.lon0};
+  if (!windowed) {
+    origin = {HUGE_VAL, HUGE_VAL};
+    for (const std::vector<Charted>* list : {&points, &areas})
+      for (const Charted& c : *list)
+        for (const io::LonLat& p : c.shape) {
+          origin.lat_deg = std::min(origin.lat_deg, p.lat_deg);
+          origin.lon_deg = std::min(origin.lon_deg, p.lon_deg);
+        }
+  }
+  write_imported_map(o.map, origin, std::move(points), areas, o.cell, "WRECKS, OBSTRN or UWTROC point of the window",
+                     fs::path(o.cell).stem().string());
+  return 0;
+}
+
+}  // namespace
+
+void add_import_chart(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<ChartOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "import-chart", "Make a map file from an S-57 ENC cell (GDAL): wrecks, obstructions and rocks as landmarks");
+  sub->add_option("cell", o->cell, "S-57 ENC cell (.000 file, e.g. a NOAA ENC US5FL4DR.000)")->required();
+  sub->add_option("--window", o->window,
+                  "LON0 LAT0 LON1 LAT1: keep the features in this box (degrees, WGS-84); its south-west corner "
+                  "is the map's origin (default: the whole cell, origin at the south-west corner of its features)")
+      ->expected(4);
+  sub->add_option("--target", o->map.target, "id (CLASS_LNAM, e.g. WRECKS_02261104C63D1CCC) of the point that is the target")
+      ->required();
+  sub->add_option("--name", o->map.name, "map name (default: the cell's file name)");
+  sub->add_option("--position-error-m", o->position_error_m,
+                  "position error radius of every landmark, metres (default: from the zones of confidence, "
+                  "CATZOC A1 5, A2 20, B 50, C 500; D, U or no zone refused)");
+  add_map_options(*sub, o->map);
+  sub->callback([&run, o] { run = [o] { return run_import_chart(*o); }; });
+}
+
+}  // namespace revisit::cli

@@ -1,0 +1,54 @@
+// What the import commands share (import-csv, import-chart): the sensor, motion, start and
+// output options, and the writing of the map file — built as text, judged by the map reader,
+// written atomically. No CGAL.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "revisit/core/map.h"
+#include "revisit/io/geo.h"
+
+namespace revisit::cli {
+
+/// One charted feature: its id and WGS-84 position (or ring, for an area).
+struct Charted {
+  std::string id;
+  std::vector<io::LonLat> shape;  ///< one position, or an open ring
+  std::string where;              ///< "<file>: line N" or "<file>: features[i]", for messages
+  double position_error_m = 0;    ///< written when not 0 (landmarks only)
+};
+
+/// The options of a map made from a chart, other than where the features come from.
+struct MapOptions {
+  std::string target;
+  std::vector<double> start_lonlat, start_m;
+  double start_radius_m = 0;
+  std::string name;
+  double range_min_m = 2, range_max_m = 15, half_aperture_deg = 20;
+  double heading_error_deg = 5, speed_mps = 1, speed_error = 0.1;
+  std::optional<double> max_leg_length_m;
+  std::string areas_as = "obstacles";
+  std::string out;
+};
+
+/// Registers --out, --start-lonlat, --start-m, --start-radius-m, --areas-as and the sensor and
+/// motion options on `sub` (each command adds its own --target, --name and sources).
+void add_map_options(CLI::App& sub, MapOptions& o);
+
+/// Throws revisit::Error for a bad --areas-as or not exactly one of --start-lonlat / --start-m.
+void check_map_options(const MapOptions& o);
+
+/// Makes the map file `o.out` from `points` (the target among them, found by `o.target`) and
+/// `areas` (obstacles, or landmarks with --areas-as landmarks) around `origin`; `source` names
+/// the input in messages, `what` a feature of it ("row"), `default_name` the map name when
+/// --name is not given. The map reader judges the text first: nothing is written unless the
+/// map is valid. Prints one line on stdout; returns the map as read back. Throws revisit::Error.
+Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<Charted> points,
+                       const std::vector<Charted>& areas, const std::string& source, const std::string& what,
+                       const std::string& default_name);
+
+}  // namespace revisit::cli

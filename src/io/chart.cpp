@@ -1,0 +1,169 @@
+#include "revisit/io/chart.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal.h>
+#include <ogr_api.h>
+#include <ogr_geometry.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+
+#include "revisit/core/error.h"
+
+namespace revisit::io {
+namespace {
+
+/// GDAL's errors while one chart is read: kept (not printed) so that the message we throw
+/// names the file and the fix. The handler is per thread (CPLPushErrorHandlerEx).
+struct ErrorCollector {
+  std::string first;
+  static void CPL_STDCALL handle(CPLErr level, CPLErrorNum, const char* message) {
+    auto* self = static_cast<ErrorCollector*>(CPLGetErrorHandlerUserData());
+    if (level >= CE_Failure && self->first.empty()) self->first = message ? message : "unknown GDAL error";
+  }
+  ErrorCollector() { CPLPushErrorHandlerEx(&ErrorCollector::handle, this); }
+  ~ErrorCollector() { CPLPopErrorHandler(); }
+  ErrorCollector(const ErrorCollector&) = delete;
+  ErrorCollector& operator=(const ErrorCollector&) = delete;
+};
+
+struct DatasetCloser {
+  void operator()(void* ds) const { GDALClose(ds); }
+};
+struct FeatureDestroyer {
+  void operator()(OGRFeatureH f) const { OGR_F_Destroy(f); }
+};
+struct GeometryDestroyer {
+  void operator()(OGRGeometryH g) const { OGR_G_DestroyGeometry(g); }
+};
+using Feature = std::unique_ptr<std::remove_pointer_t<OGRFeatureH>, FeatureDestroyer>;
+using Geometry = std::unique_ptr<std::remove_pointer_t<OGRGeometryH>, GeometryDestroyer>;
+
+std::vector<LonLat> ring_positions(OGRGeometryH ring, bool closed) {
+  std::vector<LonLat> r;
+  const int n = OGR_G_GetPointCount(ring);
+  for (int i = 0; i < n; ++i) r.push_back({OGR_G_GetX(ring, i), OGR_G_GetY(ring, i)});
+  // OGR rings repeat their first position at the end; ours do not.
+  if (closed && r.size() >= 2 && r.front().lon_deg == r.back().lon_deg && r.front().lat_deg == r.back().lat_deg)
+    r.pop_back();
+  return r;
+}
+
+/// Fills the geometry members of `f` from an OGR geometry.
+void take_geometry(OGRGeometryH g, ChartFeature& f) {
+  if (!g) return;
+  const OGRwkbGeometryType type = wkbFlatten(OGR_G_GetGeometryType(g));
+  if (type == wkbPoint) {
+    f.geometry = ChartGeometry::Point;
+    f.rings = {{{OGR_G_GetX(g, 0), OGR_G_GetY(g, 0)}}};
+  } else if (type == wkbPolygon || type == wkbMultiPolygon) {
+    f.geometry = ChartGeometry::Area;
+    const auto add_polygon = [&f](OGRGeometryH polygon) {
+      const int rings = OGR_G_GetGeometryCount(polygon);
+      if (rings == 0) return;
+      f.rings.push_back(ring_positions(OGR_G_GetGeometryRef(polygon, 0), true));
+      f.holes += rings - 1;
+    };
+    if (type == wkbPolygon) add_polygon(g);
+    else
+      for (int i = 0; i < OGR_G_GetGeometryCount(g); ++i) add_polygon(OGR_G_GetGeometryRef(g, i));
+  } else if (type == wkbLineString || type == wkbMultiLineString) {
+    f.geometry = ChartGeometry::Line;
+    if (type == wkbLineString) f.rings.push_back(ring_positions(g, false));
+    else
+      for (int i = 0; i < OGR_G_GetGeometryCount(g); ++i) f.rings.push_back(ring_positions(OGR_G_GetGeometryRef(g, i), false));
+  }
+}
+
+std::string field_text(OGRFeatureH f, const char* name) {
+  const int i = OGR_F_GetFieldIndex(f, name);
+  return i >= 0 && OGR_F_IsFieldSetAndNotNull(f, i) ? OGR_F_GetFieldAsString(f, i) : "";
+}
+
+}  // namespace
+
+Chart read_s57_chart(const std::string& path, const std::vector<std::string>& object_classes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw Error(path + ": is a folder; give the ENC cell file itself, e.g. US5FL4DR.000");
+  if (!std::ifstream(path, std::ios::binary))
+    throw Error(path + ": cannot open the chart cell; check the path and the permissions");
+  static std::once_flag registered;
+  std::call_once(registered, [] { GDALAllRegister(); });
+
+  ErrorCollector errors;
+  // Features as whole objects (no primitives), each with its LNAM; a multi-point feature as
+  // points; no depth appended to soundings; no linkage fields.
+  const char* const open_options[] = {"RETURN_PRIMITIVES=OFF", "SPLIT_MULTIPOINT=ON", "ADD_SOUNDG_DEPTH=OFF",
+                                      "LNAM_REFS=ON",          "RETURN_LINKAGES=OFF", nullptr};
+  const char* const drivers[] = {"S57", nullptr};
+  const std::unique_ptr<void, DatasetCloser> ds(
+      GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers, open_options, nullptr));
+  if (!ds) {
+    if (!errors.first.empty())
+      throw Error(path + ": not a readable S-57 cell (GDAL: " + errors.first +
+                  "); the file is damaged or truncated: download the ENC cell again");
+    throw Error(path + ": not an S-57 ENC cell; give the cell's .000 file (IHO S-57, e.g. a NOAA ENC US5FL4DR.000)");
+  }
+  const auto fail_on_error = [&](const std::string& where) {
+    if (!errors.first.empty())
+      throw Error(path + ": " + where + ": GDAL could not read the cell (" + errors.first +
+                  "); the file is damaged or truncated: download the ENC cell again");
+  };
+  fail_on_error("opening");
+
+  Chart chart;
+  chart.path = path;
+  // The zones of confidence, kept as OGR geometries for the containment tests.
+  std::vector<std::pair<Geometry, ZoneOfConfidence>> zones;
+  if (OGRLayerH layer = GDALDatasetGetLayerByName(ds.get(), "M_QUAL")) {
+    OGR_L_ResetReading(layer);
+    while (Feature f{OGR_L_GetNextFeature(layer)}) {
+      OGRGeometryH g = OGR_F_GetGeometryRef(f.get());
+      if (!g) continue;
+      ZoneOfConfidence zone;
+      zone.lnam = field_text(f.get(), "LNAM");
+      const std::string catzoc = field_text(f.get(), "CATZOC");
+      zone.catzoc = catzoc.empty() ? 0 : std::atoi(catzoc.c_str());
+      zones.emplace_back(Geometry(OGR_G_Clone(g)), zone);
+    }
+    fail_on_error("M_QUAL");
+  }
+  chart.zone_count = static_cast<int>(zones.size());
+  // Without GEOS, OGR's Intersects only compares bounding boxes: a point would get the
+  // zones whose box holds it, which is not the zone it lies in.
+  if (!zones.empty() && !OGRGeometryFactory::haveGEOS())
+    throw Error(path + ": M_QUAL: this GDAL is built without GEOS, so the zones of confidence cannot be tested; "
+                "install a GDAL with GEOS (Debian's libgdal-dev has it)");
+
+  for (const std::string& object_class : object_classes) {
+    OGRLayerH layer = GDALDatasetGetLayerByName(ds.get(), object_class.c_str());
+    if (!layer) continue;
+    OGR_L_ResetReading(layer);
+    while (Feature f{OGR_L_GetNextFeature(layer)}) {
+      ChartFeature c;
+      c.object_class = object_class;
+      c.lnam = field_text(f.get(), "LNAM");
+      take_geometry(OGR_F_GetGeometryRef(f.get()), c);
+      if (c.lnam.empty())
+        throw Error(path + ": " + object_class + " feature " + std::to_string(OGR_F_GetFID(f.get())) +
+                    ": has no LNAM (feature identifier); the cell is not a valid ENC: use a cell from the chart's producer");
+      if (c.geometry == ChartGeometry::Point) {
+        OGRGeometryH point = OGR_F_GetGeometryRef(f.get());
+        for (const auto& [zone_geometry, zone] : zones)
+          if (OGR_G_Intersects(zone_geometry.get(), point)) c.zones.push_back(zone);
+      }
+      chart.features.push_back(std::move(c));
+    }
+    fail_on_error(object_class);
+  }
+  return chart;
+}
+
+}  // namespace revisit::io
