@@ -44,3 +44,10 @@ else()
            "echo 'test_viewer: skipped: Node.js not found; bash scripts/install-deps installs it'; exit 77")
 endif()
 set_tests_properties(test_viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Charts in (S-57 through GDAL) and missions out (MOOS-IvP), against the library and the
+# executable.
+revisit_test(test_chart revisit_chart revisit_io)
+add_dependencies(test_chart revisit)
+revisit_test(test_mission revisit_mission revisit_io)
+add_dependencies(test_mission revisit)

@@ -50,9 +50,13 @@ int run_export(const ExportOptions& o) {
     if (map_path.empty())
       throw Error(o.plan + ": map.file: the plan does not name its map; give the map it was made for with --map MAP");
     std::error_code ec;
+    // As written at plan time (relative to where `revisit plan` ran), else beside the plan.
+    const fs::path beside = fs::path(o.plan).parent_path() / map_path;
+    if (!fs::is_regular_file(map_path, ec) && fs::path(map_path).is_relative() && fs::is_regular_file(beside, ec))
+      map_path = beside.string();
     if (!fs::is_regular_file(map_path, ec))
       throw Error(o.plan + ": map.file: \"" + map_path + "\" (the map the plan was made with) is not found from here; "
-                  "give the map with --map MAP");
+                  "give the map with --map MAP (or run from where the plan was made)");
   }
   const Map map = io::read_map(map_path);
   const sim::PlanFile plan = sim::read_plan(o.plan, map);
@@ -82,7 +86,7 @@ void add_export(CLI::App& app, Runner& run) {
                 "exit 1, nothing written, for a plan file with status no_plan");
   sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
   sub->add_option("--format", o->format, "mission format: moos-ivp")->required();
-  sub->add_option("--map", o->map, "the map the plan was made for (default: the map file named in plan.json)");
+  sub->add_option("--map", o->map, "the map the plan was made for (default: the map file named in plan.json, from here or beside the plan)");
   sub->add_option("--depth-m", o->depth_m, "commanded depth on every leg, metres (default 0)");
   sub->add_option("--speed-mps", o->speed_mps,
                   "commanded speed, m/s (default: the map's; another speed rescales the timeouts from the distances)");

@@ -1,0 +1,263 @@
+// Missions out (io/moos.h, `revisit export --format moos-ivp`): from a chart cell to a
+// behaviour file, end to end (import-chart → plan → export). The .bhv is read back by a small
+// reader of its own, its legs must be plan.json's, and the simulator flies the mission as read
+// back (headings, order, durations) with zero failures, every detection within the timeout.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "revisit/io/map_reader.h"
+#include "revisit/sim/plan_file.h"
+#include "revisit/sim/simulate.h"
+#include "run_binary.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = REVISIT_SOURCE_DIR;
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  return b == std::string::npos ? "" : s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+/// A behaviour file as pHelmIvP reads it: `initialize VAR = VALUE` lines and
+/// `Behavior = TYPE { name = value … }` blocks; `//` starts a comment.
+struct BehaviourFile {
+  struct Block {
+    std::string type;
+    std::multimap<std::string, std::string> params;
+    std::string get(const std::string& key) const {
+      const auto it = params.find(key);
+      return it == params.end() ? "" : it->second;
+    }
+  };
+  std::vector<std::pair<std::string, std::string>> initialize;
+  std::vector<Block> blocks;
+  std::vector<std::string> problems;
+};
+
+std::pair<std::string, std::string> split_assignment(const std::string& line) {
+  const auto eq = line.find('=');
+  if (eq == std::string::npos) return {"", ""};
+  return {trim(line.substr(0, eq)), trim(line.substr(eq + 1))};
+}
+
+BehaviourFile read_bhv(const std::string& text) {
+  BehaviourFile f;
+  std::istringstream in(text);
+  BehaviourFile::Block* open = nullptr;
+  bool braced = false;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const auto comment = line.find("//");
+    if (comment != std::string::npos) line.erase(comment);
+    line = trim(line);
+    if (line.empty()) continue;
+    const std::string where = "line " + std::to_string(number) + ": ";
+    if (!open) {
+      if (line.rfind("initialize", 0) == 0) {
+        f.initialize.push_back(split_assignment(line.substr(10)));
+      } else {
+        const auto [key, value] = split_assignment(line);
+        if (key != "Behavior") f.problems.push_back(where + "expected Behavior = TYPE or initialize, got " + line);
+        f.blocks.push_back({value, {}});
+        open = &f.blocks.back();
+        braced = false;
+      }
+    } else if (!braced) {
+      if (line != "{") f.problems.push_back(where + "expected {");
+      braced = true;
+    } else if (line == "}") {
+      open = nullptr;
+    } else {
+      const auto [key, value] = split_assignment(line);
+      if (key.empty() || value.empty()) f.problems.push_back(where + "expected name = value, got " + line);
+      open->params.emplace(key, value);
+    }
+  }
+  if (open) f.problems.push_back("a block is not closed");
+  return f;
+}
+
+struct Flown {
+  double heading_deg = 0;
+  double duration_s = 0;
+};
+
+class Mission : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "revisit_mission";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // The README's three commands: chart cell → map → plan → mission.
+    const std::string map = (dir_ / "keywest.json").string();
+    import_ = revisit::testing::run_revisit(
+        "import-chart " + kSource + "/tests/data/enc/US5FL4DR.000 --window -81.814640 24.542070 -81.785025 24.569151" +
+        " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --name keywest" +
+        " --position-error-m 0 --out " + map);
+    plan_ = revisit::testing::run_revisit("plan " + map + " --out " + (dir_ / "plan").string());
+    export_ = revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
+                                            " --format moos-ivp --depth-m 3 --out " + (dir_ / "mission").string());
+  }
+  void SetUp() override {
+    ASSERT_EQ(import_.code, 0) << import_.output;
+    ASSERT_EQ(plan_.code, 0) << plan_.output;
+    ASSERT_EQ(export_.code, 0) << export_.output;
+  }
+  static revisit::Map map() { return revisit::io::read_map((dir_ / "keywest.json").string()); }
+  static revisit::sim::PlanFile plan(const revisit::Map& m) {
+    return revisit::sim::read_plan((dir_ / "plan" / "plan.json").string(), m);
+  }
+  static inline fs::path dir_;
+  static inline revisit::testing::RunResult import_, plan_, export_;
+};
+
+/// The legs of the mission as the helm would fly them: the heading behaviours in the order of
+/// their conditions LEG = 1, 2, … (checked: each condition once, no gap).
+std::vector<Flown> flown_legs(const BehaviourFile& f) {
+  std::map<int, Flown> by_leg;
+  for (const BehaviourFile::Block& b : f.blocks) {
+    if (b.type != "BHV_ConstantHeading") continue;
+    const std::string c = b.get("condition");
+    EXPECT_EQ(c.rfind("LEG = ", 0), 0u) << c;
+    const int k = std::stoi(c.substr(6));
+    EXPECT_EQ(by_leg.count(k), 0u) << "two heading behaviours for leg " << k;
+    by_leg[k] = {std::stod(b.get("heading")), std::stod(b.get("duration"))};
+  }
+  std::vector<Flown> legs;
+  for (const auto& [k, l] : by_leg) {
+    EXPECT_EQ(k, static_cast<int>(legs.size()) + 1) << "legs are not numbered 1, 2, …";
+    legs.push_back(l);
+  }
+  return legs;
+}
+
+TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
+  const revisit::Map m = map();
+  const revisit::sim::PlanFile p = plan(m);
+  ASSERT_TRUE(p.found);
+  const BehaviourFile f = read_bhv(file_text(dir_ / "mission" / "keywest.bhv"));
+  EXPECT_TRUE(f.problems.empty()) << ::testing::PrintToString(f.problems);
+  ASSERT_EQ(f.initialize.size(), 1u);
+  EXPECT_EQ(f.initialize[0], (std::pair<std::string, std::string>{"LEG", "1"}));
+
+  const std::vector<Flown> legs = flown_legs(f);
+  ASSERT_EQ(legs.size(), p.legs.size());
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    EXPECT_EQ(legs[i].heading_deg, p.legs[i].heading_deg) << "leg " << i + 1;
+    EXPECT_EQ(legs[i].duration_s, p.legs[i].duration_s[1]) << "leg " << i + 1;
+  }
+  // Per leg: the timeout aborts, counted only while the leg runs; speed and depth under the
+  // same condition.
+  std::map<std::string, int> per_condition;
+  for (const BehaviourFile::Block& b : f.blocks) {
+    const std::string c = b.get("condition");
+    ++per_condition[c + " " + b.type];
+    if (b.type == "BHV_ConstantHeading") {
+      EXPECT_EQ(b.get("endflag"), "LEG = abort") << c;
+      EXPECT_EQ(b.get("duration_idle_decay"), "false") << c;
+    } else if (b.type == "BHV_ConstantSpeed" && c != "LEG = abort" && c != "LEG = " + std::to_string(legs.size() + 1)) {
+      EXPECT_EQ(std::stod(b.get("speed")), m.motion.speed_mps) << c;
+    } else if (b.type == "BHV_ConstantDepth") {
+      const bool surfacing = c == "LEG = abort" || c == "LEG = " + std::to_string(legs.size() + 1);
+      EXPECT_EQ(std::stod(b.get("depth")), surfacing ? 0.0 : 3.0) << c;
+    }
+  }
+  for (std::size_t k = 1; k <= legs.size(); ++k)
+    for (const char* type : {"BHV_ConstantHeading", "BHV_ConstantSpeed", "BHV_ConstantDepth"})
+      EXPECT_EQ(per_condition["LEG = " + std::to_string(k) + " " + type], 1) << k << " " << type;
+  EXPECT_EQ(per_condition["LEG = abort BHV_ConstantDepth"], 1);
+  // The header tells the vehicle's integrator what to post, the frame of the headings and the
+  // method of entering legs.
+  const std::string text = file_text(dir_ / "mission" / "keywest.bhv");
+  for (const char* needle : {"LEG = k+1", "TRUE North", "declination", "method 1: leave while"})
+    EXPECT_NE(text.find(needle), std::string::npos) << needle;
+  // The operator's sheet: one table row per leg, and what to do on a timeout.
+  const std::string sheet = file_text(dir_ / "mission" / "mission.md");
+  for (std::size_t i = 0; i < p.legs.size(); ++i) {
+    const std::string row = "| " + std::to_string(i + 1) + " | " + revisit::sim::node_name(m, p.legs[i].from) + " | " +
+                            revisit::sim::node_name(m, p.legs[i].to) + " | ";
+    EXPECT_NE(sheet.find(row), std::string::npos) << row << "\n" << sheet;
+  }
+  EXPECT_NE(sheet.find("## On a timeout"), std::string::npos);
+}
+
+TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
+  const revisit::Map m = map();
+  const revisit::sim::PlanFile p = plan(m);
+  const std::vector<Flown> legs = flown_legs(read_bhv(file_text(dir_ / "mission" / "keywest.bhv")));
+  ASSERT_EQ(legs.size(), p.legs.size());
+  // The plan's departure sets, the mission's headings in the mission's order.
+  revisit::sim::PlanFile flown = p;
+  for (std::size_t i = 0; i < legs.size(); ++i) flown.legs[i].heading_deg = legs[i].heading_deg;
+  revisit::sim::SimOptions options;
+  options.samples = 600;
+  options.seed = 13;
+  const revisit::sim::SimReport report = revisit::sim::simulate(m, flown, options);
+  EXPECT_EQ(report.failures(), 0);
+  ASSERT_EQ(report.legs.size(), legs.size());
+  const double slowest = m.motion.speed_mps * (1 - m.motion.speed_error);
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    EXPECT_GT(report.legs[i].trajectories, 0) << "leg " << i + 1;
+    // The latest detection at the slowest speed fires before the timeout.
+    EXPECT_LE(report.legs[i].max_detection_m / slowest, legs[i].duration_s) << "leg " << i + 1;
+  }
+  // The check has teeth: the same mission with the headings of two legs swapped fails.
+  revisit::sim::PlanFile swapped = flown;
+  std::swap(swapped.legs[1].heading_deg, swapped.legs[2].heading_deg);
+  EXPECT_GT(revisit::sim::simulate(m, swapped, options).failures(), 0);
+}
+
+TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
+  const revisit::Map m = map();
+  const revisit::sim::PlanFile p = plan(m);
+  const fs::path out = dir_ / "slow";
+  const auto r = revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
+                                               " --format moos-ivp --speed-mps 0.5 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<Flown> legs = flown_legs(read_bhv(file_text(out / "keywest.bhv")));
+  ASSERT_EQ(legs.size(), p.legs.size());
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    EXPECT_GE(legs[i].duration_s, p.legs[i].distance_m[1] / (0.5 * (1 - m.motion.speed_error))) << i;
+    EXPECT_LT(legs[i].duration_s, p.legs[i].distance_m[1] / (0.5 * (1 - m.motion.speed_error)) + 0.002) << i;
+  }
+}
+
+TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {
+  const fs::path out = fs::temp_directory_path() / "revisit_mission_no_plan";
+  fs::remove_all(out);
+  const auto r = revisit::testing::run_revisit("export " + kSource + "/tests/data/mission/no_plan.json --format moos-ivp --out " +
+                                               out.string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("no_plan.json: status: no_plan (start reaches no landmark)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(MissionExport, TheMapIsFoundBesideThePlan) {
+  // tests/data/mission/plan.json names ../../../maps/keywest.json, relative to itself.
+  const fs::path out = fs::temp_directory_path() / "revisit_mission_beside";
+  fs::remove_all(out);
+  const auto r = revisit::testing::run_revisit("export " + kSource + "/tests/data/mission/plan.json --format moos-ivp --out " +
+                                               out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "keywest.bhv"));
+  EXPECT_TRUE(fs::exists(out / "mission.md"));
+}
+
+}  // namespace
