@@ -27,7 +27,8 @@ const std::string kKeyWestWindow = "--window -81.814640 24.542070 -81.785025 24.
 /// The northern part of that window, without the rocks in the CATZOC 6 zone.
 const std::string kNorthWindow = "--window -81.814640 24.555 -81.785025 24.569151";
 const std::string kKeyWestMission =
-    " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --name keywest";
+    " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --name "
+    "keywest";
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("revisit_chart_" + name);
@@ -83,7 +84,8 @@ TEST(ChartReader, RefusesWhatIsNoCell) {
 
 TEST(ImportChart, TheKeyWestWindowGivesTheSixtyEightChartedPointsOfTheCsv) {
   const fs::path out = fresh_dir("keywest");
-  const auto r = import_chart(kKeyWestWindow + kKeyWestMission + " --position-error-m 0", out / "keywest.json");
+  const auto r =
+      import_chart(kKeyWestWindow + kKeyWestMission + " --position-error-m 0", out / "keywest.json");
   ASSERT_EQ(r.code, 0) << r.output;
   const Map chart = revisit::io::read_map((out / "keywest.json").string());
   // maps/keywest.json is what import-csv makes of maps/data/keywest/landmarks.csv (test_cli).
@@ -112,12 +114,14 @@ TEST(ImportChart, TheKeyWestWindowGivesTheSixtyEightChartedPointsOfTheCsv) {
     ASSERT_EQ(it->polygon.size(), o.polygon.size()) << o.id;
     for (const revisit::Vec2& p : o.polygon) {
       double nearest = HUGE_VAL;
-      for (const revisit::Vec2& q : it->polygon) nearest = std::min(nearest, std::hypot(p.x - q.x, p.y - q.y));
+      for (const revisit::Vec2& q : it->polygon)
+        nearest = std::min(nearest, std::hypot(p.x - q.x, p.y - q.y));
       EXPECT_LT(nearest, 0.01) << o.id;
     }
   }
-  for (const char* needle : {"WRECKS: 9 points", "OBSTRN: 35 points, 3 areas", "UWTROC: 24 points", "2 lines skipped",
-                             "outside the window left out", "0 m for every point (--position-error-m)"})
+  for (const char* needle :
+       {"WRECKS: 9 points", "OBSTRN: 35 points, 3 areas", "UWTROC: 24 points", "2 lines skipped",
+        "outside the window left out", "0 m for every point (--position-error-m)"})
     EXPECT_NE(r.output.find(needle), std::string::npos) << needle << "\n" << r.output;
 }
 
@@ -129,8 +133,10 @@ TEST(ImportChart, PositionErrorsComeFromTheZonesOfConfidence) {
   const auto l = by_id(m);
   EXPECT_EQ(l.size(), 42u);
   // The zone of each (read off the cell's M_QUAL polygons): C, C, A1, A1 and B.
-  const std::map<std::string, double> expected = {{"WRECKS_0226241FA02A1CCC", 500}, {"WRECKS_02260BCFB2451CCC", 500},
-                                                  {"OBSTRN_0226189CE9C51CCC", 5},   {"UWTROC_02262417271F1CCC", 5},
+  const std::map<std::string, double> expected = {{"WRECKS_0226241FA02A1CCC", 500},
+                                                  {"WRECKS_02260BCFB2451CCC", 500},
+                                                  {"OBSTRN_0226189CE9C51CCC", 5},
+                                                  {"UWTROC_02262417271F1CCC", 5},
                                                   {"WRECKS_02261104C63D1CCC", 50}};
   for (const auto& [id, e] : expected) {
     ASSERT_TRUE(l.count(id)) << id;
@@ -139,10 +145,12 @@ TEST(ImportChart, PositionErrorsComeFromTheZonesOfConfidence) {
   std::map<double, int> histogram;
   for (const auto& [id, landmark] : l) ++histogram[landmark->position_error_m];
   EXPECT_EQ(histogram, (std::map<double, int>{{5, 5}, {50, 35}, {500, 2}}));
-  EXPECT_NE(r.output.find("5 m (A1) 5 points; 50 m (B) 35 points; 500 m (C) 2 points"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("5 m (A1) 5 points; 50 m (B) 35 points; 500 m (C) 2 points"), std::string::npos)
+      << r.output;
 
   // The override sets every error, the zones' included.
-  const auto o = import_chart(kNorthWindow + kKeyWestMission + " --position-error-m 7.5", out / "override.json");
+  const auto o =
+      import_chart(kNorthWindow + kKeyWestMission + " --position-error-m 7.5", out / "override.json");
   ASSERT_EQ(o.code, 0) << o.output;
   for (const auto& [id, landmark] : by_id(revisit::io::read_map((out / "override.json").string())))
     EXPECT_EQ(landmark->position_error_m, 7.5) << id;
@@ -156,8 +164,9 @@ TEST(ImportChart, AZoneWithoutAnErrorIsRefusedUnlessOverridden) {
   // The four rocks of the CATZOC 6 (unassessed) zone, each named on its own line with the fix.
   for (const char* rock : {"UWTROC_022603AB6FC81CCC", "UWTROC_022635A63A0A1CCC", "UWTROC_02261CDE87081CCC",
                            "UWTROC_0226371A4D651CCC"})
-    EXPECT_NE(r.output.find("US5FL4DR.000: " + std::string(rock) + ": lies in the zone of confidence M_QUAL_"),
-              std::string::npos)
+    EXPECT_NE(
+        r.output.find("US5FL4DR.000: " + std::string(rock) + ": lies in the zone of confidence M_QUAL_"),
+        std::string::npos)
         << rock << "\n"
         << r.output;
   EXPECT_NE(r.output.find("CATZOC 6 (U)"), std::string::npos) << r.output;

@@ -74,7 +74,8 @@ BehaviourFile read_bhv(const std::string& text) {
         f.initialize.push_back(split_assignment(line.substr(10)));
       } else {
         const auto [key, value] = split_assignment(line);
-        if (key != "Behavior") f.problems.push_back(where + "expected Behavior = TYPE or initialize, got " + line);
+        if (key != "Behavior")
+          f.problems.push_back(where + "expected Behavior = TYPE or initialize, got " + line);
         f.blocks.push_back({value, {}});
         open = &f.blocks.back();
         braced = false;
@@ -108,12 +109,15 @@ class Mission : public ::testing::Test {
     // The README's three commands: chart cell → map → plan → mission.
     const std::string map = (dir_ / "keywest.json").string();
     import_ = revisit::testing::run_revisit(
-        "import-chart " + kSource + "/tests/data/enc/US5FL4DR.000 --window -81.814640 24.542070 -81.785025 24.569151" +
-        " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --name keywest" +
+        "import-chart " + kSource +
+        "/tests/data/enc/US5FL4DR.000 --window -81.814640 24.542070 -81.785025 24.569151" +
+        " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --name "
+        "keywest" +
         " --position-error-m 0 --out " + map);
     plan_ = revisit::testing::run_revisit("plan " + map + " --out " + (dir_ / "plan").string());
-    export_ = revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
-                                            " --format moos-ivp --depth-m 3 --out " + (dir_ / "mission").string());
+    export_ =
+        revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
+                                      " --format moos-ivp --depth-m 3 --out " + (dir_ / "mission").string());
   }
   void SetUp() override {
     ASSERT_EQ(import_.code, 0) << import_.output;
@@ -172,7 +176,8 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
     if (b.type == "BHV_ConstantHeading") {
       EXPECT_EQ(b.get("endflag"), "LEG = abort") << c;
       EXPECT_EQ(b.get("duration_idle_decay"), "false") << c;
-    } else if (b.type == "BHV_ConstantSpeed" && c != "LEG = abort" && c != "LEG = " + std::to_string(legs.size() + 1)) {
+    } else if (b.type == "BHV_ConstantSpeed" && c != "LEG = abort" &&
+               c != "LEG = " + std::to_string(legs.size() + 1)) {
       EXPECT_EQ(std::stod(b.get("speed")), m.motion.speed_mps) << c;
     } else if (b.type == "BHV_ConstantDepth") {
       const bool surfacing = c == "LEG = abort" || c == "LEG = " + std::to_string(legs.size() + 1);
@@ -191,7 +196,8 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   // The operator's sheet: one table row per leg, and what to do on a timeout.
   const std::string sheet = file_text(dir_ / "mission" / "mission.md");
   for (std::size_t i = 0; i < p.legs.size(); ++i) {
-    const std::string row = "| " + std::to_string(i + 1) + " | " + revisit::sim::node_name(m, p.legs[i].from) + " | " +
+    const std::string row = "| " + std::to_string(i + 1) + " | " +
+                            revisit::sim::node_name(m, p.legs[i].from) + " | " +
                             revisit::sim::node_name(m, p.legs[i].to) + " | ";
     EXPECT_NE(sheet.find(row), std::string::npos) << row << "\n" << sheet;
   }
@@ -242,10 +248,11 @@ TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
 TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {
   const fs::path out = fs::temp_directory_path() / "revisit_mission_no_plan";
   fs::remove_all(out);
-  const auto r = revisit::testing::run_revisit("export " + kSource + "/tests/data/mission/no_plan.json --format moos-ivp --out " +
-                                               out.string());
+  const auto r = revisit::testing::run_revisit(
+      "export " + kSource + "/tests/data/mission/no_plan.json --format moos-ivp --out " + out.string());
   EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("no_plan.json: status: no_plan (start reaches no landmark)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no_plan.json: status: no_plan (start reaches no landmark)"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -253,8 +260,8 @@ TEST(MissionExport, TheMapIsFoundBesideThePlan) {
   // tests/data/mission/plan.json names ../../../maps/keywest.json, relative to itself.
   const fs::path out = fs::temp_directory_path() / "revisit_mission_beside";
   fs::remove_all(out);
-  const auto r = revisit::testing::run_revisit("export " + kSource + "/tests/data/mission/plan.json --format moos-ivp --out " +
-                                               out.string());
+  const auto r = revisit::testing::run_revisit(
+      "export " + kSource + "/tests/data/mission/plan.json --format moos-ivp --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "keywest.bhv"));
   EXPECT_TRUE(fs::exists(out / "mission.md"));

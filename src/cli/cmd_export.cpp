@@ -34,35 +34,46 @@ constexpr int kNoPlan = 1;
 /// The map file the plan names (plan.json's map.file), if it has one.
 std::string map_named_by(const std::string& plan_path) {
   std::ifstream in(plan_path, std::ios::binary);
-  if (!in) throw Error(plan_path + ": cannot open the plan file; check the path (it is the plan.json of `revisit plan --out DIR`)");
+  if (!in)
+    throw Error(
+        plan_path +
+        ": cannot open the plan file; check the path (it is the plan.json of `revisit plan --out DIR`)");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw Error(plan_path + ": not valid JSON; give a plan.json written by `revisit plan`");
-  if (j.is_object() && j.contains("map") && j["map"].is_object() && j["map"].contains("file") && j["map"]["file"].is_string())
+  if (j.is_discarded())
+    throw Error(plan_path + ": not valid JSON; give a plan.json written by `revisit plan`");
+  if (j.is_object() && j.contains("map") && j["map"].is_object() && j["map"].contains("file") &&
+      j["map"]["file"].is_string())
     return j["map"]["file"].get<std::string>();
   return "";
 }
 
 int run_export(const ExportOptions& o) {
-  if (o.format != "moos-ivp") throw Error("--format " + o.format + ": unknown format; give --format moos-ivp");
+  if (o.format != "moos-ivp")
+    throw Error("--format " + o.format + ": unknown format; give --format moos-ivp");
   std::string map_path = o.map;
   if (map_path.empty()) {
     map_path = map_named_by(o.plan);
     if (map_path.empty())
-      throw Error(o.plan + ": map.file: the plan does not name its map; give the map it was made for with --map MAP");
+      throw Error(o.plan +
+                  ": map.file: the plan does not name its map; give the map it was made for with --map MAP");
     std::error_code ec;
     // As written at plan time (relative to where `revisit plan` ran), else beside the plan.
     const fs::path beside = fs::path(o.plan).parent_path() / map_path;
-    if (!fs::is_regular_file(map_path, ec) && fs::path(map_path).is_relative() && fs::is_regular_file(beside, ec))
+    if (!fs::is_regular_file(map_path, ec) && fs::path(map_path).is_relative() &&
+        fs::is_regular_file(beside, ec))
       map_path = beside.string();
     if (!fs::is_regular_file(map_path, ec))
-      throw Error(o.plan + ": map.file: \"" + map_path + "\" (the map the plan was made with) is not found from here; "
+      throw Error(o.plan + ": map.file: \"" + map_path +
+                  "\" (the map the plan was made with) is not found from here; "
                   "give the map with --map MAP (or run from where the plan was made)");
   }
   const Map map = io::read_map(map_path);
   const sim::PlanFile plan = sim::read_plan(o.plan, map);
   if (!plan.found) {
-    std::cerr << "revisit: " << o.plan << ": status: no_plan (" << (plan.reason.empty() ? "no reason given" : plan.reason)
-              << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
+    std::cerr
+        << "revisit: " << o.plan << ": status: no_plan ("
+        << (plan.reason.empty() ? "no reason given" : plan.reason)
+        << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
     return kNoPlan;
   }
   const io::Mission mission =
@@ -73,7 +84,8 @@ int run_export(const ExportOptions& o) {
   dir.write("mission.md", io::operator_sheet(mission, bhv));
   dir.commit();
   std::cout << "wrote " << dir.final_path(bhv).string() << " (" << mission.legs.size() << " legs, "
-            << 3 * mission.legs.size() + 4 << " behaviours) and " << dir.final_path("mission.md").string() << "\n";
+            << 3 * mission.legs.size() + 4 << " behaviours) and " << dir.final_path("mission.md").string()
+            << "\n";
   return 0;
 }
 
@@ -82,14 +94,18 @@ int run_export(const ExportOptions& o) {
 void add_export(CLI::App& app, Runner& run) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub = app.add_subcommand(
-      "export", "Export a plan as a vehicle mission: MOOS-IvP behaviours (.bhv) and an operator's sheet (mission.md); "
-                "exit 1, nothing written, for a plan file with status no_plan");
+      "export",
+      "Export a plan as a vehicle mission: MOOS-IvP behaviours (.bhv) and an operator's sheet (mission.md); "
+      "exit 1, nothing written, for a plan file with status no_plan");
   sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
   sub->add_option("--format", o->format, "mission format: moos-ivp")->required();
-  sub->add_option("--map", o->map, "the map the plan was made for (default: the map file named in plan.json, from here or beside the plan)");
+  sub->add_option("--map", o->map,
+                  "the map the plan was made for (default: the map file named in plan.json, from here or "
+                  "beside the plan)");
   sub->add_option("--depth-m", o->depth_m, "commanded depth on every leg, metres (default 0)");
-  sub->add_option("--speed-mps", o->speed_mps,
-                  "commanded speed, m/s (default: the map's; another speed rescales the timeouts from the distances)");
+  sub->add_option(
+      "--speed-mps", o->speed_mps,
+      "commanded speed, m/s (default: the map's; another speed rescales the timeouts from the distances)");
   sub->add_option("--out", o->out, "folder to write <map name>.bhv and mission.md into")->required();
   sub->callback([&run, o] { run = [o] { return run_export(*o); }; });
 }

@@ -35,11 +35,16 @@ const std::string kAreaClass = "OBSTRN";
 /// A2 ±20 m, B ±50 m, C ±500 m. D (worse than C), U (unassessed) and an unset CATZOC have none.
 std::optional<double> catzoc_error_m(int catzoc) {
   switch (catzoc) {
-    case 1: return 5.0;
-    case 2: return 20.0;
-    case 3: return 50.0;
-    case 4: return 500.0;
-    default: return std::nullopt;
+    case 1:
+      return 5.0;
+    case 2:
+      return 20.0;
+    case 3:
+      return 50.0;
+    case 4:
+      return 500.0;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -59,19 +64,23 @@ struct Window {
   bool contains(const io::LonLat& p) const {
     return p.lon_deg >= lon0 && p.lon_deg <= lon1 && p.lat_deg >= lat0 && p.lat_deg <= lat1;
   }
-  std::string text() const { return number(lon0) + " " + number(lat0) + " " + number(lon1) + " " + number(lat1); }
+  std::string text() const {
+    return number(lon0) + " " + number(lat0) + " " + number(lon1) + " " + number(lat1);
+  }
 };
 
 Window parse_window(const std::vector<double>& w) {
   Window r{w[0], w[1], w[2], w[3]};
   for (double v : w)
-    if (!std::isfinite(v)) throw Error("--window " + r.text() + ": not finite; give LON0 LAT0 LON1 LAT1 in degrees");
+    if (!std::isfinite(v))
+      throw Error("--window " + r.text() + ": not finite; give LON0 LAT0 LON1 LAT1 in degrees");
   if (r.lon0 < -180 || r.lon1 > 180 || r.lat0 < -90 || r.lat1 > 90)
     throw Error("--window " + r.text() +
                 ": outside [-180, 180] x [-90, 90]; give LON0 LAT0 LON1 LAT1 (longitudes first, degrees)");
   if (!(r.lon0 < r.lon1) || !(r.lat0 < r.lat1))
-    throw Error("--window " + r.text() +
-                ": the south-west corner must come first; give LON0 LAT0 LON1 LAT1 with LON0 < LON1 and LAT0 < LAT1");
+    throw Error(
+        "--window " + r.text() +
+        ": the south-west corner must come first; give LON0 LAT0 LON1 LAT1 with LON0 < LON1 and LAT0 < LAT1");
   return r;
 }
 
@@ -92,8 +101,8 @@ std::optional<double> point_error(const io::ChartFeature& f, std::string& why) {
   for (const io::ZoneOfConfidence& z : f.zones) {
     const std::optional<double> e = catzoc_error_m(z.catzoc);
     if (!e) {
-      why = "lies in the zone of confidence M_QUAL_" + z.lnam + " with CATZOC " + std::to_string(z.catzoc) + " (" +
-            catzoc_name(z.catzoc) + "), which gives no position error";
+      why = "lies in the zone of confidence M_QUAL_" + z.lnam + " with CATZOC " + std::to_string(z.catzoc) +
+            " (" + catzoc_name(z.catzoc) + "), which gives no position error";
       return std::nullopt;
     }
     worst = std::max(worst, *e);
@@ -104,7 +113,8 @@ std::optional<double> point_error(const io::ChartFeature& f, std::string& why) {
 int run_import_chart(const ChartOptions& o) {
   check_map_options(o.map);
   if (o.position_error_m && !(std::isfinite(*o.position_error_m) && *o.position_error_m >= 0))
-    throw Error("--position-error-m " + number(*o.position_error_m) + ": must be a finite number >= 0 (metres)");
+    throw Error("--position-error-m " + number(*o.position_error_m) +
+                ": must be a finite number >= 0 (metres)");
   const bool windowed = !o.window.empty();
   const Window window = windowed ? parse_window(o.window) : Window{};
   const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
@@ -126,7 +136,8 @@ int run_import_chart(const ChartOptions& o) {
       ++count.lines;
       continue;
     }
-    if (f.geometry == io::ChartGeometry::None || (f.geometry == io::ChartGeometry::Area && f.object_class != kAreaClass)) {
+    if (f.geometry == io::ChartGeometry::None ||
+        (f.geometry == io::ChartGeometry::Area && f.object_class != kAreaClass)) {
       ++count.empty;
       continue;
     }
@@ -143,8 +154,9 @@ int run_import_chart(const ChartOptions& o) {
       std::string why;
       const std::optional<double> e = o.position_error_m ? o.position_error_m : point_error(f, why);
       if (!e) {
-        refused.push_back(o.cell + ": " + c.id + ": " + why +
-                          "; give --position-error-m E (metres) to set every landmark's error, or a --window without it");
+        refused.push_back(
+            o.cell + ": " + c.id + ": " + why +
+            "; give --position-error-m E (metres) to set every landmark's error, or a --window without it");
         continue;
       }
       c.position_error_m = *e;
@@ -164,7 +176,8 @@ int run_import_chart(const ChartOptions& o) {
     if (f.holes > 0) {
       if (o.map.areas_as == "landmarks")
         throw Error(o.cell + ": " + f.id() + ": the area has " + std::to_string(f.holes) +
-                    " hole(s), which a landmark polygon cannot have; use --areas-as obstacles (holes are then filled, "
+                    " hole(s), which a landmark polygon cannot have; use --areas-as obstacles (holes are "
+                    "then filled, "
                     "which only forbids more) or a --window without it");
       holes_filled += f.holes;
     }
@@ -181,25 +194,30 @@ int run_import_chart(const ChartOptions& o) {
   // The report, whatever comes next: what was read, kept and left out.
   for (const std::string& cls : kPointClasses) {
     const ClassCount& c = counts[cls];
-    std::cerr << cls << ": " << c.points << " points" << (cls == kAreaClass ? ", " + std::to_string(c.areas) + " areas" : "")
-              << " kept; " << c.outside << " outside the window left out; " << c.lines << " lines skipped";
+    std::cerr << cls << ": " << c.points << " points"
+              << (cls == kAreaClass ? ", " + std::to_string(c.areas) + " areas" : "") << " kept; "
+              << c.outside << " outside the window left out; " << c.lines << " lines skipped";
     if (c.empty) std::cerr << "; " << c.empty << " without a point or area skipped";
     std::cerr << "\n";
   }
   if (!refused.empty()) {
-    std::string message = o.cell + ": " + std::to_string(refused.size()) +
-                          " point(s) of the window have no known position error; set one with --position-error-m E:";
+    std::string message =
+        o.cell + ": " + std::to_string(refused.size()) +
+        " point(s) of the window have no known position error; set one with --position-error-m E:";
     for (const std::string& r : refused) message += "\n" + r;
     throw Error(message);
   }
   if (points.empty())
-    throw Error(o.cell + ": --window " + (windowed ? window.text() : std::string("(whole cell)")) + ": no WRECKS, OBSTRN or UWTROC point " +
-                "in the window (" + std::to_string(chart.features.size()) + " features of these classes in the cell); " +
+    throw Error(o.cell + ": --window " + (windowed ? window.text() : std::string("(whole cell)")) +
+                ": no WRECKS, OBSTRN or UWTROC point " + "in the window (" +
+                std::to_string(chart.features.size()) + " features of these classes in the cell); " +
                 "widen the window, or check that it is LON0 LAT0 LON1 LAT1 in degrees inside the cell");
   if (o.position_error_m) {
-    std::cerr << "position errors: " << number(*o.position_error_m) << " m for every point (--position-error-m)\n";
+    std::cerr << "position errors: " << number(*o.position_error_m)
+              << " m for every point (--position-error-m)\n";
   } else {
-    std::cerr << "position errors from the zones of confidence (" << chart.zone_count << " M_QUAL zones in the cell):";
+    std::cerr << "position errors from the zones of confidence (" << chart.zone_count
+              << " M_QUAL zones in the cell):";
     for (const auto& [e, n] : errors_used) {
       int catzoc = 1;
       while (catzoc_error_m(catzoc) != e) ++catzoc;
@@ -207,7 +225,8 @@ int run_import_chart(const ChartOptions& o) {
     }
     std::cerr << "\n";
   }
-  if (holes_filled > 0) std::cerr << holes_filled << " hole(s) of obstruction areas filled (obstacles only forbid more)\n";
+  if (holes_filled > 0)
+    std::cerr << holes_filled << " hole(s) of obstruction areas filled (obstacles only forbid more)\n";
 
   // In id order (as the chart exports in maps/data/keywest list them), whatever the cell's order.
   const auto by_id = [](const Charted& a, const Charted& b) { return a.id < b.id; };
@@ -226,8 +245,8 @@ int run_import_chart(const ChartOptions& o) {
           origin.lon_deg = std::min(origin.lon_deg, p.lon_deg);
         }
   }
-  write_imported_map(o.map, origin, std::move(points), areas, o.cell, "WRECKS, OBSTRN or UWTROC point of the window",
-                     fs::path(o.cell).stem().string());
+  write_imported_map(o.map, origin, std::move(points), areas, o.cell,
+                     "WRECKS, OBSTRN or UWTROC point of the window", fs::path(o.cell).stem().string());
   return 0;
 }
 
@@ -236,13 +255,16 @@ int run_import_chart(const ChartOptions& o) {
 void add_import_chart(CLI::App& app, Runner& run) {
   auto o = std::make_shared<ChartOptions>();
   CLI::App* sub = app.add_subcommand(
-      "import-chart", "Make a map file from an S-57 ENC cell (GDAL): wrecks, obstructions and rocks as landmarks");
+      "import-chart",
+      "Make a map file from an S-57 ENC cell (GDAL): wrecks, obstructions and rocks as landmarks");
   sub->add_option("cell", o->cell, "S-57 ENC cell (.000 file, e.g. a NOAA ENC US5FL4DR.000)")->required();
-  sub->add_option("--window", o->window,
-                  "LON0 LAT0 LON1 LAT1: keep the features in this box (degrees, WGS-84); its south-west corner "
-                  "is the map's origin (default: the whole cell, origin at the south-west corner of its features)")
+  sub->add_option(
+         "--window", o->window,
+         "LON0 LAT0 LON1 LAT1: keep the features in this box (degrees, WGS-84); its south-west corner "
+         "is the map's origin (default: the whole cell, origin at the south-west corner of its features)")
       ->expected(4);
-  sub->add_option("--target", o->map.target, "id (CLASS_LNAM, e.g. WRECKS_02261104C63D1CCC) of the point that is the target")
+  sub->add_option("--target", o->map.target,
+                  "id (CLASS_LNAM, e.g. WRECKS_02261104C63D1CCC) of the point that is the target")
       ->required();
   sub->add_option("--name", o->map.name, "map name (default: the cell's file name)");
   sub->add_option("--position-error-m", o->position_error_m,

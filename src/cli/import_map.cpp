@@ -25,8 +25,8 @@ std::string decimals(double v, int n) {
 }
 
 /// The map text: top-level members one per line, one landmark or obstacle per line.
-std::string map_text(const json& head, const std::vector<json>& landmarks, const json& target, const json& start,
-                     const std::vector<json>& obstacles) {
+std::string map_text(const json& head, const std::vector<json>& landmarks, const json& target,
+                     const json& start, const std::vector<json>& obstacles) {
   std::string text = "{\n";
   for (const auto& m : head.items()) text += "  " + json(m.key()).dump() + ": " + m.value().dump() + ",\n";
   const auto list = [&text](const char* key, const std::vector<json>& items) {
@@ -69,15 +69,21 @@ json landmark(const Charted& c) {
 void add_map_options(CLI::App& sub, MapOptions& o) {
   sub.add_option("--out", o.out, "map file to write (JSON)")->required();
   sub.add_option("--start-lonlat", o.start_lonlat, "start position: LON LAT (degrees, WGS-84)")->expected(2);
-  sub.add_option("--start-m", o.start_m, "start position: X Y (local metres, East and North of the origin)")->expected(2);
-  sub.add_option("--start-radius-m", o.start_radius_m, "start uncertainty radius, metres")->capture_default_str();
-  sub.add_option("--areas-as", o.areas_as, "what the areas become: obstacles or landmarks")->capture_default_str();
+  sub.add_option("--start-m", o.start_m, "start position: X Y (local metres, East and North of the origin)")
+      ->expected(2);
+  sub.add_option("--start-radius-m", o.start_radius_m, "start uncertainty radius, metres")
+      ->capture_default_str();
+  sub.add_option("--areas-as", o.areas_as, "what the areas become: obstacles or landmarks")
+      ->capture_default_str();
   sub.add_option("--range-min-m", o.range_min_m, "sonar blind range, metres")->capture_default_str();
   sub.add_option("--range-max-m", o.range_max_m, "sonar maximum range, metres")->capture_default_str();
-  sub.add_option("--half-aperture-deg", o.half_aperture_deg, "HALF the sonar beam width, degrees")->capture_default_str();
-  sub.add_option("--heading-error-deg", o.heading_error_deg, "compass error half width, degrees")->capture_default_str();
+  sub.add_option("--half-aperture-deg", o.half_aperture_deg, "HALF the sonar beam width, degrees")
+      ->capture_default_str();
+  sub.add_option("--heading-error-deg", o.heading_error_deg, "compass error half width, degrees")
+      ->capture_default_str();
   sub.add_option("--speed-mps", o.speed_mps, "commanded speed, m/s")->capture_default_str();
-  sub.add_option("--speed-error", o.speed_error, "relative speed error (0.1 = +/-10 %)")->capture_default_str();
+  sub.add_option("--speed-error", o.speed_error, "relative speed error (0.1 = +/-10 %)")
+      ->capture_default_str();
   sub.add_option("--max-leg-length-m", o.max_leg_length_m, "longest leg, metres (default: unbounded)");
 }
 
@@ -85,13 +91,15 @@ void check_map_options(const MapOptions& o) {
   if (o.areas_as != "obstacles" && o.areas_as != "landmarks")
     throw Error("--areas-as: must be obstacles or landmarks (got " + o.areas_as + ")");
   if (o.start_lonlat.empty() == o.start_m.empty())
-    throw Error("--start-lonlat / --start-m: give exactly one: the start as LON LAT (degrees) or X Y (local metres)");
+    throw Error(
+        "--start-lonlat / --start-m: give exactly one: the start as LON LAT (degrees) or X Y (local metres)");
 }
 
 Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<Charted> points,
                        const std::vector<Charted>& areas, const std::string& source, const std::string& what,
                        const std::string& default_name) {
-  const auto target_it = std::find_if(points.begin(), points.end(), [&](const Charted& c) { return c.id == o.target; });
+  const auto target_it =
+      std::find_if(points.begin(), points.end(), [&](const Charted& c) { return c.id == o.target; });
   if (target_it == points.end())
     throw Error(source + ": --target " + o.target + ": no " + what +
                 " has this id; give the id (or name) of a charted feature, e.g. " +
@@ -115,12 +123,17 @@ Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector
   json head;
   head["name"] = o.name.empty() ? default_name : o.name;
   head["origin"] = {{"lat", origin.lat_deg}, {"lon", origin.lon_deg}};
-  head["sensor"] = {{"range_min_m", o.range_min_m}, {"range_max_m", o.range_max_m}, {"half_aperture_deg", o.half_aperture_deg}};
-  head["motion"] = {{"heading_error_deg", o.heading_error_deg}, {"speed_mps", o.speed_mps}, {"speed_error", o.speed_error}};
+  head["sensor"] = {{"range_min_m", o.range_min_m},
+                    {"range_max_m", o.range_max_m},
+                    {"half_aperture_deg", o.half_aperture_deg}};
+  head["motion"] = {
+      {"heading_error_deg", o.heading_error_deg}, {"speed_mps", o.speed_mps}, {"speed_error", o.speed_error}};
   if (o.max_leg_length_m) head["motion"]["max_leg_length_m"] = *o.max_leg_length_m;
   json start;
-  if (!o.start_lonlat.empty()) start["lonlat"] = json::array({o.start_lonlat[0], o.start_lonlat[1]});
-  else start["point"] = json::array({o.start_m[0], o.start_m[1]});
+  if (!o.start_lonlat.empty())
+    start["lonlat"] = json::array({o.start_lonlat[0], o.start_lonlat[1]});
+  else
+    start["point"] = json::array({o.start_m[0], o.start_m[1]});
   if (o.start_radius_m != 0) start["radius_m"] = o.start_radius_m;
 
   const std::string text = map_text(head, landmarks, landmark(target), start, obstacles);
@@ -133,15 +146,16 @@ Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector
     throw Error(message);
   }
   const fs::path out_path(o.out);
-  if (!out_path.has_filename()) throw Error("--out: " + o.out + " is a folder; give the map file name, e.g. maps/mine.json");
+  if (!out_path.has_filename())
+    throw Error("--out: " + o.out + " is a folder; give the map file name, e.g. maps/mine.json");
   io::OutputDir dir(out_path.has_parent_path() ? out_path.parent_path().string() : std::string("."));
   dir.write(out_path.filename().string(), text);
   dir.commit();
   const Map& map = *diagnosis.map;
-  std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target.id << ", "
-            << map.obstacles.size() << " obstacles; origin lat " << decimals(origin.lat_deg, 7) << ", lon "
-            << decimals(origin.lon_deg, 7) << "; start at [" << decimals(map.start.shape[0].x, 1) << ", "
-            << decimals(map.start.shape[0].y, 1) << "] m\n";
+  std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target.id
+            << ", " << map.obstacles.size() << " obstacles; origin lat " << decimals(origin.lat_deg, 7)
+            << ", lon " << decimals(origin.lon_deg, 7) << "; start at [" << decimals(map.start.shape[0].x, 1)
+            << ", " << decimals(map.start.shape[0].y, 1) << "] m\n";
   return std::move(*diagnosis.map);
 }
 

@@ -49,7 +49,8 @@ std::vector<LonLat> ring_positions(OGRGeometryH ring, bool closed) {
   const int n = OGR_G_GetPointCount(ring);
   for (int i = 0; i < n; ++i) r.push_back({OGR_G_GetX(ring, i), OGR_G_GetY(ring, i)});
   // OGR rings repeat their first position at the end; ours do not.
-  if (closed && r.size() >= 2 && r.front().lon_deg == r.back().lon_deg && r.front().lat_deg == r.back().lat_deg)
+  if (closed && r.size() >= 2 && r.front().lon_deg == r.back().lon_deg &&
+      r.front().lat_deg == r.back().lat_deg)
     r.pop_back();
   return r;
 }
@@ -69,14 +70,17 @@ void take_geometry(OGRGeometryH g, ChartFeature& f) {
       f.rings.push_back(ring_positions(OGR_G_GetGeometryRef(polygon, 0), true));
       f.holes += rings - 1;
     };
-    if (type == wkbPolygon) add_polygon(g);
+    if (type == wkbPolygon)
+      add_polygon(g);
     else
       for (int i = 0; i < OGR_G_GetGeometryCount(g); ++i) add_polygon(OGR_G_GetGeometryRef(g, i));
   } else if (type == wkbLineString || type == wkbMultiLineString) {
     f.geometry = ChartGeometry::Line;
-    if (type == wkbLineString) f.rings.push_back(ring_positions(g, false));
+    if (type == wkbLineString)
+      f.rings.push_back(ring_positions(g, false));
     else
-      for (int i = 0; i < OGR_G_GetGeometryCount(g); ++i) f.rings.push_back(ring_positions(OGR_G_GetGeometryRef(g, i), false));
+      for (int i = 0; i < OGR_G_GetGeometryCount(g); ++i)
+        f.rings.push_back(ring_positions(OGR_G_GetGeometryRef(g, i), false));
   }
 }
 
@@ -109,7 +113,8 @@ Chart read_s57_chart(const std::string& path, const std::vector<std::string>& ob
     if (!errors.first.empty())
       throw Error(path + ": not a readable S-57 cell (GDAL: " + errors.first +
                   "); the file is damaged or truncated: download the ENC cell again");
-    throw Error(path + ": not an S-57 ENC cell; give the cell's .000 file (IHO S-57, e.g. a NOAA ENC US5FL4DR.000)");
+    throw Error(path +
+                ": not an S-57 ENC cell; give the cell's .000 file (IHO S-57, e.g. a NOAA ENC US5FL4DR.000)");
   }
   const auto fail_on_error = [&](const std::string& where) {
     if (!errors.first.empty())
@@ -139,7 +144,8 @@ Chart read_s57_chart(const std::string& path, const std::vector<std::string>& ob
   // Without GEOS, OGR's Intersects only compares bounding boxes: a point would get the
   // zones whose box holds it, which is not the zone it lies in.
   if (!zones.empty() && !OGRGeometryFactory::haveGEOS())
-    throw Error(path + ": M_QUAL: this GDAL is built without GEOS, so the zones of confidence cannot be tested; "
+    throw Error(path +
+                ": M_QUAL: this GDAL is built without GEOS, so the zones of confidence cannot be tested; "
                 "install a GDAL with GEOS (Debian's libgdal-dev has it)");
 
   for (const std::string& object_class : object_classes) {
@@ -153,7 +159,8 @@ Chart read_s57_chart(const std::string& path, const std::vector<std::string>& ob
       take_geometry(OGR_F_GetGeometryRef(f.get()), c);
       if (c.lnam.empty())
         throw Error(path + ": " + object_class + " feature " + std::to_string(OGR_F_GetFID(f.get())) +
-                    ": has no LNAM (feature identifier); the cell is not a valid ENC: use a cell from the chart's producer");
+                    ": has no LNAM (feature identifier); the cell is not a valid ENC: use a cell from the "
+                    "chart's producer");
       if (c.geometry == ChartGeometry::Point) {
         OGRGeometryH point = OGR_F_GetGeometryRef(f.get());
         for (const auto& [zone_geometry, zone] : zones)

@@ -30,8 +30,10 @@ std::string block(const std::string& type, const std::vector<std::pair<std::stri
 
 std::string entry(int method, bool first) {
   if (first) return "from the start point: dive there, then take the heading";
-  return method == 1 ? "method 1: leave while the sonar still sees the departure landmark (turn to the heading at once)"
-                     : "method 2: stop at the departure landmark, turn on the spot to the heading, then leave";
+  return method == 1
+             ? "method 1: leave while the sonar still sees the departure landmark (turn to the heading at "
+               "once)"
+             : "method 2: stop at the departure landmark, turn on the spot to the heading, then leave";
 }
 
 }  // namespace
@@ -39,7 +41,8 @@ std::string entry(int method, bool first) {
 Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::string& source, double speed_mps,
                      double depth_m) {
   if (!plan.found || plan.legs.empty())
-    throw Error(source + ": status: the plan file holds no plan (" + (plan.reason.empty() ? "no_plan" : plan.reason) +
+    throw Error(source + ": status: the plan file holds no plan (" +
+                (plan.reason.empty() ? "no_plan" : plan.reason) +
                 "); there is no mission to export: plan again (another map, method or heading cell)");
   if (!(std::isfinite(speed_mps) && speed_mps > 0))
     throw Error("--speed-mps " + num(speed_mps) + ": must be a finite speed > 0 (m/s)");
@@ -53,7 +56,8 @@ Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::strin
   m.speed_error = map.motion.speed_error;
   m.heading_error_deg = map.motion.heading_error_deg;
   m.depth_m = depth_m;
-  const double slow = speed_mps * (1 - map.motion.speed_error), fast = speed_mps * (1 + map.motion.speed_error);
+  const double slow = speed_mps * (1 - map.motion.speed_error),
+               fast = speed_mps * (1 + map.motion.speed_error);
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
     const sim::PlanLeg& l = plan.legs[i];
     MissionLeg leg;
@@ -71,7 +75,8 @@ Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::strin
       leg.duration_max_s = std::ceil(l.distance_m[1] / slow * 1e3) / 1e3;
     }
     if (!(leg.duration_max_s > 0))
-      throw Error(source + ": legs[" + std::to_string(i) + "].distance_m: no positive longest distance, so the leg has no "
+      throw Error(source + ": legs[" + std::to_string(i) +
+                  "].distance_m: no positive longest distance, so the leg has no "
                   "timeout; give a plan.json written by `revisit plan`");
     m.legs.push_back(std::move(leg));
   }
@@ -96,8 +101,10 @@ std::string moos_behaviour_file(const Mission& m) {
        num(m.heading_error_deg) + " deg\n";
   s += "// and a speed of " + num(m.speed_mps) + " m/s +/- " + num(m.speed_error * 100) + " %.\n";
   s += "// How a leg is entered: the first from the start point; the others by " +
-       std::string(m.method == 1 ? "method 1: leave while\n// seeing the departure landmark (turn to the next heading at once, without stopping)."
-                                 : "method 2: on detecting\n// the departure landmark, stop, turn on the spot to the next heading, then leave.") +
+       std::string(m.method == 1 ? "method 1: leave while\n// seeing the departure landmark (turn to the "
+                                   "next heading at once, without stopping)."
+                                 : "method 2: on detecting\n// the departure landmark, stop, turn on the "
+                                   "spot to the next heading, then leave.") +
        "\n";
   if (m.method == 2)
     s += "// (The turn on the spot runs under the leg's condition: its time counts in the leg's duration.)\n";
@@ -109,7 +116,8 @@ std::string moos_behaviour_file(const Mission& m) {
   s += "// leg  heading_deg  duration_s  from -> to\n";
   for (const MissionLeg& l : m.legs) {
     char line[160];
-    std::snprintf(line, sizeof line, "// %3d  %11s  %10s  ", l.number, num(l.heading_deg).c_str(), fixed3(l.duration_max_s).c_str());
+    std::snprintf(line, sizeof line, "// %3d  %11s  %10s  ", l.number, num(l.heading_deg).c_str(),
+                  fixed3(l.duration_max_s).c_str());
     s += line + l.from + " -> " + l.to + "\n";
   }
   s += "//---------------------------------------------------------------------------------------\n\n";
@@ -124,15 +132,21 @@ std::string moos_behaviour_file(const Mission& m) {
                                        {"duration", fixed3(l.duration_max_s)},
                                        {"duration_idle_decay", "false"},
                                        {"endflag", "LEG = abort"}});
-    s += block("BHV_ConstantSpeed", {{"name", "leg" + k + "_speed"}, {"pwt", "100"}, {"condition", condition},
+    s += block("BHV_ConstantSpeed", {{"name", "leg" + k + "_speed"},
+                                     {"pwt", "100"},
+                                     {"condition", condition},
                                      {"speed", num(m.speed_mps)}});
-    s += block("BHV_ConstantDepth", {{"name", "leg" + k + "_depth"}, {"pwt", "100"}, {"condition", condition},
+    s += block("BHV_ConstantDepth", {{"name", "leg" + k + "_depth"},
+                                     {"pwt", "100"},
+                                     {"condition", condition},
                                      {"depth", num(m.depth_m)}});
   }
   const auto surface = [&s](const std::string& tag, const std::string& condition, const std::string& why) {
     s += "//----- " + why + ": come to the surface\n";
-    s += block("BHV_ConstantDepth", {{"name", tag + "_surface"}, {"pwt", "100"}, {"condition", condition}, {"depth", "0"}});
-    s += block("BHV_ConstantSpeed", {{"name", tag + "_stop"}, {"pwt", "100"}, {"condition", condition}, {"speed", "0"}});
+    s += block("BHV_ConstantDepth",
+               {{"name", tag + "_surface"}, {"pwt", "100"}, {"condition", condition}, {"depth", "0"}});
+    s += block("BHV_ConstantSpeed",
+               {{"name", tag + "_stop"}, {"pwt", "100"}, {"condition", condition}, {"speed", "0"}});
   };
   surface("abort", "LEG = abort", "a leg timed out (its goal was not detected in time)");
   surface("arrived", "LEG = " + std::to_string(n + 1), "the target is detected: the mission is done");
@@ -142,30 +156,39 @@ std::string moos_behaviour_file(const Mission& m) {
 std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
   std::string s = "# Mission " + m.name + " — operator's sheet\n\n";
   s += "From `" + m.plan_source + "` (method " + std::to_string(m.method) + "); behaviours in `" + bhv_name +
-       "` (MOOS-IvP, pHelmIvP). Speed " + num(m.speed_mps) + " m/s (± " + num(m.speed_error * 100) + " %), depth " +
-       num(m.depth_m) + " m, compass within ±" + num(m.heading_error_deg) + "°.\n\n";
+       "` (MOOS-IvP, pHelmIvP). Speed " + num(m.speed_mps) + " m/s (± " + num(m.speed_error * 100) +
+       " %), depth " + num(m.depth_m) + " m, compass within ±" + num(m.heading_error_deg) + "°.\n\n";
   s += "Headings are degrees clockwise from **true** North: the vehicle applies the magnetic declination.\n";
-  s += "The vehicle's detector posts `LEG = k+1` when it detects leg k's goal; the first landmark detected on\n";
+  s += "The vehicle's detector posts `LEG = k+1` when it detects leg k's goal; the first landmark detected "
+       "on\n";
   s += "a leg is its goal (certified by the plan).\n";
-  s += m.method == 1 ? "Legs after the first are entered by **method 1**: leave while the sonar still sees the departure landmark.\n"
-                     : "Legs after the first are entered by **method 2**: stop at the departure landmark, turn on the spot, leave.\n";
-  s += "\n| leg | from | to | heading (° true) | longest distance (m) | time to detection (s) | timeout (s) |\n";
+  s += m.method == 1 ? "Legs after the first are entered by **method 1**: leave while the sonar still sees "
+                       "the departure landmark.\n"
+                     : "Legs after the first are entered by **method 2**: stop at the departure landmark, "
+                       "turn on the spot, leave.\n";
+  s += "\n| leg | from | to | heading (° true) | longest distance (m) | time to detection (s) | timeout (s) "
+       "|\n";
   s += "|---:|---|---|---:|---:|---:|---:|\n";
   for (const MissionLeg& l : m.legs)
-    s += "| " + std::to_string(l.number) + " | " + l.from + " | " + l.to + " | " + num(l.heading_deg) + " | " +
-         fixed3(l.distance_max_m) + " | " + fixed3(l.duration_min_s) + " – " + fixed3(l.duration_max_s) + " | " +
-         fixed3(l.duration_max_s) + " |\n";
+    s += "| " + std::to_string(l.number) + " | " + l.from + " | " + l.to + " | " + num(l.heading_deg) +
+         " | " + fixed3(l.distance_max_m) + " | " + fixed3(l.duration_min_s) + " – " +
+         fixed3(l.duration_max_s) + " | " + fixed3(l.duration_max_s) + " |\n";
   s += "\n## On a timeout\n\n";
-  s += "A leg whose goal is not detected within its timeout posts `LEG = abort`: the vehicle stops and comes to the\n";
-  s += "surface. That only happens if an assumption of the plan failed (compass worse than ±" + num(m.heading_error_deg) +
-       "°, speed slower\n";
+  s += "A leg whose goal is not detected within its timeout posts `LEG = abort`: the vehicle stops and comes "
+       "to the\n";
+  s += "surface. That only happens if an assumption of the plan failed (compass worse than ±" +
+       num(m.heading_error_deg) + "°, speed slower\n";
   s += "than " + num(m.speed_mps * (1 - m.speed_error)) +
        " m/s, a current, a missed detection, a landmark that moved or is not where the chart says).\n";
-  s += "The vehicle no longer knows where it is relative to the landmarks: do **not** resume the mission from where it\n";
-  s += "surfaced. Take a GPS fix, recover it or bring it back to the start point and restart from leg 1 (`LEG = 1`),\n";
-  s += "and report which leg timed out (check the compass calibration and the detector on that leg's goal).\n";
+  s += "The vehicle no longer knows where it is relative to the landmarks: do **not** resume the mission "
+       "from where it\n";
+  s += "surfaced. Take a GPS fix, recover it or bring it back to the start point and restart from leg 1 "
+       "(`LEG = 1`),\n";
+  s +=
+      "and report which leg timed out (check the compass calibration and the detector on that leg's goal).\n";
   s += "\n## On arrival\n\n";
-  s += "When the target (" + m.legs.back().to + ") is detected the vehicle posts `LEG = " + std::to_string(m.legs.size() + 1) +
+  s += "When the target (" + m.legs.back().to +
+       ") is detected the vehicle posts `LEG = " + std::to_string(m.legs.size() + 1) +
        "`, stops and surfaces.\n";
   return s;
 }

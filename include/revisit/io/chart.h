@@ -24,14 +24,14 @@ struct ZoneOfConfidence {
 
 /// One feature of the cell.
 struct ChartFeature {
-  std::string object_class;   ///< S-57 object class acronym, e.g. "WRECKS"
-  std::string lnam;           ///< the feature's long name (AGEN, FIDN, FIDS as 16 hex digits)
+  std::string object_class;  ///< S-57 object class acronym, e.g. "WRECKS"
+  std::string lnam;          ///< the feature's long name (AGEN, FIDN, FIDS as 16 hex digits)
   ChartGeometry geometry = ChartGeometry::None;
   /// Point: one position; Area: the exterior ring of each part, without the closing
   /// repetition (several rings for a multi-part area); Line: every vertex; None: empty.
   std::vector<std::vector<LonLat>> rings;
-  int holes = 0;                          ///< interior rings of an area (not in `rings`)
-  std::vector<ZoneOfConfidence> zones;    ///< for a point: every M_QUAL zone containing or touching it
+  int holes = 0;                        ///< interior rings of an area (not in `rings`)
+  std::vector<ZoneOfConfidence> zones;  ///< for a point: every M_QUAL zone containing or touching it
   /// The id revisit gives it: "<class>_<LNAM>", e.g. "WRECKS_02261104C63D1CCC".
   std::string id() const { return object_class + "_" + lnam; }
 };

@@ -24,13 +24,13 @@ struct MissionLeg {
 
 /// A mission: the legs and how they are flown.
 struct Mission {
-  std::string name;           ///< the map's name
-  std::string plan_source;    ///< the plan file it comes from
-  int method = 1;             ///< 1 leave while seeing the departure landmark, 2 stop, turn on the spot, leave
-  double speed_mps = 1;       ///< commanded speed
-  double speed_error = 0;     ///< relative speed error of the map
+  std::string name;         ///< the map's name
+  std::string plan_source;  ///< the plan file it comes from
+  int method = 1;           ///< 1 leave while seeing the departure landmark, 2 stop, turn on the spot, leave
+  double speed_mps = 1;     ///< commanded speed
+  double speed_error = 0;   ///< relative speed error of the map
   double heading_error_deg = 0;
-  double depth_m = 0;         ///< commanded depth while the legs are flown
+  double depth_m = 0;  ///< commanded depth while the legs are flown
   std::vector<MissionLeg> legs;
 };
 
