@@ -3,6 +3,7 @@
 // reader of its own, its legs must be plan.json's, and the simulator flies the mission as read
 // back (headings, order, durations) with zero failures, every detection within the timeout.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -103,7 +104,8 @@ struct Flown {
 class Mission : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "revisit_mission";
+    // One folder per process: CTest runs the tests of this fixture in parallel processes.
+    dir_ = fs::temp_directory_path() / ("revisit_mission_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // The README's three commands: chart cell → map → plan → mission.
@@ -119,6 +121,7 @@ class Mission : public ::testing::Test {
         revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
                                       " --format moos-ivp --depth-m 3 --out " + (dir_ / "mission").string());
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   void SetUp() override {
     ASSERT_EQ(import_.code, 0) << import_.output;
     ASSERT_EQ(plan_.code, 0) << plan_.output;
@@ -246,7 +249,7 @@ TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
 }
 
 TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {
-  const fs::path out = fs::temp_directory_path() / "revisit_mission_no_plan";
+  const fs::path out = fs::temp_directory_path() / ("revisit_mission_no_plan_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const auto r = revisit::testing::run_revisit(
       "export " + kSource + "/tests/data/mission/no_plan.json --format moos-ivp --out " + out.string());
@@ -258,13 +261,39 @@ TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {
 
 TEST(MissionExport, TheMapIsFoundBesideThePlan) {
   // tests/data/mission/plan.json names ../../../maps/keywest.json, relative to itself.
-  const fs::path out = fs::temp_directory_path() / "revisit_mission_beside";
+  const fs::path out = fs::temp_directory_path() / ("revisit_mission_beside_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const auto r = revisit::testing::run_revisit(
       "export " + kSource + "/tests/data/mission/plan.json --format moos-ivp --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "keywest.bhv"));
   EXPECT_TRUE(fs::exists(out / "mission.md"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Mission, MethodTwoTimeoutsAllowForTheTurnOnTheSpot) {
+  const revisit::Map m = map();
+  const fs::path plan2 = dir_ / "plan2";
+  const auto p = revisit::testing::run_revisit("plan " + (dir_ / "keywest.json").string() +
+                                               " --method 2 --out " + plan2.string());
+  ASSERT_EQ(p.code, 0) << p.output;
+  const revisit::sim::PlanFile plan = revisit::sim::read_plan((plan2 / "plan.json").string(), m);
+  ASSERT_EQ(plan.method, 2);
+  const auto r =
+      revisit::testing::run_revisit("export " + (plan2 / "plan.json").string() +
+                                    " --format moos-ivp --turn-s 12.5 --out " + (dir_ / "mission2").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string text = file_text(dir_ / "mission2" / "keywest.bhv");
+  EXPECT_NE(text.find("method 2: on detecting"), std::string::npos);
+  const std::vector<Flown> legs = flown_legs(read_bhv(text));
+  ASSERT_EQ(legs.size(), plan.legs.size());
+  // The first leg starts at the start point (no turn); every other one has the turn's time.
+  for (std::size_t i = 0; i < legs.size(); ++i)
+    EXPECT_NEAR(legs[i].duration_s, plan.legs[i].duration_s[1] + (i == 0 ? 0 : 12.5), 5e-4)
+        << "leg " << i + 1;
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ struct ExportOptions {
   std::string format;
   std::string map;  ///< default: the map file named in plan.json
   std::optional<double> depth_m, speed_mps;
+  double turn_s = 0;
   std::string out;
 };
 
@@ -76,8 +77,8 @@ int run_export(const ExportOptions& o) {
         << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
     return kNoPlan;
   }
-  const io::Mission mission =
-      io::make_mission(map, plan, o.plan, o.speed_mps.value_or(map.motion.speed_mps), o.depth_m.value_or(0));
+  const io::Mission mission = io::make_mission(map, plan, o.plan, o.speed_mps.value_or(map.motion.speed_mps),
+                                               o.depth_m.value_or(0), o.turn_s);
   const std::string bhv = (map.name.empty() ? std::string("mission") : map.name) + ".bhv";
   io::OutputDir dir(o.out);
   dir.write(bhv, io::moos_behaviour_file(mission));
@@ -106,6 +107,10 @@ void add_export(CLI::App& app, Runner& run) {
   sub->add_option(
       "--speed-mps", o->speed_mps,
       "commanded speed, m/s (default: the map's; another speed rescales the timeouts from the distances)");
+  sub->add_option(
+         "--turn-s", o->turn_s,
+         "method 2: seconds the turn on the spot may take, added to the timeout of every leg but the first")
+      ->capture_default_str();
   sub->add_option("--out", o->out, "folder to write <map name>.bhv and mission.md into")->required();
   sub->callback([&run, o] { run = [o] { return run_export(*o); }; });
 }

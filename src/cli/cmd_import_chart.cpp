@@ -86,7 +86,7 @@ Window parse_window(const std::vector<double>& w) {
 
 /// What happened to the features of one class, for the report on stderr.
 struct ClassCount {
-  int points = 0, areas = 0, outside = 0, lines = 0, empty = 0;
+  int points = 0, areas = 0, outside = 0, lines = 0, other_areas = 0, empty = 0;
 };
 
 /// The position error of one point from its zones: the largest over every zone that contains
@@ -136,9 +136,12 @@ int run_import_chart(const ChartOptions& o) {
       ++count.lines;
       continue;
     }
-    if (f.geometry == io::ChartGeometry::None ||
-        (f.geometry == io::ChartGeometry::Area && f.object_class != kAreaClass)) {
+    if (f.geometry == io::ChartGeometry::None) {
       ++count.empty;
+      continue;
+    }
+    if (f.geometry == io::ChartGeometry::Area && f.object_class != kAreaClass) {
+      ++count.other_areas;
       continue;
     }
     if (f.geometry == io::ChartGeometry::Point) {
@@ -197,7 +200,9 @@ int run_import_chart(const ChartOptions& o) {
     std::cerr << cls << ": " << c.points << " points"
               << (cls == kAreaClass ? ", " + std::to_string(c.areas) + " areas" : "") << " kept; "
               << c.outside << " outside the window left out; " << c.lines << " lines skipped";
-    if (c.empty) std::cerr << "; " << c.empty << " without a point or area skipped";
+    if (c.other_areas)
+      std::cerr << "; " << c.other_areas << " areas skipped (only " << kAreaClass << " areas are imported)";
+    if (c.empty) std::cerr << "; " << c.empty << " without geometry skipped";
     std::cerr << "\n";
   }
   if (!refused.empty()) {

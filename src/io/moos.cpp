@@ -39,7 +39,7 @@ std::string entry(int method, bool first) {
 }  // namespace
 
 Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::string& source, double speed_mps,
-                     double depth_m) {
+                     double depth_m, double turn_s) {
   if (!plan.found || plan.legs.empty())
     throw Error(source + ": status: the plan file holds no plan (" +
                 (plan.reason.empty() ? "no_plan" : plan.reason) +
@@ -48,7 +48,10 @@ Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::strin
     throw Error("--speed-mps " + num(speed_mps) + ": must be a finite speed > 0 (m/s)");
   if (!(std::isfinite(depth_m) && depth_m >= 0))
     throw Error("--depth-m " + num(depth_m) + ": must be a finite depth >= 0 (metres, positive down)");
+  if (!(std::isfinite(turn_s) && turn_s >= 0))
+    throw Error("--turn-s " + num(turn_s) + ": must be a finite time >= 0 (seconds)");
   Mission m;
+  m.turn_s = plan.method == 2 ? turn_s : 0;
   m.name = map.name;
   m.plan_source = source;
   m.method = plan.method;
@@ -74,6 +77,7 @@ Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::strin
       leg.duration_min_s = std::floor(l.distance_m[0] / fast * 1e3) / 1e3;
       leg.duration_max_s = std::ceil(l.distance_m[1] / slow * 1e3) / 1e3;
     }
+    if (i > 0) leg.duration_max_s += m.turn_s;
     if (!(leg.duration_max_s > 0))
       throw Error(source + ": legs[" + std::to_string(i) +
                   "].distance_m: no positive longest distance, so the leg has no "
@@ -92,8 +96,9 @@ std::string moos_behaviour_file(const Mission& m) {
   s += "// heading and timeout is what the certified plan was computed for.\n";
   s += "//\n";
   s += "// The vehicle's landmark detector (its forward-looking sonar) MUST post\n";
-  s += "//     LEG = k+1    as soon as it detects leg k's goal landmark (LEG = " + std::to_string(n + 1) +
-       " when the target, the goal of leg " + std::to_string(n) + ", is detected).\n";
+  s += "//     LEG = k+1    as soon as it detects leg k's goal landmark\n";
+  s += "// (LEG = " + std::to_string(n + 1) + " when the target, the goal of leg " + std::to_string(n) +
+       ", is detected).\n";
   s += "// Leg k is flown while LEG = k. The first landmark detected on a leg IS its goal (the plan\n";
   s += "// guarantees it): the detector needs no identification, only a detection.\n";
   s += "// Headings are degrees clockwise from TRUE North; the magnetic declination (and the\n";
@@ -107,7 +112,9 @@ std::string moos_behaviour_file(const Mission& m) {
                                    "spot to the next heading, then leave.") +
        "\n";
   if (m.method == 2)
-    s += "// (The turn on the spot runs under the leg's condition: its time counts in the leg's duration.)\n";
+    s += "// The turn on the spot runs under the next leg's condition, so its time counts in that leg's\n"
+         "// duration: legs 2.." +
+         std::to_string(n) + " allow " + num(m.turn_s) + " s for it (export --turn-s).\n";
   s += "// Timeout: each heading behaviour's duration is the leg's LONGEST time to detection (at the\n";
   s += "// slowest speed); if the goal is not detected by then, its endflag posts LEG = abort and the\n";
   s += "// vehicle comes to the surface (depth 0, speed 0). Durations count only while the leg runs\n";

@@ -31,15 +31,18 @@ struct Mission {
   double speed_error = 0;   ///< relative speed error of the map
   double heading_error_deg = 0;
   double depth_m = 0;  ///< commanded depth while the legs are flown
+  double turn_s = 0;   ///< method 2: time allowed for the turn on the spot, added to legs 2…N's timeouts
   std::vector<MissionLeg> legs;
 };
 
 /// The mission of a found plan on `map` at `speed_mps` (durations are the plan's duration_s
 /// when the speed is the map's; otherwise distance_m over speed·[1 ± speed_error], rounded
-/// outward to the millisecond) and `depth_m`. Throws revisit::Error for a plan with no legs
-/// (no_plan), a speed ≤ 0 or a depth < 0 (naming `plan.source`-style messages after `source`).
+/// outward to the millisecond) and `depth_m`; with method 2, `turn_s` (the turn on the spot,
+/// which runs under the leg's condition) is added to the timeout of every leg but the first.
+/// Throws revisit::Error, naming `source` (the plan file) or the flag, for a plan with no legs
+/// (no_plan), a speed <= 0, a depth < 0 or a turn time < 0.
 Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::string& source, double speed_mps,
-                     double depth_m);
+                     double depth_m, double turn_s = 0);
 
 /// The MOOS-IvP behaviour file (.bhv) of the mission: `initialize LEG = 1`; per leg k a
 /// BHV_ConstantHeading (condition LEG = k, heading, duration = duration_max_s with
