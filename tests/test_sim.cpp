@@ -459,6 +459,76 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
   EXPECT_GT(found[2], 0);
 }
 
+// ---- the launch region (issue #14): its definition is the test -----------------------------
+
+TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
+  // Generated maps whose start is 45 m beyond the field with legs of at most 30 m: the start
+  // reaches nothing. The plan says so and names the nearest launch point; 20 random points of
+  // the launch region, each as a point start, get plans that the simulator cannot fault.
+  int maps = 0;
+  for (std::uint64_t seed : {2001, 2002}) {
+    Map map = generated_map(seed);
+    map.motion.max_leg_length_m = 30;
+    map.start = {{{15, 100}}, 0};
+    const int method = seed % 2 == 0 ? 2 : 1;
+    const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
+    const motion::Scene scene(map, grid, 0.01);
+    planning::PlanOptions options;
+    options.method = method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+    options.threads = 2;
+    options.k = 2;  // few candidates: the start's come from the launch boxes, not its 2 nearest
+    const planning::Plan none = planning::plan(scene, options);
+    ASSERT_EQ(none.status, planning::PlanStatus::NoPlan) << map.name;
+    EXPECT_NE(none.reason.find("the start reaches no landmark"), std::string::npos) << none.reason;
+    ASSERT_TRUE(none.launch.has_value());
+    const planning::LaunchRegion& region = *none.launch;
+    if (region.parts.empty()) continue;  // a field whose target no chain reaches: nothing to launch from
+    ++maps;
+    EXPECT_NE(none.reason.find("the nearest launch point is"), std::string::npos) << none.reason;
+    std::printf("%s method %d: launch region %.1f m2 in %zu parts from %d landmarks\n", map.name.c_str(), method,
+                region.area_m2, region.parts.size(), region.reachable_landmarks);
+    double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
+    for (const planning::LaunchPart& part : region.parts)
+      for (const PlainPolygon& poly : part.written)
+        for (const Vec2& v : poly.outer) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    Rng rng(seed);
+    int drawn = 0, tries = 0;
+    // The first five are written vertices (the region's edge), the others random points.
+    std::vector<Vec2> vertices;
+    for (int i = 0; i < 5; ++i) {
+      const planning::LaunchPart& part = region.parts[static_cast<std::size_t>(rng.integer(0, static_cast<int>(region.parts.size()) - 1))];
+      vertices.push_back(part.written.front().outer.front());
+    }
+    while (drawn < 20 && ++tries < 200000) {
+      const Vec2 p = drawn < 5 ? vertices[static_cast<std::size_t>(drawn)] : Vec2{rng.uniform(x0, x1), rng.uniform(y0, y1)};
+      bool inside = false;
+      for (const planning::LaunchPart& part : region.parts)
+        if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) {
+          inside = true;
+          break;
+        }
+      if (!inside) continue;
+      ++drawn;
+      Map from_there = map;
+      from_there.start = {{p}, 0};
+      {
+        const motion::Scene s(from_there, grid, 0.01);
+        const planning::Plan plan = planning::plan(s, options);
+        ASSERT_EQ(plan.status, planning::PlanStatus::Found)
+            << map.name << " from (" << p.x << ", " << p.y << "): " << plan.reason;
+        SimOptions so;
+        so.samples = 300;
+        so.seed = 3;
+        const PlanFile file = plan_file(s, plan, method);
+        const SimReport report = simulate(from_there, file, so);
+        EXPECT_EQ(report.failures(), 0) << describe(from_there, file, report);
+      }
+    }
+    EXPECT_EQ(drawn, 20) << map.name;
+  }
+  EXPECT_GT(maps, 0);
+}
+
 /// A hand-made map where the plan is short: start → L1 → T straight South.
 Map line_map() {
   Map m = base_map("line");

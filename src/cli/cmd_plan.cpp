@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
 #include "common.h"
@@ -111,21 +112,38 @@ Vec2 node_point(const motion::Scene& scene, int i) {
   return i < 0 ? scene.map().start.shape.front() : planning::centroid(scene.landmark(i));
 }
 
-io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
-  io::FeatureCollection layers;
-  layers.set_name("plan " + scene.map().name);
-  if (scene.map().origin) layers.set_origin(*scene.map().origin);
-  for (int i = 0; i < scene.landmark_count(); ++i) {
-    const Landmark& l = scene.landmark(i);
-    add_landmark_feature(layers, l, i == scene.target_index() ? "target" : "landmark");
-    for (const auto& [side, set] : {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
-      layers.add_polygon_set(geometry::to_plain(*set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
-  }
+/// The launch region's parts as features of layer "launch".
+void add_launch_features(io::FeatureCollection& layers, const motion::Scene& scene, const planning::LaunchRegion& r) {
+  for (const planning::LaunchPart& p : r.parts)
+    layers.add_polygon_set(p.written, {{"layer", "launch"},
+                                       {"side", "inner"},
+                                       {"landmark_id", scene.landmark(p.landmark).id},
+                                       {"heading_deg", p.heading_deg},
+                                       {"cost_m", std::round(p.cost_m * 1e3) / 1e3}});
+}
+
+/// Landmarks, obstacles and the start: the background of every map figure and layer file.
+void add_map_features(io::FeatureCollection& layers, const motion::Scene& scene) {
+  for (int i = 0; i < scene.landmark_count(); ++i)
+    add_landmark_feature(layers, scene.landmark(i), i == scene.target_index() ? "target" : "landmark");
   for (const Obstacle& o : scene.map().obstacles)
     layers.add_polygon_set({PlainPolygon{o.polygon, {}}}, {{"layer", "obstacle"}, {"obstacle_id", o.id}});
   const Start& start = scene.map().start;
   if (start.is_point()) layers.add_point(start.shape.front(), {{"layer", "start"}, {"radius_m", start.radius_m}});
   else layers.add_polygon_set({PlainPolygon{start.shape, {}}}, {{"layer", "start"}});
+}
+
+io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+  io::FeatureCollection layers;
+  layers.set_name("plan " + scene.map().name);
+  if (scene.map().origin) layers.set_origin(*scene.map().origin);
+  add_map_features(layers, scene);
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    const Landmark& l = scene.landmark(i);
+    for (const auto& [side, set] : {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
+      layers.add_polygon_set(geometry::to_plain(*set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
+  }
+  if (plan.launch) add_launch_features(layers, scene, *plan.launch);
   for (const planning::Leg& leg : plan.legs) {
     const io::Properties p{{"from", node_id(scene, leg.from)}, {"to", node_id(scene, leg.to)},
                            {"heading_deg", leg.heading_deg}, {"cell_deg", o.heading_cell_deg}};
@@ -179,6 +197,9 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   }
   for (const planning::EdgeResult& e : plan.edges)
     if (e.valid && o.full_graph) fig.add_arrow(node_point(scene, e.from), node_point(scene, e.to), edge, 6);
+  const io::Style launch = paint("#ff7f0e", "#b35900", 0.4, 0.25);
+  if (plan.launch)
+    for (const planning::LaunchPart& p : plan.launch->parts) fig.add_polygon_set(p.written, launch);
   for (const planning::Leg& l : plan.legs)
     if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
   for (const planning::Leg& l : plan.legs) fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
@@ -190,26 +211,33 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   if (!m.obstacles.empty()) fig.add_legend_entry(obstacle, "obstacles (never crossed)");
   fig.add_legend_entry(contour, "shape landmark's visibility contour (A2D outer)");
   if (o.full_graph) fig.add_legend_entry(edge, "valid edges (certified links)");
+  if (plan.launch) fig.add_legend_entry(launch, "launch region (where a plan would exist)");
   fig.add_legend_entry(departure, "departure sets of the plan's legs");
   fig.add_legend_entry(leg, "the plan");
   fig.add_scale_bar();
   return fig.to_string();
 }
 
-int run_plan(const PlanCliOptions& o) {
-  const Map map = io::read_map(o.map);
+/// What plan and launch share: the map, the grid, the Scene and the search options, checked.
+struct Search {
+  Map map;
+  std::unique_ptr<motion::HeadingGrid> grid;
+  std::unique_ptr<motion::Scene> scene;
+  planning::PlanOptions options;
+};
+
+std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
+  auto s = std::make_unique<Search>();
+  s->map = io::read_map(o.map);
   if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   if (o.threads < 0) throw Error("--threads: must be 0 (all cores) or a positive count");
   if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
   if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
     throw Error("--relocation-error-m: must be a non-negative number of metres");
-  // Before any output folder exists: a build without the viewer must not leave half a run.
-  if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
-  const motion::HeadingGrid grid(cell_width(o.heading_cell_deg, "--heading-cell-deg"), exact_deg(map.motion.heading_error_deg));
-  motion::Scene scene(map, grid, o.tol_m, o.margin_m);
-  io::OutputDir out(o.out);
-
-  planning::PlanOptions options;
+  s->grid = std::make_unique<motion::HeadingGrid>(cell_width(o.heading_cell_deg, "--heading-cell-deg"),
+                                                  exact_deg(s->map.motion.heading_error_deg));
+  s->scene = std::make_unique<motion::Scene>(s->map, *s->grid, o.tol_m, o.margin_m);
+  planning::PlanOptions& options = s->options;
   options.method = o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   options.k = o.k;
   options.threads = o.threads;
@@ -218,6 +246,18 @@ int run_plan(const PlanCliOptions& o) {
   options.progress = [](int evaluated, int valid, double seconds) {
     std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
   };
+  return s;
+}
+
+int run_plan(const PlanCliOptions& o) {
+  // Before any output folder exists: a build without the viewer must not leave half a run.
+  if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
+  const std::unique_ptr<Search> search = prepare(o);
+  const Map& map = search->map;
+  const motion::Scene& scene = *search->scene;
+  const planning::PlanOptions& options = search->options;
+  io::OutputDir out(o.out);
+
   const auto started = std::chrono::steady_clock::now();
   const planning::Plan plan = planning::plan(scene, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -245,26 +285,112 @@ int run_plan(const PlanCliOptions& o) {
   return 0;
 }
 
+
+std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion& r) {
+  const Map& m = scene.map();
+  std::vector<std::array<double, 4>> boxes;
+  for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.launch_box(i));
+  io::SvgFigure fig(figure_box(boxes, 2), 900);
+  fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " + std::to_string(r.parts.size()) +
+                " parts");
+  const io::Style launch = paint("#ff7f0e", "#b35900", 0.4, 0.25);
+  const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
+  for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
+  for (const planning::LaunchPart& p : r.parts) fig.add_polygon_set(p.written, launch);
+  for (int i = 0; i < scene.landmark_count(); ++i)
+    draw_landmark(fig, scene.landmark(i), i == scene.target_index() ? "#d62728" : "#2ca02c", true);
+  const Vec2 s = m.start.shape.front();
+  fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
+  fig.add_text(s, "start (of the map)");
+  fig.add_legend_entry(launch, "launch region: a certified plan exists from every point");
+  if (!m.obstacles.empty()) fig.add_legend_entry(obstacle, "obstacles (never crossed)");
+  fig.add_scale_bar();
+  return fig.to_string();
+}
+
+int run_launch(const PlanCliOptions& o) {
+  const std::unique_ptr<Search> search = prepare(o);
+  const motion::Scene& scene = *search->scene;
+  planning::PlanOptions options = search->options;
+  options.progress = [](int done, int found, double seconds) {
+    std::fprintf(stderr, "\rrevisit: launch: %d first legs computed (%d reach their landmark), %.1f s", done, found,
+                 seconds);
+  };
+  io::OutputDir out(o.out);
+  const auto started = std::chrono::steady_clock::now();
+  const planning::LaunchRegion region = planning::launch_region(scene, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (seconds > 1) std::fprintf(stderr, "\n");
+
+  io::FeatureCollection layers;
+  layers.set_name("launch " + scene.map().name);
+  if (scene.map().origin) layers.set_origin(*scene.map().origin);
+  add_map_features(layers, scene);
+  add_launch_features(layers, scene, region);
+  const std::vector<std::string> files = io::write_layers(out, "launch", layers, scene.map().origin);
+  out.write("launch.svg", launch_svg(scene, region));
+  out.commit();
+
+  // Per first landmark: its headings, its cost to the target, the area of its parts.
+  std::printf("%-28s %9s %10s %12s\n", "first landmark", "headings", "cost_m", "area_m2");
+  for (std::size_t i = 0; i < region.parts.size();) {
+    std::size_t j = i;
+    std::vector<const PolygonSet*> sets;
+    for (; j < region.parts.size() && region.parts[j].landmark == region.parts[i].landmark; ++j) sets.push_back(&region.parts[j].region);
+    std::printf("%-28s %9zu %10.1f %12.1f\n", scene.landmark(region.parts[i].landmark).id.c_str(), j - i,
+                region.parts[i].cost_m, geometry::area_approx(geometry::join_all(sets)));
+    i = j;
+  }
+  std::printf("launch region: %.1f m2 in %zu parts; %d landmarks (the target included) have a certified chain to the "
+              "target (%d edges evaluated)\n",
+              region.area_m2, region.parts.size(), region.reachable_landmarks, region.evaluated_edges);
+  std::string written;
+  for (const std::string& f : files) written += (written.empty() ? "" : ", ") + f;
+  std::printf("computed in %.2f s; wrote %s, launch.svg\n", seconds, written.c_str());
+  if (region.parts.empty()) {
+    std::printf("no launch point at this resolution: no first leg certainly detects a landmark that reaches the target\n");
+    return 1;
+  }
+  return 0;
+}
+}  // namespace
+
+namespace {
+
+/// The options plan and launch share (the map, the method and the search's resolution).
+void add_search_options(CLI::App* sub, PlanCliOptions& o) {
+  sub->add_option("map", o.map, "map file (JSON)")->required();
+  sub->add_option("--method", o.method, "departure method: 1 leave while seeing, 2 turn on the spot")->capture_default_str();
+  sub->add_option("--out", o.out, "output folder")->capture_default_str();
+  sub->add_option("--heading-cell-deg", o.heading_cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
+  sub->add_option("--k", o.k, "candidate edges per landmark: the K nearest, plus the target")->capture_default_str();
+  sub->add_option("--tol-m", o.tol_m, "arc tolerance, metres")->capture_default_str();
+  add_margin_option(sub, o.margin_m);
+  sub->add_option("--threads", o.threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
+  sub->add_option("--relocation-error-m", o.relocation_error_m, "relocation error radius, metres")->capture_default_str();
+}
+
 }  // namespace
 
 void add_plan(CLI::App& app, Runner& run) {
   auto o = std::make_shared<PlanCliOptions>();
   CLI::App* sub = app.add_subcommand("plan", "A certified plan to revisit the map's target, or a certified no-plan");
-  sub->add_option("map", o->map, "map file (JSON)")->required();
-  sub->add_option("--method", o->method, "departure method: 1 leave while seeing, 2 turn on the spot")->capture_default_str();
-  sub->add_option("--out", o->out, "output folder")->capture_default_str();
-  sub->add_option("--heading-cell-deg", o->heading_cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
-  sub->add_option("--k", o->k, "candidate edges per landmark: the K nearest, plus the target")->capture_default_str();
-  sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
-  add_margin_option(sub, o->margin_m);
-  sub->add_option("--threads", o->threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
+  add_search_options(sub, *o);
   sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
-  sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
   sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--html", o->html,
                 "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });
+}
+
+void add_launch(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<PlanCliOptions>();
+  o->out = "out/launch";
+  CLI::App* sub = app.add_subcommand(
+      "launch", "The certified launch region: every point from which a certified plan to the target exists");
+  add_search_options(sub, *o);
+  sub->callback([&run, o] { run = [o] { return run_launch(*o); }; });
 }
 
 }  // namespace revisit::cli

@@ -25,6 +25,7 @@ void add_export(CLI::App& app, Runner& run);
 void add_pave(CLI::App& app, Runner& run);
 void add_check(CLI::App& app, Runner& run);
 void add_plan(CLI::App& app, Runner& run);
+void add_launch(CLI::App& app, Runner& run);
 void add_simulate(CLI::App& app, Runner& run);
 
 /// Simulates the plan file `plan_path` on `map` (read from `map_path`, named in messages),

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   revisit::cli::add_pave(app, run);
   revisit::cli::add_check(app, run);
   revisit::cli::add_plan(app, run);
+  revisit::cli::add_launch(app, run);
   revisit::cli::add_simulate(app, run);
   revisit::cli::add_export(app, run);
   try {

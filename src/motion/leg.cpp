@@ -281,6 +281,13 @@ const InOut<PolygonSet>& Scene::projection(int i) const {
   return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_, margin_); });
 }
 
+std::array<double, 4> Scene::launch_box(int i) const {
+  const Box& b = reach_boxes_[i];
+  const double grow = map_.sensor.range_max_m;
+  return {std::max(domain_[0], b[0] - grow), std::max(domain_[1], b[1] - grow), std::min(domain_[2], b[2] + grow),
+          std::min(domain_[3], b[3] + grow)};
+}
+
 const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
   return cached(leg_forbidden_, std::pair<int, int>{from, to}, [&] {
     std::vector<int> forbidden;
@@ -511,6 +518,9 @@ double link_area_bound(const Scene& scene, const LegQuery& q) {
   ConvexRing rest;
   if (q.from) {
     rest = scene.departure_hull(*q.from, q.cell, q.method);
+  } else if (q.launch_box) {
+    const Box& b = *q.launch_box;
+    rest = {{b[0], b[1]}, {b[2], b[1]}, {b[2], b[3]}, {b[0], b[3]}};
   } else {
     const Point s = scene.start_point();
     Box b = merge(box_of(scene.start_outer()), Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()),
@@ -542,6 +552,7 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
                                   CGAL::to_double(s.y())});
   Box leg_box;
   if (q.from) leg_box = merge(scene.reach_box(*q.from), to_box);
+  else if (q.launch_box) leg_box = merge(*q.launch_box, to_box);
   else if (q.keep_layers) leg_box = scene.domain();
   else leg_box = merge(start_box, to_box);
 
@@ -549,7 +560,8 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
     for (int i = 0; i < scene.landmark_count(); ++i)
       if (i != q.to && overlap(scene.reach_box(i), leg_box)) out.forbidden_landmarks.push_back(i);
   } else {
-    out.forbidden_landmarks = scene.leg_forbidden(q.from ? *q.from : -1, q.to, leg_box);
+    // Cached per (from, to): −1 is the map's start, −2 the launch box of `to`.
+    out.forbidden_landmarks = scene.leg_forbidden(q.from ? *q.from : (q.launch_box ? -2 : -1), q.to, leg_box);
   }
   if (q.from) {
     out.dep = scene.departure(*q.from, q.cell, q.method);
@@ -560,7 +572,8 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
     // Only the link is wanted: work inside the departure set (or around the start). With a
     // relocation error, BACKF is needed a little beyond Dep to be eroded (r plus a metre).
     PolygonSet region;
-    if (!q.from) region = box_set(start_box, 1);
+    if (q.launch_box) region = box_set(*q.launch_box, 0);
+    else if (!q.from) region = box_set(start_box, 1);
     else if (r > 0) region = box_set(box_of(out.dep), r + 1);
     else region = out.dep;
     if (link_area_bound(scene, q) <= 0) return out;

@@ -2,6 +2,7 @@
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/astar_search.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -66,7 +67,7 @@ class EdgeStore {
   EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
     scenes_.push_back(&scene);
     for (int t = 1; t < threads(); ++t) {
-      owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m()));
+      owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m(), scene.margin_m()));
       scenes_.push_back(owned_.back().get());
     }
   }
@@ -111,6 +112,36 @@ class EdgeStore {
 
   int evaluated() const {
     return static_cast<int>(std::count_if(result.begin(), result.end(), [](const auto& r) { return r.has_value(); }));
+  }
+
+  /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
+  void run(std::size_t n, const std::function<void(std::size_t, const motion::Scene&)>& job) {
+    run_parallel(n, threads(), [&](std::size_t i, int worker) {
+      scenes_[worker]->trim_caches(kCachedSetsPerSearch / threads());
+      job(i, *scenes_[worker]);
+    });
+  }
+
+  /// Adds the candidate edges of node u (0 the start, i + 1 landmark i; `nodes` = n + 1):
+  /// its k nearest other nodes (the start excluded), the target, and `extra`.
+  void add_candidates(int u, const std::vector<Vec2>& points, int k, const std::vector<int>& extra = {}) {
+    const int target = static_cast<int>(points.size()) - 1;
+    std::vector<std::pair<double, int>> near;
+    for (int v = 1; v <= target; ++v)
+      if (v != u) near.push_back({std::hypot(points[u].x - points[v].x, points[u].y - points[v].y), v});
+    std::sort(near.begin(), near.end());
+    std::vector<int> chosen;
+    for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < k; ++i) chosen.push_back(near[i].second);
+    for (int v : extra)
+      if (v != u) chosen.push_back(v);
+    chosen.push_back(target);
+    std::sort(chosen.begin(), chosen.end());
+    chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+    for (int v : chosen) {
+      out[u].push_back(edges.size());
+      edges.push_back({u, v});
+      weight.push_back(std::hypot(points[u].x - points[v].x, points[u].y - points[v].y));
+    }
   }
 
  private:
@@ -296,21 +327,19 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
 
   EdgeStore store(scene, options);
   store.out.resize(n + 1);
+  // The start also considers every landmark whose launch box holds it: a point of the
+  // launch region gets its first leg whatever K.
+  const PolygonSet start_set = scene.start_guard();
+  const std::array<double, 4> start_box = *geometry::bounding_box(start_set);
+  std::vector<int> launchable;
+  for (int i = 0; i < n; ++i) {
+    const std::array<double, 4> b = scene.launch_box(i);
+    if (b[0] <= start_box[0] && b[1] <= start_box[1] && start_box[2] <= b[2] && start_box[3] <= b[3])
+      launchable.push_back(i + 1);
+  }
   for (int u = 0; u < n + 1; ++u) {
     if (u == target) continue;  // the search ends there
-    std::vector<std::pair<double, int>> near;
-    for (int v = 1; v <= n; ++v)
-      if (v != u) near.push_back({std::hypot(points[u].x - points[v].x, points[u].y - points[v].y), v});
-    std::sort(near.begin(), near.end());
-    std::vector<int> chosen;
-    for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < options.k; ++i)
-      chosen.push_back(near[i].second);
-    if (std::find(chosen.begin(), chosen.end(), target) == chosen.end()) chosen.push_back(target);
-    for (int v : chosen) {
-      store.out[u].push_back(store.edges.size());
-      store.edges.push_back({u, v});
-      store.weight.push_back(std::hypot(points[u].x - points[v].x, points[u].y - points[v].y));
-    }
+    store.add_candidates(u, points, options.k, u == 0 ? launchable : std::vector<int>());
   }
   store.result.resize(store.edges.size());
 
@@ -381,6 +410,19 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
     if (!start_links) {
       result.reason = "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
                       "commanded heading (" + std::to_string(store.out[0].size()) + " candidates)";
+      // Where it could start instead.
+      result.launch = launch_region(scene, options);
+      const Vec2 s0 = points[0];
+      if (auto nearest = nearest_launch_point(*result.launch, s0)) {
+        const Vec2 q = nearest->first;
+        const double heading = std::fmod(std::fmod(90 - std::atan2(q.y - s0.y, q.x - s0.x) * 180 / M_PI, 360) + 360, 360);
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "; the nearest launch point is (%.1f, %.1f), %.1f m from the start at heading %.0f deg",
+                      q.x, q.y, nearest->second, heading);
+        result.reason += buf;
+      } else {
+        result.reason += "; and there is no launch point at this resolution (`revisit launch` shows the search)";
+      }
     } else {
       int reachable = 0, closest = -1;
       double closest_d = kInfinity;
@@ -437,6 +479,130 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   }
   result.status = PlanStatus::Found;
   return result;
+}
+
+namespace {
+
+/// Evaluates a node's in-edges when the backward search reaches it.
+class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
+ public:
+  LazyBackwardVisitor(EdgeStore* store, const std::vector<std::vector<std::size_t>>* in) : store_(store), in_(in) {}
+  void examine_vertex(Vertex v, const Graph&) { store_->evaluate((*in_)[v]); }
+
+ private:
+  EdgeStore* store_;
+  const std::vector<std::vector<std::size_t>>* in_;
+};
+
+double point_segment(const Vec2& p, const Vec2& a, const Vec2& b, Vec2& closest) {
+  const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
+  const double t = dd > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / dd, 0.0, 1.0) : 0;
+  closest = {a.x + t * dx, a.y + t * dy};
+  return std::hypot(closest.x - p.x, closest.y - p.y);
+}
+
+}  // namespace
+
+LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options) {
+  if (options.k < 1) throw Error("--k: must be at least 1");
+  const int n = scene.landmark_count();
+  const int target = n;  // node numbering as in plan(): 0 the start (unused here), i + 1 landmark i
+  std::vector<Vec2> points(n + 1);
+  points[0] = scene.map().start.shape.front();
+  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i));
+
+  // Backward from the target over the same candidate edges as a forward search from any
+  // landmark, evaluated lazily: a Dijkstra search on the reversed graph whose vertices
+  // evaluate their in-edges when they are examined (before their weights are read).
+  PlanOptions backward = options;
+  backward.progress = nullptr;  // the progress callback reports the second stage
+  EdgeStore store(scene, backward);
+  store.out.resize(n + 1);
+  for (int u = 1; u < n; ++u) store.add_candidates(u, points, options.k);
+  store.result.resize(store.edges.size());
+  std::vector<std::vector<std::size_t>> in(n + 1);
+  Graph reversed(n + 1);
+  for (std::size_t e = 0; e < store.edges.size(); ++e) {
+    in[store.edges[e].second].push_back(e);
+    boost::add_edge(store.edges[e].second, store.edges[e].first, e, reversed);
+  }
+  std::vector<double> cost(n + 1, kInfinity);
+  boost::dijkstra_shortest_paths(
+      reversed, Vertex(target),
+      boost::visitor(LazyBackwardVisitor(&store, &in))
+          .weight_map(boost::make_iterator_property_map(store.weight.begin(), boost::get(boost::edge_index, reversed)))
+          .distance_map(boost::make_iterator_property_map(cost.begin(), boost::get(boost::vertex_index, reversed)))
+          .distance_inf(kInfinity));
+
+  LaunchRegion region;
+  region.evaluated_edges = store.evaluated();
+  // Every (reachable landmark, commanded heading): the first leg's BACKF over the landmark's
+  // launch box, in parallel on the workers' Scenes.
+  std::vector<std::pair<int, long>> jobs;
+  for (int v = 1; v <= n; ++v) {
+    if (!std::isfinite(cost[v])) continue;
+    ++region.reachable_landmarks;
+    for (long k = 0; k < scene.grid().count(); ++k) jobs.push_back({v - 1, k});
+  }
+  std::vector<std::optional<LaunchPart>> found(jobs.size());
+  std::atomic<int> done{0}, non_empty{0};
+  const Clock::time_point started = Clock::now();
+  std::mutex progress_mutex;
+  double reported = 0;
+  store.run(jobs.size(), [&](std::size_t i, const motion::Scene& s) {
+    const auto [landmark, cell] = jobs[i];
+    motion::LegQuery q;
+    q.to = landmark;
+    q.cell = cell;
+    q.method = options.method;
+    q.launch_box = s.launch_box(landmark);
+    const motion::LegSets leg = motion::compute_leg(s, q);
+    // A point start x passes the planner's check when its margin square lies in BACKF:
+    // exactly the points of BACKF eroded by that square.
+    PolygonSet part = leg.backf.is_empty() ? PolygonSet() : geometry::erode_square(leg.backf, s.margin_m());
+    if (!part.is_empty()) {
+      LaunchPart p;
+      p.landmark = landmark;
+      p.cell = cell;
+      const double theta = s.grid().commanded_deg(cell).get_d();
+      p.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
+      p.cost_m = cost[landmark + 1];
+      p.written = geometry::to_plain_inside(part);
+      p.region = std::move(part);
+      found[i] = std::move(p);
+      ++non_empty;
+    }
+    ++done;
+    const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (options.progress && seconds > 1 && seconds - reported >= 0.5) {
+      reported = seconds;
+      options.progress(done, non_empty, seconds);
+    }
+  });
+  std::vector<const PolygonSet*> sets;
+  for (std::optional<LaunchPart>& p : found)
+    if (p) region.parts.push_back(std::move(*p));
+  for (const LaunchPart& p : region.parts) sets.push_back(&p.region);
+  region.area_m2 = sets.empty() ? 0 : geometry::area_approx(geometry::join_all(sets));
+  return region;
+}
+
+std::optional<std::pair<Vec2, double>> nearest_launch_point(const LaunchRegion& region, const Vec2& p) {
+  std::optional<std::pair<Vec2, double>> best;
+  for (const LaunchPart& part : region.parts)
+    for (const PlainPolygon& poly : part.written) {
+      // Inside a part: the start itself (distance 0).
+      if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) return std::pair{p, 0.0};
+      for (const std::vector<Vec2>* ring : {&poly.outer}) {
+        for (std::size_t i = 0; i < ring->size(); ++i) {
+          Vec2 c;
+          const double d = point_segment(p, (*ring)[i], (*ring)[(i + 1) % ring->size()], c);
+          if (!best || d < best->second) best = std::pair{c, d};
+        }
+      }
+    }
+  return best;
 }
 
 }  // namespace revisit::planning

@@ -62,6 +62,10 @@ class Scene {
   /// A box around A2D_out of landmark i (so around every slice of it): the landmark's box
   /// grown by its detection reach, computed without CGAL when the scene is built.
   const std::array<double, 4>& reach_box(int i) const { return reach_boxes_[i]; }
+  /// Where a launch point whose first leg goes to landmark i is looked for: its reach box
+  /// grown by range_max_m (so the first leg detects it within about two sonar ranges), within
+  /// the domain.
+  std::array<double, 4> launch_box(int i) const;
   /// The landmarks that may be met first on a leg from `from` (−1: the start) to `to`:
   /// every other landmark whose reach box meets the leg's box (cached).
   const std::vector<int>& leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const;
@@ -154,6 +158,9 @@ struct LegQuery {
   DepartureMethod method = DepartureMethod::SeeWhileLeaving;
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
   bool keep_layers = false;  ///< also fill back/wback for figures (slower)
+  /// From the start only: BACKF over this box (xmin, ymin, xmax, ymax) instead of around the
+  /// map's start — where a launch point may be (Scene::launch_box).
+  std::optional<std::array<double, 4>> launch_box;
 };
 
 /// The sets of one leg. Guarantees come from `backf` and `departure` (inner sets).

@@ -49,6 +49,27 @@ struct Leg {
   std::array<double, 2> duration_s{};    ///< the same at speed v·[1 ± speed_error]
 };
 
+/// One part of the launch region: the points from which a first leg at the commanded heading
+/// of `cell` certainly detects `landmark` first, eroded by the margin (so that a point start
+/// there passes the planner's start check), and the certified chain cost from the landmark on.
+struct LaunchPart {
+  int landmark = 0;         ///< Scene index of the first landmark (the target included)
+  long cell = 0;            ///< grid cell of the first leg's commanded heading
+  double heading_deg = 0;   ///< that heading, degrees clockwise from North
+  double cost_m = 0;        ///< centroid-distance cost of the landmark's certified chain to the target
+  PolygonSet region;        ///< inner
+  PlainPolygonSet written;  ///< `region` in doubles, every point inside it (to_plain_inside)
+};
+
+/// The certified launch region (DESIGN.md §10): every point from which a certified plan to
+/// the target exists at this resolution, as the union of its parts.
+struct LaunchRegion {
+  std::vector<LaunchPart> parts;      ///< by landmark, then cell
+  double area_m2 = 0;                 ///< area of the union of the parts
+  int reachable_landmarks = 0;        ///< landmarks with a certified chain to the target (target included)
+  int evaluated_edges = 0;
+};
+
 /// Expected outcomes of a search.
 enum class PlanStatus { Found, NoPlan };
 
@@ -61,6 +82,8 @@ struct Plan {
   int candidate_edges = 0;
   int evaluated_edges = 0;
   std::vector<EdgeResult> edges;       ///< every evaluated edge, in a fixed order
+  /// When the start reaches no landmark: where the vehicle could be launched instead.
+  std::optional<LaunchRegion> launch;
 };
 
 /// Centroid of a landmark (area-weighted for polygons), metres.
@@ -79,7 +102,22 @@ enum class HeadingChoice {
 EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
                          HeadingChoice choice = HeadingChoice::Largest);
 
-/// Searches the landmark graph from the start to the target.
+/// Searches the landmark graph from the start to the target. The start's candidate edges go to
+/// its K nearest landmarks, the target, and every landmark whose launch box (Scene::launch_box)
+/// holds the start — so a point start in the launch region gets a plan whatever K. When the
+/// start reaches no landmark, the plan carries the launch region and its reason names the
+/// nearest launch point.
 Plan plan(const motion::Scene& scene, const PlanOptions& options);
+
+/// The launch region: a search backward from the target over certified links (the same
+/// candidate edges as `plan`: K nearest and the target) gives every landmark with a chain to
+/// the target and its cost; then, for each, every commanded heading whose first leg from its
+/// launch box certainly detects it first. `options.progress` is called with (parts computed,
+/// parts non-empty, seconds) during the second stage.
+LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options);
+
+/// The point of the written launch region nearest to p and its distance (doubles, a report),
+/// or nothing for an empty region.
+std::optional<std::pair<Vec2, double>> nearest_launch_point(const LaunchRegion& region, const Vec2& p);
 
 }  // namespace revisit::planning
