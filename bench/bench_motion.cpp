@@ -32,9 +32,9 @@ Map scene_map(int forbidden, bool shape_goal) {
       const double t = 2 * M_PI * i / 64, rad = i % 2 ? 2 : 3;
       star.shape.push_back({std::round(rad * std::cos(t) * 1024) / 1024, std::round(rad * std::sin(t) * 1024) / 1024});
     }
-    m.target = star;
+    m.target() = star;
   } else {
-    m.target = {"T", {{0, 0}}, 0};
+    m.target() = {"T", {{0, 0}}, 0};
   }
   m.start = {{{-30, -30}}, 0};
   return m;

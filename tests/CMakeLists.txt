@@ -21,7 +21,7 @@ add_dependencies(test_check revisit)
 revisit_test(test_io revisit_io revisit_geometry)
 revisit_test(test_cli revisit_core)
 add_dependencies(test_cli revisit)
-revisit_test(test_sim revisit_sim revisit_planning)
+revisit_test(test_sim revisit_sim revisit_planning revisit_io)
 add_dependencies(test_sim revisit)
 
 # Bad maps and bad command lines against the executable, and against its sanitizer build

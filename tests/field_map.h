@@ -30,7 +30,7 @@ inline Map field_map(int n, unsigned seed) {
     if (ok) points.push_back(p);
   }
   std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) { return a.x + a.y < b.x + b.y; });
-  m.target = {"T", {points.front()}, 0};
+  m.target() = {"T", {points.front()}, 0};
   for (int i = 1; i <= n; ++i) m.landmarks.push_back({"L" + std::to_string(i), {points[i]}, 0});
   m.start = {{{points.back().x + 6, points.back().y + 6}}, 0};
   return m;

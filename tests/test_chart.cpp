@@ -43,7 +43,7 @@ revisit::testing::RunResult import_chart(const std::string& args, const fs::path
 std::map<std::string, const revisit::Landmark*> by_id(const Map& m) {
   std::map<std::string, const revisit::Landmark*> r;
   for (const revisit::Landmark& l : m.landmarks) r[l.id] = &l;
-  r[m.target.id] = &m.target;
+  r[m.target().id] = &m.target();
   return r;
 }
 
@@ -103,7 +103,7 @@ TEST(ImportChart, TheKeyWestWindowGivesTheSixtyEightChartedPointsOfTheCsv) {
     EXPECT_LT(std::hypot(c.shape[0].x - l->shape[0].x, c.shape[0].y - l->shape[0].y), 0.01) << id;
     EXPECT_EQ(c.position_error_m, 0) << id;
   }
-  EXPECT_EQ(chart.target.id, "WRECKS_02261104C63D1CCC");
+  EXPECT_EQ(chart.target().id, "WRECKS_02261104C63D1CCC");
   // The three obstruction areas, as obstacles, with the same outlines (the reader makes both
   // counter-clockwise; the starting vertex may differ).
   ASSERT_EQ(chart.obstacles.size(), csv.obstacles.size());

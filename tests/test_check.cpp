@@ -47,7 +47,7 @@ Map make_map(const Sensor& sensor, double alpha_deg, std::vector<Landmark> landm
   m.sensor = sensor;
   m.motion.heading_error_deg = alpha_deg;
   m.landmarks = std::move(landmarks);
-  m.target = std::move(target);
+  m.target() = std::move(target);
   m.start.shape = {start};
   m.obstacles = std::move(obstacles);
   return m;

@@ -121,6 +121,10 @@ const BadMap kBadMaps[] = {
     {"polygon_two_vertices.json", "landmarks[1] (id \"L2\").polygon", "at least 3 vertices (got 2)"},
     {"empty_file.json", "line 1", "invalid JSON"},
     {"many_problems.json", "sensor.half_aperture_deg", "(got 0)"},
+    {"target_and_targets.json", "targets: ", "has both \"target\" and \"targets\""},
+    {"targets_empty.json", "targets: ", "the list is empty"},
+    {"targets_not_array.json", "targets: ", "must be an array of targets (got an object)"},
+    {"targets_duplicate_id.json", "targets[1] (id \"T1\").id", "duplicate id \"T1\" (already used by targets[0]"},
 };
 
 /// Every bad map but this one has exactly one problem (so its message is one line).
@@ -240,8 +244,8 @@ TEST(MapReader, LonLatPositionsBecomeLocalMetresThroughTheOrigin) {
   EXPECT_DOUBLE_EQ(map.landmarks[1].shape[0].x, 3);
   ASSERT_EQ(map.landmarks[2].shape.size(), 3u);
   EXPECT_GT(twice_signed_area(map.landmarks[2].shape), 0);
-  EXPECT_NEAR(map.target.shape[0].x, 0, 1e-9);  // the origin itself
-  EXPECT_NEAR(map.target.shape[0].y, 0, 1e-9);
+  EXPECT_NEAR(map.target().shape[0].x, 0, 1e-9);  // the origin itself
+  EXPECT_NEAR(map.target().shape[0].y, 0, 1e-9);
   EXPECT_LT(map.start.shape[0].x, 0);
   ASSERT_EQ(map.obstacles[0].polygon.size(), 3u);
   EXPECT_GT(twice_signed_area(map.obstacles[0].polygon), 0);  // given clockwise, stored CCW
@@ -288,10 +292,10 @@ TEST(MapReader, GoodMapWithEveryOptionalFeature) {
   EXPECT_EQ(ccw.shape[0].x, 20);
   EXPECT_EQ(ccw.shape[1].x, 24);
 
-  EXPECT_EQ(map.target.id, "T");
-  ASSERT_EQ(map.target.shape.size(), 3u);
-  EXPECT_GT(twice_signed_area(map.target.shape), 0);
-  EXPECT_DOUBLE_EQ(map.target.position_error_m, 0.5);
+  EXPECT_EQ(map.target().id, "T");
+  ASSERT_EQ(map.target().shape.size(), 3u);
+  EXPECT_GT(twice_signed_area(map.target().shape), 0);
+  EXPECT_DOUBLE_EQ(map.target().position_error_m, 0.5);
 
   ASSERT_TRUE(map.start.is_point());
   EXPECT_DOUBLE_EQ(map.start.shape[0].y, 30);
@@ -302,7 +306,7 @@ TEST(MapReader, GoodMapWithEveryOptionalFeature) {
   EXPECT_EQ(map.obstacles[0].polygon.size(), 4u);
   EXPECT_GT(twice_signed_area(map.obstacles[0].polygon), 0);
 
-  EXPECT_EQ(&map.landmark("T"), &map.target);
+  EXPECT_EQ(&map.landmark("T"), &map.target());
   EXPECT_EQ(&map.landmark("CW"), &map.landmarks[1]);
 }
 
@@ -363,9 +367,9 @@ TEST(DefaultMap, HasThePaperLikeScenario) {
 
   ASSERT_TRUE(map.landmarks.front().is_point());
   ASSERT_TRUE(map.start.is_point());
-  ASSERT_TRUE(map.target.is_point());
+  ASSERT_TRUE(map.target().is_point());
   const Vec2 start = map.start.shape[0];
-  const Vec2 target = map.target.shape[0];
+  const Vec2 target = map.target().shape[0];
   EXPECT_LT(std::hypot(map.landmarks.front().shape[0].x - start.x,
                        map.landmarks.front().shape[0].y - start.y),
             map.sensor.range_max_m);
@@ -877,8 +881,8 @@ TEST(Svg, DefaultMapFigure) {
     }
     fig.add_text(centre(l.shape), l.id);
   }
-  fig.add_marker(map.target.shape[0], io::Marker::Dot, 8, "#d62728");
-  fig.add_text(map.target.shape[0], map.target.id);
+  fig.add_marker(map.target().shape[0], io::Marker::Dot, 8, "#d62728");
+  fig.add_text(map.target().shape[0], map.target().id);
   fig.add_marker(map.start.shape[0], io::Marker::Triangle, 10, "#1f77b4");
   fig.add_scale_bar();
   fig.add_legend_entry("#2ca02c", "point landmark (R_max circle)");

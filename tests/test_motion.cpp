@@ -243,7 +243,7 @@ Map two_landmark_map() {
   m.sensor = {2, 15, 20};
   m.motion = {5, 1, 0.1, std::nullopt};
   m.landmarks = {{"A", {{0, 0}}, 0}};
-  m.target = {"B", {{12, 14}}, 0};
+  m.target() = {"B", {{12, 14}}, 0};
   m.start = {{{-30, -30}}, 0};
   return m;
 }
@@ -344,7 +344,7 @@ TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
 
 TEST(Departure, PruningNeverRejectsAWorkingHeading) {
   Map m = two_landmark_map();
-  m.target.shape = {{30, 35}};  // 46 m away: far enough for the disk test to prune
+  m.target().shape = {{30, 35}};  // 46 m away: far enough for the disk test to prune
   const HeadingGrid grid(mpq_class(5, 2), 5);
   Scene scene(m, grid, 0.01);
   int kept = 0;

@@ -31,6 +31,7 @@ Plan plan_with(const Map& m, DepartureMethod method, int threads = 2, bool full 
   o.threads = threads;
   o.full_graph = full;
   o.k = k;
+  o.explain_with_launch = false;  // the Launch test (test_sim) covers the no-plan's launch region
   return plan(scene, o);
 }
 
@@ -79,7 +80,7 @@ TEST(Planner, DefaultMapBothMethodsFindSoundPlansAndMethod2CostsNoMore) {
 
 TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {
   Map m = default_map();
-  m.target.shape = {{400, -300}};
+  m.target().shape = {{400, -300}};
   const auto started = std::chrono::steady_clock::now();
   const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -109,7 +110,7 @@ TEST(Planner, TargetBehindAWallOfIndistinguishableLandmarksHasNoPlan) {
     m.landmarks.push_back({"W" + std::to_string(i), {{6 * std::cos(a), 6 * std::sin(a)}}, 0});
   }
   m.landmarks.push_back({"A", {{0, 30}}, 0});
-  m.target = {"T", {{0, 0}}, 0};
+  m.target() = {"T", {{0, 0}}, 0};
   m.start = {{{0, 40}}, 0};
   const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot, 2, false, 4);
   EXPECT_EQ(p.status, PlanStatus::NoPlan) << "cost " << p.cost_m;

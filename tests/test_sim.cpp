@@ -14,6 +14,7 @@
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/io/map_reader.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
@@ -325,11 +326,11 @@ Map generated_map(std::uint64_t seed) {
   m.start.shape = {{rng.uniform(12, 18), 58}};
   if (v == 4 || v == 9) m.start.radius_m = rng.uniform(0.5, 1.5);
   if (v == 5) m.start.shape = random_star(rng, m.start.shape.front(), 1.2);
-  m.target.id = "T";
-  m.target.shape = {{rng.uniform(10, 20), 4}};
-  if (v == 7) m.target.shape = random_star(rng, m.target.shape.front(), rng.uniform(1, 2.5));
+  m.target().id = "T";
+  m.target().shape = {{rng.uniform(10, 20), 4}};
+  if (v == 7) m.target().shape = random_star(rng, m.target().shape.front(), rng.uniform(1, 2.5));
   const int n = rng.integer(5, 7);
-  std::vector<Vec2> taken{m.start.shape.front(), m.target.shape.front()};
+  std::vector<Vec2> taken{m.start.shape.front(), m.target().shape.front()};
   auto far_enough = [&](Vec2 p) {
     for (const Vec2& q : taken)
       if (std::hypot(p.x - q.x, p.y - q.y) < 3) return false;
@@ -372,6 +373,7 @@ PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int m
   f.found = plan.status == planning::PlanStatus::Found;
   f.reason = plan.reason;
   f.method = method;
+  f.tour = plan.tour;
   for (const planning::Leg& l : plan.legs) {
     PlanLeg leg;
     leg.from = l.from;
@@ -398,6 +400,7 @@ Planned plan_map(const Map& map, int method) {
   options.method = method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   options.threads = 2;
   options.k = 4;
+  options.explain_with_launch = false;  // a no-plan's launch region is the Launch test's
   const auto started = std::chrono::steady_clock::now();
   const planning::Plan plan = planning::plan(scene, options);
   Planned p{plan_file(scene, plan, method), 0};
@@ -529,6 +532,57 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
   EXPECT_GT(maps, 0);
 }
 
+// ---- tours (issue #14): several targets in one dive --------------------------------------
+
+TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
+  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
+  ASSERT_EQ(map.targets.size(), 3u);
+  const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
+  const motion::Scene scene(map, grid, 0.01);
+  planning::PlanOptions options;
+  options.threads = 2;
+  const planning::Plan chosen = planning::plan(scene, options);
+  options.in_order = true;
+  const planning::Plan in_order = planning::plan(scene, options);
+  ASSERT_EQ(chosen.status, planning::PlanStatus::Found) << chosen.reason;
+  ASSERT_EQ(in_order.status, planning::PlanStatus::Found) << in_order.reason;
+  EXPECT_LE(chosen.cost_m, in_order.cost_m);
+  // The map's order, kept; every target visited once, the legs chaining through them.
+  ASSERT_EQ(in_order.tour.size(), 3u);
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(in_order.tour[static_cast<std::size_t>(t)], scene.target_index(t));
+  for (const planning::Plan* p : {&chosen, &in_order}) {
+    std::vector<int> sorted = p->tour;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, (std::vector<int>{scene.target_index(0), scene.target_index(1), scene.target_index(2)}));
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < p->legs.size(); ++i) {
+      if (i > 0) EXPECT_EQ(p->legs[i].from, p->legs[i - 1].to);
+      if (next < p->tour.size() && p->legs[i].to == p->tour[next]) ++next;
+    }
+    EXPECT_EQ(next, 3u);
+    EXPECT_EQ(p->legs.back().to, p->tour.back());
+    // The simulator checks every leg (other targets are forbidden landmarks there).
+    const PlanFile file = plan_file(scene, *p, 1);
+    SimOptions so;
+    so.samples = 1000;
+    const SimReport report = simulate(map, file, so);
+    EXPECT_EQ(report.failures(), 0) << describe(map, file, report);
+  }
+  std::printf("tour: chosen order %.1f m, map order %.1f m\n", chosen.cost_m, in_order.cost_m);
+}
+
+TEST(Tour, AnUnreachableTargetIsNamed) {
+  Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
+  map.targets.push_back({"FAR", {{400, 400}}, 0});
+  const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
+  const motion::Scene scene(map, grid, 0.01);
+  planning::PlanOptions options;
+  options.threads = 2;
+  const planning::Plan p = planning::plan(scene, options);
+  EXPECT_EQ(p.status, planning::PlanStatus::NoPlan);
+  EXPECT_NE(p.reason.find("the target FAR"), std::string::npos) << p.reason;
+}
+
 /// A hand-made map where the plan is short: start → L1 → T straight South.
 Map line_map() {
   Map m = base_map("line");
@@ -537,8 +591,8 @@ Map line_map() {
   l1.id = "L1";
   l1.shape = {{0, 20}};
   m.landmarks = {l1};
-  m.target.id = "T";
-  m.target.shape = {{0, 3}};
+  m.target().id = "T";
+  m.target().shape = {{0, 3}};
   return m;
 }
 
@@ -642,7 +696,7 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   EXPECT_EQ(simulate_trajectory(with_l2, p, 0, {0, 40}, 0).outcome, Outcome::ForbiddenFirst);
   // The target is forbidden on a leg that does not end at it.
   Map target_first = m;
-  target_first.target.shape = {{0, 30}};
+  target_first.target().shape = {{0, 30}};
   EXPECT_EQ(simulate_trajectory(target_first, p, 0, {0, 40}, 0).outcome, Outcome::ForbiddenFirst);
   // A tie: a second landmark at the same range as the goal.
   Map tie = m;
@@ -749,7 +803,7 @@ TEST(PlanFile, RejectsPlansThatDoNotMatchTheMap) {
   rejects("{", "not valid JSON");
   rejects(R"({"status": "found", "method": 1})", "legs");
   rejects(plan_text(R"([{"from": "start", "to": "L9", "heading_deg": 0, "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "unknown landmark id \"L9\"");
-  rejects(plan_text(R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "not at the target");
+  rejects(plan_text(R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "the tour's target \"T\" is not reached");
   rejects(plan_text(R"([{"from": "start", "to": "T", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [1, 40]}}])"), "start point differs");
   rejects(plan_text(R"([{"from": "start", "to": "T", "heading_deg": "south", "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "heading_deg");
   rejects(plan_text(R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}},

@@ -124,7 +124,7 @@ int run_check(const CheckOptions& o) {
     fig.add_polygon_set(geometry::to_plain(pair.inner), inner);
     fig.add_polygon_set(bad, red);
     for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);
-    draw_landmark(fig, map.target, "#d62728", true);
+    draw_landmark(fig, map.target(), "#d62728", true);
     add_paving_legend(fig);
     fig.add_legend_entry(inner, "X_in (inner polygon)");
     fig.add_legend_entry(outer, "X_out (outer polygon)");

@@ -48,7 +48,7 @@ int run_pave(SetOptions o) {
     fig.set_title("Paving of " + ref.name + ": " + problem.description + ", eps " + fixed(eps, 3) + " m");
     draw_paving(fig, paving);
     for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);
-    draw_landmark(fig, map.target, "#d62728", true);
+    draw_landmark(fig, map.target(), "#d62728", true);
     add_paving_legend(fig);
     fig.add_scale_bar();
     out.write(stem + ".svg", fig.to_string());

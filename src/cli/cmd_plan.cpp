@@ -28,6 +28,7 @@ struct PlanCliOptions {
   double margin_m = kDefaultMargin_m;
   int threads = 0;
   bool full_graph = false;
+  bool in_order = false;  ///< a tour visits its targets in the map's order
   double relocation_error_m = 0;
   int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
@@ -91,6 +92,11 @@ std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, co
                     {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
                     {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});
   }
+  if (plan.status == planning::PlanStatus::Found) {
+    nlohmann::json tour = nlohmann::json::array();
+    for (int t : plan.tour) tour.push_back(scene.landmark(t).id);
+    j["tour"] = tour;
+  }
   j["legs"] = legs;
   j["cost_m"] = plan.cost_m;
   j["edges"] = {{"candidate", plan.candidate_edges}, {"evaluated", plan.evaluated_edges}};
@@ -104,6 +110,11 @@ void print_table(const motion::Scene& scene, const planning::Plan& plan) {
     std::printf("%-8s %-8s %12.2f %14.3f %8.1f .. %7.1f %8.1f .. %7.1f\n", node_id(scene, leg.from).c_str(),
                 node_id(scene, leg.to).c_str(), leg.heading_deg, leg.departure_area_m2, leg.distance_m[0],
                 leg.distance_m[1], leg.duration_s[0], leg.duration_s[1]);
+  if (plan.tour.size() > 1) {
+    std::string tour;
+    for (int t : plan.tour) tour += (tour.empty() ? "" : " -> ") + scene.landmark(t).id;
+    std::printf("tour: start -> %s\n", tour.c_str());
+  }
   std::printf("total cost %.1f m over %zu legs (%d of %d candidate edges evaluated)\n", plan.cost_m,
               plan.legs.size(), plan.evaluated_edges, plan.candidate_edges);
 }
@@ -125,7 +136,7 @@ void add_launch_features(io::FeatureCollection& layers, const motion::Scene& sce
 /// Landmarks, obstacles and the start: the background of every map figure and layer file.
 void add_map_features(io::FeatureCollection& layers, const motion::Scene& scene) {
   for (int i = 0; i < scene.landmark_count(); ++i)
-    add_landmark_feature(layers, scene.landmark(i), i == scene.target_index() ? "target" : "landmark");
+    add_landmark_feature(layers, scene.landmark(i), scene.is_target(i) ? "target" : "landmark");
   for (const Obstacle& o : scene.map().obstacles)
     layers.add_polygon_set({PlainPolygon{o.polygon, {}}}, {{"layer", "obstacle"}, {"obstacle_id", o.id}});
   const Start& start = scene.map().start;
@@ -197,14 +208,13 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   }
   for (const planning::EdgeResult& e : plan.edges)
     if (e.valid && o.full_graph) fig.add_arrow(node_point(scene, e.from), node_point(scene, e.to), edge, 6);
-  const io::Style launch = paint("#ff7f0e", "#b35900", 0.4, 0.25);
-  if (plan.launch)
-    for (const planning::LaunchPart& p : plan.launch->parts) fig.add_polygon_set(p.written, launch);
+  const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
+  if (plan.launch) fig.add_polygon_set(plan.launch->outline, launch);
   for (const planning::Leg& l : plan.legs)
     if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
   for (const planning::Leg& l : plan.legs) fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
   for (int i = 0; i < scene.landmark_count(); ++i)
-    draw_landmark(fig, scene.landmark(i), i == scene.target_index() ? "#d62728" : "#2ca02c", true);
+    draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
   fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(s, "start");
   fig.add_legend_entry(ring, "Rmin and Rmax circles of the point landmarks");
@@ -243,6 +253,7 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.threads = o.threads;
   options.full_graph = o.full_graph;
   options.relocation_error_m = o.relocation_error_m;
+  options.in_order = o.in_order;
   options.progress = [](int evaluated, int valid, double seconds) {
     std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
   };
@@ -293,12 +304,12 @@ std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion&
   io::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " + std::to_string(r.parts.size()) +
                 " parts");
-  const io::Style launch = paint("#ff7f0e", "#b35900", 0.4, 0.25);
+  const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
   const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
   for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
-  for (const planning::LaunchPart& p : r.parts) fig.add_polygon_set(p.written, launch);
+  fig.add_polygon_set(r.outline, launch);  // the union: the parts overlap
   for (int i = 0; i < scene.landmark_count(); ++i)
-    draw_landmark(fig, scene.landmark(i), i == scene.target_index() ? "#d62728" : "#2ca02c", true);
+    draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
   const Vec2 s = m.start.shape.front();
   fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(s, "start (of the map)");
@@ -377,6 +388,8 @@ void add_plan(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand("plan", "A certified plan to revisit the map's target, or a certified no-plan");
   add_search_options(sub, *o);
   sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
+  sub->add_flag("--in-order", o->in_order,
+                "a map with \"targets\": visit them in the map's order (default: the order of least certified cost)");
   sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--html", o->html,

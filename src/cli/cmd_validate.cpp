@@ -67,7 +67,7 @@ int run_validate(const ValidateOptions& o) {
   }
   Extent extent;
   for (const Landmark& l : map.landmarks) extent.add(l.shape);
-  extent.add(map.target.shape);
+  for (const Landmark& t : map.targets) extent.add(t.shape);
   for (const Obstacle& ob : map.obstacles) extent.add(ob.polygon);
   if (map.start.is_point()) extent.add(map.start.shape.front(), map.start.radius_m);
   else extent.add(map.start.shape);
@@ -75,8 +75,11 @@ int run_validate(const ValidateOptions& o) {
   std::cout << o.map << ": valid map \"" << map.name << "\"\n"
             << "  landmarks: " << map.landmarks.size() << " (" << points << " points, " << polygons
             << " polygons; " << uncertain << " with a position error)\n"
-            << "  target:    " << map.target.id << " ("
-            << (map.target.is_point() ? "point" : std::to_string(map.target.shape.size()) + "-vertex polygon") << ")\n";
+            ;
+  for (std::size_t t = 0; t < map.targets.size(); ++t)
+    std::cout << (map.is_tour() ? "  target " + std::to_string(t + 1) + ": " : "  target:    ") << map.targets[t].id << " ("
+              << (map.targets[t].is_point() ? "point" : std::to_string(map.targets[t].shape.size()) + "-vertex polygon")
+              << ")\n";
   if (map.start.is_point())
     std::cout << "  start:     point [" << fixed(map.start.shape[0].x, 2) << ", " << fixed(map.start.shape[0].y, 2)
               << "] m, radius " << fixed(map.start.radius_m, 2) << " m\n";
@@ -106,7 +109,7 @@ int run_validate(const ValidateOptions& o) {
   // between features whose registration maps are close, so this is the first thing to know.
   std::vector<Vec2> centres;
   for (const Landmark& l : map.landmarks) centres.push_back(centre(l.shape));
-  centres.push_back(centre(map.target.shape));
+  for (const Landmark& t : map.targets) centres.push_back(centre(t.shape));
   if (centres.size() >= 2) {
     std::vector<double> nearest;
     for (std::size_t i = 0; i < centres.size(); ++i) {

@@ -152,7 +152,7 @@ Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector
   dir.write(out_path.filename().string(), text);
   dir.commit();
   const Map& map = *diagnosis.map;
-  std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target.id
+  std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target().id
             << ", " << map.obstacles.size() << " obstacles; origin lat " << decimals(origin.lat_deg, 7)
             << ", lon " << decimals(origin.lon_deg, 7) << "; start at [" << decimals(map.start.shape[0].x, 1)
             << ", " << decimals(map.start.shape[0].y, 1) << "] m\n";

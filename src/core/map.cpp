@@ -5,13 +5,14 @@
 namespace revisit {
 
 const Landmark& Map::landmark(const std::string& id) const {
-  if (target.id == id) return target;
+  for (const Landmark& t : targets)
+    if (t.id == id) return t;
   for (const Landmark& l : landmarks)
     if (l.id == id) return l;
   std::string known;
   for (const Landmark& l : landmarks) known += (known.empty() ? "" : ", ") + l.id;
-  throw Error(source + ": no landmark with id '" + id + "' (the map has: " + known +
-              (known.empty() ? "" : ", ") + target.id + " (target))");
+  for (const Landmark& t : targets) known += (known.empty() ? "" : ", ") + t.id + " (target)";
+  throw Error(source + ": no landmark with id '" + id + "' (the map has: " + known + ")");
 }
 
 }  // namespace revisit

@@ -326,7 +326,7 @@ class MapReader {
       return map;
     }
     check_keys(root, "",
-               {"name", "origin", "sensor", "motion", "landmarks", "target", "start", "obstacles"});
+               {"name", "origin", "sensor", "motion", "landmarks", "target", "targets", "start", "obstacles"});
 
     guard([&] {
       const json& name = required(root, "", "name", "add \"name\": \"my map\"");
@@ -370,9 +370,27 @@ class MapReader {
     });
 
     guard([&] {
-      map.target = read_landmark(
-          required(root, "", "target", "add \"target\": {\"id\": \"T\", \"point\": [x, y]}"),
-          "target", std::nullopt);
+      // Exactly one of "target" (one object) and "targets" (a tour: an array of such objects).
+      if (root.contains("target") && root.contains("targets"))
+        fail("targets", "the map has both \"target\" and \"targets\"",
+             "keep one: \"target\" for one target, \"targets\": [ … ] for a tour");
+      if (!root.contains("targets")) {
+        map.target() = read_landmark(
+            required(root, "", "target",
+                     "add \"target\": {\"id\": \"T\", \"point\": [x, y]} (or \"targets\": [ … ] for a tour)"),
+            "target", std::nullopt);
+        return;
+      }
+      const json& targets = root.at("targets");
+      if (!targets.is_array())
+        fail("targets", "must be an array of targets (got " + describe(targets) + ")",
+             "write \"targets\": [{\"id\": \"T1\", \"point\": [x, y]}, …]");
+      if (targets.empty())
+        fail("targets", "the list is empty", "give at least one target (or use \"target\": { … })");
+      map.targets.clear();
+      for (std::size_t i = 0; i < targets.size(); ++i)
+        guard([&] { map.targets.push_back(read_landmark(targets[i], "targets", i)); });
+      if (map.targets.empty()) map.targets.resize(1);  // every target had a problem (reported)
     });
     const bool start_ok = guard([&] {
       map.start = read_start(required(root, "", "start", "add \"start\": {\"point\": [x, y]}"));
@@ -732,7 +750,7 @@ class MapReader {
     const auto [it, inserted] = ids_.emplace(value, path);
     if (!inserted)
       fail(child(path, "id"), "duplicate id " + quote_json(value) + " (already used by " + it->second + ")",
-           "give every landmark, the target and every obstacle its own id");
+           "give every landmark, every target and every obstacle its own id");
     return value;
   }
 

@@ -138,7 +138,7 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m, double margi
   if (!(margin_m > 0 && margin_m <= 0.5))
     throw Error("--margin-m: must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
   landmarks_ = map.landmarks;
-  landmarks_.push_back(map.target);
+  landmarks_.insert(landmarks_.end(), map.targets.begin(), map.targets.end());
 
   Box d = empty_box();
   for (const Landmark& l : landmarks_)

@@ -316,100 +316,86 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   return best;
 }
 
-Plan plan(const motion::Scene& scene, const PlanOptions& options) {
-  if (options.k < 1) throw Error("--k: must be at least 1");
-  const int n = scene.landmark_count();
-  const int target = n;  // node of the target (scene index n − 1)
-  std::vector<Vec2> points(n + 1);
-  points[0] = scene.map().start.shape.size() == 1 ? scene.map().start.shape.front()
-                                                  : centroid(Landmark{"start", scene.map().start.shape, 0});
-  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i));
+namespace {
 
-  EdgeStore store(scene, options);
-  store.out.resize(n + 1);
-  // The start also considers every landmark whose launch box holds it: a point of the
-  // launch region gets its first leg whatever K.
-  const PolygonSet start_set = scene.start_guard();
-  const std::array<double, 4> start_box = *geometry::bounding_box(start_set);
-  std::vector<int> launchable;
-  for (int i = 0; i < n; ++i) {
-    const std::array<double, 4> b = scene.launch_box(i);
-    if (b[0] <= start_box[0] && b[1] <= start_box[1] && start_box[2] <= b[2] && start_box[3] <= b[3])
-      launchable.push_back(i + 1);
-  }
-  for (int u = 0; u < n + 1; ++u) {
-    if (u == target) continue;  // the search ends there
-    store.add_candidates(u, points, options.k, u == 0 ? launchable : std::vector<int>());
-  }
-  store.result.resize(store.edges.size());
+/// The graph of the candidate edges, the node points (0 the start, i + 1 landmark i) and the
+/// lazily evaluated edges they share; every search of a plan (one per pair of a tour) reuses
+/// the edges evaluated before it.
+struct Search {
+  Search(const motion::Scene& scene, const PlanOptions& options) : scene(scene), options(options), store(scene, options) {}
+  const motion::Scene& scene;
+  const PlanOptions& options;
+  EdgeStore store;
+  std::vector<Vec2> points;
+  std::vector<int> targets;  ///< target nodes, in the map's order
+  Graph graph;
 
-  // A certified quick answer: when no candidate edge into the target has a single heading
-  // that may link (a sound geometric necessary condition), no search can reach it.
-  bool target_reachable = false;
-  for (int u = 0; u < n + 1 && !target_reachable; ++u)
-    for (std::size_t e : store.out[u])
-      if (store.edges[e].second == target)
-        for (long k = 0; k < scene.grid().count() && !target_reachable; ++k) {
-          motion::LegQuery q;
-          q.from = u == 0 ? std::nullopt : std::optional<int>(u - 1);
-          q.to = n - 1;
-          q.cell = k;
-          q.method = options.method;
-          target_reachable = motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0;
-        }
-  if (!target_reachable) {
-    Plan none;
-    none.candidate_edges = static_cast<int>(store.edges.size());
+  /// The node path of the cheapest certified chain from `source` to `goal` (A*), or empty;
+  /// `distance` gets the cost of every node settled on the way.
+  std::vector<int> chain(int source, int goal, std::vector<double>& distance) {
+    const std::size_t nodes = points.size();
+    std::vector<Vertex> predecessor(nodes);
+    distance.assign(nodes, kInfinity);
+    bool reached = false;
+    try {
+      boost::astar_search(
+          graph, Vertex(source), DistanceToTarget(&points, goal),
+          boost::visitor(LazyVisitor(&store, goal))
+              .weight_map(boost::make_iterator_property_map(store.weight.begin(), boost::get(boost::edge_index, graph)))
+              .predecessor_map(boost::make_iterator_property_map(predecessor.begin(), boost::get(boost::vertex_index, graph)))
+              .distance_map(boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, graph)))
+              .distance_inf(kInfinity));
+    } catch (const TargetReached&) {
+      reached = true;
+    }
+    if (!reached || !std::isfinite(distance[goal])) return {};
+    std::vector<int> path{goal};
+    while (path.back() != source) path.push_back(static_cast<int>(predecessor[path.back()]));
+    std::reverse(path.begin(), path.end());
+    return path;
+  }
+
+  /// A certified quick answer: the target node cannot be reached by any search when no
+  /// candidate edge into it has a single heading that may link (a sound necessary condition).
+  bool may_reach(int goal) const {
+    for (std::size_t u = 0; u < store.out.size(); ++u)
+      for (std::size_t e : store.out[u])
+        if (store.edges[e].second == goal)
+          for (long k = 0; k < scene.grid().count(); ++k) {
+            motion::LegQuery q;
+            q.from = u == 0 ? std::nullopt : std::optional<int>(static_cast<int>(u) - 1);
+            q.to = goal - 1;
+            q.cell = k;
+            q.method = options.method;
+            if (motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0) return true;
+          }
+    return false;
+  }
+
+  /// "the target X is out of reach: …": no landmark can see it at any commanded heading.
+  std::string out_of_reach(int goal) const {
     int nearest = -1;
     double nearest_d = kInfinity;
-    for (int v = 1; v < n; ++v) {
-      const double d = std::hypot(points[v].x - points[target].x, points[v].y - points[target].y);
+    for (int v = 1; v < static_cast<int>(points.size()); ++v) {
+      if (v == goal) continue;
+      const double d = std::hypot(points[v].x - points[goal].x, points[v].y - points[goal].y);
       if (d < nearest_d) nearest_d = d, nearest = v;
     }
-    none.reason = "the target is out of reach: no landmark (nor the start) can see it at any commanded heading" +
-                  (nearest > 0 ? " (the nearest landmark, " + scene.landmark(nearest - 1).id + ", is " +
-                                     std::to_string(static_cast<int>(std::round(nearest_d))) + " m away)"
-                               : std::string());
-    return none;
+    return "the target " + scene.landmark(goal - 1).id +
+           " is out of reach: no landmark (nor the start) can see it at any commanded heading" +
+           (nearest > 0 ? " (the nearest landmark, " + scene.landmark(nearest - 1).id + ", is " +
+                              std::to_string(static_cast<int>(std::round(nearest_d))) + " m away)"
+                        : std::string());
   }
 
-  Graph g(n + 1);
-  for (std::size_t e = 0; e < store.edges.size(); ++e)
-    boost::add_edge(store.edges[e].first, store.edges[e].second, e, g);
-  if (options.full_graph) {
-    std::vector<std::size_t> all(store.edges.size());
-    for (std::size_t e = 0; e < all.size(); ++e) all[e] = e;
-    store.evaluate(all);
-  }
-
-  std::vector<Vertex> predecessor(n + 1);
-  std::vector<double> distance(n + 1, kInfinity);
-  bool reached = false;
-  try {
-    boost::astar_search(
-        g, Vertex(0), DistanceToTarget(&points, target),
-        boost::visitor(LazyVisitor(&store, target))
-            .weight_map(boost::make_iterator_property_map(store.weight.begin(), boost::get(boost::edge_index, g)))
-            .predecessor_map(boost::make_iterator_property_map(predecessor.begin(), boost::get(boost::vertex_index, g)))
-            .distance_map(boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, g)))
-            .distance_inf(kInfinity));
-  } catch (const TargetReached&) {
-    reached = true;
-  }
-
-  Plan result;
-  result.candidate_edges = static_cast<int>(store.edges.size());
-  result.evaluated_edges = store.evaluated();
-  for (std::size_t e = 0; e < store.edges.size(); ++e)
-    if (store.result[e]) result.edges.push_back(*store.result[e]);
-
-  if (!reached || !std::isfinite(distance[target])) {
-    result.status = PlanStatus::NoPlan;
+  /// Why a search from the start to `goal` failed, `distance` being what it settled.
+  std::string no_chain_reason(int goal, const std::vector<double>& distance, Plan& result) {
     bool start_links = false;
     for (std::size_t e : store.out[0]) start_links = start_links || (store.result[e] && store.result[e]->valid);
     if (!start_links) {
-      result.reason = "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
-                      "commanded heading (" + std::to_string(store.out[0].size()) + " candidates)";
+      std::string reason = "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
+                           "commanded heading (" + std::to_string(store.out[0].size()) + " candidates)";
+      if (!options.explain_with_launch) return reason;
       // Where it could start instead.
       result.launch = launch_region(scene, options);
       const Vec2 s0 = points[0];
@@ -419,64 +405,266 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
         char buf[200];
         std::snprintf(buf, sizeof buf, "; the nearest launch point is (%.1f, %.1f), %.1f m from the start at heading %.0f deg",
                       q.x, q.y, nearest->second, heading);
-        result.reason += buf;
+        reason += buf;
       } else {
-        result.reason += "; and there is no launch point at this resolution (`revisit launch` shows the search)";
+        reason += "; and there is no launch point at this resolution (`revisit launch` shows the search)";
       }
-    } else {
-      int reachable = 0, closest = -1;
-      double closest_d = kInfinity;
-      for (int v = 1; v <= n; ++v)
-        if (std::isfinite(distance[v])) {
-          ++reachable;
-          const double d = std::hypot(points[v].x - points[target].x, points[v].y - points[target].y);
-          if (d < closest_d) closest_d = d, closest = v;
-        }
-      result.reason = "no chain of certified links reaches the target: " + std::to_string(reachable) +
-                      " landmarks are reachable from the start, none links to the target" +
-                      (closest > 0 ? " (the nearest reachable, " + scene.landmark(closest - 1).id + ", is " +
-                                         std::to_string(static_cast<int>(std::round(closest_d))) + " m from it)"
-                                   : std::string());
+      return reason;
     }
+    int reachable = 0, closest = -1;
+    double closest_d = kInfinity;
+    for (int v = 1; v < static_cast<int>(points.size()); ++v)
+      if (std::isfinite(distance[v])) {
+        ++reachable;
+        const double d = std::hypot(points[v].x - points[goal].x, points[v].y - points[goal].y);
+        if (d < closest_d) closest_d = d, closest = v;
+      }
+    return "no chain of certified links reaches the target " + scene.landmark(goal - 1).id + ": " +
+           std::to_string(reachable) + " landmarks are reachable from the start, none links to the target" +
+           (closest > 0 ? " (the nearest reachable, " + scene.landmark(closest - 1).id + ", is " +
+                              std::to_string(static_cast<int>(std::round(closest_d))) + " m from it)"
+                        : std::string());
+  }
+
+  /// The legs of a node path, each at the heading with the largest link set.
+  void add_legs(const std::vector<int>& path, Plan& result) {
+    std::vector<std::size_t> path_edges;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+      path_edges.push_back(*std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
+                                         [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
+    const std::vector<EdgeResult> best = store.best_headings(path_edges);
+    const double v = scene.map().motion.speed_mps, ev = scene.map().motion.speed_error;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const int u = path[i], w = path[i + 1];
+      const EdgeResult& r = best[i];
+      if (!r.valid) throw Error("internal: a valid edge lost its link when re-evaluated");
+      Leg leg;
+      leg.from = u - 1;
+      leg.to = w - 1;
+      leg.cell = r.cell;
+      const double theta = scene.grid().commanded_deg(r.cell).get_d();
+      leg.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
+      leg.departure = r.departure;
+      if (u != 0) leg.written_departure = geometry::to_plain_inside(r.departure);
+      leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
+      PolygonSet from_set = u == 0 ? scene.start_outer() : r.departure;
+      if (from_set.is_empty()) {
+        const Point s = scene.start_point();
+        from_set = PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));
+      }
+      // Bounds rounded outward to a millimetre and a millisecond: still bounds, and the last
+      // bits of the doubles they come from (which may depend on earlier exact work) vanish.
+      const std::array<double, 2> d = distance_bounds(scene, from_set, leg.to, leg.cell);
+      leg.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
+      leg.duration_s = {std::floor(leg.distance_m[0] / (v * (1 + ev)) * 1e3) / 1e3,
+                        std::ceil(leg.distance_m[1] / (v * (1 - ev)) * 1e3) / 1e3};
+      result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
+      result.legs.push_back(std::move(leg));
+    }
+  }
+
+  void record_edges(Plan& result) const {
+    result.candidate_edges = static_cast<int>(store.edges.size());
+    result.evaluated_edges = store.evaluated();
+    result.edges.clear();
+    for (std::size_t e = 0; e < store.edges.size(); ++e)
+      if (store.result[e]) result.edges.push_back(*store.result[e]);
+  }
+};
+
+/// The visiting order of a tour (indices into the targets) that minimises the total chain
+/// cost, cost[0][j + 1] from the start and cost[i + 1][j + 1] between targets: exact over
+/// all orders (dynamic programming over subsets) up to 8 targets; beyond, nearest neighbour
+/// then 2-opt (a heuristic: not always the cheapest). Empty if no order has a finite cost.
+std::vector<int> tour_order(const std::vector<std::vector<double>>& cost) {
+  const int m = static_cast<int>(cost.size()) - 1;
+  auto total = [&](const std::vector<int>& order) {
+    double c = 0;
+    int from = 0;
+    for (int t : order) c += cost[from][t + 1], from = t + 1;
+    return c;
+  };
+  std::vector<int> order;
+  if (m <= 8) {
+    const int full = (1 << m) - 1;
+    std::vector<std::vector<double>> best(full + 1, std::vector<double>(m, kInfinity));
+    std::vector<std::vector<int>> previous(full + 1, std::vector<int>(m, -1));
+    for (int j = 0; j < m; ++j) best[1 << j][j] = cost[0][j + 1];
+    for (int mask = 1; mask <= full; ++mask)
+      for (int j = 0; j < m; ++j) {
+        if (!(mask & (1 << j)) || !std::isfinite(best[mask][j])) continue;
+        for (int k = 0; k < m; ++k) {
+          if (mask & (1 << k)) continue;
+          const double c = best[mask][j] + cost[j + 1][k + 1];
+          if (c < best[mask | (1 << k)][k]) best[mask | (1 << k)][k] = c, previous[mask | (1 << k)][k] = j;
+        }
+      }
+    int last = -1;
+    for (int j = 0; j < m; ++j)
+      if (std::isfinite(best[full][j]) && (last < 0 || best[full][j] < best[full][last])) last = j;
+    if (last < 0) return {};
+    for (int mask = full, j = last; j >= 0;) {
+      order.push_back(j);
+      const int p = previous[mask][j];
+      mask &= ~(1 << j);
+      j = p;
+    }
+    std::reverse(order.begin(), order.end());
+    return order;
+  }
+  std::vector<bool> used(m, false);
+  for (int from = 0, step = 0; step < m; ++step) {
+    int next = -1;
+    for (int j = 0; j < m; ++j)
+      if (!used[j] && std::isfinite(cost[from][j + 1]) && (next < 0 || cost[from][j + 1] < cost[from][next + 1])) next = j;
+    if (next < 0) return {};
+    used[next] = true;
+    order.push_back(next);
+    from = next + 1;
+  }
+  for (bool better = true; better;) {
+    better = false;
+    for (int i = 0; i < m; ++i)
+      for (int j = i + 1; j < m; ++j) {
+        std::vector<int> o = order;
+        std::reverse(o.begin() + i, o.begin() + j + 1);
+        if (total(o) < total(order) - 1e-9) order = o, better = true;
+      }
+  }
+  return order;
+}
+
+}  // namespace
+
+Plan plan(const motion::Scene& scene, const PlanOptions& options) {
+  if (options.k < 1) throw Error("--k: must be at least 1");
+  const int n = scene.landmark_count();
+  Search search(scene, options);
+  std::vector<Vec2>& points = search.points;
+  points.resize(n + 1);
+  points[0] = scene.map().start.shape.size() == 1 ? scene.map().start.shape.front()
+                                                  : centroid(Landmark{"start", scene.map().start.shape, 0});
+  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i));
+  for (int t = 0; t < scene.target_count(); ++t) search.targets.push_back(scene.target_index(t) + 1);
+  const bool tour = scene.target_count() > 1;
+
+  EdgeStore& store = search.store;
+  store.out.resize(n + 1);
+  // The start also considers every landmark whose launch box holds it: a point of the
+  // launch region gets its first leg whatever K.
+  const std::array<double, 4> start_box = *geometry::bounding_box(scene.start_guard());
+  std::vector<int> launchable;
+  for (int i = 0; i < n; ++i) {
+    const std::array<double, 4> b = scene.launch_box(i);
+    if (b[0] <= start_box[0] && b[1] <= start_box[1] && start_box[2] <= b[2] && start_box[3] <= b[3])
+      launchable.push_back(i + 1);
+  }
+  for (int u = 0; u < n + 1; ++u) {
+    if (!tour && u == n) continue;  // one target: the search ends there
+    std::vector<int> extra = search.targets;  // every target is a candidate of every node
+    if (u == 0) extra.insert(extra.end(), launchable.begin(), launchable.end());
+    store.add_candidates(u, points, options.k, extra);
+  }
+  store.result.resize(store.edges.size());
+
+  Plan result;
+  for (int t : search.targets)
+    if (!search.may_reach(t)) {
+      result.candidate_edges = static_cast<int>(store.edges.size());
+      result.reason = search.out_of_reach(t);
+      return result;
+    }
+
+  search.graph = Graph(n + 1);
+  for (std::size_t e = 0; e < store.edges.size(); ++e)
+    boost::add_edge(store.edges[e].first, store.edges[e].second, e, search.graph);
+  if (options.full_graph) {
+    std::vector<std::size_t> all(store.edges.size());
+    for (std::size_t e = 0; e < all.size(); ++e) all[e] = e;
+    store.evaluate(all);
+  }
+
+  if (!tour) {
+    std::vector<double> distance;
+    const std::vector<int> path = search.chain(0, n, distance);
+    search.record_edges(result);
+    if (path.empty()) {
+      result.reason = search.no_chain_reason(n, distance, result);
+      return result;
+    }
+    search.add_legs(path, result);
+    result.tour = {n - 1};
+    search.record_edges(result);
+    result.status = PlanStatus::Found;
     return result;
   }
 
-  std::vector<int> path{target};
-  while (path.back() != 0) path.push_back(static_cast<int>(predecessor[path.back()]));
-  std::reverse(path.begin(), path.end());
-  std::vector<std::size_t> path_edges;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i)
-    path_edges.push_back(*std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
-                                       [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
-  const std::vector<EdgeResult> best = store.best_headings(path_edges);
-  const double v = scene.map().motion.speed_mps, ev = scene.map().motion.speed_error;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const int u = path[i], w = path[i + 1];
-    const EdgeResult& r = best[i];
-    if (!r.valid) throw Error("internal: a valid edge lost its link when re-evaluated");
-    Leg leg;
-    leg.from = u - 1;
-    leg.to = w - 1;
-    leg.cell = r.cell;
-    const double theta = scene.grid().commanded_deg(r.cell).get_d();
-    leg.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
-    leg.departure = r.departure;
-    if (u != 0) leg.written_departure = geometry::to_plain_inside(r.departure);
-    leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
-    PolygonSet from_set = u == 0 ? scene.start_outer() : r.departure;
-    if (from_set.is_empty()) {
-      const Point s = scene.start_point();
-      from_set = PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));
+  // A tour: the certified chain between every pair (start → target, target → target), then
+  // the order of least total cost (or the map's, with in_order).
+  const int m = scene.target_count();
+  std::vector<std::vector<double>> cost(m + 1, std::vector<double>(m + 1, kInfinity));
+  std::vector<std::vector<std::vector<int>>> paths(m + 1, std::vector<std::vector<int>>(m + 1));
+  std::vector<std::vector<double>> settled(m + 1);  // what each search from the start settled
+  for (int i = 0; i <= m; ++i) {
+    const int source = i == 0 ? 0 : search.targets[i - 1];
+    for (int j = 1; j <= m; ++j) {
+      if (j == i) continue;
+      // With in_order only consecutive pairs matter.
+      if (options.in_order && j != i + 1) continue;
+      std::vector<double> distance;
+      paths[i][j] = search.chain(source, search.targets[j - 1], distance);
+      if (!paths[i][j].empty()) cost[i][j] = distance[search.targets[j - 1]];
+      if (i == 0) settled[j] = distance;
     }
-    // Bounds rounded outward to a millimetre and a millisecond: still bounds, and the last
-    // bits of the doubles they come from (which may depend on earlier exact work) vanish.
-    const std::array<double, 2> d = distance_bounds(scene, from_set, leg.to, leg.cell);
-    leg.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
-    leg.duration_s = {std::floor(leg.distance_m[0] / (v * (1 + ev)) * 1e3) / 1e3,
-                      std::ceil(leg.distance_m[1] / (v * (1 - ev)) * 1e3) / 1e3};
-    result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
-    result.legs.push_back(std::move(leg));
   }
+  std::vector<int> order;
+  if (options.in_order) {
+    for (int j = 0; j < m; ++j) order.push_back(j);
+    double c = 0;
+    for (int j = 0, from = 0; j < m; ++j) c += cost[from][j + 1], from = j + 1;
+    if (!std::isfinite(c)) order.clear();
+  } else {
+    order = tour_order(cost);
+  }
+  search.record_edges(result);
+  if (order.empty()) {
+    // Name what fails: a target that no chain reaches from the start or any other target.
+    for (int j = 1; j <= m; ++j) {
+      bool into = false;
+      for (int i = 0; i <= m; ++i) into = into || std::isfinite(cost[i][j]);
+      if (!into && !options.in_order) {
+        result.reason = "no chain of certified links reaches the target " + scene.landmark(search.targets[j - 1] - 1).id +
+                        ", from the start or from any other target";
+        return result;
+      }
+    }
+    bool from_start = false;
+    for (int j = 1; j <= m; ++j) from_start = from_start || std::isfinite(cost[0][j]);
+    if (!from_start) {
+      result.reason = search.no_chain_reason(search.targets[0], settled[1], result);
+      return result;
+    }
+    if (options.in_order) {
+      for (int j = 0, from = 0; j < m; ++j) {
+        if (!std::isfinite(cost[from][j + 1])) {
+          result.reason = "the map's order fails: no chain of certified links from " +
+                          (from == 0 ? std::string("the start") : scene.landmark(search.targets[from - 1] - 1).id) +
+                          " to the target " + scene.landmark(search.targets[j] - 1).id + " (without --in-order the planner may choose another order)";
+          return result;
+        }
+        from = j + 1;
+      }
+    }
+    result.reason = "no order of the " + std::to_string(m) + " targets is linked by certified chains";
+    return result;
+  }
+  for (int from = 0, idx = 0; idx < m; ++idx) {
+    const int j = order[static_cast<std::size_t>(idx)] + 1;
+    search.add_legs(paths[from][j], result);
+    result.tour.push_back(search.targets[j - 1] - 1);
+    from = j;
+  }
+  search.record_edges(result);
   result.status = PlanStatus::Found;
   return result;
 }
@@ -584,7 +772,11 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   for (std::optional<LaunchPart>& p : found)
     if (p) region.parts.push_back(std::move(*p));
   for (const LaunchPart& p : region.parts) sets.push_back(&p.region);
-  region.area_m2 = sets.empty() ? 0 : geometry::area_approx(geometry::join_all(sets));
+  if (!sets.empty()) {
+    const PolygonSet all = geometry::join_all(sets);
+    region.area_m2 = geometry::area_approx(all);
+    region.outline = geometry::to_plain(all);
+  }
   return region;
 }
 

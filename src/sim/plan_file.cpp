@@ -1,5 +1,6 @@
 #include "revisit/sim/plan_file.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -74,17 +75,19 @@ struct Reader {
 int index_of(const Map& map, const std::string& id) {
   for (std::size_t i = 0; i < map.landmarks.size(); ++i)
     if (map.landmarks[i].id == id) return static_cast<int>(i);
-  if (map.target.id == id) return static_cast<int>(map.landmarks.size());
+  for (std::size_t t = 0; t < map.targets.size(); ++t)
+    if (map.targets[t].id == id) return static_cast<int>(map.landmarks.size() + t);
   return -2;
 }
 
 }  // namespace
 
 const Landmark& landmark_at(const Map& map, int i) {
-  return i == static_cast<int>(map.landmarks.size()) ? map.target : map.landmarks.at(static_cast<std::size_t>(i));
+  const auto k = static_cast<std::size_t>(i);
+  return k < map.landmarks.size() ? map.landmarks.at(k) : map.targets.at(k - map.landmarks.size());
 }
 
-int landmark_count(const Map& map) { return static_cast<int>(map.landmarks.size()) + 1; }
+int landmark_count(const Map& map) { return static_cast<int>(map.landmarks.size() + map.targets.size()); }
 
 std::string node_name(const Map& map, int i) { return i < 0 ? "start" : landmark_at(map, i).id; }
 
@@ -140,7 +143,33 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
   const json& legs = r.member(j, "plan", "legs");
   if (!legs.is_array()) r.fail("legs", "is not an array", "give a plan.json written by `revisit plan`");
   if (plan.found && legs.empty()) r.fail("legs", "is empty in a found plan", "give a plan.json written by `revisit plan`");
-  const int target = static_cast<int>(map.landmarks.size());
+  // The targets in visiting order: "tour" (required for a map with several targets), else the
+  // map's one target.
+  std::vector<int> tour;
+  if (j.contains("tour")) {
+    const json& t = j.at("tour");
+    if (!t.is_array()) r.fail("tour", "is not an array of target ids", "give a plan.json written by `revisit plan`");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const std::string id = r.text(t[i], "tour[" + std::to_string(i) + "]");
+      const int k = index_of(map, id);
+      if (k < static_cast<int>(map.landmarks.size()))
+        r.fail("tour[" + std::to_string(i) + "]", "\"" + id + "\" is not a target of map " + map.source,
+               "simulate the plan with the map it was made for");
+      if (std::find(tour.begin(), tour.end(), k) != tour.end())
+        r.fail("tour[" + std::to_string(i) + "]", "\"" + id + "\" is visited twice", "give a plan.json written by `revisit plan`");
+      tour.push_back(k);
+    }
+    if (plan.found && tour.size() != map.targets.size())
+      r.fail("tour", "visits " + std::to_string(tour.size()) + " of the map's " + std::to_string(map.targets.size()) + " targets",
+             "give the whole plan (or the map it was made for)");
+  } else {
+    if (map.is_tour() && plan.found)
+      r.fail("tour", "is missing but map " + map.source + " has " + std::to_string(map.targets.size()) + " targets",
+             "simulate the plan with the map it was made for");
+    tour.push_back(static_cast<int>(map.landmarks.size()));
+  }
+  plan.tour = tour;
+  std::size_t next_target = 0;  // the tour's next target to reach
   for (std::size_t i = 0; i < legs.size(); ++i) {
     const std::string w = "legs[" + std::to_string(i) + "]";
     const json& l = legs[i];
@@ -163,10 +192,16 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     }
     leg.to = known(to, w + ".to");
     if (leg.to == leg.from) r.fail(w + ".to", "a leg must go to another landmark", "give a plan.json written by `revisit plan`");
-    if (leg.to == target && i + 1 != legs.size())
-      r.fail(w + ".to", "the target is reached before the last leg", "give a plan.json written by `revisit plan`");
-    if (i + 1 == legs.size() && leg.to != target)
-      r.fail(w + ".to", "the last leg ends at \"" + to + "\", not at the target \"" + map.target.id + "\"", "give the whole plan");
+    if (leg.to >= static_cast<int>(map.landmarks.size()) && next_target < tour.size()) {
+      // A target is only a goal when it is the tour's next one (others are landmarks there).
+      if (leg.to == tour[next_target]) ++next_target;
+    }
+    if (next_target == tour.size() && i + 1 != legs.size())
+      r.fail(w + ".to", "the last target is reached before the last leg", "give a plan.json written by `revisit plan`");
+    if (i + 1 == legs.size() && next_target != tour.size())
+      r.fail(w + ".to", "the last leg ends at \"" + to + "\" but the tour's target \"" +
+                            node_name(map, tour[std::min(next_target, tour.size() - 1)]) + "\" is not reached",
+             "give the whole plan");
     leg.heading_deg = r.number(r.member(l, w, "heading_deg"), w + ".heading_deg");
     const json& dep = r.member(l, w, "departure");
     const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");

@@ -5,7 +5,7 @@
   'use strict';
 
   // Stacking order, bottom first: big sets under small ones, lines and points on top.
-  const ORDER = ['paving', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle', 'departure', 'edge',
+  const ORDER = ['paving', 'launch', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle', 'departure', 'edge',
     'trajectory', 'leg', 'landmark', 'start'];
 
   // Per layer, one style per variant: the feature's `side` (inner/outer) or `label`
@@ -29,6 +29,7 @@
     back: { _: { text: 'BACK (every course reaches)', color: '#999999', weight: 0.6, fillColor: '#e6e6e6', fillOpacity: 0.9 } },
     backf: { _: { text: 'BACKF (goal detected first)', color: '#555555', weight: 0.8, fillColor: '#a9a9a9', fillOpacity: 0.9 } },
     departure: { _: { text: 'departure set', color: '#1a661a', weight: 1, fillColor: '#2ca02c', fillOpacity: 0.5 } },
+    launch: { _: { text: 'launch region (a certified plan from every point)', color: '#b35900', weight: 0.4, fillColor: '#ff7f0e', fillOpacity: 0.25 } },
     edge: { _: { text: 'valid edge (certified link)', color: '#1f77b4', weight: 1, opacity: 0.6 } },
     trajectory: {
       ok: { text: 'simulated trajectory', color: '#e6b800', weight: 1, opacity: 0.8 },

@@ -68,11 +68,19 @@ struct Map {
   Sensor sensor;
   Motion motion;
   std::vector<Landmark> landmarks;
-  Landmark target;
+  /// The target (map key `target`), or the targets of a tour (key `targets`), in the map's
+  /// order; never empty. Every target is a landmark for the legs that do not end at it.
+  std::vector<Landmark> targets = std::vector<Landmark>(1);
   Start start;
   std::vector<Obstacle> obstacles;
 
-  /// The landmark (or the target) with this id; throws revisit::Error if there is none.
+  /// The (first) target.
+  Landmark& target() { return targets.front(); }
+  const Landmark& target() const { return targets.front(); }
+  /// A tour: the map gives several targets to revisit in one dive.
+  bool is_tour() const { return targets.size() > 1; }
+
+  /// The landmark (or a target) with this id; throws revisit::Error if there is none.
   const Landmark& landmark(const std::string& id) const;
 };
 

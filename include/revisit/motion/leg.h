@@ -49,11 +49,15 @@ class Scene {
   /// Working domain D: bounding box of the map enlarged by 1.1·range_max (xmin, ymin, xmax, ymax).
   const std::array<double, 4>& domain() const { return domain_; }
 
-  /// Landmarks then the target: count, access, lookup (throws Error for an unknown id).
+  /// Landmarks then the targets (in the map's order): count, access, lookup (throws Error for
+  /// an unknown id).
   int landmark_count() const { return static_cast<int>(landmarks_.size()); }
   const Landmark& landmark(int i) const { return landmarks_[i]; }
   int index_of(const std::string& id) const;
-  int target_index() const { return landmark_count() - 1; }
+  /// Index of the map's target t (0: the target, or a tour's first target in map order).
+  int target_index(int t = 0) const { return static_cast<int>(map_.landmarks.size()) + t; }
+  int target_count() const { return static_cast<int>(map_.targets.size()); }
+  bool is_target(int i) const { return i >= target_index(); }
 
   /// Registration slice of landmark i over grid cell k (any integer; cached per reduced k).
   const InOut<PolygonSet>& slice(int i, long k) const;

@@ -20,6 +20,11 @@ struct PlanOptions {
   int threads = 0;                ///< edge evaluations in parallel; 0 = all cores
   bool full_graph = false;        ///< evaluate every candidate edge (for the Fig. 8 picture)
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
+  /// A tour visits its targets in the map's order instead of the cheapest order.
+  bool in_order = false;
+  /// When the start reaches no landmark, also compute the launch region (for the reason's
+  /// nearest launch point and the layers): as long as `launch_region`, seconds on small maps.
+  bool explain_with_launch = true;
   /// Called now and then from the searching thread (edges evaluated so far, seconds).
   std::function<void(int evaluated, int valid, double seconds)> progress;
 };
@@ -66,6 +71,7 @@ struct LaunchPart {
 struct LaunchRegion {
   std::vector<LaunchPart> parts;      ///< by landmark, then cell
   double area_m2 = 0;                 ///< area of the union of the parts
+  PlainPolygonSet outline;            ///< the union of the parts in doubles: a display copy, for figures
   int reachable_landmarks = 0;        ///< landmarks with a certified chain to the target (target included)
   int evaluated_edges = 0;
 };
@@ -77,7 +83,8 @@ enum class PlanStatus { Found, NoPlan };
 struct Plan {
   PlanStatus status = PlanStatus::NoPlan;
   std::string reason;                  ///< why there is no plan
-  std::vector<Leg> legs;               ///< start → … → target
+  std::vector<Leg> legs;               ///< start → … → target (a tour: through every target in `tour` order)
+  std::vector<int> tour;               ///< Scene indices of the targets in visiting order (found plans)
   double cost_m = 0;                   ///< sum of centroid distances along the legs
   int candidate_edges = 0;
   int evaluated_edges = 0;

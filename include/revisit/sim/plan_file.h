@@ -13,8 +13,8 @@
 
 namespace revisit::sim {
 
-/// One leg of a plan, with landmark indices into the map: 0 … n−1 are map.landmarks, n is the
-/// target (the order of motion::Scene), −1 is the start.
+/// One leg of a plan, with landmark indices into the map: 0 … n−1 are map.landmarks, n … are
+/// the targets in the map's order (the order of motion::Scene), −1 is the start.
 struct PlanLeg {
   int from = -1;                      ///< departure landmark index, −1 for the start
   int to = 0;                         ///< goal landmark index
@@ -30,13 +30,14 @@ struct PlanFile {
   bool found = false;        ///< status "found" (else "no_plan", with `reason`)
   std::string reason;
   int method = 1;            ///< departure method: 1 leave while seeing, 2 turn on the spot
-  std::vector<PlanLeg> legs; ///< start → … → target
+  std::vector<PlanLeg> legs; ///< start → … → target (a tour: through every target in `tour` order)
+  std::vector<int> tour;     ///< the targets' indices in visiting order (one for a one-target map)
 };
 
-/// The landmark with index i (map.landmarks, then the target at index map.landmarks.size()).
+/// The landmark with index i (map.landmarks, then the targets from index map.landmarks.size()).
 const Landmark& landmark_at(const Map& map, int i);
 
-/// Number of landmarks including the target.
+/// Number of landmarks including the targets.
 int landmark_count(const Map& map);
 
 /// The id of node i (−1: "start").
