@@ -124,7 +124,7 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
       fig.add_marker(r.departure_points[k], io::Marker::Dot, 2.5, "#b30000");
   }
   for (int i = 0; i < sim::landmark_count(map); ++i)
-    draw_landmark(fig, sim::landmark_at(map, i), i + 1 == sim::landmark_count(map) ? "#d62728" : "#2ca02c", true);
+    draw_landmark(fig, sim::landmark_at(map, i), i >= static_cast<int>(map.landmarks.size()) ? "#d62728" : "#2ca02c", true);
   fig.add_marker(map.start.shape.front(), io::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(map.start.shape.front(), "start");
   fig.add_legend_entry(departure, "departure sets of the legs");

@@ -395,7 +395,7 @@ struct Search {
     if (!start_links) {
       std::string reason = "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
                            "commanded heading (" + std::to_string(store.out[0].size()) + " candidates)";
-      if (!options.explain_with_launch) return reason;
+      if (!options.explain_with_launch || scene.target_count() > 1) return reason;
       // Where it could start instead.
       result.launch = launch_region(scene, options);
       const Vec2 s0 = points[0];
@@ -693,6 +693,9 @@ double point_segment(const Vec2& p, const Vec2& a, const Vec2& b, Vec2& closest)
 
 LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options) {
   if (options.k < 1) throw Error("--k: must be at least 1");
+  if (scene.target_count() > 1)
+    throw Error(scene.map().source + ": targets: the launch region is computed for one target, and this map is a tour of " +
+                std::to_string(scene.target_count()) + " targets; give a map with \"target\" (e.g. the tour's first target)");
   const int n = scene.landmark_count();
   const int target = n;  // node numbering as in plan(): 0 the start (unused here), i + 1 landmark i
   std::vector<Vec2> points(n + 1);
