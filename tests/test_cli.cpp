@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "run_binary.h"
 
 #include "rfc7946_check.h"
@@ -158,6 +160,48 @@ TEST(Cli, PlanOnAGeoreferencedMapAlsoWritesRfc7946Layers) {
   for (const char* layer : {"\"layer\":\"leg\"", "\"layer\":\"departure\"", "\"layer\":\"a2d\"", "\"layer\":\"obstacle\"",
                             "\"layer\":\"start\""})
     EXPECT_NE(file_text(out / "layers.geojson").find(layer), std::string::npos) << layer;
+}
+
+TEST(Cli, LaunchOnKeyWestWritesItsPartsInBothFrames) {
+  const fs::path out = fresh_dir("launch");
+  const Result r = run("launch " + kSource + "/maps/keywest.json --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("launch region: "), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(out / "launch.local.geojson"));
+  ASSERT_TRUE(fs::exists(out / "launch.svg"));
+  const std::vector<std::string> problems = rfc7946::problems(file_text(out / "launch.geojson"));
+  EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
+  // Every part names its first landmark, its heading and its cost; the target (cost 0) is one
+  // of the first landmarks.
+  const nlohmann::json layers = nlohmann::json::parse(file_text(out / "launch.local.geojson"));
+  int parts = 0;
+  bool target = false;
+  for (const nlohmann::json& f : layers.at("features")) {
+    const nlohmann::json& p = f.at("properties");
+    if (p.at("layer") != "launch") continue;
+    ++parts;
+    EXPECT_EQ(p.at("side"), "inner");
+    EXPECT_TRUE(p.at("landmark_id").is_string());
+    EXPECT_GE(p.at("heading_deg").get<double>(), 0);
+    EXPECT_LT(p.at("heading_deg").get<double>(), 360);
+    EXPECT_GE(p.at("cost_m").get<double>(), 0);
+    target = target || (p.at("landmark_id") == "WRECKS_02261104C63D1CCC" && p.at("cost_m").get<double>() == 0);
+  }
+  EXPECT_GT(parts, 0);
+  EXPECT_TRUE(target);
+}
+
+TEST(Cli, ATourPlanNamesItsTourAndSimulates) {
+  const fs::path out = fresh_dir("tour");
+  const std::string map = kSource + "/maps/default-tour.json";
+  const Result r = run("plan " + map + " --simulate 200 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("tour: start -> W2 -> W1 -> T"), std::string::npos) << r.output;
+  const nlohmann::json plan = nlohmann::json::parse(file_text(out / "plan.json"));
+  EXPECT_EQ(plan.at("tour"), nlohmann::json::array({"W2", "W1", "T"}));
+  EXPECT_EQ(plan.at("parameters").at("margin_m"), 0.001);
+  const Result v = run("validate " + map);
+  for (const char* t : {"target 1: T", "target 2: W1", "target 3: W2"}) EXPECT_NE(v.output.find(t), std::string::npos) << v.output;
 }
 
 TEST(Cli, ValidateListsEveryProblemAndExitsTwo) {
