@@ -1,5 +1,9 @@
-// Plan time and peak memory: the default map (both methods) and generated maps at the
-// paper's density (about one point landmark per 360 m², 2–15 m sonar).
+// Plan time and peak memory: the default map (both methods), Key West with the paper's
+// sonar and with an imaging sonar, generated maps at the paper's density (about one point
+// landmark per 360 m², 2–15 m sonar) and an imaging-sonar field (issue #11).
+//
+// peak_rss_MB is the process's peak (getrusage), so it is cumulative over the benchmarks
+// of one process: scripts/bench-planning runs each benchmark in a process of its own.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -19,15 +23,18 @@ double peak_rss_mb() {
 
 void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) {
   planning::Plan p;
-  std::size_t cached = 0;
+  std::size_t cached = 0, cached_bytes = 0;
   for (auto _ : state) {
     motion::Scene scene(m, motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg)), 0.01);
     planning::PlanOptions o;
     o.method = method;
+    o.threads = 2;
     p = planning::plan(scene, o);
     cached = scene.cached_sets();
+    cached_bytes = scene.cached_bytes();
   }
   state.counters["cached_sets"] = static_cast<double>(cached);
+  state.counters["cached_MB"] = static_cast<double>(cached_bytes) / (1024 * 1024);
   state.counters["found"] = p.status == planning::PlanStatus::Found;
   state.counters["legs"] = static_cast<double>(p.legs.size());
   state.counters["cost_m"] = p.cost_m;
@@ -40,6 +47,24 @@ void BM_DefaultMap(benchmark::State& state) {
       state.range(0) == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_DefaultMap)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_KeyWest(benchmark::State& state) {
+  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest.json"), motion::DepartureMethod::SeeWhileLeaving);
+}
+BENCHMARK(BM_KeyWest)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The same chart with a 130°-wide, 1–100 m imaging sonar.
+void BM_KeyWestImaging(benchmark::State& state) {
+  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest-imaging.json"), motion::DepartureMethod::SeeWhileLeaving);
+}
+BENCHMARK(BM_KeyWestImaging)->Iterations(1)->Unit(benchmark::kSecond);
+
+// 100 point landmarks with 3 m position errors, median spacing ~150 m, a 130°/120 m sonar.
+void BM_ImagingField(benchmark::State& state) {
+  run(state, testing::field_map(testing::imaging_field(static_cast<int>(state.range(0))), 42),
+      motion::DepartureMethod::SeeWhileLeaving);
+}
+BENCHMARK(BM_ImagingField)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_GeneratedMap(benchmark::State& state) {
   run(state, testing::field_map(static_cast<int>(state.range(0)), 42), motion::DepartureMethod::SeeWhileLeaving);
