@@ -442,6 +442,35 @@ TEST(Scene, EmptiedCachesGiveTheSameLinks) {
   EXPECT_TRUE(geometry::symmetric_difference(before.departure, after.departure).is_empty());
 }
 
+TEST(Scene, TrimmingEvictsTheLeastRecentlyUsedSetsAndKeepsThePrototypes) {
+  Map m = two_landmark_map();
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  Scene scene(m, grid, 0.01);
+  for (long k = 0; k < 10; ++k) scene.slice(0, k);
+  const std::size_t after_prototypes_and_slices = scene.cached_bytes();
+  scene.slice(0, 0);  // the most recently used now; cell 1 is the least recently used
+  // Over budget by one byte: evicts the oldest down to 3/4 of the budget.
+  EXPECT_GT(scene.trim_caches(after_prototypes_and_slices - 1), 0u);
+  EXPECT_LE(scene.cached_bytes(), (after_prototypes_and_slices - 1) / 4 * 3);
+  EXPECT_TRUE(scene.slice_is_cached(0, 0));
+  EXPECT_FALSE(scene.slice_is_cached(0, 1));
+  EXPECT_GT(scene.cached_sets(), 0u) << "not everything: only down to 3/4 of the budget";
+  // Within budget: nothing happens.
+  const std::size_t now = scene.cached_bytes();
+  EXPECT_EQ(scene.trim_caches(now), 0u);
+  EXPECT_EQ(scene.cached_bytes(), now);
+  // A budget below the prototypes' bytes evicts every slice but keeps the prototypes (they
+  // are what the slices of point landmarks are translated from).
+  scene.trim_caches(1);
+  EXPECT_EQ(scene.cached_sets(), 0u);
+  EXPECT_GT(scene.cached_bytes(), 0u);
+  // Evicted slices come back identical.
+  const InOut<PolygonSet> again = scene.slice(0, 1);
+  Scene fresh(m, grid, 0.01);
+  EXPECT_TRUE(geometry::symmetric_difference(again.inner, fresh.slice(0, 1).inner).is_empty());
+  EXPECT_TRUE(geometry::symmetric_difference(again.outer, fresh.slice(0, 1).outer).is_empty());
+}
+
 TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
   Map m = two_landmark_map();
   m.landmarks.push_back({"E", {{5, -9}}, 0.7});

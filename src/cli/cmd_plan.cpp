@@ -17,6 +17,10 @@
 namespace revisit::cli {
 namespace {
 
+// --memory-mb bounds: under 64 MiB the process (libraries, map, prototypes) barely fits.
+constexpr int kMinMemoryMb = 64;
+constexpr int kMaxMemoryMb = 1 << 20;
+
 struct PlanCliOptions {
   std::string map;
   int method = 1;
@@ -26,6 +30,7 @@ struct PlanCliOptions {
   double tol_m = 0.01;
   double margin_m = kDefaultMargin_m;
   int threads = 0;
+  double memory_mb = 2048;  ///< the caches' memory budget, MiB (a whole number)
   bool full_graph = false;
   double relocation_error_m = 0;
   int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
@@ -74,6 +79,7 @@ std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, co
                      {"tol_m", o.tol_m},
                      {"margin_m", o.margin_m},
                      {"relocation_error_m", o.relocation_error_m},
+                     {"memory_mb", static_cast<long long>(o.memory_mb)},
                      {"full_graph", o.full_graph},
                      {"sensor",
                       {{"range_min_m", m.sensor.range_min_m},
@@ -203,6 +209,10 @@ int run_plan(const PlanCliOptions& o) {
   if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
   if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
     throw Error("--relocation-error-m: must be a non-negative number of metres");
+  if (!(o.memory_mb >= kMinMemoryMb && o.memory_mb <= kMaxMemoryMb && o.memory_mb == std::floor(o.memory_mb)))
+    throw Error("--memory-mb: must be a whole number of MiB from " + std::to_string(kMinMemoryMb) + " to " +
+                std::to_string(kMaxMemoryMb) + " (got " + fixed(o.memory_mb) +
+                "); below that the process itself and one edge's exact work do not fit");
   // Before any output folder exists: a build without the viewer must not leave half a run.
   if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
   const motion::HeadingGrid grid(cell_width(o.heading_cell_deg, "--heading-cell-deg"), exact_deg(map.motion.heading_error_deg));
@@ -215,6 +225,7 @@ int run_plan(const PlanCliOptions& o) {
   options.threads = o.threads;
   options.full_graph = o.full_graph;
   options.relocation_error_m = o.relocation_error_m;
+  options.memory_mb = static_cast<std::size_t>(o.memory_mb);
   options.progress = [](int evaluated, int valid, double seconds) {
     std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
   };
@@ -258,6 +269,10 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
   add_margin_option(sub, o->margin_m);
   sub->add_option("--threads", o->threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
+  sub->add_option("--memory-mb", o->memory_mb,
+                  "memory budget, MiB: the caches of exact sets evict their least recently used entries to stay "
+                  "within it (recomputed on demand, same plan)")
+      ->capture_default_str();
   sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
   sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")

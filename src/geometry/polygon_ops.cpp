@@ -64,9 +64,16 @@ double area_approx(const PolygonSet& set) {
   return CGAL::to_double(area(set).exact());
 }
 
+// The two-argument booleans overlay a and b straight into the result: the one-argument
+// (in-place) forms overlay into a new arrangement too, so copying an operand first was a
+// whole arrangement copy for nothing (Arr_dcel_base::assign, 9 % of a keywest-imaging
+// plan). The two-argument forms skip CGAL's empty/plane shortcuts: those are taken here.
+
 bool is_subset(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet rest = a;
-  rest.difference(b);
+  if (a.is_empty()) return true;
+  if (b.is_empty()) return false;
+  PolygonSet rest;
+  rest.difference(a, b);
   return rest.is_empty();
 }
 
@@ -79,8 +86,10 @@ Certainty locate(const PolygonSet& set, const Point& p) {
 }
 
 PolygonSet join(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.join(b);
+  if (a.is_empty()) return b;
+  if (b.is_empty()) return a;
+  PolygonSet r;
+  r.join(a, b);
   return r;
 }
 
@@ -101,20 +110,23 @@ PolygonSet join_all(const std::vector<const PolygonSet*>& sets) {
 }
 
 PolygonSet intersection(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.intersection(b);
+  PolygonSet r;
+  if (!a.is_empty() && !b.is_empty()) r.intersection(a, b);
   return r;
 }
 
 PolygonSet difference(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.difference(b);
+  if (a.is_empty() || b.is_empty()) return a;
+  PolygonSet r;
+  r.difference(a, b);
   return r;
 }
 
 PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.symmetric_difference(b);
+  if (a.is_empty()) return b;
+  if (b.is_empty()) return a;
+  PolygonSet r;
+  r.symmetric_difference(a, b);
   return r;
 }
 

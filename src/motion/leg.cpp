@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
@@ -123,6 +125,15 @@ ConvexRing clip(const ConvexRing& subject, const ConvexRing& clipper) {
   return out;
 }
 
+/// ⋂ of set(j) over the cone's cells, reading the cached sets in place (no copies).
+template <class SetOf>
+PolygonSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
+  if (cone.size() == 1) return set(cone.front());
+  PolygonSet dep = geometry::intersection(set(cone[0]), set(cone[1]));
+  for (std::size_t j = 2; j < cone.size() && !dep.is_empty(); ++j) dep.intersection(set(cone[j]));
+  return dep;
+}
+
 double ring_area(const ConvexRing& r) {
   double a = 0;
   for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
@@ -224,51 +235,136 @@ const Value& Scene::cached(std::map<Key, std::unique_ptr<Value>>& cache, const K
   return *cache.emplace(key, std::move(value)).first->second;
 }
 
+namespace {
+
+// Heap bytes per arrangement vertex of a cached PolygonSet, all included: the DCEL's
+// vertex, its two halfedges, the edges' curves and the faces, the lazy-exact points with
+// their intervals, their exact rationals and construction DAG. Measured against the RSS of
+// plans on the default map, Key West and paper-density and imaging fields (see README,
+// "Memory budget"): the largest ratio seen, so the estimate errs high.
+constexpr std::size_t kBytesPerVertex = 1200;
+
+std::size_t estimated_bytes(const PolygonSet& set) {
+  return 256 + kBytesPerVertex * set.arrangement().number_of_vertices();
+}
+std::size_t estimated_bytes(const InOut<PolygonSet>& pair) {
+  return estimated_bytes(pair.inner) + estimated_bytes(pair.outer);
+}
+
+}  // namespace
+
+template <class Value>
+void Scene::count_permanent(const Value& value) const {
+  const std::size_t bytes = estimated_bytes(value);
+  std::lock_guard<std::mutex> lock(mutex_);
+  permanent_bytes_ += bytes;
+}
+
+template <class Value, class Compute>
+const Value& Scene::lru_cached(LruCache<Value>& cache, const CellKey& key, Compute compute) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache.find(key);
+    if (it != cache.end()) {
+      it->second.last_use = ++use_clock_;
+      return *it->second.value;
+    }
+  }
+  // Computed outside the lock; a race computes the same value twice and keeps the first.
+  Entry<Value> entry;
+  entry.value = std::make_unique<Value>(compute());
+  entry.bytes = estimated_bytes(*entry.value);
+  std::lock_guard<std::mutex> lock(mutex_);
+  entry.last_use = ++use_clock_;
+  auto [it, inserted] = cache.emplace(key, std::move(entry));
+  if (inserted) evictable_bytes_ += it->second.bytes;
+  else it->second.last_use = use_clock_;
+  return *it->second.value;
+}
+
 std::size_t Scene::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return 2 * slices_.size() + backs_.size() + wbacks_.size() + departures_.size();
 }
 
-void Scene::trim_caches(std::size_t max_sets) const {
-  if (cached_sets() <= max_sets) return;
+std::size_t Scene::cached_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  slices_.clear();
-  backs_.clear();
-  wbacks_.clear();
-  departures_.clear();
+  return evictable_bytes_ + permanent_bytes_;
+}
+
+bool Scene::slice_is_cached(int i, long k) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return slices_.count(CellKey{i, grid_.reduce(k)}) > 0;
+}
+
+std::size_t Scene::trim_caches(std::size_t max_bytes) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (evictable_bytes_ + permanent_bytes_ <= max_bytes) return 0;
+  const std::size_t goal = max_bytes / 4 * 3;
+  // Every evictable entry by its last use; the oldest go first. The ticks are unique, so
+  // the order (and what is evicted) does not depend on the maps' layout.
+  std::vector<std::pair<std::uint64_t, std::function<std::size_t()>>> entries;
+  auto collect = [&](auto& cache) {
+    for (auto it = cache.begin(); it != cache.end(); ++it)
+      entries.push_back({it->second.last_use, [&cache, it] {
+                           const std::size_t bytes = it->second.bytes;
+                           cache.erase(it);
+                           return bytes;
+                         }});
+  };
+  collect(slices_);
+  collect(backs_);
+  collect(wbacks_);
+  collect(departures_);
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::size_t freed = 0;
+  for (auto& [tick, erase] : entries) {
+    if (evictable_bytes_ + permanent_bytes_ <= goal) break;
+    const std::size_t bytes = erase();
+    evictable_bytes_ -= bytes;
+    freed += bytes;
+  }
+  return freed;
 }
 
 Vector Scene::offset(int i) const { return geometry::exact_point(landmarks_[i].shape.front()) - Point(0, 0); }
 
 const InOut<PolygonSet>& Scene::prototype_slice(int c, long cell) const {
   return cached(prototype_slices_, std::pair<int, long>{c, cell}, [&] {
-    return registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_, margin_);
+    InOut<PolygonSet> slice = registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_, margin_);
+    count_permanent(slice);
+    return slice;
   });
 }
 
 const PolygonSet& Scene::prototype_back(int c, long cell) const {
-  return cached(prototype_backs_, std::pair<int, long>{c, cell},
-                [&] { return strong_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_); });
+  return cached(prototype_backs_, std::pair<int, long>{c, cell}, [&] {
+    PolygonSet back = strong_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_);
+    count_permanent(back);
+    return back;
+  });
 }
 
 const PolygonSet& Scene::prototype_wback(int c, long cell) const {
-  return cached(prototype_wbacks_, std::pair<int, long>{c, cell},
-                [&] { return weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_); });
+  return cached(prototype_wbacks_, std::pair<int, long>{c, cell}, [&] {
+    PolygonSet wback = weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_);
+    count_permanent(wback);
+    return wback;
+  });
 }
 
 const PolygonSet& Scene::prototype_departure(int c, long cell) const {
   return cached(prototype_departures_, std::pair<int, long>{c, cell}, [&] {
     const std::vector<long> cone = grid_.cone_cells(cell);
-    PolygonSet dep = prototype_slice(c, cone.front()).inner;
-    for (std::size_t j = 1; j < cone.size() && !dep.is_empty(); ++j)
-      dep = geometry::intersection(dep, prototype_slice(c, cone[j]).inner);
+    PolygonSet dep = intersection_over_cone(cone, [&](long j) -> const PolygonSet& { return prototype_slice(c, j).inner; });
+    count_permanent(dep);
     return dep;
   });
 }
 
 const InOut<PolygonSet>& Scene::slice(int i, long k) const {
   const long cell = grid_.reduce(k);
-  return cached(slices_, std::pair<int, long>{i, cell}, [&] {
+  return lru_cached(slices_, CellKey{i, cell}, [&] {
     if (point_class_[i] >= 0) {
       const InOut<PolygonSet>& p = prototype_slice(point_class_[i], cell);
       return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)), geometry::translated(p.outer, offset(i))};
@@ -278,7 +374,11 @@ const InOut<PolygonSet>& Scene::slice(int i, long k) const {
 }
 
 const InOut<PolygonSet>& Scene::projection(int i) const {
-  return cached(projections_, i, [&] { return registration::projection_2d(map_.sensor, landmarks_[i], tol_, margin_); });
+  return cached(projections_, i, [&] {
+    InOut<PolygonSet> a2d = registration::projection_2d(map_.sensor, landmarks_[i], tol_, margin_);
+    count_permanent(a2d);
+    return a2d;
+  });
 }
 
 const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
@@ -292,7 +392,7 @@ const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<
 
 const PolygonSet& Scene::goal_back(int i, long k) const {
   const long cell = grid_.reduce(k);
-  return cached(backs_, std::pair<int, long>{i, cell}, [&] {
+  return lru_cached(backs_, CellKey{i, cell}, [&] {
     // A point landmark's BACK is the translate of its class's; no clipping needed (the
     // link path intersects it with the departure region anyway).
     if (point_class_[i] >= 0) return geometry::translated(prototype_back(point_class_[i], cell), offset(i));
@@ -304,7 +404,7 @@ const PolygonSet& Scene::goal_back(int i, long k) const {
 
 const PolygonSet& Scene::goal_wback(int i, long k) const {
   const long cell = grid_.reduce(k);
-  return cached(wbacks_, std::pair<int, long>{i, cell}, [&] {
+  return lru_cached(wbacks_, CellKey{i, cell}, [&] {
     if (point_class_[i] >= 0) return geometry::translated(prototype_wback(point_class_[i], cell), offset(i));
     return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_, margin_);
   });
@@ -313,14 +413,10 @@ const PolygonSet& Scene::goal_wback(int i, long k) const {
 const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const {
   if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
   const long cell = grid_.reduce(k);
-  return cached(departures_, std::pair<int, long>{i, cell}, [&] {
+  return lru_cached(departures_, CellKey{i, cell}, [&] {
     if (point_class_[i] >= 0) return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
     // Method 1: the departure landmark is seen at departure whatever the true heading.
-    const std::vector<long> cone = grid_.cone_cells(cell);
-    PolygonSet dep = slice(i, cone.front()).inner;
-    for (std::size_t j = 1; j < cone.size() && !dep.is_empty(); ++j)
-      dep = geometry::intersection(dep, slice(i, cone[j]).inner);
-    return dep;
+    return intersection_over_cone(grid_.cone_cells(cell), [&](long j) -> const PolygonSet& { return slice(i, j).inner; });
   });
 }
 
@@ -458,14 +554,21 @@ PolygonSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, l
 /// BACK_j \ WBACK(O_front_j), first intersect with every (cheap, convex-hull based) BACK_j,
 /// then remove the shadows WBACK(O_front_j); stop as soon as nothing is left.
 PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
-                    const std::vector<int>& forbidden, PolygonSet running) {
+                    const std::vector<int>& forbidden, const PolygonSet& region) {
   const HeadingGrid& grid = scene.grid();
+  // The region is often a cached departure set: the first intersection reads it in place
+  // (an overlay into a new arrangement), so it is never copied.
+  PolygonSet running;
+  bool first = true;
   for (long j : cells) {
     const PolygonSet& back = scene.goal_back(q.to, j);
-    if (!overlap(box_of(running), box_of(back))) return PolygonSet();
-    running.intersection(back);  // in place: no copy of the arrangement
+    if (!overlap(box_of(first ? region : running), box_of(back))) return PolygonSet();
+    if (first) running = geometry::intersection(region, back);
+    else running.intersection(back);
+    first = false;
     if (running.is_empty()) return running;
   }
+  if (first) running = region;
   for (long j : cells) {
     const PolygonSet& goal = scene.slice(q.to, j).inner;
     // The first-hit argument (see first_hit_set) only involves segments from a point of
@@ -551,22 +654,26 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   } else {
     out.forbidden_landmarks = scene.leg_forbidden(q.from ? *q.from : -1, q.to, leg_box);
   }
+  // A reference into the Scene's cache (no trimming happens during a leg): copied into
+  // out.dep only for the layers.
+  const PolygonSet* dep = nullptr;
   if (q.from) {
-    out.dep = scene.departure(*q.from, q.cell, q.method);
-    if (out.dep.is_empty()) return out;
+    dep = &scene.departure(*q.from, q.cell, q.method);
+    if (dep->is_empty()) return out;
+    if (q.keep_layers) out.dep = *dep;
   }
 
   if (!q.keep_layers) {
     // Only the link is wanted: work inside the departure set (or around the start). With a
     // relocation error, BACKF is needed a little beyond Dep to be eroded (r plus a metre).
-    PolygonSet region;
-    if (!q.from) region = box_set(start_box, 1);
-    else if (r > 0) region = box_set(box_of(out.dep), r + 1);
-    else region = out.dep;
     if (link_area_bound(scene, q) <= 0) return out;
-    PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, std::move(region));
+    PolygonSet box_region;
+    if (!q.from) box_region = box_set(start_box, 1);
+    else if (r > 0) box_region = box_set(box_of(*dep), r + 1);
+    const PolygonSet& region = q.from && r <= 0 ? *dep : box_region;
+    PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, region);
     if (q.from) {
-      PolygonSet d = r > 0 ? geometry::intersection(out.dep, geometry::erode_inner(link, r, scene.tol_m())) : std::move(link);
+      PolygonSet d = r > 0 ? geometry::intersection(*dep, geometry::erode_inner(link, r, scene.tol_m())) : std::move(link);
       // A guarantee is read a margin inside its exact set, never on its boundary.
       out.departure = geometry::erode_square(d, scene.margin_m());
     } else {

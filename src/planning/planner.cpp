@@ -6,12 +6,15 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
+
+#include <unistd.h>
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
@@ -24,10 +27,21 @@ using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, 
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Exact sets kept in the Scenes' caches during a search, over all worker threads: ~13 KB
-// each on point-landmark maps (measured), so ~800 MB at most; past it a worker's cache is
-// emptied and refilled on demand (the A* frontier moves on, most entries are stale).
-constexpr std::size_t kCachedSetsPerSearch = 60000;
+// The share of the memory budget (above what the process held when the search began) that
+// the Scenes' caches may fill: the rest is for the exact work of the edges being evaluated,
+// the evaluated edges' link sets and the allocator's fragmentation (measured: see README,
+// "Memory budget").
+constexpr double kCacheShareOfBudget = 0.5;
+
+/// Resident memory of this process now, bytes (0 if unknown).
+std::size_t resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long size = 0, resident = 0;
+  const bool ok = std::fscanf(f, "%lu %lu", &size, &resident) == 2;
+  std::fclose(f);
+  return ok ? resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) : 0;
+}
 
 /// Runs job(i, worker) for i in [0, n) on `workers` threads (worker 0 is the calling
 /// thread); rethrows the first exception.
@@ -66,9 +80,14 @@ class EdgeStore {
   EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
     scenes_.push_back(&scene);
     for (int t = 1; t < threads(); ++t) {
-      owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m()));
+      owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m(), scene.margin_m()));
       scenes_.push_back(owned_.back().get());
     }
+    // The caches' share of what the budget leaves above the memory held now, split evenly
+    // between the workers' Scenes (each trims its own, so no lock is shared).
+    const double budget = static_cast<double>(options.memory_mb) * 1024 * 1024;
+    const double room = std::max(0.0, budget - static_cast<double>(resident_bytes()));
+    cache_bytes_per_scene_ = static_cast<std::size_t>(room * kCacheShareOfBudget / threads());
   }
 
   std::vector<std::pair<int, int>> edges;  ///< (from, to) in node numbering: 0 start, i + 1 landmark i
@@ -86,8 +105,9 @@ class EdgeStore {
       if (!result[e]) todo.push_back(e);
     run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
       const auto [from, to] = edges[todo[i]];
-      // Between two edges no reference into the worker's Scene is held.
-      scenes_[worker]->trim_caches(kCachedSetsPerSearch / threads());
+      // Between two edges no reference into the worker's Scene is held, and no other
+      // thread uses it: the one moment its least recently used sets may be evicted.
+      scenes_[worker]->trim_caches(cache_bytes_per_scene_);
       result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
     });
     for (std::size_t e : todo) {
@@ -121,6 +141,7 @@ class EdgeStore {
   const PlanOptions& options_;
   std::vector<const motion::Scene*> scenes_;
   std::vector<std::unique_ptr<motion::Scene>> owned_;
+  std::size_t cache_bytes_per_scene_ = 0;
 };
 
 struct TargetReached {};

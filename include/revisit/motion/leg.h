@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -84,11 +85,20 @@ class Scene {
   const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
   /// How many exact per-landmark sets are cached (slices count twice: inner and outer).
   std::size_t cached_sets() const;
-  /// Drops the per-landmark slices, BACKs, WBACKs and departure sets when more than
-  /// `max_sets` are cached; they are rebuilt on demand (point landmarks by translating the
-  /// prototypes, which stay). It bounds the memory of long searches. Not thread-safe: call
-  /// it only while no other thread uses this Scene and no reference into it is held.
-  void trim_caches(std::size_t max_sets) const;
+  /// Estimated heap bytes of every cached exact set (the evictable per-landmark slices,
+  /// BACKs, WBACKs and departure sets, and the kept prototypes and A2Ds): arrangement
+  /// vertices × a bytes-per-vertex constant measured against the process's RSS.
+  std::size_t cached_bytes() const;
+  /// Keeps cached_bytes() within `max_bytes`: when it is over, evicts the least recently
+  /// used (landmark, cell) slices, BACKs, WBACKs and departure sets until it is at most
+  /// 3/4 of `max_bytes` (so that it does not run at every call) or nothing evictable is
+  /// left. Evicted sets are rebuilt on demand, identical (point landmarks by translating
+  /// the prototypes, which are never evicted, nor are the A2Ds). Returns the bytes freed.
+  /// Not thread-safe: call it only while no other thread uses this Scene and no reference
+  /// into it is held (the planner calls it between two edge evaluations of one worker).
+  std::size_t trim_caches(std::size_t max_bytes) const;
+  /// True if landmark i's slice over cell k is cached (does not count as a use).
+  bool slice_is_cached(int i, long k) const;
   /// The obstacles (exact, as given).
   const PolygonSet& obstacles() const { return obstacles_; }
   /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
@@ -114,6 +124,22 @@ class Scene {
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
 
+  // An evictable cache entry: the set, its estimated bytes and when it was last used (a
+  // tick of use_clock_, under mutex_).
+  template <class Value>
+  struct Entry {
+    std::unique_ptr<Value> value;
+    std::size_t bytes = 0;
+    std::uint64_t last_use = 0;
+  };
+  using CellKey = std::pair<int, long>;
+  template <class Value>
+  using LruCache = std::map<CellKey, Entry<Value>>;
+  template <class Value, class Compute>
+  const Value& lru_cached(LruCache<Value>& cache, const CellKey& key, Compute compute) const;
+  template <class Value>
+  void count_permanent(const Value& value) const;
+
   // Point landmarks with the same position error have the same slices, BACKs, WBACKs and
   // departure sets up to a translation (every construction is translation-equivariant: the
   // directions depend on the cell only). They are built once per (error class, cell) for a
@@ -132,13 +158,16 @@ class Scene {
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_departures_;
 
   mutable std::mutex mutex_;
-  mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> slices_;
+  mutable std::uint64_t use_clock_ = 0;
+  mutable std::size_t evictable_bytes_ = 0;  // sum of the LruCache entries' bytes
+  mutable std::size_t permanent_bytes_ = 0;  // prototypes and A2Ds
+  mutable LruCache<InOut<PolygonSet>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
   std::vector<std::array<double, 4>> reach_boxes_;
   mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<int>>> leg_forbidden_;
-  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> backs_;
-  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> wbacks_;
-  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> departures_;
+  mutable LruCache<PolygonSet> backs_;
+  mutable LruCache<PolygonSet> wbacks_;
+  mutable LruCache<PolygonSet> departures_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> outer_slice_hulls_;
@@ -160,7 +189,7 @@ struct LegQuery {
 struct LegSets {
   PolygonSet backf;      ///< ⋂_j G_j within the leg's region (inner)
   PolygonSet departure;  ///< the link set (Dep ∩ BACKF) ⊖ margin (inner); empty when no link
-  PolygonSet dep;        ///< Dep alone (method 1: ⋂_j P_in; method 2: A2D_in) (inner)
+  PolygonSet dep;        ///< Dep alone (method 1: ⋂_j P_in; method 2: A2D_in) (inner; keep_layers only)
   PolygonSet back;       ///< ⋂_j BACK(goal) without forbidden areas (keep_layers only)
   PolygonSet wback;      ///< ⋃_j WBACK(O_front_j): what the forbidden areas remove (keep_layers)
   PolygonSet forbidden;  ///< ⋃_j O_out_j used (keep_layers only)

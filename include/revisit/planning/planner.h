@@ -20,6 +20,10 @@ struct PlanOptions {
   int threads = 0;                ///< edge evaluations in parallel; 0 = all cores
   bool full_graph = false;        ///< evaluate every candidate edge (for the Fig. 8 picture)
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
+  /// Memory budget of the process, MiB: the Scenes' caches of exact sets (per landmark and
+  /// heading cell) evict their least recently used entries to stay within it (evicted sets
+  /// are recomputed on demand; the plan does not change).
+  std::size_t memory_mb = 2048;
   /// Called now and then from the searching thread (edges evaluated so far, seconds).
   std::function<void(int evaluated, int valid, double seconds)> progress;
 };
