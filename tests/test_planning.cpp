@@ -1,12 +1,19 @@
 // planning: plans on the default map for both methods, certified no-plans, laziness and
 // determinism across thread counts.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
@@ -155,6 +162,76 @@ TEST(Planner, LazySearchEvaluatesFarFewerEdgesThanTheFullGraphForTheSameCost) {
   }
   std::printf("200 landmarks: lazy %d, full graph %d of %d edges evaluated; cost %.1f m over %zu legs\n",
               lazy.evaluated_edges, full.evaluated_edges, full.candidate_edges, lazy.cost_m, lazy.legs.size());
+}
+
+/// A map file for the revisit executable: the generated field, positions to the last bit.
+std::string map_json(const Map& m) {
+  nlohmann::json j;
+  j["name"] = m.name;
+  j["sensor"] = {{"range_min_m", m.sensor.range_min_m}, {"range_max_m", m.sensor.range_max_m},
+                 {"half_aperture_deg", m.sensor.half_aperture_deg}};
+  j["motion"] = {{"heading_error_deg", m.motion.heading_error_deg}, {"speed_mps", m.motion.speed_mps},
+                 {"speed_error", m.motion.speed_error}};
+  auto point = [](const Landmark& l) {
+    nlohmann::json p = {{"id", l.id}, {"point", {l.shape[0].x, l.shape[0].y}}};
+    if (l.position_error_m > 0) p["position_error_m"] = l.position_error_m;
+    return p;
+  };
+  for (const Landmark& l : m.landmarks) j["landmarks"].push_back(point(l));
+  j["target"] = point(m.target);
+  j["start"] = {{"point", {m.start.shape[0].x, m.start.shape[0].y}}};
+  return j.dump();
+}
+
+/// Runs the revisit executable in a child process (its output discarded): exit code and the
+/// child's own peak resident memory, from wait4.
+std::pair<int, double> run_child(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string binary = REVISIT_BINARY;
+  argv.push_back(binary.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  if (pid < 0 || wait4(pid, &status, 0, &usage) != pid) return {-1, 0};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, usage.ru_maxrss / 1024.0};
+}
+
+/// plan.json without its parameters block (which echoes --memory-mb).
+std::string plan_without_parameters(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j = nlohmann::json::parse(text.str());
+  j.erase("parameters");
+  return j.dump(2);
+}
+
+TEST(Planner, MemoryBudgetHoldsThePeakAndGivesTheSamePlan) {
+  // 300 landmarks at the paper's density: ~650 MB without a budget (README), so 300 MB
+  // makes the caches evict (and recompute) while the search runs.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("revisit-budget-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string map = (dir / "field300.json").string();
+  std::ofstream(map) << map_json(testing::field_map(300, 42));
+  const auto [free_code, free_mb] = run_child({"plan", map, "--threads", "2", "--out", (dir / "free").string()});
+  const auto [held_code, held_mb] =
+      run_child({"plan", map, "--threads", "2", "--memory-mb", "300", "--out", (dir / "held").string()});
+  ASSERT_EQ(free_code, 0);
+  ASSERT_EQ(held_code, 0);
+  std::printf("300 landmarks: peak %.0f MB without a budget, %.0f MB with --memory-mb 300\n", free_mb, held_mb);
+  EXPECT_GT(free_mb, 300) << "the budget must have something to do, or this test proves nothing";
+  EXPECT_LT(held_mb, 300);  // MiB both: --memory-mb, and ru_maxrss (KiB) / 1024
+  EXPECT_EQ(plan_without_parameters(dir / "free" / "plan.json"), plan_without_parameters(dir / "held" / "plan.json"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

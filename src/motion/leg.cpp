@@ -242,7 +242,7 @@ namespace {
 // their intervals, their exact rationals and construction DAG. Measured against the RSS of
 // plans on the default map, Key West and paper-density and imaging fields (see README,
 // "Memory budget"): the largest ratio seen, so the estimate errs high.
-constexpr std::size_t kBytesPerVertex = 1200;
+constexpr std::size_t kBytesPerVertex = 1300;
 
 std::size_t estimated_bytes(const PolygonSet& set) {
   return 256 + kBytesPerVertex * set.arrangement().number_of_vertices();
