@@ -148,6 +148,31 @@ TEST(Cli, PlanFilesAreByteIdenticalWithOneAndTwoThreads) {
   EXPECT_TRUE(layers[0] == layers[1]);
 }
 
+// Regression: the extra worker threads' Scenes were built with the default margin, so a
+// --margin-m plan depended on which thread evaluated which edge.
+TEST(Cli, PlanWithAMarginIsByteIdenticalWithOneAndTwoThreads) {
+  std::string plan[2];
+  for (int t : {1, 2}) {
+    const fs::path out = fresh_dir("plan_margin_threads_" + std::to_string(t));
+    const Result r = run("plan " + kSource + "/maps/default.json --margin-m 0.05 --threads " + std::to_string(t) +
+                         " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    plan[t - 1] = file_text(out / "plan.json");
+  }
+  ASSERT_FALSE(plan[0].empty());
+  EXPECT_TRUE(plan[0] == plan[1]);
+}
+
+TEST(Cli, BadMemoryBudgetExitsTwoAndSaysWhy) {
+  const fs::path out = fresh_dir("plan_memory");
+  for (const char* mb : {"10", "100.5", "-1", "9999999"}) {
+    const Result r = run("plan " + kSource + "/maps/default.json --memory-mb " + mb + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << mb << "\n" << r.output;
+    EXPECT_NE(r.output.find("--memory-mb: must be a whole number of MiB from 64"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << mb;
+  }
+}
+
 TEST(Cli, PlanOnAGeoreferencedMapAlsoWritesRfc7946Layers) {
   const fs::path out = fresh_dir("plan_geo");
   const Result r = run("plan " + kSource + "/maps/keywest.json --out " + out.string());
