@@ -3,10 +3,14 @@
 // geometry (or from headers whose users do): CGAL headers are heavy to compile.
 #pragma once
 
+#include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/General_polygon_set_2.h>
+#include <CGAL/Gps_segment_traits_2.h>
 #include <CGAL/Polygon_2.h>
-#include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
+
+#include <vector>
 
 namespace revisit {
 
@@ -18,7 +22,29 @@ using Vector = Kernel::Vector_2;
 using Segment = Kernel::Segment_2;
 using Polygon = CGAL::Polygon_2<Kernel>;
 using PolygonWithHoles = CGAL::Polygon_with_holes_2<Kernel>;
-/// A general regular planar set (several components, holes), closed under booleans.
-using PolygonSet = CGAL::Polygon_set_2<Kernel>;
+/// CGAL's segment traits for arrangements, with one shortcut: two points that share their
+/// representation (the same lazy-exact object, e.g. a curve's end and its vertex) are
+/// equal without a comparison. Every boolean operation's overlay asks that of each edge end
+/// of both operands (Arr_overlay_traits_2's Construct_min/max_vertex_2); for a point whose
+/// coordinates are not doubles the interval filter cannot decide it, and each undecided
+/// comparison threw and caught an exception before the exact one: 40 % of a plan's time
+/// with an imaging sonar. Identity implies equality, so the answer is the same, exactly.
+class SegmentTraits : public CGAL::Arr_segment_traits_2<Kernel> {
+ public:
+  using Base = CGAL::Arr_segment_traits_2<Kernel>;
+  class Equal_2 : public Base::Equal_2 {
+   public:
+    explicit Equal_2(const Base::Equal_2& base) : Base::Equal_2(base) {}
+    using Base::Equal_2::operator();
+    bool operator()(const Kernel::Point_2& p, const Kernel::Point_2& q) const {
+      return p.rep().identical(q.rep()) || Base::Equal_2::operator()(p, q);
+    }
+  };
+  Equal_2 equal_2_object() const { return Equal_2(Base::equal_2_object()); }
+};
+
+/// A general regular planar set (several components, holes), closed under booleans: CGAL's
+/// Polygon_set_2 over SegmentTraits.
+using PolygonSet = CGAL::General_polygon_set_2<CGAL::Gps_segment_traits_2<Kernel, std::vector<Kernel::Point_2>, SegmentTraits>>;
 
 }  // namespace revisit
