@@ -15,6 +15,9 @@
 #include <thread>
 
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
@@ -32,6 +35,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // the evaluated edges' link sets and the allocator's fragmentation (measured: see README,
 // "Memory budget").
 constexpr double kCacheShareOfBudget = 0.5;
+// Past this fraction of the budget in resident memory, a worker evicts half of its cache
+// whatever the estimate says.
+constexpr double kResidentAlarm = 0.8;
 
 /// Resident memory of this process now, bytes (0 if unknown).
 std::size_t resident_bytes() {
@@ -88,6 +94,7 @@ class EdgeStore {
     const double budget = static_cast<double>(options.memory_mb) * 1024 * 1024;
     const double room = std::max(0.0, budget - static_cast<double>(resident_bytes()));
     cache_bytes_per_scene_ = static_cast<std::size_t>(room * kCacheShareOfBudget / threads());
+    budget_bytes_ = budget;
   }
 
   std::vector<std::pair<int, int>> edges;  ///< (from, to) in node numbering: 0 start, i + 1 landmark i
@@ -107,7 +114,7 @@ class EdgeStore {
       const auto [from, to] = edges[todo[i]];
       // Between two edges no reference into the worker's Scene is held, and no other
       // thread uses it: the one moment its least recently used sets may be evicted.
-      scenes_[worker]->trim_caches(cache_bytes_per_scene_);
+      keep_within_budget(*scenes_[worker]);
       result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
     });
     for (std::size_t e : todo) {
@@ -138,10 +145,25 @@ class EdgeStore {
     if (options_.threads > 0) return options_.threads;
     return std::max(1u, std::thread::hardware_concurrency());
   }
+  /// Evicts a worker's least recently used sets when its cache is over its share, and
+  /// harder when the process's resident size nears the budget anyway: the estimate can
+  /// be low (lazy-exact construction graphs that outlive an evicted set, the allocator's
+  /// per-thread free lists), and the resident size is what the budget promises.
+  void keep_within_budget(const motion::Scene& scene) const {
+    std::size_t freed = scene.trim_caches(cache_bytes_per_scene_);
+    if (static_cast<double>(resident_bytes()) > kResidentAlarm * budget_bytes_)
+      freed += scene.trim_caches(scene.cached_bytes() / 3 * 2);  // down to half of it
+#ifdef __GLIBC__
+    // Hand the freed pages back (glibc keeps them in its arenas otherwise).
+    if (freed > 0) malloc_trim(0);
+#endif
+  }
+
   const PlanOptions& options_;
   std::vector<const motion::Scene*> scenes_;
   std::vector<std::unique_ptr<motion::Scene>> owned_;
   std::size_t cache_bytes_per_scene_ = 0;
+  double budget_bytes_ = 0;
 };
 
 struct TargetReached {};
