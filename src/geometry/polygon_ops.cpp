@@ -69,11 +69,17 @@ double area_approx(const PolygonSet& set) {
 // whole arrangement copy for nothing (Arr_dcel_base::assign, 9 % of a keywest-imaging
 // plan). The two-argument forms skip CGAL's empty/plane shortcuts: those are taken here.
 
+// As CGAL's own type: with the derived PolygonSet, a two-set call would pick CGAL's
+// iterator-range template instead.
+namespace {
+const PolygonSetBase& base(const PolygonSet& set) { return set; }
+}  // namespace
+
 bool is_subset(const PolygonSet& a, const PolygonSet& b) {
   if (a.is_empty()) return true;
   if (b.is_empty()) return false;
   PolygonSet rest;
-  rest.difference(a, b);
+  rest.difference(base(a), base(b));
   return rest.is_empty();
 }
 
@@ -89,7 +95,7 @@ PolygonSet join(const PolygonSet& a, const PolygonSet& b) {
   if (a.is_empty()) return b;
   if (b.is_empty()) return a;
   PolygonSet r;
-  r.join(a, b);
+  r.join(base(a), base(b));
   return r;
 }
 
@@ -111,14 +117,14 @@ PolygonSet join_all(const std::vector<const PolygonSet*>& sets) {
 
 PolygonSet intersection(const PolygonSet& a, const PolygonSet& b) {
   PolygonSet r;
-  if (!a.is_empty() && !b.is_empty()) r.intersection(a, b);
+  if (!a.is_empty() && !b.is_empty()) r.intersection(base(a), base(b));
   return r;
 }
 
 PolygonSet difference(const PolygonSet& a, const PolygonSet& b) {
   if (a.is_empty() || b.is_empty()) return a;
   PolygonSet r;
-  r.difference(a, b);
+  r.difference(base(a), base(b));
   return r;
 }
 
@@ -126,7 +132,7 @@ PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b) {
   if (a.is_empty()) return b;
   if (b.is_empty()) return a;
   PolygonSet r;
-  r.symmetric_difference(a, b);
+  r.symmetric_difference(base(a), base(b));
   return r;
 }
 

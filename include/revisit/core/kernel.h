@@ -10,6 +10,7 @@
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 
+#include <utility>
 #include <vector>
 
 namespace revisit {
@@ -43,8 +44,39 @@ class SegmentTraits : public CGAL::Arr_segment_traits_2<Kernel> {
   Equal_2 equal_2_object() const { return Equal_2(Base::equal_2_object()); }
 };
 
+using PolygonSetBase =
+    CGAL::General_polygon_set_2<CGAL::Gps_segment_traits_2<Kernel, std::vector<Kernel::Point_2>, SegmentTraits>>;
+
 /// A general regular planar set (several components, holes), closed under booleans: CGAL's
-/// Polygon_set_2 over SegmentTraits.
-using PolygonSet = CGAL::General_polygon_set_2<CGAL::Gps_segment_traits_2<Kernel, std::vector<Kernel::Point_2>, SegmentTraits>>;
+/// Polygon_set_2 over SegmentTraits, and movable. CGAL 5.5's polygon sets declare a copy
+/// constructor and assignment only, so every std::move, every returned temporary assigned
+/// to a variable and every vector growth deep-copied the whole arrangement
+/// (Arr_dcel_base::assign, 5–9 % of a plan); a move here hands over the arrangement.
+class PolygonSet : public PolygonSetBase {
+ public:
+  using PolygonSetBase::PolygonSetBase;
+  PolygonSet() = default;
+  PolygonSet(const PolygonSetBase& other) : PolygonSetBase(other) {}
+  PolygonSet(const PolygonSet&) = default;
+  PolygonSet& operator=(const PolygonSet&) = default;
+  /// `other` is left empty (a valid set with an arrangement and traits of its own).
+  PolygonSet(PolygonSet&& other) noexcept : PolygonSetBase() { take(other); }
+  PolygonSet& operator=(PolygonSet&& other) noexcept {
+    if (this != &other) take(other);
+    return *this;
+  }
+  ~PolygonSet() override = default;
+
+ private:
+  // The arrangement points to its traits object: both change hands together (and whether
+  // this set owns the traits); the adaptors are rebuilt on the swapped traits.
+  void take(PolygonSet& other) noexcept {
+    std::swap(m_traits, other.m_traits);
+    std::swap(m_traits_owner, other.m_traits_owner);
+    std::swap(m_arr, other.m_arr);
+    m_traits_adaptor = CGAL::Arr_traits_adaptor_2<Traits_2>(*m_traits);
+    other.m_traits_adaptor = CGAL::Arr_traits_adaptor_2<Traits_2>(*other.m_traits);
+  }
+};
 
 }  // namespace revisit
