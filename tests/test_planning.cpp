@@ -2,7 +2,6 @@
 // determinism across thread counts.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -183,26 +182,21 @@ std::string map_json(const Map& m) {
   return j.dump();
 }
 
-/// Runs the revisit executable in a child process (its output discarded): exit code and the
-/// child's own peak resident memory, from wait4.
+/// Runs the revisit executable in a child process: exit code and the child's peak resident
+/// memory in MiB as it reports it ("peak memory N MiB": VmHWM of its own image). Not the
+/// child's rusage from wait4: a forked child starts with this (large) process's resident
+/// pages, and the kernel carries that high-water mark across exec into ru_maxrss (a
+/// 300 MiB plan read as 536 MiB after the 200-landmark test above had run in this process).
 std::pair<int, double> run_child(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  std::string binary = REVISIT_BINARY;
-  argv.push_back(binary.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  rusage usage{};
-  if (pid < 0 || wait4(pid, &status, 0, &usage) != pid) return {-1, 0};
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, usage.ru_maxrss / 1024.0};
+  std::string command = REVISIT_BINARY;
+  for (const std::string& a : args) command += " " + a;
+  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
+  if (!pipe) return {-1, 0};
+  double peak = -1;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe)) std::sscanf(line, "peak memory %lf MiB", &peak);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, peak};
 }
 
 /// plan.json without its parameters block (which echoes --memory-mb).
@@ -229,7 +223,8 @@ TEST(Planner, MemoryBudgetHoldsThePeakAndGivesTheSamePlan) {
   ASSERT_EQ(held_code, 0);
   std::printf("300 landmarks: peak %.0f MB without a budget, %.0f MB with --memory-mb 300\n", free_mb, held_mb);
   EXPECT_GT(free_mb, 300) << "the budget must have something to do, or this test proves nothing";
-  EXPECT_LT(held_mb, 300);  // MiB both: --memory-mb, and ru_maxrss (KiB) / 1024
+  EXPECT_GT(held_mb, 0) << "revisit plan reports its peak memory";
+  EXPECT_LT(held_mb, 300);
   EXPECT_EQ(plan_without_parameters(dir / "free" / "plan.json"), plan_without_parameters(dir / "held" / "plan.json"));
   std::filesystem::remove_all(dir);
 }

@@ -21,6 +21,20 @@ namespace {
 constexpr int kMinMemoryMb = 64;
 constexpr int kMaxMemoryMb = 1 << 20;
 
+/// This process's peak resident memory, MiB, from /proc/self/status (VmHWM: the memory of
+/// this program image only — getrusage would also count what a parent held when it forked
+/// us), or −1 where there is no such file.
+double peak_resident_mib() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  char line[256];
+  double kib = -1;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %lf kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib > 0 ? kib / 1024 : -1;
+}
+
 struct PlanCliOptions {
   std::string map;
   int method = 1;
@@ -250,6 +264,7 @@ int run_plan(const PlanCliOptions& o) {
   for (const std::string& f : layer_files) written += ", " + f;
   std::printf("planned in %.2f s; wrote %s, plan.svg%s\n", seconds, written.c_str(),
               o.html ? ", plan.html" : "");
+  if (const double peak = peak_resident_mib(); peak > 0) std::printf("peak memory %.0f MiB\n", peak);
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
   if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);

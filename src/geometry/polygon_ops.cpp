@@ -175,7 +175,15 @@ PolygonSet map_set(const PolygonSet& set, F f) {
 }  // namespace
 
 PolygonSet translated(const PolygonSet& set, const Vector& v) {
-  return map_set(set, [&](const Point& p) { return as_leaf(p + v); });
+  // Each translated point is built from its exact sum, as a leaf: a lazy p + v would keep
+  // a construction node (holding p and v) per vertex alive with the set, and every predicate
+  // its interval cannot decide would evaluate it through that node. The same values.
+  using Exact = FT::ET;
+  const Exact vx = v.x().exact(), vy = v.y().exact();
+  return map_set(set, [&](const Point& p) {
+    const Exact x = p.x().exact() + vx, y = p.y().exact() + vy;
+    return as_leaf(Point(FT(x), FT(y)));
+  });
 }
 
 PolygonSet reflected(const PolygonSet& set) {
