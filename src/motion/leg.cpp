@@ -550,6 +550,22 @@ PolygonSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, l
   return o_out;
 }
 
+/// A convex superset, in doubles, of goal_wback(to, j) = P_in ⊕ (−C ⊕ [−m, m]²): the hull of
+/// the sums of the inner slice's hull (a superset) and the vertices of a triangle holding the
+/// cone C — directions 1e-6 rad outside the cell (the certified ones are within 1e-9 of it),
+/// length enough for the far edge to lie beyond the certified cone's far vertices (which are
+/// at most L / cos(w/2) · (1 + 1e-5) from the apex) — each grown to a square of half-side
+/// m + 1 cm, far more than the doubles' rounding. For quick rejections only.
+ConvexRing goal_wback_hull(const Scene& scene, int to, long j) {
+  const registration::HeadingCell c = scene.grid().cell(j);
+  const double lo = c.lo_deg.get_d() * M_PI / 180 - 1e-6, hi = c.hi_deg.get_d() * M_PI / 180 + 1e-6;
+  const double half = (hi - lo) / 2;
+  const double length = scene.reach().length_m / std::cos(half) / std::cos(half) * (1 + 1e-4) + 1;
+  const std::vector<Vec2> reversed_cone = {
+      {0, 0}, {-length * std::cos(lo), -length * std::sin(lo)}, {-length * std::cos(hi), -length * std::sin(hi)}};
+  return hull_of_sums(scene.slice_hull(to, j), reversed_cone, scene.margin_m() + 0.01);
+}
+
 /// The link path: D = region ∩ ⋂_j G_j without materialising the G_j. Since G_j =
 /// BACK_j \ WBACK(O_front_j), first intersect with every (cheap, convex-hull based) BACK_j,
 /// then remove the shadows WBACK(O_front_j); stop as soon as nothing is left.
@@ -584,6 +600,7 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
     const PolygonSet& goal_wback = scene.goal_wback(q.to, j);
+    const ConvexRing wback_hull = goal_wback_hull(scene, q.to, j);
     // WBACK(O_front) = ⋃_i WBACK(O_i ∩ WBACK(A)) (a Minkowski sum distributes over a
     // union): one forbidden landmark at a time, so the work stops once nothing is left.
     auto remove_shadow = [&](const PolygonSet& o) {
@@ -597,6 +614,8 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     for (int i : forbidden) {
       if (!overlap(scene.reach_box(i), box)) continue;  // A2D_out ⊇ every slice
       if (clip(corridor, scene.outer_slice_hull(i, j)).empty()) continue;
+      // O_i ∩ WBACK(A) is certainly empty (both convex supersets are disjoint): no shadow.
+      if (clip(scene.outer_slice_hull(i, j), wback_hull).empty()) continue;
       remove_shadow(scene.slice(i, j).outer);
       if (running.is_empty()) return running;
     }
