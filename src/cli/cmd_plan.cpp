@@ -18,6 +18,24 @@
 namespace revisit::cli {
 namespace {
 
+// --memory-mb bounds: under 64 MiB the process (libraries, map, prototypes) barely fits.
+constexpr int kMinMemoryMb = 64;
+constexpr int kMaxMemoryMb = 1 << 20;
+
+/// This process's peak resident memory, MiB, from /proc/self/status (VmHWM: the memory of
+/// this program image only — getrusage would also count what a parent held when it forked
+/// us), or −1 where there is no such file.
+double peak_resident_mib() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  char line[256];
+  double kib = -1;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %lf kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib > 0 ? kib / 1024 : -1;
+}
+
 struct PlanCliOptions {
   std::string map;
   int method = 1;
@@ -27,6 +45,7 @@ struct PlanCliOptions {
   double tol_m = 0.01;
   double margin_m = kDefaultMargin_m;
   int threads = 0;
+  double memory_mb = 2048;  ///< the caches' memory budget, MiB (a whole number)
   bool full_graph = false;
   bool in_order = false;  ///< a tour visits its targets in the map's order
   double relocation_error_m = 0;
@@ -76,6 +95,7 @@ std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, co
                      {"tol_m", o.tol_m},
                      {"margin_m", o.margin_m},
                      {"relocation_error_m", o.relocation_error_m},
+                     {"memory_mb", static_cast<long long>(o.memory_mb)},
                      {"full_graph", o.full_graph},
                      {"sensor",
                       {{"range_min_m", m.sensor.range_min_m},
@@ -244,6 +264,10 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
   if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
     throw Error("--relocation-error-m: must be a non-negative number of metres");
+  if (!(o.memory_mb >= kMinMemoryMb && o.memory_mb <= kMaxMemoryMb && o.memory_mb == std::floor(o.memory_mb)))
+    throw Error("--memory-mb: must be a whole number of MiB from " + std::to_string(kMinMemoryMb) + " to " +
+                std::to_string(kMaxMemoryMb) + " (got " + fixed(o.memory_mb) +
+                "); below that the process itself and one edge's exact work do not fit");
   s->grid = std::make_unique<motion::HeadingGrid>(cell_width(o.heading_cell_deg, "--heading-cell-deg"),
                                                   exact_deg(s->map.motion.heading_error_deg));
   s->scene = std::make_unique<motion::Scene>(s->map, *s->grid, o.tol_m, o.margin_m);
@@ -254,6 +278,7 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.full_graph = o.full_graph;
   options.relocation_error_m = o.relocation_error_m;
   options.in_order = o.in_order;
+  options.memory_mb = static_cast<std::size_t>(o.memory_mb);
   options.progress = [](int evaluated, int valid, double seconds) {
     std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
   };
@@ -290,6 +315,7 @@ int run_plan(const PlanCliOptions& o) {
   for (const std::string& f : layer_files) written += ", " + f;
   std::printf("planned in %.2f s; wrote %s, plan.svg%s\n", seconds, written.c_str(),
               o.html ? ", plan.html" : "");
+  if (const double peak = peak_resident_mib(); peak > 0) std::printf("peak memory %.0f MiB\n", peak);
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
   if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
@@ -379,6 +405,10 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
   add_margin_option(sub, o.margin_m);
   sub->add_option("--threads", o.threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
   sub->add_option("--relocation-error-m", o.relocation_error_m, "relocation error radius, metres")->capture_default_str();
+  sub->add_option("--memory-mb", o.memory_mb,
+                  "memory budget, MiB: the caches of exact sets evict their least recently used entries to stay "
+                  "within it (recomputed on demand, same plan)")
+      ->capture_default_str();
 }
 
 }  // namespace

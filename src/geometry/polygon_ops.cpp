@@ -64,9 +64,22 @@ double area_approx(const PolygonSet& set) {
   return CGAL::to_double(area(set).exact());
 }
 
+// The two-argument booleans overlay a and b straight into the result: the one-argument
+// (in-place) forms overlay into a new arrangement too, so copying an operand first was a
+// whole arrangement copy for nothing (Arr_dcel_base::assign, 9 % of a keywest-imaging
+// plan). The two-argument forms skip CGAL's empty/plane shortcuts: those are taken here.
+
+// As CGAL's own type: with the derived PolygonSet, a two-set call would pick CGAL's
+// iterator-range template instead.
+namespace {
+const PolygonSetBase& base(const PolygonSet& set) { return set; }
+}  // namespace
+
 bool is_subset(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet rest = a;
-  rest.difference(b);
+  if (a.is_empty()) return true;
+  if (b.is_empty()) return false;
+  PolygonSet rest;
+  rest.difference(base(a), base(b));
   return rest.is_empty();
 }
 
@@ -79,8 +92,10 @@ Certainty locate(const PolygonSet& set, const Point& p) {
 }
 
 PolygonSet join(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.join(b);
+  if (a.is_empty()) return b;
+  if (b.is_empty()) return a;
+  PolygonSet r;
+  r.join(base(a), base(b));
   return r;
 }
 
@@ -101,20 +116,23 @@ PolygonSet join_all(const std::vector<const PolygonSet*>& sets) {
 }
 
 PolygonSet intersection(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.intersection(b);
+  PolygonSet r;
+  if (!a.is_empty() && !b.is_empty()) r.intersection(base(a), base(b));
   return r;
 }
 
 PolygonSet difference(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.difference(b);
+  if (a.is_empty() || b.is_empty()) return a;
+  PolygonSet r;
+  r.difference(base(a), base(b));
   return r;
 }
 
 PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b) {
-  PolygonSet r = a;
-  r.symmetric_difference(b);
+  if (a.is_empty()) return b;
+  if (b.is_empty()) return a;
+  PolygonSet r;
+  r.symmetric_difference(base(a), base(b));
   return r;
 }
 
@@ -157,7 +175,15 @@ PolygonSet map_set(const PolygonSet& set, F f) {
 }  // namespace
 
 PolygonSet translated(const PolygonSet& set, const Vector& v) {
-  return map_set(set, [&](const Point& p) { return as_leaf(p + v); });
+  // Each translated point is built from its exact sum, as a leaf: a lazy p + v would keep
+  // a construction node (holding p and v) per vertex alive with the set, and every predicate
+  // its interval cannot decide would evaluate it through that node. The same values.
+  using Exact = FT::ET;
+  const Exact vx = v.x().exact(), vy = v.y().exact();
+  return map_set(set, [&](const Point& p) {
+    const Exact x = p.x().exact() + vx, y = p.y().exact() + vy;
+    return as_leaf(Point(FT(x), FT(y)));
+  });
 }
 
 PolygonSet reflected(const PolygonSet& set) {

@@ -7,12 +7,18 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
+
+#include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
@@ -25,10 +31,24 @@ using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, 
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Exact sets kept in the Scenes' caches during a search, over all worker threads: ~13 KB
-// each on point-landmark maps (measured), so ~800 MB at most; past it a worker's cache is
-// emptied and refilled on demand (the A* frontier moves on, most entries are stale).
-constexpr std::size_t kCachedSetsPerSearch = 60000;
+// The share of the memory budget (above what the process held when the search began) that
+// the Scenes' caches may fill: the rest is for the exact work of the edges being evaluated,
+// the evaluated edges' link sets and the allocator's fragmentation (measured: see README,
+// "Memory budget").
+constexpr double kCacheShareOfBudget = 0.5;
+// Past this fraction of the budget in resident memory, a worker evicts half of its cache
+// whatever the estimate says.
+constexpr double kResidentAlarm = 0.8;
+
+/// Resident memory of this process now, bytes (0 if unknown).
+std::size_t resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long size = 0, resident = 0;
+  const bool ok = std::fscanf(f, "%lu %lu", &size, &resident) == 2;
+  std::fclose(f);
+  return ok ? resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) : 0;
+}
 
 /// Runs job(i, worker) for i in [0, n) on `workers` threads (worker 0 is the calling
 /// thread); rethrows the first exception.
@@ -70,6 +90,12 @@ class EdgeStore {
       owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m(), scene.margin_m()));
       scenes_.push_back(owned_.back().get());
     }
+    // The caches' share of what the budget leaves above the memory held now, split evenly
+    // between the workers' Scenes (each trims its own, so no lock is shared).
+    const double budget = static_cast<double>(options.memory_mb) * 1024 * 1024;
+    const double room = std::max(0.0, budget - static_cast<double>(resident_bytes()));
+    cache_bytes_per_scene_ = static_cast<std::size_t>(room * kCacheShareOfBudget / threads());
+    budget_bytes_ = budget;
   }
 
   std::vector<std::pair<int, int>> edges;  ///< (from, to) in node numbering: 0 start, i + 1 landmark i
@@ -87,8 +113,9 @@ class EdgeStore {
       if (!result[e]) todo.push_back(e);
     run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
       const auto [from, to] = edges[todo[i]];
-      // Between two edges no reference into the worker's Scene is held.
-      scenes_[worker]->trim_caches(kCachedSetsPerSearch / threads());
+      // Between two edges no reference into the worker's Scene is held, and no other
+      // thread uses it: the one moment its least recently used sets may be evicted.
+      keep_within_budget(*scenes_[worker]);
       result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
     });
     for (std::size_t e : todo) {
@@ -117,7 +144,7 @@ class EdgeStore {
   /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
   void run(std::size_t n, const std::function<void(std::size_t, const motion::Scene&)>& job) {
     run_parallel(n, threads(), [&](std::size_t i, int worker) {
-      scenes_[worker]->trim_caches(kCachedSetsPerSearch / threads());
+      keep_within_budget(*scenes_[worker]);
       job(i, *scenes_[worker]);
     });
   }
@@ -149,9 +176,25 @@ class EdgeStore {
     if (options_.threads > 0) return options_.threads;
     return std::max(1u, std::thread::hardware_concurrency());
   }
+  /// Evicts a worker's least recently used sets when its cache is over its share, and
+  /// harder when the process's resident size nears the budget anyway: the estimate can
+  /// be low (lazy-exact construction graphs that outlive an evicted set, the allocator's
+  /// per-thread free lists), and the resident size is what the budget promises.
+  void keep_within_budget(const motion::Scene& scene) const {
+    std::size_t freed = scene.trim_caches(cache_bytes_per_scene_);
+    if (static_cast<double>(resident_bytes()) > kResidentAlarm * budget_bytes_)
+      freed += scene.trim_caches(scene.cached_bytes() / 3 * 2);  // down to half of it
+#ifdef __GLIBC__
+    // Hand the freed pages back (glibc keeps them in its arenas otherwise).
+    if (freed > 0) malloc_trim(0);
+#endif
+  }
+
   const PlanOptions& options_;
   std::vector<const motion::Scene*> scenes_;
   std::vector<std::unique_ptr<motion::Scene>> owned_;
+  std::size_t cache_bytes_per_scene_ = 0;
+  double budget_bytes_ = 0;
 };
 
 struct TargetReached {};

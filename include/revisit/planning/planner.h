@@ -25,6 +25,10 @@ struct PlanOptions {
   /// When the start reaches no landmark, also compute the launch region (for the reason's
   /// nearest launch point and the layers): as long as `launch_region`, seconds on small maps.
   bool explain_with_launch = true;
+  /// Memory budget of the process, MiB: the Scenes' caches of exact sets (per landmark and
+  /// heading cell) evict their least recently used entries to stay within it (evicted sets
+  /// are recomputed on demand; the plan does not change).
+  std::size_t memory_mb = 2048;
   /// Called now and then from the searching thread (edges evaluated so far, seconds).
   std::function<void(int evaluated, int valid, double seconds)> progress;
 };
