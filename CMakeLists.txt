@@ -58,19 +58,16 @@ add_library(revisit_geometry STATIC
   src/geometry/polygon_ops.cpp
   src/geometry/shapes.cpp)
 target_link_libraries(revisit_geometry PUBLIC revisit_core CGAL::CGAL PkgConfig::MPFR)
-target_precompile_headers(revisit_geometry PRIVATE include/revisit/core/kernel.h)
 revisit_target_options(revisit_geometry)
 
 # ---- sensor: visibility area of eq. 3 and the range-only ring ------------------------------
 add_library(revisit_sensor STATIC src/sensor/visibility.cpp)
 target_link_libraries(revisit_sensor PUBLIC revisit_geometry)
-target_precompile_headers(revisit_sensor REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_sensor)
 
 # ---- registration: slices over heading cells, A2D, uncertain landmarks ---------------------
 add_library(revisit_registration STATIC src/registration/registration.cpp)
 target_link_libraries(revisit_registration PUBLIC revisit_sensor)
-target_precompile_headers(revisit_registration REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_registration)
 
 # ---- motion: heading grid, cones, WBACK/BACK, first-hit sets, BACKF, departure sets ------
@@ -79,13 +76,11 @@ add_library(revisit_motion STATIC
   src/motion/backprojection.cpp
   src/motion/leg.cpp)
 target_link_libraries(revisit_motion PUBLIC revisit_registration)
-target_precompile_headers(revisit_motion REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_motion)
 
 # ---- planning: landmark graph, lazy parallel edge evaluation, Boost.Graph A* ------------
 add_library(revisit_planning STATIC src/planning/planner.cpp)
 target_link_libraries(revisit_planning PUBLIC revisit_motion Threads::Threads)
-target_precompile_headers(revisit_planning REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_planning)
 
 # ---- interval: outward-rounded intervals, box tests, SIVIA paver (no CGAL inside) ----------
@@ -104,7 +99,6 @@ add_library(revisit_check STATIC
   src/check/crosscheck.cpp
   src/check/sets.cpp)
 target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
-target_precompile_headers(revisit_check REUSE_FROM revisit_geometry)
 revisit_target_options(revisit_check)
 
 # ---- sim: Monte Carlo validation with the raw sensor model, plan.json reader (no CGAL inside)
@@ -155,7 +149,6 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_simulate.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
 target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
-target_precompile_headers(revisit REUSE_FROM revisit_geometry)
 revisit_target_options(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
 add_subdirectory(viz)

@@ -1,8 +1,14 @@
 #include "revisit/planning/planner.h"
 
+// g++ 12 reports a maybe-uninitialized boost::optional inside Boost.Graph's edge iterator
+// (adj_list_edge_iterator.hpp) when dijkstra_shortest_paths is instantiated: a false positive
+// in Boost's code, silenced for these headers only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/astar_search.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
+#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <atomic>
