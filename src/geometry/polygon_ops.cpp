@@ -393,33 +393,22 @@ std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
 
 }  // namespace
 
-PlainPolygonSet to_plain_inside(const PolygonSet& set) {
-  for (double eps : {1e-6, 1e-5, 1e-4, 1e-3}) {
-    PlainPolygonSet kept;
-    PolygonSet claimed;
-    FT claimed_area = 0;
-    for (PlainPolygon& p : to_plain_exact(erode_square(set, eps))) {
-      const std::optional<PolygonSet> region = written_region(p, false);
-      if (!region) continue;  // dropping a component only removes points: still inside
-      claimed.join(*region);
-      claimed_area += area(*region);
-      kept.push_back(std::move(p));
-    }
-    // Inside the exact set, and components that do not overlap (union area = sum of areas).
-    if (is_subset(claimed, set) && area(claimed) == claimed_area) return kept;
-  }
-  throw Error("internal: could not write an inner set certified inside its exact set");
-}
+namespace {
 
-PlainPolygonSet to_plain_around(const PolygonSet& set) {
+/// Doubles for a certified set, rounded toward its side: an inner set is eroded by eps before
+/// rounding (a bad component is dropped: it only removes points) and must hold what is written;
+/// an outer set is dilated (a bad hole is dropped: it only adds points) and must be held by it.
+/// The written components must not overlap (union area = sum of areas). Tries growing eps.
+PlainPolygonSet certified_plain(const PolygonSet& set, bool inner) {
   for (double eps : {1e-6, 1e-5, 1e-4, 1e-3}) {
     PlainPolygonSet kept;
     PolygonSet claimed;
     FT claimed_area = 0;
     bool whole = true;
-    for (PlainPolygon& p : to_plain_exact(dilate_square(set, eps))) {
-      const std::optional<PolygonSet> region = written_region(p, true);  // a lost hole only adds points
+    for (PlainPolygon& p : to_plain_exact(inner ? erode_square(set, eps) : dilate_square(set, eps))) {
+      const std::optional<PolygonSet> region = written_region(p, !inner);
       if (!region) {
+        if (inner) continue;
         whole = false;
         break;
       }
@@ -427,9 +416,17 @@ PlainPolygonSet to_plain_around(const PolygonSet& set) {
       claimed_area += area(*region);
       kept.push_back(std::move(p));
     }
-    if (whole && is_subset(set, claimed) && area(claimed) == claimed_area) return kept;
+    const bool holds = inner ? is_subset(claimed, set) : is_subset(set, claimed);
+    if (whole && holds && area(claimed) == claimed_area) return kept;
   }
-  throw Error("internal: could not write an outer set certified around its exact set");
+  throw Error(std::string("internal: could not write ") + (inner ? "an inner set certified inside" : "an outer set certified around") +
+              " its exact set");
 }
+
+}  // namespace
+
+PlainPolygonSet to_plain_inside(const PolygonSet& set) { return certified_plain(set, true); }
+
+PlainPolygonSet to_plain_around(const PolygonSet& set) { return certified_plain(set, false); }
 
 }  // namespace revisit::geometry

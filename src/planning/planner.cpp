@@ -239,12 +239,18 @@ std::vector<Vec2> vertices_of(const PlainPolygonSet& set) {
   return v;
 }
 
-double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p) {
+/// Distance from p to the segment ab, and the segment's point nearest to p.
+double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2* closest = nullptr) {
   const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
   double t = dd > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / dd : 0;
   t = std::clamp(t, 0.0, 1.0);
-  return std::hypot(a.x + t * dx - p.x, a.y + t * dy - p.y);
+  const Vec2 c{a.x + t * dx, a.y + t * dy};
+  if (closest) *closest = c;
+  return std::hypot(c.x - p.x, c.y - p.y);
 }
+
+/// A compass heading (degrees clockwise from North, [0, 360)) from an internal angle in degrees.
+double compass_deg(double theta_deg) { return std::fmod(std::fmod(90 - theta_deg, 360) + 360, 360); }
 
 /// Smallest distance between two sets of polygons (0 if they meet), doubles: a report.
 double min_distance(const PolygonSet& a, const PolygonSet& b) {
@@ -450,7 +456,7 @@ struct Search {
       const Vec2 s0 = points[0];
       if (auto nearest = nearest_launch_point(*result.launch, s0)) {
         const Vec2 q = nearest->first;
-        const double heading = std::fmod(std::fmod(90 - std::atan2(q.y - s0.y, q.x - s0.x) * 180 / M_PI, 360) + 360, 360);
+        const double heading = compass_deg(std::atan2(q.y - s0.y, q.x - s0.x) * 180 / M_PI);
         char buf[200];
         std::snprintf(buf, sizeof buf, "; the nearest launch point is (%.1f, %.1f), %.1f m from the start at heading %.0f deg",
                       q.x, q.y, nearest->second, heading);
@@ -492,7 +498,7 @@ struct Search {
       leg.to = w - 1;
       leg.cell = r.cell;
       const double theta = scene.grid().commanded_deg(r.cell).get_d();
-      leg.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
+      leg.heading_deg = compass_deg(theta);
       leg.departure = r.departure;
       if (u != 0) leg.written_departure = geometry::to_plain_inside(r.departure);
       leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
@@ -731,13 +737,6 @@ class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
   const std::vector<std::vector<std::size_t>>* in_;
 };
 
-double point_segment(const Vec2& p, const Vec2& a, const Vec2& b, Vec2& closest) {
-  const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
-  const double t = dd > 0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / dd, 0.0, 1.0) : 0;
-  closest = {a.x + t * dx, a.y + t * dy};
-  return std::hypot(closest.x - p.x, closest.y - p.y);
-}
-
 }  // namespace
 
 LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options) {
@@ -805,7 +804,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       p.landmark = landmark;
       p.cell = cell;
       const double theta = s.grid().commanded_deg(cell).get_d();
-      p.heading_deg = std::fmod(std::fmod(90 - theta, 360) + 360, 360);
+      p.heading_deg = compass_deg(theta);
       p.cost_m = cost[landmark + 1];
       p.written = geometry::to_plain_inside(part);
       p.region = std::move(part);
@@ -834,18 +833,21 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
 
 std::optional<std::pair<Vec2, double>> nearest_launch_point(const LaunchRegion& region, const Vec2& p) {
   std::optional<std::pair<Vec2, double>> best;
-  for (const LaunchPart& part : region.parts)
+  for (const LaunchPart& part : region.parts) {
+    // Inside a part: the start itself (distance 0).
+    if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) return std::pair{p, 0.0};
+    // Outside every part, the nearest point lies on a ring of one (a hole's when p is in it).
     for (const PlainPolygon& poly : part.written) {
-      // Inside a part: the start itself (distance 0).
-      if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) return std::pair{p, 0.0};
-      for (const std::vector<Vec2>* ring : {&poly.outer}) {
+      std::vector<const std::vector<Vec2>*> rings{&poly.outer};
+      for (const auto& h : poly.holes) rings.push_back(&h);
+      for (const std::vector<Vec2>* ring : rings)
         for (std::size_t i = 0; i < ring->size(); ++i) {
           Vec2 c;
-          const double d = point_segment(p, (*ring)[i], (*ring)[(i + 1) % ring->size()], c);
+          const double d = segment_point_distance((*ring)[i], (*ring)[(i + 1) % ring->size()], p, &c);
           if (!best || d < best->second) best = std::pair{c, d};
         }
-      }
     }
+  }
   return best;
 }
 
