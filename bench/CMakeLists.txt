@@ -12,3 +12,9 @@ revisit_bench(bench_planning revisit_planning revisit_io)
 target_compile_definitions(bench_planning PRIVATE REVISIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(bench_planning PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # field_map.h
 revisit_bench(bench_motion revisit_motion)
+
+# Not a Google Benchmark: the certified departure areas of a plan against Monte-Carlo
+# estimates of the true ones (the simulator's raw model). See scripts/tightness.
+add_executable(tightness tightness.cpp)
+target_link_libraries(tightness PRIVATE revisit_sim revisit_io)
+revisit_target_options(tightness)

@@ -213,28 +213,54 @@ TEST(ForbiddenAreas, ForbiddenTouchingTheGoalIsATieAndIsExcluded) {
 TEST(Monotonicity, LargerErrorMoreForbiddenFinerCells) {
   const PolygonSet goal = disk_goal(0, 0, 3);
   const PolygonSet o1 = disk_goal(-14, -9, 2), o2 = disk_goal(-8, -11, 1.5);
-  const HeadingGrid a5(mpq_class(5, 2), 5), a8(mpq_class(5, 2), 8);
+  // α = 5° and 7.5° on cells of 2.5°: both put commanded headings on cell boundaries, so
+  // cell k has the same commanded heading in both and the larger cone holds the smaller.
+  const HeadingGrid a5(mpq_class(5, 2), 5), a75(mpq_class(5, 2), mpq_class(15, 2));
   const long k = 17;
+  ASSERT_EQ(a75.commanded_deg(k), a5.commanded_deg(k));
   const PolygonSet base = backf(goal, o1, a5, k);
-  EXPECT_TRUE(is_subset(backf(goal, o1, a8, k), base));
-  EXPECT_LT(area_approx(backf(goal, o1, a8, k)), area_approx(base));
+  EXPECT_TRUE(is_subset(backf(goal, o1, a75, k), base));
+  EXPECT_LT(area_approx(backf(goal, o1, a75, k)), area_approx(base));
   EXPECT_TRUE(is_subset(backf(goal, geometry::join(o1, o2), a5, k), base));
   EXPECT_LT(area_approx(backf(goal, geometry::join(o1, o2), a5, k)), area_approx(base));
-  // Cells of w/5 share the commanded heading (43.75° is the centre of cell 87 of 0.5°).
+  // Cells of w/5 share the commanded heading (42.5° is cell 85 of 0.5°).
   const HeadingGrid fine(mpq_class(1, 2), 5);
-  ASSERT_EQ(fine.commanded_deg(87), a5.commanded_deg(k));
-  EXPECT_TRUE(is_subset(base, backf(goal, o1, fine, 87)));
+  const long fine_k = fine.nearest_cell(a5.commanded_deg(k));
+  ASSERT_EQ(fine.commanded_deg(fine_k), a5.commanded_deg(k));
+  EXPECT_TRUE(is_subset(base, backf(goal, o1, fine, fine_k)));
 }
 
-TEST(HeadingGrid, ConeCellsCoverTheCone) {
+TEST(HeadingGrid, ConeCellsCoverTheConeWithTheFewestCells) {
   const HeadingGrid grid(mpq_class(5, 2), 5);
   EXPECT_EQ(grid.count(), 144);
-  const auto cells = grid.cone_cells(0);  // 1.25° ± 5° = [−3.75, 6.25]
-  ASSERT_EQ(cells.size(), 5u);
+  // w divides α: commanded headings on cell boundaries, the cone [−5°, 5°] is 4 whole cells.
+  EXPECT_EQ(grid.commanded_deg(0), mpq_class(0));
+  const auto cells = grid.cone_cells(0);
+  ASSERT_EQ(cells.size(), 4u);
   EXPECT_EQ(grid.cell(cells.front()).lo_deg, mpq_class(-5));
-  EXPECT_EQ(grid.cell(cells.back()).hi_deg, mpq_class(15, 2));
+  EXPECT_EQ(grid.cell(cells.back()).hi_deg, mpq_class(5));
   EXPECT_EQ(grid.reduce(-2), 142);
   EXPECT_THROW(HeadingGrid(7, 5), revisit::Error);
+  // Otherwise the cone starts on a boundary and ⌈2α/w⌉ cells cover it: α = 3° on 2.5° cells
+  // commands 0.5° + 2.5°·k, and [−2.5°, 3.5°] takes 3 cells.
+  const HeadingGrid odd(mpq_class(5, 2), 3);
+  EXPECT_EQ(odd.commanded_deg(0), mpq_class(1, 2));
+  EXPECT_EQ(odd.cone_cells(0), (std::vector<long>{-1, 0, 1}));
+  for (long k = -3; k <= 3; ++k) {
+    const auto c = odd.cone_cells(k);
+    EXPECT_LE(odd.cell(c.front()).lo_deg, odd.commanded_deg(k) - 3);
+    EXPECT_GE(odd.cell(c.back()).hi_deg, odd.commanded_deg(k) + 3);
+    EXPECT_EQ(c.size(), 3u);
+  }
+  // No compass error: one cell holds the single course, though it lies on a boundary.
+  const HeadingGrid exact(mpq_class(5, 2), 0);
+  EXPECT_EQ(exact.cone_cells(4), (std::vector<long>{4}));
+  // The nearest commanded heading (ties to the larger).
+  EXPECT_EQ(grid.nearest_cell(mpq_class(1)), 0);
+  EXPECT_EQ(grid.nearest_cell(mpq_class(5, 4)), 1);
+  EXPECT_EQ(grid.nearest_cell(mpq_class(-1)), 0);
+  EXPECT_EQ(grid.nearest_cell(mpq_class(-2)), -1);
+  EXPECT_EQ(odd.nearest_cell(mpq_class(1, 2)), 0);
 }
 
 Map two_landmark_map() {
@@ -250,10 +276,10 @@ Map two_landmark_map() {
 
 TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
   const Map m = two_landmark_map();
-  const HeadingGrid grid(4, 5);  // commanded 50° = centre of cell 12 (the paper's θd)
-  ASSERT_EQ(grid.commanded_deg(12), mpq_class(50));
+  const HeadingGrid grid(5, 5);  // commanded 50° = 10·5° (the paper's θd): cells 9 and 10
+  ASSERT_EQ(grid.commanded_deg(10), mpq_class(50));
   Scene scene(m, grid, 0.01);
-  LegQuery q{0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true};
+  LegQuery q{0, 1, 10, DepartureMethod::SeeWhileLeaving, 0, true};
   const LegSets one = compute_leg(scene, q);
   q.method = DepartureMethod::TurnOnTheSpot;
   const LegSets two = compute_leg(scene, q);
@@ -399,6 +425,8 @@ TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
       EXPECT_TRUE(geometry::symmetric_difference(scene.goal_back(i, k), back).is_empty()) << i << " " << k;
       const PolygonSet wback = weak_backprojection(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
       EXPECT_TRUE(geometry::symmetric_difference(scene.goal_wback(i, k), wback).is_empty()) << i << " " << k;
+      const PolygonSet region = front_region(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
+      EXPECT_TRUE(geometry::symmetric_difference(scene.front_region(i, k), region).is_empty()) << i << " " << k;
       PolygonSet dep = direct.inner;
       for (long j : grid.cone_cells(k))
         dep = geometry::intersection(dep, registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(j), 0.01).inner);

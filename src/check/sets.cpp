@@ -59,8 +59,8 @@ interval::HeadingCell to_interval_cell(const registration::HeadingCell& c) {
   return {exact_double(c.lo_deg, "heading cell start"), exact_double(c.hi_deg, "heading cell end")};
 }
 
-// The grid, the commanded cell and the cone's cells of a motion set (like revisit
-// backproject: the cell containing the heading; its centre is the commanded heading).
+// The grid and the commanded cell of a motion set (like revisit backproject: the cell whose
+// commanded heading is nearest the given heading).
 struct Leg {
   motion::HeadingGrid grid;
   long k;
@@ -68,11 +68,8 @@ struct Leg {
 
 Leg leg_of(const Map& map, const SetQuery& q) {
   motion::HeadingGrid grid(checked_cell_width(q.cell_deg, true), mpq_class(map.motion.heading_error_deg));
-  const mpq_class theta = io::internal_angle_deg(q.heading_deg);
-  mpq_class ratio = theta / grid.cell_deg();
-  mpz_class k;
-  mpz_fdiv_q(k.get_mpz_t(), ratio.get_num_mpz_t(), ratio.get_den_mpz_t());
-  return {grid, k.get_si()};
+  const long k = grid.nearest_cell(io::internal_angle_deg(q.heading_deg));
+  return {grid, k};
 }
 
 // A number for descriptions: up to 10 significant digits, no trailing zeros.
@@ -286,8 +283,8 @@ std::string set_help() {
       "              `revisit regmap`). Two references: P_in (seen at EVERY heading of the cell) and\n"
       "              P_out (at SOME heading); inner <= P_in <= P_out <= outer.\n"
       "  a2d         A2D of --landmark: positions within [Rmin, Rmax] of it (range only, any heading).\n"
-      "  back        BACK of --to at the commanded heading (centre of the --cell-deg grid cell holding\n"
-      "              --heading-deg, as `revisit backproject`): positions from which every course of every\n"
+      "  back        BACK of --to at the commanded heading of the --cell-deg grid nearest --heading-deg\n"
+      "              (as `revisit backproject`): positions from which every course of every\n"
       "              cone cell reaches the goal's P_in of that cell within the reach.\n"
       "  wback       union over the cone cells of WBACK(P_out(--to, cell), cell): positions from which some\n"
       "              course may detect the goal. Polygons: outer = WBACK of the outer slices, inner = BACK of\n"

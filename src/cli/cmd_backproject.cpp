@@ -28,12 +28,6 @@ struct BackprojectOptions {
   std::string out = "out";
 };
 
-/// The grid cell that contains the internal angle (its centre is the commanded heading).
-long containing_cell(const motion::HeadingGrid& grid, const mpq_class& theta_deg) {
-  const double k = std::floor(mpq_class(theta_deg / grid.cell_deg()).get_d());
-  return static_cast<long>(k);
-}
-
 int run_backproject(const BackprojectOptions& o) {
   const Map map = io::read_map(o.map);
   if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
@@ -46,12 +40,12 @@ int run_backproject(const BackprojectOptions& o) {
   if (!o.from.empty()) from = scene.index_of(o.from);
   if (from && *from == to) throw Error("--from and --to name the same landmark '" + o.to + "'");
 
-  const long k = containing_cell(grid, io::internal_angle_deg(o.heading_deg));
+  const long k = grid.nearest_cell(io::internal_angle_deg(o.heading_deg));
   const mpq_class theta = grid.commanded_deg(k);
   const double heading = io::heading_deg_from_internal(theta);
   if (heading != o.heading_deg)
-    std::cerr << "revisit: heading " << o.heading_deg << " deg is inside cell " << grid.reduce(k)
-              << "; using its centre, the commanded heading " << heading << " deg\n";
+    std::cerr << "revisit: heading " << o.heading_deg << " deg is not on the heading grid; using the nearest"
+              << " commanded heading, " << heading << " deg (cell " << grid.reduce(k) << ")\n";
   io::OutputDir out(o.out);
 
   motion::LegQuery q;

@@ -339,12 +339,26 @@ PlainPolygonSet to_plain_exact(const PolygonSet& set) { return plain_set(set, tr
 
 Polygon margin_square(double m) { return box_polygon(FT(-m), FT(-m), FT(m), FT(m)); }
 
+PolygonSet erode(const PolygonSet& set, const Polygon& b) {
+  if (set.is_empty()) return set;
+  // y ∉ X ⊖ B iff y + b ∉ X for some b ∈ B iff y ∈ X^c ⊕ (−B); Dom \ X stands for X^c
+  // near X when Dom reaches beyond X by more than B's extent.
+  double extent = 0;
+  std::vector<Point> reflected;
+  for (const Point& v : b.vertices()) {
+    extent = std::max({extent, std::abs(CGAL::to_double(v.x())), std::abs(CGAL::to_double(v.y()))});
+    reflected.push_back(Point(-v.x(), -v.y()));
+  }
+  Polygon minus_b(reflected.begin(), reflected.end());
+  if (minus_b.orientation() == CGAL::CLOCKWISE) minus_b.reverse_orientation();
+  PolygonSet outside = domain_around(set, 2 * extent + 1);
+  outside.difference(set);
+  return difference(set, minkowski_sum(outside, minus_b));
+}
+
 PolygonSet erode_square(const PolygonSet& set, double m) {
   if (set.is_empty() || m <= 0) return set;
-  // X ⊖ Q = X \ ((Dom \ X) ⊕ Q) for a symmetric Q, with Dom wide enough to hold X ⊕ 2Q.
-  PolygonSet outside = domain_around(set, 2 * m + 1);
-  outside.difference(set);
-  return difference(set, minkowski_sum(outside, margin_square(m)));
+  return erode(set, margin_square(m));
 }
 
 PolygonSet dilate_square(const PolygonSet& set, double m) {

@@ -148,31 +148,51 @@ PolygonSet strong_backprojection(const PolygonSet& a, const HeadingCell& cell, c
   return geometry::join_all(backs);
 }
 
+PolygonSet front_region(const PolygonSet& goal_inner, const HeadingCell& cell, const Reach& reach,
+                        double margin_m) {
+  if (!(margin_m > 0)) throw Error("internal: front_region needs a positive margin (the core's cone length)");
+  if (goal_inner.is_empty()) return goal_inner;
+  // K = A ⊖ (−T) for a triangle T ⊇ C_m: the larger T only makes K smaller (sound).
+  const Polygon t = cone_triangle(cell, margin_m);
+  std::vector<Point> reflected;
+  for (const Point& v : t.vertices()) reflected.push_back(Point(-v.x(), -v.y()));
+  PolygonSet region = weak_backprojection(goal_inner, cell, reach);
+  region.difference(geometry::erode(goal_inner, Polygon(reflected.begin(), reflected.end())));
+  return region;
+}
+
 PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
                          const HeadingCell& cell, const Reach& reach, double margin_m) {
-  // Claim: every ray from x ∈ G = BACK(A, Θ) \ WBACK(O_front, Θ) with a direction φ ∈ Θ
-  // meets A (= goal_inner) and meets no point of O (= forbidden_outer) before or at its
-  // first point a of A.
+  // Claim: every ray from x ∈ G with a direction φ ∈ Θ meets A (= goal_inner) and meets no
+  // point of O (= forbidden_outer) before or at its first point a of A, where, with Q the
+  // square [−m, m]², W = WBACK(A, Θ) and F = front_region(A) = W minus the core K:
+  //   P = (O ∩ (W ⊕ Q)) ⊕ Q            (O near where the goal can still be reached, grown)
+  //   G = BACK(A, Θ) \ ((P ∩ A) ⊕ Q) \ (WBACK(P ∩ F, Θ) ⊕ Q).
+  // Every set is regular closed; a point of O ∩ int(W ⊕ Q) survives O ∩ (W ⊕ Q) (O is the
+  // closure of its interior), so every point of O ∩ W is interior to P.
   // Proof: x ∈ BACK(A, Θ) (an inner set), so the ray meets A; let a be its first point.
-  // Suppose it met y ∈ O with y before a or y = a. The ray from y in the same direction φ
-  // reaches a, so y ∈ WBACK(A, Θ); hence y ∈ O_front = O ∩ WBACK(A, Θ). The ray from x
-  // reaches y, so x ∈ WBACK(O_front, Θ) and x ∉ G: a contradiction. (A simultaneous
-  // detection y = a lies in O ∩ A ⊆ O_front, so ties are excluded too.)
-  // Rounding: BACK is an inner set (narrower by widened sweeps); both WBACKs are outer
-  // sets (widened cones, longer than any ray that matters), so O_front and the removed
-  // WBACK(O_front) can only be too large: G can only be too small. Sound.
-  // Margin (closed sets touch what they exclude): O_front is taken with WBACK(A) ⊕ [−m, m]²
-  // and the removed shadow is WBACK(O_front) ⊕ [−m, m]². A point y of O that merely touches
-  // WBACK(A) is interior to the dilated WBACK(A), so (O being the closure of its interior)
-  // O_front holds a neighbourhood piece of y and survives the regularized intersection; and
-  // every x whose ray meets such a y is interior to the dilated shadow, so the regularized
-  // difference cannot keep x on its boundary: what G keeps is at least m away from every
-  // point whose ray meets O before or at A.
+  // Suppose it met y ∈ O with y before a or y = a.
+  // (1) x ∈ A: then y = a = x ∈ O ∩ A, interior to P; A's interior points come arbitrarily
+  //     close to x, so x ∈ P ∩ A and x is interior to (P ∩ A) ⊕ Q: removed.
+  // (2) x ∉ A: y ∉ K (see front_region) and y has a neighbourhood N outside the closed K;
+  //     y reaches a along φ, so y ∈ W. Interior points of W come arbitrarily close to y, and
+  //     within N ∩ int(P) they are interior to P ∩ F: y ∈ P ∩ F. The ray from x reaches y,
+  //     so x ∈ WBACK(P ∩ F, Θ), interior to its dilation by Q: removed.
+  // Either way x ∉ G, a contradiction. (A simultaneous detection y = a is such a y: ties are
+  // excluded too.) The margin: what is removed is dilated by Q, so G keeps every point it
+  // keeps at least m away from every x whose ray fails.
+  // Rounding: BACK is an inner set (narrower by widened sweeps); the WBACKs are outer sets
+  // (widened cones, longer than any ray that matters); K shrinks with its widened triangle;
+  // the squares are exact. What is removed can only be too large: G only too small. Sound.
   PolygonSet back = strong_backprojection(goal_inner, cell, reach);
   if (back.is_empty() || forbidden_outer.is_empty()) return back;
-  PolygonSet front = geometry::intersection(forbidden_outer, weak_backprojection(goal_inner, cell, reach, margin_m));
-  if (front.is_empty()) return back;
-  back.difference(weak_backprojection(front, cell, reach, margin_m));
+  PolygonSet near = geometry::intersection(forbidden_outer, weak_backprojection(goal_inner, cell, reach, margin_m));
+  if (near.is_empty()) return back;
+  const PolygonSet grown = geometry::dilate_square(near, margin_m);
+  const PolygonSet start_tie = geometry::intersection(grown, goal_inner);
+  if (!start_tie.is_empty()) back.difference(geometry::dilate_square(start_tie, margin_m));
+  const PolygonSet front = geometry::intersection(grown, front_region(goal_inner, cell, reach, margin_m));
+  if (!front.is_empty()) back.difference(weak_backprojection(front, cell, reach, margin_m));
   return back;
 }
 

@@ -1,5 +1,7 @@
 #include "revisit/motion/headings.h"
 
+#include <algorithm>
+
 #include "revisit/core/error.h"
 
 namespace revisit::motion {
@@ -20,7 +22,7 @@ long ceil_to_long(const mpq_class& q) {
 }  // namespace
 
 HeadingGrid::HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_error_deg)
-    : cell_(cell_deg), alpha_(heading_error_deg), count_(0) {
+    : cell_(cell_deg), alpha_(heading_error_deg), offset_(0), count_(0) {
   if (!(cell_ > 0 && cell_ <= 45))
     throw Error("heading cell: must be in (0, 45] degrees (got " + std::to_string(cell_.get_d()) + ")");
   const mpq_class n = mpq_class(360) / cell_;
@@ -30,6 +32,7 @@ HeadingGrid::HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_err
   if (!(alpha_ >= 0 && alpha_ < 90))
     throw Error("heading error: must be in [0, 90) degrees");
   count_ = n.get_num().get_si();
+  offset_ = alpha_ - cell_ * floor_to_long(alpha_ / cell_);
 }
 
 registration::HeadingCell HeadingGrid::cell(long k) const {
@@ -38,13 +41,20 @@ registration::HeadingCell HeadingGrid::cell(long k) const {
 
 long HeadingGrid::reduce(long k) const { return ((k % count_) + count_) % count_; }
 
-mpq_class HeadingGrid::commanded_deg(long k) const { return cell_ * k + cell_ / 2; }
+mpq_class HeadingGrid::commanded_deg(long k) const { return cell_ * k + offset_; }
+
+long HeadingGrid::nearest_cell(const mpq_class& theta_deg) const {
+  return floor_to_long((theta_deg - offset_) / cell_ + mpq_class(1, 2));
+}
 
 std::vector<long> HeadingGrid::cone_cells(long k) const {
-  const mpq_class centre = commanded_deg(k);
-  // Cell j = [j·w, (j+1)·w] meets [θd − α, θd + α] iff j ∈ [⌊(θd − α)/w⌋, ⌈(θd + α)/w⌉ − 1].
-  const long first = floor_to_long((centre - alpha_) / cell_);
-  const long last = ceil_to_long((centre + alpha_) / cell_) - 1;
+  const mpq_class theta = commanded_deg(k);
+  // The cells j = [j·w, (j+1)·w] with j ∈ [⌊(θd − α)/w⌋, ⌈(θd + α)/w⌉ − 1] cover
+  // [θd − α, θd + α]; those with an end on the cone's end meet it in one heading only, and
+  // are still covered by their neighbour. With α = 0 on a boundary the range is empty and
+  // cell ⌊θd/w⌋ alone holds the course.
+  const long first = floor_to_long((theta - alpha_) / cell_);
+  const long last = std::max(first, ceil_to_long((theta + alpha_) / cell_) - 1);
   std::vector<long> cells;
   for (long j = first; j <= last; ++j) cells.push_back(j);
   return cells;

@@ -284,7 +284,7 @@ const Value& Scene::lru_cached(LruCache<Value>& cache, const CellKey& key, Compu
 
 std::size_t Scene::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return 2 * slices_.size() + backs_.size() + wbacks_.size() + departures_.size();
+  return 2 * slices_.size() + backs_.size() + wbacks_.size() + front_regions_.size() + departures_.size();
 }
 
 std::size_t Scene::cached_bytes() const {
@@ -315,6 +315,7 @@ std::size_t Scene::trim_caches(std::size_t max_bytes) const {
   collect(slices_);
   collect(backs_);
   collect(wbacks_);
+  collect(front_regions_);
   collect(departures_);
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::size_t freed = 0;
@@ -350,6 +351,14 @@ const PolygonSet& Scene::prototype_wback(int c, long cell) const {
     PolygonSet wback = weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_);
     count_permanent(wback);
     return wback;
+  });
+}
+
+const PolygonSet& Scene::prototype_front_region(int c, long cell) const {
+  return cached(prototype_front_regions_, std::pair<int, long>{c, cell}, [&] {
+    PolygonSet region = motion::front_region(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_);
+    count_permanent(region);
+    return region;
   });
 }
 
@@ -414,6 +423,14 @@ const PolygonSet& Scene::goal_wback(int i, long k) const {
   return lru_cached(wbacks_, CellKey{i, cell}, [&] {
     if (point_class_[i] >= 0) return geometry::translated(prototype_wback(point_class_[i], cell), offset(i));
     return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_, margin_);
+  });
+}
+
+const PolygonSet& Scene::front_region(int i, long k) const {
+  const long cell = grid_.reduce(k);
+  return lru_cached(front_regions_, CellKey{i, cell}, [&] {
+    if (point_class_[i] >= 0) return geometry::translated(prototype_front_region(point_class_[i], cell), offset(i));
+    return motion::front_region(slice(i, cell).inner, grid_.cell(cell), reach_, margin_);
   });
 }
 
@@ -607,16 +624,22 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
     const PolygonSet& goal_wback = scene.goal_wback(q.to, j);
+    const PolygonSet& front_region = scene.front_region(q.to, j);
     const ConvexRing wback_hull = goal_wback_hull(scene, q.to, j);
-    // WBACK(O_front) = ⋃_i WBACK(O_i ∩ WBACK(A)) (a Minkowski sum distributes over a
-    // union): one forbidden landmark at a time, so the work stops once nothing is left.
+    // first_hit_set's removals, one forbidden area O at a time (a Minkowski sum distributes
+    // over a union, and so do these intersections): the work stops once nothing is left.
     auto remove_shadow = [&](const PolygonSet& o) {
-      PolygonSet front = geometry::intersection(o, clip_box);
-      if (front.is_empty()) return;
-      front.intersection(goal_wback);
-      if (front.is_empty()) return;
-      // Dilated by the margin (see first_hit_set): nothing kept touches a shadow.
-      running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
+      PolygonSet near = geometry::intersection(o, clip_box);
+      if (near.is_empty()) return;
+      near.intersection(goal_wback);
+      if (near.is_empty()) return;
+      const PolygonSet grown = geometry::dilate_square(near, scene.margin_m());
+      // Starting inside both the goal's and a forbidden area: a tie at t = 0.
+      const PolygonSet start_tie = geometry::intersection(grown, goal);
+      if (!start_tie.is_empty()) running.difference(geometry::dilate_square(start_tie, scene.margin_m()));
+      // Forbidden area in front of the goal: its shadow, dilated by the margin.
+      const PolygonSet front = geometry::intersection(grown, front_region);
+      if (!front.is_empty()) running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
     };
     for (int i : forbidden) {
       if (!overlap(scene.reach_box(i), box)) continue;  // A2D_out ⊇ every slice
@@ -723,7 +746,10 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
       running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()));
       const PolygonSet back = geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
       out.back = first_cell ? back : geometry::intersection(out.back, back);
-      const PolygonSet front = geometry::intersection(o_out, weak_backprojection(goal, cell, scene.reach(), scene.margin_m()));
+      const PolygonSet front = geometry::intersection(
+          geometry::dilate_square(geometry::intersection(o_out, weak_backprojection(goal, cell, scene.reach(), scene.margin_m())),
+                                  scene.margin_m()),
+          front_region(goal, cell, scene.reach(), scene.margin_m()));
       out.wback = geometry::join(out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach(), scene.margin_m()), region_box));
       out.forbidden = geometry::join(out.forbidden, o_out);
       first_cell = false;

@@ -78,6 +78,10 @@ PolygonSet dilate_outer(const PolygonSet& set, double radius_m, double tol_m);
 /// The square [−m, m]²: it holds the disk of radius m, and margins taken with it are exact
 /// polygon operations on 4 vertices.
 Polygon margin_square(double m);
+/// X ⊖ B = {y : y + B ⊆ X} for a convex polygon B, exact: X minus (Dom \ X) ⊕ (−B), a
+/// regularized difference. A point y with y + b in the (open) outside of X for some b ∈ B
+/// has a neighbourhood in what is removed, so it is not in the result.
+PolygonSet erode(const PolygonSet& set, const Polygon& b);
 /// X ⊖ [−m, m]²: the points whose whole square (so whose disk of radius m) lies in X. Exact;
 /// inner for the erosion by the disk.
 PolygonSet erode_square(const PolygonSet& set, double m);
