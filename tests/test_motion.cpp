@@ -179,7 +179,7 @@ void expect_first_hit(const PolygonSet& set, const PolygonSet& goal, const Polyg
 TEST(ForbiddenAreas, PaperFigure6BehindDoesNotEmptyInFrontRemoves) {
   // Commanded 45° (internal): the vehicle moves North-East towards the goal at the origin.
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  const long k = 17;  // centre 43.75°
+  const long k = 17;  // commanded 42.5°
   const PolygonSet goal = disk_goal(0, 0, 3);
   const PolygonSet behind = disk_goal(9, 9, 3);      // beyond the goal on the course
   const PolygonSet in_front = disk_goal(-14, -9, 3);  // between some starts and the goal
@@ -199,6 +199,33 @@ TEST(ForbiddenAreas, PaperFigure6BehindDoesNotEmptyInFrontRemoves) {
   EXPECT_TRUE(is_subset(with_front, back));
   EXPECT_EQ(locate(with_front, Point(-30, -22)), Certainty::Outside);  // in front's shadow
   expect_first_hit(with_front, goal, geometry::join(behind, in_front), grid, k, 10000);
+}
+
+TEST(ForbiddenAreas, AreaMetOnlyInsideTheGoalCastsNoShadow) {
+  // Commanded 0° (East), the cone [−5°, 5°]. A forbidden area over the goal's far half and
+  // beyond is met only after the goal (a wide sonar's detection areas overlap like this).
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  const PolygonSet goal = polygon({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  const PolygonSet far_half = polygon({{2, 1}, {7, 1}, {7, 3}, {2, 3}});
+  const PolygonSet set = backf(goal, far_half, grid, 0);
+  EXPECT_EQ(locate(set, Point(-10, 2)), Certainty::Inside);
+  EXPECT_EQ(locate(set, Point(1, 2)), Certainty::Inside);     // starts inside the goal only
+  EXPECT_EQ(locate(set, Point(3, 2)), Certainty::Outside);    // inside both at t = 0: a tie
+  EXPECT_EQ(locate(set, Point(-1, 2)), Certainty::Inside);    // a metre before the goal
+  expect_first_hit(set, goal, far_half, grid, 0, 3000);
+  // The rule without the goal's core (O_front = O ∩ WBACK(A)) loses the whole approach.
+  PolygonSet coarse = backf(goal, PolygonSet(), grid, 0);
+  for (long j : grid.cone_cells(0)) {
+    const PolygonSet front = geometry::intersection(far_half, weak_backprojection(goal, grid.cell(j), kReach));
+    coarse = geometry::difference(coarse, weak_backprojection(front, grid.cell(j), kReach));
+  }
+  EXPECT_EQ(locate(coarse, Point(-10, 2)), Certainty::Outside);
+  EXPECT_GT(area_approx(set), area_approx(coarse) + 20);
+  // Over the goal's near edge it is met first: excluded.
+  const PolygonSet near_edge = polygon({{-1, 1}, {1, 1}, {1, 3}, {-1, 3}});
+  const PolygonSet blocked = backf(goal, near_edge, grid, 0);
+  EXPECT_EQ(locate(blocked, Point(-10, 2)), Certainty::Outside);
+  expect_first_hit(blocked, goal, near_edge, grid, 0, 3000);
 }
 
 TEST(ForbiddenAreas, ForbiddenTouchingTheGoalIsATieAndIsExcluded) {
@@ -423,8 +450,6 @@ TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
       EXPECT_TRUE(geometry::symmetric_difference(slice.outer, direct.outer).is_empty()) << i << " " << k;
       const PolygonSet back = strong_backprojection(direct.inner, grid.cell(k), scene.reach());
       EXPECT_TRUE(geometry::symmetric_difference(scene.goal_back(i, k), back).is_empty()) << i << " " << k;
-      const PolygonSet wback = weak_backprojection(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
-      EXPECT_TRUE(geometry::symmetric_difference(scene.goal_wback(i, k), wback).is_empty()) << i << " " << k;
       const PolygonSet region = front_region(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
       EXPECT_TRUE(geometry::symmetric_difference(scene.front_region(i, k), region).is_empty()) << i << " " << k;
       PolygonSet dep = direct.inner;

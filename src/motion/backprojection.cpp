@@ -158,26 +158,24 @@ PolygonSet front_region(const PolygonSet& goal_inner, const HeadingCell& cell, c
   for (const Point& v : t.vertices()) reflected.push_back(Point(-v.x(), -v.y()));
   PolygonSet region = weak_backprojection(goal_inner, cell, reach);
   region.difference(geometry::erode(goal_inner, Polygon(reflected.begin(), reflected.end())));
-  return region;
+  return geometry::dilate_square(region, margin_m);
 }
 
 PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
                          const HeadingCell& cell, const Reach& reach, double margin_m) {
   // Claim: every ray from x ∈ G with a direction φ ∈ Θ meets A (= goal_inner) and meets no
-  // point of O (= forbidden_outer) before or at its first point a of A, where, with Q the
-  // square [−m, m]², W = WBACK(A, Θ) and F = front_region(A) = W minus the core K:
-  //   P = (O ∩ (W ⊕ Q)) ⊕ Q            (O near where the goal can still be reached, grown)
-  //   G = BACK(A, Θ) \ ((P ∩ A) ⊕ Q) \ (WBACK(P ∩ F, Θ) ⊕ Q).
-  // Every set is regular closed; a point of O ∩ int(W ⊕ Q) survives O ∩ (W ⊕ Q) (O is the
-  // closure of its interior), so every point of O ∩ W is interior to P.
-  // Proof: x ∈ BACK(A, Θ) (an inner set), so the ray meets A; let a be its first point.
-  // Suppose it met y ∈ O with y before a or y = a.
-  // (1) x ∈ A: then y = a = x ∈ O ∩ A, interior to P; A's interior points come arbitrarily
-  //     close to x, so x ∈ P ∩ A and x is interior to (P ∩ A) ⊕ Q: removed.
-  // (2) x ∉ A: y ∉ K (see front_region) and y has a neighbourhood N outside the closed K;
-  //     y reaches a along φ, so y ∈ W. Interior points of W come arbitrarily close to y, and
-  //     within N ∩ int(P) they are interior to P ∩ F: y ∈ P ∩ F. The ray from x reaches y,
-  //     so x ∈ WBACK(P ∩ F, Θ), interior to its dilation by Q: removed.
+  // point of O (= forbidden_outer) before or at its first point a of A, where Q is the
+  // square [−m, m]², F ⊕ Q = front_region(A) and
+  //   G = BACK(A, Θ) \ (O ⊕ Q) \ (WBACK(O ∩ (F ⊕ Q), Θ) ⊕ Q).
+  // Proof: x ∈ BACK(A, Θ) (an inner set), so the ray meets A at some distance; let a be its
+  // first point, at t_a. Suppose it met y ∈ O at t_y ≤ t_a.
+  // (1) t_y = 0: x = y ∈ O, interior to O ⊕ Q: removed.
+  // (2) t_y > 0: then t_a > 0, so x ∉ A (A is closed), a lies on A's boundary and every
+  //     point before it outside A, and y ∉ K (see front_region); y has a neighbourhood
+  //     outside the closed K, and y reaches a along φ, so y ∈ W = WBACK(A, Θ). W's interior
+  //     points come arbitrarily close to y, so y ∈ F = W \ K (regularized), interior to
+  //     F ⊕ Q; O is the closure of its interior, so y survives O ∩ (F ⊕ Q). The ray from x
+  //     reaches y: x ∈ WBACK(O ∩ (F ⊕ Q), Θ), interior to its dilation by Q: removed.
   // Either way x ∉ G, a contradiction. (A simultaneous detection y = a is such a y: ties are
   // excluded too.) The margin: what is removed is dilated by Q, so G keeps every point it
   // keeps at least m away from every x whose ray fails.
@@ -186,12 +184,12 @@ PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidd
   // the squares are exact. What is removed can only be too large: G only too small. Sound.
   PolygonSet back = strong_backprojection(goal_inner, cell, reach);
   if (back.is_empty() || forbidden_outer.is_empty()) return back;
-  PolygonSet near = geometry::intersection(forbidden_outer, weak_backprojection(goal_inner, cell, reach, margin_m));
-  if (near.is_empty()) return back;
-  const PolygonSet grown = geometry::dilate_square(near, margin_m);
-  const PolygonSet start_tie = geometry::intersection(grown, goal_inner);
-  if (!start_tie.is_empty()) back.difference(geometry::dilate_square(start_tie, margin_m));
-  const PolygonSet front = geometry::intersection(grown, front_region(goal_inner, cell, reach, margin_m));
+  // Only O near BACK can hold a start: clip before growing it.
+  const auto box = *geometry::bounding_box(back);
+  const PolygonSet around_back(geometry::box_polygon(FT(box[0] - 1), FT(box[1] - 1), FT(box[2] + 1), FT(box[3] + 1)));
+  const PolygonSet at_start = geometry::intersection(forbidden_outer, around_back);
+  if (!at_start.is_empty()) back.difference(geometry::dilate_square(at_start, margin_m));
+  const PolygonSet front = geometry::intersection(forbidden_outer, front_region(goal_inner, cell, reach, margin_m));
   if (!front.is_empty()) back.difference(weak_backprojection(front, cell, reach, margin_m));
   return back;
 }

@@ -284,7 +284,7 @@ const Value& Scene::lru_cached(LruCache<Value>& cache, const CellKey& key, Compu
 
 std::size_t Scene::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return 2 * slices_.size() + backs_.size() + wbacks_.size() + front_regions_.size() + departures_.size();
+  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size();
 }
 
 std::size_t Scene::cached_bytes() const {
@@ -314,7 +314,6 @@ std::size_t Scene::trim_caches(std::size_t max_bytes) const {
   };
   collect(slices_);
   collect(backs_);
-  collect(wbacks_);
   collect(front_regions_);
   collect(departures_);
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -343,14 +342,6 @@ const PolygonSet& Scene::prototype_back(int c, long cell) const {
     PolygonSet back = strong_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_);
     count_permanent(back);
     return back;
-  });
-}
-
-const PolygonSet& Scene::prototype_wback(int c, long cell) const {
-  return cached(prototype_wbacks_, std::pair<int, long>{c, cell}, [&] {
-    PolygonSet wback = weak_backprojection(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_);
-    count_permanent(wback);
-    return wback;
   });
 }
 
@@ -415,14 +406,6 @@ const PolygonSet& Scene::goal_back(int i, long k) const {
     // Clipping to the domain only removes points: still an inner set.
     return geometry::intersection(strong_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_),
                                   box_set(domain_, 0));
-  });
-}
-
-const PolygonSet& Scene::goal_wback(int i, long k) const {
-  const long cell = grid_.reduce(k);
-  return lru_cached(wbacks_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0) return geometry::translated(prototype_wback(point_class_[i], cell), offset(i));
-    return weak_backprojection(slice(i, cell).inner, grid_.cell(cell), reach_, margin_);
   });
 }
 
@@ -574,7 +557,7 @@ PolygonSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, l
   return o_out;
 }
 
-/// A convex superset, in doubles, of goal_wback(to, j) = P_in ⊕ (−C ⊕ [−m, m]²): the hull of
+/// A convex superset, in doubles, of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, j): the hull of
 /// the sums of the inner slice's hull (a superset) and the vertices of a triangle holding the
 /// cone C — directions 1e-6 rad outside the cell (the certified ones are within 1e-9 of it),
 /// length enough for the far edge to lie beyond the certified cone's far vertices (which are
@@ -623,22 +606,20 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
       for (const PlainPolygon& poly : geometry::to_plain(*set)) vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
-    const PolygonSet& goal_wback = scene.goal_wback(q.to, j);
     const PolygonSet& front_region = scene.front_region(q.to, j);
     const ConvexRing wback_hull = goal_wback_hull(scene, q.to, j);
+    const PolygonSet around_running = box_set(box_of(running), 1);
     // first_hit_set's removals, one forbidden area O at a time (a Minkowski sum distributes
     // over a union, and so do these intersections): the work stops once nothing is left.
     auto remove_shadow = [&](const PolygonSet& o) {
-      PolygonSet near = geometry::intersection(o, clip_box);
-      if (near.is_empty()) return;
-      near.intersection(goal_wback);
-      if (near.is_empty()) return;
-      const PolygonSet grown = geometry::dilate_square(near, scene.margin_m());
-      // Starting inside both the goal's and a forbidden area: a tie at t = 0.
-      const PolygonSet start_tie = geometry::intersection(grown, goal);
-      if (!start_tie.is_empty()) running.difference(geometry::dilate_square(start_tie, scene.margin_m()));
-      // Forbidden area in front of the goal: its shadow, dilated by the margin.
-      const PolygonSet front = geometry::intersection(grown, front_region);
+      // Starting inside O: met at t = 0, never after the goal. Only O near `running` matters.
+      const PolygonSet at_start = geometry::intersection(o, around_running);
+      if (!at_start.is_empty()) running.difference(geometry::dilate_square(at_start, scene.margin_m()));
+      if (running.is_empty()) return;
+      // O in front of the goal: its shadow, dilated by the margin.
+      PolygonSet front = geometry::intersection(o, clip_box);
+      if (front.is_empty()) return;
+      front.intersection(front_region);
       if (!front.is_empty()) running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
     };
     for (int i : forbidden) {
@@ -746,10 +727,7 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
       running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()));
       const PolygonSet back = geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
       out.back = first_cell ? back : geometry::intersection(out.back, back);
-      const PolygonSet front = geometry::intersection(
-          geometry::dilate_square(geometry::intersection(o_out, weak_backprojection(goal, cell, scene.reach(), scene.margin_m())),
-                                  scene.margin_m()),
-          front_region(goal, cell, scene.reach(), scene.margin_m()));
+      const PolygonSet front = geometry::intersection(o_out, front_region(goal, cell, scene.reach(), scene.margin_m()));
       out.wback = geometry::join(out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach(), scene.margin_m()), region_box));
       out.forbidden = geometry::join(out.forbidden, o_out);
       first_cell = false;

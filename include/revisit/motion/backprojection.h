@@ -37,12 +37,12 @@ PolygonSet weak_backprojection(const PolygonSet& a, const registration::HeadingC
 PolygonSet strong_backprojection(const PolygonSet& a, const registration::HeadingCell& cell,
                                  const Reach& reach);
 
-/// Where the forbidden areas that cast shadows live: WBACK(A, Θ) less the core K of A, the
-/// points y with y − C_m(Θ) ⊆ A (C_m: the cone of the cell, m long). A ray's points before its
-/// first point a of A are outside A, and a itself has the ray's earlier points just behind
-/// it, so none of them is in K: a forbidden point met before (or at) the goal lies here,
-/// while forbidden area that the rays meet only once inside A — after the goal's certain
-/// detection, as when a wide sonar's detection areas overlap — need not. Outer; m > 0.
+/// Where the forbidden areas that cast shadows live: F ⊕ [−m, m]², F = WBACK(A, Θ) less the
+/// core K of A, the points y with y − C_m(Θ) ⊆ A (C_m: the cone of the cell, m long). A ray's
+/// points before its first point a of A are outside A, and a has the ray's earlier points
+/// just behind it, so none of them is in K: a forbidden point met before (or at) the goal
+/// lies in F, while forbidden area that the rays meet only once inside A — after the goal's
+/// certain detection, as when a wide sonar's detection areas overlap — need not. Outer; m > 0.
 PolygonSet front_region(const PolygonSet& goal_inner, const registration::HeadingCell& cell, const Reach& reach,
                         double margin_m);
 

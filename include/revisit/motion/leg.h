@@ -84,9 +84,6 @@ class Scene {
   /// A convex superset of goal_back(i, k) in doubles, from the slice's hull alone (cached):
   /// for quick rejections only.
   const std::vector<Vec2>& goal_back_hull(int i, long k) const;
-  /// WBACK of landmark i's inner slice over cell k, dilated by the margin square (outer;
-  /// cached): the forbidden areas that matter lie in it.
-  const PolygonSet& goal_wback(int i, long k) const;
   /// front_region of landmark i's inner slice over cell k (outer; cached): where the
   /// forbidden areas that cast shadows lie.
   const PolygonSet& front_region(int i, long k) const;
@@ -162,12 +159,10 @@ class Scene {
   Vector offset(int i) const;
   const InOut<PolygonSet>& prototype_slice(int c, long cell) const;
   const PolygonSet& prototype_back(int c, long cell) const;
-  const PolygonSet& prototype_wback(int c, long cell) const;
   const PolygonSet& prototype_front_region(int c, long cell) const;
   const PolygonSet& prototype_departure(int c, long cell) const;
   mutable std::map<std::pair<int, long>, std::unique_ptr<InOut<PolygonSet>>> prototype_slices_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_backs_;
-  mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_wbacks_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_front_regions_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<PolygonSet>> prototype_departures_;
 
@@ -180,7 +175,6 @@ class Scene {
   std::vector<std::array<double, 4>> reach_boxes_;
   mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<int>>> leg_forbidden_;
   mutable LruCache<PolygonSet> backs_;
-  mutable LruCache<PolygonSet> wbacks_;
   mutable LruCache<PolygonSet> front_regions_;
   mutable LruCache<PolygonSet> departures_;
   mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
