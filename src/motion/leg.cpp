@@ -608,30 +608,38 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     const registration::HeadingCell cell = grid.cell(j);
     const PolygonSet& front_region = scene.front_region(q.to, j);
     const ConvexRing wback_hull = goal_wback_hull(scene, q.to, j);
-    const PolygonSet around_running = box_set(box_of(running), 1);
-    // first_hit_set's removals, one forbidden area O at a time (a Minkowski sum distributes
-    // over a union, and so do these intersections): the work stops once nothing is left.
-    auto remove_shadow = [&](const PolygonSet& o) {
-      // Starting inside O: met at t = 0, never after the goal. Only O near `running` matters.
-      const PolygonSet at_start = geometry::intersection(o, around_running);
-      if (!at_start.is_empty()) running.difference(geometry::dilate_square(at_start, scene.margin_m()));
-      if (running.is_empty()) return;
-      // O in front of the goal: its shadow, dilated by the margin.
-      PolygonSet front = geometry::intersection(o, clip_box);
-      if (front.is_empty()) return;
-      front.intersection(front_region);
-      if (!front.is_empty()) running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
-    };
+    // The forbidden areas that may matter: those whose outer slice may meet the corridor
+    // and WBACK(A) ⊕ Q (which holds `running`, inside BACK, and every shadow's source).
+    std::vector<const PolygonSet*> areas;
     for (int i : forbidden) {
       if (!overlap(scene.reach_box(i), box)) continue;  // A2D_out ⊇ every slice
       if (clip(corridor, scene.outer_slice_hull(i, j)).empty()) continue;
-      // O_i ∩ WBACK(A) is certainly empty (both convex supersets are disjoint): no shadow.
       if (clip(scene.outer_slice_hull(i, j), wback_hull).empty()) continue;
-      remove_shadow(scene.slice(i, j).outer);
+      areas.push_back(&scene.slice(i, j).outer);
+    }
+    if (!scene.obstacles().is_empty()) areas.push_back(&scene.obstacles());
+    // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
+    // matters; one dilation for all of them.
+    const PolygonSet around_running = box_set(box_of(running), 1);
+    std::vector<PolygonSet> at_start;
+    for (const PolygonSet* o : areas) {
+      PolygonSet part = geometry::intersection(*o, around_running);
+      if (!part.is_empty()) at_start.push_back(std::move(part));
+    }
+    if (!at_start.empty()) {
+      running.difference(geometry::dilate_square(geometry::join_all(at_start), scene.margin_m()));
       if (running.is_empty()) return running;
     }
-    if (!scene.obstacles().is_empty()) remove_shadow(scene.obstacles());
-    if (running.is_empty()) return running;
+    // O in front of the goal (case 2): its shadow, dilated by the margin, one area at a time
+    // (a Minkowski sum distributes over a union), so the work stops once nothing is left.
+    for (const PolygonSet* o : areas) {
+      PolygonSet front = geometry::intersection(*o, clip_box);
+      if (front.is_empty()) continue;
+      front.intersection(front_region);
+      if (front.is_empty()) continue;
+      running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
+      if (running.is_empty()) return running;
+    }
   }
   return running;
 }
