@@ -9,8 +9,8 @@
 // (both ends included), sim::simulate_trajectory finds the leg good (the departure landmark
 // seen at departure, the goal detected first, no obstacle, within the leg length). The
 // estimate is a lower bound on the truth only up to the heading sampling: a point failing
-// between two sampled courses still counts. Legs from a point start have no area and are
-// skipped. Prints a Markdown table; exit 2 on bad input.
+// between two sampled courses still counts. Legs from the start are skipped: their
+// departure set is the map's start, given rather than computed. Prints a Markdown table; exit 2 on bad input.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
     std::cout << "| leg | certified | true (MC) | ratio |\n|---|---|---|---|\n";
     long failing = 0, certified = 0;
     for (int leg = 0; leg < static_cast<int>(plan.legs.size()); ++leg) {
-      if (plan.legs[leg].departure_point) continue;
+      // The first leg departs from the map's start set, which is given, not computed.
+      if (plan.legs[leg].from < 0) continue;
       const Tightness t = measure(map, plan, leg, samples, headings, seed, grow);
       const double ratio = t.true_m2 > 0 ? t.certified_m2 / t.true_m2 : NAN;
       failing += t.certified_failing;
