@@ -112,6 +112,10 @@ std::vector<Case> catalogue() {
       {"back_holed_goal", leg_map(kRing, {}), query(SetKind::Back, 180, "", "T"), 0.25, ""},
       {"backf_forbidden_in_front", leg_map(kConvex, {point("F", 1, 8)}), query(SetKind::Backf, 180, "", "T"), 0.25, ""},
       {"backf_forbidden_behind", leg_map(kConvex, {point("B", 0.5, -8)}), query(SetKind::Backf, 180, "", "T"), 0.25, ""},
+      // Seen from up to 3 m north of T: its detection area overlaps the goal's, and a course
+      // from the north enters the goal's first (no shadow there), one passing T's side not.
+      {"backf_forbidden_overlapping_the_goal", leg_map(kConvex, {point("G", 0.5, -3)}),
+       query(SetKind::Backf, 180, "", "T"), 0.25, ""},
       {"backf_obstacle_and_departure", leg_map(kConvex, {point("D", 0, 14), point("F", 3, 9)}, {wall}),
        query(SetKind::Backf, 180, "", "T", "D"), 0.25, ""},
       // A real leg of the default map (21 landmarks, revisit backproject's example).
