@@ -105,7 +105,8 @@ revisit_target_options(revisit_check)
 add_library(revisit_sim STATIC
   src/sim/detection.cpp
   src/sim/plan_file.cpp
-  src/sim/simulate.cpp)
+  src/sim/simulate.cpp
+  src/sim/tightness.cpp)
 target_link_libraries(revisit_sim PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
 revisit_target_options(revisit_sim)
 

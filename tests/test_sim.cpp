@@ -21,6 +21,7 @@
 #include "revisit/sim/detection.h"
 #include "revisit/sim/plan_file.h"
 #include "revisit/sim/simulate.h"
+#include "revisit/sim/tightness.h"
 
 namespace revisit::sim {
 namespace {
@@ -569,6 +570,43 @@ TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
     EXPECT_EQ(report.failures(), 0) << describe(map, file, report);
   }
   std::printf("tour: chosen order %.1f m, map order %.1f m\n", chosen.cost_m, in_order.cost_m);
+}
+
+TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
+  // Issue #17: at the default resolution every leg's certified departure set is close to the
+  // true one (Monte Carlo over the raw model); before the cone-aligned headings and the
+  // goal's core the ratios were 0.18–0.65. And no sampled certified point fails.
+  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
+  const motion::Scene scene(map, grid, 0.01);
+  planning::PlanOptions options;
+  options.threads = 2;
+  const planning::Plan plan = planning::plan(scene, options);
+  ASSERT_EQ(plan.status, planning::PlanStatus::Found) << plan.reason;
+  PlanFile file = plan_file(scene, plan, 1);
+  std::vector<double> ratios;
+  for (int leg = 0; leg < static_cast<int>(file.legs.size()); ++leg) {
+    if (file.legs[leg].from < 0) continue;
+    const Tightness t = departure_tightness(map, file, leg, TightnessOptions{});
+    EXPECT_GT(t.certified_samples, 100) << "leg " << leg;
+    EXPECT_EQ(t.certified_failing, 0) << "leg " << leg;
+    ratios.push_back(t.certified_m2 / t.true_m2);
+    std::printf("leg %d: certified %.2f m2, true %.2f +/- %.2f m2\n", leg, t.certified_m2, t.true_m2, t.true_se_m2);
+  }
+  ASSERT_GE(ratios.size(), 4u);
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_GE(ratios.front(), 0.9);
+  EXPECT_GE(ratios[ratios.size() / 2], 0.95);
+
+  // The measurement can fail: a departure set grown to a box around it holds points whose
+  // courses fail, and says so.
+  PlanLeg& middle = file.legs[2];
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const PlainPolygon& p : middle.departure)
+    for (const Vec2& v : p.outer) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+  middle.departure = {PlainPolygon{{{x0 - 3, y0 - 3}, {x1 + 3, y0 - 3}, {x1 + 3, y1 + 3}, {x0 - 3, y1 + 3}}, {}}};
+  EXPECT_GT(departure_tightness(map, file, 2, TightnessOptions{}).certified_failing, 0);
+  EXPECT_THROW(departure_tightness(map, file, 0, TightnessOptions{}), revisit::Error);  // from the start
 }
 
 TEST(Tour, AnUnreachableTargetIsNamed) {

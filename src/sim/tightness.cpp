@@ -1,0 +1,78 @@
+#include "revisit/sim/tightness.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "revisit/core/error.h"
+#include "revisit/sim/simulate.h"
+
+namespace revisit::sim {
+namespace {
+
+double ring_area(const std::vector<Vec2>& ring) {
+  double twice = 0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[(i + 1) % ring.size()];
+    twice += a.x * b.y - b.x * a.y;
+  }
+  return std::abs(twice) / 2;
+}
+
+bool in_set(const PlainPolygonSet& set, const Vec2& p) {
+  for (const PlainPolygon& polygon : set) {
+    if (!in_polygon(polygon.outer, p)) continue;
+    bool in_hole = false;
+    for (const auto& hole : polygon.holes) in_hole = in_hole || in_polygon(hole, p);
+    if (!in_hole) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg, const TightnessOptions& options) {
+  if (leg < 0 || leg >= static_cast<int>(plan.legs.size())) throw Error("tightness: no leg " + std::to_string(leg));
+  const PlanLeg& l = plan.legs[leg];
+  if (l.from < 0) throw Error("tightness: leg " + std::to_string(leg) + " departs from the map's start, a given set");
+  if (options.samples < 1 || options.headings < 1 || !(options.grow_m >= 0))
+    throw Error("tightness: samples and headings must be at least 1, the growth non-negative");
+  Tightness t;
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const PlainPolygon& polygon : l.departure) {
+    t.certified_m2 += ring_area(polygon.outer);
+    for (const auto& hole : polygon.holes) t.certified_m2 -= ring_area(hole);
+    for (const Vec2& p : polygon.outer) {
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+      x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    }
+  }
+  if (l.departure.empty()) return t;
+  x0 -= options.grow_m, y0 -= options.grow_m, x1 += options.grow_m, y1 += options.grow_m;
+  const double box_m2 = (x1 - x0) * (y1 - y0);
+  const double alpha = map.motion.heading_error_deg;
+  std::mt19937_64 random(options.seed + static_cast<std::uint64_t>(leg));
+  std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+  long inside = 0;
+  for (int s = 0; s < options.samples; ++s) {
+    const Vec2 p{ux(random), uy(random)};
+    bool good = true;
+    for (int h = 0; h < options.headings && good; ++h) {
+      const double delta = options.headings == 1 ? 0 : -alpha + 2 * alpha * h / (options.headings - 1);
+      good = simulate_trajectory(map, plan, leg, p, delta).ok();
+    }
+    inside += good;
+    if (in_set(l.departure, p)) {
+      ++t.certified_samples;
+      t.certified_failing += !good;
+    }
+  }
+  const double fraction = static_cast<double>(inside) / options.samples;
+  t.true_m2 = fraction * box_m2;
+  t.true_se_m2 = std::sqrt(fraction * (1 - fraction) / options.samples) * box_m2;
+  return t;
+}
+
+}  // namespace revisit::sim
