@@ -47,7 +47,9 @@ function(revisit_target_options target)
 endfunction()
 
 # ---- core: kernel types, Error, Certainty, InOut, the parsed Map --------------------------
-add_library(revisit_core STATIC src/core/map.cpp)
+# src/io/user_file.cpp (namespace revisit::io) lives here: every reader, in every library and
+# in the fuzz targets, opens user files through it, and it needs nothing but POSIX.
+add_library(revisit_core STATIC src/core/map.cpp src/io/user_file.cpp)
 target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
 revisit_target_options(revisit_core)
@@ -140,6 +142,7 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_validate.cpp
   src/cli/cmd_import.cpp
   src/cli/import_map.cpp
+  src/cli/csv_points.cpp
   src/cli/cmd_import_chart.cpp
   src/cli/cmd_export.cpp
   src/cli/cmd_pave.cpp

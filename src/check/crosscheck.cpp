@@ -13,6 +13,7 @@
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/io/user_file.h"
 
 namespace revisit::check {
 
@@ -174,11 +175,7 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
 }
 
 interval::Paving read_paving(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw Error(path + ": cannot open the paving file");
-  std::stringstream text;
-  text << file.rdbuf();
-  return parse_paving(text.str(), path);
+  return parse_paving(io::read_user_file(path, "paving file", io::kMaxPavingBytes), path);
 }
 
 }  // namespace revisit::check

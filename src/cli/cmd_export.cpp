@@ -12,6 +12,7 @@
 #include "revisit/io/map_reader.h"
 #include "revisit/io/moos.h"
 #include "revisit/io/output.h"
+#include "revisit/io/user_file.h"
 #include "revisit/sim/plan_file.h"
 
 namespace revisit::cli {
@@ -34,12 +35,9 @@ constexpr int kNoPlan = 1;
 
 /// The map file the plan names (plan.json's map.file), if it has one.
 std::string map_named_by(const std::string& plan_path) {
-  std::ifstream in(plan_path, std::ios::binary);
-  if (!in)
-    throw Error(
-        plan_path +
-        ": cannot open the plan file; check the path (it is the plan.json of `revisit plan --out DIR`)");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  const std::string text =
+      io::read_user_file(plan_path, "plan file (the plan.json of `revisit plan --out DIR`)", io::kMaxPlanBytes);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded())
     throw Error(plan_path + ": not valid JSON; give a plan.json written by `revisit plan`");
   if (j.is_object() && j.contains("map") && j["map"].is_object() && j["map"].contains("file") &&

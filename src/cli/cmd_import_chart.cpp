@@ -117,6 +117,7 @@ int run_import_chart(const ChartOptions& o) {
                 ": must be a finite number >= 0 (metres)");
   const bool windowed = !o.window.empty();
   const Window window = windowed ? parse_window(o.window) : Window{};
+  refuse_overwriting_input(o.map.out, o.cell, "the chart cell");
   const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
 
   std::map<std::string, ClassCount> counts;

@@ -95,6 +95,15 @@ void check_map_options(const MapOptions& o) {
         "--start-lonlat / --start-m: give exactly one: the start as LON LAT (degrees) or X Y (local metres)");
 }
 
+void refuse_overwriting_input(const std::string& out, const std::string& input, const std::string& flag) {
+  std::error_code ec, ec_out, ec_in;
+  const fs::path a = fs::weakly_canonical(out, ec_out), b = fs::weakly_canonical(input, ec_in);
+  const bool same = fs::equivalent(out, input, ec) || (!ec_out && !ec_in && !a.empty() && a == b);
+  if (same)
+    throw Error("--out " + out + ": is the input file " + input + " (" + flag +
+                "); writing the map there would overwrite it; give another --out, e.g. maps/mine.json");
+}
+
 Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<Charted> points,
                        const std::vector<Charted>& areas, const std::string& source, const std::string& what,
                        const std::string& default_name) {

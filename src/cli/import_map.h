@@ -42,6 +42,10 @@ void add_map_options(CLI::App& sub, MapOptions& o);
 /// Throws revisit::Error for a bad --areas-as or not exactly one of --start-lonlat / --start-m.
 void check_map_options(const MapOptions& o);
 
+/// Throws revisit::Error if `out` names the same file as the input `input` (given as `flag`):
+/// writing the map would destroy the chart export it is made from.
+void refuse_overwriting_input(const std::string& out, const std::string& input, const std::string& flag);
+
 /// Makes the map file `o.out` from `points` (the target among them, found by `o.target`) and
 /// `areas` (obstacles, or landmarks with --areas-as landmarks) around `origin`; `source` names
 /// the input in messages, `what` a feature of it ("row"), `default_name` the map name when

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 
+#include "revisit/io/user_file.h"
 #include "revisit/core/error.h"
 
 namespace revisit::io {
@@ -92,12 +93,8 @@ std::string field_text(OGRFeatureH f, const char* name) {
 }  // namespace
 
 Chart read_s57_chart(const std::string& path, const std::vector<std::string>& object_classes) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec))
-    throw Error(path + ": is a folder; give the ENC cell file itself, e.g. US5FL4DR.000");
-  if (!std::ifstream(path, std::ios::binary))
-    throw Error(path + ": cannot open the chart cell; check the path and the permissions");
+  // A regular file within the size limit, or refused at once (a FIFO would block GDAL).
+  io::check_user_file(path, "chart cell (an S-57 .000 file)", io::kMaxChartBytes);
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
 

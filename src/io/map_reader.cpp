@@ -22,6 +22,7 @@
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/geo.h"
+#include "revisit/io/user_file.h"
 
 namespace revisit::io {
 namespace {
@@ -31,6 +32,13 @@ using nlohmann::json;
 /// Coordinates and lengths beyond this are refused: a local frame spans a mission area, and
 /// huge values only make the exact arithmetic slow (10,000 km is already absurd).
 constexpr double kMaxCoordinateM = 1e7;
+/// Most vertices of one polygon, and most landmarks of a map: the exact work grows with both.
+constexpr std::size_t kMaxPolygonVertices = 1000;
+constexpr std::size_t kMaxLandmarks = 5000;
+/// A positive length below this (1 µm) is refused: see check_not_tiny.
+constexpr double kMinLengthM = 1e-6;
+/// Slowest commanded speed (m/s): leg durations (distance / speed) must stay finite numbers.
+constexpr double kMinSpeedMps = 1e-3;
 
 /// Shortest decimal form that reads back as the same double (so messages never show
 /// "15 ≥ 15" for a value a hair below 15), without exponent for ordinary values.
@@ -40,7 +48,9 @@ std::string format_number(double v) {
   return s;
 }
 
-std::string quote_json(const std::string& s) { return json(s).dump(); }
+/// A user string for a message: quoted, control characters escaped, at most 60 characters
+/// (a 1 MB id is never copied whole; a cut never splits a UTF-8 character).
+std::string quote_json(const std::string& s) { return "\"" + printable(s, 60) + "\""; }
 
 std::string join_keys(const std::vector<std::string>& keys) {
   std::string out;
@@ -48,16 +58,13 @@ std::string join_keys(const std::vector<std::string>& keys) {
   return out;
 }
 
-std::string shortened(const std::string& s) {
-  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-}
 
 /// What a JSON value is, for "got …" in messages.
 std::string describe(const json& j) {
   switch (j.type()) {
     case json::value_t::null: return "null";
     case json::value_t::boolean: return j.get<bool>() ? "true" : "false";
-    case json::value_t::string: return "the string " + quote_json(shortened(j.get<std::string>()));
+    case json::value_t::string: return "the string \"" + printable(j.get<std::string>(), 37) + "\"";
     case json::value_t::array:
       return "an array of " + std::to_string(j.size()) + (j.size() == 1 ? " element" : " elements");
     case json::value_t::object: return "an object";
@@ -365,6 +372,10 @@ class MapReader {
       if (landmarks.empty())
         fail("landmarks", "the list is empty",
              "add at least one landmark: the plan relocates the vehicle on landmarks");
+      if (landmarks.size() > kMaxLandmarks)
+        fail("landmarks", "has " + std::to_string(landmarks.size()) + " landmarks, more than the " +
+                              std::to_string(kMaxLandmarks) + " allowed",
+             "keep the landmarks of the mission area (the planner's graph grows with every landmark)");
       for (std::size_t i = 0; i < landmarks.size(); ++i)
         guard([&] { map.landmarks.push_back(read_landmark(landmarks[i], "landmarks", i)); });
     });
@@ -499,6 +510,14 @@ class MapReader {
     return number(required(object, path, key, fix_if_missing), child(path, key), unit);
   }
 
+  /// A length is 0 or at least 1 µm: the exact arcs of a smaller radius (range_min_m 5e-324, a
+  /// start radius of 1e-300) cannot be certified, and no sonar or fix is that precise.
+  void check_not_tiny(double v, const std::string& path) {
+    if (v > 0 && v < kMinLengthM)
+      fail(path, "is " + format_number(v) + " m: more than 0 but less than 1e-6 m (a micrometre)",
+           "write 0, or a length of at least 1e-6 m (arcs of a smaller radius cannot be certified)");
+  }
+
   void check_length(double v, const std::string& path) {
     if (v > kMaxCoordinateM)
       fail(path, "is " + format_number(v) + " m, more than the 1e7 m limit",
@@ -507,6 +526,7 @@ class MapReader {
 
   void check_non_negative(double v, const std::string& path, const std::string& fix) {
     if (v < 0) fail(path, "must be ≥ 0 (got " + format_number(v) + ")", fix);
+    check_not_tiny(v, path);
     check_length(v, path);
   }
 
@@ -547,6 +567,7 @@ class MapReader {
         fail("sensor.range_max_m", "must be > 0 (got " + format_number(s.range_max_m) + ")",
              "give the maximum detection range of the sonar in metres");
       check_length(s.range_max_m, "sensor.range_max_m");
+      check_not_tiny(s.range_max_m, "sensor.range_max_m");
     });
     guard([&] {
       s.half_aperture_deg = field(j, "sensor", "half_aperture_deg", "degrees",
@@ -581,6 +602,10 @@ class MapReader {
       if (!(m.speed_mps > 0))
         fail("motion.speed_mps", "must be > 0 (got " + format_number(m.speed_mps) + ")",
              "give the commanded speed in m/s (about 1 for a small AUV)");
+      if (m.speed_mps < kMinSpeedMps || m.speed_mps > 1e3)
+        fail("motion.speed_mps", "must be in [0.001, 1000] m/s (got " + format_number(m.speed_mps) + ")",
+             "give the commanded speed in m/s (about 1 for a small AUV): the plan's leg durations are "
+             "distance / speed and must be finite");
     });
     guard([&] {
       m.speed_error = field(j, "motion", "speed_error", "a fraction of speed_mps",
@@ -596,6 +621,7 @@ class MapReader {
           fail("motion.max_leg_length_m", "must be > 0 (got " + format_number(length) + ")",
                "give the longest leg in metres, or remove the key for unbounded legs");
         check_length(length, "motion.max_leg_length_m");
+        check_not_tiny(length, "motion.max_leg_length_m");
         m.max_leg_length_m = length;
       });
     return m;
@@ -686,6 +712,11 @@ class MapReader {
     if (!j.empty() && j[0].is_number())
       fail(path, "must be an array of vertices (got a flat list of numbers)",
            std::string("wrap each vertex in brackets; for a single point use \"") + (geodetic ? "lonlat" : "point") + "\"");
+    if (j.size() > kMaxPolygonVertices)
+      fail(path, "has " + std::to_string(j.size()) + " vertices, more than the " + std::to_string(kMaxPolygonVertices) +
+                     " allowed",
+           "simplify the polygon (e.g. Douglas-Peucker at the chart's accuracy): every vertex multiplies the "
+           "exact work of every leg that sees it");
     std::vector<Vec2> vertices;
     bool ok = true;
     for (std::size_t i = 0; i < j.size(); ++i) {
@@ -746,6 +777,13 @@ class MapReader {
       fail(child(path, "id"), "must be a string (got " + describe(id) + ")", "write the id in quotes, e.g. \"id\": \"L1\"");
     const std::string value = id.get<std::string>();
     if (value.empty()) fail(child(path, "id"), "is empty", "give it a unique name, e.g. \"L1\"");
+    for (const char c : value)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+        fail(child(path, "id"), "the id " + quote_json(value) + " holds a control character (NUL, newline, tab …)",
+             "remove it: ids name layers, the plan's legs table and the SVG labels");
+    if (value.size() > kMaxIdBytes)
+      fail(child(path, "id"), "the id " + quote_json(value) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
+           "give it a shorter name");
     // Landmarks, the target and obstacles share one id space: plans and layers name them.
     const auto [it, inserted] = ids_.emplace(value, path);
     if (!inserted)
@@ -857,6 +895,13 @@ MapDiagnosis diagnose_map_text(const std::string& json_text, const std::string& 
     diagnosis.problems.push_back(builder.failure().value_or(source + ": invalid JSON; check the file"));
     return diagnosis;
   }
+  // 1e-400 reads as 0 and 5e-324 as a subnormal without a word from the JSON parser: refused
+  // here (no coordinate, length, angle or speed of a map is meaningful at that size).
+  const BadNumber bad = first_bad_json_number(json_text);
+  if (bad.kind == BadNumber::Underflow || bad.kind == BadNumber::Subnormal) {
+    diagnosis.problems.push_back(source + ": " + line_column(json_text, bad.offset) + ": " + bad_number_message(bad));
+    return diagnosis;
+  }
   MapReader reader(source);
   Map map = reader.read(builder.root());
   diagnosis.problems.insert(diagnosis.problems.end(), reader.problems().begin(), reader.problems().end());
@@ -866,20 +911,11 @@ MapDiagnosis diagnose_map_text(const std::string& json_text, const std::string& 
 
 MapDiagnosis diagnose_map(const std::string& path) {
   MapDiagnosis diagnosis;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    diagnosis.problems.push_back(path + ": is a folder, not a map file; give the path of a .json map");
-    return diagnosis;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    diagnosis.problems.push_back(path + ": cannot open the map file (" + std::strerror(errno) +
-                                 "); check the path and the permissions");
-    return diagnosis;
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
-    diagnosis.problems.push_back(path + ": cannot read the map file; check the disk and permissions");
+  std::string text;
+  try {
+    text = read_user_file(path, "map file", kMaxMapBytes);
+  } catch (const Error& e) {
+    diagnosis.problems.push_back(e.what());
     return diagnosis;
   }
   return diagnose_map_text(text, path);

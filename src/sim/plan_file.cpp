@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "revisit/core/error.h"
+#include "revisit/io/user_file.h"
 
 namespace revisit::sim {
 namespace {
@@ -35,8 +36,56 @@ struct Reader {
   }
 
   std::string text(const json& j, const std::string& where) const {
-    if (!j.is_string()) fail(where, "is not a string", "give the id as a JSON string");
+    if (!j.is_string()) fail(where, "is not a string (got " + type_of(j) + ")", "give it as a JSON string");
     return j.get<std::string>();
+  }
+
+  /// An id of a landmark or target (or "start"): a string without control characters, at most
+  /// io::kMaxIdBytes long (map ids obey the same rules).
+  std::string id(const json& j, const std::string& where) const {
+    const std::string v = text(j, where);
+    for (const char c : v)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+        fail(where, "the id \"" + io::printable(v) + "\" holds a control character (NUL, newline, tab …)",
+             "give a plan.json written by `revisit plan` (map ids never hold control characters)");
+    if (v.size() > io::kMaxIdBytes)
+      fail(where, "the id \"" + io::printable(v) + "\" is longer than " + std::to_string(io::kMaxIdBytes) + " bytes",
+           "give a plan.json written by `revisit plan` (map ids are at most that long)");
+    return v;
+  }
+
+  static std::string type_of(const json& j) {
+    switch (j.type()) {
+      case json::value_t::object: return "an object";
+      case json::value_t::array: return "an array";
+      case json::value_t::string: return "a string";
+      case json::value_t::boolean: return "a boolean";
+      case json::value_t::null: return "null";
+      default: return "a number";
+    }
+  }
+
+  const json& object(const json& j, const std::string& where) const {
+    if (!j.is_object()) fail(where, "must be an object {…} (got " + type_of(j) + ")", "give a plan.json written by `revisit plan`");
+    return j;
+  }
+
+  /// Refuses every key of `j` not in `allowed` (plan.json is read as strictly as a map).
+  void keys(const json& j, const std::string& where, std::initializer_list<const char*> allowed) const {
+    object(j, where);
+    for (const auto& item : j.items()) {
+      bool known = false;
+      std::string list;
+      for (const char* k : allowed) {
+        known = known || item.key() == k;
+        list += (list.empty() ? "" : ", ") + std::string(k);
+      }
+      if (!known)
+        fail(where.empty() || where == "plan" ? item.key() : where + "." + io::printable(item.key()),
+             "unknown key \"" + io::printable(item.key()) + "\" (keys allowed " +
+                 (where == "plan" ? std::string("at the top level") : "in " + where) + ": " + list + ")",
+             "remove it; give a plan.json written by `revisit plan`");
+    }
   }
 
   Vec2 position(const json& j, const std::string& where) const {
@@ -93,26 +142,63 @@ std::string node_name(const Map& map, int i) { return i < 0 ? "start" : landmark
 
 PlanFile parse_plan(const std::string& text, const std::string& source, const Map& map) {
   const Reader r{source};
+  // Numbers the JSON parser would read silently wrong (1e-400 as 0, 5e-324 as a subnormal) or
+  // throw on without a position (1e999), refused with their line and column.
+  const io::BadNumber bad = io::first_bad_json_number(text);
+  if (bad.kind != io::BadNumber::None)
+    throw Error(source + ": " + io::line_column(text, bad.offset) + ": " + io::bad_number_message(bad));
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(source + ": not valid JSON (" + std::string(e.what()) + "); give a plan.json written by `revisit plan`");
+  } catch (const json::exception& e) {
+    // e.g. "[json.exception.parse_error.101] parse error at line 3, column 7: syntax error …":
+    // the position and the cause, without the library's prefix (invalid UTF-8 is one cause).
+    std::string detail = e.what();
+    const std::size_t bracket = detail.find("] ");
+    if (bracket != std::string::npos) detail = detail.substr(bracket + 2);
+    throw Error(source + ": not valid JSON (" + detail + "); give a plan.json written by `revisit plan`");
+  }
+  r.keys(j, "plan", {"status", "reason", "method", "map", "parameters", "legs", "tour", "cost_m", "edges"});
+  if (j.contains("map")) {
+    r.keys(j.at("map"), "map", {"name", "file"});
+    if (j.at("map").contains("file")) r.text(j.at("map").at("file"), "map.file");
+  }
+  if (j.contains("cost_m") && !j.at("cost_m").is_null()) {  // null: no plan (an infinite cost)
+    if (r.number(j.at("cost_m"), "cost_m") < 0) r.fail("cost_m", "is negative", "give a plan.json written by `revisit plan`");
+  }
+  if (j.contains("edges")) {
+    r.keys(j.at("edges"), "edges", {"candidate", "evaluated"});
+    for (const char* k : {"candidate", "evaluated"})
+      if (j.at("edges").contains(k)) r.number(j.at("edges").at(k), std::string("edges.") + k);
+  }
+  if (j.contains("parameters")) {
+    const json& p = j.at("parameters");
+    r.keys(p, "parameters", {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb",
+                             "full_graph", "sensor", "motion"});
+    for (const char* k : {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb"})
+      if (p.contains(k)) r.number(p.at(k), std::string("parameters.") + k);
+    if (p.contains("full_graph") && !p.at("full_graph").is_boolean())
+      r.fail("parameters.full_graph", "must be true or false", "give a plan.json written by `revisit plan`");
+    if (p.contains("sensor")) r.keys(p.at("sensor"), "parameters.sensor", {"range_min_m", "range_max_m", "half_aperture_deg"});
+    if (p.contains("motion"))
+      r.keys(p.at("motion"), "parameters.motion", {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m"});
   }
   PlanFile plan;
   const std::string status = r.text(r.member(j, "plan", "status"), "status");
-  if (status != "found" && status != "no_plan") r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + status + "\")", "give a plan.json written by `revisit plan`");
+  if (status != "found" && status != "no_plan") r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + io::printable(status) + "\")", "give a plan.json written by `revisit plan`");
   plan.found = status == "found";
   if (j.contains("reason")) plan.reason = r.text(j.at("reason"), "reason");
   const double method = r.number(r.member(j, "plan", "method"), "method");
   if (method != 1 && method != 2) r.fail("method", "must be 1 or 2", "give the departure method the plan was made with");
+  if (!j.at("method").is_number_integer() && !j.at("method").is_number_unsigned())
+    r.fail("method", "must be the integer 1 or 2", "give the departure method the plan was made with");
   plan.method = static_cast<int>(method);
 
   // The plan must be for this map: same name (if written) and the same sensor and motion.
   if (j.contains("map") && j.at("map").contains("name")) {
     const std::string name = r.text(j.at("map").at("name"), "map.name");
     if (name != map.name)
-      r.fail("map.name", "the plan was made for map \"" + name + "\", not \"" + map.name + "\" (" + map.source + ")",
+      r.fail("map.name", "the plan was made for map \"" + io::printable(name) + "\", not \"" + map.name + "\" (" + map.source + ")",
              "simulate the plan with the map it was made for");
   }
   if (j.contains("parameters")) {
@@ -150,7 +236,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     const json& t = j.at("tour");
     if (!t.is_array()) r.fail("tour", "is not an array of target ids", "give a plan.json written by `revisit plan`");
     for (std::size_t i = 0; i < t.size(); ++i) {
-      const std::string id = r.text(t[i], "tour[" + std::to_string(i) + "]");
+      const std::string id = r.id(t[i], "tour[" + std::to_string(i) + "]");
       const int k = index_of(map, id);
       if (k < static_cast<int>(map.landmarks.size()))
         r.fail("tour[" + std::to_string(i) + "]", "\"" + id + "\" is not a target of map " + map.source,
@@ -174,8 +260,9 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     const std::string w = "legs[" + std::to_string(i) + "]";
     const json& l = legs[i];
     PlanLeg leg;
-    const std::string from = r.text(r.member(l, w, "from"), w + ".from");
-    const std::string to = r.text(r.member(l, w, "to"), w + ".to");
+    r.keys(l, w, {"from", "to", "heading_deg", "departure", "departure_area_m2", "distance_m", "duration_s"});
+    const std::string from = r.id(r.member(l, w, "from"), w + ".from");
+    const std::string to = r.id(r.member(l, w, "to"), w + ".to");
     auto known = [&](const std::string& id, const std::string& where) {
       const int k = index_of(map, id);
       if (k == -2) r.fail(where, "unknown landmark id \"" + id + "\" in map " + map.source, "simulate the plan with the map it was made for");
@@ -203,7 +290,12 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
                             node_name(map, tour[std::min(next_target, tour.size() - 1)]) + "\" is not reached",
              "give the whole plan");
     leg.heading_deg = r.number(r.member(l, w, "heading_deg"), w + ".heading_deg");
+    if (!(leg.heading_deg >= -360 && leg.heading_deg <= 360))
+      r.fail(w + ".heading_deg", "must be a compass heading in degrees, in [-360, 360]", "give a plan.json written by `revisit plan`");
+    if (l.contains("departure_area_m2") && r.number(l.at("departure_area_m2"), w + ".departure_area_m2") < 0)
+      r.fail(w + ".departure_area_m2", "is negative", "give a plan.json written by `revisit plan`");
     const json& dep = r.member(l, w, "departure");
+    r.keys(dep, w + ".departure", {"type", "coordinates"});
     const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");
     if (type == "Point") {
       if (leg.from >= 0) r.fail(w + ".departure", "is a Point but only the start leg may leave from a point", "write the departure set as a MultiPolygon");
@@ -215,7 +307,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
       leg.departure = r.multipolygon(dep, w + ".departure");
       if (leg.departure.empty()) r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
     } else {
-      r.fail(w + ".departure.type", "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + type + "\"",
+      r.fail(w + ".departure.type", "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + io::printable(type) + "\"",
              "write the departure set as a GeoJSON MultiPolygon in local metres");
     }
     if (l.contains("distance_m")) {
@@ -237,11 +329,8 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
 }
 
 PlanFile read_plan(const std::string& path, const Map& map) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the plan file; check the path (it is the plan.json of `revisit plan --out DIR`)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_plan(text.str(), path, map);
+  return parse_plan(io::read_user_file(path, "plan file (the plan.json of `revisit plan --out DIR`)", io::kMaxPlanBytes),
+                    path, map);
 }
 
 }  // namespace revisit::sim
