@@ -49,7 +49,7 @@ endfunction()
 # ---- core: kernel types, Error, Certainty, InOut, the parsed Map --------------------------
 # src/io/user_file.cpp (namespace revisit::io) lives here: every reader, in every library and
 # in the fuzz targets, opens user files through it, and it needs nothing but POSIX.
-add_library(revisit_core STATIC src/core/map.cpp src/io/user_file.cpp)
+add_library(revisit_core STATIC src/core/map.cpp src/core/time_limit.cpp src/io/user_file.cpp)
 target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
 revisit_target_options(revisit_core)

@@ -147,9 +147,17 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
       char* end = nullptr;
       errno = 0;
       v[i] = std::strtod(s, &end);
-      if (end == s || *end != '\0') fail(source, number, "'" + f[i] + "' is not a number");
-      if (!std::isfinite(v[i]) || errno == ERANGE)
-        fail(source, number, "'" + f[i] + "' is not a finite number");
+      if (end == s || *end != '\0') fail(source, number, "'" + io::printable(f[i]) + "' is not a number");
+      if (!std::isfinite(v[i])) fail(source, number, "'" + io::printable(f[i]) + "' is not a finite number");
+      // ERANGE also flags subnormals (1e-310): finite and exact, a box edge may be there; only a
+      // value that underflows to 0 although it is not 0 (1e-400) was read wrong.
+      bool nonzero_digit = false;
+      for (const char c : f[i]) {
+        if (c == 'e' || c == 'E') break;
+        nonzero_digit = nonzero_digit || (c >= '1' && c <= '9');
+      }
+      if (errno == ERANGE && v[i] == 0 && nonzero_digit)
+        fail(source, number, "'" + io::printable(f[i]) + "' underflows to 0 (it is below the smallest double)");
     }
     const Box b{v[0], v[1], v[2], v[3]};
     if (!(b.xmin <= b.xmax) || !(b.ymin <= b.ymax))
@@ -165,7 +173,7 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
       p.unknown.push_back(b);
       p.unknown_area_m2 += b.area();
     } else {
-      fail(source, number, "unknown label '" + label + "' (use in, out or boundary)");
+      fail(source, number, "unknown label '" + io::printable(label) + "' (use in, out or boundary)");
     }
   }
   if (p.inside.empty() && p.outside.empty() && p.unknown.empty())

@@ -37,8 +37,8 @@ long containing_cell(const motion::HeadingGrid& grid, const mpq_class& theta_deg
 int run_backproject(const BackprojectOptions& o) {
   const Map map = io::read_map(o.map);
   if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
-  if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
-    throw Error("--relocation-error-m: must be a non-negative number of metres");
+  check_relocation_error_m(o.relocation_error_m);
+  check_tol_m(o.tol_m);
   const motion::HeadingGrid grid(cell_width(o.cell_deg, "--cell-deg"), exact_deg(map.motion.heading_error_deg));
   motion::Scene scene(map, grid, o.tol_m, o.margin_m);
   const int to = scene.index_of(o.to);

@@ -73,8 +73,15 @@ void add_pave(CLI::App& app, Runner& run) {
   add_set_options(sub, *o);
   sub->add_option("--eps", o->eps, "paving resolution: largest side of an undecided box, metres")->required();
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
+  auto limit = std::make_shared<double>(0);
+  add_time_limit_option(sub, *limit);
   sub->footer(check::set_help());
-  sub->callback([&run, o] { run = [o] { return run_pave(*o); }; });
+  sub->callback([&run, o, limit] {
+    run = [o, limit] {
+      start_time_limit(*limit);
+      return run_pave(*o);
+    };
+  });
 }
 
 }  // namespace revisit::cli

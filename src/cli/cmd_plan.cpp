@@ -1,6 +1,7 @@
 // revisit plan: a certified plan to revisit the target (paper §IV-D-2 and §V, Fig. 8).
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "common.h"
 #include "revisit/core/error.h"
+#include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
@@ -50,6 +52,7 @@ struct PlanCliOptions {
   bool in_order = false;  ///< a tour visits its targets in the map's order
   double relocation_error_m = 0;
   int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
+  double time_limit_s = 0;  ///< --time-limit-s (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
   bool html = false;
 };
@@ -256,14 +259,32 @@ struct Search {
   planning::PlanOptions options;
 };
 
+/// The last progress report (for the message of a run stopped at --time-limit-s).
+std::atomic<int> g_done{-1}, g_found{0};
+std::string g_done_what = "edges evaluated", g_found_what = "valid";
+
+/// Runs `work`; a run stopped at the time limit says how far it got.
+template <class F>
+auto reporting_stop(F&& work) {
+  try {
+    return work();
+  } catch (const Stopped& stopped) {
+    std::fprintf(stderr, "\n");
+    std::string far = g_done < 0 ? std::string(" during the first second of the search")
+                                 : ": " + std::to_string(g_done.load()) + " " + g_done_what + " (" +
+                                       std::to_string(g_found.load()) + " " + g_found_what + ") by then";
+    throw Stopped(std::string(stopped.what()) + far);
+  }
+}
+
 std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
+  start_time_limit(o.time_limit_s);
   auto s = std::make_unique<Search>();
   s->map = io::read_map(o.map);
   if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   if (o.threads < 0) throw Error("--threads: must be 0 (all cores) or a positive count");
-  if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
-  if (!(o.relocation_error_m >= 0 && std::isfinite(o.relocation_error_m)))
-    throw Error("--relocation-error-m: must be a non-negative number of metres");
+  check_tol_m(o.tol_m);
+  check_relocation_error_m(o.relocation_error_m);
   if (!(o.memory_mb >= kMinMemoryMb && o.memory_mb <= kMaxMemoryMb && o.memory_mb == std::floor(o.memory_mb)))
     throw Error("--memory-mb: must be a whole number of MiB from " + std::to_string(kMinMemoryMb) + " to " +
                 std::to_string(kMaxMemoryMb) + " (got " + fixed(o.memory_mb) +
@@ -280,6 +301,7 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.in_order = o.in_order;
   options.memory_mb = static_cast<std::size_t>(o.memory_mb);
   options.progress = [](int evaluated, int valid, double seconds) {
+    g_done = evaluated, g_found = valid;
     std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
   };
   return s;
@@ -295,7 +317,7 @@ int run_plan(const PlanCliOptions& o) {
   io::OutputDir out(o.out);
 
   const auto started = std::chrono::steady_clock::now();
-  const planning::Plan plan = planning::plan(scene, options);
+  const planning::Plan plan = reporting_stop([&] { return planning::plan(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 
@@ -349,13 +371,15 @@ int run_launch(const PlanCliOptions& o) {
   const std::unique_ptr<Search> search = prepare(o);
   const motion::Scene& scene = *search->scene;
   planning::PlanOptions options = search->options;
+  g_done_what = "first legs computed", g_found_what = "reach their landmark";
   options.progress = [](int done, int found, double seconds) {
+    g_done = done, g_found = found;
     std::fprintf(stderr, "\rrevisit: launch: %d first legs computed (%d reach their landmark), %.1f s", done, found,
                  seconds);
   };
   io::OutputDir out(o.out);
   const auto started = std::chrono::steady_clock::now();
-  const planning::LaunchRegion region = planning::launch_region(scene, options);
+  const planning::LaunchRegion region = reporting_stop([&] { return planning::launch_region(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 
@@ -409,6 +433,7 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
                   "memory budget, MiB: the caches of exact sets evict their least recently used entries to stay "
                   "within it (recomputed on demand, same plan)")
       ->capture_default_str();
+  add_time_limit_option(sub, o.time_limit_s);
 }
 
 }  // namespace
@@ -420,8 +445,8 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
   sub->add_flag("--in-order", o->in_order,
                 "a map with \"targets\": visit them in the map's order (default: the order of least certified cost)");
-  sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation)")
-      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation, at most 1000000)")
+      ->check(CLI::Range(0, 1000000));
   sub->add_flag("--html", o->html,
                 "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });

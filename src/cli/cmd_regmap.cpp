@@ -26,7 +26,7 @@ struct RegmapOptions {
 int run_regmap(const RegmapOptions& o) {
   const Map map = io::read_map(o.map);
   const Landmark& landmark = map.landmark(o.landmark);
-  if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
+  check_tol_m(o.tol_m);
   if (!(o.margin_m > 0 && o.margin_m <= 0.5))
     throw Error("--margin-m: must be in (0, 0.5] metres (got " + fixed(o.margin_m) + ")");
   const mpq_class theta = io::internal_angle_deg(o.heading_deg);

@@ -189,7 +189,10 @@ int run_replay(const Map& map, const sim::PlanFile& plan, const SimulateCliOptio
 
 int run_simulate(const SimulateCliOptions& o) {
   const Map map = io::read_map(o.map);
-  if (o.samples < 1) throw Error("--samples: must be at least 1 trajectory per leg");
+  if (o.samples < 1 || o.samples > 1000000)
+    throw Error("--samples: must be in [1, 1000000] trajectories per leg (got " + std::to_string(o.samples) +
+                "); each trajectory is simulated and drawn, and a million already bounds the failure rate "
+                "to about 1e-6; use e.g. 2000");
   const sim::PlanFile plan = sim::read_plan(o.plan, map);
   if (o.leg >= 0 || !o.point.empty()) return run_replay(map, plan, o);
   return simulate_plan_file(map, o.map, o.plan, o.samples, o.seed, o.out);
@@ -230,7 +233,15 @@ void add_simulate(CLI::App& app, Runner& run) {
   sub->add_option("map", o->map, "map file (JSON)")->required();
   sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
   sub->add_option("--samples", o->samples, "trajectories per leg")->capture_default_str();
-  sub->add_option("--seed", o->seed, "random seed (departure points and heading errors)")->capture_default_str();
+  // NonNegativeNumber before the conversion: "-1" would otherwise become 2^64 − 1.
+  sub->add_option("--seed", o->seed, "random seed (departure points and heading errors), 0 … 2^64 − 1")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            return !s.empty() && s[0] == '-' ? "must be a whole number in [0, 2^64 - 1] (got " + s + "); give a seed >= 0"
+                                             : std::string();
+          },
+          "SEED"))
+      ->capture_default_str();
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
   sub->add_option("--leg", o->leg, "replay one trajectory of this leg (with --point and --delta-deg)");
   sub->add_option("--point", o->point, "replay: departure point X Y, local metres")->expected(2);

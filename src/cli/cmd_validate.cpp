@@ -51,6 +51,64 @@ struct Extent {
 
 std::string lonlat_text(const io::LonLat& g) { return "[" + fixed(g.lon_deg, 7) + ", " + fixed(g.lat_deg, 7) + "]"; }
 
+/// A 2-d tree over points (indices into `p`), for the nearest-neighbour statistic: building
+/// and all n queries are O(n log n) (the O(n²) double loop took 7 s at 40,000 landmarks).
+class KdTree {
+ public:
+  explicit KdTree(const std::vector<Vec2>& p) : p_(p), index_(p.size()) {
+    for (std::size_t i = 0; i < index_.size(); ++i) index_[i] = i;
+    build(0, index_.size(), 0);
+  }
+
+  /// Distance from p[i] to the nearest other point (another index; it may coincide).
+  double nearest_other(std::size_t i) const {
+    double best2 = std::numeric_limits<double>::infinity();
+    search(0, index_.size(), 0, i, best2);
+    return std::sqrt(best2);
+  }
+
+ private:
+  void build(std::size_t lo, std::size_t hi, int depth) {
+    if (hi - lo <= 1) return;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    std::nth_element(index_.begin() + static_cast<std::ptrdiff_t>(lo), index_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     index_.begin() + static_cast<std::ptrdiff_t>(hi),
+                     [&](std::size_t a, std::size_t b) { return coord(a, depth) < coord(b, depth); });
+    build(lo, mid, depth + 1);
+    build(mid + 1, hi, depth + 1);
+  }
+  double coord(std::size_t i, int depth) const { return depth % 2 == 0 ? p_[i].x : p_[i].y; }
+
+  void search(std::size_t lo, std::size_t hi, int depth, std::size_t query, double& best2) const {
+    if (lo >= hi) return;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    const std::size_t k = index_[mid];
+    if (k != query) {
+      const double dx = p_[k].x - p_[query].x, dy = p_[k].y - p_[query].y;
+      best2 = std::min(best2, dx * dx + dy * dy);
+    }
+    const double d = coord(query, depth) - coord(k, depth);
+    // The near side first; the far side only if the splitting line is closer than the best.
+    if (d < 0) {
+      search(lo, mid, depth + 1, query, best2);
+      if (d * d < best2) search(mid + 1, hi, depth + 1, query, best2);
+    } else {
+      search(mid + 1, hi, depth + 1, query, best2);
+      if (d * d < best2) search(lo, mid, depth + 1, query, best2);
+    }
+  }
+
+  const std::vector<Vec2>& p_;
+  std::vector<std::size_t> index_;
+};
+
+std::vector<double> nearest_neighbour_distances(const std::vector<Vec2>& centres) {
+  const KdTree tree(centres);
+  std::vector<double> nearest(centres.size());
+  for (std::size_t i = 0; i < centres.size(); ++i) nearest[i] = tree.nearest_other(i);
+  return nearest;
+}
+
 int run_validate(const ValidateOptions& o) {
   const io::MapDiagnosis diagnosis = io::diagnose_map(o.map);
   if (!diagnosis.map) {
@@ -111,13 +169,7 @@ int run_validate(const ValidateOptions& o) {
   for (const Landmark& l : map.landmarks) centres.push_back(centre(l.shape));
   for (const Landmark& t : map.targets) centres.push_back(centre(t.shape));
   if (centres.size() >= 2) {
-    std::vector<double> nearest;
-    for (std::size_t i = 0; i < centres.size(); ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < centres.size(); ++j)
-        if (i != j) best = std::min(best, std::hypot(centres[i].x - centres[j].x, centres[i].y - centres[j].y));
-      nearest.push_back(best);
-    }
+    std::vector<double> nearest = nearest_neighbour_distances(centres);
     std::sort(nearest.begin(), nearest.end());
     const double median = nearest.size() % 2 ? nearest[nearest.size() / 2]
                                              : (nearest[nearest.size() / 2 - 1] + nearest[nearest.size() / 2]) / 2;

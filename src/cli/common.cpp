@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "revisit/core/error.h"
+#include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/sensor/visibility.h"
 
@@ -30,11 +31,52 @@ mpq_class exact_deg(double deg) {
 
 mpq_class cell_width(double cell_deg, const std::string& flag) {
   if (!std::isfinite(cell_deg) || cell_deg <= 0 || cell_deg > 45)
-    throw Error(flag + ": must be a number of degrees in (0, 45] (got " + fixed(cell_deg) + ")");
+    throw Error(flag + ": must be a number of degrees in [0.1, 45] (got " + fixed(cell_deg) + "); use e.g. 1, 2.5 or 5");
+  if (cell_deg < 0.1)
+    throw Error(flag + ": must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
+                "); finer cells only multiply the work (360 / cell slices per landmark) without a better plan "
+                "than the compass error allows; use e.g. 1, 2.5 or 5");
   const mpq_class w(cell_deg);
   if (mpq_class(mpq_class(360) / w).get_den() != 1)
     throw Error(flag + ": " + fixed(cell_deg) + " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
   return w;
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+void add_time_limit_option(CLI::App* sub, double& seconds) {
+  sub->add_option("--time-limit-s", seconds,
+                  "stop after this many seconds with exit code 4 (no certificate either way), saying how far the "
+                  "work got; 0: no limit")
+      ->capture_default_str();
+}
+
+void start_time_limit(double seconds) {
+  if (!(seconds >= 0 && std::isfinite(seconds)))
+    throw Error("--time-limit-s: must be a finite number of seconds >= 0 (got " + shortest(seconds) +
+                "); give 0 for no limit");
+  set_time_limit(seconds);
+}
+
+void check_tol_m(double tol_m) {
+  if (!(tol_m >= kMinTolM && tol_m < 1))
+    throw Error("--tol-m: must be in [0.0001, 1) metres (got " + shortest(tol_m) +
+                "); below 0.1 mm the certified arcs need ever more segments (1 / sqrt(tol)) for no "
+                "better plan; the default 0.01 is fine for sonars");
+}
+
+void check_relocation_error_m(double v) {
+  if (!(v >= 0 && v <= kMaxRelocationErrorM))
+    throw Error("--relocation-error-m: must be in [0, 1000] metres (got " + shortest(v) +
+                "); it is the radius of the position error after a relocation, less than a sonar's range");
+  if (v > 0 && v < 1e-6)
+    throw Error("--relocation-error-m: " + shortest(v) +
+                " is more than 0 but below 1e-6 m; give 0, or at least 1e-6 m (arcs of a smaller radius "
+                "cannot be certified)");
 }
 
 io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity) {

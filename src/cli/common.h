@@ -25,11 +25,30 @@ mpq_class cell_width(double cell_deg, const std::string& flag);
 /// point lies in it, an outer set so that the written polygons hold it (checked exactly).
 PlainPolygonSet written(const PolygonSet& set, const std::string& side);
 
+/// Smallest --tol-m (metres), largest --relocation-error-m (metres).
+constexpr double kMinTolM = 1e-4;
+constexpr double kMaxRelocationErrorM = 1000;
+
+/// Throws Error naming --tol-m unless it is in [1e-4, 1) metres (with the reason).
+void check_tol_m(double tol_m);
+
+/// Throws Error naming --relocation-error-m unless it is 0 or in [1e-6, 1000] metres.
+void check_relocation_error_m(double v);
+
+/// Registers `--time-limit-s` (plan, launch, pave): seconds, 0 for none.
+void add_time_limit_option(CLI::App* sub, double& seconds);
+
+/// Checks --time-limit-s (≥ 0, finite) and starts its clock (revisit/core/time_limit.h).
+void start_time_limit(double seconds);
+
 /// Registers `--margin-m` (how far inside its exact set a guarantee is read).
 void add_margin_option(CLI::App* sub, double& margin_m);
 
 /// A figure style: fill colour, stroke colour, stroke width (px), fill opacity.
 io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity);
+
+/// Number for printing: up to 10 significant digits (1e-17 stays 1e-17).
+std::string shortest(double v);
 
 /// Number for printing: 3 decimals.
 std::string fixed(double v, int decimals = 3);

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "revisit/core/error.h"
+#include "revisit/core/time_limit.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"revisit: certified revisit plans for an AUV with a compass and a forward-looking sonar"};
@@ -37,6 +38,12 @@ int main(int argc, char** argv) {
       message.replace(at, 1, prefix);
     std::cerr << "revisit: error: " << message << "\n";
     return 2;
+  } catch (const revisit::Stopped& e) {
+    // --time-limit-s: not bad input and not a result (exit 4); the output folder is as found.
+    std::cerr << "revisit: stopped: " << e.what()
+              << "; no certificate either way (nothing was written); give a larger --time-limit-s, or a "
+                 "coarser resolution\n";
+    return 4;
   } catch (const std::exception& e) {
     // Not the user's fault: a bug. Say so rather than pretend the input was bad.
     std::cerr << "revisit: internal error (please report it with the map): " << e.what() << "\n";

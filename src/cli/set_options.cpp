@@ -33,13 +33,17 @@ check::SetQuery to_query(const SetOptions& o) {
   q.from = o.from;
   q.heading_deg = o.heading_deg;
   q.cell_deg = o.cell_deg;
-  if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
+  check_tol_m(o.tol_m);
   q.tol_m = o.tol_m;
   return q;
 }
 
 double checked_eps(double eps) {
   if (!std::isfinite(eps) || !(eps > 0)) throw Error("--eps: must be a positive number of metres (got " + fixed(eps) + ")");
+  if (eps < 1e-3)
+    throw Error("--eps: must be at least 0.001 metres (got " + shortest(eps) +
+                "); the boundary boxes of a paving number about perimeter / eps, and below 1 mm a paving "
+                "takes hours and gigabytes; pave coarser (0.01 to 0.5 m)");
   return eps;
 }
 

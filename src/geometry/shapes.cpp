@@ -35,9 +35,14 @@ double on_grid(double v) { return std::ldexp(std::nearbyint(std::ldexp(v, kGridB
 /// Uses the tangent excess r·(1/cos(Δ/2) − 1), the larger of the two, for both sides.
 double step_deg(double r, double tol) {
   if (r <= 0) return kMaxStepDeg;
-  const double half = std::acos(r / (r + tol));
+  // cos(half) = r / (r + tol), written as 1 − cos(half) = 2 sin²(half / 2) = tol / (r + tol):
+  // acos(r / (r + tol)) is 0 once tol / r is below 1e-16 (a zero step, then an infinite count).
+  const double half = 2 * std::asin(std::sqrt(tol / (2 * (r + tol))));
   return std::min(kMaxStepDeg, 2 * half * 180 / kPi);
 }
+
+/// Most segments of one arc chain: beyond, the tolerance is meaningless for the radius.
+constexpr double kMaxArcSegments = 1e6;
 
 FT squared_norm(const Point& p) { return p.x() * p.x() + p.y() * p.y(); }
 
@@ -65,7 +70,11 @@ Point point_on_ray(const RationalDirection& d, double rho) {
 /// with a safer radius factor if a check fails.
 std::vector<Point> arc_chain(double r, double a, double b, const RationalDirection* first,
                              const RationalDirection* last, ArcSide side, double tol) {
-  const int n = std::max(1, static_cast<int>(std::ceil((b - a) / step_deg(r, tol))));
+  const double segments = std::ceil((b - a) / step_deg(r, tol));
+  if (!(segments <= kMaxArcSegments))  // also NaN and infinity: never cast those to int
+    throw Error("an arc of radius " + std::to_string(r) + " m at tolerance " + std::to_string(tol) +
+                " m would need more than 1e6 segments; give a larger --tol-m (at least 1e-4 m)");
+  const int n = std::max(1, static_cast<int>(segments));
   const double step = (b - a) / n;
   const bool closed = first == nullptr;
   const FT r2 = FT(r) * FT(r);

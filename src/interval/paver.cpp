@@ -5,6 +5,7 @@
 #include <string>
 
 #include "revisit/core/error.h"
+#include "revisit/core/time_limit.h"
 
 namespace revisit::interval {
 
@@ -47,6 +48,16 @@ Paving pave(const Box& domain, double eps, const BoxTest& test) {
   // makes the lower half come out first.
   std::vector<Box> stack{domain};
   while (!stack.empty()) {
+    if ((out.tests & 1023) == 0) {  // --time-limit-s: say how far the paving got
+      try {
+        check_time_limit();
+      } catch (const Stopped& stopped) {
+        throw Stopped(std::string(stopped.what()) + " after " + std::to_string(out.tests) + " box tests (" +
+                      std::to_string(out.inside.size()) + " boxes in, " + std::to_string(out.outside.size()) +
+                      " out, " + std::to_string(out.unknown.size()) + " boundary; " +
+                      std::to_string(stack.size()) + " boxes still to test)");
+      }
+    }
     const Box b = stack.back();
     stack.pop_back();
     ++out.tests;

@@ -94,7 +94,7 @@ std::string field_text(OGRFeatureH f, const char* name) {
 
 Chart read_s57_chart(const std::string& path, const std::vector<std::string>& object_classes) {
   // A regular file within the size limit, or refused at once (a FIFO would block GDAL).
-  io::check_user_file(path, "chart cell (an S-57 .000 file)", io::kMaxChartBytes);
+  io::check_user_file(path, "chart cell", io::kMaxChartBytes);
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "revisit/core/error.h"
@@ -215,12 +216,22 @@ std::vector<std::string> write_layers(OutputDir& out, const std::string& stem, c
   // Build both texts before writing either, so a refused WGS-84 layer leaves no pending file.
   const std::string local = layers.to_string();
   std::string geographic;
+  bool drawn = false;
   if (origin) {
-    geographic = layers.to_rfc7946(*origin);
-    names.push_back(stem + ".geojson");
+    // The WGS-84 copy is a convenience: where it cannot be drawn (a geometry across the
+    // antimeridian or around a pole, e.g. an origin at a pole or on longitude ±180) it is
+    // skipped with a warning, never the run's failure — validate accepted the map.
+    try {
+      geographic = layers.to_rfc7946(*origin);
+      names.push_back(stem + ".geojson");
+      drawn = true;
+    } catch (const Error& e) {
+      std::cerr << "revisit: warning: " << (out.path() / (stem + ".geojson")).string() << " not written: " << e.what()
+                << " (the local layer " << names[0] << " has every feature)\n";
+    }
   }
   out.write(names[0], local);
-  if (origin) out.write(names[1], geographic);
+  if (drawn) out.write(names[1], geographic);
   return names;
 }
 

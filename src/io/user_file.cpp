@@ -27,18 +27,18 @@ struct Fd {
 
 std::string kind_of(mode_t mode) {
   if (S_ISDIR(mode)) return "is a directory";
-  if (S_ISFIFO(mode)) return "is a FIFO (named pipe), not a regular file";
-  if (S_ISCHR(mode)) return "is a character device (such as /dev/zero), not a regular file";
-  if (S_ISBLK(mode)) return "is a block device, not a regular file";
-  if (S_ISSOCK(mode)) return "is a socket, not a regular file";
+  if (S_ISFIFO(mode)) return "is a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "is a character device (such as /dev/zero)";
+  if (S_ISBLK(mode)) return "is a block device";
+  if (S_ISSOCK(mode)) return "is a socket";
   return "is not a regular file";
 }
 
 [[noreturn]] void refuse_kind(const std::string& path, const std::string& what, mode_t mode) {
-  const std::string fix = S_ISDIR(mode) ? "give the path of the " + what + " inside it, not the folder"
-                                        : "revisit reads only regular files; save the " + what +
-                                              " to a file first and give that file";
-  throw Error(path + ": " + kind_of(mode) + ", not a " + what + "; " + fix);
+  if (S_ISDIR(mode))
+    throw Error(path + ": is a directory, not a " + what + "; give the path of the " + what + " inside it");
+  throw Error(path + ": " + kind_of(mode) + ", not a regular file; revisit reads a " + what +
+              " only from a regular file (never from a pipe or a device): save it to a file and give that");
 }
 
 [[noreturn]] void refuse_size(const std::string& path, const std::string& what, std::size_t max_bytes,

@@ -26,7 +26,10 @@
 #include <malloc.h>
 #endif
 
+#include <mpfr.h>
+
 #include "revisit/core/error.h"
+#include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
 
 namespace revisit::planning {
@@ -67,6 +70,7 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
   auto work = [&](int worker) {
     for (std::size_t i; (i = next++) < n;) {
       try {
+        check_time_limit();  // --time-limit-s: throws Stopped, rethrown below
         job(i, worker);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
@@ -75,7 +79,8 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work, t);
+  // MPFR keeps per-thread caches (of π, for mpfr_cos): freed before each worker ends.
+  for (int t = 1; t < workers; ++t) pool.emplace_back([&work, t] { work(t); mpfr_free_cache(); });
   work(0);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
@@ -340,6 +345,7 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   // when they overlap), so the choice never depends on how far earlier work refined them.
   FT best_area = 0;
   for (const auto& [bound, k] : candidates) {
+    check_time_limit();
     // Branch and bound: no remaining heading can beat the best exact area found so far
     // (the bound is inflated a little for rounding; it only decides when to stop).
     if (best.valid && departure && best_area >= FT(bound * (1 + 1e-9))) break;

@@ -329,7 +329,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
 }
 
 PlanFile read_plan(const std::string& path, const Map& map) {
-  return parse_plan(io::read_user_file(path, "plan file (the plan.json of `revisit plan --out DIR`)", io::kMaxPlanBytes),
+  return parse_plan(io::read_user_file(path, "plan file", io::kMaxPlanBytes),
                     path, map);
 }
 

@@ -101,7 +101,8 @@ class FeatureCollection {
 
 /// Writes `<stem>.local.geojson` (local metres) and, when `origin` is given, `<stem>.geojson`
 /// (RFC 7946, WGS-84) into `out` (committed with the other files of the run); returns the
-/// file names written. Throws revisit::Error as FeatureCollection::to_rfc7946 does.
+/// file names written. Where the WGS-84 copy cannot be drawn (FeatureCollection::to_rfc7946
+/// throws: the antimeridian, a pole) it is skipped with a warning on stderr.
 std::vector<std::string> write_layers(OutputDir& out, const std::string& stem,
                                       const FeatureCollection& layers,
                                       const std::optional<GeoOrigin>& origin);
