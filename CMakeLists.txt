@@ -4,6 +4,7 @@ project(revisit VERSION 0.1.0 LANGUAGES CXX)
 option(REVISIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REVISIT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(REVISIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(REVISIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -58,6 +59,7 @@ revisit_target_options(revisit_core)
 add_library(revisit_geometry STATIC
   src/geometry/directions.cpp
   src/geometry/polygon_ops.cpp
+  src/geometry/polygon_check.cpp
   src/geometry/shapes.cpp)
 target_link_libraries(revisit_geometry PUBLIC revisit_core CGAL::CGAL PkgConfig::MPFR)
 revisit_target_options(revisit_geometry)
@@ -99,7 +101,8 @@ revisit_target_options(revisit_interval)
 # ---- check: polygon pairs vs interval pavings, paving files, the sets to check (CGAL) ------
 add_library(revisit_check STATIC
   src/check/crosscheck.cpp
-  src/check/sets.cpp)
+  src/check/sets.cpp
+  src/check/paving_file.cpp)
 target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
 revisit_target_options(revisit_check)
 
@@ -162,4 +165,7 @@ if(REVISIT_BUILD_TESTS)
 endif()
 if(REVISIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(REVISIT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

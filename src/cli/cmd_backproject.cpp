@@ -52,7 +52,7 @@ int run_backproject(const BackprojectOptions& o) {
   if (heading != o.heading_deg)
     std::cerr << "revisit: heading " << o.heading_deg << " deg is inside cell " << grid.reduce(k)
               << "; using its centre, the commanded heading " << heading << " deg\n";
-  io::OutputDir out(o.out);
+  io::OutputDir out(o.out, {"backproject.local.geojson", "backproject.geojson", "backproject.svg"});
 
   motion::LegQuery q;
   q.from = from;

@@ -101,7 +101,7 @@ int run_check(const CheckOptions& o) {
   }
 
   if (!o.set.out.empty()) {
-    io::OutputDir out(o.set.out);
+    io::OutputDir out(o.set.out, {"check.local.geojson", "check.svg"});
     const std::string kind = check::set_kind_name(problem.query.kind);
     io::FeatureCollection layers;
     layers.set_name("check " + kind);

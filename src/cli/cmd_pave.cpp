@@ -20,7 +20,10 @@ int run_pave(SetOptions o) {
   const Map map = io::read_map(o.map);
   const double eps = checked_eps(o.eps);
   const check::SetProblem problem = check::build_references(map, to_query(o));
-  io::OutputDir out(o.out);
+  std::vector<std::string> outputs{"paving.local.geojson"};
+  for (const check::Reference& ref : problem.references)
+    for (const char* ext : {".txt", ".svg"}) outputs.push_back(paving_stem(problem, ref) + ext);
+  io::OutputDir out(o.out, outputs);
   std::cout << "pave " << problem.description << "\n  domain [" << fixed(problem.domain.xmin) << ", "
             << fixed(problem.domain.xmax) << "] x [" << fixed(problem.domain.ymin) << ", "
             << fixed(problem.domain.ymax) << "] m, eps " << eps << " m\n";

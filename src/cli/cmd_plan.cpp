@@ -314,7 +314,8 @@ int run_plan(const PlanCliOptions& o) {
   const Map& map = search->map;
   const motion::Scene& scene = *search->scene;
   const planning::PlanOptions& options = search->options;
-  io::OutputDir out(o.out);
+  io::OutputDir out(o.out, {"plan.json", "plan.svg", "plan.html", "layers.local.geojson", "layers.geojson",
+                            "simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
 
   const auto started = std::chrono::steady_clock::now();
   const planning::Plan plan = reporting_stop([&] { return planning::plan(scene, options); });
@@ -377,7 +378,7 @@ int run_launch(const PlanCliOptions& o) {
     std::fprintf(stderr, "\rrevisit: launch: %d first legs computed (%d reach their landmark), %.1f s", done, found,
                  seconds);
   };
-  io::OutputDir out(o.out);
+  io::OutputDir out(o.out, {"launch.local.geojson", "launch.geojson", "launch.svg"});
   const auto started = std::chrono::steady_clock::now();
   const planning::LaunchRegion region = reporting_stop([&] { return planning::launch_region(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

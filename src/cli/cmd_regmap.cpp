@@ -32,7 +32,7 @@ int run_regmap(const RegmapOptions& o) {
   const mpq_class theta = io::internal_angle_deg(o.heading_deg);
   const mpq_class w = cell_width(o.cell_deg, "--cell-deg");
   const registration::HeadingCell cell{theta - w / 2, theta + w / 2};
-  io::OutputDir out(o.out);
+  io::OutputDir out(o.out, {"regmap.local.geojson", "regmap.geojson", "regmap.svg"});
 
   const auto slice = registration::registration_slice(map.sensor, landmark, cell, o.tol_m, o.margin_m);
   const auto a2d = registration::projection_2d(map.sensor, landmark, o.tol_m, o.margin_m);

@@ -207,7 +207,7 @@ int simulate_plan_file(const Map& map, const std::string& map_path, const std::s
     std::printf("no plan to simulate (%s): %s\n", plan_path.c_str(), plan.reason.c_str());
     return 1;
   }
-  io::OutputDir out(out_dir);
+  io::OutputDir out(out_dir, {"simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
   sim::SimOptions options;
   options.samples = samples;
   options.seed = seed;

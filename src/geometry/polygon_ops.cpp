@@ -21,23 +21,6 @@ Point exact_point(const Vec2& p) {
   return Point(FT(p.x), FT(p.y));
 }
 
-std::optional<std::string> polygon_problem(const std::vector<Vec2>& vertices) {
-  if (vertices.size() < 3)
-    return "a polygon needs at least 3 vertices (got " + std::to_string(vertices.size()) + ")";
-  for (const Vec2& v : vertices)
-    if (!std::isfinite(v.x) || !std::isfinite(v.y)) return "a vertex is not a finite number";
-  Polygon polygon;
-  for (const Vec2& v : vertices) polygon.push_back(exact_point(v));
-  for (std::size_t i = 0; i < vertices.size(); ++i)
-    for (std::size_t j = i + 1; j < vertices.size(); ++j)
-      if (polygon[i] == polygon[j])
-        return "vertices " + std::to_string(i) + " and " + std::to_string(j) +
-               " are the same point (remove the repeat; do not close the ring)";
-  if (!polygon.is_simple()) return "the polygon intersects itself (edges cross or touch)";
-  if (polygon.area() == 0) return "the polygon has zero area";
-  return std::nullopt;
-}
-
 Polygon make_polygon(const std::vector<Vec2>& vertices) {
   if (auto problem = polygon_problem(vertices)) throw Error(*problem);
   Polygon polygon;

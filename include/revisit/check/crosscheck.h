@@ -12,6 +12,7 @@
 
 #include "revisit/core/certainty.h"
 #include "revisit/core/kernel.h"
+#include "revisit/check/paving_file.h"
 #include "revisit/interval/paver.h"
 
 namespace revisit::check {
@@ -48,18 +49,5 @@ CrossCheck cross_check(const InOut<PolygonSet>& pair, const interval::Paving& pa
 
 /// "inside not in X_out" / "outside meets X_in".
 std::string describe(Violation v);
-
-/// Box list text: one line `xmin xmax ymin ymax in|out|boundary` per box (metres, 17
-/// significant digits so every double round-trips), after a `#` comment header.
-std::string format_paving(const interval::Paving& paving, const std::string& comment);
-
-/// Parses a box list: lines `xmin xmax ymin ymax label`, label in|out|boundary, separated
-/// by spaces or tabs; `#` starts a comment; blank lines are ignored. Throws revisit::Error
-/// "<source>:<line>: <problem>" on a malformed line (wrong field count, a non-number, a
-/// non-finite value, xmin > xmax or ymin > ymax, an unknown label) or when there is no box.
-interval::Paving parse_paving(const std::string& text, const std::string& source);
-
-/// Reads a box list file (see parse_paving); throws revisit::Error naming the file.
-interval::Paving read_paving(const std::string& path);
 
 }  // namespace revisit::check

@@ -12,13 +12,22 @@ namespace revisit::io {
 
 /// An output folder whose files appear together on commit(). Not thread-safe: write from one
 /// thread (build contents in parallel, write them at the end).
+///
+/// Interrupted runs: the first OutputDir installs SIGINT and SIGTERM handlers which remove
+/// every uncommitted temporary, the folders created for the run and the stale outputs (see
+/// `outputs`), say so on stderr and end the process with the signal (exit 128 + signal).
 class OutputDir {
  public:
   /// Opens (creating it and its parents if missing) the folder `directory`; throws
-  /// revisit::Error naming the folder if it cannot be created or written into.
-  explicit OutputDir(const std::string& directory);
-  /// Removes every temporary not committed, and the folders this object created if they
-  /// are still empty (a run that failed before commit() leaves no trace).
+  /// revisit::Error naming the folder if it cannot be created or written into. `outputs`
+  /// names every file the command may write there: files of those names from an earlier run
+  /// are removed if this run fails or is interrupted (an earlier plan.json must not look like
+  /// this run's answer), and on commit() those this run did not write are removed (the folder
+  /// never mixes two runs). Files of other names are never touched.
+  explicit OutputDir(const std::string& directory, std::vector<std::string> outputs = {});
+  /// Removes every temporary not committed, the earlier outputs (see `outputs`), and the
+  /// folders this object created if they are still empty (a run that failed before commit()
+  /// leaves no trace, and nothing stale).
   ~OutputDir();
 
   OutputDir(const OutputDir&) = delete;
@@ -44,14 +53,19 @@ class OutputDir {
   struct Pending {
     std::string name;
     std::filesystem::path temporary;
+    int slot = -1;  ///< in the signal handler's registry
   };
 
   std::filesystem::path temporary_path(const std::string& name);
   void remove_created_folders() noexcept;
+  void remove_stale_outputs(bool keep_written) noexcept;
 
   std::filesystem::path directory_;
   std::vector<std::filesystem::path> created_;  ///< folders we created, outermost first
   std::vector<Pending> pending_;
+  std::vector<std::string> outputs_;             ///< names the command may write
+  std::vector<std::string> written_;             ///< names committed by this run
+  std::vector<int> stale_slots_, created_slots_; ///< in the signal handler's registry
   bool committed_ = false;
   unsigned long counter_ = 0;
 };
