@@ -4,10 +4,16 @@
 // run against the sanitizer build (build-asan/revisit, built by scripts/test) — make neither
 // AddressSanitizer nor UBSan say anything.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <thread>
+
 #include <cstdio>
+#include <fcntl.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -51,7 +57,7 @@ Outcome run(const std::string& binary, const std::string& args) {
   // halt_on_error: the first UBSan report ends the run (with a non-2 exit code), and stderr
   // is checked for any report anyway. (The sanitizer build has UBSan's vptr check off for
   // CGAL's DCEL downcasts: see REVISIT_SANITIZE in CMakeLists.txt.)
-  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 " +
+  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 timeout 60 " +
                               binary + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   Outcome r;
@@ -156,6 +162,239 @@ TEST_P(BadInput, GoodMapsStillWork) {
     EXPECT_EQ(r.code, 0) << args << "\n" << r.out << r.err;
     for (const char* report : {"runtime error:", "AddressSanitizer", "LeakSanitizer"})
       EXPECT_EQ(r.err.find(report), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
+
+// ---- issue 16: hostile and oversized input -------------------------------------------------
+
+/// Every line of a refusal names the file and says how to fix it ("; ").
+void expect_named_refusal(const Outcome& r, const fs::path& out, const std::string& file, const std::string& what) {
+  expect_clean_refusal(r, out, what);
+  EXPECT_NE(r.err.find(file + ": "), std::string::npos) << what << "\n" << r.err;
+  EXPECT_NE(r.err.find("; "), std::string::npos) << what << ": no fix in\n" << r.err;
+}
+
+TEST_P(BadInput, EveryBadPlanIsRefused) {
+  // tests/data/bad_plans: tampered copies of tests/data/plans/default.plan.json (a plan of
+  // maps/default.json): wrong types, unknown keys, numbers that overflow or underflow, ids
+  // with control characters, invalid UTF-8.
+  const std::string map = kSource + "/maps/default.json";
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource + "/tests/data/bad_plans")) {
+    const std::string plan = entry.path().string();
+    const std::string args = "simulate " + map + " " + plan + " --samples 5 --out " + out_.string();
+    expect_named_refusal(run(GetParam().path, args), out_, plan, args);
+    ++count;
+  }
+  EXPECT_GE(count, 12);
+  // The untampered plan is read and simulated.
+  const Outcome good = run(GetParam().path, "simulate " + map + " " + kSource + "/tests/data/plans/default.plan.json --samples 5 --out " + out_.string());
+  EXPECT_EQ(good.code, 0) << good.err;
+}
+
+TEST_P(BadInput, PipesAndDevicesAreRefusedAtOnce) {
+  // A FIFO without a writer blocked every reader forever; /dev/zero ran 35 s into
+  // std::bad_alloc (exit 3); /proc/self/mem was exit 3. Each now exits 2 at once (timeout 60
+  // in run() would end a hang with 124).
+  const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_fifo_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string fifo = (dir / "pipe.json").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string map = kSource + "/maps/default.json";
+  const std::string csv = kSource + "/tests/data/bad_args/points.csv";
+  const std::string out = out_.string();
+  struct Case {
+    std::string file, args, needle;
+  };
+  std::vector<Case> cases;
+  for (const auto& [file, needle] : {std::pair<std::string, std::string>{fifo, "is a FIFO"}, {"/dev/zero", "is a character device"}}) {
+    cases.push_back({file, "validate " + file, needle});
+    cases.push_back({file, "plan " + file + " --out " + out, needle});
+    cases.push_back({file, "simulate " + map + " " + file + " --out " + out, needle});
+    cases.push_back({file, "check " + map + " --set visibility --heading-deg 90 --paving " + file, needle});
+    cases.push_back({file, "import-csv " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
+    cases.push_back({file, "import-csv " + csv + " --target W1 --start-m 0 0 --areas " + file + " --out " + out + "/m.json", needle});
+    cases.push_back({file, "import-chart " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
+    cases.push_back({file, "export " + file + " --format moos-ivp --map " + map + " --out " + out, needle});
+  }
+  cases.push_back({"/proc/self/mem", "validate /proc/self/mem", "cannot read"});
+  cases.push_back({"/proc/self/mem", "simulate " + map + " /proc/self/mem --out " + out, "cannot read"});
+  for (const Case& c : cases) {
+    const auto started = std::chrono::steady_clock::now();
+    const Outcome r = run(GetParam().path, c.args);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    expect_named_refusal(r, out_, c.file, c.args);
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_LT(seconds, 20) << c.args;
+  }
+  fs::remove_all(dir);
+}
+
+TEST_P(BadInput, OversizedFilesAreRefusedBeforeReading) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_big_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Sparse: 65 MiB of nothing, no disk used; refused from its size alone.
+  const fs::path big = dir / "big.json";
+  { std::ofstream(big) << "{"; }
+  fs::resize_file(big, (65u << 20));
+  const Outcome r = run(GetParam().path, "validate " + big.string());
+  expect_named_refusal(r, out_, big.string(), "validate big.json");
+  EXPECT_NE(r.err.find("more than the 64 MiB limit"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+TEST_P(BadInput, HugeIdsAreShortInMessagesAndManyLandmarksAreRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_ids_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto map_with = [&](const std::string& landmarks) {
+    return R"({"name": "m", "sensor": {"range_min_m": 2, "range_max_m": 15, "half_aperture_deg": 20},
+      "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1}, "landmarks": [)" + landmarks +
+           R"(], "target": {"id": "T", "point": [0, -10]}, "start": {"point": [0, 20]}})";
+  };
+  const fs::path huge = dir / "huge_id.json";
+  { std::ofstream(huge) << map_with(R"({"id": ")" + std::string(1 << 20, 'x') + R"(", "point": [0, 10]})"); }
+  Outcome r = run(GetParam().path, "validate " + huge.string());
+  expect_named_refusal(r, out_, huge.string(), "validate huge_id.json");
+  EXPECT_NE(r.err.find("(1048576 bytes)"), std::string::npos) << r.err.substr(0, 2000);
+  EXPECT_LT(r.err.size(), 2000u) << "the 1 MB id was copied into the message";
+  std::string many;
+  for (int i = 0; i < 5001; ++i) many += (i ? ", " : "") + std::string(R"({"id": "L)") + std::to_string(i) + R"(", "point": [)" + std::to_string(i) + ", 100]}";
+  const fs::path crowded = dir / "crowded.json";
+  { std::ofstream(crowded) << map_with(many); }
+  r = run(GetParam().path, "validate " + crowded.string());
+  expect_named_refusal(r, out_, crowded.string(), "validate crowded.json");
+  EXPECT_NE(r.err.find("more than the 5000 allowed"), std::string::npos) << r.err;
+  // 5000 landmarks are fine, and validate's spacing statistic is fast (it was O(n²)).
+  many.clear();
+  for (int i = 0; i < 4999; ++i) many += (i ? ", " : "") + std::string(R"({"id": "L)") + std::to_string(i) + R"(", "point": [)" + std::to_string(i % 100 * 7) + ", " + std::to_string(100 + i / 100 * 7) + "]}";
+  { std::ofstream(crowded) << map_with(many); }
+  const auto started = std::chrono::steady_clock::now();
+  r = run(GetParam().path, "validate " + crowded.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("nearest-neighbour distance between landmarks and target (centres) min 7.0 m"), std::string::npos) << r.out;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 30);
+  fs::remove_all(dir);
+}
+
+TEST_P(BadInput, ImportCsvDoesNotOverwriteItsInput) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_csv_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path csv = dir / "points.csv";
+  fs::copy_file(kSource + "/tests/data/bad_args/points.csv", csv);
+  const std::string before = slurp(csv);
+  for (const std::string& out : {csv.string(), (dir / "." / "points.csv").string()}) {
+    const Outcome r = run(GetParam().path, "import-csv " + csv.string() + " --target W1 --start-m 0 0 --out " + out);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("would overwrite it"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(csv), before);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_P(BadInput, SubnormalPavingValuesAreNumbers) {
+  // 1e-310 is finite (subnormal): a box edge may be there. It was refused as "not finite".
+  const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_paving_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  { std::ofstream(dir / "p.txt") << "1e-310 0.5 0 0.5 boundary\n"; }
+  { std::ofstream(dir / "q.txt") << "1e-400 0.5 0 0.5 boundary\n"; }
+  const std::string map = kSource + "/maps/default.json";
+  Outcome r = run(GetParam().path, "check " + map + " --set visibility --heading-deg 90 --paving " + (dir / "p.txt").string());
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.out << r.err;
+  EXPECT_EQ(r.err.find("not finite"), std::string::npos) << r.err;
+  r = run(GetParam().path, "check " + map + " --set visibility --heading-deg 90 --paving " + (dir / "q.txt").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("underflows to 0"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+TEST_P(BadInput, PolesAndTheAntimeridianPlanWithALocalLayer) {
+  // validate accepted these maps and plan failed at the very end ("crosses the antimeridian");
+  // now the WGS-84 copy is skipped with a warning and the plan is written.
+  std::string text = slurp(kSource + "/maps/default.json");
+  ASSERT_EQ(text.front(), '{');
+  const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_geo_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const std::string origin : {R"({"lat": 90, "lon": 0})", R"({"lat": 0, "lon": 180})"}) {
+    const fs::path map = dir / "geo.json";
+    { std::ofstream(map) << "{\"origin\": " + origin + ", " + text.substr(1); }
+    EXPECT_EQ(run(GetParam().path, "validate " + map.string()).code, 0);
+    const Outcome r = run(GetParam().path, "plan " + map.string() + " --out " + out_.string());
+    EXPECT_EQ(r.code, 0) << origin << "\n" << r.err;
+    EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(out_ / "plan.json"));
+    EXPECT_TRUE(fs::exists(out_ / "layers.local.geojson"));
+    EXPECT_FALSE(fs::exists(out_ / "layers.geojson"));
+    fs::remove_all(out_);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_P(BadInput, TimeLimitStopsCleanlyWithExitFourAndNoStaleOutputs) {
+  const std::string slow = kSource + "/maps/keywest-imaging.json --full-graph --threads 2";
+  // Into a new folder: nothing is left.
+  Outcome r = run(GetParam().path, "plan " + slow + " --time-limit-s 1 --out " + out_.string() + "/new");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("stopped: the time limit of 1 s was reached"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no certificate either way"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out_)) << "left " << out_;
+  // Into the folder of an earlier run: its plan.json is not left looking like the answer.
+  r = run(GetParam().path, "plan " + kSource + "/maps/default.json --out " + out_.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out_ / "plan.json"));
+  r = run(GetParam().path, "plan " + slow + " --time-limit-s 1 --out " + out_.string());
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("removed the outputs of an earlier run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out_ / "plan.json"));
+  EXPECT_FALSE(fs::exists(out_ / "plan.svg"));
+  EXPECT_TRUE(fs::is_directory(out_)) << "the folder existed before: it stays";
+  // launch and pave stop the same way.
+  r = run(GetParam().path, "launch " + kSource + "/maps/keywest-imaging.json --time-limit-s 1 --out " + out_.string() + "/launch");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_FALSE(fs::exists(out_ / "launch"));
+  r = run(GetParam().path, "pave " + kSource + "/maps/keywest-imaging.json --set backf --to WRECKS_02261104C63D1CCC --heading-deg 0 --eps 0.001 --time-limit-s 1 --out " + out_.string() + "/pave");
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("box tests"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out_ / "pave"));
+}
+
+/// Starts the binary with `args` (no shell: SIGINT keeps its default disposition), waits
+/// `after`, sends `signal_number`, and returns the wait status.
+int signalled_run(const std::string& binary, const std::vector<std::string>& args, double after, int signal_number) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(binary.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(after));
+  ::kill(pid, signal_number);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+TEST_P(BadInput, InterruptedRunsLeaveNoFolders) {
+  for (const int s : {SIGINT, SIGTERM}) {
+    const fs::path out = out_ / "a" / "b";
+    const int status = signalled_run(GetParam().path,
+                                     {"plan", kSource + "/maps/keywest-imaging.json", "--full-graph", "--out", out.string()},
+                                     1.5, s);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == s) << "status " << status;
+    EXPECT_FALSE(fs::exists(out_)) << "signal " << s << " left " << out_;
   }
 }
 

@@ -1,6 +1,8 @@
 // Tests of the io module: map reader (bad maps as data, good maps, the default map), atomic
 // outputs, GeoJSON and SVG writers, and the heading/angle conversion.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -116,6 +118,17 @@ const BadMap kBadMaps[] = {
     {"lonlat_too_far.json", "landmarks[1] (id \"W1\").lonlat", "km from the origin, more than the 100 km"},
     {"landmarks_not_array.json", "landmarks: ", "must be an array of landmarks (got an object)"},
     {"negative_range_max.json", "sensor.range_max_m", "must be > 0 (got -15)"},
+    // Issue 16: hostile input.
+    {"id_with_nul.json", "landmarks[0] (id \"L\\x001\").id", "holds a control character"},
+    {"id_with_newline.json", "landmarks[0] (id \"L1\\nL9\").id", "holds a control character"},
+    {"id_too_long.json", ".id", "is longer than 200 bytes"},
+    {"invalid_utf8.json", "line 2, column 16 (near name)", "invalid UTF-8"},
+    {"range_min_subnormal.json", "line 4, column 20", "5e-324 is subnormal"},
+    {"number_underflow.json", "line 4, column 20", "1e-400 underflows to 0"},
+    {"start_radius_tiny.json", "start.radius_m", "less than 1e-6 m"},
+    {"range_min_tiny.json", "sensor.range_min_m", "less than 1e-6 m"},
+    {"speed_too_small.json", "motion.speed_mps", "must be in [0.001, 1000] m/s (got 1e-05)"},
+    {"polygon_1001_vertices.json", "landmarks[1] (id \"L2\").polygon", "has 1001 vertices, more than the 1000 allowed"},
     {"name_empty.json", "name: ", "is empty"},
     {"obstacle_self_intersecting.json", "obstacles[0] (id \"bowtie\").polygon", "intersects itself"},
     {"polygon_two_vertices.json", "landmarks[1] (id \"L2\").polygon", "at least 3 vertices (got 2)"},
@@ -477,6 +490,46 @@ TEST_F(OutputDirTest, CommitLeavesExactlyTheFiles) {
   EXPECT_EQ(listing(out), (std::vector<std::string>{"layers.local.geojson", "plan.json"}));
   EXPECT_EQ(contents(out / "plan.json"), "{\"status\": \"found\"}");
   EXPECT_EQ(contents(out / "layers.local.geojson").size(), 100000u);
+}
+
+TEST_F(OutputDirTest, SigtermWhileWritingLeavesNoTemporaryAndNoNewFolder) {
+  // A SIGTERM during the writing left `.simulate.svg.tmp-PID-1` and the new folders.
+  const fs::path out = root_ / "new" / "run";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    io::OutputDir dir(out.string(), {"simulate.svg"});
+    dir.write("simulate.svg", std::string(1000, 'x'));
+    ::raise(SIGTERM);
+    ::_exit(0);  // not reached: the handler ends the process with the signal
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  EXPECT_FALSE(fs::exists(root_ / "new"));
+  EXPECT_TRUE(listing(root_).empty());
+}
+
+TEST_F(OutputDirTest, AFailedRunRemovesTheEarlierOutputsOfItsCommand) {
+  { std::ofstream(root_ / "plan.json") << "old"; }
+  { std::ofstream(root_ / "notes.txt") << "mine"; }
+  {
+    io::OutputDir dir(root_.string(), {"plan.json", "plan.svg"});
+    dir.write("plan.json", "new");
+  }  // not committed: failed
+  EXPECT_EQ(listing(root_), (std::vector<std::string>{"notes.txt"}));  // other files untouched
+}
+
+TEST_F(OutputDirTest, CommitRemovesEarlierOutputsItDidNotRewrite) {
+  { std::ofstream(root_ / "plan.json") << "old"; }
+  { std::ofstream(root_ / "plan.html") << "old"; }  // an earlier run with --html
+  {
+    io::OutputDir dir(root_.string(), {"plan.json", "plan.html"});
+    dir.write("plan.json", "new");
+    dir.commit();
+  }
+  EXPECT_EQ(listing(root_), (std::vector<std::string>{"plan.json"}));
+  EXPECT_EQ(contents(root_ / "plan.json"), "new");
 }
 
 TEST_F(OutputDirTest, UncreatableFolderIsNamedInTheError) {

@@ -33,7 +33,7 @@ struct ImportOptions {
 
 /// The areas of an RFC 7946 FeatureCollection of Polygon features (exterior rings only).
 std::vector<Charted> read_areas(const std::string& path) {
-  const std::string text = io::read_user_file(path, "areas file (GeoJSON)", io::kMaxMapBytes);
+  const std::string text = io::read_user_file(path, "GeoJSON areas file", io::kMaxMapBytes);
   json doc;
   try {
     doc = json::parse(text);

@@ -48,7 +48,7 @@ Paving pave(const Box& domain, double eps, const BoxTest& test) {
   // makes the lower half come out first.
   std::vector<Box> stack{domain};
   while (!stack.empty()) {
-    if ((out.tests & 1023) == 0) {  // --time-limit-s: say how far the paving got
+    {  // --time-limit-s (one clock read: a box test costs far more); say how far the paving got
       try {
         check_time_limit();
       } catch (const Stopped& stopped) {

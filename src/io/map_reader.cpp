@@ -172,9 +172,15 @@ class DomBuilder {
     // A syntax error sits between values: the last feature read is only a hint of where.
     const std::string feature = path();
     const std::string where = feature.empty() ? line_column : line_column + " (near " + feature + ")";
-    failure_ = source_ + ": " + where + ": invalid JSON: " + detail +
-               "; fix the JSON syntax there (a missing comma, quote or bracket is the usual "
-               "cause)";
+    // The detail quotes the text last read: escaped, so that no raw invalid byte is printed.
+    detail = printable(detail, 300);
+    if (detail.find("UTF-8") != std::string::npos)
+      failure_ = source_ + ": " + where + ": invalid UTF-8 (" + detail +
+                 "); save the map as UTF-8 (the file is in another encoding, or damaged)";
+    else
+      failure_ = source_ + ": " + where + ": invalid JSON: " + detail +
+                 "; fix the JSON syntax there (a missing comma, quote or bracket is the usual "
+                 "cause)";
     return false;
   }
 

@@ -156,6 +156,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     std::string detail = e.what();
     const std::size_t bracket = detail.find("] ");
     if (bracket != std::string::npos) detail = detail.substr(bracket + 2);
+    detail = io::printable(detail, 300);  // never a raw invalid byte in a message
     throw Error(source + ": not valid JSON (" + detail + "); give a plan.json written by `revisit plan`");
   }
   r.keys(j, "plan", {"status", "reason", "method", "map", "parameters", "legs", "tour", "cost_m", "edges"});

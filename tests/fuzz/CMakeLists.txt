@@ -16,6 +16,7 @@ function(revisit_fuzz_target name)
   target_compile_options(${name} PRIVATE ${REVISIT_FUZZ_FLAGS} -frounding-math)
   target_link_options(${name} PRIVATE ${REVISIT_FUZZ_FLAGS})
   target_link_libraries(${name} PRIVATE PkgConfig::GMPXX)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
 revisit_fuzz_target(fuzz_map_reader
