@@ -157,7 +157,10 @@ TEST_P(BadInput, GoodMapsStillWork) {
   // The sanitizer build must also run the real thing cleanly, not only refuse.
   for (const std::string& args :
        {"validate " + kSource + "/maps/default.json", "validate " + kSource + "/maps/keywest.json",
-        "regmap " + kSource + "/maps/default.json --landmark S1 --heading-deg 30 --out " + out_.string()}) {
+        "regmap " + kSource + "/maps/default.json --landmark S1 --heading-deg 30 --out " + out_.string(),
+        // Worker threads (MPFR's per-thread caches leaked before they were freed at the end of
+        // each worker: LeakSanitizer, detect_leaks=1 in run(), must stay quiet).
+        "plan " + kSource + "/maps/default.json --threads 2 --out " + out_.string() + "/plan"}) {
     const Outcome r = run(GetParam().path, args);
     EXPECT_EQ(r.code, 0) << args << "\n" << r.out << r.err;
     for (const char* report : {"runtime error:", "AddressSanitizer", "LeakSanitizer"})
