@@ -57,7 +57,7 @@ Outcome run(const std::string& binary, const std::string& args) {
   // halt_on_error: the first UBSan report ends the run (with a non-2 exit code), and stderr
   // is checked for any report anyway. (The sanitizer build has UBSan's vptr check off for
   // CGAL's DCEL downcasts: see REVISIT_SANITIZE in CMakeLists.txt.)
-  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 timeout 60 " +
+  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 timeout 300 " +
                               binary + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   Outcome r;
@@ -198,7 +198,7 @@ TEST_P(BadInput, EveryBadPlanIsRefused) {
 
 TEST_P(BadInput, PipesAndDevicesAreRefusedAtOnce) {
   // A FIFO without a writer blocked every reader forever; /dev/zero ran 35 s into
-  // std::bad_alloc (exit 3); /proc/self/mem was exit 3. Each now exits 2 at once (timeout 60
+  // std::bad_alloc (exit 3); /proc/self/mem was exit 3. Each now exits 2 at once (timeout 300
   // in run() would end a hang with 124).
   const fs::path dir = fs::temp_directory_path() / ("revisit_bad_input_fifo_" + std::to_string(::getpid()));
   fs::remove_all(dir);

@@ -38,7 +38,7 @@ std::vector<Charted> read_areas(const std::string& path) {
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    throw Error(path + ": invalid JSON (" + std::string(e.what()) + "); give a GeoJSON FeatureCollection");
+    throw Error(path + ": invalid JSON (" + io::printable(e.what(), 300) + "); give a GeoJSON FeatureCollection (UTF-8)");
   }
   if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc.contains("features") ||
       !doc["features"].is_array())

@@ -173,6 +173,7 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
   add_map_features(layers, scene);
   for (int i = 0; i < scene.landmark_count(); ++i) {
+    check_time_limit();  // an A2D per landmark: thousands of landmarks take seconds
     const Landmark& l = scene.landmark(i);
     for (const auto& [side, set] : {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
       layers.add_polygon_set(geometry::to_plain(*set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
@@ -323,7 +324,14 @@ int run_plan(const PlanCliOptions& o) {
   if (seconds > 1) std::fprintf(stderr, "\n");
 
   out.write("plan.json", plan_json(scene, plan, o));
-  const io::FeatureCollection layers = plan_layers(scene, plan, o);
+  io::FeatureCollection layers;
+  try {
+    layers = plan_layers(scene, plan, o);
+  } catch (const Stopped& stopped) {
+    throw Stopped(std::string(stopped.what()) + " while drawing the layers, after the search (" +
+                  (plan.status == planning::PlanStatus::Found ? "a plan was found" : "a certified no-plan") +
+                  " in " + fixed(seconds, 1) + " s)");
+  }
   const std::vector<std::string> layer_files = io::write_layers(out, "layers", layers, map.origin);
   out.write("plan.svg", plan_svg(scene, plan, o));
   if (o.html)
