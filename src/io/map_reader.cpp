@@ -347,6 +347,13 @@ class MapReader {
         fail("name", "must be a string (got " + describe(name) + ")", "write \"name\": \"my map\"");
       map.name = name.get<std::string>();
       if (map.name.empty()) fail("name", "is empty", "give the map a name");
+      for (const char c : map.name)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+          fail("name", "the name " + quote_json(map.name) + " holds a control character (NUL, newline, tab …)",
+               "remove it: the name titles the figures and names the mission files");
+      if (map.name.size() > kMaxIdBytes)
+        fail("name", "the name " + quote_json(map.name) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
+             "give the map a shorter name");
     });
 
     // Before everything else: lonlat positions need it.
