@@ -129,6 +129,7 @@ const BadMap kBadMaps[] = {
     {"range_min_tiny.json", "sensor.range_min_m", "less than 1e-6 m"},
     {"speed_too_small.json", "motion.speed_mps", "must be in [0.001, 1000] m/s (got 1e-05)"},
     {"name_with_nul.json", "name: ", "holds a control character"},
+    {"key_with_newline.json", "sensor.range\\nmax_m: unknown key \"range\\nmax_m\"", "did you mean range_max_m?"},
     {"polygon_1001_vertices.json", "landmarks[1] (id \"L2\").polygon", "has 1001 vertices, more than the 1000 allowed"},
     {"name_empty.json", "name: ", "is empty"},
     {"obstacle_self_intersecting.json", "obstacles[0] (id \"bowtie\").polygon", "intersects itself"},

@@ -105,8 +105,11 @@ bool all_collinear(const std::vector<Vec2>& v) {
   return true;
 }
 
+/// The feature path of `key` in `path`; a user's key is escaped (a newline or a NUL in a key
+/// must not break the one-line message) and shortened.
 std::string child(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
+  const std::string k = printable(key, 60);
+  return path.empty() ? k : path + "." + k;
 }
 
 // ---- JSON text → DOM ---------------------------------------------------------------------
@@ -157,7 +160,7 @@ class DomBuilder {
       // Reported before the number is stored: name the element it would have been.
       const std::string feature = path(/*pending_element=*/true);
       const std::string where = feature.empty() ? line_column : feature + " (" + line_column + ")";
-      failure_ = source_ + ": " + where + ": the number " + last_token +
+      failure_ = source_ + ": " + where + ": the number " + printable(last_token, 40) +
                  " is not finite (it overflows a double: JSON has no NaN or infinity); write a "
                  "finite number";
       return false;
