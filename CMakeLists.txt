@@ -4,6 +4,7 @@ project(revisit VERSION 0.1.0 LANGUAGES CXX)
 option(REVISIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REVISIT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(REVISIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(REVISIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -47,7 +48,9 @@ function(revisit_target_options target)
 endfunction()
 
 # ---- core: kernel types, Error, Certainty, InOut, the parsed Map --------------------------
-add_library(revisit_core STATIC src/core/map.cpp)
+# src/io/user_file.cpp (namespace revisit::io) lives here: every reader, in every library and
+# in the fuzz targets, opens user files through it, and it needs nothing but POSIX.
+add_library(revisit_core STATIC src/core/map.cpp src/core/time_limit.cpp src/io/user_file.cpp)
 target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
 revisit_target_options(revisit_core)
@@ -56,6 +59,7 @@ revisit_target_options(revisit_core)
 add_library(revisit_geometry STATIC
   src/geometry/directions.cpp
   src/geometry/polygon_ops.cpp
+  src/geometry/polygon_check.cpp
   src/geometry/shapes.cpp)
 target_link_libraries(revisit_geometry PUBLIC revisit_core CGAL::CGAL PkgConfig::MPFR)
 revisit_target_options(revisit_geometry)
@@ -97,7 +101,8 @@ revisit_target_options(revisit_interval)
 # ---- check: polygon pairs vs interval pavings, paving files, the sets to check (CGAL) ------
 add_library(revisit_check STATIC
   src/check/crosscheck.cpp
-  src/check/sets.cpp)
+  src/check/sets.cpp
+  src/check/paving_file.cpp)
 target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
 revisit_target_options(revisit_check)
 
@@ -141,6 +146,7 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_validate.cpp
   src/cli/cmd_import.cpp
   src/cli/import_map.cpp
+  src/cli/csv_points.cpp
   src/cli/cmd_import_chart.cpp
   src/cli/cmd_export.cpp
   src/cli/cmd_pave.cpp
@@ -160,4 +166,7 @@ if(REVISIT_BUILD_TESTS)
 endif()
 if(REVISIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(REVISIT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -20,7 +20,10 @@ int run_pave(SetOptions o) {
   const Map map = io::read_map(o.map);
   const double eps = checked_eps(o.eps);
   const check::SetProblem problem = check::build_references(map, to_query(o));
-  io::OutputDir out(o.out);
+  std::vector<std::string> outputs{"paving.local.geojson"};
+  for (const check::Reference& ref : problem.references)
+    for (const char* ext : {".txt", ".svg"}) outputs.push_back(paving_stem(problem, ref) + ext);
+  io::OutputDir out(o.out, outputs);
   std::cout << "pave " << problem.description << "\n  domain [" << fixed(problem.domain.xmin) << ", "
             << fixed(problem.domain.xmax) << "] x [" << fixed(problem.domain.ymin) << ", "
             << fixed(problem.domain.ymax) << "] m, eps " << eps << " m\n";
@@ -73,8 +76,15 @@ void add_pave(CLI::App& app, Runner& run) {
   add_set_options(sub, *o);
   sub->add_option("--eps", o->eps, "paving resolution: largest side of an undecided box, metres")->required();
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
+  auto limit = std::make_shared<double>(0);
+  add_time_limit_option(sub, *limit);
   sub->footer(check::set_help());
-  sub->callback([&run, o] { run = [o] { return run_pave(*o); }; });
+  sub->callback([&run, o, limit] {
+    run = [o, limit] {
+      start_time_limit(*limit);
+      return run_pave(*o);
+    };
+  });
 }
 
 }  // namespace revisit::cli

@@ -26,13 +26,13 @@ struct RegmapOptions {
 int run_regmap(const RegmapOptions& o) {
   const Map map = io::read_map(o.map);
   const Landmark& landmark = map.landmark(o.landmark);
-  if (!(o.tol_m > 0 && o.tol_m < 1)) throw Error("--tol-m: must be in (0, 1) metres (got " + fixed(o.tol_m) + ")");
+  check_tol_m(o.tol_m);
   if (!(o.margin_m > 0 && o.margin_m <= 0.5))
     throw Error("--margin-m: must be in (0, 0.5] metres (got " + fixed(o.margin_m) + ")");
   const mpq_class theta = io::internal_angle_deg(o.heading_deg);
   const mpq_class w = cell_width(o.cell_deg, "--cell-deg");
   const registration::HeadingCell cell{theta - w / 2, theta + w / 2};
-  io::OutputDir out(o.out);
+  io::OutputDir out(o.out, {"regmap.local.geojson", "regmap.geojson", "regmap.svg"});
 
   const auto slice = registration::registration_slice(map.sensor, landmark, cell, o.tol_m, o.margin_m);
   const auto a2d = registration::projection_2d(map.sensor, landmark, o.tol_m, o.margin_m);
