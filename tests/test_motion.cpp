@@ -306,7 +306,7 @@ TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
   const HeadingGrid grid(5, 5);  // commanded 50° = 10·5° (the paper's θd): cells 9 and 10
   ASSERT_EQ(grid.commanded_deg(10), mpq_class(50));
   Scene scene(m, grid, 0.01);
-  LegQuery q{0, 1, 10, DepartureMethod::SeeWhileLeaving, 0, true};
+  LegQuery q{0, 1, 10, DepartureMethod::SeeWhileLeaving, 0, true, std::nullopt};
   const LegSets one = compute_leg(scene, q);
   q.method = DepartureMethod::TurnOnTheSpot;
   const LegSets two = compute_leg(scene, q);
@@ -349,7 +349,7 @@ TEST(Margin, NoBlindRangeKeepsTheApexOutOfInnerSets) {
   EXPECT_NE(locate(scene.projection(0).outer, Point(0, 0)), Certainty::Outside);
   for (DepartureMethod method : {DepartureMethod::SeeWhileLeaving, DepartureMethod::TurnOnTheSpot})
     for (bool layers : {false, true}) {
-      const LegSets leg = compute_leg(scene, {0, 2, 12, method, 0, layers});
+      const LegSets leg = compute_leg(scene, {0, 2, 12, method, 0, layers, std::nullopt});
       ASSERT_FALSE(leg.departure.is_empty());
       // Neither the departure landmark nor the other one, nor anything within the margin.
       for (const Vec2& l : {a, Vec2{-3, -4}})
@@ -386,11 +386,11 @@ TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   const Map m = two_landmark_map();
   const HeadingGrid grid(4, 5);
   Scene scene(m, grid, 0.01);
-  const LegSets fast = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, false});
-  const LegSets full = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true});
+  const LegSets fast = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
+  const LegSets full = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(fast.departure, full.departure).is_empty());
   // A relocation error shrinks the link set.
-  const LegSets eroded = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, false});
+  const LegSets eroded = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, false, std::nullopt});
   EXPECT_TRUE(is_subset(eroded.departure, full.departure));
   EXPECT_LT(area_approx(eroded.departure), area_approx(full.departure));
 }
@@ -405,7 +405,7 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
     const bool may = heading_may_link(scene, 0, 1, k);
     kept += may;
     if (!may) {
-      EXPECT_TRUE(compute_leg(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, false}).departure.is_empty()) << k;
+      EXPECT_TRUE(compute_leg(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, false, std::nullopt}).departure.is_empty()) << k;
     }
   }
   EXPECT_LT(kept, grid.count());
@@ -486,12 +486,12 @@ TEST(Scene, EmptiedCachesGiveTheSameLinks) {
   const HeadingGrid grid(4, 5);
   Scene scene(m, grid, 0.01);
   const int b = scene.target_index();
-  const LegSets before = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false});
+  const LegSets before = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
   ASSERT_FALSE(before.departure.is_empty());
   ASSERT_GT(scene.cached_sets(), 0u);
   scene.trim_caches(0);
   EXPECT_EQ(scene.cached_sets(), 0u);
-  const LegSets after = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false});
+  const LegSets after = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(before.departure, after.departure).is_empty());
 }
 

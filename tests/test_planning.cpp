@@ -51,7 +51,7 @@ void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
   for (std::size_t i = 0; i + 1 < p.legs.size(); ++i) EXPECT_EQ(p.legs[i].to, p.legs[i + 1].from);
   // The first leg: the start lies in BACKF of its goal at its heading.
   const Leg& first = p.legs.front();
-  EXPECT_TRUE(motion::compute_leg(scene, {std::nullopt, first.to, first.cell, method, 0, false}).start_inside);
+  EXPECT_TRUE(motion::compute_leg(scene, {std::nullopt, first.to, first.cell, method, 0, false, std::nullopt}).start_inside);
   for (const Leg& leg : p.legs) {
     EXPECT_LE(leg.distance_m[0], leg.distance_m[1]);
     EXPECT_LE(leg.duration_s[0], leg.duration_s[1]);
@@ -66,7 +66,7 @@ void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
       EXPECT_TRUE(geometry::is_subset(leg.departure, scene.projection(leg.from).inner));
     }
     // And it is a certified link: recomputing it gives the same set.
-    const auto again = motion::compute_leg(scene, {leg.from, leg.to, leg.cell, method, 0, false});
+    const auto again = motion::compute_leg(scene, {leg.from, leg.to, leg.cell, method, 0, false, std::nullopt});
     EXPECT_TRUE(geometry::symmetric_difference(again.departure, leg.departure).is_empty());
   }
 }

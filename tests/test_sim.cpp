@@ -557,7 +557,9 @@ TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
     EXPECT_EQ(sorted, (std::vector<int>{scene.target_index(0), scene.target_index(1), scene.target_index(2)}));
     std::size_t next = 0;
     for (std::size_t i = 0; i < p->legs.size(); ++i) {
-      if (i > 0) EXPECT_EQ(p->legs[i].from, p->legs[i - 1].to);
+      if (i > 0) {
+        EXPECT_EQ(p->legs[i].from, p->legs[i - 1].to);
+      }
       if (next < p->tour.size() && p->legs[i].to == p->tour[next]) ++next;
     }
     EXPECT_EQ(next, 3u);

@@ -1,6 +1,7 @@
 // revisit pave: a SIVIA paving of one set from its definition (interval module), as SVG in
 // the paper's colours, GeoJSON and box-list files (DESIGN.md §4).
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #include "commands.h"
@@ -35,7 +36,16 @@ int run_pave(SetOptions o) {
   for (const check::Reference& ref : problem.references) {
     std::cerr << "revisit: paving " << ref.name << " ...\n";
     const auto start = std::chrono::steady_clock::now();
-    const interval::Paving paving = interval::pave(problem.domain, eps, ref.test);
+    const std::string name = ref.name;
+    bool shown = false;
+    const interval::Paving paving = interval::pave(problem.domain, eps, ref.test, [&](double settled, long tests, double s) {
+      shown = true;
+      // Depth first, so the settled share grows unevenly: the time left is a rough guess.
+      const double left = settled > 0 ? s * (1 - settled) / settled : 0;
+      std::fprintf(stderr, "\rrevisit: paving %s: %.0f %% of the domain settled, %ld box tests, %.1f s, about %.0f s left",
+                   name.c_str(), 100 * settled, tests, s, left);
+    });
+    if (shown) std::fputc('\n', stderr);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "  " << ref.name << ": " << paving.inside.size() + paving.outside.size() + paving.unknown.size()
               << " boxes (in " << paving.inside.size() << ", out " << paving.outside.size() << ", boundary "

@@ -301,9 +301,11 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.relocation_error_m = o.relocation_error_m;
   options.in_order = o.in_order;
   options.memory_mb = static_cast<std::size_t>(o.memory_mb);
-  options.progress = [](int evaluated, int valid, double seconds) {
+  options.progress = [](int evaluated, int valid, int candidates, double seconds) {
     g_done = evaluated, g_found = valid;
-    std::fprintf(stderr, "\rrevisit: %d edges evaluated (%d valid), %.1f s", evaluated, valid, seconds);
+    // The search stops at the target, usually long before every candidate: an upper bound.
+    std::fprintf(stderr, "\rrevisit: %d of at most %d candidate edges evaluated (%d valid), %.1f s", evaluated,
+                 candidates, valid, seconds);
   };
   return s;
 }
@@ -381,10 +383,12 @@ int run_launch(const PlanCliOptions& o) {
   const motion::Scene& scene = *search->scene;
   planning::PlanOptions options = search->options;
   g_done_what = "first legs computed", g_found_what = "reach their landmark";
-  options.progress = [](int done, int found, double seconds) {
+  options.progress = [](int done, int found, int total, double seconds) {
     g_done = done, g_found = found;
-    std::fprintf(stderr, "\rrevisit: launch: %d first legs computed (%d reach their landmark), %.1f s", done, found,
-                 seconds);
+    // Every first leg is computed: the time left is estimated from the rate so far.
+    const double left = done > 0 ? seconds * (total - done) / done : 0;
+    std::fprintf(stderr, "\rrevisit: launch: %d of %d first legs computed (%d reach their landmark), %.1f s, about %.0f s left",
+                 done, total, found, seconds, left);
   };
   io::OutputDir out(o.out, {"launch.local.geojson", "launch.geojson", "launch.svg"});
   const auto started = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 // Deterministic SIVIA paver (see paver.h).
 #include "revisit/interval/paver.h"
 
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -30,7 +31,7 @@ bool bisect(const Box& q, Box& first, Box& second) {
   return true;
 }
 
-Paving pave(const Box& domain, double eps, const BoxTest& test) {
+Paving pave(const Box& domain, double eps, const BoxTest& test, const PaveProgress& progress) {
   if (!(eps > 0) || !std::isfinite(eps)) {
     throw Error("interval::pave: eps must be a positive number of metres (got " +
                 std::to_string(eps) + ")");
@@ -47,7 +48,16 @@ Paving pave(const Box& domain, double eps, const BoxTest& test) {
   // An explicit stack (not recursion) keeps deep pavings safe; pushing the upper half first
   // makes the lower half come out first.
   std::vector<Box> stack{domain};
+  const auto started = std::chrono::steady_clock::now();
+  double reported = 0;
   while (!stack.empty()) {
+    if (progress && domain.area() > 0) {  // a clock read costs far less than a box test
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      if (seconds > 1 && seconds - reported >= 0.5) {
+        reported = seconds;
+        progress((out.inside_area_m2 + out.outside_area_m2 + out.unknown_area_m2) / domain.area(), out.tests, seconds);
+      }
+    }
     {  // --time-limit-s (one clock read: a box test costs far more); say how far the paving got
       try {
         check_time_limit();

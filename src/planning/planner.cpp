@@ -134,7 +134,8 @@ class EdgeStore {
       if (!result[e]->valid) weight[e] = kInfinity;
     }
     const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-    if (options_.progress && seconds > 1) options_.progress(evaluated(), valid, seconds);
+    if (options_.progress && seconds > 1)
+      options_.progress(evaluated(), valid, static_cast<int>(edges.size()), seconds);
   }
 
   /// The plan's legs: the heading with the largest link set (the same edges, so the
@@ -822,7 +823,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (options.progress && seconds > 1 && seconds - reported >= 0.5) {
       reported = seconds;
-      options.progress(done, non_empty, seconds);
+      options.progress(done, non_empty, static_cast<int>(jobs.size()), seconds);
     }
   });
   std::vector<const PolygonSet*> sets;

@@ -49,7 +49,7 @@ struct Reference {
 struct SetProblem {
   SetQuery query;
   std::string description;           ///< one line, for reports
-  double theta_deg = 0;              ///< internal angle used (cell centre / commanded)
+  double theta_deg = 0;              ///< internal angle used (the commanded heading)
   double heading_deg = 0;            ///< the user heading actually used (commanded heading)
   std::vector<interval::HeadingCell> cells;  ///< the cells (one for regmap, the cone's cells)
   double reach_m = 0;                ///< ray length (back, wback, backf)

@@ -36,6 +36,10 @@ bool bisect(const Box& q, Box& first, Box& second);
 /// midpoint of its widest side (x on ties) until its max side is ≤ eps (metres, > 0); such a
 /// box is kept as Unknown. Depth-first, lower half first: two calls give identical lists.
 /// Throws revisit::Error if eps ≤ 0 or the domain is empty or not finite.
-Paving pave(const Box& domain, double eps, const BoxTest& test);
+/// Called now and then by pave (at most every half second, after the first second): the
+/// share of the domain's area already settled (in, out or boundary), box tests, seconds.
+using PaveProgress = std::function<void(double settled, long tests, double seconds)>;
+
+Paving pave(const Box& domain, double eps, const BoxTest& test, const PaveProgress& progress = {});
 
 }  // namespace revisit::interval

@@ -188,7 +188,7 @@ class Scene {
 struct LegQuery {
   std::optional<int> from;   ///< departure landmark; nothing = the start
   int to = 0;                ///< goal landmark
-  long cell = 0;             ///< commanded heading = centre of this grid cell
+  long cell = 0;             ///< the commanded heading of this grid cell (HeadingGrid::commanded_deg)
   DepartureMethod method = DepartureMethod::SeeWhileLeaving;
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
   bool keep_layers = false;  ///< also fill back/wback for figures (slower)

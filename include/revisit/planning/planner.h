@@ -29,8 +29,10 @@ struct PlanOptions {
   /// heading cell) evict their least recently used entries to stay within it (evicted sets
   /// are recomputed on demand; the plan does not change).
   std::size_t memory_mb = 2048;
-  /// Called now and then from the searching thread (edges evaluated so far, seconds).
-  std::function<void(int evaluated, int valid, double seconds)> progress;
+  /// Called now and then from the searching thread: work done so far, how much of it found
+  /// something, the most work there can be (plan: candidate edges; launch: first legs),
+  /// seconds.
+  std::function<void(int done, int found, int total, double seconds)> progress;
 };
 
 /// An evaluated candidate edge. Node −1 is the start; others are Scene landmark indices.
