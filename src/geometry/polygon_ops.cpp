@@ -332,8 +332,7 @@ PolygonSet erode(const PolygonSet& set, const Polygon& b) {
     extent = std::max({extent, std::abs(CGAL::to_double(v.x())), std::abs(CGAL::to_double(v.y()))});
     reflected.push_back(Point(-v.x(), -v.y()));
   }
-  Polygon minus_b(reflected.begin(), reflected.end());
-  if (minus_b.orientation() == CGAL::CLOCKWISE) minus_b.reverse_orientation();
+  const Polygon minus_b(reflected.begin(), reflected.end());  // a half-turn: orientation kept
   PolygonSet outside = domain_around(set, 2 * extent + 1);
   outside.difference(set);
   return difference(set, minkowski_sum(outside, minus_b));

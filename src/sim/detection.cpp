@@ -371,6 +371,19 @@ double first_detection(const Sonar& s, const Course& course, const std::vector<V
   return best;
 }
 
+bool in_polygon_with_holes(const PlainPolygon& polygon, const Vec2& p) {
+  if (!in_polygon(polygon.outer, p)) return false;
+  for (const auto& h : polygon.holes)
+    if (in_polygon(h, p)) return false;
+  return true;
+}
+
+double ring_area(const std::vector<Vec2>& r) {
+  double a = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  return std::abs(a) / 2;
+}
+
 bool in_polygon(const std::vector<Vec2>& r, const Vec2& p) {
   if (r.size() < 3) return false;
   bool inside = false;

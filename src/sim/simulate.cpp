@@ -52,28 +52,14 @@ std::vector<Vec2> shifted(const std::vector<Vec2>& shape, Vec2 w) {
   return out;
 }
 
-double polygon_area(const std::vector<Vec2>& r) {
-  double a = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
-  return std::abs(a) / 2;
-}
-
-/// Random interior points only: a point on a hole's edge (probability zero) is left out.
-bool in_plain(const PlainPolygon& p, const Vec2& z) {
-  if (!in_polygon(p.outer, z)) return false;
-  for (const auto& h : p.holes)
-    if (in_polygon(h, z)) return false;
-  return true;
-}
-
 /// Uniform random points of a polygon set (area-weighted choice, rejection in the box).
 class InteriorSampler {
  public:
   explicit InteriorSampler(const PlainPolygonSet& set) : set_(set) {
     double total = 0;
     for (const PlainPolygon& p : set) {
-      double a = polygon_area(p.outer);
-      for (const auto& h : p.holes) a -= polygon_area(h);
+      double a = ring_area(p.outer);
+      for (const auto& h : p.holes) a -= ring_area(h);
       total += std::max(a, 0.0);
       cumulative_.push_back(total);
       std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
@@ -89,7 +75,7 @@ class InteriorSampler {
     const auto& b = boxes_[i];
     for (int tries = 0; tries < 100000; ++tries) {
       const Vec2 z{rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])};
-      if (in_plain(set_[i], z)) return z;
+      if (in_polygon_with_holes(set_[i], z)) return z;
     }
     return std::nullopt;
   }

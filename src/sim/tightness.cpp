@@ -6,32 +6,10 @@
 #include <vector>
 
 #include "revisit/core/error.h"
+#include "revisit/sim/detection.h"
 #include "revisit/sim/simulate.h"
 
 namespace revisit::sim {
-namespace {
-
-double ring_area(const std::vector<Vec2>& ring) {
-  double twice = 0;
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[(i + 1) % ring.size()];
-    twice += a.x * b.y - b.x * a.y;
-  }
-  return std::abs(twice) / 2;
-}
-
-bool in_set(const PlainPolygonSet& set, const Vec2& p) {
-  for (const PlainPolygon& polygon : set) {
-    if (!in_polygon(polygon.outer, p)) continue;
-    bool in_hole = false;
-    for (const auto& hole : polygon.holes) in_hole = in_hole || in_polygon(hole, p);
-    if (!in_hole) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg, const TightnessOptions& options) {
   if (leg < 0 || leg >= static_cast<int>(plan.legs.size())) throw Error("tightness: no leg " + std::to_string(leg));
@@ -64,7 +42,8 @@ Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg, con
       good = simulate_trajectory(map, plan, leg, p, delta).ok();
     }
     inside += good;
-    if (in_set(l.departure, p)) {
+    if (std::any_of(l.departure.begin(), l.departure.end(),
+                    [&](const PlainPolygon& polygon) { return in_polygon_with_holes(polygon, p); })) {
       ++t.certified_samples;
       t.certified_failing += !good;
     }
