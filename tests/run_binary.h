@@ -15,9 +15,11 @@ struct RunResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `REVISIT_BINARY args` through the shell (args are not escaped).
-inline RunResult run_revisit(const std::string& args) {
-  const std::string command = std::string(REVISIT_BINARY) + " " + args + " 2>&1";
+/// Runs `REVISIT_BINARY args` through the shell (args are not escaped), in folder `cwd` when
+/// one is given.
+inline RunResult run_revisit(const std::string& args, const std::string& cwd = "") {
+  const std::string command =
+      (cwd.empty() ? "" : "cd '" + cwd + "' && ") + std::string(REVISIT_BINARY) + " " + args + " 2>&1";
   RunResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
