@@ -30,7 +30,8 @@ Map scene_map(int forbidden, bool shape_goal) {
     Landmark star{"T", {}, 0};
     for (int i = 0; i < 64; ++i) {
       const double t = 2 * M_PI * i / 64, rad = i % 2 ? 2 : 3;
-      star.shape.push_back({std::round(rad * std::cos(t) * 1024) / 1024, std::round(rad * std::sin(t) * 1024) / 1024});
+      star.shape.push_back(
+          {std::round(rad * std::cos(t) * 1024) / 1024, std::round(rad * std::sin(t) * 1024) / 1024});
     }
     m.target() = star;
   } else {

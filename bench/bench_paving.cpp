@@ -57,8 +57,10 @@ void BM_PolygonVisibility(benchmark::State& state) {
 BENCHMARK(BM_PolygonVisibility)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
 
 void BM_PavePointSlice(benchmark::State& state) {
-  const interval::BoxTest in = interval::point_slice(kDefault, kLandmark, kCell, interval::Quantifier::ForAll);
-  const interval::BoxTest out = interval::point_slice(kDefault, kLandmark, kCell, interval::Quantifier::Exists);
+  const interval::BoxTest in =
+      interval::point_slice(kDefault, kLandmark, kCell, interval::Quantifier::ForAll);
+  const interval::BoxTest out =
+      interval::point_slice(kDefault, kLandmark, kCell, interval::Quantifier::Exists);
   // One test for the pair: Inside = proven in P_in, Outside = proven out of P_out; the
   // Unknown layer is then the paving's whole band between the two (like outer − inner).
   const interval::BoxTest pair = [&](const interval::Box& b) {

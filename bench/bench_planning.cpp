@@ -7,10 +7,9 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
-
+#include "field_map.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/planning/planner.h"
-#include "field_map.h"
 
 namespace revisit {
 namespace {
@@ -44,7 +43,8 @@ void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) 
 
 void BM_DefaultMap(benchmark::State& state) {
   run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/default.json"),
-      state.range(0) == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving);
+      state.range(0) == 2 ? motion::DepartureMethod::TurnOnTheSpot
+                          : motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_DefaultMap)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 
@@ -55,7 +55,8 @@ BENCHMARK(BM_KeyWest)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The same chart with a 130°-wide, 1–100 m imaging sonar.
 void BM_KeyWestImaging(benchmark::State& state) {
-  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest-imaging.json"), motion::DepartureMethod::SeeWhileLeaving);
+  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest-imaging.json"),
+      motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_KeyWestImaging)->Iterations(1)->Unit(benchmark::kSecond);
 
@@ -67,7 +68,8 @@ void BM_ImagingField(benchmark::State& state) {
 BENCHMARK(BM_ImagingField)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_GeneratedMap(benchmark::State& state) {
-  run(state, testing::field_map(static_cast<int>(state.range(0)), 42), motion::DepartureMethod::SeeWhileLeaving);
+  run(state, testing::field_map(static_cast<int>(state.range(0)), 42),
+      motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_GeneratedMap)->Arg(100)->Arg(300)->Arg(1000)->Iterations(1)->Unit(benchmark::kSecond);
 

@@ -31,11 +31,16 @@ int main(int argc, char** argv) {
   revisit::sim::TightnessOptions options;
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
-    if (flag == "--samples") options.samples = std::atoi(argv[i + 1]);
-    else if (flag == "--headings") options.headings = std::atoi(argv[i + 1]);
-    else if (flag == "--seed") options.seed = std::strtoull(argv[i + 1], nullptr, 10);
-    else if (flag == "--grow-m") options.grow_m = std::atof(argv[i + 1]);
-    else return usage();
+    if (flag == "--samples")
+      options.samples = std::atoi(argv[i + 1]);
+    else if (flag == "--headings")
+      options.headings = std::atoi(argv[i + 1]);
+    else if (flag == "--seed")
+      options.seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (flag == "--grow-m")
+      options.grow_m = std::atof(argv[i + 1]);
+    else
+      return usage();
   }
   try {
     const revisit::Map map = revisit::io::read_map(argv[1]);
@@ -57,7 +62,8 @@ int main(int argc, char** argv) {
                   t.true_se_m2, t.true_m2 > 0 ? t.certified_m2 / t.true_m2 : 0.0);
     }
     std::fflush(stdout);
-    std::cout << "\n" << certified << " samples inside certified sets, " << failing
+    std::cout << "\n"
+              << certified << " samples inside certified sets, " << failing
               << " of them with a failing course" << (failing ? " (A SOUNDNESS BUG)" : "") << "\n";
     return failing ? 3 : 0;
   } catch (const revisit::Error& e) {

@@ -22,7 +22,7 @@ struct FieldSpec {
   double start_offset_m = 6;          ///< the start is this far beyond the far corner, in x and y
   Sensor sensor{2, 15, 20};
   Motion motion{5, 1, 0.1, std::nullopt};
-  std::string name;                   ///< default: "generated-<n>"
+  std::string name;  ///< default: "generated-<n>"
 };
 
 /// spec.landmarks point landmarks in a square field, the target at one corner and the start
@@ -47,7 +47,8 @@ inline Map field_map(const FieldSpec& spec, unsigned seed) {
   }
   std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) { return a.x + a.y < b.x + b.y; });
   m.target() = {"T", {points.front()}, spec.position_error_m};
-  for (int i = 1; i <= n; ++i) m.landmarks.push_back({"L" + std::to_string(i), {points[i]}, spec.position_error_m});
+  for (int i = 1; i <= n; ++i)
+    m.landmarks.push_back({"L" + std::to_string(i), {points[i]}, spec.position_error_m});
   m.start = {{{points.back().x + spec.start_offset_m, points.back().y + spec.start_offset_m}}, 0};
   return m;
 }

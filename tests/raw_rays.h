@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "revisit/core/plain_polygon.h"
 #include "raw_sensor.h"
+#include "revisit/core/plain_polygon.h"
 
 namespace revisit::testing {
 

@@ -62,8 +62,7 @@ inline bool segment_meets(const Sensor& s, P2 x, Real theta, P2 a, P2 b) {
       const P2 p = at(t);
       const Real r = std::hypot(p.x - x.x, p.y - x.y);
       const Real scale = (R == s.range_min_m ? (1 + 1e-15L) : (1 - 1e-15L)) * R / r;
-      if (sees_point(s, x, theta, P2{x.x + (p.x - x.x) * scale, x.y + (p.y - x.y) * scale}))
-        return true;
+      if (sees_point(s, x, theta, P2{x.x + (p.x - x.x) * scale, x.y + (p.y - x.y) * scale})) return true;
     }
   }
   // Crossings with the rays at θ ± θ3.

@@ -52,7 +52,8 @@ struct Checker {
       return false;
     }
     const double lon = p[0].get<double>(), lat = p[1].get<double>();
-    if (!(lon >= -180 && lon <= 180)) problem(where, "longitude " + std::to_string(lon) + " outside [-180, 180]");
+    if (!(lon >= -180 && lon <= 180))
+      problem(where, "longitude " + std::to_string(lon) + " outside [-180, 180]");
     if (!(lat >= -90 && lat <= 90)) problem(where, "latitude " + std::to_string(lat) + " outside [-90, 90]");
     return true;
   }
@@ -64,7 +65,8 @@ struct Checker {
     }
     if (a.size() < min_count) problem(where, "fewer than " + std::to_string(min_count) + " positions");
     bool ok = a.size() >= min_count;
-    for (std::size_t i = 0; i < a.size(); ++i) ok = position(a[i], where + "[" + std::to_string(i) + "]") && ok;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ok = position(a[i], where + "[" + std::to_string(i) + "]") && ok;
     return ok;
   }
 
@@ -124,8 +126,10 @@ struct Checker {
       }
       for (std::size_t i = 0; i < c.size(); ++i) {
         const std::string wi = w + "[" + std::to_string(i) + "]";
-        if (type == "MultiLineString") positions(c[i], wi, 2);
-        else if (type == "MultiPolygon") polygon(c[i], wi);
+        if (type == "MultiLineString")
+          positions(c[i], wi, 2);
+        else if (type == "MultiPolygon")
+          polygon(c[i], wi);
       }
       if (type == "Polygon") polygon(c, w);
     } else {
@@ -156,8 +160,10 @@ inline std::vector<std::string> problems(const std::string& text) {
       continue;
     }
     c.forbidden_members(f, where, {"coordinates", "geometries", "features"});
-    if (!f.contains("geometry")) c.problem(where, "no geometry member");
-    else c.geometry(f["geometry"], where + ".geometry");
+    if (!f.contains("geometry"))
+      c.problem(where, "no geometry member");
+    else
+      c.geometry(f["geometry"], where + ".geometry");
     if (!f.contains("properties") || !(f["properties"].is_object() || f["properties"].is_null()))
       c.problem(where, "properties must be an object or null");
   }

@@ -12,8 +12,8 @@
 #include <chrono>
 #include <thread>
 
-#include <cstdio>
 #include <fcntl.h>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -39,9 +39,9 @@ void PrintTo(const Binary& b, std::ostream* os) { *os << b.label << " (" << b.pa
 std::vector<Binary> binaries() { return {{"release", REVISIT_BINARY}, {"asan", REVISIT_ASAN_BINARY}}; }
 
 struct Outcome {
-  int code = -1;        ///< exit status, or 128 + signal
-  std::string out;      ///< stdout
-  std::string err;      ///< stderr
+  int code = -1;    ///< exit status, or 128 + signal
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
 };
 
 std::string slurp(const fs::path& p) {
@@ -57,12 +57,15 @@ Outcome run(const std::string& binary, const std::string& args) {
   // halt_on_error: the first UBSan report ends the run (with a non-2 exit code), and stderr
   // is checked for any report anyway. (The sanitizer build has UBSan's vptr check off for
   // CGAL's DCEL downcasts: see REVISIT_SANITIZE in CMakeLists.txt.)
-  const std::string command = "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 timeout 300 " +
-                              binary + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
+  const std::string command =
+      "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 timeout 300 " + binary +
+      " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(command.c_str());
   Outcome r;
-  if (WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) r.code = 128 + WTERMSIG(status);
+  if (WIFEXITED(status))
+    r.code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    r.code = 128 + WTERMSIG(status);
   r.out = slurp(dir / "out");
   r.err = slurp(dir / "err");
   fs::remove_all(dir);
@@ -70,7 +73,8 @@ Outcome run(const std::string& binary, const std::string& args) {
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
   return s;
 }
 
@@ -84,8 +88,8 @@ void expect_clean_refusal(const Outcome& r, const fs::path& out, const std::stri
   const std::string all = r.out + r.err;
   EXPECT_EQ(r.code, 2) << what << "\n" << all;
   EXPECT_FALSE(r.err.empty()) << what << ": no message";
-  for (const char* report : {"runtime error:", "AddressSanitizer", "LeakSanitizer", "UndefinedBehaviorSanitizer",
-                             "internal error", "terminate called", "Aborted"})
+  for (const char* report : {"runtime error:", "AddressSanitizer", "LeakSanitizer",
+                             "UndefinedBehaviorSanitizer", "internal error", "terminate called", "Aborted"})
     EXPECT_EQ(all.find(report), std::string::npos) << what << ": " << report << "\n" << all;
   EXPECT_FALSE(fs::exists(out)) << what << ": left " << out;
 }
@@ -107,7 +111,8 @@ TEST_P(BadInput, EveryBadMapIsRefusedByValidateAndRegmap) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kSource + "/tests/data/bad")) {
     const std::string map = entry.path().string();
-    for (const std::string& args : {"validate " + map, "regmap " + map + " --landmark L1 --heading-deg 0 --out " + out_.string()}) {
+    for (const std::string& args :
+         {"validate " + map, "regmap " + map + " --landmark L1 --heading-deg 0 --out " + out_.string()}) {
       const Outcome r = run(GetParam().path, args);
       expect_clean_refusal(r, out_, args);
       // Every line of the message names the file; each problem says how to fix it ("; ").
@@ -117,11 +122,14 @@ TEST_P(BadInput, EveryBadMapIsRefusedByValidateAndRegmap) {
         if (line.rfind("revisit: error: ", 0) != 0) continue;
         ++problems;
         EXPECT_NE(line.find(map + ": "), std::string::npos) << args << "\n" << line;
-        EXPECT_NE(line.find("; ", line.find(map) + map.size()), std::string::npos) << args << ": no fix in\n" << line;
+        EXPECT_NE(line.find("; ", line.find(map) + map.size()), std::string::npos) << args << ": no fix in\n"
+                                                                                   << line;
       }
       EXPECT_GE(problems, 1u) << args << "\n" << r.err;
-      if (entry.path().filename() != "many_problems.json") EXPECT_EQ(problems, 1u) << args << "\n" << r.err;
-      else EXPECT_GE(problems, 5u) << args << "\n" << r.err;
+      if (entry.path().filename() != "many_problems.json")
+        EXPECT_EQ(problems, 1u) << args << "\n" << r.err;
+      else
+        EXPECT_GE(problems, 5u) << args << "\n" << r.err;
     }
     ++count;
   }
@@ -147,7 +155,9 @@ TEST_P(BadInput, EveryBadCommandLineIsRefused) {
     const Outcome r = run(GetParam().path, parts[0]);
     expect_clean_refusal(r, out_, parts[0]);
     for (std::size_t i = 1; i < parts.size(); ++i)
-      EXPECT_NE((r.out + r.err).find(parts[i]), std::string::npos) << parts[0] << "\nwants: " << parts[i] << "\n" << r.err;
+      EXPECT_NE((r.out + r.err).find(parts[i]), std::string::npos)
+          << parts[0] << "\nwants: " << parts[i] << "\n"
+          << r.err;
     ++count;
   }
   EXPECT_GE(count, 30);
@@ -168,11 +178,11 @@ TEST_P(BadInput, GoodMapsStillWork) {
   }
 }
 
-
 // ---- issue 16: hostile and oversized input -------------------------------------------------
 
 /// Every line of a refusal names the file and says how to fix it ("; ").
-void expect_named_refusal(const Outcome& r, const fs::path& out, const std::string& file, const std::string& what) {
+void expect_named_refusal(const Outcome& r, const fs::path& out, const std::string& file,
+                          const std::string& what) {
   expect_clean_refusal(r, out, what);
   EXPECT_NE(r.err.find(file + ": "), std::string::npos) << what << "\n" << r.err;
   EXPECT_NE(r.err.find("; "), std::string::npos) << what << ": no fix in\n" << r.err;
@@ -192,7 +202,9 @@ TEST_P(BadInput, EveryBadPlanIsRefused) {
   }
   EXPECT_GE(count, 12);
   // The untampered plan is read and simulated.
-  const Outcome good = run(GetParam().path, "simulate " + map + " " + kSource + "/tests/data/plans/default.plan.json --samples 5 --out " + out_.string());
+  const Outcome good =
+      run(GetParam().path, "simulate " + map + " " + kSource +
+                               "/tests/data/plans/default.plan.json --samples 5 --out " + out_.string());
   EXPECT_EQ(good.code, 0) << good.err;
 }
 
@@ -212,14 +224,20 @@ TEST_P(BadInput, PipesAndDevicesAreRefusedAtOnce) {
     std::string file, args, needle;
   };
   std::vector<Case> cases;
-  for (const auto& [file, needle] : {std::pair<std::string, std::string>{fifo, "is a FIFO"}, {"/dev/zero", "is a character device"}}) {
+  for (const auto& [file, needle] :
+       {std::pair<std::string, std::string>{fifo, "is a FIFO"}, {"/dev/zero", "is a character device"}}) {
     cases.push_back({file, "validate " + file, needle});
     cases.push_back({file, "plan " + file + " --out " + out, needle});
     cases.push_back({file, "simulate " + map + " " + file + " --out " + out, needle});
     cases.push_back({file, "check " + map + " --set visibility --heading-deg 90 --paving " + file, needle});
-    cases.push_back({file, "import-csv " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
-    cases.push_back({file, "import-csv " + csv + " --target W1 --start-m 0 0 --areas " + file + " --out " + out + "/m.json", needle});
-    cases.push_back({file, "import-chart " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
+    cases.push_back(
+        {file, "import-csv " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
+    cases.push_back(
+        {file,
+         "import-csv " + csv + " --target W1 --start-m 0 0 --areas " + file + " --out " + out + "/m.json",
+         needle});
+    cases.push_back(
+        {file, "import-chart " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
     cases.push_back({file, "export " + file + " --format moos-ivp --map " + map + " --out " + out, needle});
   }
   cases.push_back({"/proc/self/mem", "validate /proc/self/mem", "cannot read"});
@@ -255,8 +273,8 @@ TEST_P(BadInput, HugeIdsAreShortInMessagesAndManyLandmarksAreRefused) {
   fs::create_directories(dir);
   auto map_with = [&](const std::string& landmarks) {
     return R"({"name": "m", "sensor": {"range_min_m": 2, "range_max_m": 15, "half_aperture_deg": 20},
-      "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1}, "landmarks": [)" + landmarks +
-           R"(], "target": {"id": "T", "point": [0, -10]}, "start": {"point": [0, 20]}})";
+      "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1}, "landmarks": [)" +
+           landmarks + R"(], "target": {"id": "T", "point": [0, -10]}, "start": {"point": [0, 20]}})";
   };
   const fs::path huge = dir / "huge_id.json";
   { std::ofstream(huge) << map_with(R"({"id": ")" + std::string(1 << 20, 'x') + R"(", "point": [0, 10]})"); }
@@ -265,7 +283,9 @@ TEST_P(BadInput, HugeIdsAreShortInMessagesAndManyLandmarksAreRefused) {
   EXPECT_NE(r.err.find("(1048576 bytes)"), std::string::npos) << r.err.substr(0, 2000);
   EXPECT_LT(r.err.size(), 2000u) << "the 1 MB id was copied into the message";
   std::string many;
-  for (int i = 0; i < 5001; ++i) many += (i ? ", " : "") + std::string(R"({"id": "L)") + std::to_string(i) + R"(", "point": [)" + std::to_string(i) + ", 100]}";
+  for (int i = 0; i < 5001; ++i)
+    many += (i ? ", " : "") + std::string(R"({"id": "L)") + std::to_string(i) + R"(", "point": [)" +
+            std::to_string(i) + ", 100]}";
   const fs::path crowded = dir / "crowded.json";
   { std::ofstream(crowded) << map_with(many); }
   r = run(GetParam().path, "validate " + crowded.string());
@@ -273,12 +293,16 @@ TEST_P(BadInput, HugeIdsAreShortInMessagesAndManyLandmarksAreRefused) {
   EXPECT_NE(r.err.find("more than the 5000 allowed"), std::string::npos) << r.err;
   // 5000 landmarks are fine, and validate's spacing statistic is fast (it was O(n²)).
   many.clear();
-  for (int i = 0; i < 4999; ++i) many += (i ? ", " : "") + std::string(R"({"id": "L)") + std::to_string(i) + R"(", "point": [)" + std::to_string(i % 100 * 7) + ", " + std::to_string(100 + i / 100 * 7) + "]}";
+  for (int i = 0; i < 4999; ++i)
+    many += (i ? ", " : "") + std::string(R"({"id": "L)") + std::to_string(i) + R"(", "point": [)" +
+            std::to_string(i % 100 * 7) + ", " + std::to_string(100 + i / 100 * 7) + "]}";
   { std::ofstream(crowded) << map_with(many); }
   const auto started = std::chrono::steady_clock::now();
   r = run(GetParam().path, "validate " + crowded.string());
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("nearest-neighbour distance between landmarks and target (centres) min 7.0 m"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nearest-neighbour distance between landmarks and target (centres) min 7.0 m"),
+            std::string::npos)
+      << r.out;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 30);
   fs::remove_all(dir);
 }
@@ -291,7 +315,8 @@ TEST_P(BadInput, ImportCsvDoesNotOverwriteItsInput) {
   fs::copy_file(kSource + "/tests/data/bad_args/points.csv", csv);
   const std::string before = slurp(csv);
   for (const std::string& out : {csv.string(), (dir / "." / "points.csv").string()}) {
-    const Outcome r = run(GetParam().path, "import-csv " + csv.string() + " --target W1 --start-m 0 0 --out " + out);
+    const Outcome r =
+        run(GetParam().path, "import-csv " + csv.string() + " --target W1 --start-m 0 0 --out " + out);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("would overwrite it"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(csv), before);
@@ -307,10 +332,12 @@ TEST_P(BadInput, SubnormalPavingValuesAreNumbers) {
   { std::ofstream(dir / "p.txt") << "1e-310 0.5 0 0.5 boundary\n"; }
   { std::ofstream(dir / "q.txt") << "1e-400 0.5 0 0.5 boundary\n"; }
   const std::string map = kSource + "/maps/default.json";
-  Outcome r = run(GetParam().path, "check " + map + " --set visibility --heading-deg 90 --paving " + (dir / "p.txt").string());
+  Outcome r = run(GetParam().path,
+                  "check " + map + " --set visibility --heading-deg 90 --paving " + (dir / "p.txt").string());
   EXPECT_TRUE(r.code == 0 || r.code == 1) << r.out << r.err;
   EXPECT_EQ(r.err.find("not finite"), std::string::npos) << r.err;
-  r = run(GetParam().path, "check " + map + " --set visibility --heading-deg 90 --paving " + (dir / "q.txt").string());
+  r = run(GetParam().path,
+          "check " + map + " --set visibility --heading-deg 90 --paving " + (dir / "q.txt").string());
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("underflows to 0"), std::string::npos) << r.err;
   fs::remove_all(dir);
@@ -358,10 +385,14 @@ TEST_P(BadInput, TimeLimitStopsCleanlyWithExitFourAndNoStaleOutputs) {
   EXPECT_FALSE(fs::exists(out_ / "plan.svg"));
   EXPECT_TRUE(fs::is_directory(out_)) << "the folder existed before: it stays";
   // launch and pave stop the same way.
-  r = run(GetParam().path, "launch " + kSource + "/maps/keywest-imaging.json --time-limit-s 1 --out " + out_.string() + "/launch");
+  r = run(GetParam().path, "launch " + kSource + "/maps/keywest-imaging.json --time-limit-s 1 --out " +
+                               out_.string() + "/launch");
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_FALSE(fs::exists(out_ / "launch"));
-  r = run(GetParam().path, "pave " + kSource + "/maps/keywest-imaging.json --set backf --to WRECKS_02261104C63D1CCC --heading-deg 0 --eps 0.001 --time-limit-s 1 --out " + out_.string() + "/pave");
+  r = run(GetParam().path, "pave " + kSource +
+                               "/maps/keywest-imaging.json --set backf --to WRECKS_02261104C63D1CCC "
+                               "--heading-deg 0 --eps 0.001 --time-limit-s 1 --out " +
+                               out_.string() + "/pave");
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.err.find("box tests"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out_ / "pave"));
@@ -369,7 +400,8 @@ TEST_P(BadInput, TimeLimitStopsCleanlyWithExitFourAndNoStaleOutputs) {
 
 /// Starts the binary with `args` (no shell: SIGINT keeps its default disposition), waits
 /// `after`, sends `signal_number`, and returns the wait status.
-int signalled_run(const std::string& binary, const std::vector<std::string>& args, double after, int signal_number) {
+int signalled_run(const std::string& binary, const std::vector<std::string>& args, double after,
+                  int signal_number) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::vector<char*> argv{const_cast<char*>(binary.c_str())};
@@ -393,9 +425,9 @@ int signalled_run(const std::string& binary, const std::vector<std::string>& arg
 TEST_P(BadInput, InterruptedRunsLeaveNoFolders) {
   for (const int s : {SIGINT, SIGTERM}) {
     const fs::path out = out_ / "a" / "b";
-    const int status = signalled_run(GetParam().path,
-                                     {"plan", kSource + "/maps/keywest-imaging.json", "--full-graph", "--out", out.string()},
-                                     1.5, s);
+    const int status = signalled_run(
+        GetParam().path,
+        {"plan", kSource + "/maps/keywest-imaging.json", "--full-graph", "--out", out.string()}, 1.5, s);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == s) << "status " << status;
     EXPECT_FALSE(fs::exists(out_)) << "signal " << s << " left " << out_;
   }

@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "run_binary.h"
 #include "revisit/check/crosscheck.h"
 #include "revisit/check/sets.h"
 #include "revisit/core/error.h"
@@ -21,6 +20,7 @@
 #include "revisit/interval/paver.h"
 #include "revisit/interval/ray_tests.h"
 #include "revisit/io/map_reader.h"
+#include "run_binary.h"
 
 namespace {
 
@@ -57,9 +57,7 @@ Map make_map(const Sensor& sensor, double alpha_deg, std::vector<Landmark> landm
 // polygon landmark; the paper's Fig. 2 sensor for the visibility area.
 const Sensor kDefault{2, 15, 20};
 const Sensor kFig2{4, 20, 20};
-const Landmark kCShape{"C",
-                       {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}},
-                       0};
+const Landmark kCShape{"C", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}, 0};
 
 // Backprojections: the goal T at the origin, the vehicle coming from the north (heading 180,
 // i.e. south). The goal's slice of a sensor with Rmin 0 and θ3 ≤ 90° is a convex sector;
@@ -93,7 +91,8 @@ std::vector<Case> catalogue() {
                                point("T", 30, 5), {30, 118});
   const Map fig2 = make_map(kFig2, 5, {}, point("T", 0, 0), {0, 10});
   const Map reflex = make_map({1, 6, 135}, 5, {}, point("T", 0, 0), {0, 10});
-  auto leg_map = [](const Sensor& s, std::vector<Landmark> others, std::vector<revisit::Obstacle> obstacles = {}) {
+  auto leg_map = [](const Sensor& s, std::vector<Landmark> others,
+                    std::vector<revisit::Obstacle> obstacles = {}) {
     return make_map(s, 2, std::move(others), point("T", 0, 0), {0, 16}, std::move(obstacles));
   };
   const Map default_map = revisit::io::read_map(std::string(REVISIT_SOURCE_DIR) + "/maps/default.json");
@@ -110,8 +109,10 @@ std::vector<Case> catalogue() {
       {"back_convex_goal", leg_map(kConvex, {}), query(SetKind::Back, 180, "", "T"), 0.25, ""},
       {"back_c_shaped_goal", leg_map(kCGoal, {}), query(SetKind::Back, 180, "", "T"), 0.25, ""},
       {"back_holed_goal", leg_map(kRing, {}), query(SetKind::Back, 180, "", "T"), 0.25, ""},
-      {"backf_forbidden_in_front", leg_map(kConvex, {point("F", 1, 8)}), query(SetKind::Backf, 180, "", "T"), 0.25, ""},
-      {"backf_forbidden_behind", leg_map(kConvex, {point("B", 0.5, -8)}), query(SetKind::Backf, 180, "", "T"), 0.25, ""},
+      {"backf_forbidden_in_front", leg_map(kConvex, {point("F", 1, 8)}), query(SetKind::Backf, 180, "", "T"),
+       0.25, ""},
+      {"backf_forbidden_behind", leg_map(kConvex, {point("B", 0.5, -8)}), query(SetKind::Backf, 180, "", "T"),
+       0.25, ""},
       // Seen from up to 3 m north of T: its detection area overlaps the goal's, and a course
       // from the north enters the goal's first (no shadow there), one passing T's side not.
       {"backf_forbidden_overlapping_the_goal", leg_map(kConvex, {point("G", 0.5, -3)}),
@@ -139,14 +140,16 @@ TEST_P(Catalogue, PolygonsAndPavingsAgreeAtTwoTolerances) {
     const InOut<PolygonSet> pair = build_polygons(c.map, p);
     for (std::size_t i = 0; i < pavings.size(); ++i) {
       const CrossCheck r = cross_check(pair, pavings[i]);
-      std::printf("[ %s ] tol %.2f %s: X_in %.3f  X_out %.3f  Inside %.3f  Inside+Unknown %.3f m2, %zu contradictions\n",
-                  c.name.c_str(), tol, problem.references[i].name.c_str(), r.inner_area_m2, r.outer_area_m2,
-                  r.inside_area_m2, r.inside_or_unknown_area_m2, r.contradictions.size());
+      std::printf(
+          "[ %s ] tol %.2f %s: X_in %.3f  X_out %.3f  Inside %.3f  Inside+Unknown %.3f m2, %zu "
+          "contradictions\n",
+          c.name.c_str(), tol, problem.references[i].name.c_str(), r.inner_area_m2, r.outer_area_m2,
+          r.inside_area_m2, r.inside_or_unknown_area_m2, r.contradictions.size());
       EXPECT_TRUE(r.inner_in_outer) << c.name;
       for (const Contradiction& k : r.contradictions)
-        ADD_FAILURE() << c.name << " tol " << tol << " " << problem.references[i].name << ": " << describe(k.violation)
-                      << " box [" << k.box.xmin << ", " << k.box.xmax << "] x [" << k.box.ymin << ", " << k.box.ymax
-                      << "] area " << k.area_m2;
+        ADD_FAILURE() << c.name << " tol " << tol << " " << problem.references[i].name << ": "
+                      << describe(k.violation) << " box [" << k.box.xmin << ", " << k.box.xmax << "] x ["
+                      << k.box.ymin << ", " << k.box.ymax << "] area " << k.area_m2;
       // Not vacuous: both sides claim something, and the brackets overlap sensibly.
       EXPECT_GT(r.inner_area_m2, 0) << c.name;
       EXPECT_GT(r.inside_area_m2, 0) << c.name;
@@ -187,11 +190,12 @@ TEST(CrossCheck, APolygonShiftedByTwentyCentimetresIsCaught) {
   const InOut<PolygonSet> bad_outer{f.pair.inner, revisit::geometry::translated(f.pair.outer, shift)};
   const CrossCheck b = cross_check(bad_outer, f.paving);
   bool inside_rule = false;
-  for (const Contradiction& k : b.contradictions) inside_rule = inside_rule || k.violation == Violation::InsideNotInOuter;
+  for (const Contradiction& k : b.contradictions)
+    inside_rule = inside_rule || k.violation == Violation::InsideNotInOuter;
   EXPECT_TRUE(inside_rule);
   EXPECT_FALSE(b.inner_in_outer);
-  std::printf("[ corrupted ] inner shifted: %zu contradictions; outer shifted: %zu\n", a.contradictions.size(),
-              b.contradictions.size());
+  std::printf("[ corrupted ] inner shifted: %zu contradictions; outer shifted: %zu\n",
+              a.contradictions.size(), b.contradictions.size());
 }
 
 TEST(CrossCheck, BackClaimedAsBackfIsCaughtInTheForbiddenShadow) {
@@ -241,14 +245,14 @@ TEST(PavingFile, OurPavingRoundTripsWithTheSameVerdict) {
   for (std::size_t i = 0; i < back.unknown.size(); ++i) ASSERT_TRUE(back.unknown[i] == f.paving.unknown[i]);
   EXPECT_TRUE(cross_check(f.pair, back).agrees());
   // The verdict on a corrupted pair is the same too.
-  const InOut<PolygonSet> bad{revisit::geometry::translated(f.pair.inner, revisit::Vector(0, revisit::FT(0.2))),
-                              f.pair.outer};
+  const InOut<PolygonSet> bad{
+      revisit::geometry::translated(f.pair.inner, revisit::Vector(0, revisit::FT(0.2))), f.pair.outer};
   EXPECT_EQ(cross_check(bad, back).contradictions.size(), cross_check(bad, f.paving).contradictions.size());
 }
 
 TEST(PavingFile, AcceptsCommentsBlankLinesAndTabs) {
-  const iv::Paving p = parse_paving("# header\n\n  0 1 0 1 in   # trailing comment\n1\t2\t0\t1\tout\n\n2 3 0 1 boundary\n",
-                                    "ok.txt");
+  const iv::Paving p = parse_paving(
+      "# header\n\n  0 1 0 1 in   # trailing comment\n1\t2\t0\t1\tout\n\n2 3 0 1 boundary\n", "ok.txt");
   EXPECT_EQ(p.inside.size(), 1u);
   EXPECT_EQ(p.outside.size(), 1u);
   EXPECT_EQ(p.unknown.size(), 1u);
@@ -257,14 +261,10 @@ TEST(PavingFile, AcceptsCommentsBlankLinesAndTabs) {
 
 TEST(PavingFile, MalformedLinesNameTheSourceAndLine) {
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"0 1 0 1 in\n0 1 0 in\n", "bad.txt:2:"},
-      {"# c\n0 1 0 1 inside\n", "bad.txt:2:"},
-      {"\n\n0 1 x 1 out\n", "bad.txt:3:"},
-      {"1 0 0 1 in\n", "bad.txt:1:"},
-      {"0 1 0 nan in\n", "bad.txt:1:"},
-      {"0 1 0 1e999 in\n", "bad.txt:1:"},
-      {"0 1 0 1 in extra\n", "bad.txt:1:"},
-      {"# only comments\n", "bad.txt: no box"},
+      {"0 1 0 1 in\n0 1 0 in\n", "bad.txt:2:"}, {"# c\n0 1 0 1 inside\n", "bad.txt:2:"},
+      {"\n\n0 1 x 1 out\n", "bad.txt:3:"},      {"1 0 0 1 in\n", "bad.txt:1:"},
+      {"0 1 0 nan in\n", "bad.txt:1:"},         {"0 1 0 1e999 in\n", "bad.txt:1:"},
+      {"0 1 0 1 in extra\n", "bad.txt:1:"},     {"# only comments\n", "bad.txt: no box"},
   };
   for (const auto& [text, expected] : bad) {
     try {
@@ -293,14 +293,16 @@ const std::string kMap = std::string(REVISIT_SOURCE_DIR) + "/maps/default.json";
 TEST(Cli, PaveWritesTheLayersAndCheckAgreesWithItsOwnPaving) {
   const fs::path dir = scratch("pave");
   const CliResult p = run("pave " + kMap + " --set regmap --landmark L1 --heading-deg 30 --eps 0.5 --out " +
-                    (dir / "out").string());
+                          (dir / "out").string());
   ASSERT_EQ(p.code, 0) << p.output;
   EXPECT_NE(p.output.find("P_in"), std::string::npos) << p.output;
-  for (const char* f : {"paving-regmap-p_in.txt", "paving-regmap-p_out.txt", "paving-regmap-p_in.svg", "paving.local.geojson"})
+  for (const char* f : {"paving-regmap-p_in.txt", "paving-regmap-p_out.txt", "paving-regmap-p_in.svg",
+                        "paving.local.geojson"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   std::ifstream in(dir / "out" / "paving.local.geojson");
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* needle : {"\"layer\":\"paving\"", "\"label\":\"in\"", "\"label\":\"out\"", "\"label\":\"boundary\""})
+  for (const char* needle :
+       {"\"layer\":\"paving\"", "\"label\":\"in\"", "\"label\":\"out\"", "\"label\":\"boundary\""})
     EXPECT_NE(json.find(needle), std::string::npos) << needle;
   // Our own paving, written and read back as an external file, gives the same verdict.
   const std::string common = "check " + kMap + " --set regmap --landmark L1 --heading-deg 30 ";
@@ -315,7 +317,8 @@ TEST(Cli, AContradictingPavingFileExitsOne) {
   const fs::path dir = scratch("contradiction");
   // A box far from the visibility area claimed "in": it sticks out of X_out.
   std::ofstream(dir / "lie.txt") << "# a lie\n100 101 100 101 in\n";
-  const CliResult r = run("check " + kMap + " --set visibility --heading-deg 90 --paving " + (dir / "lie.txt").string());
+  const CliResult r =
+      run("check " + kMap + " --set visibility --heading-deg 90 --paving " + (dir / "lie.txt").string());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("CONTRADICTION"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("[100.0000, 101.0000]"), std::string::npos) << r.output;
@@ -324,14 +327,16 @@ TEST(Cli, AContradictingPavingFileExitsOne) {
 TEST(Cli, AMalformedPavingFileExitsTwoWithItsLineNumber) {
   const fs::path dir = scratch("malformed");
   std::ofstream(dir / "broken.txt") << "# header\n0 1 0 1 in\n0 1 zero 1 out\n";
-  const CliResult r = run("check " + kMap + " --set visibility --heading-deg 90 --paving " + (dir / "broken.txt").string());
+  const CliResult r =
+      run("check " + kMap + " --set visibility --heading-deg 90 --paving " + (dir / "broken.txt").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("broken.txt:3:"), std::string::npos) << r.output;
 }
 
 TEST(Cli, BadSetArgumentsExitTwo) {
-  for (const std::string args : {"--set nonsense --eps 1", "--set regmap --eps 1", "--set back --landmark L1 --to L2 --eps 1",
-                                 "--set visibility --eps 0", "--set regmap --landmark NOPE --eps 1"}) {
+  for (const std::string args :
+       {"--set nonsense --eps 1", "--set regmap --eps 1", "--set back --landmark L1 --to L2 --eps 1",
+        "--set visibility --eps 0", "--set regmap --landmark NOPE --eps 1"}) {
     const CliResult r = run("pave " + kMap + " " + args + " --out " + scratch("bad").string() + "/out");
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
   }
@@ -379,11 +384,13 @@ TEST(RayTests, BackAndWbackOfADiskAgreeWithTheRayDefinition) {
   const iv::Box domain{-12, 12, -6, 40};
   const iv::Paving back = iv::pave(domain, 0.25, iv::strong_backprojection(disk_set(goal), cell, length));
   const iv::Paving wback = iv::pave(domain, 0.25, iv::weak_backprojection(disk_set(goal), cell, length));
-  std::printf("[ rays ] BACK: inside %.2f unknown %.2f; WBACK: inside %.2f unknown %.2f m2\n", back.inside_area_m2,
-              back.unknown_area_m2, wback.inside_area_m2, wback.unknown_area_m2);
+  std::printf("[ rays ] BACK: inside %.2f unknown %.2f; WBACK: inside %.2f unknown %.2f m2\n",
+              back.inside_area_m2, back.unknown_area_m2, wback.inside_area_m2, wback.unknown_area_m2);
   ASSERT_GT(back.inside_area_m2, 50);
   ASSERT_GT(wback.inside_area_m2, back.inside_area_m2);
-  auto phi = [&](int i) { return cell.theta_a_deg + (cell.theta_b_deg - cell.theta_a_deg) * i / (kSamples - 1.0L); };
+  auto phi = [&](int i) {
+    return cell.theta_a_deg + (cell.theta_b_deg - cell.theta_a_deg) * i / (kSamples - 1.0L);
+  };
   auto hits = [&](long double x, long double y, long double p, long double slack) {
     const long double t = first_hit(goal, x, y, p, slack);
     return t >= 0 && t <= length + 1e-9;
@@ -405,7 +412,8 @@ TEST(RayTests, BackAndWbackOfADiskAgreeWithTheRayDefinition) {
     ASSERT_TRUE(some_hit) << x << " " << y;
   }
   for (const iv::Box& b : wback.outside)
-    for (int i = 0; i < kSamples; i += 16) ASSERT_FALSE(hits(b.xmin, b.ymax, phi(i), -1e-9)) << b.xmin << " " << b.ymax;
+    for (int i = 0; i < kSamples; i += 16)
+      ASSERT_FALSE(hits(b.xmin, b.ymax, phi(i), -1e-9)) << b.xmin << " " << b.ymax;
 }
 
 TEST(RayTests, FirstHitSetOfADiskWithAForbiddenDiskInFrontAndBehind) {
@@ -418,12 +426,14 @@ TEST(RayTests, FirstHitSetOfADiskWithAForbiddenDiskInFrontAndBehind) {
   const iv::BoxSet forbidden = iv::union_of({disk_set(front), disk_set(behind)});
   const iv::Paving g = iv::pave(domain, 0.25, iv::first_hit_set(disk_set(goal), forbidden, cell, length));
   const iv::Paving b = iv::pave(domain, 0.25, iv::strong_backprojection(disk_set(goal), cell, length));
-  std::printf("[ rays ] G: inside %.2f unknown %.2f; BACK: inside %.2f m2\n", g.inside_area_m2, g.unknown_area_m2,
-              b.inside_area_m2);
+  std::printf("[ rays ] G: inside %.2f unknown %.2f; BACK: inside %.2f m2\n", g.inside_area_m2,
+              g.unknown_area_m2, b.inside_area_m2);
   // The front disk removes its shadow (≈ 2 m wide, 15 m long before the goal): G is smaller.
   EXPECT_LT(g.inside_area_m2, b.inside_area_m2 - 10);
   EXPECT_GT(g.inside_area_m2, 0.5 * b.inside_area_m2);
-  auto phi = [&](int i) { return cell.theta_a_deg + (cell.theta_b_deg - cell.theta_a_deg) * i / (kSamples - 1.0L); };
+  auto phi = [&](int i) {
+    return cell.theta_a_deg + (cell.theta_b_deg - cell.theta_a_deg) * i / (kSamples - 1.0L);
+  };
   // Does the ray reach the goal with no forbidden point at or before its first goal point?
   auto good = [&](long double x, long double y, long double p, long double slack) {
     const long double ta = first_hit(goal, x, y, p, slack);
@@ -451,7 +461,8 @@ TEST(RayTests, FirstHitSetOfADiskWithAForbiddenDiskInFrontAndBehind) {
 }
 
 TEST(RayTests, UnitVectorRangeContainsSampledDirectionsAcrossAxes) {
-  for (const auto& [a, b] : std::vector<std::pair<double, double>>{{-5, 5}, {85, 95}, {170, 190}, {-100, -80}, {10, 20}, {-92.5, -87.5}}) {
+  for (const auto& [a, b] : std::vector<std::pair<double, double>>{
+           {-5, 5}, {85, 95}, {170, 190}, {-100, -80}, {10, 20}, {-92.5, -87.5}}) {
     const iv::IVec2 u = iv::unit_vector_range_deg(a, b);
     for (int i = 0; i <= 1000; ++i) {
       const long double p = (a + (b - a) * i / 1000.0L) * 3.14159265358979323846264338327950288L / 180;

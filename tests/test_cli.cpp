@@ -30,7 +30,8 @@ fs::path fresh_dir(const std::string& name) {
 
 TEST(Cli, RegmapOnTheDefaultMapWritesBothFilesAndPrintsAreas) {
   const fs::path out = fresh_dir("regmap");
-  const Result r = run("regmap " + kSource + "/maps/default.json --landmark S1 --heading-deg 30 --out " + out.string());
+  const Result r =
+      run("regmap " + kSource + "/maps/default.json --landmark S1 --heading-deg 30 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("P_in"), std::string::npos);
   EXPECT_NE(r.output.find("P_out"), std::string::npos);
@@ -39,21 +40,23 @@ TEST(Cli, RegmapOnTheDefaultMapWritesBothFilesAndPrintsAreas) {
   std::ifstream in(out / "regmap.local.geojson");
   std::stringstream text;
   text << in.rdbuf();
-  for (const char* needle : {"\"layer\":\"regmap\"", "\"side\":\"inner\"", "\"side\":\"outer\"",
-                             "\"landmark_id\":\"S1\"", "\"heading_deg\":30", "\"cell_deg\":2.5", "revisit:frame"})
+  for (const char* needle :
+       {"\"layer\":\"regmap\"", "\"side\":\"inner\"", "\"side\":\"outer\"", "\"landmark_id\":\"S1\"",
+        "\"heading_deg\":30", "\"cell_deg\":2.5", "revisit:frame"})
     EXPECT_NE(text.str().find(needle), std::string::npos) << needle;
 }
 
 TEST(Cli, BackprojectWritesTheLayers) {
   const fs::path out = fresh_dir("backproject");
-  const Result r = run("backproject " + kSource + "/maps/default.json --to L2 --from L1 --heading-deg 148.75 --out " +
-                       out.string());
+  const Result r = run("backproject " + kSource +
+                       "/maps/default.json --to L2 --from L1 --heading-deg 148.75 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("BACKF"), std::string::npos);
   std::ifstream in(out / "backproject.local.geojson");
   std::stringstream text;
   text << in.rdbuf();
-  for (const char* needle : {"\"layer\":\"back\"", "\"layer\":\"wback\"", "\"layer\":\"backf\"", "\"layer\":\"departure\""})
+  for (const char* needle :
+       {"\"layer\":\"back\"", "\"layer\":\"wback\"", "\"layer\":\"backf\"", "\"layer\":\"departure\""})
     EXPECT_NE(text.str().find(needle), std::string::npos) << needle;
   EXPECT_TRUE(fs::exists(out / "backproject.svg"));
 }
@@ -62,7 +65,8 @@ TEST(Cli, EveryBadMapExitsTwoNamingTheFileAndLeavesNothing) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kSource + "/tests/data/bad")) {
     const fs::path out = fresh_dir("bad");
-    const Result r = run("regmap " + entry.path().string() + " --landmark L1 --heading-deg 0 --out " + out.string());
+    const Result r =
+        run("regmap " + entry.path().string() + " --landmark L1 --heading-deg 0 --out " + out.string());
     EXPECT_EQ(r.code, 2) << entry.path() << "\n" << r.output;
     EXPECT_NE(r.output.find(entry.path().filename().string()), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out)) << entry.path();
@@ -90,7 +94,8 @@ TEST(Cli, BadArgumentsExitTwo) {
 }
 
 TEST(Cli, UnwritableOutputFolderExitsTwo) {
-  const Result r = run("regmap " + kSource + "/maps/default.json --landmark L1 --heading-deg 0 --out /proc/revisit");
+  const Result r =
+      run("regmap " + kSource + "/maps/default.json --landmark L1 --heading-deg 0 --out /proc/revisit");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/proc/revisit"), std::string::npos) << r.output;
 }
@@ -107,7 +112,8 @@ std::string keywest_import(const std::string& out) {
   const std::string data = kSource + "/maps/data/keywest";
   return "import-csv " + data + "/landmarks.csv --areas " + data + "/obstruction_areas.geojson" +
          " --name keywest --origin-lat 24.542070 --origin-lon -81.814640" +
-         " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --out " + out;
+         " --target WRECKS_02261104C63D1CCC --start-lonlat -81.814506 24.5671287 --start-radius-m 1 --out " +
+         out;
 }
 
 TEST(Cli, ImportCsvReproducesTheKeyWestMapAndValidateDescribesIt) {
@@ -125,8 +131,9 @@ TEST(Cli, ImportCsvReproducesTheKeyWestMapAndValidateDescribesIt) {
 
 TEST(Cli, RegmapOnAGeoreferencedMapAlsoWritesAnRfc7946Layer) {
   const fs::path out = fresh_dir("regmap_geo");
-  const Result r = run("regmap " + kSource + "/maps/keywest.json --landmark OBSTRN_0226267F3B821CCC --heading-deg 90 --out " +
-                       out.string());
+  const Result r =
+      run("regmap " + kSource +
+          "/maps/keywest.json --landmark OBSTRN_0226267F3B821CCC --heading-deg 90 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "regmap.local.geojson"));
   ASSERT_TRUE(fs::exists(out / "regmap.geojson"));
@@ -139,7 +146,8 @@ TEST(Cli, PlanFilesAreByteIdenticalWithOneAndTwoThreads) {
   std::string plan[2], layers[2];
   for (int t : {1, 2}) {
     const fs::path out = fresh_dir("plan_threads_" + std::to_string(t));
-    const Result r = run("plan " + kSource + "/maps/default.json --threads " + std::to_string(t) + " --out " + out.string());
+    const Result r = run("plan " + kSource + "/maps/default.json --threads " + std::to_string(t) + " --out " +
+                         out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("total cost 113.9 m over 6 legs"), std::string::npos) << r.output;
     plan[t - 1] = file_text(out / "plan.json");
@@ -156,8 +164,8 @@ TEST(Cli, PlanWithAMarginIsByteIdenticalWithOneAndTwoThreads) {
   std::string plan[2];
   for (int t : {1, 2}) {
     const fs::path out = fresh_dir("plan_margin_threads_" + std::to_string(t));
-    const Result r = run("plan " + kSource + "/maps/default.json --margin-m 0.05 --threads " + std::to_string(t) +
-                         " --out " + out.string());
+    const Result r = run("plan " + kSource + "/maps/default.json --margin-m 0.05 --threads " +
+                         std::to_string(t) + " --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     plan[t - 1] = file_text(out / "plan.json");
   }
@@ -168,9 +176,11 @@ TEST(Cli, PlanWithAMarginIsByteIdenticalWithOneAndTwoThreads) {
 TEST(Cli, BadMemoryBudgetExitsTwoAndSaysWhy) {
   const fs::path out = fresh_dir("plan_memory");
   for (const char* mb : {"10", "100.5", "-1", "9999999"}) {
-    const Result r = run("plan " + kSource + "/maps/default.json --memory-mb " + mb + " --out " + out.string());
+    const Result r =
+        run("plan " + kSource + "/maps/default.json --memory-mb " + mb + " --out " + out.string());
     EXPECT_EQ(r.code, 2) << mb << "\n" << r.output;
-    EXPECT_NE(r.output.find("--memory-mb: must be a whole number of MiB from 64"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--memory-mb: must be a whole number of MiB from 64"), std::string::npos)
+        << r.output;
     EXPECT_FALSE(fs::exists(out)) << mb;
   }
 }
@@ -182,8 +192,8 @@ TEST(Cli, PlanOnAGeoreferencedMapAlsoWritesRfc7946Layers) {
   ASSERT_TRUE(fs::exists(out / "layers.geojson"));
   const std::vector<std::string> problems = rfc7946::problems(file_text(out / "layers.geojson"));
   EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
-  for (const char* layer : {"\"layer\":\"leg\"", "\"layer\":\"departure\"", "\"layer\":\"a2d\"", "\"layer\":\"obstacle\"",
-                            "\"layer\":\"start\""})
+  for (const char* layer : {"\"layer\":\"leg\"", "\"layer\":\"departure\"", "\"layer\":\"a2d\"",
+                            "\"layer\":\"obstacle\"", "\"layer\":\"start\""})
     EXPECT_NE(file_text(out / "layers.geojson").find(layer), std::string::npos) << layer;
 }
 
@@ -210,7 +220,8 @@ TEST(Cli, LaunchOnKeyWestWritesItsPartsInBothFrames) {
     EXPECT_GE(p.at("heading_deg").get<double>(), 0);
     EXPECT_LT(p.at("heading_deg").get<double>(), 360);
     EXPECT_GE(p.at("cost_m").get<double>(), 0);
-    target = target || (p.at("landmark_id") == "WRECKS_02261104C63D1CCC" && p.at("cost_m").get<double>() == 0);
+    target =
+        target || (p.at("landmark_id") == "WRECKS_02261104C63D1CCC" && p.at("cost_m").get<double>() == 0);
   }
   EXPECT_GT(parts, 0);
   EXPECT_TRUE(target);
@@ -226,7 +237,8 @@ TEST(Cli, ATourPlanNamesItsTourAndSimulates) {
   EXPECT_EQ(plan.at("tour"), nlohmann::json::array({"W2", "W1", "T"}));
   EXPECT_EQ(plan.at("parameters").at("margin_m"), 0.001);
   const Result v = run("validate " + map);
-  for (const char* t : {"target 1: T", "target 2: W1", "target 3: W2"}) EXPECT_NE(v.output.find(t), std::string::npos) << v.output;
+  for (const char* t : {"target 1: T", "target 2: W1", "target 3: W2"})
+    EXPECT_NE(v.output.find(t), std::string::npos) << v.output;
 }
 
 TEST(Cli, ValidateListsEveryProblemAndExitsTwo) {

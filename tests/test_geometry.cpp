@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
+#include "raw_sensor.h"
 #include "revisit/geometry/directions.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
-#include "raw_sensor.h"
 
 namespace revisit::geometry {
 namespace {
@@ -133,13 +133,10 @@ TEST(Disk, BracketsTheDisk) {
   EXPECT_GE(CGAL::to_double(d.outer.area()), exact);
   EXPECT_LE(CGAL::to_double(d.outer.area() - d.inner.area()), 2 * 0.001 * 2 * kPi * 5);
   EXPECT_TRUE(is_subset(PolygonSet(d.inner), PolygonSet(d.outer)));
-  for (const Point& v : d.inner.vertices())
-    EXPECT_LE(CGAL::squared_distance(v, Point(3, -2)), FT(25));
+  for (const Point& v : d.inner.vertices()) EXPECT_LE(CGAL::squared_distance(v, Point(3, -2)), FT(25));
 }
 
-std::vector<Vec2> c_shape() {
-  return {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}};
-}
+std::vector<Vec2> c_shape() { return {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}}; }
 
 TEST(HullAndPockets, CShapeHasOnePocketClosedByItsLid) {
   const Polygon f = make_polygon(c_shape());
@@ -212,7 +209,8 @@ TEST(Margin, WrittenInnerSetsLieInsideAndOuterSetsAround) {
   // doubles, so nearest rounding would put some written vertices outside an inner set.
   std::vector<InOut<PolygonSet>> pairs;
   for (double rmin : {0.0, 2.0})
-    for (int lo : {-170, -20, 35}) pairs.push_back(annular_sector(rmin, 15, mpq_class(lo), mpq_class(lo + 47), 0.01));
+    for (int lo : {-170, -20, 35})
+      pairs.push_back(annular_sector(rmin, 15, mpq_class(lo), mpq_class(lo + 47), 0.01));
   pairs.push_back(ring(2, 15, 0.01));
   const auto d = disk(Point(FT(123.456), FT(-78.9)), 7.3, 0.01);
   pairs.push_back({PolygonSet(d.inner), PolygonSet(d.outer)});
@@ -243,8 +241,7 @@ TEST(PolygonProblem, NamesWhatIsWrong) {
 TEST(Minkowski, ReducedConvolutionAgreesWithDecomposition) {
   const auto sector = annular_sector(2, 15, 60, 110, 0.01);
   const std::vector<std::vector<Vec2>> shapes = {
-      c_shape(),
-      {{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}};  // a star
+      c_shape(), {{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}};  // a star
   for (const auto& shape : shapes) {
     const Polygon b = make_polygon(shape);
     const PolygonSet a = reflected(sector.outer);

@@ -87,8 +87,8 @@ TEST(IntervalArithmetic, ContainsMpfr256AtRandomOperands) {
     Ref ra(a), rb(b), r;
     // The reference: the exact result rounded down / up to 256 bits, then to double in the
     // same direction, is the tightest safe double bound; the interval must equal it.
-    auto check = [&](const Interval& got, int (*op)(mpfr_ptr, mpfr_srcptr, mpfr_srcptr,
-                                                   mpfr_rnd_t), const char* name) {
+    auto check = [&](const Interval& got, int (*op)(mpfr_ptr, mpfr_srcptr, mpfr_srcptr, mpfr_rnd_t),
+                     const char* name) {
       op(r.get(), ra.get(), rb.get(), MPFR_RNDD);
       EXPECT_EQ(got.lower(), mpfr_get_d(r.get(), MPFR_RNDD)) << a << name << b;
       op(r.get(), ra.get(), rb.get(), MPFR_RNDU);
@@ -131,8 +131,7 @@ void check_quadrant_points(const Interval& x, const Interval& fx, bool is_sin) {
     } else {
       mpfr_cos(v.get(), t.get(), MPFR_RNDN);
     }
-    ASSERT_TRUE(contains(fx, v)) << "extremum k=" << k << " in [" << x.lower() << ", "
-                                 << x.upper() << "]";
+    ASSERT_TRUE(contains(fx, v)) << "extremum k=" << k << " in [" << x.lower() << ", " << x.upper() << "]";
   }
 }
 
@@ -229,8 +228,8 @@ int ref_in_bearing(double zx, double zy, double phi1, double width) {
 
 // Checks every claim of range.contains(box) against the 256-bit reference at the corners and
 // random points of the box. Returns the claim.
-Certainty check_bearing_claim(const BearingRange& range, double phi1, double width,
-                              const Box& box, std::mt19937_64& rng) {
+Certainty check_bearing_claim(const BearingRange& range, double phi1, double width, const Box& box,
+                              std::mt19937_64& rng) {
   const Certainty c = range.contains(box);
   if (c == Certainty::Unknown) return c;
   std::uniform_real_distribution<double> ux(box.xmin, box.xmax), uy(box.ymin, box.ymax);
@@ -239,11 +238,11 @@ Certainty check_bearing_claim(const BearingRange& range, double phi1, double wid
     const double y = k < 4 ? (k & 2 ? box.ymax : box.ymin) : uy(rng);
     const int r = ref_in_bearing(x, y, phi1, width);
     if (c == Certainty::Inside) {
-      EXPECT_NE(r, -1) << "Inside claim, point (" << x << ", " << y << ") outside [" << phi1
-                       << ", +" << width << "]";
+      EXPECT_NE(r, -1) << "Inside claim, point (" << x << ", " << y << ") outside [" << phi1 << ", +" << width
+                       << "]";
     } else {
-      EXPECT_NE(r, 1) << "Outside claim, point (" << x << ", " << y << ") inside [" << phi1
-                      << ", +" << width << "]";
+      EXPECT_NE(r, 1) << "Outside claim, point (" << x << ", " << y << ") inside [" << phi1 << ", +" << width
+                      << "]";
     }
     if (::testing::Test::HasFailure()) return c;
   }
@@ -253,8 +252,7 @@ Certainty check_bearing_claim(const BearingRange& range, double phi1, double wid
 TEST(Bearing, ClaimsHoldOnRandomBoxesIncludingOriginAndCut) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> coord(-10.0, 10.0), size(0.0, 3.0), ang(-400, 400);
-  const double widths[] = {0.0, 5.0, 40.0, 89.5, 90.0, 135.0, 180.0, 200.0, 270.0, 359.0,
-                           360.0, 400.0, -1.0};
+  const double widths[] = {0.0, 5.0, 40.0, 89.5, 90.0, 135.0, 180.0, 200.0, 270.0, 359.0, 360.0, 400.0, -1.0};
   int decided = 0, origin_boxes = 0, cut_boxes = 0;
   for (int i = 0; i < 10000; ++i) {
     const double phi1 = (i % 3 == 0) ? 2.5 * std::round(ang(rng) / 2.5) : ang(rng);
@@ -275,8 +273,8 @@ TEST(Bearing, ClaimsHoldOnRandomBoxesIncludingOriginAndCut) {
     const Certainty c = check_bearing_claim(range, phi1, width, box, rng);
     if (HasFailure()) return;
     if (c != Certainty::Unknown) ++decided;
-    if (i % 5 == 0 && width >= 0 && width < 360 && box.xmin < 0 && box.xmax > 0 &&
-        box.ymin < 0 && box.ymax > 0) {
+    if (i % 5 == 0 && width >= 0 && width < 360 && box.xmin < 0 && box.xmax > 0 && box.ymin < 0 &&
+        box.ymax > 0) {
       // A box around the origin has points of every bearing: never Inside, never Outside.
       EXPECT_EQ(c, Certainty::Unknown) << "origin box, phi1 " << phi1 << " width " << width;
     }
@@ -311,8 +309,8 @@ TEST(Bearing, KnownAnswersAcrossTheCut) {
 
 // ---- the raw sensor model (eq. 3) in long double, for the sampled checks ------------------
 
-bool detects(const Sensor& s, long double px, long double py, long double theta_deg,
-             long double zx, long double zy) {
+bool detects(const Sensor& s, long double px, long double py, long double theta_deg, long double zx,
+             long double zy) {
   const long double dx = zx - px, dy = zy - py;
   const long double r = std::sqrt(dx * dx + dy * dy);
   if (r < s.range_min_m || r > s.range_max_m) return false;
@@ -329,8 +327,7 @@ std::vector<long double> cell_headings(const HeadingCell& c) {
   std::vector<long double> h;
   for (int k = 0; k < 50; ++k) {
     h.push_back(k == 49 ? c.theta_b_deg
-                        : c.theta_a_deg + (static_cast<long double>(c.theta_b_deg) -
-                                           c.theta_a_deg) * k / 49);
+                        : c.theta_a_deg + (static_cast<long double>(c.theta_b_deg) - c.theta_a_deg) * k / 49);
   }
   return h;
 }
@@ -349,8 +346,7 @@ const long double kDeg = kPiL / 180;
 TEST(Paver, RejectsBadInputAndPavesAHalfPlaneExactly) {
   const BoxTest left = [](const Box& b) {
     // the toy set is the open half-plane x < 0.25 of the unit square
-    return b.xmax < 0.25 ? Certainty::Inside
-                         : b.xmin >= 0.25 ? Certainty::Outside : Certainty::Unknown;
+    return b.xmax < 0.25 ? Certainty::Inside : b.xmin >= 0.25 ? Certainty::Outside : Certainty::Unknown;
   };
   EXPECT_THROW(pave({0, 1, 0, 1}, 0, left), revisit::Error);
   EXPECT_THROW(pave({1, 0, 0, 1}, 0.1, left), revisit::Error);
@@ -368,10 +364,11 @@ TEST(Visibility, PaperFig2AreaBracketAndShrinkingBoundary) {
   double previous_unknown = 0;
   for (double eps : {0.4, 0.2, 0.1, 0.05}) {
     const Paving p = pave(domain, eps, v);
-    std::printf("[ visibility ] eps %.3f: inside %.4f  unknown %.4f  inside+unknown %.4f  "
-                "(exact %.4Lf, %zu boxes)\n",
-                eps, p.inside_area_m2, p.unknown_area_m2, p.inside_area_m2 + p.unknown_area_m2,
-                exact, p.inside.size() + p.outside.size() + p.unknown.size());
+    std::printf(
+        "[ visibility ] eps %.3f: inside %.4f  unknown %.4f  inside+unknown %.4f  "
+        "(exact %.4Lf, %zu boxes)\n",
+        eps, p.inside_area_m2, p.unknown_area_m2, p.inside_area_m2 + p.unknown_area_m2, exact,
+        p.inside.size() + p.outside.size() + p.unknown.size());
     EXPECT_LE(p.inside_area_m2, exact);
     EXPECT_GE(p.inside_area_m2 + p.unknown_area_m2, exact);
     EXPECT_NEAR(p.inside_area_m2 + p.outside_area_m2 + p.unknown_area_m2, domain.area(), 1e-9);
@@ -439,8 +436,7 @@ std::pair<Paving, Paving> check_point_slices(const SliceCase& c, const Vec2& b, 
   const Paving some = pave(domain, eps, point_slice(c.sensor, b, c.cell, Quantifier::Exists));
   const std::vector<long double> headings = cell_headings(c.cell);
   std::mt19937_64 rng(31337);
-  std::uniform_real_distribution<double> ux(domain.xmin, domain.xmax),
-      uy(domain.ymin, domain.ymax);
+  std::uniform_real_distribution<double> ux(domain.xmin, domain.xmax), uy(domain.ymin, domain.ymax);
   int n_all_in = 0, n_some_out = 0, n_all_out = 0, n_some_in = 0;
   for (int i = 0; i < 20000; ++i) {
     const double x = ux(rng), y = uy(rng);
@@ -464,11 +460,12 @@ std::pair<Paving, Paving> check_point_slices(const SliceCase& c, const Vec2& b, 
     }
     if (::testing::Test::HasFailure()) break;
   }
-  std::printf("[ point slice ] θ3 %g cell [%g, %g]: ∀ inside %.3f unknown %.3f | ∃ inside %.3f "
-              "unknown %.3f | samples ∀in %d ∀out %d ∃in %d ∃out %d\n",
-              c.sensor.half_aperture_deg, c.cell.theta_a_deg, c.cell.theta_b_deg,
-              all.inside_area_m2, all.unknown_area_m2, some.inside_area_m2,
-              some.unknown_area_m2, n_all_in, n_all_out, n_some_in, n_some_out);
+  std::printf(
+      "[ point slice ] θ3 %g cell [%g, %g]: ∀ inside %.3f unknown %.3f | ∃ inside %.3f "
+      "unknown %.3f | samples ∀in %d ∀out %d ∃in %d ∃out %d\n",
+      c.sensor.half_aperture_deg, c.cell.theta_a_deg, c.cell.theta_b_deg, all.inside_area_m2,
+      all.unknown_area_m2, some.inside_area_m2, some.unknown_area_m2, n_all_in, n_all_out, n_some_in,
+      n_some_out);
   return {all, some};
 }
 
@@ -580,8 +577,8 @@ std::vector<Vec2> sample_polygon(const std::vector<Vec2>& poly, double h) {
 }
 
 // Headings (of the 50) at which position (x, y) sees sample z; ORed as a bit count.
-int headings_seen(const Sensor& s, const std::vector<long double>& headings, double x,
-                  double y, const Vec2& z) {
+int headings_seen(const Sensor& s, const std::vector<long double>& headings, double x, double y,
+                  const Vec2& z) {
   const long double dx = z.x - static_cast<long double>(x), dy = z.y - static_cast<long double>(y);
   const long double r2 = dx * dx + dy * dy;
   const long double lo = s.range_min_m, hi = s.range_max_m;
@@ -606,14 +603,12 @@ int headings_seen(const Sensor& s, const std::vector<long double>& headings, dou
 // Paves both polygon slices and checks random positions against dense samples of B
 // (one-sided where stated). Returns {∀ paving, ∃ paving}.
 std::pair<Paving, Paving> check_polygon_slices(const Sensor& sensor, const HeadingCell& cell,
-                                                const std::vector<Vec2>& poly, double eps,
-                                                int positions) {
+                                               const std::vector<Vec2>& poly, double eps, int positions) {
   double x0 = poly[0].x, x1 = x0, y0 = poly[0].y, y1 = y0;
   for (const Vec2& v : poly) {
     x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   }
-  const Box domain{std::floor(x0) - 21, std::ceil(x1) + 21, std::floor(y0) - 21,
-                   std::ceil(y1) + 21};
+  const Box domain{std::floor(x0) - 21, std::ceil(x1) + 21, std::floor(y0) - 21, std::ceil(y1) + 21};
   const Paving all = pave(domain, eps, polygon_slice(sensor, poly, cell, Quantifier::ForAll));
   const Paving some = pave(domain, eps, polygon_slice(sensor, poly, cell, Quantifier::Exists));
   // Inside proofs use a vertex or a landmark sub-box with sides ≥ eps/8 (it was bisected
@@ -622,8 +617,7 @@ std::pair<Paving, Paving> check_polygon_slices(const Sensor& sensor, const Headi
   const std::vector<Vec2> samples = sample_polygon(poly, eps / 10);
   const std::vector<long double> headings = cell_headings(cell);
   std::mt19937_64 rng(4242);
-  std::uniform_real_distribution<double> ux(domain.xmin, domain.xmax),
-      uy(domain.ymin, domain.ymax);
+  std::uniform_real_distribution<double> ux(domain.xmin, domain.xmax), uy(domain.ymin, domain.ymax);
   int n[4] = {0, 0, 0, 0};
   for (int i = 0; i < positions && !::testing::Test::HasFailure(); ++i) {
     const double x = ux(rng), y = uy(rng);
@@ -655,10 +649,11 @@ std::pair<Paving, Paving> check_polygon_slices(const Sensor& sensor, const Headi
       EXPECT_FALSE(seen_at_some) << "∃-Outside (" << x << ", " << y << ")";
     }
   }
-  std::printf("[ polygon slice ] %zu vertices eps %g: ∀ inside %.3f unknown %.3f | ∃ inside "
-              "%.3f unknown %.3f | %zu samples; positions ∀in %d ∀out %d ∃in %d ∃out %d\n",
-              poly.size(), eps, all.inside_area_m2, all.unknown_area_m2, some.inside_area_m2,
-              some.unknown_area_m2, samples.size(), n[0], n[1], n[2], n[3]);
+  std::printf(
+      "[ polygon slice ] %zu vertices eps %g: ∀ inside %.3f unknown %.3f | ∃ inside "
+      "%.3f unknown %.3f | %zu samples; positions ∀in %d ∀out %d ∃in %d ∃out %d\n",
+      poly.size(), eps, all.inside_area_m2, all.unknown_area_m2, some.inside_area_m2, some.unknown_area_m2,
+      samples.size(), n[0], n[1], n[2], n[3]);
   EXPECT_GT(n[0], positions / 50);
   EXPECT_GT(n[1], positions / 5);
   EXPECT_GT(n[2], positions / 50);
@@ -673,8 +668,8 @@ TEST(PolygonSlice, StarAgreesWithSampledEq3) {
 TEST(PolygonSlice, CShapeAgreesWithSampledEq3) {
   const auto [all, some] = check_polygon_slices({4, 20, 20}, {-50, -47.5}, c_shape(), 0.4, 1500);
   // Point-landmark slices of a vertex are inside the polygon slices (B ∋ vertex).
-  const Paving v = pave({-25, 31, -25, 31}, 0.4,
-                        point_slice({4, 20, 20}, {0, 0}, {-50, -47.5}, Quantifier::Exists));
+  const Paving v =
+      pave({-25, 31, -25, 31}, 0.4, point_slice({4, 20, 20}, {0, 0}, {-50, -47.5}, Quantifier::Exists));
   EXPECT_LE(v.inside_area_m2, some.inside_area_m2 + some.unknown_area_m2);
 }
 
@@ -697,8 +692,7 @@ TEST(PolygonSlice, FullRingAndApertureOver180) {
 
 TEST(PolygonContains, CShapeAreaBracketAndSamples) {
   const std::vector<Vec2> c = c_shape();
-  const Paving p =
-      pave({-1, 7, -1, 7}, 0.01, [&c](const Box& q) { return polygon_contains(c, q); });
+  const Paving p = pave({-1, 7, -1, 7}, 0.01, [&c](const Box& q) { return polygon_contains(c, q); });
   EXPECT_LE(p.inside_area_m2, 22.5);
   EXPECT_GE(p.inside_area_m2 + p.unknown_area_m2, 22.5);
   EXPECT_LT(p.unknown_area_m2, 1.0);
@@ -733,8 +727,7 @@ TEST(A2d, PolygonRingKeepsItsHole) {
     if (!is_in && !is_out) continue;
     bool seen = false;
     for (const Vec2& z : samples) {
-      const long double r = std::hypot(static_cast<long double>(z.x) - x,
-                                       static_cast<long double>(z.y) - y);
+      const long double r = std::hypot(static_cast<long double>(z.x) - x, static_cast<long double>(z.y) - y);
       seen = seen || (r >= 4 && r <= 20);
     }
     if (is_in) {
@@ -783,10 +776,10 @@ TEST(UncertainLandmark, DiskOfPositionsAgreesWithSampledEq3) {
       for (const Vec2& z : disk) ASSERT_EQ(headings_seen(s, headings, x, y, z), 0) << x << ", " << y;
     }
   }
-  std::printf("[ uncertain point ] e %.2f: P_in inside %.3f (exact point %.3f) | P_out inside "
-              "%.3f unknown %.3f | positions in %d out %d\n",
-              e, in.inside_area_m2, exact_in.inside_area_m2, out.inside_area_m2,
-              out.unknown_area_m2, n_in, n_out);
+  std::printf(
+      "[ uncertain point ] e %.2f: P_in inside %.3f (exact point %.3f) | P_out inside "
+      "%.3f unknown %.3f | positions in %d out %d\n",
+      e, in.inside_area_m2, exact_in.inside_area_m2, out.inside_area_m2, out.unknown_area_m2, n_in, n_out);
   EXPECT_GT(n_in, 50);
   EXPECT_GT(n_out, 2000);
   EXPECT_LT(in.inside_area_m2, exact_in.inside_area_m2);   // the error can only cost

@@ -6,8 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -83,7 +83,8 @@ const BadMap kBadMaps[] = {
     {"unknown_key_typo.json", "sensor.range_max: unknown key", "did you mean range_max_m?"},
     {"unknown_top_level_key.json", "obstacle: unknown key", "did you mean obstacles?"},
     {"broken_json.json", "line 4, column 10 (near sensor)", "invalid JSON"},
-    {"wrong_type.json", "motion.speed_mps", "must be a number (got the string \"1.0\"); write it without quotes: 1.0"},
+    {"wrong_type.json", "motion.speed_mps",
+     "must be a number (got the string \"1.0\"); write it without quotes: 1.0"},
     {"empty_landmarks.json", "landmarks: ", "the list is empty"},
     {"negative_range.json", "sensor.range_min_m", "must be ≥ 0 (got -1)"},
     {"heading_error_95.json", "motion.heading_error_deg", "[0, 90) degrees (got 95)"},
@@ -109,12 +110,14 @@ const BadMap kBadMaps[] = {
     {"duplicate_key.json", "sensor.range_max_m", "appears twice"},
     {"huge_coordinate_1e9.json", "start.point", "more than 1e7 m"},
     {"start_in_obstacle.json", "start: ", "lies inside obstacle \"reef\""},
-    {"start_disk_meets_obstacle.json", "start: ", "start disk (centre [0, 20], radius_m 3) meets obstacle \"reef\""},
+    {"start_disk_meets_obstacle.json",
+     "start: ", "start disk (centre [0, 20], radius_m 3) meets obstacle \"reef\""},
     {"target_missing.json", "target: ", "is missing"},
     {"heading_error_90.json", "motion.heading_error_deg", "[0, 90) degrees (got 90)"},
     {"lonlat_without_origin.json", "landmarks[1] (id \"L2\").lonlat", "needs the map's origin"},
     {"lonlat_swapped.json", "landmarks[1] (id \"W1\").lonlat", "did you swap them?"},
-    {"lonlat_latitude_95.json", "obstacles[0] (id \"O1\").lonlat_polygon[2][1]", "latitude must be in [-90, 90]"},
+    {"lonlat_latitude_95.json", "obstacles[0] (id \"O1\").lonlat_polygon[2][1]",
+     "latitude must be in [-90, 90]"},
     {"lonlat_too_far.json", "landmarks[1] (id \"W1\").lonlat", "km from the origin, more than the 100 km"},
     {"landmarks_not_array.json", "landmarks: ", "must be an array of landmarks (got an object)"},
     {"negative_range_max.json", "sensor.range_max_m", "must be > 0 (got -15)"},
@@ -129,8 +132,10 @@ const BadMap kBadMaps[] = {
     {"range_min_tiny.json", "sensor.range_min_m", "less than 1e-6 m"},
     {"speed_too_small.json", "motion.speed_mps", "must be in [0.001, 1000] m/s (got 1e-05)"},
     {"name_with_nul.json", "name: ", "holds a control character"},
-    {"key_with_newline.json", "sensor.range\\nmax_m: unknown key \"range\\nmax_m\"", "did you mean range_max_m?"},
-    {"polygon_1001_vertices.json", "landmarks[1] (id \"L2\").polygon", "has 1001 vertices, more than the 1000 allowed"},
+    {"key_with_newline.json", "sensor.range\\nmax_m: unknown key \"range\\nmax_m\"",
+     "did you mean range_max_m?"},
+    {"polygon_1001_vertices.json", "landmarks[1] (id \"L2\").polygon",
+     "has 1001 vertices, more than the 1000 allowed"},
     {"name_empty.json", "name: ", "is empty"},
     {"obstacle_self_intersecting.json", "obstacles[0] (id \"bowtie\").polygon", "intersects itself"},
     {"polygon_two_vertices.json", "landmarks[1] (id \"L2\").polygon", "at least 3 vertices (got 2)"},
@@ -139,7 +144,8 @@ const BadMap kBadMaps[] = {
     {"target_and_targets.json", "targets: ", "has both \"target\" and \"targets\""},
     {"targets_empty.json", "targets: ", "the list is empty"},
     {"targets_not_array.json", "targets: ", "must be an array of targets (got an object)"},
-    {"targets_duplicate_id.json", "targets[1] (id \"T1\").id", "duplicate id \"T1\" (already used by targets[0]"},
+    {"targets_duplicate_id.json", "targets[1] (id \"T1\").id",
+     "duplicate id \"T1\" (already used by targets[0]"},
 };
 
 /// Every bad map but this one has exactly one problem (so its message is one line).
@@ -189,12 +195,11 @@ TEST(MapReader, EveryProblemIsListedOnePerLine) {
   ASSERT_FALSE(d.map.has_value());
   // In file order: half aperture 0, speed -1, duplicate id L1, a one-number target point,
   // and the typo start.pointt (once: not also "the start has no point").
-  const std::vector<std::string> expected = {
-      "sensor.half_aperture_deg: must be in (0, 180] degrees (got 0)",
-      "motion.speed_mps: must be > 0 (got -1)",
-      "landmarks[1] (id \"L1\").id: duplicate id \"L1\"",
-      "target (id \"T\").point: must be a point [x, y]",
-      "start.pointt: unknown key \"pointt\"; did you mean point?"};
+  const std::vector<std::string> expected = {"sensor.half_aperture_deg: must be in (0, 180] degrees (got 0)",
+                                             "motion.speed_mps: must be > 0 (got -1)",
+                                             "landmarks[1] (id \"L1\").id: duplicate id \"L1\"",
+                                             "target (id \"T\").point: must be a point [x, y]",
+                                             "start.pointt: unknown key \"pointt\"; did you mean point?"};
   ASSERT_EQ(d.problems.size(), expected.size()) << ::testing::PrintToString(d.problems);
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(d.problems[i].rfind(path + ": ", 0), 0u) << d.problems[i];
@@ -226,8 +231,7 @@ TEST(MapReader, ObstacleIdsShareTheLandmarkIdSpace) {
     "landmarks": [{"id": "A", "point": [0, 0]}], "target": {"id": "T", "point": [0, -10]},
     "start": {"point": [0, 10]}, "obstacles": [{"id": "A", "polygon": [[5, 5], [6, 5], [6, 6]]}]})";
   const std::string message = error_message([&] { io::parse_map(text, "m.json"); });
-  EXPECT_NE(message.find("m.json: obstacles[0] (id \"A\").id: duplicate id"), std::string::npos)
-      << message;
+  EXPECT_NE(message.find("m.json: obstacles[0] (id \"A\").id: duplicate id"), std::string::npos) << message;
 }
 
 TEST(MapReader, UnrelatedUnknownKeyListsTheAllowedKeys) {
@@ -255,7 +259,7 @@ TEST(MapReader, LonLatPositionsBecomeLocalMetresThroughTheOrigin) {
   EXPECT_EQ(map.landmarks[0].shape[0].x, w.x);
   EXPECT_EQ(map.landmarks[0].shape[0].y, w.y);
   EXPECT_NEAR(w.x, 0.0006 * 111319.49 * std::cos(24.55 * M_PI / 180), 1.0);  // East, about 60.7 m
-  EXPECT_NEAR(w.y, 0.0012 * 110772.0, 1.0);                                // North, about 133 m
+  EXPECT_NEAR(w.y, 0.0012 * 110772.0, 1.0);                                  // North, about 133 m
   EXPECT_DOUBLE_EQ(map.landmarks[1].shape[0].x, 3);
   ASSERT_EQ(map.landmarks[2].shape.size(), 3u);
   EXPECT_GT(twice_signed_area(map.landmarks[2].shape), 0);
@@ -385,9 +389,9 @@ TEST(DefaultMap, HasThePaperLikeScenario) {
   ASSERT_TRUE(map.target().is_point());
   const Vec2 start = map.start.shape[0];
   const Vec2 target = map.target().shape[0];
-  EXPECT_LT(std::hypot(map.landmarks.front().shape[0].x - start.x,
-                       map.landmarks.front().shape[0].y - start.y),
-            map.sensor.range_max_m);
+  EXPECT_LT(
+      std::hypot(map.landmarks.front().shape[0].x - start.x, map.landmarks.front().shape[0].y - start.y),
+      map.sensor.range_max_m);
   double ymin = 1e9, ymax = -1e9, xmin = 1e9, xmax = -1e9;
   for (const Landmark& l : map.landmarks)
     for (const Vec2& p : l.shape)
@@ -415,8 +419,8 @@ TEST(DefaultMap, HasThePaperLikeScenario) {
     const std::size_t i = todo.front();
     todo.pop();
     for (std::size_t j = 0; j < nodes.size(); ++j)
-      if (!reached[j] && std::hypot(nodes[i].x - nodes[j].x, nodes[i].y - nodes[j].y) <
-                             map.sensor.range_max_m) {
+      if (!reached[j] &&
+          std::hypot(nodes[i].x - nodes[j].x, nodes[i].y - nodes[j].y) < map.sensor.range_max_m) {
         reached[j] = true;
         todo.push(j);
       }
@@ -429,9 +433,8 @@ TEST(DefaultMap, HasThePaperLikeScenario) {
 class OutputDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("revisit_test_io_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ = fs::temp_directory_path() / ("revisit_test_io_" + std::to_string(::getpid()) + "_" +
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -518,7 +521,7 @@ TEST_F(OutputDirTest, AFailedRunRemovesTheEarlierOutputsOfItsCommand) {
   {
     io::OutputDir dir(root_.string(), {"plan.json", "plan.svg"});
     dir.write("plan.json", "new");
-  }  // not committed: failed
+  }                                                                    // not committed: failed
   EXPECT_EQ(listing(root_), (std::vector<std::string>{"notes.txt"}));  // other files untouched
 }
 
@@ -556,13 +559,16 @@ TEST(GeoJson, ParsesBackWithClosedOrientedRingsFrameAndProperties) {
   fc.set_name("layers");
   fc.set_origin(GeoOrigin{48.39, -4.49});
   PlainPolygon square;
-  square.outer = {{0, 0}, {0, 10}, {10, 10}, {10, 0}};           // clockwise on purpose
-  square.holes = {{{2, 2}, {8, 2}, {8, 8}, {2, 8}}};             // counter-clockwise on purpose
+  square.outer = {{0, 0}, {0, 10}, {10, 10}, {10, 0}};  // clockwise on purpose
+  square.holes = {{{2, 2}, {8, 2}, {8, 8}, {2, 8}}};    // counter-clockwise on purpose
   PlainPolygon tiny;
-  tiny.outer = {{20, 0}, {20.1, 0}, {20, 0.1 + 0.2}};              // 0.30000000000000004
-  fc.add_polygon_set({square, tiny}, {{"layer", "regmap"}, {"side", "inner"},
-                                      {"landmark_id", "L4"}, {"heading_deg", 45.5},
-                                      {"cell_deg", 2.5}, {"count", std::size_t{3}}});
+  tiny.outer = {{20, 0}, {20.1, 0}, {20, 0.1 + 0.2}};  // 0.30000000000000004
+  fc.add_polygon_set({square, tiny}, {{"layer", "regmap"},
+                                      {"side", "inner"},
+                                      {"landmark_id", "L4"},
+                                      {"heading_deg", 45.5},
+                                      {"cell_deg", 2.5},
+                                      {"count", std::size_t{3}}});
   fc.add_point({1.5, -2}, {{"layer", "landmark"}, {"label", "L<1>&\"x\""}});
   fc.add_line({{0, 0}, {3, 4}, {6, 0}}, {{"layer", "leg"}, {"from", "L1"}, {"to", "L2"}});
   fc.add_polygon_set({}, {{"layer", "backf"}, {"bad", std::nan("")}});
@@ -695,7 +701,7 @@ io::FeatureCollection sample_layers() {
   io::FeatureCollection fc;
   fc.set_name("sample");
   PlainPolygon square;
-  square.outer = {{0, 0}, {0, 4000}, {4000, 4000}, {4000, 0}};      // clockwise on purpose
+  square.outer = {{0, 0}, {0, 4000}, {4000, 4000}, {4000, 0}};                // clockwise on purpose
   square.holes = {{{1000, 1000}, {3000, 1000}, {3000, 3000}, {1000, 3000}}};  // CCW on purpose
   PlainPolygon sliver;  // thin: orientation must survive the projection
   sliver.outer = {{-2000, -2000}, {-1000, -2000}, {-1000, -1999.999}};
@@ -762,7 +768,8 @@ TEST(GeoJson, WithoutAnOriginOnlyTheLocalLayerIsWritten) {
   fs::remove_all(dir);
   {
     io::OutputDir out(dir.string());
-    EXPECT_EQ(io::write_layers(out, "x", sample_layers(), std::nullopt), std::vector<std::string>{"x.local.geojson"});
+    EXPECT_EQ(io::write_layers(out, "x", sample_layers(), std::nullopt),
+              std::vector<std::string>{"x.local.geojson"});
     out.commit();
   }
   EXPECT_TRUE(fs::exists(dir / "x.local.geojson"));
@@ -775,21 +782,22 @@ TEST(GeoJson, Rfc7946CheckerCatchesBrokenFiles) {
     return R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry": )" +
            geometry + "}]}";
   };
-  EXPECT_TRUE(rfc7946::problems(with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,0]]]})")).empty());
-  for (const std::string& bad : {
-           with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,1]]]})"),         // not closed
-           with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,1],[1,0],[0,0]]]})"),         // clockwise
-           with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[0,0]]]})"),               // 3 positions
-           with(R"({"type": "Polygon", "coordinates": [[[0,0],[4,0],[4,4],[0,0]],
-                                                       [[1,1],[3,1],[3,2],[1,1]]]})"),        // CCW hole
-           with(R"({"type": "Point", "coordinates": [200, 10]})"),                             // lon range
-           with(R"({"type": "Point", "coordinates": [10, -91]})"),                             // lat range
-           with(R"({"type": "LineString", "coordinates": [[0, 0]]})"),                         // 1 position
-           with(R"({"type": "Circle", "coordinates": [0, 0]})"),                               // no such type
-           with(R"({"type": "Point", "coordinates": [0, 0], "properties": {}})"),              // foreign in geometry
-           std::string(R"({"type": "FeatureCollection", "crs": {}, "features": []})"),
-           std::string(R"({"type": "FeatureCollection", "revisit:frame": "local-enu-metres", "features": []})"),
-           std::string(R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": null}]})")})
+  EXPECT_TRUE(
+      rfc7946::problems(with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,0]]]})")).empty());
+  for (const std::string& bad :
+       {with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[1,1],[0,1]]]})"),     // not closed
+        with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,1],[1,0],[0,0]]]})"),     // clockwise
+        with(R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[0,0]]]})"),           // 3 positions
+        with(R"({"type": "Polygon", "coordinates": [[[0,0],[4,0],[4,4],[0,0]],
+                                                       [[1,1],[3,1],[3,2],[1,1]]]})"),  // CCW hole
+        with(R"({"type": "Point", "coordinates": [200, 10]})"),                         // lon range
+        with(R"({"type": "Point", "coordinates": [10, -91]})"),                         // lat range
+        with(R"({"type": "LineString", "coordinates": [[0, 0]]})"),                     // 1 position
+        with(R"({"type": "Circle", "coordinates": [0, 0]})"),                           // no such type
+        with(R"({"type": "Point", "coordinates": [0, 0], "properties": {}})"),          // foreign in geometry
+        std::string(R"({"type": "FeatureCollection", "crs": {}, "features": []})"),
+        std::string(R"({"type": "FeatureCollection", "revisit:frame": "local-enu-metres", "features": []})"),
+        std::string(R"({"type": "FeatureCollection", "features": [{"type": "Feature", "geometry": null}]})")})
     EXPECT_FALSE(rfc7946::problems(bad).empty()) << bad;
 }
 
@@ -804,8 +812,8 @@ TEST(GeoJson, AntimeridianCrossingIsRefused) {
 
 TEST(Units, HeadingToInternalAngle) {
   const std::vector<std::pair<double, mpq_class>> cases = {
-      {0, 90}, {90, 0}, {180, -90}, {270, 180}, {359, 91}, {360, 90}, {-90, 180}, {45, 45},
-      {135, -45}, {0.1, mpq_class(90) - mpq_class(0.1)}};
+      {0, 90},   {90, 0},    {180, -90}, {270, 180}, {359, 91},
+      {360, 90}, {-90, 180}, {45, 45},   {135, -45}, {0.1, mpq_class(90) - mpq_class(0.1)}};
   for (const auto& [heading, internal] : cases)
     EXPECT_EQ(io::internal_angle_deg(heading), internal) << "heading " << heading;
 }
@@ -875,8 +883,8 @@ TEST(Svg, WellFormedFigureWithEveryElement) {
   fig.add_circle({10, 50}, 15, outline);
   fig.add_polyline({{0, 0}, {10, 10}, {20, 5}}, outline);
   fig.add_arrow({0, 90}, {10, 60}, io::Style{"none", "#d62728", 1.5, 1, 1, ""});
-  for (io::Marker m : {io::Marker::Dot, io::Marker::Square, io::Marker::Triangle,
-                       io::Marker::Diamond, io::Marker::Cross})
+  for (io::Marker m :
+       {io::Marker::Dot, io::Marker::Square, io::Marker::Triangle, io::Marker::Diamond, io::Marker::Cross})
     fig.add_marker({40, 40}, m, 7, "#2ca02c");
   fig.add_text({40, 40}, "L1 <&>");
   fig.add_scale_bar();
@@ -892,10 +900,10 @@ TEST(Svg, WellFormedFigureWithEveryElement) {
   std::string why;
   EXPECT_TRUE(tags_balanced(svg, why)) << why;
   EXPECT_NE(svg.find("fill-rule=\"evenodd\""), std::string::npos);
-  EXPECT_NE(svg.find("L1 &lt;&amp;&gt;"), std::string::npos);   // escaped
+  EXPECT_NE(svg.find("L1 &lt;&amp;&gt;"), std::string::npos);  // escaped
   EXPECT_EQ(svg.find("<plan>"), std::string::npos);
-  EXPECT_NE(svg.find(">10 m</text>"), std::string::npos);      // round length ≤ 60 m / 4
-  EXPECT_NE(svg.find("#ffffff"), std::string::npos);           // white background
+  EXPECT_NE(svg.find(">10 m</text>"), std::string::npos);  // round length ≤ 60 m / 4
+  EXPECT_NE(svg.find("#ffffff"), std::string::npos);       // white background
   EXPECT_NE(svg.find("a long legend entry 7"), std::string::npos);
 }
 

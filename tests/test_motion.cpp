@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "raw_rays.h"
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
@@ -12,7 +13,6 @@
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
 #include "revisit/registration/registration.h"
-#include "raw_rays.h"
 
 namespace revisit::motion {
 namespace {
@@ -98,17 +98,18 @@ INSTANTIATE_TEST_SUITE_P(
     Goals, BackprojectionTest,
     ::testing::Values(
         GoalCase{"disk", [] { return disk_goal(0, 0, 3); }},
-        GoalCase{"annular sector",
-                 [] { return geometry::annular_sector(2, 15, 60, 100, 0.01).inner; }},
-        GoalCase{"star", [] { return polygon({{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}); }},
+        GoalCase{"annular sector", [] { return geometry::annular_sector(2, 15, 60, 100, 0.01).inner; }},
+        GoalCase{"star",
+                 [] {
+                   return polygon({{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}});
+                 }},
         GoalCase{"C shape", [] { return polygon(c_shape()); }},
         GoalCase{"square with a hole",
                  [] {
                    return geometry::difference(polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}),
                                                polygon({{3, 3}, {7, 3}, {7, 7}, {3, 7}}));
                  }},
-        GoalCase{"two components",
-                 [] { return geometry::join(disk_goal(0, 0, 2), disk_goal(0, 12, 2)); }}),
+        GoalCase{"two components", [] { return geometry::join(disk_goal(0, 0, 2), disk_goal(0, 12, 2)); }}),
     [](const auto& info) {
       std::string n = info.param.name;
       for (char& c : n) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -181,13 +182,14 @@ TEST(ForbiddenAreas, PaperFigure6BehindDoesNotEmptyInFrontRemoves) {
   const HeadingGrid grid(mpq_class(5, 2), 5);
   const long k = 17;  // commanded 42.5°
   const PolygonSet goal = disk_goal(0, 0, 3);
-  const PolygonSet behind = disk_goal(9, 9, 3);      // beyond the goal on the course
+  const PolygonSet behind = disk_goal(9, 9, 3);       // beyond the goal on the course
   const PolygonSet in_front = disk_goal(-14, -9, 3);  // between some starts and the goal
   const PolygonSet back = backf(goal, PolygonSet(), grid, k);
 
   // Eq. 35 alone (BACK \ WBACK(O)) loses almost everything to the area behind.
   PolygonSet eq35 = back;
-  for (long j : grid.cone_cells(k)) eq35 = geometry::difference(eq35, weak_backprojection(behind, grid.cell(j), kReach));
+  for (long j : grid.cone_cells(k))
+    eq35 = geometry::difference(eq35, weak_backprojection(behind, grid.cell(j), kReach));
   EXPECT_LT(area_approx(eq35), 0.05 * area_approx(back));
   // The first-hit rule keeps it all.
   const PolygonSet with_behind = backf(goal, behind, grid, k);
@@ -209,14 +211,15 @@ TEST(ForbiddenAreas, AreaMetOnlyInsideTheGoalCastsNoShadow) {
   const PolygonSet far_half = polygon({{2, 1}, {7, 1}, {7, 3}, {2, 3}});
   const PolygonSet set = backf(goal, far_half, grid, 0);
   EXPECT_EQ(locate(set, Point(-10, 2)), Certainty::Inside);
-  EXPECT_EQ(locate(set, Point(1, 2)), Certainty::Inside);     // starts inside the goal only
-  EXPECT_EQ(locate(set, Point(3, 2)), Certainty::Outside);    // inside both at t = 0: a tie
-  EXPECT_EQ(locate(set, Point(-1, 2)), Certainty::Inside);    // a metre before the goal
+  EXPECT_EQ(locate(set, Point(1, 2)), Certainty::Inside);   // starts inside the goal only
+  EXPECT_EQ(locate(set, Point(3, 2)), Certainty::Outside);  // inside both at t = 0: a tie
+  EXPECT_EQ(locate(set, Point(-1, 2)), Certainty::Inside);  // a metre before the goal
   expect_first_hit(set, goal, far_half, grid, 0, 3000);
   // The rule without the goal's core (O_front = O ∩ WBACK(A)) loses the whole approach.
   PolygonSet coarse = backf(goal, PolygonSet(), grid, 0);
   for (long j : grid.cone_cells(0)) {
-    const PolygonSet front = geometry::intersection(far_half, weak_backprojection(goal, grid.cell(j), kReach));
+    const PolygonSet front =
+        geometry::intersection(far_half, weak_backprojection(goal, grid.cell(j), kReach));
     coarse = geometry::difference(coarse, weak_backprojection(front, grid.cell(j), kReach));
   }
   EXPECT_EQ(locate(coarse, Point(-10, 2)), Certainty::Outside);
@@ -232,7 +235,7 @@ TEST(ForbiddenAreas, ForbiddenTouchingTheGoalIsATieAndIsExcluded) {
   const HeadingGrid grid(mpq_class(5, 2), 5);
   const PolygonSet goal = polygon({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
   const PolygonSet touching = polygon({{-3, 1}, {0, 1}, {0, 3}, {-3, 3}});  // shares an edge
-  const PolygonSet set = backf(goal, touching, grid, 0);  // commanded 1.25°: eastwards
+  const PolygonSet set = backf(goal, touching, grid, 0);                    // commanded 1.25°: eastwards
   EXPECT_EQ(locate(set, Point(-10, 2)), Certainty::Outside);
   expect_first_hit(set, goal, touching, grid, 0, 3000);
 }
@@ -386,11 +389,14 @@ TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   const Map m = two_landmark_map();
   const HeadingGrid grid(4, 5);
   Scene scene(m, grid, 0.01);
-  const LegSets fast = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
-  const LegSets full = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true, std::nullopt});
+  const LegSets fast =
+      compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
+  const LegSets full =
+      compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(fast.departure, full.departure).is_empty());
   // A relocation error shrinks the link set.
-  const LegSets eroded = compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, false, std::nullopt});
+  const LegSets eroded =
+      compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, false, std::nullopt});
   EXPECT_TRUE(is_subset(eroded.departure, full.departure));
   EXPECT_LT(area_approx(eroded.departure), area_approx(full.departure));
 }
@@ -405,7 +411,9 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
     const bool may = heading_may_link(scene, 0, 1, k);
     kept += may;
     if (!may) {
-      EXPECT_TRUE(compute_leg(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, false, std::nullopt}).departure.is_empty()) << k;
+      EXPECT_TRUE(compute_leg(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, false, std::nullopt})
+                      .departure.is_empty())
+          << k;
     }
   }
   EXPECT_LT(kept, grid.count());
@@ -451,11 +459,14 @@ TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
       const PolygonSet back = strong_backprojection(direct.inner, grid.cell(k), scene.reach());
       EXPECT_TRUE(geometry::symmetric_difference(scene.goal_back(i, k), back).is_empty()) << i << " " << k;
       const PolygonSet region = front_region(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
-      EXPECT_TRUE(geometry::symmetric_difference(scene.front_region(i, k), region).is_empty()) << i << " " << k;
+      EXPECT_TRUE(geometry::symmetric_difference(scene.front_region(i, k), region).is_empty())
+          << i << " " << k;
       PolygonSet dep = direct.inner;
       for (long j : grid.cone_cells(k))
-        dep = geometry::intersection(dep, registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(j), 0.01).inner);
-      EXPECT_TRUE(geometry::symmetric_difference(scene.departure(i, k, DepartureMethod::SeeWhileLeaving), dep).is_empty());
+        dep = geometry::intersection(
+            dep, registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(j), 0.01).inner);
+      EXPECT_TRUE(geometry::symmetric_difference(scene.departure(i, k, DepartureMethod::SeeWhileLeaving), dep)
+                      .is_empty());
     }
   }
 }
@@ -468,7 +479,8 @@ TEST(Scene, DoubleHullsHoldTheirSlices) {
   for (int i = 0; i < scene.landmark_count(); ++i)
     for (long k = 0; k < grid.count(); k += 7) {
       for (const PlainPolygon& p : geometry::to_plain(scene.slice(i, k).inner))
-        for (const Vec2& v : p.outer) EXPECT_TRUE(in_convex(scene.slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
+        for (const Vec2& v : p.outer)
+          EXPECT_TRUE(in_convex(scene.slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
       int beyond_inner_hull = 0;
       for (const PlainPolygon& p : geometry::to_plain(scene.slice(i, k).outer))
         for (const Vec2& v : p.outer) {
@@ -486,12 +498,14 @@ TEST(Scene, EmptiedCachesGiveTheSameLinks) {
   const HeadingGrid grid(4, 5);
   Scene scene(m, grid, 0.01);
   const int b = scene.target_index();
-  const LegSets before = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
+  const LegSets before =
+      compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
   ASSERT_FALSE(before.departure.is_empty());
   ASSERT_GT(scene.cached_sets(), 0u);
   scene.trim_caches(0);
   EXPECT_EQ(scene.cached_sets(), 0u);
-  const LegSets after = compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
+  const LegSets after =
+      compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(before.departure, after.departure).is_empty());
 }
 
@@ -535,7 +549,8 @@ TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
       const auto& b = scene.reach_box(i);
       const PolygonSet box(geometry::box_polygon(FT(b[0]), FT(b[1]), FT(b[2]), FT(b[3])));
       EXPECT_TRUE(is_subset(scene.projection(i).outer, box)) << scene.landmark(i).id;
-      for (long k : {0L, 17L, 63L, 100L}) EXPECT_TRUE(is_subset(scene.slice(i, k).outer, box)) << scene.landmark(i).id;
+      for (long k : {0L, 17L, 63L, 100L})
+        EXPECT_TRUE(is_subset(scene.slice(i, k).outer, box)) << scene.landmark(i).id;
     }
   }
 }

@@ -84,7 +84,8 @@ TEST(Pins, PlanAndLayersAreByteIdenticalToThePinnedOnes) {
     ASSERT_NE(it, now.end()) << file << " is pinned but was not written";
     EXPECT_EQ(it->second, hash) << file << " differs from its pin; the run is kept in " << out;
   }
-  for (const auto& [file, hash] : now) EXPECT_TRUE(pinned.count(file)) << file << " is written but not pinned";
+  for (const auto& [file, hash] : now)
+    EXPECT_TRUE(pinned.count(file)) << file << " is written but not pinned";
   if (!HasFailure()) fs::remove_all(out);
 }
 

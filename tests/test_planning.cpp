@@ -1,23 +1,23 @@
 // planning: plans on the default map for both methods, certified no-plans, laziness and
 // determinism across thread counts.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 
+#include "field_map.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/planning/planner.h"
-#include "field_map.h"
 
 namespace revisit::planning {
 namespace {
@@ -28,7 +28,9 @@ const std::string kSource = REVISIT_SOURCE_DIR;
 
 Map default_map() { return io::read_map(kSource + "/maps/default.json"); }
 
-motion::HeadingGrid grid_for(const Map& m) { return motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg)); }
+motion::HeadingGrid grid_for(const Map& m) {
+  return motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg));
+}
 
 Plan plan_with(const Map& m, DepartureMethod method, int threads = 2, bool full = false, int k = 8) {
   motion::Scene scene(m, grid_for(m), 0.01);
@@ -51,7 +53,8 @@ void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
   for (std::size_t i = 0; i + 1 < p.legs.size(); ++i) EXPECT_EQ(p.legs[i].to, p.legs[i + 1].from);
   // The first leg: the start lies in BACKF of its goal at its heading.
   const Leg& first = p.legs.front();
-  EXPECT_TRUE(motion::compute_leg(scene, {std::nullopt, first.to, first.cell, method, 0, false, std::nullopt}).start_inside);
+  EXPECT_TRUE(motion::compute_leg(scene, {std::nullopt, first.to, first.cell, method, 0, false, std::nullopt})
+                  .start_inside);
   for (const Leg& leg : p.legs) {
     EXPECT_LE(leg.distance_m[0], leg.distance_m[1]);
     EXPECT_LE(leg.duration_s[0], leg.duration_s[1]);
@@ -66,7 +69,8 @@ void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
       EXPECT_TRUE(geometry::is_subset(leg.departure, scene.projection(leg.from).inner));
     }
     // And it is a certified link: recomputing it gives the same set.
-    const auto again = motion::compute_leg(scene, {leg.from, leg.to, leg.cell, method, 0, false, std::nullopt});
+    const auto again =
+        motion::compute_leg(scene, {leg.from, leg.to, leg.cell, method, 0, false, std::nullopt});
     EXPECT_TRUE(geometry::symmetric_difference(again.departure, leg.departure).is_empty());
   }
 }
@@ -79,9 +83,11 @@ TEST(Planner, DefaultMapBothMethodsFindSoundPlansAndMethod2CostsNoMore) {
   expect_sound_plan(m, two, DepartureMethod::TurnOnTheSpot);
   EXPECT_LE(two.cost_m, one.cost_m + 1e-9);
   EXPECT_LT(one.evaluated_edges, one.candidate_edges);
-  std::printf("default map: method 1 cost %.1f m (%zu legs, %d/%d edges), method 2 cost %.1f m (%zu legs, %d/%d edges)\n",
-              one.cost_m, one.legs.size(), one.evaluated_edges, one.candidate_edges, two.cost_m, two.legs.size(),
-              two.evaluated_edges, two.candidate_edges);
+  std::printf(
+      "default map: method 1 cost %.1f m (%zu legs, %d/%d edges), method 2 cost %.1f m (%zu legs, %d/%d "
+      "edges)\n",
+      one.cost_m, one.legs.size(), one.evaluated_edges, one.candidate_edges, two.cost_m, two.legs.size(),
+      two.evaluated_edges, two.candidate_edges);
 }
 
 TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {
@@ -161,16 +167,19 @@ TEST(Planner, LazySearchEvaluatesFarFewerEdgesThanTheFullGraphForTheSameCost) {
     EXPECT_EQ(same->valid, e.valid) << e.from << " -> " << e.to;
   }
   std::printf("200 landmarks: lazy %d, full graph %d of %d edges evaluated; cost %.1f m over %zu legs\n",
-              lazy.evaluated_edges, full.evaluated_edges, full.candidate_edges, lazy.cost_m, lazy.legs.size());
+              lazy.evaluated_edges, full.evaluated_edges, full.candidate_edges, lazy.cost_m,
+              lazy.legs.size());
 }
 
 /// A map file for the revisit executable: the generated field, positions to the last bit.
 std::string map_json(const Map& m) {
   nlohmann::json j;
   j["name"] = m.name;
-  j["sensor"] = {{"range_min_m", m.sensor.range_min_m}, {"range_max_m", m.sensor.range_max_m},
+  j["sensor"] = {{"range_min_m", m.sensor.range_min_m},
+                 {"range_max_m", m.sensor.range_max_m},
                  {"half_aperture_deg", m.sensor.half_aperture_deg}};
-  j["motion"] = {{"heading_error_deg", m.motion.heading_error_deg}, {"speed_mps", m.motion.speed_mps},
+  j["motion"] = {{"heading_error_deg", m.motion.heading_error_deg},
+                 {"speed_mps", m.motion.speed_mps},
                  {"speed_error", m.motion.speed_error}};
   auto point = [](const Landmark& l) {
     nlohmann::json p = {{"id", l.id}, {"point", {l.shape[0].x, l.shape[0].y}}};
@@ -213,20 +222,24 @@ std::string plan_without_parameters(const std::filesystem::path& file) {
 TEST(Planner, MemoryBudgetHoldsThePeakAndGivesTheSamePlan) {
   // 300 landmarks at the paper's density: ~650 MB without a budget (README), so 300 MB
   // makes the caches evict (and recompute) while the search runs.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("revisit-budget-" + std::to_string(getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("revisit-budget-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::string map = (dir / "field300.json").string();
   std::ofstream(map) << map_json(testing::field_map(300, 42));
-  const auto [free_code, free_mb] = run_child({"plan", map, "--threads", "2", "--out", (dir / "free").string()});
+  const auto [free_code, free_mb] =
+      run_child({"plan", map, "--threads", "2", "--out", (dir / "free").string()});
   const auto [held_code, held_mb] =
       run_child({"plan", map, "--threads", "2", "--memory-mb", "300", "--out", (dir / "held").string()});
   ASSERT_EQ(free_code, 0);
   ASSERT_EQ(held_code, 0);
-  std::printf("300 landmarks: peak %.0f MB without a budget, %.0f MB with --memory-mb 300\n", free_mb, held_mb);
+  std::printf("300 landmarks: peak %.0f MB without a budget, %.0f MB with --memory-mb 300\n", free_mb,
+              held_mb);
   EXPECT_GT(free_mb, 300) << "the budget must have something to do, or this test proves nothing";
   EXPECT_GT(held_mb, 0) << "revisit plan reports its peak memory";
   EXPECT_LT(held_mb, 300);
-  EXPECT_EQ(plan_without_parameters(dir / "free" / "plan.json"), plan_without_parameters(dir / "held" / "plan.json"));
+  EXPECT_EQ(plan_without_parameters(dir / "free" / "plan.json"),
+            plan_without_parameters(dir / "held" / "plan.json"));
   std::filesystem::remove_all(dir);
 }
 

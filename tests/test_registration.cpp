@@ -7,11 +7,11 @@
 #include <cmath>
 #include <random>
 
+#include "raw_sensor.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
 #include "revisit/registration/registration.h"
 #include "revisit/sensor/visibility.h"
-#include "raw_sensor.h"
 
 namespace revisit::registration {
 namespace {
@@ -26,12 +26,8 @@ constexpr double kPi = 3.14159265358979323846;
 const Sensor kSensor{2, 15, 20};  // the paper's §V sonar
 
 Landmark point_landmark(double x, double y, double error = 0) { return {"P", {{x, y}}, error}; }
-Landmark star() {
-  return {"star", {{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}, 0};
-}
-Landmark c_shape() {
-  return {"C", {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}}, 0};
-}
+Landmark star() { return {"star", {{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}}, 0}; }
+Landmark c_shape() { return {"C", {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}}, 0}; }
 
 TEST(Visibility, PaperFigure2AreaIsBracketed) {
   const Sensor s{4, 20, 20};
@@ -55,8 +51,8 @@ TEST(Visibility, RangeRingHasAHole) {
 
 /// Samples headings over the cell (ends included) and checks, for random poses, that
 /// a pose of P_in detects the landmark at every one, and a pose outside P_out at none.
-void check_slice_against_definition(const Landmark& l, const HeadingCell& cell, double tol,
-                                    int poses, unsigned seed) {
+void check_slice_against_definition(const Landmark& l, const HeadingCell& cell, double tol, int poses,
+                                    unsigned seed) {
   const auto slice = registration_slice(kSensor, l, cell, tol);
   ASSERT_FALSE(slice.inner.is_empty());
   ASSERT_TRUE(is_subset(slice.inner, slice.outer));
@@ -96,7 +92,8 @@ TEST(RegistrationSlice, PointLandmarkMatchesTheDefinitionOn20000Poses) {
 
 TEST(RegistrationSlice, PointLandmarkAcrossTheDateLineOfAngles) {
   // A cell straddling ±180° internal (West) and one straddling 0°.
-  check_slice_against_definition(point_landmark(0, 0), {mpq_class(1785, 10), mpq_class(1810, 10)}, 0.01, 5000, 2);
+  check_slice_against_definition(point_landmark(0, 0), {mpq_class(1785, 10), mpq_class(1810, 10)}, 0.01, 5000,
+                                 2);
   check_slice_against_definition(point_landmark(0, 0), {mpq_class(-5, 4), mpq_class(5, 4)}, 0.01, 5000, 3);
 }
 
@@ -136,8 +133,10 @@ TEST(RegistrationSlice, PositionErrorShrinksTheInnerAndGrowsTheOuter) {
     for (int k = 0; k < 20; ++k) {
       Vec2 d{unit(rng), unit(rng)};
       const double n = std::hypot(d.x, d.y);
-      if (k < 8) d = {std::cos(k * kPi / 4), std::sin(k * kPi / 4)};  // on the error circle
-      else if (n > 1) continue;
+      if (k < 8)
+        d = {std::cos(k * kPi / 4), std::sin(k * kPi / 4)};  // on the error circle
+      else if (n > 1)
+        continue;
       const Real theta = (87.5 + 2.5 * (k % 5) / 4) * testing::kPiL / 180;
       ASSERT_TRUE(testing::sees_point(kSensor, {x.x, x.y}, theta, {3 + 0.5 * d.x, -7 + 0.5 * d.y}));
     }

@@ -33,8 +33,12 @@ constexpr double kPi = 3.14159265358979323846;
 struct Rng {
   std::mt19937_64 engine;
   explicit Rng(std::uint64_t seed) : engine(seed) {}
-  double uniform(double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53); }
-  int integer(int lo, int hi) { return lo + static_cast<int>(engine() % static_cast<std::uint64_t>(hi - lo + 1)); }
+  double uniform(double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53);
+  }
+  int integer(int lo, int hi) {
+    return lo + static_cast<int>(engine() % static_cast<std::uint64_t>(hi - lo + 1));
+  }
 };
 
 const Sonar kSonar{2, 15, 20 * kPi / 180};
@@ -79,7 +83,8 @@ std::vector<Vec2> region_samples(const std::vector<Vec2>& shape, double e, doubl
     }
     boundary = base.size();
     double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
-    for (const Vec2& v : shape) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    for (const Vec2& v : shape)
+      x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
     for (double x = x0; x <= x1; x += 5 * step)
       for (double y = y0; y <= y1; y += 5 * step)
         if (in_polygon(shape, {x, y})) base.push_back({x, y});
@@ -96,7 +101,8 @@ std::vector<Vec2> region_samples(const std::vector<Vec2>& shape, double e, doubl
 }
 
 /// The first sampled time (step h, up to t_max) at which a sample lies in V: the brute force.
-double sampled_first(const Sonar& s, const Course& c, const std::vector<Vec2>& samples, double h, double t_max) {
+double sampled_first(const Sonar& s, const Course& c, const std::vector<Vec2>& samples, double h,
+                     double t_max) {
   // Skip the times at which the samples' bounding circle is out of reach (a speed-up only).
   Vec2 mid{0, 0};
   for (const Vec2& z : samples) mid = {mid.x + z.x / samples.size(), mid.y + z.y / samples.size()};
@@ -135,14 +141,16 @@ TEST(Sensor, PointVisibilityIsEquationThree) {
   const Vec2 x{10, 10};
   const double theta = kPi / 2;  // looking North
   EXPECT_TRUE(sees_point(kSonar, x, theta, {10, 20}));
-  EXPECT_TRUE(sees_point(kSonar, x, theta, {10, 25}));   // Rmax, closed
-  EXPECT_TRUE(sees_point(kSonar, x, theta, {10, 12}));   // Rmin, closed
+  EXPECT_TRUE(sees_point(kSonar, x, theta, {10, 25}));  // Rmax, closed
+  EXPECT_TRUE(sees_point(kSonar, x, theta, {10, 12}));  // Rmin, closed
   EXPECT_FALSE(sees_point(kSonar, x, theta, {10, 11.9}));
   EXPECT_FALSE(sees_point(kSonar, x, theta, {10, 25.1}));
-  EXPECT_FALSE(sees_point(kSonar, x, theta, {10, 0}));    // behind
+  EXPECT_FALSE(sees_point(kSonar, x, theta, {10, 0}));  // behind
   const double edge = theta + 20 * kPi / 180;
-  EXPECT_TRUE(sees_point(kSonar, x, theta, {x.x + 8 * std::cos(edge - 1e-9), x.y + 8 * std::sin(edge - 1e-9)}));
-  EXPECT_FALSE(sees_point(kSonar, x, theta, {x.x + 8 * std::cos(edge + 1e-6), x.y + 8 * std::sin(edge + 1e-6)}));
+  EXPECT_TRUE(
+      sees_point(kSonar, x, theta, {x.x + 8 * std::cos(edge - 1e-9), x.y + 8 * std::sin(edge - 1e-9)}));
+  EXPECT_FALSE(
+      sees_point(kSonar, x, theta, {x.x + 8 * std::cos(edge + 1e-6), x.y + 8 * std::sin(edge + 1e-6)}));
   // Across the ±π cut: looking West, a point just south of West is seen.
   EXPECT_TRUE(sees_point(kSonar, x, kPi, {x.x - 8, x.y - 0.5}));
   EXPECT_TRUE(sees_point(ring_of(kSonar), x, theta, {10, 0}));  // the range-only ring
@@ -220,7 +228,8 @@ TEST_P(RegionDetection, AgreesWithDenseSampling) {
   int finite = 0, close = 0, cases = 0;
   while (cases < (rc.polygon && rc.dilation_m > 0 ? 100 : 150)) {
     const Vec2 centre{rng.uniform(-10, 10), rng.uniform(-10, 10)};
-    const std::vector<Vec2> shape = rc.polygon ? random_polygon(rng, centre, rng.uniform(0.5, 4)) : std::vector<Vec2>{centre};
+    const std::vector<Vec2> shape =
+        rc.polygon ? random_polygon(rng, centre, rng.uniform(0.5, 4)) : std::vector<Vec2>{centre};
     // Courses that pass near the shape, from outside the sensor's reach of it mostly.
     const double heading = rng.uniform(-kPi, kPi);
     const double back = rng.uniform(0, 25), side = rng.uniform(-14, 14);
@@ -237,13 +246,15 @@ TEST_P(RegionDetection, AgreesWithDenseSampling) {
     // A real contact: at the exact time the sector's boundary touches the region (or, at
     // t = 0, they already meet).
     if (exact > 0) {
-      ASSERT_LE(sector_gap(kSonar, c.at(exact), heading, shape, rc.dilation_m), 0.03) << rc.name << " case " << cases;
+      ASSERT_LE(sector_gap(kSonar, c.at(exact), heading, shape, rc.dilation_m), 0.03)
+          << rc.name << " case " << cases;
     } else {
       ASSERT_TRUE(sees_region(kSonar, c.origin, heading, shape, rc.dilation_m));
     }
     // Just before it, the sector does not meet the region yet: sampled sees nothing.
     if (exact > 0.02) {
-      const double before = sampled_first(kSonar, Course{c.origin, heading}, samples, exact - 0.01, exact - 0.01);
+      const double before =
+          sampled_first(kSonar, Course{c.origin, heading}, samples, exact - 0.01, exact - 0.01);
       ASSERT_EQ(before, kNever) << rc.name << " case " << cases;
     }
     close += sampled <= exact + h + 2 * step;
@@ -256,7 +267,8 @@ TEST_P(RegionDetection, AgreesWithDenseSampling) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, RegionDetection,
-                         ::testing::Values(RegionCase{"polygon", true, 0}, RegionCase{"dilated_polygon", true, 0.4},
+                         ::testing::Values(RegionCase{"polygon", true, 0},
+                                           RegionCase{"dilated_polygon", true, 0.4},
                                            RegionCase{"disk", false, 0.7}),
                          [](const auto& info) { return std::string(info.param.name); });
 
@@ -280,7 +292,8 @@ TEST(FirstDetection, CShapeIsEnteredThroughItsMouth) {
 TEST(FirstEntry, ObstacleEntryAgreesWithSampling) {
   Rng rng(21);
   for (int n = 0; n < 500; ++n) {
-    const std::vector<Vec2> poly = random_polygon(rng, {rng.uniform(-5, 5), rng.uniform(-5, 5)}, rng.uniform(0.5, 4));
+    const std::vector<Vec2> poly =
+        random_polygon(rng, {rng.uniform(-5, 5), rng.uniform(-5, 5)}, rng.uniform(0.5, 4));
     const Course c{{rng.uniform(-15, 15), rng.uniform(-15, 15)}, rng.uniform(-kPi, kPi)};
     const double exact = first_entry(c, poly);
     double sampled = kNever;
@@ -352,11 +365,13 @@ Map generated_map(std::uint64_t seed) {
     l.id = "S" + l.id.substr(1);
     l.shape = random_polygon(rng, l.shape.front(), rng.uniform(1.5, 3));
   }
-  if (seed % 4 == 1) m.landmarks[static_cast<std::size_t>(rng.integer(0, n - 1))].position_error_m = rng.uniform(0.2, 0.5);
+  if (seed % 4 == 1)
+    m.landmarks[static_cast<std::size_t>(rng.integer(0, n - 1))].position_error_m = rng.uniform(0.2, 0.5);
   if (v == 6 || v == 11) {  // an obstacle between two landmarks, away from the others
     const Vec2 c{rng.uniform(6, 24), rng.uniform(20, 45)};
     if (far_enough(c))
-      m.obstacles.push_back({"O1", {{c.x - 1, c.y - 0.6}, {c.x + 1, c.y - 0.6}, {c.x + 1, c.y + 0.6}, {c.x - 1, c.y + 0.6}}});
+      m.obstacles.push_back(
+          {"O1", {{c.x - 1, c.y - 0.6}, {c.x + 1, c.y - 0.6}, {c.x + 1, c.y + 0.6}, {c.x - 1, c.y + 0.6}}});
   }
   if (v == 10 && m.start.is_point() && m.start.radius_m == 0) {
     // The vehicle starts on a landmark: with no blind range it is "seen" at distance 0.
@@ -381,9 +396,12 @@ PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int m
     leg.to = l.to;
     leg.heading_deg = l.heading_deg;
     leg.distance_m = l.distance_m;
-    if (l.from >= 0) leg.departure = l.written_departure;
-    else if (!scene.start_outer().is_empty()) leg.departure = geometry::to_plain(scene.start_outer());
-    else leg.departure_point = scene.map().start.shape.front();
+    if (l.from >= 0)
+      leg.departure = l.written_departure;
+    else if (!scene.start_outer().is_empty())
+      leg.departure = geometry::to_plain(scene.start_outer());
+    else
+      leg.departure_point = scene.map().start.shape.front();
     f.legs.push_back(std::move(leg));
   }
   return f;
@@ -398,7 +416,8 @@ Planned plan_map(const Map& map, int method) {
   const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
   const motion::Scene scene(map, grid, 0.01);
   planning::PlanOptions options;
-  options.method = method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+  options.method =
+      method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   options.threads = 2;
   options.k = 4;
   options.explain_with_launch = false;  // a no-plan's launch region is the Launch test's
@@ -415,10 +434,12 @@ std::string describe(const Map& map, const PlanFile& plan, const SimReport& repo
     if (r.first_failure) {
       const Trajectory& t = *r.first_failure;
       char buf[512];
-      std::snprintf(buf, sizeof buf, "map %s method %d seed %llu leg %d (%s -> %s, heading %.17g): point (%.17g, %.17g), delta_deg %.17g: %s (%ld of %ld fail)\n",
+      std::snprintf(buf, sizeof buf,
+                    "map %s method %d seed %llu leg %d (%s -> %s, heading %.17g): point (%.17g, %.17g), "
+                    "delta_deg %.17g: %s (%ld of %ld fail)\n",
                     map.name.c_str(), plan.method, static_cast<unsigned long long>(report.seed), r.leg,
-                    node_name(map, r.from).c_str(), node_name(map, r.to).c_str(), r.heading_deg, t.departure.x,
-                    t.departure.y, t.delta_deg, t.detail.c_str(), r.failures, r.trajectories);
+                    node_name(map, r.from).c_str(), node_name(map, r.to).c_str(), r.heading_deg,
+                    t.departure.x, t.departure.y, t.delta_deg, t.detail.c_str(), r.failures, r.trajectories);
       s << buf;
     }
   return s.str();
@@ -436,7 +457,8 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
       const Planned p = plan_map(map, method);
       planning_s += p.seconds;
       std::fprintf(stderr, "%s method %d: %s in %.1f s\n", map.name.c_str(), method,
-                   p.file.found ? (std::to_string(p.file.legs.size()) + " legs").c_str() : "no plan", p.seconds);
+                   p.file.found ? (std::to_string(p.file.legs.size()) + " legs").c_str() : "no plan",
+                   p.seconds);
       if (!p.file.found) continue;
       ++found[method];
       SimOptions o;
@@ -453,10 +475,11 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
       failed += describe(map, p.file, report);
     }
   }
-  std::printf("generated maps: %d; plans found: method 1 %d (%.0f %%), method 2 %d (%.0f %%); %ld trajectories, "
-              "%ld failures; planning %.1f s, simulation %.1f s\n",
-              kMaps, found[1], 100.0 * found[1] / kMaps, found[2], 100.0 * found[2] / kMaps, trajectories, failures,
-              planning_s, simulating_s);
+  std::printf(
+      "generated maps: %d; plans found: method 1 %d (%.0f %%), method 2 %d (%.0f %%); %ld trajectories, "
+      "%ld failures; planning %.1f s, simulation %.1f s\n",
+      kMaps, found[1], 100.0 * found[1] / kMaps, found[2], 100.0 * found[2] / kMaps, trajectories, failures,
+      planning_s, simulating_s);
   EXPECT_EQ(failures, 0) << failed;
   // The generator is meant to give the planner work: some plans for each method.
   EXPECT_GT(found[1], 0);
@@ -478,7 +501,8 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
     const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
     const motion::Scene scene(map, grid, 0.01);
     planning::PlanOptions options;
-    options.method = method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+    options.method =
+        method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
     options.threads = 2;
     options.k = 2;  // few candidates: the start's come from the launch boxes, not its 2 nearest
     const planning::Plan none = planning::plan(scene, options);
@@ -489,22 +513,25 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
     if (region.parts.empty()) continue;  // a field whose target no chain reaches: nothing to launch from
     ++maps;
     EXPECT_NE(none.reason.find("the nearest launch point is"), std::string::npos) << none.reason;
-    std::printf("%s method %d: launch region %.1f m2 in %zu parts from %d landmarks\n", map.name.c_str(), method,
-                region.area_m2, region.parts.size(), region.reachable_landmarks);
+    std::printf("%s method %d: launch region %.1f m2 in %zu parts from %d landmarks\n", map.name.c_str(),
+                method, region.area_m2, region.parts.size(), region.reachable_landmarks);
     double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
     for (const planning::LaunchPart& part : region.parts)
       for (const PlainPolygon& poly : part.written)
-        for (const Vec2& v : poly.outer) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+        for (const Vec2& v : poly.outer)
+          x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
     Rng rng(seed);
     int drawn = 0, tries = 0;
     // The first five are written vertices (the region's edge), the others random points.
     std::vector<Vec2> vertices;
     for (int i = 0; i < 5; ++i) {
-      const planning::LaunchPart& part = region.parts[static_cast<std::size_t>(rng.integer(0, static_cast<int>(region.parts.size()) - 1))];
+      const planning::LaunchPart& part =
+          region.parts[static_cast<std::size_t>(rng.integer(0, static_cast<int>(region.parts.size()) - 1))];
       vertices.push_back(part.written.front().outer.front());
     }
     while (drawn < 20 && ++tries < 200000) {
-      const Vec2 p = drawn < 5 ? vertices[static_cast<std::size_t>(drawn)] : Vec2{rng.uniform(x0, x1), rng.uniform(y0, y1)};
+      const Vec2 p = drawn < 5 ? vertices[static_cast<std::size_t>(drawn)]
+                               : Vec2{rng.uniform(x0, x1), rng.uniform(y0, y1)};
       bool inside = false;
       for (const planning::LaunchPart& part : region.parts)
         if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) {
@@ -554,7 +581,8 @@ TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
   for (const planning::Plan* p : {&chosen, &in_order}) {
     std::vector<int> sorted = p->tour;
     std::sort(sorted.begin(), sorted.end());
-    EXPECT_EQ(sorted, (std::vector<int>{scene.target_index(0), scene.target_index(1), scene.target_index(2)}));
+    EXPECT_EQ(sorted,
+              (std::vector<int>{scene.target_index(0), scene.target_index(1), scene.target_index(2)}));
     std::size_t next = 0;
     for (std::size_t i = 0; i < p->legs.size(); ++i) {
       if (i > 0) {
@@ -593,7 +621,8 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
     EXPECT_GT(t.certified_samples, 100) << "leg " << leg;
     EXPECT_EQ(t.certified_failing, 0) << "leg " << leg;
     ratios.push_back(t.certified_m2 / t.true_m2);
-    std::printf("leg %d: certified %.2f m2, true %.2f +/- %.2f m2\n", leg, t.certified_m2, t.true_m2, t.true_se_m2);
+    std::printf("leg %d: certified %.2f m2, true %.2f +/- %.2f m2\n", leg, t.certified_m2, t.true_m2,
+                t.true_se_m2);
   }
   ASSERT_GE(ratios.size(), 4u);
   std::sort(ratios.begin(), ratios.end());
@@ -605,8 +634,10 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
   PlanLeg& middle = file.legs[2];
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (const PlainPolygon& p : middle.departure)
-    for (const Vec2& v : p.outer) x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
-  middle.departure = {PlainPolygon{{{x0 - 3, y0 - 3}, {x1 + 3, y0 - 3}, {x1 + 3, y1 + 3}, {x0 - 3, y1 + 3}}, {}}};
+    for (const Vec2& v : p.outer)
+      x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+  middle.departure = {
+      PlainPolygon{{{x0 - 3, y0 - 3}, {x1 + 3, y0 - 3}, {x1 + 3, y1 + 3}, {x0 - 3, y1 + 3}}, {}}};
   EXPECT_GT(departure_tightness(map, file, 2, TightnessOptions{}).certified_failing, 0);
   EXPECT_THROW(departure_tightness(map, file, 0, TightnessOptions{}), revisit::Error);  // from the start
 }
@@ -678,8 +709,8 @@ TEST_F(PlannedLine, DepartureMovedThreeMetresFails) {
         SimOptions o;
         o.samples = 500;
         const SimReport r = simulate(*map_, moved, o);
-        EXPECT_GT(r.legs[li].failures, 0) << "method " << method << " leg " << li << " moved by (" << shift.x << ", "
-                                          << shift.y << ")";
+        EXPECT_GT(r.legs[li].failures, 0)
+            << "method " << method << " leg " << li << " moved by (" << shift.x << ", " << shift.y << ")";
       }
     }
   }
@@ -706,7 +737,8 @@ TEST_F(PlannedLine, HeadingTurnedByTwoAlphaFails) {
         SimOptions o;
         o.samples = 500;
         const SimReport r = simulate(*map_, turned, o);
-        EXPECT_GT(r.legs[li].failures, 0) << "method " << method << " leg " << li << " turned by " << sign * 10 << " deg";
+        EXPECT_GT(r.legs[li].failures, 0)
+            << "method " << method << " leg " << li << " turned by " << sign * 10 << " deg";
       }
   }
 }
@@ -801,7 +833,8 @@ TEST(Simulation, PositionErrorsAreWorstCase) {
   f.landmarks.push_back(other);
   EXPECT_TRUE(simulate_trajectory(line_map(), p, 0, {0, 40}, 0).ok());
   EXPECT_EQ(simulate_trajectory(f, p, 0, {0, 40}, 0).outcome, Outcome::ForbiddenFirst);
-  EXPECT_NEAR(earliest_detection(sonar_of(f.sensor), Course{{0, 40}, -kPi / 2}, other), 40 - 15 - 19.6 - 0.5, 1e-9);
+  EXPECT_NEAR(earliest_detection(sonar_of(f.sensor), Course{{0, 40}, -kPi / 2}, other), 40 - 15 - 19.6 - 0.5,
+              1e-9);
 }
 
 // ---- the plan file ---------------------------------------------------------------------------
@@ -842,15 +875,37 @@ TEST(PlanFile, RejectsPlansThatDoNotMatchTheMap) {
   };
   rejects("{", "not valid JSON");
   rejects(R"({"status": "found", "method": 1})", "legs");
-  rejects(plan_text(R"([{"from": "start", "to": "L9", "heading_deg": 0, "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "unknown landmark id \"L9\"");
-  rejects(plan_text(R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "the tour's target \"T\" is not reached");
-  rejects(plan_text(R"([{"from": "start", "to": "T", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [1, 40]}}])"), "start point differs");
-  rejects(plan_text(R"([{"from": "start", "to": "T", "heading_deg": "south", "departure": {"type": "Point", "coordinates": [0, 40]}}])"), "heading_deg");
-  rejects(plan_text(R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}},
-                        {"from": "T", "to": "T", "heading_deg": 180, "departure": {"type": "MultiPolygon", "coordinates": []}}])"), "previous leg");
-  rejects(plan_text(R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}},
-                        {"from": "L1", "to": "T", "heading_deg": 180, "departure": {"type": "MultiPolygon", "coordinates": [[[[0, 0], [1, 0], [1, 1], [0, 0.5]]]]}}])"), "not closed");
-  rejects(plan_text(kGoodLegs, R"( "parameters": {"sensor": {"range_min_m": 2, "range_max_m": 20, "half_aperture_deg": 20}},)"), "range_max_m");
+  rejects(
+      plan_text(
+          R"([{"from": "start", "to": "L9", "heading_deg": 0, "departure": {"type": "Point", "coordinates": [0, 40]}}])"),
+      "unknown landmark id \"L9\"");
+  rejects(
+      plan_text(
+          R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}}])"),
+      "the tour's target \"T\" is not reached");
+  rejects(
+      plan_text(
+          R"([{"from": "start", "to": "T", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [1, 40]}}])"),
+      "start point differs");
+  rejects(
+      plan_text(
+          R"([{"from": "start", "to": "T", "heading_deg": "south", "departure": {"type": "Point", "coordinates": [0, 40]}}])"),
+      "heading_deg");
+  rejects(
+      plan_text(
+          R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}},
+                        {"from": "T", "to": "T", "heading_deg": 180, "departure": {"type": "MultiPolygon", "coordinates": []}}])"),
+      "previous leg");
+  rejects(
+      plan_text(
+          R"([{"from": "start", "to": "L1", "heading_deg": 180, "departure": {"type": "Point", "coordinates": [0, 40]}},
+                        {"from": "L1", "to": "T", "heading_deg": 180, "departure": {"type": "MultiPolygon", "coordinates": [[[[0, 0], [1, 0], [1, 1], [0, 0.5]]]]}}])"),
+      "not closed");
+  rejects(
+      plan_text(
+          kGoodLegs,
+          R"( "parameters": {"sensor": {"range_min_m": 2, "range_max_m": 20, "half_aperture_deg": 20}},)"),
+      "range_max_m");
   Map renamed = m;
   renamed.name = "other";
   EXPECT_THROW(parse_plan(plan_text(kGoodLegs), "plan.json", renamed), Error);
@@ -876,7 +931,8 @@ TEST(Cli, SimulatePlanAndTamperedPlans) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string map = (dir / "line.json").string();
-  std::ofstream(map) << R"({"name": "line", "sensor": {"range_min_m": 2, "range_max_m": 15, "half_aperture_deg": 20},
+  std::ofstream(map)
+      << R"({"name": "line", "sensor": {"range_min_m": 2, "range_max_m": 15, "half_aperture_deg": 20},
     "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1},
     "landmarks": [{"id": "L1", "point": [0, 20]}], "target": {"id": "T", "point": [0, 3]}, "start": {"point": [0, 40]}})";
   const std::string bin = REVISIT_BINARY;
@@ -888,22 +944,29 @@ TEST(Cli, SimulatePlanAndTamperedPlans) {
   EXPECT_NE(layers.find("\"trajectory\""), std::string::npos);
   EXPECT_EQ(layers.find("\"failure\""), std::string::npos);
   const std::string plan = out + "/plan.json";
-  EXPECT_EQ(run(bin + " simulate " + map + " " + plan + " --samples 500 --seed 3 --out " + (dir / "sim").string()), 0);
+  EXPECT_EQ(
+      run(bin + " simulate " + map + " " + plan + " --samples 500 --seed 3 --out " + (dir / "sim").string()),
+      0);
   EXPECT_NE(slurp(dir / "sim" / "simulate.svg").find("<svg"), std::string::npos);
   // Tampered: the heading turned by 10° (2α) on every leg fails; an unknown id is bad input.
   std::string text = slurp(plan);
   std::string turned = text;
-  for (std::size_t at = turned.find("\"heading_deg\": "); at != std::string::npos; at = turned.find("\"heading_deg\": ", at + 1)) {
+  for (std::size_t at = turned.find("\"heading_deg\": "); at != std::string::npos;
+       at = turned.find("\"heading_deg\": ", at + 1)) {
     const std::size_t start = at + 15, end = turned.find_first_of(",\n}", start);
     const double h = std::stod(turned.substr(start, end - start));
     turned.replace(start, end - start, std::to_string(h + 10));
   }
   std::ofstream(dir / "turned.json") << turned;
-  EXPECT_EQ(run(bin + " simulate " + map + " " + (dir / "turned.json").string() + " --samples 200 --out " + (dir / "t").string()), 1);
+  EXPECT_EQ(run(bin + " simulate " + map + " " + (dir / "turned.json").string() + " --samples 200 --out " +
+                (dir / "t").string()),
+            1);
   std::string unknown = text;
   unknown.replace(unknown.find("\"to\": \"L1\""), 10, "\"to\": \"L7\"");
   std::ofstream(dir / "unknown.json") << unknown;
-  EXPECT_EQ(run(bin + " simulate " + map + " " + (dir / "unknown.json").string() + " --out " + (dir / "u").string()), 2);
+  EXPECT_EQ(run(bin + " simulate " + map + " " + (dir / "unknown.json").string() + " --out " +
+                (dir / "u").string()),
+            2);
   EXPECT_FALSE(fs::exists(dir / "u" / "simulate.svg"));  // nothing written on bad input
   EXPECT_EQ(run(bin + " simulate " + map + " " + (dir / "missing.json").string()), 2);
   EXPECT_EQ(run(bin + " simulate " + map + " " + plan + " --samples 0"), 2);

@@ -77,7 +77,6 @@ double sum_area(const std::vector<Box>& boxes) {
   return a;
 }
 
-
 }  // namespace
 
 CrossCheck cross_check(const InOut<PolygonSet>& pair, const interval::Paving& paving) {

@@ -32,8 +32,7 @@ std::string format_paving(const interval::Paving& paving, const std::string& com
   char buf[160];
   auto emit = [&](const std::vector<Box>& boxes, const char* label) {
     for (const Box& b : boxes) {
-      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %s\n", b.xmin, b.xmax, b.ymin,
-                    b.ymax, label);
+      std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %.17g %s\n", b.xmin, b.xmax, b.ymin, b.ymax, label);
       out += buf;
     }
   };
@@ -55,8 +54,7 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
     std::vector<std::string> f{std::istream_iterator<std::string>(fields),
                                std::istream_iterator<std::string>()};
     if (f.empty()) continue;
-    if (f.size() != 5)
-      fail(source, number, "expected 5 fields, found " + std::to_string(f.size()));
+    if (f.size() != 5) fail(source, number, "expected 5 fields, found " + std::to_string(f.size()));
     double v[4];
     for (int i = 0; i < 4; ++i) {
       const char* s = f[i].c_str();
@@ -73,7 +71,8 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
         nonzero_digit = nonzero_digit || (c >= '1' && c <= '9');
       }
       if (errno == ERANGE && v[i] == 0 && nonzero_digit)
-        fail(source, number, "'" + io::printable(f[i]) + "' underflows to 0 (it is below the smallest double)");
+        fail(source, number,
+             "'" + io::printable(f[i]) + "' underflows to 0 (it is below the smallest double)");
     }
     const Box b{v[0], v[1], v[2], v[3]};
     if (!(b.xmin <= b.xmax) || !(b.ymin <= b.ymax))
@@ -93,7 +92,8 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
     }
   }
   if (p.inside.empty() && p.outside.empty() && p.unknown.empty())
-    throw Error(source + ": no box in the paving file; expected lines `xmin xmax ymin ymax "
+    throw Error(source +
+                ": no box in the paving file; expected lines `xmin xmax ymin ymax "
                 "in|out|boundary`");
   return p;
 }

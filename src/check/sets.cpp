@@ -37,15 +37,15 @@ constexpr double kMargin = 2;
 double exact_double(const mpq_class& q, const std::string& what) {
   const double d = q.get_d();
   if (mpq_class(d) != q)
-    throw Error(what + " (" + std::to_string(d) + " deg) is not an exact double; give a "
+    throw Error(what + " (" + std::to_string(d) +
+                " deg) is not an exact double; give a "
                 "heading and a cell width with few decimals (e.g. 30, 148.75, 2.5)");
   return d;
 }
 
 mpq_class checked_cell_width(double cell_deg, bool must_divide_360) {
   if (!std::isfinite(cell_deg) || !(cell_deg > 0) || !(cell_deg <= 45))
-    throw Error("--cell-deg: must be a number of degrees in (0, 45] (got " +
-                std::to_string(cell_deg) + ")");
+    throw Error("--cell-deg: must be a number of degrees in (0, 45] (got " + std::to_string(cell_deg) + ")");
   const mpq_class w(cell_deg);
   if (must_divide_360 && mpq_class(mpq_class(360) / w).get_den() != 1)
     throw Error("--cell-deg: " + std::to_string(cell_deg) +
@@ -80,27 +80,32 @@ std::string num(double v) {
 }
 
 void require(const std::string& value, const char* flag, SetKind kind) {
-  if (value.empty())
-    throw Error(std::string(flag) + ": required for --set " + set_kind_name(kind));
+  if (value.empty()) throw Error(std::string(flag) + ": required for --set " + set_kind_name(kind));
 }
 
 }  // namespace
 
 SetKind parse_set_kind(const std::string& name) {
-  for (SetKind k : {SetKind::Visibility, SetKind::Regmap, SetKind::A2d, SetKind::Back,
-                    SetKind::Wback, SetKind::Backf})
+  for (SetKind k :
+       {SetKind::Visibility, SetKind::Regmap, SetKind::A2d, SetKind::Back, SetKind::Wback, SetKind::Backf})
     if (set_kind_name(k) == name) return k;
   throw Error("--set: unknown set '" + name + "'; use visibility, regmap, a2d, back, wback or backf");
 }
 
 std::string set_kind_name(SetKind kind) {
   switch (kind) {
-    case SetKind::Visibility: return "visibility";
-    case SetKind::Regmap: return "regmap";
-    case SetKind::A2d: return "a2d";
-    case SetKind::Back: return "back";
-    case SetKind::Wback: return "wback";
-    case SetKind::Backf: return "backf";
+    case SetKind::Visibility:
+      return "visibility";
+    case SetKind::Regmap:
+      return "regmap";
+    case SetKind::A2d:
+      return "a2d";
+    case SetKind::Back:
+      return "back";
+    case SetKind::Wback:
+      return "wback";
+    case SetKind::Backf:
+      return "backf";
   }
   return "?";
 }
@@ -131,8 +136,8 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       const interval::HeadingCell cell{exact_double(theta - w / 2, "heading cell start"),
                                        exact_double(theta + w / 2, "heading cell end")};
       p.cells = {cell};
-      p.description = "registration slice of " + l.id + " over the heading cell " +
-                      num(q.heading_deg) + " +/- " + num(q.cell_deg / 2) + " deg";
+      p.description = "registration slice of " + l.id + " over the heading cell " + num(q.heading_deg) +
+                      " +/- " + num(q.cell_deg / 2) + " deg";
       // Two references, both between the polygons: P_in (seen at every heading of the cell)
       // tests the inner polygon tightly, P_out (at some heading) the outer one.
       p.references.push_back({"P_in", interval::slice(s, l, cell, Quantifier::ForAll)});
@@ -199,8 +204,8 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
     for (const Obstacle& o : map.obstacles) forbidden.push_back(interval::polygon_set(o.polygon));
     per_cell.push_back(interval::first_hit_set(sees, interval::union_of(forbidden), cell, p.reach_m));
   }
-  const std::string cone = std::to_string(p.cells.size()) + " cells of " + num(q.cell_deg) + " deg, rays of " +
-                           num(std::round(p.reach_m * 10) / 10) + " m";
+  const std::string cone = std::to_string(p.cells.size()) + " cells of " + num(q.cell_deg) +
+                           " deg, rays of " + num(std::round(p.reach_m * 10) / 10) + " m";
   const std::string heading = " at commanded heading " + num(p.heading_deg) + " deg (" + cone + ")";
   switch (q.kind) {
     case SetKind::Back:
@@ -212,7 +217,8 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       p.references.push_back({"WBACK", interval::any_of(per_cell)});
       break;
     default:
-      p.description = "BACKF of " + goal.id + " from " + (from >= 0 ? scene.landmark(from).id : "the start") + heading;
+      p.description =
+          "BACKF of " + goal.id + " from " + (from >= 0 ? scene.landmark(from).id : "the start") + heading;
       p.references.push_back({"BACKF", interval::all_of(per_cell)});
       break;
   }
@@ -226,7 +232,8 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
     case SetKind::Visibility:
       return sensor::visibility_area(s, Point(0, 0), mpq_class(p.theta_deg), q.tol_m);
     case SetKind::Regmap: {
-      const registration::HeadingCell cell{mpq_class(p.cells[0].theta_a_deg), mpq_class(p.cells[0].theta_b_deg)};
+      const registration::HeadingCell cell{mpq_class(p.cells[0].theta_a_deg),
+                                           mpq_class(p.cells[0].theta_b_deg)};
       return registration::registration_slice(s, map.landmark(q.landmark), cell, q.tol_m);
     }
     case SetKind::A2d:
@@ -241,8 +248,8 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   // Both sides are clipped to the paving domain: inner ∩ D ⊆ X ∩ D ⊆ outer ∩ D is what a
   // paving of D can check, and the areas then compare like with like (a WBACK or BACK with
   // rays of 2·diam(D) reaches far outside D).
-  const PolygonSet domain(geometry::box_polygon(FT(p.domain.xmin), FT(p.domain.ymin), FT(p.domain.xmax),
-                                                FT(p.domain.ymax)));
+  const PolygonSet domain(
+      geometry::box_polygon(FT(p.domain.xmin), FT(p.domain.ymin), FT(p.domain.xmax), FT(p.domain.ymax)));
   InOut<PolygonSet> pair;
   if (q.kind == SetKind::Wback) {
     // Outer: WBACK of the goal's outer slices (widened cones). Inner: BACK of its inner
@@ -269,32 +276,35 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   pair.inner = geometry::intersection(q.kind == SetKind::Back ? sets.back : sets.backf, domain);
   pair.outer = domain;
   for (long j : cells) {
-    const PolygonSet w = motion::weak_backprojection(scene.slice(to, j).outer, leg.grid.cell(j), scene.reach());
+    const PolygonSet w =
+        motion::weak_backprojection(scene.slice(to, j).outer, leg.grid.cell(j), scene.reach());
     pair.outer = geometry::intersection(pair.outer, w);
   }
   return pair;
 }
 
 std::string set_help() {
-  return
-      "Sets (--set), each both as certified polygons (inner, outer) and as a paving from its definition:\n"
-      "  visibility  V of eq. 3 at the pose (0, 0) with heading --heading-deg (the paper's Fig. 2).\n"
-      "  regmap      registration slice of --landmark over the cell --heading-deg +/- --cell-deg/2 (as\n"
-      "              `revisit regmap`). Two references: P_in (seen at EVERY heading of the cell) and\n"
-      "              P_out (at SOME heading); inner <= P_in <= P_out <= outer.\n"
-      "  a2d         A2D of --landmark: positions within [Rmin, Rmax] of it (range only, any heading).\n"
-      "  back        BACK of --to at the commanded heading of the --cell-deg grid nearest --heading-deg\n"
-      "              (as `revisit backproject`): positions from which every course of every\n"
-      "              cone cell reaches the goal's P_in of that cell within the reach.\n"
-      "  wback       union over the cone cells of WBACK(P_out(--to, cell), cell): positions from which some\n"
-      "              course may detect the goal. Polygons: outer = WBACK of the outer slices, inner = BACK of\n"
-      "              the inner slices.\n"
-      "  backf       BACKF of --to (from --from, default the start): every course reaches the goal's P_in\n"
-      "              and detects no other landmark (P_out, all of them) nor obstacle before it.\n"
-      "              back/backf polygons: inner from motion::compute_leg; outer = intersection of the\n"
-      "              cells' WBACK of the goal's outer slices (loose: the polygon side is inner-only).\n"
-      "  Paving domain: bounds of the slices + 2 m (visibility: Rmax + 2 m around the origin; back,\n"
-      "  wback, backf: the map's working domain + 2 m).\n";
+  return "Sets (--set), each both as certified polygons (inner, outer) and as a paving from its definition:\n"
+         "  visibility  V of eq. 3 at the pose (0, 0) with heading --heading-deg (the paper's Fig. 2).\n"
+         "  regmap      registration slice of --landmark over the cell --heading-deg +/- --cell-deg/2 (as\n"
+         "              `revisit regmap`). Two references: P_in (seen at EVERY heading of the cell) and\n"
+         "              P_out (at SOME heading); inner <= P_in <= P_out <= outer.\n"
+         "  a2d         A2D of --landmark: positions within [Rmin, Rmax] of it (range only, any heading).\n"
+         "  back        BACK of --to at the commanded heading of the --cell-deg grid nearest --heading-deg\n"
+         "              (as `revisit backproject`): positions from which every course of every\n"
+         "              cone cell reaches the goal's P_in of that cell within the reach.\n"
+         "  wback       union over the cone cells of WBACK(P_out(--to, cell), cell): positions from which "
+         "some\n"
+         "              course may detect the goal. Polygons: outer = WBACK of the outer slices, inner = "
+         "BACK of\n"
+         "              the inner slices.\n"
+         "  backf       BACKF of --to (from --from, default the start): every course reaches the goal's "
+         "P_in\n"
+         "              and detects no other landmark (P_out, all of them) nor obstacle before it.\n"
+         "              back/backf polygons: inner from motion::compute_leg; outer = intersection of the\n"
+         "              cells' WBACK of the goal's outer slices (loose: the polygon side is inner-only).\n"
+         "  Paving domain: bounds of the slices + 2 m (visibility: Rmax + 2 m around the origin; back,\n"
+         "  wback, backf: the map's working domain + 2 m).\n";
 }
 
 }  // namespace revisit::check

@@ -30,10 +30,12 @@ struct BackprojectOptions {
 
 int run_backproject(const BackprojectOptions& o) {
   const Map map = io::read_map(o.map);
-  if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
+  if (o.method != 1 && o.method != 2)
+    throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   check_relocation_error_m(o.relocation_error_m);
   check_tol_m(o.tol_m);
-  const motion::HeadingGrid grid(cell_width(o.cell_deg, "--cell-deg"), exact_deg(map.motion.heading_error_deg));
+  const motion::HeadingGrid grid(cell_width(o.cell_deg, "--cell-deg"),
+                                 exact_deg(map.motion.heading_error_deg));
   motion::Scene scene(map, grid, o.tol_m, o.margin_m);
   const int to = scene.index_of(o.to);
   std::optional<int> from;
@@ -52,7 +54,8 @@ int run_backproject(const BackprojectOptions& o) {
   q.from = from;
   q.to = to;
   q.cell = k;
-  q.method = o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+  q.method =
+      o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   q.relocation_error_m = o.relocation_error_m;
   q.keep_layers = true;
   const motion::LegSets leg = motion::compute_leg(scene, q);
@@ -61,9 +64,12 @@ int run_backproject(const BackprojectOptions& o) {
             << scene.landmark(to).id << " at commanded heading " << fixed(heading, 2) << " deg (+/- "
             << map.motion.heading_error_deg << " deg, " << grid.cone_cells(k).size() << " cells of "
             << o.cell_deg << " deg), " << leg.forbidden_landmarks.size() << " forbidden landmarks\n"
-            << "  BACK  (every course reaches the goal): " << fixed(geometry::area_approx(leg.back)) << " m2\n"
-            << "  WBACK (of the forbidden areas in front): " << fixed(geometry::area_approx(leg.wback)) << " m2\n"
-            << "  BACKF (every course detects the goal first): " << fixed(geometry::area_approx(leg.backf)) << " m2\n";
+            << "  BACK  (every course reaches the goal): " << fixed(geometry::area_approx(leg.back))
+            << " m2\n"
+            << "  WBACK (of the forbidden areas in front): " << fixed(geometry::area_approx(leg.wback))
+            << " m2\n"
+            << "  BACKF (every course detects the goal first): " << fixed(geometry::area_approx(leg.backf))
+            << " m2\n";
   if (from)
     std::cout << "  departure (method " << o.method << "): " << fixed(geometry::area_approx(leg.departure))
               << " m2" << (leg.departure.is_empty() ? "  -- no link at this heading" : "") << "\n";
@@ -77,11 +83,14 @@ int run_backproject(const BackprojectOptions& o) {
     const bool forbidden = std::find(leg.forbidden_landmarks.begin(), leg.forbidden_landmarks.end(), i) !=
                            leg.forbidden_landmarks.end();
     add_landmark_feature(layers, scene.landmark(i),
-                         i == to ? "goal" : (from && i == *from) ? "departure" : forbidden ? "forbidden" : "other");
+                         i == to                ? "goal"
+                         : (from && i == *from) ? "departure"
+                         : forbidden            ? "forbidden"
+                                                : "other");
   }
   const std::string to_id = scene.landmark(to).id, from_id = from ? scene.landmark(*from).id : "start";
   auto props = [&](const char* layer, const char* side) {
-    return io::Properties{{"layer", layer}, {"side", side},     {"from", from_id},
+    return io::Properties{{"layer", layer}, {"side", side},           {"from", from_id},
                           {"to", to_id},    {"heading_deg", heading}, {"cell_deg", o.cell_deg}};
   };
   layers.add_polygon_set(written(leg.back, "inner"), props("back", "inner"));
@@ -97,8 +106,10 @@ int run_backproject(const BackprojectOptions& o) {
   // The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
   // departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.
   std::vector<std::array<double, 4>> boxes{*geometry::bounding_box(scene.projection(to).outer)};
-  if (from) boxes.push_back(*geometry::bounding_box(scene.projection(*from).outer));
-  else boxes.push_back({map.start.shape[0].x, map.start.shape[0].y, map.start.shape[0].x, map.start.shape[0].y});
+  if (from)
+    boxes.push_back(*geometry::bounding_box(scene.projection(*from).outer));
+  else
+    boxes.push_back({map.start.shape[0].x, map.start.shape[0].y, map.start.shape[0].x, map.start.shape[0].y});
   io::SvgFigure fig(figure_box(boxes, 5));
   fig.set_title("Leg " + from_id + " -> " + to_id + " at heading " + fixed(heading, 2) + " deg (method " +
                 std::to_string(o.method) + ")");
@@ -129,7 +140,11 @@ int run_backproject(const BackprojectOptions& o) {
     }
   }
   for (int i = 0; i < scene.landmark_count(); ++i)
-    draw_landmark(fig, scene.landmark(i), i == to ? "#d62728" : (from && i == *from) ? "#2ca02c" : "#333333", true);
+    draw_landmark(fig, scene.landmark(i),
+                  i == to                ? "#d62728"
+                  : (from && i == *from) ? "#2ca02c"
+                                         : "#333333",
+                  true);
   fig.add_legend_entry(back, "BACK: every course reaches the goal's slice");
   fig.add_legend_entry(forbidden, "forbidden areas (other landmarks' outer slices, obstacles)");
   fig.add_legend_entry(wback, "WBACK of the forbidden areas in front of the goal");
@@ -153,13 +168,17 @@ void add_backproject(CLI::App& app, Runner& run) {
       "backproject", "BACK, WBACK, BACKF and the departure set of one leg at one commanded heading");
   sub->add_option("map", o->map, "map file (JSON)")->required();
   sub->add_option("--to", o->to, "goal landmark id")->required();
-  sub->add_option("--heading-deg", o->heading_deg, "commanded heading, degrees clockwise from North")->required();
+  sub->add_option("--heading-deg", o->heading_deg, "commanded heading, degrees clockwise from North")
+      ->required();
   sub->add_option("--from", o->from, "departure landmark id (default: the start)");
-  sub->add_option("--method", o->method, "departure method: 1 leave while seeing, 2 turn on the spot")->capture_default_str();
-  sub->add_option("--cell-deg", o->cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
+  sub->add_option("--method", o->method, "departure method: 1 leave while seeing, 2 turn on the spot")
+      ->capture_default_str();
+  sub->add_option("--cell-deg", o->cell_deg, "heading cell width, degrees (divides 360)")
+      ->capture_default_str();
   sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
   add_margin_option(sub, o->margin_m);
-  sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")->capture_default_str();
+  sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")
+      ->capture_default_str();
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
   sub->callback([&run, o] { run = [o] { return run_backproject(*o); }; });
 }

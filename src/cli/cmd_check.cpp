@@ -29,7 +29,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 std::string box_text(const interval::Box& b) {
-  return "[" + fixed(b.xmin, 4) + ", " + fixed(b.xmax, 4) + "] x [" + fixed(b.ymin, 4) + ", " + fixed(b.ymax, 4) + "]";
+  return "[" + fixed(b.xmin, 4) + ", " + fixed(b.xmax, 4) + "] x [" + fixed(b.ymin, 4) + ", " +
+         fixed(b.ymax, 4) + "]";
 }
 
 // Does the paving cover X_in? (bounding boxes in doubles: a warning only)
@@ -65,7 +66,8 @@ int run_check(const CheckOptions& o) {
       std::cerr << "revisit: paving " << ref.name << " ...\n";
       start = std::chrono::steady_clock::now();
       pavings.emplace_back(ref.name, interval::pave(problem.domain, eps, ref.test));
-      std::cout << "  paving " << ref.name << " (eps " << eps << " m): " << fixed(seconds_since(start), 3) << " s\n";
+      std::cout << "  paving " << ref.name << " (eps " << eps << " m): " << fixed(seconds_since(start), 3)
+                << " s\n";
     }
   }
 
@@ -73,8 +75,8 @@ int run_check(const CheckOptions& o) {
   std::vector<check::Contradiction> shown;
   for (const auto& [name, paving] : pavings) {
     const check::CrossCheck c = check::cross_check(pair, paving);
-    std::cout << "  against " << name << ": " << paving.inside.size() << " in, " << paving.outside.size() << " out, "
-              << paving.unknown.size() << " boundary boxes\n"
+    std::cout << "  against " << name << ": " << paving.inside.size() << " in, " << paving.outside.size()
+              << " out, " << paving.unknown.size() << " boundary boxes\n"
               << "    area X_in " << fixed(c.inner_area_m2) << " m2, X_out " << fixed(c.outer_area_m2)
               << " m2, paving Inside " << fixed(c.inside_area_m2) << " m2, Inside+Unknown "
               << fixed(c.inside_or_unknown_area_m2) << " m2\n"
@@ -83,7 +85,8 @@ int run_check(const CheckOptions& o) {
     std::vector<interval::Box> all = paving.inside;
     all.insert(all.end(), paving.outside.begin(), paving.outside.end());
     all.insert(all.end(), paving.unknown.begin(), paving.unknown.end());
-    if (!covers(all, pair.inner)) std::cout << "    warning: X_in reaches beyond the paved boxes (not checked there)\n";
+    if (!covers(all, pair.inner))
+      std::cout << "    warning: X_in reaches beyond the paved boxes (not checked there)\n";
     if (!c.inner_in_outer) {
       std::cout << "    CONTRADICTION: X_in is not contained in X_out\n";
       ++problems;
@@ -91,8 +94,8 @@ int run_check(const CheckOptions& o) {
     for (std::size_t i = 0; i < c.contradictions.size(); ++i) {
       const check::Contradiction& k = c.contradictions[i];
       if (i < 50)
-        std::cout << "    CONTRADICTION: " << check::describe(k.violation) << ": " << box_text(k.box) << " (area "
-                  << fixed(k.area_m2, 6) << " m2)\n";
+        std::cout << "    CONTRADICTION: " << check::describe(k.violation) << ": " << box_text(k.box)
+                  << " (area " << fixed(k.area_m2, 6) << " m2)\n";
       shown.push_back(k);
     }
     if (c.contradictions.size() > 50)
@@ -111,7 +114,11 @@ int run_check(const CheckOptions& o) {
     for (const auto& [name, paving] : pavings) add_paving_features(layers, paving, kind, name, eps);
     PlainPolygonSet bad;
     for (const check::Contradiction& k : shown)
-      bad.push_back({{{k.box.xmin, k.box.ymin}, {k.box.xmax, k.box.ymin}, {k.box.xmax, k.box.ymax}, {k.box.xmin, k.box.ymax}}, {}});
+      bad.push_back({{{k.box.xmin, k.box.ymin},
+                      {k.box.xmax, k.box.ymin},
+                      {k.box.xmax, k.box.ymax},
+                      {k.box.xmin, k.box.ymax}},
+                     {}});
     layers.add_polygon_set(bad, {{"layer", "paving"}, {"label", "contradiction"}});
     out.write("check.local.geojson", layers.to_string());
     const auto& d = problem.domain;
@@ -134,8 +141,9 @@ int run_check(const CheckOptions& o) {
     if (!external)
       for (std::size_t i = 0; i < problem.references.size(); ++i)
         out.write(paving_stem(problem, problem.references[i]) + ".txt",
-                  check::format_paving(pavings[i].second, "revisit check: " + problem.description + "\nreference " +
-                                                              problem.references[i].name + ", eps " + fixed(eps, 6) + " m"));
+                  check::format_paving(pavings[i].second, "revisit check: " + problem.description +
+                                                              "\nreference " + problem.references[i].name +
+                                                              ", eps " + fixed(eps, 6) + " m"));
     out.commit();
     std::cout << "wrote " << out.final_path("check.svg").string() << ", "
               << out.final_path("check.local.geojson").string() << "\n";
@@ -153,7 +161,8 @@ void add_check(CLI::App& app, Runner& run) {
       "check", "Cross-check a set's certified polygons against a paving (ours, or --paving FILE)");
   add_set_options(sub, o->set);
   sub->add_option("--eps", o->set.eps, "paving resolution, metres (required without --paving)");
-  sub->add_option("--paving", o->paving, "box-list file `xmin xmax ymin ymax in|out|boundary` to check instead");
+  sub->add_option("--paving", o->paving,
+                  "box-list file `xmin xmax ymin ymax in|out|boundary` to check instead");
   sub->add_option("--tol-m", o->set.tol_m, "polygon arc tolerance, metres")->capture_default_str();
   sub->add_option("--out", o->set.out, "also write check.svg, check.local.geojson and our pavings here");
   sub->footer(check::set_help() +

@@ -35,8 +35,7 @@ constexpr int kNoPlan = 1;
 
 /// The map file the plan names (plan.json's map.file), if it has one.
 std::string map_named_by(const std::string& plan_path) {
-  const std::string text =
-      io::read_user_file(plan_path, "plan file", io::kMaxPlanBytes);
+  const std::string text = io::read_user_file(plan_path, "plan file", io::kMaxPlanBytes);
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded())
     throw Error(plan_path + ": not valid JSON; give a plan.json written by `revisit plan`");

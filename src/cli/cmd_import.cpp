@@ -38,27 +38,36 @@ std::vector<Charted> read_areas(const std::string& path) {
   try {
     doc = json::parse(text);
   } catch (const json::exception& e) {
-    throw Error(path + ": invalid JSON (" + io::printable(e.what(), 300) + "); give a GeoJSON FeatureCollection (UTF-8)");
+    throw Error(path + ": invalid JSON (" + io::printable(e.what(), 300) +
+                "); give a GeoJSON FeatureCollection (UTF-8)");
   }
   if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc.contains("features") ||
       !doc["features"].is_array())
-    throw Error(path + ": not a GeoJSON FeatureCollection; give {\"type\": \"FeatureCollection\", \"features\": [...]}");
+    throw Error(
+        path +
+        ": not a GeoJSON FeatureCollection; give {\"type\": \"FeatureCollection\", \"features\": [...]}");
   std::vector<Charted> areas;
   for (std::size_t i = 0; i < doc["features"].size(); ++i) {
     const json& f = doc["features"][i];
     Charted c;
     c.where = path + ": features[" + std::to_string(i) + "]";
-    const json* properties = f.contains("properties") && f["properties"].is_object() ? &f["properties"] : nullptr;
-    if (properties && properties->contains("name") && (*properties)["name"].is_string()) c.id = (*properties)["name"];
-    else if (f.contains("id") && f["id"].is_string()) c.id = f["id"];
-    else c.id = "area" + std::to_string(i + 1);
+    const json* properties =
+        f.contains("properties") && f["properties"].is_object() ? &f["properties"] : nullptr;
+    if (properties && properties->contains("name") && (*properties)["name"].is_string())
+      c.id = (*properties)["name"];
+    else if (f.contains("id") && f["id"].is_string())
+      c.id = f["id"];
+    else
+      c.id = "area" + std::to_string(i + 1);
     check_imported_id(c.id, c.where);
     const json& g = f.contains("geometry") ? f["geometry"] : json();
-    if (!g.is_object() || g.value("type", "") != "Polygon" || !g.contains("coordinates") || !g["coordinates"].is_array() ||
-        g["coordinates"].empty())
-      throw Error(c.where + " (" + c.id + "): geometry is not a Polygon; give each area as a GeoJSON Polygon");
+    if (!g.is_object() || g.value("type", "") != "Polygon" || !g.contains("coordinates") ||
+        !g["coordinates"].is_array() || g["coordinates"].empty())
+      throw Error(c.where + " (" + c.id +
+                  "): geometry is not a Polygon; give each area as a GeoJSON Polygon");
     if (g["coordinates"].size() > 1)
-      throw Error(c.where + " (" + c.id + "): the polygon has holes, which map polygons cannot have; "
+      throw Error(c.where + " (" + c.id +
+                  "): the polygon has holes, which map polygons cannot have; "
                   "export the exterior ring only, or split the area");
     for (const json& p : g["coordinates"][0]) {
       if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
@@ -78,7 +87,8 @@ int run_import(const ImportOptions& o) {
   check_map_options(o.map);
   refuse_overwriting_input(o.map.out, o.csv, "csv");
   if (!o.areas.empty()) refuse_overwriting_input(o.map.out, o.areas, "--areas");
-  std::vector<Charted> points = parse_csv_points(io::read_user_file(o.csv, "CSV file", io::kMaxMapBytes), o.csv);
+  std::vector<Charted> points =
+      parse_csv_points(io::read_user_file(o.csv, "CSV file", io::kMaxMapBytes), o.csv);
   const std::vector<Charted> areas = o.areas.empty() ? std::vector<Charted>{} : read_areas(o.areas);
   for (Charted& c : points) c.position_error_m = o.position_error_m;
 
@@ -100,14 +110,17 @@ int run_import(const ImportOptions& o) {
 void add_import(CLI::App& app, Runner& run) {
   auto o = std::make_shared<ImportOptions>();
   CLI::App* sub = app.add_subcommand(
-      "import-csv", "Make a map file from a chart export: a CSV of points (lon,lat,id|name), optional GeoJSON areas");
-  sub->add_option("csv", o->csv, "CSV of charted points: header row with lon, lat and id or name columns")->required();
+      "import-csv",
+      "Make a map file from a chart export: a CSV of points (lon,lat,id|name), optional GeoJSON areas");
+  sub->add_option("csv", o->csv, "CSV of charted points: header row with lon, lat and id or name columns")
+      ->required();
   sub->add_option("--target", o->map.target, "id (or name) of the CSV row that is the target")->required();
   sub->add_option("--origin-lat", o->origin_lat, "origin latitude, degrees (default: southernmost point)");
   sub->add_option("--origin-lon", o->origin_lon, "origin longitude, degrees (default: westernmost point)");
   sub->add_option("--areas", o->areas, "GeoJSON FeatureCollection of Polygon areas (WGS-84)");
   sub->add_option("--name", o->map.name, "map name (default: the CSV file name)");
-  sub->add_option("--position-error-m", o->position_error_m, "charted position error radius of every landmark, metres")
+  sub->add_option("--position-error-m", o->position_error_m,
+                  "charted position error radius of every landmark, metres")
       ->capture_default_str();
   add_map_options(*sub, o->map);
   sub->callback([&run, o] { run = [o] { return run_import(*o); }; });

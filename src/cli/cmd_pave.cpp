@@ -38,23 +38,30 @@ int run_pave(SetOptions o) {
     const auto start = std::chrono::steady_clock::now();
     const std::string name = ref.name;
     bool shown = false;
-    const interval::Paving paving = interval::pave(problem.domain, eps, ref.test, [&](double settled, long tests, double s) {
-      shown = true;
-      // Depth first, so the settled share grows unevenly: the time left is a rough guess.
-      const double left = settled > 0 ? s * (1 - settled) / settled : 0;
-      std::fprintf(stderr, "\rrevisit: paving %s: %.0f %% of the domain settled, %ld box tests, %.1f s, about %.0f s left",
-                   name.c_str(), 100 * settled, tests, s, left);
-    });
+    const interval::Paving paving =
+        interval::pave(problem.domain, eps, ref.test, [&](double settled, long tests, double s) {
+          shown = true;
+          // Depth first, so the settled share grows unevenly: the time left is a rough guess.
+          const double left = settled > 0 ? s * (1 - settled) / settled : 0;
+          std::fprintf(
+              stderr,
+              "\rrevisit: paving %s: %.0f %% of the domain settled, %ld box tests, %.1f s, about %.0f s left",
+              name.c_str(), 100 * settled, tests, s, left);
+        });
     if (shown) std::fputc('\n', stderr);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << "  " << ref.name << ": " << paving.inside.size() + paving.outside.size() + paving.unknown.size()
-              << " boxes (in " << paving.inside.size() << ", out " << paving.outside.size() << ", boundary "
-              << paving.unknown.size() << "), " << paving.tests << " box tests, " << fixed(seconds, 3) << " s\n"
-              << "    Inside " << fixed(paving.inside_area_m2) << " m2, Unknown " << fixed(paving.unknown_area_m2)
-              << " m2, Inside+Unknown " << fixed(paving.inside_area_m2 + paving.unknown_area_m2) << " m2\n";
+    std::cout << "  " << ref.name << ": "
+              << paving.inside.size() + paving.outside.size() + paving.unknown.size() << " boxes (in "
+              << paving.inside.size() << ", out " << paving.outside.size() << ", boundary "
+              << paving.unknown.size() << "), " << paving.tests << " box tests, " << fixed(seconds, 3)
+              << " s\n"
+              << "    Inside " << fixed(paving.inside_area_m2) << " m2, Unknown "
+              << fixed(paving.unknown_area_m2) << " m2, Inside+Unknown "
+              << fixed(paving.inside_area_m2 + paving.unknown_area_m2) << " m2\n";
     const std::string stem = paving_stem(problem, ref);
-    out.write(stem + ".txt", check::format_paving(paving, "revisit pave: " + problem.description + "\nreference " +
-                                                              ref.name + ", eps " + fixed(eps, 6) + " m"));
+    out.write(stem + ".txt",
+              check::format_paving(paving, "revisit pave: " + problem.description + "\nreference " +
+                                               ref.name + ", eps " + fixed(eps, 6) + " m"));
     add_paving_features(layers, paving, check::set_kind_name(problem.query.kind), ref.name, eps);
     const auto& d = problem.domain;
     io::SvgFigure fig({d.xmin, d.ymin, d.xmax, d.ymax});
@@ -82,7 +89,8 @@ int run_pave(SetOptions o) {
 void add_pave(CLI::App& app, Runner& run) {
   auto o = std::make_shared<SetOptions>();
   o->out = "out";
-  CLI::App* sub = app.add_subcommand("pave", "SIVIA paving of a set from its definition (interval reference)");
+  CLI::App* sub =
+      app.add_subcommand("pave", "SIVIA paving of a set from its definition (interval reference)");
   add_set_options(sub, *o);
   sub->add_option("--eps", o->eps, "paving resolution: largest side of an undecided box, metres")->required();
   sub->add_option("--out", o->out, "output folder")->capture_default_str();

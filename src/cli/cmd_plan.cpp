@@ -51,7 +51,7 @@ struct PlanCliOptions {
   bool full_graph = false;
   bool in_order = false;  ///< a tour visits its targets in the map's order
   double relocation_error_m = 0;
-  int simulate = 0;  ///< trajectories per leg to simulate the plan with (0: none)
+  int simulate = 0;         ///< trajectories per leg to simulate the plan with (0: none)
   double time_limit_s = 0;  ///< --time-limit-s (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
   bool html = false;
@@ -147,7 +147,8 @@ Vec2 node_point(const motion::Scene& scene, int i) {
 }
 
 /// The launch region's parts as features of layer "launch".
-void add_launch_features(io::FeatureCollection& layers, const motion::Scene& scene, const planning::LaunchRegion& r) {
+void add_launch_features(io::FeatureCollection& layers, const motion::Scene& scene,
+                         const planning::LaunchRegion& r) {
   for (const planning::LaunchPart& p : r.parts)
     layers.add_polygon_set(p.written, {{"layer", "launch"},
                                        {"side", "inner"},
@@ -163,11 +164,14 @@ void add_map_features(io::FeatureCollection& layers, const motion::Scene& scene)
   for (const Obstacle& o : scene.map().obstacles)
     layers.add_polygon_set({PlainPolygon{o.polygon, {}}}, {{"layer", "obstacle"}, {"obstacle_id", o.id}});
   const Start& start = scene.map().start;
-  if (start.is_point()) layers.add_point(start.shape.front(), {{"layer", "start"}, {"radius_m", start.radius_m}});
-  else layers.add_polygon_set({PlainPolygon{start.shape, {}}}, {{"layer", "start"}});
+  if (start.is_point())
+    layers.add_point(start.shape.front(), {{"layer", "start"}, {"radius_m", start.radius_m}});
+  else
+    layers.add_polygon_set({PlainPolygon{start.shape, {}}}, {{"layer", "start"}});
 }
 
-io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan,
+                                  const PlanCliOptions& o) {
   io::FeatureCollection layers;
   layers.set_name("plan " + scene.map().name);
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
@@ -175,13 +179,17 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
   for (int i = 0; i < scene.landmark_count(); ++i) {
     check_time_limit();  // an A2D per landmark: thousands of landmarks take seconds
     const Landmark& l = scene.landmark(i);
-    for (const auto& [side, set] : {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
-      layers.add_polygon_set(geometry::to_plain(*set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
+    for (const auto& [side, set] :
+         {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
+      layers.add_polygon_set(geometry::to_plain(*set),
+                             {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
   }
   if (plan.launch) add_launch_features(layers, scene, *plan.launch);
   for (const planning::Leg& leg : plan.legs) {
-    const io::Properties p{{"from", node_id(scene, leg.from)}, {"to", node_id(scene, leg.to)},
-                           {"heading_deg", leg.heading_deg}, {"cell_deg", o.heading_cell_deg}};
+    const io::Properties p{{"from", node_id(scene, leg.from)},
+                           {"to", node_id(scene, leg.to)},
+                           {"heading_deg", leg.heading_deg},
+                           {"cell_deg", o.heading_cell_deg}};
     if (leg.from >= 0) {
       io::Properties d{{"layer", "departure"}, {"side", "inner"}};
       d.insert(d.end(), p.begin(), p.end());
@@ -196,7 +204,9 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
       if (e.valid) {
         const double theta = scene.grid().commanded_deg(e.cell).get_d();
         layers.add_line({node_point(scene, e.from), node_point(scene, e.to)},
-                        {{"layer", "edge"}, {"from", node_id(scene, e.from)}, {"to", node_id(scene, e.to)},
+                        {{"layer", "edge"},
+                         {"from", node_id(scene, e.from)},
+                         {"to", node_id(scene, e.to)},
                          {"heading_deg", std::fmod(std::fmod(90 - theta, 360) + 360, 360)}});
       }
   return layers;
@@ -205,14 +215,15 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
 std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
   const Map& m = scene.map();
   std::vector<std::array<double, 4>> boxes;
-  for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(*geometry::bounding_box(scene.projection(i).outer));
+  for (int i = 0; i < scene.landmark_count(); ++i)
+    boxes.push_back(*geometry::bounding_box(scene.projection(i).outer));
   const Vec2 s = m.start.shape.front();
   boxes.push_back({s.x, s.y, s.x, s.y});
   io::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Plan on " + m.name + " (method " + std::to_string(o.method) + "): " +
-                (plan.status == planning::PlanStatus::Found ? std::to_string(plan.legs.size()) + " legs, " +
-                                                                  fixed(plan.cost_m, 1) + " m"
-                                                            : "no plan"));
+                (plan.status == planning::PlanStatus::Found
+                     ? std::to_string(plan.legs.size()) + " legs, " + fixed(plan.cost_m, 1) + " m"
+                     : "no plan"));
   const io::Style ring = paint("none", "#9a9a9a", 0.5, 0);
   const io::Style contour = paint("none", "#2ca02c", 1.2, 0);
   const io::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.45);
@@ -236,7 +247,8 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   if (plan.launch) fig.add_polygon_set(plan.launch->outline, launch);
   for (const planning::Leg& l : plan.legs)
     if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
-  for (const planning::Leg& l : plan.legs) fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
+  for (const planning::Leg& l : plan.legs)
+    fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
   for (int i = 0; i < scene.landmark_count(); ++i)
     draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
   fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
@@ -282,7 +294,8 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   start_time_limit(o.time_limit_s);
   auto s = std::make_unique<Search>();
   s->map = io::read_map(o.map);
-  if (o.method != 1 && o.method != 2) throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
+  if (o.method != 1 && o.method != 2)
+    throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   if (o.threads < 0) throw Error("--threads: must be 0 (all cores) or a positive count");
   check_tol_m(o.tol_m);
   check_relocation_error_m(o.relocation_error_m);
@@ -294,7 +307,8 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
                                                   exact_deg(s->map.motion.heading_error_deg));
   s->scene = std::make_unique<motion::Scene>(s->map, *s->grid, o.tol_m, o.margin_m);
   planning::PlanOptions& options = s->options;
-  options.method = o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+  options.method =
+      o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   options.k = o.k;
   options.threads = o.threads;
   options.full_graph = o.full_graph;
@@ -304,8 +318,8 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.progress = [](int evaluated, int valid, int candidates, double seconds) {
     g_done = evaluated, g_found = valid;
     // The search stops at the target, usually long before every candidate: an upper bound.
-    std::fprintf(stderr, "\rrevisit: %d of at most %d candidate edges evaluated (%d valid), %.1f s", evaluated,
-                 candidates, valid, seconds);
+    std::fprintf(stderr, "\rrevisit: %d of at most %d candidate edges evaluated (%d valid), %.1f s",
+                 evaluated, candidates, valid, seconds);
   };
   return s;
 }
@@ -351,18 +365,18 @@ int run_plan(const PlanCliOptions& o) {
   if (const double peak = peak_resident_mib(); peak > 0) std::printf("peak memory %.0f MiB\n", peak);
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
-  if (o.simulate > 0) return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
+  if (o.simulate > 0)
+    return simulate_plan_file(map, o.map, out.final_path("plan.json").string(), o.simulate, 1, o.out);
   return 0;
 }
-
 
 std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion& r) {
   const Map& m = scene.map();
   std::vector<std::array<double, 4>> boxes;
   for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.launch_box(i));
   io::SvgFigure fig(figure_box(boxes, 2), 900);
-  fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " + std::to_string(r.parts.size()) +
-                " parts");
+  fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " +
+                std::to_string(r.parts.size()) + " parts");
   const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
   const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
   for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
@@ -387,12 +401,15 @@ int run_launch(const PlanCliOptions& o) {
     g_done = done, g_found = found;
     // Every first leg is computed: the time left is estimated from the rate so far.
     const double left = done > 0 ? seconds * (total - done) / done : 0;
-    std::fprintf(stderr, "\rrevisit: launch: %d of %d first legs computed (%d reach their landmark), %.1f s, about %.0f s left",
+    std::fprintf(stderr,
+                 "\rrevisit: launch: %d of %d first legs computed (%d reach their landmark), %.1f s, about "
+                 "%.0f s left",
                  done, total, found, seconds, left);
   };
   io::OutputDir out(o.out, {"launch.local.geojson", "launch.geojson", "launch.svg"});
   const auto started = std::chrono::steady_clock::now();
-  const planning::LaunchRegion region = reporting_stop([&] { return planning::launch_region(scene, options); });
+  const planning::LaunchRegion region =
+      reporting_stop([&] { return planning::launch_region(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 
@@ -410,19 +427,23 @@ int run_launch(const PlanCliOptions& o) {
   for (std::size_t i = 0; i < region.parts.size();) {
     std::size_t j = i;
     std::vector<const PolygonSet*> sets;
-    for (; j < region.parts.size() && region.parts[j].landmark == region.parts[i].landmark; ++j) sets.push_back(&region.parts[j].region);
+    for (; j < region.parts.size() && region.parts[j].landmark == region.parts[i].landmark; ++j)
+      sets.push_back(&region.parts[j].region);
     std::printf("%-28s %9zu %10.1f %12.1f\n", scene.landmark(region.parts[i].landmark).id.c_str(), j - i,
                 region.parts[i].cost_m, geometry::area_approx(geometry::join_all(sets)));
     i = j;
   }
-  std::printf("launch region: %.1f m2 in %zu parts; %d landmarks (the target included) have a certified chain to the "
-              "target (%d edges evaluated)\n",
-              region.area_m2, region.parts.size(), region.reachable_landmarks, region.evaluated_edges);
+  std::printf(
+      "launch region: %.1f m2 in %zu parts; %d landmarks (the target included) have a certified chain to the "
+      "target (%d edges evaluated)\n",
+      region.area_m2, region.parts.size(), region.reachable_landmarks, region.evaluated_edges);
   std::string written;
   for (const std::string& f : files) written += (written.empty() ? "" : ", ") + f;
   std::printf("computed in %.2f s; wrote %s, launch.svg\n", seconds, written.c_str());
   if (region.parts.empty()) {
-    std::printf("no launch point at this resolution: no first leg certainly detects a landmark that reaches the target\n");
+    std::printf(
+        "no launch point at this resolution: no first leg certainly detects a landmark that reaches the "
+        "target\n");
     return 1;
   }
   return 0;
@@ -434,17 +455,23 @@ namespace {
 /// The options plan and launch share (the map, the method and the search's resolution).
 void add_search_options(CLI::App* sub, PlanCliOptions& o) {
   sub->add_option("map", o.map, "map file (JSON)")->required();
-  sub->add_option("--method", o.method, "departure method: 1 leave while seeing, 2 turn on the spot")->capture_default_str();
+  sub->add_option("--method", o.method, "departure method: 1 leave while seeing, 2 turn on the spot")
+      ->capture_default_str();
   sub->add_option("--out", o.out, "output folder")->capture_default_str();
-  sub->add_option("--heading-cell-deg", o.heading_cell_deg, "heading cell width, degrees (divides 360)")->capture_default_str();
-  sub->add_option("--k", o.k, "candidate edges per landmark: the K nearest, plus the target")->capture_default_str();
+  sub->add_option("--heading-cell-deg", o.heading_cell_deg, "heading cell width, degrees (divides 360)")
+      ->capture_default_str();
+  sub->add_option("--k", o.k, "candidate edges per landmark: the K nearest, plus the target")
+      ->capture_default_str();
   sub->add_option("--tol-m", o.tol_m, "arc tolerance, metres")->capture_default_str();
   add_margin_option(sub, o.margin_m);
-  sub->add_option("--threads", o.threads, "edge evaluations in parallel (0: all cores)")->capture_default_str();
-  sub->add_option("--relocation-error-m", o.relocation_error_m, "relocation error radius, metres")->capture_default_str();
-  sub->add_option("--memory-mb", o.memory_mb,
-                  "memory budget, MiB: the caches of exact sets evict their least recently used entries to stay "
-                  "within it (recomputed on demand, same plan)")
+  sub->add_option("--threads", o.threads, "edge evaluations in parallel (0: all cores)")
+      ->capture_default_str();
+  sub->add_option("--relocation-error-m", o.relocation_error_m, "relocation error radius, metres")
+      ->capture_default_str();
+  sub->add_option(
+         "--memory-mb", o.memory_mb,
+         "memory budget, MiB: the caches of exact sets evict their least recently used entries to stay "
+         "within it (recomputed on demand, same plan)")
       ->capture_default_str();
   add_time_limit_option(sub, o.time_limit_s);
 }
@@ -453,12 +480,16 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
 
 void add_plan(CLI::App& app, Runner& run) {
   auto o = std::make_shared<PlanCliOptions>();
-  CLI::App* sub = app.add_subcommand("plan", "A certified plan to revisit the map's target, or a certified no-plan");
+  CLI::App* sub =
+      app.add_subcommand("plan", "A certified plan to revisit the map's target, or a certified no-plan");
   add_search_options(sub, *o);
-  sub->add_flag("--full-graph", o->full_graph, "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
-  sub->add_flag("--in-order", o->in_order,
-                "a map with \"targets\": visit them in the map's order (default: the order of least certified cost)");
-  sub->add_option("--simulate", o->simulate, "then simulate the plan: trajectories per leg (0: no simulation, at most 1000000)")
+  sub->add_flag("--full-graph", o->full_graph,
+                "evaluate every candidate edge, each with a working heading (draws the graph like Fig. 8)");
+  sub->add_flag(
+      "--in-order", o->in_order,
+      "a map with \"targets\": visit them in the map's order (default: the order of least certified cost)");
+  sub->add_option("--simulate", o->simulate,
+                  "then simulate the plan: trajectories per leg (0: no simulation, at most 1000000)")
       ->check(CLI::Range(0, 1000000));
   sub->add_flag("--html", o->html,
                 "also write plan.html: the layers in the browser viewer, one self-contained page");

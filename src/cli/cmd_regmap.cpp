@@ -52,7 +52,8 @@ int run_regmap(const RegmapOptions& o) {
   layers.set_name("regmap " + landmark.id);
   if (map.origin) layers.set_origin(*map.origin);
   add_landmark_feature(layers, landmark, "landmark");
-  const io::Properties common{{"landmark_id", landmark.id}, {"heading_deg", o.heading_deg}, {"cell_deg", o.cell_deg}};
+  const io::Properties common{
+      {"landmark_id", landmark.id}, {"heading_deg", o.heading_deg}, {"cell_deg", o.cell_deg}};
   for (const auto& [side, set] : {std::pair{"inner", &slice.inner}, std::pair{"outer", &slice.outer}}) {
     io::Properties p{{"layer", "regmap"}, {"side", side}};
     p.insert(p.end(), common.begin(), common.end());
@@ -60,7 +61,8 @@ int run_regmap(const RegmapOptions& o) {
     layers.add_polygon_set(written(*set, side), p);
   }
   for (const auto& [side, set] : {std::pair{"inner", &a2d.inner}, std::pair{"outer", &a2d.outer}})
-    layers.add_polygon_set(written(*set, side), {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
+    layers.add_polygon_set(written(*set, side),
+                           {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
   io::write_layers(out, "regmap", layers, map.origin);
 
   // The figure, like the paper's Fig. 3: the inner set light grey, the uncertain band dark
@@ -99,7 +101,8 @@ void add_regmap(CLI::App& app, Runner& run) {
   sub->add_option("map", options->map, "map file (JSON, DESIGN.md section 6)")->required();
   sub->add_option("--landmark", options->landmark, "landmark id")->required();
   sub->add_option("--heading-deg", options->heading_deg, "heading, degrees clockwise from North")->required();
-  sub->add_option("--cell-deg", options->cell_deg, "width of the heading cell, degrees")->capture_default_str();
+  sub->add_option("--cell-deg", options->cell_deg, "width of the heading cell, degrees")
+      ->capture_default_str();
   sub->add_option("--tol-m", options->tol_m, "arc tolerance, metres")->capture_default_str();
   add_margin_option(sub, options->margin_m);
   sub->add_option("--out", options->out, "output folder")->capture_default_str();

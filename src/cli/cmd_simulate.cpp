@@ -26,7 +26,7 @@ struct SimulateCliOptions {
   int samples = 2000;
   std::uint64_t seed = 1;
   std::string out = "out/simulate";
-  int leg = -1;                 ///< replay one trajectory of this leg (with --point, --delta-deg)
+  int leg = -1;  ///< replay one trajectory of this leg (with --point, --delta-deg)
   std::vector<double> point;
   double delta_deg = 0;
 };
@@ -45,7 +45,8 @@ Vec2 point_on(const sim::Trajectory& t, double s) {
   return {t.departure.x + s * std::cos(t.course_rad), t.departure.y + s * std::sin(t.course_rad)};
 }
 
-io::FeatureCollection trajectory_layers(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report) {
+io::FeatureCollection trajectory_layers(const Map& map, const sim::PlanFile& plan,
+                                        const sim::SimReport& report) {
   io::FeatureCollection layers;
   layers.set_name("simulate " + map.name);
   if (map.origin) layers.set_origin(*map.origin);
@@ -53,13 +54,22 @@ io::FeatureCollection trajectory_layers(const Map& map, const sim::PlanFile& pla
     const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
     const std::string from = sim::node_name(map, leg.from), to = sim::node_name(map, leg.to);
     if (!leg.departure.empty())
-      layers.add_polygon_set(leg.departure, {{"layer", "departure"}, {"side", "inner"}, {"from", from}, {"to", to},
+      layers.add_polygon_set(leg.departure, {{"layer", "departure"},
+                                             {"side", "inner"},
+                                             {"from", from},
+                                             {"to", to},
                                              {"heading_deg", leg.heading_deg}});
     for (const sim::Trajectory& t : r.all) {
-      io::Properties p{{"layer", "trajectory"}, {"from", from}, {"to", to}, {"label", t.ok() ? "ok" : "failure"},
-                       {"heading_deg", leg.heading_deg}, {"delta_deg", t.delta_deg}};
-      if (t.ok()) p.push_back({"detection_m", t.detection_m});
-      else p.push_back({"failure", t.detail});
+      io::Properties p{{"layer", "trajectory"},
+                       {"from", from},
+                       {"to", to},
+                       {"label", t.ok() ? "ok" : "failure"},
+                       {"heading_deg", leg.heading_deg},
+                       {"delta_deg", t.delta_deg}};
+      if (t.ok())
+        p.push_back({"detection_m", t.detection_m});
+      else
+        p.push_back({"failure", t.detail});
       // A trajectory stopped at t = 0 (departure not seen) is drawn as a tiny stub.
       layers.add_line({t.departure, point_on(t, std::max(t.end_m, 1e-3))}, p);
     }
@@ -77,9 +87,9 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
   for (const sim::LegReport& r : report.legs)
     for (const sim::Trajectory& t : r.kept) grow(point_on(t, t.end_m));
   io::SvgFigure fig(figure_box(boxes, map.sensor.range_max_m * 0.5), 900);
-  fig.set_title("Simulation of the plan on " + map.name + " (method " + std::to_string(plan.method) + "): " +
-                std::to_string(report.samples) + " trajectories per leg, " + std::to_string(report.failures()) +
-                " failures");
+  fig.set_title("Simulation of the plan on " + map.name + " (method " + std::to_string(plan.method) +
+                "): " + std::to_string(report.samples) + " trajectories per leg, " +
+                std::to_string(report.failures()) + " failures");
   const io::Style ring = paint("none", "#9a9a9a", 0.5, 0);
   const io::Style obstacle = paint("#7f7f7f", "#404040", 0.8, 0.6);
   const io::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.35);
@@ -99,12 +109,14 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
     if (!leg.departure.empty()) fig.add_polygon_set(leg.departure, departure);
   for (std::size_t li = 0; li < report.legs.size(); ++li) {
     const sim::LegReport& r = report.legs[li];
-    for (const sim::Trajectory& t : r.kept) fig.add_polyline({t.departure, point_on(t, t.end_m)}, t.ok() ? yellow : failure);
+    for (const sim::Trajectory& t : r.kept)
+      fig.add_polyline({t.departure, point_on(t, t.end_m)}, t.ok() ? yellow : failure);
     // Relocation (visually guided, assumed by the paper) from each detection pose to the next
     // leg's first fan point, in magenta.
     if (li + 1 < report.legs.size()) {
       const auto& next = report.legs[li + 1].kept;
-      const auto anchor = std::find_if(next.begin(), next.end(), [](const sim::Trajectory& t) { return t.ok(); });
+      const auto anchor =
+          std::find_if(next.begin(), next.end(), [](const sim::Trajectory& t) { return t.ok(); });
       if (anchor != next.end())
         for (const sim::Trajectory& t : r.kept)
           if (t.ok()) fig.add_polyline({point_on(t, t.end_m), anchor->departure}, magenta);
@@ -124,7 +136,8 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
       fig.add_marker(r.departure_points[k], io::Marker::Dot, 2.5, "#b30000");
   }
   for (int i = 0; i < sim::landmark_count(map); ++i)
-    draw_landmark(fig, sim::landmark_at(map, i), i >= static_cast<int>(map.landmarks.size()) ? "#d62728" : "#2ca02c", true);
+    draw_landmark(fig, sim::landmark_at(map, i),
+                  i >= static_cast<int>(map.landmarks.size()) ? "#d62728" : "#2ca02c", true);
   fig.add_marker(map.start.shape.front(), io::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(map.start.shape.front(), "start");
   fig.add_legend_entry(departure, "departure sets of the legs");
@@ -148,7 +161,10 @@ void print_report(const Map& map, const sim::PlanFile& plan, const sim::SimRepor
     std::printf("%-4d %-8s %-8s %11.2f %12ld %9ld %23s %21s\n", r.leg, sim::node_name(map, leg.from).c_str(),
                 sim::node_name(map, leg.to).c_str(), leg.heading_deg, r.trajectories, r.failures,
                 any ? (fixed(r.min_detection_m, 2) + " .. " + fixed(r.max_detection_m, 2)).c_str() : "-",
-                any ? (fixed(r.min_detection_m / (v * (1 + ev)), 1) + " .. " + fixed(r.max_detection_m / (v * (1 - ev)), 1)).c_str() : "-");
+                any ? (fixed(r.min_detection_m / (v * (1 + ev)), 1) + " .. " +
+                       fixed(r.max_detection_m / (v * (1 - ev)), 1))
+                          .c_str()
+                    : "-");
     if (r.outside_plan_bounds > 0)
       std::printf("     note: %ld detections outside the plan's distance_m [%s, %s]\n", r.outside_plan_bounds,
                   fixed(leg.distance_m[0], 2).c_str(), fixed(leg.distance_m[1], 2).c_str());
@@ -161,12 +177,14 @@ void print_failures(const Map& map, const sim::PlanFile& plan, const sim::SimRep
     if (!r.first_failure) continue;
     const sim::Trajectory& t = *r.first_failure;
     const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
-    std::printf("FAILURE seed %" PRIu64 " leg %d (%s, heading %s deg): point (%s, %s), delta_deg %s: %s: %s\n",
-                report.seed, r.leg, leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(t.departure.x).c_str(),
-                g17(t.departure.y).c_str(), g17(t.delta_deg).c_str(), sim::outcome_name(t.outcome).c_str(),
-                t.detail.c_str());
-    std::printf("  reproduce: revisit simulate %s %s --leg %d --point %s %s --delta-deg %s\n", map_path.c_str(),
-                plan_path.c_str(), r.leg, g17(t.departure.x).c_str(), g17(t.departure.y).c_str(), g17(t.delta_deg).c_str());
+    std::printf("FAILURE seed %" PRIu64
+                " leg %d (%s, heading %s deg): point (%s, %s), delta_deg %s: %s: %s\n",
+                report.seed, r.leg, leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(),
+                g17(t.departure.x).c_str(), g17(t.departure.y).c_str(), g17(t.delta_deg).c_str(),
+                sim::outcome_name(t.outcome).c_str(), t.detail.c_str());
+    std::printf("  reproduce: revisit simulate %s %s --leg %d --point %s %s --delta-deg %s\n",
+                map_path.c_str(), plan_path.c_str(), r.leg, g17(t.departure.x).c_str(),
+                g17(t.departure.y).c_str(), g17(t.delta_deg).c_str());
   }
 }
 
@@ -177,13 +195,15 @@ int run_replay(const Map& map, const sim::PlanFile& plan, const SimulateCliOptio
     throw Error("--point: give the departure point as two numbers X Y (local metres)");
   const double alpha = map.motion.heading_error_deg;
   if (!(std::abs(o.delta_deg) <= alpha))
-    throw Error("--delta-deg: must be within the compass error [-" + fixed(alpha) + ", " + fixed(alpha) + "] degrees");
+    throw Error("--delta-deg: must be within the compass error [-" + fixed(alpha) + ", " + fixed(alpha) +
+                "] degrees");
   const sim::Trajectory t = sim::simulate_trajectory(map, plan, o.leg, {o.point[0], o.point[1]}, o.delta_deg);
   const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
   std::printf("leg %d (%s), heading %s deg, delta %s deg, course %s deg (internal): %s%s%s\n", o.leg,
               leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(o.delta_deg).c_str(),
               g17(t.course_rad * 180 / kPi).c_str(), sim::outcome_name(t.outcome).c_str(),
-              t.ok() ? ", goal detected at " : ": ", t.ok() ? (fixed(t.detection_m, 6) + " m").c_str() : t.detail.c_str());
+              t.ok() ? ", goal detected at " : ": ",
+              t.ok() ? (fixed(t.detection_m, 6) + " m").c_str() : t.detail.c_str());
   return t.ok() ? 0 : 1;
 }
 
@@ -220,16 +240,18 @@ int simulate_plan_file(const Map& map, const std::string& map_path, const std::s
   out.commit();
   print_report(map, plan, report);
   print_failures(map, plan, report, map_path, plan_path);
-  std::printf("simulated %ld trajectories in %.2f s (seed %" PRIu64 "): %s; wrote %s, trajectories.local.geojson\n",
-              static_cast<long>(report.samples) * static_cast<long>(report.legs.size()), seconds, seed,
-              report.failures() == 0 ? "no failures" : (std::to_string(report.failures()) + " FAILURES").c_str(),
-              out.final_path("simulate.svg").string().c_str());
+  std::printf(
+      "simulated %ld trajectories in %.2f s (seed %" PRIu64 "): %s; wrote %s, trajectories.local.geojson\n",
+      static_cast<long>(report.samples) * static_cast<long>(report.legs.size()), seconds, seed,
+      report.failures() == 0 ? "no failures" : (std::to_string(report.failures()) + " FAILURES").c_str(),
+      out.final_path("simulate.svg").string().c_str());
   return report.failures() == 0 ? 0 : 1;
 }
 
 void add_simulate(CLI::App& app, Runner& run) {
   auto o = std::make_shared<SimulateCliOptions>();
-  CLI::App* sub = app.add_subcommand("simulate", "Validate a plan by simulation with the raw sensor model (Fig. 9)");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "Validate a plan by simulation with the raw sensor model (Fig. 9)");
   sub->add_option("map", o->map, "map file (JSON)")->required();
   sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
   sub->add_option("--samples", o->samples, "trajectories per leg")->capture_default_str();
@@ -237,8 +259,9 @@ void add_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--seed", o->seed, "random seed (departure points and heading errors), 0 … 2^64 − 1")
       ->check(CLI::Validator(
           [](std::string& s) {
-            return !s.empty() && s[0] == '-' ? "must be a whole number in [0, 2^64 - 1] (got " + s + "); give a seed >= 0"
-                                             : std::string();
+            return !s.empty() && s[0] == '-'
+                       ? "must be a whole number in [0, 2^64 - 1] (got " + s + "); give a seed >= 0"
+                       : std::string();
           },
           "SEED"))
       ->capture_default_str();

@@ -49,7 +49,9 @@ struct Extent {
   }
 };
 
-std::string lonlat_text(const io::LonLat& g) { return "[" + fixed(g.lon_deg, 7) + ", " + fixed(g.lat_deg, 7) + "]"; }
+std::string lonlat_text(const io::LonLat& g) {
+  return "[" + fixed(g.lon_deg, 7) + ", " + fixed(g.lat_deg, 7) + "]";
+}
 
 /// A 2-d tree over points (indices into `p`), for the nearest-neighbour statistic: building
 /// and all n queries are O(n log n) (the O(n²) double loop took 7 s at 40,000 landmarks).
@@ -71,7 +73,8 @@ class KdTree {
   void build(std::size_t lo, std::size_t hi, int depth) {
     if (hi - lo <= 1) return;
     const std::size_t mid = lo + (hi - lo) / 2;
-    std::nth_element(index_.begin() + static_cast<std::ptrdiff_t>(lo), index_.begin() + static_cast<std::ptrdiff_t>(mid),
+    std::nth_element(index_.begin() + static_cast<std::ptrdiff_t>(lo),
+                     index_.begin() + static_cast<std::ptrdiff_t>(mid),
                      index_.begin() + static_cast<std::ptrdiff_t>(hi),
                      [&](std::size_t a, std::size_t b) { return coord(a, depth) < coord(b, depth); });
     build(lo, mid, depth + 1);
@@ -127,30 +130,35 @@ int run_validate(const ValidateOptions& o) {
   for (const Landmark& l : map.landmarks) extent.add(l.shape);
   for (const Landmark& t : map.targets) extent.add(t.shape);
   for (const Obstacle& ob : map.obstacles) extent.add(ob.polygon);
-  if (map.start.is_point()) extent.add(map.start.shape.front(), map.start.radius_m);
-  else extent.add(map.start.shape);
+  if (map.start.is_point())
+    extent.add(map.start.shape.front(), map.start.radius_m);
+  else
+    extent.add(map.start.shape);
 
   std::cout << o.map << ": valid map \"" << map.name << "\"\n"
             << "  landmarks: " << map.landmarks.size() << " (" << points << " points, " << polygons
-            << " polygons; " << uncertain << " with a position error)\n"
-            ;
+            << " polygons; " << uncertain << " with a position error)\n";
   for (std::size_t t = 0; t < map.targets.size(); ++t)
-    std::cout << (map.is_tour() ? "  target " + std::to_string(t + 1) + ": " : "  target:    ") << map.targets[t].id << " ("
-              << (map.targets[t].is_point() ? "point" : std::to_string(map.targets[t].shape.size()) + "-vertex polygon")
+    std::cout << (map.is_tour() ? "  target " + std::to_string(t + 1) + ": " : "  target:    ")
+              << map.targets[t].id << " ("
+              << (map.targets[t].is_point() ? "point"
+                                            : std::to_string(map.targets[t].shape.size()) + "-vertex polygon")
               << ")\n";
   if (map.start.is_point())
-    std::cout << "  start:     point [" << fixed(map.start.shape[0].x, 2) << ", " << fixed(map.start.shape[0].y, 2)
-              << "] m, radius " << fixed(map.start.radius_m, 2) << " m\n";
+    std::cout << "  start:     point [" << fixed(map.start.shape[0].x, 2) << ", "
+              << fixed(map.start.shape[0].y, 2) << "] m, radius " << fixed(map.start.radius_m, 2) << " m\n";
   else
     std::cout << "  start:     " << map.start.shape.size() << "-vertex polygon\n";
   std::cout << "  obstacles: " << map.obstacles.size() << "\n"
             << "  extent:    x [" << fixed(extent.xmin, 1) << ", " << fixed(extent.xmax, 1) << "] m, y ["
             << fixed(extent.ymin, 1) << ", " << fixed(extent.ymax, 1) << "] m ("
-            << fixed(extent.xmax - extent.xmin, 1) << " m x " << fixed(extent.ymax - extent.ymin, 1) << " m)\n";
+            << fixed(extent.xmax - extent.xmin, 1) << " m x " << fixed(extent.ymax - extent.ymin, 1)
+            << " m)\n";
   if (map.origin) {
     const io::LocalFrame frame(*map.origin);
-    std::cout << "  origin:    lat " << fixed(map.origin->lat_deg, 7) << ", lon " << fixed(map.origin->lon_deg, 7)
-              << " (WGS-84); extent from " << lonlat_text(frame.to_wgs84({extent.xmin, extent.ymin})) << " to "
+    std::cout << "  origin:    lat " << fixed(map.origin->lat_deg, 7) << ", lon "
+              << fixed(map.origin->lon_deg, 7) << " (WGS-84); extent from "
+              << lonlat_text(frame.to_wgs84({extent.xmin, extent.ymin})) << " to "
               << lonlat_text(frame.to_wgs84({extent.xmax, extent.ymax})) << " [lon, lat]\n";
   } else {
     std::cout << "  origin:    none (layers are written in local metres only)\n";
@@ -160,7 +168,8 @@ int run_validate(const ValidateOptions& o) {
             << 2 * map.sensor.half_aperture_deg << " deg)\n"
             << "  motion:    heading error +/- " << map.motion.heading_error_deg << " deg, speed "
             << map.motion.speed_mps << " m/s +/- " << 100 * map.motion.speed_error << " %, legs "
-            << (map.motion.max_leg_length_m ? "up to " + fixed(*map.motion.max_leg_length_m, 1) + " m" : std::string("unbounded"))
+            << (map.motion.max_leg_length_m ? "up to " + fixed(*map.motion.max_leg_length_m, 1) + " m"
+                                            : std::string("unbounded"))
             << "\n";
 
   // Spacing of the relocation chain (landmarks and the target): a leg can only be certified
@@ -171,10 +180,11 @@ int run_validate(const ValidateOptions& o) {
   if (centres.size() >= 2) {
     std::vector<double> nearest = nearest_neighbour_distances(centres);
     std::sort(nearest.begin(), nearest.end());
-    const double median = nearest.size() % 2 ? nearest[nearest.size() / 2]
-                                             : (nearest[nearest.size() / 2 - 1] + nearest[nearest.size() / 2]) / 2;
-    const auto isolated = std::count_if(nearest.begin(), nearest.end(),
-                                        [&](double d) { return d > map.sensor.range_max_m; });
+    const double median = nearest.size() % 2
+                              ? nearest[nearest.size() / 2]
+                              : (nearest[nearest.size() / 2 - 1] + nearest[nearest.size() / 2]) / 2;
+    const auto isolated =
+        std::count_if(nearest.begin(), nearest.end(), [&](double d) { return d > map.sensor.range_max_m; });
     std::cout << "  spacing:   nearest-neighbour distance between landmarks and target (centres) min "
               << fixed(nearest.front(), 1) << " m, median " << fixed(median, 1) << " m, max "
               << fixed(nearest.back(), 1) << " m; " << isolated << " of " << nearest.size()

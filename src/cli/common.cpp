@@ -17,12 +17,12 @@ PlainPolygonSet written(const PolygonSet& set, const std::string& side) {
 }
 
 void add_margin_option(CLI::App* sub, double& margin_m) {
-  sub->add_option("--margin-m", margin_m,
-                  "how far inside its exact set every guarantee is read, metres (0 < m <= 0.5): the sonar's "
-                  "apex, forbidden shadows and obstacles are kept this far away, departure sets are eroded by it")
+  sub->add_option(
+         "--margin-m", margin_m,
+         "how far inside its exact set every guarantee is read, metres (0 < m <= 0.5): the sonar's "
+         "apex, forbidden shadows and obstacles are kept this far away, departure sets are eroded by it")
       ->capture_default_str();
 }
-
 
 mpq_class exact_deg(double deg) {
   if (!std::isfinite(deg)) throw Error("an angle is not a finite number of degrees");
@@ -31,11 +31,13 @@ mpq_class exact_deg(double deg) {
 
 mpq_class cell_width(double cell_deg, const std::string& flag) {
   if (!std::isfinite(cell_deg) || cell_deg <= 0 || cell_deg > 45)
-    throw Error(flag + ": must be a number of degrees in [0.1, 45] (got " + fixed(cell_deg) + "); use e.g. 1, 2.5 or 5");
+    throw Error(flag + ": must be a number of degrees in [0.1, 45] (got " + fixed(cell_deg) +
+                "); use e.g. 1, 2.5 or 5");
   if (cell_deg < 0.1)
-    throw Error(flag + ": must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
-                "); finer cells only multiply the work (360 / cell slices per landmark) without a better plan "
-                "than the compass error allows; use e.g. 1, 2.5 or 5");
+    throw Error(
+        flag + ": must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
+        "); finer cells only multiply the work (360 / cell slices per landmark) without a better plan "
+        "than the compass error allows; use e.g. 1, 2.5 or 5");
   const mpq_class w(cell_deg);
   if (mpq_class(mpq_class(360) / w).get_den() != 1)
     throw Error(flag + ": " + fixed(cell_deg) + " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
@@ -49,9 +51,10 @@ std::string shortest(double v) {
 }
 
 void add_time_limit_option(CLI::App* sub, double& seconds) {
-  sub->add_option("--time-limit-s", seconds,
-                  "stop after this many seconds with exit code 4 (no certificate either way), saying how far the "
-                  "work got; 0: no limit")
+  sub->add_option(
+         "--time-limit-s", seconds,
+         "stop after this many seconds with exit code 4 (no certificate either way), saying how far the "
+         "work got; 0: no limit")
       ->capture_default_str();
 }
 
@@ -97,8 +100,10 @@ std::string fixed(double v, int decimals) {
 void add_landmark_feature(io::FeatureCollection& layers, const Landmark& l, const std::string& role) {
   io::Properties p{{"layer", "landmark"}, {"landmark_id", l.id}, {"label", role}};
   if (l.position_error_m > 0) p.push_back({"position_error_m", l.position_error_m});
-  if (l.is_point()) layers.add_point(l.shape.front(), p);
-  else layers.add_polygon_set({PlainPolygon{l.shape, {}}}, p);
+  if (l.is_point())
+    layers.add_point(l.shape.front(), p);
+  else
+    layers.add_polygon_set({PlainPolygon{l.shape, {}}}, p);
 }
 
 void draw_landmark(io::SvgFigure& fig, const Landmark& l, const std::string& colour, bool label) {

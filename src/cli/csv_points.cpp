@@ -14,7 +14,8 @@ namespace revisit::cli {
 namespace {
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -31,9 +32,12 @@ bool split_csv(const std::string& line, std::vector<std::string>& fields) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else fields.back() += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        fields.back() += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        fields.back() += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -69,8 +73,8 @@ void check_imported_id(const std::string& id, const std::string& where) {
                   "\" holds a control character (NUL, newline, tab …), which would break the map's "
                   "layers and the plan's tables; remove it from the id");
   if (id.size() > kMaxImportedIdBytes)
-    throw Error(where + ": the id \"" + io::printable(id) + "\" is longer than " + std::to_string(kMaxImportedIdBytes) +
-                " bytes; give it a shorter name");
+    throw Error(where + ": the id \"" + io::printable(id) + "\" is longer than " +
+                std::to_string(kMaxImportedIdBytes) + " bytes; give it a shorter name");
 }
 
 std::vector<Charted> parse_csv_points(const std::string& text, const std::string& path) {
@@ -82,18 +86,23 @@ std::vector<Charted> parse_csv_points(const std::string& text, const std::string
   std::string line;
   std::vector<std::string> fields;
   if (!std::getline(in, line) || !split_csv(line, fields))
-    throw Error(path + ": line 1: no header row; the first line must name the columns, e.g. lon,lat,kind,name");
+    throw Error(path +
+                ": line 1: no header row; the first line must name the columns, e.g. lon,lat,kind,name");
   if (!fields.empty() && fields[0].rfind("\xEF\xBB\xBF", 0) == 0) fields[0].erase(0, 3);  // UTF-8 BOM
   const std::vector<std::string> header = fields;
   std::optional<std::size_t> lon, lat, id;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     const std::string h = lower(fields[i]);
-    if (h == "lon" || h == "longitude" || h == "long") lon = i;
-    else if (h == "lat" || h == "latitude") lat = i;
-    else if (h == "id" || (h == "name" && !id)) id = i;
+    if (h == "lon" || h == "longitude" || h == "long")
+      lon = i;
+    else if (h == "lat" || h == "latitude")
+      lat = i;
+    else if (h == "id" || (h == "name" && !id))
+      id = i;
   }
   if (!lon || !lat)
-    throw Error(path + ": line 1: the header \"" + io::printable(trim(line), 80) + "\" has no " + (!lon ? "lon" : "lat") +
+    throw Error(path + ": line 1: the header \"" + io::printable(trim(line), 80) + "\" has no " +
+                (!lon ? "lon" : "lat") +
                 " column; name the columns lon and lat (decimal degrees, WGS-84), plus id or name");
   std::vector<Charted> rows;
   std::map<std::string, std::size_t> seen;
@@ -116,9 +125,9 @@ std::vector<Charted> parse_csv_points(const std::string& text, const std::string
                   "; every charted feature needs its own id");
     rows.push_back(std::move(c));
   }
-  if (rows.empty()) throw Error(path + ": no feature rows after the header; export at least one charted feature");
+  if (rows.empty())
+    throw Error(path + ": no feature rows after the header; export at least one charted feature");
   return rows;
 }
-
 
 }  // namespace revisit::cli

@@ -14,19 +14,22 @@ void add_set_options(CLI::App* sub, SetOptions& o) {
   sub->add_option("--landmark", o.landmark, "landmark id (regmap, a2d)");
   sub->add_option("--to", o.to, "goal landmark id (back, wback, backf)");
   sub->add_option("--from", o.from, "departure landmark id (backf; default: the start)");
-  sub->add_option("--heading-deg", o.heading_deg, "heading, degrees clockwise from North")->capture_default_str();
+  sub->add_option("--heading-deg", o.heading_deg, "heading, degrees clockwise from North")
+      ->capture_default_str();
   sub->add_option("--cell-deg", o.cell_deg, "heading cell width, degrees")->capture_default_str();
 }
 
 check::SetQuery to_query(const SetOptions& o) {
   check::SetQuery q;
   q.kind = check::parse_set_kind(o.set);
-  const bool leg = q.kind == check::SetKind::Back || q.kind == check::SetKind::Wback ||
-                   q.kind == check::SetKind::Backf;
+  const bool leg =
+      q.kind == check::SetKind::Back || q.kind == check::SetKind::Wback || q.kind == check::SetKind::Backf;
   const bool landmark = q.kind == check::SetKind::Regmap || q.kind == check::SetKind::A2d;
   // A flag the set does not use is a mistake worth telling, not a silent no-op.
-  if (!landmark && !o.landmark.empty()) throw Error("--landmark: not used by --set " + o.set + (leg ? " (use --to)" : ""));
-  if (!leg && !o.to.empty()) throw Error("--to: not used by --set " + o.set + (landmark ? " (use --landmark)" : ""));
+  if (!landmark && !o.landmark.empty())
+    throw Error("--landmark: not used by --set " + o.set + (leg ? " (use --to)" : ""));
+  if (!leg && !o.to.empty())
+    throw Error("--to: not used by --set " + o.set + (landmark ? " (use --landmark)" : ""));
   if (q.kind != check::SetKind::Backf && !o.from.empty()) throw Error("--from: only used by --set backf");
   q.landmark = o.landmark;
   q.to = o.to;
@@ -39,7 +42,8 @@ check::SetQuery to_query(const SetOptions& o) {
 }
 
 double checked_eps(double eps) {
-  if (!std::isfinite(eps) || !(eps > 0)) throw Error("--eps: must be a positive number of metres (got " + fixed(eps) + ")");
+  if (!std::isfinite(eps) || !(eps > 0))
+    throw Error("--eps: must be a positive number of metres (got " + fixed(eps) + ")");
   if (eps < 1e-3)
     throw Error("--eps: must be at least 0.001 metres (got " + shortest(eps) +
                 "); the boundary boxes of a paving number about perimeter / eps, and below 1 mm a paving "

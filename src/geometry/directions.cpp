@@ -10,10 +10,10 @@
 namespace revisit::geometry {
 namespace {
 
-constexpr int kPrecisionBits = 160;   // MPFR working precision of the enclosures
-constexpr int kGridBits = 32;         // coordinates are integers / 2^32 (exact doubles)
+constexpr int kPrecisionBits = 160;     // MPFR working precision of the enclosures
+constexpr int kGridBits = 32;           // coordinates are integers / 2^32 (exact doubles)
 constexpr double kOffsetRad = 0x1p-28;  // first try: aim this far on the requested side
-constexpr int kTries = 3;             // offsets 2^-28, 2^-27, 2^-26 rad
+constexpr int kTries = 3;               // offsets 2^-28, 2^-27, 2^-26 rad
 constexpr double kPi = 3.14159265358979323846;
 
 /// RAII MPFR number at the working precision.
@@ -72,8 +72,7 @@ void upper_product(const mpq_class& q, const Enclosure& e, Real& out) {
 }
 
 /// True if a·u_y − b·u_x > 0 is proven for every u in the enclosure (c = cos, s = sin).
-bool cross_positive(const mpq_class& a, const mpq_class& b, const Enclosure& c,
-                    const Enclosure& s) {
+bool cross_positive(const mpq_class& a, const mpq_class& b, const Enclosure& c, const Enclosure& s) {
   Real first, second, diff;
   lower_product(a, s, first);
   upper_product(b, c, second);
@@ -122,8 +121,8 @@ RationalDirection certified_direction(const mpq_class& angle_deg, AngleBound bou
     // Below: v is clockwise of u ⟺ cross(v, u) = v.x·u.y − v.y·u.x > 0.
     // Above: v is counter-clockwise of u ⟺ cross(u, v) = u.x·v.y − u.y·v.x > 0, i.e.
     //        v.y·u.x − v.x·u.y > 0. Both with v·u > 0 (same half-turn).
-    const bool side_ok = bound == AngleBound::Below ? cross_positive(v.x, v.y, c, s)
-                                                    : cross_positive(-v.x, -v.y, c, s);
+    const bool side_ok =
+        bound == AngleBound::Below ? cross_positive(v.x, v.y, c, s) : cross_positive(-v.x, -v.y, c, s);
     if (side_ok && dot_positive(v, c, s)) return v;
   }
   throw Error("internal: could not certify a rational direction for angle " +

@@ -68,9 +68,12 @@ bool is_subset(const PolygonSet& a, const PolygonSet& b) {
 
 Certainty locate(const PolygonSet& set, const Point& p) {
   switch (set.oriented_side(p)) {
-    case CGAL::ON_POSITIVE_SIDE: return Certainty::Inside;
-    case CGAL::ON_NEGATIVE_SIDE: return Certainty::Outside;
-    default: return Certainty::Unknown;
+    case CGAL::ON_POSITIVE_SIDE:
+      return Certainty::Inside;
+    case CGAL::ON_NEGATIVE_SIDE:
+      return Certainty::Outside;
+    default:
+      return Certainty::Unknown;
   }
 }
 
@@ -182,11 +185,10 @@ PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod 
     if (method == MinkowskiMethod::ReducedConvolution) {
       sums.push_back(CGAL::minkowski_sum_2(p, b));
     } else if (p.has_holes()) {
-      sums.push_back(
-          CGAL::minkowski_sum_2(p, b, CGAL::Polygon_triangulation_decomposition_2<Kernel>()));
+      sums.push_back(CGAL::minkowski_sum_2(p, b, CGAL::Polygon_triangulation_decomposition_2<Kernel>()));
     } else {
-      sums.push_back(CGAL::minkowski_sum_2(
-          p.outer_boundary(), b, CGAL::Small_side_angle_bisector_decomposition_2<Kernel>()));
+      sums.push_back(CGAL::minkowski_sum_2(p.outer_boundary(), b,
+                                           CGAL::Small_side_angle_bisector_decomposition_2<Kernel>()));
     }
   }
   PolygonSet r;
@@ -199,8 +201,7 @@ Polygon convex_hull(const PolygonSet& set) {
   set.polygons_with_holes(std::back_inserter(parts));
   std::vector<Point> points;
   for (const PolygonWithHoles& p : parts)
-    points.insert(points.end(), p.outer_boundary().vertices_begin(),
-                  p.outer_boundary().vertices_end());
+    points.insert(points.end(), p.outer_boundary().vertices_begin(), p.outer_boundary().vertices_end());
   Polygon hull;
   CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull.container()));
   return hull;
@@ -218,8 +219,7 @@ std::vector<Pocket> pockets(const Polygon& simple) {
   const std::size_t n = f.size();
   std::vector<bool> on_hull(n, false);
   for (std::size_t i = 0; i < n; ++i)
-    for (auto e = hull.edges_begin(); e != hull.edges_end() && !on_hull[i]; ++e)
-      on_hull[i] = e->has_on(f[i]);
+    for (auto e = hull.edges_begin(); e != hull.edges_end() && !on_hull[i]; ++e) on_hull[i] = e->has_on(f[i]);
   std::size_t start = 0;
   while (!on_hull[start]) ++start;  // a hull vertex is a vertex of F
   std::vector<Pocket> result;
@@ -242,8 +242,8 @@ namespace {
 
 PolygonSet domain_around(const PolygonSet& set, double margin) {
   auto box = bounding_box(set);
-  return PolygonSet(box_polygon(FT((*box)[0] - margin), FT((*box)[1] - margin),
-                                FT((*box)[2] + margin), FT((*box)[3] + margin)));
+  return PolygonSet(box_polygon(FT((*box)[0] - margin), FT((*box)[1] - margin), FT((*box)[2] + margin),
+                                FT((*box)[3] + margin)));
 }
 
 }  // namespace
@@ -295,8 +295,10 @@ std::vector<Vec2> plain_ring(const Polygon& p, bool from_exact) {
   std::vector<Vec2> ring;
   ring.reserve(p.size());
   for (const Point& v : p.vertices()) {
-    if (from_exact) ring.push_back({CGAL::to_double(v.x().exact()), CGAL::to_double(v.y().exact())});
-    else ring.push_back({CGAL::to_double(v.x()), CGAL::to_double(v.y())});
+    if (from_exact)
+      ring.push_back({CGAL::to_double(v.x().exact()), CGAL::to_double(v.y().exact())});
+    else
+      ring.push_back({CGAL::to_double(v.x()), CGAL::to_double(v.y())});
   }
   return ring;
 }
@@ -415,8 +417,8 @@ PlainPolygonSet certified_plain(const PolygonSet& set, bool inner) {
     const bool holds = inner ? is_subset(claimed, set) : is_subset(set, claimed);
     if (whole && holds && area(claimed) == claimed_area) return kept;
   }
-  throw Error(std::string("internal: could not write ") + (inner ? "an inner set certified inside" : "an outer set certified around") +
-              " its exact set");
+  throw Error(std::string("internal: could not write ") +
+              (inner ? "an inner set certified inside" : "an outer set certified around") + " its exact set");
 }
 
 }  // namespace

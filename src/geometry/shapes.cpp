@@ -24,8 +24,8 @@ namespace revisit::geometry {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kGridBits = 24;           // free vertices are integers / 2^24 m
-constexpr double kMaxStepDeg = 30;      // never coarser than this, whatever the tolerance
+constexpr int kGridBits = 24;       // free vertices are integers / 2^24 m
+constexpr double kMaxStepDeg = 30;  // never coarser than this, whatever the tolerance
 
 enum class ArcSide { Chord, Tangent };
 
@@ -84,9 +84,8 @@ std::vector<Point> arc_chain(double r, double a, double b, const RationalDirecti
     // rounding of the vertices to the grid; the exact checks below are what certify.
     const double nudge = std::ldexp(1.0, -20 + 2 * attempt);
     const double grid_margin = std::ldexp(2.0, -kGridBits);
-    const double radius = side == ArcSide::Chord
-                              ? r * (1 - nudge) - grid_margin
-                              : r / std::cos(step * kPi / 360) * (1 + nudge) + grid_margin;
+    const double radius = side == ArcSide::Chord ? r * (1 - nudge) - grid_margin
+                                                 : r / std::cos(step * kPi / 360) * (1 + nudge) + grid_margin;
     std::vector<Point> chain;
     const int count = closed ? n : n + 1;
     for (int i = 0; i < count; ++i) {
@@ -110,8 +109,7 @@ std::vector<Point> arc_chain(double r, double a, double b, const RationalDirecti
       }
       const Point& p = chain[i];
       const Point& q = chain[(i + 1) % chain.size()];
-      ok = turns_left(p, q) &&
-           (side == ArcSide::Chord ? squared_norm(p) <= r2 : segment_outside(p, q, r2));
+      ok = turns_left(p, q) && (side == ArcSide::Chord ? squared_norm(p) <= r2 : segment_outside(p, q, r2));
     }
     if (ok) return chain;
   }
@@ -127,9 +125,8 @@ Polygon checked_polygon(std::vector<Point> vertices) {
 
 /// The sector polygon between the rays d1 (bearing lo) and d2 (bearing hi), lo < hi < lo+360,
 /// with an outer arc of radius rmax and an inner arc of radius rmin (or the apex if 0).
-Polygon sector_polygon(double rmin, double rmax, double lo, double hi,
-                       const RationalDirection& d1, const RationalDirection& d2,
-                       ArcSide outer_side, double tol) {
+Polygon sector_polygon(double rmin, double rmax, double lo, double hi, const RationalDirection& d1,
+                       const RationalDirection& d2, ArcSide outer_side, double tol) {
   std::vector<Point> v = arc_chain(rmax, lo, hi, &d1, &d2, outer_side, tol);
   if (rmin > 0) {
     const ArcSide inner_side = outer_side == ArcSide::Chord ? ArcSide::Tangent : ArcSide::Chord;
@@ -176,19 +173,16 @@ InOut<PolygonSet> annular_sector(double rmin_m, double rmax_m, const mpq_class& 
   const double slack = direction_slack_deg();
   const double lo = lo_deg.get_d(), hi = hi_deg.get_d();
   // Inner: rays certified just inside [lo, hi] (narrowed), chord outer arc, tangent inner arc.
-  r.inner = PolygonSet(sector_polygon(rmin_m, rmax_m, lo, hi,
-                                      certified_direction(lo_deg, AngleBound::Above),
-                                      certified_direction(hi_deg, AngleBound::Below),
-                                      ArcSide::Chord, tol_m));
+  r.inner = PolygonSet(sector_polygon(rmin_m, rmax_m, lo, hi, certified_direction(lo_deg, AngleBound::Above),
+                                      certified_direction(hi_deg, AngleBound::Below), ArcSide::Chord, tol_m));
   // Outer: rays certified just outside (widened), tangent outer arc, chord inner arc. When
   // the widened sector would (nearly) close on itself, the outer ring is a valid outer set.
   if (aperture.get_d() + 2 * slack >= 360 - 1e-3) {
     r.outer = ring(rmin_m, rmax_m, tol_m).outer;
   } else {
-    r.outer = PolygonSet(sector_polygon(rmin_m, rmax_m, lo - slack, hi + slack,
-                                        certified_direction(lo_deg, AngleBound::Below),
-                                        certified_direction(hi_deg, AngleBound::Above),
-                                        ArcSide::Tangent, tol_m));
+    r.outer = PolygonSet(
+        sector_polygon(rmin_m, rmax_m, lo - slack, hi + slack, certified_direction(lo_deg, AngleBound::Below),
+                       certified_direction(hi_deg, AngleBound::Above), ArcSide::Tangent, tol_m));
   }
   return r;
 }

@@ -30,21 +30,23 @@ struct SectorTest {
 };
 
 void check_sensor(const Sensor& s) {
-  if (!std::isfinite(s.range_min_m) || !std::isfinite(s.range_max_m) ||
-      !(s.range_min_m >= 0) || !(s.range_min_m < s.range_max_m)) {
-    throw Error("interval: sensor.range_min_m / range_max_m: need 0 ≤ range_min_m < "
-                "range_max_m (got " + std::to_string(s.range_min_m) + ", " +
-                std::to_string(s.range_max_m) + ")");
+  if (!std::isfinite(s.range_min_m) || !std::isfinite(s.range_max_m) || !(s.range_min_m >= 0) ||
+      !(s.range_min_m < s.range_max_m)) {
+    throw Error(
+        "interval: sensor.range_min_m / range_max_m: need 0 ≤ range_min_m < "
+        "range_max_m (got " +
+        std::to_string(s.range_min_m) + ", " + std::to_string(s.range_max_m) + ")");
   }
   if (!(s.half_aperture_deg >= 0) || !(s.half_aperture_deg <= 180)) {
-    throw Error("interval: sensor.half_aperture_deg: need 0 ≤ half_aperture_deg ≤ 180, the "
-                "HALF width (got " + std::to_string(s.half_aperture_deg) + ")");
+    throw Error(
+        "interval: sensor.half_aperture_deg: need 0 ≤ half_aperture_deg ≤ 180, the "
+        "HALF width (got " +
+        std::to_string(s.half_aperture_deg) + ")");
   }
 }
 
 void check_cell(const HeadingCell& c) {
-  if (!std::isfinite(c.theta_a_deg) || !std::isfinite(c.theta_b_deg) ||
-      !(c.theta_a_deg <= c.theta_b_deg)) {
+  if (!std::isfinite(c.theta_a_deg) || !std::isfinite(c.theta_b_deg) || !(c.theta_a_deg <= c.theta_b_deg)) {
     throw Error("interval: heading cell: need finite theta_a_deg ≤ theta_b_deg (got " +
                 std::to_string(c.theta_a_deg) + ", " + std::to_string(c.theta_b_deg) + ")");
   }
@@ -58,8 +60,8 @@ void check_point(const Vec2& b, const char* what) {
 
 void check_polygon(const std::vector<Vec2>& poly) {
   if (poly.size() < 3) {
-    throw Error("interval: polygon landmark: need at least 3 vertices (got " +
-                std::to_string(poly.size()) + ")");
+    throw Error("interval: polygon landmark: need at least 3 vertices (got " + std::to_string(poly.size()) +
+                ")");
   }
   double twice_area = 0;  // validation only: rounding is irrelevant to a "≠ 0" check
   for (std::size_t i = 0; i < poly.size(); ++i) {
@@ -227,8 +229,7 @@ Certainty winding_contains(const std::vector<Vec2>& poly, double cx, double cy) 
 
 Region polygon_region(const std::vector<Vec2>& poly) {
   auto shared = std::make_shared<const std::vector<Vec2>>(poly);
-  return {[shared](const Box& q) { return polygon_contains(*shared, q); }, poly,
-          bounding_box(poly)};
+  return {[shared](const Box& q) { return polygon_contains(*shared, q); }, poly, bounding_box(poly)};
 }
 
 Region disk_region(const Vec2& centre, double radius_m) {
@@ -274,9 +275,9 @@ BoxTest visibility(const Sensor& sensor, const Pose& pose) {
   check_sensor(sensor);
   check_point({pose.x_m, pose.y_m}, "pose");
   const double t3 = sensor.half_aperture_deg;
-  const SectorTest s{sensor.range_min_m, sensor.range_max_m,
-                     t3 >= 180 ? BearingRange::between(0, 360)
-                               : BearingRange(pose.theta_deg, -t3, pose.theta_deg, t3)};
+  const SectorTest s{
+      sensor.range_min_m, sensor.range_max_m,
+      t3 >= 180 ? BearingRange::between(0, 360) : BearingRange(pose.theta_deg, -t3, pose.theta_deg, t3)};
   const IVec2 x = to_ivec(pose.x_m, pose.y_m);
   return [s, x](const Box& z) { return s.contains(to_ivec(z) - x); };
 }
@@ -292,8 +293,8 @@ BoxTest point_slice(const Sensor& sensor, const Vec2& landmark, const HeadingCel
   return [s, b](const Box& p) { return s.contains(b - to_ivec(p)); };
 }
 
-BoxTest polygon_slice(const Sensor& sensor, const std::vector<Vec2>& polygon,
-                      const HeadingCell& cell, Quantifier quantifier) {
+BoxTest polygon_slice(const Sensor& sensor, const std::vector<Vec2>& polygon, const HeadingCell& cell,
+                      Quantifier quantifier) {
   check_sensor(sensor);
   check_cell(cell);
   check_polygon(polygon);
@@ -321,8 +322,7 @@ BoxTest uncertain_point_slice(const Sensor& sensor, const Vec2& landmark, double
 BoxTest slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
               Quantifier quantifier) {
   if (landmark.is_point()) {
-    return uncertain_point_slice(sensor, landmark.shape[0], landmark.position_error_m, cell,
-                                 quantifier);
+    return uncertain_point_slice(sensor, landmark.shape[0], landmark.position_error_m, cell, quantifier);
   }
   if (landmark.position_error_m != 0) {
     throw Error("interval: landmark '" + landmark.id +

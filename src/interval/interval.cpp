@@ -46,7 +46,7 @@ double mpfr_eval(int (*f)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t), double x, mpfr_rnd
   Mpfr res(kWorkPrec);
   mpfr_set_d(arg.get(), x, MPFR_RNDN);  // exact: 64 ≥ 53 bits
   f(res.get(), arg.get(), rnd);
-  return mpfr_get_d(res.get(), rnd);    // second rounding, same direction
+  return mpfr_get_d(res.get(), rnd);  // second rounding, same direction
 }
 
 // Certified range [k_lo, k_hi] ⊇ { k ∈ ℤ : kπ/2 ∈ [a, b] }. The quotient 2a/π is rounded
@@ -74,8 +74,8 @@ void quadrant_range(double a, double b, long& k_lo, long& k_hi) {
 // k mod 4 at which f(kπ/2) = +1 / −1 (sin: 1 and 3; cos: 0 and 2). A continuous function's
 // extremes over [a, b] are at the endpoints or at interior critical points, and the critical
 // points of sin and cos are exactly those kπ/2.
-Interval trig_bounds(const Interval& x, int (*f)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t),
-                     long max_residue, long min_residue) {
+Interval trig_bounds(const Interval& x, int (*f)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t), long max_residue,
+                     long min_residue) {
   if (boost::numeric::empty(x)) return x;
   const double a = x.lower();
   const double b = x.upper();
@@ -123,8 +123,8 @@ Certainty nonnegative(const Interval& v) {
 // Exact sum a + b of two doubles into `out` (precision kExactPrec); throws if it was not.
 void exact_sum(mpfr_ptr out, double a, double b) {
   if (!std::isfinite(a) || !std::isfinite(b)) {
-    throw Error("interval::BearingRange: angles must be finite (got " + std::to_string(a) +
-                ", " + std::to_string(b) + ")");
+    throw Error("interval::BearingRange: angles must be finite (got " + std::to_string(a) + ", " +
+                std::to_string(b) + ")");
   }
   Mpfr ma(kExactPrec), mb(kExactPrec);
   mpfr_set_d(ma.get(), a, MPFR_RNDN);

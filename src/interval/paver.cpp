@@ -33,14 +33,13 @@ bool bisect(const Box& q, Box& first, Box& second) {
 
 Paving pave(const Box& domain, double eps, const BoxTest& test, const PaveProgress& progress) {
   if (!(eps > 0) || !std::isfinite(eps)) {
-    throw Error("interval::pave: eps must be a positive number of metres (got " +
-                std::to_string(eps) + ")");
+    throw Error("interval::pave: eps must be a positive number of metres (got " + std::to_string(eps) + ")");
   }
-  if (!(domain.xmin <= domain.xmax) || !(domain.ymin <= domain.ymax) ||
-      !std::isfinite(domain.xmin) || !std::isfinite(domain.xmax) ||
-      !std::isfinite(domain.ymin) || !std::isfinite(domain.ymax)) {
-    throw Error("interval::pave: the domain must be a finite box with xmin ≤ xmax and "
-                "ymin ≤ ymax");
+  if (!(domain.xmin <= domain.xmax) || !(domain.ymin <= domain.ymax) || !std::isfinite(domain.xmin) ||
+      !std::isfinite(domain.xmax) || !std::isfinite(domain.ymin) || !std::isfinite(domain.ymax)) {
+    throw Error(
+        "interval::pave: the domain must be a finite box with xmin ≤ xmax and "
+        "ymin ≤ ymax");
   }
   if (!test) throw Error("interval::pave: no box test given");
 
@@ -52,10 +51,12 @@ Paving pave(const Box& domain, double eps, const BoxTest& test, const PaveProgre
   double reported = 0;
   while (!stack.empty()) {
     if (progress && domain.area() > 0) {  // a clock read costs far less than a box test
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       if (seconds > 1 && seconds - reported >= 0.5) {
         reported = seconds;
-        progress((out.inside_area_m2 + out.outside_area_m2 + out.unknown_area_m2) / domain.area(), out.tests, seconds);
+        progress((out.inside_area_m2 + out.outside_area_m2 + out.unknown_area_m2) / domain.area(), out.tests,
+                 seconds);
       }
     }
     {  // --time-limit-s (one clock read: a box test costs far more); say how far the paving got

@@ -17,8 +17,7 @@ bool is_empty_box(const Box& b) { return !(b.xmin <= b.xmax) || !(b.ymin <= b.ym
 
 // Closed boxes that share no point (exact double comparisons).
 bool disjoint(const Box& a, const Box& b) {
-  return is_empty_box(b) || a.xmax < b.xmin || a.xmin > b.xmax || a.ymax < b.ymin ||
-         a.ymin > b.ymax;
+  return is_empty_box(b) || a.xmax < b.xmin || a.xmin > b.xmax || a.ymax < b.ymin || a.ymin > b.ymax;
 }
 
 Certainty classify(const BoxSet& set, const Box& q) {
@@ -107,19 +106,18 @@ double relevant_time(const Problem& p, const Box& x) {
 }
 
 struct Resolution {
-  double h_min;       // shortest time interval, metres
-  double t_scale;     // farthest relevant time, metres
-  double box_side;    // the position box's largest side, metres
+  double h_min;     // shortest time interval, metres
+  double t_scale;   // farthest relevant time, metres
+  double box_side;  // the position box's largest side, metres
 };
 
-Ray direction_verdict(const Problem& p, const Box& x, const Resolution& r, double phi1,
-                      double phi2, int depth) {
+Ray direction_verdict(const Problem& p, const Box& x, const Resolution& r, double phi1, double phi2,
+                      int depth) {
   const Ray v = sweep(p, x, unit_vector_range_deg(phi1, phi2), r.h_min);
   if (v != Ray::Unknown) return v;
   const double spread = (phi2 - phi1) * (M_PI / 180) * r.t_scale;
   const double mid = phi1 + (phi2 - phi1) / 2;
-  if (depth >= p.options.max_direction_depth || spread <= r.box_side ||
-      !(phi1 < mid && mid < phi2)) {
+  if (depth >= p.options.max_direction_depth || spread <= r.box_side || !(phi1 < mid && mid < phi2)) {
     return Ray::Unknown;
   }
   const Ray left = direction_verdict(p, x, r, phi1, mid, depth + 1);
@@ -163,13 +161,14 @@ Certainty decide(const Problem& p, const Box& x) {
 void check_problem(const HeadingCell& cell, double length_m) {
   if (!std::isfinite(cell.theta_a_deg) || !std::isfinite(cell.theta_b_deg) ||
       !(cell.theta_a_deg <= cell.theta_b_deg) || !(cell.theta_b_deg - cell.theta_a_deg < 180)) {
-    throw Error("interval: direction cell: need finite phi_a ≤ phi_b with phi_b − phi_a < 180 "
-                "degrees (got " + std::to_string(cell.theta_a_deg) + ", " +
-                std::to_string(cell.theta_b_deg) + ")");
+    throw Error(
+        "interval: direction cell: need finite phi_a ≤ phi_b with phi_b − phi_a < 180 "
+        "degrees (got " +
+        std::to_string(cell.theta_a_deg) + ", " + std::to_string(cell.theta_b_deg) + ")");
   }
   if (!std::isfinite(length_m) || !(length_m > 0)) {
-    throw Error("interval: ray length: need a positive number of metres (got " +
-                std::to_string(length_m) + ")");
+    throw Error("interval: ray length: need a positive number of metres (got " + std::to_string(length_m) +
+                ")");
   }
 }
 
@@ -218,8 +217,7 @@ BoxSet union_of(const std::vector<BoxSet>& members) {
 
 BoxSet polygon_set(const std::vector<Vec2>& polygon) {
   if (polygon.size() < 3) {
-    throw Error("interval: polygon: need at least 3 vertices (got " +
-                std::to_string(polygon.size()) + ")");
+    throw Error("interval: polygon: need at least 3 vertices (got " + std::to_string(polygon.size()) + ")");
   }
   Box b{polygon[0].x, polygon[0].x, polygon[0].y, polygon[0].y};
   for (const Vec2& v : polygon) {
@@ -281,20 +279,17 @@ IVec2 unit_vector_range_deg(double phi1_deg, double phi2_deg) {
 
 BoxTest weak_backprojection(const BoxSet& goal, const HeadingCell& cell, double length_m,
                             const RayOptions& options) {
-  return make_test({goal, empty_set(), cell.theta_a_deg, cell.theta_b_deg, length_m, options,
-                    Mode::Weak});
+  return make_test({goal, empty_set(), cell.theta_a_deg, cell.theta_b_deg, length_m, options, Mode::Weak});
 }
 
 BoxTest strong_backprojection(const BoxSet& goal, const HeadingCell& cell, double length_m,
                               const RayOptions& options) {
-  return make_test({goal, empty_set(), cell.theta_a_deg, cell.theta_b_deg, length_m, options,
-                    Mode::Strong});
+  return make_test({goal, empty_set(), cell.theta_a_deg, cell.theta_b_deg, length_m, options, Mode::Strong});
 }
 
-BoxTest first_hit_set(const BoxSet& goal, const BoxSet& forbidden, const HeadingCell& cell,
-                      double length_m, const RayOptions& options) {
-  return make_test({goal, forbidden, cell.theta_a_deg, cell.theta_b_deg, length_m, options,
-                    Mode::FirstHit});
+BoxTest first_hit_set(const BoxSet& goal, const BoxSet& forbidden, const HeadingCell& cell, double length_m,
+                      const RayOptions& options) {
+  return make_test({goal, forbidden, cell.theta_a_deg, cell.theta_b_deg, length_m, options, Mode::FirstHit});
 }
 
 BoxTest all_of(std::vector<BoxTest> tests) {

@@ -13,8 +13,8 @@
 #include <memory>
 #include <mutex>
 
-#include "revisit/io/user_file.h"
 #include "revisit/core/error.h"
+#include "revisit/io/user_file.h"
 
 namespace revisit::io {
 namespace {

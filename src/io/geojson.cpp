@@ -175,10 +175,12 @@ std::string FeatureCollection::serialise(const std::string& header,
         geometry["type"] = "LineString";
         geometry["coordinates"] = coordinates(f.points, position);
         if (geographic)
-          for (const auto& p : geometry["coordinates"]) all.push_back({p[0].get<double>(), p[1].get<double>()});
+          for (const auto& p : geometry["coordinates"])
+            all.push_back({p[0].get<double>(), p[1].get<double>()});
         break;
     }
-    if (geographic) check_no_antimeridian(all, "feature " + std::to_string(i) + (name_.empty() ? "" : " of " + name_));
+    if (geographic)
+      check_no_antimeridian(all, "feature " + std::to_string(i) + (name_.empty() ? "" : " of " + name_));
     feature["geometry"] = std::move(geometry);
     text += (i == 0 ? "\n" : ",\n") + feature.dump();
   }
@@ -192,7 +194,8 @@ std::string FeatureCollection::to_string() const {
   if (!name_.empty()) header["name"] = name_;
   header["revisit:frame"] = "local-enu-metres";
   if (origin_) header["revisit:origin"] = {{"lat", origin_->lat_deg}, {"lon", origin_->lon_deg}};
-  return serialise(header_text(header), [](const Vec2& p) { return p; }, /*geographic=*/false);
+  return serialise(
+      header_text(header), [](const Vec2& p) { return p; }, /*geographic=*/false);
 }
 
 std::string FeatureCollection::to_rfc7946(const GeoOrigin& origin) const {
@@ -210,7 +213,8 @@ std::string FeatureCollection::to_rfc7946(const GeoOrigin& origin) const {
       /*geographic=*/true);
 }
 
-std::vector<std::string> write_layers(OutputDir& out, const std::string& stem, const FeatureCollection& layers,
+std::vector<std::string> write_layers(OutputDir& out, const std::string& stem,
+                                      const FeatureCollection& layers,
                                       const std::optional<GeoOrigin>& origin) {
   std::vector<std::string> names{stem + ".local.geojson"};
   // Build both texts before writing either, so a refused WGS-84 layer leaves no pending file.
@@ -226,8 +230,9 @@ std::vector<std::string> write_layers(OutputDir& out, const std::string& stem, c
       names.push_back(stem + ".geojson");
       drawn = true;
     } catch (const Error& e) {
-      std::cerr << "revisit: warning: " << (out.path() / (stem + ".geojson")).string() << " not written: " << e.what()
-                << " (the local layer " << names[0] << " has every feature)\n";
+      std::cerr << "revisit: warning: " << (out.path() / (stem + ".geojson")).string()
+                << " not written: " << e.what() << " (the local layer " << names[0]
+                << " has every feature)\n";
     }
   }
   out.write(names[0], local);

@@ -58,20 +58,26 @@ std::string join_keys(const std::vector<std::string>& keys) {
   return out;
 }
 
-
 /// What a JSON value is, for "got …" in messages.
 std::string describe(const json& j) {
   switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return j.get<bool>() ? "true" : "false";
-    case json::value_t::string: return "the string \"" + printable(j.get<std::string>(), 37) + "\"";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return j.get<bool>() ? "true" : "false";
+    case json::value_t::string:
+      return "the string \"" + printable(j.get<std::string>(), 37) + "\"";
     case json::value_t::array:
       return "an array of " + std::to_string(j.size()) + (j.size() == 1 ? " element" : " elements");
-    case json::value_t::object: return "an object";
-    case json::value_t::number_float: return "the number " + format_number(j.get<double>());
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::number_float:
+      return "the number " + format_number(j.get<double>());
     case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return "the number " + j.dump();
-    default: return "a value of type " + std::string(j.type_name());
+    case json::value_t::number_unsigned:
+      return "the number " + j.dump();
+    default:
+      return "a value of type " + std::string(j.type_name());
   }
 }
 
@@ -148,14 +154,13 @@ class DomBuilder {
 
   bool parse_error(std::size_t position, const std::string& last_token, const json::exception& ex) {
     const std::size_t end = std::min(position, text_.size());
-    const std::size_t line = 1 + static_cast<std::size_t>(
-                                     std::count(text_.begin(), text_.begin() + end, '\n'));
+    const std::size_t line =
+        1 + static_cast<std::size_t>(std::count(text_.begin(), text_.begin() + end, '\n'));
     const std::size_t line_start = text_.rfind('\n', end == 0 ? 0 : end - 1);
     // 1-based column of the last character read (nlohmann's convention), at least 1.
     const std::size_t column =
         std::max<std::size_t>(1, line_start == std::string::npos ? end : end - line_start - 1);
-    const std::string line_column =
-        "line " + std::to_string(line) + ", column " + std::to_string(column);
+    const std::string line_column = "line " + std::to_string(line) + ", column " + std::to_string(column);
     if (ex.id == 406) {  // number overflow: JSON has no NaN/inf literal, so they arrive as 1e999
       // Reported before the number is stored: name the element it would have been.
       const std::string feature = path(/*pending_element=*/true);
@@ -170,8 +175,7 @@ class DomBuilder {
     const std::size_t bracket = detail.find("] ");
     if (bracket != std::string::npos) detail = detail.substr(bracket + 2);
     const std::size_t colon = detail.find(": ");
-    if (detail.rfind("parse error", 0) == 0 && colon != std::string::npos)
-      detail = detail.substr(colon + 2);
+    if (detail.rfind("parse error", 0) == 0 && colon != std::string::npos) detail = detail.substr(colon + 2);
     // A syntax error sits between values: the last feature read is only a hint of where.
     const std::string feature = path();
     const std::string where = feature.empty() ? line_column : line_column + " (near " + feature + ")";
@@ -195,9 +199,9 @@ class DomBuilder {
 
  private:
   struct Frame {
-    json* container;     ///< stable: a parent never grows while a child is open
-    std::string key;     ///< object: the key whose value comes next
-    std::size_t count;   ///< array: elements started so far
+    json* container;    ///< stable: a parent never grows while a child is open
+    std::string key;    ///< object: the key whose value comes next
+    std::size_t count;  ///< array: elements started so far
   };
 
   json* slot() {
@@ -341,8 +345,9 @@ class MapReader {
              "write the map as one object with name, sensor, motion, landmarks, target, start");
       return map;
     }
-    check_keys(root, "",
-               {"name", "origin", "sensor", "motion", "landmarks", "target", "targets", "start", "obstacles"});
+    check_keys(
+        root, "",
+        {"name", "origin", "sensor", "motion", "landmarks", "target", "targets", "start", "obstacles"});
 
     guard([&] {
       const json& name = required(root, "", "name", "add \"name\": \"my map\"");
@@ -352,10 +357,12 @@ class MapReader {
       if (map.name.empty()) fail("name", "is empty", "give the map a name");
       for (const char c : map.name)
         if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
-          fail("name", "the name " + quote_json(map.name) + " holds a control character (NUL, newline, tab …)",
+          fail("name",
+               "the name " + quote_json(map.name) + " holds a control character (NUL, newline, tab …)",
                "remove it: the name titles the figures and names the mission files");
       if (map.name.size() > kMaxIdBytes)
-        fail("name", "the name " + quote_json(map.name) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
+        fail("name",
+             "the name " + quote_json(map.name) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
              "give the map a shorter name");
     });
 
@@ -369,9 +376,9 @@ class MapReader {
       });
     }
     guard([&] {
-      map.sensor = read_sensor(required(
-          root, "", "sensor",
-          "add \"sensor\": {\"range_min_m\": 2, \"range_max_m\": 15, \"half_aperture_deg\": 20}"));
+      map.sensor = read_sensor(
+          required(root, "", "sensor",
+                   "add \"sensor\": {\"range_min_m\": 2, \"range_max_m\": 15, \"half_aperture_deg\": 20}"));
     });
     guard([&] {
       map.motion = read_motion(required(root, "", "motion",
@@ -380,8 +387,8 @@ class MapReader {
     });
 
     guard([&] {
-      const json& landmarks = required(root, "", "landmarks",
-                                       "add \"landmarks\": [{\"id\": \"L1\", \"point\": [x, y]}]");
+      const json& landmarks =
+          required(root, "", "landmarks", "add \"landmarks\": [{\"id\": \"L1\", \"point\": [x, y]}]");
       if (!landmarks.is_array())
         fail("landmarks", "must be an array of landmarks (got " + describe(landmarks) + ")",
              "write \"landmarks\": [{\"id\": \"L1\", \"point\": [x, y]}, …]");
@@ -389,8 +396,9 @@ class MapReader {
         fail("landmarks", "the list is empty",
              "add at least one landmark: the plan relocates the vehicle on landmarks");
       if (landmarks.size() > kMaxLandmarks)
-        fail("landmarks", "has " + std::to_string(landmarks.size()) + " landmarks, more than the " +
-                              std::to_string(kMaxLandmarks) + " allowed",
+        fail("landmarks",
+             "has " + std::to_string(landmarks.size()) + " landmarks, more than the " +
+                 std::to_string(kMaxLandmarks) + " allowed",
              "keep the landmarks of the mission area (the planner's graph grows with every landmark)");
       for (std::size_t i = 0; i < landmarks.size(); ++i)
         guard([&] { map.landmarks.push_back(read_landmark(landmarks[i], "landmarks", i)); });
@@ -419,9 +427,8 @@ class MapReader {
         guard([&] { map.targets.push_back(read_landmark(targets[i], "targets", i)); });
       if (map.targets.empty()) map.targets.resize(1);  // every target had a problem (reported)
     });
-    const bool start_ok = guard([&] {
-      map.start = read_start(required(root, "", "start", "add \"start\": {\"point\": [x, y]}"));
-    });
+    const bool start_ok = guard(
+        [&] { map.start = read_start(required(root, "", "start", "add \"start\": {\"point\": [x, y]}")); });
 
     std::vector<std::string> obstacle_paths;  // of the obstacles read, for messages
     if (root.contains("obstacles")) {
@@ -438,7 +445,8 @@ class MapReader {
       });
     }
     if (start_ok)
-      for (std::size_t i = 0; i < map.obstacles.size(); ++i) check_start_clear(map.start, map.obstacles[i], obstacle_paths[i]);
+      for (std::size_t i = 0; i < map.obstacles.size(); ++i)
+        check_start_clear(map.start, map.obstacles[i], obstacle_paths[i]);
     return map;
   }
 
@@ -501,7 +509,8 @@ class MapReader {
   }
 
   void require_object(const json& j, const std::string& path, const std::string& example) {
-    if (!j.is_object()) fail(path, "must be an object {…} (got " + describe(j) + ")", "write it as " + example);
+    if (!j.is_object())
+      fail(path, "must be an object {…} (got " + describe(j) + ")", "write it as " + example);
   }
 
   /// A finite JSON number (never a string holding one: types are part of the format).
@@ -557,11 +566,13 @@ class MapReader {
              "check that lat and lon are not swapped");
     });
     ok = guard([&] {
-           origin.lon_deg = field(j, "origin", "lon", "degrees", "add \"lon\": longitude in degrees (WGS-84)");
+           origin.lon_deg =
+               field(j, "origin", "lon", "degrees", "add \"lon\": longitude in degrees (WGS-84)");
            if (origin.lon_deg < -180 || origin.lon_deg > 180)
              fail("origin.lon", "must be in [-180, 180] degrees (got " + format_number(origin.lon_deg) + ")",
                   "give the longitude in degrees East, between -180 and 180");
-         }) && ok;
+         }) &&
+         ok;
     if (!ok) throw Abandon{};
     return origin;
   }
@@ -596,7 +607,8 @@ class MapReader {
     });
     if (min_ok && max_ok && s.range_min_m >= s.range_max_m)
       report("sensor.range_min_m",
-             "must be < range_max_m (got " + format_number(s.range_min_m) + " ≥ " + format_number(s.range_max_m) + ")",
+             "must be < range_max_m (got " + format_number(s.range_min_m) + " ≥ " +
+                 format_number(s.range_max_m) + ")",
              "make range_min_m smaller than range_max_m");
     return s;
   }
@@ -614,7 +626,8 @@ class MapReader {
              "it is the half width α of the compass error, δ ∈ [−α, α] (the paper uses 5)");
     });
     guard([&] {
-      m.speed_mps = field(j, "motion", "speed_mps", "metres per second", "add \"speed_mps\": the commanded speed in m/s");
+      m.speed_mps = field(j, "motion", "speed_mps", "metres per second",
+                          "add \"speed_mps\": the commanded speed in m/s");
       if (!(m.speed_mps > 0))
         fail("motion.speed_mps", "must be > 0 (got " + format_number(m.speed_mps) + ")",
              "give the commanded speed in m/s (about 1 for a small AUV)");
@@ -646,13 +659,15 @@ class MapReader {
   /// A local point [x, y] in metres.
   Vec2 point(const json& j, const std::string& path) {
     if (!j.is_array() || j.size() != 2)
-      fail(path, "must be a point [x, y] in metres (got " + describe(j) + ")", "write it as [x, y], e.g. [12.5, -3]");
+      fail(path, "must be a point [x, y] in metres (got " + describe(j) + ")",
+           "write it as [x, y], e.g. [12.5, -3]");
     Vec2 p;
     const bool ok = guard([&] { p.x = number(j[0], path + "[0]", "metres"); });
     if (!(guard([&] { p.y = number(j[1], path + "[1]", "metres"); }) && ok)) throw Abandon{};
     if (std::fabs(p.x) > kMaxCoordinateM || std::fabs(p.y) > kMaxCoordinateM)
       fail(path,
-           "the point [" + format_number(p.x) + ", " + format_number(p.y) + "] is more than 1e7 m from the origin",
+           "the point [" + format_number(p.x) + ", " + format_number(p.y) +
+               "] is more than 1e7 m from the origin",
            "give local ENU metres around the origin, not projected or geodetic coordinates");
     if (origin_ == Origin::Valid && std::hypot(p.x, p.y) > kMaxGeoDistanceM)
       fail(path,
@@ -684,7 +699,8 @@ class MapReader {
     const bool ok = guard([&] {
       g.lon_deg = number(j[0], path + "[0]", "degrees of longitude");
       if (g.lon_deg < -180 || g.lon_deg > 180)
-        fail(path + "[0]", "a longitude must be in [-180, 180] degrees (got " + format_number(g.lon_deg) + ")",
+        fail(path + "[0]",
+             "a longitude must be in [-180, 180] degrees (got " + format_number(g.lon_deg) + ")",
              "write [lon, lat], longitude first, in degrees East");
     });
     const bool lat_ok = guard([&] {
@@ -722,22 +738,26 @@ class MapReader {
   /// metres, or WGS-84 [lon, lat] when `geodetic`.
   std::vector<Vec2> polygon(const json& j, const std::string& path, bool geodetic) {
     if (geodetic) frame_for(path);
-    const std::string example = geodetic ? "[[lon1, lat1], [lon2, lat2], [lon3, lat3], …]" : "[[x1, y1], [x2, y2], [x3, y3], …]";
+    const std::string example =
+        geodetic ? "[[lon1, lat1], [lon2, lat2], [lon3, lat3], …]" : "[[x1, y1], [x2, y2], [x3, y3], …]";
     if (!j.is_array())
       fail(path, "must be an array of vertices (got " + describe(j) + ")", "write it as " + example);
     if (!j.empty() && j[0].is_number())
       fail(path, "must be an array of vertices (got a flat list of numbers)",
-           std::string("wrap each vertex in brackets; for a single point use \"") + (geodetic ? "lonlat" : "point") + "\"");
+           std::string("wrap each vertex in brackets; for a single point use \"") +
+               (geodetic ? "lonlat" : "point") + "\"");
     if (j.size() > kMaxPolygonVertices)
-      fail(path, "has " + std::to_string(j.size()) + " vertices, more than the " + std::to_string(kMaxPolygonVertices) +
-                     " allowed",
+      fail(path,
+           "has " + std::to_string(j.size()) + " vertices, more than the " +
+               std::to_string(kMaxPolygonVertices) + " allowed",
            "simplify the polygon (e.g. Douglas-Peucker at the chart's accuracy): every vertex multiplies the "
            "exact work of every leg that sees it");
     std::vector<Vec2> vertices;
     bool ok = true;
     for (std::size_t i = 0; i < j.size(); ++i) {
       const std::string vertex = path + "[" + std::to_string(i) + "]";
-      ok = guard([&] { vertices.push_back(geodetic ? lonlat_point(j[i], vertex) : point(j[i], vertex)); }) && ok;
+      ok = guard([&] { vertices.push_back(geodetic ? lonlat_point(j[i], vertex) : point(j[i], vertex)); }) &&
+           ok;
     }
     if (!ok) throw Abandon{};
     if (all_collinear(vertices))  // geometry would call it self-intersecting: say it plainly
@@ -790,15 +810,18 @@ class MapReader {
   std::string read_id(const json& j, const std::string& path) {
     const json& id = required(j, path, "id", "add \"id\": \"a unique name\"");
     if (!id.is_string())
-      fail(child(path, "id"), "must be a string (got " + describe(id) + ")", "write the id in quotes, e.g. \"id\": \"L1\"");
+      fail(child(path, "id"), "must be a string (got " + describe(id) + ")",
+           "write the id in quotes, e.g. \"id\": \"L1\"");
     const std::string value = id.get<std::string>();
     if (value.empty()) fail(child(path, "id"), "is empty", "give it a unique name, e.g. \"L1\"");
     for (const char c : value)
       if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
-        fail(child(path, "id"), "the id " + quote_json(value) + " holds a control character (NUL, newline, tab …)",
+        fail(child(path, "id"),
+             "the id " + quote_json(value) + " holds a control character (NUL, newline, tab …)",
              "remove it: ids name layers, the plan's legs table and the SVG labels");
     if (value.size() > kMaxIdBytes)
-      fail(child(path, "id"), "the id " + quote_json(value) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
+      fail(child(path, "id"),
+           "the id " + quote_json(value) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
            "give it a shorter name");
     // Landmarks, the target and obstacles share one id space: plans and layers name them.
     const auto [it, inserted] = ids_.emplace(value, path);
@@ -818,10 +841,12 @@ class MapReader {
     ok = guard([&] { landmark.shape = shape(j, path); }) && ok;
     if (j.contains("position_error_m"))
       ok = guard([&] {
-             landmark.position_error_m = number(j.at("position_error_m"), child(path, "position_error_m"), "metres");
+             landmark.position_error_m =
+                 number(j.at("position_error_m"), child(path, "position_error_m"), "metres");
              check_non_negative(landmark.position_error_m, child(path, "position_error_m"),
                                 "it is the radius of the charted position's uncertainty (0 if exact)");
-           }) && ok;
+           }) &&
+           ok;
     if (!ok) throw Abandon{};
     return landmark;
   }
@@ -839,7 +864,8 @@ class MapReader {
              start.radius_m = number(j.at("radius_m"), "start.radius_m", "metres");
              check_non_negative(start.radius_m, "start.radius_m",
                                 "it is the radius of the initial position uncertainty (0 if exact)");
-           }) && ok;
+           }) &&
+           ok;
     if (!ok) throw Abandon{};
     return start;
   }
@@ -853,13 +879,15 @@ class MapReader {
     bool ok = guard([&] { obstacle.id = read_id(j, path); });
     ok = guard([&] {
            const bool local = j.contains("polygon"), geodetic = j.contains("lonlat_polygon");
-           if (local && geodetic) fail(path, "has both polygon and lonlat_polygon", "keep exactly one of them");
+           if (local && geodetic)
+             fail(path, "has both polygon and lonlat_polygon", "keep exactly one of them");
            if (!local && !geodetic)
              fail(child(path, "polygon"), "is missing",
                   "add \"polygon\": [[x, y], …] (or, with an origin, \"lonlat_polygon\": [[lon, lat], …])");
            const std::string key = local ? "polygon" : "lonlat_polygon";
            obstacle.polygon = polygon(j.at(key), child(path, key), geodetic);
-         }) && ok;
+         }) &&
+         ok;
     if (!ok) throw Abandon{};
     return obstacle;
   }
@@ -867,8 +895,10 @@ class MapReader {
   /// The vehicle cannot start where it must not be: the start set (point, disk or polygon)
   /// may not meet an obstacle (closed sets: touching counts).
   void check_start_clear(const Start& start, const Obstacle& obstacle, const std::string& obstacle_path) {
-    const std::string fix = "move the start out of the obstacle (the vehicle cannot be there), or "
-                            "correct the polygon of " + obstacle_path;
+    const std::string fix =
+        "move the start out of the obstacle (the vehicle cannot be there), or "
+        "correct the polygon of " +
+        obstacle_path;
     if (start.is_point()) {
       const Vec2& p = start.shape.front();
       const std::string where = "[" + format_number(p.x) + ", " + format_number(p.y) + "]";
@@ -915,7 +945,8 @@ MapDiagnosis diagnose_map_text(const std::string& json_text, const std::string& 
   // here (no coordinate, length, angle or speed of a map is meaningful at that size).
   const BadNumber bad = first_bad_json_number(json_text);
   if (bad.kind == BadNumber::Underflow || bad.kind == BadNumber::Subnormal) {
-    diagnosis.problems.push_back(source + ": " + line_column(json_text, bad.offset) + ": " + bad_number_message(bad));
+    diagnosis.problems.push_back(source + ": " + line_column(json_text, bad.offset) + ": " +
+                                 bad_number_message(bad));
     return diagnosis;
   }
   MapReader reader(source);

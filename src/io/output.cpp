@@ -111,14 +111,15 @@ OutputDir::OutputDir(const std::string& directory, std::vector<std::string> outp
     if (p == p.parent_path()) break;
   }
   // Innermost first, so that the signal handler's rmdir goes from the inside out.
-  for (auto it = created_.rbegin(); it != created_.rend(); ++it) created_slots_.push_back(register_path(*it, kFolder));
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it)
+    created_slots_.push_back(register_path(*it, kFolder));
   ec.clear();
   fs::create_directories(directory_, ec);
   if (ec || !fs::is_directory(directory_)) {
     const std::string reason = ec ? ec.message() : std::string("a file of that name exists");
     remove_created_folders();
-    throw Error(directory_.string() + ": cannot create the output folder (" +
-                reason + "); choose another folder or fix the permissions");
+    throw Error(directory_.string() + ": cannot create the output folder (" + reason +
+                "); choose another folder or fix the permissions");
   }
   // Probe now rather than fail after minutes of computation.
   const fs::path probe = temporary_path("write-test");
@@ -132,7 +133,8 @@ OutputDir::OutputDir(const std::string& directory, std::vector<std::string> outp
   }
   // Earlier outputs of the command: removed if this run fails or is interrupted.
   for (const std::string& name : outputs_)
-    if (fs::is_regular_file(directory_ / name, ec)) stale_slots_.push_back(register_path(directory_ / name, kFile));
+    if (fs::is_regular_file(directory_ / name, ec))
+      stale_slots_.push_back(register_path(directory_ / name, kFile));
 }
 
 OutputDir::~OutputDir() {
@@ -164,14 +166,14 @@ void OutputDir::remove_stale_outputs(bool keep_written) noexcept {
       removed += (removed.empty() ? "" : ", ") + name;
   }
   if (!removed.empty() && !keep_written)
-    std::fprintf(stderr, "revisit: removed the outputs of an earlier run from %s (%s): they are not this run's\n",
+    std::fprintf(stderr,
+                 "revisit: removed the outputs of an earlier run from %s (%s): they are not this run's\n",
                  directory_.c_str(), removed.c_str());
 }
 
 fs::path OutputDir::temporary_path(const std::string& name) {
   // Hidden, and unique per process and call, so concurrent runs never share a temporary.
-  return directory_ / ("." + name + ".tmp-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(counter_++));
+  return directory_ / ("." + name + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
 }
 
 void OutputDir::write(const std::string& name, const std::string& content) {
@@ -186,8 +188,8 @@ void OutputDir::write(const std::string& name, const std::string& content) {
     throw Error((directory_ / name).string() + ": cannot write the output file (" + reason +
                 "); check the free space and permissions of the folder");
   }
-  const auto same = std::find_if(pending_.begin(), pending_.end(),
-                                 [&](const Pending& p) { return p.name == name; });
+  const auto same =
+      std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.name == name; });
   const int slot = register_path(temporary, kFile);
   if (same != pending_.end()) {
     std::error_code ec;

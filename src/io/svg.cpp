@@ -32,12 +32,23 @@ std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -59,14 +70,11 @@ std::string style_attributes(const Style& s, bool with_fill) {
 }
 
 std::string text_element(double x, double y, const std::string& text, const TextStyle& t) {
-  const char* anchor = t.anchor == Anchor::Start ? "start"
-                       : t.anchor == Anchor::Middle ? "middle"
-                                                    : "end";
+  const char* anchor = t.anchor == Anchor::Start ? "start" : t.anchor == Anchor::Middle ? "middle" : "end";
   std::string e = "<text x=\"" + px(x) + "\" y=\"" + px(y) + "\" font-size=\"" + px(t.size_px) +
                   "\" fill=\"" + escape(t.colour) + "\" text-anchor=\"" + anchor + "\"";
   // paint-order puts the halo under the glyphs instead of over them.
-  if (t.halo)
-    e += " stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\"";
+  if (t.halo) e += " stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\"";
   return e + ">" + escape(text) + "</text>";
 }
 
@@ -127,8 +135,7 @@ void SvgFigure::add_polygon_set(const PlainPolygonSet& set, const Style& style) 
   }
   if (d.empty()) return;
   // evenodd cuts the holes whatever their winding.
-  elements_.push_back("<path d=\"" + d + "\" fill-rule=\"evenodd\"" + style_attributes(style, true) +
-                      "/>");
+  elements_.push_back("<path d=\"" + d + "\" fill-rule=\"evenodd\"" + style_attributes(style, true) + "/>");
 }
 
 void SvgFigure::add_polygon(const std::vector<Vec2>& vertices, const Style& style) {
@@ -138,14 +145,12 @@ void SvgFigure::add_polygon(const std::vector<Vec2>& vertices, const Style& styl
 void SvgFigure::add_circle(const Vec2& centre, double radius_m, const Style& style) {
   const Vec2 c = to_pixel(centre);
   elements_.push_back("<circle cx=\"" + px(c.x) + "\" cy=\"" + px(c.y) + "\" r=\"" +
-                      px(std::fabs(radius_m) * scale_) + "\"" + style_attributes(style, true) +
-                      "/>");
+                      px(std::fabs(radius_m) * scale_) + "\"" + style_attributes(style, true) + "/>");
 }
 
 void SvgFigure::add_polyline(const std::vector<Vec2>& points, const Style& style) {
   if (points.size() < 2) return;
-  elements_.push_back("<path d=\"" + path_data(points, false) + "\"" +
-                      style_attributes(style, false) + "/>");
+  elements_.push_back("<path d=\"" + path_data(points, false) + "\"" + style_attributes(style, false) + "/>");
 }
 
 void SvgFigure::add_arrow(const Vec2& from, const Vec2& to, const Style& style, double head_px) {
@@ -158,18 +163,17 @@ void SvgFigure::add_arrow(const Vec2& from, const Vec2& to, const Style& style, 
   const double head = std::min(head_px, 0.6 * length);
   // The shaft stops at the base of the head so a wide stroke does not poke through its tip.
   const Vec2 base{b.x - ux * head, b.y - uy * head};
-  elements_.push_back("<path d=\"M" + px(a.x) + " " + px(a.y) + " L" + px(base.x) + " " +
-                      px(base.y) + "\"" + style_attributes(style, false) + "/>");
+  elements_.push_back("<path d=\"M" + px(a.x) + " " + px(a.y) + " L" + px(base.x) + " " + px(base.y) + "\"" +
+                      style_attributes(style, false) + "/>");
   const double half = 0.45 * head;
   std::string head_style = " fill=\"" + escape(style.stroke) + "\" stroke=\"none\"";
   if (style.stroke_opacity < 1) head_style += " fill-opacity=\"" + px(style.stroke_opacity) + "\"";
-  elements_.push_back("<path d=\"M" + px(b.x) + " " + px(b.y) + " L" + px(base.x - uy * half) +
-                      " " + px(base.y + ux * half) + " L" + px(base.x + uy * half) + " " +
-                      px(base.y - ux * half) + " Z\"" + head_style + "/>");
+  elements_.push_back("<path d=\"M" + px(b.x) + " " + px(b.y) + " L" + px(base.x - uy * half) + " " +
+                      px(base.y + ux * half) + " L" + px(base.x + uy * half) + " " + px(base.y - ux * half) +
+                      " Z\"" + head_style + "/>");
 }
 
-void SvgFigure::add_marker(const Vec2& point, Marker marker, double size_px,
-                           const std::string& colour) {
+void SvgFigure::add_marker(const Vec2& point, Marker marker, double size_px, const std::string& colour) {
   const Vec2 p = to_pixel(point);
   const double r = size_px / 2;
   // A thin white outline keeps markers visible on top of filled sets.
@@ -184,18 +188,17 @@ void SvgFigure::add_marker(const Vec2& point, Marker marker, double size_px,
           "\" height=\"" + px(size_px) + "\"" + paint + "/>";
       break;
     case Marker::Triangle:
-      e = "<path d=\"M" + px(p.x) + " " + px(p.y - r) + " L" + px(p.x + r) + " " +
-          px(p.y + 0.8 * r) + " L" + px(p.x - r) + " " + px(p.y + 0.8 * r) + " Z\"" + paint + "/>";
+      e = "<path d=\"M" + px(p.x) + " " + px(p.y - r) + " L" + px(p.x + r) + " " + px(p.y + 0.8 * r) + " L" +
+          px(p.x - r) + " " + px(p.y + 0.8 * r) + " Z\"" + paint + "/>";
       break;
     case Marker::Diamond:
-      e = "<path d=\"M" + px(p.x) + " " + px(p.y - r) + " L" + px(p.x + r) + " " + px(p.y) +
-          " L" + px(p.x) + " " + px(p.y + r) + " L" + px(p.x - r) + " " + px(p.y) + " Z\"" +
-          paint + "/>";
+      e = "<path d=\"M" + px(p.x) + " " + px(p.y - r) + " L" + px(p.x + r) + " " + px(p.y) + " L" + px(p.x) +
+          " " + px(p.y + r) + " L" + px(p.x - r) + " " + px(p.y) + " Z\"" + paint + "/>";
       break;
     case Marker::Cross:
-      e = "<path d=\"M" + px(p.x - r) + " " + px(p.y - r) + " L" + px(p.x + r) + " " +
-          px(p.y + r) + " M" + px(p.x - r) + " " + px(p.y + r) + " L" + px(p.x + r) + " " +
-          px(p.y - r) + "\" fill=\"none\" stroke=\"" + escape(colour) +
+      e = "<path d=\"M" + px(p.x - r) + " " + px(p.y - r) + " L" + px(p.x + r) + " " + px(p.y + r) + " M" +
+          px(p.x - r) + " " + px(p.y + r) + " L" + px(p.x + r) + " " + px(p.y - r) +
+          "\" fill=\"none\" stroke=\"" + escape(colour) +
           "\" stroke-width=\"1.6\" stroke-linecap=\"round\"/>";
       break;
   }
@@ -246,9 +249,8 @@ std::string SvgFigure::to_string() const {
   const double height = legend_top + legend_height + kMarginPx;
 
   std::string svg;
-  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + px(width_px_) + "\" height=\"" +
-         px(height) + "\" viewBox=\"0 0 " + px(width_px_) + " " + px(height) +
-         "\" font-family=\"" + kFont + "\">\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + px(width_px_) + "\" height=\"" + px(height) +
+         "\" viewBox=\"0 0 " + px(width_px_) + " " + px(height) + "\" font-family=\"" + kFont + "\">\n";
   svg += "<defs><clipPath id=\"plot-area\"><rect x=\"0\" y=\"0\" width=\"" + px(plot_width_px_) +
          "\" height=\"" + px(plot_height_px_) + "\"/></clipPath></defs>\n";
   svg += "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
@@ -259,8 +261,7 @@ std::string SvgFigure::to_string() const {
     svg += text_element(kMarginPx, kMarginPx + 18, title_, t) + "\n";
   }
   // World content, clipped to the plot so that nothing spills into the margins.
-  svg += "<g transform=\"translate(" + px(kMarginPx) + " " + px(top) +
-         ")\" clip-path=\"url(#plot-area)\">\n";
+  svg += "<g transform=\"translate(" + px(kMarginPx) + " " + px(top) + ")\" clip-path=\"url(#plot-area)\">\n";
   for (const std::string& e : elements_) svg += e + "\n";
   svg += "</g>\n";
   svg += "<rect x=\"" + px(kMarginPx) + "\" y=\"" + px(top) + "\" width=\"" + px(plot_width_px_) +
@@ -276,8 +277,8 @@ std::string SvgFigure::to_string() const {
     svg += "<g stroke=\"#222222\" stroke-width=\"0.8\">";
     svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y0) + "\" width=\"" + px(length_px / 2) +
            "\" height=\"5\" fill=\"#222222\"/>";
-    svg += "<rect x=\"" + px(x0 + length_px / 2) + "\" y=\"" + px(y0) + "\" width=\"" +
-           px(length_px / 2) + "\" height=\"5\" fill=\"#ffffff\"/></g>\n";
+    svg += "<rect x=\"" + px(x0 + length_px / 2) + "\" y=\"" + px(y0) + "\" width=\"" + px(length_px / 2) +
+           "\" height=\"5\" fill=\"#ffffff\"/></g>\n";
     TextStyle t;
     t.size_px = 11;
     t.halo = false;
@@ -289,8 +290,8 @@ std::string SvgFigure::to_string() const {
     // North arrow: y is North in the local frame, so it always points up.
     const double nx = kMarginPx + plot_width_px_ - 10;
     svg += "<path d=\"M" + px(nx) + " " + px(plot_bottom + 8) + " L" + px(nx + 5) + " " +
-           px(plot_bottom + 24) + " L" + px(nx) + " " + px(plot_bottom + 20) + " L" +
-           px(nx - 5) + " " + px(plot_bottom + 24) + " Z\" fill=\"#222222\"/>\n";
+           px(plot_bottom + 24) + " L" + px(nx) + " " + px(plot_bottom + 20) + " L" + px(nx - 5) + " " +
+           px(plot_bottom + 24) + " Z\" fill=\"#222222\"/>\n";
     t.anchor = Anchor::End;
     svg += text_element(nx - 9, plot_bottom + 22, "N", t) + "\n";
   }
@@ -298,9 +299,8 @@ std::string SvgFigure::to_string() const {
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     const double x = kMarginPx + placed[i].x;
     const double y = legend_top + placed[i].y * kLegendRowPx;
-    svg += "<rect x=\"" + px(x) + "\" y=\"" + px(y) + "\" width=\"" + px(kSwatchPx) +
-           "\" height=\"" + px(kSwatchPx - 4) + "\"" + style_attributes(legend_[i].style, true) +
-           "/>";
+    svg += "<rect x=\"" + px(x) + "\" y=\"" + px(y) + "\" width=\"" + px(kSwatchPx) + "\" height=\"" +
+           px(kSwatchPx - 4) + "\"" + style_attributes(legend_[i].style, true) + "/>";
     TextStyle t;
     t.size_px = kLegendFontPx;
     t.halo = false;

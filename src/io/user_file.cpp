@@ -8,8 +8,8 @@
 #include <cerrno>
 #include <cfloat>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "revisit/core/error.h"
@@ -76,9 +76,12 @@ int open_checked(const std::string& path, const std::string& what, std::size_t m
 
 std::string size_text(std::size_t bytes) {
   char buf[64];
-  if (bytes >= (1u << 20) && bytes % (1u << 20) == 0) std::snprintf(buf, sizeof buf, "%zu MiB", bytes >> 20);
-  else if (bytes >= (1u << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1u << 20));
-  else std::snprintf(buf, sizeof buf, "%zu bytes", bytes);
+  if (bytes >= (1u << 20) && bytes % (1u << 20) == 0)
+    std::snprintf(buf, sizeof buf, "%zu MiB", bytes >> 20);
+  else if (bytes >= (1u << 20))
+    std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1u << 20));
+  else
+    std::snprintf(buf, sizeof buf, "%zu bytes", bytes);
   return buf;
 }
 
@@ -116,14 +119,22 @@ std::size_t invalid_utf8_at(const std::string& text) {
     }
     std::size_t len = 0;
     unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
-    if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c == 0xE0) len = 3, lo = 0xA0;
-    else if (c == 0xED) len = 3, hi = 0x9F;  // no UTF-16 surrogates
-    else if (c >= 0xE1 && c <= 0xEF) len = 3;
-    else if (c == 0xF0) len = 4, lo = 0x90;
-    else if (c >= 0xF1 && c <= 0xF3) len = 4;
-    else if (c == 0xF4) len = 4, hi = 0x8F;  // at most U+10FFFF
-    else return i;
+    if (c >= 0xC2 && c <= 0xDF)
+      len = 2;
+    else if (c == 0xE0)
+      len = 3, lo = 0xA0;
+    else if (c == 0xED)
+      len = 3, hi = 0x9F;  // no UTF-16 surrogates
+    else if (c >= 0xE1 && c <= 0xEF)
+      len = 3;
+    else if (c == 0xF0)
+      len = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3)
+      len = 4;
+    else if (c == 0xF4)
+      len = 4, hi = 0x8F;  // at most U+10FFFF
+    else
+      return i;
     if (i + len > n) return i;
     if (s[i + 1] < lo || s[i + 1] > hi) return i;
     for (std::size_t k = 2; k < len; ++k)
@@ -151,18 +162,24 @@ BadNumber first_bad_json_number(const std::string& text) {
     bool nonzero_mantissa = false, exponent = false;
     for (; j < n; ++j) {
       const char d = text[j];
-      if (d == 'e' || d == 'E') exponent = true;
-      else if (d >= '1' && d <= '9') nonzero_mantissa = nonzero_mantissa || !exponent;
-      else if (d != '0' && d != '.' && d != '-' && d != '+') break;
+      if (d == 'e' || d == 'E')
+        exponent = true;
+      else if (d >= '1' && d <= '9')
+        nonzero_mantissa = nonzero_mantissa || !exponent;
+      else if (d != '0' && d != '.' && d != '-' && d != '+')
+        break;
     }
     BadNumber b;
     b.offset = i;
     b.token = text.substr(i, j - i);
     errno = 0;
     const double v = std::strtod(b.token.c_str(), nullptr);
-    if (std::isinf(v)) b.kind = BadNumber::Overflow;
-    else if (v == 0 && nonzero_mantissa) b.kind = BadNumber::Underflow;
-    else if (v != 0 && std::fabs(v) < DBL_MIN) b.kind = BadNumber::Subnormal;
+    if (std::isinf(v))
+      b.kind = BadNumber::Overflow;
+    else if (v == 0 && nonzero_mantissa)
+      b.kind = BadNumber::Underflow;
+    else if (v != 0 && std::fabs(v) < DBL_MIN)
+      b.kind = BadNumber::Subnormal;
     if (b.kind != BadNumber::None) return b;
     i = j;
   }
@@ -173,20 +190,25 @@ std::string bad_number_message(const BadNumber& b) {
   const std::string number = "the number " + printable(b.token, 30);
   switch (b.kind) {
     case BadNumber::Overflow:
-      return number + " is not finite (it overflows a double: JSON has no NaN or infinity); write a finite number";
+      return number +
+             " is not finite (it overflows a double: JSON has no NaN or infinity); write a finite number";
     case BadNumber::Underflow:
-      return number + " underflows to 0 (it is below the smallest double, about 4.9e-324); write 0 if 0 is "
-                      "meant, else a number of ordinary size";
+      return number +
+             " underflows to 0 (it is below the smallest double, about 4.9e-324); write 0 if 0 is "
+             "meant, else a number of ordinary size";
     case BadNumber::Subnormal:
-      return number + " is subnormal (smaller than 2.2e-308 in magnitude: no length, angle or speed is "
-                      "meaningful at that size); write 0 if 0 is meant, else a number of ordinary size";
-    default: return number + " is fine";
+      return number +
+             " is subnormal (smaller than 2.2e-308 in magnitude: no length, angle or speed is "
+             "meaningful at that size); write 0 if 0 is meant, else a number of ordinary size";
+    default:
+      return number + " is fine";
   }
 }
 
 std::string line_column(const std::string& text, std::size_t offset) {
   offset = std::min(offset, text.size());
-  const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                                   text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
   const std::size_t start = offset == 0 ? std::string::npos : text.rfind('\n', offset - 1);
   const std::size_t column = start == std::string::npos ? offset + 1 : offset - start;
   return "line " + std::to_string(line) + ", column " + std::to_string(column);
@@ -199,10 +221,14 @@ std::string printable(const std::string& s, std::size_t max_chars) {
     const auto c = static_cast<unsigned char>(s[i]);
     if (c < 0x20 || c == 0x7F) {
       char buf[8];
-      if (c == '\n') out += "\\n";
-      else if (c == '\t') out += "\\t";
-      else if (c == '\r') out += "\\r";
-      else std::snprintf(buf, sizeof buf, "\\x%02X", c), out += buf;
+      if (c == '\n')
+        out += "\\n";
+      else if (c == '\t')
+        out += "\\t";
+      else if (c == '\r')
+        out += "\\r";
+      else
+        std::snprintf(buf, sizeof buf, "\\x%02X", c), out += buf;
       ++i;
       continue;
     }

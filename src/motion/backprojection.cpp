@@ -64,8 +64,7 @@ Polygon backward_sweep(const Polygon& hull, const Vector& d, const FT& k) {
 }
 
 /// Strong backprojection of one connected component (a polygon with holes).
-PolygonSet component_back(const PolygonWithHoles& component, const HeadingCell& cell,
-                          const Reach& reach) {
+PolygonSet component_back(const PolygonWithHoles& component, const HeadingCell& cell, const Reach& reach) {
   const Polygon& outer = component.outer_boundary();
   const Polygon hull = geometry::convex_hull(PolygonSet(outer));
   // Every point of A reaches A at t = 0.
@@ -88,7 +87,8 @@ PolygonSet component_back(const PolygonWithHoles& component, const HeadingCell& 
   for (const geometry::Pocket& pocket : geometry::pockets(outer)) {
     std::vector<Point> corners;
     for (const Point& lid_end : {pocket.lid.source(), pocket.lid.target()})
-      for (const Point& c : fan.vertices()) corners.push_back(Point(lid_end.x() - c.x(), lid_end.y() - c.y()));
+      for (const Point& c : fan.vertices())
+        corners.push_back(Point(lid_end.x() - c.x(), lid_end.y() - c.y()));
     // lid ⊕ (−C): a Minkowski sum of two convex sets is the hull of the pairwise sums.
     PolygonSet through_lid(convex_hull_of(std::move(corners)));
     through_lid.intersection(pocket.region);
@@ -186,10 +186,12 @@ PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidd
   if (back.is_empty() || forbidden_outer.is_empty()) return back;
   // Only O near BACK can hold a start: clip before growing it.
   const auto box = *geometry::bounding_box(back);
-  const PolygonSet around_back(geometry::box_polygon(FT(box[0] - 1), FT(box[1] - 1), FT(box[2] + 1), FT(box[3] + 1)));
+  const PolygonSet around_back(
+      geometry::box_polygon(FT(box[0] - 1), FT(box[1] - 1), FT(box[2] + 1), FT(box[3] + 1)));
   const PolygonSet at_start = geometry::intersection(forbidden_outer, around_back);
   if (!at_start.is_empty()) back.difference(geometry::dilate_square(at_start, margin_m));
-  const PolygonSet front = geometry::intersection(forbidden_outer, front_region(goal_inner, cell, reach, margin_m));
+  const PolygonSet front =
+      geometry::intersection(forbidden_outer, front_region(goal_inner, cell, reach, margin_m));
   if (!front.is_empty()) back.difference(weak_backprojection(front, cell, reach, margin_m));
   return back;
 }

@@ -29,15 +29,12 @@ HeadingGrid::HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_err
   if (n.get_den() != 1)
     throw Error("heading cell: " + std::to_string(cell_.get_d()) +
                 " degrees does not divide 360; choose e.g. 1, 2, 2.5 or 5");
-  if (!(alpha_ >= 0 && alpha_ < 90))
-    throw Error("heading error: must be in [0, 90) degrees");
+  if (!(alpha_ >= 0 && alpha_ < 90)) throw Error("heading error: must be in [0, 90) degrees");
   count_ = n.get_num().get_si();
   offset_ = alpha_ - cell_ * floor_to_long(alpha_ / cell_);
 }
 
-registration::HeadingCell HeadingGrid::cell(long k) const {
-  return {cell_ * k, cell_ * (k + 1)};
-}
+registration::HeadingCell HeadingGrid::cell(long k) const { return {cell_ * k, cell_ * (k + 1)}; }
 
 long HeadingGrid::reduce(long k) const { return ((k % count_) + count_) % count_; }
 

@@ -38,8 +38,8 @@ Box box_of(const PolygonSet& set) {
 }
 
 PolygonSet box_set(const Box& b, double margin) {
-  return PolygonSet(geometry::box_polygon(FT(b[0] - margin), FT(b[1] - margin),
-                                          FT(b[2] + margin), FT(b[3] + margin)));
+  return PolygonSet(
+      geometry::box_polygon(FT(b[0] - margin), FT(b[1] - margin), FT(b[2] + margin), FT(b[3] + margin)));
 }
 
 /// A convex polygon in doubles, counter-clockwise: only for quick rejections.
@@ -51,7 +51,8 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
 
 /// Convex hull (Andrew's monotone chain) of points, in doubles.
 ConvexRing plain_hull_of(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::sort(p.begin(), p.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   if (p.size() < 3) return p;
   ConvexRing h(2 * p.size());
   std::size_t k = 0;
@@ -85,7 +86,8 @@ std::vector<Vec2> reversed_arc_cover(double lo, double hi, double r) {
 /// Convex hull of a set's vertices, in doubles.
 ConvexRing plain_hull(const PolygonSet& set) {
   std::vector<Vec2> p;
-  for (const PlainPolygon& poly : geometry::to_plain(set)) p.insert(p.end(), poly.outer.begin(), poly.outer.end());
+  for (const PlainPolygon& poly : geometry::to_plain(set))
+    p.insert(p.end(), poly.outer.begin(), poly.outer.end());
   return plain_hull_of(std::move(p));
 }
 
@@ -136,7 +138,8 @@ PolygonSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
 
 double ring_area(const ConvexRing& r) {
   double a = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
   return a / 2;
 }
 
@@ -147,7 +150,8 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m, double margi
   if (!(tol_m > 0 && std::isfinite(tol_m))) throw Error("--tol-m: must be a positive number of metres");
   // At most half a metre: the forbidden-landmark selections look a metre around each leg.
   if (!(margin_m > 0 && margin_m <= 0.5))
-    throw Error("--margin-m: must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
+    throw Error(
+        "--margin-m: must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
   landmarks_ = map.landmarks;
   landmarks_.insert(landmarks_.end(), map.targets.begin(), map.targets.end());
 
@@ -160,8 +164,8 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m, double margi
   const double margin = 1.1 * map.sensor.range_max_m;
   domain_ = {d[0] - margin, d[1] - margin, d[2] + margin, d[3] + margin};
   const double diameter = std::hypot(domain_[2] - domain_[0], domain_[3] - domain_[1]);
-  reach_ = map.motion.max_leg_length_m ? Reach{*map.motion.max_leg_length_m, true}
-                                       : Reach{2 * diameter, false};
+  reach_ =
+      map.motion.max_leg_length_m ? Reach{*map.motion.max_leg_length_m, true} : Reach{2 * diameter, false};
 
   // Every slice and A2D of a landmark lies within Rmax + e of it, up to the outer arcs'
   // excess (≤ tol for the sector, ≤ tol more for the dilation by e) and the grid rounding:
@@ -195,14 +199,15 @@ Scene::Scene(const Map& map, const HeadingGrid& grid, double tol_m, double margi
 
   if (map.start.is_point()) {
     if (map.start.radius_m > 0)
-      start_outer_ = PolygonSet(geometry::disk(geometry::exact_point(map.start.shape.front()),
-                                               map.start.radius_m, tol_m).outer);
+      start_outer_ = PolygonSet(
+          geometry::disk(geometry::exact_point(map.start.shape.front()), map.start.radius_m, tol_m).outer);
   } else {
     start_outer_ = PolygonSet(geometry::make_polygon(map.start.shape));
   }
   if (start_outer_.is_empty()) {
     const Point s = start_point();
-    start_guard_ = PolygonSet(geometry::box_polygon(s.x() - margin_m, s.y() - margin_m, s.x() + margin_m, s.y() + margin_m));
+    start_guard_ = PolygonSet(
+        geometry::box_polygon(s.x() - margin_m, s.y() - margin_m, s.x() + margin_m, s.y() + margin_m));
   } else {
     start_guard_ = geometry::dilate_square(start_outer_, margin_m);
   }
@@ -277,8 +282,10 @@ const Value& Scene::lru_cached(LruCache<Value>& cache, const CellKey& key, Compu
   std::lock_guard<std::mutex> lock(mutex_);
   entry.last_use = ++use_clock_;
   auto [it, inserted] = cache.emplace(key, std::move(entry));
-  if (inserted) evictable_bytes_ += it->second.bytes;
-  else it->second.last_use = use_clock_;
+  if (inserted)
+    evictable_bytes_ += it->second.bytes;
+  else
+    it->second.last_use = use_clock_;
   return *it->second.value;
 }
 
@@ -331,7 +338,8 @@ Vector Scene::offset(int i) const { return geometry::exact_point(landmarks_[i].s
 
 const InOut<PolygonSet>& Scene::prototype_slice(int c, long cell) const {
   return cached(prototype_slices_, std::pair<int, long>{c, cell}, [&] {
-    InOut<PolygonSet> slice = registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_, margin_);
+    InOut<PolygonSet> slice =
+        registration::registration_slice(map_.sensor, prototypes_[c], grid_.cell(cell), tol_, margin_);
     count_permanent(slice);
     return slice;
   });
@@ -347,7 +355,8 @@ const PolygonSet& Scene::prototype_back(int c, long cell) const {
 
 const PolygonSet& Scene::prototype_front_region(int c, long cell) const {
   return cached(prototype_front_regions_, std::pair<int, long>{c, cell}, [&] {
-    PolygonSet region = motion::front_region(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_);
+    PolygonSet region =
+        motion::front_region(prototype_slice(c, cell).inner, grid_.cell(cell), reach_, margin_);
     count_permanent(region);
     return region;
   });
@@ -356,7 +365,8 @@ const PolygonSet& Scene::prototype_front_region(int c, long cell) const {
 const PolygonSet& Scene::prototype_departure(int c, long cell) const {
   return cached(prototype_departures_, std::pair<int, long>{c, cell}, [&] {
     const std::vector<long> cone = grid_.cone_cells(cell);
-    PolygonSet dep = intersection_over_cone(cone, [&](long j) -> const PolygonSet& { return prototype_slice(c, j).inner; });
+    PolygonSet dep = intersection_over_cone(
+        cone, [&](long j) -> const PolygonSet& { return prototype_slice(c, j).inner; });
     count_permanent(dep);
     return dep;
   });
@@ -367,7 +377,8 @@ const InOut<PolygonSet>& Scene::slice(int i, long k) const {
   return lru_cached(slices_, CellKey{i, cell}, [&] {
     if (point_class_[i] >= 0) {
       const InOut<PolygonSet>& p = prototype_slice(point_class_[i], cell);
-      return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)), geometry::translated(p.outer, offset(i))};
+      return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)),
+                               geometry::translated(p.outer, offset(i))};
     }
     return registration::registration_slice(map_.sensor, landmarks_[i], grid_.cell(cell), tol_, margin_);
   });
@@ -384,8 +395,8 @@ const InOut<PolygonSet>& Scene::projection(int i) const {
 std::array<double, 4> Scene::launch_box(int i) const {
   const Box& b = reach_boxes_[i];
   const double grow = map_.sensor.range_max_m;
-  return {std::max(domain_[0], b[0] - grow), std::max(domain_[1], b[1] - grow), std::min(domain_[2], b[2] + grow),
-          std::min(domain_[3], b[3] + grow)};
+  return {std::max(domain_[0], b[0] - grow), std::max(domain_[1], b[1] - grow),
+          std::min(domain_[2], b[2] + grow), std::min(domain_[3], b[3] + grow)};
 }
 
 const std::vector<int>& Scene::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
@@ -412,7 +423,8 @@ const PolygonSet& Scene::goal_back(int i, long k) const {
 const PolygonSet& Scene::front_region(int i, long k) const {
   const long cell = grid_.reduce(k);
   return lru_cached(front_regions_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0) return geometry::translated(prototype_front_region(point_class_[i], cell), offset(i));
+    if (point_class_[i] >= 0)
+      return geometry::translated(prototype_front_region(point_class_[i], cell), offset(i));
     return motion::front_region(slice(i, cell).inner, grid_.cell(cell), reach_, margin_);
   });
 }
@@ -421,9 +433,11 @@ const PolygonSet& Scene::departure(int i, long k, DepartureMethod method) const 
   if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
   const long cell = grid_.reduce(k);
   return lru_cached(departures_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0) return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
+    if (point_class_[i] >= 0)
+      return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
     // Method 1: the departure landmark is seen at departure whatever the true heading.
-    return intersection_over_cone(grid_.cone_cells(cell), [&](long j) -> const PolygonSet& { return slice(i, j).inner; });
+    return intersection_over_cone(grid_.cone_cells(cell),
+                                  [&](long j) -> const PolygonSet& { return slice(i, j).inner; });
   });
 }
 
@@ -494,13 +508,15 @@ const std::vector<Vec2>& Scene::departure_hull(int i, long k, DepartureMethod me
       const double r = map_.sensor.range_max_m / std::cos(M_PI / 64) + 1e-6;
       ConvexRing ring;
       for (int s = 0; s < 64; ++s)
-        ring.push_back({l.shape[0].x + r * std::cos(2 * M_PI * s / 64), l.shape[0].y + r * std::sin(2 * M_PI * s / 64)});
+        ring.push_back(
+            {l.shape[0].x + r * std::cos(2 * M_PI * s / 64), l.shape[0].y + r * std::sin(2 * M_PI * s / 64)});
       return ring;
     }
     // ⋂_j hull(P_in,j) is convex and holds every P_in,j's intersection, hence Dep's hull.
     const std::vector<long> cone = grid_.cone_cells(key);
     ConvexRing result = slice_hull(i, cone.front());
-    for (std::size_t j = 1; j < cone.size() && result.size() >= 3; ++j) result = clip(result, slice_hull(i, cone[j]));
+    for (std::size_t j = 1; j < cone.size() && result.size() >= 3; ++j)
+      result = clip(result, slice_hull(i, cone[j]));
     return result;
   });
 }
@@ -511,10 +527,11 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
     const double cx = (b[0] + b[2]) / 2, cy = (b[1] + b[3]) / 2;
     return std::array<double, 3>{cx, cy, std::hypot(b[2] - b[0], b[3] - b[1]) / 2};
   };
-  const Box from_box = from ? scene.reach_box(*from)
-                            : merge(box_of(scene.start_outer()),
-                                    Box{CGAL::to_double(scene.start_point().x()), CGAL::to_double(scene.start_point().y()),
-                                        CGAL::to_double(scene.start_point().x()), CGAL::to_double(scene.start_point().y())});
+  const Box from_box =
+      from ? scene.reach_box(*from)
+           : merge(box_of(scene.start_outer()),
+                   Box{CGAL::to_double(scene.start_point().x()), CGAL::to_double(scene.start_point().y()),
+                       CGAL::to_double(scene.start_point().x()), CGAL::to_double(scene.start_point().y())});
   const auto f = disk_of(from_box);
   const auto t = disk_of(scene.reach_box(to));
   const double dx = t[0] - f[0], dy = t[1] - f[1], dist = std::hypot(dx, dy);
@@ -568,8 +585,9 @@ ConvexRing goal_wback_hull(const Scene& scene, int to, long j) {
   const double lo = c.lo_deg.get_d() * M_PI / 180 - 1e-6, hi = c.hi_deg.get_d() * M_PI / 180 + 1e-6;
   const double half = (hi - lo) / 2;
   const double length = scene.reach().length_m / std::cos(half) / std::cos(half) * (1 + 1e-4) + 1;
-  const std::vector<Vec2> reversed_cone = {
-      {0, 0}, {-length * std::cos(lo), -length * std::sin(lo)}, {-length * std::cos(hi), -length * std::sin(hi)}};
+  const std::vector<Vec2> reversed_cone = {{0, 0},
+                                           {-length * std::cos(lo), -length * std::sin(lo)},
+                                           {-length * std::cos(hi), -length * std::sin(hi)}};
   return hull_of_sums(scene.slice_hull(to, j), reversed_cone, scene.margin_m() + 0.01);
 }
 
@@ -586,8 +604,10 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
   for (long j : cells) {
     const PolygonSet& back = scene.goal_back(q.to, j);
     if (!overlap(box_of(first ? region : running), box_of(back))) return PolygonSet();
-    if (first) running = geometry::intersection(region, back);
-    else running.intersection(back);
+    if (first)
+      running = geometry::intersection(region, back);
+    else
+      running.intersection(back);
     first = false;
     if (running.is_empty()) return running;
   }
@@ -603,7 +623,8 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
     const PolygonSet clip_box = box_set(Box{box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1}, 0);
     std::vector<Vec2> vertices;
     for (const PolygonSet* set : {static_cast<const PolygonSet*>(&running), &goal})
-      for (const PlainPolygon& poly : geometry::to_plain(*set)) vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
+      for (const PlainPolygon& poly : geometry::to_plain(*set))
+        vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
     const PolygonSet& front_region = scene.front_region(q.to, j);
@@ -658,7 +679,7 @@ double link_area_bound(const Scene& scene, const LegQuery& q) {
   } else {
     const Point s = scene.start_point();
     Box b = merge(box_of(scene.start_outer()), Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()),
-                                                    CGAL::to_double(s.x()), CGAL::to_double(s.y())});
+                                                   CGAL::to_double(s.x()), CGAL::to_double(s.y())});
     rest = {{b[0] - 1, b[1] - 1}, {b[2] + 1, b[1] - 1}, {b[2] + 1, b[3] + 1}, {b[0] - 1, b[3] + 1}};
   }
   for (long j : scene.grid().cone_cells(q.cell)) {
@@ -681,14 +702,18 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
   // that stay outside it can never be met first.
   const Box to_box = scene.reach_box(q.to);
   const Point s = scene.start_point();
-  const Box start_box = merge(box_of(scene.start_outer()),
-                              Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()), CGAL::to_double(s.x()),
-                                  CGAL::to_double(s.y())});
+  const Box start_box = merge(
+      box_of(scene.start_outer()),
+      Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()), CGAL::to_double(s.x()), CGAL::to_double(s.y())});
   Box leg_box;
-  if (q.from) leg_box = merge(scene.reach_box(*q.from), to_box);
-  else if (q.launch_box) leg_box = merge(*q.launch_box, to_box);
-  else if (q.keep_layers) leg_box = scene.domain();
-  else leg_box = merge(start_box, to_box);
+  if (q.from)
+    leg_box = merge(scene.reach_box(*q.from), to_box);
+  else if (q.launch_box)
+    leg_box = merge(*q.launch_box, to_box);
+  else if (q.keep_layers)
+    leg_box = scene.domain();
+  else
+    leg_box = merge(start_box, to_box);
 
   if (q.keep_layers && !q.from) {
     for (int i = 0; i < scene.landmark_count(); ++i)
@@ -711,13 +736,17 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
     // relocation error, BACKF is needed a little beyond Dep to be eroded (r plus a metre).
     if (link_area_bound(scene, q) <= 0) return out;
     PolygonSet box_region;
-    if (q.launch_box) box_region = box_set(*q.launch_box, 0);
-    else if (!q.from) box_region = box_set(start_box, 1);
-    else if (r > 0) box_region = box_set(box_of(*dep), r + 1);
+    if (q.launch_box)
+      box_region = box_set(*q.launch_box, 0);
+    else if (!q.from)
+      box_region = box_set(start_box, 1);
+    else if (r > 0)
+      box_region = box_set(box_of(*dep), r + 1);
     const PolygonSet& region = q.from && r <= 0 ? *dep : box_region;
     PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, region);
     if (q.from) {
-      PolygonSet d = r > 0 ? geometry::intersection(*dep, geometry::erode_inner(link, r, scene.tol_m())) : std::move(link);
+      PolygonSet d = r > 0 ? geometry::intersection(*dep, geometry::erode_inner(link, r, scene.tol_m()))
+                           : std::move(link);
       // A guarantee is read a margin inside its exact set, never on its boundary.
       out.departure = geometry::erode_square(d, scene.margin_m());
     } else {
@@ -732,11 +761,16 @@ LegSets compute_leg(const Scene& scene, const LegQuery& q) {
       const registration::HeadingCell cell = grid.cell(j);
       const PolygonSet& goal = scene.slice(q.to, j).inner;
       const PolygonSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, leg_box);
-      running = geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()));
-      const PolygonSet back = geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
+      running =
+          geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()));
+      const PolygonSet back =
+          geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
       out.back = first_cell ? back : geometry::intersection(out.back, back);
-      const PolygonSet front = geometry::intersection(o_out, front_region(goal, cell, scene.reach(), scene.margin_m()));
-      out.wback = geometry::join(out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach(), scene.margin_m()), region_box));
+      const PolygonSet front =
+          geometry::intersection(o_out, front_region(goal, cell, scene.reach(), scene.margin_m()));
+      out.wback = geometry::join(
+          out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach(), scene.margin_m()),
+                                            region_box));
       out.forbidden = geometry::join(out.forbidden, o_out);
       first_cell = false;
     }

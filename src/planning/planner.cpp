@@ -13,8 +13,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -80,7 +80,11 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
   };
   std::vector<std::thread> pool;
   // MPFR keeps per-thread caches (of π, for mpfr_cos): freed before each worker ends.
-  for (int t = 1; t < workers; ++t) pool.emplace_back([&work, t] { work(t); mpfr_free_cache(); });
+  for (int t = 1; t < workers; ++t)
+    pool.emplace_back([&work, t] {
+      work(t);
+      mpfr_free_cache();
+    });
   work(0);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
@@ -98,7 +102,8 @@ class EdgeStore {
   EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
     scenes_.push_back(&scene);
     for (int t = 1; t < threads(); ++t) {
-      owned_.push_back(std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m(), scene.margin_m()));
+      owned_.push_back(
+          std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m(), scene.margin_m()));
       scenes_.push_back(owned_.back().get());
     }
     // The caches' share of what the budget leaves above the memory held now, split evenly
@@ -127,7 +132,8 @@ class EdgeStore {
       // Between two edges no reference into the worker's Scene is held, and no other
       // thread uses it: the one moment its least recently used sets may be evicted.
       keep_within_budget(*scenes_[worker]);
-      result[todo[i]] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
+      result[todo[i]] =
+          evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
     });
     for (std::size_t e : todo) {
       valid += result[e]->valid;
@@ -150,7 +156,8 @@ class EdgeStore {
   }
 
   int evaluated() const {
-    return static_cast<int>(std::count_if(result.begin(), result.end(), [](const auto& r) { return r.has_value(); }));
+    return static_cast<int>(
+        std::count_if(result.begin(), result.end(), [](const auto& r) { return r.has_value(); }));
   }
 
   /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
@@ -170,7 +177,8 @@ class EdgeStore {
       if (v != u) near.push_back({std::hypot(points[u].x - points[v].x, points[u].y - points[v].y), v});
     std::sort(near.begin(), near.end());
     std::vector<int> chosen;
-    for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < k; ++i) chosen.push_back(near[i].second);
+    for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < k; ++i)
+      chosen.push_back(near[i].second);
     for (int v : extra)
       if (v != u) chosen.push_back(v);
     chosen.push_back(target);
@@ -282,7 +290,8 @@ double min_distance(const PolygonSet& a, const PolygonSet& b) {
 }
 
 /// Distance bounds from the leg's departure region to the goal's detection.
-std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to, long cell) {
+std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to,
+                                      long cell) {
   std::vector<PolygonSet> inner, outer;
   for (long j : scene.grid().cone_cells(cell)) {
     inner.push_back(scene.slice(to, j).inner);
@@ -340,8 +349,9 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   }
   // Largest bound first (ties: lowest cell), so the result does not depend on anything
   // but the input.
-  std::sort(candidates.begin(), candidates.end(),
-            [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
   // Areas compare exactly (CGAL's filtered comparison: intervals first, exact values only
   // when they overlap), so the choice never depends on how far earlier work refined them.
   FT best_area = 0;
@@ -384,7 +394,8 @@ namespace {
 /// lazily evaluated edges they share; every search of a plan (one per pair of a tour) reuses
 /// the edges evaluated before it.
 struct Search {
-  Search(const motion::Scene& scene, const PlanOptions& options) : scene(scene), options(options), store(scene, options) {}
+  Search(const motion::Scene& scene, const PlanOptions& options)
+      : scene(scene), options(options), store(scene, options) {}
   const motion::Scene& scene;
   const PlanOptions& options;
   EdgeStore store;
@@ -400,13 +411,15 @@ struct Search {
     distance.assign(nodes, kInfinity);
     bool reached = false;
     try {
-      boost::astar_search(
-          graph, Vertex(source), DistanceToTarget(&points, goal),
-          boost::visitor(LazyVisitor(&store, goal))
-              .weight_map(boost::make_iterator_property_map(store.weight.begin(), boost::get(boost::edge_index, graph)))
-              .predecessor_map(boost::make_iterator_property_map(predecessor.begin(), boost::get(boost::vertex_index, graph)))
-              .distance_map(boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, graph)))
-              .distance_inf(kInfinity));
+      boost::astar_search(graph, Vertex(source), DistanceToTarget(&points, goal),
+                          boost::visitor(LazyVisitor(&store, goal))
+                              .weight_map(boost::make_iterator_property_map(
+                                  store.weight.begin(), boost::get(boost::edge_index, graph)))
+                              .predecessor_map(boost::make_iterator_property_map(
+                                  predecessor.begin(), boost::get(boost::vertex_index, graph)))
+                              .distance_map(boost::make_iterator_property_map(
+                                  distance.begin(), boost::get(boost::vertex_index, graph)))
+                              .distance_inf(kInfinity));
     } catch (const TargetReached&) {
       reached = true;
     }
@@ -429,7 +442,8 @@ struct Search {
             q.to = goal - 1;
             q.cell = k;
             q.method = options.method;
-            if (motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0) return true;
+            if (motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0)
+              return true;
           }
     return false;
   }
@@ -453,10 +467,13 @@ struct Search {
   /// Why a search from the start to `goal` failed, `distance` being what it settled.
   std::string no_chain_reason(int goal, const std::vector<double>& distance, Plan& result) {
     bool start_links = false;
-    for (std::size_t e : store.out[0]) start_links = start_links || (store.result[e] && store.result[e]->valid);
+    for (std::size_t e : store.out[0])
+      start_links = start_links || (store.result[e] && store.result[e]->valid);
     if (!start_links) {
-      std::string reason = "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
-                           "commanded heading (" + std::to_string(store.out[0].size()) + " candidates)";
+      std::string reason =
+          "the start reaches no landmark: it lies in no candidate landmark's BACKF at any "
+          "commanded heading (" +
+          std::to_string(store.out[0].size()) + " candidates)";
       if (!options.explain_with_launch || scene.target_count() > 1) return reason;
       // Where it could start instead.
       result.launch = launch_region(scene, options);
@@ -465,7 +482,8 @@ struct Search {
         const Vec2 q = nearest->first;
         const double heading = compass_deg(std::atan2(q.y - s0.y, q.x - s0.x) * 180 / M_PI);
         char buf[200];
-        std::snprintf(buf, sizeof buf, "; the nearest launch point is (%.1f, %.1f), %.1f m from the start at heading %.0f deg",
+        std::snprintf(buf, sizeof buf,
+                      "; the nearest launch point is (%.1f, %.1f), %.1f m from the start at heading %.0f deg",
                       q.x, q.y, nearest->second, heading);
         reason += buf;
       } else {
@@ -492,8 +510,9 @@ struct Search {
   void add_legs(const std::vector<int>& path, Plan& result) {
     std::vector<std::size_t> path_edges;
     for (std::size_t i = 0; i + 1 < path.size(); ++i)
-      path_edges.push_back(*std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
-                                         [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
+      path_edges.push_back(
+          *std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
+                        [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
     const std::vector<EdgeResult> best = store.best_headings(path_edges);
     const double v = scene.map().motion.speed_mps, ev = scene.map().motion.speed_error;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
@@ -578,7 +597,9 @@ std::vector<int> tour_order(const std::vector<std::vector<double>>& cost) {
   for (int from = 0, step = 0; step < m; ++step) {
     int next = -1;
     for (int j = 0; j < m; ++j)
-      if (!used[j] && std::isfinite(cost[from][j + 1]) && (next < 0 || cost[from][j + 1] < cost[from][next + 1])) next = j;
+      if (!used[j] && std::isfinite(cost[from][j + 1]) &&
+          (next < 0 || cost[from][j + 1] < cost[from][next + 1]))
+        next = j;
     if (next < 0) return {};
     used[next] = true;
     order.push_back(next);
@@ -622,7 +643,7 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
       launchable.push_back(i + 1);
   }
   for (int u = 0; u < n + 1; ++u) {
-    if (!tour && u == n) continue;  // one target: the search ends there
+    if (!tour && u == n) continue;            // one target: the search ends there
     std::vector<int> extra = search.targets;  // every target is a candidate of every node
     if (u == 0) extra.insert(extra.end(), launchable.begin(), launchable.end());
     store.add_candidates(u, points, options.k, extra);
@@ -695,7 +716,8 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
       bool into = false;
       for (int i = 0; i <= m; ++i) into = into || std::isfinite(cost[i][j]);
       if (!into && !options.in_order) {
-        result.reason = "no chain of certified links reaches the target " + scene.landmark(search.targets[j - 1] - 1).id +
+        result.reason = "no chain of certified links reaches the target " +
+                        scene.landmark(search.targets[j - 1] - 1).id +
                         ", from the start or from any other target";
         return result;
       }
@@ -709,9 +731,11 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
     if (options.in_order) {
       for (int j = 0, from = 0; j < m; ++j) {
         if (!std::isfinite(cost[from][j + 1])) {
-          result.reason = "the map's order fails: no chain of certified links from " +
-                          (from == 0 ? std::string("the start") : scene.landmark(search.targets[from - 1] - 1).id) +
-                          " to the target " + scene.landmark(search.targets[j] - 1).id + " (without --in-order the planner may choose another order)";
+          result.reason =
+              "the map's order fails: no chain of certified links from " +
+              (from == 0 ? std::string("the start") : scene.landmark(search.targets[from - 1] - 1).id) +
+              " to the target " + scene.landmark(search.targets[j] - 1).id +
+              " (without --in-order the planner may choose another order)";
           return result;
         }
         from = j + 1;
@@ -736,7 +760,8 @@ namespace {
 /// Evaluates a node's in-edges when the backward search reaches it.
 class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
  public:
-  LazyBackwardVisitor(EdgeStore* store, const std::vector<std::vector<std::size_t>>* in) : store_(store), in_(in) {}
+  LazyBackwardVisitor(EdgeStore* store, const std::vector<std::vector<std::size_t>>* in)
+      : store_(store), in_(in) {}
   void examine_vertex(Vertex v, const Graph&) { store_->evaluate((*in_)[v]); }
 
  private:
@@ -749,8 +774,10 @@ class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
 LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options) {
   if (options.k < 1) throw Error("--k: must be at least 1");
   if (scene.target_count() > 1)
-    throw Error(scene.map().source + ": targets: the launch region is computed for one target, and this map is a tour of " +
-                std::to_string(scene.target_count()) + " targets; give a map with \"target\" (e.g. the tour's first target)");
+    throw Error(scene.map().source +
+                ": targets: the launch region is computed for one target, and this map is a tour of " +
+                std::to_string(scene.target_count()) +
+                " targets; give a map with \"target\" (e.g. the tour's first target)");
   const int n = scene.landmark_count();
   const int target = n;  // node numbering as in plan(): 0 the start (unused here), i + 1 landmark i
   std::vector<Vec2> points(n + 1);
@@ -773,12 +800,13 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     boost::add_edge(store.edges[e].second, store.edges[e].first, e, reversed);
   }
   std::vector<double> cost(n + 1, kInfinity);
-  boost::dijkstra_shortest_paths(
-      reversed, Vertex(target),
-      boost::visitor(LazyBackwardVisitor(&store, &in))
-          .weight_map(boost::make_iterator_property_map(store.weight.begin(), boost::get(boost::edge_index, reversed)))
-          .distance_map(boost::make_iterator_property_map(cost.begin(), boost::get(boost::vertex_index, reversed)))
-          .distance_inf(kInfinity));
+  boost::dijkstra_shortest_paths(reversed, Vertex(target),
+                                 boost::visitor(LazyBackwardVisitor(&store, &in))
+                                     .weight_map(boost::make_iterator_property_map(
+                                         store.weight.begin(), boost::get(boost::edge_index, reversed)))
+                                     .distance_map(boost::make_iterator_property_map(
+                                         cost.begin(), boost::get(boost::vertex_index, reversed)))
+                                     .distance_inf(kInfinity));
 
   LaunchRegion region;
   region.evaluated_edges = store.evaluated();
@@ -842,7 +870,8 @@ std::optional<std::pair<Vec2, double>> nearest_launch_point(const LaunchRegion& 
   std::optional<std::pair<Vec2, double>> best;
   for (const LaunchPart& part : region.parts) {
     // Inside a part: the start itself (distance 0).
-    if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) return std::pair{p, 0.0};
+    if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside)
+      return std::pair{p, 0.0};
     // Outside every part, the nearest point lies on a ring of one (a hole's when p is in it).
     for (const PlainPolygon& poly : part.written) {
       std::vector<const std::vector<Vec2>*> rings{&poly.outer};

@@ -57,15 +57,16 @@ PolygonSet landmark_shape(const Landmark& landmark) {
   return PolygonSet(geometry::make_polygon(landmark.shape));
 }
 
-InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark,
-                                     const HeadingCell& cell, double tol_m, double apex_margin_m) {
+InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
+                                     double tol_m, double apex_margin_m) {
   const mpq_class half(sensor.half_aperture_deg);
   const double e = landmark.position_error_m;
   InOut<PolygonSet> result;
 
   // P_in: a bearing in [θb − θ3, θa + θ3] is inside V for every heading of the cell.
   // The sector is empty when the cell is wider than the aperture.
-  InOut<PolygonSet> every = sensor::sector_at_origin(sensor, cell.hi_deg - half, cell.lo_deg + half, tol_m, apex_margin_m);
+  InOut<PolygonSet> every =
+      sensor::sector_at_origin(sensor, cell.hi_deg - half, cell.lo_deg + half, tol_m, apex_margin_m);
   // A position error e: the landmark must be seen wherever it is, so the sector shrinks by
   // a disk of radius e — erode_inner keeps less than the true erosion (inner side).
   PolygonSet s_in = e > 0 ? geometry::erode_inner(every.inner, e, tol_m) : every.inner;

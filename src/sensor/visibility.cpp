@@ -37,10 +37,12 @@ InOut<PolygonSet> sector_at_origin(const Sensor& sensor, const mpq_class& lo_deg
 InOut<PolygonSet> visibility_area(const Sensor& sensor, const Point& position, const mpq_class& heading_deg,
                                   double tol_m, double apex_margin_m) {
   const mpq_class half(sensor.half_aperture_deg);  // exact: a double is a rational
-  return moved(sector_at_origin(sensor, heading_deg - half, heading_deg + half, tol_m, apex_margin_m), position);
+  return moved(sector_at_origin(sensor, heading_deg - half, heading_deg + half, tol_m, apex_margin_m),
+               position);
 }
 
-InOut<PolygonSet> range_ring(const Sensor& sensor, const Point& position, double tol_m, double apex_margin_m) {
+InOut<PolygonSet> range_ring(const Sensor& sensor, const Point& position, double tol_m,
+                             double apex_margin_m) {
   return moved(away_from_apex(sensor, apex_margin_m,
                               [&](double rmin) { return geometry::ring(rmin, sensor.range_max_m, tol_m); }),
                position);

@@ -237,7 +237,8 @@ double arc_vs_segment(const Arc& arc, Vec2 v, const Segment& s) {
     const Vec2 centre = arc.c + root * v;
     const Vec2 z = centre - (side * arc.r) * n;
     const double param = segment_parameter(s, z);
-    if (param >= -kParamSlack && param <= 1 + kParamSlack && on_arc({centre, arc.r, arc.mid, arc.half}, z)) best = t;
+    if (param >= -kParamSlack && param <= 1 + kParamSlack && on_arc({centre, arc.r, arc.mid, arc.half}, z))
+      best = t;
   }
   return best;
 }
@@ -380,7 +381,8 @@ bool in_polygon_with_holes(const PlainPolygon& polygon, const Vec2& p) {
 
 double ring_area(const std::vector<Vec2>& r) {
   double a = 0;
-  for (std::size_t i = 0; i < r.size(); ++i) a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
   return std::abs(a) / 2;
 }
 
@@ -415,7 +417,8 @@ double first_entry(const Course& course, const std::vector<Vec2>& polygon) {
   const Vec2 u = course.direction();
   double best = kNever;
   for (std::size_t i = 0; i < polygon.size(); ++i)
-    best = std::min(best, point_vs_segment(course.origin, u, {polygon[i], polygon[(i + 1) % polygon.size()]}));
+    best =
+        std::min(best, point_vs_segment(course.origin, u, {polygon[i], polygon[(i + 1) % polygon.size()]}));
   return best;
 }
 

@@ -23,8 +23,10 @@ struct Reader {
   }
 
   const json& member(const json& j, const std::string& where, const std::string& key) const {
-    if (!j.is_object()) fail(where, "is not a JSON object", "check that the file is a plan.json written by `revisit plan`");
-    if (!j.contains(key)) fail(where, "has no \"" + key + "\"", "check that the file is a plan.json written by `revisit plan`");
+    if (!j.is_object())
+      fail(where, "is not a JSON object", "check that the file is a plan.json written by `revisit plan`");
+    if (!j.contains(key))
+      fail(where, "has no \"" + key + "\"", "check that the file is a plan.json written by `revisit plan`");
     return j.at(key);
   }
 
@@ -49,24 +51,33 @@ struct Reader {
         fail(where, "the id \"" + io::printable(v) + "\" holds a control character (NUL, newline, tab …)",
              "give a plan.json written by `revisit plan` (map ids never hold control characters)");
     if (v.size() > io::kMaxIdBytes)
-      fail(where, "the id \"" + io::printable(v) + "\" is longer than " + std::to_string(io::kMaxIdBytes) + " bytes",
+      fail(where,
+           "the id \"" + io::printable(v) + "\" is longer than " + std::to_string(io::kMaxIdBytes) + " bytes",
            "give a plan.json written by `revisit plan` (map ids are at most that long)");
     return v;
   }
 
   static std::string type_of(const json& j) {
     switch (j.type()) {
-      case json::value_t::object: return "an object";
-      case json::value_t::array: return "an array";
-      case json::value_t::string: return "a string";
-      case json::value_t::boolean: return "a boolean";
-      case json::value_t::null: return "null";
-      default: return "a number";
+      case json::value_t::object:
+        return "an object";
+      case json::value_t::array:
+        return "an array";
+      case json::value_t::string:
+        return "a string";
+      case json::value_t::boolean:
+        return "a boolean";
+      case json::value_t::null:
+        return "null";
+      default:
+        return "a number";
     }
   }
 
   const json& object(const json& j, const std::string& where) const {
-    if (!j.is_object()) fail(where, "must be an object {…} (got " + type_of(j) + ")", "give a plan.json written by `revisit plan`");
+    if (!j.is_object())
+      fail(where, "must be an object {…} (got " + type_of(j) + ")",
+           "give a plan.json written by `revisit plan`");
     return j;
   }
 
@@ -95,26 +106,32 @@ struct Reader {
 
   std::vector<Vec2> ring(const json& j, const std::string& where) const {
     if (!j.is_array() || j.size() < 4)
-      fail(where, "is not a closed ring of at least 4 positions", "close the ring (repeat its first position)");
+      fail(where, "is not a closed ring of at least 4 positions",
+           "close the ring (repeat its first position)");
     std::vector<Vec2> r;
-    for (std::size_t i = 0; i < j.size(); ++i) r.push_back(position(j[i], where + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < j.size(); ++i)
+      r.push_back(position(j[i], where + "[" + std::to_string(i) + "]"));
     if (r.front().x != r.back().x || r.front().y != r.back().y)
-      fail(where, "is not closed (its last position differs from its first)", "repeat the first position at the end");
+      fail(where, "is not closed (its last position differs from its first)",
+           "repeat the first position at the end");
     r.pop_back();
     return r;
   }
 
   PlainPolygonSet multipolygon(const json& j, const std::string& where) const {
     const json& coordinates = member(j, where, "coordinates");
-    if (!coordinates.is_array()) fail(where + ".coordinates", "is not an array of polygons", "write a GeoJSON MultiPolygon");
+    if (!coordinates.is_array())
+      fail(where + ".coordinates", "is not an array of polygons", "write a GeoJSON MultiPolygon");
     PlainPolygonSet set;
     for (std::size_t p = 0; p < coordinates.size(); ++p) {
       const std::string pw = where + ".coordinates[" + std::to_string(p) + "]";
       const json& rings = coordinates[p];
-      if (!rings.is_array() || rings.empty()) fail(pw, "is not a polygon (an array of rings)", "write a GeoJSON MultiPolygon");
+      if (!rings.is_array() || rings.empty())
+        fail(pw, "is not a polygon (an array of rings)", "write a GeoJSON MultiPolygon");
       PlainPolygon poly;
       poly.outer = ring(rings[0], pw + "[0]");
-      for (std::size_t h = 1; h < rings.size(); ++h) poly.holes.push_back(ring(rings[h], pw + "[" + std::to_string(h) + "]"));
+      for (std::size_t h = 1; h < rings.size(); ++h)
+        poly.holes.push_back(ring(rings[h], pw + "[" + std::to_string(h) + "]"));
       set.push_back(std::move(poly));
     }
     return set;
@@ -165,7 +182,8 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     if (j.at("map").contains("file")) r.text(j.at("map").at("file"), "map.file");
   }
   if (j.contains("cost_m") && !j.at("cost_m").is_null()) {  // null: no plan (an infinite cost)
-    if (r.number(j.at("cost_m"), "cost_m") < 0) r.fail("cost_m", "is negative", "give a plan.json written by `revisit plan`");
+    if (r.number(j.at("cost_m"), "cost_m") < 0)
+      r.fail("cost_m", "is negative", "give a plan.json written by `revisit plan`");
   }
   if (j.contains("edges")) {
     r.keys(j.at("edges"), "edges", {"candidate", "evaluated"});
@@ -174,23 +192,29 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
   }
   if (j.contains("parameters")) {
     const json& p = j.at("parameters");
-    r.keys(p, "parameters", {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb",
-                             "full_graph", "sensor", "motion"});
+    r.keys(p, "parameters",
+           {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb", "full_graph",
+            "sensor", "motion"});
     for (const char* k : {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb"})
       if (p.contains(k)) r.number(p.at(k), std::string("parameters.") + k);
     if (p.contains("full_graph") && !p.at("full_graph").is_boolean())
       r.fail("parameters.full_graph", "must be true or false", "give a plan.json written by `revisit plan`");
-    if (p.contains("sensor")) r.keys(p.at("sensor"), "parameters.sensor", {"range_min_m", "range_max_m", "half_aperture_deg"});
+    if (p.contains("sensor"))
+      r.keys(p.at("sensor"), "parameters.sensor", {"range_min_m", "range_max_m", "half_aperture_deg"});
     if (p.contains("motion"))
-      r.keys(p.at("motion"), "parameters.motion", {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m"});
+      r.keys(p.at("motion"), "parameters.motion",
+             {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m"});
   }
   PlanFile plan;
   const std::string status = r.text(r.member(j, "plan", "status"), "status");
-  if (status != "found" && status != "no_plan") r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + io::printable(status) + "\")", "give a plan.json written by `revisit plan`");
+  if (status != "found" && status != "no_plan")
+    r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + io::printable(status) + "\")",
+           "give a plan.json written by `revisit plan`");
   plan.found = status == "found";
   if (j.contains("reason")) plan.reason = r.text(j.at("reason"), "reason");
   const double method = r.number(r.member(j, "plan", "method"), "method");
-  if (method != 1 && method != 2) r.fail("method", "must be 1 or 2", "give the departure method the plan was made with");
+  if (method != 1 && method != 2)
+    r.fail("method", "must be 1 or 2", "give the departure method the plan was made with");
   if (!j.at("method").is_number_integer() && !j.at("method").is_number_unsigned())
     r.fail("method", "must be the integer 1 or 2", "give the departure method the plan was made with");
   plan.method = static_cast<int>(method);
@@ -199,7 +223,9 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
   if (j.contains("map") && j.at("map").contains("name")) {
     const std::string name = r.text(j.at("map").at("name"), "map.name");
     if (name != map.name)
-      r.fail("map.name", "the plan was made for map \"" + io::printable(name) + "\", not \"" + map.name + "\" (" + map.source + ")",
+      r.fail("map.name",
+             "the plan was made for map \"" + io::printable(name) + "\", not \"" + map.name + "\" (" +
+                 map.source + ")",
              "simulate the plan with the map it was made for");
   }
   if (j.contains("parameters")) {
@@ -221,7 +247,8 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     if (p.contains("motion")) {
       const bool has = p.at("motion").contains("max_leg_length_m");
       if (has != map.motion.max_leg_length_m.has_value())
-        r.fail("parameters.motion.max_leg_length_m", has ? "is set but the map has none" : "is missing but the map sets one",
+        r.fail("parameters.motion.max_leg_length_m",
+               has ? "is set but the map has none" : "is missing but the map sets one",
                "simulate the plan with the map it was made for (or plan again)");
       if (has) same("motion", "max_leg_length_m", *map.motion.max_leg_length_m);
     }
@@ -229,13 +256,15 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
 
   const json& legs = r.member(j, "plan", "legs");
   if (!legs.is_array()) r.fail("legs", "is not an array", "give a plan.json written by `revisit plan`");
-  if (plan.found && legs.empty()) r.fail("legs", "is empty in a found plan", "give a plan.json written by `revisit plan`");
+  if (plan.found && legs.empty())
+    r.fail("legs", "is empty in a found plan", "give a plan.json written by `revisit plan`");
   // The targets in visiting order: "tour" (required for a map with several targets), else the
   // map's one target.
   std::vector<int> tour;
   if (j.contains("tour")) {
     const json& t = j.at("tour");
-    if (!t.is_array()) r.fail("tour", "is not an array of target ids", "give a plan.json written by `revisit plan`");
+    if (!t.is_array())
+      r.fail("tour", "is not an array of target ids", "give a plan.json written by `revisit plan`");
     for (std::size_t i = 0; i < t.size(); ++i) {
       const std::string id = r.id(t[i], "tour[" + std::to_string(i) + "]");
       const int k = index_of(map, id);
@@ -243,15 +272,19 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
         r.fail("tour[" + std::to_string(i) + "]", "\"" + id + "\" is not a target of map " + map.source,
                "simulate the plan with the map it was made for");
       if (std::find(tour.begin(), tour.end(), k) != tour.end())
-        r.fail("tour[" + std::to_string(i) + "]", "\"" + id + "\" is visited twice", "give a plan.json written by `revisit plan`");
+        r.fail("tour[" + std::to_string(i) + "]", "\"" + id + "\" is visited twice",
+               "give a plan.json written by `revisit plan`");
       tour.push_back(k);
     }
     if (plan.found && tour.size() != map.targets.size())
-      r.fail("tour", "visits " + std::to_string(tour.size()) + " of the map's " + std::to_string(map.targets.size()) + " targets",
+      r.fail("tour",
+             "visits " + std::to_string(tour.size()) + " of the map's " + std::to_string(map.targets.size()) +
+                 " targets",
              "give the whole plan (or the map it was made for)");
   } else {
     if (map.is_tour() && plan.found)
-      r.fail("tour", "is missing but map " + map.source + " has " + std::to_string(map.targets.size()) + " targets",
+      r.fail("tour",
+             "is missing but map " + map.source + " has " + std::to_string(map.targets.size()) + " targets",
              "simulate the plan with the map it was made for");
     tour.push_back(static_cast<int>(map.landmarks.size()));
   }
@@ -266,72 +299,91 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     const std::string to = r.id(r.member(l, w, "to"), w + ".to");
     auto known = [&](const std::string& id, const std::string& where) {
       const int k = index_of(map, id);
-      if (k == -2) r.fail(where, "unknown landmark id \"" + id + "\" in map " + map.source, "simulate the plan with the map it was made for");
+      if (k == -2)
+        r.fail(where, "unknown landmark id \"" + id + "\" in map " + map.source,
+               "simulate the plan with the map it was made for");
       return k;
     };
     if (i == 0) {
-      if (from != "start") r.fail(w + ".from", "the first leg must leave from \"start\" (got \"" + from + "\")", "give the whole plan");
+      if (from != "start")
+        r.fail(w + ".from", "the first leg must leave from \"start\" (got \"" + from + "\")",
+               "give the whole plan");
       leg.from = -1;
     } else {
       leg.from = known(from, w + ".from");
       if (leg.from != plan.legs.back().to)
-        r.fail(w + ".from", "\"" + from + "\" is not where the previous leg ends (\"" + node_name(map, plan.legs.back().to) + "\")",
+        r.fail(w + ".from",
+               "\"" + from + "\" is not where the previous leg ends (\"" +
+                   node_name(map, plan.legs.back().to) + "\")",
                "give the legs in order");
     }
     leg.to = known(to, w + ".to");
-    if (leg.to == leg.from) r.fail(w + ".to", "a leg must go to another landmark", "give a plan.json written by `revisit plan`");
+    if (leg.to == leg.from)
+      r.fail(w + ".to", "a leg must go to another landmark", "give a plan.json written by `revisit plan`");
     if (leg.to >= static_cast<int>(map.landmarks.size()) && next_target < tour.size()) {
       // A target is only a goal when it is the tour's next one (others are landmarks there).
       if (leg.to == tour[next_target]) ++next_target;
     }
     if (next_target == tour.size() && i + 1 != legs.size())
-      r.fail(w + ".to", "the last target is reached before the last leg", "give a plan.json written by `revisit plan`");
+      r.fail(w + ".to", "the last target is reached before the last leg",
+             "give a plan.json written by `revisit plan`");
     if (i + 1 == legs.size() && next_target != tour.size())
-      r.fail(w + ".to", "the last leg ends at \"" + to + "\" but the tour's target \"" +
-                            node_name(map, tour[std::min(next_target, tour.size() - 1)]) + "\" is not reached",
+      r.fail(w + ".to",
+             "the last leg ends at \"" + to + "\" but the tour's target \"" +
+                 node_name(map, tour[std::min(next_target, tour.size() - 1)]) + "\" is not reached",
              "give the whole plan");
     leg.heading_deg = r.number(r.member(l, w, "heading_deg"), w + ".heading_deg");
     if (!(leg.heading_deg >= -360 && leg.heading_deg <= 360))
-      r.fail(w + ".heading_deg", "must be a compass heading in degrees, in [-360, 360]", "give a plan.json written by `revisit plan`");
+      r.fail(w + ".heading_deg", "must be a compass heading in degrees, in [-360, 360]",
+             "give a plan.json written by `revisit plan`");
     if (l.contains("departure_area_m2") && r.number(l.at("departure_area_m2"), w + ".departure_area_m2") < 0)
       r.fail(w + ".departure_area_m2", "is negative", "give a plan.json written by `revisit plan`");
     const json& dep = r.member(l, w, "departure");
     r.keys(dep, w + ".departure", {"type", "coordinates"});
     const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");
     if (type == "Point") {
-      if (leg.from >= 0) r.fail(w + ".departure", "is a Point but only the start leg may leave from a point", "write the departure set as a MultiPolygon");
-      leg.departure_point = r.position(r.member(dep, w + ".departure", "coordinates"), w + ".departure.coordinates");
+      if (leg.from >= 0)
+        r.fail(w + ".departure", "is a Point but only the start leg may leave from a point",
+               "write the departure set as a MultiPolygon");
+      leg.departure_point =
+          r.position(r.member(dep, w + ".departure", "coordinates"), w + ".departure.coordinates");
       const Vec2 s = map.start.shape.front();
-      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.departure_point->x || s.y != leg.departure_point->y)
-        r.fail(w + ".departure", "the start point differs from the map's start", "simulate the plan with the map it was made for");
+      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.departure_point->x ||
+          s.y != leg.departure_point->y)
+        r.fail(w + ".departure", "the start point differs from the map's start",
+               "simulate the plan with the map it was made for");
     } else if (type == "MultiPolygon") {
       leg.departure = r.multipolygon(dep, w + ".departure");
-      if (leg.departure.empty()) r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
+      if (leg.departure.empty())
+        r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
     } else {
-      r.fail(w + ".departure.type", "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + io::printable(type) + "\"",
+      r.fail(w + ".departure.type",
+             "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + io::printable(type) + "\"",
              "write the departure set as a GeoJSON MultiPolygon in local metres");
     }
     if (l.contains("distance_m")) {
       const json& d = l.at("distance_m");
-      if (!d.is_array() || d.size() != 2) r.fail(w + ".distance_m", "is not [min, max]", "write the bounds as [min, max]");
+      if (!d.is_array() || d.size() != 2)
+        r.fail(w + ".distance_m", "is not [min, max]", "write the bounds as [min, max]");
       leg.distance_m = {r.number(d[0], w + ".distance_m[0]"), r.number(d[1], w + ".distance_m[1]")};
     }
     if (l.contains("duration_s")) {
       const json& d = l.at("duration_s");
-      if (!d.is_array() || d.size() != 2) r.fail(w + ".duration_s", "is not [min, max]", "write the bounds as [min, max]");
+      if (!d.is_array() || d.size() != 2)
+        r.fail(w + ".duration_s", "is not [min, max]", "write the bounds as [min, max]");
       leg.duration_s = {r.number(d[0], w + ".duration_s[0]"), r.number(d[1], w + ".duration_s[1]")};
       if (!(leg.duration_s[0] >= 0 && leg.duration_s[0] <= leg.duration_s[1]))
         r.fail(w + ".duration_s", "is not 0 <= min <= max", "give a plan.json written by `revisit plan`");
     }
     plan.legs.push_back(std::move(leg));
   }
-  if (!plan.found && !plan.legs.empty()) r.fail("legs", "a no_plan file has legs", "give a plan.json written by `revisit plan`");
+  if (!plan.found && !plan.legs.empty())
+    r.fail("legs", "a no_plan file has legs", "give a plan.json written by `revisit plan`");
   return plan;
 }
 
 PlanFile read_plan(const std::string& path, const Map& map) {
-  return parse_plan(io::read_user_file(path, "plan file", io::kMaxPlanBytes),
-                    path, map);
+  return parse_plan(io::read_user_file(path, "plan file", io::kMaxPlanBytes), path, map);
 }
 
 }  // namespace revisit::sim

@@ -40,9 +40,11 @@ std::vector<Vec2> error_shifts(double e, int samples) {
   std::vector<Vec2> shifts{{0, 0}};
   if (e <= 0) return shifts;
   const int n = std::max(samples, 8), inner = std::max(n / 4, 4);
-  for (int k = 0; k < n; ++k) shifts.push_back({e * std::cos(2 * kPi * k / n), e * std::sin(2 * kPi * k / n)});
+  for (int k = 0; k < n; ++k)
+    shifts.push_back({e * std::cos(2 * kPi * k / n), e * std::sin(2 * kPi * k / n)});
   for (int k = 0; k < inner; ++k)
-    shifts.push_back({0.5 * e * std::cos(2 * kPi * (k + 0.5) / inner), 0.5 * e * std::sin(2 * kPi * (k + 0.5) / inner)});
+    shifts.push_back(
+        {0.5 * e * std::cos(2 * kPi * (k + 0.5) / inner), 0.5 * e * std::sin(2 * kPi * (k + 0.5) / inner)});
   return shifts;
 }
 
@@ -63,7 +65,8 @@ class InteriorSampler {
       total += std::max(a, 0.0);
       cumulative_.push_back(total);
       std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-      for (const Vec2& v : p.outer) b = {std::min(b[0], v.x), std::min(b[1], v.y), std::max(b[2], v.x), std::max(b[3], v.y)};
+      for (const Vec2& v : p.outer)
+        b = {std::min(b[0], v.x), std::min(b[1], v.y), std::max(b[2], v.x), std::max(b[3], v.y)};
       boxes_.push_back(b);
     }
   }
@@ -71,7 +74,8 @@ class InteriorSampler {
     if (cumulative_.empty() || !(cumulative_.back() > 0)) return std::nullopt;
     const double pick = rng.uniform() * cumulative_.back();
     const std::size_t i = std::min<std::size_t>(
-        std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin(), set_.size() - 1);
+        std::upper_bound(cumulative_.begin(), cumulative_.end(), pick) - cumulative_.begin(),
+        set_.size() - 1);
     const auto& b = boxes_[i];
     for (int tries = 0; tries < 100000; ++tries) {
       const Vec2 z{rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])};
@@ -101,7 +105,8 @@ double certain_detection(const Sonar& sonar, const Course& course, const Landmar
   return worst;
 }
 
-bool certainly_seen(const Sonar& sonar, const Vec2& x, double theta_rad, const Landmark& l, int error_samples) {
+bool certainly_seen(const Sonar& sonar, const Vec2& x, double theta_rad, const Landmark& l,
+                    int error_samples) {
   for (const Vec2& w : error_shifts(l.position_error_m, error_samples))
     if (!sees_region(sonar, x, theta_rad, shifted(l.shape, w), 0)) return false;
   return true;
@@ -115,19 +120,26 @@ long SimReport::failures() const {
 
 std::string outcome_name(Outcome o) {
   switch (o) {
-    case Outcome::Ok: return "ok";
-    case Outcome::ForbiddenFirst: return "another landmark detected first";
-    case Outcome::Tie: return "tie with another landmark";
-    case Outcome::GoalMissed: return "goal never detected";
-    case Outcome::BeyondMaxLength: return "goal detected beyond max_leg_length_m";
-    case Outcome::Obstacle: return "obstacle entered before the detection";
-    case Outcome::DepartureNotSeen: return "departure landmark not seen at departure";
+    case Outcome::Ok:
+      return "ok";
+    case Outcome::ForbiddenFirst:
+      return "another landmark detected first";
+    case Outcome::Tie:
+      return "tie with another landmark";
+    case Outcome::GoalMissed:
+      return "goal never detected";
+    case Outcome::BeyondMaxLength:
+      return "goal detected beyond max_leg_length_m";
+    case Outcome::Obstacle:
+      return "obstacle entered before the detection";
+    case Outcome::DepartureNotSeen:
+      return "departure landmark not seen at departure";
   }
   return "?";
 }
 
-Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_index, const Vec2& x, double delta_deg,
-                               int error_samples) {
+Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_index, const Vec2& x,
+                               double delta_deg, int error_samples) {
   const PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
   const Sonar sonar = sonar_of(map.sensor);
   Trajectory tr;
@@ -171,12 +183,15 @@ Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_ind
     const bool tie = std::abs(t - t_goal) <= kTieTolerance_m;
     fail(t, tie ? Outcome::Tie : Outcome::ForbiddenFirst,
          (tie ? "tie: " + l.id + " and the goal " + goal.id + " both detected at " + metres(t)
-              : l.id + " detected first, at " + metres(t) + " (the goal " + goal.id + " at " + metres(t_goal) + ")"));
+              : l.id + " detected first, at " + metres(t) + " (the goal " + goal.id + " at " +
+                    metres(t_goal) + ")"));
   }
   for (const Obstacle& o : map.obstacles) {
     const double t = first_entry(course, o.polygon);
     if (std::isfinite(t) && t <= t_goal + kTieTolerance_m)
-      fail(t, Outcome::Obstacle, "enters obstacle " + o.id + " at " + metres(t) + " (the goal " + goal.id + " at " + metres(t_goal) + ")");
+      fail(t, Outcome::Obstacle,
+           "enters obstacle " + o.id + " at " + metres(t) + " (the goal " + goal.id + " at " +
+               metres(t_goal) + ")");
   }
   if (!std::isfinite(t_goal)) {
     fail(kNever, Outcome::GoalMissed, "the goal " + goal.id + " is never detected (wherever it truly is)");
@@ -190,7 +205,8 @@ Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_ind
   } else {
     // Where to stop drawing a failed trajectory: at the failure, or a sonar range further.
     tr.end_m = std::isfinite(fail_at) ? fail_at
-                                      : (map.motion.max_leg_length_m ? *map.motion.max_leg_length_m : 4 * map.sensor.range_max_m);
+                                      : (map.motion.max_leg_length_m ? *map.motion.max_leg_length_m
+                                                                     : 4 * map.sensor.range_max_m);
   }
   return tr;
 }
@@ -245,7 +261,8 @@ SimReport simulate(const Map& map, const PlanFile& plan, const SimOptions& o) {
     auto random_point = [&]() -> Vec2 {
       if (leg.departure_point) return *leg.departure_point;
       if (auto z = sampler.draw(rng)) return *z;
-      throw Error("leg " + std::to_string(li) + " (" + node_name(map, leg.from) + " -> " + node_name(map, leg.to) +
+      throw Error("leg " + std::to_string(li) + " (" + node_name(map, leg.from) + " -> " +
+                  node_name(map, leg.to) +
                   "): no interior point found in its departure set (empty or degenerate)");
     };
     const std::vector<Vec2> structured = structured_points(leg, o.samples / 4);
@@ -280,7 +297,8 @@ SimReport simulate(const Map& map, const PlanFile& plan, const SimOptions& o) {
       const Vec2 x = random_point();
       if (r.departure_points.size() < structured.size() + 200) r.departure_points.push_back(x);
       if (group < kFanPoints) {
-        for (int f = 0; f < kFanSize && k < o.samples; ++f, ++k) record(x, -alpha + 2 * alpha * f / (kFanSize - 1), true);
+        for (int f = 0; f < kFanSize && k < o.samples; ++f, ++k)
+          record(x, -alpha + 2 * alpha * f / (kFanSize - 1), true);
       } else {
         const double deltas[3] = {-alpha, alpha, rng.uniform(-alpha, alpha)};
         for (int f = 0; f < 3 && k < o.samples; ++f, ++k) record(x, deltas[f], false);

@@ -11,10 +11,13 @@
 
 namespace revisit::sim {
 
-Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg, const TightnessOptions& options) {
-  if (leg < 0 || leg >= static_cast<int>(plan.legs.size())) throw Error("tightness: no leg " + std::to_string(leg));
+Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg,
+                              const TightnessOptions& options) {
+  if (leg < 0 || leg >= static_cast<int>(plan.legs.size()))
+    throw Error("tightness: no leg " + std::to_string(leg));
   const PlanLeg& l = plan.legs[leg];
-  if (l.from < 0) throw Error("tightness: leg " + std::to_string(leg) + " departs from the map's start, a given set");
+  if (l.from < 0)
+    throw Error("tightness: leg " + std::to_string(leg) + " departs from the map's start, a given set");
   if (options.samples < 1 || options.headings < 1 || !(options.grow_m >= 0))
     throw Error("tightness: samples and headings must be at least 1, the growth non-negative");
   Tightness t;

@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     for (const revisit::cli::Charted& c : revisit::cli::parse_csv_points(text, "fuzz.csv")) {
-      if (c.id.empty() || c.id.size() > revisit::cli::kMaxImportedIdBytes || c.shape.size() != 1) std::abort();
+      if (c.id.empty() || c.id.size() > revisit::cli::kMaxImportedIdBytes || c.shape.size() != 1)
+        std::abort();
       for (const char ch : c.id)
         if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F) std::abort();
       if (!std::isfinite(c.shape[0].lon_deg) || !std::isfinite(c.shape[0].lat_deg)) std::abort();

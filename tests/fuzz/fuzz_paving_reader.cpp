@@ -16,8 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const revisit::interval::Paving p = revisit::check::parse_paving(text, "fuzz.paving");
     for (const auto* boxes : {&p.inside, &p.outside, &p.unknown})
       for (const revisit::interval::Box& b : *boxes)
-        if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) || !std::isfinite(b.ymax) ||
-            !(b.xmin <= b.xmax) || !(b.ymin <= b.ymax))
+        if (!std::isfinite(b.xmin) || !std::isfinite(b.xmax) || !std::isfinite(b.ymin) ||
+            !std::isfinite(b.ymax) || !(b.xmin <= b.xmax) || !(b.ymin <= b.ymax))
           std::abort();
     // What is read writes back and reads again as the same boxes.
     const revisit::interval::Paving again =

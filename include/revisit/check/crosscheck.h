@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "revisit/check/paving_file.h"
 #include "revisit/core/certainty.h"
 #include "revisit/core/kernel.h"
-#include "revisit/check/paving_file.h"
 #include "revisit/interval/paver.h"
 
 namespace revisit::check {
@@ -38,7 +38,7 @@ struct CrossCheck {
   double inside_area_m2 = 0;             ///< paving Inside
   double inside_or_unknown_area_m2 = 0;  ///< paving Inside ∪ Unknown
   std::vector<Contradiction> contradictions;
-  bool inner_in_outer = true;            ///< X_in ⊆ X_out (exact); false is a polygon bug too
+  bool inner_in_outer = true;  ///< X_in ⊆ X_out (exact); false is a polygon bug too
   /// True when there is no contradiction and X_in ⊆ X_out.
   bool agrees() const { return contradictions.empty() && inner_in_outer; }
 };

@@ -16,7 +16,8 @@ std::string format_paving(const interval::Paving& paving, const std::string& com
 /// Parses a box list: lines `xmin xmax ymin ymax label`, label in|out|boundary, separated
 /// by spaces or tabs; `#` starts a comment; blank lines are ignored. Throws revisit::Error
 /// "<source>:<line>: <problem>" on a malformed line (wrong field count, a non-number, a
-/// non-finite value or one that underflows to 0 (subnormals such as 1e-310 are kept), xmin > xmax or ymin > ymax, an unknown label) or when there is no box.
+/// non-finite value or one that underflows to 0 (subnormals such as 1e-310 are kept), xmin > xmax or ymin >
+/// ymax, an unknown label) or when there is no box.
 interval::Paving parse_paving(const std::string& text, const std::string& source);
 
 /// Reads a box list file (see parse_paving); throws revisit::Error naming the file.

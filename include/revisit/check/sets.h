@@ -29,12 +29,12 @@ std::string set_kind_name(SetKind kind);
 /// What to build (the set arguments of `revisit pave` / `revisit check`).
 struct SetQuery {
   SetKind kind = SetKind::Visibility;
-  std::string landmark;      ///< regmap, a2d: the landmark (or target) id
-  std::string to;            ///< back, wback, backf: the goal landmark id
-  std::string from;          ///< backf: the departure landmark id (empty: the start)
-  double heading_deg = 0;    ///< user heading, degrees clockwise from North
-  double cell_deg = 2.5;     ///< heading cell width, degrees (divides 360 for back/wback/backf)
-  double tol_m = 0.01;       ///< polygon arc tolerance, metres
+  std::string landmark;    ///< regmap, a2d: the landmark (or target) id
+  std::string to;          ///< back, wback, backf: the goal landmark id
+  std::string from;        ///< backf: the departure landmark id (empty: the start)
+  double heading_deg = 0;  ///< user heading, degrees clockwise from North
+  double cell_deg = 2.5;   ///< heading cell width, degrees (divides 360 for back/wback/backf)
+  double tol_m = 0.01;     ///< polygon arc tolerance, metres
 };
 
 /// A set X written from its definition: a name and a box test (Inside ⊆ X, Outside ∩ X = ∅).
@@ -48,11 +48,11 @@ struct Reference {
 /// contains the sets of interest.
 struct SetProblem {
   SetQuery query;
-  std::string description;           ///< one line, for reports
-  double theta_deg = 0;              ///< internal angle used (the commanded heading)
-  double heading_deg = 0;            ///< the user heading actually used (commanded heading)
+  std::string description;                   ///< one line, for reports
+  double theta_deg = 0;                      ///< internal angle used (the commanded heading)
+  double heading_deg = 0;                    ///< the user heading actually used (commanded heading)
   std::vector<interval::HeadingCell> cells;  ///< the cells (one for regmap, the cone's cells)
-  double reach_m = 0;                ///< ray length (back, wback, backf)
+  double reach_m = 0;                        ///< ray length (back, wback, backf)
   std::vector<Reference> references;
   interval::Box domain;
 };

@@ -44,8 +44,8 @@ class SegmentTraits : public CGAL::Arr_segment_traits_2<Kernel> {
   Equal_2 equal_2_object() const { return Equal_2(Base::equal_2_object()); }
 };
 
-using PolygonSetBase =
-    CGAL::General_polygon_set_2<CGAL::Gps_segment_traits_2<Kernel, std::vector<Kernel::Point_2>, SegmentTraits>>;
+using PolygonSetBase = CGAL::General_polygon_set_2<
+    CGAL::Gps_segment_traits_2<Kernel, std::vector<Kernel::Point_2>, SegmentTraits>>;
 
 /// A general regular planar set (several components, holes), closed under booleans: CGAL's
 /// Polygon_set_2 over SegmentTraits, and movable. CGAL 5.5's polygon sets declare a copy

@@ -26,18 +26,18 @@ struct Sensor {
 
 /// Straight-line motion with a constant heading error δ ∈ [−α, α] and uncertain speed.
 struct Motion {
-  double heading_error_deg = 0;              ///< α, the half width
-  double speed_mps = 1;                      ///< commanded speed v_d
-  double speed_error = 0;                    ///< α_v: speed ∈ v_d·[1 − α_v, 1 + α_v]
-  std::optional<double> max_leg_length_m;    ///< unbounded when absent (the paper)
+  double heading_error_deg = 0;            ///< α, the half width
+  double speed_mps = 1;                    ///< commanded speed v_d
+  double speed_error = 0;                  ///< α_v: speed ∈ v_d·[1 − α_v, 1 + α_v]
+  std::optional<double> max_leg_length_m;  ///< unbounded when absent (the paper)
 };
 
 /// A charted landmark: a point (one vertex) or a simple polygon (counter-clockwise, ≥ 3
 /// vertices), optionally with a position error radius around its charted position.
 struct Landmark {
   std::string id;
-  std::vector<Vec2> shape;          ///< one point, or the polygon's vertices (CCW)
-  double position_error_m = 0;      ///< true position anywhere within this radius
+  std::vector<Vec2> shape;      ///< one point, or the polygon's vertices (CCW)
+  double position_error_m = 0;  ///< true position anywhere within this radius
   bool is_point() const { return shape.size() == 1; }
 };
 
@@ -49,8 +49,8 @@ struct GeoOrigin {
 
 /// The start: a point with an optional uncertainty radius, or a polygon.
 struct Start {
-  std::vector<Vec2> shape;          ///< one point, or a polygon (CCW)
-  double radius_m = 0;              ///< for a point start: uncertainty disk radius
+  std::vector<Vec2> shape;  ///< one point, or a polygon (CCW)
+  double radius_m = 0;      ///< for a point start: uncertainty disk radius
   bool is_point() const { return shape.size() == 1; }
 };
 
@@ -63,7 +63,7 @@ struct Obstacle {
 /// The whole map file.
 struct Map {
   std::string name;
-  std::string source;               ///< file it was read from (for error messages)
+  std::string source;  ///< file it was read from (for error messages)
   std::optional<GeoOrigin> origin;
   Sensor sensor;
   Motion motion;

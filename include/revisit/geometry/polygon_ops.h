@@ -39,7 +39,7 @@ Certainty locate(const PolygonSet& set, const Point& p);
 
 /// Exact set operations (values in, value out).
 PolygonSet join(const PolygonSet& a, const PolygonSet& b);
-PolygonSet join_all(const std::vector<PolygonSet>& sets);  ///< bulk union (fast)
+PolygonSet join_all(const std::vector<PolygonSet>& sets);         ///< bulk union (fast)
 PolygonSet join_all(const std::vector<const PolygonSet*>& sets);  ///< the same, without copies
 PolygonSet intersection(const PolygonSet& a, const PolygonSet& b);
 PolygonSet difference(const PolygonSet& a, const PolygonSet& b);

@@ -56,8 +56,8 @@ BoxTest point_slice(const Sensor& sensor, const Vec2& landmark, const HeadingCel
 /// in box_tests.cpp): Inside needs a vertex of B or a sub-box proven inside B that is seen
 /// from every p of the box; Outside needs every sub-box that may meet B unseen from all p.
 /// Throws revisit::Error on an invalid polygon (fewer than 3 vertices, not finite, zero area).
-BoxTest polygon_slice(const Sensor& sensor, const std::vector<Vec2>& polygon,
-                      const HeadingCell& cell, Quantifier quantifier);
+BoxTest polygon_slice(const Sensor& sensor, const std::vector<Vec2>& polygon, const HeadingCell& cell,
+                      Quantifier quantifier);
 
 /// Box test of the registration slice of a point landmark whose true position b' is anywhere
 /// in the disk(b, error_m): ForAll (P_in) = { p : every b' of the disk is detected at every
@@ -69,8 +69,7 @@ BoxTest uncertain_point_slice(const Sensor& sensor, const Vec2& landmark, double
 /// Box test of the registration slice of a map landmark: point_slice,
 /// uncertain_point_slice or polygon_slice. Throws revisit::Error for a polygon with a
 /// position error (not supported by the reference).
-BoxTest slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
-              Quantifier quantifier);
+BoxTest slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell, Quantifier quantifier);
 
 /// Box test of the 2-D projection A2D (range-only ring, paper eq. 38): positions p with
 /// ∃ z ∈ B, |z − p| ∈ [Rmin, Rmax]; B a point, a point with a position error (∃ b' in the

@@ -48,27 +48,51 @@ struct OutwardRounding {
     return conv_down(v);
   }
   /// x + y rounded down.
-  double add_down(double x, double y) { const double s = x + y; return dn(s, sum_err(x, y, s)); }
+  double add_down(double x, double y) {
+    const double s = x + y;
+    return dn(s, sum_err(x, y, s));
+  }
   /// x + y rounded up.
-  double add_up(double x, double y) { const double s = x + y; return up(s, sum_err(x, y, s)); }
+  double add_up(double x, double y) {
+    const double s = x + y;
+    return up(s, sum_err(x, y, s));
+  }
   /// x − y rounded down.
   double sub_down(double x, double y) { return add_down(x, -y); }
   /// x − y rounded up.
   double sub_up(double x, double y) { return add_up(x, -y); }
   /// x · y rounded down.
-  double mul_down(double x, double y) { const double p = x * y; return dn(p, mul_err(x, y, p)); }
+  double mul_down(double x, double y) {
+    const double p = x * y;
+    return dn(p, mul_err(x, y, p));
+  }
   /// x · y rounded up.
-  double mul_up(double x, double y) { const double p = x * y; return up(p, mul_err(x, y, p)); }
+  double mul_up(double x, double y) {
+    const double p = x * y;
+    return up(p, mul_err(x, y, p));
+  }
   /// x / y rounded down.
-  double div_down(double x, double y) { const double q = x / y; return dn(q, div_err(x, y, q)); }
+  double div_down(double x, double y) {
+    const double q = x / y;
+    return dn(q, div_err(x, y, q));
+  }
   /// x / y rounded up.
-  double div_up(double x, double y) { const double q = x / y; return up(q, div_err(x, y, q)); }
+  double div_up(double x, double y) {
+    const double q = x / y;
+    return up(q, div_err(x, y, q));
+  }
   /// Midpoint rounded to nearest (Boost's median(); any value inside is fine).
   double median(double x, double y) { return x / 2 + y / 2; }
   /// √x rounded down (x ≥ 0).
-  double sqrt_down(double x) { const double r = std::sqrt(x); return dn(r, sqrt_err(x, r)); }
+  double sqrt_down(double x) {
+    const double r = std::sqrt(x);
+    return dn(r, sqrt_err(x, r));
+  }
   /// √x rounded up (x ≥ 0).
-  double sqrt_up(double x) { const double r = std::sqrt(x); return up(r, sqrt_err(x, r)); }
+  double sqrt_up(double x) {
+    const double r = std::sqrt(x);
+    return up(r, sqrt_err(x, r));
+  }
   /// floor(x) (exact).
   double int_down(double x) { return std::floor(x); }
   /// ceil(x) (exact).
@@ -102,12 +126,8 @@ struct OutwardRounding {
     if (tiny_or_huge(r) || tiny_or_huge(x)) return 2;
     return sign_of(std::fma(-r, r, x));  // exact x − r²
   }
-  static double dn(double r, int err) {
-    return err == 0 || err == 1 ? r : std::nextafter(r, -HUGE_VAL);
-  }
-  static double up(double r, int err) {
-    return err == 0 || err == -1 ? r : std::nextafter(r, HUGE_VAL);
-  }
+  static double dn(double r, int err) { return err == 0 || err == 1 ? r : std::nextafter(r, -HUGE_VAL); }
+  static double up(double r, int err) { return err == 0 || err == -1 ? r : std::nextafter(r, HUGE_VAL); }
 };
 
 /// Interval policies: outward rounding as above; empty intervals allowed (NaN bounds).
@@ -193,8 +213,7 @@ Certainty in_range(const Box& z, double rmin_m, double rmax_m);
 class BearingRange {
  public:
   /// Bearings [from_base + from_offset, to_base + to_offset], degrees CCW from East.
-  BearingRange(double from_base_deg, double from_offset_deg, double to_base_deg,
-               double to_offset_deg);
+  BearingRange(double from_base_deg, double from_offset_deg, double to_base_deg, double to_offset_deg);
   /// Bearings [from_deg, to_deg], degrees CCW from East (exact doubles).
   static BearingRange between(double from_deg, double to_deg);
   /// Is bearing(z) in the range for every z of the box (Inside), for none (Outside)?

@@ -76,8 +76,8 @@ BoxTest strong_backprojection(const BoxSet& goal, const HeadingCell& cell, doubl
 /// Box test of the first-hit set G(goal, forbidden, cell) of DESIGN §2.5: every ray of the
 /// cell meets the goal within `length_m` and meets no point of `forbidden` before or at its
 /// first point of the goal.
-BoxTest first_hit_set(const BoxSet& goal, const BoxSet& forbidden, const HeadingCell& cell,
-                      double length_m, const RayOptions& options = {});
+BoxTest first_hit_set(const BoxSet& goal, const BoxSet& forbidden, const HeadingCell& cell, double length_m,
+                      const RayOptions& options = {});
 
 /// Box test of the intersection of sets (⋂_j over cells): Outside as soon as one test is.
 BoxTest all_of(std::vector<BoxTest> tests);

@@ -63,9 +63,9 @@ class OutputDir {
   std::filesystem::path directory_;
   std::vector<std::filesystem::path> created_;  ///< folders we created, outermost first
   std::vector<Pending> pending_;
-  std::vector<std::string> outputs_;             ///< names the command may write
-  std::vector<std::string> written_;             ///< names committed by this run
-  std::vector<int> stale_slots_, created_slots_; ///< in the signal handler's registry
+  std::vector<std::string> outputs_;              ///< names the command may write
+  std::vector<std::string> written_;              ///< names committed by this run
+  std::vector<int> stale_slots_, created_slots_;  ///< in the signal handler's registry
   bool committed_ = false;
   unsigned long counter_ = 0;
 };

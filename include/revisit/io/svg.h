@@ -32,12 +32,12 @@ enum class Anchor { Start, Middle, End };
 
 /// How a text label is drawn.
 struct TextStyle {
-  double size_px = 11;                ///< font size in pixels
-  std::string colour = "#222222";     ///< text colour
-  Anchor anchor = Anchor::Start;      ///< alignment on the anchor point
-  double dx_px = 5;                   ///< offset from the point, pixels to the right
-  double dy_px = -5;                  ///< offset from the point, pixels downwards
-  bool halo = true;                   ///< white outline so labels stay readable over shapes
+  double size_px = 11;             ///< font size in pixels
+  std::string colour = "#222222";  ///< text colour
+  Anchor anchor = Anchor::Start;   ///< alignment on the anchor point
+  double dx_px = 5;                ///< offset from the point, pixels to the right
+  double dy_px = -5;               ///< offset from the point, pixels downwards
+  bool halo = true;                ///< white outline so labels stay readable over shapes
 };
 
 /// An SVG figure of a world box in metres.
@@ -93,7 +93,7 @@ class SvgFigure {
 
   std::array<double, 4> box_;
   double width_px_;
-  double scale_;          ///< pixels per metre
+  double scale_;  ///< pixels per metre
   double plot_width_px_;
   double plot_height_px_;
   std::string title_;

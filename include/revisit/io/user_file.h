@@ -11,10 +11,10 @@
 namespace revisit::io {
 
 /// Size limits of the user files (bytes), stated in the README ("Formats").
-constexpr std::size_t kMaxMapBytes = 64u << 20;      ///< map .json, import-csv's CSV and GeoJSON areas
-constexpr std::size_t kMaxPlanBytes = 256u << 20;    ///< plan.json (departure sets can be large)
-constexpr std::size_t kMaxPavingBytes = 1024u << 20; ///< paving files of `revisit pave`
-constexpr std::size_t kMaxChartBytes = 256u << 20;   ///< S-57 ENC cells (.000)
+constexpr std::size_t kMaxMapBytes = 64u << 20;       ///< map .json, import-csv's CSV and GeoJSON areas
+constexpr std::size_t kMaxPlanBytes = 256u << 20;     ///< plan.json (departure sets can be large)
+constexpr std::size_t kMaxPavingBytes = 1024u << 20;  ///< paving files of `revisit pave`
+constexpr std::size_t kMaxChartBytes = 256u << 20;    ///< S-57 ENC cells (.000)
 
 /// Throws revisit::Error unless `path` names a regular file of at most `max_bytes` bytes that
 /// can be opened for reading. `what` names the kind of file in messages ("map file").

@@ -28,8 +28,8 @@ Polygon cone_triangle(const registration::HeadingCell& cell, double length_m);
 /// `margin_m` > 0 it is also dilated by the square [−m, m]² (the cone is, before the sum):
 /// every point within m of WBACK is in it, so a set that WBACK is removed from stays a margin
 /// away from it (a regularized difference keeps the boundary of what it removes).
-PolygonSet weak_backprojection(const PolygonSet& a, const registration::HeadingCell& cell,
-                               const Reach& reach, double margin_m = 0);
+PolygonSet weak_backprojection(const PolygonSet& a, const registration::HeadingCell& cell, const Reach& reach,
+                               double margin_m = 0);
 
 /// Inner approximation of BACK(A, Θ) = {x : ∀φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}, per
 /// connected component by the hull-and-pockets formula (exact for convex components, sound
@@ -43,8 +43,8 @@ PolygonSet strong_backprojection(const PolygonSet& a, const registration::Headin
 /// just behind it, so none of them is in K: a forbidden point met before (or at) the goal
 /// lies in F, while forbidden area that the rays meet only once inside A — after the goal's
 /// certain detection, as when a wide sonar's detection areas overlap — need not. Outer; m > 0.
-PolygonSet front_region(const PolygonSet& goal_inner, const registration::HeadingCell& cell, const Reach& reach,
-                        double margin_m);
+PolygonSet front_region(const PolygonSet& goal_inner, const registration::HeadingCell& cell,
+                        const Reach& reach, double margin_m);
 
 /// G_j: inner approximation of the positions from which every ray with a direction in Θ
 /// meets `goal_inner` and meets no point of `forbidden_outer` before (or at) its first

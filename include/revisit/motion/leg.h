@@ -186,12 +186,12 @@ class Scene {
 
 /// What to compute for one leg.
 struct LegQuery {
-  std::optional<int> from;   ///< departure landmark; nothing = the start
-  int to = 0;                ///< goal landmark
-  long cell = 0;             ///< the commanded heading of this grid cell (HeadingGrid::commanded_deg)
+  std::optional<int> from;  ///< departure landmark; nothing = the start
+  int to = 0;               ///< goal landmark
+  long cell = 0;            ///< the commanded heading of this grid cell (HeadingGrid::commanded_deg)
   DepartureMethod method = DepartureMethod::SeeWhileLeaving;
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
-  bool keep_layers = false;  ///< also fill back/wback for figures (slower)
+  bool keep_layers = false;       ///< also fill back/wback for figures (slower)
   /// From the start only: BACKF over this box (xmin, ymin, xmax, ymax) instead of around the
   /// map's start — where a launch point may be (Scene::launch_box).
   std::optional<std::array<double, 4>> launch_box;
@@ -206,7 +206,7 @@ struct LegSets {
   PolygonSet wback;      ///< ⋃_j WBACK(O_front_j): what the forbidden areas remove (keep_layers)
   PolygonSet forbidden;  ///< ⋃_j O_out_j used (keep_layers only)
   std::vector<int> forbidden_landmarks;  ///< indices of the landmarks taken as forbidden
-  bool start_inside = false;  ///< from = start: the start set ⊕ margin lies in BACKF
+  bool start_inside = false;             ///< from = start: the start set ⊕ margin lies in BACKF
 };
 
 /// Cheap necessary condition for a link at the commanded heading of `cell`: the whole cone

@@ -40,24 +40,24 @@ struct EdgeResult {
   int from = -1;
   int to = 0;
   bool valid = false;
-  long cell = 0;              ///< grid cell of the kept commanded heading (if valid)
+  long cell = 0;  ///< grid cell of the kept commanded heading (if valid)
   double departure_area_m2 = 0;
-  PolygonSet departure;       ///< the link set D at that heading (inner; start: empty)
+  PolygonSet departure;  ///< the link set D at that heading (inner; start: empty)
 };
 
 /// One leg of a plan.
 struct Leg {
-  int from = -1;                         ///< −1: the start
+  int from = -1;  ///< −1: the start
   int to = 0;
-  long cell = 0;                         ///< grid cell; commanded heading = its centre
-  double heading_deg = 0;                ///< commanded heading, degrees clockwise from North
-  PolygonSet departure;                  ///< where the leg may start (inner; start leg: empty)
+  long cell = 0;           ///< grid cell; commanded heading = its centre
+  double heading_deg = 0;  ///< commanded heading, degrees clockwise from North
+  PolygonSet departure;    ///< where the leg may start (inner; start leg: empty)
   /// `departure` in doubles as plan.json writes it: every written point lies in it (checked
   /// exactly, geometry::to_plain_inside), so a margin inside the exact link set.
   PlainPolygonSet written_departure;
   double departure_area_m2 = 0;
-  std::array<double, 2> distance_m{};    ///< travel until the goal's detection: bounds
-  std::array<double, 2> duration_s{};    ///< the same at speed v·[1 ± speed_error]
+  std::array<double, 2> distance_m{};  ///< travel until the goal's detection: bounds
+  std::array<double, 2> duration_s{};  ///< the same at speed v·[1 ± speed_error]
 };
 
 /// One part of the launch region: the points from which a first leg at the commanded heading
@@ -75,10 +75,10 @@ struct LaunchPart {
 /// The certified launch region (DESIGN.md §10): every point from which a certified plan to
 /// the target exists at this resolution, as the union of its parts.
 struct LaunchRegion {
-  std::vector<LaunchPart> parts;      ///< by landmark, then cell
-  double area_m2 = 0;                 ///< area of the union of the parts
-  PlainPolygonSet outline;            ///< the union of the parts in doubles: a display copy, for figures
-  int reachable_landmarks = 0;        ///< landmarks with a certified chain to the target (target included)
+  std::vector<LaunchPart> parts;  ///< by landmark, then cell
+  double area_m2 = 0;             ///< area of the union of the parts
+  PlainPolygonSet outline;        ///< the union of the parts in doubles: a display copy, for figures
+  int reachable_landmarks = 0;    ///< landmarks with a certified chain to the target (target included)
   int evaluated_edges = 0;
 };
 
@@ -88,13 +88,13 @@ enum class PlanStatus { Found, NoPlan };
 /// A plan, or a certified "no plan at this resolution" with its reason.
 struct Plan {
   PlanStatus status = PlanStatus::NoPlan;
-  std::string reason;                  ///< why there is no plan
-  std::vector<Leg> legs;               ///< start → … → target (a tour: through every target in `tour` order)
-  std::vector<int> tour;               ///< Scene indices of the targets in visiting order (found plans)
-  double cost_m = 0;                   ///< sum of centroid distances along the legs
+  std::string reason;     ///< why there is no plan
+  std::vector<Leg> legs;  ///< start → … → target (a tour: through every target in `tour` order)
+  std::vector<int> tour;  ///< Scene indices of the targets in visiting order (found plans)
+  double cost_m = 0;      ///< sum of centroid distances along the legs
   int candidate_edges = 0;
   int evaluated_edges = 0;
-  std::vector<EdgeResult> edges;       ///< every evaluated edge, in a fixed order
+  std::vector<EdgeResult> edges;  ///< every evaluated edge, in a fixed order
   /// When the start reaches no landmark: where the vehicle could be launched instead.
   std::optional<LaunchRegion> launch;
 };

@@ -28,9 +28,8 @@ PolygonSet landmark_shape(const Landmark& landmark);
 /// than the aperture); P_out = B ⊕ (−S'), S' of bearings [θa − θ3, θb + θ3]. A position
 /// error e erodes S by a disk (inner) or dilates it (outer).
 /// The inner side keeps `apex_margin_m` away from the sonar (sensor/visibility.h).
-InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark,
-                                     const HeadingCell& cell, double tol_m,
-                                     double apex_margin_m = kDefaultMargin_m);
+InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
+                                     double tol_m, double apex_margin_m = kDefaultMargin_m);
 
 /// A2D (eq. 38): positions from which the landmark is within [Rmin, Rmax] at some bearing
 /// (the range-only ring of method 2): A2D = B ⊕ (−Ring). The inner side keeps the landmark

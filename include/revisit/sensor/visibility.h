@@ -16,9 +16,8 @@ namespace revisit::sensor {
 
 /// V(x) of eq. 3 at `position` and internal heading `heading_deg` (degrees counter-
 /// clockwise from East): {z : |z − x| ∈ [Rmin, Rmax], bearing(z − x) − θ ∈ [−θ3, θ3]}.
-InOut<PolygonSet> visibility_area(const Sensor& sensor, const Point& position,
-                                  const mpq_class& heading_deg, double tol_m,
-                                  double apex_margin_m = kDefaultMargin_m);
+InOut<PolygonSet> visibility_area(const Sensor& sensor, const Point& position, const mpq_class& heading_deg,
+                                  double tol_m, double apex_margin_m = kDefaultMargin_m);
 
 /// The range-only ring {z : |z − x| ∈ [Rmin, Rmax]} at `position` (method 2's sensor).
 InOut<PolygonSet> range_ring(const Sensor& sensor, const Point& position, double tol_m,
@@ -26,8 +25,7 @@ InOut<PolygonSet> range_ring(const Sensor& sensor, const Point& position, double
 
 /// V at the origin for bearings [lo_deg, hi_deg] (used by the registration maps, which
 /// need the sector of a whole heading cell rather than of one heading).
-InOut<PolygonSet> sector_at_origin(const Sensor& sensor, const mpq_class& lo_deg,
-                                   const mpq_class& hi_deg, double tol_m,
-                                   double apex_margin_m = kDefaultMargin_m);
+InOut<PolygonSet> sector_at_origin(const Sensor& sensor, const mpq_class& lo_deg, const mpq_class& hi_deg,
+                                   double tol_m, double apex_margin_m = kDefaultMargin_m);
 
 }  // namespace revisit::sensor

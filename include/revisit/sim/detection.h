@@ -64,7 +64,8 @@ bool sees_region(const Sonar& sonar, const Vec2& x, double theta_rad, const std:
 
 /// {t ≥ 0 : b ∈ V(x(t), θ)} for a point b, in closed form: at most two closed intervals of
 /// metres along the course, in increasing order (the second only for θ3 > 90°).
-std::vector<std::array<double, 2>> detection_intervals(const Sonar& sonar, const Course& course, const Vec2& b);
+std::vector<std::array<double, 2>> detection_intervals(const Sonar& sonar, const Course& course,
+                                                       const Vec2& b);
 
 /// First t ≥ 0 (metres along the course) at which the point b is in V(x(t), θ); kNever if
 /// never (closed form).

@@ -16,10 +16,10 @@ namespace revisit::sim {
 /// One leg of a plan, with landmark indices into the map: 0 … n−1 are map.landmarks, n … are
 /// the targets in the map's order (the order of motion::Scene), −1 is the start.
 struct PlanLeg {
-  int from = -1;                      ///< departure landmark index, −1 for the start
-  int to = 0;                         ///< goal landmark index
-  double heading_deg = 0;             ///< commanded heading, degrees clockwise from North
-  PlainPolygonSet departure;          ///< where the leg may start (local metres); empty for a point start
+  int from = -1;                        ///< departure landmark index, −1 for the start
+  int to = 0;                           ///< goal landmark index
+  double heading_deg = 0;               ///< commanded heading, degrees clockwise from North
+  PlainPolygonSet departure;            ///< where the leg may start (local metres); empty for a point start
   std::optional<Vec2> departure_point;  ///< a point start (local metres)
   std::array<double, 2> distance_m{0, 0};  ///< the planner's bounds on the travel to detection
   std::array<double, 2> duration_s{0, 0};  ///< the same in seconds at speed_mps·[1 ± speed_error]
@@ -27,11 +27,11 @@ struct PlanLeg {
 
 /// A plan as written in plan.json.
 struct PlanFile {
-  bool found = false;        ///< status "found" (else "no_plan", with `reason`)
+  bool found = false;  ///< status "found" (else "no_plan", with `reason`)
   std::string reason;
-  int method = 1;            ///< departure method: 1 leave while seeing, 2 turn on the spot
-  std::vector<PlanLeg> legs; ///< start → … → target (a tour: through every target in `tour` order)
-  std::vector<int> tour;     ///< the targets' indices in visiting order (one for a one-target map)
+  int method = 1;             ///< departure method: 1 leave while seeing, 2 turn on the spot
+  std::vector<PlanLeg> legs;  ///< start → … → target (a tour: through every target in `tour` order)
+  std::vector<int> tour;      ///< the targets' indices in visiting order (one for a one-target map)
 };
 
 /// The landmark with index i (map.landmarks, then the targets from index map.landmarks.size()).

@@ -33,7 +33,8 @@ double earliest_detection(const Sonar& sonar, const Course& course, const Landma
 /// wherever it truly is), metres; kNever if some position is never seen. Exact for an exactly
 /// charted landmark; with a position error e, the maximum over the charted position shifted to
 /// `error_samples` points of the circle of radius e, of the circle of radius e/2, and 0.
-double certain_detection(const Sonar& sonar, const Course& course, const Landmark& landmark, int error_samples);
+double certain_detection(const Sonar& sonar, const Course& course, const Landmark& landmark,
+                         int error_samples);
 
 /// True if V(x, θ) meets the landmark wherever it truly is (sampled error disk as above).
 bool certainly_seen(const Sonar& sonar, const Vec2& x, double theta_rad, const Landmark& landmark,
@@ -41,10 +42,10 @@ bool certainly_seen(const Sonar& sonar, const Vec2& x, double theta_rad, const L
 
 /// Simulation settings.
 struct SimOptions {
-  int samples = 2000;        ///< trajectories per leg
-  std::uint64_t seed = 1;    ///< the random points and δ of leg i come from (seed, i)
-  int error_samples = 64;    ///< true positions sampled on an uncertain landmark's error circle
-  bool keep_all = false;     ///< keep every trajectory in LegReport::all (for the layers)
+  int samples = 2000;      ///< trajectories per leg
+  std::uint64_t seed = 1;  ///< the random points and δ of leg i come from (seed, i)
+  int error_samples = 64;  ///< true positions sampled on an uncertain landmark's error circle
+  bool keep_all = false;   ///< keep every trajectory in LegReport::all (for the layers)
 };
 
 /// Why a trajectory fails.
@@ -58,7 +59,7 @@ struct Trajectory {
   double detection_m = kNever;  ///< distance travelled until the goal is certainly detected
   double end_m = 0;             ///< where the trajectory stops: detection, or the failure
   Outcome outcome = Outcome::Ok;
-  std::string detail;           ///< what went wrong (empty when Ok)
+  std::string detail;  ///< what went wrong (empty when Ok)
   bool ok() const { return outcome == Outcome::Ok; }
 };
 
@@ -72,7 +73,7 @@ struct LegReport {
   long failures = 0;
   double min_detection_m = kNever;  ///< over the good trajectories
   double max_detection_m = 0;
-  long outside_plan_bounds = 0;     ///< good trajectories detecting outside the plan's distance_m
+  long outside_plan_bounds = 0;        ///< good trajectories detecting outside the plan's distance_m
   std::vector<Vec2> departure_points;  ///< the structured points and some random ones (figures)
   std::vector<Trajectory> kept;        ///< fans of δ from a few points (figures) and failures
   std::vector<Trajectory> all;         ///< every trajectory, with SimOptions::keep_all

@@ -12,10 +12,10 @@
 namespace revisit::sim {
 
 struct TightnessOptions {
-  int samples = 3000;       ///< points uniform in the box
-  int headings = 21;        ///< courses evenly spread over [θd − α, θd + α], both ends included
-  double grow_m = 1.5;      ///< the certified set's bounding box grown by this, metres
-  std::uint64_t seed = 1;   ///< leg i draws from (seed + i)
+  int samples = 3000;      ///< points uniform in the box
+  int headings = 21;       ///< courses evenly spread over [θd − α, θd + α], both ends included
+  double grow_m = 1.5;     ///< the certified set's bounding box grown by this, metres
+  std::uint64_t seed = 1;  ///< leg i draws from (seed + i)
 };
 
 struct Tightness {
