@@ -78,6 +78,11 @@ revisit_target_options(revisit_registration)
 add_library(revisit_motion STATIC
   src/motion/headings.cpp
   src/motion/backprojection.cpp
+  src/motion/problem.cpp
+  src/motion/plain_bounds.cpp
+  src/motion/scene.cpp
+  src/motion/set_cache.cpp
+  src/motion/bounds.cpp
   src/motion/leg.cpp)
 target_link_libraries(revisit_motion PUBLIC revisit_registration)
 revisit_target_options(revisit_motion)

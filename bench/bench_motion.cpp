@@ -47,14 +47,14 @@ void run(benchmark::State& state, int forbidden, bool shape_goal, bool layers) {
   const long k = 17;  // commanded 43.75° internal (North-East): from A towards the goal
   double area = 0;
   for (auto _ : state) {
-    motion::Scene scene(m, grid, 0.01);  // fresh caches: the full cost of one heading
+    motion::Scene scene(
+        motion::Problem(m, {grid.cell_deg().get_d(), 0.01}));  // fresh caches: the full cost of one heading
     motion::LegQuery q;
     q.from = scene.landmark_count() - 2;  // A
     q.to = scene.target_index();
     q.cell = k;
-    q.keep_layers = layers;
-    const motion::LegSets leg = motion::compute_leg(scene, q);
-    area = geometry::area_approx(layers ? leg.backf : leg.departure);
+    area = layers ? geometry::area_approx(motion::leg_layers(scene, q).backf)
+                  : geometry::area_approx(motion::leg_link(scene, q).departure);
   }
   state.counters["area_m2"] = area;
 }

@@ -24,13 +24,13 @@ void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) 
   planning::Plan p;
   std::size_t cached = 0, cached_bytes = 0;
   for (auto _ : state) {
-    motion::Scene scene(m, motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg)), 0.01);
+    motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
     planning::PlanOptions o;
     o.method = method;
     o.threads = 2;
     p = planning::plan(scene, o);
-    cached = scene.cached_sets();
-    cached_bytes = scene.cached_bytes();
+    cached = scene.sets().cached_sets();
+    cached_bytes = scene.sets().cached_bytes();
   }
   state.counters["cached_sets"] = static_cast<double>(cached);
   state.counters["cached_MB"] = static_cast<double>(cached_bytes) / (1024 * 1024);

@@ -308,11 +308,11 @@ TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
   const Map m = two_landmark_map();
   const HeadingGrid grid(5, 5);  // commanded 50° = 10·5° (the paper's θd): cells 9 and 10
   ASSERT_EQ(grid.commanded_deg(10), mpq_class(50));
-  Scene scene(m, grid, 0.01);
-  LegQuery q{0, 1, 10, DepartureMethod::SeeWhileLeaving, 0, true, std::nullopt};
-  const LegSets one = compute_leg(scene, q);
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  LegQuery q{0, 1, 10, DepartureMethod::SeeWhileLeaving, 0, std::nullopt};
+  const LegLayers one = leg_layers(scene, q);
   q.method = DepartureMethod::TurnOnTheSpot;
-  const LegSets two = compute_leg(scene, q);
+  const LegLayers two = leg_layers(scene, q);
   ASSERT_FALSE(one.departure.is_empty());
   ASSERT_FALSE(two.departure.is_empty());
   EXPECT_GT(area_approx(two.departure), area_approx(one.departure));
@@ -343,16 +343,20 @@ TEST(Margin, NoBlindRangeKeepsTheApexOutOfInnerSets) {
   m.sensor.range_min_m = 0;
   m.landmarks.push_back({"C", {{-3, -4}}, 0});  // another landmark, behind A on the way to B
   const HeadingGrid grid(4, 5);
-  Scene scene(m, grid, 0.01);
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
   const double margin = scene.margin_m();
   const Vec2 a{0, 0};
-  EXPECT_TRUE(geometry::intersection(scene.slice(0, 12).inner, square_around(a, margin / 2)).is_empty());
-  EXPECT_EQ(locate(scene.slice(0, 12).outer, Point(0, 0)), Certainty::Unknown);  // the outer keeps the apex
-  EXPECT_TRUE(geometry::intersection(scene.projection(0).inner, square_around(a, margin / 2)).is_empty());
-  EXPECT_NE(locate(scene.projection(0).outer, Point(0, 0)), Certainty::Outside);
+  EXPECT_TRUE(
+      geometry::intersection(scene.sets().slice(0, 12).inner, square_around(a, margin / 2)).is_empty());
+  EXPECT_EQ(locate(scene.sets().slice(0, 12).outer, Point(0, 0)),
+            Certainty::Unknown);  // the outer keeps the apex
+  EXPECT_TRUE(
+      geometry::intersection(scene.sets().projection(0).inner, square_around(a, margin / 2)).is_empty());
+  EXPECT_NE(locate(scene.sets().projection(0).outer, Point(0, 0)), Certainty::Outside);
   for (DepartureMethod method : {DepartureMethod::SeeWhileLeaving, DepartureMethod::TurnOnTheSpot})
     for (bool layers : {false, true}) {
-      const LegSets leg = compute_leg(scene, {0, 2, 12, method, 0, layers, std::nullopt});
+      const LegQuery q{0, 2, 12, method, 0, std::nullopt};
+      const LegLink leg = layers ? LegLink(leg_layers(scene, q)) : leg_link(scene, q);
       ASSERT_FALSE(leg.departure.is_empty());
       // Neither the departure landmark nor the other one, nor anything within the margin.
       for (const Vec2& l : {a, Vec2{-3, -4}})
@@ -365,22 +369,22 @@ TEST(Margin, AStartOnALandmarkIsNeverInsideBackf) {
   Map m = two_landmark_map();
   m.sensor.range_min_m = 0;
   m.start = {{{0, 0}}, 0};
-  Scene scene(m, HeadingGrid(4, 5), 0.01);
+  Scene scene(Problem(m, {4, 0.01}));
   for (long k = 0; k < scene.grid().count(); ++k) {
     LegQuery q;
     q.to = 1;
     q.cell = k;
-    EXPECT_FALSE(compute_leg(scene, q).start_inside) << "cell " << k;
+    EXPECT_FALSE(leg_link(scene, q).start_inside) << "cell " << k;
   }
   // Away from A, B straight ahead: the start leg to B works.
   m.start = {{{12, 0}}, 0};
-  Scene moved(m, HeadingGrid(4, 5), 0.01);
+  Scene moved(Problem(m, {4, 0.01}));
   bool some = false;
   for (long k = 0; k < moved.grid().count() && !some; ++k) {
     LegQuery q;
     q.to = 1;
     q.cell = k;
-    some = compute_leg(moved, q).start_inside;
+    some = leg_link(moved, q).start_inside;
   }
   EXPECT_TRUE(some);
 }
@@ -388,15 +392,12 @@ TEST(Margin, AStartOnALandmarkIsNeverInsideBackf) {
 TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   const Map m = two_landmark_map();
   const HeadingGrid grid(4, 5);
-  Scene scene(m, grid, 0.01);
-  const LegSets fast =
-      compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
-  const LegSets full =
-      compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, true, std::nullopt});
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  const LegLink fast = leg_link(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
+  const LegLayers full = leg_layers(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(fast.departure, full.departure).is_empty());
   // A relocation error shrinks the link set.
-  const LegSets eroded =
-      compute_leg(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, false, std::nullopt});
+  const LegLink eroded = leg_link(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0.5, std::nullopt});
   EXPECT_TRUE(is_subset(eroded.departure, full.departure));
   EXPECT_LT(area_approx(eroded.departure), area_approx(full.departure));
 }
@@ -405,14 +406,14 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
   Map m = two_landmark_map();
   m.target().shape = {{30, 35}};  // 46 m away: far enough for the disk test to prune
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(m, grid, 0.01);
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
   int kept = 0;
   for (long k = 0; k < grid.count(); ++k) {
     const bool may = heading_may_link(scene, 0, 1, k);
     kept += may;
     if (!may) {
-      EXPECT_TRUE(compute_leg(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, false, std::nullopt})
-                      .departure.is_empty())
+      EXPECT_TRUE(
+          leg_link(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, std::nullopt}).departure.is_empty())
           << k;
     }
   }
@@ -448,25 +449,27 @@ TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
   // translated sets must be exactly the ones built in place.
   const Map m = mixed_map();
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(m, grid, 0.01);
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (!scene.landmark(i).is_point()) continue;
     for (long k : {0L, 17L, 71L, 100L}) {
       const auto direct = registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(k), 0.01);
-      const auto& slice = scene.slice(i, k);
+      const auto& slice = scene.sets().slice(i, k);
       EXPECT_TRUE(geometry::symmetric_difference(slice.inner, direct.inner).is_empty()) << i << " " << k;
       EXPECT_TRUE(geometry::symmetric_difference(slice.outer, direct.outer).is_empty()) << i << " " << k;
       const PolygonSet back = strong_backprojection(direct.inner, grid.cell(k), scene.reach());
-      EXPECT_TRUE(geometry::symmetric_difference(scene.goal_back(i, k), back).is_empty()) << i << " " << k;
+      EXPECT_TRUE(geometry::symmetric_difference(scene.sets().goal_back(i, k), back).is_empty())
+          << i << " " << k;
       const PolygonSet region = front_region(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
-      EXPECT_TRUE(geometry::symmetric_difference(scene.front_region(i, k), region).is_empty())
+      EXPECT_TRUE(geometry::symmetric_difference(scene.sets().front_region(i, k), region).is_empty())
           << i << " " << k;
       PolygonSet dep = direct.inner;
       for (long j : grid.cone_cells(k))
         dep = geometry::intersection(
             dep, registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(j), 0.01).inner);
-      EXPECT_TRUE(geometry::symmetric_difference(scene.departure(i, k, DepartureMethod::SeeWhileLeaving), dep)
-                      .is_empty());
+      EXPECT_TRUE(
+          geometry::symmetric_difference(scene.sets().departure(i, k, DepartureMethod::SeeWhileLeaving), dep)
+              .is_empty());
     }
   }
 }
@@ -475,17 +478,18 @@ TEST(Scene, DoubleHullsHoldTheirSlices) {
   // The quick rejections and selections stand on these convex supersets in doubles.
   const Map m = mixed_map();
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(m, grid, 0.01);
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
   for (int i = 0; i < scene.landmark_count(); ++i)
     for (long k = 0; k < grid.count(); k += 7) {
-      for (const PlainPolygon& p : geometry::to_plain(scene.slice(i, k).inner))
+      for (const PlainPolygon& p : geometry::to_plain(scene.sets().slice(i, k).inner))
         for (const Vec2& v : p.outer)
-          EXPECT_TRUE(in_convex(scene.slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
+          EXPECT_TRUE(in_convex(scene.bounds().slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
       int beyond_inner_hull = 0;
-      for (const PlainPolygon& p : geometry::to_plain(scene.slice(i, k).outer))
+      for (const PlainPolygon& p : geometry::to_plain(scene.sets().slice(i, k).outer))
         for (const Vec2& v : p.outer) {
-          EXPECT_TRUE(in_convex(scene.outer_slice_hull(i, k), v)) << scene.landmark(i).id << " " << k;
-          beyond_inner_hull += !in_convex(scene.slice_hull(i, k), v);
+          EXPECT_TRUE(in_convex(scene.bounds().outer_slice_hull(i, k), v))
+              << scene.landmark(i).id << " " << k;
+          beyond_inner_hull += !in_convex(scene.bounds().slice_hull(i, k), v);
         }
       // Not vacuous: the inner slice's hull is tight enough to miss the outer slice.
       EXPECT_GT(beyond_inner_hull, 0) << scene.landmark(i).id << " " << k;
@@ -496,46 +500,44 @@ TEST(Scene, EmptiedCachesGiveTheSameLinks) {
   Map m = two_landmark_map();
   m.landmarks.push_back({"E", {{5, -9}}, 0.7});  // behind the leg: seen, not in the way
   const HeadingGrid grid(4, 5);
-  Scene scene(m, grid, 0.01);
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
   const int b = scene.target_index();
-  const LegSets before =
-      compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
+  const LegLink before = leg_link(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
   ASSERT_FALSE(before.departure.is_empty());
-  ASSERT_GT(scene.cached_sets(), 0u);
-  scene.trim_caches(0);
-  EXPECT_EQ(scene.cached_sets(), 0u);
-  const LegSets after =
-      compute_leg(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, false, std::nullopt});
+  ASSERT_GT(scene.sets().cached_sets(), 0u);
+  scene.sets().trim(0);
+  EXPECT_EQ(scene.sets().cached_sets(), 0u);
+  const LegLink after = leg_link(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(before.departure, after.departure).is_empty());
 }
 
 TEST(Scene, TrimmingEvictsTheLeastRecentlyUsedSetsAndKeepsThePrototypes) {
   Map m = two_landmark_map();
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(m, grid, 0.01);
-  for (long k = 0; k < 10; ++k) scene.slice(0, k);
-  const std::size_t after_prototypes_and_slices = scene.cached_bytes();
-  scene.slice(0, 0);  // the most recently used now; cell 1 is the least recently used
+  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  for (long k = 0; k < 10; ++k) scene.sets().slice(0, k);
+  const std::size_t after_prototypes_and_slices = scene.sets().cached_bytes();
+  scene.sets().slice(0, 0);  // the most recently used now; cell 1 is the least recently used
   // Over budget by one byte: evicts the oldest down to 3/4 of the budget.
-  EXPECT_GT(scene.trim_caches(after_prototypes_and_slices - 1), 0u);
-  EXPECT_LE(scene.cached_bytes(), (after_prototypes_and_slices - 1) / 4 * 3);
-  EXPECT_TRUE(scene.slice_is_cached(0, 0));
-  EXPECT_FALSE(scene.slice_is_cached(0, 1));
-  EXPECT_GT(scene.cached_sets(), 0u) << "not everything: only down to 3/4 of the budget";
+  EXPECT_GT(scene.sets().trim(after_prototypes_and_slices - 1), 0u);
+  EXPECT_LE(scene.sets().cached_bytes(), (after_prototypes_and_slices - 1) / 4 * 3);
+  EXPECT_TRUE(scene.sets().slice_is_cached(0, 0));
+  EXPECT_FALSE(scene.sets().slice_is_cached(0, 1));
+  EXPECT_GT(scene.sets().cached_sets(), 0u) << "not everything: only down to 3/4 of the budget";
   // Within budget: nothing happens.
-  const std::size_t now = scene.cached_bytes();
-  EXPECT_EQ(scene.trim_caches(now), 0u);
-  EXPECT_EQ(scene.cached_bytes(), now);
+  const std::size_t now = scene.sets().cached_bytes();
+  EXPECT_EQ(scene.sets().trim(now), 0u);
+  EXPECT_EQ(scene.sets().cached_bytes(), now);
   // A budget below the prototypes' bytes evicts every slice but keeps the prototypes (they
   // are what the slices of point landmarks are translated from).
-  scene.trim_caches(1);
-  EXPECT_EQ(scene.cached_sets(), 0u);
-  EXPECT_GT(scene.cached_bytes(), 0u);
+  scene.sets().trim(1);
+  EXPECT_EQ(scene.sets().cached_sets(), 0u);
+  EXPECT_GT(scene.sets().cached_bytes(), 0u);
   // Evicted slices come back identical.
-  const InOut<PolygonSet> again = scene.slice(0, 1);
-  Scene fresh(m, grid, 0.01);
-  EXPECT_TRUE(geometry::symmetric_difference(again.inner, fresh.slice(0, 1).inner).is_empty());
-  EXPECT_TRUE(geometry::symmetric_difference(again.outer, fresh.slice(0, 1).outer).is_empty());
+  const InOut<PolygonSet> again = scene.sets().slice(0, 1);
+  Scene fresh(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  EXPECT_TRUE(geometry::symmetric_difference(again.inner, fresh.sets().slice(0, 1).inner).is_empty());
+  EXPECT_TRUE(geometry::symmetric_difference(again.outer, fresh.sets().slice(0, 1).outer).is_empty());
 }
 
 TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
@@ -544,13 +546,13 @@ TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
   m.landmarks.push_back({"P", {{20, 0}, {24, 0}, {24, 3}, {22, 1}, {20, 3}}, 0.3});
   const HeadingGrid grid(mpq_class(5, 2), 5);
   for (double tol : {0.01, 0.3}) {
-    Scene scene(m, grid, tol);
+    Scene scene(Problem(m, {grid.cell_deg().get_d(), tol}));
     for (int i = 0; i < scene.landmark_count(); ++i) {
-      const auto& b = scene.reach_box(i);
+      const auto& b = scene.bounds().reach_box(i);
       const PolygonSet box(geometry::box_polygon(FT(b[0]), FT(b[1]), FT(b[2]), FT(b[3])));
-      EXPECT_TRUE(is_subset(scene.projection(i).outer, box)) << scene.landmark(i).id;
+      EXPECT_TRUE(is_subset(scene.sets().projection(i).outer, box)) << scene.landmark(i).id;
       for (long k : {0L, 17L, 63L, 100L})
-        EXPECT_TRUE(is_subset(scene.slice(i, k).outer, box)) << scene.landmark(i).id;
+        EXPECT_TRUE(is_subset(scene.sets().slice(i, k).outer, box)) << scene.landmark(i).id;
     }
   }
 }

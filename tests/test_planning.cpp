@@ -28,12 +28,8 @@ const std::string kSource = REVISIT_SOURCE_DIR;
 
 Map default_map() { return io::read_map(kSource + "/maps/default.json"); }
 
-motion::HeadingGrid grid_for(const Map& m) {
-  return motion::HeadingGrid(mpq_class(5, 2), mpq_class(m.motion.heading_error_deg));
-}
-
 Plan plan_with(const Map& m, DepartureMethod method, int threads = 2, bool full = false, int k = 8) {
-  motion::Scene scene(m, grid_for(m), 0.01);
+  motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
   PlanOptions o;
   o.method = method;
   o.threads = threads;
@@ -47,14 +43,14 @@ Plan plan_with(const Map& m, DepartureMethod method, int threads = 2, bool full 
 void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
   ASSERT_EQ(p.status, PlanStatus::Found) << p.reason;
   ASSERT_FALSE(p.legs.empty());
-  motion::Scene scene(m, grid_for(m), 0.01);
+  motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
   EXPECT_EQ(p.legs.front().from, -1);
   EXPECT_EQ(p.legs.back().to, scene.target_index());
   for (std::size_t i = 0; i + 1 < p.legs.size(); ++i) EXPECT_EQ(p.legs[i].to, p.legs[i + 1].from);
   // The first leg: the start lies in BACKF of its goal at its heading.
   const Leg& first = p.legs.front();
-  EXPECT_TRUE(motion::compute_leg(scene, {std::nullopt, first.to, first.cell, method, 0, false, std::nullopt})
-                  .start_inside);
+  EXPECT_TRUE(
+      motion::leg_link(scene, {std::nullopt, first.to, first.cell, method, 0, std::nullopt}).start_inside);
   for (const Leg& leg : p.legs) {
     EXPECT_LE(leg.distance_m[0], leg.distance_m[1]);
     EXPECT_LE(leg.duration_s[0], leg.duration_s[1]);
@@ -64,13 +60,12 @@ void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
     if (method == DepartureMethod::SeeWhileLeaving) {
       // It lies in the departure landmark's inner registration slices over the whole cone.
       for (long j : scene.grid().cone_cells(leg.cell))
-        EXPECT_TRUE(geometry::is_subset(leg.departure, scene.slice(leg.from, j).inner));
+        EXPECT_TRUE(geometry::is_subset(leg.departure, scene.sets().slice(leg.from, j).inner));
     } else {
-      EXPECT_TRUE(geometry::is_subset(leg.departure, scene.projection(leg.from).inner));
+      EXPECT_TRUE(geometry::is_subset(leg.departure, scene.sets().projection(leg.from).inner));
     }
     // And it is a certified link: recomputing it gives the same set.
-    const auto again =
-        motion::compute_leg(scene, {leg.from, leg.to, leg.cell, method, 0, false, std::nullopt});
+    const auto again = motion::leg_link(scene, {leg.from, leg.to, leg.cell, method, 0, std::nullopt});
     EXPECT_TRUE(geometry::symmetric_difference(again.departure, leg.departure).is_empty());
   }
 }
@@ -147,7 +142,7 @@ TEST(Planner, LazySearchEvaluatesFarFewerEdgesThanTheFullGraphForTheSameCost) {
   // 200 point landmarks at the paper's density; one Scene, so the full graph reuses the
   // slices the lazy search computed (the edges themselves are evaluated again).
   const Map m = testing::field_map(200, 7);
-  motion::Scene scene(m, grid_for(m), 0.01);
+  motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
   PlanOptions o;
   o.threads = 2;
   const Plan lazy = plan(scene, o);

@@ -414,7 +414,7 @@ struct Planned {
 
 Planned plan_map(const Map& map, int method) {
   const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(map, grid, 0.01);
+  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
   planning::PlanOptions options;
   options.method =
       method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
@@ -499,7 +499,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
     map.start = {{{15, 100}}, 0};
     const int method = seed % 2 == 0 ? 2 : 1;
     const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
-    const motion::Scene scene(map, grid, 0.01);
+    const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
     planning::PlanOptions options;
     options.method =
         method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
@@ -543,7 +543,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
       Map from_there = map;
       from_there.start = {{p}, 0};
       {
-        const motion::Scene s(from_there, grid, 0.01);
+        const motion::Scene s(motion::Problem(from_there, {grid.cell_deg().get_d(), 0.01}));
         const planning::Plan plan = planning::plan(s, options);
         ASSERT_EQ(plan.status, planning::PlanStatus::Found)
             << map.name << " from (" << p.x << ", " << p.y << "): " << plan.reason;
@@ -566,7 +566,7 @@ TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
   const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   ASSERT_EQ(map.targets.size(), 3u);
   const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(map, grid, 0.01);
+  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan chosen = planning::plan(scene, options);
@@ -608,7 +608,7 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
   // goal's core the ratios were 0.18–0.65. And no sampled certified point fails.
   const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
   const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(map, grid, 0.01);
+  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan plan = planning::plan(scene, options);
@@ -646,7 +646,7 @@ TEST(Tour, AnUnreachableTargetIsNamed) {
   Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   map.targets.push_back({"FAR", {{400, 400}}, 0});
   const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(map, grid, 0.01);
+  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan p = planning::plan(scene, options);

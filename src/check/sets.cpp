@@ -43,16 +43,6 @@ double exact_double(const mpq_class& q, const std::string& what) {
   return d;
 }
 
-mpq_class checked_cell_width(double cell_deg, bool must_divide_360) {
-  if (!std::isfinite(cell_deg) || !(cell_deg > 0) || !(cell_deg <= 45))
-    throw Error("--cell-deg: must be a number of degrees in (0, 45] (got " + std::to_string(cell_deg) + ")");
-  const mpq_class w(cell_deg);
-  if (must_divide_360 && mpq_class(mpq_class(360) / w).get_den() != 1)
-    throw Error("--cell-deg: " + std::to_string(cell_deg) +
-                " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
-  return w;
-}
-
 Box enlarged(const Box& b, double m) { return {b.xmin - m, b.xmax + m, b.ymin - m, b.ymax + m}; }
 
 interval::HeadingCell to_interval_cell(const registration::HeadingCell& c) {
@@ -62,14 +52,14 @@ interval::HeadingCell to_interval_cell(const registration::HeadingCell& c) {
 // The grid and the commanded cell of a motion set (like revisit backproject: the cell whose
 // commanded heading is nearest the given heading).
 struct Leg {
-  motion::HeadingGrid grid;
+  motion::Problem problem;
   long k;
 };
 
 Leg leg_of(const Map& map, const SetQuery& q) {
-  motion::HeadingGrid grid(checked_cell_width(q.cell_deg, true), mpq_class(map.motion.heading_error_deg));
-  const long k = grid.nearest_cell(io::internal_angle_deg(q.heading_deg));
-  return {grid, k};
+  motion::Problem problem(map, {q.cell_deg, q.tol_m});
+  const long k = problem.nearest_cell(q.heading_deg);
+  return {std::move(problem), k};
 }
 
 // A number for descriptions: up to 10 significant digits, no trailing zeros.
@@ -130,7 +120,7 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       require(q.landmark, "--landmark", q.kind);
       const Landmark& l = map.landmark(q.landmark);
       const mpq_class theta = io::internal_angle_deg(q.heading_deg);
-      const mpq_class w = checked_cell_width(q.cell_deg, false);
+      const mpq_class w = motion::exact_cell_width(q.cell_deg, false);
       p.theta_deg = exact_double(theta, "--heading-deg as an internal angle");
       p.heading_deg = q.heading_deg;
       const interval::HeadingCell cell{exact_double(theta - w / 2, "heading cell start"),
@@ -161,14 +151,14 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
 
   require(q.to, "--to", q.kind);
   const Leg leg = leg_of(map, q);
-  const motion::Scene scene(map, leg.grid, q.tol_m);
+  const motion::Scene scene(leg.problem);
   const int to = scene.index_of(q.to);
   int from = -1;
   if (q.kind == SetKind::Backf && !q.from.empty()) {
     from = scene.index_of(q.from);
     if (from == to) throw Error("--from and --to name the same landmark '" + q.to + "'");
   }
-  const mpq_class commanded = leg.grid.commanded_deg(leg.k);
+  const mpq_class commanded = leg.problem.grid().commanded_deg(leg.k);
   p.theta_deg = exact_double(commanded, "commanded heading");
   p.heading_deg = io::heading_deg_from_internal(commanded);
   p.reach_m = scene.reach().length_m;
@@ -178,8 +168,8 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
   const Landmark& goal = scene.landmark(to);
   const Box goal_bounds = interval::slice_bounds(s, goal);
   std::vector<BoxTest> per_cell;
-  for (long j : leg.grid.cone_cells(leg.k)) {
-    const interval::HeadingCell cell = to_interval_cell(leg.grid.cell(j));
+  for (long j : leg.problem.grid().cone_cells(leg.k)) {
+    const interval::HeadingCell cell = to_interval_cell(leg.problem.grid().cell(j));
     p.cells.push_back(cell);
     if (q.kind == SetKind::Wback) {
       // Positions from which some course of the cell may detect the goal: WBACK of P_out.
@@ -242,9 +232,9 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
       break;
   }
   const Leg leg = leg_of(map, q);
-  const motion::Scene scene(map, leg.grid, q.tol_m);
+  const motion::Scene scene(leg.problem);
   const int to = scene.index_of(q.to);
-  const std::vector<long> cells = leg.grid.cone_cells(leg.k);
+  const std::vector<long> cells = leg.problem.grid().cone_cells(leg.k);
   // Both sides are clipped to the paving domain: inner ∩ D ⊆ X ∩ D ⊆ outer ∩ D is what a
   // paving of D can check, and the areas then compare like with like (a WBACK or BACK with
   // rays of 2·diam(D) reaches far outside D).
@@ -256,28 +246,27 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
     // slices — every point of BACK(A_in) reaches A_in ⊆ P_in ⊆ P_out in every direction.
     std::vector<PolygonSet> outer, inner;
     for (long j : cells) {
-      const registration::HeadingCell cell = leg.grid.cell(j);
-      outer.push_back(motion::weak_backprojection(scene.slice(to, j).outer, cell, scene.reach()));
-      inner.push_back(motion::strong_backprojection(scene.slice(to, j).inner, cell, scene.reach()));
+      const registration::HeadingCell cell = leg.problem.grid().cell(j);
+      outer.push_back(motion::weak_backprojection(scene.sets().slice(to, j).outer, cell, scene.reach()));
+      inner.push_back(motion::strong_backprojection(scene.sets().slice(to, j).inner, cell, scene.reach()));
     }
     pair.outer = geometry::intersection(geometry::join_all(outer), domain);
     pair.inner = geometry::intersection(geometry::join_all(inner), domain);
     return pair;
   }
-  // Back / backf: the inner side is compute_leg's (the sets revisit backproject shows); the
+  // Back / backf: the inner side is leg_layers' (the sets revisit backproject shows); the
   // polygon code certifies them only from inside, so the outer side is the loose but
   // certified ⋂_j WBACK(A_out_j, Θ_j): a point of BACK reaches A_j ⊆ A_out_j in direction φa.
   motion::LegQuery lq;
   lq.to = to;
   lq.cell = leg.k;
-  lq.keep_layers = true;
   if (q.kind == SetKind::Backf && !q.from.empty()) lq.from = scene.index_of(q.from);
-  const motion::LegSets sets = motion::compute_leg(scene, lq);
+  const motion::LegLayers sets = motion::leg_layers(scene, lq);
   pair.inner = geometry::intersection(q.kind == SetKind::Back ? sets.back : sets.backf, domain);
   pair.outer = domain;
   for (long j : cells) {
-    const PolygonSet w =
-        motion::weak_backprojection(scene.slice(to, j).outer, leg.grid.cell(j), scene.reach());
+    const PolygonSet w = motion::weak_backprojection(scene.sets().slice(to, j).outer,
+                                                     leg.problem.grid().cell(j), scene.reach());
     pair.outer = geometry::intersection(pair.outer, w);
   }
   return pair;
@@ -301,7 +290,7 @@ std::string set_help() {
          "  backf       BACKF of --to (from --from, default the start): every course reaches the goal's "
          "P_in\n"
          "              and detects no other landmark (P_out, all of them) nor obstacle before it.\n"
-         "              back/backf polygons: inner from motion::compute_leg; outer = intersection of the\n"
+         "              back/backf polygons: inner from motion::leg_layers; outer = intersection of the\n"
          "              cells' WBACK of the goal's outer slices (loose: the polygon side is inner-only).\n"
          "  Paving domain: bounds of the slices + 2 m (visibility: Rmax + 2 m around the origin; back,\n"
          "  wback, backf: the map's working domain + 2 m).\n";

@@ -22,7 +22,7 @@ struct BackprojectOptions {
   double heading_deg = 0;
   int method = 1;
   double cell_deg = 2.5;
-  double tol_m = 0.01;
+  double tol_m = motion::kDefaultTol_m;
   double relocation_error_m = 0;
   double margin_m = kDefaultMargin_m;
   std::string out = "out";
@@ -33,10 +33,8 @@ int run_backproject(const BackprojectOptions& o) {
   if (o.method != 1 && o.method != 2)
     throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   check_relocation_error_m(o.relocation_error_m);
-  check_tol_m(o.tol_m);
-  const motion::HeadingGrid grid(cell_width(o.cell_deg, "--cell-deg"),
-                                 exact_deg(map.motion.heading_error_deg));
-  motion::Scene scene(map, grid, o.tol_m, o.margin_m);
+  const motion::Scene scene(problem_of(map, {o.cell_deg, o.tol_m, o.margin_m}, "--cell-deg"));
+  const motion::HeadingGrid& grid = scene.grid();
   const int to = scene.index_of(o.to);
   std::optional<int> from;
   if (!o.from.empty()) from = scene.index_of(o.from);
@@ -57,8 +55,7 @@ int run_backproject(const BackprojectOptions& o) {
   q.method =
       o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   q.relocation_error_m = o.relocation_error_m;
-  q.keep_layers = true;
-  const motion::LegSets leg = motion::compute_leg(scene, q);
+  const motion::LegLayers leg = motion::leg_layers(scene, q);
 
   std::cout << "leg " << (from ? scene.landmark(*from).id : std::string("start")) << " -> "
             << scene.landmark(to).id << " at commanded heading " << fixed(heading, 2) << " deg (+/- "
@@ -105,9 +102,9 @@ int run_backproject(const BackprojectOptions& o) {
 
   // The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
   // departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.
-  std::vector<std::array<double, 4>> boxes{*geometry::bounding_box(scene.projection(to).outer)};
+  std::vector<std::array<double, 4>> boxes{*geometry::bounding_box(scene.sets().projection(to).outer)};
   if (from)
-    boxes.push_back(*geometry::bounding_box(scene.projection(*from).outer));
+    boxes.push_back(*geometry::bounding_box(scene.sets().projection(*from).outer));
   else
     boxes.push_back({map.start.shape[0].x, map.start.shape[0].y, map.start.shape[0].x, map.start.shape[0].y});
   io::SvgFigure fig(figure_box(boxes, 5));
@@ -124,7 +121,7 @@ int run_backproject(const BackprojectOptions& o) {
   fig.add_polygon_set(geometry::to_plain(leg.wback), wback);
   fig.add_polygon_set(geometry::to_plain(leg.backf), backf);
   fig.add_polygon_set(geometry::to_plain(leg.forbidden), forbidden);
-  fig.add_polygon_set(geometry::to_plain(scene.slice(to, k).inner), goal);
+  fig.add_polygon_set(geometry::to_plain(scene.sets().slice(to, k).inner), goal);
   if (from) fig.add_polygon_set(geometry::to_plain(leg.departure), departure);
   const PolygonSet& starts = from ? leg.departure : leg.backf;
   const double alpha = map.motion.heading_error_deg * M_PI / 180;
@@ -134,7 +131,7 @@ int run_backproject(const BackprojectOptions& o) {
       const double phi = theta.get_d() * M_PI / 180 + alpha * s / 2;
       // The goal's slice for the cell this course lies in.
       const long cell = static_cast<long>(std::floor(phi * 180 / M_PI / grid.cell_deg().get_d()));
-      const double t = ray_hit(geometry::to_plain(scene.slice(to, cell).inner), p, phi);
+      const double t = ray_hit(geometry::to_plain(scene.sets().slice(to, cell).inner), p, phi);
       if (t < 0) continue;
       fig.add_polyline({p, {p.x + t * std::cos(phi), p.y + t * std::sin(phi)}}, course);
     }

@@ -51,7 +51,8 @@ int run_check(const CheckOptions& o) {
   const Map map = io::read_map(o.set.map);
   const bool external = !o.paving.empty();
   const double eps = external ? 0 : checked_eps(o.set.eps);
-  const check::SetProblem problem = check::build_references(map, to_query(o.set));
+  const check::SetProblem problem =
+      naming_flags(kSetFlags, [&] { return check::build_references(map, to_query(o.set)); });
   // Read the file before the slow polygons: a malformed file fails fast.
   std::vector<std::pair<std::string, interval::Paving>> pavings;
   if (external) pavings.emplace_back("file " + o.paving, check::read_paving(o.paving));

@@ -20,7 +20,8 @@ namespace {
 int run_pave(SetOptions o) {
   const Map map = io::read_map(o.map);
   const double eps = checked_eps(o.eps);
-  const check::SetProblem problem = check::build_references(map, to_query(o));
+  const check::SetProblem problem =
+      naming_flags(kSetFlags, [&] { return check::build_references(map, to_query(o)); });
   std::vector<std::string> outputs{"paving.local.geojson"};
   for (const check::Reference& ref : problem.references)
     for (const char* ext : {".txt", ".svg"}) outputs.push_back(paving_stem(problem, ref) + ext);

@@ -44,7 +44,7 @@ struct PlanCliOptions {
   std::string out = "out/plan";
   double heading_cell_deg = 2.5;
   int k = 8;
-  double tol_m = 0.01;
+  double tol_m = motion::kDefaultTol_m;
   double margin_m = kDefaultMargin_m;
   int threads = 0;
   double memory_mb = 2048;  ///< the caches' memory budget, MiB (a whole number)
@@ -179,8 +179,8 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
   for (int i = 0; i < scene.landmark_count(); ++i) {
     check_time_limit();  // an A2D per landmark: thousands of landmarks take seconds
     const Landmark& l = scene.landmark(i);
-    for (const auto& [side, set] :
-         {std::pair{"inner", &scene.projection(i).inner}, std::pair{"outer", &scene.projection(i).outer}})
+    for (const auto& [side, set] : {std::pair{"inner", &scene.sets().projection(i).inner},
+                                    std::pair{"outer", &scene.sets().projection(i).outer}})
       layers.add_polygon_set(geometry::to_plain(*set),
                              {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
   }
@@ -216,7 +216,7 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   const Map& m = scene.map();
   std::vector<std::array<double, 4>> boxes;
   for (int i = 0; i < scene.landmark_count(); ++i)
-    boxes.push_back(*geometry::bounding_box(scene.projection(i).outer));
+    boxes.push_back(*geometry::bounding_box(scene.sets().projection(i).outer));
   const Vec2 s = m.start.shape.front();
   boxes.push_back({s.x, s.y, s.x, s.y});
   io::SvgFigure fig(figure_box(boxes, 2), 900);
@@ -238,7 +238,7 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
       fig.add_circle(l.shape.front(), m.sensor.range_min_m, ring);
       fig.add_circle(l.shape.front(), m.sensor.range_max_m, ring);
     } else {
-      fig.add_polygon_set(geometry::to_plain(scene.projection(i).outer), contour);
+      fig.add_polygon_set(geometry::to_plain(scene.sets().projection(i).outer), contour);
     }
   }
   for (const planning::EdgeResult& e : plan.edges)
@@ -264,10 +264,8 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   return fig.to_string();
 }
 
-/// What plan and launch share: the map, the grid, the Scene and the search options, checked.
+/// What plan and launch share: the Scene of the checked problem and the search options.
 struct Search {
-  Map map;
-  std::unique_ptr<motion::HeadingGrid> grid;
   std::unique_ptr<motion::Scene> scene;
   planning::PlanOptions options;
 };
@@ -293,19 +291,17 @@ auto reporting_stop(F&& work) {
 std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   start_time_limit(o.time_limit_s);
   auto s = std::make_unique<Search>();
-  s->map = io::read_map(o.map);
+  const Map map = io::read_map(o.map);
   if (o.method != 1 && o.method != 2)
     throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   if (o.threads < 0) throw Error("--threads: must be 0 (all cores) or a positive count");
-  check_tol_m(o.tol_m);
   check_relocation_error_m(o.relocation_error_m);
   if (!(o.memory_mb >= kMinMemoryMb && o.memory_mb <= kMaxMemoryMb && o.memory_mb == std::floor(o.memory_mb)))
     throw Error("--memory-mb: must be a whole number of MiB from " + std::to_string(kMinMemoryMb) + " to " +
                 std::to_string(kMaxMemoryMb) + " (got " + fixed(o.memory_mb) +
                 "); below that the process itself and one edge's exact work do not fit");
-  s->grid = std::make_unique<motion::HeadingGrid>(cell_width(o.heading_cell_deg, "--heading-cell-deg"),
-                                                  exact_deg(s->map.motion.heading_error_deg));
-  s->scene = std::make_unique<motion::Scene>(s->map, *s->grid, o.tol_m, o.margin_m);
+  s->scene = std::make_unique<motion::Scene>(
+      problem_of(map, {o.heading_cell_deg, o.tol_m, o.margin_m}, "--heading-cell-deg"));
   planning::PlanOptions& options = s->options;
   options.method =
       o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
@@ -328,8 +324,8 @@ int run_plan(const PlanCliOptions& o) {
   // Before any output folder exists: a build without the viewer must not leave half a run.
   if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
   const std::unique_ptr<Search> search = prepare(o);
-  const Map& map = search->map;
   const motion::Scene& scene = *search->scene;
+  const Map& map = scene.map();
   const planning::PlanOptions& options = search->options;
   io::OutputDir out(o.out, {"plan.json", "plan.svg", "plan.html", "layers.local.geojson", "layers.geojson",
                             "simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
@@ -373,7 +369,7 @@ int run_plan(const PlanCliOptions& o) {
 std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion& r) {
   const Map& m = scene.map();
   std::vector<std::array<double, 4>> boxes;
-  for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.launch_box(i));
+  for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.bounds().launch_box(i));
   io::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " +
                 std::to_string(r.parts.size()) + " parts");

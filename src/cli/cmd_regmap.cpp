@@ -18,7 +18,7 @@ struct RegmapOptions {
   std::string landmark;
   double heading_deg = 0;
   double cell_deg = 2.5;
-  double tol_m = 0.01;
+  double tol_m = motion::kDefaultTol_m;
   double margin_m = kDefaultMargin_m;
   std::string out = "out";
 };

@@ -29,19 +29,22 @@ mpq_class exact_deg(double deg) {
   return mpq_class(deg);
 }
 
+Error flagged(const Error& e, const FlagNames& flags) {
+  const std::string message = e.what();
+  for (const auto& [parameter, flag] : flags)
+    if (message.compare(0, parameter.size() + 1, parameter + ":") == 0)
+      return Error(flag + message.substr(parameter.size()));
+  return e;
+}
+
 mpq_class cell_width(double cell_deg, const std::string& flag) {
-  if (!std::isfinite(cell_deg) || cell_deg <= 0 || cell_deg > 45)
-    throw Error(flag + ": must be a number of degrees in [0.1, 45] (got " + fixed(cell_deg) +
-                "); use e.g. 1, 2.5 or 5");
-  if (cell_deg < 0.1)
-    throw Error(
-        flag + ": must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
-        "); finer cells only multiply the work (360 / cell slices per landmark) without a better plan "
-        "than the compass error allows; use e.g. 1, 2.5 or 5");
-  const mpq_class w(cell_deg);
-  if (mpq_class(mpq_class(360) / w).get_den() != 1)
-    throw Error(flag + ": " + fixed(cell_deg) + " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
-  return w;
+  return naming_flags({{"cell_deg", flag}}, [&] { return motion::exact_cell_width(cell_deg); });
+}
+
+motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
+                           const std::string& cell_flag) {
+  return naming_flags({{"cell_deg", cell_flag}, {"tol_m", "--tol-m"}, {"margin_m", "--margin-m"}},
+                      [&] { return motion::Problem(map, resolution); });
 }
 
 std::string shortest(double v) {
@@ -66,10 +69,7 @@ void start_time_limit(double seconds) {
 }
 
 void check_tol_m(double tol_m) {
-  if (!(tol_m >= kMinTolM && tol_m < 1))
-    throw Error("--tol-m: must be in [0.0001, 1) metres (got " + shortest(tol_m) +
-                "); below 0.1 mm the certified arcs need ever more segments (1 / sqrt(tol)) for no "
-                "better plan; the default 0.01 is fine for sonars");
+  naming_flags({{"tol_m", "--tol-m"}}, [&] { motion::check_tol_m(tol_m); });
 }
 
 void check_relocation_error_m(double v) {

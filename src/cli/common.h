@@ -5,31 +5,57 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "revisit/core/certainty.h"
+#include "revisit/core/error.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
 #include "revisit/io/geojson.h"
 #include "revisit/io/svg.h"
+#include "revisit/motion/problem.h"
 
 namespace revisit::cli {
 
 /// The exact rational of a user value in degrees (a double is a rational).
 mpq_class exact_deg(double deg);
 
-/// A heading cell width flag: positive, at most 45°, dividing 360 (throws Error naming the flag).
+/// This command's flag for each library parameter it sets: ("tol_m", "--tol-m"), …
+using FlagNames = std::vector<std::pair<std::string, std::string>>;
+
+/// The library's error about a parameter (its message starts "tol_m: …") worded with this
+/// command's flag for it ("--tol-m: …"); any other error as it is.
+Error flagged(const Error& e, const FlagNames& flags);
+
+/// Calls f (a library check or construction); an error about one of `flags`' parameters is
+/// rethrown naming the flag.
+template <class F>
+decltype(auto) naming_flags(const FlagNames& flags, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    throw flagged(e, flags);
+  }
+}
+
+/// A heading cell width flag: in [0.1, 45] degrees, dividing 360 (motion::exact_cell_width;
+/// throws Error naming the flag).
 mpq_class cell_width(double cell_deg, const std::string& flag);
+
+/// The problem a command solves: checked once (motion::Problem), errors naming the command's
+/// flags (`cell_flag` for the heading cell width, --tol-m, --margin-m).
+motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
+                           const std::string& cell_flag);
 
 /// The doubles written for a certified set: an inner set is rounded so that every written
 /// point lies in it, an outer set so that the written polygons hold it (checked exactly).
 PlainPolygonSet written(const PolygonSet& set, const std::string& side);
 
-/// Smallest --tol-m (metres), largest --relocation-error-m (metres).
-constexpr double kMinTolM = 1e-4;
+/// Largest --relocation-error-m (metres).
 constexpr double kMaxRelocationErrorM = 1000;
 
-/// Throws Error naming --tol-m unless it is in [1e-4, 1) metres (with the reason).
+/// Throws Error naming --tol-m unless it is in [1e-4, 1) metres (motion::check_tol_m).
 void check_tol_m(double tol_m);
 
 /// Throws Error naming --relocation-error-m unless it is 0 or in [1e-6, 1000] metres.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common.h"
 #include "revisit/check/sets.h"
 #include "revisit/interval/paver.h"
 #include "revisit/io/geojson.h"
@@ -24,9 +25,15 @@ struct SetOptions {
   double heading_deg = 0;
   double cell_deg = 2.5;
   double eps = 0;
-  double tol_m = 0.01;
+  double tol_m = motion::kDefaultTol_m;
   std::string out;
 };
+
+/// The flags of the set arguments for the library's parameters (naming_flags).
+inline const FlagNames kSetFlags = {{"cell_deg", "--cell-deg"},
+                                    {"tol_m", "--tol-m"},
+                                    {"margin_m", "--margin-m"},
+                                    {"heading_deg", "--heading-deg"}};
 
 /// Registers the set arguments on a subcommand (eps is added by the caller).
 void add_set_options(CLI::App* sub, SetOptions& o);

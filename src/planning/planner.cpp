@@ -102,8 +102,7 @@ class EdgeStore {
   EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
     scenes_.push_back(&scene);
     for (int t = 1; t < threads(); ++t) {
-      owned_.push_back(
-          std::make_unique<motion::Scene>(scene.map(), scene.grid(), scene.tol_m(), scene.margin_m()));
+      owned_.push_back(std::make_unique<motion::Scene>(scene.problem()));
       scenes_.push_back(owned_.back().get());
     }
     // The caches' share of what the budget leaves above the memory held now, split evenly
@@ -201,9 +200,9 @@ class EdgeStore {
   /// be low (lazy-exact construction graphs that outlive an evicted set, the allocator's
   /// per-thread free lists), and the resident size is what the budget promises.
   void keep_within_budget(const motion::Scene& scene) const {
-    std::size_t freed = scene.trim_caches(cache_bytes_per_scene_);
+    std::size_t freed = scene.sets().trim(cache_bytes_per_scene_);
     if (static_cast<double>(resident_bytes()) > kResidentAlarm * budget_bytes_)
-      freed += scene.trim_caches(scene.cached_bytes() / 3 * 2);  // down to half of it
+      freed += scene.sets().trim(scene.sets().cached_bytes() / 3 * 2);  // down to half of it
 #ifdef __GLIBC__
     // Hand the freed pages back (glibc keeps them in its arenas otherwise).
     if (freed > 0) malloc_trim(0);
@@ -294,8 +293,8 @@ std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonS
                                       long cell) {
   std::vector<PolygonSet> inner, outer;
   for (long j : scene.grid().cone_cells(cell)) {
-    inner.push_back(scene.slice(to, j).inner);
-    outer.push_back(scene.slice(to, j).outer);
+    inner.push_back(scene.sets().slice(to, j).inner);
+    outer.push_back(scene.sets().slice(to, j).outer);
   }
   // At the latest when the course enters the goal's inner slice of its cell: within the
   // farthest pair of vertices of the departure region and of the inner slices' hull.
@@ -360,7 +359,7 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
     // Branch and bound: no remaining heading can beat the best exact area found so far
     // (the bound is inflated a little for rounding; it only decides when to stop).
     if (best.valid && departure && best_area >= FT(bound * (1 + 1e-9))) break;
-    motion::LegSets leg = motion::compute_leg(scene, query(k));
+    motion::LegLink leg = motion::leg_link(scene, query(k));
     if (!departure) {
       // From the start the whole start set must lie in BACKF: the first heading (largest
       // room around the start) that certifies it is taken.
@@ -638,7 +637,7 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   const std::array<double, 4> start_box = *geometry::bounding_box(scene.start_guard());
   std::vector<int> launchable;
   for (int i = 0; i < n; ++i) {
-    const std::array<double, 4> b = scene.launch_box(i);
+    const std::array<double, 4> b = scene.bounds().launch_box(i);
     if (b[0] <= start_box[0] && b[1] <= start_box[1] && start_box[2] <= b[2] && start_box[3] <= b[3])
       launchable.push_back(i + 1);
   }
@@ -829,8 +828,8 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     q.to = landmark;
     q.cell = cell;
     q.method = options.method;
-    q.launch_box = s.launch_box(landmark);
-    const motion::LegSets leg = motion::compute_leg(s, q);
+    q.launch_box = s.bounds().launch_box(landmark);
+    const motion::LegLink leg = motion::leg_link(s, q);
     // A point start x passes the planner's check when its margin square lies in BACKF:
     // exactly the points of BACKF eroded by that square.
     PolygonSet part = leg.backf.is_empty() ? PolygonSet() : geometry::erode_square(leg.backf, s.margin_m());

@@ -1,0 +1,80 @@
+// revisit::motion::Bounds — double-precision supersets of a Scene's exact sets (boxes and
+// convex hulls), and the prefilters built on them: they reject legs, headings and forbidden
+// landmarks before any exact work. Every bound errs outward by a stated slack, so a rejection
+// is certain (up to slivers of ~1e-9 m², whose loss costs completeness, never soundness); no
+// guarantee is ever read from them.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "revisit/core/plain_polygon.h"
+#include "revisit/motion/set_cache.h"
+
+namespace revisit::motion {
+
+class Scene;
+struct LegQuery;
+
+class Bounds {
+ public:
+  /// The bounds of `scene`'s sets; `scene` outlives them (they are the Scene's own).
+  explicit Bounds(const Scene& scene);
+  ~Bounds();
+  Bounds(const Bounds&) = delete;
+  Bounds& operator=(const Bounds&) = delete;
+
+  /// A box around A2D_out of landmark i (so around every slice of it): the landmark's box
+  /// grown by its detection reach, computed without CGAL.
+  const std::array<double, 4>& reach_box(int i) const { return reach_boxes_[i]; }
+  /// Where a launch point whose first leg goes to landmark i is looked for: its reach box
+  /// grown by range_max_m (so the first leg detects it within about two sonar ranges), within
+  /// the domain.
+  std::array<double, 4> launch_box(int i) const;
+  /// The landmarks that may be met first on a leg from `from` (−1: the start, −2: the launch
+  /// box of `to`) to `to`: every other landmark whose reach box meets the leg's box (cached
+  /// per (from, to)).
+  const std::vector<int>& leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const;
+  /// Convex hull of landmark i's inner slice over cell k (cached).
+  const std::vector<Vec2>& slice_hull(int i, long k) const;
+  /// A convex superset of landmark i's outer slice over cell k (cached).
+  const std::vector<Vec2>& outer_slice_hull(int i, long k) const;
+  /// A convex superset of goal_back(i, k), from the slice's hull alone (cached).
+  const std::vector<Vec2>& goal_back_hull(int i, long k) const;
+  /// A convex superset of departure(i, k, method) (cached).
+  const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
+  /// A convex superset of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, j), C the cell's cone.
+  std::vector<Vec2> goal_wback_hull(int to, long j) const;
+
+ private:
+  const Scene& scene_;
+  std::vector<std::array<double, 4>> reach_boxes_;
+
+  template <class Key, class Value, class Compute>
+  const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
+  using CellKey = std::pair<int, long>;
+  mutable std::mutex mutex_;
+  mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<int>>> leg_forbidden_;
+  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
+  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
+  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> outer_slice_hulls_;
+  // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
+  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
+};
+
+/// Cheap necessary condition for a link at the commanded heading of `cell`: the whole cone
+/// [θd − α, θd + α] points from a disk enclosing `from`'s A2D_out (or the start) towards a
+/// disk enclosing `to`'s A2D_out. False means the link certainly does not exist.
+bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell);
+
+/// An upper bound of area(D) from convex hulls, no exact work: 0 means the link certainly
+/// does not exist at this heading. For a leg from the start, the area of the start region
+/// that may lie in BACKF.
+double link_area_bound(const Scene& scene, const LegQuery& query);
+
+}  // namespace revisit::motion

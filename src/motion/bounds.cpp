@@ -1,0 +1,211 @@
+#include "revisit/motion/bounds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "plain_bounds.h"
+#include "revisit/motion/leg.h"
+#include "revisit/motion/scene.h"
+
+namespace revisit::motion {
+
+using namespace detail;
+
+Bounds::Bounds(const Scene& scene) : scene_(scene) {
+  // Every slice and A2D of a landmark lies within Rmax + e of it, up to the outer arcs'
+  // excess (≤ tol for the sector, ≤ tol more for the dilation by e) and the grid rounding:
+  // a margin of 2·tol + 1 cm on top covers them.
+  const Map& map = scene.map();
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    const Landmark& l = scene.landmark(i);
+    Box b = empty_box();
+    for (const Vec2& v : l.shape)
+      extend(b, v.x, v.y, map.sensor.range_max_m + l.position_error_m + 2 * scene.tol_m() + 0.01);
+    reach_boxes_.push_back(b);
+  }
+}
+
+Bounds::~Bounds() = default;
+
+template <class Key, class Value, class Compute>
+const Value& Bounds::cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key,
+                            Compute compute) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache.find(key);
+    if (it != cache.end()) return *it->second;
+  }
+  // Computed outside the lock; a race computes the same value twice and keeps the first.
+  auto value = std::make_unique<Value>(compute());
+  std::lock_guard<std::mutex> lock(mutex_);
+  return *cache.emplace(key, std::move(value)).first->second;
+}
+
+std::array<double, 4> Bounds::launch_box(int i) const {
+  const Box& b = reach_boxes_[i];
+  const double grow = scene_.map().sensor.range_max_m;
+  return {std::max(scene_.domain()[0], b[0] - grow), std::max(scene_.domain()[1], b[1] - grow),
+          std::min(scene_.domain()[2], b[2] + grow), std::min(scene_.domain()[3], b[3] + grow)};
+}
+
+const std::vector<int>& Bounds::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
+  return cached(leg_forbidden_, std::pair<int, int>{from, to}, [&] {
+    std::vector<int> forbidden;
+    for (int i = 0; i < scene_.landmark_count(); ++i)
+      if (i != to && i != from && overlap(reach_boxes_[i], leg_box)) forbidden.push_back(i);
+    return forbidden;
+  });
+}
+
+const std::vector<Vec2>& Bounds::slice_hull(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return cached(slice_hulls_, std::pair<int, long>{i, cell}, [&] {
+    const registration::HeadingCell c = scene_.grid().cell(cell);
+    const double half = scene_.map().sensor.half_aperture_deg;
+    const double lo = c.hi_deg.get_d() - half, hi = c.lo_deg.get_d() + half;  // P_in's bearings
+    if (hi - lo > 180) return plain_hull(scene_.sets().slice(i, cell).inner);
+    if (hi <= lo) return ConvexRing();
+    // P_in = B ⊕ (−S) (S ⊆ the annular sector of bearings [lo, hi]; a position error only
+    // shrinks it): −S's hull holds the outer arc's cover and the inner arc's two ends (the
+    // inner arc bulges away from the apex, inside that hull for an aperture ≤ 180°).
+    std::vector<Vec2> reversed_sector = reversed_arc_cover(lo, hi, scene_.map().sensor.range_max_m);
+    const double rmin = scene_.map().sensor.range_min_m;
+    for (double phi : {lo * M_PI / 180, hi * M_PI / 180})
+      reversed_sector.push_back({-rmin * std::cos(phi), -rmin * std::sin(phi)});
+    return hull_of_sums(scene_.landmark(i).shape, reversed_sector, 0);
+  });
+}
+
+const std::vector<Vec2>& Bounds::outer_slice_hull(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return cached(outer_slice_hulls_, std::pair<int, long>{i, cell}, [&] {
+    const registration::HeadingCell c = scene_.grid().cell(cell);
+    const double half = scene_.map().sensor.half_aperture_deg;
+    const double lo = c.lo_deg.get_d() - half, hi = c.hi_deg.get_d() + half;  // P_out's bearings
+    if (hi - lo > 180) return plain_hull(scene_.sets().slice(i, cell).outer);
+    // P_out = B ⊕ (−S'), S' within the sector of bearings [lo, hi] out to Rmax plus the outer
+    // arcs' excess (≤ 2·tol), dilated by the position error e: within hull(apex, outer arc
+    // cover) ⊕ the square [−e', e']² (e' = e + 1 cm), summed with B's vertices.
+    std::vector<Vec2> sector =
+        reversed_arc_cover(lo, hi, scene_.map().sensor.range_max_m + 2 * scene_.tol_m());
+    sector.push_back({0, 0});
+    return hull_of_sums(scene_.landmark(i).shape, sector, scene_.landmark(i).position_error_m + 0.01);
+  });
+}
+
+const std::vector<Vec2>& Bounds::goal_back_hull(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return cached(back_hulls_, std::pair<int, long>{i, cell}, [&] {
+    // BACK ⊆ Sweep(H, −u(φa)) ∩ Sweep(H, −u(φb)) (H the slice's hull, the sweeps as long as
+    // the reach). Sweeping along directions a little INSIDE the cell (1e-6 rad) gives a
+    // larger intersection, which absorbs the doubles' rounding: still a superset.
+    const ConvexRing& h = slice_hull(i, cell);
+    const registration::HeadingCell c = scene_.grid().cell(cell);
+    ConvexRing result;
+    bool first = true;
+    for (double phi : {c.lo_deg.get_d() * M_PI / 180 + 1e-6, c.hi_deg.get_d() * M_PI / 180 - 1e-6}) {
+      std::vector<Vec2> points = h;
+      for (const Vec2& p : h)
+        points.push_back(
+            {p.x - scene_.reach().length_m * std::cos(phi), p.y - scene_.reach().length_m * std::sin(phi)});
+      ConvexRing sweep = plain_hull_of(points);
+      result = first ? sweep : clip(result, sweep);
+      first = false;
+    }
+    return result;
+  });
+}
+
+const std::vector<Vec2>& Bounds::departure_hull(int i, long k, DepartureMethod method) const {
+  const long key = method == DepartureMethod::TurnOnTheSpot ? -1 : scene_.grid().reduce(k);
+  return cached(departure_hulls_, std::pair<int, long>{i, key}, [&] {
+    if (method == DepartureMethod::TurnOnTheSpot) {
+      const Landmark& l = scene_.landmark(i);
+      if (!l.is_point()) return plain_hull(scene_.sets().projection(i).inner);
+      // A2D of a point is within the disk of radius Rmax: a circumscribed 64-gon holds it.
+      const double r = scene_.map().sensor.range_max_m / std::cos(M_PI / 64) + 1e-6;
+      ConvexRing ring;
+      for (int s = 0; s < 64; ++s)
+        ring.push_back(
+            {l.shape[0].x + r * std::cos(2 * M_PI * s / 64), l.shape[0].y + r * std::sin(2 * M_PI * s / 64)});
+      return ring;
+    }
+    // ⋂_j hull(P_in,j) is convex and holds every P_in,j's intersection, hence Dep's hull.
+    const std::vector<long> cone = scene_.grid().cone_cells(key);
+    ConvexRing result = slice_hull(i, cone.front());
+    for (std::size_t j = 1; j < cone.size() && result.size() >= 3; ++j)
+      result = clip(result, slice_hull(i, cone[j]));
+    return result;
+  });
+}
+
+/// A convex superset, in doubles, of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, j): the hull of
+/// the sums of the inner slice's hull (a superset) and the vertices of a triangle holding the
+/// cone C — directions 1e-6 rad outside the cell (the certified ones are within 1e-9 of it),
+/// length enough for the far edge to lie beyond the certified cone's far vertices (which are
+/// at most L / cos(w/2) · (1 + 1e-5) from the apex) — each grown to a square of half-side
+/// m + 1 cm, far more than the doubles' rounding. For quick rejections only.
+std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
+  const registration::HeadingCell c = scene_.grid().cell(j);
+  const double lo = c.lo_deg.get_d() * M_PI / 180 - 1e-6, hi = c.hi_deg.get_d() * M_PI / 180 + 1e-6;
+  const double half = (hi - lo) / 2;
+  const double length = scene_.reach().length_m / std::cos(half) / std::cos(half) * (1 + 1e-4) + 1;
+  const std::vector<Vec2> reversed_cone = {{0, 0},
+                                           {-length * std::cos(lo), -length * std::sin(lo)},
+                                           {-length * std::cos(hi), -length * std::sin(hi)}};
+  return hull_of_sums(slice_hull(to, j), reversed_cone, scene_.margin_m() + 0.01);
+}
+
+bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {
+  // Enclosing disks (centre, radius) of A2D_out(from) (or the start) and A2D_out(to).
+  auto disk_of = [](const Box& b) {
+    const double cx = (b[0] + b[2]) / 2, cy = (b[1] + b[3]) / 2;
+    return std::array<double, 3>{cx, cy, std::hypot(b[2] - b[0], b[3] - b[1]) / 2};
+  };
+  const Box from_box = from ? scene.bounds().reach_box(*from) : scene.start_box();
+  const auto f = disk_of(from_box);
+  const auto t = disk_of(scene.bounds().reach_box(to));
+  const double dx = t[0] - f[0], dy = t[1] - f[1], dist = std::hypot(dx, dy);
+  const double alpha = scene.grid().heading_error_deg().get_d() * M_PI / 180;
+  // Two courses 2α apart from x both meet the goal's disk (centre c, radius R) only if the
+  // disk subtends at least 2α from x: |x − c| ≤ R / sin α. The departure points lie within
+  // the first disk, so |x − c| ≥ dist − f[2].
+  if (alpha > 0 && dist - f[2] > t[2] / std::sin(alpha) * (1 + 1e-9) + 1e-3) return false;
+  // 1 mm and 1e-9 rad of slack: a wrongly kept heading costs time, a wrongly pruned one a link.
+  const double reach = f[2] + t[2] + 1e-3;
+  if (dist <= reach) return true;
+  const double spread = std::asin(reach / dist) + 1e-9;
+  const double centre = std::atan2(dy, dx);
+  const double theta = scene.grid().commanded_deg(cell).get_d() * M_PI / 180;
+  // Every course θd + δ, |δ| ≤ α, must point from some point of the first disk into the
+  // second: in particular both extreme courses lie within `spread` of the centre line.
+  for (double course : {theta - alpha, theta + alpha}) {
+    const double off = std::remainder(course - centre, 2 * M_PI);
+    if (std::fabs(off) > spread) return false;
+  }
+  return true;
+}
+
+double link_area_bound(const Scene& scene, const LegQuery& q) {
+  // hull(Dep) ∩ ⋂_j hull(BACK_j) ⊇ D, all convex and in doubles. When it has no area, D
+  // has none either (up to rounding: only a link of ~1e-9 m² can be lost that way).
+  ConvexRing rest;
+  if (q.from) {
+    rest = scene.bounds().departure_hull(*q.from, q.cell, q.method);
+  } else if (q.launch_box) {
+    const Box& b = *q.launch_box;
+    rest = {{b[0], b[1]}, {b[2], b[1]}, {b[2], b[3]}, {b[0], b[3]}};
+  } else {
+    const Box& b = scene.start_box();
+    rest = {{b[0] - 1, b[1] - 1}, {b[2] + 1, b[1] - 1}, {b[2] + 1, b[3] + 1}, {b[0] - 1, b[3] + 1}};
+  }
+  for (long j : scene.grid().cone_cells(q.cell)) {
+    rest = clip(rest, scene.bounds().goal_back_hull(q.to, j));
+    if (rest.size() < 3) return 0;
+  }
+  const double area = ring_area(rest);
+  return area < 1e-9 ? 0 : area;
+}
+
+}  // namespace revisit::motion

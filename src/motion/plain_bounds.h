@@ -1,0 +1,57 @@
+// Double-precision boxes and convex rings for the motion module's sound prefilters (private
+// to src/motion). Every use only rejects work whose exact answer is certainly empty, with the
+// rounding slack stated at the use; none of them decides a guarantee.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "revisit/core/kernel.h"
+#include "revisit/core/plain_polygon.h"
+
+namespace revisit::motion::detail {
+
+using Box = std::array<double, 4>;  // xmin, ymin, xmax, ymax
+
+inline void extend(Box& b, double x, double y, double margin) {
+  b[0] = std::min(b[0], x - margin);
+  b[1] = std::min(b[1], y - margin);
+  b[2] = std::max(b[2], x + margin);
+  b[3] = std::max(b[3], y + margin);
+}
+
+inline Box empty_box() { return {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL}; }
+
+inline Box merge(const Box& a, const Box& b) {
+  return {std::min(a[0], b[0]), std::min(a[1], b[1]), std::max(a[2], b[2]), std::max(a[3], b[3])};
+}
+
+inline bool overlap(const Box& a, const Box& b) {
+  return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
+}
+
+/// The bounding box of an exact set (empty_box() for an empty one).
+Box box_of(const PolygonSet& set);
+/// The exact box b grown by `margin` on every side.
+PolygonSet box_set(const Box& b, double margin);
+
+/// A convex polygon in doubles, counter-clockwise: only for quick rejections.
+using ConvexRing = std::vector<Vec2>;
+
+/// Convex hull (Andrew's monotone chain) of points.
+ConvexRing plain_hull_of(std::vector<Vec2> p);
+/// Convex hull of an exact set's vertices, in doubles.
+ConvexRing plain_hull(const PolygonSet& set);
+/// Points whose convex hull holds the arc of radius r over bearings [lo, hi] (degrees, at
+/// most 180° apart) reflected through the origin, as −S is.
+std::vector<Vec2> reversed_arc_cover(double lo, double hi, double r);
+/// hull(shape ⊕ points ⊕ [−m, m]²): the pairwise sums of a landmark's vertices and the
+/// points (each grown to a square of half-side m when m > 0).
+ConvexRing hull_of_sums(const std::vector<Vec2>& shape, const std::vector<Vec2>& points, double m);
+/// Clips a convex polygon by a convex clipper (Sutherland–Hodgman).
+ConvexRing clip(const ConvexRing& subject, const ConvexRing& clipper);
+/// Signed area (shoelace).
+double ring_area(const ConvexRing& r);
+
+}  // namespace revisit::motion::detail

@@ -1,0 +1,71 @@
+#include "revisit/motion/scene.h"
+
+#include <cmath>
+#include <vector>
+
+#include "plain_bounds.h"
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/shapes.h"
+
+namespace revisit::motion {
+
+using detail::Box;
+
+Scene::Scene(const Problem& problem) : problem_(problem) {
+  const Map& map = problem_.map();
+  landmarks_ = map.landmarks;
+  landmarks_.insert(landmarks_.end(), map.targets.begin(), map.targets.end());
+
+  Box d = detail::empty_box();
+  for (const Landmark& l : landmarks_)
+    for (const Vec2& v : l.shape) detail::extend(d, v.x, v.y, l.position_error_m);
+  for (const Vec2& v : map.start.shape) detail::extend(d, v.x, v.y, map.start.radius_m);
+  for (const Obstacle& o : map.obstacles)
+    for (const Vec2& v : o.polygon) detail::extend(d, v.x, v.y, 0);
+  const double margin = 1.1 * map.sensor.range_max_m;
+  domain_ = {d[0] - margin, d[1] - margin, d[2] + margin, d[3] + margin};
+  const double diameter = std::hypot(domain_[2] - domain_[0], domain_[3] - domain_[1]);
+  reach_ =
+      map.motion.max_leg_length_m ? Reach{*map.motion.max_leg_length_m, true} : Reach{2 * diameter, false};
+
+  std::vector<PolygonSet> obstacle_sets;
+  for (const Obstacle& o : map.obstacles) obstacle_sets.emplace_back(geometry::make_polygon(o.polygon));
+  obstacles_ = geometry::join_all(obstacle_sets);
+
+  const double tol_m = problem_.tol_m(), margin_m = problem_.margin_m();
+  if (map.start.is_point()) {
+    if (map.start.radius_m > 0)
+      start_outer_ = PolygonSet(
+          geometry::disk(geometry::exact_point(map.start.shape.front()), map.start.radius_m, tol_m).outer);
+  } else {
+    start_outer_ = PolygonSet(geometry::make_polygon(map.start.shape));
+  }
+  const Point s = start_point();
+  if (start_outer_.is_empty()) {
+    start_guard_ = PolygonSet(
+        geometry::box_polygon(s.x() - margin_m, s.y() - margin_m, s.x() + margin_m, s.y() + margin_m));
+  } else {
+    start_guard_ = geometry::dilate_square(start_outer_, margin_m);
+  }
+  start_box_ = detail::merge(
+      detail::box_of(start_outer_),
+      Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()), CGAL::to_double(s.x()), CGAL::to_double(s.y())});
+
+  sets_ = std::make_unique<SetCache>(*this);
+  bounds_ = std::make_unique<Bounds>(*this);
+}
+
+Scene::~Scene() = default;
+
+int Scene::index_of(const std::string& id) const {
+  for (int i = 0; i < landmark_count(); ++i)
+    if (landmarks_[i].id == id) return i;
+  map().landmark(id);  // throws the error that lists the known ids
+  return -1;
+}
+
+bool Scene::start_is_point() const { return map().start.is_point() && map().start.radius_m <= 0; }
+
+Point Scene::start_point() const { return geometry::exact_point(map().start.shape.front()); }
+
+}  // namespace revisit::motion

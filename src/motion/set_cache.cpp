@@ -1,0 +1,254 @@
+#include "revisit/motion/set_cache.h"
+
+#include <algorithm>
+#include <functional>
+#include <vector>
+
+#include "plain_bounds.h"
+#include "revisit/geometry/polygon_ops.h"
+#include "revisit/motion/backprojection.h"
+#include "revisit/motion/scene.h"
+#include "revisit/registration/registration.h"
+
+namespace revisit::motion {
+namespace {
+
+/// ⋂ of set(j) over the cone's cells, reading the cached sets in place (no copies).
+template <class SetOf>
+PolygonSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
+  if (cone.size() == 1) return set(cone.front());
+  PolygonSet dep = geometry::intersection(set(cone[0]), set(cone[1]));
+  for (std::size_t j = 2; j < cone.size() && !dep.is_empty(); ++j) dep.intersection(set(cone[j]));
+  return dep;
+}
+
+}  // namespace
+
+SetCache::SetCache(const Scene& scene) : scene_(scene) {
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    const Landmark& l = scene.landmark(i);
+    int c = -1;
+    if (l.is_point()) {
+      for (std::size_t p = 0; p < prototypes_.size() && c < 0; ++p)
+        if (prototypes_[p].position_error_m == l.position_error_m) c = static_cast<int>(p);
+      if (c < 0) {
+        Landmark origin = l;
+        origin.id = "prototype";
+        origin.shape = {Vec2{0, 0}};
+        c = static_cast<int>(prototypes_.size());
+        prototypes_.push_back(origin);
+      }
+    }
+    point_class_.push_back(c);
+  }
+}
+
+SetCache::~SetCache() = default;
+
+template <class Key, class Value, class Compute>
+const Value& SetCache::cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key,
+                              Compute compute) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache.find(key);
+    if (it != cache.end()) return *it->second;
+  }
+  // Computed outside the lock; a race computes the same value twice and keeps the first.
+  auto value = std::make_unique<Value>(compute());
+  std::lock_guard<std::mutex> lock(mutex_);
+  return *cache.emplace(key, std::move(value)).first->second;
+}
+
+namespace {
+
+// Heap bytes per arrangement vertex of a cached PolygonSet, all included: the DCEL's
+// vertex, its two halfedges, the edges' curves and the faces, the lazy-exact points with
+// their intervals, their exact rationals and construction DAG. Measured against the RSS of
+// plans on the default map, Key West and paper-density and imaging fields (see README,
+// "Memory budget"): the largest ratio seen, so the estimate errs high.
+constexpr std::size_t kBytesPerVertex = 1300;
+
+std::size_t estimated_bytes(const PolygonSet& set) {
+  return 256 + kBytesPerVertex * set.arrangement().number_of_vertices();
+}
+std::size_t estimated_bytes(const InOut<PolygonSet>& pair) {
+  return estimated_bytes(pair.inner) + estimated_bytes(pair.outer);
+}
+
+}  // namespace
+
+template <class Value>
+void SetCache::count_permanent(const Value& value) const {
+  const std::size_t bytes = estimated_bytes(value);
+  std::lock_guard<std::mutex> lock(mutex_);
+  permanent_bytes_ += bytes;
+}
+
+template <class Value, class Compute>
+const Value& SetCache::lru_cached(LruCache<Value>& cache, const CellKey& key, Compute compute) const {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = cache.find(key);
+    if (it != cache.end()) {
+      it->second.last_use = ++use_clock_;
+      return *it->second.value;
+    }
+  }
+  // Computed outside the lock; a race computes the same value twice and keeps the first.
+  Entry<Value> entry;
+  entry.value = std::make_unique<Value>(compute());
+  entry.bytes = estimated_bytes(*entry.value);
+  std::lock_guard<std::mutex> lock(mutex_);
+  entry.last_use = ++use_clock_;
+  auto [it, inserted] = cache.emplace(key, std::move(entry));
+  if (inserted)
+    evictable_bytes_ += it->second.bytes;
+  else
+    it->second.last_use = use_clock_;
+  return *it->second.value;
+}
+
+std::size_t SetCache::cached_sets() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size();
+}
+
+std::size_t SetCache::cached_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return evictable_bytes_ + permanent_bytes_;
+}
+
+bool SetCache::slice_is_cached(int i, long k) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return slices_.count(CellKey{i, scene_.grid().reduce(k)}) > 0;
+}
+
+std::size_t SetCache::trim(std::size_t max_bytes) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (evictable_bytes_ + permanent_bytes_ <= max_bytes) return 0;
+  const std::size_t goal = max_bytes / 4 * 3;
+  // Every evictable entry by its last use; the oldest go first. The ticks are unique, so
+  // the order (and what is evicted) does not depend on the maps' layout.
+  std::vector<std::pair<std::uint64_t, std::function<std::size_t()>>> entries;
+  auto collect = [&](auto& cache) {
+    for (auto it = cache.begin(); it != cache.end(); ++it)
+      entries.push_back({it->second.last_use, [&cache, it] {
+                           const std::size_t bytes = it->second.bytes;
+                           cache.erase(it);
+                           return bytes;
+                         }});
+  };
+  collect(slices_);
+  collect(backs_);
+  collect(front_regions_);
+  collect(departures_);
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::size_t freed = 0;
+  for (auto& [tick, erase] : entries) {
+    if (evictable_bytes_ + permanent_bytes_ <= goal) break;
+    const std::size_t bytes = erase();
+    evictable_bytes_ -= bytes;
+    freed += bytes;
+  }
+  return freed;
+}
+
+Vector SetCache::offset(int i) const {
+  return geometry::exact_point(scene_.landmark(i).shape.front()) - Point(0, 0);
+}
+
+const InOut<PolygonSet>& SetCache::prototype_slice(int c, long cell) const {
+  return cached(prototype_slices_, std::pair<int, long>{c, cell}, [&] {
+    InOut<PolygonSet> slice = registration::registration_slice(
+        scene_.map().sensor, prototypes_[c], scene_.grid().cell(cell), scene_.tol_m(), scene_.margin_m());
+    count_permanent(slice);
+    return slice;
+  });
+}
+
+const PolygonSet& SetCache::prototype_back(int c, long cell) const {
+  return cached(prototype_backs_, std::pair<int, long>{c, cell}, [&] {
+    PolygonSet back =
+        strong_backprojection(prototype_slice(c, cell).inner, scene_.grid().cell(cell), scene_.reach());
+    count_permanent(back);
+    return back;
+  });
+}
+
+const PolygonSet& SetCache::prototype_front_region(int c, long cell) const {
+  return cached(prototype_front_regions_, std::pair<int, long>{c, cell}, [&] {
+    PolygonSet region = motion::front_region(prototype_slice(c, cell).inner, scene_.grid().cell(cell),
+                                             scene_.reach(), scene_.margin_m());
+    count_permanent(region);
+    return region;
+  });
+}
+
+const PolygonSet& SetCache::prototype_departure(int c, long cell) const {
+  return cached(prototype_departures_, std::pair<int, long>{c, cell}, [&] {
+    const std::vector<long> cone = scene_.grid().cone_cells(cell);
+    PolygonSet dep = intersection_over_cone(
+        cone, [&](long j) -> const PolygonSet& { return prototype_slice(c, j).inner; });
+    count_permanent(dep);
+    return dep;
+  });
+}
+
+const InOut<PolygonSet>& SetCache::slice(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return lru_cached(slices_, CellKey{i, cell}, [&] {
+    if (point_class_[i] >= 0) {
+      const InOut<PolygonSet>& p = prototype_slice(point_class_[i], cell);
+      return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)),
+                               geometry::translated(p.outer, offset(i))};
+    }
+    return registration::registration_slice(scene_.map().sensor, scene_.landmark(i), scene_.grid().cell(cell),
+                                            scene_.tol_m(), scene_.margin_m());
+  });
+}
+
+const InOut<PolygonSet>& SetCache::projection(int i) const {
+  return cached(projections_, i, [&] {
+    InOut<PolygonSet> a2d = registration::projection_2d(scene_.map().sensor, scene_.landmark(i),
+                                                        scene_.tol_m(), scene_.margin_m());
+    count_permanent(a2d);
+    return a2d;
+  });
+}
+
+const PolygonSet& SetCache::goal_back(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return lru_cached(backs_, CellKey{i, cell}, [&] {
+    // A point landmark's BACK is the translate of its class's; no clipping needed (the
+    // link path intersects it with the departure region anyway).
+    if (point_class_[i] >= 0) return geometry::translated(prototype_back(point_class_[i], cell), offset(i));
+    // Clipping to the domain only removes points: still an inner set.
+    return geometry::intersection(
+        strong_backprojection(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach()),
+        detail::box_set(scene_.domain(), 0));
+  });
+}
+
+const PolygonSet& SetCache::front_region(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return lru_cached(front_regions_, CellKey{i, cell}, [&] {
+    if (point_class_[i] >= 0)
+      return geometry::translated(prototype_front_region(point_class_[i], cell), offset(i));
+    return motion::front_region(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach(),
+                                scene_.margin_m());
+  });
+}
+
+const PolygonSet& SetCache::departure(int i, long k, DepartureMethod method) const {
+  if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
+  const long cell = scene_.grid().reduce(k);
+  return lru_cached(departures_, CellKey{i, cell}, [&] {
+    if (point_class_[i] >= 0)
+      return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
+    // Method 1: the departure landmark is seen at departure whatever the true heading.
+    return intersection_over_cone(scene_.grid().cone_cells(cell),
+                                  [&](long j) -> const PolygonSet& { return slice(i, j).inner; });
+  });
+}
+
+}  // namespace revisit::motion
