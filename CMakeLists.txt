@@ -88,7 +88,12 @@ target_link_libraries(revisit_motion PUBLIC revisit_registration)
 revisit_target_options(revisit_motion)
 
 # ---- planning: landmark graph, lazy parallel edge evaluation, Boost.Graph A* ------------
-add_library(revisit_planning STATIC src/planning/planner.cpp)
+add_library(revisit_planning STATIC
+  src/planning/edge_store.cpp
+  src/planning/distances.cpp
+  src/planning/tour.cpp
+  src/planning/planner.cpp
+  src/planning/launch.cpp)
 target_link_libraries(revisit_planning PUBLIC revisit_motion Threads::Threads)
 revisit_target_options(revisit_planning)
 

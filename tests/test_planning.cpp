@@ -92,7 +92,11 @@ TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {
   const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(p.status, PlanStatus::NoPlan);
-  EXPECT_NE(p.reason.find("target"), std::string::npos) << p.reason;
+  ASSERT_TRUE(p.why.has_value());
+  EXPECT_EQ(p.why->kind, NoPlan::Kind::TargetOutOfReach) << p.reason;
+  EXPECT_EQ(p.why->target, m.target().id);
+  EXPECT_EQ(p.reason, describe(*p.why));
+  EXPECT_NE(p.reason.find("the target " + m.target().id + " is out of reach"), std::string::npos) << p.reason;
   EXPECT_LT(p.evaluated_edges, 5) << "a hopeless target must be found out before the search";
   EXPECT_LT(seconds, 20);  // generous: a statement about "quickly", not a benchmark
 }
@@ -102,6 +106,9 @@ TEST(Planner, StartReachingNoLandmarkIsACertifiedNoPlan) {
   m.start.shape = {{-300, 400}};
   const Plan p = plan_with(m, DepartureMethod::SeeWhileLeaving);
   EXPECT_EQ(p.status, PlanStatus::NoPlan);
+  ASSERT_TRUE(p.why.has_value());
+  EXPECT_EQ(p.why->kind, NoPlan::Kind::StartReachesNoLandmark) << p.reason;
+  EXPECT_GT(p.why->count, 0) << "the start had candidates";
   EXPECT_NE(p.reason.find("start reaches no landmark"), std::string::npos) << p.reason;
 }
 
@@ -121,6 +128,8 @@ TEST(Planner, TargetBehindAWallOfIndistinguishableLandmarksHasNoPlan) {
   m.start = {{{0, 40}}, 0};
   const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot, 2, false, 4);
   EXPECT_EQ(p.status, PlanStatus::NoPlan) << "cost " << p.cost_m;
+  ASSERT_TRUE(p.why.has_value());
+  EXPECT_EQ(p.reason, describe(*p.why));
   EXPECT_FALSE(p.reason.empty());
 }
 

@@ -513,6 +513,8 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
     if (region.parts.empty()) continue;  // a field whose target no chain reaches: nothing to launch from
     ++maps;
     EXPECT_NE(none.reason.find("the nearest launch point is"), std::string::npos) << none.reason;
+    ASSERT_TRUE(none.why && none.why->launch_point);
+    EXPECT_TRUE(none.why->launch_searched);
     std::printf("%s method %d: launch region %.1f m2 in %zu parts from %d landmarks\n", map.name.c_str(),
                 method, region.area_m2, region.parts.size(), region.reachable_landmarks);
     double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;

@@ -264,6 +264,9 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   return fig.to_string();
 }
 
+/// The flags of the search's parameters (planning::PlanOptions) that the planner checks.
+const FlagNames kSearchFlags = {{"k", "--k"}};
+
 /// What plan and launch share: the Scene of the checked problem and the search options.
 struct Search {
   std::unique_ptr<motion::Scene> scene;
@@ -331,7 +334,8 @@ int run_plan(const PlanCliOptions& o) {
                             "simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
 
   const auto started = std::chrono::steady_clock::now();
-  const planning::Plan plan = reporting_stop([&] { return planning::plan(scene, options); });
+  const planning::Plan plan = naming_flags(
+      kSearchFlags, [&] { return reporting_stop([&] { return planning::plan(scene, options); }); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 
@@ -404,8 +408,8 @@ int run_launch(const PlanCliOptions& o) {
   };
   io::OutputDir out(o.out, {"launch.local.geojson", "launch.geojson", "launch.svg"});
   const auto started = std::chrono::steady_clock::now();
-  const planning::LaunchRegion region =
-      reporting_stop([&] { return planning::launch_region(scene, options); });
+  const planning::LaunchRegion region = naming_flags(
+      kSearchFlags, [&] { return reporting_stop([&] { return planning::launch_region(scene, options); }); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 

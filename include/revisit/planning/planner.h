@@ -85,13 +85,42 @@ struct LaunchRegion {
 /// Expected outcomes of a search.
 enum class PlanStatus { Found, NoPlan };
 
+/// Why there is no plan at this resolution (a certified answer), with what names it.
+struct NoPlan {
+  enum class Kind {
+    TargetOutOfReach,        ///< no candidate edge into `target` has a heading that may link
+    StartReachesNoLandmark,  ///< the start lies in no candidate's BACKF (`count` candidates)
+    NoChainToTarget,         ///< `count` landmarks are reachable from the start, none links to `target`
+    TargetCutOff,            ///< a tour: no chain reaches `target` from the start or another target
+    MapOrderFails,           ///< in order: no chain from `from` (empty: the start) to `target`
+    NoTourOrder,             ///< no order of the `count` targets is linked
+  };
+  Kind kind = Kind::NoChainToTarget;
+  std::string target;   ///< the target's id
+  std::string from;     ///< MapOrderFails: the failing pair's first target (empty: the start)
+  int count = 0;        ///< see Kind
+  std::string nearest;  ///< TargetOutOfReach: the landmark nearest the target; NoChainToTarget:
+                        ///< the reachable landmark nearest it (empty: none)
+  double nearest_m = 0;
+  /// StartReachesNoLandmark: whether the launch region was computed, and its point nearest
+  /// the start (distance, compass heading from the start) if it has one.
+  bool launch_searched = false;
+  std::optional<Vec2> launch_point;
+  double launch_distance_m = 0;
+  double launch_heading_deg = 0;
+};
+
+/// The one wording of a no-plan reason (plan.json's "reason", the CLI's message).
+std::string describe(const NoPlan& why);
+
 /// A plan, or a certified "no plan at this resolution" with its reason.
 struct Plan {
   PlanStatus status = PlanStatus::NoPlan;
-  std::string reason;     ///< why there is no plan
-  std::vector<Leg> legs;  ///< start → … → target (a tour: through every target in `tour` order)
-  std::vector<int> tour;  ///< Scene indices of the targets in visiting order (found plans)
-  double cost_m = 0;      ///< sum of centroid distances along the legs
+  std::optional<NoPlan> why;  ///< why there is no plan
+  std::string reason;         ///< describe(*why)
+  std::vector<Leg> legs;      ///< start → … → target (a tour: through every target in `tour` order)
+  std::vector<int> tour;      ///< Scene indices of the targets in visiting order (found plans)
+  double cost_m = 0;          ///< sum of centroid distances along the legs
   int candidate_edges = 0;
   int evaluated_edges = 0;
   std::vector<EdgeResult> edges;  ///< every evaluated edge, in a fixed order

@@ -1,0 +1,73 @@
+#include "distances.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "revisit/geometry/polygon_ops.h"
+
+namespace revisit::planning::detail {
+namespace {
+
+std::vector<Vec2> vertices_of(const PlainPolygonSet& set) {
+  std::vector<Vec2> v;
+  for (const PlainPolygon& p : set) v.insert(v.end(), p.outer.begin(), p.outer.end());
+  return v;
+}
+
+}  // namespace
+
+double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2* closest) {
+  const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
+  double t = dd > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / dd : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  const Vec2 c{a.x + t * dx, a.y + t * dy};
+  if (closest) *closest = c;
+  return std::hypot(c.x - p.x, c.y - p.y);
+}
+
+double min_distance(const PolygonSet& a, const PolygonSet& b) {
+  if (!geometry::intersection(a, b).is_empty()) return 0;
+  const PlainPolygonSet pa = geometry::to_plain(a), pb = geometry::to_plain(b);
+  double best = std::numeric_limits<double>::infinity();
+  auto rings = [](const PlainPolygonSet& s) {
+    std::vector<std::vector<Vec2>> r;
+    for (const PlainPolygon& p : s) {
+      r.push_back(p.outer);
+      r.insert(r.end(), p.holes.begin(), p.holes.end());
+    }
+    return r;
+  };
+  // Between disjoint polygons the closest pair has a vertex of one of them.
+  for (const auto& [x, y] : {std::pair{rings(pa), rings(pb)}, std::pair{rings(pb), rings(pa)}})
+    for (const auto& rx : x)
+      for (const Vec2& v : rx)
+        for (const auto& ry : y)
+          for (std::size_t i = 0; i < ry.size(); ++i)
+            best = std::min(best, segment_point_distance(ry[i], ry[(i + 1) % ry.size()], v));
+  return best;
+}
+
+std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to,
+                                      long cell) {
+  std::vector<PolygonSet> inner, outer;
+  for (long j : scene.grid().cone_cells(cell)) {
+    inner.push_back(scene.sets().slice(to, j).inner);
+    outer.push_back(scene.sets().slice(to, j).outer);
+  }
+  // At the latest when the course enters the goal's inner slice of its cell: within the
+  // farthest pair of vertices of the departure region and of the inner slices' hull.
+  const std::vector<Vec2> d = vertices_of(geometry::to_plain(from_set));
+  const Polygon hull = geometry::convex_hull(geometry::join_all(inner));
+  double far = 0;
+  for (const Vec2& p : d)
+    for (const Point& q : hull.vertices())
+      far = std::max(far, std::hypot(p.x - CGAL::to_double(q.x()), p.y - CGAL::to_double(q.y())));
+  if (scene.reach().bounded) far = std::min(far, scene.reach().length_m);
+  // Not before it enters an outer slice.
+  return {min_distance(from_set, geometry::join_all(outer)), far};
+}
+
+}  // namespace revisit::planning::detail
