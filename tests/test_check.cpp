@@ -16,6 +16,7 @@
 #include "revisit/check/sets.h"
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/sided_ops.h"
 #include "revisit/interval/box_tests.h"
 #include "revisit/interval/paver.h"
 #include "revisit/interval/ray_tests.h"

@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <random>
+#include <type_traits>
 
 #include "raw_sensor.h"
 #include "revisit/geometry/directions.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
+#include "revisit/geometry/sided_ops.h"
 
 namespace revisit::geometry {
 namespace {
@@ -110,10 +112,44 @@ INSTANTIATE_TEST_SUITE_P(Apertures, SectorTest,
                                            SectorCase{2, 15, 360, 0}, SectorCase{0, 15, 40, 25},
                                            SectorCase{0, 15, 300, -100}, SectorCase{0, 10, 360, 0}));
 
+// The side of a certified set is a type: what the comments promised is checked by the
+// compiler. A plain set becomes inner or outer only explicitly, never implicitly, and one side
+// never becomes the other; writers and forbidding operations take only their side.
+static_assert(!std::is_convertible_v<PolygonSet, InnerSet>);
+static_assert(!std::is_convertible_v<PolygonSet, OuterSet>);
+static_assert(!std::is_constructible_v<OuterSet, InnerSet>);
+static_assert(!std::is_constructible_v<InnerSet, OuterSet>);
+static_assert(std::is_convertible_v<InnerSet, const PolygonSet&>, "reading a certified set is always fine");
+static_assert(!std::is_invocable_v<
+              decltype(static_cast<PlainPolygonSet (*)(const InnerSet&)>(&to_plain_inside)), OuterSet>);
+static_assert(!std::is_invocable_v<
+              decltype(static_cast<PlainPolygonSet (*)(const OuterSet&)>(&to_plain_around)), InnerSet>);
+static_assert(
+    std::is_same_v<decltype(intersection(std::declval<InnerSet>(), std::declval<InnerSet>())), InnerSet>);
+static_assert(
+    std::is_same_v<decltype(difference(std::declval<InnerSet>(), std::declval<OuterSet>())), InnerSet>);
+static_assert(std::is_same_v<decltype(dilate_square(std::declval<OuterSet>(), 1.0)), OuterSet>);
+static_assert(std::is_same_v<decltype(erode_square(std::declval<InnerSet>(), 1.0)), InnerSet>);
+
+TEST(SidedSets, SideKeepingOperationsKeepInnerInsideOuter) {
+  // Two certified pairs around two true sectors X, Y: inner ⊆ X ⊆ outer and the same for Y.
+  const InOut<PolygonSet> x = annular_sector(2, 15, mpq_class(10), mpq_class(60), 0.01);
+  const InOut<PolygonSet> y = annular_sector(2, 15, mpq_class(40), mpq_class(90), 0.01);
+  // inner ∩ inner ⊆ outer ∩ outer; inner \ outer ⊆ outer \ inner; erosion ⊆ dilation.
+  EXPECT_TRUE(is_subset(intersection(x.inner, y.inner), intersection(x.outer, y.outer)));
+  EXPECT_TRUE(is_subset(difference(x.inner, y.outer), difference(x.outer.get(), y.inner.get())));
+  EXPECT_TRUE(is_subset(erode_square(x.inner, 0.5), dilate_square(x.outer, 0.5)));
+  EXPECT_TRUE(is_subset(erode_square(x.inner, 0.5), x.inner));
+  EXPECT_TRUE(is_subset(x.outer, dilate_square(x.outer, 0.5)));
+  // The overlap of the two sectors (bearings 40°–60°) is nonempty on both sides.
+  EXPECT_FALSE(intersection(x.inner, y.inner)->is_empty());
+  EXPECT_GT(area_approx(difference(x.inner, y.outer)), 0);
+}
+
 TEST(Sector, EmptyBearingIntervalGivesEmptySets) {
   const auto s = annular_sector(2, 15, 30, 30, 0.01);
-  EXPECT_TRUE(s.inner.is_empty());
-  EXPECT_TRUE(s.outer.is_empty());
+  EXPECT_TRUE(s.inner->is_empty());
+  EXPECT_TRUE(s.outer->is_empty());
 }
 
 TEST(Ring, KeepsItsHoleAndBracketsTheArea) {
@@ -129,11 +165,11 @@ TEST(Ring, KeepsItsHoleAndBracketsTheArea) {
 TEST(Disk, BracketsTheDisk) {
   const auto d = disk(Point(3, -2), 5, 0.001);
   const double exact = kPi * 25;
-  EXPECT_LE(CGAL::to_double(d.inner.area()), exact);
-  EXPECT_GE(CGAL::to_double(d.outer.area()), exact);
-  EXPECT_LE(CGAL::to_double(d.outer.area() - d.inner.area()), 2 * 0.001 * 2 * kPi * 5);
+  EXPECT_LE(CGAL::to_double(d.inner->area()), exact);
+  EXPECT_GE(CGAL::to_double(d.outer->area()), exact);
+  EXPECT_LE(CGAL::to_double(d.outer->area() - d.inner->area()), 2 * 0.001 * 2 * kPi * 5);
   EXPECT_TRUE(is_subset(PolygonSet(d.inner), PolygonSet(d.outer)));
-  for (const Point& v : d.inner.vertices()) EXPECT_LE(CGAL::squared_distance(v, Point(3, -2)), FT(25));
+  for (const Point& v : d.inner->vertices()) EXPECT_LE(CGAL::squared_distance(v, Point(3, -2)), FT(25));
 }
 
 std::vector<Vec2> c_shape() { return {{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 4}, {6, 4}, {6, 6}, {0, 6}}; }
@@ -213,7 +249,7 @@ TEST(Margin, WrittenInnerSetsLieInsideAndOuterSetsAround) {
       pairs.push_back(annular_sector(rmin, 15, mpq_class(lo), mpq_class(lo + 47), 0.01));
   pairs.push_back(ring(2, 15, 0.01));
   const auto d = disk(Point(FT(123.456), FT(-78.9)), 7.3, 0.01);
-  pairs.push_back({PolygonSet(d.inner), PolygonSet(d.outer)});
+  pairs.push_back({InnerSet(PolygonSet(d.inner)), OuterSet(PolygonSet(d.outer))});
   for (const auto& pair : pairs) {
     const PlainPolygonSet in = to_plain_inside(pair.inner), out = to_plain_around(pair.outer);
     ASSERT_FALSE(in.empty());

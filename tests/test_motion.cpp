@@ -66,8 +66,8 @@ class BackprojectionTest : public ::testing::TestWithParam<GoalCase> {};
 TEST_P(BackprojectionTest, StrongPointsHitAndPointsOutsideWeakMiss) {
   const PolygonSet goal = GetParam().make();
   const HeadingCell cell{mpq_class(200), mpq_class(205)};
-  const PolygonSet back = strong_backprojection(goal, cell, kReach);
-  const PolygonSet wback = weak_backprojection(goal, cell, kReach);
+  const PolygonSet back = strong_backprojection(InnerSet(goal), cell, kReach);
+  const PolygonSet wback = weak_backprojection(OuterSet(goal), cell, kReach);
   ASSERT_TRUE(is_subset(goal, back));  // t = 0
   ASSERT_TRUE(is_subset(back, wback));
   const PlainPolygonSet raw = geometry::to_plain(goal);
@@ -98,7 +98,7 @@ INSTANTIATE_TEST_SUITE_P(
     Goals, BackprojectionTest,
     ::testing::Values(
         GoalCase{"disk", [] { return disk_goal(0, 0, 3); }},
-        GoalCase{"annular sector", [] { return geometry::annular_sector(2, 15, 60, 100, 0.01).inner; }},
+        GoalCase{"annular sector", [] { return geometry::annular_sector(2, 15, 60, 100, 0.01).inner.get(); }},
         GoalCase{"star",
                  [] {
                    return polygon({{0, 0}, {3, 1}, {6, 0}, {5, 3}, {6, 6}, {3, 5}, {0, 6}, {1, 3}});
@@ -126,21 +126,21 @@ TEST(StrongBackprojection, TwoExtremeDirectionsAreWrongForACShape) {
   EXPECT_TRUE(std::isfinite(testing::first_hit(raw, x, -30 * kDeg)));
   EXPECT_TRUE(std::isfinite(testing::first_hit(raw, x, 30 * kDeg)));
   EXPECT_FALSE(std::isfinite(testing::first_hit(raw, x, 0)));
-  EXPECT_EQ(locate(strong_backprojection(c, cell, kReach), Point(4, 3)), Certainty::Outside);
+  EXPECT_EQ(locate(strong_backprojection(InnerSet(c), cell, kReach), Point(4, 3)), Certainty::Outside);
   // Facing the slot's back wall instead, the arms and the wall catch every ray: kept.
-  EXPECT_EQ(locate(strong_backprojection(c, {150, 210}, kReach), Point(4, 3)), Certainty::Inside);
+  EXPECT_EQ(locate(strong_backprojection(InnerSet(c), {150, 210}, kReach), Point(4, 3)), Certainty::Inside);
 }
 
 TEST(StrongBackprojection, HolesAreInside) {
   const PolygonSet ring = geometry::difference(polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}),
                                                polygon({{3, 3}, {7, 3}, {7, 7}, {3, 7}}));
-  EXPECT_EQ(locate(strong_backprojection(ring, {0, 5}, kReach), Point(5, 5)), Certainty::Inside);
+  EXPECT_EQ(locate(strong_backprojection(InnerSet(ring), {0, 5}, kReach), Point(5, 5)), Certainty::Inside);
 }
 
 TEST(StrongBackprojection, BoundedLegsStayWithinTheLength) {
   const PolygonSet goal = disk_goal(0, 0, 2);
   const HeadingCell cell{0, 5};
-  const PolygonSet back = strong_backprojection(goal, cell, Reach{30, true});
+  const PolygonSet back = strong_backprojection(InnerSet(goal), cell, Reach{30, true});
   const PlainPolygonSet raw = geometry::to_plain(goal);
   for (const Vec2& x : sample_inside(back, 2000, 3))
     for (Real phi : directions(cell)) ASSERT_LE(testing::first_hit(raw, {x.x, x.y}, phi), 30);
@@ -153,7 +153,7 @@ PolygonSet backf(const PolygonSet& goal, const PolygonSet& forbidden, const Head
   PolygonSet result;
   bool first = true;
   for (long j : grid.cone_cells(k)) {
-    PolygonSet g = first_hit_set(goal, forbidden, grid.cell(j), kReach);
+    PolygonSet g = first_hit_set(InnerSet(goal), OuterSet(forbidden), grid.cell(j), kReach);
     result = first ? g : geometry::intersection(result, g);
     first = false;
   }
@@ -189,7 +189,7 @@ TEST(ForbiddenAreas, PaperFigure6BehindDoesNotEmptyInFrontRemoves) {
   // Eq. 35 alone (BACK \ WBACK(O)) loses almost everything to the area behind.
   PolygonSet eq35 = back;
   for (long j : grid.cone_cells(k))
-    eq35 = geometry::difference(eq35, weak_backprojection(behind, grid.cell(j), kReach));
+    eq35 = geometry::difference(eq35, weak_backprojection(OuterSet(behind), grid.cell(j), kReach));
   EXPECT_LT(area_approx(eq35), 0.05 * area_approx(back));
   // The first-hit rule keeps it all.
   const PolygonSet with_behind = backf(goal, behind, grid, k);
@@ -219,8 +219,8 @@ TEST(ForbiddenAreas, AreaMetOnlyInsideTheGoalCastsNoShadow) {
   PolygonSet coarse = backf(goal, PolygonSet(), grid, 0);
   for (long j : grid.cone_cells(0)) {
     const PolygonSet front =
-        geometry::intersection(far_half, weak_backprojection(goal, grid.cell(j), kReach));
-    coarse = geometry::difference(coarse, weak_backprojection(front, grid.cell(j), kReach));
+        geometry::intersection(far_half, weak_backprojection(OuterSet(goal), grid.cell(j), kReach));
+    coarse = geometry::difference(coarse, weak_backprojection(OuterSet(front), grid.cell(j), kReach));
   }
   EXPECT_EQ(locate(coarse, Point(-10, 2)), Certainty::Outside);
   EXPECT_GT(area_approx(set), area_approx(coarse) + 20);
@@ -313,8 +313,8 @@ TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
   const LegLayers one = leg_layers(scene, q);
   q.method = DepartureMethod::TurnOnTheSpot;
   const LegLayers two = leg_layers(scene, q);
-  ASSERT_FALSE(one.departure.is_empty());
-  ASSERT_FALSE(two.departure.is_empty());
+  ASSERT_FALSE(one.departure->is_empty());
+  ASSERT_FALSE(two.departure->is_empty());
   EXPECT_GT(area_approx(two.departure), area_approx(one.departure));
   // (Not a containment: the sector's chords and the ring's chords are placed differently.)
 
@@ -357,7 +357,7 @@ TEST(Margin, NoBlindRangeKeepsTheApexOutOfInnerSets) {
     for (bool layers : {false, true}) {
       const LegQuery q{0, 2, 12, method, 0, std::nullopt};
       const LegLink leg = layers ? LegLink(leg_layers(scene, q)) : leg_link(scene, q);
-      ASSERT_FALSE(leg.departure.is_empty());
+      ASSERT_FALSE(leg.departure->is_empty());
       // Neither the departure landmark nor the other one, nor anything within the margin.
       for (const Vec2& l : {a, Vec2{-3, -4}})
         EXPECT_TRUE(geometry::intersection(leg.departure, square_around(l, margin * 0.999)).is_empty());
@@ -413,7 +413,7 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
     kept += may;
     if (!may) {
       EXPECT_TRUE(
-          leg_link(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, std::nullopt}).departure.is_empty())
+          leg_link(scene, {0, 1, k, DepartureMethod::TurnOnTheSpot, 0, std::nullopt}).departure->is_empty())
           << k;
     }
   }
@@ -503,7 +503,7 @@ TEST(Scene, EmptiedCachesGiveTheSameLinks) {
   Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
   const int b = scene.target_index();
   const LegLink before = leg_link(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
-  ASSERT_FALSE(before.departure.is_empty());
+  ASSERT_FALSE(before.departure->is_empty());
   ASSERT_GT(scene.sets().cached_sets(), 0u);
   scene.sets().trim(0);
   EXPECT_EQ(scene.sets().cached_sets(), 0u);

@@ -55,7 +55,7 @@ void expect_sound_plan(const Map& m, const Plan& p, DepartureMethod method) {
     EXPECT_LE(leg.distance_m[0], leg.distance_m[1]);
     EXPECT_LE(leg.duration_s[0], leg.duration_s[1]);
     if (leg.from < 0) continue;
-    EXPECT_FALSE(leg.departure.is_empty());
+    EXPECT_FALSE(leg.departure->is_empty());
     EXPECT_GT(leg.departure_area_m2, 0);
     if (method == DepartureMethod::SeeWhileLeaving) {
       // It lies in the departure landmark's inner registration slices over the whole cone.

@@ -54,7 +54,7 @@ TEST(Visibility, RangeRingHasAHole) {
 void check_slice_against_definition(const Landmark& l, const HeadingCell& cell, double tol, int poses,
                                     unsigned seed) {
   const auto slice = registration_slice(kSensor, l, cell, tol);
-  ASSERT_FALSE(slice.inner.is_empty());
+  ASSERT_FALSE(slice.inner->is_empty());
   ASSERT_TRUE(is_subset(slice.inner, slice.outer));
   const auto box = *geometry::bounding_box(slice.outer);
   std::mt19937_64 rng(seed);
@@ -107,8 +107,8 @@ TEST(RegistrationSlice, CShapedLandmarkMatchesTheDefinition) {
 
 TEST(RegistrationSlice, CellWiderThanTheApertureHasAnEmptyInnerSlice) {
   const auto slice = registration_slice(kSensor, point_landmark(0, 0), {0, 41}, 0.01);
-  EXPECT_TRUE(slice.inner.is_empty());
-  EXPECT_FALSE(slice.outer.is_empty());
+  EXPECT_TRUE(slice.inner->is_empty());
+  EXPECT_FALSE(slice.outer->is_empty());
 }
 
 TEST(RegistrationSlice, PositionErrorShrinksTheInnerAndGrowsTheOuter) {
@@ -118,7 +118,7 @@ TEST(RegistrationSlice, PositionErrorShrinksTheInnerAndGrowsTheOuter) {
   EXPECT_TRUE(is_subset(fuzzy.inner, exact.inner));
   EXPECT_TRUE(is_subset(exact.outer, fuzzy.outer));
   EXPECT_LT(area_approx(fuzzy.inner), area_approx(exact.inner));
-  EXPECT_FALSE(fuzzy.inner.is_empty());
+  EXPECT_FALSE(fuzzy.inner->is_empty());
 
   // Monte Carlo from the definition: a pose of the fuzzy P_in sees every possible true
   // position of the landmark at every heading of the cell.
@@ -163,7 +163,7 @@ TEST(Projection2D, PolygonLandmarkKeepsItsHole) {
   EXPECT_EQ(locate(a.outer, centroid), Certainty::Outside);
   EXPECT_EQ(locate(a.inner, centroid), Certainty::Outside);
   std::vector<PolygonWithHoles> parts;
-  a.inner.polygons_with_holes(std::back_inserter(parts));
+  a.inner->polygons_with_holes(std::back_inserter(parts));
   ASSERT_EQ(parts.size(), 1u);
   EXPECT_EQ(parts[0].number_of_holes(), 1u);
 

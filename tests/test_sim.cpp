@@ -398,7 +398,7 @@ PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int m
     leg.distance_m = l.distance_m;
     if (l.from >= 0)
       leg.departure = l.written_departure;
-    else if (!scene.start_outer().is_empty())
+    else if (!scene.start_outer()->is_empty())
       leg.departure = geometry::to_plain(scene.start_outer());
     else
       leg.departure_point = scene.map().start.shape.front();

@@ -10,6 +10,7 @@
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/sided_ops.h"
 #include "revisit/interval/box_tests.h"
 #include "revisit/interval/ray_tests.h"
 #include "revisit/io/units.h"
@@ -250,8 +251,8 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
       outer.push_back(motion::weak_backprojection(scene.sets().slice(to, j).outer, cell, scene.reach()));
       inner.push_back(motion::strong_backprojection(scene.sets().slice(to, j).inner, cell, scene.reach()));
     }
-    pair.outer = geometry::intersection(geometry::join_all(outer), domain);
-    pair.inner = geometry::intersection(geometry::join_all(inner), domain);
+    pair.outer = OuterSet(geometry::intersection(geometry::join_all(outer), domain));
+    pair.inner = InnerSet(geometry::intersection(geometry::join_all(inner), domain));
     return pair;
   }
   // Back / backf: the inner side is leg_layers' (the sets revisit backproject shows); the
@@ -262,13 +263,12 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   lq.cell = leg.k;
   if (q.kind == SetKind::Backf && !q.from.empty()) lq.from = scene.index_of(q.from);
   const motion::LegLayers sets = motion::leg_layers(scene, lq);
-  pair.inner = geometry::intersection(q.kind == SetKind::Back ? sets.back : sets.backf, domain);
-  pair.outer = domain;
-  for (long j : cells) {
-    const PolygonSet w = motion::weak_backprojection(scene.sets().slice(to, j).outer,
-                                                     leg.problem.grid().cell(j), scene.reach());
-    pair.outer = geometry::intersection(pair.outer, w);
-  }
+  pair.inner = geometry::clipped(q.kind == SetKind::Back ? sets.back : sets.backf, domain);
+  PolygonSet outer = domain;
+  for (long j : cells)
+    outer.intersection(motion::weak_backprojection(scene.sets().slice(to, j).outer,
+                                                   leg.problem.grid().cell(j), scene.reach()));
+  pair.outer = OuterSet(std::move(outer));
   return pair;
 }
 

@@ -69,7 +69,7 @@ int run_backproject(const BackprojectOptions& o) {
             << " m2\n";
   if (from)
     std::cout << "  departure (method " << o.method << "): " << fixed(geometry::area_approx(leg.departure))
-              << " m2" << (leg.departure.is_empty() ? "  -- no link at this heading" : "") << "\n";
+              << " m2" << (leg.departure->is_empty() ? "  -- no link at this heading" : "") << "\n";
   else
     std::cout << "  start " << (leg.start_inside ? "lies" : "does NOT lie") << " in BACKF\n";
 
@@ -90,13 +90,13 @@ int run_backproject(const BackprojectOptions& o) {
     return io::Properties{{"layer", layer}, {"side", side},           {"from", from_id},
                           {"to", to_id},    {"heading_deg", heading}, {"cell_deg", o.cell_deg}};
   };
-  layers.add_polygon_set(written(leg.back, "inner"), props("back", "inner"));
-  layers.add_polygon_set(written(leg.wback, "outer"), props("wback", "outer"));
-  layers.add_polygon_set(written(leg.backf, "inner"), props("backf", "inner"));
+  layers.add_polygon_set(written(leg.back), props("back", "inner"));
+  layers.add_polygon_set(written(leg.wback), props("wback", "outer"));
+  layers.add_polygon_set(written(leg.backf), props("backf", "inner"));
   if (from) {
     io::Properties p = props("departure", "inner");
     p.push_back({"method", o.method});
-    layers.add_polygon_set(written(leg.departure, "inner"), p);
+    layers.add_polygon_set(written(leg.departure), p);
   }
   io::write_layers(out, "backproject", layers, map.origin);
 

@@ -77,7 +77,7 @@ std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" 
 
 /// The start leg's departure: the start set, or the start point.
 nlohmann::json start_geometry(const motion::Scene& scene) {
-  if (!scene.start_outer().is_empty()) return multipolygon(geometry::to_plain(scene.start_outer()));
+  if (!scene.start_outer()->is_empty()) return multipolygon(geometry::to_plain(scene.start_outer()));
   const Vec2 s = scene.map().start.shape.front();
   return {{"type", "Point"}, {"coordinates", {s.x, s.y}}};
 }
@@ -179,8 +179,9 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
   for (int i = 0; i < scene.landmark_count(); ++i) {
     check_time_limit();  // an A2D per landmark: thousands of landmarks take seconds
     const Landmark& l = scene.landmark(i);
-    for (const auto& [side, set] : {std::pair{"inner", &scene.sets().projection(i).inner},
-                                    std::pair{"outer", &scene.sets().projection(i).outer}})
+    const InOut<PolygonSet>& a2d = scene.sets().projection(i);
+    for (const auto& [side, set] :
+         {std::pair{"inner", &a2d.inner.get()}, std::pair{"outer", &a2d.outer.get()}})
       layers.add_polygon_set(geometry::to_plain(*set),
                              {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
   }
@@ -428,7 +429,7 @@ int run_launch(const PlanCliOptions& o) {
     std::size_t j = i;
     std::vector<const PolygonSet*> sets;
     for (; j < region.parts.size() && region.parts[j].landmark == region.parts[i].landmark; ++j)
-      sets.push_back(&region.parts[j].region);
+      sets.push_back(&region.parts[j].region.get());
     std::printf("%-28s %9zu %10.1f %12.1f\n", scene.landmark(region.parts[i].landmark).id.c_str(), j - i,
                 region.parts[i].cost_m, geometry::area_approx(geometry::join_all(sets)));
     i = j;

@@ -54,15 +54,19 @@ int run_regmap(const RegmapOptions& o) {
   add_landmark_feature(layers, landmark, "landmark");
   const io::Properties common{
       {"landmark_id", landmark.id}, {"heading_deg", o.heading_deg}, {"cell_deg", o.cell_deg}};
-  for (const auto& [side, set] : {std::pair{"inner", &slice.inner}, std::pair{"outer", &slice.outer}}) {
+  auto add_regmap = [&](const auto& set, const char* side) {
     io::Properties p{{"layer", "regmap"}, {"side", side}};
     p.insert(p.end(), common.begin(), common.end());
-    p.push_back({"area_m2", geometry::area_approx(*set)});
-    layers.add_polygon_set(written(*set, side), p);
-  }
-  for (const auto& [side, set] : {std::pair{"inner", &a2d.inner}, std::pair{"outer", &a2d.outer}})
-    layers.add_polygon_set(written(*set, side),
-                           {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
+    p.push_back({"area_m2", geometry::area_approx(set)});
+    layers.add_polygon_set(written(set), p);
+  };
+  add_regmap(slice.inner, "inner");
+  add_regmap(slice.outer, "outer");
+  auto add_a2d = [&](const auto& set, const char* side) {
+    layers.add_polygon_set(written(set), {{"layer", "a2d"}, {"side", side}, {"landmark_id", landmark.id}});
+  };
+  add_a2d(a2d.inner, "inner");
+  add_a2d(a2d.outer, "outer");
   io::write_layers(out, "regmap", layers, map.origin);
 
   // The figure, like the paper's Fig. 3: the inner set light grey, the uncertain band dark

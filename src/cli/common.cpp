@@ -12,9 +12,9 @@
 
 namespace revisit::cli {
 
-PlainPolygonSet written(const PolygonSet& set, const std::string& side) {
-  return side == "outer" ? geometry::to_plain_around(set) : geometry::to_plain_inside(set);
-}
+PlainPolygonSet written(const InnerSet& set) { return geometry::to_plain_inside(set); }
+
+PlainPolygonSet written(const OuterSet& set) { return geometry::to_plain_around(set); }
 
 void add_margin_option(CLI::App* sub, double& margin_m) {
   sub->add_option(

@@ -50,7 +50,8 @@ motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
 
 /// The doubles written for a certified set: an inner set is rounded so that every written
 /// point lies in it, an outer set so that the written polygons hold it (checked exactly).
-PlainPolygonSet written(const PolygonSet& set, const std::string& side);
+PlainPolygonSet written(const InnerSet& set);
+PlainPolygonSet written(const OuterSet& set);
 
 /// Largest --relocation-error-m (metres).
 constexpr double kMaxRelocationErrorM = 1000;

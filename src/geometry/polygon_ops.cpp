@@ -423,8 +423,8 @@ PlainPolygonSet certified_plain(const PolygonSet& set, bool inner) {
 
 }  // namespace
 
-PlainPolygonSet to_plain_inside(const PolygonSet& set) { return certified_plain(set, true); }
+PlainPolygonSet to_plain_inside(const InnerSet& set) { return certified_plain(set, true); }
 
-PlainPolygonSet to_plain_around(const PolygonSet& set) { return certified_plain(set, false); }
+PlainPolygonSet to_plain_around(const OuterSet& set) { return certified_plain(set, false); }
 
 }  // namespace revisit::geometry

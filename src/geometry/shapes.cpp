@@ -152,14 +152,15 @@ void check_ranges(double rmin, double rmax, double tol) {
 
 InOut<PolygonSet> ring(double rmin_m, double rmax_m, double tol_m) {
   check_ranges(rmin_m, rmax_m, tol_m);
-  InOut<PolygonSet> r{PolygonSet(circle_polygon(rmax_m, ArcSide::Chord, tol_m)),
-                      PolygonSet(circle_polygon(rmax_m, ArcSide::Tangent, tol_m))};
+  // Inner: the chord polygon of the outer circle; outer: its tangent polygon.
+  PolygonSet inner(circle_polygon(rmax_m, ArcSide::Chord, tol_m));
+  PolygonSet outer(circle_polygon(rmax_m, ArcSide::Tangent, tol_m));
   if (rmin_m > 0) {
     // Inner: remove a hole that covers the small disk (tangent); outer: a hole inside it.
-    r.inner.difference(circle_polygon(rmin_m, ArcSide::Tangent, tol_m));
-    r.outer.difference(circle_polygon(rmin_m, ArcSide::Chord, tol_m));
+    inner.difference(circle_polygon(rmin_m, ArcSide::Tangent, tol_m));
+    outer.difference(circle_polygon(rmin_m, ArcSide::Chord, tol_m));
   }
-  return r;
+  return {InnerSet(std::move(inner)), OuterSet(std::move(outer))};
 }
 
 InOut<PolygonSet> annular_sector(double rmin_m, double rmax_m, const mpq_class& lo_deg,
@@ -173,16 +174,17 @@ InOut<PolygonSet> annular_sector(double rmin_m, double rmax_m, const mpq_class& 
   const double slack = direction_slack_deg();
   const double lo = lo_deg.get_d(), hi = hi_deg.get_d();
   // Inner: rays certified just inside [lo, hi] (narrowed), chord outer arc, tangent inner arc.
-  r.inner = PolygonSet(sector_polygon(rmin_m, rmax_m, lo, hi, certified_direction(lo_deg, AngleBound::Above),
-                                      certified_direction(hi_deg, AngleBound::Below), ArcSide::Chord, tol_m));
+  r.inner = InnerSet(
+      PolygonSet(sector_polygon(rmin_m, rmax_m, lo, hi, certified_direction(lo_deg, AngleBound::Above),
+                                certified_direction(hi_deg, AngleBound::Below), ArcSide::Chord, tol_m)));
   // Outer: rays certified just outside (widened), tangent outer arc, chord inner arc. When
   // the widened sector would (nearly) close on itself, the outer ring is a valid outer set.
   if (aperture.get_d() + 2 * slack >= 360 - 1e-3) {
     r.outer = ring(rmin_m, rmax_m, tol_m).outer;
   } else {
-    r.outer = PolygonSet(
+    r.outer = OuterSet(PolygonSet(
         sector_polygon(rmin_m, rmax_m, lo - slack, hi + slack, certified_direction(lo_deg, AngleBound::Below),
-                       certified_direction(hi_deg, AngleBound::Above), ArcSide::Tangent, tol_m));
+                       certified_direction(hi_deg, AngleBound::Above), ArcSide::Tangent, tol_m)));
   }
   return r;
 }
@@ -195,8 +197,8 @@ InOut<Polygon> disk(const Point& centre, double radius_m, double tol_m) {
     for (const Point& v : p.vertices()) q.push_back(v + shift);
     return q;
   };
-  return {moved(circle_polygon(radius_m, ArcSide::Chord, tol_m)),
-          moved(circle_polygon(radius_m, ArcSide::Tangent, tol_m))};
+  return {Inner<Polygon>(moved(circle_polygon(radius_m, ArcSide::Chord, tol_m))),
+          Outer<Polygon>(moved(circle_polygon(radius_m, ArcSide::Tangent, tol_m)))};
 }
 
 }  // namespace revisit::geometry

@@ -9,6 +9,7 @@
 #include "revisit/core/error.h"
 #include "revisit/geometry/directions.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/sided_ops.h"
 
 namespace revisit::motion {
 namespace {
@@ -123,8 +124,10 @@ Polygon cone_triangle(const HeadingCell& cell, double length_m) {
   throw Error("internal: could not certify a cone triangle");
 }
 
-PolygonSet weak_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach,
-                               double margin_m) {
+namespace {
+
+/// A ⊕ (−C(Θ)) (⊕ [−m, m]²) for the given A, widened: ⊇ WBACK(A, Θ) (⊕ the square).
+PolygonSet wback_around(const PolygonSet& a, const HeadingCell& cell, const Reach& reach, double margin_m) {
   if (a.is_empty()) return a;
   // −C, or −C ⊕ [−m, m]²: a Minkowski sum of two convex polygons is the hull of the
   // pairwise sums of their vertices.
@@ -139,30 +142,41 @@ PolygonSet weak_backprojection(const PolygonSet& a, const HeadingCell& cell, con
   return geometry::minkowski_sum(a, convex_hull_of(std::move(reversed)));
 }
 
-PolygonSet strong_backprojection(const PolygonSet& a, const HeadingCell& cell, const Reach& reach) {
-  std::vector<PolygonWithHoles> components;
-  a.polygons_with_holes(std::back_inserter(components));
-  std::vector<PolygonSet> backs;
-  for (const PolygonWithHoles& c : components) backs.push_back(component_back(c, cell, reach));
-  // The union of the components' BACKs is sound (each point reaches its own component).
-  return geometry::join_all(backs);
+}  // namespace
+
+OuterSet weak_backprojection(const OuterSet& a, const HeadingCell& cell, const Reach& reach,
+                             double margin_m) {
+  // WBACK is monotone: A ⊇ X gives WBACK(A) ⊇ WBACK(X), and the widened cone only adds.
+  return OuterSet(wback_around(a, cell, reach, margin_m));
 }
 
-PolygonSet front_region(const PolygonSet& goal_inner, const HeadingCell& cell, const Reach& reach,
-                        double margin_m) {
+InnerSet strong_backprojection(const InnerSet& a, const HeadingCell& cell, const Reach& reach) {
+  std::vector<PolygonWithHoles> components;
+  a->polygons_with_holes(std::back_inserter(components));
+  std::vector<PolygonSet> backs;
+  for (const PolygonWithHoles& c : components) backs.push_back(component_back(c, cell, reach));
+  // The union of the components' BACKs is sound (each point reaches its own component), and
+  // BACK is monotone: A ⊆ X gives BACK(A) ⊆ BACK(X).
+  return InnerSet(geometry::join_all(backs));
+}
+
+OuterSet front_region(const InnerSet& goal_inner, const HeadingCell& cell, const Reach& reach,
+                      double margin_m) {
   if (!(margin_m > 0)) throw Error("internal: front_region needs a positive margin (the core's cone length)");
-  if (goal_inner.is_empty()) return goal_inner;
+  if (goal_inner->is_empty()) return OuterSet();
   // K = A ⊖ (−T) for a triangle T ⊇ C_m: the larger T only makes K smaller (sound).
   const Polygon t = cone_triangle(cell, margin_m);
   std::vector<Point> reflected;
   for (const Point& v : t.vertices()) reflected.push_back(Point(-v.x(), -v.y()));
-  PolygonSet region = weak_backprojection(goal_inner, cell, reach);
+  // F is taken around the goal set A that is used (WBACK of A itself, not of an outer set):
+  // it must hold every point met before A's first point, which lies in WBACK(A).
+  PolygonSet region = wback_around(goal_inner, cell, reach, 0);
   region.difference(geometry::erode(goal_inner, Polygon(reflected.begin(), reflected.end())));
-  return geometry::dilate_square(region, margin_m);
+  return OuterSet(geometry::dilate_square(region, margin_m));
 }
 
-PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
-                         const HeadingCell& cell, const Reach& reach, double margin_m) {
+InnerSet first_hit_set(const InnerSet& goal_inner, const OuterSet& forbidden_outer, const HeadingCell& cell,
+                       const Reach& reach, double margin_m) {
   // Claim: every ray from x ∈ G with a direction φ ∈ Θ meets A (= goal_inner) and meets no
   // point of O (= forbidden_outer) before or at its first point a of A, where Q is the
   // square [−m, m]², F ⊕ Q = front_region(A) and
@@ -182,18 +196,18 @@ PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidd
   // Rounding: BACK is an inner set (narrower by widened sweeps); the WBACKs are outer sets
   // (widened cones, longer than any ray that matters); K shrinks with its widened triangle;
   // the squares are exact. What is removed can only be too large: G only too small. Sound.
-  PolygonSet back = strong_backprojection(goal_inner, cell, reach);
-  if (back.is_empty() || forbidden_outer.is_empty()) return back;
+  PolygonSet back = strong_backprojection(goal_inner, cell, reach).get();
+  if (back.is_empty() || forbidden_outer->is_empty()) return InnerSet(std::move(back));
   // Only O near BACK can hold a start: clip before growing it.
   const auto box = *geometry::bounding_box(back);
   const PolygonSet around_back(
       geometry::box_polygon(FT(box[0] - 1), FT(box[1] - 1), FT(box[2] + 1), FT(box[3] + 1)));
   const PolygonSet at_start = geometry::intersection(forbidden_outer, around_back);
   if (!at_start.is_empty()) back.difference(geometry::dilate_square(at_start, margin_m));
-  const PolygonSet front =
+  const OuterSet front =
       geometry::intersection(forbidden_outer, front_region(goal_inner, cell, reach, margin_m));
-  if (!front.is_empty()) back.difference(weak_backprojection(front, cell, reach, margin_m));
-  return back;
+  if (!front->is_empty()) back.difference(weak_backprojection(front, cell, reach, margin_m));
+  return InnerSet(std::move(back));  // by the claim above
 }
 
 }  // namespace revisit::motion

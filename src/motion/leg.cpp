@@ -5,6 +5,7 @@
 
 #include "plain_bounds.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/sided_ops.h"
 #include "revisit/registration/registration.h"
 
 namespace revisit::motion {
@@ -15,25 +16,25 @@ using namespace detail;
 /// O_out for cell j: the outer slices of the forbidden landmarks and the obstacles, within
 /// `box`. Points of O outside the box are never met by the trajectories that matter (they
 /// run inside the box), so leaving them out is sound.
-PolygonSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, long j, const Box& box) {
-  std::vector<const PolygonSet*> parts;
+OuterSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, long j, const Box& box) {
+  std::vector<const OuterSet*> parts;
   for (int i : forbidden) {
     if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
-    const PolygonSet& o = scene.sets().slice(i, j).outer;
+    const OuterSet& o = scene.sets().slice(i, j).outer;
     if (overlap(box_of(o), box)) parts.push_back(&o);
   }
-  if (!scene.obstacles().is_empty()) parts.push_back(&scene.obstacles());
-  if (parts.empty()) return PolygonSet();
-  PolygonSet o_out = geometry::join_all(parts);
-  o_out.intersection(box_set(box, 0));
-  return o_out;
+  if (!scene.obstacles()->is_empty()) parts.push_back(&scene.obstacles());
+  if (parts.empty()) return OuterSet();
+  return geometry::clipped(geometry::join_all(parts), box_set(box, 0));
 }
 
 /// The link path: D = region ∩ ⋂_j G_j without materialising the G_j. Since G_j =
 /// BACK_j \ WBACK(O_front_j), first intersect with every (cheap, convex-hull based) BACK_j,
 /// then remove the shadows WBACK(O_front_j); stop as soon as nothing is left.
-PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
-                    const std::vector<int>& forbidden, const PolygonSet& region) {
+/// Inner: ⋂_j of the inner BACK_j, less outer shadows (first_hit_set's claim), within the
+/// given region.
+InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
+                  const std::vector<int>& forbidden, const PolygonSet& region) {
   const HeadingGrid& grid = scene.grid();
   // The region is often a cached departure set: the first intersection reads it in place
   // (an overlay into a new arrangement), so it is never copied.
@@ -41,13 +42,13 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
   bool first = true;
   for (long j : cells) {
     const PolygonSet& back = scene.sets().goal_back(q.to, j);
-    if (!overlap(box_of(first ? region : running), box_of(back))) return PolygonSet();
+    if (!overlap(box_of(first ? region : running), box_of(back))) return InnerSet();
     if (first)
       running = geometry::intersection(region, back);
     else
       running.intersection(back);
     first = false;
-    if (running.is_empty()) return running;
+    if (running.is_empty()) return InnerSet();
   }
   if (first) running = region;
   for (long j : cells) {
@@ -65,42 +66,42 @@ PolygonSet link_set(const Scene& scene, const LegQuery& q, const std::vector<lon
         vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
-    const PolygonSet& front_region = scene.sets().front_region(q.to, j);
+    const OuterSet& front_region = scene.sets().front_region(q.to, j);
     const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, j);
     // The forbidden areas that may matter: those whose outer slice may meet the corridor
     // and WBACK(A) ⊕ Q (which holds `running`, inside BACK, and every shadow's source).
-    std::vector<const PolygonSet*> areas;
+    std::vector<const OuterSet*> areas;
     for (int i : forbidden) {
       if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
       if (clip(corridor, scene.bounds().outer_slice_hull(i, j)).empty()) continue;
       if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
       areas.push_back(&scene.sets().slice(i, j).outer);
     }
-    if (!scene.obstacles().is_empty()) areas.push_back(&scene.obstacles());
+    if (!scene.obstacles()->is_empty()) areas.push_back(&scene.obstacles());
     // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
     // matters; one dilation for all of them.
     const PolygonSet around_running = box_set(box_of(running), 1);
     std::vector<PolygonSet> at_start;
-    for (const PolygonSet* o : areas) {
-      PolygonSet part = geometry::intersection(*o, around_running);
+    for (const OuterSet* o : areas) {
+      PolygonSet part = geometry::intersection(o->get(), around_running);
       if (!part.is_empty()) at_start.push_back(std::move(part));
     }
     if (!at_start.empty()) {
       running.difference(geometry::dilate_square(geometry::join_all(at_start), scene.margin_m()));
-      if (running.is_empty()) return running;
+      if (running.is_empty()) return InnerSet();
     }
     // O in front of the goal (case 2): its shadow, dilated by the margin, one area at a time
     // (a Minkowski sum distributes over a union), so the work stops once nothing is left.
-    for (const PolygonSet* o : areas) {
-      PolygonSet front = geometry::intersection(*o, clip_box);
-      if (front.is_empty()) continue;
-      front.intersection(front_region);
-      if (front.is_empty()) continue;
+    for (const OuterSet* o : areas) {
+      const OuterSet near = geometry::clipped(*o, clip_box);
+      if (near->is_empty()) continue;
+      const OuterSet front = geometry::intersection(near, front_region);
+      if (front->is_empty()) continue;
       running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
-      if (running.is_empty()) return running;
+      if (running.is_empty()) return InnerSet();
     }
   }
-  return running;
+  return InnerSet(std::move(running));
 }
 
 /// The leg box: every trajectory point before the goal's detection lies on a segment from a
@@ -126,10 +127,10 @@ LegLink leg_link(const Scene& scene, const LegQuery& q) {
   out.forbidden_landmarks = scene.bounds().leg_forbidden(q.from ? *q.from : (q.launch_box ? -2 : -1), q.to,
                                                          leg_box(scene, q, false));
   // A reference into the SetCache (no trimming happens during a leg).
-  const PolygonSet* dep = nullptr;
+  const InnerSet* dep = nullptr;
   if (q.from) {
     dep = &scene.sets().departure(*q.from, q.cell, q.method);
-    if (dep->is_empty()) return out;
+    if ((*dep)->is_empty()) return out;
   }
   // Work inside the departure set (or around the start). With a relocation error, BACKF is
   // needed a little beyond Dep to be eroded (r plus a metre).
@@ -141,11 +142,12 @@ LegLink leg_link(const Scene& scene, const LegQuery& q) {
     box_region = box_set(scene.start_box(), 1);
   else if (r > 0)
     box_region = box_set(box_of(*dep), r + 1);
-  const PolygonSet& region = q.from && r <= 0 ? *dep : box_region;
-  PolygonSet link = link_set(scene, q, cells, out.forbidden_landmarks, region);
+  const PolygonSet& region = q.from && r <= 0 ? dep->get() : box_region;
+  InnerSet link = link_set(scene, q, cells, out.forbidden_landmarks, region);
   if (q.from) {
-    PolygonSet d =
-        r > 0 ? geometry::intersection(*dep, geometry::erode_inner(link, r, scene.tol_m())) : std::move(link);
+    // erode_inner keeps less than the true erosion by the relocation disk: still inner.
+    InnerSet d = r > 0 ? geometry::intersection(*dep, InnerSet(geometry::erode_inner(link, r, scene.tol_m())))
+                       : std::move(link);
     // A guarantee is read a margin inside its exact set, never on its boundary.
     out.departure = geometry::erode_square(d, scene.margin_m());
     return out;
@@ -170,7 +172,7 @@ LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   }
   if (q.from) {
     out.dep = scene.sets().departure(*q.from, q.cell, q.method);
-    if (out.dep.is_empty()) return out;
+    if (out.dep->is_empty()) return out;
   }
   // The full G_j within the leg box.
   const PolygonSet region_box = box_set(box, r + 1);
@@ -178,24 +180,23 @@ LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   bool first_cell = true;
   for (long j : cells) {
     const registration::HeadingCell cell = grid.cell(j);
-    const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
-    const PolygonSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, box);
-    running =
-        geometry::intersection(running, first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()));
-    const PolygonSet back =
-        geometry::intersection(strong_backprojection(goal, cell, scene.reach()), region_box);
+    const InnerSet& goal = scene.sets().slice(q.to, j).inner;
+    const OuterSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, box);
+    running = geometry::intersection(running,
+                                     first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()).get());
+    const InnerSet back = geometry::clipped(strong_backprojection(goal, cell, scene.reach()), region_box);
     out.back = first_cell ? back : geometry::intersection(out.back, back);
-    const PolygonSet front =
+    const OuterSet front =
         geometry::intersection(o_out, front_region(goal, cell, scene.reach(), scene.margin_m()));
     out.wback = geometry::join(
-        out.wback, geometry::intersection(weak_backprojection(front, cell, scene.reach(), scene.margin_m()),
-                                          region_box));
+        out.wback,
+        geometry::clipped(weak_backprojection(front, cell, scene.reach(), scene.margin_m()), region_box));
     out.forbidden = geometry::join(out.forbidden, o_out);
     first_cell = false;
   }
-  out.backf = running;
+  out.backf = InnerSet(std::move(running));  // ⋂_j of inner G_j within the exact box
   if (q.from) {
-    const PolygonSet target = r > 0 ? geometry::erode_inner(out.backf, r, scene.tol_m()) : out.backf;
+    const InnerSet target = r > 0 ? InnerSet(geometry::erode_inner(out.backf, r, scene.tol_m())) : out.backf;
     out.departure = geometry::erode_square(geometry::intersection(out.dep, target), scene.margin_m());
   } else {
     out.start_inside = geometry::is_subset(scene.start_guard(), out.backf);

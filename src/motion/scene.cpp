@@ -6,6 +6,7 @@
 #include "plain_bounds.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
+#include "revisit/geometry/sided_ops.h"
 
 namespace revisit::motion {
 
@@ -30,20 +31,21 @@ Scene::Scene(const Problem& problem) : problem_(problem) {
 
   std::vector<PolygonSet> obstacle_sets;
   for (const Obstacle& o : map.obstacles) obstacle_sets.emplace_back(geometry::make_polygon(o.polygon));
-  obstacles_ = geometry::join_all(obstacle_sets);
+  obstacles_ = OuterSet(geometry::join_all(obstacle_sets));  // exact
 
   const double tol_m = problem_.tol_m(), margin_m = problem_.margin_m();
   if (map.start.is_point()) {
     if (map.start.radius_m > 0)
-      start_outer_ = PolygonSet(
-          geometry::disk(geometry::exact_point(map.start.shape.front()), map.start.radius_m, tol_m).outer);
+      start_outer_ = OuterSet(
+          PolygonSet(geometry::disk(geometry::exact_point(map.start.shape.front()), map.start.radius_m, tol_m)
+                         .outer.get()));
   } else {
-    start_outer_ = PolygonSet(geometry::make_polygon(map.start.shape));
+    start_outer_ = OuterSet(PolygonSet(geometry::make_polygon(map.start.shape)));  // exact
   }
   const Point s = start_point();
-  if (start_outer_.is_empty()) {
-    start_guard_ = PolygonSet(
-        geometry::box_polygon(s.x() - margin_m, s.y() - margin_m, s.x() + margin_m, s.y() + margin_m));
+  if (start_outer_->is_empty()) {
+    start_guard_ = OuterSet(PolygonSet(
+        geometry::box_polygon(s.x() - margin_m, s.y() - margin_m, s.x() + margin_m, s.y() + margin_m)));
   } else {
     start_guard_ = geometry::dilate_square(start_outer_, margin_m);
   }

@@ -6,6 +6,7 @@
 
 #include "plain_bounds.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/sided_ops.h"
 #include "revisit/motion/backprojection.h"
 #include "revisit/motion/scene.h"
 #include "revisit/registration/registration.h"
@@ -13,13 +14,14 @@
 namespace revisit::motion {
 namespace {
 
-/// ⋂ of set(j) over the cone's cells, reading the cached sets in place (no copies).
+/// ⋂ of set(j) over the cone's cells, reading the cached sets in place (no copies): an
+/// intersection of inner sets is inside the intersection of the true sets.
 template <class SetOf>
-PolygonSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
+InnerSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
   if (cone.size() == 1) return set(cone.front());
-  PolygonSet dep = geometry::intersection(set(cone[0]), set(cone[1]));
-  for (std::size_t j = 2; j < cone.size() && !dep.is_empty(); ++j) dep.intersection(set(cone[j]));
-  return dep;
+  PolygonSet dep = geometry::intersection(set(cone[0]).get(), set(cone[1]).get());
+  for (std::size_t j = 2; j < cone.size() && !dep.is_empty(); ++j) dep.intersection(set(cone[j]).get());
+  return InnerSet(std::move(dep));
 }
 
 }  // namespace
@@ -70,6 +72,14 @@ constexpr std::size_t kBytesPerVertex = 1300;
 
 std::size_t estimated_bytes(const PolygonSet& set) {
   return 256 + kBytesPerVertex * set.arrangement().number_of_vertices();
+}
+template <class T>
+std::size_t estimated_bytes(const Inner<T>& set) {
+  return estimated_bytes(set.get());
+}
+template <class T>
+std::size_t estimated_bytes(const Outer<T>& set) {
+  return estimated_bytes(set.get());
 }
 std::size_t estimated_bytes(const InOut<PolygonSet>& pair) {
   return estimated_bytes(pair.inner) + estimated_bytes(pair.outer);
@@ -166,29 +176,29 @@ const InOut<PolygonSet>& SetCache::prototype_slice(int c, long cell) const {
   });
 }
 
-const PolygonSet& SetCache::prototype_back(int c, long cell) const {
+const InnerSet& SetCache::prototype_back(int c, long cell) const {
   return cached(prototype_backs_, std::pair<int, long>{c, cell}, [&] {
-    PolygonSet back =
+    InnerSet back =
         strong_backprojection(prototype_slice(c, cell).inner, scene_.grid().cell(cell), scene_.reach());
     count_permanent(back);
     return back;
   });
 }
 
-const PolygonSet& SetCache::prototype_front_region(int c, long cell) const {
+const OuterSet& SetCache::prototype_front_region(int c, long cell) const {
   return cached(prototype_front_regions_, std::pair<int, long>{c, cell}, [&] {
-    PolygonSet region = motion::front_region(prototype_slice(c, cell).inner, scene_.grid().cell(cell),
-                                             scene_.reach(), scene_.margin_m());
+    OuterSet region = motion::front_region(prototype_slice(c, cell).inner, scene_.grid().cell(cell),
+                                           scene_.reach(), scene_.margin_m());
     count_permanent(region);
     return region;
   });
 }
 
-const PolygonSet& SetCache::prototype_departure(int c, long cell) const {
+const InnerSet& SetCache::prototype_departure(int c, long cell) const {
   return cached(prototype_departures_, std::pair<int, long>{c, cell}, [&] {
     const std::vector<long> cone = scene_.grid().cone_cells(cell);
-    PolygonSet dep = intersection_over_cone(
-        cone, [&](long j) -> const PolygonSet& { return prototype_slice(c, j).inner; });
+    InnerSet dep =
+        intersection_over_cone(cone, [&](long j) -> const InnerSet& { return prototype_slice(c, j).inner; });
     count_permanent(dep);
     return dep;
   });
@@ -216,20 +226,20 @@ const InOut<PolygonSet>& SetCache::projection(int i) const {
   });
 }
 
-const PolygonSet& SetCache::goal_back(int i, long k) const {
+const InnerSet& SetCache::goal_back(int i, long k) const {
   const long cell = scene_.grid().reduce(k);
   return lru_cached(backs_, CellKey{i, cell}, [&] {
     // A point landmark's BACK is the translate of its class's; no clipping needed (the
     // link path intersects it with the departure region anyway).
     if (point_class_[i] >= 0) return geometry::translated(prototype_back(point_class_[i], cell), offset(i));
     // Clipping to the domain only removes points: still an inner set.
-    return geometry::intersection(
+    return geometry::clipped(
         strong_backprojection(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach()),
         detail::box_set(scene_.domain(), 0));
   });
 }
 
-const PolygonSet& SetCache::front_region(int i, long k) const {
+const OuterSet& SetCache::front_region(int i, long k) const {
   const long cell = scene_.grid().reduce(k);
   return lru_cached(front_regions_, CellKey{i, cell}, [&] {
     if (point_class_[i] >= 0)
@@ -239,7 +249,7 @@ const PolygonSet& SetCache::front_region(int i, long k) const {
   });
 }
 
-const PolygonSet& SetCache::departure(int i, long k, DepartureMethod method) const {
+const InnerSet& SetCache::departure(int i, long k, DepartureMethod method) const {
   if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
   const long cell = scene_.grid().reduce(k);
   return lru_cached(departures_, CellKey{i, cell}, [&] {
@@ -247,7 +257,7 @@ const PolygonSet& SetCache::departure(int i, long k, DepartureMethod method) con
       return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
     // Method 1: the departure landmark is seen at departure whatever the true heading.
     return intersection_over_cone(scene_.grid().cone_cells(cell),
-                                  [&](long j) -> const PolygonSet& { return slice(i, j).inner; });
+                                  [&](long j) -> const InnerSet& { return slice(i, j).inner; });
   });
 }
 

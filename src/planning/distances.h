@@ -18,6 +18,7 @@ double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2*
 double min_distance(const PolygonSet& a, const PolygonSet& b);
 
 /// Distance bounds from the leg's departure region to the goal's detection.
-std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to, long cell);
+std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to,
+                                      long cell);
 
 }  // namespace revisit::planning::detail

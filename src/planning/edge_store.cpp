@@ -112,7 +112,7 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
       best.cell = k;
       break;
     }
-    if (leg.departure.is_empty()) continue;
+    if (leg.departure->is_empty()) continue;
     if (choice == HeadingChoice::FirstThatWorks) {
       best.valid = true;
       best.cell = k;

@@ -7,6 +7,7 @@
 #include "edge_store.h"
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/sided_ops.h"
 
 namespace revisit::planning {
 namespace {
@@ -89,8 +90,8 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     const motion::LegLink leg = motion::leg_link(s, q);
     // A point start x passes the planner's check when its margin square lies in BACKF:
     // exactly the points of BACKF eroded by that square.
-    PolygonSet part = leg.backf.is_empty() ? PolygonSet() : geometry::erode_square(leg.backf, s.margin_m());
-    if (!part.is_empty()) {
+    InnerSet part = leg.backf->is_empty() ? InnerSet() : geometry::erode_square(leg.backf, s.margin_m());
+    if (!part->is_empty()) {
       LaunchPart p;
       p.landmark = landmark;
       p.cell = cell;
@@ -112,7 +113,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   std::vector<const PolygonSet*> sets;
   for (std::optional<LaunchPart>& p : found)
     if (p) region.parts.push_back(std::move(*p));
-  for (const LaunchPart& p : region.parts) sets.push_back(&p.region);
+  for (const LaunchPart& p : region.parts) sets.push_back(&p.region.get());
   if (!sets.empty()) {
     const PolygonSet all = geometry::join_all(sets);
     region.area_m2 = geometry::area_approx(all);

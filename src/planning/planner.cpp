@@ -183,7 +183,7 @@ struct Search {
       leg.departure = r.departure;
       if (u != 0) leg.written_departure = geometry::to_plain_inside(r.departure);
       leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
-      PolygonSet from_set = u == 0 ? scene.start_outer() : r.departure;
+      PolygonSet from_set = u == 0 ? scene.start_outer().get() : r.departure.get();
       if (from_set.is_empty()) {
         const Point s = scene.start_point();
         from_set = PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));

@@ -17,7 +17,8 @@ std::vector<int> tour_order(const std::vector<std::vector<double>>& cost) {
   std::vector<int> order;
   if (m <= 8) {
     const int full = (1 << m) - 1;
-    std::vector<std::vector<double>> best(full + 1, std::vector<double>(m, std::numeric_limits<double>::infinity()));
+    std::vector<std::vector<double>> best(full + 1,
+                                          std::vector<double>(m, std::numeric_limits<double>::infinity()));
     std::vector<std::vector<int>> previous(full + 1, std::vector<int>(m, -1));
     for (int j = 0; j < m; ++j) best[1 << j][j] = cost[0][j + 1];
     for (int mask = 1; mask <= full; ++mask)

@@ -32,18 +32,18 @@ PolygonSet ring_sweep(const Landmark& landmark, double rho, double r, bool inner
   PolygonSet reach;
   if (point) {
     const auto d = geometry::disk(first, r, tol);
-    reach = PolygonSet(inner ? d.inner : d.outer);
+    reach = PolygonSet(inner ? d.inner.get() : d.outer.get());
   } else {
     const auto d = geometry::disk(Point(0, 0), r, tol);
     reach = geometry::minkowski_sum(PolygonSet(geometry::make_polygon(landmark.shape)),
-                                    inner ? d.inner : d.outer);
+                                    inner ? d.inner.get() : d.outer.get());
   }
   if (rho <= 0) return reach;
   PolygonSet too_close;
   bool started = false;
   for (const Vec2& v : landmark.shape) {
     const auto d = geometry::disk(exact_point(v), rho, tol);
-    const PolygonSet disk_set(inner ? d.outer : d.inner);
+    const PolygonSet disk_set(inner ? d.outer.get() : d.inner.get());
     too_close = started ? geometry::intersection(too_close, disk_set) : disk_set;
     started = true;
   }
@@ -69,14 +69,14 @@ InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landm
       sensor::sector_at_origin(sensor, cell.hi_deg - half, cell.lo_deg + half, tol_m, apex_margin_m);
   // A position error e: the landmark must be seen wherever it is, so the sector shrinks by
   // a disk of radius e — erode_inner keeps less than the true erosion (inner side).
-  PolygonSet s_in = e > 0 ? geometry::erode_inner(every.inner, e, tol_m) : every.inner;
-  result.inner = s_in.is_empty() ? PolygonSet() : positions_seeing(landmark, s_in);
+  PolygonSet s_in = e > 0 ? geometry::erode_inner(every.inner, e, tol_m) : every.inner.get();
+  result.inner = InnerSet(s_in.is_empty() ? PolygonSet() : positions_seeing(landmark, s_in));
 
   // P_out: a bearing in [θa − θ3, θb + θ3] is inside V for some heading of the cell.
   InOut<PolygonSet> some = sensor::sector_at_origin(sensor, cell.lo_deg - half, cell.hi_deg + half, tol_m);
   // The landmark may be anywhere within e: the sector grows by a disk (outer side).
-  PolygonSet s_out = e > 0 ? geometry::dilate_outer(some.outer, e, tol_m) : some.outer;
-  result.outer = s_out.is_empty() ? PolygonSet() : positions_seeing(landmark, s_out);
+  PolygonSet s_out = e > 0 ? geometry::dilate_outer(some.outer, e, tol_m) : some.outer.get();
+  result.outer = OuterSet(s_out.is_empty() ? PolygonSet() : positions_seeing(landmark, s_out));
   return result;
 }
 
@@ -90,8 +90,8 @@ InOut<PolygonSet> projection_2d(const Sensor& sensor, const Landmark& landmark, 
   // there is no detection). It may be seen from anywhere within the ring sweep with
   // [Rmin − e, Rmax + e]: outer.
   const double inner_rmin = std::max(rmin + e, apex_margin_m);
-  if (rmax - e > inner_rmin) result.inner = ring_sweep(landmark, inner_rmin, rmax - e, true, tol_m);
-  result.outer = ring_sweep(landmark, std::max(0.0, rmin - e), rmax + e, false, tol_m);
+  if (rmax - e > inner_rmin) result.inner = InnerSet(ring_sweep(landmark, inner_rmin, rmax - e, true, tol_m));
+  result.outer = OuterSet(ring_sweep(landmark, std::max(0.0, rmin - e), rmax + e, false, tol_m));
   return result;
 }
 

@@ -15,14 +15,15 @@ InOut<PolygonSet> away_from_apex(const Sensor& sensor, double apex_margin_m, Mak
   InOut<PolygonSet> v = make(sensor.range_min_m);
   const double inner_rmin = std::max(sensor.range_min_m, apex_margin_m);
   if (inner_rmin > sensor.range_min_m) {
-    v.inner = inner_rmin < sensor.range_max_m ? make(inner_rmin).inner : PolygonSet();
+    v.inner = inner_rmin < sensor.range_max_m ? make(inner_rmin).inner : InnerSet();
   }
   return v;
 }
 
 InOut<PolygonSet> moved(InOut<PolygonSet> v, const Point& position) {
   const Vector shift = position - Point(0, 0);
-  return {geometry::translated(v.inner, shift), geometry::translated(v.outer, shift)};
+  // A translation is an exact isometry: each side stays its side.
+  return {InnerSet(geometry::translated(v.inner, shift)), OuterSet(geometry::translated(v.outer, shift))};
 }
 
 }  // namespace

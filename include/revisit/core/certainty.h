@@ -1,6 +1,8 @@
 // revisit::Certainty and revisit::InOut — three-valued answers and certified set pairs.
 #pragma once
 
+#include "revisit/core/sided.h"
+
 namespace revisit {
 
 /// Three-valued membership: a certified answer or an honest "don't know".
@@ -10,8 +12,8 @@ enum class Certainty { Inside, Outside, Unknown };
 /// Guarantees are read only from `inner`; forbidden things only from `outer`.
 template <class T>
 struct InOut {
-  T inner;  ///< every point of it is certainly in X
-  T outer;  ///< every point of X is in it
+  Inner<T> inner;  ///< every point of it is certainly in X
+  Outer<T> outer;  ///< every point of X is in it
 };
 
 /// How far inside an exact set a guarantee is read, metres (DESIGN.md §10): the default of

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "revisit/core/sided.h"
+
 namespace revisit {
 
 /// Exact constructions: the inexact kernel gives wrong Minkowski sums on this workload.
@@ -78,5 +80,9 @@ class PolygonSet : public PolygonSetBase {
     other.m_traits_adaptor = CGAL::Arr_traits_adaptor_2<Traits_2>(*other.m_traits);
   }
 };
+
+/// A polygon set certified inside (⊆) or outside (⊇) the true set it stands for.
+using InnerSet = Inner<PolygonSet>;
+using OuterSet = Outer<PolygonSet>;
 
 }  // namespace revisit

@@ -110,10 +110,10 @@ PlainPolygonSet to_plain_exact(const PolygonSet& set);
 /// it, is dropped, which only removes points). The polygons are interior-disjoint and each
 /// hole lies in its outer ring, so even-odd and union readings agree. Throws Error
 /// ("internal: …") in the unexpected case that no erosion up to a millimetre certifies.
-PlainPolygonSet to_plain_inside(const PolygonSet& set);
+PlainPolygonSet to_plain_inside(const InnerSet& set);
 /// Doubles for an OUTER set: the written polygons hold `set`, checked exactly (dilated by a
 /// micrometre, then rounded; a hole whose rounded ring is not simple is dropped, which only
 /// adds points).
-PlainPolygonSet to_plain_around(const PolygonSet& set);
+PlainPolygonSet to_plain_around(const OuterSet& set);
 
 }  // namespace revisit::geometry

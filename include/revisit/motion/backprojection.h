@@ -24,18 +24,17 @@ struct Reach {
 Polygon cone_triangle(const registration::HeadingCell& cell, double length_m);
 
 /// Outer approximation of WBACK(A, Θ) = {x : ∃φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}
-/// = A ⊕ (−C(Θ)). Give it an outer set A to get a set that is safe to forbid. With
+/// = A ⊕ (−C(Θ)), of an outer set A: a set that is safe to forbid. With
 /// `margin_m` > 0 it is also dilated by the square [−m, m]² (the cone is, before the sum):
 /// every point within m of WBACK is in it, so a set that WBACK is removed from stays a margin
 /// away from it (a regularized difference keeps the boundary of what it removes).
-PolygonSet weak_backprojection(const PolygonSet& a, const registration::HeadingCell& cell, const Reach& reach,
-                               double margin_m = 0);
+OuterSet weak_backprojection(const OuterSet& a, const registration::HeadingCell& cell, const Reach& reach,
+                             double margin_m = 0);
 
 /// Inner approximation of BACK(A, Θ) = {x : ∀φ ∈ Θ, ∃t ∈ [0, L], x + t·u(φ) ∈ A}, per
 /// connected component by the hull-and-pockets formula (exact for convex components, sound
-/// for any), then joined. Give it an inner set A to get a set that is safe to guarantee.
-PolygonSet strong_backprojection(const PolygonSet& a, const registration::HeadingCell& cell,
-                                 const Reach& reach);
+/// for any), then joined; of an inner set A: a set that is safe to guarantee.
+InnerSet strong_backprojection(const InnerSet& a, const registration::HeadingCell& cell, const Reach& reach);
 
 /// Where the forbidden areas that cast shadows live: F ⊕ [−m, m]², F = WBACK(A, Θ) less the
 /// core K of A, the points y with y − C_m(Θ) ⊆ A (C_m: the cone of the cell, m long). A ray's
@@ -43,15 +42,15 @@ PolygonSet strong_backprojection(const PolygonSet& a, const registration::Headin
 /// just behind it, so none of them is in K: a forbidden point met before (or at) the goal
 /// lies in F, while forbidden area that the rays meet only once inside A — after the goal's
 /// certain detection, as when a wide sonar's detection areas overlap — need not. Outer; m > 0.
-PolygonSet front_region(const PolygonSet& goal_inner, const registration::HeadingCell& cell,
-                        const Reach& reach, double margin_m);
+OuterSet front_region(const InnerSet& goal_inner, const registration::HeadingCell& cell, const Reach& reach,
+                      double margin_m);
 
 /// G_j: inner approximation of the positions from which every ray with a direction in Θ
 /// meets `goal_inner` and meets no point of `forbidden_outer` before (or at) its first
 /// point of `goal_inner`, nor passes within `margin_m` of such a point. See the proof at its
 /// definition.
-PolygonSet first_hit_set(const PolygonSet& goal_inner, const PolygonSet& forbidden_outer,
-                         const registration::HeadingCell& cell, const Reach& reach,
-                         double margin_m = kDefaultMargin_m);
+InnerSet first_hit_set(const InnerSet& goal_inner, const OuterSet& forbidden_outer,
+                       const registration::HeadingCell& cell, const Reach& reach,
+                       double margin_m = kDefaultMargin_m);
 
 }  // namespace revisit::motion

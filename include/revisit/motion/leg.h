@@ -29,18 +29,18 @@ struct LegQuery {
 
 /// The link of a leg. Guarantees come from `backf` and `departure` (inner sets).
 struct LegLink {
-  PolygonSet backf;      ///< from the start: ⋂_j G_j around the start set (inner); else empty
-  PolygonSet departure;  ///< the link set (Dep ∩ BACKF) ⊖ margin (inner); empty when no link
+  InnerSet backf;                        ///< from the start: ⋂_j G_j around the start set; else empty
+  InnerSet departure;                    ///< the link set (Dep ∩ BACKF) ⊖ margin; empty when no link
   std::vector<int> forbidden_landmarks;  ///< indices of the landmarks taken as forbidden
   bool start_inside = false;             ///< from = start: the start set ⊕ margin lies in BACKF
 };
 
 /// Every set of a leg, for figures: `backf` is ⋂_j G_j over the whole leg box.
 struct LegLayers : LegLink {
-  PolygonSet dep;        ///< Dep alone (method 1: ⋂_j P_in; method 2: A2D_in) (inner)
-  PolygonSet back;       ///< ⋂_j BACK(goal) without forbidden areas (inner)
-  PolygonSet wback;      ///< ⋃_j WBACK(O_front_j): what the forbidden areas remove (outer)
-  PolygonSet forbidden;  ///< ⋃_j O_out_j used (outer)
+  InnerSet dep;        ///< Dep alone (method 1: ⋂_j P_in; method 2: A2D_in)
+  InnerSet back;       ///< ⋂_j BACK(goal) without forbidden areas
+  OuterSet wback;      ///< ⋃_j WBACK(O_front_j): what the forbidden areas remove
+  OuterSet forbidden;  ///< ⋃_j O_out_j used
 };
 
 /// The link of a leg, computed inside the departure set (or around the start) only; stops

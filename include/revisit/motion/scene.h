@@ -51,13 +51,13 @@ class Scene {
   int target_count() const { return static_cast<int>(map().targets.size()); }
   bool is_target(int i) const { return i >= target_index(); }
 
-  /// The obstacles (exact, as given).
-  const PolygonSet& obstacles() const { return obstacles_; }
+  /// The obstacles (exact, as given: their own outer set).
+  const OuterSet& obstacles() const { return obstacles_; }
   /// The start set, outer side (the uncertainty disk's outer polygon, or the polygon).
-  const PolygonSet& start_outer() const { return start_outer_; }
+  const OuterSet& start_outer() const { return start_outer_; }
   /// The start set (or point) dilated by the square of half-side margin_m: what must lie in
   /// BACKF for a leg from the start.
-  const PolygonSet& start_guard() const { return start_guard_; }
+  const OuterSet& start_guard() const { return start_guard_; }
   /// True if the start is a single point (then start_point() is it).
   bool start_is_point() const;
   Point start_point() const;
@@ -74,9 +74,9 @@ class Scene {
   Reach reach_;
   std::array<double, 4> domain_{};
   std::vector<Landmark> landmarks_;
-  PolygonSet obstacles_;
-  PolygonSet start_outer_;
-  PolygonSet start_guard_;
+  OuterSet obstacles_;
+  OuterSet start_outer_;
+  OuterSet start_guard_;
   std::array<double, 4> start_box_{};
   std::unique_ptr<SetCache> sets_;
   std::unique_ptr<Bounds> bounds_;

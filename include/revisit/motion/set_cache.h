@@ -42,13 +42,13 @@ class SetCache {
   /// A2D of landmark i (cached, never evicted).
   const InOut<PolygonSet>& projection(int i) const;
   /// BACK of landmark i's inner slice over cell k, within the domain (inner).
-  const PolygonSet& goal_back(int i, long k) const;
+  const InnerSet& goal_back(int i, long k) const;
   /// front_region of landmark i's inner slice over cell k (outer): where the forbidden areas
   /// that cast shadows lie.
-  const PolygonSet& front_region(int i, long k) const;
+  const OuterSet& front_region(int i, long k) const;
   /// Dep of landmark i at the commanded heading of cell k (inner): method 1 ⋂_j P_in over
   /// the cone's cells, method 2 A2D_in.
-  const PolygonSet& departure(int i, long k, DepartureMethod method) const;
+  const InnerSet& departure(int i, long k, DepartureMethod method) const;
 
   /// How many exact per-landmark sets are cached (slices count twice: inner and outer).
   std::size_t cached_sets() const;
@@ -98,13 +98,13 @@ class SetCache {
   std::vector<Landmark> prototypes_;  // one point landmark at the origin per error class
   Vector offset(int i) const;
   const InOut<PolygonSet>& prototype_slice(int c, long cell) const;
-  const PolygonSet& prototype_back(int c, long cell) const;
-  const PolygonSet& prototype_front_region(int c, long cell) const;
-  const PolygonSet& prototype_departure(int c, long cell) const;
+  const InnerSet& prototype_back(int c, long cell) const;
+  const OuterSet& prototype_front_region(int c, long cell) const;
+  const InnerSet& prototype_departure(int c, long cell) const;
   mutable std::map<CellKey, std::unique_ptr<InOut<PolygonSet>>> prototype_slices_;
-  mutable std::map<CellKey, std::unique_ptr<PolygonSet>> prototype_backs_;
-  mutable std::map<CellKey, std::unique_ptr<PolygonSet>> prototype_front_regions_;
-  mutable std::map<CellKey, std::unique_ptr<PolygonSet>> prototype_departures_;
+  mutable std::map<CellKey, std::unique_ptr<InnerSet>> prototype_backs_;
+  mutable std::map<CellKey, std::unique_ptr<OuterSet>> prototype_front_regions_;
+  mutable std::map<CellKey, std::unique_ptr<InnerSet>> prototype_departures_;
 
   mutable std::mutex mutex_;
   mutable std::uint64_t use_clock_ = 0;
@@ -112,9 +112,9 @@ class SetCache {
   mutable std::size_t permanent_bytes_ = 0;  // prototypes and A2Ds
   mutable LruCache<InOut<PolygonSet>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
-  mutable LruCache<PolygonSet> backs_;
-  mutable LruCache<PolygonSet> front_regions_;
-  mutable LruCache<PolygonSet> departures_;
+  mutable LruCache<InnerSet> backs_;
+  mutable LruCache<OuterSet> front_regions_;
+  mutable LruCache<InnerSet> departures_;
 };
 
 }  // namespace revisit::motion

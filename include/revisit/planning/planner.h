@@ -42,7 +42,7 @@ struct EdgeResult {
   bool valid = false;
   long cell = 0;  ///< grid cell of the kept commanded heading (if valid)
   double departure_area_m2 = 0;
-  PolygonSet departure;  ///< the link set D at that heading (inner; start: empty)
+  InnerSet departure;  ///< the link set D at that heading (start: empty)
 };
 
 /// One leg of a plan.
@@ -51,7 +51,7 @@ struct Leg {
   int to = 0;
   long cell = 0;           ///< grid cell; commanded heading = its centre
   double heading_deg = 0;  ///< commanded heading, degrees clockwise from North
-  PolygonSet departure;    ///< where the leg may start (inner; start leg: empty)
+  InnerSet departure;      ///< where the leg may start (start leg: empty)
   /// `departure` in doubles as plan.json writes it: every written point lies in it (checked
   /// exactly, geometry::to_plain_inside), so a margin inside the exact link set.
   PlainPolygonSet written_departure;
@@ -64,11 +64,11 @@ struct Leg {
 /// of `cell` certainly detects `landmark` first, eroded by the margin (so that a point start
 /// there passes the planner's start check), and the certified chain cost from the landmark on.
 struct LaunchPart {
-  int landmark = 0;         ///< Scene index of the first landmark (the target included)
-  long cell = 0;            ///< grid cell of the first leg's commanded heading
-  double heading_deg = 0;   ///< that heading, degrees clockwise from North
-  double cost_m = 0;        ///< centroid-distance cost of the landmark's certified chain to the target
-  PolygonSet region;        ///< inner
+  int landmark = 0;        ///< Scene index of the first landmark (the target included)
+  long cell = 0;           ///< grid cell of the first leg's commanded heading
+  double heading_deg = 0;  ///< that heading, degrees clockwise from North
+  double cost_m = 0;       ///< centroid-distance cost of the landmark's certified chain to the target
+  InnerSet region;
   PlainPolygonSet written;  ///< `region` in doubles, every point inside it (to_plain_inside)
 };
 
