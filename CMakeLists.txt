@@ -50,7 +50,7 @@ endfunction()
 # ---- core: kernel types, Error, Certainty, InOut, the parsed Map --------------------------
 # src/io/user_file.cpp (namespace revisit::io) lives here: every reader, in every library and
 # in the fuzz targets, opens user files through it, and it needs nothing but POSIX.
-add_library(revisit_core STATIC src/core/map.cpp src/core/time_limit.cpp src/io/user_file.cpp)
+add_library(revisit_core STATIC src/core/map.cpp src/core/plain_geometry.cpp src/core/time_limit.cpp src/io/user_file.cpp)
 target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
 revisit_target_options(revisit_core)
@@ -106,18 +106,34 @@ add_library(revisit_check STATIC
 target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
 revisit_target_options(revisit_check)
 
-# ---- sim: Monte Carlo validation with the raw sensor model, plan.json reader (no CGAL inside)
+# ---- plan_file: plan.json written and read, in plain values (io/plan_file.h; no CGAL inside)
+add_library(revisit_plan_file STATIC src/io/plan_file.cpp)
+target_link_libraries(revisit_plan_file PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
+revisit_target_options(revisit_plan_file)
+
+# ---- import: CSV points and GeoJSON areas of other tools, made into map text (io/import.h;
+# no CGAL inside: the map reader, in revisit_io, judges the text)
+add_library(revisit_import STATIC
+  src/io/csv_points.cpp
+  src/io/geojson_areas.cpp
+  src/io/imported_map.cpp)
+target_link_libraries(revisit_import PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
+revisit_target_options(revisit_import)
+
+# ---- sim: Monte Carlo validation with the raw sensor model (no CGAL inside) -----------------
 add_library(revisit_sim STATIC
   src/sim/detection.cpp
-  src/sim/plan_file.cpp
   src/sim/simulate.cpp
   src/sim/tightness.cpp)
-target_link_libraries(revisit_sim PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(revisit_sim PUBLIC revisit_core revisit_plan_file)
 revisit_target_options(revisit_sim)
 
 # ---- io: map reader, GeoJSON and SVG writers, atomic outputs, unit conversions -------------
 set(REVISIT_IO_SOURCES
   src/io/map_reader.cpp
+  src/io/map_json.cpp
+  src/io/feature_reader.cpp
+  src/io/exact_predicates.cpp
   src/io/geojson.cpp
   src/io/svg.cpp
   src/io/output.cpp
@@ -134,7 +150,7 @@ revisit_target_options(revisit_chart)
 
 # ---- mission: plans out as vehicle missions (MOOS-IvP behaviours, operator sheet; no CGAL) --
 add_library(revisit_mission STATIC src/io/moos.cpp)
-target_link_libraries(revisit_mission PUBLIC revisit_sim)
+target_link_libraries(revisit_mission PUBLIC revisit_plan_file revisit_sim)
 revisit_target_options(revisit_mission)
 
 # ---- the revisit executable ------------------------------------------------------------------
@@ -146,7 +162,6 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_validate.cpp
   src/cli/cmd_import.cpp
   src/cli/import_map.cpp
-  src/cli/csv_points.cpp
   src/cli/cmd_import_chart.cpp
   src/cli/cmd_export.cpp
   src/cli/cmd_pave.cpp
@@ -155,7 +170,7 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_plan.cpp
   src/cli/cmd_simulate.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
 revisit_target_options(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
 add_subdirectory(viz)

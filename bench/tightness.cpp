@@ -14,7 +14,7 @@
 
 #include "revisit/core/error.h"
 #include "revisit/io/map_reader.h"
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/sim/tightness.h"
 
 namespace {
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   }
   try {
     const revisit::Map map = revisit::io::read_map(argv[1]);
-    const revisit::sim::PlanFile plan = revisit::sim::read_plan(argv[2], map);
+    const revisit::io::PlanFile plan = revisit::io::read_plan(argv[2], map);
     if (!plan.found) {
       std::cerr << argv[2] << ": no plan (" << plan.reason << ")\n";
       return 1;
@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
       failing += t.certified_failing;
       certified += t.certified_samples;
       std::printf("| %s → %s | %.2f m² | %.2f ± %.2f m² | %.2f |\n",
-                  revisit::sim::node_name(map, plan.legs[leg].from).c_str(),
-                  revisit::sim::node_name(map, plan.legs[leg].to).c_str(), t.certified_m2, t.true_m2,
+                  revisit::io::node_name(map, plan.legs[leg].from).c_str(),
+                  revisit::io::node_name(map, plan.legs[leg].to).c_str(), t.certified_m2, t.true_m2,
                   t.true_se_m2, t.true_m2 > 0 ? t.certified_m2 / t.true_m2 : 0.0);
     }
     std::fflush(stdout);

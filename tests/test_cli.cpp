@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -182,6 +184,25 @@ TEST(Cli, BadMemoryBudgetExitsTwoAndSaysWhy) {
     EXPECT_NE(r.output.find("--memory-mb: must be a whole number of MiB from 64"), std::string::npos)
         << r.output;
     EXPECT_FALSE(fs::exists(out)) << mb;
+  }
+}
+
+// The libraries name parameters (revisit::Parameter, e.g. "cell_deg"); the command line says
+// the flag the user typed.
+TEST(Cli, LibraryMessagesNameTheFlags) {
+  const std::string map = kSource + "/maps/default.json";
+  const fs::path out = fresh_dir("flags");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"pave " + map + " --set regmap --eps 1", "--landmark: required for the set regmap"},
+      {"pave " + map + " --set regmap --landmark L1 --cell-deg 50 --eps 1", "--cell-deg: must be a number"},
+      {"pave " + map + " --set back --to L2 --cell-deg 7 --eps 1", "--cell-deg: 7"},
+      {"pave " + map + " --set nonsense --eps 1", "--set: unknown set 'nonsense'"},
+      {"pave " + map + " --set backf --to L2 --from L2 --eps 1", "--from: names the goal landmark 'L2'"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = run(args + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("revisit: error: " + message), std::string::npos) << args << "\n" << r.output;
   }
 }
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "revisit/io/map_reader.h"
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/sim/simulate.h"
 #include "run_binary.h"
 
@@ -128,8 +128,8 @@ class Mission : public ::testing::Test {
     ASSERT_EQ(export_.code, 0) << export_.output;
   }
   static revisit::Map map() { return revisit::io::read_map((dir_ / "keywest.json").string()); }
-  static revisit::sim::PlanFile plan(const revisit::Map& m) {
-    return revisit::sim::read_plan((dir_ / "plan" / "plan.json").string(), m);
+  static revisit::io::PlanFile plan(const revisit::Map& m) {
+    return revisit::io::read_plan((dir_ / "plan" / "plan.json").string(), m);
   }
   static inline fs::path dir_;
   static inline revisit::testing::RunResult import_, plan_, export_;
@@ -157,7 +157,7 @@ std::vector<Flown> flown_legs(const BehaviourFile& f) {
 
 TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   const revisit::Map m = map();
-  const revisit::sim::PlanFile p = plan(m);
+  const revisit::io::PlanFile p = plan(m);
   ASSERT_TRUE(p.found);
   const BehaviourFile f = read_bhv(file_text(dir_ / "mission" / "keywest.bhv"));
   EXPECT_TRUE(f.problems.empty()) << ::testing::PrintToString(f.problems);
@@ -199,9 +199,8 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   // The operator's sheet: one table row per leg, and what to do on a timeout.
   const std::string sheet = file_text(dir_ / "mission" / "mission.md");
   for (std::size_t i = 0; i < p.legs.size(); ++i) {
-    const std::string row = "| " + std::to_string(i + 1) + " | " +
-                            revisit::sim::node_name(m, p.legs[i].from) + " | " +
-                            revisit::sim::node_name(m, p.legs[i].to) + " | ";
+    const std::string row = "| " + std::to_string(i + 1) + " | " + revisit::io::node_name(m, p.legs[i].from) +
+                            " | " + revisit::io::node_name(m, p.legs[i].to) + " | ";
     EXPECT_NE(sheet.find(row), std::string::npos) << row << "\n" << sheet;
   }
   EXPECT_NE(sheet.find("## On a timeout"), std::string::npos);
@@ -209,11 +208,11 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
 
 TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
   const revisit::Map m = map();
-  const revisit::sim::PlanFile p = plan(m);
+  const revisit::io::PlanFile p = plan(m);
   const std::vector<Flown> legs = flown_legs(read_bhv(file_text(dir_ / "mission" / "keywest.bhv")));
   ASSERT_EQ(legs.size(), p.legs.size());
   // The plan's departure sets, the mission's headings in the mission's order.
-  revisit::sim::PlanFile flown = p;
+  revisit::io::PlanFile flown = p;
   for (std::size_t i = 0; i < legs.size(); ++i) flown.legs[i].heading_deg = legs[i].heading_deg;
   revisit::sim::SimOptions options;
   options.samples = 600;
@@ -228,14 +227,14 @@ TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
     EXPECT_LE(report.legs[i].max_detection_m / slowest, legs[i].duration_s) << "leg " << i + 1;
   }
   // The check has teeth: the same mission with the headings of two legs swapped fails.
-  revisit::sim::PlanFile swapped = flown;
+  revisit::io::PlanFile swapped = flown;
   std::swap(swapped.legs[1].heading_deg, swapped.legs[2].heading_deg);
   EXPECT_GT(revisit::sim::simulate(m, swapped, options).failures(), 0);
 }
 
 TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
   const revisit::Map m = map();
-  const revisit::sim::PlanFile p = plan(m);
+  const revisit::io::PlanFile p = plan(m);
   const fs::path out = dir_ / "slow";
   const auto r = revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
                                                " --format moos-ivp --speed-mps 0.5 --out " + out.string());
@@ -280,7 +279,7 @@ TEST_F(Mission, MethodTwoTimeoutsAllowForTheTurnOnTheSpot) {
   const auto p = revisit::testing::run_revisit("plan " + (dir_ / "keywest.json").string() +
                                                " --method 2 --out " + plan2.string());
   ASSERT_EQ(p.code, 0) << p.output;
-  const revisit::sim::PlanFile plan = revisit::sim::read_plan((plan2 / "plan.json").string(), m);
+  const revisit::io::PlanFile plan = revisit::io::read_plan((plan2 / "plan.json").string(), m);
   ASSERT_EQ(plan.method, 2);
   const auto r =
       revisit::testing::run_revisit("export " + (plan2 / "plan.json").string() +

@@ -13,13 +13,14 @@
 #include <string>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
 #include "revisit/sim/detection.h"
-#include "revisit/sim/plan_file.h"
 #include "revisit/sim/simulate.h"
 #include "revisit/sim/tightness.h"
 
@@ -87,7 +88,7 @@ std::vector<Vec2> region_samples(const std::vector<Vec2>& shape, double e, doubl
       x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
     for (double x = x0; x <= x1; x += 5 * step)
       for (double y = y0; y <= y1; y += 5 * step)
-        if (in_polygon(shape, {x, y})) base.push_back({x, y});
+        if (in_ring(shape, {x, y})) base.push_back({x, y});
   }
   if (e <= 0) return base;
   // The dilated boundary is reached first: a circle of radius e around every boundary sample
@@ -298,7 +299,7 @@ TEST(FirstEntry, ObstacleEntryAgreesWithSampling) {
     const double exact = first_entry(c, poly);
     double sampled = kNever;
     for (double t = 0; t <= 40; t += 0.005)
-      if (in_polygon(poly, c.at(t))) {
+      if (in_ring(poly, c.at(t))) {
         sampled = t;
         break;
       }
@@ -384,14 +385,14 @@ Map generated_map(std::uint64_t seed) {
 }
 
 /// The planner's plan as the simulator reads plan.json (the same conversion as cmd_plan).
-PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int method) {
-  PlanFile f;
+io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int method) {
+  io::PlanFile f;
   f.found = plan.status == planning::PlanStatus::Found;
   f.reason = plan.reason;
   f.method = method;
   f.tour = plan.tour;
   for (const planning::Leg& l : plan.legs) {
-    PlanLeg leg;
+    io::PlanLeg leg;
     leg.from = l.from;
     leg.to = l.to;
     leg.heading_deg = l.heading_deg;
@@ -408,7 +409,7 @@ PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int m
 }
 
 struct Planned {
-  PlanFile file;
+  io::PlanFile file;
   double seconds = 0;
 };
 
@@ -428,7 +429,7 @@ Planned plan_map(const Map& map, int method) {
   return p;
 }
 
-std::string describe(const Map& map, const PlanFile& plan, const SimReport& report) {
+std::string describe(const Map& map, const io::PlanFile& plan, const SimReport& report) {
   std::ostringstream s;
   for (const LegReport& r : report.legs)
     if (r.first_failure) {
@@ -438,7 +439,7 @@ std::string describe(const Map& map, const PlanFile& plan, const SimReport& repo
                     "map %s method %d seed %llu leg %d (%s -> %s, heading %.17g): point (%.17g, %.17g), "
                     "delta_deg %.17g: %s (%ld of %ld fail)\n",
                     map.name.c_str(), plan.method, static_cast<unsigned long long>(report.seed), r.leg,
-                    node_name(map, r.from).c_str(), node_name(map, r.to).c_str(), r.heading_deg,
+                    io::node_name(map, r.from).c_str(), io::node_name(map, r.to).c_str(), r.heading_deg,
                     t.departure.x, t.departure.y, t.delta_deg, t.detail.c_str(), r.failures, r.trajectories);
       s << buf;
     }
@@ -550,7 +551,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
         SimOptions so;
         so.samples = 300;
         so.seed = 3;
-        const PlanFile file = plan_file(s, plan, method);
+        const io::PlanFile file = plan_file(s, plan, method);
         const SimReport report = simulate(from_there, file, so);
         EXPECT_EQ(report.failures(), 0) << describe(from_there, file, report);
       }
@@ -593,7 +594,7 @@ TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
     EXPECT_EQ(next, 3u);
     EXPECT_EQ(p->legs.back().to, p->tour.back());
     // The simulator checks every leg (other targets are forbidden landmarks there).
-    const PlanFile file = plan_file(scene, *p, 1);
+    const io::PlanFile file = plan_file(scene, *p, 1);
     SimOptions so;
     so.samples = 1000;
     const SimReport report = simulate(map, file, so);
@@ -613,7 +614,7 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
   options.threads = 2;
   const planning::Plan plan = planning::plan(scene, options);
   ASSERT_EQ(plan.status, planning::PlanStatus::Found) << plan.reason;
-  PlanFile file = plan_file(scene, plan, 1);
+  io::PlanFile file = plan_file(scene, plan, 1);
   std::vector<double> ratios;
   for (int leg = 0; leg < static_cast<int>(file.legs.size()); ++leg) {
     if (file.legs[leg].from < 0) continue;
@@ -631,7 +632,7 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
 
   // The measurement can fail: a departure set grown to a box around it holds points whose
   // courses fail, and says so.
-  PlanLeg& middle = file.legs[2];
+  io::PlanLeg& middle = file.legs[2];
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (const PlainPolygon& p : middle.departure)
     for (const Vec2& v : p.outer)
@@ -671,21 +672,21 @@ class PlannedLine : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     map_ = new Map(line_map());
-    for (int method : {1, 2}) plans_[method] = new PlanFile(plan_map(*map_, method).file);
+    for (int method : {1, 2}) plans_[method] = new io::PlanFile(plan_map(*map_, method).file);
   }
   static void TearDownTestSuite() {
     delete map_;
     for (int method : {1, 2}) delete plans_[method];
   }
   static Map* map_;
-  static PlanFile* plans_[3];
+  static io::PlanFile* plans_[3];
 };
 Map* PlannedLine::map_ = nullptr;
-PlanFile* PlannedLine::plans_[3] = {nullptr, nullptr, nullptr};
+io::PlanFile* PlannedLine::plans_[3] = {nullptr, nullptr, nullptr};
 
 TEST_F(PlannedLine, RealPlanPasses) {
   for (int method : {1, 2}) {
-    const PlanFile& p = *plans_[method];
+    const io::PlanFile& p = *plans_[method];
     ASSERT_TRUE(p.found) << "method " << method;
     SimOptions o;
     o.samples = 2000;
@@ -697,13 +698,13 @@ TEST_F(PlannedLine, RealPlanPasses) {
 TEST_F(PlannedLine, DepartureMovedThreeMetresFails) {
   int tested = 0;
   for (int method : {1, 2}) {
-    const PlanFile& p = *plans_[method];
+    const io::PlanFile& p = *plans_[method];
     ASSERT_TRUE(p.found);
     for (std::size_t li = 0; li < p.legs.size(); ++li) {
       if (p.legs[li].from < 0) continue;  // the start is a point of the map, not of the plan
       ++tested;
       for (Vec2 shift : {Vec2{3, 0}, Vec2{-3, 0}, Vec2{0, 3}, Vec2{0, -3}}) {
-        PlanFile moved = p;
+        io::PlanFile moved = p;
         for (PlainPolygon& poly : moved.legs[li].departure)
           for (Vec2& v : poly.outer) v = {v.x + shift.x, v.y + shift.y};
         SimOptions o;
@@ -720,11 +721,11 @@ TEST_F(PlannedLine, HeadingTurnedByTwoAlphaFails) {
   // Every leg with a departure set fails: its vertices were certified for the extreme δ only.
   // (A point start may survive a 2α turn when its goal is dead ahead; the plan still fails.)
   for (int method : {1, 2}) {
-    const PlanFile& p = *plans_[method];
+    const io::PlanFile& p = *plans_[method];
     ASSERT_TRUE(p.found);
     for (double sign : {-1.0, 1.0}) {
-      PlanFile all = p;
-      for (PlanLeg& leg : all.legs) leg.heading_deg += sign * 2 * map_->motion.heading_error_deg;
+      io::PlanFile all = p;
+      for (io::PlanLeg& leg : all.legs) leg.heading_deg += sign * 2 * map_->motion.heading_error_deg;
       SimOptions o;
       o.samples = 500;
       EXPECT_GT(simulate(*map_, all, o).failures(), 0) << "method " << method;
@@ -732,7 +733,7 @@ TEST_F(PlannedLine, HeadingTurnedByTwoAlphaFails) {
     for (std::size_t li = 0; li < p.legs.size(); ++li)
       for (double sign : {-1.0, 1.0}) {
         if (p.legs[li].from < 0) continue;
-        PlanFile turned = p;
+        io::PlanFile turned = p;
         turned.legs[li].heading_deg += sign * 2 * map_->motion.heading_error_deg;
         SimOptions o;
         o.samples = 500;
@@ -749,10 +750,10 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   Landmark l2;
   l2.id = "L2";
   l2.shape = {{0, 30}};
-  PlanFile p;
+  io::PlanFile p;
   p.found = true;
   p.method = 1;
-  PlanLeg start;
+  io::PlanLeg start;
   start.from = -1;
   start.to = 0;
   start.heading_deg = 180;
@@ -787,7 +788,7 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   EXPECT_EQ(now.outcome, Outcome::ForbiddenFirst);
   EXPECT_EQ(now.end_m, 0);
   // The goal missed, beyond max_leg_length_m, an obstacle on the way.
-  PlanFile east = p;
+  io::PlanFile east = p;
   east.legs[0].heading_deg = 90;
   EXPECT_EQ(simulate_trajectory(m, east, 0, {0, 40}, 0).outcome, Outcome::GoalMissed);
   Map short_legs = m;
@@ -797,8 +798,8 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   rock.obstacles.push_back({"rock", {{-1, 37}, {1, 37}, {1, 38}, {-1, 38}}});
   EXPECT_EQ(simulate_trajectory(rock, p, 0, {0, 40}, 0).outcome, Outcome::Obstacle);
   // Method 1: the departure landmark must be seen at departure, for every δ.
-  PlanFile two = p;
-  PlanLeg second;
+  io::PlanFile two = p;
+  io::PlanLeg second;
   second.from = 0;
   second.to = 1;
   second.heading_deg = 180;
@@ -813,9 +814,9 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
 
 TEST(Simulation, PositionErrorsAreWorstCase) {
   Map m = line_map();
-  PlanFile p;
+  io::PlanFile p;
   p.found = true;
-  PlanLeg start;
+  io::PlanLeg start;
   start.to = 0;
   start.heading_deg = 180;
   start.departure_point = m.start.shape.front();
@@ -850,7 +851,7 @@ const std::string kGoodLegs =
 
 TEST(PlanFile, ReadsAPlan) {
   const Map m = line_map();
-  const PlanFile p = parse_plan(plan_text(kGoodLegs), "plan.json", m);
+  const io::PlanFile p = io::parse_plan(plan_text(kGoodLegs), "plan.json", m);
   ASSERT_TRUE(p.found);
   ASSERT_EQ(p.legs.size(), 2u);
   EXPECT_EQ(p.legs[0].from, -1);
@@ -866,7 +867,7 @@ TEST(PlanFile, RejectsPlansThatDoNotMatchTheMap) {
   const Map m = line_map();
   auto rejects = [&](const std::string& text, const std::string& fragment) {
     try {
-      parse_plan(text, "plan.json", m);
+      io::parse_plan(text, "plan.json", m);
       ADD_FAILURE() << "accepted: " << text;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -908,7 +909,7 @@ TEST(PlanFile, RejectsPlansThatDoNotMatchTheMap) {
       "range_max_m");
   Map renamed = m;
   renamed.name = "other";
-  EXPECT_THROW(parse_plan(plan_text(kGoodLegs), "plan.json", renamed), Error);
+  EXPECT_THROW(io::parse_plan(plan_text(kGoodLegs), "plan.json", renamed), Error);
 }
 
 // ---- the command line ---------------------------------------------------------------------------

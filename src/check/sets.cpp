@@ -9,10 +9,10 @@
 #include <memory>
 
 #include "revisit/core/error.h"
+#include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/interval/box_tests.h"
 #include "revisit/interval/ray_tests.h"
-#include "revisit/io/units.h"
 #include "revisit/motion/backprojection.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
@@ -32,24 +32,34 @@ using interval::Quantifier;
 // of Outside boxes; for back/wback/backf it also covers the leg region's 1 m margin.
 constexpr double kMargin = 2;
 
+const char* const kFewDecimals = "give a heading and a cell width with few decimals (e.g. 30, 148.75, 2.5)";
+
 // The double equal to the rational q; throws when there is none (the box tests take exact
 // doubles, and rounding an angle would make the reference check a different set).
 double exact_double(const mpq_class& q, const std::string& what) {
   const double d = q.get_d();
   if (mpq_class(d) != q)
-    throw Error(what + " (" + std::to_string(d) +
-                " deg) is not an exact double; give a "
-                "heading and a cell width with few decimals (e.g. 30, 148.75, 2.5)");
+    throw Error(what + " (" + std::to_string(d) + " deg) is not an exact double; " + kFewDecimals);
+  return d;
+}
+
+// The internal angle of the query's heading as an exact double (see exact_double).
+double exact_internal_deg(const mpq_class& theta) {
+  const double d = theta.get_d();
+  if (mpq_class(d) != theta)
+    throw Error(Parameter{"heading_deg"}, "as an internal angle (" + std::to_string(d) +
+                                              " deg) is not an exact double; " + kFewDecimals);
   return d;
 }
 
 mpq_class checked_cell_width(double cell_deg, bool must_divide_360) {
   if (!std::isfinite(cell_deg) || !(cell_deg > 0) || !(cell_deg <= 45))
-    throw Error("--cell-deg: must be a number of degrees in (0, 45] (got " + std::to_string(cell_deg) + ")");
+    throw Error(Parameter{"cell_deg"},
+                "must be a number of degrees in (0, 45] (got " + std::to_string(cell_deg) + ")");
   const mpq_class w(cell_deg);
   if (must_divide_360 && mpq_class(mpq_class(360) / w).get_den() != 1)
-    throw Error("--cell-deg: " + std::to_string(cell_deg) +
-                " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
+    throw Error(Parameter{"cell_deg"},
+                std::to_string(cell_deg) + " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
   return w;
 }
 
@@ -68,7 +78,7 @@ struct Leg {
 
 Leg leg_of(const Map& map, const SetQuery& q) {
   motion::HeadingGrid grid(checked_cell_width(q.cell_deg, true), mpq_class(map.motion.heading_error_deg));
-  const long k = grid.nearest_cell(io::internal_angle_deg(q.heading_deg));
+  const long k = grid.nearest_cell(internal_angle_deg(q.heading_deg));
   return {grid, k};
 }
 
@@ -79,8 +89,8 @@ std::string num(double v) {
   return buf;
 }
 
-void require(const std::string& value, const char* flag, SetKind kind) {
-  if (value.empty()) throw Error(std::string(flag) + ": required for --set " + set_kind_name(kind));
+void require(const std::string& value, const char* parameter, SetKind kind) {
+  if (value.empty()) throw Error(Parameter{parameter}, "required for the set " + set_kind_name(kind));
 }
 
 }  // namespace
@@ -89,7 +99,8 @@ SetKind parse_set_kind(const std::string& name) {
   for (SetKind k :
        {SetKind::Visibility, SetKind::Regmap, SetKind::A2d, SetKind::Back, SetKind::Wback, SetKind::Backf})
     if (set_kind_name(k) == name) return k;
-  throw Error("--set: unknown set '" + name + "'; use visibility, regmap, a2d, back, wback or backf");
+  throw Error(Parameter{"kind"},
+              "unknown set '" + name + "'; use visibility, regmap, a2d, back, wback or backf");
 }
 
 std::string set_kind_name(SetKind kind) {
@@ -117,8 +128,8 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
   switch (q.kind) {
     case SetKind::Visibility: {
       // V of eq. 3 at the pose (0, 0, θ): the paper's Fig. 2 at the local origin.
-      const mpq_class theta = io::internal_angle_deg(q.heading_deg);
-      p.theta_deg = exact_double(theta, "--heading-deg as an internal angle");
+      const mpq_class theta = internal_angle_deg(q.heading_deg);
+      p.theta_deg = exact_internal_deg(theta);
       p.heading_deg = q.heading_deg;
       p.description = "visibility area V at pose (0, 0), heading " + num(q.heading_deg) + " deg";
       p.references.push_back({"V", interval::visibility(s, {0, 0, p.theta_deg})});
@@ -127,11 +138,11 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       return p;
     }
     case SetKind::Regmap: {
-      require(q.landmark, "--landmark", q.kind);
+      require(q.landmark, "landmark", q.kind);
       const Landmark& l = map.landmark(q.landmark);
-      const mpq_class theta = io::internal_angle_deg(q.heading_deg);
+      const mpq_class theta = internal_angle_deg(q.heading_deg);
       const mpq_class w = checked_cell_width(q.cell_deg, false);
-      p.theta_deg = exact_double(theta, "--heading-deg as an internal angle");
+      p.theta_deg = exact_internal_deg(theta);
       p.heading_deg = q.heading_deg;
       const interval::HeadingCell cell{exact_double(theta - w / 2, "heading cell start"),
                                        exact_double(theta + w / 2, "heading cell end")};
@@ -146,7 +157,7 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       return p;
     }
     case SetKind::A2d: {
-      require(q.landmark, "--landmark", q.kind);
+      require(q.landmark, "landmark", q.kind);
       const Landmark& l = map.landmark(q.landmark);
       p.description = "A2D (range-only registration map) of " + l.id;
       p.references.push_back({"A2D", interval::a2d(s, l)});
@@ -159,18 +170,19 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
       break;
   }
 
-  require(q.to, "--to", q.kind);
+  require(q.to, "to", q.kind);
   const Leg leg = leg_of(map, q);
   const motion::Scene scene(map, leg.grid, q.tol_m);
   const int to = scene.index_of(q.to);
   int from = -1;
   if (q.kind == SetKind::Backf && !q.from.empty()) {
     from = scene.index_of(q.from);
-    if (from == to) throw Error("--from and --to name the same landmark '" + q.to + "'");
+    if (from == to)
+      throw Error(Parameter{"from"}, "names the goal landmark '" + q.to + "' itself; give another one");
   }
   const mpq_class commanded = leg.grid.commanded_deg(leg.k);
   p.theta_deg = exact_double(commanded, "commanded heading");
-  p.heading_deg = io::heading_deg_from_internal(commanded);
+  p.heading_deg = heading_deg_from_internal(commanded);
   p.reach_m = scene.reach().length_m;
   const auto& d = scene.domain();
   p.domain = enlarged({d[0], d[2], d[1], d[3]}, kMargin);

@@ -6,10 +6,10 @@
 #include "commands.h"
 #include "common.h"
 #include "revisit/core/error.h"
+#include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
-#include "revisit/io/units.h"
 #include "revisit/motion/leg.h"
 
 namespace revisit::cli {
@@ -42,9 +42,9 @@ int run_backproject(const BackprojectOptions& o) {
   if (!o.from.empty()) from = scene.index_of(o.from);
   if (from && *from == to) throw Error("--from and --to name the same landmark '" + o.to + "'");
 
-  const long k = grid.nearest_cell(io::internal_angle_deg(o.heading_deg));
+  const long k = grid.nearest_cell(internal_angle_deg(o.heading_deg));
   const mpq_class theta = grid.commanded_deg(k);
-  const double heading = io::heading_deg_from_internal(theta);
+  const double heading = heading_deg_from_internal(theta);
   if (heading != o.heading_deg)
     std::cerr << "revisit: heading " << o.heading_deg << " deg is not on the heading grid; using the nearest"
               << " commanded heading, " << heading << " deg (cell " << grid.reduce(k) << ")\n";

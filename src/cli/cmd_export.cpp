@@ -12,8 +12,8 @@
 #include "revisit/io/map_reader.h"
 #include "revisit/io/moos.h"
 #include "revisit/io/output.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/io/user_file.h"
-#include "revisit/sim/plan_file.h"
 
 namespace revisit::cli {
 namespace {
@@ -66,7 +66,7 @@ int run_export(const ExportOptions& o) {
                   "give the map with --map MAP (or run from where the plan was made)");
   }
   const Map map = io::read_map(map_path);
-  const sim::PlanFile plan = sim::read_plan(o.plan, map);
+  const io::PlanFile plan = io::read_plan(o.plan, map);
   if (!plan.found) {
     std::cerr
         << "revisit: " << o.plan << ": status: no_plan ("

@@ -1,27 +1,21 @@
 // revisit import-csv: turns a chart export (a CSV of charted point features, optionally a
 // GeoJSON of areas) into a map file, so that a user can plan on their own chart.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "commands.h"
-#include "csv_points.h"
 #include "import_map.h"
 #include "revisit/core/error.h"
 #include "revisit/io/geo.h"
+#include "revisit/io/import.h"
 #include "revisit/io/user_file.h"
 
 namespace revisit::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
 
 struct ImportOptions {
   std::string csv;
@@ -31,72 +25,21 @@ struct ImportOptions {
   MapOptions map;
 };
 
-/// The areas of an RFC 7946 FeatureCollection of Polygon features (exterior rings only).
-std::vector<Charted> read_areas(const std::string& path) {
-  const std::string text = io::read_user_file(path, "GeoJSON areas file", io::kMaxMapBytes);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(path + ": invalid JSON (" + io::printable(e.what(), 300) +
-                "); give a GeoJSON FeatureCollection (UTF-8)");
-  }
-  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" || !doc.contains("features") ||
-      !doc["features"].is_array())
-    throw Error(
-        path +
-        ": not a GeoJSON FeatureCollection; give {\"type\": \"FeatureCollection\", \"features\": [...]}");
-  std::vector<Charted> areas;
-  for (std::size_t i = 0; i < doc["features"].size(); ++i) {
-    const json& f = doc["features"][i];
-    Charted c;
-    c.where = path + ": features[" + std::to_string(i) + "]";
-    const json* properties =
-        f.contains("properties") && f["properties"].is_object() ? &f["properties"] : nullptr;
-    if (properties && properties->contains("name") && (*properties)["name"].is_string())
-      c.id = (*properties)["name"];
-    else if (f.contains("id") && f["id"].is_string())
-      c.id = f["id"];
-    else
-      c.id = "area" + std::to_string(i + 1);
-    check_imported_id(c.id, c.where);
-    const json& g = f.contains("geometry") ? f["geometry"] : json();
-    if (!g.is_object() || g.value("type", "") != "Polygon" || !g.contains("coordinates") ||
-        !g["coordinates"].is_array() || g["coordinates"].empty())
-      throw Error(c.where + " (" + c.id +
-                  "): geometry is not a Polygon; give each area as a GeoJSON Polygon");
-    if (g["coordinates"].size() > 1)
-      throw Error(c.where + " (" + c.id +
-                  "): the polygon has holes, which map polygons cannot have; "
-                  "export the exterior ring only, or split the area");
-    for (const json& p : g["coordinates"][0]) {
-      if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
-        throw Error(c.where + " (" + c.id + "): a position is not [lon, lat]; give numbers in degrees");
-      c.shape.push_back({p[0].get<double>(), p[1].get<double>()});
-    }
-    // RFC 7946 rings repeat the first position at the end; map polygons must not.
-    if (c.shape.size() >= 2 && c.shape.front().lon_deg == c.shape.back().lon_deg &&
-        c.shape.front().lat_deg == c.shape.back().lat_deg)
-      c.shape.pop_back();
-    areas.push_back(std::move(c));
-  }
-  return areas;
-}
-
 int run_import(const ImportOptions& o) {
   check_map_options(o.map);
   refuse_overwriting_input(o.map.out, o.csv, "csv");
   if (!o.areas.empty()) refuse_overwriting_input(o.map.out, o.areas, "--areas");
-  std::vector<Charted> points =
-      parse_csv_points(io::read_user_file(o.csv, "CSV file", io::kMaxMapBytes), o.csv);
-  const std::vector<Charted> areas = o.areas.empty() ? std::vector<Charted>{} : read_areas(o.areas);
-  for (Charted& c : points) c.position_error_m = o.position_error_m;
+  std::vector<io::Charted> points =
+      io::parse_csv_points(io::read_user_file(o.csv, "CSV file", io::kMaxMapBytes), o.csv);
+  const std::vector<io::Charted> areas =
+      o.areas.empty() ? std::vector<io::Charted>{} : io::read_geojson_areas(o.areas);
+  for (io::Charted& c : points) c.position_error_m = o.position_error_m;
 
   // Default origin: the south-west corner of the charted points, so local metres are positive.
   GeoOrigin origin;
   origin.lat_deg = o.origin_lat.value_or(HUGE_VAL);
   origin.lon_deg = o.origin_lon.value_or(HUGE_VAL);
-  for (const Charted& c : points) {
+  for (const io::Charted& c : points) {
     if (!o.origin_lat) origin.lat_deg = std::min(origin.lat_deg, c.shape[0].lat_deg);
     if (!o.origin_lon) origin.lon_deg = std::min(origin.lon_deg, c.shape[0].lon_deg);
   }

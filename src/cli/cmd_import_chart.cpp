@@ -121,7 +121,7 @@ int run_import_chart(const ChartOptions& o) {
   const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
 
   std::map<std::string, ClassCount> counts;
-  std::vector<Charted> points, areas;
+  std::vector<io::Charted> points, areas;
   std::vector<std::string> refused;
   std::map<double, int> errors_used;
   std::set<std::string> ids;
@@ -151,7 +151,7 @@ int run_import_chart(const ChartOptions& o) {
         continue;
       }
       ++count.points;
-      Charted c;
+      io::Charted c;
       c.id = unique_id(f.id());
       c.shape = f.rings[0];
       c.where = o.cell + ": " + c.id;
@@ -187,7 +187,7 @@ int run_import_chart(const ChartOptions& o) {
     }
     ++count.areas;
     for (std::size_t k = 0; k < f.rings.size(); ++k) {
-      Charted c;
+      io::Charted c;
       c.id = unique_id(f.rings.size() == 1 ? f.id() : f.id() + "_part" + std::to_string(k + 1));
       c.shape = f.rings[k];
       c.where = o.cell + ": " + c.id;
@@ -235,7 +235,7 @@ int run_import_chart(const ChartOptions& o) {
     std::cerr << holes_filled << " hole(s) of obstruction areas filled (obstacles only forbid more)\n";
 
   // In id order (as the chart exports in maps/data/keywest list them), whatever the cell's order.
-  const auto by_id = [](const Charted& a, const Charted& b) { return a.id < b.id; };
+  const auto by_id = [](const io::Charted& a, const io::Charted& b) { return a.id < b.id; };
   std::sort(points.begin(), points.end(), by_id);
   std::sort(areas.begin(), areas.end(), by_id);
 
@@ -244,8 +244,8 @@ int run_import_chart(const ChartOptions& o) {
   GeoOrigin origin{window.lat0, window.lon0};
   if (!windowed) {
     origin = {HUGE_VAL, HUGE_VAL};
-    for (const std::vector<Charted>* list : {&points, &areas})
-      for (const Charted& c : *list)
+    for (const std::vector<io::Charted>* list : {&points, &areas})
+      for (const io::Charted& c : *list)
         for (const io::LonLat& p : c.shape) {
           origin.lat_deg = std::min(origin.lat_deg, p.lat_deg);
           origin.lon_deg = std::min(origin.lon_deg, p.lon_deg);

@@ -1,6 +1,4 @@
 // revisit plan: a certified plan to revisit the target (paper §IV-D-2 and §V, Fig. 8).
-#include <nlohmann/json.hpp>
-
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -10,10 +8,13 @@
 #include "commands.h"
 #include "common.h"
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/core/time_limit.h"
+#include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/planning/planner.h"
 #include "revisit/viz/html_page.h"
 
@@ -57,73 +58,40 @@ struct PlanCliOptions {
   bool html = false;
 };
 
-nlohmann::json multipolygon(const PlainPolygonSet& set) {
-  nlohmann::json coordinates = nlohmann::json::array();
-  auto ring = [](const std::vector<Vec2>& r) {
-    nlohmann::json j = nlohmann::json::array();
-    for (const Vec2& v : r) j.push_back({v.x, v.y});
-    if (!r.empty()) j.push_back({r.front().x, r.front().y});  // GeoJSON rings are closed
-    return j;
-  };
-  for (const PlainPolygon& p : set) {
-    nlohmann::json poly = nlohmann::json::array({ring(p.outer)});
-    for (const auto& h : p.holes) poly.push_back(ring(h));
-    coordinates.push_back(poly);
-  }
-  return {{"type", "MultiPolygon"}, {"coordinates", coordinates}};
-}
-
 std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
 
-/// The start leg's departure: the start set, or the start point.
-nlohmann::json start_geometry(const motion::Scene& scene) {
-  if (!scene.start_outer().is_empty()) return multipolygon(geometry::to_plain(scene.start_outer()));
-  const Vec2 s = scene.map().start.shape.front();
-  return {{"type", "Point"}, {"coordinates", {s.x, s.y}}};
-}
-
-std::string plan_json(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
-  const Map& m = scene.map();
-  nlohmann::json j;
-  j["status"] = plan.status == planning::PlanStatus::Found ? "found" : "no_plan";
-  if (plan.status != planning::PlanStatus::Found) j["reason"] = plan.reason;
-  j["method"] = o.method;
-  j["map"] = {{"name", m.name}, {"file", o.map}};
-  nlohmann::json motion = {{"heading_error_deg", m.motion.heading_error_deg},
-                           {"speed_mps", m.motion.speed_mps},
-                           {"speed_error", m.motion.speed_error}};
-  if (m.motion.max_leg_length_m) motion["max_leg_length_m"] = *m.motion.max_leg_length_m;
-  j["parameters"] = {{"heading_cell_deg", o.heading_cell_deg},
-                     {"k", o.k},
-                     {"tol_m", o.tol_m},
-                     {"margin_m", o.margin_m},
-                     {"relocation_error_m", o.relocation_error_m},
-                     {"memory_mb", static_cast<long long>(o.memory_mb)},
-                     {"full_graph", o.full_graph},
-                     {"sensor",
-                      {{"range_min_m", m.sensor.range_min_m},
-                       {"range_max_m", m.sensor.range_max_m},
-                       {"half_aperture_deg", m.sensor.half_aperture_deg}}},
-                     {"motion", motion}};
-  nlohmann::json legs = nlohmann::json::array();
-  for (const planning::Leg& leg : plan.legs) {
-    legs.push_back({{"from", node_id(scene, leg.from)},
-                    {"to", node_id(scene, leg.to)},
-                    {"heading_deg", leg.heading_deg},
-                    {"departure", leg.from < 0 ? start_geometry(scene) : multipolygon(leg.written_departure)},
-                    {"departure_area_m2", leg.departure_area_m2},
-                    {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
-                    {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});
+/// The plan as plan.json holds it: Scene indices are the map's (landmarks, then targets); the
+/// start leg departs from the start set, or from the start point.
+io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
+  io::PlanFile f;
+  f.found = plan.status == planning::PlanStatus::Found;
+  f.reason = plan.reason;
+  f.method = o.method;
+  f.map_file = o.map;
+  f.parameters = {
+      o.heading_cell_deg, o.k, o.tol_m, o.margin_m, o.relocation_error_m, static_cast<long long>(o.memory_mb),
+      o.full_graph};
+  for (const planning::Leg& l : plan.legs) {
+    io::PlanLeg leg;
+    leg.from = l.from;
+    leg.to = l.to;
+    leg.heading_deg = l.heading_deg;
+    if (l.from >= 0)
+      leg.departure = l.written_departure;
+    else if (!scene.start_outer().is_empty())
+      leg.departure = geometry::to_plain(scene.start_outer());
+    else
+      leg.departure_point = scene.map().start.shape.front();
+    leg.departure_area_m2 = l.departure_area_m2;
+    leg.distance_m = l.distance_m;
+    leg.duration_s = l.duration_s;
+    f.legs.push_back(std::move(leg));
   }
-  if (plan.status == planning::PlanStatus::Found) {
-    nlohmann::json tour = nlohmann::json::array();
-    for (int t : plan.tour) tour.push_back(scene.landmark(t).id);
-    j["tour"] = tour;
-  }
-  j["legs"] = legs;
-  j["cost_m"] = plan.cost_m;
-  j["edges"] = {{"candidate", plan.candidate_edges}, {"evaluated", plan.evaluated_edges}};
-  return j.dump(2) + "\n";
+  f.tour = plan.tour;
+  f.cost_m = plan.cost_m;
+  f.candidate_edges = plan.candidate_edges;
+  f.evaluated_edges = plan.evaluated_edges;
+  return f;
 }
 
 void print_table(const motion::Scene& scene, const planning::Plan& plan) {
@@ -143,7 +111,7 @@ void print_table(const motion::Scene& scene, const planning::Plan& plan) {
 }
 
 Vec2 node_point(const motion::Scene& scene, int i) {
-  return i < 0 ? scene.map().start.shape.front() : planning::centroid(scene.landmark(i));
+  return i < 0 ? scene.map().start.shape.front() : centroid(scene.landmark(i).shape);
 }
 
 /// The launch region's parts as features of layer "launch".
@@ -207,7 +175,7 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
                         {{"layer", "edge"},
                          {"from", node_id(scene, e.from)},
                          {"to", node_id(scene, e.to)},
-                         {"heading_deg", std::fmod(std::fmod(90 - theta, 360) + 360, 360)}});
+                         {"heading_deg", heading_deg_from_internal_approx(theta)}});
       }
   return layers;
 }
@@ -339,7 +307,7 @@ int run_plan(const PlanCliOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 
-  out.write("plan.json", plan_json(scene, plan, o));
+  out.write("plan.json", io::plan_json(plan_file(scene, plan, o), scene.map()));
   io::FeatureCollection layers;
   try {
     layers = plan_layers(scene, plan, o);

@@ -4,10 +4,10 @@
 #include "commands.h"
 #include "common.h"
 #include "revisit/core/error.h"
+#include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
-#include "revisit/io/units.h"
 #include "revisit/registration/registration.h"
 
 namespace revisit::cli {
@@ -29,7 +29,7 @@ int run_regmap(const RegmapOptions& o) {
   check_tol_m(o.tol_m);
   if (!(o.margin_m > 0 && o.margin_m <= 0.5))
     throw Error("--margin-m: must be in (0, 0.5] metres (got " + fixed(o.margin_m) + ")");
-  const mpq_class theta = io::internal_angle_deg(o.heading_deg);
+  const mpq_class theta = internal_angle_deg(o.heading_deg);
   const mpq_class w = cell_width(o.cell_deg, "--cell-deg");
   const registration::HeadingCell cell{theta - w / 2, theta + w / 2};
   io::OutputDir out(o.out, {"regmap.local.geojson", "regmap.geojson", "regmap.svg"});

@@ -10,15 +10,14 @@
 #include "commands.h"
 #include "common.h"
 #include "revisit/core/error.h"
+#include "revisit/core/units.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/sim/simulate.h"
 
 namespace revisit::cli {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct SimulateCliOptions {
   std::string map;
@@ -37,22 +36,22 @@ std::string g17(double v) {
   return buf;
 }
 
-std::string leg_name(const Map& map, const sim::PlanLeg& leg) {
-  return sim::node_name(map, leg.from) + " -> " + sim::node_name(map, leg.to);
+std::string leg_name(const Map& map, const io::PlanLeg& leg) {
+  return io::node_name(map, leg.from) + " -> " + io::node_name(map, leg.to);
 }
 
 Vec2 point_on(const sim::Trajectory& t, double s) {
   return {t.departure.x + s * std::cos(t.course_rad), t.departure.y + s * std::sin(t.course_rad)};
 }
 
-io::FeatureCollection trajectory_layers(const Map& map, const sim::PlanFile& plan,
+io::FeatureCollection trajectory_layers(const Map& map, const io::PlanFile& plan,
                                         const sim::SimReport& report) {
   io::FeatureCollection layers;
   layers.set_name("simulate " + map.name);
   if (map.origin) layers.set_origin(*map.origin);
   for (const sim::LegReport& r : report.legs) {
-    const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
-    const std::string from = sim::node_name(map, leg.from), to = sim::node_name(map, leg.to);
+    const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const std::string from = io::node_name(map, leg.from), to = io::node_name(map, leg.to);
     if (!leg.departure.empty())
       layers.add_polygon_set(leg.departure, {{"layer", "departure"},
                                              {"side", "inner"},
@@ -77,12 +76,12 @@ io::FeatureCollection trajectory_layers(const Map& map, const sim::PlanFile& pla
   return layers;
 }
 
-std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report) {
+std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::SimReport& report) {
   const sim::Sonar sonar = sim::sonar_of(map.sensor);
   std::vector<std::array<double, 4>> boxes;
   auto grow = [&](const Vec2& v) { boxes.push_back({v.x, v.y, v.x, v.y}); };
-  for (int i = 0; i < sim::landmark_count(map); ++i)
-    for (const Vec2& v : sim::landmark_at(map, i).shape) grow(v);
+  for (int i = 0; i < io::landmark_count(map); ++i)
+    for (const Vec2& v : io::landmark_at(map, i).shape) grow(v);
   for (const Vec2& v : map.start.shape) grow(v);
   for (const sim::LegReport& r : report.legs)
     for (const sim::Trajectory& t : r.kept) grow(point_on(t, t.end_m));
@@ -97,15 +96,15 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
   const io::Style failure = paint("none", "#d62728", 1.8, 0);
   const io::Style sector = paint("#1f5fbf", "#1f5fbf", 0.8, 0.10);
   const io::Style magenta = paint("none", "#d400d4", 1.2, 0);
-  for (int i = 0; i < sim::landmark_count(map); ++i) {
-    const Landmark& l = sim::landmark_at(map, i);
+  for (int i = 0; i < io::landmark_count(map); ++i) {
+    const Landmark& l = io::landmark_at(map, i);
     if (l.is_point()) {
       fig.add_circle(l.shape.front(), map.sensor.range_min_m, ring);
       fig.add_circle(l.shape.front(), map.sensor.range_max_m, ring);
     }
   }
   for (const Obstacle& o : map.obstacles) fig.add_polygon(o.polygon, obstacle);
-  for (const sim::PlanLeg& leg : plan.legs)
+  for (const io::PlanLeg& leg : plan.legs)
     if (!leg.departure.empty()) fig.add_polygon_set(leg.departure, departure);
   for (std::size_t li = 0; li < report.legs.size(); ++li) {
     const sim::LegReport& r = report.legs[li];
@@ -135,8 +134,8 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
     for (std::size_t k = 0; k < r.departure_points.size(); ++k)
       fig.add_marker(r.departure_points[k], io::Marker::Dot, 2.5, "#b30000");
   }
-  for (int i = 0; i < sim::landmark_count(map); ++i)
-    draw_landmark(fig, sim::landmark_at(map, i),
+  for (int i = 0; i < io::landmark_count(map); ++i)
+    draw_landmark(fig, io::landmark_at(map, i),
                   i >= static_cast<int>(map.landmarks.size()) ? "#d62728" : "#2ca02c", true);
   fig.add_marker(map.start.shape.front(), io::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(map.start.shape.front(), "start");
@@ -151,15 +150,15 @@ std::string simulate_svg(const Map& map, const sim::PlanFile& plan, const sim::S
   return fig.to_string();
 }
 
-void print_report(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report) {
+void print_report(const Map& map, const io::PlanFile& plan, const sim::SimReport& report) {
   const double v = map.motion.speed_mps, ev = map.motion.speed_error;
   std::printf("%-4s %-8s %-8s %11s %12s %9s %23s %21s\n", "leg", "from", "to", "heading_deg", "trajectories",
               "failures", "first detection (m)", "duration (s)");
   for (const sim::LegReport& r : report.legs) {
-    const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
     const bool any = std::isfinite(r.min_detection_m);
-    std::printf("%-4d %-8s %-8s %11.2f %12ld %9ld %23s %21s\n", r.leg, sim::node_name(map, leg.from).c_str(),
-                sim::node_name(map, leg.to).c_str(), leg.heading_deg, r.trajectories, r.failures,
+    std::printf("%-4d %-8s %-8s %11.2f %12ld %9ld %23s %21s\n", r.leg, io::node_name(map, leg.from).c_str(),
+                io::node_name(map, leg.to).c_str(), leg.heading_deg, r.trajectories, r.failures,
                 any ? (fixed(r.min_detection_m, 2) + " .. " + fixed(r.max_detection_m, 2)).c_str() : "-",
                 any ? (fixed(r.min_detection_m / (v * (1 + ev)), 1) + " .. " +
                        fixed(r.max_detection_m / (v * (1 - ev)), 1))
@@ -171,12 +170,12 @@ void print_report(const Map& map, const sim::PlanFile& plan, const sim::SimRepor
   }
 }
 
-void print_failures(const Map& map, const sim::PlanFile& plan, const sim::SimReport& report,
+void print_failures(const Map& map, const io::PlanFile& plan, const sim::SimReport& report,
                     const std::string& map_path, const std::string& plan_path) {
   for (const sim::LegReport& r : report.legs) {
     if (!r.first_failure) continue;
     const sim::Trajectory& t = *r.first_failure;
-    const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
     std::printf("FAILURE seed %" PRIu64
                 " leg %d (%s, heading %s deg): point (%s, %s), delta_deg %s: %s: %s\n",
                 report.seed, r.leg, leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(),
@@ -188,7 +187,7 @@ void print_failures(const Map& map, const sim::PlanFile& plan, const sim::SimRep
   }
 }
 
-int run_replay(const Map& map, const sim::PlanFile& plan, const SimulateCliOptions& o) {
+int run_replay(const Map& map, const io::PlanFile& plan, const SimulateCliOptions& o) {
   if (o.leg < 0 || o.leg >= static_cast<int>(plan.legs.size()))
     throw Error("--leg: the plan has legs 0 to " + std::to_string(static_cast<int>(plan.legs.size()) - 1));
   if (o.point.size() != 2 || !std::isfinite(o.point[0]) || !std::isfinite(o.point[1]))
@@ -198,10 +197,10 @@ int run_replay(const Map& map, const sim::PlanFile& plan, const SimulateCliOptio
     throw Error("--delta-deg: must be within the compass error [-" + fixed(alpha) + ", " + fixed(alpha) +
                 "] degrees");
   const sim::Trajectory t = sim::simulate_trajectory(map, plan, o.leg, {o.point[0], o.point[1]}, o.delta_deg);
-  const sim::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
+  const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
   std::printf("leg %d (%s), heading %s deg, delta %s deg, course %s deg (internal): %s%s%s\n", o.leg,
               leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(o.delta_deg).c_str(),
-              g17(t.course_rad * 180 / kPi).c_str(), sim::outcome_name(t.outcome).c_str(),
+              g17(degrees(t.course_rad)).c_str(), sim::outcome_name(t.outcome).c_str(),
               t.ok() ? ", goal detected at " : ": ",
               t.ok() ? (fixed(t.detection_m, 6) + " m").c_str() : t.detail.c_str());
   return t.ok() ? 0 : 1;
@@ -213,7 +212,7 @@ int run_simulate(const SimulateCliOptions& o) {
     throw Error("--samples: must be in [1, 1000000] trajectories per leg (got " + std::to_string(o.samples) +
                 "); each trajectory is simulated and drawn, and a million already bounds the failure rate "
                 "to about 1e-6; use e.g. 2000");
-  const sim::PlanFile plan = sim::read_plan(o.plan, map);
+  const io::PlanFile plan = io::read_plan(o.plan, map);
   if (o.leg >= 0 || !o.point.empty()) return run_replay(map, plan, o);
   return simulate_plan_file(map, o.map, o.plan, o.samples, o.seed, o.out);
 }
@@ -222,7 +221,7 @@ int run_simulate(const SimulateCliOptions& o) {
 
 int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
                        std::uint64_t seed, const std::string& out_dir) {
-  const sim::PlanFile plan = sim::read_plan(plan_path, map);
+  const io::PlanFile plan = io::read_plan(plan_path, map);
   if (!plan.found) {
     std::printf("no plan to simulate (%s): %s\n", plan_path.c_str(), plan.reason.c_str());
     return 1;

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "common.h"
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/io/geo.h"
 #include "revisit/io/map_reader.h"
 
@@ -16,24 +17,6 @@ namespace {
 struct ValidateOptions {
   std::string map;
 };
-
-/// Centre of a landmark for spacing statistics: the point, or the polygon's area centroid
-/// (doubles: a report, not a certified quantity).
-Vec2 centre(const std::vector<Vec2>& shape) {
-  if (shape.size() == 1) return shape.front();
-  double a = 0, cx = 0, cy = 0;
-  const Vec2 o = shape.front();  // relative to a vertex: well conditioned far from the origin
-  for (std::size_t i = 0; i < shape.size(); ++i) {
-    const Vec2 p{shape[i].x - o.x, shape[i].y - o.y};
-    const Vec2& n = shape[(i + 1) % shape.size()];
-    const Vec2 q{n.x - o.x, n.y - o.y};
-    const double cross = p.x * q.y - q.x * p.y;
-    a += cross;
-    cx += (p.x + q.x) * cross;
-    cy += (p.y + q.y) * cross;
-  }
-  return {o.x + cx / (3 * a), o.y + cy / (3 * a)};
-}
 
 /// Bounding box (xmin, ymin, xmax, ymax) that grows with points.
 struct Extent {
@@ -175,8 +158,8 @@ int run_validate(const ValidateOptions& o) {
   // Spacing of the relocation chain (landmarks and the target): a leg can only be certified
   // between features whose registration maps are close, so this is the first thing to know.
   std::vector<Vec2> centres;
-  for (const Landmark& l : map.landmarks) centres.push_back(centre(l.shape));
-  for (const Landmark& t : map.targets) centres.push_back(centre(t.shape));
+  for (const Landmark& l : map.landmarks) centres.push_back(centroid(l.shape));
+  for (const Landmark& t : map.targets) centres.push_back(centroid(t.shape));
   if (centres.size() >= 2) {
     std::vector<double> nearest = nearest_neighbour_distances(centres);
     std::sort(nearest.begin(), nearest.end());

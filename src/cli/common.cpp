@@ -6,11 +6,40 @@
 #include <limits>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/sensor/visibility.h"
 
 namespace revisit::cli {
+
+std::string flag_of(const std::string& parameter) {
+  // Library parameter (field or argument name) → the flag that sets it, in every command.
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"cell_deg", "--cell-deg"},
+      {"depth_m", "--depth-m"},
+      {"from", "--from"},
+      {"heading_deg", "--heading-deg"},
+      {"in_order", "--in-order"},
+      {"k", "--k"},
+      {"kind", "--set"},
+      {"landmark", "--landmark"},
+      {"margin_m", "--margin-m"},
+      {"samples", "--samples"},
+      {"speed_mps", "--speed-mps"},
+      {"target", "--target"},
+      {"to", "--to"},
+      {"tol_m", "--tol-m"},
+      {"turn_s", "--turn-s"},
+  };
+  for (const auto& [name, flag] : kFlags)
+    if (parameter == name) return flag;
+  return parameter;
+}
+
+std::string user_message(const Error& e) {
+  return e.parameter().empty() ? std::string(e.what()) : flag_of(e.parameter()) + ": " + e.detail();
+}
 
 PlainPolygonSet written(const PolygonSet& set, const std::string& side) {
   return side == "outer" ? geometry::to_plain_around(set) : geometry::to_plain_inside(set);
@@ -151,25 +180,9 @@ PlainPolygonSet sector_at(const Sensor& s, const Vec2& pose, const mpq_class& he
   return geometry::to_plain(sensor::visibility_area(s, geometry::exact_point(pose), heading_deg, 0.05).outer);
 }
 
-namespace {
-
-bool in_ring(const std::vector<Vec2>& r, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++)
-    if ((r[i].y > p.y) != (r[j].y > p.y) &&
-        p.x < (r[j].x - r[i].x) * (p.y - r[i].y) / (r[j].y - r[i].y) + r[i].x)
-      inside = !inside;
-  return inside;
-}
-
-}  // namespace
-
 double ray_hit(const PlainPolygonSet& set, const Vec2& p, double phi) {
-  for (const PlainPolygon& poly : set) {
-    bool hole = false;
-    for (const auto& h : poly.holes) hole = hole || in_ring(h, p);
-    if (in_ring(poly.outer, p) && !hole) return 0;
-  }
+  for (const PlainPolygon& poly : set)
+    if (in_polygon(poly, p)) return 0;
   const double ux = std::cos(phi), uy = std::sin(phi);
   double best = std::numeric_limits<double>::infinity();
   auto scan = [&](const std::vector<Vec2>& ring) {

@@ -8,12 +8,21 @@
 #include <vector>
 
 #include "revisit/core/certainty.h"
+#include "revisit/core/error.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
 #include "revisit/io/geojson.h"
 #include "revisit/io/svg.h"
 
 namespace revisit::cli {
+
+/// The flag of a library parameter (revisit::Parameter, e.g. "tol_m" → "--tol-m"), from the
+/// one table of them; a parameter missing from it is printed as the library names it.
+std::string flag_of(const std::string& parameter);
+
+/// The message of `e` as the command line prints it: a parameter named by its flag, e.g.
+/// "--tol-m: must be a positive number of metres".
+std::string user_message(const Error& e);
 
 /// The exact rational of a user value in degrees (a double is a rational).
 mpq_class exact_deg(double deg);

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "revisit/core/error.h"
 #include "revisit/io/map_reader.h"
@@ -14,54 +13,11 @@ namespace revisit::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
-
-json lonlat(const io::LonLat& g) { return json::array({g.lon_deg, g.lat_deg}); }
 
 std::string decimals(double v, int n) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", n, v);
   return buf;
-}
-
-/// The map text: top-level members one per line, one landmark or obstacle per line.
-std::string map_text(const json& head, const std::vector<json>& landmarks, const json& target,
-                     const json& start, const std::vector<json>& obstacles) {
-  std::string text = "{\n";
-  for (const auto& m : head.items()) text += "  " + json(m.key()).dump() + ": " + m.value().dump() + ",\n";
-  const auto list = [&text](const char* key, const std::vector<json>& items) {
-    text += std::string("  \"") + key + "\": [";
-    for (std::size_t i = 0; i < items.size(); ++i) text += (i == 0 ? "\n    " : ",\n    ") + items[i].dump();
-    text += "\n  ],\n";
-  };
-  list("landmarks", landmarks);
-  text += "  \"target\": " + target.dump() + ",\n  \"start\": " + start.dump();
-  if (!obstacles.empty()) {
-    text += ",\n";
-    list("obstacles", obstacles);
-    text.erase(text.size() - 2, 1);  // no comma after the last member
-  } else {
-    text += "\n";
-  }
-  return text + "}\n";
-}
-
-void shape_member(const Charted& c, json& item) {
-  if (c.shape.size() == 1) {
-    item["lonlat"] = lonlat(c.shape[0]);
-  } else {
-    json ring = json::array();
-    for (const io::LonLat& g : c.shape) ring.push_back(lonlat(g));
-    item["lonlat_polygon"] = std::move(ring);
-  }
-}
-
-json landmark(const Charted& c) {
-  json item;
-  item["id"] = c.id;
-  shape_member(c, item);
-  if (c.position_error_m != 0) item["position_error_m"] = c.position_error_m;
-  return item;
 }
 
 }  // namespace
@@ -104,48 +60,22 @@ void refuse_overwriting_input(const std::string& out, const std::string& input, 
                 "); writing the map there would overwrite it; give another --out, e.g. maps/mine.json");
 }
 
-Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<Charted> points,
-                       const std::vector<Charted>& areas, const std::string& source, const std::string& what,
-                       const std::string& default_name) {
-  const auto target_it =
-      std::find_if(points.begin(), points.end(), [&](const Charted& c) { return c.id == o.target; });
-  if (target_it == points.end())
-    throw Error(source + ": --target " + o.target + ": no " + what +
-                " has this id; give the id (or name) of a charted feature, e.g. " +
-                (points.empty() ? std::string("WRECKS_02261104C63D1CCC") : points.front().id));
-  const Charted target = *target_it;
-  points.erase(target_it);
-
-  std::vector<json> landmarks, obstacles;
-  for (const Charted& c : points) landmarks.push_back(landmark(c));
-  for (const Charted& a : areas) {
-    if (o.areas_as == "landmarks") {
-      landmarks.push_back(landmark(a));
-    } else {
-      json item;
-      item["id"] = a.id;
-      shape_member(a, item);
-      obstacles.push_back(std::move(item));
-    }
-  }
-
-  json head;
-  head["name"] = o.name.empty() ? default_name : o.name;
-  head["origin"] = {{"lat", origin.lat_deg}, {"lon", origin.lon_deg}};
-  head["sensor"] = {{"range_min_m", o.range_min_m},
-                    {"range_max_m", o.range_max_m},
-                    {"half_aperture_deg", o.half_aperture_deg}};
-  head["motion"] = {
-      {"heading_error_deg", o.heading_error_deg}, {"speed_mps", o.speed_mps}, {"speed_error", o.speed_error}};
-  if (o.max_leg_length_m) head["motion"]["max_leg_length_m"] = *o.max_leg_length_m;
-  json start;
+Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<io::Charted> points,
+                       const std::vector<io::Charted>& areas, const std::string& source,
+                       const std::string& what, const std::string& default_name) {
+  io::ImportedMap m;
+  m.target = o.target;
+  m.name = o.name.empty() ? default_name : o.name;
+  m.origin = origin;
   if (!o.start_lonlat.empty())
-    start["lonlat"] = json::array({o.start_lonlat[0], o.start_lonlat[1]});
+    m.start_lonlat = io::LonLat{o.start_lonlat[0], o.start_lonlat[1]};
   else
-    start["point"] = json::array({o.start_m[0], o.start_m[1]});
-  if (o.start_radius_m != 0) start["radius_m"] = o.start_radius_m;
-
-  const std::string text = map_text(head, landmarks, landmark(target), start, obstacles);
+    m.start_m = Vec2{o.start_m[0], o.start_m[1]};
+  m.start_radius_m = o.start_radius_m;
+  m.sensor = {o.range_min_m, o.range_max_m, o.half_aperture_deg};
+  m.motion = {o.heading_error_deg, o.speed_mps, o.speed_error, o.max_leg_length_m};
+  m.areas_as_landmarks = o.areas_as == "landmarks";
+  const std::string text = io::imported_map_text(m, std::move(points), areas, source, what);
   // The map reader is the judge: what it refuses is not written (every problem is listed,
   // named by the output file and the feature).
   io::MapDiagnosis diagnosis = io::diagnose_map_text(text, o.out);

@@ -1,6 +1,6 @@
 // What the import commands share (import-csv, import-chart): the sensor, motion, start and
-// output options, and the writing of the map file — built as text, judged by the map reader,
-// written atomically. No CGAL.
+// output options, and the writing of the map file — its text made by io/import.h, judged by
+// the map reader, written atomically. No CGAL.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,16 +11,9 @@
 
 #include "revisit/core/map.h"
 #include "revisit/io/geo.h"
+#include "revisit/io/import.h"
 
 namespace revisit::cli {
-
-/// One charted feature: its id and WGS-84 position (or ring, for an area).
-struct Charted {
-  std::string id;
-  std::vector<io::LonLat> shape;  ///< one position, or an open ring
-  std::string where;              ///< "<file>: line N" or "<file>: features[i]", for messages
-  double position_error_m = 0;    ///< written when not 0 (landmarks only)
-};
 
 /// The options of a map made from a chart, other than where the features come from.
 struct MapOptions {
@@ -51,8 +44,8 @@ void refuse_overwriting_input(const std::string& out, const std::string& input, 
 /// the input in messages, `what` a feature of it ("row"), `default_name` the map name when
 /// --name is not given. The map reader judges the text first: nothing is written unless the
 /// map is valid. Prints one line on stdout; returns the map as read back. Throws revisit::Error.
-Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<Charted> points,
-                       const std::vector<Charted>& areas, const std::string& source, const std::string& what,
-                       const std::string& default_name);
+Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<io::Charted> points,
+                       const std::vector<io::Charted>& areas, const std::string& source,
+                       const std::string& what, const std::string& default_name);
 
 }  // namespace revisit::cli

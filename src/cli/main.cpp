@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.h"
+#include "common.h"
 #include "revisit/core/error.h"
 #include "revisit/core/time_limit.h"
 
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     return run();
   } catch (const revisit::Error& e) {
     // A bad map lists every problem, one per line: prefix each, so each line reads alone.
-    std::string message = e.what();
+    std::string message = revisit::cli::user_message(e);
     const std::string prefix = "\nrevisit: error: ";
     for (auto at = message.find('\n'); at != std::string::npos; at = message.find('\n', at + prefix.size()))
       message.replace(at, 1, prefix);

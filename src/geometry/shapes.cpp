@@ -72,8 +72,10 @@ std::vector<Point> arc_chain(double r, double a, double b, const RationalDirecti
                              const RationalDirection* last, ArcSide side, double tol) {
   const double segments = std::ceil((b - a) / step_deg(r, tol));
   if (!(segments <= kMaxArcSegments))  // also NaN and infinity: never cast those to int
-    throw Error("an arc of radius " + std::to_string(r) + " m at tolerance " + std::to_string(tol) +
-                " m would need more than 1e6 segments; give a larger --tol-m (at least 1e-4 m)");
+    throw Error(Parameter{"tol_m"}, "an arc of radius " + std::to_string(r) + " m at tolerance " +
+                                        std::to_string(tol) +
+                                        " m would need more than 1e6 segments; give a larger tolerance (at "
+                                        "least 1e-4 m)");
   const int n = std::max(1, static_cast<int>(segments));
   const double step = (b - a) / n;
   const bool closed = first == nullptr;

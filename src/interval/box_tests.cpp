@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 
 namespace revisit::interval {
 
@@ -63,14 +64,9 @@ void check_polygon(const std::vector<Vec2>& poly) {
     throw Error("interval: polygon landmark: need at least 3 vertices (got " + std::to_string(poly.size()) +
                 ")");
   }
-  double twice_area = 0;  // validation only: rounding is irrelevant to a "≠ 0" check
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    check_point(poly[i], "polygon landmark vertex");
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[(i + 1) % poly.size()];
-    twice_area += a.x * b.y - a.y * b.x;
-  }
-  if (!(twice_area != 0)) {
+  for (const Vec2& v : poly) check_point(v, "polygon landmark vertex");
+  // Validation only: rounding is irrelevant to a "≠ 0" check.
+  if (!(signed_ring_area(poly) != 0)) {
     throw Error("interval: polygon landmark: zero area (degenerate polygon)");
   }
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/io/geo.h"
 #include "revisit/io/output.h"
 
@@ -21,21 +22,6 @@ void check_finite(const Vec2& p, const char* what) {
     throw Error(std::string("GeoJSON ") + what +
                 ": a coordinate is not finite; this is a bug in the caller (only finite "
                 "metres can be written)");
-}
-
-/// Twice the signed area in doubles: only used to choose the winding of a display copy.
-/// Relative to the first vertex, so that lon/lat rings (tiny differences of large numbers)
-/// are as well conditioned as metre rings.
-double twice_signed_area(const std::vector<Vec2>& ring) {
-  double sum = 0;
-  const Vec2 o = ring.front();
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[(i + 1) % ring.size()];
-    // Trapezoids: better conditioned than x·y products.
-    sum += ((a.x - o.x) - (b.x - o.x)) * ((a.y - o.y) + (b.y - o.y));
-  }
-  return sum;
 }
 
 /// A ring with the requested winding, closed (first vertex repeated, RFC 7946 §3.1.6).

@@ -38,18 +38,18 @@ std::string entry(int method, bool first) {
 
 }  // namespace
 
-Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::string& source, double speed_mps,
+Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string& source, double speed_mps,
                      double depth_m, double turn_s) {
   if (!plan.found || plan.legs.empty())
     throw Error(source + ": status: the plan file holds no plan (" +
                 (plan.reason.empty() ? "no_plan" : plan.reason) +
                 "); there is no mission to export: plan again (another map, method or heading cell)");
   if (!(std::isfinite(speed_mps) && speed_mps > 0))
-    throw Error("--speed-mps " + num(speed_mps) + ": must be a finite speed > 0 (m/s)");
+    throw Error(Parameter{"speed_mps"}, num(speed_mps) + ": must be a finite speed > 0 (m/s)");
   if (!(std::isfinite(depth_m) && depth_m >= 0))
-    throw Error("--depth-m " + num(depth_m) + ": must be a finite depth >= 0 (metres, positive down)");
+    throw Error(Parameter{"depth_m"}, num(depth_m) + ": must be a finite depth >= 0 (metres, positive down)");
   if (!(std::isfinite(turn_s) && turn_s >= 0))
-    throw Error("--turn-s " + num(turn_s) + ": must be a finite time >= 0 (seconds)");
+    throw Error(Parameter{"turn_s"}, num(turn_s) + ": must be a finite time >= 0 (seconds)");
   Mission m;
   m.turn_s = plan.method == 2 ? turn_s : 0;
   m.name = map.name;
@@ -62,11 +62,11 @@ Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::strin
   const double slow = speed_mps * (1 - map.motion.speed_error),
                fast = speed_mps * (1 + map.motion.speed_error);
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
-    const sim::PlanLeg& l = plan.legs[i];
+    const io::PlanLeg& l = plan.legs[i];
     MissionLeg leg;
     leg.number = static_cast<int>(i) + 1;
-    leg.from = sim::node_name(map, l.from);
-    leg.to = sim::node_name(map, l.to);
+    leg.from = io::node_name(map, l.from);
+    leg.to = io::node_name(map, l.to);
     leg.heading_deg = l.heading_deg;
     leg.distance_max_m = l.distance_m[1];
     if (speed_mps == map.motion.speed_mps && l.duration_s[1] > 0) {

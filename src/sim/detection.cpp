@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "revisit/core/plain_geometry.h"
+#include "revisit/core/units.h"
+
 namespace revisit::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Contact points are accepted on a piece within these slacks. A slack can only accept a
 // contact that misses a piece by ~1e-12 m (or rad): far below anything the certified sets
@@ -112,7 +113,7 @@ Pieces region_pieces(const std::vector<Vec2>& shape, double e) {
 }
 
 bool in_region(const std::vector<Vec2>& shape, double e, const Vec2& z) {
-  if (shape.size() >= 3 && in_polygon(shape, z)) return true;
+  if (shape.size() >= 3 && in_ring(shape, z)) return true;
   if (shape.size() == 1) return norm(z - shape.front()) <= e;
   return distance_to_polygon(shape, z) <= e;
 }
@@ -277,7 +278,7 @@ Vec2 neg(Vec2 a) { return {-a.x, -a.y}; }
 }  // namespace
 
 Sonar sonar_of(const Sensor& sensor) {
-  return {sensor.range_min_m, sensor.range_max_m, sensor.half_aperture_deg * kPi / 180};
+  return {sensor.range_min_m, sensor.range_max_m, radians(sensor.half_aperture_deg)};
 }
 
 Sonar ring_of(const Sonar& sonar) { return {sonar.range_min_m, sonar.range_max_m, kPi}; }
@@ -372,37 +373,9 @@ double first_detection(const Sonar& s, const Course& course, const std::vector<V
   return best;
 }
 
-bool in_polygon_with_holes(const PlainPolygon& polygon, const Vec2& p) {
-  if (!in_polygon(polygon.outer, p)) return false;
-  for (const auto& h : polygon.holes)
-    if (in_polygon(h, p)) return false;
-  return true;
-}
-
-double ring_area(const std::vector<Vec2>& r) {
-  double a = 0;
-  for (std::size_t i = 0; i < r.size(); ++i)
-    a += r[i].x * r[(i + 1) % r.size()].y - r[(i + 1) % r.size()].x * r[i].y;
-  return std::abs(a) / 2;
-}
-
-bool in_polygon(const std::vector<Vec2>& r, const Vec2& p) {
-  if (r.size() < 3) return false;
-  bool inside = false;
-  for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-    const Vec2 a = r[j], b = r[i];
-    // On an edge: the polygon is closed.
-    if (cross(b - a, p - a) == 0 && std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) &&
-        std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y))
-      return true;
-    if ((b.y > p.y) != (a.y > p.y) && p.x < (a.x - b.x) * (p.y - b.y) / (a.y - b.y) + b.x) inside = !inside;
-  }
-  return inside;
-}
-
 double distance_to_polygon(const std::vector<Vec2>& r, const Vec2& p) {
   if (r.size() == 1) return norm(p - r.front());
-  if (in_polygon(r, p)) return 0;
+  if (in_ring(r, p)) return 0;
   double best = kNever;
   for (std::size_t i = 0; i < r.size(); ++i) {
     const Segment s{r[i], r[(i + 1) % r.size()]};
@@ -413,7 +386,7 @@ double distance_to_polygon(const std::vector<Vec2>& r, const Vec2& p) {
 }
 
 double first_entry(const Course& course, const std::vector<Vec2>& polygon) {
-  if (in_polygon(polygon, course.origin)) return 0;
+  if (in_ring(polygon, course.origin)) return 0;
   const Vec2 u = course.direction();
   double best = kNever;
   for (std::size_t i = 0; i < polygon.size(); ++i)
@@ -425,7 +398,7 @@ double first_entry(const Course& course, const std::vector<Vec2>& polygon) {
 std::vector<Vec2> sector_outline(const Sonar& s, const Vec2& x, double theta_rad, double step_deg) {
   std::vector<Vec2> out;
   const double half = std::min(s.half_aperture_rad, kPi);
-  const int n = std::max(2, static_cast<int>(std::ceil(2 * half / (step_deg * kPi / 180))));
+  const int n = std::max(2, static_cast<int>(std::ceil(2 * half / radians(step_deg))));
   for (int i = 0; i <= n; ++i) out.push_back(x + s.range_max_m * unit(theta_rad - half + 2 * half * i / n));
   if (s.range_min_m > 0)
     for (int i = n; i >= 0; --i) out.push_back(x + s.range_min_m * unit(theta_rad - half + 2 * half * i / n));

@@ -5,11 +5,12 @@
 #include <cstdio>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
+#include "revisit/core/units.h"
 
 namespace revisit::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kFanPoints = 3;  ///< random points whose trajectories are kept for figures
 constexpr int kFanSize = 7;    ///< δ values per fan, both extremes included
 constexpr int kMaxKeptFailures = 20;
@@ -60,9 +61,7 @@ class InteriorSampler {
   explicit InteriorSampler(const PlainPolygonSet& set) : set_(set) {
     double total = 0;
     for (const PlainPolygon& p : set) {
-      double a = ring_area(p.outer);
-      for (const auto& h : p.holes) a -= ring_area(h);
-      total += std::max(a, 0.0);
+      total += std::max(polygon_area(p), 0.0);
       cumulative_.push_back(total);
       std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
       for (const Vec2& v : p.outer)
@@ -79,7 +78,7 @@ class InteriorSampler {
     const auto& b = boxes_[i];
     for (int tries = 0; tries < 100000; ++tries) {
       const Vec2 z{rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])};
-      if (in_polygon_with_holes(set_[i], z)) return z;
+      if (in_polygon(set_[i], z)) return z;
     }
     return std::nullopt;
   }
@@ -138,20 +137,20 @@ std::string outcome_name(Outcome o) {
   return "?";
 }
 
-Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_index, const Vec2& x,
+Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg_index, const Vec2& x,
                                double delta_deg, int error_samples) {
-  const PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
+  const io::PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
   const Sonar sonar = sonar_of(map.sensor);
   Trajectory tr;
   tr.departure = x;
   tr.delta_deg = delta_deg;
   // Internal angle θd = 90° − heading; the true course adds δ (constant along the leg).
-  tr.course_rad = (90 - leg.heading_deg + delta_deg) * kPi / 180;
+  tr.course_rad = radians(internal_angle_deg_approx(leg.heading_deg) + delta_deg);
   const Course course{x, tr.course_rad};
-  const Landmark& goal = landmark_at(map, leg.to);
+  const Landmark& goal = io::landmark_at(map, leg.to);
 
   if (leg.from >= 0) {
-    const Landmark& dep = landmark_at(map, leg.from);
+    const Landmark& dep = io::landmark_at(map, leg.from);
     const bool seen = plan.method == 1 ? certainly_seen(sonar, x, tr.course_rad, dep, error_samples)
                                        : certainly_seen(ring_of(sonar), x, tr.course_rad, dep, error_samples);
     if (!seen) {
@@ -175,9 +174,9 @@ Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_ind
       tr.detail = std::move(detail);
     }
   };
-  for (int i = 0; i < landmark_count(map); ++i) {
+  for (int i = 0; i < io::landmark_count(map); ++i) {
     if (i == leg.from || i == leg.to) continue;
-    const Landmark& l = landmark_at(map, i);
+    const Landmark& l = io::landmark_at(map, i);
     const double t = earliest_detection(sonar, course, l);
     if (!std::isfinite(t) || !(t <= t_goal + kTieTolerance_m)) continue;
     const bool tie = std::abs(t - t_goal) <= kTieTolerance_m;
@@ -211,7 +210,7 @@ Trajectory simulate_trajectory(const Map& map, const PlanFile& plan, int leg_ind
   return tr;
 }
 
-std::vector<Vec2> structured_points(const PlanLeg& leg, int limit) {
+std::vector<Vec2> structured_points(const io::PlanLeg& leg, int limit) {
   if (leg.departure_point) return {*leg.departure_point};
   if (limit <= 0) return {};
   // The vertices first (a guarantee that only holds on a closed boundary fails there first),
@@ -242,15 +241,15 @@ std::vector<Vec2> structured_points(const PlanLeg& leg, int limit) {
   return points;
 }
 
-SimReport simulate(const Map& map, const PlanFile& plan, const SimOptions& o) {
-  if (o.samples < 1) throw Error("--samples: must be at least 1 trajectory per leg");
+SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o) {
+  if (o.samples < 1) throw Error(Parameter{"samples"}, "must be at least 1 trajectory per leg");
   if (o.error_samples < 8) throw Error("error_samples: must be at least 8 positions on the error circle");
   SimReport report;
   report.seed = o.seed;
   report.samples = o.samples;
   const double alpha = map.motion.heading_error_deg;
   for (std::size_t li = 0; li < plan.legs.size(); ++li) {
-    const PlanLeg& leg = plan.legs[li];
+    const io::PlanLeg& leg = plan.legs[li];
     LegReport r;
     r.leg = static_cast<int>(li);
     r.from = leg.from;
@@ -261,8 +260,8 @@ SimReport simulate(const Map& map, const PlanFile& plan, const SimOptions& o) {
     auto random_point = [&]() -> Vec2 {
       if (leg.departure_point) return *leg.departure_point;
       if (auto z = sampler.draw(rng)) return *z;
-      throw Error("leg " + std::to_string(li) + " (" + node_name(map, leg.from) + " -> " +
-                  node_name(map, leg.to) +
+      throw Error("leg " + std::to_string(li) + " (" + io::node_name(map, leg.from) + " -> " +
+                  io::node_name(map, leg.to) +
                   "): no interior point found in its departure set (empty or degenerate)");
     };
     const std::vector<Vec2> structured = structured_points(leg, o.samples / 4);

@@ -6,16 +6,17 @@
 #include <vector>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/sim/detection.h"
 #include "revisit/sim/simulate.h"
 
 namespace revisit::sim {
 
-Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg,
+Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
                               const TightnessOptions& options) {
   if (leg < 0 || leg >= static_cast<int>(plan.legs.size()))
     throw Error("tightness: no leg " + std::to_string(leg));
-  const PlanLeg& l = plan.legs[leg];
+  const io::PlanLeg& l = plan.legs[leg];
   if (l.from < 0)
     throw Error("tightness: leg " + std::to_string(leg) + " departs from the map's start, a given set");
   if (options.samples < 1 || options.headings < 1 || !(options.grow_m >= 0))
@@ -46,7 +47,7 @@ Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg,
     }
     inside += good;
     if (std::any_of(l.departure.begin(), l.departure.end(),
-                    [&](const PlainPolygon& polygon) { return in_polygon_with_holes(polygon, p); })) {
+                    [&](const PlainPolygon& polygon) { return in_polygon(polygon, p); })) {
       ++t.certified_samples;
       t.certified_failing += !good;
     }

@@ -21,18 +21,20 @@ endfunction()
 
 revisit_fuzz_target(fuzz_map_reader
   ${PROJECT_SOURCE_DIR}/src/io/map_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/map_json.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/feature_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/exact_predicates.cpp
   ${PROJECT_SOURCE_DIR}/src/io/geo.cpp
   ${PROJECT_SOURCE_DIR}/src/geometry/polygon_check.cpp)
 target_link_libraries(fuzz_map_reader PRIVATE CGAL::CGAL PkgConfig::MPFR nlohmann_json::nlohmann_json
                       PkgConfig::GEOGRAPHICLIB)
 
-revisit_fuzz_target(fuzz_plan_reader ${PROJECT_SOURCE_DIR}/src/sim/plan_file.cpp)
+revisit_fuzz_target(fuzz_plan_reader ${PROJECT_SOURCE_DIR}/src/io/plan_file.cpp)
 target_link_libraries(fuzz_plan_reader PRIVATE nlohmann_json::nlohmann_json)
 
 revisit_fuzz_target(fuzz_paving_reader ${PROJECT_SOURCE_DIR}/src/check/paving_file.cpp)
 target_include_directories(fuzz_paving_reader SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
-revisit_fuzz_target(fuzz_csv_import ${PROJECT_SOURCE_DIR}/src/cli/csv_points.cpp)
-target_link_libraries(fuzz_csv_import PRIVATE CLI11::CLI11)
+revisit_fuzz_target(fuzz_csv_import ${PROJECT_SOURCE_DIR}/src/io/csv_points.cpp)
 
 add_custom_target(fuzz_targets DEPENDS fuzz_map_reader fuzz_plan_reader fuzz_paving_reader fuzz_csv_import)

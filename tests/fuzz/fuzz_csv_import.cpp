@@ -1,4 +1,4 @@
-// libFuzzer target: the CSV reader of `revisit import-csv` (cli::parse_csv_points). Points are
+// libFuzzer target: the CSV reader of `revisit import-csv` (io::parse_csv_points). Points are
 // read or refused with revisit::Error; any other exception or a crash is a bug, and so is an
 // id with a control character or over the length limit, or a non-finite coordinate.
 #include <cmath>
@@ -7,15 +7,14 @@
 #include <cstdlib>
 #include <string>
 
-#include "../../src/cli/csv_points.h"
 #include "revisit/core/error.h"
+#include "revisit/io/import.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    for (const revisit::cli::Charted& c : revisit::cli::parse_csv_points(text, "fuzz.csv")) {
-      if (c.id.empty() || c.id.size() > revisit::cli::kMaxImportedIdBytes || c.shape.size() != 1)
-        std::abort();
+    for (const revisit::io::Charted& c : revisit::io::parse_csv_points(text, "fuzz.csv")) {
+      if (c.id.empty() || c.id.size() > revisit::io::kMaxImportedIdBytes || c.shape.size() != 1) std::abort();
       for (const char ch : c.id)
         if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F) std::abort();
       if (!std::isfinite(c.shape[0].lon_deg) || !std::isfinite(c.shape[0].lat_deg)) std::abort();

@@ -1,4 +1,4 @@
-// libFuzzer target: the plan.json reader (sim::parse_plan) against a fixed small map. A plan
+// libFuzzer target: the plan.json reader (io::parse_plan) against a fixed small map. A plan
 // is read or refused with revisit::Error; any other exception or a crash is a bug.
 #include <cstddef>
 #include <cstdint>
@@ -6,7 +6,7 @@
 #include <string>
 
 #include "revisit/core/error.h"
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 
 namespace {
 
@@ -34,9 +34,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const revisit::Map map = line_map();
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const revisit::sim::PlanFile plan = revisit::sim::parse_plan(text, "plan.json", map);
-    for (const revisit::sim::PlanLeg& leg : plan.legs)
-      if (leg.to < 0 || leg.to >= revisit::sim::landmark_count(map)) std::abort();
+    const revisit::io::PlanFile plan = revisit::io::parse_plan(text, "plan.json", map);
+    for (const revisit::io::PlanLeg& leg : plan.legs)
+      if (leg.to < 0 || leg.to >= revisit::io::landmark_count(map)) std::abort();
   } catch (const revisit::Error& e) {
     if (std::string(e.what()).rfind("plan.json: ", 0) != 0) std::abort();
   }

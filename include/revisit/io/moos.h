@@ -1,4 +1,4 @@
-// revisit::io mission export — a plan (sim/plan_file.h) as a mission a vehicle can fly: a
+// revisit::io mission export — a plan (io/plan_file.h) as a mission a vehicle can fly: a
 // MOOS-IvP behaviour file for pHelmIvP (one BHV_ConstantHeading per leg, switched by the
 // MOOS variable LEG that the vehicle's landmark detector advances, with the leg's longest
 // duration as a timeout that aborts to the surface) and an operator's sheet. No CGAL.
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "revisit/core/map.h"
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 
 namespace revisit::io {
 
@@ -41,7 +41,7 @@ struct Mission {
 /// which runs under the leg's condition) is added to the timeout of every leg but the first.
 /// Throws revisit::Error, naming `source` (the plan file) or the flag, for a plan with no legs
 /// (no_plan), a speed <= 0, a depth < 0 or a turn time < 0.
-Mission make_mission(const Map& map, const sim::PlanFile& plan, const std::string& source, double speed_mps,
+Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string& source, double speed_mps,
                      double depth_m, double turn_s = 0);
 
 /// The MOOS-IvP behaviour file (.bhv) of the mission: `initialize LEG = 1`; per leg k a

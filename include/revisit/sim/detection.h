@@ -81,15 +81,6 @@ double first_detection(const Sonar& sonar, const Course& course, const std::vect
 /// inside or on it); kNever if never.
 double first_entry(const Course& course, const std::vector<Vec2>& polygon);
 
-/// True if p lies in the closed polygon (open ring, any orientation).
-bool in_polygon(const std::vector<Vec2>& polygon, const Vec2& p);
-
-/// True if p lies in the outer ring and in no hole (a point on a hole's edge is left out).
-bool in_polygon_with_holes(const PlainPolygon& polygon, const Vec2& p);
-
-/// Area of a ring (open, any orientation), square metres.
-double ring_area(const std::vector<Vec2>& ring);
-
 /// Distance from p to the closed polygon (0 inside), metres.
 double distance_to_polygon(const std::vector<Vec2>& polygon, const Vec2& p);
 

@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "revisit/core/map.h"
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 
 namespace revisit::sim {
 
@@ -31,6 +31,7 @@ struct Tightness {
 /// is good by simulate_trajectory: a lower bound on the truth only up to that sampling (a
 /// point failing between two sampled courses still counts) and to the box. Throws
 /// revisit::Error for a leg from the start or bad options.
-Tightness departure_tightness(const Map& map, const PlanFile& plan, int leg, const TightnessOptions& options);
+Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
+                              const TightnessOptions& options);
 
 }  // namespace revisit::sim

@@ -1,5 +1,6 @@
-// revisit::sim plan file — reads a plan.json (DESIGN.md §6, written by `revisit plan`) into
-// plain values for the simulator, and checks it against the map it claims to be for: known
+// revisit::io plan file — plan.json (DESIGN.md §6) both ways, in plain values: written by
+// `revisit plan` (which converts its planning::Plan into a PlanFile), read back for the
+// simulator and the mission export and checked against the map it claims to be for: known
 // ids, a chain start → … → target, the sensor and motion it was planned with. No CGAL.
 #pragma once
 
@@ -11,7 +12,7 @@
 #include "revisit/core/map.h"
 #include "revisit/core/plain_polygon.h"
 
-namespace revisit::sim {
+namespace revisit::io {
 
 /// One leg of a plan, with landmark indices into the map: 0 … n−1 are map.landmarks, n … are
 /// the targets in the map's order (the order of motion::Scene), −1 is the start.
@@ -21,8 +22,21 @@ struct PlanLeg {
   double heading_deg = 0;               ///< commanded heading, degrees clockwise from North
   PlainPolygonSet departure;            ///< where the leg may start (local metres); empty for a point start
   std::optional<Vec2> departure_point;  ///< a point start (local metres)
+  double departure_area_m2 = 0;         ///< the area of the (exact) departure set, square metres
   std::array<double, 2> distance_m{0, 0};  ///< the planner's bounds on the travel to detection
   std::array<double, 2> duration_s{0, 0};  ///< the same in seconds at speed_mps·[1 ± speed_error]
+};
+
+/// The resolution and search options a plan was made with (plan.json's "parameters"; the
+/// sensor and motion written beside them are the map's).
+struct PlanParameters {
+  double heading_cell_deg = 2.5;  ///< heading cell width, degrees
+  int k = 8;                      ///< candidate edges per landmark
+  double tol_m = 0.01;            ///< arc tolerance, metres
+  double margin_m = 0;            ///< margin inside the exact link sets, metres
+  double relocation_error_m = 0;  ///< relocation error radius, metres
+  long long memory_mb = 2048;     ///< the caches' memory budget, MiB
+  bool full_graph = false;        ///< every candidate edge was evaluated
 };
 
 /// A plan as written in plan.json.
@@ -30,8 +44,13 @@ struct PlanFile {
   bool found = false;  ///< status "found" (else "no_plan", with `reason`)
   std::string reason;
   int method = 1;             ///< departure method: 1 leave while seeing, 2 turn on the spot
+  std::string map_file;       ///< the map file as given to `revisit plan` (empty: not written)
+  PlanParameters parameters;  ///< how the plan was made
   std::vector<PlanLeg> legs;  ///< start → … → target (a tour: through every target in `tour` order)
   std::vector<int> tour;      ///< the targets' indices in visiting order (one for a one-target map)
+  double cost_m = 0;          ///< sum of centroid distances along the legs (infinite: no plan)
+  int candidate_edges = 0;    ///< candidate edges of the search
+  int evaluated_edges = 0;    ///< edges evaluated by the search
 };
 
 /// The landmark with index i (map.landmarks, then the targets from index map.landmarks.size()).
@@ -52,4 +71,10 @@ PlanFile parse_plan(const std::string& json_text, const std::string& source, con
 /// Reads and checks the plan file at `path` (see parse_plan).
 PlanFile read_plan(const std::string& path, const Map& map);
 
-}  // namespace revisit::sim
+/// The text of plan.json for `plan`, made on `map` (two-space indented JSON, keys sorted, a
+/// final newline): ids from the map, the sensor and motion from the map, the rest from the
+/// plan; a leg with a departure point writes a GeoJSON Point, else a MultiPolygon of its
+/// departure set. parse_plan reads it back to the same values.
+std::string plan_json(const PlanFile& plan, const Map& map);
+
+}  // namespace revisit::io

@@ -1,4 +1,6 @@
-#include "csv_points.h"
+// The CSV reader of `revisit import-csv` (see io/import.h), apart from the other importers so
+// that the fuzz target (tests/fuzz) links only it.
+#include "revisit/io/import.h"
 
 #include <algorithm>
 #include <cctype>
@@ -10,7 +12,7 @@
 #include "revisit/core/error.h"
 #include "revisit/io/user_file.h"
 
-namespace revisit::cli {
+namespace revisit::io {
 namespace {
 
 std::string lower(std::string s) {
@@ -59,7 +61,7 @@ double parse_degrees(const std::string& text, const std::string& where, const st
     used = 0;
   }
   if (used != text.size() || text.empty() || !std::isfinite(v))
-    throw Error(where + ": column " + column + ": \"" + io::printable(text) +
+    throw Error(where + ": column " + column + ": \"" + printable(text) +
                 "\" is not a number; give decimal degrees (WGS-84), e.g. -81.7935540");
   return v;
 }
@@ -69,18 +71,18 @@ double parse_degrees(const std::string& text, const std::string& where, const st
 void check_imported_id(const std::string& id, const std::string& where) {
   for (const char c : id)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
-      throw Error(where + ": the id \"" + io::printable(id) +
+      throw Error(where + ": the id \"" + printable(id) +
                   "\" holds a control character (NUL, newline, tab …), which would break the map's "
                   "layers and the plan's tables; remove it from the id");
   if (id.size() > kMaxImportedIdBytes)
-    throw Error(where + ": the id \"" + io::printable(id) + "\" is longer than " +
+    throw Error(where + ": the id \"" + printable(id) + "\" is longer than " +
                 std::to_string(kMaxImportedIdBytes) + " bytes; give it a shorter name");
 }
 
 std::vector<Charted> parse_csv_points(const std::string& text, const std::string& path) {
-  const std::size_t bad = io::invalid_utf8_at(text);
+  const std::size_t bad = invalid_utf8_at(text);
   if (bad != std::string::npos)
-    throw Error(path + ": " + io::line_column(text, bad) +
+    throw Error(path + ": " + line_column(text, bad) +
                 ": invalid UTF-8 (the file is in another encoding, or damaged); save the CSV as UTF-8");
   std::istringstream in(text);
   std::string line;
@@ -101,7 +103,7 @@ std::vector<Charted> parse_csv_points(const std::string& text, const std::string
       id = i;
   }
   if (!lon || !lat)
-    throw Error(path + ": line 1: the header \"" + io::printable(trim(line), 80) + "\" has no " +
+    throw Error(path + ": line 1: the header \"" + printable(trim(line), 80) + "\" has no " +
                 (!lon ? "lon" : "lat") +
                 " column; name the columns lon and lat (decimal degrees, WGS-84), plus id or name");
   std::vector<Charted> rows;
@@ -130,4 +132,4 @@ std::vector<Charted> parse_csv_points(const std::string& text, const std::string
   return rows;
 }
 
-}  // namespace revisit::cli
+}  // namespace revisit::io

@@ -1,16 +1,17 @@
-#include "revisit/sim/plan_file.h"
+#include "revisit/io/plan_file.h"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "revisit/core/error.h"
 #include "revisit/io/user_file.h"
 
-namespace revisit::sim {
+namespace revisit::io {
 namespace {
 
 using nlohmann::json;
@@ -37,22 +38,30 @@ struct Reader {
     return v;
   }
 
+  /// A whole number in [0, max] (counts and budgets are written as JSON integers).
+  long long whole(const json& j, const std::string& where, long long max) const {
+    const double v = number(j, where);
+    if (!(v >= 0 && v <= static_cast<double>(max) && v == std::floor(v)))
+      fail(where, "must be a whole number from 0 to " + std::to_string(max),
+           "give a plan.json written by `revisit plan`");
+    return static_cast<long long>(v);
+  }
+
   std::string text(const json& j, const std::string& where) const {
     if (!j.is_string()) fail(where, "is not a string (got " + type_of(j) + ")", "give it as a JSON string");
     return j.get<std::string>();
   }
 
   /// An id of a landmark or target (or "start"): a string without control characters, at most
-  /// io::kMaxIdBytes long (map ids obey the same rules).
+  /// kMaxIdBytes long (map ids obey the same rules).
   std::string id(const json& j, const std::string& where) const {
     const std::string v = text(j, where);
     for (const char c : v)
       if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
-        fail(where, "the id \"" + io::printable(v) + "\" holds a control character (NUL, newline, tab …)",
+        fail(where, "the id \"" + printable(v) + "\" holds a control character (NUL, newline, tab …)",
              "give a plan.json written by `revisit plan` (map ids never hold control characters)");
-    if (v.size() > io::kMaxIdBytes)
-      fail(where,
-           "the id \"" + io::printable(v) + "\" is longer than " + std::to_string(io::kMaxIdBytes) + " bytes",
+    if (v.size() > kMaxIdBytes)
+      fail(where, "the id \"" + printable(v) + "\" is longer than " + std::to_string(kMaxIdBytes) + " bytes",
            "give a plan.json written by `revisit plan` (map ids are at most that long)");
     return v;
   }
@@ -92,8 +101,8 @@ struct Reader {
         list += (list.empty() ? "" : ", ") + std::string(k);
       }
       if (!known)
-        fail(where.empty() || where == "plan" ? item.key() : where + "." + io::printable(item.key()),
-             "unknown key \"" + io::printable(item.key()) + "\" (keys allowed " +
+        fail(where.empty() || where == "plan" ? item.key() : where + "." + printable(item.key()),
+             "unknown key \"" + printable(item.key()) + "\" (keys allowed " +
                  (where == "plan" ? std::string("at the top level") : "in " + where) + ": " + list + ")",
              "remove it; give a plan.json written by `revisit plan`");
     }
@@ -161,9 +170,9 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
   const Reader r{source};
   // Numbers the JSON parser would read silently wrong (1e-400 as 0, 5e-324 as a subnormal) or
   // throw on without a position (1e999), refused with their line and column.
-  const io::BadNumber bad = io::first_bad_json_number(text);
-  if (bad.kind != io::BadNumber::None)
-    throw Error(source + ": " + io::line_column(text, bad.offset) + ": " + io::bad_number_message(bad));
+  const BadNumber bad = first_bad_json_number(text);
+  if (bad.kind != BadNumber::None)
+    throw Error(source + ": " + line_column(text, bad.offset) + ": " + bad_number_message(bad));
   json j;
   try {
     j = json::parse(text);
@@ -173,42 +182,61 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     std::string detail = e.what();
     const std::size_t bracket = detail.find("] ");
     if (bracket != std::string::npos) detail = detail.substr(bracket + 2);
-    detail = io::printable(detail, 300);  // never a raw invalid byte in a message
+    detail = printable(detail, 300);  // never a raw invalid byte in a message
     throw Error(source + ": not valid JSON (" + detail + "); give a plan.json written by `revisit plan`");
   }
   r.keys(j, "plan", {"status", "reason", "method", "map", "parameters", "legs", "tour", "cost_m", "edges"});
+  PlanFile plan;
   if (j.contains("map")) {
     r.keys(j.at("map"), "map", {"name", "file"});
-    if (j.at("map").contains("file")) r.text(j.at("map").at("file"), "map.file");
+    if (j.at("map").contains("file")) plan.map_file = r.text(j.at("map").at("file"), "map.file");
   }
-  if (j.contains("cost_m") && !j.at("cost_m").is_null()) {  // null: no plan (an infinite cost)
-    if (r.number(j.at("cost_m"), "cost_m") < 0)
-      r.fail("cost_m", "is negative", "give a plan.json written by `revisit plan`");
+  if (j.contains("cost_m")) {
+    if (j.at("cost_m").is_null()) {  // null: no plan (an infinite cost)
+      plan.cost_m = std::numeric_limits<double>::infinity();
+    } else {
+      plan.cost_m = r.number(j.at("cost_m"), "cost_m");
+      if (plan.cost_m < 0) r.fail("cost_m", "is negative", "give a plan.json written by `revisit plan`");
+    }
   }
   if (j.contains("edges")) {
-    r.keys(j.at("edges"), "edges", {"candidate", "evaluated"});
-    for (const char* k : {"candidate", "evaluated"})
-      if (j.at("edges").contains(k)) r.number(j.at("edges").at(k), std::string("edges.") + k);
+    const json& e = j.at("edges");
+    r.keys(e, "edges", {"candidate", "evaluated"});
+    constexpr long long kMaxInt = std::numeric_limits<int>::max();
+    if (e.contains("candidate"))
+      plan.candidate_edges = static_cast<int>(r.whole(e.at("candidate"), "edges.candidate", kMaxInt));
+    if (e.contains("evaluated"))
+      plan.evaluated_edges = static_cast<int>(r.whole(e.at("evaluated"), "edges.evaluated", kMaxInt));
   }
   if (j.contains("parameters")) {
     const json& p = j.at("parameters");
     r.keys(p, "parameters",
            {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb", "full_graph",
             "sensor", "motion"});
-    for (const char* k : {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb"})
-      if (p.contains(k)) r.number(p.at(k), std::string("parameters.") + k);
-    if (p.contains("full_graph") && !p.at("full_graph").is_boolean())
-      r.fail("parameters.full_graph", "must be true or false", "give a plan.json written by `revisit plan`");
+    PlanParameters& q = plan.parameters;
+    for (const auto& [key, value] :
+         {std::pair{"heading_cell_deg", &q.heading_cell_deg}, std::pair{"tol_m", &q.tol_m},
+          std::pair{"margin_m", &q.margin_m}, std::pair{"relocation_error_m", &q.relocation_error_m}})
+      if (p.contains(key)) *value = r.number(p.at(key), std::string("parameters.") + key);
+    if (p.contains("k"))
+      q.k = static_cast<int>(r.whole(p.at("k"), "parameters.k", std::numeric_limits<int>::max()));
+    // 2^53: every whole number up to it is a double, so the budget reads back exactly.
+    if (p.contains("memory_mb")) q.memory_mb = r.whole(p.at("memory_mb"), "parameters.memory_mb", 1LL << 53);
+    if (p.contains("full_graph")) {
+      if (!p.at("full_graph").is_boolean())
+        r.fail("parameters.full_graph", "must be true or false",
+               "give a plan.json written by `revisit plan`");
+      q.full_graph = p.at("full_graph").get<bool>();
+    }
     if (p.contains("sensor"))
       r.keys(p.at("sensor"), "parameters.sensor", {"range_min_m", "range_max_m", "half_aperture_deg"});
     if (p.contains("motion"))
       r.keys(p.at("motion"), "parameters.motion",
              {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m"});
   }
-  PlanFile plan;
   const std::string status = r.text(r.member(j, "plan", "status"), "status");
   if (status != "found" && status != "no_plan")
-    r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + io::printable(status) + "\")",
+    r.fail("status", "must be \"found\" or \"no_plan\" (got \"" + printable(status) + "\")",
            "give a plan.json written by `revisit plan`");
   plan.found = status == "found";
   if (j.contains("reason")) plan.reason = r.text(j.at("reason"), "reason");
@@ -224,7 +252,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     const std::string name = r.text(j.at("map").at("name"), "map.name");
     if (name != map.name)
       r.fail("map.name",
-             "the plan was made for map \"" + io::printable(name) + "\", not \"" + map.name + "\" (" +
+             "the plan was made for map \"" + printable(name) + "\", not \"" + map.name + "\" (" +
                  map.source + ")",
              "simulate the plan with the map it was made for");
   }
@@ -336,8 +364,11 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     if (!(leg.heading_deg >= -360 && leg.heading_deg <= 360))
       r.fail(w + ".heading_deg", "must be a compass heading in degrees, in [-360, 360]",
              "give a plan.json written by `revisit plan`");
-    if (l.contains("departure_area_m2") && r.number(l.at("departure_area_m2"), w + ".departure_area_m2") < 0)
-      r.fail(w + ".departure_area_m2", "is negative", "give a plan.json written by `revisit plan`");
+    if (l.contains("departure_area_m2")) {
+      leg.departure_area_m2 = r.number(l.at("departure_area_m2"), w + ".departure_area_m2");
+      if (leg.departure_area_m2 < 0)
+        r.fail(w + ".departure_area_m2", "is negative", "give a plan.json written by `revisit plan`");
+    }
     const json& dep = r.member(l, w, "departure");
     r.keys(dep, w + ".departure", {"type", "coordinates"});
     const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");
@@ -358,7 +389,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
         r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
     } else {
       r.fail(w + ".departure.type",
-             "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + io::printable(type) + "\"",
+             "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + printable(type) + "\"",
              "write the departure set as a GeoJSON MultiPolygon in local metres");
     }
     if (l.contains("distance_m")) {
@@ -383,7 +414,76 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
 }
 
 PlanFile read_plan(const std::string& path, const Map& map) {
-  return parse_plan(io::read_user_file(path, "plan file", io::kMaxPlanBytes), path, map);
+  return parse_plan(read_user_file(path, "plan file", kMaxPlanBytes), path, map);
 }
 
-}  // namespace revisit::sim
+namespace {
+
+json multipolygon(const PlainPolygonSet& set) {
+  json coordinates = json::array();
+  auto ring = [](const std::vector<Vec2>& r) {
+    json j = json::array();
+    for (const Vec2& v : r) j.push_back({v.x, v.y});
+    if (!r.empty()) j.push_back({r.front().x, r.front().y});  // GeoJSON rings are closed
+    return j;
+  };
+  for (const PlainPolygon& p : set) {
+    json poly = json::array({ring(p.outer)});
+    for (const auto& h : p.holes) poly.push_back(ring(h));
+    coordinates.push_back(poly);
+  }
+  return {{"type", "MultiPolygon"}, {"coordinates", coordinates}};
+}
+
+json departure(const PlanLeg& leg) {
+  if (!leg.departure_point) return multipolygon(leg.departure);
+  return {{"type", "Point"}, {"coordinates", {leg.departure_point->x, leg.departure_point->y}}};
+}
+
+}  // namespace
+
+std::string plan_json(const PlanFile& plan, const Map& map) {
+  json j;
+  j["status"] = plan.found ? "found" : "no_plan";
+  if (!plan.found) j["reason"] = plan.reason;
+  j["method"] = plan.method;
+  j["map"] = {{"name", map.name}, {"file", plan.map_file}};
+  json motion = {{"heading_error_deg", map.motion.heading_error_deg},
+                 {"speed_mps", map.motion.speed_mps},
+                 {"speed_error", map.motion.speed_error}};
+  if (map.motion.max_leg_length_m) motion["max_leg_length_m"] = *map.motion.max_leg_length_m;
+  const PlanParameters& p = plan.parameters;
+  j["parameters"] = {{"heading_cell_deg", p.heading_cell_deg},
+                     {"k", p.k},
+                     {"tol_m", p.tol_m},
+                     {"margin_m", p.margin_m},
+                     {"relocation_error_m", p.relocation_error_m},
+                     {"memory_mb", p.memory_mb},
+                     {"full_graph", p.full_graph},
+                     {"sensor",
+                      {{"range_min_m", map.sensor.range_min_m},
+                       {"range_max_m", map.sensor.range_max_m},
+                       {"half_aperture_deg", map.sensor.half_aperture_deg}}},
+                     {"motion", motion}};
+  json legs = json::array();
+  for (const PlanLeg& leg : plan.legs) {
+    legs.push_back({{"from", node_name(map, leg.from)},
+                    {"to", node_name(map, leg.to)},
+                    {"heading_deg", leg.heading_deg},
+                    {"departure", departure(leg)},
+                    {"departure_area_m2", leg.departure_area_m2},
+                    {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
+                    {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});
+  }
+  if (plan.found) {
+    json tour = json::array();
+    for (int t : plan.tour) tour.push_back(landmark_at(map, t).id);
+    j["tour"] = tour;
+  }
+  j["legs"] = legs;
+  j["cost_m"] = plan.cost_m;  // infinite (no plan) is written as null
+  j["edges"] = {{"candidate", plan.candidate_edges}, {"evaluated", plan.evaluated_edges}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace revisit::io

@@ -1,7 +1,9 @@
-// revisit::io units — the ONE place where user headings (degrees clockwise from North, the
+// revisit units — the ONE place where user headings (degrees clockwise from North, the
 // compass convention of DESIGN.md §1) become internal angles (degrees counter-clockwise from
-// East, the paper's θ) and back. Header-only; exact rationals so that no rounding sneaks in
-// at the boundary (every finite double is a rational, and θ = 90 − ψ is exact).
+// East, the paper's θ) and back, and where degrees become radians. Header-only. The exact
+// conversions use rationals so that no rounding sneaks in at the boundary (every finite
+// double is a rational, and θ = 90 − ψ is exact); the `_approx` ones are plain doubles, for
+// the simulator's raw model and for figures and layers (never to decide anything certified).
 #pragma once
 
 #include <gmpxx.h>
@@ -11,7 +13,10 @@
 
 #include "revisit/core/error.h"
 
-namespace revisit::io {
+namespace revisit {
+
+/// π, for the double conversions between degrees and radians.
+inline constexpr double kPi = 3.14159265358979323846;
 
 namespace detail {
 
@@ -39,7 +44,8 @@ inline double nearest_double(const mpq_class& q) {
 /// Any finite ψ is accepted (−90 ≡ 270); throws revisit::Error for NaN or infinity.
 inline mpq_class internal_angle_deg(double heading_deg) {
   if (!std::isfinite(heading_deg))
-    throw Error("heading_deg: not a finite number; give a heading in degrees clockwise from North");
+    throw Error(Parameter{"heading_deg"},
+                "not a finite number; give a heading in degrees clockwise from North");
   mpq_class theta = mpq_class(90) - mpq_class(heading_deg);  // mpq_class(double) is exact
   // θ − 360·⌈(θ − 180)/360⌉ lies in (−180, 180]; ⌈a⌉ = −⌊−a⌋.
   const mpq_class turns = -detail::floor_rational(-(theta - 180) / 360);
@@ -60,4 +66,20 @@ inline double heading_deg_from_internal(const mpq_class& internal_deg) {
   return heading >= 360.0 ? 0.0 : heading;
 }
 
-}  // namespace revisit::io
+/// Radians of an angle in degrees (doubles: `deg · π / 180`, in that order).
+inline double radians(double deg) { return deg * kPi / 180; }
+
+/// Degrees of an angle in radians (doubles: `rad · 180 / π`, in that order).
+inline double degrees(double rad) { return rad * 180 / kPi; }
+
+/// Internal angle θ = 90 − ψ (degrees counter-clockwise from East) of a user heading ψ
+/// (degrees clockwise from North), in doubles and not normalised: the simulator's raw model.
+inline double internal_angle_deg_approx(double heading_deg) { return 90 - heading_deg; }
+
+/// User heading ψ = 90 − θ normalised to [0, 360) (degrees clockwise from North) of an internal
+/// angle θ in doubles (degrees counter-clockwise from East): for layers and figures.
+inline double heading_deg_from_internal_approx(double internal_deg) {
+  return std::fmod(std::fmod(90 - internal_deg, 360) + 360, 360);
+}
+
+}  // namespace revisit
