@@ -11,6 +11,7 @@ function(revisit_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
+revisit_test(test_core revisit_core)
 revisit_test(test_geometry revisit_geometry)
 revisit_test(test_registration revisit_registration)
 revisit_test(test_motion revisit_motion)

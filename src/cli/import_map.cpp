@@ -63,8 +63,16 @@ void refuse_overwriting_input(const std::string& out, const std::string& input, 
 Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<io::Charted> points,
                        const std::vector<io::Charted>& areas, const std::string& source,
                        const std::string& what, const std::string& default_name) {
+  const auto target_it =
+      std::find_if(points.begin(), points.end(), [&](const io::Charted& c) { return c.id == o.target; });
+  if (target_it == points.end())
+    throw Error(source + ": --target " + o.target + ": no " + what +
+                " has this id; give the id (or name) of a charted feature, e.g. " +
+                (points.empty() ? std::string("WRECKS_02261104C63D1CCC") : points.front().id));
+  const io::Charted target = *target_it;
+  points.erase(target_it);
+
   io::ImportedMap m;
-  m.target = o.target;
   m.name = o.name.empty() ? default_name : o.name;
   m.origin = origin;
   if (!o.start_lonlat.empty())
@@ -75,7 +83,7 @@ Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector
   m.sensor = {o.range_min_m, o.range_max_m, o.half_aperture_deg};
   m.motion = {o.heading_error_deg, o.speed_mps, o.speed_error, o.max_leg_length_m};
   m.areas_as_landmarks = o.areas_as == "landmarks";
-  const std::string text = io::imported_map_text(m, std::move(points), areas, source, what);
+  const std::string text = io::imported_map_text(m, target, points, areas);
   // The map reader is the judge: what it refuses is not written (every problem is listed,
   // named by the output file and the feature).
   io::MapDiagnosis diagnosis = io::diagnose_map_text(text, o.out);

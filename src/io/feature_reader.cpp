@@ -6,6 +6,7 @@
 
 #include "exact_predicates.h"
 #include "map_json.h"
+#include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/user_file.h"
 

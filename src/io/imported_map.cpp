@@ -1,8 +1,6 @@
 // The map file text of an import (see io/import.h).
-#include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "revisit/core/error.h"
 #include "revisit/io/import.h"
 
 namespace revisit::io {
@@ -54,19 +52,8 @@ json landmark(const Charted& c) {
 
 }  // namespace
 
-std::string imported_map_text(const ImportedMap& m, std::vector<Charted> points,
-                              const std::vector<Charted>& areas, const std::string& source,
-                              const std::string& what) {
-  const auto target_it =
-      std::find_if(points.begin(), points.end(), [&](const Charted& c) { return c.id == m.target; });
-  if (target_it == points.end())
-    throw Error(Parameter{"target"},
-                m.target + ": no " + what + " of " + source +
-                    " has this id; give the id (or name) of a charted feature, e.g. " +
-                    (points.empty() ? std::string("WRECKS_02261104C63D1CCC") : points.front().id));
-  const Charted target = *target_it;
-  points.erase(target_it);
-
+std::string imported_map_text(const ImportedMap& m, const Charted& target, const std::vector<Charted>& points,
+                              const std::vector<Charted>& areas) {
   std::vector<json> landmarks, obstacles;
   for (const Charted& c : points) landmarks.push_back(landmark(c));
   for (const Charted& a : areas) {

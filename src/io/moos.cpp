@@ -45,11 +45,12 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
                 (plan.reason.empty() ? "no_plan" : plan.reason) +
                 "); there is no mission to export: plan again (another map, method or heading cell)");
   if (!(std::isfinite(speed_mps) && speed_mps > 0))
-    throw Error(Parameter{"speed_mps"}, num(speed_mps) + ": must be a finite speed > 0 (m/s)");
+    throw Error(Parameter{"speed_mps"}, "must be a finite speed > 0 (m/s), got " + num(speed_mps));
   if (!(std::isfinite(depth_m) && depth_m >= 0))
-    throw Error(Parameter{"depth_m"}, num(depth_m) + ": must be a finite depth >= 0 (metres, positive down)");
+    throw Error(Parameter{"depth_m"},
+                "must be a finite depth >= 0 (metres, positive down), got " + num(depth_m));
   if (!(std::isfinite(turn_s) && turn_s >= 0))
-    throw Error(Parameter{"turn_s"}, num(turn_s) + ": must be a finite time >= 0 (seconds)");
+    throw Error(Parameter{"turn_s"}, "must be a finite time >= 0 (seconds), got " + num(turn_s));
   Mission m;
   m.turn_s = plan.method == 2 ? turn_s : 0;
   m.name = map.name;

@@ -47,7 +47,6 @@ void check_imported_id(const std::string& id, const std::string& where);
 
 /// What an imported map says besides its features.
 struct ImportedMap {
-  std::string target;                  ///< id of the charted point that is the target
   std::string name;                    ///< the map's name
   GeoOrigin origin;                    ///< the local frame's origin
   std::optional<LonLat> start_lonlat;  ///< the start, in WGS-84 degrees …
@@ -59,11 +58,8 @@ struct ImportedMap {
 };
 
 /// The map file text (top-level members one per line, one landmark or obstacle per line) of
-/// `points` (the target among them, found by `map.target`) and `areas`; `source` names the
-/// input in messages and `what` a feature of it ("row"). Throws revisit::Error (parameter
-/// "target") when no point has the target's id.
-std::string imported_map_text(const ImportedMap& map, std::vector<Charted> points,
-                              const std::vector<Charted>& areas, const std::string& source,
-                              const std::string& what);
+/// `target`, the landmarks `points` and the `areas` (landmarks too, or obstacles).
+std::string imported_map_text(const ImportedMap& map, const Charted& target,
+                              const std::vector<Charted>& points, const std::vector<Charted>& areas);
 
 }  // namespace revisit::io
