@@ -3,9 +3,11 @@
 // src/io).
 #pragma once
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace revisit::io::map_detail {
@@ -42,25 +44,15 @@ class DomBuilder {
   DomBuilder(const std::string& text, const std::string& source) : text_(text), source_(source) {}
 
   bool null() { return put(json(nullptr)); }
-
   bool boolean(bool v) { return put(json(v)); }
-
   bool number_integer(json::number_integer_t v) { return put(json(v)); }
-
   bool number_unsigned(json::number_unsigned_t v) { return put(json(v)); }
-
   bool number_float(json::number_float_t v, const std::string& /*text*/) { return put(json(v)); }
-
   bool string(std::string& v) { return put(json(std::move(v))); }
-
   bool binary(json::binary_t& v) { return put(json::binary(std::move(v))); }
-
   bool start_object(std::size_t /*elements*/) { return open(json::object()); }
-
   bool start_array(std::size_t /*elements*/) { return open(json::array()); }
-
   bool end_object() { return close(); }
-
   bool end_array() { return close(); }
 
   bool key(std::string& k);
