@@ -1,5 +1,5 @@
 // Tests of the io module: map reader (bad maps as data, good maps, the default map), atomic
-// outputs, GeoJSON and SVG writers, and the heading/angle conversion.
+// outputs, GeoJSON and SVG writers, plan.json written and read back, the importers' map text.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -24,10 +24,12 @@
 #include "revisit/core/error.h"
 #include "revisit/io/geo.h"
 #include "revisit/io/geojson.h"
+#include "revisit/io/import.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
+#include "revisit/io/plan_file.h"
 #include "revisit/io/svg.h"
-#include "revisit/io/units.h"
+#include "revisit/io/user_file.h"
 #include "rfc7946_check.h"
 
 namespace fs = std::filesystem;
@@ -808,39 +810,71 @@ TEST(GeoJson, AntimeridianCrossingIsRefused) {
   EXPECT_NO_THROW(fc.to_rfc7946(GeoOrigin{0, 179}));
 }
 
-// ---- units -------------------------------------------------------------------------------
+// ---- plan.json -----------------------------------------------------------------------------
 
-TEST(Units, HeadingToInternalAngle) {
-  const std::vector<std::pair<double, mpq_class>> cases = {
-      {0, 90},   {90, 0},    {180, -90}, {270, 180}, {359, 91},
-      {360, 90}, {-90, 180}, {45, 45},   {135, -45}, {0.1, mpq_class(90) - mpq_class(0.1)}};
-  for (const auto& [heading, internal] : cases)
-    EXPECT_EQ(io::internal_angle_deg(heading), internal) << "heading " << heading;
+TEST(PlanFile, WritesBackTheFileItRead) {
+  // A plan.json written by `revisit plan`: read into plain values and written again, byte for
+  // byte (the writer and the reader agree on every field).
+  const std::string path = kSourceDir + "/tests/data/plans/default.plan.json";
+  const Map map = io::read_map(kSourceDir + "/maps/default.json");
+  const std::string text = io::read_user_file(path, "plan file", io::kMaxPlanBytes);
+  const io::PlanFile plan = io::parse_plan(text, path, map);
+  EXPECT_EQ(io::plan_json(plan, map), text);
+  const io::PlanFile again = io::parse_plan(io::plan_json(plan, map), "again", map);
+  ASSERT_EQ(again.legs.size(), plan.legs.size());
+  EXPECT_EQ(again.parameters.k, plan.parameters.k);
+  EXPECT_EQ(again.parameters.memory_mb, plan.parameters.memory_mb);
+  EXPECT_EQ(again.cost_m, plan.cost_m);
+  EXPECT_EQ(again.evaluated_edges, plan.evaluated_edges);
 }
 
-TEST(Units, InternalAngleToHeading) {
-  EXPECT_EQ(io::heading_deg_from_internal(90), 0.0);
-  EXPECT_EQ(io::heading_deg_from_internal(0), 90.0);
-  EXPECT_EQ(io::heading_deg_from_internal(180), 270.0);
-  EXPECT_EQ(io::heading_deg_from_internal(-180), 270.0);
-  EXPECT_EQ(io::heading_deg_from_internal(-90), 180.0);
-  EXPECT_EQ(io::heading_deg_from_internal(450), 0.0);
-  EXPECT_EQ(io::heading_deg_from_internal(91), 359.0);
-  // A hair below North rounds to 360 as a double: it must come out as 0.
-  const mpq_class hair = mpq_class(1, 1000000000) * mpq_class(1, 1000000000);  // 1e-18 degree
-  EXPECT_EQ(io::heading_deg_from_internal(mpq_class(90) + hair), 0.0);
+TEST(PlanFile, WritesANoPlanWithItsReasonAndANullCost) {
+  const Map map = io::read_map(kSourceDir + "/maps/default.json");
+  io::PlanFile plan;
+  plan.reason = "the target is never detected";
+  plan.cost_m = HUGE_VAL;
+  plan.map_file = "maps/default.json";
+  const std::string text = io::plan_json(plan, map);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_EQ(j.at("status"), "no_plan");
+  EXPECT_EQ(j.at("reason"), plan.reason);
+  EXPECT_TRUE(j.at("cost_m").is_null());
+  EXPECT_FALSE(j.contains("tour"));
+  const io::PlanFile back = io::parse_plan(text, "plan.json", map);
+  EXPECT_FALSE(back.found);
+  EXPECT_EQ(back.reason, plan.reason);
+  EXPECT_EQ(back.cost_m, HUGE_VAL);
 }
 
-TEST(Units, HeadingsRoundTripExactly) {
-  for (double h = 0; h < 360; h += 0.7) {
-    const double back = io::heading_deg_from_internal(io::internal_angle_deg(h));
-    EXPECT_EQ(back, h) << h;
-    const mpq_class theta = io::internal_angle_deg(h);
-    EXPECT_GT(theta, -180);
-    EXPECT_LE(theta, 180);
-  }
-  EXPECT_THROW(io::internal_angle_deg(std::nan("")), Error);
-  EXPECT_THROW(io::internal_angle_deg(INFINITY), Error);
+// ---- importers -----------------------------------------------------------------------------
+
+TEST(Import, MapTextIsAValidMap) {
+  const std::vector<io::Charted> points =
+      io::parse_csv_points("lon,lat,id\n-81.8,24.55,W1\n-81.801,24.551,T\n", "p.csv");
+  io::ImportedMap m;
+  m.name = "mine";
+  m.origin = {24.5, -81.9};
+  m.start_m = Vec2{0, 0};
+  m.sensor = {2, 15, 20};
+  m.motion = {5, 1, 0.1, std::nullopt};
+  const std::string text = io::imported_map_text(m, points[1], {points[0]}, {});
+  const Map map = io::parse_map(text, "m.json");
+  EXPECT_EQ(map.name, "mine");
+  ASSERT_EQ(map.landmarks.size(), 1u);
+  EXPECT_EQ(map.landmarks[0].id, "W1");
+  EXPECT_EQ(map.target().id, "T");
+  EXPECT_NE(text.find("\n  \"target\": {\"id\":\"T\""), std::string::npos) << text;
+}
+
+TEST(Import, GeoJsonAreasBecomeOpenRings) {
+  const std::string text =
+      R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"name": "reef"},
+          "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}}]})";
+  const std::vector<io::Charted> areas = io::parse_geojson_areas(text, "a.geojson");
+  ASSERT_EQ(areas.size(), 1u);
+  EXPECT_EQ(areas[0].id, "reef");
+  EXPECT_EQ(areas[0].shape.size(), 3u);  // the closing position is dropped
+  EXPECT_THROW(io::parse_geojson_areas("[]", "a.geojson"), Error);
 }
 
 // ---- SVG -----------------------------------------------------------------------------------

@@ -6,11 +6,40 @@
 #include <limits>
 
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/sensor/visibility.h"
 
 namespace revisit::cli {
+
+std::string flag_of(const std::string& parameter) {
+  // Library parameter (field or argument name) → the flag that sets it, in every command.
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"cell_deg", "--cell-deg"},
+      {"depth_m", "--depth-m"},
+      {"from", "--from"},
+      {"heading_deg", "--heading-deg"},
+      {"in_order", "--in-order"},
+      {"k", "--k"},
+      {"kind", "--set"},
+      {"landmark", "--landmark"},
+      {"margin_m", "--margin-m"},
+      {"samples", "--samples"},
+      {"speed_mps", "--speed-mps"},
+      {"target", "--target"},
+      {"to", "--to"},
+      {"tol_m", "--tol-m"},
+      {"turn_s", "--turn-s"},
+  };
+  for (const auto& [name, flag] : kFlags)
+    if (parameter == name) return flag;
+  return parameter;
+}
+
+std::string user_message(const Error& e) {
+  return e.parameter().empty() ? std::string(e.what()) : flag_of(e.parameter()) + ": " + e.detail();
+}
 
 PlainPolygonSet written(const InnerSet& set) { return geometry::to_plain_inside(set); }
 
@@ -30,10 +59,8 @@ mpq_class exact_deg(double deg) {
 }
 
 Error flagged(const Error& e, const FlagNames& flags) {
-  const std::string message = e.what();
   for (const auto& [parameter, flag] : flags)
-    if (message.compare(0, parameter.size() + 1, parameter + ":") == 0)
-      return Error(flag + message.substr(parameter.size()));
+    if (e.parameter() == parameter) return Error(flag + ": " + e.detail());
   return e;
 }
 
@@ -43,8 +70,7 @@ mpq_class cell_width(double cell_deg, const std::string& flag) {
 
 motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
                            const std::string& cell_flag) {
-  return naming_flags({{"cell_deg", cell_flag}, {"tol_m", "--tol-m"}, {"margin_m", "--margin-m"}},
-                      [&] { return motion::Problem(map, resolution); });
+  return naming_flags({{"cell_deg", cell_flag}}, [&] { return motion::Problem(map, resolution); });
 }
 
 std::string shortest(double v) {
@@ -66,10 +92,6 @@ void start_time_limit(double seconds) {
     throw Error("--time-limit-s: must be a finite number of seconds >= 0 (got " + shortest(seconds) +
                 "); give 0 for no limit");
   set_time_limit(seconds);
-}
-
-void check_tol_m(double tol_m) {
-  naming_flags({{"tol_m", "--tol-m"}}, [&] { motion::check_tol_m(tol_m); });
 }
 
 void check_relocation_error_m(double v) {
@@ -151,25 +173,9 @@ PlainPolygonSet sector_at(const Sensor& s, const Vec2& pose, const mpq_class& he
   return geometry::to_plain(sensor::visibility_area(s, geometry::exact_point(pose), heading_deg, 0.05).outer);
 }
 
-namespace {
-
-bool in_ring(const std::vector<Vec2>& r, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++)
-    if ((r[i].y > p.y) != (r[j].y > p.y) &&
-        p.x < (r[j].x - r[i].x) * (p.y - r[i].y) / (r[j].y - r[i].y) + r[i].x)
-      inside = !inside;
-  return inside;
-}
-
-}  // namespace
-
 double ray_hit(const PlainPolygonSet& set, const Vec2& p, double phi) {
-  for (const PlainPolygon& poly : set) {
-    bool hole = false;
-    for (const auto& h : poly.holes) hole = hole || in_ring(h, p);
-    if (in_ring(poly.outer, p) && !hole) return 0;
-  }
+  for (const PlainPolygon& poly : set)
+    if (in_polygon(poly, p)) return 0;
   const double ux = std::cos(phi), uy = std::sin(phi);
   double best = std::numeric_limits<double>::infinity();
   auto scan = [&](const std::vector<Vec2>& ring) {

@@ -18,14 +18,24 @@
 
 namespace revisit::cli {
 
+/// The flag of a library parameter (revisit::Parameter, e.g. "tol_m" → "--tol-m"), from the
+/// one table of them; a parameter missing from it is printed as the library names it.
+std::string flag_of(const std::string& parameter);
+
+/// The message of `e` as the command line prints it: a parameter named by its flag, e.g.
+/// "--tol-m: must be a positive number of metres".
+std::string user_message(const Error& e);
+
 /// The exact rational of a user value in degrees (a double is a rational).
 mpq_class exact_deg(double deg);
 
 /// This command's flag for each library parameter it sets: ("tol_m", "--tol-m"), …
 using FlagNames = std::vector<std::pair<std::string, std::string>>;
 
-/// The library's error about a parameter (its message starts "tol_m: …") worded with this
-/// command's flag for it ("--tol-m: …"); any other error as it is.
+/// The library's error about one of `flags`' parameters worded with this command's flag for
+/// it (for the few parameters whose flag is not the same in every command, see flag_of; e.g.
+/// the heading cell width is --heading-cell-deg in plan, --cell-deg elsewhere); any other
+/// error as it is.
 Error flagged(const Error& e, const FlagNames& flags);
 
 /// Calls f (a library check or construction); an error about one of `flags`' parameters is
@@ -43,8 +53,8 @@ decltype(auto) naming_flags(const FlagNames& flags, F&& f) {
 /// throws Error naming the flag).
 mpq_class cell_width(double cell_deg, const std::string& flag);
 
-/// The problem a command solves: checked once (motion::Problem), errors naming the command's
-/// flags (`cell_flag` for the heading cell width, --tol-m, --margin-m).
+/// The problem a command solves: checked once (motion::Problem), an error about the heading
+/// cell width naming `cell_flag`.
 motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
                            const std::string& cell_flag);
 
@@ -55,9 +65,6 @@ PlainPolygonSet written(const OuterSet& set);
 
 /// Largest --relocation-error-m (metres).
 constexpr double kMaxRelocationErrorM = 1000;
-
-/// Throws Error naming --tol-m unless it is in [1e-4, 1) metres (motion::check_tol_m).
-void check_tol_m(double tol_m);
 
 /// Throws Error naming --relocation-error-m unless it is 0 or in [1e-6, 1000] metres.
 void check_relocation_error_m(double v);

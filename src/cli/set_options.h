@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "common.h"
 #include "revisit/check/sets.h"
 #include "revisit/interval/paver.h"
 #include "revisit/io/geojson.h"
@@ -28,12 +27,6 @@ struct SetOptions {
   double tol_m = motion::kDefaultTol_m;
   std::string out;
 };
-
-/// The flags of the set arguments for the library's parameters (naming_flags).
-inline const FlagNames kSetFlags = {{"cell_deg", "--cell-deg"},
-                                    {"tol_m", "--tol-m"},
-                                    {"margin_m", "--margin-m"},
-                                    {"heading_deg", "--heading-deg"}};
 
 /// Registers the set arguments on a subcommand (eps is added by the caller).
 void add_set_options(CLI::App* sub, SetOptions& o);

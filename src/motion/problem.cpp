@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "revisit/core/error.h"
-#include "revisit/io/units.h"
+#include "revisit/core/units.h"
 
 namespace revisit::motion {
 namespace {
@@ -26,29 +26,32 @@ std::string shortest(double v) {
 
 void check_tol_m(double tol_m) {
   if (!(tol_m >= kMinTol_m && tol_m < 1))
-    throw Error("tol_m: must be in [0.0001, 1) metres (got " + shortest(tol_m) +
-                "); below 0.1 mm the certified arcs need ever more segments (1 / sqrt(tol)) for no "
-                "better plan; the default 0.01 is fine for sonars");
+    throw Error(Parameter{"tol_m"},
+                "must be in [0.0001, 1) metres (got " + shortest(tol_m) +
+                    "); below 0.1 mm the certified arcs need ever more segments (1 / sqrt(tol)) for no "
+                    "better plan; the default 0.01 is fine for sonars");
 }
 
 void check_margin_m(double margin_m) {
   if (!(margin_m > 0 && margin_m <= kMaxMargin_m))
-    throw Error(
-        "margin_m: must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
+    throw Error(Parameter{"margin_m"},
+                "must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
 }
 
 mpq_class exact_cell_width(double cell_deg, bool must_divide_360) {
   if (!std::isfinite(cell_deg) || cell_deg <= 0 || cell_deg > 45)
-    throw Error("cell_deg: must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
-                "); use e.g. 1, 2.5 or 5");
+    throw Error(Parameter{"cell_deg"}, "must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
+                                           "); use e.g. 1, 2.5 or 5");
   if (cell_deg < 0.1)
     throw Error(
-        "cell_deg: must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
-        "); finer cells only multiply the work (360 / cell slices per landmark) without a better plan "
-        "than the compass error allows; use e.g. 1, 2.5 or 5");
+        Parameter{"cell_deg"},
+        "must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +
+            "); finer cells only multiply the work (360 / cell slices per landmark) without a better plan "
+            "than the compass error allows; use e.g. 1, 2.5 or 5");
   const mpq_class w(cell_deg);  // exact: every finite double is a rational
   if (must_divide_360 && mpq_class(mpq_class(360) / w).get_den() != 1)
-    throw Error("cell_deg: " + shortest(cell_deg) + " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
+    throw Error(Parameter{"cell_deg"},
+                shortest(cell_deg) + " does not divide 360; use e.g. 1, 1.25, 2.5 or 5");
   return w;
 }
 
@@ -66,9 +69,9 @@ Problem::Problem(Map map, const Resolution& resolution)
     : map_(std::move(map)), resolution_(resolution), grid_(checked_grid(map_, resolution_)) {}
 
 long Problem::nearest_cell(double heading_deg) const {
-  return grid_.nearest_cell(io::internal_angle_deg(heading_deg));
+  return grid_.nearest_cell(internal_angle_deg(heading_deg));
 }
 
-double Problem::heading_deg(long k) const { return io::heading_deg_from_internal(grid_.commanded_deg(k)); }
+double Problem::heading_deg(long k) const { return heading_deg_from_internal(grid_.commanded_deg(k)); }
 
 }  // namespace revisit::motion

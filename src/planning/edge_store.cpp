@@ -55,19 +55,6 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
 
 }  // namespace detail
 
-Vec2 centroid(const Landmark& l) {
-  if (l.is_point()) return l.shape.front();
-  double a = 0, cx = 0, cy = 0;
-  for (std::size_t i = 0; i < l.shape.size(); ++i) {
-    const Vec2 p = l.shape[i], q = l.shape[(i + 1) % l.shape.size()];
-    const double c = p.x * q.y - q.x * p.y;
-    a += c;
-    cx += (p.x + q.x) * c;
-    cy += (p.y + q.y) * c;
-  }
-  return {cx / (3 * a), cy / (3 * a)};
-}
-
 EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
                          HeadingChoice choice) {
   EdgeResult best;

@@ -6,6 +6,7 @@
 #include "distances.h"
 #include "edge_store.h"
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/sided_ops.h"
 
@@ -29,7 +30,7 @@ class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
 }  // namespace
 
 LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options) {
-  if (options.k < 1) throw Error("k: must be at least 1");
+  if (options.k < 1) throw Error(Parameter{"k"}, "must be at least 1");
   if (scene.target_count() > 1)
     throw Error(scene.map().source +
                 ": targets: the launch region is computed for one target, and this map is a tour of " +
@@ -39,7 +40,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   const int target = n;  // node numbering as in plan(): 0 the start (unused here), i + 1 landmark i
   std::vector<Vec2> points(n + 1);
   points[0] = scene.map().start.shape.front();
-  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i));
+  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i).shape);
 
   // Backward from the target over the same candidate edges as a forward search from any
   // landmark, evaluated lazily: a Dijkstra search on the reversed graph whose vertices

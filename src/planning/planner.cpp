@@ -8,8 +8,9 @@
 #include "distances.h"
 #include "edge_store.h"
 #include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
+#include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/units.h"
 #include "tour.h"
 
 namespace revisit::planning {
@@ -145,7 +146,7 @@ struct Search {
         why.launch_point = q;
         why.launch_distance_m = nearest->second;
         why.launch_heading_deg =
-            io::heading_deg_from_internal(mpq_class(std::atan2(q.y - s0.y, q.x - s0.x) * 180 / M_PI));
+            heading_deg_from_internal_approx(degrees(std::atan2(q.y - s0.y, q.x - s0.x)));
       }
       return why;
     }
@@ -204,9 +205,8 @@ struct Search {
   void add_candidate_graph() {
     const int n = scene.landmark_count();
     points.resize(n + 1);
-    points[0] = scene.map().start.shape.size() == 1 ? scene.map().start.shape.front()
-                                                    : centroid(Landmark{"start", scene.map().start.shape, 0});
-    for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i));
+    points[0] = centroid(scene.map().start.shape);
+    for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i).shape);
     for (int t = 0; t < scene.target_count(); ++t) targets.push_back(scene.target_index(t) + 1);
     const bool tour = scene.target_count() > 1;
 
@@ -382,7 +382,7 @@ std::string describe(const NoPlan& why) {
 }
 
 Plan plan(const motion::Scene& scene, const PlanOptions& options) {
-  if (options.k < 1) throw Error("k: must be at least 1");
+  if (options.k < 1) throw Error(Parameter{"k"}, "must be at least 1");
   Search search(scene, options);
   search.add_candidate_graph();
   // The certificate first: a target that no candidate edge may reach has no plan, whatever

@@ -19,7 +19,9 @@ inline InnerSet intersection(const InnerSet& a, const InnerSet& b) {
 inline OuterSet intersection(const OuterSet& a, const OuterSet& b) {
   return OuterSet(intersection(a.get(), b.get()));
 }
-inline InnerSet difference(const InnerSet& a, const OuterSet& b) { return InnerSet(difference(a.get(), b.get())); }
+inline InnerSet difference(const InnerSet& a, const OuterSet& b) {
+  return InnerSet(difference(a.get(), b.get()));
+}
 /// S ∩ B for an exact region B (a box, a domain): the same side, of X ∩ B.
 inline InnerSet clipped(const InnerSet& s, const PolygonSet& exact) {
   return InnerSet(intersection(s.get(), exact));

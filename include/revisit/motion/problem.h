@@ -22,9 +22,8 @@ struct Resolution {
   double margin_m = kDefaultMargin_m;  ///< how far inside its exact set a guarantee is read
 };
 
-/// The checks of the resolution's parameters. Each throws Error whose message starts with the
-/// parameter's name ("tol_m: …"), says what is allowed and why, so that a caller can name its
-/// own flag for it.
+/// The checks of the resolution's parameters. Each throws Error about its Parameter (core/
+/// error.h), saying what is allowed and why.
 void check_tol_m(double tol_m);
 void check_margin_m(double margin_m);
 /// The exact cell width for `cell_deg` degrees: in [0.1, 45] and, for a grid, dividing 360.

@@ -128,9 +128,6 @@ struct Plan {
   std::optional<LaunchRegion> launch;
 };
 
-/// Centroid of a landmark (area-weighted for polygons), metres.
-Vec2 centroid(const Landmark& landmark);
-
 /// Which working heading an edge evaluation keeps.
 enum class HeadingChoice {
   FirstThatWorks,  ///< the first in order of the area bound: enough to know the edge is valid
