@@ -18,15 +18,18 @@ revisit_test(test_motion revisit_motion)
 revisit_test(test_planning revisit_planning revisit_io nlohmann_json::nlohmann_json)
 add_dependencies(test_planning revisit)
 revisit_test(test_interval revisit_interval)
+revisit_test(test_interval_sets revisit_interval)
 revisit_test(test_pins)
 add_dependencies(test_pins revisit)
 revisit_test(test_check revisit_check revisit_motion revisit_io)
 add_dependencies(test_check revisit)
 revisit_test(test_io revisit_io revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
+revisit_test(test_io_outputs revisit_io revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
 revisit_test(test_cli revisit_core)
 add_dependencies(test_cli revisit)
 revisit_test(test_sim revisit_sim revisit_planning revisit_io)
 add_dependencies(test_sim revisit)
+revisit_test(test_sim_plans revisit_sim revisit_planning revisit_io)
 
 # Bad maps and bad command lines against the executable, and against its sanitizer build
 # (ASan + UBSan) when ${REVISIT_ASAN_BINARY} exists: scripts/test builds only the `revisit`
