@@ -453,7 +453,7 @@ bool tags_balanced(const std::string& svg, std::string& why) {
 }
 
 TEST(Svg, WellFormedFigureWithEveryElement) {
-  io::SvgFigure fig({-10, -20, 50, 100}, 600);
+  io::SvgFigure fig(Box::corners(-10, -20, 50, 100), 600);
   fig.set_title("Default map & <plan>");
   PlainPolygon ring;
   ring.outer = {{0, 0}, {20, 0}, {20, 20}, {0, 20}};
@@ -495,7 +495,7 @@ TEST(Svg, WellFormedFigureWithEveryElement) {
 }
 
 TEST(Svg, FlipsYAndScales) {
-  io::SvgFigure fig({0, 0, 100, 50}, 532);  // 500 px of plot + 2 × 16 px margins
+  io::SvgFigure fig(Box::corners(0, 0, 100, 50), 532);  // 500 px of plot + 2 × 16 px margins
   EXPECT_DOUBLE_EQ(fig.scale_px_per_m(), 5.0);
   const Vec2 top_left = fig.to_pixel({0, 50});
   const Vec2 bottom_right = fig.to_pixel({100, 0});
@@ -504,15 +504,15 @@ TEST(Svg, FlipsYAndScales) {
   EXPECT_DOUBLE_EQ(bottom_right.x, 500);
   EXPECT_DOUBLE_EQ(bottom_right.y, 250);
   EXPECT_LT(fig.to_pixel({0, 40}).y, fig.to_pixel({0, 10}).y);  // North is up
-  EXPECT_THROW(io::SvgFigure({0, 0, 0, 10}, 500), Error);
-  EXPECT_THROW(io::SvgFigure({0, 0, 10, 10}, 10), Error);
+  EXPECT_THROW(io::SvgFigure(Box::corners(0, 0, 0, 10), 500), Error);
+  EXPECT_THROW(io::SvgFigure(Box::corners(0, 0, 10, 10), 10), Error);
 }
 
 TEST(Svg, DefaultMapFigure) {
   // The figure a command would draw for the default map; written to $REVISIT_IO_FIGURE when
   // set, to look at it.
   const Map map = io::read_map(kSourceDir + "/maps/default.json");
-  io::SvgFigure fig({-5, -5, 65, 125}, 520);
+  io::SvgFigure fig(Box::corners(-5, -5, 65, 125), 520);
   fig.set_title("maps/default.json");
   io::Style ring;
   ring.stroke = "#2ca02c";

@@ -40,7 +40,7 @@ std::vector<Vec2> sample_inside(const PolygonSet& set, int n, unsigned seed) {
   std::vector<Vec2> points;
   const auto b = *geometry::bounding_box(set);
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> ux(b[0], b[2]), uy(b[1], b[3]);
+  std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax);
   for (int tries = 0; tries < 50 * n && static_cast<int>(points.size()) < n; ++tries) {
     const Vec2 p{ux(rng), uy(rng)};
     if (locate(set, geometry::exact_point(p)) == Certainty::Inside) points.push_back(p);
@@ -81,7 +81,7 @@ TEST_P(BackprojectionTest, StrongPointsHitAndPointsOutsideWeakMiss) {
   // Points outside WBACK_out: no direction of the cell meets the goal.
   const auto b = *geometry::bounding_box(wback);
   std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> ux(b[0] - 20, b[2] + 20), uy(b[1] - 20, b[3] + 20);
+  std::uniform_real_distribution<double> ux(b.xmin - 20, b.xmax + 20), uy(b.ymin - 20, b.ymax + 20);
   int outside = 0;
   for (int i = 0; i < 20000 && outside < 5000; ++i) {
     const Vec2 x{ux(rng), uy(rng)};
@@ -549,7 +549,7 @@ TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
     Scene scene(Problem(m, {grid.cell_deg().get_d(), tol}));
     for (int i = 0; i < scene.landmark_count(); ++i) {
       const auto& b = scene.bounds().reach_box(i);
-      const PolygonSet box(geometry::box_polygon(FT(b[0]), FT(b[1]), FT(b[2]), FT(b[3])));
+      const PolygonSet box(geometry::box_polygon(FT(b.xmin), FT(b.ymin), FT(b.xmax), FT(b.ymax)));
       EXPECT_TRUE(is_subset(scene.sets().projection(i).outer, box)) << scene.landmark(i).id;
       for (long k : {0L, 17L, 63L, 100L})
         EXPECT_TRUE(is_subset(scene.sets().slice(i, k).outer, box)) << scene.landmark(i).id;

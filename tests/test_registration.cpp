@@ -58,7 +58,7 @@ void check_slice_against_definition(const Landmark& l, const HeadingCell& cell, 
   ASSERT_TRUE(is_subset(slice.inner, slice.outer));
   const auto box = *geometry::bounding_box(slice.outer);
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> ux(box[0] - 1, box[2] + 1), uy(box[1] - 1, box[3] + 1);
+  std::uniform_real_distribution<double> ux(box.xmin - 1, box.xmax + 1), uy(box.ymin - 1, box.ymax + 1);
   const Real lo = cell.lo_deg.get_d() * testing::kPiL / 180;
   const Real hi = cell.hi_deg.get_d() * testing::kPiL / 180;
   constexpr int kHeadings = 50;
@@ -124,7 +124,7 @@ TEST(RegistrationSlice, PositionErrorShrinksTheInnerAndGrowsTheOuter) {
   // position of the landmark at every heading of the cell.
   std::mt19937_64 rng(9);
   const auto box = *geometry::bounding_box(fuzzy.inner);
-  std::uniform_real_distribution<double> ux(box[0], box[2]), uy(box[1], box[3]), unit(-1, 1);
+  std::uniform_real_distribution<double> ux(box.xmin, box.xmax), uy(box.ymin, box.ymax), unit(-1, 1);
   int checked = 0;
   for (int i = 0; i < 4000; ++i) {
     const Vec2 x{ux(rng), uy(rng)};

@@ -69,7 +69,6 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
   EXPECT_GT(found[2], 0);
 }
 
-
 // ---- the launch region (issue #14): its definition is the test -----------------------------
 
 TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {

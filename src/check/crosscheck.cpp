@@ -37,14 +37,12 @@ PolygonSet union_of(const std::vector<Box>& boxes) {
   return geometry::join_all(sets);
 }
 
-using Bounds = std::array<double, 4>;  // xmin, ymin, xmax, ymax (geometry::bounding_box)
-
 // Bounding boxes of the components of a set, rounded outward (only used to skip boxes that
 // cannot touch a component; the decision itself is exact).
-std::vector<Bounds> component_bounds(const PolygonSet& set) {
+std::vector<Box> component_bounds(const PolygonSet& set) {
   std::vector<PolygonWithHoles> parts;
   set.polygons_with_holes(std::back_inserter(parts));
-  std::vector<Bounds> out;
+  std::vector<Box> out;
   for (const PolygonWithHoles& p : parts) {
     const auto b = geometry::bounding_box(PolygonSet(p));
     if (b) out.push_back(*b);
@@ -52,9 +50,9 @@ std::vector<Bounds> component_bounds(const PolygonSet& set) {
   return out;
 }
 
-bool may_touch(const Box& b, const std::vector<Bounds>& parts) {
-  for (const Bounds& p : parts)
-    if (b.xmin <= p[2] && p[0] <= b.xmax && b.ymin <= p[3] && p[1] <= b.ymax) return true;
+bool may_touch(const Box& b, const std::vector<Box>& parts) {
+  for (const Box& p : parts)
+    if (overlap(b, p)) return true;
   return false;
 }
 
@@ -63,7 +61,7 @@ bool may_touch(const Box& b, const std::vector<Bounds>& parts) {
 void collect(const std::vector<Box>& boxes, const PolygonSet& bad, Violation v,
              std::vector<Contradiction>& out) {
   if (bad.is_empty()) return;
-  const std::vector<Bounds> parts = component_bounds(bad);
+  const std::vector<Box> parts = component_bounds(bad);
   for (const Box& b : boxes) {
     if (!has_area(b) || !may_touch(b, parts)) continue;
     const PolygonSet part = geometry::intersection(box_set(b), bad);

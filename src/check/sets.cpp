@@ -174,8 +174,7 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
   p.theta_deg = exact_double(commanded, "commanded heading");
   p.heading_deg = heading_deg_from_internal(commanded);
   p.reach_m = scene.reach().length_m;
-  const auto& d = scene.domain();
-  p.domain = enlarged({d[0], d[2], d[1], d[3]}, kMargin);
+  p.domain = enlarged(scene.domain(), kMargin);
 
   const Landmark& goal = scene.landmark(to);
   const Box goal_bounds = interval::slice_bounds(s, goal);

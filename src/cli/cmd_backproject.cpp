@@ -102,11 +102,12 @@ int run_backproject(const BackprojectOptions& o) {
 
   // The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
   // departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.
-  std::vector<std::array<double, 4>> boxes{*geometry::bounding_box(scene.sets().projection(to).outer)};
+  std::vector<Box> boxes{*geometry::bounding_box(scene.sets().projection(to).outer)};
   if (from)
     boxes.push_back(*geometry::bounding_box(scene.sets().projection(*from).outer));
   else
-    boxes.push_back({map.start.shape[0].x, map.start.shape[0].y, map.start.shape[0].x, map.start.shape[0].y});
+    boxes.push_back(
+        Box::corners(map.start.shape[0].x, map.start.shape[0].y, map.start.shape[0].x, map.start.shape[0].y));
   io::SvgFigure fig(figure_box(boxes, 5));
   fig.set_title("Leg " + from_id + " -> " + to_id + " at heading " + fixed(heading, 2) + " deg (method " +
                 std::to_string(o.method) + ")");

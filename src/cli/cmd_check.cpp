@@ -44,7 +44,7 @@ bool covers(const std::vector<interval::Box>& all, const PolygonSet& inner) {
     hull.ymin = std::min(hull.ymin, x.ymin);
     hull.ymax = std::max(hull.ymax, x.ymax);
   }
-  return hull.xmin <= (*b)[0] && (*b)[2] <= hull.xmax && hull.ymin <= (*b)[1] && (*b)[3] <= hull.ymax;
+  return hull.xmin <= (*b).xmin && (*b).xmax <= hull.xmax && hull.ymin <= (*b).ymin && (*b).ymax <= hull.ymax;
 }
 
 int run_check(const CheckOptions& o) {
@@ -122,7 +122,7 @@ int run_check(const CheckOptions& o) {
     layers.add_polygon_set(bad, {{"layer", "paving"}, {"label", "contradiction"}});
     out.write("check.local.geojson", layers.to_string());
     const auto& d = problem.domain;
-    io::SvgFigure fig({d.xmin, d.ymin, d.xmax, d.ymax});
+    io::SvgFigure fig(d);
     fig.set_title("Check of " + problem.description + " against " + pavings.front().first);
     draw_paving(fig, pavings.front().second);
     const io::Style inner = paint("none", "#1f5fbf", 1.2, 1), outer = paint("none", "#2ca02c", 1.2, 1);

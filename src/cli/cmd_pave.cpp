@@ -64,7 +64,7 @@ int run_pave(SetOptions o) {
                                                ref.name + ", eps " + fixed(eps, 6) + " m"));
     add_paving_features(layers, paving, check::set_kind_name(problem.query.kind), ref.name, eps);
     const auto& d = problem.domain;
-    io::SvgFigure fig({d.xmin, d.ymin, d.xmax, d.ymax});
+    io::SvgFigure fig(d);
     fig.set_title("Paving of " + ref.name + ": " + problem.description + ", eps " + fixed(eps, 3) + " m");
     draw_paving(fig, paving);
     for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);

@@ -183,11 +183,11 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
 
 std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
   const Map& m = scene.map();
-  std::vector<std::array<double, 4>> boxes;
+  std::vector<Box> boxes;
   for (int i = 0; i < scene.landmark_count(); ++i)
     boxes.push_back(*geometry::bounding_box(scene.sets().projection(i).outer));
   const Vec2 s = m.start.shape.front();
-  boxes.push_back({s.x, s.y, s.x, s.y});
+  boxes.push_back(Box::corners(s.x, s.y, s.x, s.y));
   io::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Plan on " + m.name + " (method " + std::to_string(o.method) + "): " +
                 (plan.status == planning::PlanStatus::Found
@@ -337,7 +337,7 @@ int run_plan(const PlanCliOptions& o) {
 
 std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion& r) {
   const Map& m = scene.map();
-  std::vector<std::array<double, 4>> boxes;
+  std::vector<Box> boxes;
   for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.bounds().launch_box(i));
   io::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " +

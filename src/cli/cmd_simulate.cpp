@@ -78,8 +78,8 @@ io::FeatureCollection trajectory_layers(const Map& map, const io::PlanFile& plan
 
 std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::SimReport& report) {
   const sim::Sonar sonar = sim::sonar_of(map.sensor);
-  std::vector<std::array<double, 4>> boxes;
-  auto grow = [&](const Vec2& v) { boxes.push_back({v.x, v.y, v.x, v.y}); };
+  std::vector<Box> boxes;
+  auto grow = [&](const Vec2& v) { boxes.push_back(Box::corners(v.x, v.y, v.x, v.y)); };
   for (int i = 0; i < io::landmark_count(map); ++i)
     for (const Vec2& v : io::landmark_at(map, i).shape) grow(v);
   for (const Vec2& v : map.start.shape) grow(v);

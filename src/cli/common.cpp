@@ -142,16 +142,16 @@ void draw_landmark(io::SvgFigure& fig, const Landmark& l, const std::string& col
   if (label) fig.add_text(l.shape.front(), l.id);
 }
 
-std::array<double, 4> figure_box(const std::vector<std::array<double, 4>>& boxes, double margin) {
-  std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+Box figure_box(const std::vector<Box>& boxes, double margin) {
+  Box b = Box::empty();
   for (const auto& x : boxes) {
-    b[0] = std::min(b[0], x[0]);
-    b[1] = std::min(b[1], x[1]);
-    b[2] = std::max(b[2], x[2]);
-    b[3] = std::max(b[3], x[3]);
+    b.xmin = std::min(b.xmin, x.xmin);
+    b.ymin = std::min(b.ymin, x.ymin);
+    b.xmax = std::max(b.xmax, x.xmax);
+    b.ymax = std::max(b.ymax, x.ymax);
   }
-  if (!(b[0] <= b[2])) b = {-1, -1, 1, 1};
-  return {b[0] - margin, b[1] - margin, b[2] + margin, b[3] + margin};
+  if (!(b.xmin <= b.xmax)) b = Box::corners(-1, -1, 1, 1);
+  return b.grown(margin);
 }
 
 std::vector<Vec2> interior_points(const PolygonSet& set, int n) {
@@ -162,8 +162,8 @@ std::vector<Vec2> interior_points(const PolygonSet& set, int n) {
   constexpr int kGrid = 23;
   for (int k = 0; k < kGrid * kGrid && static_cast<int>(points.size()) < n; ++k) {
     const int cell = (k * 97) % (kGrid * kGrid);
-    const double x = (*box)[0] + ((*box)[2] - (*box)[0]) * (cell % kGrid + 0.5) / kGrid;
-    const double y = (*box)[1] + ((*box)[3] - (*box)[1]) * (cell / kGrid + 0.5) / kGrid;
+    const double x = (*box).xmin + ((*box).xmax - (*box).xmin) * (cell % kGrid + 0.5) / kGrid;
+    const double y = (*box).ymin + ((*box).ymax - (*box).ymin) * (cell / kGrid + 0.5) / kGrid;
     if (geometry::locate(set, geometry::exact_point({x, y})) == Certainty::Inside) points.push_back({x, y});
   }
   return points;

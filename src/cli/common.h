@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/certainty.h"
 #include "revisit/core/error.h"
 #include "revisit/core/kernel.h"
@@ -92,7 +93,7 @@ void add_landmark_feature(io::FeatureCollection& layers, const Landmark& l, cons
 void draw_landmark(io::SvgFigure& fig, const Landmark& l, const std::string& colour, bool label);
 
 /// A figure box around a set of boxes (xmin, ymin, xmax, ymax), with a margin in metres.
-std::array<double, 4> figure_box(const std::vector<std::array<double, 4>>& boxes, double margin);
+Box figure_box(const std::vector<Box>& boxes, double margin);
 
 /// Up to n points of the set's interior (deterministic: a grid scan from the box centre).
 std::vector<Vec2> interior_points(const PolygonSet& set, int n);

@@ -242,8 +242,8 @@ namespace {
 
 PolygonSet domain_around(const PolygonSet& set, double margin) {
   auto box = bounding_box(set);
-  return PolygonSet(box_polygon(FT((*box)[0] - margin), FT((*box)[1] - margin), FT((*box)[2] + margin),
-                                FT((*box)[3] + margin)));
+  return PolygonSet(box_polygon(FT((*box).xmin - margin), FT((*box).ymin - margin), FT((*box).xmax + margin),
+                                FT((*box).ymax + margin)));
 }
 
 }  // namespace
@@ -263,19 +263,19 @@ PolygonSet dilate_outer(const PolygonSet& set, double radius_m, double tol_m) {
   return minkowski_sum(set, disk(Point(0, 0), radius_m, tol_m).outer);
 }
 
-std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set) {
+std::optional<Box> bounding_box(const PolygonSet& set) {
   // The arrangement's vertices are those of every boundary: no need to extract polygons.
   const auto& arr = set.arrangement();
   if (set.is_empty() || arr.number_of_vertices() == 0) return std::nullopt;
-  std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  Box b = Box::empty();
   for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v) {
     // The lazy point's interval approximation encloses the exact value: taking its ends
     // rounds the box outward (and reading it allocates nothing).
     const auto& a = CGAL::approx(v->point());
-    b[0] = std::min(b[0], a.x().inf());
-    b[1] = std::min(b[1], a.y().inf());
-    b[2] = std::max(b[2], a.x().sup());
-    b[3] = std::max(b[3], a.y().sup());
+    b.xmin = std::min(b.xmin, a.x().inf());
+    b.ymin = std::min(b.ymin, a.y().inf());
+    b.xmax = std::max(b.xmax, a.x().sup());
+    b.ymax = std::max(b.ymax, a.y().sup());
   }
   return b;
 }

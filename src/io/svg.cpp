@@ -97,10 +97,9 @@ double round_length(double limit) {
 
 }  // namespace
 
-SvgFigure::SvgFigure(const std::array<double, 4>& world_box_m, double width_px)
-    : box_(world_box_m), width_px_(width_px) {
-  const double w = box_[2] - box_[0];
-  const double h = box_[3] - box_[1];
+SvgFigure::SvgFigure(const Box& world_box_m, double width_px) : box_(world_box_m), width_px_(width_px) {
+  const double w = box_.xmax - box_.xmin;
+  const double h = box_.ymax - box_.ymin;
   if (!std::isfinite(w) || !std::isfinite(h) || !(w > 0) || !(h > 0))
     throw Error("SVG figure: the world box must have a positive finite width and height (got " +
                 std::to_string(w) + " m × " + std::to_string(h) + " m); enlarge the box");
@@ -112,7 +111,7 @@ SvgFigure::SvgFigure(const std::array<double, 4>& world_box_m, double width_px)
 }
 
 Vec2 SvgFigure::to_pixel(const Vec2& world_m) const {
-  return {(world_m.x - box_[0]) * scale_, (box_[3] - world_m.y) * scale_};  // y flipped
+  return {(world_m.x - box_.xmin) * scale_, (box_.ymax - world_m.y) * scale_};  // y flipped
 }
 
 std::string SvgFigure::path_data(const std::vector<Vec2>& ring, bool close) const {
@@ -269,7 +268,7 @@ std::string SvgFigure::to_string() const {
          "\" fill=\"none\" stroke=\"#888888\" stroke-width=\"0.8\"/>\n";
 
   if (scale_bar_) {
-    const double length_m = round_length(0.25 * (box_[2] - box_[0]));
+    const double length_m = round_length(0.25 * (box_.xmax - box_.xmin));
     const double length_px = length_m * scale_;
     const double x0 = kMarginPx;
     const double y0 = plot_bottom + 22;

@@ -201,7 +201,7 @@ InnerSet first_hit_set(const InnerSet& goal_inner, const OuterSet& forbidden_out
   // Only O near BACK can hold a start: clip before growing it.
   const auto box = *geometry::bounding_box(back);
   const PolygonSet around_back(
-      geometry::box_polygon(FT(box[0] - 1), FT(box[1] - 1), FT(box[2] + 1), FT(box[3] + 1)));
+      geometry::box_polygon(FT(box.xmin - 1), FT(box.ymin - 1), FT(box.xmax + 1), FT(box.ymax + 1)));
   const PolygonSet at_start = geometry::intersection(forbidden_outer, around_back);
   if (!at_start.is_empty()) back.difference(geometry::dilate_square(at_start, margin_m));
   const OuterSet front =

@@ -19,9 +19,9 @@ Bounds::Bounds(const Scene& scene) : scene_(scene) {
   const Map& map = scene.map();
   for (int i = 0; i < scene.landmark_count(); ++i) {
     const Landmark& l = scene.landmark(i);
-    Box b = empty_box();
+    Box b = Box::empty();
     for (const Vec2& v : l.shape)
-      extend(b, v.x, v.y, map.sensor.range_max_m + l.position_error_m + 2 * scene.tol_m() + 0.01);
+      b.extend(v.x, v.y, map.sensor.range_max_m + l.position_error_m + 2 * scene.tol_m() + 0.01);
     reach_boxes_.push_back(b);
   }
 }
@@ -42,14 +42,15 @@ const Value& Bounds::cached(std::map<Key, std::unique_ptr<Value>>& cache, const 
   return *cache.emplace(key, std::move(value)).first->second;
 }
 
-std::array<double, 4> Bounds::launch_box(int i) const {
+Box Bounds::launch_box(int i) const {
   const Box& b = reach_boxes_[i];
   const double grow = scene_.map().sensor.range_max_m;
-  return {std::max(scene_.domain()[0], b[0] - grow), std::max(scene_.domain()[1], b[1] - grow),
-          std::min(scene_.domain()[2], b[2] + grow), std::min(scene_.domain()[3], b[3] + grow)};
+  return Box::corners(
+      std::max(scene_.domain().xmin, b.xmin - grow), std::max(scene_.domain().ymin, b.ymin - grow),
+      std::min(scene_.domain().xmax, b.xmax + grow), std::min(scene_.domain().ymax, b.ymax + grow));
 }
 
-const std::vector<int>& Bounds::leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const {
+const std::vector<int>& Bounds::leg_forbidden(int from, int to, const Box& leg_box) const {
   return cached(leg_forbidden_, std::pair<int, int>{from, to}, [&] {
     std::vector<int> forbidden;
     for (int i = 0; i < scene_.landmark_count(); ++i)
@@ -160,8 +161,8 @@ std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {
   // Enclosing disks (centre, radius) of A2D_out(from) (or the start) and A2D_out(to).
   auto disk_of = [](const Box& b) {
-    const double cx = (b[0] + b[2]) / 2, cy = (b[1] + b[3]) / 2;
-    return std::array<double, 3>{cx, cy, std::hypot(b[2] - b[0], b[3] - b[1]) / 2};
+    const double cx = (b.xmin + b.xmax) / 2, cy = (b.ymin + b.ymax) / 2;
+    return std::array<double, 3>{cx, cy, std::hypot(b.xmax - b.xmin, b.ymax - b.ymin) / 2};
   };
   const Box from_box = from ? scene.bounds().reach_box(*from) : scene.start_box();
   const auto f = disk_of(from_box);
@@ -195,10 +196,13 @@ double link_area_bound(const Scene& scene, const LegQuery& q) {
     rest = scene.bounds().departure_hull(*q.from, q.cell, q.method);
   } else if (q.launch_box) {
     const Box& b = *q.launch_box;
-    rest = {{b[0], b[1]}, {b[2], b[1]}, {b[2], b[3]}, {b[0], b[3]}};
+    rest = {{b.xmin, b.ymin}, {b.xmax, b.ymin}, {b.xmax, b.ymax}, {b.xmin, b.ymax}};
   } else {
     const Box& b = scene.start_box();
-    rest = {{b[0] - 1, b[1] - 1}, {b[2] + 1, b[1] - 1}, {b[2] + 1, b[3] + 1}, {b[0] - 1, b[3] + 1}};
+    rest = {{b.xmin - 1, b.ymin - 1},
+            {b.xmax + 1, b.ymin - 1},
+            {b.xmax + 1, b.ymax + 1},
+            {b.xmin - 1, b.ymax + 1}};
   }
   for (long j : scene.grid().cone_cells(q.cell)) {
     rest = clip(rest, scene.bounds().goal_back_hull(q.to, j));

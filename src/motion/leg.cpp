@@ -59,7 +59,7 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
     // landmarks whose O may meet it is done in doubles, with a metre of margin for the
     // rounding of the vertices.
     const Box box = merge(box_of(running), box_of(goal));
-    const PolygonSet clip_box = box_set(Box{box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1}, 0);
+    const PolygonSet clip_box = box_set(box.grown(1), 0);
     std::vector<Vec2> vertices;
     for (const PolygonSet* set : {static_cast<const PolygonSet*>(&running), &goal})
       for (const PlainPolygon& poly : geometry::to_plain(*set))

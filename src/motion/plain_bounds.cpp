@@ -95,12 +95,12 @@ double ring_area(const ConvexRing& r) {
 
 Box box_of(const PolygonSet& set) {
   auto b = geometry::bounding_box(set);
-  return b ? *b : empty_box();
+  return b ? *b : Box::empty();
 }
 
 PolygonSet box_set(const Box& b, double margin) {
-  return PolygonSet(
-      geometry::box_polygon(FT(b[0] - margin), FT(b[1] - margin), FT(b[2] + margin), FT(b[3] + margin)));
+  return PolygonSet(geometry::box_polygon(FT(b.xmin - margin), FT(b.ymin - margin), FT(b.xmax + margin),
+                                          FT(b.ymax + margin)));
 }
 
 }  // namespace revisit::motion::detail

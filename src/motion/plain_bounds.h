@@ -7,31 +7,13 @@
 #include <cmath>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/plain_polygon.h"
 
 namespace revisit::motion::detail {
 
-using Box = std::array<double, 4>;  // xmin, ymin, xmax, ymax
-
-inline void extend(Box& b, double x, double y, double margin) {
-  b[0] = std::min(b[0], x - margin);
-  b[1] = std::min(b[1], y - margin);
-  b[2] = std::max(b[2], x + margin);
-  b[3] = std::max(b[3], y + margin);
-}
-
-inline Box empty_box() { return {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL}; }
-
-inline Box merge(const Box& a, const Box& b) {
-  return {std::min(a[0], b[0]), std::min(a[1], b[1]), std::max(a[2], b[2]), std::max(a[3], b[3])};
-}
-
-inline bool overlap(const Box& a, const Box& b) {
-  return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
-}
-
-/// The bounding box of an exact set (empty_box() for an empty one).
+/// The bounding box of an exact set (Box::empty() for an empty one).
 Box box_of(const PolygonSet& set);
 /// The exact box b grown by `margin` on every side.
 PolygonSet box_set(const Box& b, double margin);

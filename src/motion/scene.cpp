@@ -10,22 +10,20 @@
 
 namespace revisit::motion {
 
-using detail::Box;
-
 Scene::Scene(const Problem& problem) : problem_(problem) {
   const Map& map = problem_.map();
   landmarks_ = map.landmarks;
   landmarks_.insert(landmarks_.end(), map.targets.begin(), map.targets.end());
 
-  Box d = detail::empty_box();
+  Box d = Box::empty();
   for (const Landmark& l : landmarks_)
-    for (const Vec2& v : l.shape) detail::extend(d, v.x, v.y, l.position_error_m);
-  for (const Vec2& v : map.start.shape) detail::extend(d, v.x, v.y, map.start.radius_m);
+    for (const Vec2& v : l.shape) d.extend(v.x, v.y, l.position_error_m);
+  for (const Vec2& v : map.start.shape) d.extend(v.x, v.y, map.start.radius_m);
   for (const Obstacle& o : map.obstacles)
-    for (const Vec2& v : o.polygon) detail::extend(d, v.x, v.y, 0);
+    for (const Vec2& v : o.polygon) d.extend(v.x, v.y, 0);
   const double margin = 1.1 * map.sensor.range_max_m;
-  domain_ = {d[0] - margin, d[1] - margin, d[2] + margin, d[3] + margin};
-  const double diameter = std::hypot(domain_[2] - domain_[0], domain_[3] - domain_[1]);
+  domain_ = d.grown(margin);
+  const double diameter = std::hypot(domain_.xmax - domain_.xmin, domain_.ymax - domain_.ymin);
   reach_ =
       map.motion.max_leg_length_m ? Reach{*map.motion.max_leg_length_m, true} : Reach{2 * diameter, false};
 
@@ -49,9 +47,9 @@ Scene::Scene(const Problem& problem) : problem_(problem) {
   } else {
     start_guard_ = geometry::dilate_square(start_outer_, margin_m);
   }
-  start_box_ = detail::merge(
-      detail::box_of(start_outer_),
-      Box{CGAL::to_double(s.x()), CGAL::to_double(s.y()), CGAL::to_double(s.x()), CGAL::to_double(s.y())});
+  start_box_ =
+      merge(detail::box_of(start_outer_), Box::corners(CGAL::to_double(s.x()), CGAL::to_double(s.y()),
+                                                       CGAL::to_double(s.x()), CGAL::to_double(s.y())));
 
   sets_ = std::make_unique<SetCache>(*this);
   bounds_ = std::make_unique<Bounds>(*this);

@@ -213,11 +213,12 @@ struct Search {
     store.out.resize(n + 1);
     // The start also considers every landmark whose launch box holds it: a point of the
     // launch region gets its first leg whatever K.
-    const std::array<double, 4> start_box = *geometry::bounding_box(scene.start_guard());
+    const Box start_box = *geometry::bounding_box(scene.start_guard());
     std::vector<int> launchable;
     for (int i = 0; i < n; ++i) {
-      const std::array<double, 4> b = scene.bounds().launch_box(i);
-      if (b[0] <= start_box[0] && b[1] <= start_box[1] && start_box[2] <= b[2] && start_box[3] <= b[3])
+      const Box b = scene.bounds().launch_box(i);
+      if (b.xmin <= start_box.xmin && b.ymin <= start_box.ymin && start_box.xmax <= b.xmax &&
+          start_box.ymax <= b.ymax)
         launchable.push_back(i + 1);
     }
     for (int u = 0; u < n + 1; ++u) {

@@ -1,4 +1,5 @@
 #include "revisit/sim/simulate.h"
+#include "revisit/core/box.h"
 
 #include <algorithm>
 #include <cmath>
@@ -63,9 +64,8 @@ class InteriorSampler {
     for (const PlainPolygon& p : set) {
       total += std::max(polygon_area(p), 0.0);
       cumulative_.push_back(total);
-      std::array<double, 4> b{HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-      for (const Vec2& v : p.outer)
-        b = {std::min(b[0], v.x), std::min(b[1], v.y), std::max(b[2], v.x), std::max(b[3], v.y)};
+      Box b = Box::empty();
+      for (const Vec2& v : p.outer) b.extend(v.x, v.y);
       boxes_.push_back(b);
     }
   }
@@ -77,7 +77,7 @@ class InteriorSampler {
         set_.size() - 1);
     const auto& b = boxes_[i];
     for (int tries = 0; tries < 100000; ++tries) {
-      const Vec2 z{rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3])};
+      const Vec2 z{rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax)};
       if (in_polygon(set_[i], z)) return z;
     }
     return std::nullopt;
@@ -86,7 +86,7 @@ class InteriorSampler {
  private:
   const PlainPolygonSet& set_;
   std::vector<double> cumulative_;
-  std::vector<std::array<double, 4>> boxes_;
+  std::vector<Box> boxes_;
 };
 
 }  // namespace

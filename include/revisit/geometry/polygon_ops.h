@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/certainty.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
@@ -90,7 +91,7 @@ PolygonSet dilate_square(const PolygonSet& set, double m);
 
 /// Axis-aligned bounding box of a set as (xmin, ymin, xmax, ymax) in doubles rounded
 /// outward; nothing for an empty set.
-std::optional<std::array<double, 4>> bounding_box(const PolygonSet& set);
+std::optional<Box> bounding_box(const PolygonSet& set);
 
 /// An exact axis-aligned box polygon.
 Polygon box_polygon(const FT& xmin, const FT& ymin, const FT& xmax, const FT& ymax);

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "revisit/core/box.h"
 #include "revisit/core/certainty.h"
 
 namespace revisit::interval {
@@ -138,27 +139,8 @@ using IntervalPolicies =
 /// A closed interval of doubles [lower, upper], outward-rounded under + − × ÷ √ and square.
 using Interval = boost::numeric::interval<double, IntervalPolicies>;
 
-/// An axis-aligned closed box of the plane, metres (local ENU: x East, y North). The
-/// endpoints are exact doubles; xmin ≤ xmax and ymin ≤ ymax.
-struct Box {
-  double xmin = 0;
-  double xmax = 0;
-  double ymin = 0;
-  double ymax = 0;
-
-  /// Side along x, metres (rounded to nearest: for reports and bisection choices only).
-  double width() const { return xmax - xmin; }
-  /// Side along y, metres (rounded to nearest: for reports and bisection choices only).
-  double height() const { return ymax - ymin; }
-  /// Largest side, metres.
-  double max_side() const { return width() > height() ? width() : height(); }
-  /// Area, m² (rounded to nearest: for reports, never for a proof).
-  double area() const { return width() * height(); }
-  /// Exact equality of the four endpoints.
-  bool operator==(const Box& o) const {
-    return xmin == o.xmin && xmax == o.xmax && ymin == o.ymin && ymax == o.ymax;
-  }
-};
+/// The paver's boxes: the one box type (core/box.h); a paver box's endpoints are exact doubles.
+using revisit::Box;
 
 /// A box of vectors as a pair of intervals (metres, or unitless for directions).
 struct IVec2 {

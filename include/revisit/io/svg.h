@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/map.h"
 #include "revisit/core/plain_polygon.h"
 
@@ -46,7 +47,7 @@ class SvgFigure {
   /// A figure showing `world_box_m` = (xmin, ymin, xmax, ymax) in local metres (the layout of
   /// geometry::bounding_box), `width_px` pixels wide; the height follows the aspect ratio.
   /// Throws revisit::Error for an empty or non-finite box or a width under 100 px.
-  explicit SvgFigure(const std::array<double, 4>& world_box_m, double width_px = 800);
+  explicit SvgFigure(const Box& world_box_m, double width_px = 800);
 
   /// A title above the plot.
   void set_title(std::string title) { title_ = std::move(title); }
@@ -91,7 +92,7 @@ class SvgFigure {
 
   std::string path_data(const std::vector<Vec2>& ring, bool close) const;
 
-  std::array<double, 4> box_;
+  Box box_;
   double width_px_;
   double scale_;  ///< pixels per metre
   double plot_width_px_;

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/plain_polygon.h"
 #include "revisit/motion/set_cache.h"
 
@@ -31,15 +32,15 @@ class Bounds {
 
   /// A box around A2D_out of landmark i (so around every slice of it): the landmark's box
   /// grown by its detection reach, computed without CGAL.
-  const std::array<double, 4>& reach_box(int i) const { return reach_boxes_[i]; }
+  const Box& reach_box(int i) const { return reach_boxes_[i]; }
   /// Where a launch point whose first leg goes to landmark i is looked for: its reach box
   /// grown by range_max_m (so the first leg detects it within about two sonar ranges), within
   /// the domain.
-  std::array<double, 4> launch_box(int i) const;
+  Box launch_box(int i) const;
   /// The landmarks that may be met first on a leg from `from` (−1: the start, −2: the launch
   /// box of `to`) to `to`: every other landmark whose reach box meets the leg's box (cached
   /// per (from, to)).
-  const std::vector<int>& leg_forbidden(int from, int to, const std::array<double, 4>& leg_box) const;
+  const std::vector<int>& leg_forbidden(int from, int to, const Box& leg_box) const;
   /// Convex hull of landmark i's inner slice over cell k (cached).
   const std::vector<Vec2>& slice_hull(int i, long k) const;
   /// A convex superset of landmark i's outer slice over cell k (cached).
@@ -53,7 +54,7 @@ class Bounds {
 
  private:
   const Scene& scene_;
-  std::vector<std::array<double, 4>> reach_boxes_;
+  std::vector<Box> reach_boxes_;
 
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;

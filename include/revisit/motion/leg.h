@@ -24,7 +24,7 @@ struct LegQuery {
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
   /// From the start only: BACKF over this box (xmin, ymin, xmax, ymax) instead of around the
   /// map's start — where a launch point may be (Bounds::launch_box).
-  std::optional<std::array<double, 4>> launch_box;
+  std::optional<Box> launch_box;
 };
 
 /// The link of a leg. Guarantees come from `backf` and `departure` (inner sets).

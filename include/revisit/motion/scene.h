@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
 #include "revisit/motion/backprojection.h"
@@ -39,7 +40,7 @@ class Scene {
   /// Rays: twice the domain diameter, or the map's max_leg_length_m (bounded).
   const Reach& reach() const { return reach_; }
   /// Working domain D: bounding box of the map enlarged by 1.1·range_max (xmin, ymin, xmax, ymax).
-  const std::array<double, 4>& domain() const { return domain_; }
+  const Box& domain() const { return domain_; }
 
   /// Landmarks then the targets (in the map's order): count, access, lookup (throws Error for
   /// an unknown id).
@@ -62,7 +63,7 @@ class Scene {
   bool start_is_point() const;
   Point start_point() const;
   /// A box around the start set and the start point (xmin, ymin, xmax, ymax).
-  const std::array<double, 4>& start_box() const { return start_box_; }
+  const Box& start_box() const { return start_box_; }
 
   /// The exact per-landmark sets (slices, A2D, BACK, front regions, departure sets).
   const SetCache& sets() const { return *sets_; }
@@ -72,12 +73,12 @@ class Scene {
  private:
   Problem problem_;
   Reach reach_;
-  std::array<double, 4> domain_{};
+  Box domain_{};
   std::vector<Landmark> landmarks_;
   OuterSet obstacles_;
   OuterSet start_outer_;
   OuterSet start_guard_;
-  std::array<double, 4> start_box_{};
+  Box start_box_{};
   std::unique_ptr<SetCache> sets_;
   std::unique_ptr<Bounds> bounds_;
 };
