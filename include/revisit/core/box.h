@@ -44,12 +44,15 @@ struct Box {
     ymax = std::max(ymax, y + m);
   }
   /// True if b lies within this box (closed).
-  bool contains(const Box& b) const { return xmin <= b.xmin && ymin <= b.ymin && b.xmax <= xmax && b.ymax <= ymax; }
+  bool contains(const Box& b) const {
+    return xmin <= b.xmin && ymin <= b.ymin && b.xmax <= xmax && b.ymax <= ymax;
+  }
 };
 
 /// The smallest box holding both.
 inline Box merge(const Box& a, const Box& b) {
-  return {std::min(a.xmin, b.xmin), std::max(a.xmax, b.xmax), std::min(a.ymin, b.ymin), std::max(a.ymax, b.ymax)};
+  return {std::min(a.xmin, b.xmin), std::max(a.xmax, b.xmax), std::min(a.ymin, b.ymin),
+          std::max(a.ymax, b.ymax)};
 }
 
 /// True if the closed boxes meet.
