@@ -43,12 +43,10 @@ Map scene_map(int forbidden, bool shape_goal) {
 
 void run(benchmark::State& state, int forbidden, bool shape_goal, bool layers) {
   const Map m = scene_map(forbidden, shape_goal);
-  const motion::HeadingGrid grid(mpq_class(5, 2), 5);
   const long k = 17;  // commanded 43.75° internal (North-East): from A towards the goal
   double area = 0;
   for (auto _ : state) {
-    motion::Scene scene(
-        motion::Problem(m, {grid.cell_deg().get_d(), 0.01}));  // fresh caches: the full cost of one heading
+    motion::Scene scene(motion::Problem(m, {2.5, 0.01}));  // fresh caches: the full cost of one heading
     motion::LegQuery q;
     q.from = scene.landmark_count() - 2;  // A
     q.to = scene.target_index();

@@ -171,8 +171,7 @@ struct Planned {
 };
 
 inline Planned plan_map(const Map& map, int method) {
-  const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
+  const motion::Scene scene(motion::Problem(map, {5, 0.01}));
   planning::PlanOptions options;
   options.method =
       method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;

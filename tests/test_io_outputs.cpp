@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "io_test_util.h"
 #include "revisit/core/error.h"
 #include "revisit/io/geo.h"
 #include "revisit/io/geojson.h"
@@ -39,29 +40,8 @@ namespace {
 
 const std::string kSourceDir = REVISIT_SOURCE_DIR;
 
-/// The message of the revisit::Error thrown by f, or "" (with a test failure) if none.
-std::string error_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-revisit exception: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
-
-double twice_signed_area(const std::vector<Vec2>& ring) {
-  double sum = 0;
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[(i + 1) % ring.size()];
-    sum += a.x * b.y - b.x * a.y;
-  }
-  return sum;
-}
+using revisit::testing::error_message;
+using revisit::testing::twice_signed_area;
 
 // ---- atomic outputs ----------------------------------------------------------------------
 

@@ -308,7 +308,7 @@ TEST(Departure, PaperFigure7BothMethodsAndMethod2IsLarger) {
   const Map m = two_landmark_map();
   const HeadingGrid grid(5, 5);  // commanded 50° = 10·5° (the paper's θd): cells 9 and 10
   ASSERT_EQ(grid.commanded_deg(10), mpq_class(50));
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {5, 0.01}));
   LegQuery q{0, 1, 10, DepartureMethod::SeeWhileLeaving, 0, std::nullopt};
   const LegLayers one = leg_layers(scene, q);
   q.method = DepartureMethod::TurnOnTheSpot;
@@ -342,8 +342,7 @@ TEST(Margin, NoBlindRangeKeepsTheApexOutOfInnerSets) {
   Map m = two_landmark_map();
   m.sensor.range_min_m = 0;
   m.landmarks.push_back({"C", {{-3, -4}}, 0});  // another landmark, behind A on the way to B
-  const HeadingGrid grid(4, 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {4, 0.01}));
   const double margin = scene.margin_m();
   const Vec2 a{0, 0};
   EXPECT_TRUE(
@@ -391,8 +390,7 @@ TEST(Margin, AStartOnALandmarkIsNeverInsideBackf) {
 
 TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   const Map m = two_landmark_map();
-  const HeadingGrid grid(4, 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {4, 0.01}));
   const LegLink fast = leg_link(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
   const LegLayers full = leg_layers(scene, {0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
   EXPECT_TRUE(geometry::symmetric_difference(fast.departure, full.departure).is_empty());
@@ -406,7 +404,7 @@ TEST(Departure, PruningNeverRejectsAWorkingHeading) {
   Map m = two_landmark_map();
   m.target().shape = {{30, 35}};  // 46 m away: far enough for the disk test to prune
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {2.5, 0.01}));
   int kept = 0;
   for (long k = 0; k < grid.count(); ++k) {
     const bool may = heading_may_link(scene, 0, 1, k);
@@ -449,7 +447,7 @@ TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
   // translated sets must be exactly the ones built in place.
   const Map m = mixed_map();
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {2.5, 0.01}));
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (!scene.landmark(i).is_point()) continue;
     for (long k : {0L, 17L, 71L, 100L}) {
@@ -478,7 +476,7 @@ TEST(Scene, DoubleHullsHoldTheirSlices) {
   // The quick rejections and selections stand on these convex supersets in doubles.
   const Map m = mixed_map();
   const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {2.5, 0.01}));
   for (int i = 0; i < scene.landmark_count(); ++i)
     for (long k = 0; k < grid.count(); k += 7) {
       for (const PlainPolygon& p : geometry::to_plain(scene.sets().slice(i, k).inner))
@@ -499,8 +497,7 @@ TEST(Scene, DoubleHullsHoldTheirSlices) {
 TEST(Scene, EmptiedCachesGiveTheSameLinks) {
   Map m = two_landmark_map();
   m.landmarks.push_back({"E", {{5, -9}}, 0.7});  // behind the leg: seen, not in the way
-  const HeadingGrid grid(4, 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {4, 0.01}));
   const int b = scene.target_index();
   const LegLink before = leg_link(scene, {0, b, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt});
   ASSERT_FALSE(before.departure->is_empty());
@@ -513,8 +510,7 @@ TEST(Scene, EmptiedCachesGiveTheSameLinks) {
 
 TEST(Scene, TrimmingEvictsTheLeastRecentlyUsedSetsAndKeepsThePrototypes) {
   Map m = two_landmark_map();
-  const HeadingGrid grid(mpq_class(5, 2), 5);
-  Scene scene(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene scene(Problem(m, {2.5, 0.01}));
   for (long k = 0; k < 10; ++k) scene.sets().slice(0, k);
   const std::size_t after_prototypes_and_slices = scene.sets().cached_bytes();
   scene.sets().slice(0, 0);  // the most recently used now; cell 1 is the least recently used
@@ -535,7 +531,7 @@ TEST(Scene, TrimmingEvictsTheLeastRecentlyUsedSetsAndKeepsThePrototypes) {
   EXPECT_GT(scene.sets().cached_bytes(), 0u);
   // Evicted slices come back identical.
   const InOut<PolygonSet> again = scene.sets().slice(0, 1);
-  Scene fresh(Problem(m, {grid.cell_deg().get_d(), 0.01}));
+  Scene fresh(Problem(m, {2.5, 0.01}));
   EXPECT_TRUE(geometry::symmetric_difference(again.inner, fresh.sets().slice(0, 1).inner).is_empty());
   EXPECT_TRUE(geometry::symmetric_difference(again.outer, fresh.sets().slice(0, 1).outer).is_empty());
 }
@@ -544,9 +540,8 @@ TEST(Scene, ReachBoxesHoldEverySliceAndProjection) {
   Map m = two_landmark_map();
   m.landmarks.push_back({"E", {{5, -9}}, 0.7});
   m.landmarks.push_back({"P", {{20, 0}, {24, 0}, {24, 3}, {22, 1}, {20, 3}}, 0.3});
-  const HeadingGrid grid(mpq_class(5, 2), 5);
   for (double tol : {0.01, 0.3}) {
-    Scene scene(Problem(m, {grid.cell_deg().get_d(), tol}));
+    Scene scene(Problem(m, {2.5, tol}));
     for (int i = 0; i < scene.landmark_count(); ++i) {
       const auto& b = scene.bounds().reach_box(i);
       const PolygonSet box(geometry::box_polygon(FT(b.xmin), FT(b.ymin), FT(b.xmax), FT(b.ymax)));

@@ -81,8 +81,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
     map.motion.max_leg_length_m = 30;
     map.start = {{{15, 100}}, 0};
     const int method = seed % 2 == 0 ? 2 : 1;
-    const motion::HeadingGrid grid(mpq_class(5), mpq_class(map.motion.heading_error_deg));
-    const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
+    const motion::Scene scene(motion::Problem(map, {5, 0.01}));
     planning::PlanOptions options;
     options.method =
         method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
@@ -128,7 +127,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
       Map from_there = map;
       from_there.start = {{p}, 0};
       {
-        const motion::Scene s(motion::Problem(from_there, {grid.cell_deg().get_d(), 0.01}));
+        const motion::Scene s(motion::Problem(from_there, {5, 0.01}));
         const planning::Plan plan = planning::plan(s, options);
         ASSERT_EQ(plan.status, planning::PlanStatus::Found)
             << map.name << " from (" << p.x << ", " << p.y << "): " << plan.reason;
@@ -150,8 +149,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
 TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
   const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   ASSERT_EQ(map.targets.size(), 3u);
-  const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
+  const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan chosen = planning::plan(scene, options);
@@ -192,8 +190,7 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
   // true one (Monte Carlo over the raw model); before the cone-aligned headings and the
   // goal's core the ratios were 0.18–0.65. And no sampled certified point fails.
   const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
-  const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
+  const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan plan = planning::plan(scene, options);
@@ -230,8 +227,7 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
 TEST(Tour, AnUnreachableTargetIsNamed) {
   Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   map.targets.push_back({"FAR", {{400, 400}}, 0});
-  const motion::HeadingGrid grid(mpq_class(5, 2), mpq_class(map.motion.heading_error_deg));
-  const motion::Scene scene(motion::Problem(map, {grid.cell_deg().get_d(), 0.01}));
+  const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan p = planning::plan(scene, options);

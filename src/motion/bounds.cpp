@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "memo.h"
 #include "plain_bounds.h"
 #include "revisit/motion/leg.h"
 #include "revisit/motion/scene.h"
@@ -31,15 +32,7 @@ Bounds::~Bounds() = default;
 template <class Key, class Value, class Compute>
 const Value& Bounds::cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key,
                             Compute compute) const {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = cache.find(key);
-    if (it != cache.end()) return *it->second;
-  }
-  // Computed outside the lock; a race computes the same value twice and keeps the first.
-  auto value = std::make_unique<Value>(compute());
-  std::lock_guard<std::mutex> lock(mutex_);
-  return *cache.emplace(key, std::move(value)).first->second;
+  return detail::memoized(mutex_, cache, key, compute);
 }
 
 Box Bounds::launch_box(int i) const {
