@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "plain_bounds.h"
+#include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/sided_ops.h"
 #include "revisit/registration/registration.h"
@@ -28,6 +29,26 @@ OuterSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, lon
   return geometry::clipped(geometry::join_all(parts), box_set(box, 0));
 }
 
+/// region ∩ ⋂_j BACK_j over the cone's cells (inner, as both are), or empty as soon as it is.
+PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
+                        const PolygonSet& region) {
+  // The region is often a cached departure set: the first intersection reads it in place
+  // (an overlay into a new arrangement), so it is never copied.
+  PolygonSet running;
+  bool first = true;
+  for (long j : cells) {
+    const PolygonSet& back = scene.sets().goal_back(q.to, j);
+    if (!overlap(box_of(first ? region : running), box_of(back))) return PolygonSet();
+    if (first)
+      running = geometry::intersection(region, back);
+    else
+      running.intersection(back);
+    first = false;
+    if (running.is_empty()) return PolygonSet();
+  }
+  return first ? region : running;
+}
+
 /// The link path: D = region ∩ ⋂_j G_j without materialising the G_j. Since G_j =
 /// BACK_j \ WBACK(O_front_j), first intersect with every (cheap, convex-hull based) BACK_j,
 /// then remove the shadows WBACK(O_front_j); stop as soon as nothing is left.
@@ -36,21 +57,8 @@ OuterSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, lon
 InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
                   const std::vector<int>& forbidden, const PolygonSet& region) {
   const HeadingGrid& grid = scene.grid();
-  // The region is often a cached departure set: the first intersection reads it in place
-  // (an overlay into a new arrangement), so it is never copied.
-  PolygonSet running;
-  bool first = true;
-  for (long j : cells) {
-    const PolygonSet& back = scene.sets().goal_back(q.to, j);
-    if (!overlap(box_of(first ? region : running), box_of(back))) return InnerSet();
-    if (first)
-      running = geometry::intersection(region, back);
-    else
-      running.intersection(back);
-    first = false;
-    if (running.is_empty()) return InnerSet();
-  }
-  if (first) running = region;
+  PolygonSet running = within_backs(scene, q, cells, region);
+  if (running.is_empty()) return InnerSet();
   for (long j : cells) {
     const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
     // The first-hit argument (see first_hit_set) only involves segments from a point of
@@ -118,6 +126,14 @@ Box leg_box(const Scene& scene, const LegQuery& q, bool whole_domain) {
 }
 
 }  // namespace
+
+FT departure_area_bound(const Scene& scene, const LegQuery& q) {
+  if (!q.from) throw Error("internal: departure_area_bound needs a departure landmark");
+  const InnerSet& dep = scene.sets().departure(*q.from, q.cell, q.method);
+  if (dep->is_empty() || link_area_bound(scene, q) <= 0) return 0;
+  // D = Dep ∩ (link ⊖ …) ⊖ margin, with link ⊆ ⋂_j BACK_j: D ⊆ Dep ∩ ⋂_j BACK_j.
+  return geometry::area(within_backs(scene, q, scene.grid().cone_cells(q.cell), dep));
+}
 
 LegLink leg_link(const Scene& scene, const LegQuery& q) {
   LegLink out;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <queue>
 
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 
 #include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/motion/leg.h"
 
 namespace revisit::planning {
 namespace detail {
@@ -55,6 +57,59 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
 
 }  // namespace detail
 
+namespace {
+
+/// Of the candidate headings (in rank order: decreasing double bound, then cell), the one
+/// whose link set has the largest exact area, ties to the lowest rank — by best-first branch
+/// and bound over two upper bounds of each heading's area: the double one it came with
+/// (inflated a little for rounding), then, when it reaches the top, the exact area of
+/// Dep ∩ ⋂_j BACK_j (departure_area_bound: a few overlays). A heading is evaluated in full
+/// only when its exact bound is the largest left, and the search stops once the best area
+/// found is at least every bound left. Areas compare exactly (CGAL's filtered comparison),
+/// so the choice never depends on how far earlier work refined them.
+template <class Query>
+void largest_link(const motion::Scene& scene, const std::vector<std::pair<double, long>>& candidates,
+                  const Query& query, EdgeResult& best) {
+  struct Pending {
+    FT bound;
+    bool exact_bound;
+    std::size_t rank;
+  };
+  auto lower_priority = [](const Pending& a, const Pending& b) {
+    return a.bound < b.bound || (a.bound == b.bound && a.rank > b.rank);
+  };
+  std::priority_queue<Pending, std::vector<Pending>, decltype(lower_priority)> queue(lower_priority);
+  for (std::size_t rank = 0; rank < candidates.size(); ++rank)
+    queue.push({FT(candidates[rank].first * (1 + 1e-9)), false, rank});
+  FT best_area = 0;
+  std::size_t best_rank = 0;
+  while (!queue.empty()) {
+    check_time_limit();
+    const Pending top = queue.top();
+    queue.pop();
+    // Every heading left has an area at most its bound, at most top's: none can win.
+    if (best.valid && (best_area > top.bound || (best_area == top.bound && best_rank < top.rank))) break;
+    const long k = candidates[top.rank].second;
+    if (!top.exact_bound) {
+      FT bound = motion::departure_area_bound(scene, query(k));
+      if (bound > 0) queue.push({std::move(bound), true, top.rank});
+      continue;
+    }
+    motion::LegLink leg = motion::leg_link(scene, query(k));
+    if (leg.departure->is_empty()) continue;
+    const FT area = geometry::area(leg.departure);
+    if (!best.valid || area > best_area || (area == best_area && top.rank < best_rank)) {
+      best.valid = true;
+      best.cell = k;
+      best_area = area;
+      best_rank = top.rank;
+      best.departure = std::move(leg.departure);
+    }
+  }
+}
+
+}  // namespace
+
 EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
                          HeadingChoice choice) {
   EdgeResult best;
@@ -82,37 +137,20 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
     return a.first > b.first || (a.first == b.first && a.second < b.second);
   });
-  // Areas compare exactly (CGAL's filtered comparison: intervals first, exact values only
-  // when they overlap), so the choice never depends on how far earlier work refined them.
-  FT best_area = 0;
-  for (const auto& [bound, k] : candidates) {
-    check_time_limit();
-    // Branch and bound: no remaining heading can beat the best exact area found so far
-    // (the bound is inflated a little for rounding; it only decides when to stop).
-    if (best.valid && departure && best_area >= FT(bound * (1 + 1e-9))) break;
-    motion::LegLink leg = motion::leg_link(scene, query(k));
-    if (!departure) {
+  if (!departure || choice == HeadingChoice::FirstThatWorks) {
+    for (const auto& [bound, k] : candidates) {
+      check_time_limit();
+      motion::LegLink leg = motion::leg_link(scene, query(k));
       // From the start the whole start set must lie in BACKF: the first heading (largest
       // room around the start) that certifies it is taken.
-      if (!leg.start_inside) continue;
-      best.valid = true;
-      best.cell = k;
-      break;
-    }
-    if (leg.departure->is_empty()) continue;
-    if (choice == HeadingChoice::FirstThatWorks) {
+      if (departure ? leg.departure->is_empty() : !leg.start_inside) continue;
       best.valid = true;
       best.cell = k;
       best.departure = std::move(leg.departure);
       break;
     }
-    const FT area = geometry::area(leg.departure);
-    if (!best.valid || area > best_area) {
-      best.valid = true;
-      best.cell = k;
-      best_area = area;
-      best.departure = std::move(leg.departure);
-    }
+  } else {
+    largest_link(scene, candidates, query, best);
   }
   if (best.valid && departure) best.departure_area_m2 = geometry::area_approx(best.departure);
   return best;

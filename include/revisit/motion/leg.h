@@ -47,6 +47,11 @@ struct LegLayers : LegLink {
 /// early once D is empty.
 LegLink leg_link(const Scene& scene, const LegQuery& query);
 
+/// From a landmark: an exact upper bound of the area of leg_link's departure set — the area
+/// of Dep ∩ ⋂_j BACK_j, which holds it (a few overlays, no forbidden area). 0 when the link
+/// is surely empty.
+FT departure_area_bound(const Scene& scene, const LegQuery& query);
+
 /// Every set of a leg within its whole leg box (slower): the same link, and the layers.
 LegLayers leg_layers(const Scene& scene, const LegQuery& query);
 
