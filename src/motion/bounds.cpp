@@ -134,13 +134,13 @@ const std::vector<Vec2>& Bounds::departure_hull(int i, long k, DepartureMethod m
   });
 }
 
-/// A convex superset, in doubles, of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, j): the hull of
-/// the sums of the inner slice's hull (a superset) and the vertices of a triangle holding the
-/// cone C — directions 1e-6 rad outside the cell (the certified ones are within 1e-9 of it),
+/// A convex superset, in doubles, of X ⊕ (−C ⊕ [−m, m]²) for the convex superset `hull` of X:
+/// the hull of the sums of `hull` and the vertices of a triangle holding the cone C of cell
+/// j — directions 1e-6 rad outside the cell (the certified ones are within 1e-9 of it),
 /// length enough for the far edge to lie beyond the certified cone's far vertices (which are
 /// at most L / cos(w/2) · (1 + 1e-5) from the apex) — each grown to a square of half-side
 /// m + 1 cm, far more than the doubles' rounding. For quick rejections only.
-std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
+std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull, long j) const {
   const registration::HeadingCell c = scene_.grid().cell(j);
   const double lo = c.lo_deg.get_d() * M_PI / 180 - 1e-6, hi = c.hi_deg.get_d() * M_PI / 180 + 1e-6;
   const double half = (hi - lo) / 2;
@@ -148,7 +148,15 @@ std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
   const std::vector<Vec2> reversed_cone = {{0, 0},
                                            {-length * std::cos(lo), -length * std::sin(lo)},
                                            {-length * std::cos(hi), -length * std::sin(hi)}};
-  return hull_of_sums(slice_hull(to, j), reversed_cone, scene_.margin_m() + 0.01);
+  return hull_of_sums(hull, reversed_cone, scene_.margin_m() + 0.01);
+}
+
+std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const { return wback_hull_of(slice_hull(to, j), j); }
+
+const std::vector<Vec2>& Bounds::shadow_hull(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return cached(shadow_hulls_, std::pair<int, long>{i, cell},
+                [&] { return wback_hull_of(outer_slice_hull(i, cell), cell); });
 }
 
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {

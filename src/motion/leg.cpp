@@ -69,29 +69,34 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
     const Box box = merge(box_of(running), box_of(goal));
     const PolygonSet clip_box = box_set(box.grown(1), 0);
     std::vector<Vec2> vertices;
-    for (const PolygonSet* set : {static_cast<const PolygonSet*>(&running), &goal})
-      for (const PlainPolygon& poly : geometry::to_plain(*set))
-        vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
+    for (const PlainPolygon& poly : geometry::to_plain(running))
+      vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
+    // hull(running) grown by a metre, and the corridor: hull(running ∪ goal) grown by a metre.
+    const ConvexRing around_running = hull_of_sums({Vec2{0, 0}}, vertices, 1);
+    for (const PlainPolygon& poly : geometry::to_plain(goal))
+      vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
     const OuterSet& front_region = scene.sets().front_region(q.to, j);
     const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, j);
     // The forbidden areas that may matter: those whose outer slice may meet the corridor
-    // and WBACK(A) ⊕ Q (which holds `running`, inside BACK, and every shadow's source).
-    std::vector<const OuterSet*> areas;
+    // and WBACK(A) ⊕ Q (which holds `running`, inside BACK, and every shadow's source);
+    // −1 stands for the obstacles.
+    std::vector<std::pair<int, const OuterSet*>> areas;
     for (int i : forbidden) {
       if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
       if (clip(corridor, scene.bounds().outer_slice_hull(i, j)).empty()) continue;
       if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
-      areas.push_back(&scene.sets().slice(i, j).outer);
+      areas.push_back({i, &scene.sets().slice(i, j).outer});
     }
-    if (!scene.obstacles()->is_empty()) areas.push_back(&scene.obstacles());
+    if (!scene.obstacles()->is_empty()) areas.push_back({-1, &scene.obstacles()});
     // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
-    // matters; one dilation for all of them.
-    const PolygonSet around_running = box_set(box_of(running), 1);
+    // matters — none whose hull misses running's, grown — and one dilation for all of them.
+    const PolygonSet around_running_box = box_set(box_of(running), 1);
     std::vector<PolygonSet> at_start;
-    for (const OuterSet* o : areas) {
-      PolygonSet part = geometry::intersection(o->get(), around_running);
+    for (const auto& [i, o] : areas) {
+      if (i >= 0 && clip(scene.bounds().outer_slice_hull(i, j), around_running).empty()) continue;
+      PolygonSet part = geometry::intersection(o->get(), around_running_box);
       if (!part.is_empty()) at_start.push_back(std::move(part));
     }
     if (!at_start.empty()) {
@@ -99,8 +104,10 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
       if (running.is_empty()) return InnerSet();
     }
     // O in front of the goal (case 2): its shadow, dilated by the margin, one area at a time
-    // (a Minkowski sum distributes over a union), so the work stops once nothing is left.
-    for (const OuterSet* o : areas) {
+    // (a Minkowski sum distributes over a union), so the work stops once nothing is left. A
+    // shadow that certainly misses running (hulls apart by a metre) would remove nothing.
+    for (const auto& [i, o] : areas) {
+      if (i >= 0 && clip(scene.bounds().shadow_hull(i, j), around_running).empty()) continue;
       const OuterSet near = geometry::clipped(*o, clip_box);
       if (near->is_empty()) continue;
       const OuterSet front = geometry::intersection(near, front_region);

@@ -51,11 +51,15 @@ class Bounds {
   const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
   /// A convex superset of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, j), C the cell's cone.
   std::vector<Vec2> goal_wback_hull(int to, long j) const;
+  /// A convex superset of O ⊕ (−C ⊕ [−m, m]²), O landmark i's outer slice over cell k and C
+  /// the cell's cone: of every shadow (weak_backprojection) of a part of O (cached).
+  const std::vector<Vec2>& shadow_hull(int i, long k) const;
 
  private:
   const Scene& scene_;
   std::vector<Box> reach_boxes_;
 
+  std::vector<Vec2> wback_hull_of(const std::vector<Vec2>& hull, long j) const;
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
   using CellKey = std::pair<int, long>;
@@ -64,6 +68,7 @@ class Bounds {
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> outer_slice_hulls_;
+  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> shadow_hulls_;
   // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
 };
