@@ -58,7 +58,12 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
                   const std::vector<int>& forbidden, const PolygonSet& region) {
   const HeadingGrid& grid = scene.grid();
   PolygonSet running = within_backs(scene, q, cells, region);
-  if (running.is_empty()) return InnerSet();
+  // Everything below only removes points from `running`, and the departure set is within
+  // it: once its area is at most the one to beat, this heading cannot win.
+  auto cannot_win = [&] {
+    return running.is_empty() || (q.area_to_beat && geometry::area(running) <= *q.area_to_beat);
+  };
+  if (cannot_win()) return InnerSet();
   for (long j : cells) {
     const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
     // The first-hit argument (see first_hit_set) only involves segments from a point of
@@ -89,6 +94,13 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
       if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
       areas.push_back({i, &scene.sets().slice(i, j).outer});
     }
+    // The shadows most likely to cover running first (the largest overlap of their hulls),
+    // so that a heading that fails stops early; the obstacles last. The set removed is the
+    // same in any order.
+    std::vector<double> overlap_area(scene.landmark_count(), 0);
+    for (const auto& [i, o] : areas) overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), around_running));
+    std::stable_sort(areas.begin(), areas.end(),
+                     [&](const auto& a, const auto& b) { return overlap_area[a.first] > overlap_area[b.first]; });
     if (!scene.obstacles()->is_empty()) areas.push_back({-1, &scene.obstacles()});
     // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
     // matters — none whose hull misses running's, grown — and one dilation for all of them.
@@ -115,6 +127,7 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
       running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
       if (running.is_empty()) return InnerSet();
     }
+    if (cannot_win()) return InnerSet();
   }
   return InnerSet(std::move(running));
 }

@@ -25,6 +25,9 @@ struct LegQuery {
   /// From the start only: BACKF over this box (xmin, ymin, xmax, ymax) instead of around the
   /// map's start — where a launch point may be (Bounds::launch_box).
   std::optional<Box> launch_box;
+  /// From a landmark: the search for the largest link only needs departure sets larger
+  /// than this; once the link is certainly no larger, its departure comes back empty.
+  std::optional<FT> area_to_beat;
 };
 
 /// The link of a leg. Guarantees come from `backf` and `departure` (inner sets).
