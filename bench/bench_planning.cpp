@@ -24,7 +24,7 @@ void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) 
   planning::Plan p;
   std::size_t cached = 0, cached_bytes = 0;
   for (auto _ : state) {
-    motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
+    motion::Scene scene(motion::Problem(m, motion::Resolution{}));  // the default resolution
     planning::PlanOptions o;
     o.method = method;
     o.threads = 2;

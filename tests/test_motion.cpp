@@ -400,6 +400,50 @@ TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   EXPECT_LT(area_approx(eroded.departure), area_approx(full.departure));
 }
 
+TEST(Departure, AnAreaToBeatOnlyStopsHeadingsThatCannotBeatIt) {
+  const Map m = two_landmark_map();
+  Scene scene(Problem(m, {4, 0.01}));
+  const LegQuery q{0, 1, 12, DepartureMethod::SeeWhileLeaving, 0, std::nullopt};
+  const LegLink plain = leg_link(scene, q);
+  ASSERT_FALSE(plain.departure->is_empty());
+  const FT area = geometry::area(plain.departure);
+  // The exact bound holds the link's area and is no larger than the doubles' bound allows.
+  const FT bound = departure_area_bound(scene, q);
+  EXPECT_GT(bound, area);
+  EXPECT_LE(CGAL::to_double(bound), link_area_bound(scene, q) * (1 + 1e-9));
+  // Below the link's area: the same set. At the bound: nothing (it stops at once). In
+  // between: the same set or nothing, never another set.
+  const LegLink below = leg_link(scene, q, area * FT(0.999));
+  EXPECT_TRUE(geometry::symmetric_difference(below.departure, plain.departure).is_empty());
+  EXPECT_TRUE(leg_link(scene, q, bound).departure->is_empty());
+  for (const FT& to_beat : {area, (area + bound) / 2}) {
+    const InnerSet d = leg_link(scene, q, to_beat).departure;
+    EXPECT_TRUE(d->is_empty() || geometry::symmetric_difference(d, plain.departure).is_empty());
+  }
+}
+
+TEST(Problem, TheDefaultToleranceScalesWithTheSonarsRange) {
+  Map m = two_landmark_map();
+  m.sensor.range_max_m = 15;
+  EXPECT_EQ(Problem(m, Resolution{}).tol_m(), kDefaultTol_m);  // the paper's sonar
+  m.sensor.range_max_m = 120;
+  const Problem imaging(m, Resolution{});
+  EXPECT_DOUBLE_EQ(imaging.tol_m(), 120.0 / 1500);
+  EXPECT_EQ(*imaging.resolution().tol_m, imaging.tol_m());
+  EXPECT_EQ(Problem(m, {2.5, 0.01}).tol_m(), 0.01);  // a given tolerance stays
+  // So an arc has about as many vertices whatever the range: a 15 m and a 120 m sector
+  // (the same aperture) at their defaults are within a few vertices of each other.
+  auto vertices_at_default = [&](double range_m) {
+    Map map = two_landmark_map();
+    map.sensor.range_max_m = range_m;
+    const Problem p(map, Resolution{});
+    const auto slice = registration::registration_slice(map.sensor, map.landmarks[0], {0, 5}, p.tol_m());
+    return static_cast<double>(slice.outer->arrangement().number_of_vertices());
+  };
+  const double short_range = vertices_at_default(15), long_range = vertices_at_default(120);
+  EXPECT_NEAR(long_range / short_range, 1, 0.25) << short_range << " vs " << long_range;
+}
+
 TEST(Departure, PruningNeverRejectsAWorkingHeading) {
   Map m = two_landmark_map();
   m.target().shape = {{30, 35}};  // 46 m away: far enough for the disk test to prune

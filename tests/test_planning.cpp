@@ -17,6 +17,8 @@
 #include "field_map.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
+#include "revisit/motion/bounds.h"
+#include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
 
 namespace revisit::planning {
@@ -83,6 +85,53 @@ TEST(Planner, DefaultMapBothMethodsFindSoundPlansAndMethod2CostsNoMore) {
       "edges)\n",
       one.cost_m, one.legs.size(), one.evaluated_edges, one.candidate_edges, two.cost_m, two.legs.size(),
       two.evaluated_edges, two.candidate_edges);
+}
+
+/// The heading of the largest link by brute force: every cell, exact areas, ties to the
+/// cell whose link_area_bound is larger (then the lower cell), as evaluate_edge orders them.
+std::pair<long, FT> largest_by_brute_force(const motion::Scene& scene, int from, int to) {
+  long best_cell = -1;
+  FT best_area = 0;
+  double best_bound = 0;
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    const motion::LegQuery q{from, to, k, DepartureMethod::SeeWhileLeaving, 0, std::nullopt};
+    const InnerSet d = motion::leg_link(scene, q).departure;
+    if (d->is_empty()) continue;
+    const FT area = geometry::area(d);
+    const double bound = motion::link_area_bound(scene, q);
+    if (best_cell < 0 || area > best_area || (area == best_area && bound > best_bound)) {
+      best_cell = k;
+      best_area = area;
+      best_bound = bound;
+    }
+  }
+  return {best_cell, best_area};
+}
+
+TEST(Planner, TheLargestLinkIsTheExhaustiveMaximum) {
+  // The paper's sonar (the default map) and a wide one (130°, 25 m) on the same landmarks,
+  // whose departure sets the forbidden areas cut the most: branch and bound must agree with
+  // evaluating every heading.
+  Map wide = default_map();
+  wide.sensor.half_aperture_deg = 65;
+  wide.sensor.range_max_m = 25;
+  int compared = 0;
+  for (const Map& m : {default_map(), wide}) {
+    motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
+    for (int from = 0; from < 2; ++from)
+      for (int to = 0; to < std::min(6, scene.landmark_count()); ++to) {
+        if (to == from) continue;
+        PlanOptions o;
+        const EdgeResult e = evaluate_edge(scene, from, to, o, HeadingChoice::Largest);
+        const auto [cell, area] = largest_by_brute_force(scene, from, to);
+        ASSERT_EQ(e.valid, cell >= 0) << from << " -> " << to;
+        if (!e.valid) continue;
+        EXPECT_EQ(e.cell, cell) << from << " -> " << to;
+        EXPECT_EQ(geometry::area(e.departure), area) << from << " -> " << to;
+        ++compared;
+      }
+  }
+  EXPECT_GE(compared, 4);  // enough valid edges to mean something
 }
 
 TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {

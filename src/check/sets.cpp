@@ -229,16 +229,17 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
 InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   const SetQuery& q = p.query;
   const Sensor& s = map.sensor;
+  const double tol_m = q.tol_m.value_or(motion::default_tol_m(s));
   switch (q.kind) {
     case SetKind::Visibility:
-      return sensor::visibility_area(s, Point(0, 0), mpq_class(p.theta_deg), q.tol_m);
+      return sensor::visibility_area(s, Point(0, 0), mpq_class(p.theta_deg), tol_m);
     case SetKind::Regmap: {
       const registration::HeadingCell cell{mpq_class(p.cells[0].theta_a_deg),
                                            mpq_class(p.cells[0].theta_b_deg)};
-      return registration::registration_slice(s, map.landmark(q.landmark), cell, q.tol_m);
+      return registration::registration_slice(s, map.landmark(q.landmark), cell, tol_m);
     }
     case SetKind::A2d:
-      return registration::projection_2d(s, map.landmark(q.landmark), q.tol_m);
+      return registration::projection_2d(s, map.landmark(q.landmark), tol_m);
     default:
       break;
   }

@@ -22,7 +22,7 @@ struct BackprojectOptions {
   double heading_deg = 0;
   int method = 1;
   double cell_deg = 2.5;
-  double tol_m = motion::kDefaultTol_m;
+  std::optional<double> tol_m;  // nothing: motion::default_tol_m
   double relocation_error_m = 0;
   double margin_m = kDefaultMargin_m;
   std::string out = "out";
@@ -173,7 +173,7 @@ void add_backproject(CLI::App& app, Runner& run) {
       ->capture_default_str();
   sub->add_option("--cell-deg", o->cell_deg, "heading cell width, degrees (divides 360)")
       ->capture_default_str();
-  sub->add_option("--tol-m", o->tol_m, "arc tolerance, metres")->capture_default_str();
+  sub->add_option("--tol-m", o->tol_m, kTolHelp);
   add_margin_option(sub, o->margin_m);
   sub->add_option("--relocation-error-m", o->relocation_error_m, "relocation error radius, metres")
       ->capture_default_str();

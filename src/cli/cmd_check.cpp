@@ -56,7 +56,8 @@ int run_check(const CheckOptions& o) {
   std::vector<std::pair<std::string, interval::Paving>> pavings;
   if (external) pavings.emplace_back("file " + o.paving, check::read_paving(o.paving));
 
-  std::cout << "check " << problem.description << " (tol " << o.set.tol_m << " m)\n";
+  std::cout << "check " << problem.description << " (tol "
+            << o.set.tol_m.value_or(motion::default_tol_m(map.sensor)) << " m)\n";
   auto start = std::chrono::steady_clock::now();
   std::cerr << "revisit: computing the polygons ...\n";
   const InOut<PolygonSet> pair = check::build_polygons(map, problem);
@@ -163,7 +164,7 @@ void add_check(CLI::App& app, Runner& run) {
   sub->add_option("--eps", o->set.eps, "paving resolution, metres (required without --paving)");
   sub->add_option("--paving", o->paving,
                   "box-list file `xmin xmax ymin ymax in|out|boundary` to check instead");
-  sub->add_option("--tol-m", o->set.tol_m, "polygon arc tolerance, metres")->capture_default_str();
+  sub->add_option("--tol-m", o->set.tol_m, kTolHelp);
   sub->add_option("--out", o->set.out, "also write check.svg, check.local.geojson and our pavings here");
   sub->footer(check::set_help() +
               "Exit status: 0 agreement, 1 contradiction (each listed with its box), 2 bad input.\n");

@@ -45,7 +45,7 @@ struct PlanCliOptions {
   std::string out = "out/plan";
   double heading_cell_deg = 2.5;
   int k = 8;
-  double tol_m = motion::kDefaultTol_m;
+  std::optional<double> tol_m;  // nothing: motion::default_tol_m
   double margin_m = kDefaultMargin_m;
   int threads = 0;
   double memory_mb = 2048;  ///< the caches' memory budget, MiB (a whole number)
@@ -68,9 +68,10 @@ io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, c
   f.reason = plan.reason;
   f.method = o.method;
   f.map_file = o.map;
-  f.parameters = {
-      o.heading_cell_deg, o.k, o.tol_m, o.margin_m, o.relocation_error_m, static_cast<long long>(o.memory_mb),
-      o.full_graph};
+  f.parameters = {o.heading_cell_deg,   o.k,
+                  scene.tol_m(),        o.margin_m,
+                  o.relocation_error_m, static_cast<long long>(o.memory_mb),
+                  o.full_graph};
   for (const planning::Leg& l : plan.legs) {
     io::PlanLeg leg;
     leg.from = l.from;
@@ -427,7 +428,7 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--k", o.k, "candidate edges per landmark: the K nearest, plus the target")
       ->capture_default_str();
-  sub->add_option("--tol-m", o.tol_m, "arc tolerance, metres")->capture_default_str();
+  sub->add_option("--tol-m", o.tol_m, kTolHelp);
   add_margin_option(sub, o.margin_m);
   sub->add_option("--threads", o.threads, "edge evaluations in parallel (0: all cores)")
       ->capture_default_str();

@@ -18,7 +18,7 @@ struct RegmapOptions {
   std::string landmark;
   double heading_deg = 0;
   double cell_deg = 2.5;
-  double tol_m = motion::kDefaultTol_m;
+  std::optional<double> tol_m;  // nothing: motion::default_tol_m
   double margin_m = kDefaultMargin_m;
   std::string out = "out";
 };
@@ -26,7 +26,8 @@ struct RegmapOptions {
 int run_regmap(const RegmapOptions& o) {
   const Map map = io::read_map(o.map);
   const Landmark& landmark = map.landmark(o.landmark);
-  motion::check_tol_m(o.tol_m);
+  const double tol_m = o.tol_m.value_or(motion::default_tol_m(map.sensor));
+  motion::check_tol_m(tol_m);
   if (!(o.margin_m > 0 && o.margin_m <= 0.5))
     throw Error("--margin-m: must be in (0, 0.5] metres (got " + fixed(o.margin_m) + ")");
   const mpq_class theta = internal_angle_deg(o.heading_deg);
@@ -34,14 +35,14 @@ int run_regmap(const RegmapOptions& o) {
   const registration::HeadingCell cell{theta - w / 2, theta + w / 2};
   io::OutputDir out(o.out, {"regmap.local.geojson", "regmap.geojson", "regmap.svg"});
 
-  const auto slice = registration::registration_slice(map.sensor, landmark, cell, o.tol_m, o.margin_m);
-  const auto a2d = registration::projection_2d(map.sensor, landmark, o.tol_m, o.margin_m);
+  const auto slice = registration::registration_slice(map.sensor, landmark, cell, tol_m, o.margin_m);
+  const auto a2d = registration::projection_2d(map.sensor, landmark, tol_m, o.margin_m);
   const double in = geometry::area_approx(slice.inner), outer = geometry::area_approx(slice.outer);
 
   std::cout << "registration map of " << landmark.id << " ("
             << (landmark.is_point() ? "point" : std::to_string(landmark.shape.size()) + "-vertex polygon")
             << "), heading " << fixed(o.heading_deg, 2) << " deg +/- " << fixed(o.cell_deg / 2, 3)
-            << " deg, tol " << o.tol_m << " m\n"
+            << " deg, tol " << tol_m << " m\n"
             << "  P_in  (sees it at every heading of the cell): " << fixed(in) << " m2\n"
             << "  P_out (may see it at some heading of the cell): " << fixed(outer) << " m2\n"
             << "  band  (outer - inner): " << fixed(outer - in) << " m2\n"
@@ -107,7 +108,7 @@ void add_regmap(CLI::App& app, Runner& run) {
   sub->add_option("--heading-deg", options->heading_deg, "heading, degrees clockwise from North")->required();
   sub->add_option("--cell-deg", options->cell_deg, "width of the heading cell, degrees")
       ->capture_default_str();
-  sub->add_option("--tol-m", options->tol_m, "arc tolerance, metres")->capture_default_str();
+  sub->add_option("--tol-m", options->tol_m, kTolHelp);
   add_margin_option(sub, options->margin_m);
   sub->add_option("--out", options->out, "output folder")->capture_default_str();
   sub->callback([&run, options] { run = [options] { return run_regmap(*options); }; });

@@ -19,6 +19,10 @@
 
 namespace revisit::cli {
 
+/// The help of every command's --tol-m (motion::default_tol_m).
+inline constexpr const char* kTolHelp =
+    "arc tolerance, metres (default: 0.01, or the sonar's range_max_m / 1500 when larger)";
+
 /// The flag of a library parameter (revisit::Parameter, e.g. "tol_m" → "--tol-m"), from the
 /// one table of them; a parameter missing from it is printed as the library names it.
 std::string flag_of(const std::string& parameter);

@@ -36,7 +36,7 @@ check::SetQuery to_query(const SetOptions& o) {
   q.from = o.from;
   q.heading_deg = o.heading_deg;
   q.cell_deg = o.cell_deg;
-  motion::check_tol_m(o.tol_m);
+  if (o.tol_m) motion::check_tol_m(*o.tol_m);
   q.tol_m = o.tol_m;
   return q;
 }

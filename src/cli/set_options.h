@@ -24,7 +24,7 @@ struct SetOptions {
   double heading_deg = 0;
   double cell_deg = 2.5;
   double eps = 0;
-  double tol_m = motion::kDefaultTol_m;
+  std::optional<double> tol_m;  // nothing: motion::default_tol_m
   std::string out;
 };
 

@@ -151,7 +151,9 @@ std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull, long j) c
   return hull_of_sums(hull, reversed_cone, scene_.margin_m() + 0.01);
 }
 
-std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const { return wback_hull_of(slice_hull(to, j), j); }
+std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
+  return wback_hull_of(slice_hull(to, j), j);
+}
 
 const std::vector<Vec2>& Bounds::shadow_hull(int i, long k) const {
   const long cell = scene_.grid().reduce(k);

@@ -55,13 +55,14 @@ PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector
 /// Inner: ⋂_j of the inner BACK_j, less outer shadows (first_hit_set's claim), within the
 /// given region.
 InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
-                  const std::vector<int>& forbidden, const PolygonSet& region) {
+                  const std::vector<int>& forbidden, const PolygonSet& region,
+                  const std::optional<FT>& area_to_beat) {
   const HeadingGrid& grid = scene.grid();
   PolygonSet running = within_backs(scene, q, cells, region);
   // Everything below only removes points from `running`, and the departure set is within
   // it: once its area is at most the one to beat, this heading cannot win.
   auto cannot_win = [&] {
-    return running.is_empty() || (q.area_to_beat && geometry::area(running) <= *q.area_to_beat);
+    return running.is_empty() || (area_to_beat && geometry::area(running) <= *area_to_beat);
   };
   if (cannot_win()) return InnerSet();
   for (long j : cells) {
@@ -98,9 +99,11 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
     // so that a heading that fails stops early; the obstacles last. The set removed is the
     // same in any order.
     std::vector<double> overlap_area(scene.landmark_count(), 0);
-    for (const auto& [i, o] : areas) overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), around_running));
-    std::stable_sort(areas.begin(), areas.end(),
-                     [&](const auto& a, const auto& b) { return overlap_area[a.first] > overlap_area[b.first]; });
+    for (const auto& [i, o] : areas)
+      overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), around_running));
+    std::stable_sort(areas.begin(), areas.end(), [&](const auto& a, const auto& b) {
+      return overlap_area[a.first] > overlap_area[b.first];
+    });
     if (!scene.obstacles()->is_empty()) areas.push_back({-1, &scene.obstacles()});
     // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
     // matters — none whose hull misses running's, grown — and one dilation for all of them.
@@ -155,7 +158,7 @@ FT departure_area_bound(const Scene& scene, const LegQuery& q) {
   return geometry::area(within_backs(scene, q, scene.grid().cone_cells(q.cell), dep));
 }
 
-LegLink leg_link(const Scene& scene, const LegQuery& q) {
+LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>& area_to_beat) {
   LegLink out;
   const std::vector<long> cells = scene.grid().cone_cells(q.cell);
   const double r = q.relocation_error_m;
@@ -179,7 +182,7 @@ LegLink leg_link(const Scene& scene, const LegQuery& q) {
   else if (r > 0)
     box_region = box_set(box_of(*dep), r + 1);
   const PolygonSet& region = q.from && r <= 0 ? dep->get() : box_region;
-  InnerSet link = link_set(scene, q, cells, out.forbidden_landmarks, region);
+  InnerSet link = link_set(scene, q, cells, out.forbidden_landmarks, region, area_to_beat);
   if (q.from) {
     // erode_inner keeps less than the true erosion by the relocation disk: still inner.
     InnerSet d = r > 0 ? geometry::intersection(*dep, InnerSet(geometry::erode_inner(link, r, scene.tol_m())))

@@ -1,5 +1,6 @@
 #include "revisit/motion/problem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -55,10 +56,19 @@ mpq_class exact_cell_width(double cell_deg, bool must_divide_360) {
   return w;
 }
 
+double default_tol_m(const Sensor& sensor) {
+  return std::min(0.5, std::max(kDefaultTol_m, sensor.range_max_m / 1500));
+}
+
 namespace {
 
+Resolution resolved(const Map& map, Resolution r) {
+  if (!r.tol_m) r.tol_m = default_tol_m(map.sensor);
+  return r;
+}
+
 HeadingGrid checked_grid(const Map& map, const Resolution& r) {
-  check_tol_m(r.tol_m);
+  check_tol_m(*r.tol_m);
   check_margin_m(r.margin_m);
   return HeadingGrid(exact_cell_width(r.cell_deg), mpq_class(map.motion.heading_error_deg));
 }
@@ -66,7 +76,7 @@ HeadingGrid checked_grid(const Map& map, const Resolution& r) {
 }  // namespace
 
 Problem::Problem(Map map, const Resolution& resolution)
-    : map_(std::move(map)), resolution_(resolution), grid_(checked_grid(map_, resolution_)) {}
+    : map_(std::move(map)), resolution_(resolved(map_, resolution)), grid_(checked_grid(map_, resolution_)) {}
 
 long Problem::nearest_cell(double heading_deg) const {
   return grid_.nearest_cell(internal_angle_deg(heading_deg));

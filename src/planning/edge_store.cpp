@@ -95,9 +95,8 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
       if (bound > 0) queue.push({std::move(bound), true, top.rank});
       continue;
     }
-    motion::LegQuery q = query(k);
-    if (best.valid) q.area_to_beat = best_area;
-    motion::LegLink leg = motion::leg_link(scene, q);
+    motion::LegLink leg =
+        motion::leg_link(scene, query(k), best.valid ? std::optional<FT>(best_area) : std::nullopt);
     if (leg.departure->is_empty()) continue;
     const FT area = geometry::area(leg.departure);
     if (!best.valid || area > best_area || (area == best_area && top.rank < best_rank)) {

@@ -111,6 +111,7 @@ class EdgeStore {
     std::vector<EdgeResult> best(which.size());
     run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {
       const auto [from, to] = edges[which[i]];
+      keep_within_budget(*scenes_[worker]);
       best[i] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::Largest);
     });
     return best;

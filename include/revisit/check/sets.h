@@ -30,12 +30,12 @@ std::string set_kind_name(SetKind kind);
 /// What to build (the set arguments of `revisit pave` / `revisit check`).
 struct SetQuery {
   SetKind kind = SetKind::Visibility;
-  std::string landmark;                  ///< regmap, a2d: the landmark (or target) id
-  std::string to;                        ///< back, wback, backf: the goal landmark id
-  std::string from;                      ///< backf: the departure landmark id (empty: the start)
-  double heading_deg = 0;                ///< user heading, degrees clockwise from North
-  double cell_deg = 2.5;                 ///< heading cell width, degrees (divides 360 for back/wback/backf)
-  double tol_m = motion::kDefaultTol_m;  ///< polygon arc tolerance, metres
+  std::string landmark;         ///< regmap, a2d: the landmark (or target) id
+  std::string to;               ///< back, wback, backf: the goal landmark id
+  std::string from;             ///< backf: the departure landmark id (empty: the start)
+  double heading_deg = 0;       ///< user heading, degrees clockwise from North
+  double cell_deg = 2.5;        ///< heading cell width, degrees (divides 360 for back/wback/backf)
+  std::optional<double> tol_m;  ///< polygon arc tolerance, metres (nothing: motion::default_tol_m)
 };
 
 /// A set X written from its definition: a name and a box test (Inside ⊆ X, Outside ∩ X = ∅).

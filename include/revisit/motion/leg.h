@@ -25,9 +25,6 @@ struct LegQuery {
   /// From the start only: BACKF over this box (xmin, ymin, xmax, ymax) instead of around the
   /// map's start — where a launch point may be (Bounds::launch_box).
   std::optional<Box> launch_box;
-  /// From a landmark: the search for the largest link only needs departure sets larger
-  /// than this; once the link is certainly no larger, its departure comes back empty.
-  std::optional<FT> area_to_beat;
 };
 
 /// The link of a leg. Guarantees come from `backf` and `departure` (inner sets).
@@ -47,8 +44,10 @@ struct LegLayers : LegLink {
 };
 
 /// The link of a leg, computed inside the departure set (or around the start) only; stops
-/// early once D is empty.
-LegLink leg_link(const Scene& scene, const LegQuery& query);
+/// early once D is empty. `area_to_beat` (from a landmark): only a departure set larger than
+/// this is wanted (the search for the largest link); once it is certainly no larger, the
+/// departure comes back empty.
+LegLink leg_link(const Scene& scene, const LegQuery& query, const std::optional<FT>& area_to_beat = {});
 
 /// From a landmark: an exact upper bound of the area of leg_link's departure set — the area
 /// of Dep ∩ ⋂_j BACK_j, which holds it (a few overlays, no forbidden area). 0 when the link

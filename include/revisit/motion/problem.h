@@ -3,6 +3,8 @@
 // they are checked here once, and every module reads them from here.
 #pragma once
 
+#include <optional>
+
 #include <gmpxx.h>
 
 #include "revisit/core/certainty.h"
@@ -11,14 +13,21 @@
 
 namespace revisit::motion {
 
-/// The default arc tolerance of the certified polygons, metres: chords and tangents stay
-/// within it of the true arcs (DESIGN.md §2.1).
+/// The default arc tolerance of the certified polygons, metres, for sonars up to 15 m (the
+/// paper's): chords and tangents stay within it of the true arcs (DESIGN.md §2.1).
 inline constexpr double kDefaultTol_m = 0.01;
+
+/// The default arc tolerance for `sensor`: kDefaultTol_m, or range_max_m / 1500 (the paper
+/// sonar's ratio) when that is larger, at most 0.5 m. An arc then has as many vertices
+/// whatever the sonar's range: a 100 m imaging sonar's arcs within 6.7 cm — far below its
+/// position and heading errors — instead of 1 cm, at a third of the vertices and half the
+/// plan time.
+double default_tol_m(const Sensor& sensor);
 
 /// How finely a problem is solved.
 struct Resolution {
   double cell_deg = 2.5;               ///< heading cell width w, degrees; 360 / w whole
-  double tol_m = kDefaultTol_m;        ///< arc tolerance of every certified polygon
+  std::optional<double> tol_m;         ///< arc tolerance of every polygon (nothing: default_tol_m)
   double margin_m = kDefaultMargin_m;  ///< how far inside its exact set a guarantee is read
 };
 
@@ -35,10 +44,11 @@ class Problem {
   Problem(Map map, const Resolution& resolution);
 
   const Map& map() const { return map_; }
-  const Resolution& resolution() const { return resolution_; }
+  const Resolution& resolution() const { return resolution_; }  ///< with its tol_m set
   /// The heading grid: cells of the resolution's width, the map's compass error.
   const HeadingGrid& grid() const { return grid_; }
-  double tol_m() const { return resolution_.tol_m; }
+  /// The arc tolerance: the resolution's, or default_tol_m of the map's sensor.
+  double tol_m() const { return *resolution_.tol_m; }
   double margin_m() const { return resolution_.margin_m; }
   /// The cell whose commanded heading is nearest `heading_deg` (a compass heading, degrees
   /// clockwise from North; exact as given).
