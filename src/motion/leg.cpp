@@ -106,16 +106,15 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
     });
     if (!scene.obstacles()->is_empty()) areas.push_back({-1, &scene.obstacles()});
     // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
-    // matters — none whose hull misses running's, grown — and one dilation for all of them.
-    const PolygonSet around_running_box = box_set(box_of(running), 1);
-    std::vector<PolygonSet> at_start;
+    // matters — none whose hull misses running's, grown — and each goes with the margin:
+    // O ⊕ Q, built once per landmark and cell (the obstacles near running, dilated here).
     for (const auto& [i, o] : areas) {
-      if (i >= 0 && clip(scene.bounds().outer_slice_hull(i, j), around_running).empty()) continue;
-      PolygonSet part = geometry::intersection(o->get(), around_running_box);
-      if (!part.is_empty()) at_start.push_back(std::move(part));
-    }
-    if (!at_start.empty()) {
-      running.difference(geometry::dilate_square(geometry::join_all(at_start), scene.margin_m()));
+      if (i < 0) {
+        const PolygonSet near = geometry::intersection(o->get(), box_set(box_of(running), 1));
+        if (!near.is_empty()) running.difference(geometry::dilate_square(near, scene.margin_m()));
+      } else if (!clip(scene.bounds().outer_slice_hull(i, j), around_running).empty()) {
+        running.difference(scene.sets().seen_at_start(i, j).get());
+      }
       if (running.is_empty()) return InnerSet();
     }
     // O in front of the goal (case 2): its shadow, dilated by the margin, one area at a time

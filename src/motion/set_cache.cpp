@@ -113,7 +113,7 @@ const Value& SetCache::lru_cached(LruCache<Value>& cache, const CellKey& key, Co
 
 std::size_t SetCache::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size();
+  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size() + seen_at_start_.size();
 }
 
 std::size_t SetCache::cached_bytes() const {
@@ -145,6 +145,7 @@ std::size_t SetCache::trim(std::size_t max_bytes) const {
   collect(backs_);
   collect(front_regions_);
   collect(departures_);
+  collect(seen_at_start_);
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::size_t freed = 0;
   for (auto& [tick, erase] : entries) {
@@ -194,6 +195,23 @@ const InnerSet& SetCache::prototype_departure(int c, long cell) const {
         intersection_over_cone(cone, [&](long j) -> const InnerSet& { return prototype_slice(c, j).inner; });
     count_permanent(dep);
     return dep;
+  });
+}
+
+const OuterSet& SetCache::prototype_seen_at_start(int c, long cell) const {
+  return cached(prototype_seen_at_start_, std::pair<int, long>{c, cell}, [&] {
+    OuterSet seen = geometry::dilate_square(prototype_slice(c, cell).outer, scene_.margin_m());
+    count_permanent(seen);
+    return seen;
+  });
+}
+
+const OuterSet& SetCache::seen_at_start(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return lru_cached(seen_at_start_, CellKey{i, cell}, [&] {
+    if (point_class_[i] >= 0)
+      return geometry::translated(prototype_seen_at_start(point_class_[i], cell), offset(i));
+    return geometry::dilate_square(slice(i, cell).outer, scene_.margin_m());
   });
 }
 

@@ -39,6 +39,9 @@ class SetCache {
 
   /// Registration slice of landmark i over grid cell k (any integer; cached per reduced k).
   const InOut<PolygonSet>& slice(int i, long k) const;
+  /// Landmark i's outer slice over cell k dilated by the margin square (outer): every start
+  /// that may see i at t = 0, and every point within the margin of one.
+  const OuterSet& seen_at_start(int i, long k) const;
   /// A2D of landmark i (cached, never evicted).
   const InOut<PolygonSet>& projection(int i) const;
   /// BACK of landmark i's inner slice over cell k, within the domain (inner).
@@ -101,10 +104,12 @@ class SetCache {
   const InnerSet& prototype_back(int c, long cell) const;
   const OuterSet& prototype_front_region(int c, long cell) const;
   const InnerSet& prototype_departure(int c, long cell) const;
+  const OuterSet& prototype_seen_at_start(int c, long cell) const;
   mutable std::map<CellKey, std::unique_ptr<InOut<PolygonSet>>> prototype_slices_;
   mutable std::map<CellKey, std::unique_ptr<InnerSet>> prototype_backs_;
   mutable std::map<CellKey, std::unique_ptr<OuterSet>> prototype_front_regions_;
   mutable std::map<CellKey, std::unique_ptr<InnerSet>> prototype_departures_;
+  mutable std::map<CellKey, std::unique_ptr<OuterSet>> prototype_seen_at_start_;
 
   mutable std::mutex mutex_;
   mutable std::uint64_t use_clock_ = 0;
@@ -115,6 +120,7 @@ class SetCache {
   mutable LruCache<InnerSet> backs_;
   mutable LruCache<OuterSet> front_regions_;
   mutable LruCache<InnerSet> departures_;
+  mutable LruCache<OuterSet> seen_at_start_;
 };
 
 }  // namespace revisit::motion
