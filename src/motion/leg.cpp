@@ -83,34 +83,34 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
       vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
     const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
     const registration::HeadingCell cell = grid.cell(j);
-    const OuterSet& front_region = scene.sets().front_region(q.to, j);
     const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, j);
     // The forbidden areas that may matter: those whose outer slice may meet the corridor
     // and WBACK(A) ⊕ Q (which holds `running`, inside BACK, and every shadow's source);
-    // −1 stands for the obstacles.
-    std::vector<std::pair<int, const OuterSet*>> areas;
+    // −1 stands for the obstacles. Their exact sets are fetched (and built) only when needed.
+    std::vector<int> areas;
     for (int i : forbidden) {
       if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
       if (clip(corridor, scene.bounds().outer_slice_hull(i, j)).empty()) continue;
       if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
-      areas.push_back({i, &scene.sets().slice(i, j).outer});
+      areas.push_back(i);
     }
     // The shadows most likely to cover running first (the largest overlap of their hulls),
     // so that a heading that fails stops early; the obstacles last. The set removed is the
     // same in any order.
     std::vector<double> overlap_area(scene.landmark_count(), 0);
-    for (const auto& [i, o] : areas)
-      overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), around_running));
-    std::stable_sort(areas.begin(), areas.end(), [&](const auto& a, const auto& b) {
-      return overlap_area[a.first] > overlap_area[b.first];
-    });
-    if (!scene.obstacles()->is_empty()) areas.push_back({-1, &scene.obstacles()});
+    for (int i : areas) overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), around_running));
+    std::stable_sort(areas.begin(), areas.end(),
+                     [&](int a, int b) { return overlap_area[a] > overlap_area[b]; });
+    if (!scene.obstacles()->is_empty()) areas.push_back(-1);
+    auto area = [&](int i) -> const OuterSet& {
+      return i < 0 ? scene.obstacles() : scene.sets().slice(i, j).outer;
+    };
     // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
     // matters — none whose hull misses running's, grown — and each goes with the margin:
     // O ⊕ Q, built once per landmark and cell (the obstacles near running, dilated here).
-    for (const auto& [i, o] : areas) {
+    for (int i : areas) {
       if (i < 0) {
-        const PolygonSet near = geometry::intersection(o->get(), box_set(box_of(running), 1));
+        const PolygonSet near = geometry::intersection(area(i).get(), box_set(box_of(running), 1));
         if (!near.is_empty()) running.difference(geometry::dilate_square(near, scene.margin_m()));
       } else if (!clip(scene.bounds().outer_slice_hull(i, j), around_running).empty()) {
         running.difference(scene.sets().seen_at_start(i, j).get());
@@ -120,11 +120,13 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
     // O in front of the goal (case 2): its shadow, dilated by the margin, one area at a time
     // (a Minkowski sum distributes over a union), so the work stops once nothing is left. A
     // shadow that certainly misses running (hulls apart by a metre) would remove nothing.
-    for (const auto& [i, o] : areas) {
+    const OuterSet* front_region = nullptr;
+    for (int i : areas) {
       if (i >= 0 && clip(scene.bounds().shadow_hull(i, j), around_running).empty()) continue;
-      const OuterSet near = geometry::clipped(*o, clip_box);
+      const OuterSet near = geometry::clipped(area(i), clip_box);
       if (near->is_empty()) continue;
-      const OuterSet front = geometry::intersection(near, front_region);
+      if (!front_region) front_region = &scene.sets().front_region(q.to, j);
+      const OuterSet front = geometry::intersection(near, *front_region);
       if (front->is_empty()) continue;
       running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
       if (running.is_empty()) return InnerSet();

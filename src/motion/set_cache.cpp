@@ -113,7 +113,8 @@ const Value& SetCache::lru_cached(LruCache<Value>& cache, const CellKey& key, Co
 
 std::size_t SetCache::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size() + seen_at_start_.size();
+  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size() +
+         seen_at_start_.size();
 }
 
 std::size_t SetCache::cached_bytes() const {
