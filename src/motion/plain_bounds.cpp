@@ -68,11 +68,15 @@ ConvexRing hull_of_sums(const std::vector<Vec2>& shape, const std::vector<Vec2>&
 }
 
 ConvexRing clip(const ConvexRing& subject, const ConvexRing& clipper) {
-  ConvexRing out = subject;
+  // Two buffers, swapped per clipping edge (the prefilters call this often: no allocation
+  // per edge).
+  ConvexRing out = subject, in;
+  out.reserve(subject.size() + clipper.size());
+  in.reserve(subject.size() + clipper.size());
   for (std::size_t i = 0; i < clipper.size() && !out.empty(); ++i) {
     const Vec2 a = clipper[i], b = clipper[(i + 1) % clipper.size()];
-    ConvexRing in;
     in.swap(out);
+    out.clear();
     for (std::size_t j = 0; j < in.size(); ++j) {
       const Vec2 p = in[j], q = in[(j + 1) % in.size()];
       const double cp = cross(a, b, p), cq = cross(a, b, q);
