@@ -27,10 +27,11 @@ std::string shortest(double v) {
 
 void check_tol_m(double tol_m) {
   if (!(tol_m >= kMinTol_m && tol_m < 1))
-    throw Error(Parameter{"tol_m"},
-                "must be in [0.0001, 1) metres (got " + shortest(tol_m) +
-                    "); below 0.1 mm the certified arcs need ever more segments (1 / sqrt(tol)) for no "
-                    "better plan; the default 0.01 is fine for sonars");
+    throw Error(
+        Parameter{"tol_m"},
+        "must be in [0.0001, 1) metres (got " + shortest(tol_m) +
+            "); below 0.1 mm the certified arcs need ever more segments (1 / sqrt(tol)) for no "
+            "better plan; leave it out for the default (0.01, or range_max_m / 1500 for a longer sonar)");
 }
 
 void check_margin_m(double margin_m) {
