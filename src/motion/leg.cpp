@@ -49,88 +49,124 @@ PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector
   return first ? region : running;
 }
 
+/// The outer rings' vertices of an exact set, in doubles (nearest): for hulls grown by far
+/// more than the rounding.
+std::vector<Vec2> plain_vertices(const PolygonSet& set) {
+  std::vector<Vec2> vertices;
+  for (const PlainPolygon& poly : geometry::to_plain(set))
+    vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
+  return vertices;
+}
+
+/// The forbidden areas of cell j that may matter for `running` (−1 stands for the obstacles),
+/// the shadows most likely to cover running first (the largest overlap of their hulls), so
+/// that a heading that fails stops early; the obstacles last. Kept: the landmarks whose outer
+/// slice may meet the corridor — hull(running ∪ goal), grown by a metre for the doubles'
+/// rounding: the first-hit argument (see first_hit_set) only involves segments from a point
+/// of `running` to a point of the goal — and WBACK(A) ⊕ Q (which holds `running`, inside
+/// BACK, and every shadow's source).
+struct CellAreas {
+  std::vector<int> areas;
+  ConvexRing around_running;  ///< hull(running) grown by a metre
+};
+CellAreas areas_of_cell(const Scene& scene, const LegQuery& q, const std::vector<int>& forbidden,
+                        const PolygonSet& running, long j) {
+  const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
+  const Box box = merge(box_of(running), box_of(goal));
+  std::vector<Vec2> vertices = plain_vertices(running);
+  CellAreas out;
+  out.around_running = hull_of_sums({Vec2{0, 0}}, vertices, 1);
+  for (const Vec2& v : plain_vertices(goal)) vertices.push_back(v);
+  const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
+  const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, j);
+  for (int i : forbidden) {
+    if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
+    if (clip(corridor, scene.bounds().outer_slice_hull(i, j)).empty()) continue;
+    if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
+    out.areas.push_back(i);
+  }
+  // The set removed is the same in any order.
+  std::vector<double> overlap_area(scene.landmark_count(), 0);
+  for (int i : out.areas)
+    overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), out.around_running));
+  std::stable_sort(out.areas.begin(), out.areas.end(),
+                   [&](int a, int b) { return overlap_area[a] > overlap_area[b]; });
+  if (!scene.obstacles()->is_empty()) out.areas.push_back(-1);
+  return out;
+}
+
+/// A start inside some O of cell j: met at t = 0 (first_hit_set's case 1). Only O near
+/// `running` matters — none whose hull misses running's, grown — and each goes with the
+/// margin: O ⊕ Q, built once per landmark and cell (the obstacles near running, dilated here).
+/// Every point of `running` in some O ⊕ Q goes, whichever `running` the areas were chosen
+/// for, as long as it held this one.
+void remove_seen_at_start(const Scene& scene, const CellAreas& cell_areas, long j, PolygonSet& running) {
+  for (int i : cell_areas.areas) {
+    if (i < 0) {
+      const PolygonSet near = geometry::intersection(scene.obstacles().get(), box_set(box_of(running), 1));
+      if (!near.is_empty()) running.difference(geometry::dilate_square(near, scene.margin_m()));
+    } else if (!clip(scene.bounds().outer_slice_hull(i, j), cell_areas.around_running).empty()) {
+      running.difference(scene.sets().seen_at_start(i, j).get());
+    }
+    if (running.is_empty()) return;
+  }
+}
+
+/// O in front of the goal over cell j (first_hit_set's case 2): its shadow, dilated by the
+/// margin, one area at a time (a Minkowski sum distributes over a union), so the work stops
+/// once nothing is left. Only the parts of O in a box around `running` and the goal matter
+/// (the first-hit segments stay in their hull); a shadow that certainly misses running (hulls
+/// apart by a metre) would remove nothing.
+void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell_areas, long j,
+                    PolygonSet& running) {
+  const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
+  const PolygonSet clip_box = box_set(merge(box_of(running), box_of(goal)).grown(1), 0);
+  const registration::HeadingCell cell = scene.grid().cell(j);
+  const OuterSet* front_region = nullptr;  // fetched (and built) only when needed
+  for (int i : cell_areas.areas) {
+    if (i >= 0 && clip(scene.bounds().shadow_hull(i, j), cell_areas.around_running).empty()) continue;
+    const OuterSet near =
+        geometry::clipped(i < 0 ? scene.obstacles() : scene.sets().slice(i, j).outer, clip_box);
+    if (near->is_empty()) continue;
+    if (!front_region) front_region = &scene.sets().front_region(q.to, j);
+    const OuterSet front = geometry::intersection(near, *front_region);
+    if (front->is_empty()) continue;
+    running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
+    if (running.is_empty()) return;
+  }
+}
+
 /// The link path: D = region ∩ ⋂_j G_j without materialising the G_j. Since G_j =
-/// BACK_j \ WBACK(O_front_j), first intersect with every (cheap, convex-hull based) BACK_j,
-/// then remove the shadows WBACK(O_front_j); stop as soon as nothing is left.
-/// Inner: ⋂_j of the inner BACK_j, less outer shadows (first_hit_set's claim), within the
-/// given region.
+/// BACK_j \ (starts in O_j) \ WBACK(O_front_j), intersect with the BACK_j and remove, cell by
+/// cell; stop as soon as nothing is left. The first cell's starts go before the other BACKs:
+/// with a wide sonar that empties most headings that fail (a departure point sees other
+/// landmarks), and every removal only makes `running` smaller for the steps after it, whose
+/// clips and filters then only keep more (all are sound for any `running` that holds the
+/// result). Inner: ⋂_j of the inner BACK_j, less outer sets (first_hit_set's claim).
 InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
                   const std::vector<int>& forbidden, const PolygonSet& region,
                   const std::optional<FT>& area_to_beat) {
-  const HeadingGrid& grid = scene.grid();
-  PolygonSet running = within_backs(scene, q, cells, region);
+  PolygonSet running = within_backs(scene, q, {cells.front()}, region);
   // Everything below only removes points from `running`, and the departure set is within
   // it: once its area is at most the one to beat, this heading cannot win.
   auto cannot_win = [&] {
     return running.is_empty() || (area_to_beat && geometry::area(running) <= *area_to_beat);
   };
+  if (running.is_empty()) return InnerSet();
+  remove_seen_at_start(scene, areas_of_cell(scene, q, forbidden, running, cells.front()), cells.front(),
+                       running);
+  if (running.is_empty()) return InnerSet();
+  if (cells.size() > 1)
+    running = within_backs(scene, q, std::vector<long>(cells.begin() + 1, cells.end()), running);
   if (cannot_win()) return InnerSet();
-  for (long j : cells) {
-    const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
-    // The first-hit argument (see first_hit_set) only involves segments from a point of
-    // `running` to a point of the goal: they stay in the hull of both, so only the parts of
-    // O inside it matter. The exact clip is a box around it; the selection of the
-    // landmarks whose O may meet it is done in doubles, with a metre of margin for the
-    // rounding of the vertices.
-    const Box box = merge(box_of(running), box_of(goal));
-    const PolygonSet clip_box = box_set(box.grown(1), 0);
-    std::vector<Vec2> vertices;
-    for (const PlainPolygon& poly : geometry::to_plain(running))
-      vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
-    // hull(running) grown by a metre, and the corridor: hull(running ∪ goal) grown by a metre.
-    const ConvexRing around_running = hull_of_sums({Vec2{0, 0}}, vertices, 1);
-    for (const PlainPolygon& poly : geometry::to_plain(goal))
-      vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
-    const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
-    const registration::HeadingCell cell = grid.cell(j);
-    const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, j);
-    // The forbidden areas that may matter: those whose outer slice may meet the corridor
-    // and WBACK(A) ⊕ Q (which holds `running`, inside BACK, and every shadow's source);
-    // −1 stands for the obstacles. Their exact sets are fetched (and built) only when needed.
-    std::vector<int> areas;
-    for (int i : forbidden) {
-      if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
-      if (clip(corridor, scene.bounds().outer_slice_hull(i, j)).empty()) continue;
-      if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
-      areas.push_back(i);
-    }
-    // The shadows most likely to cover running first (the largest overlap of their hulls),
-    // so that a heading that fails stops early; the obstacles last. The set removed is the
-    // same in any order.
-    std::vector<double> overlap_area(scene.landmark_count(), 0);
-    for (int i : areas) overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), around_running));
-    std::stable_sort(areas.begin(), areas.end(),
-                     [&](int a, int b) { return overlap_area[a] > overlap_area[b]; });
-    if (!scene.obstacles()->is_empty()) areas.push_back(-1);
-    auto area = [&](int i) -> const OuterSet& {
-      return i < 0 ? scene.obstacles() : scene.sets().slice(i, j).outer;
-    };
-    // A start inside some O: met at t = 0 (first_hit_set's case 1). Only O near `running`
-    // matters — none whose hull misses running's, grown — and each goes with the margin:
-    // O ⊕ Q, built once per landmark and cell (the obstacles near running, dilated here).
-    for (int i : areas) {
-      if (i < 0) {
-        const PolygonSet near = geometry::intersection(area(i).get(), box_set(box_of(running), 1));
-        if (!near.is_empty()) running.difference(geometry::dilate_square(near, scene.margin_m()));
-      } else if (!clip(scene.bounds().outer_slice_hull(i, j), around_running).empty()) {
-        running.difference(scene.sets().seen_at_start(i, j).get());
-      }
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const long j = cells[c];
+    const CellAreas cell_areas = areas_of_cell(scene, q, forbidden, running, j);
+    if (c > 0) {
+      remove_seen_at_start(scene, cell_areas, j, running);
       if (running.is_empty()) return InnerSet();
     }
-    // O in front of the goal (case 2): its shadow, dilated by the margin, one area at a time
-    // (a Minkowski sum distributes over a union), so the work stops once nothing is left. A
-    // shadow that certainly misses running (hulls apart by a metre) would remove nothing.
-    const OuterSet* front_region = nullptr;
-    for (int i : areas) {
-      if (i >= 0 && clip(scene.bounds().shadow_hull(i, j), around_running).empty()) continue;
-      const OuterSet near = geometry::clipped(area(i), clip_box);
-      if (near->is_empty()) continue;
-      if (!front_region) front_region = &scene.sets().front_region(q.to, j);
-      const OuterSet front = geometry::intersection(near, *front_region);
-      if (front->is_empty()) continue;
-      running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
-      if (running.is_empty()) return InnerSet();
-    }
+    remove_shadows(scene, q, cell_areas, j, running);
     if (cannot_win()) return InnerSet();
   }
   return InnerSet(std::move(running));
