@@ -93,8 +93,9 @@ add_library(revisit_planning STATIC
   src/planning/distances.cpp
   src/planning/tour.cpp
   src/planning/planner.cpp
-  src/planning/launch.cpp)
-target_link_libraries(revisit_planning PUBLIC revisit_motion Threads::Threads)
+  src/planning/launch.cpp
+  src/planning/plan_output.cpp)
+target_link_libraries(revisit_planning PUBLIC revisit_motion revisit_plan_file Threads::Threads)
 revisit_target_options(revisit_planning)
 
 # ---- interval: outward-rounded intervals, box tests, SIVIA paver (no CGAL inside) ----------

@@ -20,6 +20,7 @@
 #include "revisit/io/plan_file.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
+#include "revisit/planning/plan_output.h"
 #include "revisit/planning/planner.h"
 #include "revisit/sim/detection.h"
 #include "revisit/sim/simulate.h"
@@ -141,29 +142,7 @@ inline Map generated_map(std::uint64_t seed) {
   return m;
 }
 
-/// The planner's plan as the simulator reads plan.json (the same conversion as cmd_plan).
-inline io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, int method) {
-  io::PlanFile f;
-  f.found = plan.status == planning::PlanStatus::Found;
-  f.reason = plan.reason;
-  f.method = method;
-  f.tour = plan.tour;
-  for (const planning::Leg& l : plan.legs) {
-    io::PlanLeg leg;
-    leg.from = l.from;
-    leg.to = l.to;
-    leg.heading_deg = l.heading_deg;
-    leg.distance_m = l.distance_m;
-    if (l.from >= 0)
-      leg.departure = l.written_departure;
-    else if (!scene.start_outer()->is_empty())
-      leg.departure = geometry::to_plain(scene.start_outer());
-    else
-      leg.departure_point = scene.map().start.shape.front();
-    f.legs.push_back(std::move(leg));
-  }
-  return f;
-}
+using planning::plan_file;  // the planner's plan as the simulator reads plan.json
 
 struct Planned {
   io::PlanFile file;

@@ -15,6 +15,7 @@
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
 #include "revisit/io/plan_file.h"
+#include "revisit/planning/plan_output.h"
 #include "revisit/planning/planner.h"
 #include "revisit/viz/html_page.h"
 
@@ -60,38 +61,14 @@ struct PlanCliOptions {
 
 std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
 
-/// The plan as plan.json holds it: Scene indices are the map's (landmarks, then targets); the
-/// start leg departs from the start set, or from the start point.
+/// The plan as plan.json holds it, with the map file and the parameters it was made with.
 io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, const PlanCliOptions& o) {
-  io::PlanFile f;
-  f.found = plan.status == planning::PlanStatus::Found;
-  f.reason = plan.reason;
-  f.method = o.method;
+  io::PlanFile f = planning::plan_file(scene, plan, o.method);
   f.map_file = o.map;
   f.parameters = {o.heading_cell_deg,   o.k,
                   scene.tol_m(),        o.margin_m,
                   o.relocation_error_m, static_cast<long long>(o.memory_mb),
                   o.full_graph};
-  for (const planning::Leg& l : plan.legs) {
-    io::PlanLeg leg;
-    leg.from = l.from;
-    leg.to = l.to;
-    leg.heading_deg = l.heading_deg;
-    if (l.from >= 0)
-      leg.departure = l.written_departure;
-    else if (!scene.start_outer()->is_empty())
-      leg.departure = geometry::to_plain(scene.start_outer());
-    else
-      leg.departure_point = scene.map().start.shape.front();
-    leg.departure_area_m2 = l.departure_area_m2;
-    leg.distance_m = l.distance_m;
-    leg.duration_s = l.duration_s;
-    f.legs.push_back(std::move(leg));
-  }
-  f.tour = plan.tour;
-  f.cost_m = plan.cost_m;
-  f.candidate_edges = plan.candidate_edges;
-  f.evaluated_edges = plan.evaluated_edges;
   return f;
 }
 
