@@ -161,15 +161,35 @@ PolygonSet map_set(const PolygonSet& set, F f) {
 }  // namespace
 
 PolygonSet translated(const PolygonSet& set, const Vector& v) {
-  // Each translated point is built from its exact sum, as a leaf: a lazy p + v would keep
-  // a construction node (holding p and v) per vertex alive with the set, and every predicate
-  // its interval cannot decide would evaluate it through that node. The same values.
+  // A translation keeps the arrangement's combinatorics (which faces, edges and vertices
+  // meet, every edge's left-to-right direction, which faces are in the set): copy the DCEL
+  // and move its geometry, rather than extract the polygons and sweep them into a new
+  // arrangement (which was a fifth of a plan with an imaging sonar). Each translated point
+  // is built from its exact sum, as a leaf: a lazy p + v would keep a construction node
+  // (holding p and v) per vertex alive with the set, and every predicate its interval cannot
+  // decide would evaluate it through that node. Each curve is rebuilt on its own vertices'
+  // new points, so a curve's end and its vertex share their representation (SegmentTraits'
+  // equality shortcut), as in an arrangement built by a sweep.
   using Exact = FT::ET;
   const Exact vx = v.x().exact(), vy = v.y().exact();
-  return map_set(set, [&](const Point& p) {
+  PolygonSet r(set);
+  auto& arr = r.arrangement();
+  for (auto vertex = arr.vertices_begin(); vertex != arr.vertices_end(); ++vertex) {
+    const Point& p = vertex->point();
     const Exact x = p.x().exact() + vx, y = p.y().exact() + vy;
-    return as_leaf(Point(FT(x), FT(y)));
-  });
+    vertex->point() = as_leaf(Point(FT(x), FT(y)));
+  }
+  using Curve = PolygonSet::Traits_2::X_monotone_curve_2;
+  for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
+    // The halfedge's direction says which vertex is the left end; the curve's, which end
+    // is its source.
+    const bool halfedge_rightward = edge->direction() == CGAL::ARR_LEFT_TO_RIGHT;
+    const Point& left = (halfedge_rightward ? edge->source() : edge->target())->point();
+    const Point& right = (halfedge_rightward ? edge->target() : edge->source())->point();
+    const bool curve_rightward = edge->curve().is_directed_right();
+    edge->curve() = curve_rightward ? Curve(left, right) : Curve(right, left);
+  }
+  return r;
 }
 
 PolygonSet reflected(const PolygonSet& set) {
