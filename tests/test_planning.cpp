@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
 #include "field_map.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/motion/bounds.h"
@@ -196,7 +198,29 @@ TEST(Planner, OneAndTwoThreadsGiveTheSamePlan) {
   }
 }
 
-TEST(Planner, LazySearchEvaluatesFarFewerEdgesThanTheFullGraphForTheSameCost) {
+/// Cost of the cheapest chain from the start (node 0; landmark i is node i + 1) to every node,
+/// over the valid edges of a full graph, each weighing its centroid distance (Dijkstra).
+std::vector<double> cheapest_from_start(const std::vector<Vec2>& points,
+                                        const std::vector<EdgeResult>& edges) {
+  std::vector<double> g(points.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> done(points.size(), false);
+  g[0] = 0;
+  for (std::size_t round = 0; round < points.size(); ++round) {
+    std::size_t u = points.size();
+    for (std::size_t v = 0; v < points.size(); ++v)
+      if (!done[v] && std::isfinite(g[v]) && (u == points.size() || g[v] < g[u])) u = v;
+    if (u == points.size()) break;
+    done[u] = true;
+    for (const EdgeResult& e : edges)
+      if (e.valid && static_cast<std::size_t>(e.from + 1) == u) {
+        const Vec2 a = points[u], b = points[e.to + 1];
+        g[e.to + 1] = std::min(g[e.to + 1], g[u] + std::hypot(a.x - b.x, a.y - b.y));
+      }
+  }
+  return g;
+}
+
+TEST(Planner, LazySearchEvaluatesOnlyEdgesACheapestChainMayUseForTheSameCost) {
   // 200 point landmarks at the paper's density; one Scene, so the full graph reuses the
   // slices the lazy search computed (the edges themselves are evaluated again).
   const Map m = testing::field_map(200, 7);
@@ -212,6 +236,19 @@ TEST(Planner, LazySearchEvaluatesFarFewerEdgesThanTheFullGraphForTheSameCost) {
   EXPECT_EQ(lazy.candidate_edges, full.candidate_edges);
   EXPECT_LT(3 * lazy.evaluated_edges, full.evaluated_edges);
   EXPECT_NEAR(lazy.cost_m, full.cost_m, 1e-9 * full.cost_m);
+  // An edge is evaluated only when the search reaches it: g(u) + |uv| + |vt| (the cheapest
+  // chain to its source, the edge, the straight line on to the target) is at most the plan's
+  // cost. Nothing the search evaluates could be left out without the risk of a dearer plan.
+  std::vector<Vec2> points{centroid(m.start.shape)};
+  for (int i = 0; i < scene.landmark_count(); ++i) points.push_back(centroid(scene.landmark(i).shape));
+  const std::vector<double> g = cheapest_from_start(points, full.edges);
+  const Vec2 t = points.back();
+  EXPECT_NEAR(g.back(), full.cost_m, 1e-9 * full.cost_m);
+  for (const EdgeResult& e : lazy.edges) {
+    const Vec2 u = points[e.from + 1], v = points[e.to + 1];
+    const double f = g[e.from + 1] + std::hypot(u.x - v.x, u.y - v.y) + std::hypot(v.x - t.x, v.y - t.y);
+    EXPECT_LE(f, full.cost_m * (1 + 1e-9)) << e.from << " -> " << e.to << " was evaluated";
+  }
   // Every edge the lazy search evaluated has the same verdict in the full graph.
   for (const EdgeResult& e : lazy.edges) {
     const auto same = std::find_if(full.edges.begin(), full.edges.end(),
@@ -273,8 +310,9 @@ std::string plan_without_parameters(const std::filesystem::path& file) {
 }
 
 TEST(Planner, MemoryBudgetHoldsThePeakAndGivesTheSamePlan) {
-  // 300 landmarks at the paper's density: ~650 MB without a budget (README), so 300 MB
+  // 300 landmarks at the paper's density: about 290 MB without a budget (README), so 200 MB
   // makes the caches evict (and recompute) while the search runs.
+  const int budget_mb = 200;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("revisit-budget-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
@@ -282,15 +320,15 @@ TEST(Planner, MemoryBudgetHoldsThePeakAndGivesTheSamePlan) {
   std::ofstream(map) << map_json(testing::field_map(300, 42));
   const auto [free_code, free_mb] =
       run_child({"plan", map, "--threads", "2", "--out", (dir / "free").string()});
-  const auto [held_code, held_mb] =
-      run_child({"plan", map, "--threads", "2", "--memory-mb", "300", "--out", (dir / "held").string()});
+  const auto [held_code, held_mb] = run_child({"plan", map, "--threads", "2", "--memory-mb",
+                                               std::to_string(budget_mb), "--out", (dir / "held").string()});
   ASSERT_EQ(free_code, 0);
   ASSERT_EQ(held_code, 0);
-  std::printf("300 landmarks: peak %.0f MB without a budget, %.0f MB with --memory-mb 300\n", free_mb,
-              held_mb);
-  EXPECT_GT(free_mb, 300) << "the budget must have something to do, or this test proves nothing";
+  std::printf("300 landmarks: peak %.0f MB without a budget, %.0f MB with --memory-mb %d\n", free_mb, held_mb,
+              budget_mb);
+  EXPECT_GT(free_mb, budget_mb) << "the budget must have something to do, or this test proves nothing";
   EXPECT_GT(held_mb, 0) << "revisit plan reports its peak memory";
-  EXPECT_LT(held_mb, 300);
+  EXPECT_LT(held_mb, budget_mb);
   EXPECT_EQ(plan_without_parameters(dir / "free" / "plan.json"),
             plan_without_parameters(dir / "held" / "plan.json"));
   std::filesystem::remove_all(dir);

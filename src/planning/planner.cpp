@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "distances.h"
@@ -22,17 +23,20 @@ struct TargetReached {};
 
 Plan no_plan(Plan result, NoPlan why);
 
-/// Evaluates a vertex's out-edges when the search expands it; stops at the target.
+/// Evaluates a candidate edge when the search settles its split node (Search::graph); stops
+/// at the target.
 class LazyVisitor : public boost::default_astar_visitor {
  public:
-  LazyVisitor(EdgeStore* store, Vertex target) : store_(store), target_(target) {}
-  void examine_vertex(Vertex u, const Graph&) {
-    if (u == target_) throw TargetReached{};
-    store_->evaluate(store_->out[u]);
+  LazyVisitor(std::function<void(std::size_t)> evaluate, std::size_t nodes, Vertex target)
+      : evaluate_(std::move(evaluate)), nodes_(nodes), target_(target) {}
+  void examine_vertex(Vertex x, const Graph&) {
+    if (x == target_) throw TargetReached{};
+    if (x >= nodes_) evaluate_(x - nodes_);
   }
 
  private:
-  EdgeStore* store_;
+  std::function<void(std::size_t)> evaluate_;
+  std::size_t nodes_;
   Vertex target_;
 };
 
@@ -53,40 +57,65 @@ class DistanceToTarget : public boost::astar_heuristic<Graph, double> {
 /// The graph of the candidate edges, the node points (0 the start, i + 1 landmark i) and the
 /// lazily evaluated edges they share; every search of a plan (one per pair of a tour) reuses
 /// the edges evaluated before it.
+///
+/// Every candidate edge e = (u, v) is split at a node of its own, x_e = nodes + e: u → x_e
+/// weighs the centroid distance |uv|, x_e → v nothing when e links and +∞ when it does not.
+/// A* settles x_e in the order of g(u) + |uv| + h(v), and evaluates e then: only when a chain
+/// through e may still be the cheapest, so the edges that lead away from the target are never
+/// evaluated; the chain found is the same cheapest one (h(x_e) = h(v) keeps the heuristic
+/// consistent: |u t| ≤ |u v| + |v t|).
 struct Search {
   Search(const motion::Scene& scene, const PlanOptions& options)
       : scene(scene), options(options), store(scene, options) {}
   const motion::Scene& scene;
   const PlanOptions& options;
   EdgeStore store;
-  std::vector<Vec2> points;
+  std::vector<Vec2> points;  ///< per graph node: its point (a split node: its edge's end)
+  std::size_t nodes = 0;     ///< the start and the landmarks; the split nodes follow
   std::vector<int> targets;  ///< target nodes, in the map's order
   Graph graph;
+  std::vector<double> split_weight;  ///< per graph edge: 2e is u → x_e, 2e + 1 is x_e → v
+
+  /// Evaluates candidate edge e (if it is not yet): settling x_e → v costs nothing or +∞.
+  /// One edge at a time: evaluating a source's other edges alongside, for the second worker,
+  /// measured slower (most of them are never needed, and each worker's Scene builds its own
+  /// sets).
+  void evaluate_split(std::size_t e) {
+    store.evaluate({e});
+    if (!store.result[e]->valid) split_weight[2 * e + 1] = kInfinity;
+  }
 
   /// The node path of the cheapest certified chain from `source` to `goal` (A*), or empty;
-  /// `distance` gets the cost of every node settled on the way.
+  /// `distance` gets the cost of every node (not split node) settled on the way.
   std::vector<int> chain(int source, int goal, std::vector<double>& distance) {
-    const std::size_t nodes = points.size();
-    std::vector<Vertex> predecessor(nodes);
-    distance.assign(nodes, kInfinity);
+    const std::size_t all = points.size();
+    std::vector<Vertex> predecessor(all);
+    distance.assign(all, kInfinity);
     bool reached = false;
     try {
-      boost::astar_search(graph, Vertex(source), DistanceToTarget(&points, goal),
-                          boost::visitor(LazyVisitor(&store, goal))
-                              .weight_map(boost::make_iterator_property_map(
-                                  store.weight.begin(), boost::get(boost::edge_index, graph)))
-                              .predecessor_map(boost::make_iterator_property_map(
-                                  predecessor.begin(), boost::get(boost::vertex_index, graph)))
-                              .distance_map(boost::make_iterator_property_map(
-                                  distance.begin(), boost::get(boost::vertex_index, graph)))
-                              .distance_inf(kInfinity));
+      boost::astar_search(
+          graph, Vertex(source), DistanceToTarget(&points, goal),
+          boost::visitor(LazyVisitor([this](std::size_t e) { evaluate_split(e); }, nodes, goal))
+              .weight_map(boost::make_iterator_property_map(split_weight.begin(),
+                                                            boost::get(boost::edge_index, graph)))
+              .predecessor_map(boost::make_iterator_property_map(predecessor.begin(),
+                                                                 boost::get(boost::vertex_index, graph)))
+              .distance_map(
+                  boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, graph)))
+              .distance_inf(kInfinity));
     } catch (const TargetReached&) {
       reached = true;
     }
-    if (!reached || !std::isfinite(distance[goal])) return {};
-    std::vector<int> path{goal};
-    while (path.back() != source) path.push_back(static_cast<int>(predecessor[path.back()]));
-    std::reverse(path.begin(), path.end());
+    const bool found = reached && std::isfinite(distance[goal]);
+    std::vector<int> path;
+    if (found) {
+      for (Vertex x = static_cast<Vertex>(goal);; x = predecessor[x]) {
+        if (x < nodes) path.push_back(static_cast<int>(x));
+        if (x == static_cast<Vertex>(source)) break;
+      }
+      std::reverse(path.begin(), path.end());
+    }
+    distance.resize(nodes);
     return path;
   }
 
@@ -115,7 +144,7 @@ struct Search {
     why.target = scene.landmark(goal - 1).id;
     int nearest = -1;
     double nearest_d = kInfinity;
-    for (int v = 1; v < static_cast<int>(points.size()); ++v) {
+    for (int v = 1; v < static_cast<int>(nodes); ++v) {
       if (v == goal) continue;
       const double d = std::hypot(points[v].x - points[goal].x, points[v].y - points[goal].y);
       if (d < nearest_d) nearest_d = d, nearest = v;
@@ -153,7 +182,7 @@ struct Search {
     why.kind = NoPlan::Kind::NoChainToTarget;
     int closest = -1;
     double closest_d = kInfinity;
-    for (int v = 1; v < static_cast<int>(points.size()); ++v)
+    for (int v = 1; v < static_cast<int>(nodes); ++v)
       if (std::isfinite(distance[v])) {
         ++why.count;
         const double d = std::hypot(points[v].x - points[goal].x, points[v].y - points[goal].y);
@@ -229,9 +258,16 @@ struct Search {
     }
     store.result.resize(store.edges.size());
 
-    graph = Graph(n + 1);
-    for (std::size_t e = 0; e < store.edges.size(); ++e)
-      boost::add_edge(store.edges[e].first, store.edges[e].second, e, graph);
+    nodes = points.size();
+    graph = Graph(nodes + store.edges.size());
+    split_weight.assign(2 * store.edges.size(), 0);
+    for (std::size_t e = 0; e < store.edges.size(); ++e) {
+      const auto [u, v] = store.edges[e];
+      boost::add_edge(static_cast<Vertex>(u), nodes + e, 2 * e, graph);
+      boost::add_edge(nodes + e, static_cast<Vertex>(v), 2 * e + 1, graph);
+      split_weight[2 * e] = store.weight[e];
+      points.push_back(points[static_cast<std::size_t>(v)]);  // h(x_e) = h(v)
+    }
   }
 
   /// One target: the cheapest certified chain from the start, and its legs.
