@@ -220,6 +220,31 @@ std::vector<double> cheapest_from_start(const std::vector<Vec2>& points,
   return g;
 }
 
+TEST(Planner, AnImagingSonarsEdgesAreTheSameOnOneAndTwoThreads) {
+  // With a 130° / 100 m sonar an edge that fails takes a tenth of a second or more, so the
+  // search shares its headings out between the two workers' Scenes (and their shared
+  // prototypes): every evaluated edge must come out as on one thread.
+  const Map m = io::read_map(kSource + "/maps/keywest-imaging.json");
+  const Plan a = plan_with(m, DepartureMethod::SeeWhileLeaving, 1);
+  const Plan b = plan_with(m, DepartureMethod::SeeWhileLeaving, 2);
+  ASSERT_EQ(a.status, PlanStatus::Found) << a.reason;
+  ASSERT_EQ(b.status, PlanStatus::Found) << b.reason;
+  EXPECT_EQ(a.cost_m, b.cost_m);
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    EXPECT_EQ(a.edges[i].from, b.edges[i].from);
+    EXPECT_EQ(a.edges[i].to, b.edges[i].to);
+    EXPECT_EQ(a.edges[i].valid, b.edges[i].valid);
+    EXPECT_EQ(a.edges[i].cell, b.edges[i].cell) << a.edges[i].from << " -> " << a.edges[i].to;
+    EXPECT_TRUE(geometry::symmetric_difference(a.edges[i].departure, b.edges[i].departure).is_empty());
+  }
+  ASSERT_EQ(a.legs.size(), b.legs.size());
+  for (std::size_t i = 0; i < a.legs.size(); ++i) {
+    EXPECT_EQ(a.legs[i].cell, b.legs[i].cell);
+    EXPECT_TRUE(geometry::symmetric_difference(a.legs[i].departure, b.legs[i].departure).is_empty());
+  }
+}
+
 TEST(Planner, LazySearchEvaluatesOnlyEdgesACheapestChainMayUseForTheSameCost) {
   // 200 point landmarks at the paper's density; one Scene, so the full graph reuses the
   // slices the lazy search computed (the edges themselves are evaluated again).

@@ -10,7 +10,13 @@
 
 namespace revisit::motion {
 
-Scene::Scene(const Problem& problem) : problem_(problem) {
+Scene::Scene(const Problem& problem) : Scene(problem, nullptr) {}
+
+std::unique_ptr<Scene> Scene::worker_of(const Scene& sibling) {
+  return std::unique_ptr<Scene>(new Scene(sibling.problem(), sibling.sets().prototypes()));
+}
+
+Scene::Scene(const Problem& problem, std::shared_ptr<const PrototypeSets> prototypes) : problem_(problem) {
   const Map& map = problem_.map();
   landmarks_ = map.landmarks;
   landmarks_.insert(landmarks_.end(), map.targets.begin(), map.targets.end());
@@ -51,7 +57,7 @@ Scene::Scene(const Problem& problem) : problem_(problem) {
       merge(detail::box_of(start_outer_), Box::corners(CGAL::to_double(s.x()), CGAL::to_double(s.y()),
                                                        CGAL::to_double(s.x()), CGAL::to_double(s.y())));
 
-  sets_ = std::make_unique<SetCache>(*this);
+  sets_ = std::make_unique<SetCache>(*this, std::move(prototypes));
   bounds_ = std::make_unique<Bounds>(*this);
 }
 

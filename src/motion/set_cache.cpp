@@ -27,9 +27,10 @@ InnerSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
 
 }  // namespace
 
-SetCache::SetCache(const Scene& scene) : scene_(scene) {
-  for (int i = 0; i < scene.landmark_count(); ++i) {
-    const Landmark& l = scene.landmark(i);
+PrototypeSets::PrototypeSets(const Problem& problem, const Reach& reach,
+                             const std::vector<Landmark>& landmarks)
+    : problem_(problem), reach_(reach) {
+  for (const Landmark& l : landmarks) {
     int c = -1;
     if (l.is_point()) {
       for (std::size_t p = 0; p < prototypes_.size() && c < 0; ++p)
@@ -43,6 +44,17 @@ SetCache::SetCache(const Scene& scene) : scene_(scene) {
       }
     }
     point_class_.push_back(c);
+  }
+}
+
+PrototypeSets::~PrototypeSets() = default;
+
+SetCache::SetCache(const Scene& scene, std::shared_ptr<const PrototypeSets> prototypes)
+    : scene_(scene), prototypes_(std::move(prototypes)) {
+  if (!prototypes_) {
+    std::vector<Landmark> landmarks;
+    for (int i = 0; i < scene.landmark_count(); ++i) landmarks.push_back(scene.landmark(i));
+    prototypes_ = std::make_shared<const PrototypeSets>(scene.problem(), scene.reach(), landmarks);
   }
 }
 
@@ -119,7 +131,7 @@ std::size_t SetCache::cached_sets() const {
 
 std::size_t SetCache::cached_bytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return evictable_bytes_ + permanent_bytes_;
+  return evictable_bytes_ + permanent_bytes_ + prototypes_->bytes();
 }
 
 bool SetCache::slice_is_cached(int i, long k) const {
@@ -128,8 +140,10 @@ bool SetCache::slice_is_cached(int i, long k) const {
 }
 
 std::size_t SetCache::trim(std::size_t max_bytes) const {
+  const std::size_t prototype_bytes = prototypes_->bytes();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (evictable_bytes_ + permanent_bytes_ <= max_bytes) return 0;
+  const std::size_t permanent = permanent_bytes_ + prototype_bytes;
+  if (evictable_bytes_ + permanent <= max_bytes) return 0;
   const std::size_t goal = max_bytes / 4 * 3;
   // Every evictable entry by its last use; the oldest go first. The ticks are unique, so
   // the order (and what is evicted) does not depend on the maps' layout.
@@ -150,7 +164,7 @@ std::size_t SetCache::trim(std::size_t max_bytes) const {
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::size_t freed = 0;
   for (auto& [tick, erase] : entries) {
-    if (evictable_bytes_ + permanent_bytes_ <= goal) break;
+    if (evictable_bytes_ + permanent <= goal) break;
     const std::size_t bytes = erase();
     evictable_bytes_ -= bytes;
     freed += bytes;
@@ -162,56 +176,90 @@ Vector SetCache::offset(int i) const {
   return geometry::exact_point(scene_.landmark(i).shape.front()) - Point(0, 0);
 }
 
-const InOut<PolygonSet>& SetCache::prototype_slice(int c, long cell) const {
-  return cached(prototype_slices_, std::pair<int, long>{c, cell}, [&] {
-    InOut<PolygonSet> slice = registration::registration_slice(
-        scene_.map().sensor, prototypes_[c], scene_.grid().cell(cell), scene_.tol_m(), scene_.margin_m());
-    count_permanent(slice);
-    return slice;
-  });
+template <class Value, class Build, class Read>
+auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, const CellKey& key, Build build,
+                         Read read) const {
+  {
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    auto it = sets.find(key);
+    if (it != sets.end()) return read(*it->second);
+  }
+  auto value = std::make_unique<Value>(build());
+  const std::size_t bytes = estimated_bytes(*value);
+  {
+    std::unique_lock<std::shared_mutex> lock(mutex_);
+    if (sets.emplace(key, std::move(value)).second) bytes_ += bytes;
+  }
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return read(*sets.find(key)->second);
 }
 
-const InnerSet& SetCache::prototype_back(int c, long cell) const {
-  return cached(prototype_backs_, std::pair<int, long>{c, cell}, [&] {
-    InnerSet back =
-        strong_backprojection(prototype_slice(c, cell).inner, scene_.grid().cell(cell), scene_.reach());
-    count_permanent(back);
-    return back;
-  });
+InOut<PolygonSet> PrototypeSets::new_slice(int c, long cell) const {
+  return registration::registration_slice(problem_.map().sensor, prototypes_[c], problem_.grid().cell(cell),
+                                          problem_.tol_m(), problem_.margin_m());
 }
 
-const OuterSet& SetCache::prototype_front_region(int c, long cell) const {
-  return cached(prototype_front_regions_, std::pair<int, long>{c, cell}, [&] {
-    OuterSet region = motion::front_region(prototype_slice(c, cell).inner, scene_.grid().cell(cell),
-                                           scene_.reach(), scene_.margin_m());
-    count_permanent(region);
-    return region;
-  });
+InOut<PolygonSet> PrototypeSets::slice_copy(int c, long cell) const {
+  return read(
+      slices_, CellKey{c, cell}, [&] { return new_slice(c, cell); },
+      [](const InOut<PolygonSet>& slice) { return slice; });
 }
 
-const InnerSet& SetCache::prototype_departure(int c, long cell) const {
-  return cached(prototype_departures_, std::pair<int, long>{c, cell}, [&] {
-    const std::vector<long> cone = scene_.grid().cone_cells(cell);
-    InnerSet dep =
-        intersection_over_cone(cone, [&](long j) -> const InnerSet& { return prototype_slice(c, j).inner; });
-    count_permanent(dep);
-    return dep;
-  });
+InOut<PolygonSet> PrototypeSets::slice(int c, long cell, const Vector& v) const {
+  return read(
+      slices_, CellKey{c, cell}, [&] { return new_slice(c, cell); },
+      [&](const InOut<PolygonSet>& p) {
+        return InOut<PolygonSet>{geometry::translated(p.inner, v), geometry::translated(p.outer, v)};
+      });
 }
 
-const OuterSet& SetCache::prototype_seen_at_start(int c, long cell) const {
-  return cached(prototype_seen_at_start_, std::pair<int, long>{c, cell}, [&] {
-    OuterSet seen = geometry::dilate_square(prototype_slice(c, cell).outer, scene_.margin_m());
-    count_permanent(seen);
-    return seen;
-  });
+InnerSet PrototypeSets::back(int c, long cell, const Vector& v) const {
+  return read(
+      backs_, CellKey{c, cell},
+      [&] { return strong_backprojection(slice_copy(c, cell).inner, problem_.grid().cell(cell), reach_); },
+      [&](const InnerSet& p) { return geometry::translated(p, v); });
+}
+
+OuterSet PrototypeSets::front_region(int c, long cell, const Vector& v) const {
+  return read(
+      front_regions_, CellKey{c, cell},
+      [&] {
+        return motion::front_region(slice_copy(c, cell).inner, problem_.grid().cell(cell), reach_,
+                                    problem_.margin_m());
+      },
+      [&](const OuterSet& p) { return geometry::translated(p, v); });
+}
+
+InnerSet PrototypeSets::departure(int c, long cell, const Vector& v) const {
+  return read(
+      departures_, CellKey{c, cell},
+      [&] {
+        const std::vector<long> cone = problem_.grid().cone_cells(cell);
+        std::vector<InnerSet> slices;
+        for (long j : cone) slices.push_back(slice_copy(c, j).inner);
+        return intersection_over_cone(cone, [&](long j) -> const InnerSet& {
+          return slices[static_cast<std::size_t>(std::find(cone.begin(), cone.end(), j) - cone.begin())];
+        });
+      },
+      [&](const InnerSet& p) { return geometry::translated(p, v); });
+}
+
+OuterSet PrototypeSets::seen_at_start(int c, long cell, const Vector& v) const {
+  return read(
+      seen_at_start_, CellKey{c, cell},
+      [&] { return geometry::dilate_square(slice_copy(c, cell).outer, problem_.margin_m()); },
+      [&](const OuterSet& p) { return geometry::translated(p, v); });
+}
+
+std::size_t PrototypeSets::bytes() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return bytes_;
 }
 
 const OuterSet& SetCache::seen_at_start(int i, long k) const {
   const long cell = scene_.grid().reduce(k);
   return lru_cached(seen_at_start_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0)
-      return geometry::translated(prototype_seen_at_start(point_class_[i], cell), offset(i));
+    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->seen_at_start(c, cell, offset(i));
     return geometry::dilate_square(slice(i, cell).outer, scene_.margin_m());
   });
 }
@@ -219,11 +267,7 @@ const OuterSet& SetCache::seen_at_start(int i, long k) const {
 const InOut<PolygonSet>& SetCache::slice(int i, long k) const {
   const long cell = scene_.grid().reduce(k);
   return lru_cached(slices_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0) {
-      const InOut<PolygonSet>& p = prototype_slice(point_class_[i], cell);
-      return InOut<PolygonSet>{geometry::translated(p.inner, offset(i)),
-                               geometry::translated(p.outer, offset(i))};
-    }
+    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->slice(c, cell, offset(i));
     return registration::registration_slice(scene_.map().sensor, scene_.landmark(i), scene_.grid().cell(cell),
                                             scene_.tol_m(), scene_.margin_m());
   });
@@ -243,7 +287,7 @@ const InnerSet& SetCache::goal_back(int i, long k) const {
   return lru_cached(backs_, CellKey{i, cell}, [&] {
     // A point landmark's BACK is the translate of its class's; no clipping needed (the
     // link path intersects it with the departure region anyway).
-    if (point_class_[i] >= 0) return geometry::translated(prototype_back(point_class_[i], cell), offset(i));
+    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->back(c, cell, offset(i));
     // Clipping to the domain only removes points: still an inner set.
     return geometry::clipped(
         strong_backprojection(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach()),
@@ -254,8 +298,7 @@ const InnerSet& SetCache::goal_back(int i, long k) const {
 const OuterSet& SetCache::front_region(int i, long k) const {
   const long cell = scene_.grid().reduce(k);
   return lru_cached(front_regions_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0)
-      return geometry::translated(prototype_front_region(point_class_[i], cell), offset(i));
+    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->front_region(c, cell, offset(i));
     return motion::front_region(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach(),
                                 scene_.margin_m());
   });
@@ -265,8 +308,7 @@ const InnerSet& SetCache::departure(int i, long k, DepartureMethod method) const
   if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
   const long cell = scene_.grid().reduce(k);
   return lru_cached(departures_, CellKey{i, cell}, [&] {
-    if (point_class_[i] >= 0)
-      return geometry::translated(prototype_departure(point_class_[i], cell), offset(i));
+    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->departure(c, cell, offset(i));
     // Method 1: the departure landmark is seen at departure whatever the true heading.
     return intersection_over_cone(scene_.grid().cone_cells(cell),
                                   [&](long j) -> const InnerSet& { return slice(i, j).inner; });

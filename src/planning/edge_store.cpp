@@ -1,6 +1,7 @@
 #include "edge_store.h"
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <mutex>
@@ -111,50 +112,143 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
 
 }  // namespace
 
-EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
-                         HeadingChoice choice) {
-  EdgeResult best;
-  best.from = from;
-  best.to = to;
-  const std::optional<int> departure = from < 0 ? std::nullopt : std::optional<int>(from);
-  auto query = [&](long k) {
+namespace {
+
+/// What evaluate_edge needs of an edge: its queries, and its candidate headings with an upper
+/// bound of their link's area (doubles, cheap) in rank order — the largest bound first, ties to
+/// the lowest cell, so that the result depends on nothing but the input.
+struct EdgeHeadings {
+  std::optional<int> departure;  ///< nothing: the start
+  int to = 0;
+  const PlanOptions* options = nullptr;
+  std::vector<std::pair<double, long>> candidates;
+
+  EdgeHeadings(const motion::Scene& scene, int from, int to, const PlanOptions& options)
+      : departure(from < 0 ? std::nullopt : std::optional<int>(from)), to(to), options(&options) {
+    for (long k = 0; k < scene.grid().count(); ++k) {
+      if (!motion::heading_may_link(scene, departure, to, k)) continue;
+      const double bound = motion::link_area_bound(scene, (*this)(k));
+      if (bound > 0) candidates.push_back({bound, k});
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+      return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
+  }
+  motion::LegQuery operator()(long k) const {
     motion::LegQuery q;
     q.from = departure;
     q.to = to;
     q.cell = k;
-    q.method = options.method;
-    q.relocation_error_m = options.relocation_error_m;
+    q.method = options->method;
+    q.relocation_error_m = options->relocation_error_m;
     return q;
-  };
-  // Candidate headings with an upper bound of their link's area (doubles, cheap).
-  std::vector<std::pair<double, long>> candidates;
-  for (long k = 0; k < scene.grid().count(); ++k) {
-    if (!motion::heading_may_link(scene, departure, to, k)) continue;
-    const double bound = motion::link_area_bound(scene, query(k));
-    if (bound > 0) candidates.push_back({bound, k});
   }
-  // Largest bound first (ties: lowest cell), so the result does not depend on anything
-  // but the input.
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-    return a.first > b.first || (a.first == b.first && a.second < b.second);
-  });
-  if (!departure || choice == HeadingChoice::FirstThatWorks) {
-    for (const auto& [bound, k] : candidates) {
+  /// Whether a leg's link works: a departure set, or from the start, the whole start set in
+  /// BACKF.
+  bool works(const motion::LegLink& leg) const {
+    return departure ? !leg.departure->is_empty() : leg.start_inside;
+  }
+};
+
+EdgeResult edge_result(const EdgeHeadings& edge, int from) {
+  EdgeResult r;
+  r.from = from;
+  r.to = edge.to;
+  return r;
+}
+
+void keep(long k, motion::LegLink& leg, EdgeResult& best) {
+  best.valid = true;
+  best.cell = k;
+  best.departure = std::move(leg.departure);
+}
+
+void finish(const EdgeHeadings& edge, EdgeResult& best) {
+  if (best.valid && edge.departure) best.departure_area_m2 = geometry::area_approx(best.departure);
+}
+
+}  // namespace
+
+EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
+                         HeadingChoice choice) {
+  const EdgeHeadings edge(scene, from, to, options);
+  EdgeResult best = edge_result(edge, from);
+  if (!edge.departure || choice == HeadingChoice::FirstThatWorks) {
+    // From the start, the first heading (the largest room around the start) that certifies
+    // the whole start set is taken.
+    for (const auto& [bound, k] : edge.candidates) {
       check_time_limit();
-      motion::LegLink leg = motion::leg_link(scene, query(k));
-      // From the start the whole start set must lie in BACKF: the first heading (largest
-      // room around the start) that certifies it is taken.
-      if (departure ? leg.departure->is_empty() : !leg.start_inside) continue;
-      best.valid = true;
-      best.cell = k;
-      best.departure = std::move(leg.departure);
+      motion::LegLink leg = motion::leg_link(scene, edge(k));
+      if (!edge.works(leg)) continue;
+      keep(k, leg, best);
       break;
     }
   } else {
-    largest_link(scene, candidates, query, best);
+    largest_link(scene, edge.candidates, edge, best);
   }
-  if (best.valid && departure) best.departure_area_m2 = geometry::area_approx(best.departure);
+  finish(edge, best);
   return best;
 }
+
+namespace detail {
+
+// How long one worker tries an edge's headings alone before sharing them out: a paper-sonar
+// heading takes milliseconds, an imaging sonar's that fails a tenth of a second.
+constexpr double kAloneSeconds = 0.03;
+
+EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& scenes, int from, int to,
+                                    const PlanOptions& options) {
+  const EdgeHeadings edge(*scenes.front(), from, to, options);
+  EdgeResult best = edge_result(edge, from);
+  // The first candidates alone, while they are quick: a heading that works then often comes
+  // soon, and a second worker would only have started one that is not needed (and that the
+  // first must wait for). Past kAloneSeconds the rest are shared out. When to switch changes
+  // how the work is spread, never the result.
+  const auto started = std::chrono::steady_clock::now();
+  std::size_t first_shared = 0;
+  for (; first_shared < edge.candidates.size(); ++first_shared) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > kAloneSeconds)
+      break;
+    check_time_limit();
+    const long k = edge.candidates[first_shared].second;
+    motion::LegLink leg = motion::leg_link(*scenes.front(), edge(k));
+    if (!edge.works(leg)) continue;
+    keep(k, leg, best);
+    finish(edge, best);
+    return best;
+  }
+  // Worker w takes the candidates whose cell lies in the w-th block of the circle, so that
+  // each Scene builds the sets of its own cells (a cone's neighbours share most of theirs), in
+  // rank order, and stops past the best rank found: every rank below the one kept has been
+  // tried, by its owner, whatever the timing.
+  const long cells = scenes.front()->grid().count();
+  const int workers = static_cast<int>(scenes.size());
+  std::mutex mutex;
+  std::size_t found = edge.candidates.size();  // the lowest working rank so far (under mutex)
+  run_parallel(scenes.size(), workers, [&](std::size_t w, int worker) {
+    const motion::Scene& scene = *scenes[static_cast<std::size_t>(worker)];
+    for (std::size_t rank = first_shared; rank < edge.candidates.size(); ++rank) {
+      const long k = edge.candidates[rank].second;
+      if (k * workers / cells != static_cast<long>(w)) continue;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (rank > found) return;
+      }
+      check_time_limit();
+      motion::LegLink leg = motion::leg_link(scene, edge(k));
+      if (!edge.works(leg)) continue;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (rank < found) {
+        found = rank;
+        keep(k, leg, best);
+      }
+      return;
+    }
+  });
+  finish(edge, best);
+  return best;
+}
+
+}  // namespace detail
 
 }  // namespace revisit::planning

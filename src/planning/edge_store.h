@@ -52,19 +52,27 @@ std::size_t resident_bytes();
 /// thread); rethrows the first exception.
 void run_parallel(std::size_t n, int workers, const std::function<void(std::size_t, int)>& job);
 
+/// evaluate_edge(…, HeadingChoice::FirstThatWorks) with the candidate headings shared out
+/// among the Scenes of several workers (scenes[w] is used by worker w alone): the same result,
+/// whatever the thread count and the timing.
+EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& scenes, int from, int to,
+                                    const PlanOptions& options);
+
 /// The lazy edge store: candidate edges with optimistic weights (centroid distances), made
 /// exact (the distance, or +∞ for no link) the first time the search leaves their source.
 ///
 /// Each worker thread has a Scene of its own: CGAL's polygon sets are not safe to share
-/// between threads (an overlay reading a cached set from two threads crashed), so no CGAL
-/// object is ever used by two threads at once. Exact results do not depend on which Scene
-/// computed them, so the plan is the same whatever the thread count.
+/// between threads (an overlay writes into its operands: one reading a cached set from two
+/// threads crashed), so no CGAL object is used by two threads at once, except the point
+/// landmarks' prototypes, which the workers' Scenes share and only copy (PrototypeSets).
+/// Exact results do not depend on which Scene computed them, so the plan is the same whatever
+/// the thread count.
 class EdgeStore {
  public:
   EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
     scenes_.push_back(&scene);
     for (int t = 1; t < threads(); ++t) {
-      owned_.push_back(std::make_unique<motion::Scene>(scene.problem()));
+      owned_.push_back(motion::Scene::worker_of(scene));
       scenes_.push_back(owned_.back().get());
     }
     // The caches' share of what the budget leaves above the memory held now, split evenly
@@ -88,14 +96,21 @@ class EdgeStore {
     std::vector<std::size_t> todo;
     for (std::size_t e : which)
       if (!result[e]) todo.push_back(e);
-    run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
-      const auto [from, to] = edges[todo[i]];
-      // Between two edges no reference into the worker's Scene is held, and no other
-      // thread uses it: the one moment its least recently used sets may be evicted.
-      keep_within_budget(*scenes_[worker]);
-      result[todo[i]] =
-          evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
-    });
+    if (todo.size() == 1 && scenes_.size() > 1) {
+      // One edge (as the search asks): its headings are shared out among the workers.
+      for (const motion::Scene* scene : scenes_) keep_within_budget(*scene);
+      const auto [from, to] = edges[todo.front()];
+      result[todo.front()] = first_heading_that_works(scenes_, from - 1, to - 1, options_);
+    } else {
+      run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
+        const auto [from, to] = edges[todo[i]];
+        // Between two edges no reference into the worker's Scene is held, and no other
+        // thread uses it: the one moment its least recently used sets may be evicted.
+        keep_within_budget(*scenes_[worker]);
+        result[todo[i]] =
+            evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
+      });
+    }
     for (std::size_t e : todo) {
       valid += result[e]->valid;
       if (!result[e]->valid) weight[e] = kInfinity;

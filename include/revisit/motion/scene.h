@@ -20,11 +20,15 @@
 namespace revisit::motion {
 
 /// One Scene per thread: its CGAL sets (the obstacles, the start, every cached set) must never
-/// be read by two threads at once (the lazy exact numbers inside them are not thread-safe), so
-/// the planner gives each worker its own Scene of the same Problem.
+/// be read by two threads at once (CGAL's overlays write into their operands), so the planner
+/// gives each worker its own Scene of the same Problem (Scene::worker_of), which share only the
+/// point landmarks' prototypes (PrototypeSets guards them).
 class Scene {
  public:
   explicit Scene(const Problem& problem);
+  /// A Scene of `sibling`'s Problem for another worker thread: sets of its own, but the point
+  /// landmarks' prototypes shared with `sibling` (built once for all workers).
+  static std::unique_ptr<Scene> worker_of(const Scene& sibling);
   ~Scene();
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
@@ -71,6 +75,7 @@ class Scene {
   const Bounds& bounds() const { return *bounds_; }
 
  private:
+  Scene(const Problem& problem, std::shared_ptr<const PrototypeSets> prototypes);
   Problem problem_;
   Reach reach_;
   Box domain_{};

@@ -1,24 +1,85 @@
 // revisit::motion::SetCache — the exact per-landmark sets of a Scene, built on demand and kept:
 // registration slices and A2D (paper §III), BACK and front regions of a goal, departure sets
 // (paper §IV-D-1). Point landmarks with the same position error share prototypes built once at
-// the origin and translated. The least recently used (landmark, cell) sets can be evicted to
-// keep a memory budget; they are then rebuilt, identical.
+// the origin and translated (PrototypeSets, shared by the Scenes of every worker thread). The
+// least recently used (landmark, cell) sets can be evicted to keep a memory budget; they are
+// then rebuilt, identical.
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <shared_mutex>
 #include <utility>
 #include <vector>
 
 #include "revisit/core/certainty.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
+#include "revisit/motion/backprojection.h"
+#include "revisit/motion/problem.h"
 
 namespace revisit::motion {
 
 class Scene;
+
+/// Point landmarks with the same position error have the same slices, BACKs, front regions,
+/// departure sets and starts-seen sets up to a translation (every construction is
+/// translation-equivariant: the directions depend on the cell only). They are built once per
+/// (error class, cell) for a landmark at the origin and handed out translated — an exact
+/// isometry, so inner stays inner and outer stays outer.
+///
+/// One store serves the Scenes of all worker threads. CGAL's overlays write into their
+/// operands (they squat each vertex's incidence pointer while they sweep), so a stored
+/// prototype is never an operand: every reader copies it (translated, or as it is for the
+/// builder of another prototype) under the shared lock, and copying only reads. Builders hold
+/// no lock (workers build different prototypes side by side); storing takes the exclusive
+/// one, and a race builds a prototype twice and keeps the first.
+class PrototypeSets {
+ public:
+  /// For `landmarks` (the Scene's order) of `problem`, with the Scene's ray reach.
+  PrototypeSets(const Problem& problem, const Reach& reach, const std::vector<Landmark>& landmarks);
+  ~PrototypeSets();
+  PrototypeSets(const PrototypeSets&) = delete;
+  PrototypeSets& operator=(const PrototypeSets&) = delete;
+
+  /// The error class of landmark i (−1: a polygon, which has no prototype).
+  int class_of(int i) const { return point_class_[i]; }
+  /// Class c's sets over cell `cell` (reduced), translated by v; built first if need be.
+  InOut<PolygonSet> slice(int c, long cell, const Vector& v) const;
+  InnerSet back(int c, long cell, const Vector& v) const;
+  OuterSet front_region(int c, long cell, const Vector& v) const;
+  InnerSet departure(int c, long cell, const Vector& v) const;
+  OuterSet seen_at_start(int c, long cell, const Vector& v) const;
+  /// Estimated heap bytes of the prototypes built so far (never evicted).
+  std::size_t bytes() const;
+
+ private:
+  const Problem problem_;
+  const Reach reach_;
+  std::vector<int> point_class_;
+  std::vector<Landmark> prototypes_;  // one point landmark at the origin per error class
+
+  using CellKey = std::pair<int, long>;
+  /// read(stored value of key), under the shared lock; the value is built first (build(), no
+  /// lock held) and stored if it is missing.
+  template <class Value, class Build, class Read>
+  auto read(std::map<CellKey, std::unique_ptr<Value>>& sets, const CellKey& key, Build build,
+            Read read) const;
+  /// Class c's slice over `cell`: built anew, and a copy of the stored one (for the builders
+  /// of the other prototypes).
+  InOut<PolygonSet> new_slice(int c, long cell) const;
+  InOut<PolygonSet> slice_copy(int c, long cell) const;
+
+  mutable std::shared_mutex mutex_;
+  mutable std::size_t bytes_ = 0;
+  mutable std::map<CellKey, std::unique_ptr<InOut<PolygonSet>>> slices_;
+  mutable std::map<CellKey, std::unique_ptr<InnerSet>> backs_;
+  mutable std::map<CellKey, std::unique_ptr<OuterSet>> front_regions_;
+  mutable std::map<CellKey, std::unique_ptr<InnerSet>> departures_;
+  mutable std::map<CellKey, std::unique_ptr<OuterSet>> seen_at_start_;
+};
 
 /// How the vehicle leaves a landmark (paper §IV-D-1).
 enum class DepartureMethod {
@@ -31,8 +92,10 @@ enum class DepartureMethod {
 /// threads at once: see Scene.
 class SetCache {
  public:
-  /// The cache of `scene`'s sets; `scene` outlives it (it is the Scene's own).
-  explicit SetCache(const Scene& scene);
+  /// The cache of `scene`'s sets; `scene` outlives it (it is the Scene's own). The point
+  /// landmarks' prototypes come from `prototypes` (shared with other Scenes of the same
+  /// Problem), or from a store of its own when it is null.
+  explicit SetCache(const Scene& scene, std::shared_ptr<const PrototypeSets> prototypes = nullptr);
   ~SetCache();
   SetCache(const SetCache&) = delete;
   SetCache& operator=(const SetCache&) = delete;
@@ -57,7 +120,8 @@ class SetCache {
   std::size_t cached_sets() const;
   /// Estimated heap bytes of every cached exact set (the evictable per-landmark slices,
   /// BACKs, front regions and departure sets, and the kept prototypes and A2Ds): arrangement
-  /// vertices × a bytes-per-vertex constant measured against the process's RSS.
+  /// vertices × a bytes-per-vertex constant measured against the process's RSS. Shared
+  /// prototypes count in full in every Scene that shares them (the estimate errs high).
   std::size_t cached_bytes() const;
   /// Keeps cached_bytes() within `max_bytes`: when it is over, evicts the least recently
   /// used (landmark, cell) sets until it is at most 3/4 of `max_bytes` (so that it does not
@@ -69,6 +133,8 @@ class SetCache {
   std::size_t trim(std::size_t max_bytes) const;
   /// True if landmark i's slice over cell k is cached (does not count as a use).
   bool slice_is_cached(int i, long k) const;
+  /// The point-landmark prototypes (to share with the Scene of another worker).
+  const std::shared_ptr<const PrototypeSets>& prototypes() const { return prototypes_; }
 
  private:
   const Scene& scene_;
@@ -92,29 +158,13 @@ class SetCache {
   template <class Value>
   void count_permanent(const Value& value) const;
 
-  // Point landmarks with the same position error have the same slices, BACKs, front regions
-  // and departure sets up to a translation (every construction is translation-equivariant:
-  // the directions depend on the cell only). They are built once per (error class, cell) for
-  // a landmark at the origin and translated — an exact isometry, so inner stays inner and
-  // outer stays outer. point_class_[i] is the class of landmark i, −1 for a polygon.
-  std::vector<int> point_class_;
-  std::vector<Landmark> prototypes_;  // one point landmark at the origin per error class
+  std::shared_ptr<const PrototypeSets> prototypes_;
   Vector offset(int i) const;
-  const InOut<PolygonSet>& prototype_slice(int c, long cell) const;
-  const InnerSet& prototype_back(int c, long cell) const;
-  const OuterSet& prototype_front_region(int c, long cell) const;
-  const InnerSet& prototype_departure(int c, long cell) const;
-  const OuterSet& prototype_seen_at_start(int c, long cell) const;
-  mutable std::map<CellKey, std::unique_ptr<InOut<PolygonSet>>> prototype_slices_;
-  mutable std::map<CellKey, std::unique_ptr<InnerSet>> prototype_backs_;
-  mutable std::map<CellKey, std::unique_ptr<OuterSet>> prototype_front_regions_;
-  mutable std::map<CellKey, std::unique_ptr<InnerSet>> prototype_departures_;
-  mutable std::map<CellKey, std::unique_ptr<OuterSet>> prototype_seen_at_start_;
 
   mutable std::mutex mutex_;
   mutable std::uint64_t use_clock_ = 0;
   mutable std::size_t evictable_bytes_ = 0;  // sum of the LruCache entries' bytes
-  mutable std::size_t permanent_bytes_ = 0;  // prototypes and A2Ds
+  mutable std::size_t permanent_bytes_ = 0;  // A2Ds
   mutable LruCache<InOut<PolygonSet>> slices_;
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
   mutable LruCache<InnerSet> backs_;
