@@ -407,10 +407,10 @@ TEST(Departure, AnAreaToBeatOnlyStopsHeadingsThatCannotBeatIt) {
   const LegLink plain = leg_link(scene, q);
   ASSERT_FALSE(plain.departure->is_empty());
   const FT area = geometry::area(plain.departure);
-  // The exact bound holds the link's area and is no larger than the doubles' bound allows.
-  const FT bound = departure_area_bound(scene, q);
+  // The doubles' bound (inflated for its rounding, as the branch and bound takes it) holds
+  // the link's area.
+  const FT bound(link_area_bound(scene, q) * (1 + 1e-9));
   EXPECT_GT(bound, area);
-  EXPECT_LE(CGAL::to_double(bound), link_area_bound(scene, q) * (1 + 1e-9));
   // Below the link's area: the same set. At the bound: nothing (it stops at once). In
   // between: the same set or nothing, never another set.
   const LegLink below = leg_link(scene, q, area * FT(0.999));

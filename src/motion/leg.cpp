@@ -187,14 +187,6 @@ Box leg_box(const Scene& scene, const LegQuery& q, bool whole_domain) {
 
 }  // namespace
 
-FT departure_area_bound(const Scene& scene, const LegQuery& q) {
-  if (!q.from) throw Error("internal: departure_area_bound needs a departure landmark");
-  const InnerSet& dep = scene.sets().departure(*q.from, q.cell, q.method);
-  if (dep->is_empty() || link_area_bound(scene, q) <= 0) return 0;
-  // D = Dep ∩ (link ⊖ …) ⊖ margin, with link ⊆ ⋂_j BACK_j: D ⊆ Dep ∩ ⋂_j BACK_j.
-  return geometry::area(within_backs(scene, q, scene.grid().cone_cells(q.cell), dep));
-}
-
 LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>& area_to_beat) {
   LegLink out;
   const std::vector<long> cells = scene.grid().cone_cells(q.cell);

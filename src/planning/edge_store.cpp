@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
-#include <queue>
 
 #include <unistd.h>
 
@@ -61,50 +60,31 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
 namespace {
 
 /// Of the candidate headings (in rank order: decreasing double bound, then cell), the one
-/// whose link set has the largest exact area, ties to the lowest rank — by best-first branch
-/// and bound over two upper bounds of each heading's area: the double one it came with
-/// (inflated a little for rounding), then, when it reaches the top, the exact area of
-/// Dep ∩ ⋂_j BACK_j (departure_area_bound: a few overlays). A heading is evaluated in full
-/// only when its exact bound is the largest left, and the search stops once the best area
-/// found is at least every bound left. Areas compare exactly (CGAL's filtered comparison),
-/// so the choice never depends on how far earlier work refined them.
+/// whose link set has the largest exact area, ties to the lowest rank — by branch and bound:
+/// in rank order, each heading evaluated with the best area so far to beat (it stops once
+/// what is left of it cannot beat that), until the best area found is at least the bound of
+/// every heading left (its double bound, inflated a little for rounding). Areas compare
+/// exactly (CGAL's filtered comparison), so the choice never depends on how far earlier work
+/// refined them. A second, exact bound (the area of Dep ∩ ⋂_j BACK_j), taken best-first, was
+/// measured slower on every benchmark map: once the forbidden areas are out, the link is far
+/// smaller than it, so it pruned next to nothing and cost a few overlays per heading.
 template <class Query>
 void largest_link(const motion::Scene& scene, const std::vector<std::pair<double, long>>& candidates,
                   const Query& query, EdgeResult& best) {
-  struct Pending {
-    FT bound;
-    bool exact_bound;
-    std::size_t rank;
-  };
-  auto lower_priority = [](const Pending& a, const Pending& b) {
-    return a.bound < b.bound || (a.bound == b.bound && a.rank > b.rank);
-  };
-  std::priority_queue<Pending, std::vector<Pending>, decltype(lower_priority)> queue(lower_priority);
-  for (std::size_t rank = 0; rank < candidates.size(); ++rank)
-    queue.push({FT(candidates[rank].first * (1 + 1e-9)), false, rank});
   FT best_area = 0;
-  std::size_t best_rank = 0;
-  while (!queue.empty()) {
+  for (const auto& [bound, k] : candidates) {
     check_time_limit();
-    const Pending top = queue.top();
-    queue.pop();
-    // Every heading left has an area at most its bound, at most top's: none can win.
-    if (best.valid && (best_area > top.bound || (best_area == top.bound && best_rank < top.rank))) break;
-    const long k = candidates[top.rank].second;
-    if (!top.exact_bound) {
-      FT bound = motion::departure_area_bound(scene, query(k));
-      if (bound > 0) queue.push({std::move(bound), true, top.rank});
-      continue;
-    }
+    // Every heading left has an area at most its bound, at most this one's; on a tie the
+    // best so far has the lower rank.
+    if (best.valid && best_area >= FT(bound * (1 + 1e-9))) break;
     motion::LegLink leg =
         motion::leg_link(scene, query(k), best.valid ? std::optional<FT>(best_area) : std::nullopt);
     if (leg.departure->is_empty()) continue;
-    const FT area = geometry::area(leg.departure);
-    if (!best.valid || area > best_area || (area == best_area && top.rank < best_rank)) {
+    FT area = geometry::area(leg.departure);
+    if (!best.valid || area > best_area) {
       best.valid = true;
       best.cell = k;
-      best_area = area;
-      best_rank = top.rank;
+      best_area = std::move(area);
       best.departure = std::move(leg.departure);
     }
   }

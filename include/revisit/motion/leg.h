@@ -49,11 +49,6 @@ struct LegLayers : LegLink {
 /// departure comes back empty.
 LegLink leg_link(const Scene& scene, const LegQuery& query, const std::optional<FT>& area_to_beat = {});
 
-/// From a landmark: an exact upper bound of the area of leg_link's departure set — the area
-/// of Dep ∩ ⋂_j BACK_j, which holds it (a few overlays, no forbidden area). 0 when the link
-/// is surely empty.
-FT departure_area_bound(const Scene& scene, const LegQuery& query);
-
 /// Every set of a leg within its whole leg box (slower): the same link, and the layers.
 LegLayers leg_layers(const Scene& scene, const LegQuery& query);
 
