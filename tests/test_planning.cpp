@@ -130,6 +130,12 @@ TEST(Planner, TheLargestLinkIsTheExhaustiveMaximum) {
         if (!e.valid) continue;
         EXPECT_EQ(e.cell, cell) << from << " -> " << to;
         EXPECT_EQ(geometry::area(e.departure), area) << from << " -> " << to;
+        // Started from the first heading that works (as the plan's legs are, from the
+        // search's result): the same maximum.
+        const EdgeResult first = evaluate_edge(scene, from, to, o, HeadingChoice::FirstThatWorks);
+        const EdgeResult started = evaluate_edge(scene, from, to, o, HeadingChoice::Largest, &first);
+        EXPECT_EQ(started.cell, cell) << from << " -> " << to;
+        EXPECT_EQ(geometry::area(started.departure), area) << from << " -> " << to;
         ++compared;
       }
   }

@@ -10,6 +10,7 @@
 
 #include <mpfr.h>
 
+#include "revisit/core/error.h"
 #include "revisit/core/time_limit.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/motion/leg.h"
@@ -68,11 +69,25 @@ namespace {
 /// refined them. A second, exact bound (the area of Dep ∩ ⋂_j BACK_j), taken best-first, was
 /// measured slower on every benchmark map: once the forbidden areas are out, the link is far
 /// smaller than it, so it pruned next to nothing and cost a few overlays per heading.
+/// `first`: the first heading that works, when known — the start, as if the ranks before it
+/// (which have no link) and its own (the same set) had been evaluated.
 template <class Query>
 void largest_link(const motion::Scene& scene, const std::vector<std::pair<double, long>>& candidates,
-                  const Query& query, EdgeResult& best) {
+                  const Query& query, const EdgeResult* first, EdgeResult& best) {
   FT best_area = 0;
-  for (const auto& [bound, k] : candidates) {
+  std::size_t start = 0;
+  if (first && first->valid) {
+    const auto it = std::find_if(candidates.begin(), candidates.end(),
+                                 [&](const auto& c) { return c.second == first->cell; });
+    if (it == candidates.end()) throw Error("internal: a known heading is not among the candidates");
+    start = static_cast<std::size_t>(it - candidates.begin()) + 1;
+    best.valid = true;
+    best.cell = first->cell;
+    best.departure = first->departure;
+    best_area = geometry::area(best.departure);
+  }
+  for (std::size_t rank = start; rank < candidates.size(); ++rank) {
+    const auto& [bound, k] = candidates[rank];
     check_time_limit();
     // Every heading left has an area at most its bound, at most this one's; on a tie the
     // best so far has the lower rank.
@@ -150,7 +165,7 @@ void finish(const EdgeHeadings& edge, EdgeResult& best) {
 }  // namespace
 
 EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
-                         HeadingChoice choice) {
+                         HeadingChoice choice, const EdgeResult* first_that_works) {
   const EdgeHeadings edge(scene, from, to, options);
   EdgeResult best = edge_result(edge, from);
   if (!edge.departure || choice == HeadingChoice::FirstThatWorks) {
@@ -164,7 +179,7 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
       break;
     }
   } else {
-    largest_link(scene, edge.candidates, edge, best);
+    largest_link(scene, edge.candidates, edge, first_that_works, best);
   }
   finish(edge, best);
   return best;

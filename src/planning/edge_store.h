@@ -127,7 +127,9 @@ class EdgeStore {
     run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {
       const auto [from, to] = edges[which[i]];
       keep_within_budget(*scenes_[worker]);
-      best[i] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::Largest);
+      // The search's result of the edge saves the headings before it (and its own).
+      const EdgeResult* known = result[which[i]] ? &*result[which[i]] : nullptr;
+      best[i] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::Largest, known);
     });
     return best;
   }

@@ -138,8 +138,11 @@ enum class HeadingChoice {
 /// cheap upper bound of their link's area (ties: the lowest cell index, so the result is
 /// deterministic), keeping the first that works or the one with the largest link set.
 /// From the start, the first heading whose BACKF holds the whole start set is kept.
+/// `first_that_works`: this edge's FirstThatWorks result, if it is known (the search's):
+/// the largest link then starts from it, since every heading before it has no link.
 EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const PlanOptions& options,
-                         HeadingChoice choice = HeadingChoice::Largest);
+                         HeadingChoice choice = HeadingChoice::Largest,
+                         const EdgeResult* first_that_works = nullptr);
 
 /// Searches the landmark graph from the start to the target. The start's candidate edges go to
 /// its K nearest landmarks, the target, and every landmark whose launch box (Scene::launch_box)
