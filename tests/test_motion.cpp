@@ -388,6 +388,27 @@ TEST(Margin, AStartOnALandmarkIsNeverInsideBackf) {
   EXPECT_TRUE(some);
 }
 
+TEST(Margin, AStartThatSeesAForbiddenLandmarkHasNoLinkInTheFullComputation) {
+  // C stands 7 m from the start, towards B: at the headings that see it at once, the quick
+  // point test rejects the start's leg to B, and the full computation (every G_j over the
+  // whole leg box) must agree that BACKF does not hold the start.
+  Map m = two_landmark_map();
+  m.landmarks.push_back({"C", {{-25, -25}}, 0});
+  Scene scene(Problem(m, {4, 0.01}));
+  int rejected = 0;
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    LegQuery q;
+    q.to = scene.target_index();
+    q.cell = k;
+    if (!start_sees_a_forbidden_landmark(scene, q)) continue;
+    ++rejected;
+    EXPECT_FALSE(leg_layers(scene, q).start_inside) << "cell " << k;
+    EXPECT_FALSE(leg_link(scene, q).start_inside) << "cell " << k;
+  }
+  EXPECT_GT(rejected, 0) << "the start must see C at some heading, or this test proves nothing";
+  EXPECT_LT(rejected, scene.grid().count());
+}
+
 TEST(Departure, LinkSetsEarlyExitAgreesWithTheFullComputation) {
   const Map m = two_landmark_map();
   Scene scene(Problem(m, {4, 0.01}));

@@ -172,6 +172,29 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
   return InnerSet(std::move(running));
 }
 
+/// start_sees_a_forbidden_landmark over given cells and forbidden landmarks (see leg.h).
+/// Why it is exact: s is interior to the start guard; while the link holds s, link_set
+/// removes that O ⊕ Q from it (s lies in box(running), the landmark's reach box holds s by a
+/// margin, and O comes within the margin Q ≤ 0.5 m of s, so O's hull meets running's hull
+/// grown by a metre and WBACK(goal) ⊕ Q, which holds running ⊕ Q: no filter skips it, unless
+/// doubles round hulls that only touch, where keeping O is the caution), and that takes the
+/// interior points of O ⊕ Q next to s out of the link; once the link does not hold s, it does
+/// not hold the guard.
+bool start_sees_a_forbidden_landmark(const Scene& scene, const std::vector<long>& cells,
+                                     const std::vector<int>& forbidden) {
+  const Vec2 s = scene.map().start.shape.front();
+  const Point p = scene.start_point();
+  constexpr double kSlack = 1e-6;  // metres: far above the boxes' rounding
+  for (int i : forbidden) {
+    const Box& b = scene.bounds().reach_box(i);
+    if (!(b.xmin + kSlack < s.x && s.x < b.xmax - kSlack && b.ymin + kSlack < s.y && s.y < b.ymax - kSlack))
+      continue;
+    for (long j : cells)
+      if (scene.sets().seen_at_start(i, j)->oriented_side(p) != CGAL::ON_NEGATIVE_SIDE) return true;
+  }
+  return false;
+}
+
 /// The leg box: every trajectory point before the goal's detection lies on a segment from a
 /// departure point to a point of the goal's slices, so within the hull of the departure
 /// region and the goal's A2D_out — inside this box. Landmarks and obstacles that stay outside
@@ -186,6 +209,13 @@ Box leg_box(const Scene& scene, const LegQuery& q, bool whole_domain) {
 }
 
 }  // namespace
+
+bool start_sees_a_forbidden_landmark(const Scene& scene, const LegQuery& q) {
+  if (q.from || q.launch_box)
+    throw Error("internal: start_sees_a_forbidden_landmark is for legs from the start");
+  return start_sees_a_forbidden_landmark(scene, scene.grid().cone_cells(q.cell),
+                                         scene.bounds().leg_forbidden(-1, q.to, leg_box(scene, q, false)));
+}
 
 LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>& area_to_beat) {
   LegLink out;
@@ -203,6 +233,8 @@ LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>&
   // Work inside the departure set (or around the start). With a relocation error, BACKF is
   // needed a little beyond Dep to be eroded (r plus a metre).
   if (link_area_bound(scene, q) <= 0) return out;
+  if (!q.from && !q.launch_box && start_sees_a_forbidden_landmark(scene, cells, out.forbidden_landmarks))
+    return out;
   PolygonSet box_region;
   if (q.launch_box)
     box_region = box_set(*q.launch_box, 0);

@@ -49,6 +49,12 @@ struct LegLayers : LegLink {
 /// departure comes back empty.
 LegLink leg_link(const Scene& scene, const LegQuery& query, const std::optional<FT>& area_to_beat = {});
 
+/// From the map's start: true if its point lies in the starts-seen set O ⊕ Q (Q the margin
+/// square) of a forbidden landmark over a cell of the cone — seen at t = 0, so the start guard
+/// cannot lie in BACKF and the leg has no link. One exact point location per (landmark, cell):
+/// leg_link asks it before any overlay.
+bool start_sees_a_forbidden_landmark(const Scene& scene, const LegQuery& query);
+
 /// Every set of a leg within its whole leg box (slower): the same link, and the layers.
 LegLayers leg_layers(const Scene& scene, const LegQuery& query);
 
