@@ -49,15 +49,6 @@ PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector
   return first ? region : running;
 }
 
-/// The outer rings' vertices of an exact set, in doubles (nearest): for hulls grown by far
-/// more than the rounding.
-std::vector<Vec2> plain_vertices(const PolygonSet& set) {
-  std::vector<Vec2> vertices;
-  for (const PlainPolygon& poly : geometry::to_plain(set))
-    vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
-  return vertices;
-}
-
 /// The forbidden areas of cell j that may matter for `running` (−1 stands for the obstacles),
 /// the shadows most likely to cover running first (the largest overlap of their hulls), so
 /// that a heading that fails stops early; the obstacles last. Kept: the landmarks whose outer

@@ -46,12 +46,14 @@ std::vector<Vec2> reversed_arc_cover(double lo, double hi, double r) {
   return points;
 }
 
-ConvexRing plain_hull(const PolygonSet& set) {
-  std::vector<Vec2> p;
+std::vector<Vec2> plain_vertices(const PolygonSet& set) {
+  std::vector<Vec2> vertices;
   for (const PlainPolygon& poly : geometry::to_plain(set))
-    p.insert(p.end(), poly.outer.begin(), poly.outer.end());
-  return plain_hull_of(std::move(p));
+    vertices.insert(vertices.end(), poly.outer.begin(), poly.outer.end());
+  return vertices;
 }
+
+ConvexRing plain_hull(const PolygonSet& set) { return plain_hull_of(plain_vertices(set)); }
 
 ConvexRing hull_of_sums(const std::vector<Vec2>& shape, const std::vector<Vec2>& points, double m) {
   std::vector<Vec2> sums;

@@ -23,6 +23,9 @@ using ConvexRing = std::vector<Vec2>;
 
 /// Convex hull (Andrew's monotone chain) of points.
 ConvexRing plain_hull_of(std::vector<Vec2> p);
+/// The outer rings' vertices of an exact set, in doubles (nearest): for hulls grown by far
+/// more than the rounding.
+std::vector<Vec2> plain_vertices(const PolygonSet& set);
 /// Convex hull of an exact set's vertices, in doubles.
 ConvexRing plain_hull(const PolygonSet& set);
 /// Points whose convex hull holds the arc of radius r over bearings [lo, hi] (degrees, at

@@ -158,6 +158,16 @@ void keep(long k, motion::LegLink& leg, EdgeResult& best) {
   best.departure = std::move(leg.departure);
 }
 
+/// Evaluates the candidate of `rank` on `scene`; true (and kept in `best`) if it works.
+bool try_heading(const motion::Scene& scene, const EdgeHeadings& edge, std::size_t rank, EdgeResult& best) {
+  check_time_limit();
+  const long k = edge.candidates[rank].second;
+  motion::LegLink leg = motion::leg_link(scene, edge(k));
+  if (!edge.works(leg)) return false;
+  keep(k, leg, best);
+  return true;
+}
+
 void finish(const EdgeHeadings& edge, EdgeResult& best) {
   if (best.valid && edge.departure) best.departure_area_m2 = geometry::area_approx(best.departure);
 }
@@ -171,13 +181,8 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
   if (!edge.departure || choice == HeadingChoice::FirstThatWorks) {
     // From the start, the first heading (the largest room around the start) that certifies
     // the whole start set is taken.
-    for (const auto& [bound, k] : edge.candidates) {
-      check_time_limit();
-      motion::LegLink leg = motion::leg_link(scene, edge(k));
-      if (!edge.works(leg)) continue;
-      keep(k, leg, best);
-      break;
-    }
+    for (std::size_t rank = 0; rank < edge.candidates.size(); ++rank)
+      if (try_heading(scene, edge, rank, best)) break;
   } else {
     largest_link(scene, edge.candidates, edge, first_that_works, best);
   }
@@ -204,13 +209,10 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
   for (; first_shared < edge.candidates.size(); ++first_shared) {
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > kAloneSeconds)
       break;
-    check_time_limit();
-    const long k = edge.candidates[first_shared].second;
-    motion::LegLink leg = motion::leg_link(*scenes.front(), edge(k));
-    if (!edge.works(leg)) continue;
-    keep(k, leg, best);
-    finish(edge, best);
-    return best;
+    if (try_heading(*scenes.front(), edge, first_shared, best)) {
+      finish(edge, best);
+      return best;
+    }
   }
   // Worker w takes the candidates whose cell lies in the w-th block of the circle, so that
   // each Scene builds the sets of its own cells (a cone's neighbours share most of theirs), in
@@ -229,13 +231,14 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
         std::lock_guard<std::mutex> lock(mutex);
         if (rank > found) return;
       }
-      check_time_limit();
-      motion::LegLink leg = motion::leg_link(scene, edge(k));
-      if (!edge.works(leg)) continue;
+      EdgeResult mine;
+      if (!try_heading(scene, edge, rank, mine)) continue;
       std::lock_guard<std::mutex> lock(mutex);
       if (rank < found) {
         found = rank;
-        keep(k, leg, best);
+        best.valid = true;
+        best.cell = mine.cell;
+        best.departure = std::move(mine.departure);
       }
       return;
     }

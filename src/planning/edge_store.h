@@ -59,7 +59,7 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
                                     const PlanOptions& options);
 
 /// The lazy edge store: candidate edges with optimistic weights (centroid distances), made
-/// exact (the distance, or +∞ for no link) the first time the search leaves their source.
+/// exact (the distance, or +∞ for no link) the first time the search reaches them.
 ///
 /// Each worker thread has a Scene of its own: CGAL's polygon sets are not safe to share
 /// between threads (an overlay writes into its operands: one reading a cached set from two
