@@ -507,32 +507,76 @@ Map mixed_map() {
   return m;
 }
 
-TEST(Scene, TranslatedPrototypesEqualTheDirectConstructions) {
-  // Point landmarks share their sets up to a translation (per position error): the
-  // translated sets must be exactly the ones built in place.
+TEST(Scene, PrototypesAreTheDirectConstructionsTranslatedAndTurned) {
+  // Point landmarks share their sets up to a translation (per position error), and a cell of
+  // the grid's second, third or fourth quarter takes the sets of the first quarter's cell
+  // turned by 90°, 180° or 270°. They must be exactly those sets built at the origin, turned
+  // and translated, and still inner and outer sets for their own cell: between the direct
+  // construction's inner and outer slices of that cell (a turn the wrong way, or by the wrong
+  // number of cells, gives another cell's slice and leaves them).
   const Map m = mixed_map();
   const HeadingGrid grid(mpq_class(5, 2), 5);
+  const long quarter = grid.count() / 4;
   Scene scene(Problem(m, {2.5, 0.01}));
   for (int i = 0; i < scene.landmark_count(); ++i) {
-    if (!scene.landmark(i).is_point()) continue;
-    for (long k : {0L, 17L, 71L, 100L}) {
-      const auto direct = registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(k), 0.01);
+    const Landmark& l = scene.landmark(i);
+    if (!l.is_point()) continue;
+    Landmark at_origin = l;
+    at_origin.shape = {Vec2{0, 0}};
+    const Vector offset = geometry::exact_point(l.shape.front()) - Point(0, 0);
+    for (long k : {0L, 17L, 35L, 36L, 71L, 100L, 143L}) {
+      const int turns = static_cast<int>(k / quarter);
+      const long base = k % quarter;
+      auto placed = [&](const PolygonSet& s) {
+        return geometry::translated(geometry::rotated_quarter_turns(s, turns), offset);
+      };
+      auto same = [](const PolygonSet& a, const PolygonSet& b) {
+        return geometry::symmetric_difference(a, b).is_empty();
+      };
+      const auto direct = registration::registration_slice(m.sensor, at_origin, grid.cell(base), 0.01);
       const auto& slice = scene.sets().slice(i, k);
-      EXPECT_TRUE(geometry::symmetric_difference(slice.inner, direct.inner).is_empty()) << i << " " << k;
-      EXPECT_TRUE(geometry::symmetric_difference(slice.outer, direct.outer).is_empty()) << i << " " << k;
-      const PolygonSet back = strong_backprojection(direct.inner, grid.cell(k), scene.reach());
-      EXPECT_TRUE(geometry::symmetric_difference(scene.sets().goal_back(i, k), back).is_empty())
-          << i << " " << k;
-      const PolygonSet region = front_region(direct.inner, grid.cell(k), scene.reach(), scene.margin_m());
-      EXPECT_TRUE(geometry::symmetric_difference(scene.sets().front_region(i, k), region).is_empty())
-          << i << " " << k;
-      PolygonSet dep = direct.inner;
-      for (long j : grid.cone_cells(k))
-        dep = geometry::intersection(
-            dep, registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(j), 0.01).inner);
-      EXPECT_TRUE(
-          geometry::symmetric_difference(scene.sets().departure(i, k, DepartureMethod::SeeWhileLeaving), dep)
-              .is_empty());
+      EXPECT_TRUE(same(slice.inner, placed(direct.inner))) << i << " " << k;
+      EXPECT_TRUE(same(slice.outer, placed(direct.outer))) << i << " " << k;
+      const auto own = registration::registration_slice(m.sensor, l, grid.cell(k), 0.01);
+      EXPECT_TRUE(is_subset(slice.inner, own.outer)) << i << " " << k;
+      EXPECT_TRUE(is_subset(own.inner, slice.outer)) << i << " " << k;
+
+      const PolygonSet back = strong_backprojection(direct.inner, grid.cell(base), scene.reach());
+      EXPECT_TRUE(same(scene.sets().goal_back(i, k), placed(back))) << i << " " << k;
+      const PolygonSet region = front_region(direct.inner, grid.cell(base), scene.reach(), scene.margin_m());
+      EXPECT_TRUE(same(scene.sets().front_region(i, k), placed(region))) << i << " " << k;
+
+      // The departure set is the intersection of the (turned) slices over the cone, and
+      // inside the intersection of the cell's own outer slices.
+      PolygonSet dep = scene.sets().slice(i, k).inner;
+      PolygonSet dep_outer = own.outer;
+      for (long j : grid.cone_cells(k)) {
+        dep = geometry::intersection(dep, scene.sets().slice(i, j).inner);
+        dep_outer = geometry::intersection(
+            dep_outer, registration::registration_slice(m.sensor, l, grid.cell(j), 0.01).outer);
+      }
+      const InnerSet& departure = scene.sets().departure(i, k, DepartureMethod::SeeWhileLeaving);
+      EXPECT_TRUE(same(departure, dep)) << i << " " << k;
+      EXPECT_FALSE(departure->is_empty()) << i << " " << k;
+      EXPECT_TRUE(is_subset(departure, dep_outer)) << i << " " << k;
+    }
+  }
+}
+
+TEST(Scene, OnAGridOfHalfTurnsTheTurnedSlicesAreCertifiedForTheirCells) {
+  // 18 cells of 20°: 90° is not a whole number of cells, so the second half of the turn
+  // takes the first half's sets turned by 180°.
+  const Map m = mixed_map();
+  const HeadingGrid grid(20, 5);
+  Scene scene(Problem(m, {20, 0.01}));
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    if (!scene.landmark(i).is_point()) continue;
+    for (long k = 0; k < grid.count(); k += 4) {
+      const auto own = registration::registration_slice(m.sensor, scene.landmark(i), grid.cell(k), 0.01);
+      const auto& slice = scene.sets().slice(i, k);
+      EXPECT_FALSE(slice.inner->is_empty()) << i << " " << k;
+      EXPECT_TRUE(is_subset(slice.inner, own.outer)) << i << " " << k;
+      EXPECT_TRUE(is_subset(own.inner, slice.outer)) << i << " " << k;
     }
   }
 }

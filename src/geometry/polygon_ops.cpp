@@ -152,7 +152,7 @@ PolygonSet map_set(const PolygonSet& set, F f) {
     mapped.push_back(q);
   }
   PolygonSet r;
-  // Translations and point reflections keep components disjoint and orientations intact,
+  // Translations and rotations keep components disjoint and orientations intact,
   // so the mapped pieces can be inserted without a union.
   for (const PolygonWithHoles& q : mapped) r.insert(q);
   return r;
@@ -188,8 +188,19 @@ PolygonSet translated(const PolygonSet& set, const Vector& v) {
   return r;
 }
 
-PolygonSet reflected(const PolygonSet& set) {
-  return map_set(set, [](const Point& p) { return as_leaf(Point(-p.x(), -p.y())); });
+PolygonSet reflected(const PolygonSet& set) { return rotated_quarter_turns(set, 2); }
+
+PolygonSet rotated_quarter_turns(const PolygonSet& set, int quarter_turns) {
+  switch (((quarter_turns % 4) + 4) % 4) {
+    case 1:
+      return map_set(set, [](const Point& p) { return as_leaf(Point(-p.y(), p.x())); });
+    case 2:
+      return map_set(set, [](const Point& p) { return as_leaf(Point(-p.x(), -p.y())); });
+    case 3:
+      return map_set(set, [](const Point& p) { return as_leaf(Point(p.y(), -p.x())); });
+    default:
+      return set;
+  }
 }
 
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {

@@ -30,6 +30,10 @@ InnerSet intersection_over_cone(const std::vector<long>& cone, SetOf set) {
 PrototypeSets::PrototypeSets(const Problem& problem, const Reach& reach,
                              const std::vector<Landmark>& landmarks)
     : problem_(problem), reach_(reach) {
+  const long count = problem.grid().count();
+  const int parts = count % 4 == 0 ? 4 : count % 2 == 0 ? 2 : 1;
+  base_cells_ = count / parts;
+  quarter_turns_per_part_ = 4 / parts;
   for (const Landmark& l : landmarks) {
     int c = -1;
     if (l.is_point()) {
@@ -176,15 +180,43 @@ Vector SetCache::offset(int i) const {
   return geometry::exact_point(scene_.landmark(i).shape.front()) - Point(0, 0);
 }
 
+namespace {
+
+InOut<PolygonSet> turned(const InOut<PolygonSet>& s, int quarter_turns) {
+  return {geometry::rotated_quarter_turns(s.inner, quarter_turns),
+          geometry::rotated_quarter_turns(s.outer, quarter_turns)};
+}
+template <class Set>
+Set turned(const Set& s, int quarter_turns) {
+  return geometry::rotated_quarter_turns(s, quarter_turns);
+}
+
+/// A reader that copies the stored set (one type, so that read() recursing with it ends).
+struct CopyOf {
+  template <class Value>
+  Value operator()(const Value& v) const {
+    return v;
+  }
+};
+
+}  // namespace
+
 template <class Value, class Build, class Read>
-auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, const CellKey& key, Build build,
+auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c, long k, Build build,
                          Read read) const {
+  const long cell = problem_.grid().reduce(k);
+  const CellKey key{c, cell};
   {
     std::shared_lock<std::shared_mutex> lock(mutex_);
     auto it = sets.find(key);
     if (it != sets.end()) return read(*it->second);
   }
-  auto value = std::make_unique<Value>(build());
+  // Cells outside the first part of the turn are the exact rotations of the first part's.
+  const long part = cell / base_cells_;
+  auto value =
+      std::make_unique<Value>(part == 0 ? build(cell)
+                                        : turned(this->read(sets, c, cell % base_cells_, build, CopyOf{}),
+                                                 static_cast<int>(part) * quarter_turns_per_part_));
   const std::size_t bytes = estimated_bytes(*value);
   {
     std::unique_lock<std::shared_mutex> lock(mutex_);
@@ -194,20 +226,19 @@ auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, const 
   return read(*sets.find(key)->second);
 }
 
+InOut<PolygonSet> PrototypeSets::slice_copy(int c, long cell) const {
+  return read(
+      slices_, c, cell, [&](long k) { return new_slice(c, k); }, CopyOf{});
+}
+
 InOut<PolygonSet> PrototypeSets::new_slice(int c, long cell) const {
   return registration::registration_slice(problem_.map().sensor, prototypes_[c], problem_.grid().cell(cell),
                                           problem_.tol_m(), problem_.margin_m());
 }
 
-InOut<PolygonSet> PrototypeSets::slice_copy(int c, long cell) const {
-  return read(
-      slices_, CellKey{c, cell}, [&] { return new_slice(c, cell); },
-      [](const InOut<PolygonSet>& slice) { return slice; });
-}
-
 InOut<PolygonSet> PrototypeSets::slice(int c, long cell, const Vector& v) const {
   return read(
-      slices_, CellKey{c, cell}, [&] { return new_slice(c, cell); },
+      slices_, c, cell, [&](long k) { return new_slice(c, k); },
       [&](const InOut<PolygonSet>& p) {
         return InOut<PolygonSet>{geometry::translated(p.inner, v), geometry::translated(p.outer, v)};
       });
@@ -215,16 +246,16 @@ InOut<PolygonSet> PrototypeSets::slice(int c, long cell, const Vector& v) const 
 
 InnerSet PrototypeSets::back(int c, long cell, const Vector& v) const {
   return read(
-      backs_, CellKey{c, cell},
-      [&] { return strong_backprojection(slice_copy(c, cell).inner, problem_.grid().cell(cell), reach_); },
+      backs_, c, cell,
+      [&](long k) { return strong_backprojection(slice_copy(c, k).inner, problem_.grid().cell(k), reach_); },
       [&](const InnerSet& p) { return geometry::translated(p, v); });
 }
 
 OuterSet PrototypeSets::front_region(int c, long cell, const Vector& v) const {
   return read(
-      front_regions_, CellKey{c, cell},
-      [&] {
-        return motion::front_region(slice_copy(c, cell).inner, problem_.grid().cell(cell), reach_,
+      front_regions_, c, cell,
+      [&](long k) {
+        return motion::front_region(slice_copy(c, k).inner, problem_.grid().cell(k), reach_,
                                     problem_.margin_m());
       },
       [&](const OuterSet& p) { return geometry::translated(p, v); });
@@ -232,9 +263,9 @@ OuterSet PrototypeSets::front_region(int c, long cell, const Vector& v) const {
 
 InnerSet PrototypeSets::departure(int c, long cell, const Vector& v) const {
   return read(
-      departures_, CellKey{c, cell},
-      [&] {
-        const std::vector<long> cone = problem_.grid().cone_cells(cell);
+      departures_, c, cell,
+      [&](long k) {
+        const std::vector<long> cone = problem_.grid().cone_cells(k);
         std::vector<InnerSet> slices;
         for (long j : cone) slices.push_back(slice_copy(c, j).inner);
         return intersection_over_cone(cone, [&](long j) -> const InnerSet& {
@@ -246,8 +277,8 @@ InnerSet PrototypeSets::departure(int c, long cell, const Vector& v) const {
 
 OuterSet PrototypeSets::seen_at_start(int c, long cell, const Vector& v) const {
   return read(
-      seen_at_start_, CellKey{c, cell},
-      [&] { return geometry::dilate_square(slice_copy(c, cell).outer, problem_.margin_m()); },
+      seen_at_start_, c, cell,
+      [&](long k) { return geometry::dilate_square(slice_copy(c, k).outer, problem_.margin_m()); },
       [&](const OuterSet& p) { return geometry::translated(p, v); });
 }
 

@@ -49,6 +49,9 @@ PolygonSet symmetric_difference(const PolygonSet& a, const PolygonSet& b);
 /// Exact translation by v, and point reflection z ↦ −z (a rotation by π: exact).
 PolygonSet translated(const PolygonSet& set, const Vector& v);
 PolygonSet reflected(const PolygonSet& set);
+/// Exact rotation by `quarter_turns` · 90° counter-clockwise about the origin ((x, y) ↦
+/// (−y, x) per turn: negations and swaps, no rounding); any integer, taken modulo 4.
+PolygonSet rotated_quarter_turns(const PolygonSet& set, int quarter_turns);
 
 /// How minkowski_sum computes: reduced convolution (default, fastest) or CGAL's small-side
 /// angle-bisector decomposition (a second, independent method for tests).

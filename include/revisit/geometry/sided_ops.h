@@ -3,7 +3,7 @@
 // monotone in each operand the way its side needs:
 //   inner ∩ inner ⊆ X ∩ Y          outer ∩ outer ⊇ X ∩ Y        outer ∪ outer ⊇ X ∪ Y
 //   inner \ outer ⊆ X \ Y          erosion of inner ⊆ X ⊖ Q     dilation of outer ⊇ X ⊕ Q
-//   S ∩ B keeps the side of S for X ∩ B (B exact); a translation keeps either side.
+//   S ∩ B keeps the side of S for X ∩ B (B exact); a translation or a rotation keeps either side.
 #pragma once
 
 #include <vector>
@@ -31,6 +31,12 @@ inline OuterSet clipped(const OuterSet& s, const PolygonSet& exact) {
 }
 inline InnerSet translated(const InnerSet& s, const Vector& v) { return InnerSet(translated(s.get(), v)); }
 inline OuterSet translated(const OuterSet& s, const Vector& v) { return OuterSet(translated(s.get(), v)); }
+inline InnerSet rotated_quarter_turns(const InnerSet& s, int turns) {
+  return InnerSet(rotated_quarter_turns(s.get(), turns));
+}
+inline OuterSet rotated_quarter_turns(const OuterSet& s, int turns) {
+  return OuterSet(rotated_quarter_turns(s.get(), turns));
+}
 /// Erosion by the square [−m, m]² (exact): inner stays inner, m inside it.
 inline InnerSet erode_square(const InnerSet& s, double m) { return InnerSet(erode_square(s.get(), m)); }
 /// Dilation by the square [−m, m]² (exact): outer stays outer.

@@ -28,7 +28,13 @@ class Scene;
 /// departure sets and starts-seen sets up to a translation (every construction is
 /// translation-equivariant: the directions depend on the cell only). They are built once per
 /// (error class, cell) for a landmark at the origin and handed out translated — an exact
-/// isometry, so inner stays inner and outer stays outer.
+/// isometry, so inner stays inner and outer stays outer. The same holds for the rotations
+/// by quarter turns, which are exact too (negations and swaps) and map the grid's cells onto
+/// cells when 90° (or 180°) is a whole number of cells: only the first quarter (or half) of
+/// the turn's cells is built, and every other cell's sets are its first-part cell's, turned.
+/// The true sets are equivariant (a point landmark, a disk of position error, a sensor and a
+/// compass error symmetric about the heading, margins by an axis-aligned square), so the
+/// turned sets are certified for the cell they are turned to.
 ///
 /// One store serves the Scenes of all worker threads. CGAL's overlays write into their
 /// operands (they squat each vertex's incidence pointer while they sweep), so a stored
@@ -61,12 +67,17 @@ class PrototypeSets {
   std::vector<int> point_class_;
   std::vector<Landmark> prototypes_;  // one point landmark at the origin per error class
 
+  // The grid's cells [0, count) fall into 4 (count a multiple of 4), 2 (even) or 1 parts of
+  // base_cells_ cells each; cell p·base_cells_ + r is cell r turned by p·quarter_turns_per_part_.
+  long base_cells_ = 1;
+  int quarter_turns_per_part_ = 4;
+
   using CellKey = std::pair<int, long>;
-  /// read(stored value of key), under the shared lock; the value is built first (build(), no
-  /// lock held) and stored if it is missing.
+  /// read(stored value of class c over cell k (any integer, reduced)), under the shared lock;
+  /// the value is built first if it is missing (no lock held) — by build(cell) in the first
+  /// part of the turn, else by turning the first part's — and stored.
   template <class Value, class Build, class Read>
-  auto read(std::map<CellKey, std::unique_ptr<Value>>& sets, const CellKey& key, Build build,
-            Read read) const;
+  auto read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c, long k, Build build, Read read) const;
   /// Class c's slice over `cell`: built anew, and a copy of the stored one (for the builders
   /// of the other prototypes).
   InOut<PolygonSet> new_slice(int c, long cell) const;
