@@ -263,6 +263,57 @@ TEST(Margin, WrittenInnerSetsLieInsideAndOuterSetsAround) {
   }
 }
 
+/// The set's polygons with every vertex mapped, inserted into a new arrangement: a reference
+/// for the DCEL-level moves, which never rebuild one.
+template <class F>
+PolygonSet mapped_by_polygons(const PolygonSet& set, F f) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  auto map_ring = [&](const Polygon& ring) {
+    Polygon out;
+    for (const Point& v : ring.vertices()) out.push_back(f(v));
+    return out;
+  };
+  PolygonSet r;
+  for (const PolygonWithHoles& p : parts) {
+    PolygonWithHoles q(map_ring(p.outer_boundary()));
+    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.add_hole(map_ring(*h));
+    r.insert(q);
+  }
+  return r;
+}
+
+TEST(RigidMotion, QuarterTurnsAndTranslationsMoveEveryPointExactly) {
+  // A ring with its hole, and a sector cut by it (constructed intersection points, vertical
+  // and horizontal edges from a box): every turn changes which end of some edges is the left.
+  PolygonSet set = ring(2, 15, 0.01).inner.get();
+  set.join(PolygonSet(box_polygon(FT(20), FT(-3), FT(26), FT(4))));
+  set.difference(annular_sector(0, 24, mpq_class(-10), mpq_class(7), 0.01).outer.get());
+  ASSERT_GT(set.number_of_polygons_with_holes(), 1u);
+  const Vector v(FT(0.1), FT(-1) / 3);
+  const FT a = area(set);
+  for (int turns = -1; turns <= 4; ++turns) {
+    const PolygonSet turned = rotated_quarter_turns(set, turns);
+    const int q = ((turns % 4) + 4) % 4;
+    const PolygonSet expected = mapped_by_polygons(set, [&](const Point& p) {
+      Point r = p;
+      for (int i = 0; i < q; ++i) r = Point(-r.y(), r.x());
+      return r;
+    });
+    EXPECT_TRUE(symmetric_difference(turned, expected).is_empty()) << turns;
+    EXPECT_EQ(area(turned), a) << turns;
+    // The moved arrangement is a sound operand: a further move and a boolean with it agree.
+    const PolygonSet moved = translated(turned, v);
+    EXPECT_TRUE(
+        symmetric_difference(moved, mapped_by_polygons(expected, [&](const Point& p) { return p + v; }))
+            .is_empty())
+        << turns;
+    EXPECT_EQ(area(intersection(moved, translated(expected, v))), a) << turns;
+  }
+  EXPECT_TRUE(symmetric_difference(rotated_quarter_turns(rotated_quarter_turns(set, 1), 3), set).is_empty());
+  EXPECT_TRUE(symmetric_difference(reflected(set), rotated_quarter_turns(set, 2)).is_empty());
+}
+
 TEST(PolygonProblem, NamesWhatIsWrong) {
   EXPECT_FALSE(polygon_problem(c_shape()));
   EXPECT_TRUE(polygon_problem({{0, 0}, {1, 1}}));

@@ -134,73 +134,77 @@ Point as_leaf(const Point& p) {
   return p;
 }
 
-template <class F>
-Polygon map_polygon(const Polygon& p, F f) {
-  Polygon out;
-  for (const Point& v : p.vertices()) out.push_back(f(v));
-  return out;
-}
-
-template <class F>
-PolygonSet map_set(const PolygonSet& set, F f) {
-  std::vector<PolygonWithHoles> parts;
-  set.polygons_with_holes(std::back_inserter(parts));
-  std::vector<PolygonWithHoles> mapped;
-  for (const PolygonWithHoles& p : parts) {
-    PolygonWithHoles q(map_polygon(p.outer_boundary(), f));
-    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) q.add_hole(map_polygon(*h, f));
-    mapped.push_back(q);
+/// The set moved by the rigid motion z ↦ R(z) + v, R a rotation by quarter_turns · 90°
+/// (exact). A rotation followed by a translation keeps the arrangement's combinatorics (which
+/// faces, edges and vertices meet, the cyclic order around each vertex, which faces are in the
+/// set): copy the DCEL and move its geometry, rather than extract the polygons and sweep them
+/// into a new arrangement. Only each edge's left-to-right direction can change (not under a
+/// translation): it is read from the old points, whose order decides the new one, so no
+/// predicate is evaluated on the moved points. Each moved point is the lazy R(p) + v: an
+/// interval sum now, the exact sum only if a predicate ever needs it (it shares p's exact
+/// value, which the prototypes this moves keep anyway). Building the exact sums at once was two
+/// thirds of the time of keywest-imaging's translations, and their rationals a quarter of its
+/// peak memory. Each curve is rebuilt on its own vertices' new points, so a curve's end and its
+/// vertex share their representation (SegmentTraits' equality shortcut), as in an arrangement
+/// built by a sweep.
+PolygonSet moved(const PolygonSet& set, int quarter_turns, const Vector* v) {
+  const int turns = ((quarter_turns % 4) + 4) % 4;
+  PolygonSet r(set);
+  auto& arr = r.arrangement();
+  // Whether each edge (its halfedge in edges order) runs left to right after the motion:
+  // R's xy order of two points is their xy order seen with the axes turned.
+  std::vector<char> rightward;
+  rightward.reserve(arr.number_of_edges());
+  for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
+    const Point& a = edge->source()->point();
+    const Point& b = edge->target()->point();
+    const bool was = edge->direction() == CGAL::ARR_LEFT_TO_RIGHT;
+    bool is = was;
+    if (turns == 2) {
+      is = !was;
+    } else if (turns != 0) {
+      // One turn: (x, y) ↦ (−y, x), so a is left of b iff a.y > b.y, or equal y and a.x < b.x.
+      // Three turns: (x, y) ↦ (y, −x), so iff a.y < b.y, or equal y and a.x > b.x.
+      const CGAL::Comparison_result y = CGAL::compare_y(a, b);
+      if (y == CGAL::EQUAL)
+        is = (CGAL::compare_x(a, b) == CGAL::SMALLER) == (turns == 1);
+      else
+        is = (y == CGAL::LARGER) == (turns == 1);
+    }
+    rightward.push_back(is);
   }
-  PolygonSet r;
-  // Translations and rotations keep components disjoint and orientations intact,
-  // so the mapped pieces can be inserted without a union.
-  for (const PolygonWithHoles& q : mapped) r.insert(q);
+  for (auto vertex = arr.vertices_begin(); vertex != arr.vertices_end(); ++vertex) {
+    const Point& p = vertex->point();
+    Point q = turns == 0   ? p
+              : turns == 1 ? Point(-p.y(), p.x())
+              : turns == 2 ? Point(-p.x(), -p.y())
+                           : Point(p.y(), -p.x());
+    vertex->point() = as_leaf(v ? q + *v : q);
+  }
+  using Curve = PolygonSet::Traits_2::X_monotone_curve_2;
+  std::size_t e = 0;
+  for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge, ++e) {
+    // The curve keeps its orientation along the halfedge (which end is its source).
+    const bool along = (edge->direction() == CGAL::ARR_LEFT_TO_RIGHT) == edge->curve().is_directed_right();
+    // The arrangement's handle hides the DCEL's setter, which sets the twin's too.
+    using DcelHalfedge = PolygonSet::Arrangement_on_surface_2::Dcel::Halfedge;
+    static_cast<DcelHalfedge&>(*edge).set_direction(rightward[e] ? CGAL::ARR_LEFT_TO_RIGHT
+                                                                 : CGAL::ARR_RIGHT_TO_LEFT);
+    const Point& a = edge->source()->point();
+    const Point& b = edge->target()->point();
+    edge->curve() = along ? Curve(a, b) : Curve(b, a);
+  }
   return r;
 }
 
 }  // namespace
 
-PolygonSet translated(const PolygonSet& set, const Vector& v) {
-  // A translation keeps the arrangement's combinatorics (which faces, edges and vertices
-  // meet, every edge's left-to-right direction, which faces are in the set): copy the DCEL
-  // and move its geometry, rather than extract the polygons and sweep them into a new
-  // arrangement. Each point becomes the lazy p + v: an interval sum now, the exact sum only
-  // if a predicate ever needs it (it shares p's exact value, which the prototypes this
-  // translates keep anyway). Building the exact sums at once was two thirds of the time of
-  // keywest-imaging's translations, and their rationals a quarter of its peak memory. Each
-  // curve is rebuilt on its own vertices' new points, so a curve's end and its vertex share
-  // their representation (SegmentTraits' equality shortcut), as in an arrangement built by a
-  // sweep.
-  PolygonSet r(set);
-  auto& arr = r.arrangement();
-  for (auto vertex = arr.vertices_begin(); vertex != arr.vertices_end(); ++vertex)
-    vertex->point() = as_leaf(vertex->point() + v);
-  using Curve = PolygonSet::Traits_2::X_monotone_curve_2;
-  for (auto edge = arr.edges_begin(); edge != arr.edges_end(); ++edge) {
-    // The halfedge's direction says which vertex is the left end; the curve's, which end
-    // is its source.
-    const bool halfedge_rightward = edge->direction() == CGAL::ARR_LEFT_TO_RIGHT;
-    const Point& left = (halfedge_rightward ? edge->source() : edge->target())->point();
-    const Point& right = (halfedge_rightward ? edge->target() : edge->source())->point();
-    const bool curve_rightward = edge->curve().is_directed_right();
-    edge->curve() = curve_rightward ? Curve(left, right) : Curve(right, left);
-  }
-  return r;
-}
+PolygonSet translated(const PolygonSet& set, const Vector& v) { return moved(set, 0, &v); }
 
 PolygonSet reflected(const PolygonSet& set) { return rotated_quarter_turns(set, 2); }
 
 PolygonSet rotated_quarter_turns(const PolygonSet& set, int quarter_turns) {
-  switch (((quarter_turns % 4) + 4) % 4) {
-    case 1:
-      return map_set(set, [](const Point& p) { return as_leaf(Point(-p.y(), p.x())); });
-    case 2:
-      return map_set(set, [](const Point& p) { return as_leaf(Point(-p.x(), -p.y())); });
-    case 3:
-      return map_set(set, [](const Point& p) { return as_leaf(Point(p.y(), -p.x())); });
-    default:
-      return set;
-  }
+  return moved(set, quarter_turns, nullptr);
 }
 
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {
