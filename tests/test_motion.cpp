@@ -581,6 +581,77 @@ TEST(Scene, OnAGridOfHalfTurnsTheTurnedSlicesAreCertifiedForTheirCells) {
   }
 }
 
+/// The exact region of written doubles (outer minus holes).
+PolygonSet region_of(const PlainPolygonSet& written) {
+  PolygonSet r;
+  for (const PlainPolygon& p : written) {
+    PolygonSet part(geometry::make_polygon(p.outer));
+    for (const auto& h : p.holes) part.difference(PolygonSet(geometry::make_polygon(h)));
+    r.join(part);
+  }
+  return r;
+}
+
+TEST(WrittenSets, TheCertifiedSnapToDoublesKeepsInnerInsideAndOuterAroundForEveryKind) {
+  // What the planner writes (plan.json's departure polygons, every layer) is snapped to
+  // doubles — a dyadic grid — inward for inner sets (to_plain_inside) and outward for outer
+  // ones (to_plain_around), each checked exactly. For the paper's sonar and an imaging sonar,
+  // over sectors, slices, BACK, WBACK and departure sets: written inner ⊆ exact inner ⊆ exact
+  // outer ⊆ written outer (empty differences), every written inner vertex strictly inside its
+  // exact set, and next to nothing lost (a component dropped would show in the area).
+  for (const Sensor& sensor : {Sensor{2, 15, 20}, Sensor{1, 100, 65}}) {
+    Map m = mixed_map();
+    m.sensor = sensor;
+    Scene scene(Problem(m, {2.5, 0.01}));
+    int inner_sets = 0, outer_sets = 0;
+    auto lost_is_small = [](const PolygonSet& written, const PolygonSet& exact) {
+      const double a = area_approx(exact);
+      return std::abs(area_approx(written) - a) <= 1e-3 + 1e-6 * a;
+    };
+    auto check_inner = [&](const InnerSet& s, const std::string& what) {
+      if (s->is_empty()) return;
+      const PlainPolygonSet written = geometry::to_plain_inside(s);
+      const PolygonSet region = region_of(written);
+      EXPECT_TRUE(geometry::difference(region, s).is_empty()) << what;
+      for (const PlainPolygon& p : written)
+        for (const Vec2& v : p.outer)
+          EXPECT_EQ(locate(s, geometry::exact_point(v)), Certainty::Inside) << what;
+      EXPECT_TRUE(lost_is_small(region, s)) << what;
+      ++inner_sets;
+    };
+    auto check_outer = [&](const OuterSet& s, const std::string& what) {
+      if (s->is_empty()) return;
+      const PolygonSet region = region_of(geometry::to_plain_around(s));
+      EXPECT_TRUE(geometry::difference(s, region).is_empty()) << what;
+      EXPECT_TRUE(lost_is_small(region, s)) << what;
+      ++outer_sets;
+    };
+    const double half = sensor.half_aperture_deg;
+    for (long k : {0L, 23L, 50L, 101L}) {
+      const registration::HeadingCell cell = scene.grid().cell(k);
+      const std::string at = " range " + std::to_string(sensor.range_max_m) + " cell " + std::to_string(k);
+      const auto sector = geometry::annular_sector(sensor.range_min_m, sensor.range_max_m, cell.lo_deg - half,
+                                                   cell.hi_deg + half, 0.01);
+      check_inner(sector.inner, "sector" + at);
+      check_outer(sector.outer, "sector" + at);
+      EXPECT_TRUE(is_subset(sector.inner, sector.outer));
+      for (int i = 0; i < scene.landmark_count(); ++i) {
+        const std::string of = " of " + scene.landmark(i).id + at;
+        const auto& slice = scene.sets().slice(i, k);
+        check_inner(slice.inner, "slice" + of);
+        check_outer(slice.outer, "slice" + of);
+        EXPECT_TRUE(is_subset(slice.inner, slice.outer)) << of;
+        check_inner(scene.sets().goal_back(i, k), "BACK" + of);
+        check_outer(weak_backprojection(slice.outer, cell, scene.reach(), scene.margin_m()), "WBACK" + of);
+        check_inner(scene.sets().departure(i, k, DepartureMethod::SeeWhileLeaving), "departure" + of);
+      }
+    }
+    // Not vacuous: every kind was there to check, for every landmark.
+    EXPECT_GE(inner_sets, 4 * (1 + 2 * scene.landmark_count()));
+    EXPECT_GE(outer_sets, 4 * (1 + 2 * scene.landmark_count()));
+  }
+}
+
 TEST(Scene, DoubleHullsHoldTheirSlices) {
   // The quick rejections and selections stand on these convex supersets in doubles.
   const Map m = mixed_map();
