@@ -581,6 +581,71 @@ TEST(Scene, OnAGridOfHalfTurnsTheTurnedSlicesAreCertifiedForTheirCells) {
   }
 }
 
+TEST(Bounds, SeenCoresLieInsideTheStartsThatMaySeeTheLandmark) {
+  // The cores are counter-clockwise, simple, inside the exact starts-seen sets by far more
+  // than a double's rounding (by 1e-4 rad next to the apex: 1 µm with no blind range; a
+  // centimetre elsewhere), and cover most of the reversed footprint they stand for
+  // (h·(Rmax² − Rmin²)); a beam of 180° has none.
+  for (const Sensor& sensor : {Sensor{2, 15, 20}, Sensor{1, 100, 65}, Sensor{0, 15, 30}, Sensor{1, 15, 90}}) {
+    Map m = mixed_map();
+    m.sensor = sensor;
+    Scene scene(Problem(m, {2.5, 0.01}));
+    for (int i = 0; i < scene.landmark_count(); ++i)
+      for (long k : {0L, 13L, 36L, 77L, 143L}) {
+        const std::vector<Vec2>& core = scene.bounds().seen_core(i, k);
+        if (sensor.half_aperture_deg >= 90) {
+          EXPECT_TRUE(core.empty());
+          continue;
+        }
+        Polygon p;
+        for (const Vec2& v : core) p.push_back(geometry::exact_point(v));
+        ASSERT_TRUE(p.is_simple()) << i << " " << k;
+        ASSERT_EQ(p.orientation(), CGAL::COUNTERCLOCKWISE) << i << " " << k;
+        EXPECT_TRUE(is_subset(geometry::dilate_square(PolygonSet(p), 1e-7), scene.sets().seen_at_start(i, k)))
+            << scene.landmark(i).id << " " << k << " range " << sensor.range_max_m;
+        const double h = sensor.half_aperture_deg * M_PI / 180;
+        const double footprint =
+            h * (sensor.range_max_m * sensor.range_max_m - sensor.range_min_m * sensor.range_min_m);
+        EXPECT_GT(CGAL::to_double(p.area()), 0.8 * footprint) << i << " " << k;
+      }
+  }
+}
+
+TEST(Bounds, TheBoundLessStartsHoldsEveryDepartureSetAndRejectsHeadings) {
+  // Where the cores cut link_area_bound, the full computation (every G_j over the whole leg
+  // box, no bound or filter) must still find a departure set no larger than the cut bound; and
+  // with a 130° beam over landmarks 10–25 m apart the cut must matter: some headings are
+  // rejected outright and more bounded tighter.
+  Map m = mixed_map();
+  m.sensor = {1, 40, 65};
+  Scene scene(Problem(m, {2.5, 0.01}));
+  int compared = 0, cut = 0, rejected = 0;
+  for (int from = 0; from < scene.landmark_count(); ++from) {
+    if (!scene.landmark(from).is_point() || from == scene.target_index()) continue;
+    int compared_here = 0;
+    for (long k = 0; k < scene.grid().count(); ++k) {
+      const LegQuery q{from, scene.target_index(), k, DepartureMethod::SeeWhileLeaving, 0, std::nullopt};
+      const double plain = link_area_bound(scene, q);
+      if (plain <= 0) continue;
+      const LegLink link = leg_link(scene, q);
+      const double bound = link_area_bound_less_starts(scene, q, link.forbidden_landmarks);
+      EXPECT_LE(bound, plain);
+      if (!(bound < 0.99 * plain)) continue;
+      ++cut;
+      rejected += bound <= 0;
+      if (compared_here >= 12 || k % 3 != 0) continue;
+      ++compared_here;
+      ++compared;
+      const LegLayers full = leg_layers(scene, q);
+      EXPECT_LE(geometry::area(full.departure), FT(bound * (1 + 1e-9)))
+          << scene.landmark(from).id << " heading cell " << k;
+    }
+  }
+  EXPECT_GT(rejected, 0);
+  EXPECT_GT(cut, rejected);
+  EXPECT_GT(compared, 10);
+}
+
 /// The exact region of written doubles (outer minus holes).
 PolygonSet region_of(const PlainPolygonSet& written) {
   PolygonSet r;

@@ -151,6 +151,32 @@ std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull, long j) c
   return hull_of_sums(hull, reversed_cone, scene_.margin_m() + 0.01);
 }
 
+const std::vector<Vec2>& Bounds::seen_core(int i, long k) const {
+  const long cell = scene_.grid().reduce(k);
+  return cached(seen_cores_, std::pair<int, long>{i, cell}, [&] {
+    // A start p with l ∈ p + S(θ), for a point l of the landmark and a heading θ of the cell,
+    // may see it at t = 0. So the reversed footprint l − S(θ) — the annular sector of
+    // bearings θ + π ± h and radii [rmin, rmax] around l — lies in the starts that may see it,
+    // hence in the outer seen_at_start(i, k). Its convex core, a centimetre (and 1e-4 rad)
+    // inside: the two radii, the outer arc's chords and the chord that passes rmin + 1 cm from
+    // l, counter-clockwise.
+    const Sensor& sensor = scene_.map().sensor;
+    const double h = sensor.half_aperture_deg * M_PI / 180 - 1e-4;
+    const double inner = (sensor.range_min_m + 0.01) / std::cos(h), outer = sensor.range_max_m - 0.01;
+    std::vector<Vec2> core;
+    if (!(h > 0 && h < M_PI / 2 - 1e-3 && inner < outer)) return core;
+    const registration::HeadingCell c = scene_.grid().cell(cell);
+    const double back = (c.lo_deg.get_d() + c.hi_deg.get_d()) / 2 * M_PI / 180 + M_PI;
+    const Vec2 l = scene_.landmark(i).shape.front();
+    auto at = [&](double r, double phi) { return Vec2{l.x + r * std::cos(phi), l.y + r * std::sin(phi)}; };
+    constexpr int kArcChords = 16;
+    core.push_back(at(inner, back - h));
+    for (int n = 0; n <= kArcChords; ++n) core.push_back(at(outer, back - h + 2 * h * n / kArcChords));
+    core.push_back(at(inner, back + h));
+    return core;
+  });
+}
+
 std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
   return wback_hull_of(slice_hull(to, j), j);
 }
@@ -191,9 +217,10 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
   return true;
 }
 
-double link_area_bound(const Scene& scene, const LegQuery& q) {
-  // hull(Dep) ∩ ⋂_j hull(BACK_j) ⊇ D, all convex and in doubles. When it has no area, D
-  // has none either (up to rounding: only a link of ~1e-9 m² can be lost that way).
+namespace {
+
+/// hull(Dep) ∩ ⋂_j hull(BACK_j) ⊇ D, all convex and in doubles (empty when it has no area).
+ConvexRing link_hull(const Scene& scene, const LegQuery& q) {
   ConvexRing rest;
   if (q.from) {
     rest = scene.bounds().departure_hull(*q.from, q.cell, q.method);
@@ -209,10 +236,45 @@ double link_area_bound(const Scene& scene, const LegQuery& q) {
   }
   for (long j : scene.grid().cone_cells(q.cell)) {
     rest = clip(rest, scene.bounds().goal_back_hull(q.to, j));
-    if (rest.size() < 3) return 0;
+    if (rest.size() < 3) return ConvexRing();
   }
-  const double area = ring_area(rest);
+  return rest;
+}
+
+Box box_of_ring(const ConvexRing& r) {
+  Box b = Box::empty();
+  for (const Vec2& v : r) b.extend(v.x, v.y, 0);
+  return b;
+}
+
+}  // namespace
+
+double link_area_bound(const Scene& scene, const LegQuery& q) {
+  // When the hull has no area, D has none either (up to rounding: only a link of ~1e-9 m²
+  // can be lost that way).
+  const double area = ring_area(link_hull(scene, q));
   return area < 1e-9 ? 0 : area;
+}
+
+double link_area_bound_less_starts(const Scene& scene, const LegQuery& q, const std::vector<int>& forbidden) {
+  const ConvexRing hull = link_hull(scene, q);
+  const double area = ring_area(hull);
+  if (area < 1e-9) return 0;
+  // D misses every seen_core of a forbidden landmark over a cell of the cone (link_set takes
+  // every start that may see one out of D), so area(D) ≤ area(hull) − area(hull ∩ core) for
+  // each. The cores lie a centimetre inside what they stand for, far more than the rounding
+  // of these doubles, so the cut is never too large.
+  const Box box = box_of_ring(hull);
+  double cut = 0;
+  for (long j : scene.grid().cone_cells(q.cell))
+    for (int i : forbidden) {
+      if (!overlap(scene.bounds().reach_box(i), box)) continue;
+      const ConvexRing& core = scene.bounds().seen_core(i, j);
+      if (core.size() < 3 || !overlap(box_of_ring(core), box)) continue;
+      cut = std::max(cut, ring_area(clip(hull, core)));
+    }
+  const double left = area - cut;
+  return left < 1e-9 ? 0 : left;
 }
 
 }  // namespace revisit::motion

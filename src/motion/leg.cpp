@@ -223,7 +223,9 @@ LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>&
   }
   // Work inside the departure set (or around the start). With a relocation error, BACKF is
   // needed a little beyond Dep to be eroded (r plus a metre).
-  if (link_area_bound(scene, q) <= 0) return out;
+  // No link, or none larger than the one to beat (the departure set lies in the link).
+  const double bound = link_area_bound_less_starts(scene, q, out.forbidden_landmarks);
+  if (bound <= 0 || (area_to_beat && *area_to_beat >= FT(bound * (1 + 1e-9)))) return out;
   if (!q.from && !q.launch_box && start_sees_a_forbidden_landmark(scene, cells, out.forbidden_landmarks))
     return out;
   PolygonSet box_region;

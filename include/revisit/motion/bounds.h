@@ -54,6 +54,12 @@ class Bounds {
   /// A convex superset of O ⊕ (−C ⊕ [−m, m]²), O landmark i's outer slice over cell k and C
   /// the cell's cone: of every shadow (weak_backprojection) of a part of O (cached).
   const std::vector<Vec2>& shadow_hull(int i, long k) const;
+  /// A convex polygon inside every start that may see landmark i at t = 0 over cell k, so
+  /// inside seen_at_start(i, k) — by a centimetre radially and 1e-4 rad across, far more than
+  /// the doubles' rounding: the sonar's footprint at the cell's middle heading, reversed and
+  /// placed on a point of the landmark, less its inner arc. Empty for a beam of 180° or more
+  /// (cached).
+  const std::vector<Vec2>& seen_core(int i, long k) const;
 
  private:
   const Scene& scene_;
@@ -69,6 +75,7 @@ class Bounds {
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> outer_slice_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> shadow_hulls_;
+  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> seen_cores_;
   // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
 };
@@ -82,5 +89,12 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
 /// does not exist at this heading. For a leg from the start, the area of the start region
 /// that may lie in BACKF.
 double link_area_bound(const Scene& scene, const LegQuery& query);
+
+/// link_area_bound less the largest part of its convex superset of D that one of the
+/// `forbidden` landmarks' seen_core covers over one cell of the cone: a start there may see
+/// that landmark first, so no point of D lies in it. Tighter where the beam is wide and the
+/// landmarks close; it only rejects (the candidates stay ranked by link_area_bound).
+double link_area_bound_less_starts(const Scene& scene, const LegQuery& query,
+                                   const std::vector<int>& forbidden);
 
 }  // namespace revisit::motion
