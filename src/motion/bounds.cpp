@@ -154,12 +154,13 @@ std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull, long j) c
 const std::vector<Vec2>& Bounds::seen_core(int i, long k) const {
   const long cell = scene_.grid().reduce(k);
   return cached(seen_cores_, std::pair<int, long>{i, cell}, [&] {
-    // A start p with l ∈ p + S(θ), for a point l of the landmark and a heading θ of the cell,
-    // may see it at t = 0. So the reversed footprint l − S(θ) — the annular sector of
-    // bearings θ + π ± h and radii [rmin, rmax] around l — lies in the starts that may see it,
-    // hence in the outer seen_at_start(i, k). Its convex core, a centimetre (and 1e-4 rad)
-    // inside: the two radii, the outer arc's chords and the chord that passes rmin + 1 cm from
-    // l, counter-clockwise.
+    // A start p with l ∈ p + S(θ), for a charted point l of the landmark (where it may truly
+    // be, whatever its position error) and a heading θ of the cell, may see it at t = 0. So
+    // the reversed footprint l − S(θ) — the annular sector of bearings θ + π ± h and radii
+    // [rmin, rmax] around l — lies in the starts that may see it, hence in the outer
+    // seen_at_start(i, k). Its convex core (h < 90°), a centimetre (and 1e-4 rad) inside: the
+    // two radii, the outer arc's chords and the chord that passes rmin + 1 cm from l,
+    // counter-clockwise.
     const Sensor& sensor = scene_.map().sensor;
     const double h = sensor.half_aperture_deg * M_PI / 180 - 1e-4;
     const double inner = (sensor.range_min_m + 0.01) / std::cos(h), outer = sensor.range_max_m - 0.01;
