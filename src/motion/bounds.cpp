@@ -242,12 +242,6 @@ ConvexRing link_hull(const Scene& scene, const LegQuery& q) {
   return rest;
 }
 
-Box box_of_ring(const ConvexRing& r) {
-  Box b = Box::empty();
-  for (const Vec2& v : r) b.extend(v.x, v.y, 0);
-  return b;
-}
-
 }  // namespace
 
 double link_area_bound(const Scene& scene, const LegQuery& q) {
@@ -265,13 +259,13 @@ double link_area_bound_less_starts(const Scene& scene, const LegQuery& q, const 
   // every start that may see one out of D), so area(D) ≤ area(hull) − area(hull ∩ core) for
   // each. The cores lie a centimetre inside what they stand for, far more than the rounding
   // of these doubles, so the cut is never too large.
-  const Box box = box_of_ring(hull);
+  const Box box = box_of(hull);
   double cut = 0;
   for (long j : scene.grid().cone_cells(q.cell))
     for (int i : forbidden) {
       if (!overlap(scene.bounds().reach_box(i), box)) continue;
       const ConvexRing& core = scene.bounds().seen_core(i, j);
-      if (core.size() < 3 || !overlap(box_of_ring(core), box)) continue;
+      if (core.size() < 3 || !overlap(box_of(core), box)) continue;
       cut = std::max(cut, ring_area(clip(hull, core)));
     }
   const double left = area - cut;

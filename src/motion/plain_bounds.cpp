@@ -99,6 +99,12 @@ double ring_area(const ConvexRing& r) {
   return a / 2;
 }
 
+Box box_of(const ConvexRing& r) {
+  Box b = Box::empty();
+  for (const Vec2& v : r) b.extend(v.x, v.y, 0);
+  return b;
+}
+
 Box box_of(const PolygonSet& set) {
   auto b = geometry::bounding_box(set);
   return b ? *b : Box::empty();

@@ -38,5 +38,7 @@ ConvexRing hull_of_sums(const std::vector<Vec2>& shape, const std::vector<Vec2>&
 ConvexRing clip(const ConvexRing& subject, const ConvexRing& clipper);
 /// Signed area (shoelace).
 double ring_area(const ConvexRing& r);
+/// The bounding box of a ring (Box::empty() for none).
+Box box_of(const ConvexRing& r);
 
 }  // namespace revisit::motion::detail

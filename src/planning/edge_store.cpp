@@ -60,6 +60,13 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
 
 namespace {
 
+/// Makes `best` the heading of `cell` with this departure set.
+void keep(long cell, InnerSet departure, EdgeResult& best) {
+  best.valid = true;
+  best.cell = cell;
+  best.departure = std::move(departure);
+}
+
 /// Of the candidate headings (in rank order: decreasing double bound, then cell), the one
 /// whose link set has the largest exact area, ties to the lowest rank — by branch and bound:
 /// in rank order, each heading evaluated with the best area so far to beat (it stops once
@@ -81,9 +88,7 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
                                  [&](const auto& c) { return c.second == first->cell; });
     if (it == candidates.end()) throw Error("internal: a known heading is not among the candidates");
     start = static_cast<std::size_t>(it - candidates.begin()) + 1;
-    best.valid = true;
-    best.cell = first->cell;
-    best.departure = first->departure;
+    keep(first->cell, first->departure, best);
     best_area = geometry::area(best.departure);
   }
   for (std::size_t rank = start; rank < candidates.size(); ++rank) {
@@ -97,10 +102,8 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
     if (leg.departure->is_empty()) continue;
     FT area = geometry::area(leg.departure);
     if (!best.valid || area > best_area) {
-      best.valid = true;
-      best.cell = k;
+      keep(k, std::move(leg.departure), best);
       best_area = std::move(area);
-      best.departure = std::move(leg.departure);
     }
   }
 }
@@ -152,19 +155,13 @@ EdgeResult edge_result(const EdgeHeadings& edge, int from) {
   return r;
 }
 
-void keep(long k, motion::LegLink& leg, EdgeResult& best) {
-  best.valid = true;
-  best.cell = k;
-  best.departure = std::move(leg.departure);
-}
-
 /// Evaluates the candidate of `rank` on `scene`; true (and kept in `best`) if it works.
 bool try_heading(const motion::Scene& scene, const EdgeHeadings& edge, std::size_t rank, EdgeResult& best) {
   check_time_limit();
   const long k = edge.candidates[rank].second;
   motion::LegLink leg = motion::leg_link(scene, edge(k));
   if (!edge.works(leg)) return false;
-  keep(k, leg, best);
+  keep(k, std::move(leg.departure), best);
   return true;
 }
 
@@ -236,9 +233,7 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
       std::lock_guard<std::mutex> lock(mutex);
       if (rank < found) {
         found = rank;
-        best.valid = true;
-        best.cell = mine.cell;
-        best.departure = std::move(mine.departure);
+        keep(mine.cell, std::move(mine.departure), best);
       }
       return;
     }
