@@ -60,7 +60,8 @@ add_library(revisit_geometry STATIC
   src/geometry/directions.cpp
   src/geometry/polygon_ops.cpp
   src/geometry/polygon_check.cpp
-  src/geometry/shapes.cpp)
+  src/geometry/shapes.cpp
+  src/geometry/clearance.cpp)
 target_link_libraries(revisit_geometry PUBLIC revisit_core CGAL::CGAL PkgConfig::MPFR)
 revisit_target_options(revisit_geometry)
 
@@ -135,6 +136,7 @@ revisit_target_options(revisit_import)
 add_library(revisit_sim STATIC
   src/sim/detection.cpp
   src/sim/simulate.cpp
+  src/sim/dive.cpp
   src/sim/tightness.cpp)
 target_link_libraries(revisit_sim PUBLIC revisit_core revisit_plan_file)
 revisit_target_options(revisit_sim)

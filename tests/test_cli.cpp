@@ -262,6 +262,67 @@ TEST(Cli, ATourPlanNamesItsTourAndSimulates) {
     EXPECT_NE(v.output.find(t), std::string::npos) << v.output;
 }
 
+TEST(Cli, WholeDivesRelocatingOnTheDeparturePointsAllSucceedAndTheNaiveRuleFails) {
+  const fs::path out = fresh_dir("dives");
+  const std::string map = kSource + "/maps/default.json";
+  ASSERT_EQ(run("plan " + map + " --out " + out.string()).code, 0);
+  const std::string plan = (out / "plan.json").string();
+  // Every leg after the first says where it starts, and the fix agrees with the point.
+  const nlohmann::json p = nlohmann::json::parse(file_text(out / "plan.json"));
+  for (std::size_t k = 1; k < p.at("legs").size(); ++k) {
+    const auto& leg = p.at("legs")[k];
+    EXPECT_EQ(leg.at("departure_point").size(), 2u);
+    EXPECT_GT(leg.at("clearance_m").get<double>(), 0);
+    const std::string reference = leg.at("from_landmark").at("reference");
+    EXPECT_TRUE(reference == "point" || (reference == "first_vertex" && leg.at("from") == "S1")) << reference;
+    EXPECT_GE(leg.at("from_landmark").at("bearing_deg").get<double>(), 0);
+    EXPECT_LT(leg.at("from_landmark").at("bearing_deg").get<double>(), 360);
+    EXPECT_GT(leg.at("from_landmark").at("range_m").get<double>(), 0);
+  }
+  const Result dives = run("simulate " + map + " " + plan + " --dive 300 --out " + (out / "dives").string());
+  EXPECT_EQ(dives.code, 0) << dives.output;
+  EXPECT_NE(dives.output.find("300 succeeded, 0 failed"), std::string::npos) << dives.output;
+  EXPECT_TRUE(fs::exists(out / "dives" / "dives.local.geojson"));
+  const Result naive = run("simulate " + map + " " + plan + " --dive 300 --switch-at-detection --out " +
+                           (out / "naive").string());
+  EXPECT_EQ(naive.code, 1) << naive.output;
+  EXPECT_NE(naive.output.find("FIRST FAILURE dive"), std::string::npos) << naive.output;
+  // The printed command flies the failing dive again, alone, and fails the same way.
+  const auto at = naive.output.find("reproduce: revisit ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string again = naive.output.substr(at + 19, naive.output.find('\n', at) - at - 19);
+  const Result replay = run(again + " --out " + (out / "replay").string());
+  EXPECT_EQ(replay.code, 1) << replay.output;
+  EXPECT_NE(replay.output.find("0 succeeded, 1 failed"), std::string::npos) << replay.output;
+  // Bad uses exit 2.
+  for (const std::string& bad :
+       {std::string(" --dive 0"), std::string(" --dive 5 --leg 1 --point 30 100"),
+        std::string(" --switch-at-detection"), std::string(" --dive 5 --first-dive -1")})
+    EXPECT_EQ(run("simulate " + map + " " + plan + bad + " --out " + (out / "bad").string()).code, 2) << bad;
+  EXPECT_FALSE(fs::exists(out / "bad"));
+}
+
+TEST(Cli, APlanWhoseFixDisagreesWithItsDeparturePointIsRefused) {
+  const fs::path out = fresh_dir("fix");
+  const std::string map = kSource + "/maps/default.json";
+  ASSERT_EQ(run("plan " + map + " --out " + out.string()).code, 0);
+  nlohmann::json p = nlohmann::json::parse(file_text(out / "plan.json"));
+  p["legs"][1]["from_landmark"]["range_m"] = p["legs"][1]["from_landmark"]["range_m"].get<double>() + 0.5;
+  const fs::path bad = out / "moved.json";
+  std::ofstream(bad) << p.dump(2);
+  const Result r = run("simulate " + map + " " + bad.string() + " --dive 5 --out " + (out / "d").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("legs[1].from_landmark"), std::string::npos) << r.output;
+  // A plan without departure points (an older plan.json) cannot fly relocations.
+  p = nlohmann::json::parse(file_text(out / "plan.json"));
+  for (auto& leg : p["legs"])
+    leg.erase("departure_point"), leg.erase("clearance_m"), leg.erase("from_landmark");
+  std::ofstream(bad) << p.dump(2);
+  const Result old = run("simulate " + map + " " + bad.string() + " --dive 5 --out " + (out / "d").string());
+  EXPECT_EQ(old.code, 2) << old.output;
+  EXPECT_NE(old.output.find("has no departure_point"), std::string::npos) << old.output;
+}
+
 TEST(Cli, ValidateListsEveryProblemAndExitsTwo) {
   const std::string map = kSource + "/tests/data/bad/many_problems.json";
   const Result r = run("validate " + map);

@@ -6,7 +6,9 @@
 #include <random>
 #include <type_traits>
 
+#include "disk_check.h"
 #include "raw_sensor.h"
+#include "revisit/geometry/clearance.h"
 #include "revisit/geometry/directions.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
@@ -337,6 +339,62 @@ TEST(Minkowski, ReducedConvolutionAgreesWithDecomposition) {
     EXPECT_TRUE(symmetric_difference(rc, dec).is_empty());
     EXPECT_GT(area_approx(rc), 0);
   }
+}
+
+// ---- clearance: the departure point's disk (issue #25) --------------------------------------
+
+TEST(Clearance, TheLargestDiskOfKnownShapesIsFoundAndCertified) {
+  struct Case {
+    const char* name;
+    PolygonSet set;
+    double optimum;  // the largest inscribed radius
+  };
+  // A 10 × 4 rectangle (radius 2); a 10 × 10 square with a 2 × 2 hole in its middle and an L
+  // of two 6 × 2 arms (see below).
+  PolygonSet holed(make_polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  holed.difference(make_polygon({{4, 4}, {6, 4}, {6, 6}, {4, 6}}));
+  PolygonSet ell(make_polygon({{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 6}, {0, 6}}));
+  const std::vector<Case> cases{
+      {"rectangle", PolygonSet(make_polygon({{0, 0}, {10, 0}, {10, 4}, {0, 4}})), 2},
+      {"square with a hole", holed, 0},
+      {"L", ell, 0}};
+  for (const Case& c : cases) {
+    const std::optional<Disk> d = largest_inscribed_disk(InnerSet(c.set));
+    ASSERT_TRUE(d) << c.name;
+    if (c.optimum > 0) {
+      EXPECT_LE(d->radius_m, c.optimum) << c.name;
+      EXPECT_GE(d->radius_m, c.optimum * (1 - 2e-3)) << c.name;
+    } else {
+      // A best disk sits in a corner: centre (x, x), radius x, touching two outer sides and a
+      // reflex corner (k, k) — the hole's (4, 4), or the L's inner corner (2, 2): √2·(k − x) = x,
+      // x = k√2 / (1 + √2): 2.343 (more than the radius 2 of the strips beside the hole) and
+      // 1.172 (more than the arms' half width 1).
+      const double k = std::string(c.name) == "L" ? 2 : 4;
+      EXPECT_NEAR(d->radius_m, k * std::sqrt(2.0) / (1 + std::sqrt(2.0)), 2e-3 * 10) << c.name;
+    }
+    EXPECT_TRUE(testing::disk_inside_exactly(c.set, d->centre, d->radius_m)) << c.name;
+    EXPECT_EQ(certified_clearance(c.set, d->centre), d->radius_m) << c.name;
+    // Moved by its radius towards the boundary, the disk leaves the set.
+    const Vec2 moved = testing::moved_towards_boundary(to_plain(c.set), d->centre, d->radius_m);
+    EXPECT_FALSE(testing::disk_inside_exactly(c.set, moved, d->radius_m)) << c.name;
+    EXPECT_LT(certified_clearance(c.set, moved), d->radius_m * 0.01) << c.name;
+  }
+}
+
+TEST(Clearance, IsExactOnTheBoundaryAndOutside) {
+  const PolygonSet square(make_polygon({{0, 0}, {2, 0}, {2, 2}, {0, 2}}));
+  // A vertex, an edge point, an outside point: no disk at all.
+  EXPECT_EQ(certified_clearance(square, {0, 0}), 0);
+  EXPECT_EQ(certified_clearance(square, {1, 0}), 0);
+  EXPECT_EQ(certified_clearance(square, {3, 1}), 0);
+  // The centre: the radius stays strictly below 1 (the closed disk off the boundary), by the
+  // rounding only.
+  const double r = certified_clearance(square, {1, 1});
+  EXPECT_LT(r, 1);
+  EXPECT_GT(r, 1 - 2e-6);
+  // Just inside an edge: as far as the edge, less rounding.
+  EXPECT_NEAR(certified_clearance(square, {1, 1e-3}), 1e-3, 2e-6);
+  EXPECT_FALSE(largest_inscribed_disk(InnerSet(PolygonSet())));
 }
 
 }  // namespace

@@ -15,8 +15,11 @@
 #include <random>
 #include <sstream>
 
+#include "disk_check.h"
 #include "field_map.h"
 #include "revisit/core/plain_geometry.h"
+#include "revisit/core/units.h"
+#include "revisit/geometry/clearance.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/motion/bounds.h"
@@ -140,6 +143,52 @@ TEST(Planner, TheLargestLinkIsTheExhaustiveMaximum) {
       }
   }
   EXPECT_GE(compared, 4);  // enough valid edges to mean something
+}
+
+/// The clearances of every working heading by brute force, with a relocation error r: the
+/// departure set Dep ∩ (BACKF ⊖ r) must be non-empty, and the disk is sought in Dep ∩ BACKF.
+std::vector<std::pair<long, double>> clearances_by_brute_force(const motion::Scene& scene, int from, int to,
+                                                               double r) {
+  std::vector<std::pair<long, double>> out;
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    const motion::LegQuery q{from, to, k, DepartureMethod::SeeWhileLeaving, r, std::nullopt};
+    if (motion::leg_link(scene, q).departure->is_empty()) continue;
+    motion::LegQuery link = q;
+    link.relocation_error_m = 0;
+    out.push_back({k, geometry::largest_inscribed_disk(motion::leg_link(scene, link).departure)->radius_m});
+  }
+  return out;
+}
+
+TEST(Planner, ALegWhoseLargestLinkIsTooNarrowForTheRelocationTakesOneThatIsWideEnough) {
+  // The default map's edges from L1 and L2 with a relocation error of 0.5 m: where the
+  // largest link's departure point has less clearance than that, the edge takes a heading
+  // that has it when one exists, and otherwise the widest of all (brute force).
+  const Map m = default_map();
+  motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
+  PlanOptions o;
+  o.relocation_error_m = 0.5;
+  int compared = 0;
+  for (int from = 0; from < 2; ++from)
+    for (int to = 0; to < std::min(8, scene.landmark_count()); ++to) {
+      if (to == from) continue;
+      const EdgeResult e = evaluate_edge(scene, from, to, o, HeadingChoice::Largest);
+      const auto all = clearances_by_brute_force(scene, from, to, o.relocation_error_m);
+      ASSERT_EQ(e.valid, !all.empty()) << from << " -> " << to;
+      if (!e.valid) continue;
+      double widest = 0;
+      for (const auto& [k, r] : all) widest = std::max(widest, r);
+      const auto mine =
+          std::find_if(all.begin(), all.end(), [&](const auto& c) { return c.first == e.cell; });
+      ASSERT_NE(mine, all.end()) << from << " -> " << to;
+      EXPECT_EQ(e.clearance_m, mine->second) << from << " -> " << to;
+      if (widest >= o.relocation_error_m)
+        EXPECT_GE(e.clearance_m, o.relocation_error_m) << from << " -> " << to;
+      else
+        EXPECT_EQ(e.clearance_m, widest) << from << " -> " << to;
+      ++compared;
+    }
+  EXPECT_GE(compared, 4);
 }
 
 TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {
@@ -363,6 +412,65 @@ TEST(Planner, MemoryBudgetHoldsThePeakAndGivesTheSamePlan) {
   EXPECT_EQ(plan_without_parameters(dir / "free" / "plan.json"),
             plan_without_parameters(dir / "held" / "plan.json"));
   std::filesystem::remove_all(dir);
+}
+
+// ---- departure points (issue #25) ------------------------------------------------------------
+
+TEST(Planner, EveryDeparturePointsClearanceDiskLiesInsideTheExactDepartureSet) {
+  // Both sonars: the paper's (default map, both methods) and a 130° / 100 m imaging sonar.
+  struct Case {
+    std::string map;
+    DepartureMethod method;
+  };
+  const std::vector<Case> cases{{"default.json", DepartureMethod::SeeWhileLeaving},
+                                {"default.json", DepartureMethod::TurnOnTheSpot},
+                                {"keywest-imaging.json", DepartureMethod::SeeWhileLeaving}};
+  for (const Case& c : cases) {
+    const Map m = io::read_map(kSource + "/maps/" + c.map);
+    const Plan p = plan_with(m, c.method);
+    ASSERT_EQ(p.status, PlanStatus::Found) << c.map << ": " << p.reason;
+    ASSERT_GE(p.legs.size(), 2u) << c.map;
+    for (const Leg& leg : p.legs) {
+      if (leg.from < 0) continue;
+      const std::string name = c.map + " leg " + std::to_string(leg.from) + " -> " + std::to_string(leg.to);
+      EXPECT_GT(leg.clearance_m, 0) << name;
+      EXPECT_TRUE(testing::disk_inside_exactly(leg.departure, leg.departure_point, leg.clearance_m)) << name;
+      // It fails when the point is moved by the clearance towards the set's boundary.
+      const Vec2 moved = testing::moved_towards_boundary(geometry::to_plain(leg.departure),
+                                                         leg.departure_point, leg.clearance_m);
+      EXPECT_FALSE(testing::disk_inside_exactly(leg.departure, moved, leg.clearance_m)) << name;
+      // A disk inside the set is no larger than the set.
+      EXPECT_LE(kPi * leg.clearance_m * leg.clearance_m, leg.departure_area_m2 * (1 + 1e-9)) << name;
+    }
+  }
+}
+
+TEST(Planner, WithARelocationErrorTheDeparturePointIsInTheErodedSetAndTheDiskInTheLink) {
+  // D = Dep ∩ (BACKF ⊖ r) is written; the disk is sought in Dep ∩ BACKF (BACKF eroded once).
+  // A clearance of at least r puts the centre in D.
+  const Map m = default_map();
+  motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
+  PlanOptions o;
+  o.relocation_error_m = 0.2;
+  o.explain_with_launch = false;
+  const Plan p = plan(scene, o);
+  ASSERT_EQ(p.status, PlanStatus::Found) << p.reason;
+  int relocatable = 0;
+  for (const Leg& leg : p.legs) {
+    if (leg.from < 0) continue;
+    motion::LegQuery q;
+    q.from = leg.from;
+    q.to = leg.to;
+    q.cell = leg.cell;
+    const InnerSet link = motion::leg_link(scene, q).departure;
+    EXPECT_TRUE(testing::disk_inside_exactly(link, leg.departure_point, leg.clearance_m));
+    if (leg.clearance_m >= o.relocation_error_m) {
+      ++relocatable;
+      EXPECT_EQ(geometry::locate(leg.departure, geometry::exact_point(leg.departure_point)),
+                Certainty::Inside);
+    }
+  }
+  EXPECT_GT(relocatable, 0);
 }
 
 }  // namespace

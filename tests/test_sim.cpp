@@ -284,7 +284,7 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   start.from = -1;
   start.to = 0;
   start.heading_deg = 180;
-  start.departure_point = m.start.shape.front();
+  start.start_point = m.start.shape.front();
   p.legs = {start};
   // Nothing in the way: L1 is seen at 40 − 20 − 15 = 5 m.
   Trajectory t = simulate_trajectory(m, p, 0, {0, 40}, 5);
@@ -346,7 +346,7 @@ TEST(Simulation, PositionErrorsAreWorstCase) {
   io::PlanLeg start;
   start.to = 0;
   start.heading_deg = 180;
-  start.departure_point = m.start.shape.front();
+  start.start_point = m.start.shape.front();
   p.legs = {start};
   // The goal L1 is seen when its farthest possible position is: 0.5 m later.
   m.landmarks[0].position_error_m = 0.5;
@@ -384,7 +384,7 @@ TEST(PlanFile, ReadsAPlan) {
   EXPECT_EQ(p.legs[0].from, -1);
   EXPECT_EQ(p.legs[0].to, 0);
   EXPECT_EQ(p.legs[1].to, 1);  // the target comes after the landmarks
-  ASSERT_TRUE(p.legs[0].departure_point);
+  ASSERT_TRUE(p.legs[0].start_point);
   EXPECT_EQ(p.legs[0].distance_m[1], 6);
   ASSERT_EQ(p.legs[1].departure.size(), 1u);
   EXPECT_EQ(p.legs[1].departure[0].outer.size(), 4u);  // the closing position is dropped

@@ -20,6 +20,7 @@
 #include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
 #include "revisit/sim/detection.h"
+#include "revisit/sim/dive.h"
 #include "revisit/sim/simulate.h"
 #include "revisit/sim/tightness.h"
 
@@ -28,10 +29,10 @@
 namespace revisit::sim {
 namespace {
 
-TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
+TEST(Simulation, GeneratedMapsHaveNoFailingTrajectoryNorDive) {
   constexpr int kMaps = 36;
   int found[3] = {0, 0, 0};
-  long trajectories = 0, failures = 0;
+  long trajectories = 0, failures = 0, dives_flown = 0, dives_failed = 0;
   double planning_s = 0, simulating_s = 0;
   std::string failed;
   for (int i = 0; i < kMaps; ++i) {
@@ -56,14 +57,28 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectory) {
         failures += r.failures;
       }
       failed += describe(map, p.file, report);
+      // Whole dives (issue #25): relocating on each departure point, a certified plan fails none.
+      DiveOptions d;
+      d.dives = 300;
+      d.seed = 11;
+      const DiveReport dives = simulate_dives(map, p.file, d);
+      dives_flown += dives.dives;
+      dives_failed += dives.failed;
+      if (dives.first_failure)
+        failed += map.name + " method " + std::to_string(method) + ": dive " +
+                  std::to_string(dives.first_failure->index) + " fails on leg " +
+                  std::to_string(dives.first_failure->failed_leg()) + ": " +
+                  dives.first_failure->legs.back().detail + "\n";
     }
   }
   std::printf(
       "generated maps: %d; plans found: method 1 %d (%.0f %%), method 2 %d (%.0f %%); %ld trajectories, "
-      "%ld failures; planning %.1f s, simulation %.1f s\n",
+      "%ld failures; %ld dives, %ld failed; planning %.1f s, simulation %.1f s\n",
       kMaps, found[1], 100.0 * found[1] / kMaps, found[2], 100.0 * found[2] / kMaps, trajectories, failures,
-      planning_s, simulating_s);
+      dives_flown, dives_failed, planning_s, simulating_s);
   EXPECT_EQ(failures, 0) << failed;
+  EXPECT_EQ(dives_failed, 0) << failed;
+  EXPECT_GT(dives_flown, 0);
   // The generator is meant to give the planner work: some plans for each method.
   EXPECT_GT(found[1], 0);
   EXPECT_GT(found[2], 0);

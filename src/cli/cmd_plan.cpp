@@ -25,6 +25,8 @@ namespace {
 // --memory-mb bounds: under 64 MiB the process (libraries, map, prototypes) barely fits.
 constexpr int kMinMemoryMb = 64;
 constexpr int kMaxMemoryMb = 1 << 20;
+// Whole dives drawn on plan.html (seed 1, the first two at the extreme biases and speeds).
+constexpr int kPageDives = 20;
 
 /// This process's peak resident memory, MiB, from /proc/self/status (VmHWM: the memory of
 /// this program image only — getrusage would also count what a parent held when it forked
@@ -72,13 +74,44 @@ io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, c
   return f;
 }
 
+/// Legs whose relocation may miss their departure point by more than the clearance: the
+/// relocation error, plus the departure landmark's position error (the sonar fix measures the
+/// vehicle from where the landmark truly is). Those dives are not certified: say so by leg.
+void warn_relocations(const motion::Scene& scene, const planning::Plan& plan, double relocation_error_m) {
+  std::fflush(stdout);  // after the table
+  for (const planning::Leg& leg : plan.legs) {
+    if (leg.from < 0) continue;
+    const double e = scene.landmark(leg.from).position_error_m;
+    if (relocation_error_m + e <= leg.clearance_m) continue;
+    const std::string name = node_id(scene, leg.from) + " -> " + node_id(scene, leg.to);
+    if (e >= leg.clearance_m)
+      std::fprintf(
+          stderr,
+          "revisit: warning: leg %s cannot be relocated with certainty: its clearance is %s m but %s's "
+          "position error is %s m (the sonar fix places the vehicle from where the landmark truly "
+          "is); the legs are certified, a dive through this one is not\n",
+          name.c_str(), fixed(leg.clearance_m, 3).c_str(), node_id(scene, leg.from).c_str(),
+          fixed(e, 3).c_str());
+    else
+      std::fprintf(
+          stderr,
+          "revisit: warning: leg %s needs a relocation within %s m%s; --relocation-error-m is %s: a "
+          "dive through this leg is not certified (plan with a smaller --relocation-error-m, or "
+          "relocate more precisely)\n",
+          name.c_str(), fixed(leg.clearance_m - e, 3).c_str(),
+          e > 0 ? (" (its clearance less " + node_id(scene, leg.from) + "'s position error)").c_str() : "",
+          fixed(relocation_error_m, 3).c_str());
+  }
+}
+
 void print_table(const motion::Scene& scene, const planning::Plan& plan) {
-  std::printf("%-8s %-8s %12s %14s %19s %19s\n", "from", "to", "heading_deg", "departure_m2", "distance_m",
-              "duration_s");
+  std::printf("%-8s %-8s %12s %14s %12s %19s %19s\n", "from", "to", "heading_deg", "departure_m2",
+              "clearance_m", "distance_m", "duration_s");
   for (const planning::Leg& leg : plan.legs)
-    std::printf("%-8s %-8s %12.2f %14.3f %8.1f .. %7.1f %8.1f .. %7.1f\n", node_id(scene, leg.from).c_str(),
-                node_id(scene, leg.to).c_str(), leg.heading_deg, leg.departure_area_m2, leg.distance_m[0],
-                leg.distance_m[1], leg.duration_s[0], leg.duration_s[1]);
+    std::printf("%-8s %-8s %12.2f %14.3f %12s %8.1f .. %7.1f %8.1f .. %7.1f\n",
+                node_id(scene, leg.from).c_str(), node_id(scene, leg.to).c_str(), leg.heading_deg,
+                leg.departure_area_m2, leg.from < 0 ? "-" : fixed(leg.clearance_m, 3).c_str(),
+                leg.distance_m[0], leg.distance_m[1], leg.duration_s[0], leg.duration_s[1]);
   if (plan.tour.size() > 1) {
     std::string tour;
     for (int t : plan.tour) tour += (tour.empty() ? "" : " -> ") + scene.landmark(t).id;
@@ -141,8 +174,20 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
       io::Properties d{{"layer", "departure"}, {"side", "inner"}};
       d.insert(d.end(), p.begin(), p.end());
       layers.add_polygon_set(leg.written_departure, d);
+      // Where the relocation brings the vehicle, and the disk it may land in.
+      io::Properties dp{{"layer", "departure_point"}, {"clearance_m", leg.clearance_m}};
+      dp.insert(dp.end(), p.begin(), p.end());
+      layers.add_point(leg.departure_point, dp);
     }
-    io::Properties l{{"layer", "leg"}};
+    io::Properties l{{"layer", "leg"},
+                     {"distance_min_m", leg.distance_m[0]},
+                     {"distance_max_m", leg.distance_m[1]},
+                     {"duration_min_s", leg.duration_s[0]},
+                     {"duration_max_s", leg.duration_s[1]}};
+    if (leg.from >= 0) {
+      l.push_back({"departure_area_m2", leg.departure_area_m2});
+      l.push_back({"clearance_m", leg.clearance_m});
+    }
     l.insert(l.end(), p.begin(), p.end());
     layers.add_line({node_point(scene, leg.from), node_point(scene, leg.to)}, l);
   }
@@ -196,6 +241,12 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
     if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
   for (const planning::Leg& l : plan.legs)
     fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
+  const io::Style clearance = paint("none", "#d400d4", 1.0, 0);
+  for (const planning::Leg& l : plan.legs)
+    if (l.from >= 0) {
+      fig.add_circle(l.departure_point, l.clearance_m, clearance);
+      fig.add_marker(l.departure_point, io::Marker::Dot, 4, "#d400d4");
+    }
   for (int i = 0; i < scene.landmark_count(); ++i)
     draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
   fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
@@ -206,6 +257,7 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
   if (o.full_graph) fig.add_legend_entry(edge, "valid edges (certified links)");
   if (plan.launch) fig.add_legend_entry(launch, "launch region (where a plan would exist)");
   fig.add_legend_entry(departure, "departure sets of the plan's legs");
+  if (plan.legs.size() > 1) fig.add_legend_entry(clearance, "departure points and their clearance disks");
   fig.add_legend_entry(leg, "the plan");
   fig.add_scale_bar();
   return fig.to_string();
@@ -282,7 +334,8 @@ int run_plan(const PlanCliOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (seconds > 1) std::fprintf(stderr, "\n");
 
-  out.write("plan.json", io::plan_json(plan_file(scene, plan, o), scene.map()));
+  const io::PlanFile file = plan_file(scene, plan, o);
+  out.write("plan.json", io::plan_json(file, scene.map()));
   io::FeatureCollection layers;
   try {
     layers = plan_layers(scene, plan, o);
@@ -293,11 +346,22 @@ int run_plan(const PlanCliOptions& o) {
   }
   const std::vector<std::string> layer_files = io::write_layers(out, "layers", layers, map.origin);
   out.write("plan.svg", plan_svg(scene, plan, o));
-  if (o.html)
-    out.write("plan.html", viz::html_page("plan " + map.name, {{layer_files.front(), layers.to_string()}}));
+  if (o.html) {
+    std::vector<viz::LayerFile> page{{layer_files.front(), layers.to_string()}};
+    if (file.found) {
+      // What the vehicle will do: the tracks of a few whole dives (simulate --dive).
+      sim::DiveOptions dives;
+      dives.dives = kPageDives;
+      dives.kept_dives = kPageDives;
+      page.push_back(
+          {"dives.local.geojson", dive_layers(map, file, sim::simulate_dives(map, file, dives)).to_string()});
+    }
+    out.write("plan.html", viz::html_page("plan " + map.name, page));
+  }
   out.commit();
   if (plan.status == planning::PlanStatus::Found) {
     print_table(scene, plan);
+    warn_relocations(scene, plan, o.relocation_error_m);
   } else {
     std::printf("no plan at this resolution: %s\n", plan.reason.c_str());
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "common.h"
@@ -14,6 +15,7 @@
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
 #include "revisit/io/plan_file.h"
+#include "revisit/sim/dive.h"
 #include "revisit/sim/simulate.h"
 
 namespace revisit::cli {
@@ -28,6 +30,9 @@ struct SimulateCliOptions {
   int leg = -1;  ///< replay one trajectory of this leg (with --point, --delta-deg)
   std::vector<double> point;
   double delta_deg = 0;
+  std::optional<long> dives;  ///< --dive N: fly N whole dives (none: simulate the legs one by one)
+  long first_dive = 0;
+  bool switch_at_detection = false;
 };
 
 std::string g17(double v) {
@@ -206,6 +211,56 @@ int run_replay(const Map& map, const io::PlanFile& plan, const SimulateCliOption
   return t.ok() ? 0 : 1;
 }
 
+int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions& o) {
+  if (!plan.found) {
+    std::printf("no plan to fly (%s): %s\n", o.plan.c_str(), plan.reason.c_str());
+    return 1;
+  }
+  if (*o.dives < 1 || *o.dives > 10000000)
+    throw Error("--dive: must be from 1 to 10000000 dives (got " + std::to_string(*o.dives) +
+                "); use e.g. 1000");
+  if (o.first_dive < 0) throw Error("--first-dive: must be a dive index >= 0");
+  io::OutputDir out(o.out, {"dives.local.geojson", "dives.geojson"});
+  sim::DiveOptions options;
+  options.dives = *o.dives;
+  options.seed = o.seed;
+  options.first_dive = o.first_dive;
+  options.switch_at_detection = o.switch_at_detection;
+  const auto started = std::chrono::steady_clock::now();
+  const sim::DiveReport report = sim::simulate_dives(map, plan, options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  io::write_layers(out, "dives", dive_layers(map, plan, report), map.origin);
+  out.commit();
+  const char* rule = o.switch_at_detection ? "switching legs at the first detection (no relocation)"
+                                           : "relocating to each leg's departure point";
+  std::printf("%-4s %-8s %-8s %11s %12s %14s\n", "leg", "from", "to", "heading_deg", "clearance_m",
+              "failed dives");
+  for (std::size_t k = 0; k < plan.legs.size(); ++k) {
+    const io::PlanLeg& leg = plan.legs[k];
+    std::printf("%-4zu %-8s %-8s %11.2f %12s %14ld\n", k, io::node_name(map, leg.from).c_str(),
+                io::node_name(map, leg.to).c_str(), leg.heading_deg,
+                leg.relocation ? fixed(leg.relocation->clearance_m, 3).c_str() : "-",
+                report.failures_per_leg[k]);
+  }
+  if (const auto& f = report.first_failure) {
+    const std::size_t k = static_cast<std::size_t>(f->failed_leg());
+    const sim::FlownLeg& leg = f->legs.back();
+    std::printf("FIRST FAILURE dive %ld (bias %s deg, speed factor %s) on leg %zu (%s): %s: %s\n", f->index,
+                g17(f->bias_deg).c_str(), g17(f->speed_factor).c_str(), k,
+                leg_name(map, plan.legs[k]).c_str(), sim::outcome_name(leg.outcome).c_str(),
+                leg.detail.c_str());
+    std::printf("  reproduce: revisit simulate %s %s --dive 1 --first-dive %ld --seed %" PRIu64 "%s\n",
+                o.map.c_str(), o.plan.c_str(), f->index, report.seed,
+                o.switch_at_detection ? " --switch-at-detection" : "");
+  }
+  std::printf("flew %ld dives in %.2f s (seed %" PRIu64
+              ", %s): %ld succeeded, %ld failed (%.1f %%); wrote %s\n",
+              report.dives, seconds, report.seed, rule, report.dives - report.failed, report.failed,
+              100.0 * static_cast<double>(report.failed) / static_cast<double>(report.dives),
+              out.final_path("dives.local.geojson").string().c_str());
+  return report.failed == 0 ? 0 : 1;
+}
+
 int run_simulate(const SimulateCliOptions& o) {
   const Map map = io::read_map(o.map);
   if (o.samples < 1 || o.samples > 1000000)
@@ -213,11 +268,50 @@ int run_simulate(const SimulateCliOptions& o) {
                 "); each trajectory is simulated and drawn, and a million already bounds the failure rate "
                 "to about 1e-6; use e.g. 2000");
   const io::PlanFile plan = io::read_plan(o.plan, map);
+  if (o.dives || o.switch_at_detection || o.first_dive != 0) {
+    if (o.leg >= 0 || !o.point.empty())
+      throw Error("--dive: flies whole dives; --leg and --point replay one leg: give one or the other");
+    if (!o.dives) throw Error("--switch-at-detection and --first-dive go with --dive N");
+    return run_dives(map, plan, o);
+  }
   if (o.leg >= 0 || !o.point.empty()) return run_replay(map, plan, o);
   return simulate_plan_file(map, o.map, o.plan, o.samples, o.seed, o.out);
 }
 
 }  // namespace
+
+io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, const sim::DiveReport& report) {
+  io::FeatureCollection layers;
+  layers.set_name("dives " + map.name);
+  if (map.origin) layers.set_origin(*map.origin);
+  for (const sim::Dive& d : report.kept) {
+    for (std::size_t k = 0; k < d.legs.size(); ++k) {
+      const sim::FlownLeg& f = d.legs[k];
+      const io::PlanLeg& leg = plan.legs[k];
+      const Vec2 end{f.departure.x + f.end_m * std::cos(f.course_rad),
+                     f.departure.y + f.end_m * std::sin(f.course_rad)};
+      io::Properties p{{"layer", "track"},
+                       {"dive", static_cast<double>(d.index)},
+                       {"from", io::node_name(map, leg.from)},
+                       {"to", io::node_name(map, leg.to)},
+                       {"heading_deg", leg.heading_deg},
+                       {"leg", static_cast<double>(k)},
+                       {"speed_mps", map.motion.speed_mps * d.speed_factor},
+                       {"bias_deg", d.bias_deg},
+                       {"label", f.outcome == sim::Outcome::Ok ? "ok" : "failure"}};
+      if (f.outcome != sim::Outcome::Ok) p.push_back({"failure", f.detail});
+      layers.add_line({f.departure, end}, p);
+      if (k + 1 < d.legs.size() && plan.legs[k + 1].relocation) {
+        const Vec2 next = d.legs[k + 1].departure;
+        if (next.x != end.x || next.y != end.y)
+          layers.add_line({end, next}, {{"layer", "relocation"},
+                                        {"dive", static_cast<double>(d.index)},
+                                        {"to", io::node_name(map, plan.legs[k + 1].from)}});
+      }
+    }
+  }
+  return layers;
+}
 
 int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
                        std::uint64_t seed, const std::string& out_dir) {
@@ -268,6 +362,13 @@ void add_simulate(CLI::App& app, Runner& run) {
   sub->add_option("--leg", o->leg, "replay one trajectory of this leg (with --point and --delta-deg)");
   sub->add_option("--point", o->point, "replay: departure point X Y, local metres")->expected(2);
   sub->add_option("--delta-deg", o->delta_deg, "replay: heading error, degrees (counter-clockwise positive)");
+  sub->add_option("--dive", o->dives,
+                  "fly N whole dives from the start to the target, relocating to each leg's departure point");
+  sub->add_option("--first-dive", o->first_dive,
+                  "with --dive: the index of the first dive (to fly one again)");
+  sub->add_flag(
+      "--switch-at-detection", o->switch_at_detection,
+      "with --dive: the naive rule, turn to the next heading at the first detection (no relocation)");
   sub->callback([&run, o] { run = [o] { return run_simulate(*o); }; });
 }
 

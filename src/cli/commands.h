@@ -9,6 +9,9 @@
 #include <string>
 
 #include "revisit/core/map.h"
+#include "revisit/io/geojson.h"
+#include "revisit/io/plan_file.h"
+#include "revisit/sim/dive.h"
 
 namespace revisit::cli {
 
@@ -35,5 +38,10 @@ void add_simulate(CLI::App& app, Runner& run);
 /// plan file that does not match the map.
 int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
                        std::uint64_t seed, const std::string& out_dir);
+
+/// Dives flown for a picture: layer "track" (one line per leg flown: dive, leg, from, to,
+/// heading_deg, speed_mps (the dive's), bias_deg, label ok|failure, failure) and layer "relocation" (from a
+/// detection to where the next leg started), for the dives `report` kept.
+io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, const sim::DiveReport& report);
 
 }  // namespace revisit::cli

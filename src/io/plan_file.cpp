@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "revisit/core/error.h"
+#include "revisit/core/units.h"
 #include "revisit/io/user_file.h"
 
 namespace revisit::io {
@@ -322,7 +323,9 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     const std::string w = "legs[" + std::to_string(i) + "]";
     const json& l = legs[i];
     PlanLeg leg;
-    r.keys(l, w, {"from", "to", "heading_deg", "departure", "departure_area_m2", "distance_m", "duration_s"});
+    r.keys(l, w,
+           {"from", "to", "heading_deg", "departure", "departure_area_m2", "distance_m", "duration_s",
+            "departure_point", "clearance_m", "from_landmark"});
     const std::string from = r.id(r.member(l, w, "from"), w + ".from");
     const std::string to = r.id(r.member(l, w, "to"), w + ".to");
     auto known = [&](const std::string& id, const std::string& where) {
@@ -376,11 +379,11 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
       if (leg.from >= 0)
         r.fail(w + ".departure", "is a Point but only the start leg may leave from a point",
                "write the departure set as a MultiPolygon");
-      leg.departure_point =
+      leg.start_point =
           r.position(r.member(dep, w + ".departure", "coordinates"), w + ".departure.coordinates");
       const Vec2 s = map.start.shape.front();
-      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.departure_point->x ||
-          s.y != leg.departure_point->y)
+      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.start_point->x ||
+          s.y != leg.start_point->y)
         r.fail(w + ".departure", "the start point differs from the map's start",
                "simulate the plan with the map it was made for");
     } else if (type == "MultiPolygon") {
@@ -391,6 +394,35 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
       r.fail(w + ".departure.type",
              "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + printable(type) + "\"",
              "write the departure set as a GeoJSON MultiPolygon in local metres");
+    }
+    if (l.contains("departure_point") || l.contains("clearance_m") || l.contains("from_landmark")) {
+      if (leg.from < 0)
+        r.fail(w + ".departure_point", "the start leg has no relocation (it leaves from the start)",
+               "give a plan.json written by `revisit plan`");
+      const Vec2 c = r.position(r.member(l, w, "departure_point"), w + ".departure_point");
+      const double clearance = r.number(r.member(l, w, "clearance_m"), w + ".clearance_m");
+      if (!(clearance > 0))
+        r.fail(w + ".clearance_m", "must be a radius > 0 (metres)",
+               "give a plan.json written by `revisit plan`");
+      const json& f = r.member(l, w, "from_landmark");
+      r.keys(f, w + ".from_landmark", {"range_m", "bearing_deg", "reference"});
+      const Relocation expected = relocation_at(landmark_at(map, leg.from), c, clearance);
+      const double range =
+          r.number(r.member(f, w + ".from_landmark", "range_m"), w + ".from_landmark.range_m");
+      const double bearing =
+          r.number(r.member(f, w + ".from_landmark", "bearing_deg"), w + ".from_landmark.bearing_deg");
+      const std::string reference =
+          r.text(r.member(f, w + ".from_landmark", "reference"), w + ".from_landmark.reference");
+      // The fix and the point must agree (to a micrometre): the vehicle flies the fix.
+      const double turn = std::remainder(bearing - expected.bearing_deg, 360.0);
+      if (reference != expected.reference || !(std::abs(range - expected.range_m) <= 1e-6) ||
+          !(std::abs(turn) * kPi / 180 * expected.range_m <= 1e-6))
+        r.fail(w + ".from_landmark",
+               "does not place departure_point from landmark " + landmark_at(map, leg.from).id +
+                   " (expected " + expected.reference + ", range_m " + json(expected.range_m).dump() +
+                   ", bearing_deg " + json(expected.bearing_deg).dump() + ")",
+               "give a plan.json written by `revisit plan` with the map it was made for");
+      leg.relocation = expected;
     }
     if (l.contains("distance_m")) {
       const json& d = l.at("distance_m");
@@ -411,6 +443,21 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
   if (!plan.found && !plan.legs.empty())
     r.fail("legs", "a no_plan file has legs", "give a plan.json written by `revisit plan`");
   return plan;
+}
+
+Relocation relocation_at(const Landmark& departure, const Vec2& point, double clearance_m) {
+  Relocation c;
+  c.point = point;
+  c.clearance_m = clearance_m;
+  c.reference = departure.is_point() ? "point" : "first_vertex";
+  const Vec2 ref = departure.shape.front();
+  const double dx = point.x - ref.x, dy = point.y - ref.y;
+  c.range_m = std::hypot(dx, dy);
+  // Compass bearing: clockwise from North (y), so atan2(east, north).
+  double b = std::atan2(dx, dy) * 180 / kPi;
+  if (b < 0) b += 360;
+  c.bearing_deg = b >= 360 ? 0 : b;
+  return c;
 }
 
 PlanFile read_plan(const std::string& path, const Map& map) {
@@ -436,8 +483,8 @@ json multipolygon(const PlainPolygonSet& set) {
 }
 
 json departure(const PlanLeg& leg) {
-  if (!leg.departure_point) return multipolygon(leg.departure);
-  return {{"type", "Point"}, {"coordinates", {leg.departure_point->x, leg.departure_point->y}}};
+  if (!leg.start_point) return multipolygon(leg.departure);
+  return {{"type", "Point"}, {"coordinates", {leg.start_point->x, leg.start_point->y}}};
 }
 
 }  // namespace
@@ -467,13 +514,20 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
                      {"motion", motion}};
   json legs = json::array();
   for (const PlanLeg& leg : plan.legs) {
-    legs.push_back({{"from", node_name(map, leg.from)},
-                    {"to", node_name(map, leg.to)},
-                    {"heading_deg", leg.heading_deg},
-                    {"departure", departure(leg)},
-                    {"departure_area_m2", leg.departure_area_m2},
-                    {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
-                    {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}});
+    json l = {{"from", node_name(map, leg.from)},
+              {"to", node_name(map, leg.to)},
+              {"heading_deg", leg.heading_deg},
+              {"departure", departure(leg)},
+              {"departure_area_m2", leg.departure_area_m2},
+              {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
+              {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}};
+    if (const auto& c = leg.relocation) {
+      l["departure_point"] = {c->point.x, c->point.y};
+      l["clearance_m"] = c->clearance_m;
+      l["from_landmark"] = {
+          {"range_m", c->range_m}, {"bearing_deg", c->bearing_deg}, {"reference", c->reference}};
+    }
+    legs.push_back(std::move(l));
   }
   if (plan.found) {
     json tour = json::array();

@@ -251,6 +251,18 @@ double link_area_bound(const Scene& scene, const LegQuery& q) {
   return area < 1e-9 ? 0 : area;
 }
 
+double link_radius_bound(const Scene& scene, const LegQuery& q) {
+  const ConvexRing hull = link_hull(scene, q);
+  const double area = ring_area(hull);
+  if (area < 1e-9) return 0;
+  double perimeter = 0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Vec2 a = hull[i], b = hull[(i + 1) % hull.size()];
+    perimeter += std::hypot(b.x - a.x, b.y - a.y);
+  }
+  return 2 * area / perimeter * (1 + 1e-6);
+}
+
 double link_area_bound_less_starts(const Scene& scene, const LegQuery& q, const std::vector<int>& forbidden) {
   const ConvexRing hull = link_hull(scene, q);
   const double area = ring_area(hull);

@@ -12,6 +12,8 @@
 
 #include "revisit/core/error.h"
 #include "revisit/core/time_limit.h"
+#include "revisit/core/units.h"
+#include "revisit/geometry/clearance.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/motion/leg.h"
 
@@ -67,6 +69,40 @@ void keep(long cell, InnerSet departure, EdgeResult& best) {
   best.departure = std::move(departure);
 }
 
+/// The departure point of a link: a largest disk of its link set. With a relocation error r,
+/// `departure` is Dep ∩ (BACKF ⊖ r) and the disk is sought in Dep ∩ BACKF (the same leg with
+/// r = 0), so that BACKF is eroded once; a disk of radius ≥ r there has its centre in
+/// `departure`.
+template <class Query>
+geometry::Disk departure_disk(const motion::Scene& scene, const Query& query, long cell,
+                              const InnerSet& departure) {
+  motion::LegQuery q = query(cell);
+  std::optional<geometry::Disk> disk;
+  if (q.relocation_error_m > 0) {
+    q.relocation_error_m = 0;
+    disk = geometry::largest_inscribed_disk(motion::leg_link(scene, q).departure);
+  } else {
+    disk = geometry::largest_inscribed_disk(departure);
+  }
+  // A link set is a regularised polygon set with an interior: a disk of a micrometre fits.
+  if (!disk) throw std::logic_error("internal: a link set holds no disk of a micrometre");
+  return *disk;
+}
+
+/// The rank of `cell` among the candidates.
+long rank_of(const std::vector<std::pair<double, long>>& candidates, long cell) {
+  const auto it =
+      std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) { return c.second == cell; });
+  return static_cast<long>(it - candidates.begin());
+}
+
+/// Makes `best` the heading of `cell` with this departure set and departure disk.
+void keep(long cell, InnerSet departure, const geometry::Disk& disk, EdgeResult& best) {
+  keep(cell, std::move(departure), best);
+  best.departure_point = disk.centre;
+  best.clearance_m = disk.radius_m;
+}
+
 /// Of the candidate headings (in rank order: decreasing double bound, then cell), the one
 /// whose link set has the largest exact area, ties to the lowest rank — by branch and bound:
 /// in rank order, each heading evaluated with the best area so far to beat (it stops once
@@ -105,6 +141,44 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
       keep(k, std::move(leg.departure), best);
       best_area = std::move(area);
     }
+  }
+}
+
+/// Of the candidate headings, one whose departure point has a clearance of at least `wanted`
+/// — the first found in decreasing order of a radius bound of each heading's link
+/// (motion::link_radius_bound), ties to the lower rank — or, if none has, the one with the
+/// largest clearance, by branch and bound on that bound: until the best clearance so far is
+/// at least the bound of every heading left. Without a relocation error, a link of area at most
+/// πr² holds no disk wider than r, so it is not even finished once that is certain (leg_link's
+/// area to beat). Clearances are certified doubles computed from the exact sets alone, so the
+/// choice never depends on the order of earlier work. `best` comes in with the largest link
+/// and its disk.
+template <class Query>
+void widest_clearance(const motion::Scene& scene, const std::vector<std::pair<double, long>>& candidates,
+                      const Query& query, double wanted, EdgeResult& best) {
+  const long known = rank_of(candidates, best.cell);
+  // (radius bound, rank) of the headings left, the widest bound first, then the lower rank.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t rank = 0; rank < candidates.size(); ++rank)
+    if (static_cast<long>(rank) != known)
+      order.push_back({motion::link_radius_bound(scene, query(candidates[rank].second)), rank});
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
+  const bool eroded = query(0).relocation_error_m > 0;
+  for (const auto& [radius_bound, rank] : order) {
+    check_time_limit();
+    if (best.clearance_m >= wanted || best.clearance_m >= radius_bound) break;
+    const long k = candidates[rank].second;
+    std::optional<FT> to_beat;
+    if (!eroded) to_beat = FT(kPi * best.clearance_m * best.clearance_m);
+    motion::LegLink leg = motion::leg_link(scene, query(k), to_beat);
+    if (leg.departure->is_empty()) continue;
+    const geometry::Disk disk = departure_disk(scene, query, k, leg.departure);
+    // Ties to the lower rank: the order above is by bound, not by rank.
+    if (disk.radius_m > best.clearance_m ||
+        (disk.radius_m == best.clearance_m && static_cast<long>(rank) < rank_of(candidates, best.cell)))
+      keep(k, std::move(leg.departure), disk, best);
   }
 }
 
@@ -182,6 +256,15 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
       if (try_heading(scene, edge, rank, best)) break;
   } else {
     largest_link(scene, edge.candidates, edge, first_that_works, best);
+    if (best.valid) {
+      const geometry::Disk disk = departure_disk(scene, edge, best.cell, best.departure);
+      best.departure_point = disk.centre;
+      best.clearance_m = disk.radius_m;
+      // A relocation lands within the relocation error of the departure point, measured from
+      // where the departure landmark truly is: that much clearance is wanted.
+      const double wanted = options.relocation_error_m + scene.landmark(from).position_error_m;
+      if (best.clearance_m < wanted) widest_clearance(scene, edge.candidates, edge, wanted, best);
+    }
   }
   finish(edge, best);
   return best;

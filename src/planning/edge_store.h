@@ -120,8 +120,8 @@ class EdgeStore {
       options_.progress(evaluated(), valid, static_cast<int>(edges.size()), seconds);
   }
 
-  /// The plan's legs: the heading with the largest link set (the same edges, so the
-  /// search's result stands).
+  /// The plan's legs: the heading with the largest link set, or with the clearance a
+  /// relocation wants (the same edges, so the search's result stands).
   std::vector<EdgeResult> best_headings(const std::vector<std::size_t>& which) {
     std::vector<EdgeResult> best(which.size());
     run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {

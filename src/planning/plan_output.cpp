@@ -21,7 +21,9 @@ io::PlanFile plan_file(const motion::Scene& scene, const Plan& plan, int method)
     else if (!scene.start_outer()->is_empty())
       leg.departure = geometry::to_plain(scene.start_outer());
     else
-      leg.departure_point = scene.map().start.shape.front();
+      leg.start_point = scene.map().start.shape.front();
+    if (l.from >= 0)
+      leg.relocation = io::relocation_at(scene.landmark(l.from), l.departure_point, l.clearance_m);
     leg.departure_area_m2 = l.departure_area_m2;
     leg.distance_m = l.distance_m;
     leg.duration_s = l.duration_s;

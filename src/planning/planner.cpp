@@ -192,7 +192,8 @@ struct Search {
     return why;
   }
 
-  /// The legs of a node path, each at the heading with the largest link set.
+  /// The legs of a node path, each at the heading with the largest link set, or with the
+  /// clearance its relocation wants (HeadingChoice::Largest).
   void add_legs(const std::vector<int>& path, Plan& result) {
     std::vector<std::size_t> path_edges;
     for (std::size_t i = 0; i + 1 < path.size(); ++i)
@@ -211,7 +212,11 @@ struct Search {
       leg.cell = r.cell;
       leg.heading_deg = scene.problem().heading_deg(r.cell);
       leg.departure = r.departure;
-      if (u != 0) leg.written_departure = geometry::to_plain_inside(r.departure);
+      if (u != 0) {
+        leg.written_departure = geometry::to_plain_inside(r.departure);
+        leg.departure_point = r.departure_point;
+        leg.clearance_m = r.clearance_m;
+      }
       leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
       PolygonSet from_set = u == 0 ? scene.start_outer().get() : r.departure.get();
       if (from_set.is_empty()) {

@@ -5,12 +5,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "random.h"
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
 #include "revisit/core/units.h"
 
 namespace revisit::sim {
 namespace {
+
+using detail::Random;
 
 constexpr int kFanPoints = 3;  ///< random points whose trajectories are kept for figures
 constexpr int kFanSize = 7;    ///< δ values per fan, both extremes included
@@ -22,20 +25,6 @@ std::string metres(double v) {
   std::snprintf(buf, sizeof buf, "%.4f m", v);
   return buf;
 }
-
-/// SplitMix64: a small, portable generator, so that a seed gives the same points everywhere.
-struct Random {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-};
 
 /// The true positions of a landmark tried for the goal's and the departure's "wherever it is".
 std::vector<Vec2> error_shifts(double e, int samples) {
@@ -133,6 +122,8 @@ std::string outcome_name(Outcome o) {
       return "obstacle entered before the detection";
     case Outcome::DepartureNotSeen:
       return "departure landmark not seen at departure";
+    case Outcome::Timeout:
+      return "the leg's longest duration passed before the goal was detected";
   }
   return "?";
 }
@@ -211,7 +202,7 @@ Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg
 }
 
 std::vector<Vec2> structured_points(const io::PlanLeg& leg, int limit) {
-  if (leg.departure_point) return {*leg.departure_point};
+  if (leg.start_point) return {*leg.start_point};
   if (limit <= 0) return {};
   // The vertices first (a guarantee that only holds on a closed boundary fails there first),
   // then points along every edge at a quarter, half and three quarters of its length.
@@ -258,7 +249,7 @@ SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o
     Random rng{o.seed ^ (0xD1B54A32D192ED03ULL * (li + 1))};
     const InteriorSampler sampler(leg.departure);
     auto random_point = [&]() -> Vec2 {
-      if (leg.departure_point) return *leg.departure_point;
+      if (leg.start_point) return *leg.start_point;
       if (auto z = sampler.draw(rng)) return *z;
       throw Error("leg " + std::to_string(li) + " (" + io::node_name(map, leg.from) + " -> " +
                   io::node_name(map, leg.to) +

@@ -14,15 +14,32 @@
 
 namespace revisit::io {
 
+/// Where a leg after the first starts (DESIGN.md §11, paper Fig. 9): the vehicle relocates on
+/// the sonar fix of the departure landmark to `point`, then takes the leg's heading.
+struct Relocation {
+  Vec2 point;  ///< plan.json `departure_point`: the centre of a largest disk certified in the link set
+  /// plan.json `clearance_m`: the radius of that disk, certified inside the leg's link set
+  /// Dep ∩ BACKF less the margin (with --relocation-error-m r, BACKF is not eroded by r here:
+  /// the written departure set is, and eroding twice would only shrink the clearance). A vehicle
+  /// that starts the leg anywhere within it of `point` flies a certified leg.
+  double clearance_m = 0;
+  /// plan.json `from_landmark`: `point` from the departure landmark's reference point (its
+  /// charted point, or a shape's first vertex: `reference`), as a sonar fix measures it.
+  double range_m = 0;
+  double bearing_deg = 0;  ///< compass bearing from the reference point to `point`, [0, 360)
+  std::string reference;   ///< "point" or "first_vertex"
+};
+
 /// One leg of a plan, with landmark indices into the map: 0 … n−1 are map.landmarks, n … are
 /// the targets in the map's order (the order of motion::Scene), −1 is the start.
 struct PlanLeg {
-  int from = -1;                        ///< departure landmark index, −1 for the start
-  int to = 0;                           ///< goal landmark index
-  double heading_deg = 0;               ///< commanded heading, degrees clockwise from North
-  PlainPolygonSet departure;            ///< where the leg may start (local metres); empty for a point start
-  std::optional<Vec2> departure_point;  ///< a point start (local metres)
-  double departure_area_m2 = 0;         ///< the area of the (exact) departure set, square metres
+  int from = -1;                         ///< departure landmark index, −1 for the start
+  int to = 0;                            ///< goal landmark index
+  double heading_deg = 0;                ///< commanded heading, degrees clockwise from North
+  PlainPolygonSet departure;             ///< where the leg may start (local metres); empty for a point start
+  std::optional<Vec2> start_point;       ///< a point start (local metres), written as a GeoJSON Point
+  std::optional<Relocation> relocation;  ///< legs after the first: where and how the leg starts
+  double departure_area_m2 = 0;          ///< the area of the (exact) departure set, square metres
   std::array<double, 2> distance_m{0, 0};  ///< the planner's bounds on the travel to detection
   std::array<double, 2> duration_s{0, 0};  ///< the same in seconds at speed_mps·[1 ± speed_error]
 };
@@ -61,6 +78,10 @@ int landmark_count(const Map& map);
 
 /// The id of node i (−1: "start").
 std::string node_name(const Map& map, int i);
+
+/// The relocation to `point` from the departure landmark (its reference point: the charted
+/// point, or a shape's first vertex), with the certified `clearance_m`.
+Relocation relocation_at(const Landmark& departure, const Vec2& point, double clearance_m);
 
 /// Parses plan.json text (`source` names it in messages) and checks it against `map`; throws
 /// revisit::Error naming the file, the feature and the fix for malformed JSON, unknown ids, a

@@ -90,6 +90,12 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
 /// that may lie in BACKF.
 double link_area_bound(const Scene& scene, const LegQuery& query);
 
+/// An upper bound of the radius of any disk inside D, from the same convex hull H ⊇ D, no
+/// exact work: a disk of radius r inside the convex H has every edge line at least r from its
+/// centre, so area(H) ≥ r·perimeter(H)/2, and r ≤ 2·area(H)/perimeter(H) (inflated by 1e-6
+/// for the doubles' rounding). 0 means the link certainly does not exist at this heading.
+double link_radius_bound(const Scene& scene, const LegQuery& query);
+
 /// link_area_bound less the largest part of its convex superset of D that one of the
 /// `forbidden` landmarks' seen_core covers over one cell of the cone: a start there may see
 /// that landmark first, so no point of D lies in it. Tighter where the beam is wide and the

@@ -43,6 +43,9 @@ struct EdgeResult {
   long cell = 0;  ///< grid cell of the kept commanded heading (if valid)
   double departure_area_m2 = 0;
   InnerSet departure;  ///< the link set D at that heading (start: empty)
+  /// HeadingChoice::Largest: the departure point and its clearance (see Leg).
+  Vec2 departure_point;
+  double clearance_m = 0;
 };
 
 /// One leg of a plan.
@@ -56,6 +59,12 @@ struct Leg {
   /// exactly, geometry::to_plain_inside), so a margin inside the exact link set.
   PlainPolygonSet written_departure;
   double departure_area_m2 = 0;
+  /// Legs after the first: where the relocation brings the vehicle (DESIGN.md §11) — the
+  /// centre of a largest disk certified inside the link set Dep ∩ BACKF less the margin (with
+  /// a relocation error, BACKF is not eroded by it here: `departure` is), and that disk's
+  /// radius. A vehicle that starts the leg within clearance_m of it flies a certified leg.
+  Vec2 departure_point;
+  double clearance_m = 0;
   std::array<double, 2> distance_m{};  ///< travel until the goal's detection: bounds
   std::array<double, 2> duration_s{};  ///< the same at speed v·[1 ± speed_error]
 };
@@ -131,12 +140,16 @@ struct Plan {
 /// Which working heading an edge evaluation keeps.
 enum class HeadingChoice {
   FirstThatWorks,  ///< the first in order of the area bound: enough to know the edge is valid
-  Largest,         ///< the one with the largest link set (branch and bound)
+  /// The one with the largest link set (branch and bound), unless its departure point's
+  /// clearance is below what a relocation wants (the relocation error plus the departure
+  /// landmark's position error): then one that has it, or failing that the widest clearance.
+  Largest,
 };
 
 /// Evaluates one edge over the commanded headings that may work, in decreasing order of a
 /// cheap upper bound of their link's area (ties: the lowest cell index, so the result is
-/// deterministic), keeping the first that works or the one with the largest link set.
+/// deterministic), keeping the first that works or the largest (HeadingChoice), with its
+/// departure point.
 /// From the start, the first heading whose BACKF holds the whole start set is kept.
 /// `first_that_works`: this edge's FirstThatWorks result, if it is known (the search's):
 /// the largest link then starts from it, since every heading before it has no link.

@@ -49,7 +49,16 @@ struct SimOptions {
 };
 
 /// Why a trajectory fails.
-enum class Outcome { Ok, ForbiddenFirst, Tie, GoalMissed, BeyondMaxLength, Obstacle, DepartureNotSeen };
+enum class Outcome {
+  Ok,
+  ForbiddenFirst,
+  Tie,
+  GoalMissed,
+  BeyondMaxLength,
+  Obstacle,
+  DepartureNotSeen,
+  Timeout,  ///< a dive: the leg's longest duration passed before any detection
+};
 
 /// One simulated trajectory.
 struct Trajectory {

@@ -1,0 +1,182 @@
+#include "revisit/sim/dive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "random.h"
+#include "revisit/core/box.h"
+#include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
+#include "revisit/core/units.h"
+
+namespace revisit::sim {
+namespace {
+
+using detail::Random;
+
+std::string metres(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f m", v);
+  return buf;
+}
+
+/// The world of one dive: every landmark where it truly is.
+struct TrueMap {
+  std::vector<std::vector<Vec2>> shapes;  ///< by plan index (landmarks, then targets)
+  std::vector<Vec2> offsets;              ///< true position less the charted one
+};
+
+TrueMap draw_true_map(const Map& map, Random& rng) {
+  TrueMap w;
+  for (int i = 0; i < io::landmark_count(map); ++i) {
+    const Landmark& l = io::landmark_at(map, i);
+    const Vec2 d = rng.in_disk(l.position_error_m);
+    std::vector<Vec2> shape = l.shape;
+    for (Vec2& v : shape) v = {v.x + d.x, v.y + d.y};
+    w.shapes.push_back(std::move(shape));
+    w.offsets.push_back(d);
+  }
+  return w;
+}
+
+/// A point of the map's start set: the point, in its uncertainty disk, or in its polygon.
+Vec2 draw_start(const Start& start, Random& rng) {
+  if (start.is_point()) {
+    const Vec2 d = rng.in_disk(start.radius_m);
+    return {start.shape.front().x + d.x, start.shape.front().y + d.y};
+  }
+  Box b = Box::empty();
+  for (const Vec2& v : start.shape) b.extend(v.x, v.y);
+  const PlainPolygon polygon{start.shape, {}};
+  for (int tries = 0; tries < 100000; ++tries) {
+    const Vec2 z{rng.uniform(b.xmin, b.xmax), rng.uniform(b.ymin, b.ymax)};
+    if (in_polygon(polygon, z)) return z;
+  }
+  return centroid(start.shape);
+}
+
+/// Flies one leg from x on course θ until the first detection of anything (or the timeout).
+FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& leg, const TrueMap& world,
+                 const Vec2& x, double theta, double speed_mps, bool relocated) {
+  const Sonar sonar = sonar_of(map.sensor);
+  FlownLeg out;
+  out.departure = x;
+  out.course_rad = theta;
+  auto fail = [&](double at, Outcome o, std::string detail) {
+    out.end_m = at;
+    out.outcome = o;
+    out.detail = std::move(detail);
+    return out;
+  };
+  if (leg.from >= 0 && relocated) {
+    // The vehicle left while seeing the departure landmark (method 1), or within its range
+    // ring (method 2): it is the one landmark allowed in view, and it is not a new detection.
+    const Sonar at_departure = plan.method == 1 ? sonar : ring_of(sonar);
+    if (!sees_region(at_departure, x, theta, world.shapes[leg.from]))
+      return fail(0, Outcome::DepartureNotSeen,
+                  "the departure landmark " + io::landmark_at(map, leg.from).id + " is not " +
+                      (plan.method == 1 ? "in the sonar sector" : "within range") + " at departure");
+  }
+  const Course course{x, theta};
+  const std::string goal = io::landmark_at(map, leg.to).id;
+  const double t_goal = first_detection(sonar, course, world.shapes[leg.to], 0);
+  // The first other thing the sonar detects (or the vehicle enters), the departure landmark
+  // aside; at the goal's time or before, it is taken for the goal (a tie is ambiguous too).
+  double other = kNever;
+  std::string other_name;
+  bool other_is_obstacle = false;
+  for (int i = 0; i < io::landmark_count(map); ++i) {
+    if (i == leg.from || i == leg.to) continue;
+    const double t = first_detection(sonar, course, world.shapes[i], 0);
+    if (t < other) other = t, other_name = io::landmark_at(map, i).id;
+  }
+  for (const Obstacle& o : map.obstacles) {
+    const double t = first_entry(course, o.polygon);
+    if (t < other) other = t, other_name = o.id, other_is_obstacle = true;
+  }
+  const double first = std::min(t_goal, other);
+  // The timeout of plan.json, on the clock: metres flown at this dive's speed.
+  const double timeout_m = leg.duration_s[1] > 0 ? leg.duration_s[1] * speed_mps : kNever;
+  const double limit_m = std::min(timeout_m, map.motion.max_leg_length_m.value_or(kNever));
+  if (!(first <= limit_m)) {
+    const bool by_length = map.motion.max_leg_length_m && limit_m == *map.motion.max_leg_length_m;
+    return fail(std::isfinite(limit_m) ? limit_m : 4 * map.sensor.range_max_m,
+                by_length ? Outcome::BeyondMaxLength : Outcome::Timeout,
+                std::isfinite(first) ? (t_goal <= other ? "the goal " + goal : other_name) + " would be detected at " +
+                                           metres(first) + ", after the " +
+                                           (by_length ? "max_leg_length_m " : "timeout at ") + metres(limit_m)
+                                     : "nothing is ever detected (the goal " + goal + " is missed)");
+  }
+  if (other <= t_goal + kTieTolerance_m) {
+    if (other_is_obstacle)
+      return fail(other, Outcome::Obstacle, "enters obstacle " + other_name + " at " + metres(other));
+    return fail(other, std::abs(other - t_goal) <= kTieTolerance_m ? Outcome::Tie : Outcome::ForbiddenFirst,
+                other_name + " detected first, at " + metres(other) + ", taken for the goal " + goal);
+  }
+  out.end_m = t_goal;
+  return out;
+}
+
+}  // namespace
+
+Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index, bool switch_at_detection) {
+  Random rng{seed ^ (0x9E6C63D0676A9A99ULL * static_cast<std::uint64_t>(index + 1))};
+  Dive dive;
+  dive.index = index;
+  const double alpha = map.motion.heading_error_deg, e = map.motion.speed_error;
+  // The extremes first: dive 0 at −α and the slowest speed, dive 1 at +α and the fastest.
+  dive.bias_deg = index == 0 ? -alpha : index == 1 ? alpha : rng.uniform(-alpha, alpha);
+  dive.speed_factor = index == 0 ? 1 - e : index == 1 ? 1 + e : rng.uniform(1 - e, 1 + e);
+  const TrueMap world = draw_true_map(map, rng);
+  const double speed = map.motion.speed_mps * dive.speed_factor;
+  Vec2 x = draw_start(map.start, rng);
+  for (std::size_t k = 0; k < plan.legs.size(); ++k) {
+    const io::PlanLeg& leg = plan.legs[k];
+    if (k > 0 && !switch_at_detection) {
+      // The relocation on the sonar fix: the departure point measured from the landmark where
+      // it truly is, missed by up to the relocation error.
+      const Vec2 miss = rng.in_disk(plan.parameters.relocation_error_m);
+      const Vec2 off = world.offsets[leg.from];
+      x = {leg.relocation->point.x + off.x + miss.x, leg.relocation->point.y + off.y + miss.y};
+    }
+    const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + dive.bias_deg);
+    dive.legs.push_back(fly_leg(map, plan, leg, world, x, theta, speed, !switch_at_detection));
+    const FlownLeg& flown = dive.legs.back();
+    if (flown.outcome != Outcome::Ok) break;
+    x = {x.x + flown.end_m * std::cos(theta), x.y + flown.end_m * std::sin(theta)};
+  }
+  return dive;
+}
+
+DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOptions& o) {
+  if (o.dives < 1 || o.dives > 10000000) throw Error(Parameter{"dives"}, "must be from 1 to 10,000,000 dives");
+  if (o.first_dive < 0) throw Error(Parameter{"first_dive"}, "must be a dive index >= 0");
+  if (!plan.found || plan.legs.empty()) throw Error("the plan file holds no plan: there is no dive to fly");
+  if (!o.switch_at_detection)
+    for (std::size_t k = 1; k < plan.legs.size(); ++k)
+      if (!plan.legs[k].relocation)
+        throw Error("legs[" + std::to_string(k) +
+                    "]: has no departure_point: the plan was written before departure points existed; plan "
+                    "again with this revisit (or fly --switch-at-detection, which needs none)");
+  DiveReport r;
+  r.seed = o.seed;
+  r.first_dive = o.first_dive;
+  r.failures_per_leg.assign(plan.legs.size(), 0);
+  for (long i = o.first_dive; i < o.first_dive + o.dives; ++i) {
+    Dive d = fly_dive(map, plan, o.seed, i, o.switch_at_detection);
+    ++r.dives;
+    const bool keep = static_cast<long>(r.kept.size()) < o.kept_dives;
+    if (!d.ok()) {
+      ++r.failed;
+      ++r.failures_per_leg[static_cast<std::size_t>(d.failed_leg())];
+      if (!r.first_failure) r.first_failure = d;
+      if (keep || r.failed <= o.kept_dives) r.kept.push_back(std::move(d));
+    } else if (keep) {
+      r.kept.push_back(std::move(d));
+    }
+  }
+  return r;
+}
+
+}  // namespace revisit::sim
