@@ -86,23 +86,66 @@ function featureCounts(files) {
   return counts;
 }
 
-/** Opens a page and records everything that would show a broken page. Requests other than
- * the page itself, data: URIs and files under `allowedDir` count as problems. */
-async function open(browser, file, allowedDir) {
+// OpenStreetMap's tiles: the only requests a page may make, and only with a WGS-84 origin.
+const TILE_URL = /^https:\/\/tile\.openstreetmap\.org\/\d+\/\d+\/\d+\.png$/;
+
+/** Opens a page offline and records everything that would show a broken page. Requests other
+ * than the page itself, data: URIs and files under `allowedDir` count as problems, except
+ * tile requests when `tiles` is set: those are aborted (no network in the tests) and listed
+ * apart, with the console errors the browser logs for them. */
+async function open(browser, file, allowedDir, tiles) {
   const page = await browser.newPage({ viewport: { width: 1280, height: 860 } });
   const problems = [];
-  page.on('console', function (m) { if (m.type() === 'error' || m.type() === 'warning') problems.push('console ' + m.type() + ': ' + m.text()); });
+  const blockedTiles = [];
+  const isTile = function (url) { return tiles === true && TILE_URL.test(url); };
+  page.on('console', function (m) {
+    if (m.type() !== 'error' && m.type() !== 'warning') return;
+    // The browser's own line for a failed tile: "Failed to load resource", at the tile's URL.
+    if (m.type() === 'error' && isTile(m.location().url) && /^Failed to load resource/.test(m.text())) return;
+    problems.push('console ' + m.type() + ': ' + m.text());
+  });
   page.on('pageerror', function (e) { problems.push('page error: ' + e.message); });
-  page.on('requestfailed', function (r) { problems.push('request failed: ' + r.url()); });
-  // Self-contained: the page itself and data: URIs, nothing else (no tiles, no CDN, no sibling files).
+  page.on('requestfailed', function (r) {
+    if (isTile(r.url())) blockedTiles.push(r.url());
+    else problems.push('request failed: ' + r.url());
+  });
+  // No network: whatever would leave the machine is refused here, before DNS.
+  await page.route(/^(https?|wss?|ftp):/, function (route) { return route.abort('internetdisconnected'); });
+  // Self-contained: the page itself and data: URIs, nothing else (no CDN, no sibling files).
   const url = 'file://' + file;
   page.on('request', function (r) {
     const inside = allowedDir !== undefined && r.url().startsWith('file://' + allowedDir + '/');
-    if (r.url() !== url && !r.url().startsWith('data:') && !inside) problems.push('outside request: ' + r.url());
+    if (r.url() !== url && !r.url().startsWith('data:') && !inside && !isTile(r.url())) problems.push('outside request: ' + r.url());
   });
   await page.goto(url);
   if (allowedDir === undefined) await drawn(page);
-  return { page: page, problems: problems };
+  return { page: page, problems: problems, blockedTiles: blockedTiles };
+}
+
+/** The layer files inlined in a page: [{name, collection}]. */
+function pageFiles(html) {
+  const m = /<script type="application\/json" id="revisit-data">([\s\S]*?)<\/script>/.exec(fs.readFileSync(html, 'utf8'));
+  return JSON.parse(m[1]).files;
+}
+
+/** Features per `layer` of inlined files, counted as featureCounts does. */
+function inlinedCounts(files) {
+  const earlier = new Set();
+  const counts = {};
+  files.forEach(function (file) {
+    const keys = file.collection.features.map(function (f) { return { f: f, key: JSON.stringify([f.geometry, f.properties]) }; });
+    keys.forEach(function (x) { if (!earlier.has(x.key)) counts[x.f.properties.layer] = (counts[x.f.properties.layer] || 0) + 1; });
+    keys.forEach(function (x) { earlier.add(x.key); });
+  });
+  return counts;
+}
+
+function featuresOf(files, layer) {
+  const out = [];
+  files.forEach(function (file) {
+    file.collection.features.forEach(function (f) { if (f.properties.layer === layer) out.push(f); });
+  });
+  return out;
 }
 
 /** Waits until the viewer has drawn (a page with layers inlined, or after files are opened). */
@@ -199,6 +242,201 @@ function landmarkPoints(file) {
     .map(function (f) { return { id: f.properties.landmark_id, xy: f.geometry.coordinates }; });
 }
 
+/** Every [x, y] of a GeoJSON geometry. */
+function positionsOf(geometry) {
+  const out = [];
+  (function walk(c) {
+    if (typeof c[0] === 'number') out.push(c);
+    else c.forEach(walk);
+  })(geometry.coordinates);
+  return out;
+}
+
+function boxOf(points) {
+  const xs = points.map(function (p) { return p[0]; });
+  const ys = points.map(function (p) { return p[1]; });
+  return { x0: Math.min.apply(null, xs), y0: Math.min.apply(null, ys), x1: Math.max.apply(null, xs), y1: Math.max.apply(null, ys) };
+}
+
+/** The view's box in local metres: the largest box inside its four corners (on the Earth the
+ * view is a latitude-longitude rectangle, a little turned in the local frame). */
+async function viewBox(page) {
+  const corners = await page.evaluate(function () {
+    const v = window.revisitViewer;
+    const b = v.map.getBounds();
+    return [b.getSouthWest(), b.getNorthWest(), b.getNorthEast(), b.getSouthEast()].map(function (c) { return v.frame.toLocal(c); });
+  });
+  return {
+    x0: Math.max(corners[0][0], corners[1][0]), x1: Math.min(corners[2][0], corners[3][0]),
+    y0: Math.max(corners[0][1], corners[3][1]), y1: Math.min(corners[1][1], corners[2][1]),
+  };
+}
+
+/** The initial view shows every leg, and is zoomed out at most 3 times from the legs' own fit:
+ * along one axis or the other, the view spans at most 3 times the legs' bounding box. */
+async function checkInitialView(page, files, what) {
+  checkEqual(await page.evaluate(function () { return window.revisitViewer.initialView; }), 'plan', what + ': opens on the plan');
+  const legs = boxOf([].concat.apply([], featuresOf(files, 'leg').map(function (f) { return positionsOf(f.geometry); })));
+  const view = await viewBox(page);
+  check(view.x0 <= legs.x0 && view.y0 <= legs.y0 && view.x1 >= legs.x1 && view.y1 >= legs.y1,
+    what + ': the initial view ' + JSON.stringify(view) + ' contains every leg ' + JSON.stringify(legs));
+  const ratio = Math.min((view.x1 - view.x0) / Math.max(legs.x1 - legs.x0, 1e-9), (view.y1 - view.y0) / Math.max(legs.y1 - legs.y0, 1e-9));
+  check(ratio <= 3, what + ': the initial view is ' + ratio.toFixed(2) + ' times the legs\' bounding box (at most 3)');
+  return view;
+}
+
+/** "whole map" fits every landmark; "plan" comes back to the first view (`first`, its box). */
+async function checkFitButtons(page, files, first, what) {
+  await page.locator('.rv-fit-whole').click();
+  const whole = await viewBox(page);
+  const marks = boxOf([].concat.apply([], featuresOf(files, 'landmark').map(function (f) { return positionsOf(f.geometry); })));
+  check(whole.x0 <= marks.x0 && whole.y0 <= marks.y0 && whole.x1 >= marks.x1 && whole.y1 >= marks.y1,
+    what + ': "whole map" shows every landmark');
+  await page.locator('.rv-fit-first').click();
+  const again = await viewBox(page);
+  check(Math.abs(again.x0 - first.x0) < 1e-6 * (1 + Math.abs(first.x0)) && Math.abs(again.y1 - first.y1) < 1e-6 * (1 + Math.abs(first.y1)),
+    what + ': "plan" returns to the first view');
+}
+
+/** The screen point (page pixels) of local [x, y]. */
+async function screenPoint(page, xy) {
+  return page.evaluate(function (xy) {
+    const v = window.revisitViewer;
+    const p = v.map.latLngToContainerPoint(v.frame.toLatLng(xy));
+    const r = v.map.getContainer().getBoundingClientRect();
+    return [r.left + p.x, r.top + p.y];
+  }, xy);
+}
+
+/** Each leg has an arrow along it and its label; a click on a leg after the first opens the
+ * popup with its departure area, clearance and departure point. */
+async function checkLegs(page, files, what) {
+  const legs = featuresOf(files, 'leg');
+  const drawnLegs = await page.evaluate(function () {
+    return window.revisitViewer.legs.map(function (l) { return { from: l.from, to: l.to, angle: l.angle, label: l.label }; });
+  });
+  checkEqual(drawnLegs.length, legs.length, what + ': every leg decorated');
+  checkEqual(await page.locator('.rv-leg-arrow').count(), legs.length, what + ': one arrow per leg');
+  checkEqual(await page.locator('.rv-leg-label').count(), legs.length, what + ': one label per leg');
+  const labels = await page.locator('.rv-leg-label').allTextContents();
+  legs.forEach(function (f, i) {
+    const p = f.properties;
+    const c = f.geometry.coordinates;
+    // Compass bearing of the drawn line (North up on the screen, in both frames).
+    const bearing = (Math.atan2(c[1][0] - c[0][0], c[1][1] - c[0][1]) * 180 / Math.PI + 360) % 360;
+    const angle = (drawnLegs[i].angle + 360) % 360;
+    check(Math.abs(((angle - bearing + 540) % 360) - 180) < 0.5, what + ': leg ' + i + '\'s arrow points along it (' +
+      angle.toFixed(2) + ' vs ' + bearing.toFixed(2) + ')');
+    const expected = +p.heading_deg.toFixed(2) + '\u00b0 \u00b7 ' + p.duration_min_s.toFixed(1) + '\u2013' + p.duration_max_s.toFixed(1) + ' s';
+    check(labels.includes(expected), what + ': leg ' + i + ' labelled "' + expected + '" (labels: ' + labels.join(' | ') + ')');
+  });
+  const k = legs.findIndex(function (f) { return f.properties.departure_area_m2 !== undefined; });
+  check(k >= 0, what + ': a leg after the first');
+  const leg = legs[k];
+  const dp = featuresOf(files, 'departure_point').find(function (f) {
+    return f.properties.from === leg.properties.from && f.properties.to === leg.properties.to;
+  });
+  check(dp !== undefined, what + ': the leg\'s departure point is in the layers');
+  check(await page.locator('.leaflet-popup').count() === 0, what + ': no popup before the click');
+  // A point a third of the way along the leg (its middle holds the arrow and the label).
+  const c = leg.geometry.coordinates;
+  const at = await screenPoint(page, [c[0][0] + (c[1][0] - c[0][0]) / 3, c[0][1] + (c[1][1] - c[0][1]) / 3]);
+  await page.mouse.click(at[0], at[1]);
+  await page.locator('.leaflet-popup').waitFor({ timeout: 5000 });
+  const text = await page.locator('.leaflet-popup-content').textContent();
+  const p = leg.properties;
+  [p.from + ' \u2192 ' + p.to, p.departure_area_m2.toFixed(3) + ' m\u00b2', p.clearance_m.toFixed(3) + ' m',
+    '(' + dp.geometry.coordinates[0].toFixed(2) + ', ' + dp.geometry.coordinates[1].toFixed(2) + ') m']
+    .forEach(function (t) { check(text.includes(t), what + ': the popup of leg ' + k + ' says "' + t + '" (' + text + ')'); });
+  checkEqual(await page.locator('path.rv-clearance').count(), featuresOf(files, 'departure_point').length,
+    what + ': a clearance disk per departure point');
+  await page.locator('.leaflet-popup-close-button').click();
+  await page.locator('.leaflet-popup').waitFor({ state: 'detached', timeout: 5000 });  // it fades out first
+}
+
+/** Where a dive's vehicle is at time t, from the layers alone: its legs in order at its speed,
+ * each followed by the relocation that starts where that leg ended. */
+function expectedDive(files, dive) {
+  const tracks = featuresOf(files, 'track').filter(function (f) { return f.properties.dive === dive; })
+    .sort(function (a, b) { return a.properties.leg - b.properties.leg; });
+  const relocations = featuresOf(files, 'relocation').filter(function (f) { return f.properties.dive === dive; });
+  const speed = tracks[0].properties.speed_mps;
+  const pieces = [];
+  let t = 0;
+  const add = function (kind, leg, c) {
+    const a = c[0], b = c[c.length - 1];
+    check(c.length === 2, 'a dive\'s lines are straight (two positions)');
+    const d = Math.hypot(b[0] - a[0], b[1] - a[1]);
+    pieces.push({ kind: kind, leg: leg, a: a, b: b, t0: t, t1: t + d / speed });
+    t += d / speed;
+  };
+  tracks.forEach(function (f, k) {
+    const c = f.geometry.coordinates;
+    add('leg', f.properties.leg, c);
+    const end = c[c.length - 1];
+    const r = relocations.find(function (x) { return x.geometry.coordinates[0][0] === end[0] && x.geometry.coordinates[0][1] === end[1]; });
+    if (r && k + 1 < tracks.length) add('relocation', f.properties.leg, r.geometry.coordinates);
+  });
+  return {
+    pieces: pieces, duration: t,
+    at: function (time) {
+      const s = pieces.find(function (x) { return time <= x.t1; }) || pieces[pieces.length - 1];
+      const u = s.t1 > s.t0 ? Math.min(1, (time - s.t0) / (s.t1 - s.t0)) : 0;
+      return { kind: s.kind, leg: s.leg, xy: [s.a[0] + u * (s.b[0] - s.a[0]), s.a[1] + u * (s.b[1] - s.a[1])] };
+    },
+  };
+}
+
+/** The slider moves the vehicle to the dive's positions: at three times (on the first leg, on a
+ * relocation and on a later leg), the page's state and the drawn vehicle are where the tracks
+ * put them. Returns the dive replayed. */
+async function checkReplay(page, files, what) {
+  const dives = Array.from(new Set(featuresOf(files, 'track').map(function (f) { return f.properties.dive; })));
+  check(dives.length > 0, what + ': the page holds dives');
+  // A dive that flies two legs of a second or more and relocates in between (a leg may
+  // also end at once: a goal already in the sonar where it starts).
+  const moving = function (e, kind, seconds) {
+    return e.pieces.filter(function (x) { return x.kind === kind && x.t1 - x.t0 >= seconds; });
+  };
+  const dive = dives.find(function (d) {
+    const e = expectedDive(files, d);
+    const legs = moving(e, 'leg', 1);
+    return legs.length >= 2 && moving(e, 'relocation', 0.5).some(function (r) { return r.t0 >= legs[0].t1 && r.t1 <= legs[legs.length - 1].t0; });
+  });
+  check(dive !== undefined, what + ': a dive with two legs and a relocation between them');
+  const e = expectedDive(files, dive);
+  await page.locator('.rv-replay-dive').selectOption(String(dive));
+  const legs = moving(e, 'leg', 1);
+  const relocation = moving(e, 'relocation', 0.5).find(function (r) { return r.t0 >= legs[0].t1; });
+  const last = legs[legs.length - 1];
+  // On a leg, on a relocation, on a later leg; tenths of a second, the slider's step.
+  const times = [legs[0].t0 + 0.4 * (legs[0].t1 - legs[0].t0), (relocation.t0 + relocation.t1) / 2,
+    last.t0 + 0.7 * (last.t1 - last.t0)].map(function (t) { return Math.round(t * 10) / 10; });
+  const duration = await page.evaluate(function () { return window.revisitViewer.replay.state().duration_s; });
+  check(Math.abs(duration - e.duration) < 1e-6, what + ': dive ' + dive + ' lasts ' + e.duration.toFixed(3) + ' s (page ' + duration + ')');
+  for (const t of times) {
+    await page.locator('.rv-replay-time').fill(String(t));
+    const s = await page.evaluate(function () { return window.revisitViewer.replay.state(); });
+    const x = e.at(t);
+    checkEqual([s.dive, s.time_s, s.phase, s.leg], [dive, t, x.kind, x.leg], what + ': dive ' + dive + ' at ' + t + ' s');
+    const miss = Math.hypot(s.position[0] - x.xy[0], s.position[1] - x.xy[1]);
+    check(miss < 1e-6, what + ': at ' + t + ' s the vehicle is at ' + JSON.stringify(x.xy) + ' (page ' + JSON.stringify(s.position) + ', ' + miss + ' m off)');
+    const box = await page.locator('path.rv-vehicle').boundingBox();
+    const want = await screenPoint(page, x.xy);
+    const px = Math.hypot(box.x + box.width / 2 - want[0], box.y + box.height / 2 - want[1]);
+    check(px < 1.5, what + ': at ' + t + ' s the vehicle is drawn there (' + px.toFixed(2) + ' px off)');
+    checkEqual(s.detections.length, e.pieces.filter(function (q) { return q.kind === 'leg' && q.t1 <= t; }).length,
+      what + ': the detections so far at ' + t + ' s');
+    checkEqual(await page.locator('path.rv-detection').count(), s.detections.length, what + ': the detections drawn at ' + t + ' s');
+    checkEqual(s.sector_drawn, x.kind === 'leg', what + ': the sonar sector is drawn on the legs only');
+    const piece = e.pieces.find(function (q) { return q.t0 <= t && t <= q.t1; });
+    const bearing = (Math.atan2(piece.b[0] - piece.a[0], piece.b[1] - piece.a[1]) * 180 / Math.PI + 360) % 360;
+    check(Math.abs(((s.course_deg - bearing + 540) % 360) - 180) < 1e-6, what + ': at ' + t + ' s the course ' +
+      s.course_deg + ' is the line\'s ' + bearing);
+  }
+  return dive;
+}
+
 async function testPlanPage(browser) {
   const planDir = path.join(work, 'plan');
   const r = runOk(revisit, ['plan', 'maps/default.json', '--full-graph', '--html', '--out', planDir]);
@@ -208,11 +446,19 @@ async function testPlanPage(browser) {
   check(fs.existsSync(html), 'plan.html written');
   check(!fs.readdirSync(planDir).some(function (f) { return f.startsWith('.'); }), 'no temporary left in the output folder');
 
-  const expected = featureCounts([layersFile]);
-  const layers = ['landmark', 'a2d', 'departure', 'leg', 'edge', 'start'];
+  // The page holds the plan's layers as written, and the dives flown on it.
+  const files = pageFiles(html);
+  checkEqual(files.map(function (f) { return f.name; }), ['layers.local.geojson', 'dives.local.geojson'], 'plan.html: its layer files');
+  checkEqual(files[0].collection, JSON.parse(fs.readFileSync(layersFile, 'utf8')), 'plan.html: the layers as written');
+  const expected = inlinedCounts(files);
+  const layers = ['landmark', 'a2d', 'departure', 'departure_point', 'leg', 'edge', 'start', 'track', 'relocation'];
   layers.forEach(function (l) { check(expected[l] > 0, 'the run has ' + l + ' features'); });
 
   const { page, problems } = await open(browser, html);
+  checkEqual(await page.evaluate(function () { return window.revisitViewer.frame.geographic; }), false,
+    'plan.html: a map without an origin is drawn in local metres');
+  checkEqual(await page.locator('.rv-basemap').count(), 0, 'plan.html: no basemap without an origin');
+  const firstView = await checkInitialView(page, files, 'plan.html');
   checkEqual(await drawnCounts(page, Object.keys(expected)), expected, 'plan.html: one SVG path per feature of every layer');
   const controlNames = await page.locator('.leaflet-control-layers .rv-control-name').allTextContents();
   checkEqual(controlNames.slice().sort(), Object.keys(expected).sort(), 'plan.html: one layer-control entry per layer');
@@ -241,6 +487,16 @@ async function testPlanPage(browser) {
   const measure = betweenLandmarks(page, landmarkPoints(layersFile), 'plan.html');
   const label = await checkScaleBar(page, measure, 'plan.html');
   await page.screenshot({ path: path.join(work, 'viewer-default.png') });
+  await checkLegs(page, files, 'plan.html');
+  const dive = await checkReplay(page, files, 'plan.html');
+  // The sonar sector is estimated from the layers (the map's sensor is not in them): close to
+  // maps/default.json's 2-15 m and 20 degrees, never wider than the beam.
+  const sonar = await page.evaluate(function () { return window.revisitViewer.replay.sonar; });
+  check(sonar.estimated && Math.abs(sonar.range_min_m - 2) < 0.05 && Math.abs(sonar.range_max_m - 15) < 0.05 &&
+    sonar.half_aperture_deg <= 20 + 1e-9 && sonar.half_aperture_deg > 10, 'plan.html: the sonar estimated ' + JSON.stringify(sonar));
+  await page.screenshot({ path: path.join(work, 'viewer-dive-default.png') });
+  check(dive !== undefined, 'plan.html: a dive replayed');
+  await checkFitButtons(page, files, firstView, 'plan.html');
   // Zooming in changes the scale and it stays right.
   // Listening before the click (the page handles the two in order); the scale bar listens first.
   const zoomEnd = page.evaluate(function () {
@@ -253,6 +509,83 @@ async function testPlanPage(browser) {
   checkEqual(problems, [], 'plan.html: no console error, page error or outside request');
   await page.close();
   return path.join(planDir, 'plan.json');
+}
+
+/** A map with a WGS-84 origin (maps/keywest.json), offline: drawn on the Earth through the
+ * same conversion as revisit's WGS-84 twin, it says "basemap unavailable", credits
+ * OpenStreetMap, and logs no error but the blocked tile requests. */
+async function testGeoPage(browser) {
+  const dir = path.join(work, 'keywest');
+  runOk(revisit, ['plan', 'maps/keywest.json', '--html', '--out', dir]);
+  const html = path.join(dir, 'plan.html');
+  const files = pageFiles(html);
+  const origin = JSON.parse(fs.readFileSync(path.join(source, 'maps', 'keywest.json'), 'utf8')).origin;
+  checkEqual(files[0].collection['revisit:origin'], origin, 'keywest plan.html: the layers carry the map\'s origin');
+  const { page, problems, blockedTiles } = await open(browser, html, undefined, true);
+  checkEqual(await page.evaluate(function () { return window.revisitViewer.frame.geographic; }), true,
+    'keywest plan.html: a map with an origin is drawn on the Earth');
+  // Every position of the layers goes where revisit's own WGS-84 twin (GeographicLib) puts it.
+  const local = JSON.parse(fs.readFileSync(path.join(dir, 'layers.local.geojson'), 'utf8'));
+  const twin = JSON.parse(fs.readFileSync(path.join(dir, 'layers.geojson'), 'utf8'));
+  const xy = [].concat.apply([], local.features.map(function (f) { return positionsOf(f.geometry); }));
+  const lonLat = [].concat.apply([], twin.features.map(function (f) { return positionsOf(f.geometry); }));
+  checkEqual(xy.length, lonLat.length, 'keywest: the twin has the same positions');
+  const drawnAt = await page.evaluate(function (xy) {
+    return xy.map(function (p) { const ll = window.revisitViewer.frame.toLatLng(p); return [ll.lng, ll.lat]; });
+  }, xy);
+  const worst = Math.max.apply(null, drawnAt.map(function (p, i) { return Math.max(Math.abs(p[0] - lonLat[i][0]), Math.abs(p[1] - lonLat[i][1])); }));
+  check(worst < 1e-9, 'keywest: the page places ' + xy.length + ' positions within 1e-9 degrees of layers.geojson (worst ' + worst + ')');
+  const firstView = await checkInitialView(page, files, 'keywest plan.html');
+  await page.waitForFunction(function () { return window.revisitViewer.basemap.state().state === 'unavailable'; }, null, { timeout: 10000 });
+  check(await page.locator('.rv-basemap').isVisible(), 'keywest plan.html: the basemap\'s state is shown');
+  check((await page.locator('.rv-basemap').textContent()).startsWith('basemap unavailable'), 'keywest plan.html: it says "basemap unavailable"');
+  check(blockedTiles.length > 0 && blockedTiles.every(function (u) { return TILE_URL.test(u); }),
+    'keywest plan.html: it asked OpenStreetMap for tiles (' + blockedTiles.length + ' blocked)');
+  check((await page.locator('.leaflet-control-attribution').textContent()).includes('OpenStreetMap contributors'),
+    'keywest plan.html: the tiles\' attribution is shown');
+  await page.screenshot({ path: path.join(work, 'viewer-keywest-offline.png') });
+  await checkLegs(page, files, 'keywest plan.html');
+  await checkReplay(page, files, 'keywest plan.html');
+  await page.screenshot({ path: path.join(work, 'viewer-dive-keywest.png') });
+  await checkFitButtons(page, files, firstView, 'keywest plan.html');
+  checkEqual(problems, [], 'keywest plan.html: no console error, page error or request but the blocked tiles');
+  await page.close();
+}
+
+/** A start that reaches no landmark: the page opens on the start and the nearest launch point
+ * (the one revisit names in its no-plan reason). */
+async function testNoPlanPage(browser) {
+  const map = JSON.parse(fs.readFileSync(path.join(source, 'maps', 'default.json'), 'utf8'));
+  const kept = new Set(['L17', 'L18', 'L19', 'L20']);
+  map.name = 'no-plan';
+  map.landmarks = map.landmarks.filter(function (l) { return kept.has(l.id); });
+  map.start = { point: [30, 60] };
+  map.motion.max_leg_length_m = 20;
+  const mapFile = path.join(work, 'no-plan.json');
+  fs.writeFileSync(mapFile, JSON.stringify(map));
+  const dir = path.join(work, 'no-plan');
+  const r = run(revisit, ['plan', mapFile, '--html', '--out', dir]);
+  const m = /nearest launch point is \((-?[\d.]+), (-?[\d.]+)\)/.exec(r.stdout + r.stderr);
+  check(m !== null, 'no-plan: revisit names the nearest launch point (' + (r.stdout + r.stderr).trim().slice(-300) + ')');
+  const named = [Number(m[1]), Number(m[2])];
+  const html = path.join(dir, 'plan.html');
+  const files = pageFiles(html);
+  check(featuresOf(files, 'leg').length === 0 && featuresOf(files, 'launch').length > 0, 'no-plan: no leg, a launch region');
+  const { page, problems } = await open(browser, html);
+  const v = await page.evaluate(function () {
+    return { kind: window.revisitViewer.initialView, point: window.revisitViewer.launchPoint };
+  });
+  checkEqual(v.kind, 'start and nearest launch point', 'no-plan: opens on the start and the nearest launch point');
+  check(Math.hypot(v.point[0] - named[0], v.point[1] - named[1]) < 0.06,
+    'no-plan: the page\'s nearest launch point ' + JSON.stringify(v.point) + ' is revisit\'s (' + named.join(', ') + ')');
+  const both = boxOf([map.start.point, v.point]);
+  const view = await viewBox(page);
+  check(view.x0 <= both.x0 && view.y0 <= both.y0 && view.x1 >= both.x1 && view.y1 >= both.y1, 'no-plan: the view shows both');
+  const span = Math.hypot(both.x1 - both.x0, both.y1 - both.y0);
+  check(Math.min(view.x1 - view.x0, view.y1 - view.y0) <= 3 * span, 'no-plan: the view is framed on them');
+  await page.screenshot({ path: path.join(work, 'viewer-no-plan.png') });
+  checkEqual(problems, [], 'no-plan: no console error, page error or outside request');
+  await page.close();
 }
 
 async function testOtherRuns(browser, planJson) {
@@ -364,6 +697,8 @@ async function main() {
   });
   try {
     const planJson = await testPlanPage(browser);
+    await testGeoPage(browser);
+    await testNoPlanPage(browser);
     const files = await testOtherRuns(browser, planJson);
     await testPickerPage(browser, files, planJson);
   } finally {

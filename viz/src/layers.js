@@ -2,7 +2,9 @@
 // per `layer` value, each in its own pane so that toggling a layer keeps the stacking order of
 // style.js. Inside an overlay the features are grouped by style variant (and, for registration
 // slices, by heading) into L.geoJSON groups whose SVG paths carry CSS classes naming them:
-// `rv-layer-<layer> rv-variant-<side or label> [rv-heading-<deg>]`.
+// `rv-layer-<layer> rv-variant-<side or label> [rv-heading-<deg>]`. Coordinates go through the
+// page's frame (frame.js: local metres, or degrees over a basemap); the plan's legs and
+// departure points get their arrows, labels, popups and clearance disks from plan-view.js.
 (function (root) {
   'use strict';
 
@@ -38,20 +40,23 @@
   }
 
   /** One L.geoJSON for features sharing a style variant (and heading). */
-  function makeGroup(layer, variant, heading, features, pane, permanentLabels) {
+  function makeGroup(layer, variant, heading, features, pane, context) {
     const className = 'rv-layer-' + token(layer) + ' rv-variant-' + token(variant) +
       (heading === undefined ? '' : ' rv-heading-' + token(heading));
     const options = style.styleOf(features[0]);
-    return L.geoJSON(features, {
+    const group = L.geoJSON(features, {
       pane: pane,
       className: className,  // used by L.geoJSON for the lines and polygons it makes
       style: function () { return options; },
+      coordsToLatLng: function (c) { return context.frame.toLatLng(c); },
       pointToLayer: function (f, latlng) {
         return L.circleMarker(latlng, { pane: pane, className: className, radius: 4 });
       },
       onEachFeature: function (f, l) {
         const id = f.properties.landmark_id;
-        if (permanentLabels && layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
+        if (layer === 'leg' || layer === 'departure_point') {
+          // Decorated below, once the group exists (plan-view.js adds to it).
+        } else if (context.permanentLabels && layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
           // Landmark ids are what a user looks for first: shown beside the point.
           l.bindTooltip(escapeHtml(id), { permanent: true, direction: 'right', className: 'rv-landmark-label' });
         } else {
@@ -59,20 +64,30 @@
         }
       },
     });
+    group.getLayers().forEach(function (l) {
+      const f = l.feature;
+      if (layer === 'leg' && f.geometry.type === 'LineString') context.planView.decorateLeg(f, l, group, pane);
+      if (layer === 'departure_point' && f.geometry.type === 'Point') context.planView.decorateDeparturePoint(f, l, group, pane);
+    });
+    return group;
   }
 
   /**
-   * Builds the overlays on `map` (panes are created there; nothing is added to the map yet).
+   * Builds the overlays on `map` (panes are created there; nothing is added to the map yet),
+   * placed by `frame` (frame.js); `planView` (plan-view.js) decorates legs and departure points.
    * Returns {overlays: [{layer, group, count, variants: [{variant, style}]}] in stacking
    * order, headings: the distinct slice headings (sorted), showHeading(h)}.
    */
-  function buildOverlays(map, byLayer) {
+  function buildOverlays(map, byLayer, frame, planView) {
     const names = Object.keys(byLayer).sort(function (a, b) { return style.rank(a) - style.rank(b); });
     const slices = [];  // {heading, group} of the slice layer
-    const permanentLabels = (byLayer.landmark || []).length <= MAX_PERMANENT_LABELS;
+    const context = {
+      frame: frame, planView: planView,
+      permanentLabels: (byLayer.landmark || []).length <= MAX_PERMANENT_LABELS,
+    };
     const overlays = names.map(function (layer, i) {
       const pane = 'rv-pane-' + token(layer);
-      map.createPane(pane).style.zIndex = String(400 + i);  // above tiles (none), below markers
+      map.createPane(pane).style.zIndex = String(400 + i);  // above the tiles (200), below markers (600)
       const features = byLayer[layer].slice().sort(function (a, b) { return sideRank(a) - sideRank(b); });
       const buckets = new Map();  // insertion order keeps outer before inner
       features.forEach(function (f) {
@@ -86,7 +101,7 @@
       const group = L.layerGroup();
       const variants = new Map();
       buckets.forEach(function (b) {
-        const g = makeGroup(layer, b.variant, b.heading, b.features, pane, permanentLabels);
+        const g = makeGroup(layer, b.variant, b.heading, b.features, pane, context);
         group.addLayer(g);
         if (b.heading !== undefined) slices.push({ heading: b.heading, group: g, parent: group });
         if (!variants.has(b.variant)) variants.set(b.variant, style.styleOf(b.features[0]));
@@ -111,5 +126,5 @@
     };
   }
 
-  root.Revisit.layers = { buildOverlays: buildOverlays, escapeHtml: escapeHtml, token: token };
+  root.Revisit.layers = { buildOverlays: buildOverlays, escapeHtml: escapeHtml, token: token, describe: describe };
 })(window);

@@ -3,7 +3,7 @@
 (function (root) {
   'use strict';
 
-  const LINES = new Set(['edge', 'leg', 'trajectory']);
+  const LINES = new Set(['edge', 'leg', 'trajectory', 'track', 'relocation', 'replayed']);
 
   /** "#rrggbb" at the map's fill opacity (Leaflet's default 0.2), never fainter than 0.15 so a
    * nearly clear fill still shows in the swatch. */
@@ -31,7 +31,7 @@
         if (LINES.has(e.layer)) {
           // A line layer is shown as a line of its colour and width, not as a filled box.
           swatch.classList.add('rv-swatch-line');
-          swatch.style.borderTop = Math.max(1, e.style.weight) + 'px solid ' + e.style.color;
+          swatch.style.borderTop = Math.max(1, e.style.weight) + 'px ' + (e.style.dashArray ? 'dashed ' : 'solid ') + e.style.color;
         } else {
           swatch.style.background = e.style.fill === false ? 'transparent'
             : translucent(e.style.fillColor || e.style.color, e.style.fillOpacity);

@@ -1,6 +1,7 @@
-// A scale bar in metres for L.CRS.Simple. Leaflet's own L.control.scale measures distances on
-// the Earth (it assumes latitudes and longitudes), which is meaningless in a local metric
-// frame; here one map unit is one metre, so the length of a bar is read straight from the map.
+// A scale bar in metres, in both frames of the page. Leaflet's own L.control.scale measures
+// distances on the Earth (it assumes latitudes and longitudes), which is meaningless in a
+// local metric frame; here the map's own distance is used: in L.CRS.Simple one map unit is one
+// metre, and on the Earth (a map with an origin) Leaflet's distance is in metres.
 (function (root) {
   'use strict';
 
@@ -40,7 +41,7 @@
       const y = map.getSize().y / 2;
       const a = map.containerPointToLatLng([0, y]);
       const b = map.containerPointToLatLng([100, y]);
-      return Math.abs(b.lng - a.lng) / 100;  // CRS.Simple: lng is x, in metres
+      return map.distance(a, b) / 100;
     },
 
     _update: function () {

@@ -6,7 +6,7 @@
 
   // Stacking order, bottom first: big sets under small ones, lines and points on top.
   const ORDER = ['paving', 'launch', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle', 'departure', 'edge',
-    'trajectory', 'leg', 'landmark', 'start'];
+    'trajectory', 'relocation', 'track', 'leg', 'departure_point', 'landmark', 'start'];
 
   // Per layer, one style per variant: the feature's `side` (inner/outer) or `label`
   // (target, ok, in, ...); `_` is the layer's default. `text` is the legend's words.
@@ -35,7 +35,15 @@
       ok: { text: 'simulated trajectory', color: '#e6b800', weight: 1, opacity: 0.8 },
       failure: { text: 'failed trajectory', color: '#d62728', weight: 2, opacity: 1 },
     },
+    // A dive's flown legs (simulate --dive), coloured by their outcome, and its relocations.
+    track: {
+      ok: { text: 'flown leg (dive)', color: '#e6b800', weight: 1, opacity: 0.7 },
+      failure: { text: 'failed leg (dive)', color: '#d62728', weight: 2, opacity: 1, dashArray: '4 3' },
+    },
+    relocation: { _: { text: 'relocation (dive)', color: '#8a6d00', weight: 1, opacity: 0.7, dashArray: '2 2' } },
     leg: { _: { text: 'plan leg', color: '#d62728', weight: 3, opacity: 0.9 } },
+    // plan.svg's magenta: where the relocation brings the vehicle, and its clearance disk.
+    departure_point: { _: { text: 'departure point', color: '#b0008c', weight: 1.5, fillColor: '#ffffff', fillOpacity: 1 } },
     obstacle: { _: { text: 'obstacle (never crossed)', color: '#5a3d1e', weight: 1, fillColor: '#8c6d46', fillOpacity: 0.6 } },
     start: { _: { text: 'start', color: '#000000', weight: 1.5, fillColor: '#ffffff', fillOpacity: 0.9 } },
     landmark: {
@@ -45,6 +53,15 @@
       forbidden: { text: 'forbidden landmark', color: '#b3541e', weight: 1, fillColor: '#e8743b', fillOpacity: 0.9 },
       _: { text: 'landmark', color: '#1a661a', weight: 1, fillColor: '#2ca02c', fillOpacity: 0.9 },
     },
+  };
+
+  // What plan-view.js and replay.js draw beside the features (their legend entries too).
+  const EXTRA = {
+    clearance: { text: 'clearance disk (relocation lands within)', color: '#b0008c', weight: 1, fillColor: '#e052c4', fillOpacity: 0.15 },
+    vehicle: { text: 'vehicle (replay)', color: '#000000', weight: 1.5, fillColor: '#00bcd4', fillOpacity: 1 },
+    sonar: { text: 'sonar sector (replay)', color: '#0088a3', weight: 1, fillColor: '#00bcd4', fillOpacity: 0.2 },
+    detection: { text: 'detection (replay)', color: '#0088a3', weight: 1.5, fillColor: '#ffffff', fillOpacity: 1 },
+    replayed: { text: 'replayed dive', color: '#0088a3', weight: 3, opacity: 0.9 },
   };
 
   // A layer we do not know yet is still drawn, in a neutral colour, rather than hidden.
@@ -73,5 +90,5 @@
     return i >= 0 ? i : ORDER.indexOf('edge') - 0.5;
   }
 
-  (root.Revisit = root.Revisit || {}).style = { ORDER: ORDER, styleOf: styleOf, variantOf: variantOf, rank: rank };
+  (root.Revisit = root.Revisit || {}).style = { ORDER: ORDER, EXTRA: EXTRA, styleOf: styleOf, variantOf: variantOf, rank: rank };
 })(window);

@@ -1,6 +1,10 @@
-// The viewer: draws the layer files of a run on a Leaflet map in local metres (L.CRS.Simple:
-// x East → right, y North → up, one map unit = one metre; no tiles, so it works offline).
-// The files come inlined in the page (plan.html, make-page.js) or from the file picker.
+// The viewer: draws the layer files of a run on a Leaflet map. A map with a WGS-84 origin is
+// drawn on the Earth over OpenStreetMap's tiles (basemap.js; without a network the page still
+// works and says so); one without, in local metres (L.CRS.Simple: x East → right, y North → up,
+// one map unit = one metre). It opens framed on the plan (plan-view.js) and replays a dive
+// when the files hold simulated dives (replay.js). The files come inlined in the page
+// (plan.html, make-page.js) or from the file picker. `#local` in the page's address draws a
+// map with an origin in local metres too.
 (function (root) {
   'use strict';
 
@@ -24,37 +28,95 @@
     const byLayer = R.layerFiles.mergeLayers(files);  // checks every file before drawing any
     if (Object.keys(byLayer).length === 0) throw new Error(files.map(function (f) { return f.name; }).join(', ') +
       ': no features; give the layer files of a run that wrote some');
-    if (current) current.map.remove();
-    const map = L.map('rv-map', {
-      crs: L.CRS.Simple,
+    const frame = R.frame.makeFrame(R.frame.originOf(files), root.location.hash === '#local');
+    if (current) current.stop();
+    const map = L.map('rv-map', frame.geographic ? {
+      crs: frame.crs,
+      minZoom: 2, maxZoom: 24,  // OpenStreetMap's tiles stop at 19; deeper, they are scaled up
+      zoomSnap: 0.25,
+    } : {
+      crs: frame.crs,
       minZoom: -12, maxZoom: 12,  // CRS.Simple zoom z is 2^z pixels per metre: km to cm
       zoomSnap: 0.25,
       attributionControl: false,
     });
-    const built = R.layers.buildOverlays(map, byLayer);
+    const planView = R.planView.makePlanView(byLayer, frame);
+    const built = R.layers.buildOverlays(map, byLayer, frame, planView);
     const control = {};
-    const bounds = L.latLngBounds([]);
+    const whole = L.latLngBounds([]);
     built.overlays.forEach(function (o) {
       o.group.addTo(map);
       control[controlLabel(o)] = o.group;
-      o.group.eachLayer(function (g) { bounds.extend(g.getBounds()); });
+      o.group.eachLayer(function (g) { whole.extend(g.getBounds ? g.getBounds() : g.getLatLng()); });
     });
-    map.fitBounds(bounds, { padding: [20, 20] });
     L.control.layers(null, control, { collapsed: false, position: 'topright' }).addTo(map);
+    const first = planView.initialView();
+    /** Fits `bounds` in the part of the map that the controls at its sides leave free. */
+    const fitFree = function (bounds) {
+      const widest = function (selector) {
+        return Math.max.apply(null, [0].concat(Array.from(map.getContainer().querySelectorAll(selector))
+          .map(function (e) { return e.offsetWidth + 10; })));
+      };
+      const left = widest('.leaflet-top.leaflet-left .leaflet-control') + 20;
+      const right = widest('.leaflet-right .leaflet-control') + 20;
+      const free = map.getSize().x - left - right > 200;
+      // Not animated: the view is where it is asked at once (the page's state tells it).
+      map.fitBounds(bounds, Object.assign({ animate: false },
+        free ? { paddingTopLeft: [left, 30], paddingBottomRight: [right, 30] } : { padding: [30, 30] }));
+    };
+    const fitFirst = function () {
+      // A view of one point (a start inside the launch region) is shown 40 m across.
+      const c = frame.toLocal(first.bounds.getCenter());
+      fitFree(first.bounds.getNorthEast().equals(first.bounds.getSouthWest())
+        ? L.latLngBounds([frame.toLatLng([c[0] - 20, c[1] - 20]), frame.toLatLng([c[0] + 20, c[1] + 20])]) : first.bounds);
+    };
+    const fitWhole = function () { fitFree(whole); };
+    const views = [{ name: 'whole', title: 'whole map', tip: 'fit every feature of the map', fit: fitWhole }];
+    if (first) views.unshift({ name: 'first', title: first.kind === 'plan' ? 'plan' : 'start', tip: 'back to the ' + first.kind, fit: fitFirst });
+    R.planView.fitControl(views).addTo(map);
     if (built.headings.length > 1) {
       R.headingSlider(built.headings, built.showHeading).addTo(map);
+    }
+    if (first && first.launchPoint) {
+      // Where the vehicle could start instead: the way there, as `plan` names it.
+      const s = first.start, q = first.launchPoint;
+      const heading = ((90 - Math.atan2(q[1] - s[1], q[0] - s[0]) * 180 / Math.PI) % 360 + 360) % 360;
+      L.polyline([s, q].map(frame.toLatLng), { className: 'rv-launch-way', color: '#b35900', weight: 1.5, dashArray: '4 4', interactive: false })
+        .addTo(map);
+      L.circleMarker(frame.toLatLng(q), Object.assign({ className: 'rv-launch-point', radius: 5 }, R.style.EXTRA.detection,
+        { color: '#b35900' })).bindTooltip('nearest launch point: ' + Math.hypot(q[0] - s[0], q[1] - s[1]).toFixed(1) + ' m from the start at ' +
+        heading.toFixed(1) + '\u00b0', { permanent: true, direction: 'right', className: 'rv-launch-label' }).addTo(map);
     }
     const entries = [];
     built.overlays.forEach(function (o) {
       o.variants.forEach(function (v) { entries.push({ layer: o.layer, style: v.style }); });
     });
+    if (byLayer.departure_point) entries.push({ layer: 'clearance', style: R.style.EXTRA.clearance });
+    const replay = R.replay.makeReplay(map, byLayer, frame, sensorOf(files));
+    if (replay) ['replayed', 'vehicle', 'sonar', 'detection'].forEach(function (k) { entries.push({ layer: k, style: R.style.EXTRA[k] }); });
     R.legend(entries).addTo(map);
+    // The controls are in place: the first view goes where they leave room.
+    if (first) fitFirst();
+    else fitWhole();
+    // After the first view, so that the tiles asked for are those of that view.
+    const basemap = frame.geographic ? R.basemap.addBasemap(map) : null;
     const scale = R.scaleBar().addTo(map);
     if (title) document.title = title;
     document.getElementById('rv-title').textContent = title || files.map(function (f) { return f.name; }).join(', ');
     showMessage('');
     // For the browser test and the devtools console: what is drawn, without digging.
-    current = root.revisitViewer = { map: map, overlays: built.overlays, headings: built.headings, scale: scale };
+    current = root.revisitViewer = {
+      map: map, frame: frame, overlays: built.overlays, headings: built.headings, scale: scale,
+      initialView: first ? first.kind : 'whole map', launchPoint: first ? first.launchPoint || null : null,
+      legs: planView.legs, basemap: basemap, replay: replay,
+      stop: function () { if (replay) replay.stop(); map.remove(); },
+    };
+  }
+
+  /** The map's sonar when a layer file carries it ("revisit:sensor"), else null. */
+  function sensorOf(files) {
+    const f = files.find(function (x) { return x.collection['revisit:sensor']; });
+    return f ? f.collection['revisit:sensor'] : null;
   }
 
   /** Reads the files chosen in the picker (file:// forbids fetch, FileReader is allowed). */
