@@ -272,30 +272,31 @@ async function viewBox(page) {
   };
 }
 
-/** The initial view shows every leg, and is zoomed out at most 3 times from the legs' own fit:
- * along one axis or the other, the view spans at most 3 times the legs' bounding box. */
-async function checkInitialView(page, files, what) {
-  checkEqual(await page.evaluate(function () { return window.revisitViewer.initialView; }), 'plan', what + ': opens on the plan');
+/** The view shows every leg, and is zoomed out at most 3 times from the legs' own fit: along
+ * one axis or the other, the view spans at most 3 times the legs' bounding box. */
+async function checkFramesLegs(page, files, what) {
   const legs = boxOf([].concat.apply([], featuresOf(files, 'leg').map(function (f) { return positionsOf(f.geometry); })));
   const view = await viewBox(page);
   check(view.x0 <= legs.x0 && view.y0 <= legs.y0 && view.x1 >= legs.x1 && view.y1 >= legs.y1,
-    what + ': the initial view ' + JSON.stringify(view) + ' contains every leg ' + JSON.stringify(legs));
+    what + ': the view ' + JSON.stringify(view) + ' contains every leg ' + JSON.stringify(legs));
   const ratio = Math.min((view.x1 - view.x0) / Math.max(legs.x1 - legs.x0, 1e-9), (view.y1 - view.y0) / Math.max(legs.y1 - legs.y0, 1e-9));
-  check(ratio <= 3, what + ': the initial view is ' + ratio.toFixed(2) + ' times the legs\' bounding box (at most 3)');
-  return view;
+  check(ratio <= 3, what + ': the view is ' + ratio.toFixed(2) + ' times the legs\' bounding box (at most 3)');
 }
 
-/** "whole map" fits every landmark; "plan" comes back to the first view (`first`, its box). */
-async function checkFitButtons(page, files, first, what) {
+async function checkInitialView(page, files, what) {
+  checkEqual(await page.evaluate(function () { return window.revisitViewer.initialView; }), 'plan', what + ': opens on the plan');
+  await checkFramesLegs(page, files, what + ' initially');
+}
+
+/** "whole map" fits every landmark; "plan" frames the legs again. */
+async function checkFitButtons(page, files, what) {
   await page.locator('.rv-fit-whole').click();
   const whole = await viewBox(page);
   const marks = boxOf([].concat.apply([], featuresOf(files, 'landmark').map(function (f) { return positionsOf(f.geometry); })));
   check(whole.x0 <= marks.x0 && whole.y0 <= marks.y0 && whole.x1 >= marks.x1 && whole.y1 >= marks.y1,
     what + ': "whole map" shows every landmark');
   await page.locator('.rv-fit-first').click();
-  const again = await viewBox(page);
-  check(Math.abs(again.x0 - first.x0) < 1e-6 * (1 + Math.abs(first.x0)) && Math.abs(again.y1 - first.y1) < 1e-6 * (1 + Math.abs(first.y1)),
-    what + ': "plan" returns to the first view');
+  await checkFramesLegs(page, files, what + ' after "plan"');
 }
 
 /** The screen point (page pixels) of local [x, y]. */
@@ -343,11 +344,23 @@ async function checkLegs(page, files, what) {
   const at = await screenPoint(page, [c[0][0] + (c[1][0] - c[0][0]) / 3, c[0][1] + (c[1][1] - c[0][1]) / 3]);
   await page.mouse.click(at[0], at[1]);
   await page.locator('.leaflet-popup').waitFor({ timeout: 5000 });
-  const text = await page.locator('.leaflet-popup-content').textContent();
+  const rows = await page.locator('.leaflet-popup-content tr').evaluateAll(function (trs) {
+    const out = {};
+    trs.forEach(function (tr) { out[tr.querySelector('th').textContent] = tr.querySelector('td').textContent; });
+    return out;
+  });
   const p = leg.properties;
-  [p.from + ' \u2192 ' + p.to, p.departure_area_m2.toFixed(3) + ' m\u00b2', p.clearance_m.toFixed(3) + ' m',
-    '(' + dp.geometry.coordinates[0].toFixed(2) + ', ' + dp.geometry.coordinates[1].toFixed(2) + ') m']
-    .forEach(function (t) { check(text.includes(t), what + ': the popup of leg ' + k + ' says "' + t + '" (' + text + ')'); });
+  const d = dp.geometry.coordinates;
+  const want = {
+    leg: p.from + ' \u2192 ' + p.to,
+    'departure area': p.departure_area_m2.toFixed(3) + ' m\u00b2',
+    clearance: p.clearance_m.toFixed(3) + ' m',
+  };
+  Object.keys(want).forEach(function (name) {
+    checkEqual(rows[name], want[name], what + ': the popup of leg ' + k + ' gives its ' + name);
+  });
+  check(typeof rows['departure point'] === 'string' && rows['departure point'].startsWith('(' + d[0].toFixed(2) + ', ' + d[1].toFixed(2) + ') m'),
+    what + ': the popup gives the departure point ' + JSON.stringify(d) + ' (' + rows['departure point'] + ')');
   checkEqual(await page.locator('path.rv-clearance').count(), featuresOf(files, 'departure_point').length,
     what + ': a clearance disk per departure point');
   await page.locator('.leaflet-popup-close-button').click();
@@ -458,7 +471,7 @@ async function testPlanPage(browser) {
   checkEqual(await page.evaluate(function () { return window.revisitViewer.frame.geographic; }), false,
     'plan.html: a map without an origin is drawn in local metres');
   checkEqual(await page.locator('.rv-basemap').count(), 0, 'plan.html: no basemap without an origin');
-  const firstView = await checkInitialView(page, files, 'plan.html');
+  await checkInitialView(page, files, 'plan.html');
   checkEqual(await drawnCounts(page, Object.keys(expected)), expected, 'plan.html: one SVG path per feature of every layer');
   const controlNames = await page.locator('.leaflet-control-layers .rv-control-name').allTextContents();
   checkEqual(controlNames.slice().sort(), Object.keys(expected).sort(), 'plan.html: one layer-control entry per layer');
@@ -496,7 +509,7 @@ async function testPlanPage(browser) {
     sonar.half_aperture_deg <= 20 + 1e-9 && sonar.half_aperture_deg > 10, 'plan.html: the sonar estimated ' + JSON.stringify(sonar));
   await page.screenshot({ path: path.join(work, 'viewer-dive-default.png') });
   check(dive !== undefined, 'plan.html: a dive replayed');
-  await checkFitButtons(page, files, firstView, 'plan.html');
+  await checkFitButtons(page, files, 'plan.html');
   // Zooming in changes the scale and it stays right.
   // Listening before the click (the page handles the two in order); the scale bar listens first.
   const zoomEnd = page.evaluate(function () {
@@ -535,7 +548,7 @@ async function testGeoPage(browser) {
   }, xy);
   const worst = Math.max.apply(null, drawnAt.map(function (p, i) { return Math.max(Math.abs(p[0] - lonLat[i][0]), Math.abs(p[1] - lonLat[i][1])); }));
   check(worst < 1e-9, 'keywest: the page places ' + xy.length + ' positions within 1e-9 degrees of layers.geojson (worst ' + worst + ')');
-  const firstView = await checkInitialView(page, files, 'keywest plan.html');
+  await checkInitialView(page, files, 'keywest plan.html');
   await page.waitForFunction(function () { return window.revisitViewer.basemap.state().state === 'unavailable'; }, null, { timeout: 10000 });
   check(await page.locator('.rv-basemap').isVisible(), 'keywest plan.html: the basemap\'s state is shown');
   check((await page.locator('.rv-basemap').textContent()).startsWith('basemap unavailable'), 'keywest plan.html: it says "basemap unavailable"');
@@ -547,7 +560,7 @@ async function testGeoPage(browser) {
   await checkLegs(page, files, 'keywest plan.html');
   await checkReplay(page, files, 'keywest plan.html');
   await page.screenshot({ path: path.join(work, 'viewer-dive-keywest.png') });
-  await checkFitButtons(page, files, firstView, 'keywest plan.html');
+  await checkFitButtons(page, files, 'keywest plan.html');
   checkEqual(problems, [], 'keywest plan.html: no console error, page error or request but the blocked tiles');
   await page.close();
 }

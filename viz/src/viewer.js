@@ -59,10 +59,14 @@
       };
       const left = widest('.leaflet-top.leaflet-left .leaflet-control') + 20;
       const right = widest('.leaflet-right .leaflet-control') + 20;
-      const free = map.getSize().x - left - right > 200;
+      // The boxes at the bottom left (basemap, replay; and the scale bar, 30 px, which needs a
+      // view to be added) are wide: the view ends above them.
+      const bottom = map.getContainer().querySelector('.leaflet-bottom.leaflet-left').offsetHeight + 50;
+      const size = map.getSize();
+      const free = size.x - left - right > 200 && size.y - bottom - 30 > 200;
       // Not animated: the view is where it is asked at once (the page's state tells it).
       map.fitBounds(bounds, Object.assign({ animate: false },
-        free ? { paddingTopLeft: [left, 30], paddingBottomRight: [right, 30] } : { padding: [30, 30] }));
+        free ? { paddingTopLeft: [left, 30], paddingBottomRight: [right, bottom] } : { padding: [30, 30] }));
     };
     const fitFirst = function () {
       // A view of one point (a start inside the launch region) is shown 40 m across.
@@ -95,11 +99,11 @@
     const replay = R.replay.makeReplay(map, byLayer, frame, sensorOf(files));
     if (replay) ['replayed', 'vehicle', 'sonar', 'detection'].forEach(function (k) { entries.push({ layer: k, style: R.style.EXTRA[k] }); });
     R.legend(entries).addTo(map);
+    // Tiles are asked for once the map has a view: those of the first view.
+    const basemap = frame.geographic ? R.basemap.addBasemap(map) : null;
     // The controls are in place: the first view goes where they leave room.
     if (first) fitFirst();
     else fitWhole();
-    // After the first view, so that the tiles asked for are those of that view.
-    const basemap = frame.geographic ? R.basemap.addBasemap(map) : null;
     const scale = R.scaleBar().addTo(map);
     if (title) document.title = title;
     document.getElementById('rv-title').textContent = title || files.map(function (f) { return f.name; }).join(', ');
