@@ -2,7 +2,6 @@
 // The README's viewer figures, taken in headless Chromium like test_viewer.js (offline: every
 // network request is refused, so a map with an origin shows "basemap unavailable"):
 //   viewer-default.png       revisit plan maps/default.json --html, as it opens (local metres)
-//   viewer-dive-default.png  the same page, dive 0 replayed to the middle of its fourth leg
 //   viewer-dive-keywest.png  revisit plan maps/keywest.json --html, dive 0 on its last leg
 //
 //   node tests/viewer/figures.js --revisit BIN --source DIR --out DIR
@@ -56,9 +55,7 @@ async function main() {
   const browser = await chromium.launch({ executablePath: process.env.REVISIT_CHROMIUM || '/usr/bin/chromium',
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
   try {
-    const dflt = plan('maps/default.json', path.join(work, 'default'));
-    await shoot(browser, dflt, 'viewer-default.png');
-    await shoot(browser, dflt, 'viewer-dive-default.png', 3, 0.5);
+    await shoot(browser, plan('maps/default.json', path.join(work, 'default')), 'viewer-default.png');
     await shoot(browser, plan('maps/keywest.json', path.join(work, 'keywest')), 'viewer-dive-keywest.png', 3, 0.6);
   } finally {
     await browser.close();

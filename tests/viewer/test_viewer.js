@@ -1,11 +1,18 @@
 #!/usr/bin/env node
-// The browser viewer in headless Chromium, on real runs: plan.html of
-// `revisit plan maps/default.json --full-graph --html`, and a page made by viz/make-page.js
-// from regmap (two headings), simulate and pave outputs. Checks that the pages load without
-// console errors or outside requests, that every layer is drawn (one SVG path per feature),
-// that the layer control's toggles remove and restore a layer's paths, that the heading
-// slider swaps the registration slices, that the scale bar's label matches the map, and
-// writes screenshots into the work folder.
+// The browser viewer in headless Chromium, on real runs, offline (every network request is
+// refused): plan.html of `revisit plan maps/default.json --full-graph --html` (local metres,
+// with 20 dives), of maps/keywest.json (a WGS-84 origin: OpenStreetMap tiles, blocked here)
+// and of a map whose start reaches no landmark, and a page made by viz/make-page.js from
+// regmap (two headings), simulate and pave outputs. Checks that the pages load without console
+// errors or outside requests (but the blocked tiles, which must be asked for, with "basemap
+// unavailable" shown), that every layer is drawn (one SVG path per feature), that the layer
+// control's toggles remove and restore a layer's paths, that the heading slider swaps the
+// registration slices, that the scale bar's label matches the map; that the first view
+// contains every leg and is at most 3 times their bounding box, that the page places every
+// position where revisit's WGS-84 twin does, that legs have arrows, labels and a popup on
+// click, that the replay slider moves the vehicle to the dive's track at three times, that a
+// no-plan page opens on revisit's nearest launch point; and writes screenshots into the work
+// folder.
 //
 //   node tests/viewer/test_viewer.js --revisit BIN --source DIR --work DIR
 //
@@ -115,7 +122,7 @@ async function open(browser, file, allowedDir, tiles) {
   const url = 'file://' + file;
   page.on('request', function (r) {
     const inside = allowedDir !== undefined && r.url().startsWith('file://' + allowedDir + '/');
-    if (r.url() !== url && !r.url().startsWith('data:') && !inside && !isTile(r.url())) problems.push('outside request: ' + r.url());
+    if (r.url() !== url.split('#')[0] && !r.url().startsWith('data:') && !inside && !isTile(r.url())) problems.push('outside request: ' + r.url());
   });
   await page.goto(url);
   if (allowedDir === undefined) await drawn(page);
@@ -563,21 +570,29 @@ async function testGeoPage(browser) {
   await checkFitButtons(page, files, 'keywest plan.html');
   checkEqual(problems, [], 'keywest plan.html: no console error, page error or request but the blocked tiles');
   await page.close();
+  // #local: the same page in local metres, without tiles.
+  const metres = await open(browser, html + '#local', undefined, true);
+  checkEqual(await metres.page.evaluate(function () { return [window.revisitViewer.frame.geographic, window.revisitViewer.basemap]; }),
+    [false, null], 'keywest plan.html#local: drawn in local metres, no basemap');
+  await checkInitialView(metres.page, files, 'keywest plan.html#local');
+  checkEqual([metres.problems, metres.blockedTiles], [[], []], 'keywest plan.html#local: no error and no tile request');
+  await metres.page.close();
 }
 
 /** A start that reaches no landmark: the page opens on the start and the nearest launch point
  * (the one revisit names in its no-plan reason). */
 async function testNoPlanPage(browser) {
   const map = JSON.parse(fs.readFileSync(path.join(source, 'maps', 'default.json'), 'utf8'));
-  const kept = new Set(['L17', 'L18', 'L19', 'L20']);
+  // One landmark and the target, legs of 20 m at most, the start 30 m away; coarse headings
+  // keep the launch region quick (under a second).
   map.name = 'no-plan';
-  map.landmarks = map.landmarks.filter(function (l) { return kept.has(l.id); });
-  map.start = { point: [30, 60] };
+  map.landmarks = map.landmarks.filter(function (l) { return l.id === 'L19'; });
+  map.start = { point: [30, 50] };
   map.motion.max_leg_length_m = 20;
   const mapFile = path.join(work, 'no-plan.json');
   fs.writeFileSync(mapFile, JSON.stringify(map));
   const dir = path.join(work, 'no-plan');
-  const r = run(revisit, ['plan', mapFile, '--html', '--out', dir]);
+  const r = run(revisit, ['plan', mapFile, '--heading-cell-deg', '10', '--html', '--out', dir]);
   const m = /nearest launch point is \((-?[\d.]+), (-?[\d.]+)\)/.exec(r.stdout + r.stderr);
   check(m !== null, 'no-plan: revisit names the nearest launch point (' + (r.stdout + r.stderr).trim().slice(-300) + ')');
   const named = [Number(m[1]), Number(m[2])];
