@@ -50,7 +50,7 @@ const char* const missing_reason = \"${reason_cpp}\";
 endif()
 
 add_library(revisit_viewer STATIC cpp/html_page.cpp ${page_cpp})
-# The template is one string of ~180 kB: longer than the 64 kB ISO C++ guarantees (-Wpedantic
+# The template is one string of ~230 kB: longer than the 64 kB ISO C++ guarantees (-Wpedantic
 # says so), well within what g++ and clang accept.
 set_source_files_properties(${page_cpp} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 target_include_directories(revisit_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)

@@ -528,6 +528,18 @@ async function testPlanPage(browser) {
   check(zoomed !== label, 'plan.html: the scale bar follows the zoom (' + label + ' then ' + zoomed + ')');
   checkEqual(problems, [], 'plan.html: no console error, page error or outside request');
   await page.close();
+
+  // With the map's sensor in a layer file ("revisit:sensor"), the sector is the sensor's.
+  const sensor = JSON.parse(fs.readFileSync(path.join(source, 'maps', 'default.json'), 'utf8')).sensor;
+  const divesFile = path.join(work, 'dives-sensor.local.geojson');
+  fs.writeFileSync(divesFile, JSON.stringify(Object.assign({}, files[1].collection, { 'revisit:sensor': sensor })));
+  const sensorPage = path.join(work, 'dives-sensor.html');
+  runOk(process.execPath, [path.join(source, 'viz', 'make-page.js'), '--out', sensorPage, layersFile, divesFile]);
+  const withSensor = await open(browser, sensorPage);
+  checkEqual(await withSensor.page.evaluate(function () { return window.revisitViewer.replay.sonar; }),
+    Object.assign({ estimated: false }, sensor), 'dives-sensor.html: the sonar sector is the map\'s sensor');
+  checkEqual(withSensor.problems, [], 'dives-sensor.html: no console error, page error or outside request');
+  await withSensor.page.close();
   return path.join(planDir, 'plan.json');
 }
 

@@ -15,6 +15,8 @@
   // Landmark ids are written beside the points up to this many landmarks; a real chart has
   // more, with long ids that would cover each other, so there they show on hover only.
   const MAX_PERMANENT_LABELS = 30;
+  // Layers whose features plan-view.js decorates (arrows, labels, popups, disks).
+  const DECORATED = new Set(['leg', 'departure_point']);
 
   /** A CSS-class-safe token: 178.75 → "178_75". */
   function token(value) {
@@ -54,9 +56,8 @@
       },
       onEachFeature: function (f, l) {
         const id = f.properties.landmark_id;
-        if (layer === 'leg' || layer === 'departure_point') {
-          // Decorated below, once the group exists (plan-view.js adds to it).
-        } else if (context.permanentLabels && layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
+        if (DECORATED.has(layer)) return;  // below, once the group exists: plan-view.js adds to it
+        if (context.permanentLabels && layer === 'landmark' && f.geometry.type === 'Point' && id !== undefined) {
           // Landmark ids are what a user looks for first: shown beside the point.
           l.bindTooltip(escapeHtml(id), { permanent: true, direction: 'right', className: 'rv-landmark-label' });
         } else {
