@@ -51,7 +51,9 @@ endfunction()
 # src/io/user_file.cpp (namespace revisit::io) lives here: every reader, in every library and
 # in the fuzz targets, opens user files through it, and it needs nothing but POSIX.
 add_library(revisit_core STATIC src/core/map.cpp src/core/plain_geometry.cpp src/core/time_limit.cpp src/io/user_file.cpp)
-target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# revisit/core/version.h, from project(VERSION): one owner of the version number.
+configure_file(include/revisit/core/version.h.in ${PROJECT_BINARY_DIR}/include/revisit/core/version.h @ONLY)
+target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
 revisit_target_options(revisit_core)
 

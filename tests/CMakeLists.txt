@@ -8,8 +8,24 @@ function(revisit_test name)
   target_compile_definitions(${name} PRIVATE
     REVISIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" REVISIT_BINARY="$<TARGET_FILE:revisit>")
   revisit_target_options(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # The tests named in REVISIT_SLOW_<name> (a gtest filter) get the label `slow`, which
+  # `scripts/test --quick` leaves out.
+  set(slow "${REVISIT_SLOW_${name}}")
+  if(slow)
+    gtest_discover_tests(${name} TEST_FILTER "-${slow}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    gtest_discover_tests(${name} TEST_FILTER "${slow}" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS slow)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endif()
 endfunction()
+
+# The slow tests (5 s or more on 2 cores), per executable: the full suite runs them all.
+set(REVISIT_SLOW_test_planning
+  "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*")
+set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*")
+set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*")
+set(REVISIT_SLOW_test_interval_sets "PolygonSlice.CShape*:PolygonSlice.Star*")
+set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*")
 
 revisit_test(test_core revisit_core)
 revisit_test(test_geometry revisit_geometry)
@@ -58,3 +74,12 @@ revisit_test(test_chart revisit_chart revisit_io)
 add_dependencies(test_chart revisit)
 revisit_test(test_mission revisit_mission revisit_io)
 add_dependencies(test_mission revisit)
+
+# The include direction of the modules (tests/layers/check_layers.py): every include points
+# down; the self-test plants an upward one and must see it caught.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py)
+  add_test(NAME include_layers_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+endif()

@@ -243,12 +243,10 @@ TEST_P(BadInput, PipesAndDevicesAreRefusedAtOnce) {
   cases.push_back({"/proc/self/mem", "validate /proc/self/mem", "cannot read"});
   cases.push_back({"/proc/self/mem", "simulate " + map + " /proc/self/mem --out " + out, "cannot read"});
   for (const Case& c : cases) {
-    const auto started = std::chrono::steady_clock::now();
+    // A hang would be stopped by the test's timeout (tests/CMakeLists.txt): no timed assertion.
     const Outcome r = run(GetParam().path, c.args);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     expect_named_refusal(r, out_, c.file, c.args);
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
-    EXPECT_LT(seconds, 20) << c.args;
   }
   fs::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -321,6 +322,45 @@ TEST(Cli, APlanWhoseFixDisagreesWithItsDeparturePointIsRefused) {
   const Result old = run("simulate " + map + " " + bad.string() + " --dive 5 --out " + (out / "d").string());
   EXPECT_EQ(old.code, 2) << old.output;
   EXPECT_NE(old.output.find("has no departure_point"), std::string::npos) << old.output;
+}
+
+TEST(Cli, EveryExitCodeMeansWhatTheReadmeSays) {
+  // 0 success, 1 a certified no-plan, 2 bad input, 3 a bug of ours, 4 stopped at the limit.
+  const fs::path out = fresh_dir("exits");
+  const std::string map = kSource + "/maps/default.json";
+  EXPECT_EQ(run("plan " + map + " --out " + (out / "found").string()).code, 0);
+  nlohmann::json far = nlohmann::json::parse(file_text(map));
+  far["target"]["point"] = {400, -300};
+  fs::create_directories(out);
+  std::ofstream(out / "far.json") << far.dump();
+  EXPECT_EQ(run("plan " + (out / "far.json").string() + " --out " + (out / "none").string()).code, 1);
+  EXPECT_EQ(run("plan " + (out / "missing.json").string() + " --out " + (out / "bad").string()).code, 2);
+  ::setenv("REVISIT_TEST_INTERNAL_ERROR", "1", 1);
+  const Result bug = run("plan " + map + " --out " + (out / "bug").string());
+  ::unsetenv("REVISIT_TEST_INTERNAL_ERROR");
+  EXPECT_EQ(bug.code, 3) << bug.output;
+  EXPECT_NE(bug.output.find("this is a bug, not your input"), std::string::npos) << bug.output;
+  const Result version = run("--version");
+  EXPECT_EQ(version.code, 0);
+  EXPECT_NE(bug.output.find(version.output.substr(0, version.output.find('\n'))), std::string::npos)
+      << bug.output << " / " << version.output;
+  const Result stopped = run("plan " + kSource + "/maps/keywest-imaging.json --time-limit-s 0.05 --out " +
+                             (out / "late").string());
+  EXPECT_EQ(stopped.code, 4) << stopped.output;
+  EXPECT_FALSE(fs::exists(out / "late"));
+}
+
+TEST(Cli, ProgressToAPipeIsAFewLinesAndQuietIsSilent) {
+  // stderr is a pipe here: at most one progress line per 5 s, each ending its line, and none
+  // with --quiet (the imaging map plans in about a second, so its progress shows once).
+  const fs::path out = fresh_dir("progress");
+  const std::string map = kSource + "/maps/keywest-imaging.json";
+  const Result loud = run("plan " + map + " --out " + (out / "a").string());
+  ASSERT_EQ(loud.code, 0) << loud.output;
+  EXPECT_EQ(loud.output.find('\r'), std::string::npos) << loud.output;
+  const Result quiet = run("plan " + map + " --quiet --out " + (out / "b").string());
+  ASSERT_EQ(quiet.code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("candidate edges evaluated ("), std::string::npos) << quiet.output;
 }
 
 TEST(Cli, ValidateListsEveryProblemAndExitsTwo) {

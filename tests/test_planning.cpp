@@ -194,17 +194,15 @@ TEST(Planner, ALegWhoseLargestLinkIsTooNarrowForTheRelocationTakesOneThatIsWideE
 TEST(Planner, TargetFarFromEveryLandmarkIsACertifiedNoPlanQuickly) {
   Map m = default_map();
   m.target().shape = {{400, -300}};
-  const auto started = std::chrono::steady_clock::now();
   const Plan p = plan_with(m, DepartureMethod::TurnOnTheSpot);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(p.status, PlanStatus::NoPlan);
   ASSERT_TRUE(p.why.has_value());
   EXPECT_EQ(p.why->kind, NoPlan::Kind::TargetOutOfReach) << p.reason;
   EXPECT_EQ(p.why->target, m.target().id);
   EXPECT_EQ(p.reason, describe(*p.why));
   EXPECT_NE(p.reason.find("the target " + m.target().id + " is out of reach"), std::string::npos) << p.reason;
+  // Quickly: found out before the search, not by a timed assertion (bench/ measures time).
   EXPECT_LT(p.evaluated_edges, 5) << "a hopeless target must be found out before the search";
-  EXPECT_LT(seconds, 20);  // generous: a statement about "quickly", not a benchmark
 }
 
 TEST(Planner, StartReachingNoLandmarkIsACertifiedNoPlan) {

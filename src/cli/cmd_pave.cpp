@@ -17,7 +17,7 @@
 namespace revisit::cli {
 namespace {
 
-int run_pave(SetOptions o) {
+int run_pave(SetOptions o, bool quiet) {
   const Map map = io::read_map(o.map);
   const double eps = checked_eps(o.eps);
   const check::SetProblem problem = check::build_references(map, to_query(o));
@@ -37,18 +37,16 @@ int run_pave(SetOptions o) {
     std::cerr << "revisit: paving " << ref.name << " ...\n";
     const auto start = std::chrono::steady_clock::now();
     const std::string name = ref.name;
-    bool shown = false;
+    Progress progress(quiet);
     const interval::Paving paving =
         interval::pave(problem.domain, eps, ref.test, [&](double settled, long tests, double s) {
-          shown = true;
           // Depth first, so the settled share grows unevenly: the time left is a rough guess.
           const double left = settled > 0 ? s * (1 - settled) / settled : 0;
-          std::fprintf(
-              stderr,
-              "\rrevisit: paving %s: %.0f %% of the domain settled, %ld box tests, %.1f s, about %.0f s left",
+          progress.show(
+              "revisit: paving %s: %.0f %% of the domain settled, %ld box tests, %.1f s, about %.0f s left",
               name.c_str(), 100 * settled, tests, s, left);
         });
-    if (shown) std::fputc('\n', stderr);
+    progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "  " << ref.name << ": "
               << paving.inside.size() + paving.outside.size() + paving.unknown.size() << " boxes (in "
@@ -96,11 +94,13 @@ void add_pave(CLI::App& app, Runner& run) {
   sub->add_option("--out", o->out, "output folder")->capture_default_str();
   auto limit = std::make_shared<double>(0);
   add_time_limit_option(sub, *limit);
+  auto quiet = std::make_shared<bool>(false);
+  add_quiet_option(sub, *quiet);
   sub->footer(check::set_help());
-  sub->callback([&run, o, limit] {
-    run = [o, limit] {
+  sub->callback([&run, o, limit, quiet] {
+    run = [o, limit, quiet] {
       start_time_limit(*limit);
-      return run_pave(*o);
+      return run_pave(*o, *quiet);
     };
   });
 }

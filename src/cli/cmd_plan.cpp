@@ -59,6 +59,7 @@ struct PlanCliOptions {
   double time_limit_s = 0;  ///< --time-limit-s (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
   bool html = false;
+  bool quiet = false;  ///< --quiet: no progress lines
 };
 
 std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
@@ -154,6 +155,7 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
   io::FeatureCollection layers;
   layers.set_name("plan " + scene.map().name);
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
+  layers.set_sensor(scene.map().sensor);
   add_map_features(layers, scene);
   for (int i = 0; i < scene.landmark_count(); ++i) {
     check_time_limit();  // an A2D per landmark: thousands of landmarks take seconds
@@ -267,19 +269,23 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, con
 struct Search {
   std::unique_ptr<motion::Scene> scene;
   planning::PlanOptions options;
+  std::shared_ptr<Progress> progress;  ///< the search's progress line (options.progress writes it)
 };
 
 /// The last progress report (for the message of a run stopped at --time-limit-s).
 std::atomic<int> g_done{-1}, g_found{0};
 std::string g_done_what = "edges evaluated", g_found_what = "valid";
 
-/// Runs `work`; a run stopped at the time limit says how far it got.
+/// Runs `work`, then ends the progress line; a run stopped at the time limit says how far it
+/// got.
 template <class F>
-auto reporting_stop(F&& work) {
+auto reporting_stop(Progress& progress, F&& work) {
   try {
-    return work();
+    auto result = work();
+    progress.finish();
+    return result;
   } catch (const Stopped& stopped) {
-    std::fprintf(stderr, "\n");
+    progress.finish();
     std::string far = g_done < 0 ? std::string(" during the first second of the search")
                                  : ": " + std::to_string(g_done.load()) + " " + g_done_what + " (" +
                                        std::to_string(g_found.load()) + " " + g_found_what + ") by then";
@@ -310,11 +316,12 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.relocation_error_m = o.relocation_error_m;
   options.in_order = o.in_order;
   options.memory_mb = static_cast<std::size_t>(o.memory_mb);
-  options.progress = [](int evaluated, int valid, int candidates, double seconds) {
+  s->progress = std::make_shared<Progress>(o.quiet);
+  options.progress = [progress = s->progress](int evaluated, int valid, int candidates, double seconds) {
     g_done = evaluated, g_found = valid;
     // The search stops at the target, usually long before every candidate: an upper bound.
-    std::fprintf(stderr, "\rrevisit: %d of at most %d candidate edges evaluated (%d valid), %.1f s",
-                 evaluated, candidates, valid, seconds);
+    progress->show("revisit: %d of at most %d candidate edges evaluated (%d valid), %.1f s", evaluated,
+                   candidates, valid, seconds);
   };
   return s;
 }
@@ -330,9 +337,9 @@ int run_plan(const PlanCliOptions& o) {
                             "simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
 
   const auto started = std::chrono::steady_clock::now();
-  const planning::Plan plan = reporting_stop([&] { return planning::plan(scene, options); });
+  const planning::Plan plan =
+      reporting_stop(*search->progress, [&] { return planning::plan(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (seconds > 1) std::fprintf(stderr, "\n");
 
   const io::PlanFile file = plan_file(scene, plan, o);
   out.write("plan.json", io::plan_json(file, scene.map()));
@@ -404,21 +411,19 @@ int run_launch(const PlanCliOptions& o) {
   const motion::Scene& scene = *search->scene;
   planning::PlanOptions options = search->options;
   g_done_what = "first legs computed", g_found_what = "reach their landmark";
-  options.progress = [](int done, int found, int total, double seconds) {
+  options.progress = [progress = search->progress](int done, int found, int total, double seconds) {
     g_done = done, g_found = found;
     // Every first leg is computed: the time left is estimated from the rate so far.
     const double left = done > 0 ? seconds * (total - done) / done : 0;
-    std::fprintf(stderr,
-                 "\rrevisit: launch: %d of %d first legs computed (%d reach their landmark), %.1f s, about "
-                 "%.0f s left",
-                 done, total, found, seconds, left);
+    progress->show(
+        "revisit: launch: %d of %d first legs computed (%d reach their landmark), %.1f s, about %.0f s left",
+        done, total, found, seconds, left);
   };
   io::OutputDir out(o.out, {"launch.local.geojson", "launch.geojson", "launch.svg"});
   const auto started = std::chrono::steady_clock::now();
   const planning::LaunchRegion region =
-      reporting_stop([&] { return planning::launch_region(scene, options); });
+      reporting_stop(*search->progress, [&] { return planning::launch_region(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (seconds > 1) std::fprintf(stderr, "\n");
 
   io::FeatureCollection layers;
   layers.set_name("launch " + scene.map().name);
@@ -481,6 +486,7 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
          "within it (recomputed on demand, same plan)")
       ->capture_default_str();
   add_time_limit_option(sub, o.time_limit_s);
+  add_quiet_option(sub, o.quiet);
 }
 
 }  // namespace

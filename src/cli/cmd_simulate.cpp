@@ -115,15 +115,12 @@ std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::Si
     const sim::LegReport& r = report.legs[li];
     for (const sim::Trajectory& t : r.kept)
       fig.add_polyline({t.departure, point_on(t, t.end_m)}, t.ok() ? yellow : failure);
-    // Relocation (visually guided, assumed by the paper) from each detection pose to the next
-    // leg's first fan point, in magenta.
+    // The relocation (visually guided, on the sonar fix) from each detection pose to the next
+    // leg's departure point, in magenta.
     if (li + 1 < report.legs.size()) {
-      const auto& next = report.legs[li + 1].kept;
-      const auto anchor =
-          std::find_if(next.begin(), next.end(), [](const sim::Trajectory& t) { return t.ok(); });
-      if (anchor != next.end())
+      if (const auto& next = plan.legs[li + 1].relocation)
         for (const sim::Trajectory& t : r.kept)
-          if (t.ok()) fig.add_polyline({point_on(t, t.end_m), anchor->departure}, magenta);
+          if (t.ok()) fig.add_polyline({point_on(t, t.end_m), next->point}, magenta);
     }
   }
   for (const sim::LegReport& r : report.legs) {
@@ -148,7 +145,7 @@ std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::Si
   fig.add_legend_entry("#b30000", "departure points (vertices, edge midpoints, random)");
   fig.add_legend_entry(yellow, "uncertain trajectories (fans of heading error)");
   fig.add_legend_entry(sector, "pose and sonar sector at the goal's first detection");
-  fig.add_legend_entry(magenta, "relocation to the next departure set");
+  fig.add_legend_entry(magenta, "relocation to the next leg's departure point");
   if (report.failures() > 0) fig.add_legend_entry(failure, "failed trajectories");
   fig.add_legend_entry(ring, "Rmin and Rmax circles of the point landmarks");
   fig.add_scale_bar();
@@ -284,6 +281,7 @@ io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, cons
   io::FeatureCollection layers;
   layers.set_name("dives " + map.name);
   if (map.origin) layers.set_origin(*map.origin);
+  layers.set_sensor(map.sensor);
   for (const sim::Dive& d : report.kept) {
     for (std::size_t k = 0; k < d.legs.size(); ++k) {
       const sim::FlownLeg& f = d.legs[k];

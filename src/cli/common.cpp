@@ -1,7 +1,10 @@
 #include "common.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <limits>
 
@@ -193,6 +196,37 @@ double ray_hit(const PlainPolygonSet& set, const Vec2& p, double phi) {
     for (const auto& h : poly.holes) scan(h);
   }
   return std::isfinite(best) ? best : -1;
+}
+
+Progress::Progress(bool quiet) : quiet_(quiet), terminal_(isatty(STDERR_FILENO) == 1) {}
+
+void Progress::show(const char* format, ...) {
+  if (quiet_) return;
+  // A log gets a line every few seconds: enough to see that the work moves.
+  constexpr double kLogEvery_s = 5;
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  if (!terminal_ && now - last_s_ < kLogEvery_s) return;
+  last_s_ = now;
+  char line[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  if (terminal_) {
+    std::fprintf(stderr, "\r%s\033[K", line);  // erase what a longer line left
+    live_ = true;
+  } else {
+    std::fprintf(stderr, "%s\n", line);
+  }
+}
+
+void Progress::finish() {
+  if (live_) std::fputc('\n', stderr);
+  live_ = false;
+}
+
+void add_quiet_option(CLI::App* sub, bool& quiet) {
+  sub->add_flag("--quiet", quiet, "print no progress lines on stderr (a log gets one every 5 s at most)");
 }
 
 }  // namespace revisit::cli

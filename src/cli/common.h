@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <array>
+#include <chrono>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,6 +74,28 @@ constexpr double kMaxRelocationErrorM = 1000;
 
 /// Throws Error naming --relocation-error-m unless it is 0 or in [1e-6, 1000] metres.
 void check_relocation_error_m(double v);
+
+/// Progress of long work on stderr: on a terminal one live line, rewritten in place; to a file
+/// or a pipe one full line every 5 s at most (a log, not thousands of carriage returns);
+/// nothing at all when quiet (--quiet).
+class Progress {
+ public:
+  explicit Progress(bool quiet);
+  /// Shows the line (printf-style), or skips it when the last one written is too recent.
+  void show(const char* format, ...) __attribute__((format(printf, 2, 3)));
+  /// Ends a live line (the next output starts on a line of its own).
+  void finish();
+
+ private:
+  bool quiet_;
+  bool terminal_;
+  bool live_ = false;  ///< a live line is open
+  double last_s_ = -1e300;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+/// Registers `--quiet` (plan, launch, pave): no progress lines.
+void add_quiet_option(CLI::App* sub, bool& quiet);
 
 /// Registers `--time-limit-s` (plan, launch, pave): seconds, 0 for none.
 void add_time_limit_option(CLI::App* sub, double& seconds);

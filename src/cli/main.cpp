@@ -1,4 +1,5 @@
 // revisit — certified revisit plans for a compass-and-sonar AUV (the command line).
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -7,9 +8,11 @@
 #include "common.h"
 #include "revisit/core/error.h"
 #include "revisit/core/time_limit.h"
+#include "revisit/core/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"revisit: certified revisit plans for an AUV with a compass and a forward-looking sonar"};
+  app.set_version_flag("--version", std::string("revisit ") + revisit::kVersion);
   app.require_subcommand(1);
   revisit::cli::Runner run;
   revisit::cli::add_regmap(app, run);
@@ -30,6 +33,9 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    // For the exit-code test only: a broken invariant on demand, to see it reported as ours.
+    if (std::getenv("REVISIT_TEST_INTERNAL_ERROR"))
+      throw revisit::InternalError("REVISIT_TEST_INTERNAL_ERROR is set");
     return run();
   } catch (const revisit::Error& e) {
     // A bad map lists every problem, one per line: prefix each, so each line reads alone.
@@ -46,8 +52,11 @@ int main(int argc, char** argv) {
                  "coarser resolution\n";
     return 4;
   } catch (const std::exception& e) {
-    // Not the user's fault: a bug. Say so rather than pretend the input was bad.
-    std::cerr << "revisit: internal error (please report it with the map): " << e.what() << "\n";
+    // Not the user's fault: a bug (an InternalError, or anything else unexpected). Say so
+    // rather than pretend the input was bad.
+    std::cerr
+        << "revisit: internal error in revisit " << revisit::kVersion << ": " << e.what()
+        << "\nrevisit: this is a bug, not your input: please report it with the command line and the map\n";
     return 3;
   }
 }

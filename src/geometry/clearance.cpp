@@ -26,7 +26,8 @@ double signed_distance(const PlainPolygonSet& set, const Vec2& p) {
   double d = HUGE_VAL;
   bool inside = false;
   auto ring = [&](const std::vector<Vec2>& r) {
-    for (std::size_t i = 0; i < r.size(); ++i) d = std::min(d, segment_distance(p, r[i], r[(i + 1) % r.size()]));
+    for (std::size_t i = 0; i < r.size(); ++i)
+      d = std::min(d, segment_distance(p, r[i], r[(i + 1) % r.size()]));
   };
   for (const PlainPolygon& poly : set) {
     ring(poly.outer);
@@ -96,7 +97,8 @@ std::optional<Disk> largest_inscribed_disk(const InnerSet& set) {
   // one): thin sets are covered without a huge first layer.
   const double side = std::max(std::min(box.width(), box.height()), size / 64);
   for (double x = box.xmin; x < box.xmax + side * 1e-9; x += side)
-    for (double y = box.ymin; y < box.ymax + side * 1e-9; y += side) push(x + side / 2, y + side / 2, side / 2);
+    for (double y = box.ymin; y < box.ymax + side * 1e-9; y += side)
+      push(x + side / 2, y + side / 2, side / 2);
   Cell best{{0, 0}, 0, -HUGE_VAL};
   // Seed with every part's vertex average, often a good start for convex parts.
   for (const PlainPolygon& p : plain) {

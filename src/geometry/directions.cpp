@@ -125,8 +125,8 @@ RationalDirection certified_direction(const mpq_class& angle_deg, AngleBound bou
         bound == AngleBound::Below ? cross_positive(v.x, v.y, c, s) : cross_positive(-v.x, -v.y, c, s);
     if (side_ok && dot_positive(v, c, s)) return v;
   }
-  throw Error("internal: could not certify a rational direction for angle " +
-              std::to_string(angle_deg.get_d()) + " deg");
+  throw InternalError("could not certify a rational direction for angle " +
+                      std::to_string(angle_deg.get_d()) + " deg");
 }
 
 }  // namespace revisit::geometry

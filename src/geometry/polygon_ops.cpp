@@ -448,8 +448,9 @@ PlainPolygonSet certified_plain(const PolygonSet& set, bool inner) {
     const bool holds = inner ? is_subset(claimed, set) : is_subset(set, claimed);
     if (whole && holds && area(claimed) == claimed_area) return kept;
   }
-  throw Error(std::string("internal: could not write ") +
-              (inner ? "an inner set certified inside" : "an outer set certified around") + " its exact set");
+  throw InternalError(std::string("could not write ") +
+                      (inner ? "an inner set certified inside" : "an outer set certified around") +
+                      " its exact set");
 }
 
 }  // namespace

@@ -115,13 +115,13 @@ std::vector<Point> arc_chain(double r, double a, double b, const RationalDirecti
     }
     if (ok) return chain;
   }
-  throw Error("internal: could not certify an arc of radius " + std::to_string(r));
+  throw InternalError("could not certify an arc of radius " + std::to_string(r));
 }
 
 Polygon checked_polygon(std::vector<Point> vertices) {
   Polygon p(vertices.begin(), vertices.end());
   if (!p.is_simple() || p.orientation() != CGAL::COUNTERCLOCKWISE)
-    throw Error("internal: a certified sector polygon is not simple and counter-clockwise");
+    throw InternalError("a certified sector polygon is not simple and counter-clockwise");
   return p;
 }
 
@@ -146,7 +146,7 @@ Polygon circle_polygon(double r, ArcSide side, double tol) {
 
 void check_ranges(double rmin, double rmax, double tol) {
   if (!(rmin >= 0 && rmax > rmin && std::isfinite(rmax)))
-    throw Error("internal: sector ranges must satisfy 0 ≤ rmin < rmax");
+    throw InternalError("sector ranges must satisfy 0 ≤ rmin < rmax");
   if (!(tol > 0 && std::isfinite(tol))) throw Error("tol_m must be a positive number");
 }
 

@@ -180,6 +180,10 @@ std::string FeatureCollection::to_string() const {
   if (!name_.empty()) header["name"] = name_;
   header["revisit:frame"] = "local-enu-metres";
   if (origin_) header["revisit:origin"] = {{"lat", origin_->lat_deg}, {"lon", origin_->lon_deg}};
+  if (sensor_)
+    header["revisit:sensor"] = {{"range_min_m", sensor_->range_min_m},
+                                {"range_max_m", sensor_->range_max_m},
+                                {"half_aperture_deg", sensor_->half_aperture_deg}};
   return serialise(
       header_text(header), [](const Vec2& p) { return p; }, /*geographic=*/false);
 }

@@ -44,7 +44,7 @@ FT scale_at_most(const Vector& d, double length) {
   const FT limit2 = FT(length) * FT(length);
   double k = dyadic_down(length / std::sqrt(CGAL::to_double(d.squared_length())) * (1 - 1e-9));
   for (int i = 0; i < 8 && FT(k) * FT(k) * d.squared_length() > limit2; ++i) k = dyadic_down(k * (1 - 1e-6));
-  if (FT(k) * FT(k) * d.squared_length() > limit2) throw Error("internal: sweep length");
+  if (FT(k) * FT(k) * d.squared_length() > limit2) throw InternalError("sweep length");
   return FT(k);
 }
 
@@ -105,7 +105,7 @@ PolygonSet component_back(const PolygonWithHoles& component, const HeadingCell& 
 Polygon cone_triangle(const HeadingCell& cell, double length_m) {
   const auto [da, db] = widened(cell);
   const double width = mpq_class(cell.hi_deg - cell.lo_deg).get_d() * M_PI / 180 + 1e-6;
-  if (width >= M_PI / 2) throw Error("internal: cone cells must be narrower than 90 degrees");
+  if (width >= M_PI / 2) throw InternalError("cone cells must be narrower than 90 degrees");
   const FT length2 = FT(length_m) * FT(length_m);
   double k = dyadic_up(length_m / std::cos(width / 2) * (1 + 1e-9));
   for (int i = 0; i < 8; ++i) {
@@ -121,7 +121,7 @@ Polygon cone_triangle(const HeadingCell& cell, double length_m) {
     }
     k = dyadic_up(k * (1 + 1e-6));
   }
-  throw Error("internal: could not certify a cone triangle");
+  throw InternalError("could not certify a cone triangle");
 }
 
 namespace {
@@ -162,7 +162,7 @@ InnerSet strong_backprojection(const InnerSet& a, const HeadingCell& cell, const
 
 OuterSet front_region(const InnerSet& goal_inner, const HeadingCell& cell, const Reach& reach,
                       double margin_m) {
-  if (!(margin_m > 0)) throw Error("internal: front_region needs a positive margin (the core's cone length)");
+  if (!(margin_m > 0)) throw InternalError("front_region needs a positive margin (the core's cone length)");
   if (goal_inner->is_empty()) return OuterSet();
   // K = A ⊖ (−T) for a triangle T ⊇ C_m: the larger T only makes K smaller (sound).
   const Polygon t = cone_triangle(cell, margin_m);

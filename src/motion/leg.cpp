@@ -203,7 +203,7 @@ Box leg_box(const Scene& scene, const LegQuery& q, bool whole_domain) {
 
 bool start_sees_a_forbidden_landmark(const Scene& scene, const LegQuery& q) {
   if (q.from || q.launch_box)
-    throw Error("internal: start_sees_a_forbidden_landmark is for legs from the start");
+    throw InternalError("start_sees_a_forbidden_landmark is for legs from the start");
   return start_sees_a_forbidden_landmark(scene, scene.grid().cone_cells(q.cell),
                                          scene.bounds().leg_forbidden(-1, q.to, leg_box(scene, q, false)));
 }

@@ -85,7 +85,7 @@ geometry::Disk departure_disk(const motion::Scene& scene, const Query& query, lo
     disk = geometry::largest_inscribed_disk(departure);
   }
   // A link set is a regularised polygon set with an interior: a disk of a micrometre fits.
-  if (!disk) throw std::logic_error("internal: a link set holds no disk of a micrometre");
+  if (!disk) throw InternalError("a link set holds no disk of a micrometre");
   return *disk;
 }
 
@@ -122,7 +122,7 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
   if (first && first->valid) {
     const auto it = std::find_if(candidates.begin(), candidates.end(),
                                  [&](const auto& c) { return c.second == first->cell; });
-    if (it == candidates.end()) throw Error("internal: a known heading is not among the candidates");
+    if (it == candidates.end()) throw InternalError("a known heading is not among the candidates");
     start = static_cast<std::size_t>(it - candidates.begin()) + 1;
     keep(first->cell, first->departure, best);
     best_area = geometry::area(best.departure);

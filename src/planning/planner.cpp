@@ -205,7 +205,7 @@ struct Search {
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const int u = path[i], w = path[i + 1];
       const EdgeResult& r = best[i];
-      if (!r.valid) throw Error("internal: a valid edge lost its link when re-evaluated");
+      if (!r.valid) throw InternalError("a valid edge lost its link when re-evaluated");
       Leg leg;
       leg.from = u - 1;
       leg.to = w - 1;

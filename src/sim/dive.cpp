@@ -103,8 +103,8 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
     const bool by_length = map.motion.max_leg_length_m && limit_m == *map.motion.max_leg_length_m;
     return fail(std::isfinite(limit_m) ? limit_m : 4 * map.sensor.range_max_m,
                 by_length ? Outcome::BeyondMaxLength : Outcome::Timeout,
-                std::isfinite(first) ? (t_goal <= other ? "the goal " + goal : other_name) + " would be detected at " +
-                                           metres(first) + ", after the " +
+                std::isfinite(first) ? (t_goal <= other ? "the goal " + goal : other_name) +
+                                           " would be detected at " + metres(first) + ", after the " +
                                            (by_length ? "max_leg_length_m " : "timeout at ") + metres(limit_m)
                                      : "nothing is ever detected (the goal " + goal + " is missed)");
   }
@@ -120,7 +120,8 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
 
 }  // namespace
 
-Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index, bool switch_at_detection) {
+Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
+              bool switch_at_detection) {
   Random rng{seed ^ (0x9E6C63D0676A9A99ULL * static_cast<std::uint64_t>(index + 1))};
   Dive dive;
   dive.index = index;
@@ -150,7 +151,8 @@ Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long
 }
 
 DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOptions& o) {
-  if (o.dives < 1 || o.dives > 10000000) throw Error(Parameter{"dives"}, "must be from 1 to 10,000,000 dives");
+  if (o.dives < 1 || o.dives > 10000000)
+    throw Error(Parameter{"dives"}, "must be from 1 to 10,000,000 dives");
   if (o.first_dive < 0) throw Error(Parameter{"first_dive"}, "must be a dive index >= 0");
   if (!plan.found || plan.legs.empty()) throw Error("the plan file holds no plan: there is no dive to fly");
   if (!o.switch_at_detection)

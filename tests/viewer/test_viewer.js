@@ -509,11 +509,11 @@ async function testPlanPage(browser) {
   await page.screenshot({ path: path.join(work, 'viewer-default.png') });
   await checkLegs(page, files, 'plan.html');
   const dive = await checkReplay(page, files, 'plan.html');
-  // The sonar sector is estimated from the layers (the map's sensor is not in them): close to
-  // maps/default.json's 2-15 m and 20 degrees, never wider than the beam.
+  // The sonar sector is the map's sensor, from the layers' "revisit:sensor": maps/default.json's
+  // 2-15 m and 20 degrees, not an estimate.
   const sonar = await page.evaluate(function () { return window.revisitViewer.replay.sonar; });
-  check(sonar.estimated && Math.abs(sonar.range_min_m - 2) < 0.05 && Math.abs(sonar.range_max_m - 15) < 0.05 &&
-    sonar.half_aperture_deg <= 20 + 1e-9 && sonar.half_aperture_deg > 10, 'plan.html: the sonar estimated ' + JSON.stringify(sonar));
+  check(!sonar.estimated && sonar.range_min_m === 2 && sonar.range_max_m === 15 && sonar.half_aperture_deg === 20,
+    'plan.html: the sonar of the map ' + JSON.stringify(sonar));
   await page.screenshot({ path: path.join(work, 'viewer-dive-default.png') });
   check(dive !== undefined, 'plan.html: a dive replayed');
   await checkFitButtons(page, files, 'plan.html');

@@ -1,4 +1,5 @@
-// revisit::Error — the one exception type, for bad input and misuse.
+// revisit::Error — the exception for bad input and misuse; revisit::InternalError — a broken
+// invariant of revisit itself (a bug, never the user's input).
 #pragma once
 
 #include <stdexcept>
@@ -37,6 +38,13 @@ class Error : public std::runtime_error {
  private:
   std::string parameter_;
   std::string detail_;
+};
+
+/// Thrown when an invariant of revisit itself fails: a bug to report, not bad input. what()
+/// reads "internal: <message>".
+class InternalError : public std::logic_error {
+ public:
+  explicit InternalError(const std::string& message) : std::logic_error("internal: " + message) {}
 };
 
 }  // namespace revisit

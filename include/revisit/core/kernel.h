@@ -9,6 +9,7 @@
 #include <CGAL/Gps_segment_traits_2.h>
 #include <CGAL/Polygon_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
+#include <CGAL/version.h>
 
 #include <utility>
 #include <vector>
@@ -71,7 +72,11 @@ class PolygonSet : public PolygonSetBase {
 
  private:
   // The arrangement points to its traits object: both change hands together (and whether
-  // this set owns the traits); the adaptors are rebuilt on the swapped traits.
+  // this set owns the traits); the adaptors are rebuilt on the swapped traits. These are
+  // General_polygon_set_on_surface_2's protected members as of CGAL 5.5: another release may
+  // lay them out differently, so any other is refused here rather than moved wrongly.
+  static_assert(CGAL_VERSION_NR >= 1050500000 && CGAL_VERSION_NR < 1050600000,
+                "PolygonSet's move is written against CGAL 5.5's General_polygon_set_2; check take()");
   void take(PolygonSet& other) noexcept {
     std::swap(m_traits, other.m_traits);
     std::swap(m_traits_owner, other.m_traits_owner);

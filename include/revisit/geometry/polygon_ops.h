@@ -112,8 +112,8 @@ PlainPolygonSet to_plain_exact(const PolygonSet& set);
 /// in `set`, checked exactly (the polygons are the exact set eroded by a micrometre and rounded
 /// to the nearest doubles; a component whose rounded rings are not simple, or whose holes leave
 /// it, is dropped, which only removes points). The polygons are interior-disjoint and each
-/// hole lies in its outer ring, so even-odd and union readings agree. Throws Error
-/// ("internal: …") in the unexpected case that no erosion up to a millimetre certifies.
+/// hole lies in its outer ring, so even-odd and union readings agree. Throws
+/// InternalError in the unexpected case that no erosion up to a millimetre certifies.
 PlainPolygonSet to_plain_inside(const InnerSet& set);
 /// Doubles for an OUTER set: the written polygons hold `set`, checked exactly (dilated by a
 /// micrometre, then rounded; a hole whose rounded ring is not simple is dropped, which only

@@ -57,6 +57,9 @@ class FeatureCollection {
   void set_name(std::string name) { name_ = std::move(name); }
   /// Records the geodetic origin of the local frame as the "revisit:origin" member.
   void set_origin(const GeoOrigin& origin) { origin_ = origin; }
+  /// Records the map's sonar as the "revisit:sensor" member (range_min_m, range_max_m,
+  /// half_aperture_deg), so that a viewer can draw its sector.
+  void set_sensor(const Sensor& sensor) { sensor_ = sensor; }
 
   /// Adds a MultiPolygon feature (metres); an empty set gives an empty MultiPolygon. Throws
   /// revisit::Error for a ring of fewer than 3 vertices or a non-finite coordinate.
@@ -96,6 +99,7 @@ class FeatureCollection {
 
   std::string name_;
   std::optional<GeoOrigin> origin_;
+  std::optional<Sensor> sensor_;
   std::vector<Feature> features_;
 };
 

@@ -27,15 +27,15 @@ namespace revisit::sim {
 /// How to fly the dives.
 struct DiveOptions {
   long dives = 1000;
-  std::uint64_t seed = 1;   ///< dive i draws from (seed, i) alone: any dive can be flown again by itself
-  long first_dive = 0;      ///< fly dives first_dive … first_dive + dives − 1
+  std::uint64_t seed = 1;  ///< dive i draws from (seed, i) alone: any dive can be flown again by itself
+  long first_dive = 0;     ///< fly dives first_dive … first_dive + dives − 1
   bool switch_at_detection = false;  ///< the naive rule: turn at the first detection, no relocation
-  int kept_dives = 20;      ///< dives whose tracks are kept for the layers (and every failure's)
+  int kept_dives = 20;               ///< dives whose tracks are kept for the layers (and every failure's)
 };
 
 /// One leg as flown in a dive.
 struct FlownLeg {
-  Vec2 departure;        ///< where the leg started (after the relocation)
+  Vec2 departure;         ///< where the leg started (after the relocation)
   double course_rad = 0;  ///< heading θd + δ, internal radians (the course, in still water)
   double end_m = 0;       ///< metres flown until the leg ended (detection or failure)
   Outcome outcome = Outcome::Ok;
@@ -65,7 +65,8 @@ struct DiveReport {
 };
 
 /// Flies dive `index` of `seed` (DiveOptions: switch_at_detection).
-Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index, bool switch_at_detection);
+Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
+              bool switch_at_detection);
 
 /// Flies the dives of `options`. Throws revisit::Error for a plan with no plan in it, a leg
 /// after the first without a departure point (relocation) when relocating, or out-of-range

@@ -1,8 +1,8 @@
 // revisit::viz — self-contained viewer pages: the browser viewer of viz/ (Leaflet; local
 // metres, or the Earth over OpenStreetMap tiles when the layers carry "revisit:origin") with
 // its scripts, stylesheets and a run's layers inlined in one HTML file that opens by
-// double-click, offline too (only the tiles need a network). The page template is embedded in the executable at build time
-// (viz/CMakeLists.txt runs `viz/make-page.js --cpp`) when viz/node_modules is installed.
+// double-click, offline too (only the tiles need a network). The page template is embedded in the executable
+// at build time (viz/CMakeLists.txt runs `viz/make-page.js --cpp`) when viz/node_modules is installed.
 #pragma once
 
 #include <string>
