@@ -433,6 +433,186 @@ TEST_P(BadInput, InterruptedRunsLeaveNoFolders) {
   }
 }
 
+// ---- issue 33: one output rule for every command --------------------------------------------
+
+/// A scratch folder of the test, removed at the end.
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& tag)
+      : dir(fs::temp_directory_path() / ("revisit_bad_input_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+};
+
+/// Exit 2, a message containing `needle`, no sanitizer report, fast.
+void expect_refused(const Outcome& r, const std::string& needle, const std::string& what) {
+  EXPECT_EQ(r.code, 2) << what << "\n" << r.out << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << what << "\n" << r.err;
+  for (const char* report : {"runtime error:", "AddressSanitizer", "internal error", "terminate called"})
+    EXPECT_EQ(r.err.find(report), std::string::npos) << what << "\n" << r.err;
+}
+
+TEST_P(BadInput, OutputsThatAreNotRegularFilesAreRefusedUpFrontAndUntouched) {
+  // import-chart --out FIFO replaced the FIFO with a map; a failed plan --out DANGLING_LINK
+  // deleted the link. Now every command refuses them before any work and leaves them as found.
+  const Scratch s("outputs");
+  const fs::path fifo = s.dir / "pipe.json", dangling = s.dir / "dangling", folder = s.dir / "folder";
+  const fs::path linked = s.dir / "linked.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_symlink(s.dir / "missing", dangling);
+  fs::create_directories(folder);
+  { std::ofstream(s.dir / "real.json") << "mine"; }
+  fs::create_symlink(s.dir / "real.json", linked);
+  const std::string csv =
+      "import-csv " + kSource + "/tests/data/bad_args/points.csv --target W1 --start-m 0 0";
+  const std::string chart = "import-chart " + kSource +
+                            "/tests/data/enc/US5FL4DR.000 --window -81.814640 24.542070 -81.785025 24.569151 "
+                            "--target WRECKS_02261104C63D1CCC --start-m 0 0 --position-error-m 0";
+  struct Case {
+    std::string args, needle;
+  };
+  const std::vector<Case> cases = {
+      {csv + " --out " + fifo.string(), "pipe.json: is a FIFO"},
+      {chart + " --out " + fifo.string(), "pipe.json: is a FIFO"},
+      {csv + " --out " + dangling.string(), "dangling: is a symbolic link"},
+      {csv + " --out " + linked.string(), "linked.json: is a symbolic link"},
+      {chart + " --out " + folder.string(), "folder: is a folder, not a regular file"},
+      {"plan " + kSource + "/maps/default.json --out " + dangling.string(),
+       "symbolic link to something missing"},
+  };
+  for (const Case& c : cases) {
+    const auto started = std::chrono::steady_clock::now();
+    expect_refused(run(GetParam().path, c.args), c.needle, c.args);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 20)
+        << c.args;
+  }
+  struct stat st {};
+  EXPECT_TRUE(::lstat(fifo.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)) << "the FIFO was replaced";
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dangling))) << "the dangling link was deleted";
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(linked)));
+  EXPECT_EQ(slurp(s.dir / "real.json"), "mine");
+  EXPECT_TRUE(fs::is_directory(folder) && fs::is_empty(folder));
+  // An output of plan's folder that is a FIFO: refused before the planning, the FIFO stays.
+  const fs::path plan_dir = s.dir / "plan";
+  fs::create_directories(plan_dir);
+  ASSERT_EQ(::mkfifo((plan_dir / "plan.svg").c_str(), 0600), 0);
+  expect_refused(run(GetParam().path, "plan " + kSource + "/maps/default.json --out " + plan_dir.string()),
+                 "plan.svg: is a FIFO", "plan into a folder with a FIFO");
+  EXPECT_FALSE(fs::exists(plan_dir / "plan.json"));
+  EXPECT_TRUE(::lstat((plan_dir / "plan.svg").c_str(), &st) == 0 && S_ISFIFO(st.st_mode));
+}
+
+TEST_P(BadInput, DevNullIsNeverReplacedByAnOutput) {
+  // Run as root, import-chart --out /dev/null replaced the system's /dev/null with a map file.
+  if (::geteuid() != 0) GTEST_SKIP() << "only root could replace /dev/null";
+  const std::string args =
+      "import-csv " + kSource + "/tests/data/bad_args/points.csv --target W1 --start-m 0 0 --out /dev/null";
+  expect_refused(run(GetParam().path, args), "/dev/null: is a character device", args);
+  struct stat st {};
+  ASSERT_EQ(::lstat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/null was replaced";
+}
+
+TEST_P(BadInput, FileNamesUpToTheSystemLimitWorkAndLongerOnesAreNamed) {
+  // A legal 250-byte name was refused ("check the free space"): the temporary's name was longer.
+  const Scratch s("names");
+  const std::string csv =
+      "import-csv " + kSource + "/tests/data/bad_args/points.csv --target W1 --start-m 0 0";
+  const fs::path legal = s.dir / (std::string(245, 'm') + ".json");
+  Outcome r = run(GetParam().path, csv + " --out " + legal.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(legal));
+  const fs::path too_long = s.dir / (std::string(251, 'm') + ".json");
+  r = run(GetParam().path, csv + " --out " + too_long.string());
+  expect_refused(r, "the file name is 256 bytes, more than the 255", "256-byte name");
+  EXPECT_EQ(r.err.find("free space"), std::string::npos) << r.err;
+}
+
+TEST_P(BadInput, StoppedAndInterruptedRunsThroughLinksLeaveNoFolder) {
+  // --out link/../newdir: the folder is created beside the link's target (as the system
+  // resolves `..`); a stopped run left it there, empty.
+  const Scratch s("links");
+  fs::create_directories(s.dir / "far" / "inner");
+  fs::create_symlink(s.dir / "far" / "inner", s.dir / "link");
+  const std::string out = (s.dir / "link" / ".." / "newdir").string();
+  const Outcome r = run(GetParam().path, "plan " + kSource +
+                                             "/maps/keywest-imaging.json --full-graph --threads 2 "
+                                             "--time-limit-s 1 --out " +
+                                             out);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_FALSE(fs::exists(s.dir / "far" / "newdir")) << "the stopped run left its folder";
+  EXPECT_FALSE(fs::exists(s.dir / "newdir"));
+  for (const int signal_number : {SIGINT, SIGTERM}) {
+    const int status = signalled_run(
+        GetParam().path,
+        {"plan", kSource + "/maps/keywest-imaging.json", "--full-graph", "--out", out + "/deeper"}, 1.5,
+        signal_number);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal_number) << "status " << status;
+    EXPECT_FALSE(fs::exists(s.dir / "far" / "newdir")) << "signal " << signal_number;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(s.dir / "far"), fs::directory_iterator()), 1);
+}
+
+TEST_P(BadInput, AFailedImportRemovesTheEarlierMapOfItsName) {
+  // README's rule, for the importers as for plan: a failed run leaves no earlier output of
+  // the names it writes, so an old map does not pass for this import's.
+  const Scratch s("stale");
+  const fs::path map = s.dir / "m.json";
+  const std::string csv =
+      "import-csv " + kSource + "/tests/data/bad_args/points.csv --start-m 0 0 --out " + map.string();
+  ASSERT_EQ(run(GetParam().path, csv + " --target W1").code, 0);
+  ASSERT_TRUE(fs::exists(map));
+  { std::ofstream(s.dir / "notes.txt") << "mine"; }
+  Outcome r = run(GetParam().path, csv + " --target NOPE");
+  expect_refused(r, "--target NOPE", "failed import");
+  EXPECT_NE(r.err.find("removed the outputs of an earlier run"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(map));
+  EXPECT_EQ(slurp(s.dir / "notes.txt"), "mine");
+  ASSERT_EQ(run(GetParam().path, csv + " --target W1").code, 0);
+  r = run(GetParam().path, "import-chart " + kSource +
+                               "/tests/data/enc/truncated.000 --target W1 --start-m 0 0 "
+                               "--position-error-m 0 --out " +
+                               map.string());
+  expect_refused(r, "truncated.000", "failed import-chart");
+  EXPECT_FALSE(fs::exists(map));
+}
+
+TEST_P(BadInput, AnInterruptedSimulationSaysWhatWasKept) {
+  // A SIGINT during plan --simulate left the new folder with its outputs while the message
+  // said it was removed: the plan is complete (committed) and kept, and the message says so.
+  const Scratch s("simulate");
+  const fs::path out = s.dir / "new";
+  const fs::path err = s.dir / "err";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(fd, 2);
+    ::execl(GetParam().path.c_str(), GetParam().path.c_str(), "plan",
+            (kSource + "/maps/default.json").c_str(), "--simulate", "1000000", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the plan to be committed, then interrupt the simulation.
+  for (int i = 0; i < 600 && !fs::exists(out / "plan.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
+  const std::string message = slurp(err);
+  EXPECT_NE(message.find("outputs completed before the signal were kept in " + out.string()),
+            std::string::npos)
+      << message;
+  EXPECT_TRUE(fs::exists(out / "plan.json"));
+  EXPECT_FALSE(fs::exists(out / "simulate.svg"));
+}
+
 INSTANTIATE_TEST_SUITE_P(Build, BadInput, ::testing::ValuesIn(binaries()),
                          [](const ::testing::TestParamInfo<Binary>& info) { return info.param.label; });
 

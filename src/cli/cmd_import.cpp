@@ -29,6 +29,7 @@ int run_import(const ImportOptions& o) {
   check_map_options(o.map);
   refuse_overwriting_input(o.map.out, o.csv, "csv");
   if (!o.areas.empty()) refuse_overwriting_input(o.map.out, o.areas, "--areas");
+  const std::unique_ptr<io::OutputDir> out = open_map_output(o.map);
   std::vector<io::Charted> points =
       io::parse_csv_points(io::read_user_file(o.csv, "CSV file", io::kMaxMapBytes), o.csv);
   const std::vector<io::Charted> areas =
@@ -44,7 +45,8 @@ int run_import(const ImportOptions& o) {
     if (!o.origin_lon) origin.lon_deg = std::min(origin.lon_deg, c.shape[0].lon_deg);
   }
   const io::LocalFrame frame(origin);  // throws for a bad --origin-lat/--origin-lon
-  write_imported_map(o.map, origin, std::move(points), areas, o.csv, "row", fs::path(o.csv).stem().string());
+  write_imported_map(o.map, *out, origin, std::move(points), areas, o.csv, "row",
+                     fs::path(o.csv).stem().string());
   return 0;
 }
 

@@ -118,6 +118,7 @@ int run_import_chart(const ChartOptions& o) {
   const bool windowed = !o.window.empty();
   const Window window = windowed ? parse_window(o.window) : Window{};
   refuse_overwriting_input(o.map.out, o.cell, "the chart cell");
+  const std::unique_ptr<io::OutputDir> out = open_map_output(o.map);
   const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
 
   std::map<std::string, ClassCount> counts;
@@ -251,7 +252,7 @@ int run_import_chart(const ChartOptions& o) {
           origin.lon_deg = std::min(origin.lon_deg, p.lon_deg);
         }
   }
-  write_imported_map(o.map, origin, std::move(points), areas, o.cell,
+  write_imported_map(o.map, *out, origin, std::move(points), areas, o.cell,
                      "WRECKS, OBSTRN or UWTROC point of the window", fs::path(o.cell).stem().string());
   return 0;
 }

@@ -60,9 +60,19 @@ void refuse_overwriting_input(const std::string& out, const std::string& input, 
                 "); writing the map there would overwrite it; give another --out, e.g. maps/mine.json");
 }
 
-Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<io::Charted> points,
-                       const std::vector<io::Charted>& areas, const std::string& source,
-                       const std::string& what, const std::string& default_name) {
+std::unique_ptr<io::OutputDir> open_map_output(const MapOptions& o) {
+  const fs::path out_path(o.out);
+  const std::string file = out_path.filename().string();
+  if (!out_path.has_filename() || file == "." || file == "..")
+    throw Error("--out: " + o.out + " is a folder; give the map file name, e.g. maps/mine.json");
+  return std::make_unique<io::OutputDir>(
+      out_path.has_parent_path() ? out_path.parent_path().string() : std::string("."),
+      std::vector<std::string>{file});
+}
+
+Map write_imported_map(const MapOptions& o, io::OutputDir& out, const GeoOrigin& origin,
+                       std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
+                       const std::string& source, const std::string& what, const std::string& default_name) {
   const auto target_it =
       std::find_if(points.begin(), points.end(), [&](const io::Charted& c) { return c.id == o.target; });
   if (target_it == points.end())
@@ -92,12 +102,8 @@ Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector
     for (const std::string& p : diagnosis.problems) message += "\n" + p;
     throw Error(message);
   }
-  const fs::path out_path(o.out);
-  if (!out_path.has_filename())
-    throw Error("--out: " + o.out + " is a folder; give the map file name, e.g. maps/mine.json");
-  io::OutputDir dir(out_path.has_parent_path() ? out_path.parent_path().string() : std::string("."));
-  dir.write(out_path.filename().string(), text);
-  dir.commit();
+  out.write(fs::path(o.out).filename().string(), text);
+  out.commit();
   const Map& map = *diagnosis.map;
   std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target().id
             << ", " << map.obstacles.size() << " obstacles; origin lat " << decimals(origin.lat_deg, 7)

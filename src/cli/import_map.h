@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "revisit/core/map.h"
 #include "revisit/io/geo.h"
 #include "revisit/io/import.h"
+#include "revisit/io/output.h"
 
 namespace revisit::cli {
 
@@ -39,13 +41,18 @@ void check_map_options(const MapOptions& o);
 /// writing the map would destroy the chart export it is made from.
 void refuse_overwriting_input(const std::string& out, const std::string& input, const std::string& flag);
 
-/// Makes the map file `o.out` from `points` (the target among them, found by `o.target`) and
-/// `areas` (obstacles, or landmarks with --areas-as landmarks) around `origin`; `source` names
-/// the input in messages, `what` a feature of it ("row"), `default_name` the map name when
+/// The folder of the map file `o.out`, opened before any work by the one output rule
+/// (io/output.h): a folder, a device, a FIFO or a link at `o.out` is refused, a name too long
+/// too, and an earlier map of that name is removed if the import fails. Throws revisit::Error.
+std::unique_ptr<io::OutputDir> open_map_output(const MapOptions& o);
+
+/// Makes the map file `o.out` (in `out`, from open_map_output) from `points` (the target among them, found by
+/// `o.target`) and `areas` (obstacles, or landmarks with --areas-as landmarks) around `origin`; `source`
+/// names the input in messages, `what` a feature of it ("row"), `default_name` the map name when
 /// --name is not given. The map reader judges the text first: nothing is written unless the
 /// map is valid. Prints one line on stdout; returns the map as read back. Throws revisit::Error.
-Map write_imported_map(const MapOptions& o, const GeoOrigin& origin, std::vector<io::Charted> points,
-                       const std::vector<io::Charted>& areas, const std::string& source,
-                       const std::string& what, const std::string& default_name);
+Map write_imported_map(const MapOptions& o, io::OutputDir& out, const GeoOrigin& origin,
+                       std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
+                       const std::string& source, const std::string& what, const std::string& default_name);
 
 }  // namespace revisit::cli

@@ -1,6 +1,9 @@
 #include "revisit/io/output.h"
 
+#include <fcntl.h>
+#include <limits.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,26 +14,76 @@
 #include <system_error>
 
 #include "revisit/core/error.h"
+#include "revisit/io/user_file.h"
 
 namespace revisit::io {
 namespace fs = std::filesystem;
 
 namespace {
 
-/// Writes a whole file with C stdio so that every failure (full disk, quota) is seen: the
-/// error of fclose is the one that reports a failed final flush.
-bool write_file(const fs::path& path, const std::string& content, std::string& reason) {
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) {
-    reason = std::strerror(errno);
+/// What is at `p` without following a last symbolic link: a regular file, nothing, or what
+/// else (for messages); `exists` is false only when nothing is there.
+struct Entry {
+  bool exists = false;
+  mode_t mode = 0;
+};
+
+Entry entry_at(const fs::path& p) {
+  struct stat st {};
+  if (::lstat(p.c_str(), &st) != 0) return {};
+  return {true, st.st_mode};
+}
+
+std::string kind_text(mode_t mode) {
+  if (S_ISLNK(mode)) return "a symbolic link";
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// The refusal of an output name held by something other than a regular file.
+[[noreturn]] void refuse_not_regular(const fs::path& shown, mode_t mode) {
+  throw Error(shown.string() + ": is " + kind_text(mode) +
+              ", not a regular file; revisit writes its outputs only as regular files and never replaces, "
+              "follows or deletes anything else: choose another output name or folder (or remove it "
+              "yourself)");
+}
+
+/// Writes a whole file, created new (never through an existing name or a link), so that
+/// every failure (full disk, quota) is seen: the error of close is the one that reports a
+/// failed final flush on some file systems.
+bool write_file(const fs::path& path, const std::string& content, int& error) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    error = errno;
     return false;
   }
-  const std::size_t written = std::fwrite(content.data(), 1, content.size(), file);
-  const bool write_ok = written == content.size() && std::fflush(file) == 0;
-  if (!write_ok) reason = std::strerror(errno);
-  const bool close_ok = std::fclose(file) == 0;
-  if (write_ok && !close_ok) reason = std::strerror(errno);
-  return write_ok && close_ok;
+  bool ok = true;
+  for (std::size_t done = 0; ok && done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = n < 0 ? errno : ENOSPC;
+      ok = false;
+    } else {
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  if (::close(fd) != 0 && ok) {
+    error = errno;
+    ok = false;
+  }
+  return ok;
+}
+
+/// The fix for a failed write, by its cause.
+std::string write_fix(int error) {
+  if (error == ENOSPC || error == EDQUOT) return "free some space on its disk, or choose another folder";
+  if (error == ENAMETOOLONG) return "give a shorter name";
+  return "check the permissions of the folder, or choose another folder";
 }
 
 // ---- clean-up on SIGINT / SIGTERM ----------------------------------------------------------
@@ -48,6 +101,10 @@ struct Slot {
 Slot g_slots[kSlots];
 std::atomic<int> g_next_slot{0};
 std::atomic<bool> g_handlers_installed{false};
+// The folders holding outputs already committed by this process (plan's, before plan
+// --simulate simulates them): the handler says they were kept.
+char g_kept[kPathBytes];
+std::atomic<std::size_t> g_kept_bytes{0};
 
 /// Registers a path for the handler to remove; the slot, or −1 when the table is full.
 int register_path(const fs::path& p, SlotState kind) {
@@ -64,18 +121,40 @@ void unregister_path(int slot) {
   if (slot >= 0) g_slots[slot].state.store(kDone, std::memory_order_release);
 }
 
+/// Adds a folder to the handler's list of folders whose committed outputs are kept.
+void note_kept(const std::string& folder) {
+  const std::size_t used = g_kept_bytes.load();
+  const std::string add = (used == 0 ? "" : ", ") + folder;
+  if (used + add.size() + 1 > kPathBytes) return;
+  if (used > 0 && std::string(g_kept, used).find(folder) != std::string::npos) return;
+  std::memcpy(g_kept + used, add.c_str(), add.size());
+  g_kept_bytes.store(used + add.size());
+}
+
+void say(const char* text, std::size_t bytes) {
+  const ssize_t ignored = ::write(STDERR_FILENO, text, bytes);
+  (void)ignored;
+}
+
 extern "C" void remove_unfinished_outputs(int signal_number) {
   const int used = std::min(g_next_slot.load(), kSlots);
-  // Files first, then folders in registration order (innermost first).
+  // Files first, then folders innermost first (they are registered as they are created,
+  // outermost first).
   for (int i = 0; i < used; ++i)
     if (g_slots[i].state.load(std::memory_order_acquire) == kFile) ::unlink(g_slots[i].path);
-  for (int i = 0; i < used; ++i)
+  for (int i = used - 1; i >= 0; --i)
     if (g_slots[i].state.load(std::memory_order_acquire) == kFolder) ::rmdir(g_slots[i].path);
   const char message[] =
       "\nrevisit: interrupted: this run's unfinished outputs (and the earlier outputs they would have "
-      "replaced) were removed, and the folders it created\n";
-  const ssize_t ignored = ::write(STDERR_FILENO, message, sizeof message - 1);
-  (void)ignored;
+      "replaced) were removed, and the folders created for them\n";
+  say(message, sizeof message - 1);
+  if (const std::size_t kept = g_kept_bytes.load(); kept > 0) {
+    const char before[] = "revisit: interrupted: outputs completed before the signal were kept in ";
+    const char after[] = " (the run did not finish: run it again)\n";
+    say(before, sizeof before - 1);
+    say(g_kept, kept);
+    say(after, sizeof after - 1);
+  }
   ::signal(signal_number, SIG_DFL);
   ::raise(signal_number);  // the usual end for the signal: exit status 128 + signal
 }
@@ -96,51 +175,109 @@ void install_signal_handlers() {
   }
 }
 
+/// Longest file name in the folder `folder` (an existing one), bytes.
+std::size_t name_max(const fs::path& folder) {
+  const long n = ::pathconf(folder.c_str(), _PC_NAME_MAX);
+  return n > 0 ? static_cast<std::size_t>(n) : NAME_MAX;
+}
+
 }  // namespace
+
+void OutputDir::check_name(const std::string& name) const {
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos)
+    throw Error(directory_.string() + ": output file name " + (name.empty() ? "(empty)" : name) +
+                " is not a plain file name; give a name without a folder");
+  if (name.size() > name_max_)
+    throw Error(printable(final_path(name).string(), 120) + ": the file name is " +
+                std::to_string(name.size()) + " bytes, more than the " + std::to_string(name_max_) +
+                " bytes a name may have in this folder; give a shorter name");
+  const Entry e = entry_at(physical_ / name);
+  if (e.exists && !S_ISREG(e.mode)) refuse_not_regular(final_path(name), e.mode);
+}
 
 OutputDir::OutputDir(const std::string& directory, std::vector<std::string> outputs)
     : directory_(directory), outputs_(std::move(outputs)) {
   install_signal_handlers();
   if (directory.empty()) throw Error("output folder: the name is empty; give a folder name");
-  // Remember which folders do not exist yet, so that an uncommitted run can remove them.
-  std::error_code ec;
-  fs::path absolute = fs::absolute(directory_, ec).lexically_normal();
-  if (!absolute.has_filename()) absolute = absolute.parent_path();  // "out/" is "out"
-  for (fs::path p = absolute; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
-    created_.insert(created_.begin(), p);
-    if (p == p.parent_path()) break;
-  }
-  // Innermost first, so that the signal handler's rmdir goes from the inside out.
-  for (auto it = created_.rbegin(); it != created_.rend(); ++it)
-    created_slots_.push_back(register_path(*it, kFolder));
-  ec.clear();
-  fs::create_directories(directory_, ec);
-  if (ec || !fs::is_directory(directory_)) {
-    const std::string reason = ec ? ec.message() : std::string("a file of that name exists");
+  const auto cannot_create = [&](const std::string& reason) {
     remove_created_folders();
     throw Error(directory_.string() + ": cannot create the output folder (" + reason +
                 "); choose another folder or fix the permissions");
+  };
+  // The folder is resolved as the system resolves it (a `..` after a link goes to the link
+  // target's parent), so that the folders created are exactly those removed after a failed,
+  // stopped or interrupted run: the longest existing prefix is made physical (realpath), and
+  // the rest created one folder at a time.
+  std::vector<fs::path> parts(directory_.begin(), directory_.end());
+  while (!parts.empty() && parts.back().empty()) parts.pop_back();  // "out/" is "out"
+  fs::path prefix;
+  std::size_t existing = 0;
+  for (; existing < parts.size(); ++existing) {
+    const fs::path next = prefix / parts[existing];
+    struct stat st {};
+    if (::lstat(next.c_str(), &st) != 0) break;
+    if (S_ISLNK(st.st_mode) && ::stat(next.c_str(), &st) != 0)
+      throw Error(directory_.string() + ": cannot create the output folder (" + next.string() +
+                  " is a symbolic link to something missing: revisit does not follow it); remove the link "
+                  "or choose another folder");
+    if (!S_ISDIR(st.st_mode))
+      throw Error(directory_.string() + ": cannot create the output folder (" + next.string() + " is " +
+                  kind_text(st.st_mode) + ", not a folder); choose another folder");
+    prefix = next;
   }
+  std::error_code ec;
+  fs::path base = prefix.empty() ? fs::current_path(ec) : fs::canonical(prefix, ec);
+  if (ec) cannot_create(ec.message());
+  for (std::size_t i = existing; i < parts.size(); ++i) {
+    const fs::path& part = parts[i];
+    if (part == ".") continue;
+    if (part == "..") {
+      base = base.parent_path();  // physical: base is canonical or a folder we created
+      continue;
+    }
+    base /= part;
+    if (part.string().size() > name_max(base.parent_path()))
+      cannot_create("the name " + part.string().substr(0, 40) + "… is longer than the file system allows");
+    if (::mkdir(base.c_str(), 0777) == 0) {
+      created_.push_back(base);
+      created_slots_.push_back(register_path(base, kFolder));
+      continue;
+    }
+    const int error = errno;
+    const Entry e = entry_at(base);
+    if (error == EEXIST && e.exists && S_ISDIR(e.mode)) continue;  // made meanwhile, or after a `..`
+    if (error == EEXIST && e.exists) cannot_create(base.string() + " is " + kind_text(e.mode));
+    cannot_create(std::strerror(error));
+  }
+  physical_ = base;
+  name_max_ = name_max(physical_);
   // Probe now rather than fail after minutes of computation.
-  const fs::path probe = temporary_path("write-test");
-  std::string reason;
-  const bool ok = write_file(probe, "", reason);
-  fs::remove(probe, ec);
+  const fs::path probe = temporary_path();
+  int error = 0;
+  const bool ok = write_file(probe, "", error);
+  ::unlink(probe.c_str());
   if (!ok) {
     remove_created_folders();
-    throw Error(directory_.string() + ": cannot write into the output folder (" + reason +
-                "); choose another folder or fix the permissions");
+    throw Error(directory_.string() + ": cannot write into the output folder (" + std::strerror(error) +
+                "); " + write_fix(error));
+  }
+  // Every output name: short enough, and free or a regular file (a device, a FIFO, a folder or
+  // a link there is refused before any work, and never touched).
+  try {
+    for (const std::string& name : outputs_) check_name(name);
+  } catch (const Error&) {
+    remove_created_folders();
+    throw;
   }
   // Earlier outputs of the command: removed if this run fails or is interrupted.
   for (const std::string& name : outputs_)
-    if (fs::is_regular_file(directory_ / name, ec))
-      stale_slots_.push_back(register_path(directory_ / name, kFile));
+    if (entry_at(physical_ / name).exists) stale_slots_.push_back(register_path(physical_ / name, kFile));
 }
 
 OutputDir::~OutputDir() {
-  std::error_code ec;  // a destructor must not throw: best effort
   for (const Pending& p : pending_) {
-    fs::remove(p.temporary, ec);
+    ::unlink(p.temporary.c_str());
     unregister_path(p.slot);
   }
   if (!committed_) {
@@ -152,17 +289,18 @@ OutputDir::~OutputDir() {
 }
 
 void OutputDir::remove_created_folders() noexcept {
-  std::error_code ec;
-  // Innermost first; fs::remove only removes an empty folder, so nobody's files are lost.
-  for (auto it = created_.rbegin(); it != created_.rend(); ++it) fs::remove(*it, ec);
+  // Innermost first; rmdir only removes an empty folder, so nobody's files are lost.
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) ::rmdir(it->c_str());
+  created_.clear();
 }
 
 void OutputDir::remove_stale_outputs(bool keep_written) noexcept {
-  std::error_code ec;
   std::string removed;
   for (const std::string& name : outputs_) {
     if (keep_written && std::find(written_.begin(), written_.end(), name) != written_.end()) continue;
-    if (fs::is_regular_file(directory_ / name, ec) && fs::remove(directory_ / name, ec))
+    const fs::path p = physical_ / name;
+    const Entry e = entry_at(p);  // a regular file only: a link or anything else is never removed
+    if (e.exists && S_ISREG(e.mode) && ::unlink(p.c_str()) == 0)
       removed += (removed.empty() ? "" : ", ") + name;
   }
   if (!removed.empty() && !keep_written)
@@ -171,29 +309,27 @@ void OutputDir::remove_stale_outputs(bool keep_written) noexcept {
                  directory_.c_str(), removed.c_str());
 }
 
-fs::path OutputDir::temporary_path(const std::string& name) {
-  // Hidden, and unique per process and call, so concurrent runs never share a temporary.
-  return directory_ / ("." + name + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++));
+fs::path OutputDir::temporary_path() {
+  // Hidden, short (a legal name of 250 bytes must still have a temporary) and unique per
+  // process and call, so concurrent runs never share a temporary.
+  return physical_ / (".revisit-" + std::to_string(::getpid()) + "-" + std::to_string(counter_++) + ".tmp");
 }
 
 void OutputDir::write(const std::string& name, const std::string& content) {
-  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
-    throw Error(directory_.string() + ": output file name " + (name.empty() ? "(empty)" : name) +
-                " is not a plain file name; give a name without a folder");
-  const fs::path temporary = temporary_path(name);
-  std::string reason;
-  if (!write_file(temporary, content, reason)) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    throw Error((directory_ / name).string() + ": cannot write the output file (" + reason +
-                "); check the free space and permissions of the folder");
+  check_name(name);
+  const fs::path temporary = temporary_path();
+  const int slot = register_path(temporary, kFile);
+  int error = 0;
+  if (!write_file(temporary, content, error)) {
+    ::unlink(temporary.c_str());
+    unregister_path(slot);
+    throw Error(final_path(name).string() + ": cannot write the output file (" + std::strerror(error) +
+                "); " + write_fix(error));
   }
   const auto same =
       std::find_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.name == name; });
-  const int slot = register_path(temporary, kFile);
   if (same != pending_.end()) {
-    std::error_code ec;
-    fs::remove(same->temporary, ec);
+    ::unlink(same->temporary.c_str());
     unregister_path(same->slot);
     same->temporary = temporary;
     same->slot = slot;
@@ -203,19 +339,20 @@ void OutputDir::write(const std::string& name, const std::string& content) {
 }
 
 void OutputDir::commit() {
+  // Every name once more, just before: what took its place during the work is not replaced.
+  for (const Pending& p : pending_) check_name(p.name);
   while (!pending_.empty()) {
     const Pending& p = pending_.front();
-    std::error_code ec;
-    fs::rename(p.temporary, directory_ / p.name, ec);  // rename(2): atomic replacement
-    if (ec)
-      throw Error((directory_ / p.name).string() + ": cannot move the output file into place (" +
-                  ec.message() + "); check the permissions of the folder");
+    if (::rename(p.temporary.c_str(), (physical_ / p.name).c_str()) != 0)  // atomic replacement
+      throw Error(final_path(p.name).string() + ": cannot move the output file into place (" +
+                  std::strerror(errno) + "); check the permissions of the folder");
     unregister_path(p.slot);
     written_.push_back(p.name);
     pending_.erase(pending_.begin());
     committed_ = true;
   }
   committed_ = true;
+  note_kept(directory_.string());
   // The folder holds this run's outputs only: earlier ones this run did not write go.
   for (const int slot : stale_slots_) unregister_path(slot);
   stale_slots_.clear();
