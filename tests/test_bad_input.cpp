@@ -240,8 +240,12 @@ TEST_P(BadInput, PipesAndDevicesAreRefusedAtOnce) {
         {file, "import-chart " + file + " --target W1 --start-m 0 0 --out " + out + "/m.json", needle});
     cases.push_back({file, "export " + file + " --format moos-ivp --map " + map + " --out " + out, needle});
   }
-  cases.push_back({"/proc/self/mem", "validate /proc/self/mem", "cannot read"});
-  cases.push_back({"/proc/self/mem", "simulate " + map + " /proc/self/mem --out " + out, "cannot read"});
+  // Issue 33: /proc/self/mem is regular in stat() but no file on a disk; import-chart called it
+  // "not an S-57 ENC cell".
+  for (const std::string& args : std::vector<std::string>{
+           "validate /proc/self/mem", "simulate " + map + " /proc/self/mem --out " + out,
+           "import-chart /proc/self/mem --target W1 --start-m 0 0 --out " + out + "/m.json"})
+    cases.push_back({"/proc/self/mem", args, "is a file of the kernel (/proc or /sys), not a regular file"});
   for (const Case& c : cases) {
     const auto started = std::chrono::steady_clock::now();
     const Outcome r = run(GetParam().path, c.args);

@@ -2,6 +2,10 @@
 // features of its chart exports (maps/data/keywest), the position errors come from the zones
 // of confidence, and every bad cell or window is refused with exit 2 and nothing written.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
 
 #include <cmath>
 #include <filesystem>
@@ -184,6 +188,101 @@ TEST(ImportChart, AreasCanBeLandmarks) {
   for (const revisit::Landmark& l : m.landmarks) polygons += l.is_point() ? 0 : 1;
   EXPECT_EQ(polygons, 3);
   EXPECT_EQ(m.landmarks.size(), 67u + 3u);
+}
+
+// ---- issue 33: update files, GDAL's messages, areas across the window -----------------------
+
+/// A copy of the Key West cell in a fresh folder, for update files beside it.
+fs::path cell_copy(const std::string& name) {
+  const fs::path dir = fresh_dir(name);
+  fs::create_directories(dir);
+  fs::copy_file(kCell, dir / "US5FL4DR.000");
+  return dir;
+}
+
+std::string slurp_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kWindowArgs =
+    kKeyWestWindow + " --target WRECKS_02261104C63D1CCC --start-m 0 0 --position-error-m 0";
+
+TEST(ImportChart, UpdateFilesAreCheckedLikeTheCell) {
+  // A FIFO named like an update hung import-chart (GDAL opened it); a damaged update made the
+  // good .000 "not an S-57 ENC cell"; one that is no ISO 8211 file was skipped without a word.
+  const fs::path dir = cell_copy("updates");
+  const fs::path cell = dir / "US5FL4DR.000", update = dir / "US5FL4DR.001", out = dir / "m.json";
+  const auto import = [&] {
+    return revisit::testing::run_revisit("import-chart " + cell.string() + " " + kWindowArgs + " --out " +
+                                         out.string());
+  };
+  ASSERT_EQ(::mkfifo(update.c_str(), 0600), 0);
+  const auto started = std::chrono::steady_clock::now();
+  auto r = import();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 20);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("US5FL4DR.001: is a FIFO"), std::string::npos) << r.output;
+  fs::remove(update);
+  { std::ofstream(update) << "not an update at all, but long enough for a leader"; }
+  r = import();
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("US5FL4DR.001: not an S-57 update file"), std::string::npos) << r.output;
+  { std::ofstream(update, std::ios::binary) << slurp_file(kCell).substr(0, 3000); }  // an ISO 8211 stub
+  r = import();
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the cell opens, but not with its update files " + update.string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("not an S-57 ENC cell"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(update);
+  EXPECT_EQ(import().code, 0);
+  fs::remove_all(dir);
+}
+
+TEST(ImportChart, GdalMessagesAreQuotedPrintable) {
+  // GDAL quotes a field tag of the cell in its message: ESC, a newline (a forged
+  // "revisit: error:" line) and invalid UTF-8 passed through to the terminal.
+  const fs::path dir = fresh_dir("gdal_message");
+  fs::create_directories(dir);
+  std::string cell = slurp_file(kCell);
+  std::size_t at = 0;
+  for (int k = 0; k < 4; ++k) at = cell.find("DSID", k == 0 ? 0 : at + 1);  // the 4th: a record's directory
+  ASSERT_NE(at, std::string::npos);
+  cell.replace(at, 4, "\x1b\n\xff!");
+  { std::ofstream(dir / "evil.000", std::ios::binary) << cell; }
+  const auto r = revisit::testing::run_revisit("import-chart " + (dir / "evil.000").string() +
+                                               " --target W1 --start-m 0 0 --position-error-m 0 --out " +
+                                               (dir / "m.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("Undefined field `\\x1B\\n\\xFF!'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos);
+  EXPECT_EQ(r.output.find('\xff'), std::string::npos);
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  fs::remove_all(dir);
+}
+
+TEST(ChartReader, AnAreaCrossingTheWindowMeetsItWithoutAVertexInside) {
+  // An OBSTRN area with about 361 m2 inside the window but no vertex in it was left out as
+  // "outside the window".
+  using revisit::io::LonLat;
+  using revisit::io::ring_meets_box;
+  const LonLat sw{0, 0}, ne{1, 1};
+  // A long thin strip through the box, its vertices far on either side.
+  EXPECT_TRUE(ring_meets_box({{-5, 0.4}, {5, 0.4}, {5, 0.6}, {-5, 0.6}}, sw, ne));
+  // A large area holding the whole box.
+  EXPECT_TRUE(ring_meets_box({{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}, sw, ne));
+  // A triangle over a corner of the box, its vertices outside it.
+  EXPECT_TRUE(ring_meets_box({{-1, 1.5}, {1.5, -1}, {-1, -1}}, sw, ne));
+  // A vertex inside, as before.
+  EXPECT_TRUE(ring_meets_box({{0.5, 0.5}, {3, 3}, {3, 0.5}}, sw, ne));
+  // Truly outside: beside it, and around a corner without reaching it.
+  EXPECT_FALSE(ring_meets_box({{2, 0}, {3, 0}, {3, 1}, {2, 1}}, sw, ne));
+  EXPECT_FALSE(ring_meets_box({{-1, 0.9}, {-0.1, 0.9}, {-0.1, 2}, {-1, 2}}, sw, ne));
+  EXPECT_FALSE(ring_meets_box({{-1, -0.5}, {0.4, -1.9}, {-1, -1.9}}, sw, ne));
 }
 
 }  // namespace

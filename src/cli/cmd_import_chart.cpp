@@ -169,10 +169,11 @@ int run_import_chart(const ChartOptions& o) {
       points.push_back(std::move(c));
       continue;
     }
-    // An area: kept whole when a vertex is in the window (an obstacle cut at the window edge
-    // would let a leg cross it).
+    // An area: kept whole when it reaches into the window (an obstacle cut at the window edge
+    // would let a leg cross it), found by intersection: an area may cross the window with no
+    // vertex in it.
     const bool inside = std::any_of(f.rings.begin(), f.rings.end(), [&](const std::vector<io::LonLat>& ring) {
-      return std::any_of(ring.begin(), ring.end(), [&](const io::LonLat& p) { return window.contains(p); });
+      return io::ring_meets_box(ring, {window.lon0, window.lat0}, {window.lon1, window.lat1});
     });
     if (!inside) {
       ++count.outside;

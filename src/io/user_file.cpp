@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/vfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -64,6 +65,17 @@ int open_checked(const std::string& path, const std::string& what, std::size_t m
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
     refuse_kind(path, what, st.st_mode);
+  }
+  // /proc/self/mem, /sys files: regular in stat() but no file on a disk (reads fail, or never
+  // end, or show the process's memory).
+  struct statfs fs {};
+  constexpr long kProcMagic = 0x9fa0, kSysfsMagic = 0x62656572, kDebugfsMagic = 0x64626720;
+  if (::fstatfs(fd, &fs) == 0 &&
+      (static_cast<long>(fs.f_type) == kProcMagic || static_cast<long>(fs.f_type) == kSysfsMagic ||
+       static_cast<long>(fs.f_type) == kDebugfsMagic)) {
+    ::close(fd);
+    throw Error(path + ": is a file of the kernel (/proc or /sys), not a regular file; revisit reads a " +
+                what + " only from a regular file on a disk: save it to a file and give that");
   }
   if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
     ::close(fd);

@@ -45,10 +45,17 @@ struct Chart {
 
 /// Reads the features of `object_classes` from the S-57 cell at `path` (options
 /// RETURN_PRIMITIVES=OFF, SPLIT_MULTIPOINT=ON, ADD_SOUNDG_DEPTH=OFF, LNAM_REFS=ON,
-/// RETURN_LINKAGES=OFF; update files `.001`… beside it are applied), and the M_QUAL zones of
-/// each point. Throws revisit::Error naming the file and the fix if it cannot be opened, is no
+/// RETURN_LINKAGES=OFF; update files `.001`… beside it are applied, each checked like the cell
+/// first: a regular file within the size limit, or refused before GDAL opens anything), and
+/// the M_QUAL zones of each point. GDAL's messages are quoted printable (io::printable).
+/// Throws revisit::Error naming the file (or the update) and the fix if it cannot be opened, is no
 /// S-57 cell (or is truncated), GDAL reports an error while reading, or a feature has no LNAM.
 /// A class the cell does not have gives no features.
 Chart read_s57_chart(const std::string& path, const std::vector<std::string>& object_classes);
+
+/// Whether the ring (an area's exterior, degrees) and the box from `south_west` to
+/// `north_east` have a point in common: a vertex in the box, a corner of the box in the ring,
+/// or an edge crossing the box (an area can reach into a window with no vertex in it).
+bool ring_meets_box(const std::vector<LonLat>& ring, const LonLat& south_west, const LonLat& north_east);
 
 }  // namespace revisit::io
