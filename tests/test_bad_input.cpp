@@ -617,6 +617,20 @@ TEST_P(BadInput, AnInterruptedSimulationSaysWhatWasKept) {
   EXPECT_FALSE(fs::exists(out / "simulate.svg"));
 }
 
+TEST_P(BadInput, ThreadsAreCappedAndAMemoryBudgetBelowTheFloorIsSaid) {
+  // plan --threads 100000 aborted ("terminate called without an active exception", exit 134);
+  // --memory-mb 64 peaked at twice that without a word.
+  const Scratch s("threads");
+  Outcome r = run(GetParam().path, "plan " + kSource + "/maps/default.json --threads 100000 --out " +
+                                       (s.dir / "plan").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: --threads 100000 is more than 4 per core"), std::string::npos) << r.err;
+  r = run(GetParam().path, "plan " + kSource + "/maps/keywest-imaging.json --memory-mb 64 --out " +
+                               (s.dir / "budget").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("was above --memory-mb 64"), std::string::npos) << r.err;
+}
+
 INSTANTIATE_TEST_SUITE_P(Build, BadInput, ::testing::ValuesIn(binaries()),
                          [](const ::testing::TestParamInfo<Binary>& info) { return info.param.label; });
 

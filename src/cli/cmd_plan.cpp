@@ -305,7 +305,7 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.method =
       o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   options.k = o.k;
-  options.threads = o.threads;
+  options.threads = capped_threads(o.threads);
   options.full_graph = o.full_graph;
   options.relocation_error_m = o.relocation_error_m;
   options.in_order = o.in_order;
@@ -369,7 +369,10 @@ int run_plan(const PlanCliOptions& o) {
   for (const std::string& f : layer_files) written += ", " + f;
   std::printf("planned in %.2f s; wrote %s, plan.svg%s\n", seconds, written.c_str(),
               o.html ? ", plan.html" : "");
-  if (const double peak = peak_resident_mib(); peak > 0) std::printf("peak memory %.0f MiB\n", peak);
+  if (const double peak = peak_resident_mib(); peak > 0) {
+    std::printf("peak memory %.0f MiB\n", peak);
+    warn_memory_budget(peak, o.memory_mb);
+  }
   if (plan.status != planning::PlanStatus::Found) return 1;
   // Validate the file just written, exactly as `revisit simulate MAP plan.json` would.
   if (o.simulate > 0)
@@ -447,6 +450,7 @@ int run_launch(const PlanCliOptions& o) {
   std::string written;
   for (const std::string& f : files) written += (written.empty() ? "" : ", ") + f;
   std::printf("computed in %.2f s; wrote %s, launch.svg\n", seconds, written.c_str());
+  warn_memory_budget(peak_resident_mib(), o.memory_mb);
   if (region.parts.empty()) {
     std::printf(
         "no launch point at this resolution: no first leg certainly detects a landmark that reaches the "

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <thread>
 
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
@@ -77,6 +78,42 @@ std::string shortest(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
+}
+
+void refuse_non_finite_flags(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands())
+    for (const CLI::Option* option : sub->get_options()) {
+      if (option->count() == 0 || option->get_type_name().find("FLOAT") == std::string::npos) continue;
+      for (const std::string& value : option->results()) {
+        const double v = std::strtod(value.c_str(), nullptr);
+        if (std::isfinite(v)) continue;
+        const std::string name = option->get_name(false, true);
+        throw Error(name + ": must be a finite number (got " + value + "); give " +
+                    (option->get_description().empty() ? std::string("a finite value")
+                                                       : "a finite value: " + option->get_description()));
+      }
+    }
+}
+
+int capped_threads(int requested) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int most = kMaxThreadsPerCore * cores;
+  if (requested <= most) return requested;
+  std::fprintf(stderr,
+               "revisit: warning: --threads %d is more than %d per core (%d cores): using %d threads (more "
+               "only add memory and switching)\n",
+               requested, kMaxThreadsPerCore, cores, most);
+  return most;
+}
+
+void warn_memory_budget(double peak_mib, double budget_mb) {
+  if (!(peak_mib > budget_mb)) return;
+  std::fprintf(
+      stderr,
+      "revisit: warning: the peak memory, %.0f MiB, was above --memory-mb %.0f: the budget bounds the "
+      "caches of exact sets, and the process itself (libraries, the map, each thread's exact work) "
+      "needed more; give a larger --memory-mb or fewer --threads to fit\n",
+      peak_mib, budget_mb);
 }
 
 void add_time_limit_option(CLI::App* sub, double& seconds) {

@@ -74,6 +74,24 @@ constexpr double kMaxRelocationErrorM = 1000;
 /// Throws Error naming --relocation-error-m unless it is 0 or in [1e-6, 1000] metres.
 void check_relocation_error_m(double v);
 
+/// Throws Error naming the flag when a numeric flag of the chosen subcommand of `app` was
+/// given a value that is not a finite number (nan, inf, 1e999): every flag, in one place,
+/// before any work (a NaN reached the map an import writes, and was reported as its key).
+void refuse_non_finite_flags(const CLI::App& app);
+
+/// Most worker threads: this many per core. More only add memory and switching (100000
+/// threads aborted the process).
+constexpr int kMaxThreadsPerCore = 4;
+
+/// The worker threads to use for `--threads requested` (0: all cores): at most
+/// kMaxThreadsPerCore per core, with a warning on stderr when capped.
+int capped_threads(int requested);
+
+/// After a run with `--memory-mb budget_mb`: a warning on stderr when the process's peak
+/// resident memory `peak_mib` went above the budget (the budget bounds the caches of exact
+/// sets; the libraries, the map and each thread's exact work come on top of it).
+void warn_memory_budget(double peak_mib, double budget_mb);
+
 /// Registers `--time-limit-s` (plan, launch, pave): seconds, 0 for none.
 void add_time_limit_option(CLI::App* sub, double& seconds);
 

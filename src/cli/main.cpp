@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    revisit::cli::refuse_non_finite_flags(app);
     return run();
   } catch (const revisit::Error& e) {
     // A bad map lists every problem, one per line: prefix each, so each line reads alone.
