@@ -114,6 +114,7 @@ const BadMap kBadMaps[] = {
     {"range_min_tiny.json", "sensor.range_min_m", "less than 1e-6 m"},
     {"speed_too_small.json", "motion.speed_mps", "must be in [0.001, 1000] m/s (got 1e-05)"},
     {"name_with_nul.json", "name: ", "holds a control character"},
+    {"name_with_slash.json", "name: ", "is not a file name"},
     {"key_with_newline.json", "sensor.range\\nmax_m: unknown key \"range\\nmax_m\"",
      "did you mean range_max_m?"},
     {"polygon_1001_vertices.json", "landmarks[1] (id \"L2\").polygon",

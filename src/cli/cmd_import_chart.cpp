@@ -81,6 +81,16 @@ Window parse_window(const std::vector<double>& w) {
     throw Error(
         "--window " + r.text() +
         ": the south-west corner must come first; give LON0 LAT0 LON1 LAT1 with LON0 < LON1 and LAT0 < LAT1");
+  // The origin is the window's south-west corner: a window wider than a local frame covers
+  // would make every feature "too far from the origin", one line each.
+  const double lat = std::min(std::fabs(r.lat0), std::fabs(r.lat1));
+  const double across = (r.lat0 < 0 && r.lat1 > 0) ? 1 : std::cos(lat * M_PI / 180);
+  const double km = std::hypot((r.lon1 - r.lon0) * 111.32 * across, (r.lat1 - r.lat0) * 110.57);
+  if (!(km * 1000 <= io::kMaxGeoDistanceM))
+    throw Error("--window " + r.text() + ": spans about " + number(std::round(km)) + " km, more than the " +
+                number(io::kMaxGeoDistanceM / 1000) +
+                " km a map's local frame covers from its origin (the window's south-west corner); give a "
+                "window of a few km around the features to plan on");
   return r;
 }
 

@@ -52,6 +52,9 @@ class MapReader : public FeatureReader {
           fail("name",
                "the name " + quote_json(map.name) + " holds a control character (NUL, newline, tab …)",
                "remove it: the name titles the figures and names the mission files");
+      if (map.name.find('/') != std::string::npos || map.name == "." || map.name == "..")
+        fail("name", "the name " + quote_json(map.name) + " is not a file name (it holds '/', or is . or ..)",
+             "remove the '/': the name names the mission files (export writes <name>.bhv)");
       if (map.name.size() > kMaxIdBytes)
         fail("name",
              "the name " + quote_json(map.name) + " is longer than " + std::to_string(kMaxIdBytes) + " bytes",
