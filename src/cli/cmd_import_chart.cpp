@@ -81,6 +81,16 @@ Window parse_window(const std::vector<double>& w) {
     throw Error(
         "--window " + r.text() +
         ": the south-west corner must come first; give LON0 LAT0 LON1 LAT1 with LON0 < LON1 and LAT0 < LAT1");
+  // The origin is the window's south-west corner: a window wider than a local frame covers
+  // would make every feature "too far from the origin", one line each.
+  const double lat = std::min(std::fabs(r.lat0), std::fabs(r.lat1));
+  const double across = (r.lat0 < 0 && r.lat1 > 0) ? 1 : std::cos(lat * M_PI / 180);
+  const double km = std::hypot((r.lon1 - r.lon0) * 111.32 * across, (r.lat1 - r.lat0) * 110.57);
+  if (!(km * 1000 <= io::kMaxGeoDistanceM))
+    throw Error("--window " + r.text() + ": spans about " + number(std::round(km)) + " km, more than the " +
+                number(io::kMaxGeoDistanceM / 1000) +
+                " km a map's local frame covers from its origin (the window's south-west corner); give a "
+                "window of a few km around the features to plan on");
   return r;
 }
 
@@ -118,6 +128,7 @@ int run_import_chart(const ChartOptions& o) {
   const bool windowed = !o.window.empty();
   const Window window = windowed ? parse_window(o.window) : Window{};
   refuse_overwriting_input(o.map.out, o.cell, "the chart cell");
+  const std::unique_ptr<io::OutputDir> out = open_map_output(o.map);
   const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
 
   std::map<std::string, ClassCount> counts;
@@ -168,10 +179,11 @@ int run_import_chart(const ChartOptions& o) {
       points.push_back(std::move(c));
       continue;
     }
-    // An area: kept whole when a vertex is in the window (an obstacle cut at the window edge
-    // would let a leg cross it).
+    // An area: kept whole when it reaches into the window (an obstacle cut at the window edge
+    // would let a leg cross it), found by intersection: an area may cross the window with no
+    // vertex in it.
     const bool inside = std::any_of(f.rings.begin(), f.rings.end(), [&](const std::vector<io::LonLat>& ring) {
-      return std::any_of(ring.begin(), ring.end(), [&](const io::LonLat& p) { return window.contains(p); });
+      return io::ring_meets_box(ring, {window.lon0, window.lat0}, {window.lon1, window.lat1});
     });
     if (!inside) {
       ++count.outside;
@@ -251,7 +263,7 @@ int run_import_chart(const ChartOptions& o) {
           origin.lon_deg = std::min(origin.lon_deg, p.lon_deg);
         }
   }
-  write_imported_map(o.map, origin, std::move(points), areas, o.cell,
+  write_imported_map(o.map, *out, origin, std::move(points), areas, o.cell,
                      "WRECKS, OBSTRN or UWTROC point of the window", fs::path(o.cell).stem().string());
   return 0;
 }

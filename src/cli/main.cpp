@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     // For the exit-code test only: a broken invariant on demand, to see it reported as ours.
     if (std::getenv("REVISIT_TEST_INTERNAL_ERROR"))
       throw revisit::InternalError("REVISIT_TEST_INTERNAL_ERROR is set");
+    revisit::cli::refuse_non_finite_flags(app);
     return run();
   } catch (const revisit::Error& e) {
     // A bad map lists every problem, one per line: prefix each, so each line reads alone.
