@@ -26,6 +26,8 @@ struct ExportOptions {
   std::string map;  ///< default: the map file named in plan.json
   std::optional<double> depth_m, speed_mps;
   double turn_s = 0;
+  double lead_in_m = 30;
+  double dive_timeout_s = 0;
   std::string out;
 };
 
@@ -74,16 +76,25 @@ int run_export(const ExportOptions& o) {
         << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
     return kNoPlan;
   }
-  const io::Mission mission = io::make_mission(map, plan, o.plan, o.speed_mps.value_or(map.motion.speed_mps),
-                                               o.depth_m.value_or(0), o.turn_s);
+  io::MissionOptions options;
+  options.speed_mps = o.speed_mps.value_or(map.motion.speed_mps);
+  options.depth_m = o.depth_m.value_or(0);
+  options.turn_s = o.turn_s;
+  options.lead_in_m = o.lead_in_m;
+  options.dive_timeout_s = o.dive_timeout_s;
+  const io::Mission mission = io::make_mission(map, plan, o.plan, options);
+  const std::string text = io::moos_behaviour_file(mission);
+  std::size_t behaviours = 0;
+  for (std::size_t at = text.find("\nBehavior = "); at != std::string::npos;
+       at = text.find("\nBehavior = ", at + 1))
+    ++behaviours;
   const std::string bhv = (map.name.empty() ? std::string("mission") : map.name) + ".bhv";
   io::OutputDir dir(o.out);
-  dir.write(bhv, io::moos_behaviour_file(mission));
+  dir.write(bhv, text);
   dir.write("mission.md", io::operator_sheet(mission, bhv));
   dir.commit();
   std::cout << "wrote " << dir.final_path(bhv).string() << " (" << mission.legs.size() << " legs, "
-            << 3 * mission.legs.size() + 4 << " behaviours) and " << dir.final_path("mission.md").string()
-            << "\n";
+            << behaviours << " behaviours) and " << dir.final_path("mission.md").string() << "\n";
   return 0;
 }
 
@@ -93,7 +104,8 @@ void add_export(CLI::App& app, Runner& run) {
   auto o = std::make_shared<ExportOptions>();
   CLI::App* sub = app.add_subcommand(
       "export",
-      "Export a plan as a vehicle mission: MOOS-IvP behaviours (.bhv) and an operator's sheet (mission.md); "
+      "Export a plan as a vehicle mission: MOOS-IvP behaviours (.bhv) for pHelmIvP and the operator's "
+      "contract (mission.md); "
       "exit 1, nothing written, for a plan file with status no_plan");
   sub->add_option("plan", o->plan, "plan.json written by `revisit plan`")->required();
   sub->add_option("--format", o->format, "mission format: moos-ivp")->required();
@@ -107,6 +119,12 @@ void add_export(CLI::App& app, Runner& run) {
   sub->add_option(
          "--turn-s", o->turn_s,
          "method 2: seconds the turn on the spot may take, added to the timeout of every leg but the first")
+      ->capture_default_str();
+  sub->add_option("--lead-in-m", o->lead_in_m,
+                  "how far behind each departure point the approach on the leg's heading starts, metres")
+      ->capture_default_str();
+  sub->add_option("--dive-timeout-s", o->dive_timeout_s,
+                  "time limit of the dive at the start point, seconds (0: leg 1's longest duration)")
       ->capture_default_str();
   sub->add_option("--out", o->out, "folder to write <map name>.bhv and mission.md into")->required();
   sub->callback([&run, o] { run = [o] { return run_export(*o); }; });
