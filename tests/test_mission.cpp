@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -96,6 +97,14 @@ BehaviourFile read_bhv(const std::string& text) {
   return f;
 }
 
+/// The `condition` lines of a block (pHelmIvP ANDs them).
+std::set<std::string> conditions(const BehaviourFile::Block& b) {
+  std::set<std::string> c;
+  const auto [lo, hi] = b.params.equal_range("condition");
+  for (auto it = lo; it != hi; ++it) c.insert(it->second);
+  return c;
+}
+
 struct Flown {
   double heading_deg = 0;
   double duration_s = 0;
@@ -135,16 +144,17 @@ class Mission : public ::testing::Test {
   static inline revisit::testing::RunResult import_, plan_, export_;
 };
 
-/// The legs of the mission as the helm would fly them: the heading behaviours in the order of
-/// their conditions LEG = 1, 2, … (checked: each condition once, no gap).
+/// The legs of the mission as the helm would fly them: the heading behaviours legK_heading, in
+/// the order of K (checked: each once, no gap), with their condition REVISIT_LEG = K.
 std::vector<Flown> flown_legs(const BehaviourFile& f) {
   std::map<int, Flown> by_leg;
   for (const BehaviourFile::Block& b : f.blocks) {
-    if (b.type != "BHV_ConstantHeading") continue;
-    const std::string c = b.get("condition");
-    EXPECT_EQ(c.rfind("LEG = ", 0), 0u) << c;
-    const int k = std::stoi(c.substr(6));
+    const std::string name = b.get("name");
+    if (b.type != "BHV_ConstantHeading" || name.rfind("leg", 0) != 0) continue;
+    const int k = std::stoi(name.substr(3));
+    EXPECT_EQ(name, "leg" + std::to_string(k) + "_heading");
     EXPECT_EQ(by_leg.count(k), 0u) << "two heading behaviours for leg " << k;
+    EXPECT_EQ(conditions(b).count("REVISIT_LEG = " + std::to_string(k)), 1u) << name;
     by_leg[k] = {std::stod(b.get("heading")), std::stod(b.get("duration"))};
   }
   std::vector<Flown> legs;
@@ -161,49 +171,94 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   ASSERT_TRUE(p.found);
   const BehaviourFile f = read_bhv(file_text(dir_ / "mission" / "keywest.bhv"));
   EXPECT_TRUE(f.problems.empty()) << ::testing::PrintToString(f.problems);
-  ASSERT_EQ(f.initialize.size(), 1u);
-  EXPECT_EQ(f.initialize[0], (std::pair<std::string, std::string>{"LEG", "1"}));
+  // Strings stay strings and the leg a number (the MOOSDB fixes a variable's type at its first
+  // write and refuses the other type later).
+  const std::vector<std::pair<std::string, std::string>> init{{"REVISIT_PHASE", "dive"},
+                                                              {"REVISIT_LEG", "1"},
+                                                              {"REVISIT_ABORT", "none"},
+                                                              {"SONAR_DETECTION", "none"}};
+  EXPECT_EQ(f.initialize, init);
 
   const std::vector<Flown> legs = flown_legs(f);
   ASSERT_EQ(legs.size(), p.legs.size());
   for (std::size_t i = 0; i < legs.size(); ++i) {
-    EXPECT_EQ(legs[i].heading_deg, p.legs[i].heading_deg) << "leg " << i + 1;
+    EXPECT_EQ(legs[i].heading_deg, p.legs[i].heading_deg) << "leg " << i + 1;  // the domain holds it
     EXPECT_EQ(legs[i].duration_s, p.legs[i].duration_s[1]) << "leg " << i + 1;
   }
-  // Per leg: the timeout aborts, counted only while the leg runs; speed and depth under the
-  // same condition.
-  std::map<std::string, int> per_condition;
+  std::set<std::string> names;
   for (const BehaviourFile::Block& b : f.blocks) {
-    const std::string c = b.get("condition");
-    ++per_condition[c + " " + b.type];
-    if (b.type == "BHV_ConstantHeading") {
-      EXPECT_EQ(b.get("endflag"), "LEG = abort") << c;
-      EXPECT_EQ(b.get("duration_idle_decay"), "false") << c;
-    } else if (b.type == "BHV_ConstantSpeed" && c != "LEG = abort" &&
-               c != "LEG = " + std::to_string(legs.size() + 1)) {
-      EXPECT_EQ(std::stod(b.get("speed")), m.motion.speed_mps) << c;
-    } else if (b.type == "BHV_ConstantDepth") {
-      const bool surfacing = c == "LEG = abort" || c == "LEG = " + std::to_string(legs.size() + 1);
-      EXPECT_EQ(std::stod(b.get("depth")), surfacing ? 0.0 : 3.0) << c;
+    const std::string name = b.get("name");
+    const auto c = conditions(b);
+    // Every behaviour has a duration (the default 0 kills ConstantSpeed/ConstantDepth at once).
+    EXPECT_FALSE(b.get("duration").empty()) << name;
+    // The abort is latched: every behaviour but the abort's own needs REVISIT_ABORT = none.
+    if (name.rfind("abort_", 0) == 0)
+      EXPECT_EQ(c.count("REVISIT_ABORT != none"), 1u) << name;
+    else
+      EXPECT_EQ(c.count("REVISIT_ABORT = none"), 1u) << name;
+    // A timed behaviour's clock runs only while it runs, and its end is an abort.
+    if (b.get("duration") != "no-time-limit") {
+      EXPECT_EQ(b.get("duration_idle_decay"), "false") << name;
+      EXPECT_EQ(b.get("endflag").rfind("REVISIT_ABORT = ", 0), 0u) << name;
     }
+    if (b.type == "BHV_ConstantHeading") EXPECT_EQ(b.get("peakwidth"), "0") << name;
+    if (b.type == "BHV_ConstantDepth")
+      EXPECT_EQ(std::stod(b.get("depth")),
+                name.rfind("abort_", 0) == 0 || name.rfind("arrived_", 0) == 0 ? 0.0 : 3.0)
+          << name;
+    names.insert(name);
   }
-  for (std::size_t k = 1; k <= legs.size(); ++k)
-    for (const char* type : {"BHV_ConstantHeading", "BHV_ConstantSpeed", "BHV_ConstantDepth"})
-      EXPECT_EQ(per_condition["LEG = " + std::to_string(k) + " " + type], 1) << k << " " << type;
-  EXPECT_EQ(per_condition["LEG = abort BHV_ConstantDepth"], 1);
-  // The header tells the vehicle's integrator what to post, the frame of the headings and the
-  // method of entering legs.
+  // pHelmIvP refuses a behaviour whose name is a prefix of another's.
+  for (const std::string& a : names)
+    for (const std::string& b : names)
+      if (a != b) EXPECT_NE(b.rfind(a, 0), 0u) << a << " is a prefix of " << b;
+  // Each relocation's marker is the departure point in the helm's grid (MOOSGeodesy's UTM around
+  // the map's origin): distances are the plan's times the UTM scale (about 0.9996 here), and
+  // directions turned by the meridian convergence (grid north is 0.338 deg west of true north at
+  // Key West, so grid azimuths are 0.338 deg larger; MOOSGeodesy agrees, tests/moos), so a frame
+  // left in local metres, or turned the wrong way, fails.
+  std::vector<std::pair<revisit::Vec2, revisit::Vec2>> points;  // (plan, helm)
+  for (std::size_t i = 1; i < p.legs.size(); ++i) {
+    ASSERT_TRUE(p.legs[i].relocation) << i;
+    const BehaviourFile::Block* marker = nullptr;
+    for (const BehaviourFile::Block& b : f.blocks)
+      if (b.get("name") == "approach" + std::to_string(i + 1) + "_marker") marker = &b;
+    ASSERT_NE(marker, nullptr) << "leg " << i + 1;
+    const std::string xy = marker->get("points");
+    const revisit::Vec2 helm{std::stod(xy.substr(0, xy.find(','))), std::stod(xy.substr(xy.find(',') + 1))};
+    EXPECT_EQ(marker->get("capture_line"), "true");
+    EXPECT_LT(std::stod(marker->get("capture_radius")), p.legs[i].relocation->clearance_m);
+    points.push_back({p.legs[i].relocation->point, helm});
+  }
+  for (std::size_t a = 0; a < points.size(); ++a)
+    for (std::size_t b = a + 1; b < points.size(); ++b) {
+      const revisit::Vec2 d0{points[b].first.x - points[a].first.x, points[b].first.y - points[a].first.y};
+      const revisit::Vec2 d1{points[b].second.x - points[a].second.x,
+                             points[b].second.y - points[a].second.y};
+      if (std::hypot(d0.x, d0.y) < 5) continue;
+      EXPECT_NEAR(std::hypot(d1.x, d1.y) / std::hypot(d0.x, d0.y), 0.9996, 2e-4) << a << " " << b;
+      const double turn =
+          std::remainder(std::atan2(d1.x, d1.y) - std::atan2(d0.x, d0.y), 2 * M_PI) * 180 / M_PI;
+      EXPECT_NEAR(turn, 0.338, 0.01) << a << " " << b;
+    }
+  // The header tells the vehicle's integrator what to post and the frame of the headings.
   const std::string text = file_text(dir_ / "mission" / "keywest.bhv");
-  for (const char* needle : {"LEG = k+1", "TRUE North", "declination", "method 1: leave while"})
+  for (const char* needle :
+       {"SONAR_DETECTION = \"range=R,bearing=B\"", "TRUE North", "declination", "UTM zone 17N"})
     EXPECT_NE(text.find(needle), std::string::npos) << needle;
-  // The operator's sheet: one table row per leg, and what to do on a timeout.
+  // The operator's contract: the helm's domain lines (depth included), one table row per leg,
+  // the fix, α's budget, the aborts and the restart.
   const std::string sheet = file_text(dir_ / "mission" / "mission.md");
   for (std::size_t i = 0; i < p.legs.size(); ++i) {
     const std::string row = "| " + std::to_string(i + 1) + " | " + revisit::io::node_name(m, p.legs[i].from) +
                             " | " + revisit::io::node_name(m, p.legs[i].to) + " | ";
     EXPECT_NE(sheet.find(row), std::string::npos) << row << "\n" << sheet;
   }
-  EXPECT_NE(sheet.find("## On a timeout"), std::string::npos);
+  for (const char* needle :
+       {"domain = course:0:359.5:720", "domain = depth:0:6.0:201", "MOOS_MANUAL_OVERRIDE = false",
+        "from_landmark", "compass error **plus** the heading-control error", "## Aborts", "legK_timeout",
+        "## Restart", "LatOrigin = 24.54207"})
+    EXPECT_NE(sheet.find(needle), std::string::npos) << needle << "\n" << sheet;
 }
 
 TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
@@ -269,6 +324,20 @@ TEST(MissionExport, TheMapIsFoundBesideThePlan) {
   EXPECT_TRUE(fs::exists(out / "mission.md"));
 }
 
+TEST(MissionExport, APlanWithoutDeparturePointsIsRefused) {
+  // A plan.json of a revisit before relocations: legs after the first have no departure_point.
+  const fs::path out = fs::temp_directory_path() / ("revisit_mission_no_dep_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const auto r = revisit::testing::run_revisit(
+      "export " + kSource + "/tests/data/mission/no-departure-points.json --format moos-ivp --out " +
+      out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no-departure-points.json: legs[1].departure_point: missing"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("plan again"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 
 namespace {
@@ -286,7 +355,7 @@ TEST_F(Mission, MethodTwoTimeoutsAllowForTheTurnOnTheSpot) {
                                     " --format moos-ivp --turn-s 12.5 --out " + (dir_ / "mission2").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string text = file_text(dir_ / "mission2" / "keywest.bhv");
-  EXPECT_NE(text.find("method 2: on detecting"), std::string::npos);
+  EXPECT_NE(text.find("method 2 (stop at the departure landmark, turn on the spot)"), std::string::npos);
   const std::vector<Flown> legs = flown_legs(read_bhv(text));
   ASSERT_EQ(legs.size(), plan.legs.size());
   // The first leg starts at the start point (no turn); every other one has the turn's time.

@@ -308,6 +308,11 @@ std::string moos_behaviour_file(const Mission& m) {
                                num(m.origin.lat_deg) + ", LongOrigin = " + num(m.origin.lon_deg)
                          : "the map's own local metres: the map has no origin") +
        ").\n";
+  if (m.method == 2)
+    s += "// Plan method 2 (stop at the departure landmark, turn on the spot): the relocation flies it,\n"
+         "// and legs 2.." +
+         std::to_string(n) + " allow " + num(m.turn_s) +
+         " s for the turn in their timeouts (export --turn-s).\n";
   s += "// The plan assumes a compass within +/-" + num(m.heading_error_deg) +
        " deg (control error included) and a speed of " + num(m.speed_mps) + " m/s +/- " +
        num(m.speed_error * 100) + " %.\n";
@@ -436,7 +441,8 @@ std::string moos_behaviour_file(const Mission& m) {
   }
   const auto surface = [&s](const std::string& tag, const std::string& condition, const std::string& why) {
     s += "//----- " + why + ": stop, hold the heading, come to the surface\n";
-    const Params c{{"pwt", "100"}, {"condition", condition}, {"duration", "no-time-limit"}};
+    Params c{{"pwt", "100"}, {"condition", condition}, {"duration", "no-time-limit"}};
+    if (tag != "abort") c.insert(c.begin() + 1, {"condition", "REVISIT_ABORT = none"});  // an abort wins
     s += block("BHV_ConstantDepth", with({{"name", tag + "_surface"}}, with(c, {{"depth", "0"}})));
     s += block("BHV_ConstantSpeed", with({{"name", tag + "_stop"}}, with(c, {{"speed", "0"}})));
     s +=
