@@ -58,3 +58,18 @@ revisit_test(test_chart revisit_chart revisit_io)
 add_dependencies(test_chart revisit)
 revisit_test(test_mission revisit_mission revisit_io)
 add_dependencies(test_mission revisit)
+
+# In the loop (tests/moos/run_dives): exported missions flown in the vendored MOOS-IvP helm,
+# label `moos`. Registered only when scripts/build-moos has built MOOS-IvP (its cache,
+# ${REVISIT_MOOS_CACHE:-/var/cache/revisit-moos}/<tarball sha256>), so the normal build never
+# depends on MOOS-IvP; re-run cmake after building it. The driver builds its two apps
+# (tests/moos, a CMake project of its own) against that cache.
+find_package(Python3 COMPONENTS Interpreter)
+execute_process(COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/build-moos --print
+                OUTPUT_VARIABLE REVISIT_MOOS_DIR ERROR_QUIET RESULT_VARIABLE revisit_moos_missing
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(revisit_moos_missing EQUAL 0 AND Python3_Interpreter_FOUND)
+  add_test(NAME moos_dives COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/moos/run_dives)
+  set_tests_properties(moos_dives PROPERTIES LABELS moos RUN_SERIAL TRUE TIMEOUT 2400 SKIP_RETURN_CODE 77)
+  message(STATUS "MOOS-IvP in ${REVISIT_MOOS_DIR}: test moos_dives (ctest -L moos)")
+endif()

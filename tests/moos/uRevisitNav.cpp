@@ -11,8 +11,9 @@
 // ref_range·(sin, cos)(compass + ref_bearing). So relocations are flown on the estimate, with the
 // compass bias in the fix, as mission.md describes the vehicle's navigator.
 // For the test's checks it posts NAV_TRUTH_ERROR (estimate less truth, metres) and NAV_FIX.
-// With done_file = PATH it writes PATH when the mission has ended (arrived or aborted) and
-// linger_s has passed, for the driver.
+// With engage_after_s = T it posts MOOS_MANUAL_OVERRIDE = false T seconds after it starts (the
+// operator's start of the dive, mission.md). With done_file = PATH it writes PATH when the mission has ended
+// (arrived or aborted) and linger_s has passed, for the driver.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -41,6 +42,7 @@ class Nav : public CMOOSApp {
     m_MissionReader.GetConfigurationParam("gate_m", gate_m_);
     m_MissionReader.GetConfigurationParam("done_file", done_file_);
     m_MissionReader.GetConfigurationParam("linger_s", linger_s_);
+    m_MissionReader.GetConfigurationParam("engage_after_s", engage_after_s_);
     try {
       world_ = read_world(map, lat, lon);
       std::ifstream in(plan);
@@ -76,6 +78,12 @@ class Nav : public CMOOSApp {
   }
   bool Iterate() override {
     const double now = MOOSTime();
+    if (start_time_ < 0) start_time_ = now;
+    // The operator's start (mission.md), for the test: engage the helm and the PID.
+    if (engage_after_s_ > 0 && !engaged_ && now - start_time_ >= engage_after_s_) {
+      Notify("MOOS_MANUAL_OVERRIDE", std::string("false"));
+      engaged_ = true;
+    }
     if (have_ != 3) {
       last_ = now;
       return true;
@@ -154,7 +162,8 @@ class Nav : public CMOOSApp {
   std::vector<std::string> departures_;
   double bias_deg_ = 0, speed_scale_ = 1, gate_m_ = 4, linger_s_ = 20;
   std::string done_file_;
-  bool done_ = false;
+  bool done_ = false, engaged_ = false;
+  double engage_after_s_ = 0, start_time_ = -1;
   double x_ = 0, y_ = 0, true_x_ = 0, true_y_ = 0, sim_heading_ = 0, sim_speed_ = 0, last_ = -1,
          end_time_ = -1;
   int have_ = 0, leg_ = 1, fix_leg_ = 0;
