@@ -26,7 +26,7 @@ struct ExportOptions {
   std::string map;  ///< default: the map file named in plan.json
   std::optional<double> depth_m, speed_mps;
   double turn_s = 0;
-  double lead_in_m = 30;
+  double lead_in_m = 15;
   double dive_timeout_s = 0;
   std::string out;
 };

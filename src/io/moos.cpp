@@ -389,7 +389,7 @@ std::string moos_behaviour_file(const Mission& m) {
       s += block("BHV_Waypoint", with(wpt, {{"points", point(r->pre_helm) + ":" + point(r->lead_in_helm) +
                                                            ":" + point(r->beyond_helm)},
                                             {"speed", speed},
-                                            {"lead", num(m.lead_in_m / 6)},
+                                            {"lead", num(m.lead_in_m / 5)},
                                             {"capture_radius", num(m.lead_in_m / 10)},
                                             {"slip_radius", num(m.lead_in_m / 4)},
                                             {"duration", "no-time-limit"},

@@ -50,7 +50,7 @@ struct MissionOptions {
   double speed_mps = 1;   ///< commanded speed
   double depth_m = 0;     ///< commanded depth of the legs and relocations (metres, positive down)
   double turn_s = 0;      ///< method 2: time allowed for the turn, added to legs 2…N's timeouts
-  double lead_in_m = 30;  ///< how far behind a departure point the approach starts (metres)
+  double lead_in_m = 15;  ///< how far behind a departure point the approach starts (metres)
   /// The dive's time limit (s); 0: leg 1's longest duration.
   double dive_timeout_s = 0;
 };
@@ -66,7 +66,7 @@ struct Mission {
   double depth_m = 0;            ///< commanded depth while the legs are flown
   double depth_tolerance_m = 0;  ///< the dive ends when NAV_DEPTH >= depth_m − this
   double turn_s = 0;             ///< method 2: time allowed for the turn on the spot
-  double lead_in_m = 30;         ///< approach length behind each departure point
+  double lead_in_m = 15;         ///< approach length behind each departure point
   double dive_timeout_s = 0;     ///< the dive's time limit (REVISIT_ABORT = dive_timeout)
   Sensor sensor;                 ///< the map's sonar (for the operator's sheet)
   /// The helm frame: MOOSGeodesy's UTM grid around origin (true), or the map's own local
