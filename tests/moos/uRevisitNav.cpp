@@ -5,15 +5,17 @@
 //   NAV_X/NAV_Y  dead reckoning from the start point: the compass heading (back on the grid) and
 //                SIM_SPEED·speed_scale (a speed known within the map's bounds)
 //   NAV_SPEED, NAV_DEPTH, NAV_PITCH  from the simulator
-// While the mission relocates to leg k (REVISIT_PHASE relocate or approach, REVISIT_LEG = k) it
-// resets its position on every sonar return (SONAR_RETURNS) that it associates with leg k's
-// departure landmark (plan.json's legs[k-1].from): the landmark's charted reference point less
-// ref_range·(sin, cos)(compass + ref_bearing). So relocations are flown on the estimate, with the
-// compass bias in the fix, as mission.md describes the vehicle's navigator.
-// For the test's checks it posts NAV_TRUTH_ERROR (estimate less truth, metres) and NAV_FIX.
-// With engage_after_s = T it posts MOOS_MANUAL_OVERRIDE = false T seconds after it starts (the
-// operator's start of the dive, mission.md). With done_file = PATH it writes PATH when the mission has ended
-// (arrived or aborted) and linger_s has passed, for the driver.
+// On the detection that ends leg k-1 (SONAR_DETECTION in a leg: its goal, by the plan) it resets
+// its position on that landmark (plan.json's legs[k-1].from, leg k's departure landmark), from
+// the return of the same scan; while the mission relocates to leg k (REVISIT_PHASE relocate or
+// approach, REVISIT_LEG = k) it does so again on every return (SONAR_RETURNS) it associates with
+// that landmark (within gate_m plus 12 % of the way since the last fix, and nearest): the landmark's charted
+// reference point less ref_range·(sin, cos)(compass + ref_bearing). So relocations are flown on the estimate,
+// with the compass bias in the fix, as mission.md describes the vehicle's navigator. For the test's checks it
+// posts NAV_TRUTH_ERROR (estimate less truth, metres) and NAV_FIX. With engage_after_s = T it posts
+// MOOS_MANUAL_OVERRIDE = false T seconds after it starts (the operator's start of the dive, mission.md). With
+// done_file = PATH it writes PATH when the mission has ended (arrived or aborted) and linger_s has passed,
+// for the driver.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -72,6 +74,12 @@ class Nav : public CMOOSApp {
       if (k == "REVISIT_PHASE" && m.IsString()) phase_ = m.GetString();
       if (k == "REVISIT_LEG" && m.IsDouble()) leg_ = static_cast<int>(std::lround(m.GetDouble()));
       if (k == "REVISIT_ABORT" && m.IsString()) abort_ = m.GetString();
+      // The detection that ends a leg is its goal (the plan guarantees it): the return of the
+      // same scan with that range and bearing gives a fix on it that needs no association.
+      if (k == "SONAR_DETECTION" && m.IsString() && m.GetString() != "none" &&
+          (phase_ == "leg" || phase_ == "dive") &&
+          std::sscanf(m.GetString().c_str(), "range=%lf,bearing=%lf", &det_range_, &det_bearing_) == 2)
+        await_goal_ = leg_;
       if (k == "SONAR_RETURNS" && m.IsString()) fix(m.GetString());
     }
     return true;
@@ -93,6 +101,7 @@ class Nav : public CMOOSApp {
     // The heading the navigator believes, on the grid: the compass plus grid north's azimuth.
     const double grid = compass() + world_.north_grid_deg;
     const double v = sim_speed_ * speed_scale_;
+    travelled_ += dt * v;
     x_ += dt * v * std::sin(grid * M_PI / 180);
     y_ += dt * v * std::cos(grid * M_PI / 180);
     Notify("NAV_X", x_);
@@ -127,46 +136,63 @@ class Nav : public CMOOSApp {
   /// returns is it: its estimated reference point is within gate_m of the charted one and no
   /// other object's is nearer.
   void fix(const std::string& returns) {
-    if ((phase_ != "relocate" && phase_ != "approach") || leg_ < 2 ||
-        leg_ > static_cast<int>(departures_.size()))
-      return;
     if (have_ != 3 || returns == "none") return;
-    const Object* landmark = world_.find(departures_[leg_ - 1]);
+    // The goal of leg await_goal_ is leg await_goal_ + 1's departure landmark.
+    const bool goal = await_goal_ > 0;
+    const int next = goal ? await_goal_ + 1 : leg_;
+    if (!goal && ((phase_ != "relocate" && phase_ != "approach") || leg_ < 2)) return;
+    if (next < 2 || next > static_cast<int>(departures_.size())) {
+      await_goal_ = 0;
+      return;
+    }
+    const Object* landmark = world_.find(departures_[next - 1]);
     if (!landmark) return;
+    // Later returns are associated by position: within gate_m_ plus what dead reckoning may have
+    // drifted since the last fix (12 % of the way: speed error and compass bias).
+    const double gate = gate_m_ + 0.12 * travelled_;
     std::stringstream all(returns);
     for (std::string one; std::getline(all, one, ';');) {
-      double range = 0, bearing = 0;
-      if (std::sscanf(one.c_str(), "ref_range=%lf,ref_bearing=%lf", &range, &bearing) != 2) continue;
+      double near_r = 0, near_b = 0, range = 0, bearing = 0;
+      if (std::sscanf(one.c_str(), "range=%lf,bearing=%lf,ref_range=%lf,ref_bearing=%lf", &near_r, &near_b,
+                      &range, &bearing) != 4)
+        continue;
+      if (goal && (std::fabs(near_r - det_range_) > 0.002 || std::fabs(near_b - det_bearing_) > 0.002))
+        continue;
       const double a = (compass() + world_.north_grid_deg + bearing) * M_PI / 180;
       const double ex = x_ + range * std::sin(a), ey = y_ + range * std::cos(a);
       const Point ref = landmark->reference();
       const double d = std::hypot(ex - ref.x, ey - ref.y);
-      if (d > gate_m_) continue;
-      bool nearest = true;
-      for (const Object& o : world_.objects)
-        if (&o != landmark && std::hypot(ex - o.reference().x, ey - o.reference().y) < d) nearest = false;
-      if (!nearest) continue;
+      if (!goal) {
+        if (d > gate) continue;
+        bool nearest = true;
+        for (const Object& o : world_.objects)
+          if (&o != landmark && std::hypot(ex - o.reference().x, ey - o.reference().y) < d) nearest = false;
+        if (!nearest) continue;
+      }
       x_ = ref.x - range * std::sin(a);
       y_ = ref.y - range * std::cos(a);
-      if (leg_ != fix_leg_ || d > 0.1) {  // the first fix of a relocation, or one that moved the estimate
+      travelled_ = 0;
+      if (goal || d > 0.1) {  // the fix on the detection, or one that moved the estimate
         char buf[160];
-        std::snprintf(buf, sizeof buf, "leg=%d,landmark=%s,moved=%.4f", leg_, landmark->id.c_str(), d);
+        std::snprintf(buf, sizeof buf, "leg=%d,landmark=%s,moved=%.4f,%s", next, landmark->id.c_str(), d,
+                      goal ? "detection" : "return");
         Notify("NAV_FIX", std::string(buf));
-        fix_leg_ = leg_;
       }
+      await_goal_ = 0;
       return;
     }
   }
 
   World world_;
   std::vector<std::string> departures_;
-  double bias_deg_ = 0, speed_scale_ = 1, gate_m_ = 4, linger_s_ = 20;
+  double bias_deg_ = 0, speed_scale_ = 1, gate_m_ = 1, linger_s_ = 20;
   std::string done_file_;
   bool done_ = false, engaged_ = false;
   double engage_after_s_ = 0, start_time_ = -1;
   double x_ = 0, y_ = 0, true_x_ = 0, true_y_ = 0, sim_heading_ = 0, sim_speed_ = 0, last_ = -1,
          end_time_ = -1;
-  int have_ = 0, leg_ = 1, fix_leg_ = 0;
+  int have_ = 0, leg_ = 1, await_goal_ = 0;
+  double det_range_ = 0, det_bearing_ = 0, travelled_ = 0;
   std::string phase_ = "dive", abort_ = "none";
 };
 

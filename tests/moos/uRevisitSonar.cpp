@@ -4,7 +4,8 @@
 // and posts, as mission.md says the vehicle's detector must:
 //   SONAR_DETECTION = "range=R,bearing=B"   when an object enters the beam (no identity)
 // and for the navigator, every scan:
-//   SONAR_RETURNS = "ref_range=R,ref_bearing=B;…"   the reference point (charted point or first
+//   SONAR_RETURNS = "range=R,bearing=B,ref_range=R,ref_bearing=B;…"   the nearest point and the
+//                   reference point (charted point or first
 //                   vertex, as registering the image on the chart gives it) of each object seen
 // and, for the test's checks only, SONAR_TRUTH = "id=…,range=…,bearing=…" with each detection.
 // Test switches: silent_after_leg = K stops SONAR_DETECTION once REVISIT_LEG > K; then, once
@@ -78,7 +79,8 @@ class SonarApp : public CMOOSApp {
       const Point r = o.reference();
       const double rr = std::hypot(r.x - x_, r.y - y_);
       const double rb = angle_diff(std::atan2(r.x - x_, r.y - y_) * 180 / M_PI, heading_);
-      returns += (returns.empty() ? "" : ";") + fmt("ref_range=%.4f,ref_bearing=%.4f", rr, rb);
+      returns += (returns.empty() ? "" : ";") +
+                 fmt("range=%.3f,bearing=%.3f,ref_range=%.4f,ref_bearing=%.4f", s.range, s.bearing, rr, rb);
       if (in_beam_.count(o.id)) continue;
       // A new object in the beam: a detection.
       const bool silent = silent_after_leg_ > 0 && leg_ > silent_after_leg_;
