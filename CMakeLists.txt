@@ -165,7 +165,7 @@ revisit_target_options(revisit_chart)
 
 # ---- mission: plans out as vehicle missions (MOOS-IvP behaviours, operator sheet; no CGAL) --
 add_library(revisit_mission STATIC src/io/moos.cpp)
-target_link_libraries(revisit_mission PUBLIC revisit_plan_file revisit_sim)
+target_link_libraries(revisit_mission PUBLIC revisit_plan_file revisit_sim PRIVATE PkgConfig::GEOGRAPHICLIB)
 revisit_target_options(revisit_mission)
 
 # ---- the revisit executable ------------------------------------------------------------------
