@@ -250,6 +250,35 @@ TEST(Tour, AnUnreachableTargetIsNamed) {
   EXPECT_NE(p.reason.find("the target FAR"), std::string::npos) << p.reason;
 }
 
+TEST(Tour, AnUnreachableTargetIsFoundUpFrontWhateverItsPlaceInTheList) {
+  // Issue 33: with FAR last, the whole graph was evaluated (the last node's edge to itself
+  // passed the out-of-reach certificate) and the answer was "cut off"; first, it was found
+  // before the search. Now the same answer, with few evaluated edges, in every position, and
+  // with --in-order too (which said "in another order the targets may still be linked").
+  const Map base = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
+  ASSERT_EQ(base.targets.size(), 3u);
+  for (bool in_order : {false, true})
+    for (std::size_t at = 0; at <= base.targets.size(); ++at) {
+      Map map = base;
+      map.targets.insert(map.targets.begin() + static_cast<std::ptrdiff_t>(at), {"FAR", {{400, 400}}, 0});
+      const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
+      planning::PlanOptions options;
+      options.threads = 2;
+      options.in_order = in_order;
+      const planning::Plan p = planning::plan(scene, options);
+      const std::string where = "FAR at " + std::to_string(at) + (in_order ? ", in order" : "");
+      EXPECT_EQ(p.status, planning::PlanStatus::NoPlan) << where;
+      ASSERT_TRUE(p.why.has_value()) << where;
+      EXPECT_EQ(p.why->kind, planning::NoPlan::Kind::TargetOutOfReach) << where << ": " << p.reason;
+      EXPECT_EQ(p.why->target, "FAR") << where;
+      EXPECT_NE(p.reason.find("the target FAR is out of reach"), std::string::npos)
+          << where << ": " << p.reason;
+      EXPECT_EQ(p.reason.find("another order"), std::string::npos) << where << ": " << p.reason;
+      // Counted, not timed: found out before the search.
+      EXPECT_LT(p.evaluated_edges, 5) << where;
+    }
+}
+
 class PlannedLine : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

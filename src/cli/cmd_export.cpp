@@ -62,10 +62,18 @@ int run_export(const ExportOptions& o) {
     if (!fs::is_regular_file(map_path, ec) && fs::path(map_path).is_relative() &&
         fs::is_regular_file(beside, ec))
       map_path = beside.string();
-    if (!fs::is_regular_file(map_path, ec))
-      throw Error(o.plan + ": map.file: \"" + map_path +
+    if (!fs::exists(map_path, ec))
+      throw Error(o.plan + ": map.file: \"" + io::printable(map_path, 200) +
                   "\" (the map the plan was made with) is not found from here; "
                   "give the map with --map MAP (or run from where the plan was made)");
+    // It exists: a folder, a device, a FIFO or a kernel file is named as what it is, by the
+    // same check as every reader (never opened as a map).
+    try {
+      io::check_user_file(map_path, "map file", io::kMaxMapBytes);
+    } catch (const Error& e) {
+      throw Error(o.plan + ": map.file: " + e.what() +
+                  "; or give the map the plan was made with as --map MAP");
+    }
   }
   const Map map = io::read_map(map_path);
   const io::PlanFile plan = io::read_plan(o.plan, map);

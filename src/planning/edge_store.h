@@ -148,7 +148,7 @@ class EdgeStore {
   }
 
   /// Adds the candidate edges of node u (0 the start, i + 1 landmark i; `nodes` = n + 1):
-  /// its k nearest other nodes (the start excluded), the target, and `extra`.
+  /// its k nearest other nodes (the start excluded), the target, and `extra`; never u itself.
   void add_candidates(int u, const std::vector<Vec2>& points, int k, const std::vector<int>& extra = {}) {
     const int target = static_cast<int>(points.size()) - 1;
     std::vector<std::pair<double, int>> near;
@@ -160,7 +160,9 @@ class EdgeStore {
       chosen.push_back(near[i].second);
     for (int v : extra)
       if (v != u) chosen.push_back(v);
-    chosen.push_back(target);
+    // Never an edge to itself: the last node's own edge (a tour whose last target is u) made
+    // the out-of-reach certificate (planner.cpp, may_reach) see a way in to every last target.
+    if (target != u) chosen.push_back(target);
     std::sort(chosen.begin(), chosen.end());
     chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
     for (int v : chosen) {

@@ -124,7 +124,7 @@ struct Search {
   bool may_reach(int goal) const {
     for (std::size_t u = 0; u < store.out.size(); ++u)
       for (std::size_t e : store.out[u])
-        if (store.edges[e].second == goal)
+        if (store.edges[e].second == goal && static_cast<int>(u) != goal)
           for (long k = 0; k < scene.grid().count(); ++k) {
             motion::LegQuery q;
             q.from = u == 0 ? std::nullopt : std::optional<int>(static_cast<int>(u) - 1);
@@ -341,6 +341,16 @@ struct Search {
             why.kind = NoPlan::Kind::MapOrderFails;
             why.from = from == 0 ? std::string() : scene.landmark(targets[from - 1] - 1).id;
             why.target = scene.landmark(targets[j] - 1).id;
+            // Whether another order could reach it at all: a chain into it from the start or
+            // from any other target (only on this failure, so the searches cost nothing else).
+            for (int i = 0; i <= m && why.reached_from.empty(); ++i) {
+              if (i == from || i == j + 1) continue;
+              std::vector<double> distance;
+              if (!chain(i == 0 ? 0 : targets[i - 1], targets[j], distance).empty())
+                why.reached_from = i == 0 ? std::string("the start") : scene.landmark(targets[i - 1] - 1).id;
+            }
+            record_edges(result);
+            if (why.reached_from.empty()) why.kind = NoPlan::Kind::TargetCutOff;
             return no_plan(std::move(result), why);
           }
           from = j + 1;
@@ -416,7 +426,11 @@ std::string describe(const NoPlan& why) {
     case NoPlan::Kind::MapOrderFails:
       return "the map's order fails: no chain of certified links from " +
              (why.from.empty() ? std::string("the start") : why.from) + " to the target " + why.target +
-             " (in another order the targets may still be linked)";
+             (why.reached_from.empty()
+                  ? std::string()
+                  : " (a chain from " + why.reached_from +
+                        " reaches it, so another order may still link the targets: plan without --in-order "
+                        "to search them)");
     case NoPlan::Kind::NoTourOrder:
       return "no order of the " + std::to_string(why.count) + " targets is linked by certified chains";
   }

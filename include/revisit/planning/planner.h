@@ -105,8 +105,11 @@ struct NoPlan {
     NoTourOrder,             ///< no order of the `count` targets is linked
   };
   Kind kind = Kind::NoChainToTarget;
-  std::string target;   ///< the target's id
-  std::string from;     ///< MapOrderFails: the failing pair's first target (empty: the start)
+  std::string target;  ///< the target's id
+  std::string from;    ///< MapOrderFails: the failing pair's first target (empty: the start)
+  /// MapOrderFails: where a chain into `target` starts outside the map's order ("the start"
+  /// or a target's id); TargetCutOff is given instead when there is none.
+  std::string reached_from;
   int count = 0;        ///< see Kind
   std::string nearest;  ///< TargetOutOfReach: the landmark nearest the target; NoChainToTarget:
                         ///< the reachable landmark nearest it (empty: none)
