@@ -246,12 +246,11 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
       const Vec2 u = unit(frame.helm_heading(r.point, l.heading_deg, w + ".departure_point"));
       rel.lead_in_helm = {rel.point_helm.x - o.lead_in_m * u.x, rel.point_helm.y - o.lead_in_m * u.y};
       rel.pre_helm = {rel.point_helm.x - 1.5 * o.lead_in_m * u.x, rel.point_helm.y - 1.5 * o.lead_in_m * u.y};
-      rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 2 * u.x, rel.point_helm.y + o.lead_in_m / 2 * u.y};
-      // From wherever the goal was detected (within the sonar's range of it) to the lead-in and
-      // on to the point, three times over at the slowest speed: a relocation that takes longer
-      // is lost, not slow.
+      // From wherever the goal was detected (within the sonar's range of it) over the point, out
+      // to 1.5 lead-ins behind it and back to the point, three times over at the slowest speed: a relocation
+      // that takes longer is lost, not slow.
       rel.timeout_s =
-          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 2 * o.lead_in_m) / slow * 1e3) / 1e3;
+          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 3 * o.lead_in_m) / slow * 1e3) / 1e3;
       leg.relocation = rel;
       start = r.point;
     }
@@ -377,23 +376,34 @@ std::string moos_behaviour_file(const Mission& m) {
            point(r->point_helm) + " (helm x,y), clearance " + num(r->clearance_m) + " m, " + num(r->range_m) +
            " m at " + num(r->bearing_deg) + " deg true from " + l.from + "'s " +
            (r->reference == "point" ? "point" : "first vertex") + "\n";
-      // One waypoint behaviour flies the whole relocation: to a point half a lead-in behind the
-      // lead-in point (so that the vehicle turns onto the leg's line there), to the lead-in, then along the
-      // leg's line (track following, `lead`) towards a point beyond the departure point, so that
-      // the heading is the leg's when the vehicle passes the departure point. Reaching the
-      // lead-in (wptflag) starts the approach; a weightless marker at the departure point ends
-      // it when the vehicle crosses the line through the point across the leg (capture_line).
-      Params wpt = phase("relocate" + ks + "_waypoint", "", k);
-      wpt.push_back({"condition", "REVISIT_PHASE != leg"});
-      wpt.push_back({"condition", "REVISIT_PHASE != arrived"});
-      s += block("BHV_Waypoint", with(wpt, {{"points", point(r->pre_helm) + ":" + point(r->lead_in_helm) +
-                                                           ":" + point(r->beyond_helm)},
-                                            {"speed", speed},
-                                            {"lead", num(m.lead_in_m / 5)},
-                                            {"capture_radius", num(m.lead_in_m / 10)},
-                                            {"slip_radius", num(m.lead_in_m / 4)},
-                                            {"duration", "no-time-limit"},
-                                            {"wptflag", "REVISIT_PHASE = approach"}}));
+      // The relocation, in two parts. First one waypoint behaviour (phase relocate): over the
+      // departure point itself (the departure landmark is in the sonar there, so the navigator's last
+      // fix before the vehicle turns away is taken at the departure point, and dead reckoning brings
+      // it back there with an error that shrinks with the way since that fix), out along the leg's
+      // line to a point half a lead-in behind the lead-in point, and back along the line (track
+      // following, `lead`) to the lead-in point, crossed on the line across the leg (capture_line).
+      // Then the approach (phase approach): the leg's own constant heading for the last lead-in
+      // metres, so that the heading has settled when the leg starts and no late position fix makes
+      // the vehicle steer on the way in; a weightless marker at the departure point ends it when
+      // the vehicle crosses the line through the point across the leg.
+      s += block(
+          "BHV_Waypoint",
+          with(phase("relocate" + ks + "_waypoint", "relocate", k),
+               {{"points", point(r->point_helm) + ":" + point(r->pre_helm) + ":" + point(r->lead_in_helm)},
+                {"speed", speed},
+                {"lead", num(m.lead_in_m / 5)},
+                {"capture_radius", num(m.lead_in_m / 10)},
+                {"slip_radius", num(m.lead_in_m / 4)},
+                {"capture_line", "true"},
+                {"duration", "no-time-limit"},
+                {"endflag", "REVISIT_PHASE = approach"}}));
+      s += block("BHV_ConstantHeading", with(phase("approach" + ks + "_heading", "approach", k),
+                                             {{"heading", num(l.helm_heading_deg)},
+                                              {"peakwidth", "0"},
+                                              {"basewidth", "180"},
+                                              {"duration", "no-time-limit"}}));
+      s += block("BHV_ConstantSpeed", with(phase("approach" + ks + "_speed", "approach", k),
+                                           {{"speed", speed}, {"duration", "no-time-limit"}}));
       Params depth_c = phase("relocate" + ks + "_depth", "", k);
       depth_c.push_back({"condition", "REVISIT_PHASE != leg"});
       depth_c.push_back({"condition", "REVISIT_PHASE != arrived"});
