@@ -245,12 +245,13 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
       rel.point_helm = frame.helm(r.point, w + ".departure_point");
       const Vec2 u = unit(frame.helm_heading(r.point, l.heading_deg, w + ".departure_point"));
       rel.lead_in_helm = {rel.point_helm.x - o.lead_in_m * u.x, rel.point_helm.y - o.lead_in_m * u.y};
-      rel.pre_helm = {rel.point_helm.x - 1.5 * o.lead_in_m * u.x, rel.point_helm.y - 1.5 * o.lead_in_m * u.y};
-      // From wherever the goal was detected (within the sonar's range of it) over the point, out
-      // to 1.5 lead-ins behind it and back to the point, three times over at the slowest speed: a relocation
+      rel.pre_helm = {rel.point_helm.x - 3 * o.lead_in_m * u.x, rel.point_helm.y - 3 * o.lead_in_m * u.y};
+      rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 5 * u.x, rel.point_helm.y + o.lead_in_m / 5 * u.y};
+      // From wherever the goal was detected (within the sonar's range of it) out to 3 lead-ins
+      // behind the point and past it, twice, three times over at the slowest speed: a relocation
       // that takes longer is lost, not slow.
       rel.timeout_s =
-          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 3 * o.lead_in_m) / slow * 1e3) / 1e3;
+          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 13 * o.lead_in_m) / slow * 1e3) / 1e3;
       leg.relocation = rel;
       start = r.point;
     }
@@ -376,20 +377,23 @@ std::string moos_behaviour_file(const Mission& m) {
            point(r->point_helm) + " (helm x,y), clearance " + num(r->clearance_m) + " m, " + num(r->range_m) +
            " m at " + num(r->bearing_deg) + " deg true from " + l.from + "'s " +
            (r->reference == "point" ? "point" : "first vertex") + "\n";
-      // The relocation, in two parts. First one waypoint behaviour (phase relocate): over the
-      // departure point itself (the departure landmark is in the sonar there, so the navigator's last
-      // fix before the vehicle turns away is taken at the departure point, and dead reckoning brings
-      // it back there with an error that shrinks with the way since that fix), out along the leg's
-      // line to a point half a lead-in behind the lead-in point, and back along the line (track
-      // following, `lead`) to the lead-in point, crossed on the line across the leg (capture_line).
+      // The relocation, in two parts. First one waypoint behaviour (phase relocate) flies the leg's
+      // line twice: out to a point two lead-ins behind the lead-in point (so that the
+      // track following has converged on the line when it reaches the lead-in point), along the line (track
+      // following, `lead`) over the departure point to a fifth of a lead-in past it, with the
+      // departure landmark in the sonar ahead, so that the navigator's last fix before the vehicle
+      // turns away is taken there; then out and back along the line to the lead-in point, crossed
+      // on the line across the leg (capture_line). Dead reckoning from that last fix brings the
+      // vehicle back with an error that grows with the distance from it, not with the way flown.
       // Then the approach (phase approach): the leg's own constant heading for the last lead-in
-      // metres, so that the heading has settled when the leg starts and no late position fix makes
-      // the vehicle steer on the way in; a weightless marker at the departure point ends it when
-      // the vehicle crosses the line through the point across the leg.
+      // metres, so that the heading has settled when the leg starts and a late position fix no
+      // longer makes the vehicle steer on the way in; a weightless marker at the departure point
+      // ends it when the vehicle crosses the line through the point across the leg.
       s += block(
           "BHV_Waypoint",
           with(phase("relocate" + ks + "_waypoint", "relocate", k),
-               {{"points", point(r->point_helm) + ":" + point(r->pre_helm) + ":" + point(r->lead_in_helm)},
+               {{"points", point(r->pre_helm) + ":" + point(r->lead_in_helm) + ":" + point(r->beyond_helm) +
+                               ":" + point(r->pre_helm) + ":" + point(r->lead_in_helm)},
                 {"speed", speed},
                 {"lead", num(m.lead_in_m / 5)},
                 {"capture_radius", num(m.lead_in_m / 10)},

@@ -23,7 +23,8 @@ struct MissionRelocation {
   Vec2 point_local;             ///< plan.json departure_point (map-local ENU metres)
   Vec2 point_helm;              ///< the same point in the helm's x/y (metres)
   Vec2 lead_in_helm;            ///< lead_in_m behind point_helm along the leg's heading (helm x/y)
-  Vec2 pre_helm;                ///< 1.5 lead_in_m behind point_helm: where the vehicle turns onto the line
+  Vec2 pre_helm;                ///< 3 lead_in_m behind point_helm: where the vehicle turns onto the line
+  Vec2 beyond_helm;             ///< lead_in_m / 5 past point_helm: the end of the first pass (the last fix)
   double clearance_m = 0;       ///< plan.json clearance_m: the leg is certified from this disk
   double capture_radius_m = 0;  ///< the waypoint's capture radius: half the clearance
   double range_m = 0;           ///< plan.json from_landmark.range_m
