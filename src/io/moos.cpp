@@ -291,9 +291,11 @@ std::string moos_behaviour_file(const Mission& m) {
        num(m.depth_m - m.depth_tolerance_m) + "\n";
   s += "//   leg        REVISIT_LEG = k: constant heading, speed and depth; the timeout is the leg's\n";
   s += "//              longest time to detection, counted from the leg's start at depth\n";
-  s += "//   relocate   after leg k-1's goal is detected: to the lead-in point of leg k, on the\n";
-  s += "//              navigator's fix from that landmark\n";
-  s += "//   approach   from the lead-in point along leg k's heading to its departure point\n";
+  s += "//   relocate   after leg k-1's goal is detected, on the navigator's fix from that landmark:\n";
+  s += "//              along leg k's line over its departure point (the landmark in the sonar), then\n";
+  s += "//              out and back along the line to the lead-in point\n";
+  s += "//   approach   leg k's constant heading from the lead-in point to its departure point (the\n";
+  s += "//              heading settles before the leg; no steering on a late fix)\n";
   s += "//   arrived    the target is detected: stop and surface\n";
   s += "// The detector MUST post SONAR_DETECTION = \"range=R,bearing=B\" (a string) each time a\n";
   s += "// landmark or obstacle enters its beam; the mission writes SONAR_DETECTION = none when a\n";
