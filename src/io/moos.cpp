@@ -245,13 +245,13 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
       rel.point_helm = frame.helm(r.point, w + ".departure_point");
       const Vec2 u = unit(frame.helm_heading(r.point, l.heading_deg, w + ".departure_point"));
       rel.lead_in_helm = {rel.point_helm.x - o.lead_in_m * u.x, rel.point_helm.y - o.lead_in_m * u.y};
-      rel.pre_helm = {rel.point_helm.x - 1.5 * o.lead_in_m * u.x, rel.point_helm.y - 1.5 * o.lead_in_m * u.y};
-      rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 2 * u.x, rel.point_helm.y + o.lead_in_m / 2 * u.y};
-      // From wherever the goal was detected (within the sonar's range of it) to the lead-in and
-      // on to the point, three times over at the slowest speed: a relocation that takes longer
-      // is lost, not slow.
+      rel.pre_helm = {rel.point_helm.x - 3 * o.lead_in_m * u.x, rel.point_helm.y - 3 * o.lead_in_m * u.y};
+      rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 5 * u.x, rel.point_helm.y + o.lead_in_m / 5 * u.y};
+      // From wherever the goal was detected (within the sonar's range of it) out to 3 lead-ins
+      // behind the point and past it, twice, three times over at the slowest speed: a relocation
+      // that takes longer is lost, not slow.
       rel.timeout_s =
-          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 2 * o.lead_in_m) / slow * 1e3) / 1e3;
+          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 13 * o.lead_in_m) / slow * 1e3) / 1e3;
       leg.relocation = rel;
       start = r.point;
     }
@@ -291,9 +291,11 @@ std::string moos_behaviour_file(const Mission& m) {
        num(m.depth_m - m.depth_tolerance_m) + "\n";
   s += "//   leg        REVISIT_LEG = k: constant heading, speed and depth; the timeout is the leg's\n";
   s += "//              longest time to detection, counted from the leg's start at depth\n";
-  s += "//   relocate   after leg k-1's goal is detected: to the lead-in point of leg k, on the\n";
-  s += "//              navigator's fix from that landmark\n";
-  s += "//   approach   from the lead-in point along leg k's heading to its departure point\n";
+  s += "//   relocate   after leg k-1's goal is detected, on the navigator's fix from that landmark:\n";
+  s += "//              along leg k's line over its departure point (the landmark in the sonar), then\n";
+  s += "//              out and back along the line to the lead-in point\n";
+  s += "//   approach   leg k's constant heading from the lead-in point to its departure point (the\n";
+  s += "//              heading settles before the leg; no steering on a late fix)\n";
   s += "//   arrived    the target is detected: stop and surface\n";
   s += "// The detector MUST post SONAR_DETECTION = \"range=R,bearing=B\" (a string) each time a\n";
   s += "// landmark or obstacle enters its beam; the mission writes SONAR_DETECTION = none when a\n";
@@ -377,23 +379,37 @@ std::string moos_behaviour_file(const Mission& m) {
            point(r->point_helm) + " (helm x,y), clearance " + num(r->clearance_m) + " m, " + num(r->range_m) +
            " m at " + num(r->bearing_deg) + " deg true from " + l.from + "'s " +
            (r->reference == "point" ? "point" : "first vertex") + "\n";
-      // One waypoint behaviour flies the whole relocation: to a point half a lead-in behind the
-      // lead-in point (so that the vehicle turns onto the leg's line there), to the lead-in, then along the
-      // leg's line (track following, `lead`) towards a point beyond the departure point, so that
-      // the heading is the leg's when the vehicle passes the departure point. Reaching the
-      // lead-in (wptflag) starts the approach; a weightless marker at the departure point ends
-      // it when the vehicle crosses the line through the point across the leg (capture_line).
-      Params wpt = phase("relocate" + ks + "_waypoint", "", k);
-      wpt.push_back({"condition", "REVISIT_PHASE != leg"});
-      wpt.push_back({"condition", "REVISIT_PHASE != arrived"});
-      s += block("BHV_Waypoint", with(wpt, {{"points", point(r->pre_helm) + ":" + point(r->lead_in_helm) +
-                                                           ":" + point(r->beyond_helm)},
-                                            {"speed", speed},
-                                            {"lead", num(m.lead_in_m / 5)},
-                                            {"capture_radius", num(m.lead_in_m / 10)},
-                                            {"slip_radius", num(m.lead_in_m / 4)},
-                                            {"duration", "no-time-limit"},
-                                            {"wptflag", "REVISIT_PHASE = approach"}}));
+      // The relocation, in two parts. First one waypoint behaviour (phase relocate) flies the leg's
+      // line twice: out to a point two lead-ins behind the lead-in point (so that the
+      // track following has converged on the line when it reaches the lead-in point), along the line (track
+      // following, `lead`) over the departure point to a fifth of a lead-in past it, with the
+      // departure landmark in the sonar ahead, so that the navigator's last fix before the vehicle
+      // turns away is taken there; then out and back along the line to the lead-in point, crossed
+      // on the line across the leg (capture_line). Dead reckoning from that last fix brings the
+      // vehicle back with an error that grows with the distance from it, not with the way flown.
+      // Then the approach (phase approach): the leg's own constant heading for the last lead-in
+      // metres, so that the heading has settled when the leg starts and a late position fix no
+      // longer makes the vehicle steer on the way in; a weightless marker at the departure point
+      // ends it when the vehicle crosses the line through the point across the leg.
+      s += block(
+          "BHV_Waypoint",
+          with(phase("relocate" + ks + "_waypoint", "relocate", k),
+               {{"points", point(r->pre_helm) + ":" + point(r->lead_in_helm) + ":" + point(r->beyond_helm) +
+                               ":" + point(r->pre_helm) + ":" + point(r->lead_in_helm)},
+                {"speed", speed},
+                {"lead", num(m.lead_in_m / 5)},
+                {"capture_radius", num(m.lead_in_m / 10)},
+                {"slip_radius", num(m.lead_in_m / 4)},
+                {"capture_line", "true"},
+                {"duration", "no-time-limit"},
+                {"endflag", "REVISIT_PHASE = approach"}}));
+      s += block("BHV_ConstantHeading", with(phase("approach" + ks + "_heading", "approach", k),
+                                             {{"heading", num(l.helm_heading_deg)},
+                                              {"peakwidth", "0"},
+                                              {"basewidth", "180"},
+                                              {"duration", "no-time-limit"}}));
+      s += block("BHV_ConstantSpeed", with(phase("approach" + ks + "_speed", "approach", k),
+                                           {{"speed", speed}, {"duration", "no-time-limit"}}));
       Params depth_c = phase("relocate" + ks + "_depth", "", k);
       depth_c.push_back({"condition", "REVISIT_PHASE != leg"});
       depth_c.push_back({"condition", "REVISIT_PHASE != arrived"});
