@@ -1,4 +1,5 @@
-// tightness MAP PLAN [--samples N] [--headings H] [--seed S] [--grow-m G]
+// tightness MAP PLAN [--samples N] [--headings H] [--seed S] [--grow-m G] [--current-mps C]
+// [--current-directions K]
 //
 // Per leg of a plan, the certified departure area against a Monte-Carlo estimate of the true
 // departure set (sim::departure_tightness: N points uniform in the certified set's bounding
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "revisit/core/error.h"
@@ -20,7 +22,8 @@
 namespace {
 
 int usage() {
-  std::cerr << "usage: tightness MAP PLAN [--samples N] [--headings H] [--seed S] [--grow-m G]\n";
+  std::cerr << "usage: tightness MAP PLAN [--samples N] [--headings H] [--seed S] [--grow-m G] "
+               "[--current-mps C] [--current-directions K]\n";
   return 2;
 }
 
@@ -29,6 +32,7 @@ int usage() {
 int main(int argc, char** argv) {
   if (argc < 3 || argc % 2 == 0) return usage();
   revisit::sim::TightnessOptions options;
+  std::optional<double> current_mps;  // the truth's current: the plan's by default
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--samples")
@@ -39,6 +43,10 @@ int main(int argc, char** argv) {
       options.seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (flag == "--grow-m")
       options.grow_m = std::atof(argv[i + 1]);
+    else if (flag == "--current-mps")
+      current_mps = std::atof(argv[i + 1]);
+    else if (flag == "--current-directions")
+      options.current_directions = std::atoi(argv[i + 1]);
     else
       return usage();
   }
@@ -49,6 +57,8 @@ int main(int argc, char** argv) {
       std::cerr << argv[2] << ": no plan (" << plan.reason << ")\n";
       return 1;
     }
+    options.current_mps = current_mps.value_or(plan.parameters.current_mps);
+    if (options.current_mps > 0) std::cout << "current " << options.current_mps << " m/s\n\n";
     std::cout << "| leg | certified | true (MC) | ratio |\n|---|---|---|---|\n";
     long failing = 0, certified = 0;
     for (int leg = 0; leg < static_cast<int>(plan.legs.size()); ++leg) {

@@ -96,6 +96,9 @@ inline Map generated_map(std::uint64_t seed) {
   m.sensor.half_aperture_deg = rng.uniform(20, 45);
   m.motion.heading_error_deg = rng.uniform(2, 8);
   if (v == 3 || v == 8) m.motion.max_leg_length_m = rng.uniform(35, 50);
+  // Real water (issue #27): some maps are planned for a current (the simulation meets it at
+  // the bound, the sonar looking along the heading).
+  if (v == 2 || v == 11) m.motion.current_mps = v == 2 ? 0.1 : 0.2;
   m.start.shape = {{rng.uniform(12, 18), 58}};
   if (v == 4 || v == 9) m.start.radius_m = rng.uniform(0.5, 1.5);
   if (v == 5) m.start.shape = random_star(rng, m.start.shape.front(), 1.2);

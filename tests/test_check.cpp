@@ -98,7 +98,23 @@ std::vector<Case> catalogue() {
   };
   const Map default_map = revisit::io::read_map(std::string(REVISIT_SOURCE_DIR) + "/maps/default.json");
   const revisit::Obstacle wall{"W", {{-6, 9}, {-2, 9}, {-2, 10}, {-6, 10}}};
+  // Real water (issue #27): a current of 0.15 m/s at 1 m/s ± 10 % turns the courses up to
+  // asin(0.15 / 0.9) = 9.6° off the heading, and the sonar looks along the heading.
+  auto in_current = [](Map m) {
+    m.motion.speed_error = 0.1;
+    m.motion.current_mps = 0.15;
+    return m;
+  };
   return {
+      {"wback_point_goal_in_a_current", in_current(leg_map(kConvex, {})), query(SetKind::Wback, 180, "", "T"),
+       0.25, ""},
+      {"back_convex_goal_in_a_current", in_current(leg_map(kConvex, {})), query(SetKind::Back, 180, "", "T"),
+       0.25, ""},
+      {"backf_forbidden_in_front_in_a_current", in_current(leg_map(kConvex, {point("F", 1, 8)})),
+       query(SetKind::Backf, 180, "", "T"), 0.25, ""},
+      {"backf_obstacle_and_departure_in_a_current",
+       in_current(leg_map(kConvex, {point("D", 0, 14), point("F", 3, 9)}, {wall})),
+       query(SetKind::Backf, 180, "", "T", "D"), 0.25, ""},
       {"visibility_fig2", fig2, query(SetKind::Visibility, 90), 0.05, ""},
       {"visibility_reflex_aperture", reflex, query(SetKind::Visibility, 37.5), 0.05, ""},
       {"regmap_point", regmaps, query(SetKind::Regmap, 30, "P"), 0.05, ""},

@@ -563,6 +563,112 @@ TEST(Scene, PrototypesAreTheDirectConstructionsTranslatedAndTurned) {
   }
 }
 
+TEST(HeadingGrid, InACurrentTheCoursesWidenByTheDriftInWholeCellsAndTheSonarKeepsTheCone) {
+  // α = 5° on cells of 2.5°: the cone is cells k0 … k0 + 3. A drift of 3° rounds up to b = 2
+  // cells: courses k0 − 2 … k0 + 5, each with the cone cells within 2 of it.
+  const HeadingGrid still(mpq_class(5, 2), 5);
+  const HeadingGrid drift(mpq_class(5, 2), 5, 3.0);
+  EXPECT_EQ(still.drift_cells(), 0);
+  EXPECT_EQ(drift.drift_cells(), 2);
+  // Exactly one cell's worth rounds to one cell, a hair more to two.
+  EXPECT_EQ(HeadingGrid(mpq_class(5, 2), 5, 2.5).drift_cells(), 1);
+  EXPECT_EQ(HeadingGrid(mpq_class(5, 2), 5, 2.5000001).drift_cells(), 2);
+  for (long k : {0L, 7L, 143L}) {
+    const std::vector<long> cone = still.cone_cells(k);
+    const std::vector<CourseCell> calm = still.course_cells(k);
+    ASSERT_EQ(calm.size(), cone.size());
+    for (std::size_t i = 0; i < cone.size(); ++i) {
+      EXPECT_EQ(calm[i].cell, cone[i]);
+      EXPECT_EQ(calm[i].sensor.first, cone[i]);
+      EXPECT_EQ(calm[i].sensor.count, 1);
+    }
+    const long k0 = cone.front();
+    const std::vector<CourseCell> courses = drift.course_cells(k);
+    ASSERT_EQ(courses.size(), cone.size() + 4);
+    EXPECT_EQ(courses.front().cell, k0 - 2);
+    EXPECT_EQ(courses.back().cell, cone.back() + 2);
+    for (const CourseCell& c : courses) {
+      // Every heading of the cone within b cells of the course cell, and no other.
+      const long lo = std::max(c.cell - 2, k0), hi = std::min(c.cell + 2, cone.back());
+      EXPECT_EQ(c.sensor.first, lo) << c.cell;
+      EXPECT_EQ(c.sensor.count, hi - lo + 1) << c.cell;
+    }
+  }
+}
+
+TEST(Motion, TheDriftAngleIsNeverBelowTheTruthAndACurrentAtTheSlowestSpeedIsRefused) {
+  Motion m;
+  m.speed_mps = 1;
+  m.speed_error = 0.1;
+  EXPECT_EQ(m.drift_deg(), 0);
+  m.current_mps = 0.2;
+  EXPECT_GE(m.drift_deg(), std::asin(0.2 / 0.9) * 180 / M_PI);
+  EXPECT_LT(m.drift_deg(), std::asin(0.2 / 0.9) * 180 / M_PI + 1e-9);
+  EXPECT_DOUBLE_EQ(m.slowest_ground_speed_mps(), 0.7);
+  EXPECT_DOUBLE_EQ(m.fastest_ground_speed_mps(), 1.3);
+  EXPECT_NO_THROW(check_current_mps(m));
+  for (double bad : {0.9, 1.5, -0.1, std::nan("")}) {
+    m.current_mps = bad;
+    EXPECT_THROW(check_current_mps(m), Error) << bad;
+  }
+}
+
+TEST(Scene, InACurrentTheCourseSetsAreTheDirectConstructionsOverTheSensorSpans) {
+  // The prototypes of a course cell (BACK, front region) are built from the slice over its
+  // sensor span and the backprojection over its courses, and shared by translation and turns:
+  // they must equal the direct constructions for the landmark itself.
+  Map m = mixed_map();
+  m.motion.speed_error = 0.1;
+  m.motion.current_mps = 0.1;  // β = 6.4°: three cells of 2.5°
+  Scene scene(Problem(m, {2.5, 0.01}));
+  const HeadingGrid& grid = scene.grid();
+  ASSERT_EQ(grid.drift_cells(), 3);
+  auto same = [](const PolygonSet& a, const PolygonSet& b) {
+    return geometry::symmetric_difference(a, b).is_empty();
+  };
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    const Landmark& l = scene.landmark(i);
+    if (!l.is_point()) continue;
+    for (long k : {0L, 37L, 143L}) {
+      const std::vector<CourseCell> courses = grid.course_cells(k);
+      for (const CourseCell& c : {courses.front(), courses[courses.size() / 2], courses.back()}) {
+        const auto direct = registration::registration_slice(m.sensor, l, grid.span(c.sensor), 0.01);
+        EXPECT_TRUE(same(scene.sets().slice(i, c.sensor).inner, direct.inner)) << i << " " << k;
+        EXPECT_TRUE(same(scene.sets().slice(i, c.sensor).outer, direct.outer)) << i << " " << k;
+        EXPECT_TRUE(same(scene.sets().goal_back(i, c),
+                         strong_backprojection(direct.inner, grid.cell(c.cell), scene.reach())))
+            << i << " " << k << " " << c.cell;
+        EXPECT_TRUE(same(scene.sets().front_region(i, c),
+                         front_region(direct.inner, grid.cell(c.cell), scene.reach(), scene.margin_m())))
+            << i << " " << k << " " << c.cell;
+      }
+    }
+  }
+}
+
+TEST(Departure, InACurrentPruningNeverRejectsAWorkingHeadingAndTheLinksShrink) {
+  Map m = two_landmark_map();
+  Map wet = m;
+  wet.motion.speed_error = 0.1;
+  wet.motion.current_mps = 0.1;
+  Scene calm(Problem(m, {2.5, 0.01}));
+  Scene scene(Problem(wet, {2.5, 0.01}));
+  int links = 0;
+  for (long k = 0; k < scene.grid().count(); ++k) {
+    const LegQuery q{0, 1, k, DepartureMethod::SeeWhileLeaving, 0, std::nullopt};
+    const InnerSet d = leg_link(scene, q).departure;
+    if (!heading_may_link(scene, 0, 1, k) || link_area_bound(scene, q) <= 0) EXPECT_TRUE(d->is_empty()) << k;
+    if (d->is_empty()) continue;
+    ++links;
+    // More courses, wider sensor spans: every link in a current is a link in still water.
+    EXPECT_TRUE(is_subset(d, leg_link(calm, q).departure)) << k;
+    // And it is the full computation's.
+    EXPECT_TRUE(geometry::symmetric_difference(d.get(), leg_layers(scene, q).departure.get()).is_empty())
+        << k;
+  }
+  EXPECT_GT(links, 0);
+}
+
 TEST(Scene, OnAGridOfHalfTurnsTheTurnedSlicesAreCertifiedForTheirCells) {
   // 18 cells of 20°: 90° is not a whole number of cells, so the second half of the turn
   // takes the first half's sets turned by 180°.

@@ -48,6 +48,7 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectoryNorDive) {
       SimOptions o;
       o.samples = 2000;
       o.seed = 7;
+      o.current_mps = map.motion.current_mps;
       const auto started = std::chrono::steady_clock::now();
       const SimReport report = simulate(map, p.file, o);
       simulating_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -61,6 +62,7 @@ TEST(Simulation, GeneratedMapsHaveNoFailingTrajectoryNorDive) {
       DiveOptions d;
       d.dives = 300;
       d.seed = 11;
+      d.current_mps = map.motion.current_mps;
       const DiveReport dives = simulate_dives(map, p.file, d);
       dives_flown += dives.dives;
       dives_failed += dives.failed;
@@ -237,6 +239,69 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
       PlainPolygon{{{x0 - 3, y0 - 3}, {x1 + 3, y0 - 3}, {x1 + 3, y1 + 3}, {x0 - 3, y1 + 3}}, {}}};
   EXPECT_GT(departure_tightness(map, file, 2, TightnessOptions{}).certified_failing, 0);
   EXPECT_THROW(departure_tightness(map, file, 0, TightnessOptions{}), revisit::Error);  // from the start
+}
+
+// ---- real water (issue #27) ------------------------------------------------------------------
+
+planning::Plan default_plan(double current_mps, io::PlanFile& file) {
+  Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  map.motion.current_mps = current_mps;
+  const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
+  planning::PlanOptions options;
+  options.threads = 2;
+  const planning::Plan plan = planning::plan(scene, options);
+  file = plan_file(scene, plan, 1);
+  return plan;
+}
+
+TEST(RealWater, ADefaultPlanForACurrentFliesInItAndAStillWaterPlanDoesNot) {
+  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  io::PlanFile wet, still;
+  ASSERT_EQ(default_plan(0.2, wet).status, planning::PlanStatus::Found);
+  ASSERT_EQ(default_plan(0, still).status, planning::PlanStatus::Found);
+  EXPECT_EQ(wet.parameters.current_mps, 0.2);
+  SimOptions o;
+  o.samples = 4000;
+  o.seed = 5;
+  o.current_mps = 0.2;  // at the bound, the extreme drifts first, then directions over the circle
+  const SimReport flown = simulate(map, wet, o);
+  EXPECT_EQ(flown.failures(), 0) << describe(map, wet, flown);
+  DiveOptions d;
+  d.dives = 1000;
+  d.current_mps = 0.2;
+  const DiveReport dives = simulate_dives(map, wet, d);
+  EXPECT_EQ(dives.failed, 0) << (dives.first_failure ? dives.first_failure->legs.back().detail : "");
+  // The model matters: the still-water plan fails in that water, legs and whole dives.
+  const SimReport naive = simulate(map, still, o);
+  long trajectories = 0;
+  for (const LegReport& r : naive.legs) trajectories += r.trajectories;
+  EXPECT_GT(naive.failures(), 0);
+  const DiveReport naive_dives = simulate_dives(map, still, d);
+  std::printf("still-water plan in 0.2 m/s: %ld of %ld trajectories fail, %ld of %ld dives\n",
+              naive.failures(), trajectories, naive_dives.failed, naive_dives.dives);
+  // The durations are over the ground: the slowest ground speed is 0.9 - 0.2 m/s.
+  for (const io::PlanLeg& leg : wet.legs)
+    EXPECT_NEAR(leg.duration_s[1], std::ceil(leg.distance_m[1] / 0.7 * 1e3) / 1e3, 1e-9);
+}
+
+TEST(RealWater, TightnessInACurrentStaysAboveEightTenths) {
+  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  io::PlanFile wet;
+  ASSERT_EQ(default_plan(0.2, wet).status, planning::PlanStatus::Found);
+  TightnessOptions t;
+  t.current_mps = 0.2;
+  t.samples = 1500;
+  t.headings = 11;
+  double worst = 1e300;
+  for (int leg = 0; leg < static_cast<int>(wet.legs.size()); ++leg) {
+    if (wet.legs[leg].from < 0) continue;
+    const Tightness r = departure_tightness(map, wet, leg, t);
+    EXPECT_EQ(r.certified_failing, 0) << "leg " << leg;
+    std::printf("leg %d in 0.2 m/s: certified %.2f m2, true %.2f +/- %.2f m2\n", leg, r.certified_m2,
+                r.true_m2, r.true_se_m2);
+    if (r.true_m2 > 0) worst = std::min(worst, r.certified_m2 / r.true_m2);
+  }
+  EXPECT_GE(worst, 0.8);
 }
 
 TEST(Tour, AnUnreachableTargetIsNamed) {

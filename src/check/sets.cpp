@@ -179,17 +179,22 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
   const Landmark& goal = scene.landmark(to);
   const Box goal_bounds = interval::slice_bounds(s, goal);
   std::vector<BoxTest> per_cell;
-  for (long j : leg.problem.grid().cone_cells(leg.k)) {
-    const interval::HeadingCell cell = to_interval_cell(leg.problem.grid().cell(j));
+  // The definition the polygons approximate, per course cell of the grid: its courses, and the
+  // headings the sonar may have on them (in a current, the cell widened by the drift angle in
+  // whole cells, within the cone: motion::HeadingGrid::course_cells).
+  for (const motion::CourseCell& c : leg.problem.grid().course_cells(leg.k)) {
+    const interval::HeadingCell cell = to_interval_cell(leg.problem.grid().cell(c.cell));
+    const interval::HeadingCell headings = to_interval_cell(leg.problem.grid().span(c.sensor));
     p.cells.push_back(cell);
     if (q.kind == SetKind::Wback) {
       // Positions from which some course of the cell may detect the goal: WBACK of P_out.
-      const BoxSet may_see{interval::slice(s, goal, cell, Quantifier::Exists), goal_bounds};
+      const BoxSet may_see{interval::slice(s, goal, headings, Quantifier::Exists), goal_bounds};
       per_cell.push_back(interval::weak_backprojection(may_see, cell, p.reach_m));
       continue;
     }
-    // The goal A_j = P_in(goal, Θ_j): positions that see it at every heading of the cell.
-    const BoxSet sees{interval::slice(s, goal, cell, Quantifier::ForAll), goal_bounds};
+    // The goal A_j = P_in(goal, H_j): positions that see it at every heading the sonar may have
+    // on a course of the cell.
+    const BoxSet sees{interval::slice(s, goal, headings, Quantifier::ForAll), goal_bounds};
     if (q.kind == SetKind::Back) {
       per_cell.push_back(interval::strong_backprojection(sees, cell, p.reach_m));
       continue;
@@ -200,13 +205,16 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
     for (int i = 0; i < scene.landmark_count(); ++i) {
       if (i == to || i == from) continue;
       const Landmark& l = scene.landmark(i);
-      forbidden.push_back({interval::slice(s, l, cell, Quantifier::Exists), interval::slice_bounds(s, l)});
+      forbidden.push_back(
+          {interval::slice(s, l, headings, Quantifier::Exists), interval::slice_bounds(s, l)});
     }
     for (const Obstacle& o : map.obstacles) forbidden.push_back(interval::polygon_set(o.polygon));
     per_cell.push_back(interval::first_hit_set(sees, interval::union_of(forbidden), cell, p.reach_m));
   }
-  const std::string cone = std::to_string(p.cells.size()) + " cells of " + num(q.cell_deg) +
-                           " deg, rays of " + num(std::round(p.reach_m * 10) / 10) + " m";
+  const std::string cone =
+      std::to_string(p.cells.size()) + " course cells of " + num(q.cell_deg) + " deg, rays of " +
+      num(std::round(p.reach_m * 10) / 10) + " m" +
+      (map.motion.current_mps > 0 ? ", a current of " + num(map.motion.current_mps) + " m/s" : "");
   const std::string heading = " at commanded heading " + num(p.heading_deg) + " deg (" + cone + ")";
   switch (q.kind) {
     case SetKind::Back:
@@ -246,7 +254,7 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   const Leg leg = leg_of(map, q);
   const motion::Scene scene(leg.problem);
   const int to = scene.index_of(q.to);
-  const std::vector<long> cells = leg.problem.grid().cone_cells(leg.k);
+  const std::vector<motion::CourseCell> cells = leg.problem.grid().course_cells(leg.k);
   // Both sides are clipped to the paving domain: inner ∩ D ⊆ X ∩ D ⊆ outer ∩ D is what a
   // paving of D can check, and the areas then compare like with like (a WBACK or BACK with
   // rays of 2·diam(D) reaches far outside D).
@@ -257,10 +265,11 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
     // Outer: WBACK of the goal's outer slices (widened cones). Inner: BACK of its inner
     // slices — every point of BACK(A_in) reaches A_in ⊆ P_in ⊆ P_out in every direction.
     std::vector<PolygonSet> outer, inner;
-    for (long j : cells) {
-      const registration::HeadingCell cell = leg.problem.grid().cell(j);
-      outer.push_back(motion::weak_backprojection(scene.sets().slice(to, j).outer, cell, scene.reach()));
-      inner.push_back(motion::strong_backprojection(scene.sets().slice(to, j).inner, cell, scene.reach()));
+    for (const motion::CourseCell& c : cells) {
+      const registration::HeadingCell cell = leg.problem.grid().cell(c.cell);
+      const InOut<PolygonSet>& slice = scene.sets().slice(to, c.sensor);
+      outer.push_back(motion::weak_backprojection(slice.outer, cell, scene.reach()));
+      inner.push_back(motion::strong_backprojection(slice.inner, cell, scene.reach()));
     }
     pair.outer = OuterSet(geometry::intersection(geometry::join_all(outer), domain));
     pair.inner = InnerSet(geometry::intersection(geometry::join_all(inner), domain));
@@ -276,9 +285,9 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   const motion::LegLayers sets = motion::leg_layers(scene, lq);
   pair.inner = geometry::clipped(q.kind == SetKind::Back ? sets.back : sets.backf, domain);
   PolygonSet outer = domain;
-  for (long j : cells)
-    outer.intersection(motion::weak_backprojection(scene.sets().slice(to, j).outer,
-                                                   leg.problem.grid().cell(j), scene.reach()));
+  for (const motion::CourseCell& c : cells)
+    outer.intersection(motion::weak_backprojection(scene.sets().slice(to, c.sensor).outer,
+                                                   leg.problem.grid().cell(c.cell), scene.reach()));
   pair.outer = OuterSet(std::move(outer));
   return pair;
 }

@@ -59,7 +59,7 @@ int run_backproject(const BackprojectOptions& o) {
 
   std::cout << "leg " << (from ? scene.landmark(*from).id : std::string("start")) << " -> "
             << scene.landmark(to).id << " at commanded heading " << fixed(heading, 2) << " deg (+/- "
-            << map.motion.heading_error_deg << " deg, " << grid.cone_cells(k).size() << " cells of "
+            << map.motion.heading_error_deg << " deg, " << grid.course_cells(k).size() << " course cells of "
             << o.cell_deg << " deg), " << leg.forbidden_landmarks.size() << " forbidden landmarks\n"
             << "  BACK  (every course reaches the goal): " << fixed(geometry::area_approx(leg.back))
             << " m2\n"

@@ -55,8 +55,9 @@ struct PlanCliOptions {
   bool full_graph = false;
   bool in_order = false;  ///< a tour visits its targets in the map's order
   double relocation_error_m = 0;
-  int simulate = 0;         ///< trajectories per leg to simulate the plan with (0: none)
-  double time_limit_s = 0;  ///< --time-limit-s (0: none)
+  std::optional<double> current_mps;  ///< --current-mps (nothing: the map's)
+  int simulate = 0;                   ///< trajectories per leg to simulate the plan with (0: none)
+  double time_limit_s = 0;            ///< --time-limit-s (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
   bool html = false;
   bool quiet = false;  ///< --quiet: no progress lines
@@ -71,7 +72,7 @@ io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, c
   f.parameters = {o.heading_cell_deg,   o.k,
                   scene.tol_m(),        o.margin_m,
                   o.relocation_error_m, static_cast<long long>(o.memory_mb),
-                  o.full_graph};
+                  o.full_graph,         scene.map().motion.current_mps};
   return f;
 }
 
@@ -296,7 +297,7 @@ auto reporting_stop(Progress& progress, F&& work) {
 std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   start_time_limit(o.time_limit_s);
   auto s = std::make_unique<Search>();
-  const Map map = io::read_map(o.map);
+  const Map map = with_current(io::read_map(o.map), o.current_mps);
   if (o.method != 1 && o.method != 2)
     throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   if (o.threads < 0) throw Error("--threads: must be 0 (all cores) or a positive count");
@@ -484,6 +485,7 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--relocation-error-m", o.relocation_error_m, "relocation error radius, metres")
       ->capture_default_str();
+  add_current_option(sub, o.current_mps);
   sub->add_option(
          "--memory-mb", o.memory_mb,
          "memory budget, MiB: the caches of exact sets evict their least recently used entries to stay "

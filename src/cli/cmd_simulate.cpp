@@ -33,7 +33,19 @@ struct SimulateCliOptions {
   std::optional<long> dives;  ///< --dive N: fly N whole dives (none: simulate the legs one by one)
   long first_dive = 0;
   bool switch_at_detection = false;
+  std::optional<double> current_mps;      ///< --current-mps (nothing: the plan's)
+  std::vector<double> current_xy;         ///< replay: the current met, m/s East and North
+  std::optional<double> water_speed_mps;  ///< replay: the speed through the water
 };
+
+/// The current a simulation meets: --current-mps, or the one the plan is certified for.
+double water_current_mps(const Map& map, const io::PlanFile& plan, const std::optional<double>& current_mps) {
+  const double c = current_mps.value_or(plan.parameters.current_mps);
+  Motion motion = map.motion;
+  motion.current_mps = c;
+  naming_flags({{"current_mps", "--current-mps"}}, [&] { check_current_mps(motion); });
+  return c;
+}
 
 std::string g17(double v) {
   char buf[64];
@@ -130,7 +142,7 @@ std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::Si
       const Vec2 pose = point_on(t, t.end_m);
       // The sector for the extreme heading errors only, or the figure drowns in blue.
       if (std::abs(std::abs(t.delta_deg) - alpha) < 1e-9)
-        fig.add_polygon(sim::sector_outline(sonar, pose, t.course_rad), sector);
+        fig.add_polygon(sim::sector_outline(sonar, pose, t.heading_rad), sector);
       fig.add_marker(pose, io::Marker::Dot, 4, "#1f5fbf");
     }
     for (std::size_t k = 0; k < r.departure_points.size(); ++k)
@@ -183,9 +195,14 @@ void print_failures(const Map& map, const io::PlanFile& plan, const sim::SimRepo
                 report.seed, r.leg, leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(),
                 g17(t.departure.x).c_str(), g17(t.departure.y).c_str(), g17(t.delta_deg).c_str(),
                 sim::outcome_name(t.outcome).c_str(), t.detail.c_str());
-    std::printf("  reproduce: revisit simulate %s %s --leg %d --point %s %s --delta-deg %s\n",
+    const bool current = t.water.current_mps.x != 0 || t.water.current_mps.y != 0;
+    const std::string water = current ? " --current-xy " + g17(t.water.current_mps.x) + " " +
+                                            g17(t.water.current_mps.y) + " --water-speed-mps " +
+                                            g17(t.water.speed_mps)
+                                      : "";
+    std::printf("  reproduce: revisit simulate %s %s --leg %d --point %s %s --delta-deg %s%s\n",
                 map_path.c_str(), plan_path.c_str(), r.leg, g17(t.departure.x).c_str(),
-                g17(t.departure.y).c_str(), g17(t.delta_deg).c_str());
+                g17(t.departure.y).c_str(), g17(t.delta_deg).c_str(), water.c_str());
   }
 }
 
@@ -198,7 +215,16 @@ int run_replay(const Map& map, const io::PlanFile& plan, const SimulateCliOption
   if (!(std::abs(o.delta_deg) <= alpha))
     throw Error("--delta-deg: must be within the compass error [-" + fixed(alpha) + ", " + fixed(alpha) +
                 "] degrees");
-  const sim::Trajectory t = sim::simulate_trajectory(map, plan, o.leg, {o.point[0], o.point[1]}, o.delta_deg);
+  sim::Water water{o.water_speed_mps.value_or(map.motion.speed_mps), {0, 0}};
+  if (!o.current_xy.empty()) {
+    if (o.current_xy.size() != 2 || !std::isfinite(o.current_xy[0]) || !std::isfinite(o.current_xy[1]))
+      throw Error("--current-xy: give the current as two numbers, m/s East and North");
+    water.current_mps = {o.current_xy[0], o.current_xy[1]};
+  }
+  if (!(std::isfinite(water.speed_mps) && water.speed_mps > 0))
+    throw Error("--water-speed-mps: must be a speed > 0, m/s");
+  const sim::Trajectory t =
+      sim::simulate_trajectory(map, plan, o.leg, {o.point[0], o.point[1]}, o.delta_deg, 64, water);
   const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
   std::printf("leg %d (%s), heading %s deg, delta %s deg, course %s deg (internal): %s%s%s\n", o.leg,
               leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(o.delta_deg).c_str(),
@@ -223,6 +249,7 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
   options.seed = o.seed;
   options.first_dive = o.first_dive;
   options.switch_at_detection = o.switch_at_detection;
+  options.current_mps = water_current_mps(map, plan, o.current_mps);
   const auto started = std::chrono::steady_clock::now();
   const sim::DiveReport report = sim::simulate_dives(map, plan, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -272,7 +299,7 @@ int run_simulate(const SimulateCliOptions& o) {
     return run_dives(map, plan, o);
   }
   if (o.leg >= 0 || !o.point.empty()) return run_replay(map, plan, o);
-  return simulate_plan_file(map, o.map, o.plan, o.samples, o.seed, o.out);
+  return simulate_plan_file(map, o.map, o.plan, o.samples, o.seed, o.out, o.current_mps);
 }
 
 }  // namespace
@@ -312,7 +339,7 @@ io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, cons
 }
 
 int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
-                       std::uint64_t seed, const std::string& out_dir) {
+                       std::uint64_t seed, const std::string& out_dir, std::optional<double> current_mps) {
   const io::PlanFile plan = io::read_plan(plan_path, map);
   if (!plan.found) {
     std::printf("no plan to simulate (%s): %s\n", plan_path.c_str(), plan.reason.c_str());
@@ -323,6 +350,7 @@ int simulate_plan_file(const Map& map, const std::string& map_path, const std::s
   options.samples = samples;
   options.seed = seed;
   options.keep_all = true;
+  options.current_mps = water_current_mps(map, plan, current_mps);
   const auto started = std::chrono::steady_clock::now();
   const sim::SimReport report = sim::simulate(map, plan, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -332,8 +360,10 @@ int simulate_plan_file(const Map& map, const std::string& map_path, const std::s
   print_report(map, plan, report);
   print_failures(map, plan, report, map_path, plan_path);
   std::printf(
-      "simulated %ld trajectories in %.2f s (seed %" PRIu64 "): %s; wrote %s, trajectories.local.geojson\n",
-      static_cast<long>(report.samples) * static_cast<long>(report.legs.size()), seconds, seed,
+      "simulated %ld trajectories%s in %.2f s (seed %" PRIu64 "): %s; wrote %s, trajectories.local.geojson\n",
+      static_cast<long>(report.samples) * static_cast<long>(report.legs.size()),
+      options.current_mps > 0 ? (" in a current of " + shortest(options.current_mps) + " m/s").c_str() : "",
+      seconds, seed,
       report.failures() == 0 ? "no failures" : (std::to_string(report.failures()) + " FAILURES").c_str(),
       out.final_path("simulate.svg").string().c_str());
   return report.failures() == 0 ? 0 : 1;
@@ -364,6 +394,11 @@ void add_simulate(CLI::App& app, Runner& run) {
                   "fly N whole dives from the start to the target, relocating to each leg's departure point");
   sub->add_option("--first-dive", o->first_dive,
                   "with --dive: the index of the first dive (to fly one again)");
+  sub->add_option("--current-mps", o->current_mps,
+                  "every trajectory meets a current of this magnitude, m/s, its direction spread over the "
+                  "circle (default: the current the plan is certified for)");
+  sub->add_option("--current-xy", o->current_xy, "replay: the current met, m/s East and North")->expected(2);
+  sub->add_option("--water-speed-mps", o->water_speed_mps, "replay: the speed through the water, m/s");
   sub->add_flag(
       "--switch-at-detection", o->switch_at_detection,
       "with --dive: the naive rule, turn to the next heading at the first detection (no relocation)");

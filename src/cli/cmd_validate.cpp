@@ -153,6 +153,14 @@ int run_validate(const ValidateOptions& o) {
             << map.motion.speed_mps << " m/s +/- " << 100 * map.motion.speed_error << " %, legs "
             << (map.motion.max_leg_length_m ? "up to " + fixed(*map.motion.max_leg_length_m, 1) + " m"
                                             : std::string("unbounded"))
+            << "\n"
+            << "  current:   "
+            << (map.motion.current_mps > 0
+                    ? "up to " + shortest(map.motion.current_mps) + " m/s, any direction: courses up to " +
+                          fixed(map.motion.drift_deg(), 2) + " deg off the heading, ground speed " +
+                          shortest(map.motion.slowest_ground_speed_mps()) + " to " +
+                          shortest(map.motion.fastest_ground_speed_mps()) + " m/s"
+                    : std::string("none (still water)"))
             << "\n";
 
   // Spacing of the relocation chain (landmarks and the target): a leg can only be certified

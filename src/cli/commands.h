@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "revisit/core/map.h"
@@ -35,9 +36,11 @@ void add_simulate(CLI::App& app, Runner& run);
 /// `samples` trajectories per leg from `seed`; prints the per-leg report and every leg's first
 /// failure, writes simulate.svg and the trajectory layers into `out_dir`. Returns 0 if no
 /// trajectory fails, 1 otherwise (or if the file holds no plan); throws revisit::Error for a
-/// plan file that does not match the map.
+/// plan file that does not match the map. Every trajectory meets a current of `current_mps`
+/// (default: the one the plan is certified for, plan.json's parameters.motion.current_mps).
 int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
-                       std::uint64_t seed, const std::string& out_dir);
+                       std::uint64_t seed, const std::string& out_dir,
+                       std::optional<double> current_mps = {});
 
 /// Dives flown for a picture: layer "track" (one line per leg flown: dive, leg, from, to,
 /// heading_deg, speed_mps (the dive's), bias_deg, label ok|failure, failure) and layer "relocation" (from a

@@ -21,6 +21,7 @@ std::string flag_of(const std::string& parameter) {
   // Library parameter (field or argument name) → the flag that sets it, in every command.
   static const std::pair<const char*, const char*> kFlags[] = {
       {"cell_deg", "--cell-deg"},
+      {"current_mps", "--current-mps"},
       {"depth_m", "--depth-m"},
       {"from", "--from"},
       {"heading_deg", "--heading-deg"},
@@ -55,6 +56,19 @@ void add_margin_option(CLI::App* sub, double& margin_m) {
          "how far inside its exact set every guarantee is read, metres (0 < m <= 0.5): the sonar's "
          "apex, forbidden shadows and obstacles are kept this far away, departure sets are eroded by it")
       ->capture_default_str();
+}
+
+void add_current_option(CLI::App* sub, std::optional<double>& current_mps) {
+  sub->add_option("--current-mps", current_mps,
+                  "largest current, m/s, of any direction and constant during a leg (default: the map's "
+                  "motion.current_mps): the plan is certified for every such current");
+}
+
+Map with_current(Map map, const std::optional<double>& current_mps) {
+  if (!current_mps) return map;
+  map.motion.current_mps = *current_mps;
+  naming_flags({{"current_mps", "--current-mps"}}, [&] { check_current_mps(map.motion); });
+  return map;
 }
 
 mpq_class exact_deg(double deg) {

@@ -124,6 +124,12 @@ void start_time_limit(double seconds);
 /// Registers `--margin-m` (how far inside its exact set a guarantee is read).
 void add_margin_option(CLI::App* sub, double& margin_m);
 
+/// --current-mps: the largest current the plan must hold under, overriding the map's
+/// motion.current_mps (m/s, any direction, constant during a leg).
+void add_current_option(CLI::App* sub, std::optional<double>& current_mps);
+/// `map` with its current set to `current_mps` when given (checked: Error about --current-mps).
+Map with_current(Map map, const std::optional<double>& current_mps);
+
 /// A figure style: fill colour, stroke colour, stroke width (px), fill opacity.
 io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity);
 

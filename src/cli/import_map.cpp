@@ -41,6 +41,9 @@ void add_map_options(CLI::App& sub, MapOptions& o) {
   sub.add_option("--speed-error", o.speed_error, "relative speed error (0.1 = +/-10 %)")
       ->capture_default_str();
   sub.add_option("--max-leg-length-m", o.max_leg_length_m, "longest leg, metres (default: unbounded)");
+  sub.add_option("--current-mps", o.current_mps,
+                 "largest current, m/s, any direction, constant during a leg (0: still water)")
+      ->capture_default_str();
 }
 
 void check_map_options(const MapOptions& o) {
@@ -91,7 +94,7 @@ Map write_imported_map(const MapOptions& o, io::OutputDir& out, const GeoOrigin&
     m.start_m = Vec2{o.start_m[0], o.start_m[1]};
   m.start_radius_m = o.start_radius_m;
   m.sensor = {o.range_min_m, o.range_max_m, o.half_aperture_deg};
-  m.motion = {o.heading_error_deg, o.speed_mps, o.speed_error, o.max_leg_length_m};
+  m.motion = {o.heading_error_deg, o.speed_mps, o.speed_error, o.max_leg_length_m, o.current_mps};
   m.areas_as_landmarks = o.areas_as == "landmarks";
   const std::string text = io::imported_map_text(m, target, points, areas);
   // The map reader is the judge: what it refuses is not written (every problem is listed,

@@ -26,6 +26,7 @@ struct MapOptions {
   double range_min_m = 2, range_max_m = 15, half_aperture_deg = 20;
   double heading_error_deg = 5, speed_mps = 1, speed_error = 0.1;
   std::optional<double> max_leg_length_m;
+  double current_mps = 0;
   std::string areas_as = "obstacles";
   std::string out;
 };

@@ -76,6 +76,7 @@ std::string imported_map_text(const ImportedMap& m, const Charted& target, const
   head["motion"] = {{"heading_error_deg", m.motion.heading_error_deg},
                     {"speed_mps", m.motion.speed_mps},
                     {"speed_error", m.motion.speed_error}};
+  if (m.motion.current_mps > 0) head["motion"]["current_mps"] = m.motion.current_mps;
   if (m.motion.max_leg_length_m) head["motion"]["max_leg_length_m"] = *m.motion.max_leg_length_m;
   json start;
   if (m.start_lonlat)

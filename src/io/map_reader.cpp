@@ -206,7 +206,8 @@ class MapReader : public FeatureReader {
 
   Motion read_motion(const json& j) {
     require_object(j, "motion", "{\"heading_error_deg\": 5, \"speed_mps\": 1, \"speed_error\": 0.1}");
-    check_keys(j, "motion", {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m"});
+    check_keys(j, "motion",
+               {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m", "current_mps"});
     Motion m;
     guard([&] {
       m.heading_error_deg = field(j, "motion", "heading_error_deg", "degrees",
@@ -243,6 +244,17 @@ class MapReader : public FeatureReader {
         check_length(length, "motion.max_leg_length_m");
         check_not_tiny(length, "motion.max_leg_length_m");
         m.max_leg_length_m = length;
+      });
+    if (j.contains("current_mps"))
+      guard([&] {
+        m.current_mps = number(j.at("current_mps"), "motion.current_mps", "metres per second");
+        try {
+          check_current_mps(m);
+        } catch (const Error& e) {
+          fail("motion.current_mps", e.detail(),
+               "give the largest current the leg may meet, in m/s (0 for still water), below the slowest "
+               "speed through the water");
+        }
       });
     return m;
   }

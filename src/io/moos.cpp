@@ -200,8 +200,15 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
     m.utm_zone = frame.zone();
     m.meridian_convergence_deg = frame.convergence_deg();
   }
-  const double slow = o.speed_mps * (1 - map.motion.speed_error),
-               fast = o.speed_mps * (1 + map.motion.speed_error);
+  // Over the ground, in the current the plan is certified for: [v_min − c, v_max + c].
+  const double current = plan.parameters.current_mps;
+  const double slow = o.speed_mps * (1 - map.motion.speed_error) - current,
+               fast = o.speed_mps * (1 + map.motion.speed_error) + current;
+  if (!(slow > 0))
+    throw Error(Parameter{"speed_mps"}, "must keep the slowest speed through the water, " +
+                                            num(o.speed_mps * (1 - map.motion.speed_error)) +
+                                            " m/s, above the plan's current of " + num(current) +
+                                            " m/s, or the vehicle may never make way");
   std::vector<double> headings;
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
     const io::PlanLeg& l = plan.legs[i];

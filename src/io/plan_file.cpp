@@ -233,7 +233,15 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
       r.keys(p.at("sensor"), "parameters.sensor", {"range_min_m", "range_max_m", "half_aperture_deg"});
     if (p.contains("motion"))
       r.keys(p.at("motion"), "parameters.motion",
-             {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m"});
+             {"heading_error_deg", "speed_mps", "speed_error", "max_leg_length_m", "current_mps"});
+    if (p.contains("motion") && p.at("motion").contains("current_mps")) {
+      q.current_mps = r.number(p.at("motion").at("current_mps"), "parameters.motion.current_mps");
+      if (!(q.current_mps >= 0 && q.current_mps < map.motion.slowest_speed_mps()))
+        r.fail("parameters.motion.current_mps",
+               "must be >= 0 and below the map's slowest speed through the water (got " +
+                   std::to_string(q.current_mps) + ")",
+               "give a plan.json written by `revisit plan` for this map");
+    }
   }
   const std::string status = r.text(r.member(j, "plan", "status"), "status");
   if (status != "found" && status != "no_plan")
@@ -497,7 +505,8 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
   j["map"] = {{"name", map.name}, {"file", plan.map_file}};
   json motion = {{"heading_error_deg", map.motion.heading_error_deg},
                  {"speed_mps", map.motion.speed_mps},
-                 {"speed_error", map.motion.speed_error}};
+                 {"speed_error", map.motion.speed_error},
+                 {"current_mps", map.motion.current_mps}};
   if (map.motion.max_leg_length_m) motion["max_leg_length_m"] = *map.motion.max_leg_length_m;
   const PlanParameters& p = plan.parameters;
   j["parameters"] = {{"heading_cell_deg", p.heading_cell_deg},

@@ -52,13 +52,21 @@ const std::vector<int>& Bounds::leg_forbidden(int from, int to, const Box& leg_b
   });
 }
 
-const std::vector<Vec2>& Bounds::slice_hull(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return cached(slice_hulls_, std::pair<int, long>{i, cell}, [&] {
-    const registration::HeadingCell c = scene_.grid().cell(cell);
+namespace {
+
+CourseCell key_of(const HeadingGrid& grid, const CellSpan& span) {
+  return grid.reduce(CourseCell{span.first, span});
+}
+
+}  // namespace
+
+const std::vector<Vec2>& Bounds::slice_hull(int i, const CellSpan& span) const {
+  const CourseCell key = key_of(scene_.grid(), span);
+  return cached(slice_hulls_, CellKey{i, key}, [&] {
+    const registration::HeadingCell c = scene_.grid().span(key.sensor);
     const double half = scene_.map().sensor.half_aperture_deg;
     const double lo = c.hi_deg.get_d() - half, hi = c.lo_deg.get_d() + half;  // P_in's bearings
-    if (hi - lo > 180) return plain_hull(scene_.sets().slice(i, cell).inner);
+    if (hi - lo > 180) return plain_hull(scene_.sets().slice(i, key.sensor).inner);
     if (hi <= lo) return ConvexRing();
     // P_in = B ⊕ (−S) (S ⊆ the annular sector of bearings [lo, hi]; a position error only
     // shrinks it): −S's hull holds the outer arc's cover and the inner arc's two ends (the
@@ -71,13 +79,13 @@ const std::vector<Vec2>& Bounds::slice_hull(int i, long k) const {
   });
 }
 
-const std::vector<Vec2>& Bounds::outer_slice_hull(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return cached(outer_slice_hulls_, std::pair<int, long>{i, cell}, [&] {
-    const registration::HeadingCell c = scene_.grid().cell(cell);
+const std::vector<Vec2>& Bounds::outer_slice_hull(int i, const CellSpan& span) const {
+  const CourseCell key = key_of(scene_.grid(), span);
+  return cached(outer_slice_hulls_, CellKey{i, key}, [&] {
+    const registration::HeadingCell c = scene_.grid().span(key.sensor);
     const double half = scene_.map().sensor.half_aperture_deg;
     const double lo = c.lo_deg.get_d() - half, hi = c.hi_deg.get_d() + half;  // P_out's bearings
-    if (hi - lo > 180) return plain_hull(scene_.sets().slice(i, cell).outer);
+    if (hi - lo > 180) return plain_hull(scene_.sets().slice(i, key.sensor).outer);
     // P_out = B ⊕ (−S'), S' within the sector of bearings [lo, hi] out to Rmax plus the outer
     // arcs' excess (≤ 2·tol), dilated by the position error e: within hull(apex, outer arc
     // cover) ⊕ the square [−e', e']² (e' = e + 1 cm), summed with B's vertices.
@@ -88,14 +96,14 @@ const std::vector<Vec2>& Bounds::outer_slice_hull(int i, long k) const {
   });
 }
 
-const std::vector<Vec2>& Bounds::goal_back_hull(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return cached(back_hulls_, std::pair<int, long>{i, cell}, [&] {
+const std::vector<Vec2>& Bounds::goal_back_hull(int i, const CourseCell& k) const {
+  const CourseCell cell = scene_.grid().reduce(k);
+  return cached(back_hulls_, CellKey{i, cell}, [&] {
     // BACK ⊆ Sweep(H, −u(φa)) ∩ Sweep(H, −u(φb)) (H the slice's hull, the sweeps as long as
     // the reach). Sweeping along directions a little INSIDE the cell (1e-6 rad) gives a
     // larger intersection, which absorbs the doubles' rounding: still a superset.
-    const ConvexRing& h = slice_hull(i, cell);
-    const registration::HeadingCell c = scene_.grid().cell(cell);
+    const ConvexRing& h = slice_hull(i, cell.sensor);
+    const registration::HeadingCell c = scene_.grid().cell(cell.cell);
     ConvexRing result;
     bool first = true;
     for (double phi : {c.lo_deg.get_d() * M_PI / 180 + 1e-6, c.hi_deg.get_d() * M_PI / 180 - 1e-6}) {
@@ -151,9 +159,9 @@ std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull, long j) c
   return hull_of_sums(hull, reversed_cone, scene_.margin_m() + 0.01);
 }
 
-const std::vector<Vec2>& Bounds::seen_core(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return cached(seen_cores_, std::pair<int, long>{i, cell}, [&] {
+const std::vector<Vec2>& Bounds::seen_core(int i, const CellSpan& span) const {
+  const CourseCell key = key_of(scene_.grid(), span);
+  return cached(seen_cores_, CellKey{i, key}, [&] {
     // A start p with l ∈ p + S(θ), for a charted point l of the landmark (where it may truly
     // be, whatever its position error) and a heading θ of the cell, may see it at t = 0. So
     // the reversed footprint l − S(θ) — the annular sector of bearings θ + π ± h and radii
@@ -166,7 +174,7 @@ const std::vector<Vec2>& Bounds::seen_core(int i, long k) const {
     const double inner = (sensor.range_min_m + 0.01) / std::cos(h), outer = sensor.range_max_m - 0.01;
     std::vector<Vec2> core;
     if (!(h > 0 && h < M_PI / 2 - 1e-3 && inner < outer)) return core;
-    const registration::HeadingCell c = scene_.grid().cell(cell);
+    const registration::HeadingCell c = scene_.grid().span(key.sensor);
     const double back = (c.lo_deg.get_d() + c.hi_deg.get_d()) / 2 * M_PI / 180 + M_PI;
     const Vec2 l = scene_.landmark(i).shape.front();
     auto at = [&](double r, double phi) { return Vec2{l.x + r * std::cos(phi), l.y + r * std::sin(phi)}; };
@@ -178,14 +186,14 @@ const std::vector<Vec2>& Bounds::seen_core(int i, long k) const {
   });
 }
 
-std::vector<Vec2> Bounds::goal_wback_hull(int to, long j) const {
-  return wback_hull_of(slice_hull(to, j), j);
+std::vector<Vec2> Bounds::goal_wback_hull(int to, const CourseCell& c) const {
+  return wback_hull_of(slice_hull(to, c.sensor), c.cell);
 }
 
-const std::vector<Vec2>& Bounds::shadow_hull(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return cached(shadow_hulls_, std::pair<int, long>{i, cell},
-                [&] { return wback_hull_of(outer_slice_hull(i, cell), cell); });
+const std::vector<Vec2>& Bounds::shadow_hull(int i, const CourseCell& k) const {
+  const CourseCell cell = scene_.grid().reduce(k);
+  return cached(shadow_hulls_, CellKey{i, cell},
+                [&] { return wback_hull_of(outer_slice_hull(i, cell.sensor), cell.cell); });
 }
 
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {
@@ -198,7 +206,11 @@ bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long 
   const auto f = disk_of(from_box);
   const auto t = disk_of(scene.bounds().reach_box(to));
   const double dx = t[0] - f[0], dy = t[1] - f[1], dist = std::hypot(dx, dy);
-  const double alpha = scene.grid().heading_error_deg().get_d() * M_PI / 180;
+  // The courses spread over θd ± (α + β) in a current (β the drift angle, rounded down here: a
+  // wider cone would prune more, and this is a necessary condition).
+  const double alpha = (scene.grid().heading_error_deg().get_d() +
+                        std::max(0.0, scene.map().motion.drift_deg() * (1 - 1e-9) - 1e-9)) *
+                       M_PI / 180;
   // Two courses 2α apart from x both meet the goal's disk (centre c, radius R) only if the
   // disk subtends at least 2α from x: |x − c| ≤ R / sin α. The departure points lie within
   // the first disk, so |x − c| ≥ dist − f[2].
@@ -235,8 +247,8 @@ ConvexRing link_hull(const Scene& scene, const LegQuery& q) {
             {b.xmax + 1, b.ymax + 1},
             {b.xmin - 1, b.ymax + 1}};
   }
-  for (long j : scene.grid().cone_cells(q.cell)) {
-    rest = clip(rest, scene.bounds().goal_back_hull(q.to, j));
+  for (const CourseCell& c : scene.grid().course_cells(q.cell)) {
+    rest = clip(rest, scene.bounds().goal_back_hull(q.to, c));
     if (rest.size() < 3) return ConvexRing();
   }
   return rest;
@@ -273,10 +285,10 @@ double link_area_bound_less_starts(const Scene& scene, const LegQuery& q, const 
   // of these doubles, so the cut is never too large.
   const Box box = box_of(hull);
   double cut = 0;
-  for (long j : scene.grid().cone_cells(q.cell))
+  for (const CourseCell& c : scene.grid().course_cells(q.cell))
     for (int i : forbidden) {
       if (!overlap(scene.bounds().reach_box(i), box)) continue;
-      const ConvexRing& core = scene.bounds().seen_core(i, j);
+      const ConvexRing& core = scene.bounds().seen_core(i, c.sensor);
       if (core.size() < 3 || !overlap(box_of(core), box)) continue;
       cut = std::max(cut, ring_area(clip(hull, core)));
     }

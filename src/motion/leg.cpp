@@ -14,14 +14,15 @@ namespace {
 
 using namespace detail;
 
-/// O_out for cell j: the outer slices of the forbidden landmarks and the obstacles, within
-/// `box`. Points of O outside the box are never met by the trajectories that matter (they
-/// run inside the box), so leaving them out is sound.
-OuterSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, long j, const Box& box) {
+/// O_out for course cell c: the outer slices over c's sensor span of the forbidden landmarks,
+/// and the obstacles, within `box`. Points of O outside the box are never met by the
+/// trajectories that matter (they run inside the box), so leaving them out is sound.
+OuterSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, const CourseCell& c,
+                      const Box& box) {
   std::vector<const OuterSet*> parts;
   for (int i : forbidden) {
     if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
-    const OuterSet& o = scene.sets().slice(i, j).outer;
+    const OuterSet& o = scene.sets().slice(i, c.sensor).outer;
     if (overlap(box_of(o), box)) parts.push_back(&o);
   }
   if (!scene.obstacles()->is_empty()) parts.push_back(&scene.obstacles());
@@ -30,14 +31,14 @@ OuterSet forbidden_in(const Scene& scene, const std::vector<int>& forbidden, lon
 }
 
 /// region ∩ ⋂_j BACK_j over the cone's cells (inner, as both are), or empty as soon as it is.
-PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
+PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector<CourseCell>& cells,
                         const PolygonSet& region) {
   // The region is often a cached departure set: the first intersection reads it in place
   // (an overlay into a new arrangement), so it is never copied.
   PolygonSet running;
   bool first = true;
-  for (long j : cells) {
-    const PolygonSet& back = scene.sets().goal_back(q.to, j);
+  for (const CourseCell& c : cells) {
+    const PolygonSet& back = scene.sets().goal_back(q.to, c);
     if (!overlap(box_of(first ? region : running), box_of(back))) return PolygonSet();
     if (first)
       running = geometry::intersection(region, back);
@@ -61,25 +62,25 @@ struct CellAreas {
   ConvexRing around_running;  ///< hull(running) grown by a metre
 };
 CellAreas areas_of_cell(const Scene& scene, const LegQuery& q, const std::vector<int>& forbidden,
-                        const PolygonSet& running, long j) {
-  const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
+                        const PolygonSet& running, const CourseCell& c) {
+  const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
   const Box box = merge(box_of(running), box_of(goal));
   std::vector<Vec2> vertices = plain_vertices(running);
   CellAreas out;
   out.around_running = hull_of_sums({Vec2{0, 0}}, vertices, 1);
   for (const Vec2& v : plain_vertices(goal)) vertices.push_back(v);
   const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
-  const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, j);
+  const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, c);
   for (int i : forbidden) {
     if (!overlap(scene.bounds().reach_box(i), box)) continue;  // A2D_out ⊇ every slice
-    if (clip(corridor, scene.bounds().outer_slice_hull(i, j)).empty()) continue;
-    if (clip(scene.bounds().outer_slice_hull(i, j), wback_hull).empty()) continue;
+    if (clip(corridor, scene.bounds().outer_slice_hull(i, c.sensor)).empty()) continue;
+    if (clip(scene.bounds().outer_slice_hull(i, c.sensor), wback_hull).empty()) continue;
     out.areas.push_back(i);
   }
   // The set removed is the same in any order.
   std::vector<double> overlap_area(scene.landmark_count(), 0);
   for (int i : out.areas)
-    overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, j), out.around_running));
+    overlap_area[i] = ring_area(clip(scene.bounds().shadow_hull(i, c), out.around_running));
   std::stable_sort(out.areas.begin(), out.areas.end(),
                    [&](int a, int b) { return overlap_area[a] > overlap_area[b]; });
   if (!scene.obstacles()->is_empty()) out.areas.push_back(-1);
@@ -91,13 +92,14 @@ CellAreas areas_of_cell(const Scene& scene, const LegQuery& q, const std::vector
 /// margin: O ⊕ Q, built once per landmark and cell (the obstacles near running, dilated here).
 /// Every point of `running` in some O ⊕ Q goes, whichever `running` the areas were chosen
 /// for, as long as it held this one.
-void remove_seen_at_start(const Scene& scene, const CellAreas& cell_areas, long j, PolygonSet& running) {
+void remove_seen_at_start(const Scene& scene, const CellAreas& cell_areas, const CourseCell& c,
+                          PolygonSet& running) {
   for (int i : cell_areas.areas) {
     if (i < 0) {
       const PolygonSet near = geometry::intersection(scene.obstacles().get(), box_set(box_of(running), 1));
       if (!near.is_empty()) running.difference(geometry::dilate_square(near, scene.margin_m()));
-    } else if (!clip(scene.bounds().outer_slice_hull(i, j), cell_areas.around_running).empty()) {
-      running.difference(scene.sets().seen_at_start(i, j).get());
+    } else if (!clip(scene.bounds().outer_slice_hull(i, c.sensor), cell_areas.around_running).empty()) {
+      running.difference(scene.sets().seen_at_start(i, c.sensor).get());
     }
     if (running.is_empty()) return;
   }
@@ -108,18 +110,18 @@ void remove_seen_at_start(const Scene& scene, const CellAreas& cell_areas, long 
 /// once nothing is left. Only the parts of O in a box around `running` and the goal matter
 /// (the first-hit segments stay in their hull); a shadow that certainly misses running (hulls
 /// apart by a metre) would remove nothing.
-void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell_areas, long j,
+void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell_areas, const CourseCell& c,
                     PolygonSet& running) {
-  const PolygonSet& goal = scene.sets().slice(q.to, j).inner;
+  const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
   const PolygonSet clip_box = box_set(merge(box_of(running), box_of(goal)).grown(1), 0);
-  const registration::HeadingCell cell = scene.grid().cell(j);
+  const registration::HeadingCell cell = scene.grid().cell(c.cell);
   const OuterSet* front_region = nullptr;  // fetched (and built) only when needed
   for (int i : cell_areas.areas) {
-    if (i >= 0 && clip(scene.bounds().shadow_hull(i, j), cell_areas.around_running).empty()) continue;
+    if (i >= 0 && clip(scene.bounds().shadow_hull(i, c), cell_areas.around_running).empty()) continue;
     const OuterSet near =
-        geometry::clipped(i < 0 ? scene.obstacles() : scene.sets().slice(i, j).outer, clip_box);
+        geometry::clipped(i < 0 ? scene.obstacles() : scene.sets().slice(i, c.sensor).outer, clip_box);
     if (near->is_empty()) continue;
-    if (!front_region) front_region = &scene.sets().front_region(q.to, j);
+    if (!front_region) front_region = &scene.sets().front_region(q.to, c);
     const OuterSet front = geometry::intersection(near, *front_region);
     if (front->is_empty()) continue;
     running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
@@ -134,7 +136,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
 /// landmarks), and every removal only makes `running` smaller for the steps after it, whose
 /// clips and filters then only keep more (all are sound for any `running` that holds the
 /// result). Inner: ⋂_j of the inner BACK_j, less outer sets (first_hit_set's claim).
-InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>& cells,
+InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<CourseCell>& cells,
                   const std::vector<int>& forbidden, const PolygonSet& region,
                   const std::optional<FT>& area_to_beat) {
   PolygonSet running = within_backs(scene, q, {cells.front()}, region);
@@ -148,10 +150,10 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
                        running);
   if (running.is_empty()) return InnerSet();
   if (cells.size() > 1)
-    running = within_backs(scene, q, std::vector<long>(cells.begin() + 1, cells.end()), running);
+    running = within_backs(scene, q, std::vector<CourseCell>(cells.begin() + 1, cells.end()), running);
   if (cannot_win()) return InnerSet();
   for (std::size_t c = 0; c < cells.size(); ++c) {
-    const long j = cells[c];
+    const CourseCell& j = cells[c];
     const CellAreas cell_areas = areas_of_cell(scene, q, forbidden, running, j);
     if (c > 0) {
       remove_seen_at_start(scene, cell_areas, j, running);
@@ -171,7 +173,7 @@ InnerSet link_set(const Scene& scene, const LegQuery& q, const std::vector<long>
 /// doubles round hulls that only touch, where keeping O is the caution), and that takes the
 /// interior points of O ⊕ Q next to s out of the link; once the link does not hold s, it does
 /// not hold the guard.
-bool start_sees_a_forbidden_landmark(const Scene& scene, const std::vector<long>& cells,
+bool start_sees_a_forbidden_landmark(const Scene& scene, const std::vector<CourseCell>& cells,
                                      const std::vector<int>& forbidden) {
   const Vec2 s = scene.map().start.shape.front();
   const Point p = scene.start_point();
@@ -180,8 +182,8 @@ bool start_sees_a_forbidden_landmark(const Scene& scene, const std::vector<long>
     const Box& b = scene.bounds().reach_box(i);
     if (!(b.xmin + kSlack < s.x && s.x < b.xmax - kSlack && b.ymin + kSlack < s.y && s.y < b.ymax - kSlack))
       continue;
-    for (long j : cells)
-      if (scene.sets().seen_at_start(i, j)->oriented_side(p) != CGAL::ON_NEGATIVE_SIDE) return true;
+    for (const CourseCell& c : cells)
+      if (scene.sets().seen_at_start(i, c.sensor)->oriented_side(p) != CGAL::ON_NEGATIVE_SIDE) return true;
   }
   return false;
 }
@@ -204,13 +206,13 @@ Box leg_box(const Scene& scene, const LegQuery& q, bool whole_domain) {
 bool start_sees_a_forbidden_landmark(const Scene& scene, const LegQuery& q) {
   if (q.from || q.launch_box)
     throw InternalError("start_sees_a_forbidden_landmark is for legs from the start");
-  return start_sees_a_forbidden_landmark(scene, scene.grid().cone_cells(q.cell),
+  return start_sees_a_forbidden_landmark(scene, scene.grid().course_cells(q.cell),
                                          scene.bounds().leg_forbidden(-1, q.to, leg_box(scene, q, false)));
 }
 
 LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>& area_to_beat) {
   LegLink out;
-  const std::vector<long> cells = scene.grid().cone_cells(q.cell);
+  const std::vector<CourseCell> cells = scene.grid().course_cells(q.cell);
   const double r = q.relocation_error_m;
   // Cached per (from, to): −1 is the map's start, −2 the launch box of `to`.
   out.forbidden_landmarks = scene.bounds().leg_forbidden(q.from ? *q.from : (q.launch_box ? -2 : -1), q.to,
@@ -254,7 +256,7 @@ LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>&
 LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   LegLayers out;
   const HeadingGrid& grid = scene.grid();
-  const std::vector<long> cells = grid.cone_cells(q.cell);
+  const std::vector<CourseCell> cells = grid.course_cells(q.cell);
   const double r = q.relocation_error_m;
   const Box box = leg_box(scene, q, true);
   if (q.from || q.launch_box) {
@@ -271,9 +273,9 @@ LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   const PolygonSet region_box = box_set(box, r + 1);
   PolygonSet running = region_box;
   bool first_cell = true;
-  for (long j : cells) {
-    const registration::HeadingCell cell = grid.cell(j);
-    const InnerSet& goal = scene.sets().slice(q.to, j).inner;
+  for (const CourseCell& j : cells) {
+    const registration::HeadingCell cell = grid.cell(j.cell);
+    const InnerSet& goal = scene.sets().slice(q.to, j.sensor).inner;
     const OuterSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, box);
     running = geometry::intersection(running,
                                      first_hit_set(goal, o_out, cell, scene.reach(), scene.margin_m()).get());

@@ -71,7 +71,9 @@ Resolution resolved(const Map& map, Resolution r) {
 HeadingGrid checked_grid(const Map& map, const Resolution& r) {
   check_tol_m(*r.tol_m);
   check_margin_m(r.margin_m);
-  return HeadingGrid(exact_cell_width(r.cell_deg), mpq_class(map.motion.heading_error_deg));
+  check_current_mps(map.motion);
+  return HeadingGrid(exact_cell_width(r.cell_deg), mpq_class(map.motion.heading_error_deg),
+                     map.motion.drift_deg());
 }
 
 }  // namespace

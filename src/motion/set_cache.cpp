@@ -138,9 +138,24 @@ std::size_t SetCache::cached_bytes() const {
   return evictable_bytes_ + permanent_bytes_ + prototypes_->bytes();
 }
 
+namespace {
+
+/// The key of the sets of a span of headings: the course cell {first, span}, reduced.
+CourseCell key_of(const HeadingGrid& grid, const CellSpan& span) {
+  return grid.reduce(CourseCell{span.first, span});
+}
+/// The key of the sets of the commanded heading of cell k, reduced.
+CourseCell key_of(const HeadingGrid& grid, long k) { return key_of(grid, CellSpan{k, 1}); }
+/// `c` moved by `cells` cells, its sensor span with it.
+CourseCell shifted(const CourseCell& c, long cells) {
+  return {c.cell + cells, {c.sensor.first + cells, c.sensor.count}};
+}
+
+}  // namespace
+
 bool SetCache::slice_is_cached(int i, long k) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return slices_.count(CellKey{i, scene_.grid().reduce(k)}) > 0;
+  return slices_.count(CellKey{i, key_of(scene_.grid(), k)}) > 0;
 }
 
 std::size_t SetCache::trim(std::size_t max_bytes) const {
@@ -202,9 +217,9 @@ struct CopyOf {
 }  // namespace
 
 template <class Value, class Build, class Read>
-auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c, long k, Build build,
-                         Read read) const {
-  const long cell = problem_.grid().reduce(k);
+auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c, const CourseCell& k,
+                         Build build, Read read) const {
+  const CourseCell cell = problem_.grid().reduce(k);
   const CellKey key{c, cell};
   {
     std::shared_lock<std::shared_mutex> lock(mutex_);
@@ -212,11 +227,11 @@ auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c,
     if (it != sets.end()) return read(*it->second);
   }
   // Cells outside the first part of the turn are the exact rotations of the first part's.
-  const long part = cell / base_cells_;
-  auto value =
-      std::make_unique<Value>(part == 0 ? build(cell)
-                                        : turned(this->read(sets, c, cell % base_cells_, build, CopyOf{}),
-                                                 static_cast<int>(part) * quarter_turns_per_part_));
+  const long part = cell.cell / base_cells_;
+  auto value = std::make_unique<Value>(
+      part == 0 ? build(cell)
+                : turned(this->read(sets, c, shifted(cell, -part * base_cells_), build, CopyOf{}),
+                         static_cast<int>(part) * quarter_turns_per_part_));
   const std::size_t bytes = estimated_bytes(*value);
   {
     std::unique_lock<std::shared_mutex> lock(mutex_);
@@ -226,36 +241,39 @@ auto PrototypeSets::read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c,
   return read(*sets.find(key)->second);
 }
 
-InOut<PolygonSet> PrototypeSets::slice_copy(int c, long cell) const {
+InOut<PolygonSet> PrototypeSets::slice_copy(int c, const CellSpan& span) const {
   return read(
-      slices_, c, cell, [&](long k) { return new_slice(c, k); }, CopyOf{});
+      slices_, c, key_of(problem_.grid(), span), [&](const CourseCell& k) { return new_slice(c, k.sensor); },
+      CopyOf{});
 }
 
-InOut<PolygonSet> PrototypeSets::new_slice(int c, long cell) const {
-  return registration::registration_slice(problem_.map().sensor, prototypes_[c], problem_.grid().cell(cell),
+InOut<PolygonSet> PrototypeSets::new_slice(int c, const CellSpan& span) const {
+  return registration::registration_slice(problem_.map().sensor, prototypes_[c], problem_.grid().span(span),
                                           problem_.tol_m(), problem_.margin_m());
 }
 
-InOut<PolygonSet> PrototypeSets::slice(int c, long cell, const Vector& v) const {
+InOut<PolygonSet> PrototypeSets::slice(int c, const CellSpan& span, const Vector& v) const {
   return read(
-      slices_, c, cell, [&](long k) { return new_slice(c, k); },
+      slices_, c, key_of(problem_.grid(), span), [&](const CourseCell& k) { return new_slice(c, k.sensor); },
       [&](const InOut<PolygonSet>& p) {
         return InOut<PolygonSet>{geometry::translated(p.inner, v), geometry::translated(p.outer, v)};
       });
 }
 
-InnerSet PrototypeSets::back(int c, long cell, const Vector& v) const {
+InnerSet PrototypeSets::back(int c, const CourseCell& cell, const Vector& v) const {
   return read(
       backs_, c, cell,
-      [&](long k) { return strong_backprojection(slice_copy(c, k).inner, problem_.grid().cell(k), reach_); },
+      [&](const CourseCell& k) {
+        return strong_backprojection(slice_copy(c, k.sensor).inner, problem_.grid().cell(k.cell), reach_);
+      },
       [&](const InnerSet& p) { return geometry::translated(p, v); });
 }
 
-OuterSet PrototypeSets::front_region(int c, long cell, const Vector& v) const {
+OuterSet PrototypeSets::front_region(int c, const CourseCell& cell, const Vector& v) const {
   return read(
       front_regions_, c, cell,
-      [&](long k) {
-        return motion::front_region(slice_copy(c, k).inner, problem_.grid().cell(k), reach_,
+      [&](const CourseCell& k) {
+        return motion::front_region(slice_copy(c, k.sensor).inner, problem_.grid().cell(k.cell), reach_,
                                     problem_.margin_m());
       },
       [&](const OuterSet& p) { return geometry::translated(p, v); });
@@ -263,11 +281,12 @@ OuterSet PrototypeSets::front_region(int c, long cell, const Vector& v) const {
 
 InnerSet PrototypeSets::departure(int c, long cell, const Vector& v) const {
   return read(
-      departures_, c, cell,
-      [&](long k) {
+      departures_, c, key_of(problem_.grid(), cell),
+      [&](const CourseCell& key) {
+        const long k = key.cell;
         const std::vector<long> cone = problem_.grid().cone_cells(k);
         std::vector<InnerSet> slices;
-        for (long j : cone) slices.push_back(slice_copy(c, j).inner);
+        for (long j : cone) slices.push_back(slice_copy(c, CellSpan{j, 1}).inner);
         return intersection_over_cone(cone, [&](long j) -> const InnerSet& {
           return slices[static_cast<std::size_t>(std::find(cone.begin(), cone.end(), j) - cone.begin())];
         });
@@ -275,10 +294,12 @@ InnerSet PrototypeSets::departure(int c, long cell, const Vector& v) const {
       [&](const InnerSet& p) { return geometry::translated(p, v); });
 }
 
-OuterSet PrototypeSets::seen_at_start(int c, long cell, const Vector& v) const {
+OuterSet PrototypeSets::seen_at_start(int c, const CellSpan& span, const Vector& v) const {
   return read(
-      seen_at_start_, c, cell,
-      [&](long k) { return geometry::dilate_square(slice_copy(c, k).outer, problem_.margin_m()); },
+      seen_at_start_, c, key_of(problem_.grid(), span),
+      [&](const CourseCell& k) {
+        return geometry::dilate_square(slice_copy(c, k.sensor).outer, problem_.margin_m());
+      },
       [&](const OuterSet& p) { return geometry::translated(p, v); });
 }
 
@@ -287,20 +308,22 @@ std::size_t PrototypeSets::bytes() const {
   return bytes_;
 }
 
-const OuterSet& SetCache::seen_at_start(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return lru_cached(seen_at_start_, CellKey{i, cell}, [&] {
-    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->seen_at_start(c, cell, offset(i));
-    return geometry::dilate_square(slice(i, cell).outer, scene_.margin_m());
+const OuterSet& SetCache::seen_at_start(int i, const CellSpan& span) const {
+  const CourseCell key = key_of(scene_.grid(), span);
+  return lru_cached(seen_at_start_, CellKey{i, key}, [&] {
+    if (const int c = prototypes_->class_of(i); c >= 0)
+      return prototypes_->seen_at_start(c, key.sensor, offset(i));
+    return geometry::dilate_square(slice(i, key.sensor).outer, scene_.margin_m());
   });
 }
 
-const InOut<PolygonSet>& SetCache::slice(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
-  return lru_cached(slices_, CellKey{i, cell}, [&] {
-    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->slice(c, cell, offset(i));
-    return registration::registration_slice(scene_.map().sensor, scene_.landmark(i), scene_.grid().cell(cell),
-                                            scene_.tol_m(), scene_.margin_m());
+const InOut<PolygonSet>& SetCache::slice(int i, const CellSpan& span) const {
+  const CourseCell key = key_of(scene_.grid(), span);
+  return lru_cached(slices_, CellKey{i, key}, [&] {
+    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->slice(c, key.sensor, offset(i));
+    return registration::registration_slice(scene_.map().sensor, scene_.landmark(i),
+                                            scene_.grid().span(key.sensor), scene_.tol_m(),
+                                            scene_.margin_m());
   });
 }
 
@@ -313,24 +336,24 @@ const InOut<PolygonSet>& SetCache::projection(int i) const {
   });
 }
 
-const InnerSet& SetCache::goal_back(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
+const InnerSet& SetCache::goal_back(int i, const CourseCell& k) const {
+  const CourseCell cell = scene_.grid().reduce(k);
   return lru_cached(backs_, CellKey{i, cell}, [&] {
     // A point landmark's BACK is the translate of its class's; no clipping needed (the
     // link path intersects it with the departure region anyway).
     if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->back(c, cell, offset(i));
     // Clipping to the domain only removes points: still an inner set.
     return geometry::clipped(
-        strong_backprojection(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach()),
+        strong_backprojection(slice(i, cell.sensor).inner, scene_.grid().cell(cell.cell), scene_.reach()),
         detail::box_set(scene_.domain(), 0));
   });
 }
 
-const OuterSet& SetCache::front_region(int i, long k) const {
-  const long cell = scene_.grid().reduce(k);
+const OuterSet& SetCache::front_region(int i, const CourseCell& k) const {
+  const CourseCell cell = scene_.grid().reduce(k);
   return lru_cached(front_regions_, CellKey{i, cell}, [&] {
     if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->front_region(c, cell, offset(i));
-    return motion::front_region(slice(i, cell).inner, scene_.grid().cell(cell), scene_.reach(),
+    return motion::front_region(slice(i, cell.sensor).inner, scene_.grid().cell(cell.cell), scene_.reach(),
                                 scene_.margin_m());
   });
 }
@@ -338,7 +361,7 @@ const OuterSet& SetCache::front_region(int i, long k) const {
 const InnerSet& SetCache::departure(int i, long k, DepartureMethod method) const {
   if (method == DepartureMethod::TurnOnTheSpot) return projection(i).inner;
   const long cell = scene_.grid().reduce(k);
-  return lru_cached(departures_, CellKey{i, cell}, [&] {
+  return lru_cached(departures_, CellKey{i, key_of(scene_.grid(), cell)}, [&] {
     if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->departure(c, cell, offset(i));
     // Method 1: the departure landmark is seen at departure whatever the true heading.
     return intersection_over_cone(scene_.grid().cone_cells(cell),

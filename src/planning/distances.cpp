@@ -53,11 +53,11 @@ double min_distance(const PolygonSet& a, const PolygonSet& b) {
 std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to,
                                       long cell) {
   std::vector<PolygonSet> inner, outer;
-  for (long j : scene.grid().cone_cells(cell)) {
-    inner.push_back(scene.sets().slice(to, j).inner);
-    outer.push_back(scene.sets().slice(to, j).outer);
+  for (const motion::CourseCell& c : scene.grid().course_cells(cell)) {
+    inner.push_back(scene.sets().slice(to, c.sensor).inner);
+    outer.push_back(scene.sets().slice(to, c.sensor).outer);
   }
-  // At the latest when the course enters the goal's inner slice of its cell: within the
+  // At the latest when the course enters the goal's inner slice of its sensor span: within the
   // farthest pair of vertices of the departure region and of the inner slices' hull.
   const std::vector<Vec2> d = vertices_of(geometry::to_plain(from_set));
   const Polygon hull = geometry::convex_hull(geometry::join_all(inner));

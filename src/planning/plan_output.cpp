@@ -11,6 +11,7 @@ io::PlanFile plan_file(const motion::Scene& scene, const Plan& plan, int method)
   f.found = plan.status == PlanStatus::Found;
   f.reason = plan.reason;
   f.method = method;
+  f.parameters.current_mps = scene.map().motion.current_mps;
   for (const Leg& l : plan.legs) {
     io::PlanLeg leg;
     leg.from = l.from;

@@ -201,7 +201,9 @@ struct Search {
           *std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
                         [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
     const std::vector<EdgeResult> best = store.best_headings(path_edges);
-    const double v = scene.map().motion.speed_mps, ev = scene.map().motion.speed_error;
+    // Over the ground: in a current the ground speed lies in [v_min − c, v_max + c].
+    const double slowest = scene.map().motion.slowest_ground_speed_mps(),
+                 fastest = scene.map().motion.fastest_ground_speed_mps();
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const int u = path[i], w = path[i + 1];
       const EdgeResult& r = best[i];
@@ -227,8 +229,8 @@ struct Search {
       // bits of the doubles they come from (which may depend on earlier exact work) vanish.
       const std::array<double, 2> d = distance_bounds(scene, from_set, leg.to, leg.cell);
       leg.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
-      leg.duration_s = {std::floor(leg.distance_m[0] / (v * (1 + ev)) * 1e3) / 1e3,
-                        std::ceil(leg.distance_m[1] / (v * (1 - ev)) * 1e3) / 1e3};
+      leg.duration_s = {std::floor(leg.distance_m[0] / fastest * 1e3) / 1e3,
+                        std::ceil(leg.distance_m[1] / slowest * 1e3) / 1e3};
       result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
       result.legs.push_back(std::move(leg));
     }

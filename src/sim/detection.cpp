@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "revisit/core/plain_geometry.h"
 #include "revisit/core/units.h"
@@ -310,6 +311,7 @@ std::vector<std::array<double, 2>> detection_intervals(const Sonar& s, const Cou
   // Course frame: along-track a, cross-track c. At time t the landmark is at (a − t, c) from
   // the vehicle, and the sector's section at cross-track c is a set of along-track values s:
   // range Rmin² ≤ s² + c² ≤ Rmax², bearing |atan2(c, s)| ≤ θ3 ⟺ s ≥ |c|·cot θ3 (θ3 < π).
+  if (course.drift_rad != 0) throw std::logic_error("detection_intervals: a course with drift");
   const Vec2 u = course.direction(), d = b - course.origin;
   const double a = dot(d, u), c = cross(u, d);
   std::vector<std::array<double, 2>> out;
@@ -342,16 +344,18 @@ std::vector<std::array<double, 2>> detection_intervals(const Sonar& s, const Cou
 }
 
 double first_detection(const Sonar& s, const Course& course, const Vec2& b) {
+  // The closed form holds for a sector moving along its axis; across it, the contact events.
+  if (course.drift_rad != 0) return first_detection(s, course, std::vector<Vec2>{b}, 0);
   const auto intervals = detection_intervals(s, course, b);
   return intervals.empty() ? kNever : intervals.front()[0];
 }
 
 double first_detection(const Sonar& s, const Course& course, const std::vector<Vec2>& shape, double e) {
   if (shape.empty()) return kNever;
-  if (shape.size() == 1 && e <= 0) return first_detection(s, course, shape.front());
-  if (sees_region(s, course.origin, course.theta_rad, shape, e)) return 0;
+  if (shape.size() == 1 && e <= 0 && course.drift_rad == 0) return first_detection(s, course, shape.front());
+  if (sees_region(s, course.origin, course.sonar_rad(), shape, e)) return 0;
   const Vec2 u = course.direction();
-  const Pieces a = sector_pieces(s, course.origin, course.theta_rad), b = region_pieces(shape, e);
+  const Pieces a = sector_pieces(s, course.origin, course.sonar_rad()), b = region_pieces(shape, e);
   double best = kNever;
   // Sector end points (moving with u) against the region's pieces.
   for (const Vec2& p : a.points) {

@@ -58,11 +58,14 @@ Vec2 draw_start(const Start& start, Random& rng) {
 
 /// Flies one leg from x on course θ until the first detection of anything (or the timeout).
 FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& leg, const TrueMap& world,
-                 const Vec2& x, double theta, double speed_mps, bool relocated) {
+                 const Vec2& x, double theta, const Water& water, bool relocated) {
   const Sonar sonar = sonar_of(map.sensor);
   FlownLeg out;
   out.departure = x;
-  out.course_rad = theta;
+  out.heading_rad = theta;
+  const auto [course_rad, ground_speed_mps] = course_in(water, theta);
+  out.course_rad = course_rad;
+  out.current_mps = water.current_mps;
   auto fail = [&](double at, Outcome o, std::string detail) {
     out.end_m = at;
     out.outcome = o;
@@ -78,7 +81,7 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
                   "the departure landmark " + io::landmark_at(map, leg.from).id + " is not " +
                       (plan.method == 1 ? "in the sonar sector" : "within range") + " at departure");
   }
-  const Course course{x, theta};
+  const Course course{x, course_rad, std::remainder(theta - course_rad, 2 * kPi)};
   const std::string goal = io::landmark_at(map, leg.to).id;
   const double t_goal = first_detection(sonar, course, world.shapes[leg.to], 0);
   // The first other thing the sonar detects (or the vehicle enters), the departure landmark
@@ -96,8 +99,8 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
     if (t < other) other = t, other_name = o.id, other_is_obstacle = true;
   }
   const double first = std::min(t_goal, other);
-  // The timeout of plan.json, on the clock: metres flown at this dive's speed.
-  const double timeout_m = leg.duration_s[1] > 0 ? leg.duration_s[1] * speed_mps : kNever;
+  // The timeout of plan.json, on the clock: metres flown over the ground at this leg's speed.
+  const double timeout_m = leg.duration_s[1] > 0 ? leg.duration_s[1] * ground_speed_mps : kNever;
   const double limit_m = std::min(timeout_m, map.motion.max_leg_length_m.value_or(kNever));
   if (!(first <= limit_m)) {
     const bool by_length = map.motion.max_leg_length_m && limit_m == *map.motion.max_leg_length_m;
@@ -121,7 +124,7 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
 }  // namespace
 
 Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
-              bool switch_at_detection) {
+              bool switch_at_detection, double current_mps) {
   Random rng{seed ^ (0x9E6C63D0676A9A99ULL * static_cast<std::uint64_t>(index + 1))};
   Dive dive;
   dive.index = index;
@@ -142,10 +145,17 @@ Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long
       x = {leg.relocation->point.x + off.x + miss.x, leg.relocation->point.y + off.y + miss.y};
     }
     const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + dive.bias_deg);
-    dive.legs.push_back(fly_leg(map, plan, leg, world, x, theta, speed, !switch_at_detection));
+    // A current of the bound's magnitude, in a direction of the leg's own (none drawn in still
+    // water, so that a dive of still water draws what it always drew).
+    Water water{speed, {0, 0}};
+    if (current_mps > 0) {
+      const double direction = rng.uniform(-kPi, kPi);
+      water.current_mps = {current_mps * std::cos(direction), current_mps * std::sin(direction)};
+    }
+    dive.legs.push_back(fly_leg(map, plan, leg, world, x, theta, water, !switch_at_detection));
     const FlownLeg& flown = dive.legs.back();
     if (flown.outcome != Outcome::Ok) break;
-    x = {x.x + flown.end_m * std::cos(theta), x.y + flown.end_m * std::sin(theta)};
+    x = {x.x + flown.end_m * std::cos(flown.course_rad), x.y + flown.end_m * std::sin(flown.course_rad)};
   }
   return dive;
 }
@@ -154,6 +164,9 @@ DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOp
   if (o.dives < 1 || o.dives > 10000000)
     throw Error(Parameter{"dives"}, "must be from 1 to 10,000,000 dives");
   if (o.first_dive < 0) throw Error(Parameter{"first_dive"}, "must be a dive index >= 0");
+  Motion water_motion = map.motion;
+  water_motion.current_mps = o.current_mps;
+  check_current_mps(water_motion);
   if (!plan.found || plan.legs.empty()) throw Error("the plan file holds no plan: there is no dive to fly");
   if (!o.switch_at_detection)
     for (std::size_t k = 1; k < plan.legs.size(); ++k)
@@ -166,7 +179,7 @@ DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOp
   r.first_dive = o.first_dive;
   r.failures_per_leg.assign(plan.legs.size(), 0);
   for (long i = o.first_dive; i < o.first_dive + o.dives; ++i) {
-    Dive d = fly_dive(map, plan, o.seed, i, o.switch_at_detection);
+    Dive d = fly_dive(map, plan, o.seed, i, o.switch_at_detection, o.current_mps);
     ++r.dives;
     const bool keep = static_cast<long>(r.kept.size()) < o.kept_dives;
     if (!d.ok()) {

@@ -128,22 +128,33 @@ std::string outcome_name(Outcome o) {
   return "?";
 }
 
+std::array<double, 2> course_in(const Water& water, double heading_rad) {
+  const Vec2 g{water.speed_mps * std::cos(heading_rad) + water.current_mps.x,
+               water.speed_mps * std::sin(heading_rad) + water.current_mps.y};
+  if (water.current_mps.x == 0 && water.current_mps.y == 0) return {heading_rad, water.speed_mps};
+  return {std::atan2(g.y, g.x), std::hypot(g.x, g.y)};
+}
+
 Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg_index, const Vec2& x,
-                               double delta_deg, int error_samples) {
+                               double delta_deg, int error_samples, const Water& water) {
   const io::PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
   const Sonar sonar = sonar_of(map.sensor);
   Trajectory tr;
   tr.departure = x;
   tr.delta_deg = delta_deg;
-  // Internal angle θd = 90° − heading; the true course adds δ (constant along the leg).
-  tr.course_rad = radians(internal_angle_deg_approx(leg.heading_deg) + delta_deg);
-  const Course course{x, tr.course_rad};
+  tr.water = water;
+  // Internal angle θd = 90° − heading; the true heading adds δ (constant along the leg), and
+  // the current turns the course away from it. The sonar looks along the heading.
+  tr.heading_rad = radians(internal_angle_deg_approx(leg.heading_deg) + delta_deg);
+  tr.course_rad = course_in(water, tr.heading_rad)[0];
+  const Course course{x, tr.course_rad, std::remainder(tr.heading_rad - tr.course_rad, 2 * kPi)};
   const Landmark& goal = io::landmark_at(map, leg.to);
 
   if (leg.from >= 0) {
     const Landmark& dep = io::landmark_at(map, leg.from);
-    const bool seen = plan.method == 1 ? certainly_seen(sonar, x, tr.course_rad, dep, error_samples)
-                                       : certainly_seen(ring_of(sonar), x, tr.course_rad, dep, error_samples);
+    const bool seen = plan.method == 1
+                          ? certainly_seen(sonar, x, tr.heading_rad, dep, error_samples)
+                          : certainly_seen(ring_of(sonar), x, tr.heading_rad, dep, error_samples);
     if (!seen) {
       tr.outcome = Outcome::DepartureNotSeen;
       tr.detail = "the departure landmark " + dep.id +
@@ -235,6 +246,9 @@ std::vector<Vec2> structured_points(const io::PlanLeg& leg, int limit) {
 SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o) {
   if (o.samples < 1) throw Error(Parameter{"samples"}, "must be at least 1 trajectory per leg");
   if (o.error_samples < 8) throw Error("error_samples: must be at least 8 positions on the error circle");
+  Motion water_motion = map.motion;
+  water_motion.current_mps = o.current_mps;
+  check_current_mps(water_motion);
   SimReport report;
   report.seed = o.seed;
   report.samples = o.samples;
@@ -258,8 +272,29 @@ SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o
     const std::vector<Vec2> structured = structured_points(leg, o.samples / 4);
     r.departure_points = structured;
 
-    auto record = [&](const Vec2& x, double delta, bool keep) {
-      Trajectory t = simulate_trajectory(map, plan, r.leg, x, delta, o.error_samples);
+    // The water of a trajectory: in a current, a current of magnitude c — at `side` ±1 the
+    // direction that turns the course farthest from the heading (perpendicular to the ground
+    // velocity, at 90° + β from the heading, at the slowest speed), else a random direction and
+    // speed. In still water the speed changes when, never whether: it is not drawn.
+    const double c = o.current_mps, v_min = map.motion.slowest_speed_mps(),
+                 v_max = map.motion.speed_mps * (1 + map.motion.speed_error);
+    const double theta_d = radians(internal_angle_deg_approx(leg.heading_deg));
+    auto water = [&](double delta, int side) {
+      Water w{map.motion.speed_mps, {0, 0}};
+      if (c <= 0) return w;
+      double direction = 0;
+      if (side != 0) {
+        w.speed_mps = v_min;
+        direction = theta_d + radians(delta) + side * (kPi / 2 + std::asin(c / v_min));
+      } else {
+        w.speed_mps = rng.uniform(v_min, v_max);
+        direction = rng.uniform(-kPi, kPi);
+      }
+      w.current_mps = {c * std::cos(direction), c * std::sin(direction)};
+      return w;
+    };
+    auto record = [&](const Vec2& x, double delta, bool keep, const Water& w) {
+      Trajectory t = simulate_trajectory(map, plan, r.leg, x, delta, o.error_samples, w);
       ++r.trajectories;
       if (o.keep_all) r.all.push_back(t);
       if (t.ok()) {
@@ -279,7 +314,7 @@ SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o
     // Every vertex and edge midpoint with both extreme heading errors.
     for (const Vec2& x : structured)
       for (double delta : {-alpha, alpha})
-        if (k++ < o.samples) record(x, delta, false);
+        if (k++ < o.samples) record(x, delta, false, water(delta, delta < 0 ? -1 : 1));
     // Then random points: the first few with a fan of δ (kept for the figure), the others with
     // −α, +α and a random δ.
     int group = 0;
@@ -288,10 +323,10 @@ SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o
       if (r.departure_points.size() < structured.size() + 200) r.departure_points.push_back(x);
       if (group < kFanPoints) {
         for (int f = 0; f < kFanSize && k < o.samples; ++f, ++k)
-          record(x, -alpha + 2 * alpha * f / (kFanSize - 1), true);
+          record(x, -alpha + 2 * alpha * f / (kFanSize - 1), true, water(0, 0));
       } else {
         const double deltas[3] = {-alpha, alpha, rng.uniform(-alpha, alpha)};
-        for (int f = 0; f < 3 && k < o.samples; ++f, ++k) record(x, deltas[f], false);
+        for (int f = 0; f < 3 && k < o.samples; ++f, ++k) record(x, deltas[f], false, water(deltas[f], 0));
       }
       ++group;
     }

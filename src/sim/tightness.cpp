@@ -19,8 +19,11 @@ Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
   const io::PlanLeg& l = plan.legs[leg];
   if (l.from < 0)
     throw Error("tightness: leg " + std::to_string(leg) + " departs from the map's start, a given set");
-  if (options.samples < 1 || options.headings < 1 || !(options.grow_m >= 0))
-    throw Error("tightness: samples and headings must be at least 1, the growth non-negative");
+  if (options.samples < 1 || options.headings < 1 || !(options.grow_m >= 0) || options.current_directions < 0)
+    throw Error("tightness: samples and headings must be at least 1, the growth and directions non-negative");
+  Motion water_motion = map.motion;
+  water_motion.current_mps = options.current_mps;
+  check_current_mps(water_motion);
   Tightness t;
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (const PlainPolygon& polygon : l.departure) {
@@ -37,13 +40,29 @@ Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
   const double alpha = map.motion.heading_error_deg;
   std::mt19937_64 random(options.seed + static_cast<std::uint64_t>(leg));
   std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+  // The waters of a heading: still, or the current's extreme drifts and evenly spread ones.
+  const double c = options.current_mps, v_min = map.motion.slowest_speed_mps();
+  const double theta_d = (90 - l.heading_deg) * M_PI / 180;
+  auto waters = [&](double delta) {
+    if (c <= 0) return std::vector<Water>{Water{map.motion.speed_mps, {0, 0}}};
+    const double heading = theta_d + delta * M_PI / 180, extreme = M_PI / 2 + std::asin(c / v_min);
+    std::vector<double> directions = {heading - extreme, heading + extreme};
+    for (int k = 0; k < options.current_directions; ++k)
+      directions.push_back(2 * M_PI * k / options.current_directions);
+    std::vector<Water> out;
+    for (double d : directions) out.push_back(Water{v_min, {c * std::cos(d), c * std::sin(d)}});
+    return out;
+  };
   long inside = 0;
   for (int s = 0; s < options.samples; ++s) {
     const Vec2 p{ux(random), uy(random)};
     bool good = true;
     for (int h = 0; h < options.headings && good; ++h) {
       const double delta = options.headings == 1 ? 0 : -alpha + 2 * alpha * h / (options.headings - 1);
-      good = simulate_trajectory(map, plan, leg, p, delta).ok();
+      for (const Water& w : waters(delta)) {
+        good = simulate_trajectory(map, plan, leg, p, delta, 64, w).ok();
+        if (!good) break;
+      }
     }
     inside += good;
     if (std::any_of(l.departure.begin(), l.departure.end(),

@@ -24,13 +24,29 @@ struct Sensor {
   double half_aperture_deg = 0;
 };
 
-/// Straight-line motion with a constant heading error δ ∈ [−α, α] and uncertain speed.
+/// Straight-line motion with a constant heading error δ ∈ [−α, α], an uncertain speed through
+/// the water and an unknown current of bounded magnitude (DESIGN.md §2.7): the vehicle holds a
+/// heading θ, moves at v·u(θ) + w over the ground, |w| ≤ c, and its sonar looks along θ.
 struct Motion {
   double heading_error_deg = 0;            ///< α, the half width
-  double speed_mps = 1;                    ///< commanded speed v_d
+  double speed_mps = 1;                    ///< commanded speed v_d through the water
   double speed_error = 0;                  ///< α_v: speed ∈ v_d·[1 − α_v, 1 + α_v]
   std::optional<double> max_leg_length_m;  ///< unbounded when absent (the paper)
+  double current_mps = 0;                  ///< c: the current's largest magnitude (constant in a leg)
+
+  /// The slowest speed through the water, v_d·(1 − α_v).
+  double slowest_speed_mps() const { return speed_mps * (1 - speed_error); }
+  /// The ground speeds |v·u(θ) + w| lie in [v_min − c, v_max + c].
+  double slowest_ground_speed_mps() const { return slowest_speed_mps() - current_mps; }
+  double fastest_ground_speed_mps() const { return speed_mps * (1 + speed_error) + current_mps; }
+  /// β = asin(c / v_min), degrees: the largest angle between the heading and the course
+  /// (rounded up by a relative 1e-12 and 1e-12° for the doubles, so never below the truth).
+  double drift_deg() const;
 };
+
+/// Throws Error about Parameter "current_mps" unless 0 ≤ c < v_min (finite): with c ≥ v_min a
+/// current against the heading may stop the vehicle, and no leg can be certified.
+void check_current_mps(const Motion& motion);
 
 /// A charted landmark: a point (one vertex) or a simple polygon (counter-clockwise, ≥ 3
 /// vertices), optionally with a position error radius around its charted position.

@@ -54,6 +54,9 @@ struct PlanParameters {
   double relocation_error_m = 0;  ///< relocation error radius, metres
   long long memory_mb = 2048;     ///< the caches' memory budget, MiB
   bool full_graph = false;        ///< every candidate edge was evaluated
+  /// The current the plan is certified for, m/s (parameters.motion.current_mps): `plan
+  /// --current-mps` may set it apart from the map's; 0 when absent (plans of still water).
+  double current_mps = 0;
 };
 
 /// A plan as written in plan.json.

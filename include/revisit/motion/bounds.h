@@ -41,25 +41,32 @@ class Bounds {
   /// box of `to`) to `to`: every other landmark whose reach box meets the leg's box (cached
   /// per (from, to)).
   const std::vector<int>& leg_forbidden(int from, int to, const Box& leg_box) const;
-  /// Convex hull of landmark i's inner slice over cell k (cached).
-  const std::vector<Vec2>& slice_hull(int i, long k) const;
-  /// A convex superset of landmark i's outer slice over cell k (cached).
-  const std::vector<Vec2>& outer_slice_hull(int i, long k) const;
-  /// A convex superset of goal_back(i, k), from the slice's hull alone (cached).
-  const std::vector<Vec2>& goal_back_hull(int i, long k) const;
+  /// Convex hull of landmark i's inner slice over a span of headings (cached).
+  const std::vector<Vec2>& slice_hull(int i, const CellSpan& span) const;
+  const std::vector<Vec2>& slice_hull(int i, long k) const { return slice_hull(i, CellSpan{k, 1}); }
+  /// A convex superset of landmark i's outer slice over a span of headings (cached).
+  const std::vector<Vec2>& outer_slice_hull(int i, const CellSpan& span) const;
+  const std::vector<Vec2>& outer_slice_hull(int i, long k) const {
+    return outer_slice_hull(i, CellSpan{k, 1});
+  }
+  /// A convex superset of goal_back(i, c), from the slice's hull alone (cached).
+  const std::vector<Vec2>& goal_back_hull(int i, const CourseCell& c) const;
   /// A convex superset of departure(i, k, method) (cached).
   const std::vector<Vec2>& departure_hull(int i, long k, DepartureMethod method) const;
-  /// A convex superset of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, j), C the cell's cone.
-  std::vector<Vec2> goal_wback_hull(int to, long j) const;
-  /// A convex superset of O ⊕ (−C ⊕ [−m, m]²), O landmark i's outer slice over cell k and C
-  /// the cell's cone: of every shadow (weak_backprojection) of a part of O (cached).
-  const std::vector<Vec2>& shadow_hull(int i, long k) const;
-  /// A convex polygon inside every start that may see landmark i at t = 0 over cell k, so
-  /// inside seen_at_start(i, k) — by a centimetre radially and 1e-4 rad across, far more than
-  /// the doubles' rounding: the sonar's footprint at the cell's middle heading, reversed and
-  /// placed on a point of the landmark, less its inner arc. Empty for a beam of 180° or more
+  /// A convex superset of P_in ⊕ (−C ⊕ [−m, m]²) ⊇ front_region(to, c), P_in over c's sensor
+  /// span and C the cone of c's courses.
+  std::vector<Vec2> goal_wback_hull(int to, const CourseCell& c) const;
+  /// A convex superset of O ⊕ (−C ⊕ [−m, m]²), O landmark i's outer slice over c's sensor
+  /// span and C the cone of c's courses: of every shadow (weak_backprojection) of a part of O
   /// (cached).
-  const std::vector<Vec2>& seen_core(int i, long k) const;
+  const std::vector<Vec2>& shadow_hull(int i, const CourseCell& c) const;
+  /// A convex polygon inside every start that may see landmark i at t = 0 with a heading of
+  /// the span, so inside seen_at_start(i, span) — by a centimetre radially and 1e-4 rad across,
+  /// far more than the doubles' rounding: the sonar's footprint at the span's middle heading,
+  /// reversed and placed on a point of the landmark, less its inner arc. Empty for a beam of
+  /// 180° or more (cached).
+  const std::vector<Vec2>& seen_core(int i, const CellSpan& span) const;
+  const std::vector<Vec2>& seen_core(int i, long k) const { return seen_core(i, CellSpan{k, 1}); }
 
  private:
   const Scene& scene_;
@@ -68,7 +75,8 @@ class Bounds {
   std::vector<Vec2> wback_hull_of(const std::vector<Vec2>& hull, long j) const;
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
-  using CellKey = std::pair<int, long>;
+  // Sets of a span are keyed by the course cell {span.first, span}, reduced.
+  using CellKey = std::pair<int, CourseCell>;
   mutable std::mutex mutex_;
   mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<int>>> leg_forbidden_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
@@ -77,7 +85,7 @@ class Bounds {
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> shadow_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> seen_cores_;
   // Keyed by (landmark, cell) for method 1 and (landmark, −1) for method 2.
-  mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
+  mutable std::map<std::pair<int, long>, std::unique_ptr<std::vector<Vec2>>> departure_hulls_;
 };
 
 /// Cheap necessary condition for a link at the commanded heading of `cell`: the whole cone

@@ -18,6 +18,7 @@
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
 #include "revisit/motion/backprojection.h"
+#include "revisit/motion/headings.h"
 #include "revisit/motion/problem.h"
 
 namespace revisit::motion {
@@ -52,12 +53,14 @@ class PrototypeSets {
 
   /// The error class of landmark i (−1: a polygon, which has no prototype).
   int class_of(int i) const { return point_class_[i]; }
-  /// Class c's sets over cell `cell` (reduced), translated by v; built first if need be.
-  InOut<PolygonSet> slice(int c, long cell, const Vector& v) const;
-  InnerSet back(int c, long cell, const Vector& v) const;
-  OuterSet front_region(int c, long cell, const Vector& v) const;
-  InnerSet departure(int c, long cell, const Vector& v) const;
-  OuterSet seen_at_start(int c, long cell, const Vector& v) const;
+  /// Class c's sets, translated by v; built first if need be: the slice and the starts seen
+  /// over a span of headings, BACK and the front region over a course cell (its directions,
+  /// and its sensor span's slice), the departure set at the commanded heading of cell k.
+  InOut<PolygonSet> slice(int c, const CellSpan& span, const Vector& v) const;
+  InnerSet back(int c, const CourseCell& cell, const Vector& v) const;
+  OuterSet front_region(int c, const CourseCell& cell, const Vector& v) const;
+  InnerSet departure(int c, long k, const Vector& v) const;
+  OuterSet seen_at_start(int c, const CellSpan& span, const Vector& v) const;
   /// Estimated heap bytes of the prototypes built so far (never evicted).
   std::size_t bytes() const;
 
@@ -68,20 +71,23 @@ class PrototypeSets {
   std::vector<Landmark> prototypes_;  // one point landmark at the origin per error class
 
   // The grid's cells [0, count) fall into 4 (count a multiple of 4), 2 (even) or 1 parts of
-  // base_cells_ cells each; cell p·base_cells_ + r is cell r turned by p·quarter_turns_per_part_.
+  // base_cells_ cells each; cell p·base_cells_ + r is cell r turned by p·quarter_turns_per_part_
+  // (and so is a course cell's sensor span, which moves with it).
   long base_cells_ = 1;
   int quarter_turns_per_part_ = 4;
 
-  using CellKey = std::pair<int, long>;
-  /// read(stored value of class c over cell k (any integer, reduced)), under the shared lock;
-  /// the value is built first if it is missing (no lock held) — by build(cell) in the first
-  /// part of the turn, else by turning the first part's — and stored.
+  using CellKey = std::pair<int, CourseCell>;
+  /// read(stored value of class c over course cell k (reduced)), under the shared lock; the
+  /// value is built first if it is missing (no lock held) — by build(cell) in the first part of
+  /// the turn, else by turning the first part's — and stored. Sets of a span are keyed by the
+  /// course cell {span.first, span}, of a commanded heading k by {k, {k, 1}}.
   template <class Value, class Build, class Read>
-  auto read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c, long k, Build build, Read read) const;
-  /// Class c's slice over `cell`: built anew, and a copy of the stored one (for the builders
+  auto read(std::map<CellKey, std::unique_ptr<Value>>& sets, int c, const CourseCell& k, Build build,
+            Read read) const;
+  /// Class c's slice over `span`: built anew, and a copy of the stored one (for the builders
   /// of the other prototypes).
-  InOut<PolygonSet> new_slice(int c, long cell) const;
-  InOut<PolygonSet> slice_copy(int c, long cell) const;
+  InOut<PolygonSet> new_slice(int c, const CellSpan& span) const;
+  InOut<PolygonSet> slice_copy(int c, const CellSpan& span) const;
 
   mutable std::shared_mutex mutex_;
   mutable std::size_t bytes_ = 0;
@@ -111,18 +117,26 @@ class SetCache {
   SetCache(const SetCache&) = delete;
   SetCache& operator=(const SetCache&) = delete;
 
-  /// Registration slice of landmark i over grid cell k (any integer; cached per reduced k).
-  const InOut<PolygonSet>& slice(int i, long k) const;
-  /// Landmark i's outer slice over cell k dilated by the margin square (outer): every start
-  /// that may see i at t = 0, and every point within the margin of one.
-  const OuterSet& seen_at_start(int i, long k) const;
+  /// Registration slice of landmark i over grid cell k, or over a span of cells (any
+  /// integers; cached per reduced span).
+  const InOut<PolygonSet>& slice(int i, long k) const { return slice(i, CellSpan{k, 1}); }
+  const InOut<PolygonSet>& slice(int i, const CellSpan& span) const;
+  /// Landmark i's outer slice over a span of headings dilated by the margin square (outer):
+  /// every start that may see i at t = 0 with such a heading, and every point within the
+  /// margin of one.
+  const OuterSet& seen_at_start(int i, const CellSpan& span) const;
+  const OuterSet& seen_at_start(int i, long k) const { return seen_at_start(i, CellSpan{k, 1}); }
   /// A2D of landmark i (cached, never evicted).
   const InOut<PolygonSet>& projection(int i) const;
-  /// BACK of landmark i's inner slice over cell k, within the domain (inner).
-  const InnerSet& goal_back(int i, long k) const;
-  /// front_region of landmark i's inner slice over cell k (outer): where the forbidden areas
-  /// that cast shadows lie.
-  const OuterSet& front_region(int i, long k) const;
+  /// BACK over course cell c's directions of landmark i's inner slice over c's sensor span,
+  /// within the domain (inner).
+  const InnerSet& goal_back(int i, const CourseCell& c) const;
+  /// front_region over course cell c's directions of landmark i's inner slice over c's
+  /// sensor span (outer): where the forbidden areas that cast shadows lie.
+  const OuterSet& front_region(int i, const CourseCell& c) const;
+  /// The same over grid cell k in still water: its directions and its own headings.
+  const InnerSet& goal_back(int i, long k) const { return goal_back(i, CourseCell{k, {k, 1}}); }
+  const OuterSet& front_region(int i, long k) const { return front_region(i, CourseCell{k, {k, 1}}); }
   /// Dep of landmark i at the commanded heading of cell k (inner): method 1 ⋂_j P_in over
   /// the cone's cells, method 2 A2D_in.
   const InnerSet& departure(int i, long k, DepartureMethod method) const;
@@ -161,7 +175,7 @@ class SetCache {
     std::size_t bytes = 0;
     std::uint64_t last_use = 0;
   };
-  using CellKey = std::pair<int, long>;
+  using CellKey = std::pair<int, CourseCell>;
   template <class Value>
   using LruCache = std::map<CellKey, Entry<Value>>;
   template <class Value, class Compute>

@@ -44,10 +44,15 @@ Sonar sonar_of(const Sensor& sensor);
 /// The range-only ring [Rmin, Rmax] of the same sonar (θ3 = π): method 2's departure sensor.
 Sonar ring_of(const Sonar& sonar);
 
-/// A straight course in local metres from `origin` along the internal angle `theta_rad`.
+/// A straight course in local metres from `origin` along the internal angle `theta_rad`. In
+/// a current the vehicle's heading, along which the sonar looks, differs from its course over
+/// the ground by `drift_rad` (DESIGN.md §2.7); in still water the two are one.
 struct Course {
   Vec2 origin;
-  double theta_rad = 0;  ///< course = sonar axis, radians counter-clockwise from East
+  double theta_rad = 0;  ///< the course over the ground, radians counter-clockwise from East
+  double drift_rad = 0;  ///< heading − course: the sonar's axis is theta_rad + drift_rad
+  /// The sonar's axis, the vehicle's heading.
+  double sonar_rad() const { return theta_rad + drift_rad; }
   /// The unit vector u(θ).
   Vec2 direction() const;
   /// The position after `t_m` metres.
@@ -63,7 +68,8 @@ bool sees_region(const Sonar& sonar, const Vec2& x, double theta_rad, const std:
                  double dilation_m = 0);
 
 /// {t ≥ 0 : b ∈ V(x(t), θ)} for a point b, in closed form: at most two closed intervals of
-/// metres along the course, in increasing order (the second only for θ3 > 90°).
+/// metres along the course, in increasing order (the second only for θ3 > 90°). For a course
+/// without drift only (throws std::logic_error otherwise).
 std::vector<std::array<double, 2>> detection_intervals(const Sonar& sonar, const Course& course,
                                                        const Vec2& b);
 

@@ -26,6 +26,9 @@ namespace revisit::sim {
 
 /// How to fly the dives.
 struct DiveOptions {
+  /// The largest current, m/s: each leg of a dive meets a current of this magnitude (the bound)
+  /// in a direction of its own, constant during the leg.
+  double current_mps = 0;
   long dives = 1000;
   std::uint64_t seed = 1;  ///< dive i draws from (seed, i) alone: any dive can be flown again by itself
   long first_dive = 0;     ///< fly dives first_dive … first_dive + dives − 1
@@ -35,9 +38,11 @@ struct DiveOptions {
 
 /// One leg as flown in a dive.
 struct FlownLeg {
-  Vec2 departure;         ///< where the leg started (after the relocation)
-  double course_rad = 0;  ///< heading θd + δ, internal radians (the course, in still water)
-  double end_m = 0;       ///< metres flown until the leg ended (detection or failure)
+  Vec2 departure;          ///< where the leg started (after the relocation)
+  double heading_rad = 0;  ///< heading θd + δ, internal radians: the sonar's axis
+  double course_rad = 0;   ///< the course over the ground (the heading, in still water)
+  Vec2 current_mps{0, 0};  ///< the current met on this leg
+  double end_m = 0;        ///< metres flown until the leg ended (detection or failure)
   Outcome outcome = Outcome::Ok;
   std::string detail;  ///< what went wrong (empty when Ok)
 };
@@ -66,7 +71,7 @@ struct DiveReport {
 
 /// Flies dive `index` of `seed` (DiveOptions: switch_at_detection).
 Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
-              bool switch_at_detection);
+              bool switch_at_detection, double current_mps = 0);
 
 /// Flies the dives of `options`. Throws revisit::Error for a plan with no plan in it, a leg
 /// after the first without a departure point (relocation) when relocating, or out-of-range

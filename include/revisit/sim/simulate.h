@@ -9,6 +9,7 @@
 // Any failure is a bug in a certified set: nothing here is loosened to make a plan pass.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -42,11 +43,26 @@ bool certainly_seen(const Sonar& sonar, const Vec2& x, double theta_rad, const L
 
 /// Simulation settings.
 struct SimOptions {
+  /// The largest current, m/s: every trajectory meets a current of exactly this magnitude (the
+  /// bound, the worst case), its direction spread over the circle — the extreme drifts first.
+  double current_mps = 0;
   int samples = 2000;      ///< trajectories per leg
   std::uint64_t seed = 1;  ///< the random points and δ of leg i come from (seed, i)
   int error_samples = 64;  ///< true positions sampled on an uncertain landmark's error circle
   bool keep_all = false;   ///< keep every trajectory in LegReport::all (for the layers)
 };
+
+/// The water a trajectory moves through, constant during a leg (DESIGN.md §2.7): the speed
+/// through the water and the current. The ground velocity is speed·u(heading) + current; the
+/// sonar looks along the heading.
+struct Water {
+  double speed_mps = 1;
+  Vec2 current_mps{0, 0};
+};
+
+/// The course over the ground (internal radians) and the ground speed (m/s) of a vehicle
+/// heading along `heading_rad` in `water`.
+std::array<double, 2> course_in(const Water& water, double heading_rad);
 
 /// Why a trajectory fails.
 enum class Outcome {
@@ -64,9 +80,11 @@ enum class Outcome {
 struct Trajectory {
   Vec2 departure;               ///< departure point, local metres
   double delta_deg = 0;         ///< heading error δ, degrees (positive: counter-clockwise)
-  double course_rad = 0;        ///< true course θd + δ, internal radians
+  double heading_rad = 0;       ///< true heading θd + δ, internal radians: the sonar's axis
+  double course_rad = 0;        ///< the course over the ground (the heading, in still water)
   double detection_m = kNever;  ///< distance travelled until the goal is certainly detected
   double end_m = 0;             ///< where the trajectory stops: detection, or the failure
+  Water water;                  ///< the speed through the water and the current met
   Outcome outcome = Outcome::Ok;
   std::string detail;  ///< what went wrong (empty when Ok)
   bool ok() const { return outcome == Outcome::Ok; }
@@ -98,9 +116,10 @@ struct SimReport {
   long failures() const;
 };
 
-/// Simulates one trajectory of leg `leg` from `departure` with heading error `delta_deg`.
+/// Simulates one trajectory of leg `leg` from `departure` with heading error `delta_deg`, in
+/// `water` (still by default).
 Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg, const Vec2& departure,
-                               double delta_deg, int error_samples = 64);
+                               double delta_deg, int error_samples = 64, const Water& water = {});
 
 /// The departure points of a leg before random ones: the start point, or the vertices of the
 /// departure set (outer rings and holes) and then points at 1/4, 1/2 and 3/4 of every edge, at

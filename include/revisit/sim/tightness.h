@@ -16,6 +16,12 @@ struct TightnessOptions {
   int headings = 21;       ///< courses evenly spread over [θd − α, θd + α], both ends included
   double grow_m = 1.5;     ///< the certified set's bounding box grown by this, metres
   std::uint64_t seed = 1;  ///< leg i draws from (seed + i)
+  /// The current, m/s (plan.json's by default: see bench/tightness): per heading, the courses
+  /// of a current of this magnitude at the slowest speed — the two farthest from the heading
+  /// and `current_directions` more evenly spread over the circle — which reach every course a
+  /// current within the bound can give.
+  double current_mps = 0;
+  int current_directions = 12;
 };
 
 struct Tightness {
@@ -27,9 +33,9 @@ struct Tightness {
 };
 
 /// The tightness of leg `leg`, which must depart from a landmark (its set is computed; the
-/// start's is given). A point counts as truly a departure point when every sampled course
-/// is good by simulate_trajectory: a lower bound on the truth only up to that sampling (a
-/// point failing between two sampled courses still counts) and to the box. Throws
+/// start's is given). A point counts as truly a departure point when every sampled heading
+/// (and, in a current, every sampled course of it) is good by simulate_trajectory: a lower bound on the truth
+/// only up to that sampling (a point failing between two sampled courses still counts) and to the box. Throws
 /// revisit::Error for a leg from the start or bad options.
 Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
                               const TightnessOptions& options);
