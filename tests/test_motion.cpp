@@ -587,6 +587,15 @@ TEST(HeadingGrid, InACurrentTheCoursesWidenByTheDriftInWholeCellsAndTheSonarKeep
     ASSERT_EQ(courses.size(), cone.size() + 4);
     EXPECT_EQ(courses.front().cell, k0 - 2);
     EXPECT_EQ(courses.back().cell, cone.back() + 2);
+    // The widened cone is exactly [θd − α − 3°, θd + α + 3°]: its first and last course cells
+    // are clipped to it, the others are whole cells.
+    const mpq_class theta = drift.commanded_deg(k);
+    EXPECT_EQ(drift.courses(courses.front()).lo_deg, theta - 8);
+    EXPECT_EQ(drift.courses(courses.front()).hi_deg, drift.cell(k0 - 2).hi_deg);
+    EXPECT_EQ(drift.courses(courses.back()).hi_deg, theta + 8);
+    EXPECT_EQ(drift.courses(courses.back()).lo_deg, drift.cell(cone.back() + 2).lo_deg);
+    for (std::size_t i = 1; i + 1 < courses.size(); ++i)
+      EXPECT_EQ(drift.courses(courses[i]).lo_deg, drift.cell(courses[i].cell).lo_deg);
     for (const CourseCell& c : courses) {
       // Every heading of the cone within b cells of the course cell, and no other.
       const long lo = std::max(c.cell - 2, k0), hi = std::min(c.cell + 2, cone.back());
@@ -615,32 +624,52 @@ TEST(Motion, TheDriftAngleIsNeverBelowTheTruthAndACurrentAtTheSlowestSpeedIsRefu
 
 TEST(Scene, InACurrentTheCourseSetsAreTheDirectConstructionsOverTheSensorSpans) {
   // The prototypes of a course cell (BACK, front region) are built from the slice over its
-  // sensor span and the backprojection over its courses, and shared by translation and turns:
-  // they must equal the direct constructions for the landmark itself.
+  // sensor span and the backprojection over its courses, at the origin, and shared by
+  // translation and quarter turns: they must be exactly those constructions, placed. The
+  // commanded cells are chosen so that every course cell and span lies in one quarter.
   Map m = mixed_map();
   m.motion.speed_error = 0.1;
   m.motion.current_mps = 0.1;  // β = 6.4°: three cells of 2.5°
   Scene scene(Problem(m, {2.5, 0.01}));
   const HeadingGrid& grid = scene.grid();
   ASSERT_EQ(grid.drift_cells(), 3);
+  const long quarter = grid.count() / 4;
   auto same = [](const PolygonSet& a, const PolygonSet& b) {
     return geometry::symmetric_difference(a, b).is_empty();
   };
   for (int i = 0; i < scene.landmark_count(); ++i) {
     const Landmark& l = scene.landmark(i);
     if (!l.is_point()) continue;
-    for (long k : {0L, 37L, 143L}) {
+    Landmark at_origin = l;
+    at_origin.shape = {Vec2{0, 0}};
+    const Vector offset = geometry::exact_point(l.shape.front()) - Point(0, 0);
+    for (long k : {12L, 48L, 120L}) {
+      const int turns = static_cast<int>(k / quarter);
+      auto placed = [&](const PolygonSet& set) {
+        return geometry::translated(geometry::rotated_quarter_turns(set, turns), offset);
+      };
       const std::vector<CourseCell> courses = grid.course_cells(k);
-      for (const CourseCell& c : {courses.front(), courses[courses.size() / 2], courses.back()}) {
-        const auto direct = registration::registration_slice(m.sensor, l, grid.span(c.sensor), 0.01);
-        EXPECT_TRUE(same(scene.sets().slice(i, c.sensor).inner, direct.inner)) << i << " " << k;
-        EXPECT_TRUE(same(scene.sets().slice(i, c.sensor).outer, direct.outer)) << i << " " << k;
+      ASSERT_EQ(courses.front().cell / quarter, turns);
+      ASSERT_EQ(courses.back().cell / quarter, turns);
+      for (const CourseCell& c : courses) {
+        const CellSpan base_span{c.sensor.first - turns * quarter, c.sensor.count};
+        CourseCell base = c;
+        base.cell -= turns * quarter;
+        base.sensor.first -= turns * quarter;
+        const registration::HeadingCell base_courses = grid.courses(base);
+        const auto direct = registration::registration_slice(m.sensor, at_origin, grid.span(base_span), 0.01);
+        EXPECT_TRUE(same(scene.sets().slice(i, c.sensor).inner, placed(direct.inner))) << i << " " << c.cell;
+        EXPECT_TRUE(same(scene.sets().slice(i, c.sensor).outer, placed(direct.outer))) << i << " " << c.cell;
         EXPECT_TRUE(same(scene.sets().goal_back(i, c),
-                         strong_backprojection(direct.inner, grid.cell(c.cell), scene.reach())))
-            << i << " " << k << " " << c.cell;
+                         placed(strong_backprojection(direct.inner, base_courses, scene.reach()))))
+            << i << " " << c.cell;
         EXPECT_TRUE(same(scene.sets().front_region(i, c),
-                         front_region(direct.inner, grid.cell(c.cell), scene.reach(), scene.margin_m())))
-            << i << " " << k << " " << c.cell;
+                         placed(front_region(direct.inner, base_courses, scene.reach(), scene.margin_m()))))
+            << i << " " << c.cell;
+        // And certified for the landmark itself: between its own inner and outer slices.
+        const auto own = registration::registration_slice(m.sensor, l, grid.span(c.sensor), 0.01);
+        EXPECT_TRUE(is_subset(scene.sets().slice(i, c.sensor).inner, own.outer)) << i << " " << c.cell;
+        EXPECT_TRUE(is_subset(own.inner, scene.sets().slice(i, c.sensor).outer)) << i << " " << c.cell;
       }
     }
   }

@@ -183,7 +183,7 @@ SetProblem build_references(const Map& map, const SetQuery& q) {
   // headings the sonar may have on them (in a current, the cell widened by the drift angle in
   // whole cells, within the cone: motion::HeadingGrid::course_cells).
   for (const motion::CourseCell& c : leg.problem.grid().course_cells(leg.k)) {
-    const interval::HeadingCell cell = to_interval_cell(leg.problem.grid().cell(c.cell));
+    const interval::HeadingCell cell = to_interval_cell(leg.problem.grid().courses(c));
     const interval::HeadingCell headings = to_interval_cell(leg.problem.grid().span(c.sensor));
     p.cells.push_back(cell);
     if (q.kind == SetKind::Wback) {
@@ -266,7 +266,7 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
     // slices — every point of BACK(A_in) reaches A_in ⊆ P_in ⊆ P_out in every direction.
     std::vector<PolygonSet> outer, inner;
     for (const motion::CourseCell& c : cells) {
-      const registration::HeadingCell cell = leg.problem.grid().cell(c.cell);
+      const registration::HeadingCell cell = leg.problem.grid().courses(c);
       const InOut<PolygonSet>& slice = scene.sets().slice(to, c.sensor);
       outer.push_back(motion::weak_backprojection(slice.outer, cell, scene.reach()));
       inner.push_back(motion::strong_backprojection(slice.inner, cell, scene.reach()));
@@ -287,7 +287,7 @@ InOut<PolygonSet> build_polygons(const Map& map, const SetProblem& p) {
   PolygonSet outer = domain;
   for (const motion::CourseCell& c : cells)
     outer.intersection(motion::weak_backprojection(scene.sets().slice(to, c.sensor).outer,
-                                                   leg.problem.grid().cell(c.cell), scene.reach()));
+                                                   leg.problem.grid().courses(c), scene.reach()));
   pair.outer = OuterSet(std::move(outer));
   return pair;
 }

@@ -505,10 +505,11 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
   j["map"] = {{"name", map.name}, {"file", plan.map_file}};
   json motion = {{"heading_error_deg", map.motion.heading_error_deg},
                  {"speed_mps", map.motion.speed_mps},
-                 {"speed_error", map.motion.speed_error},
-                 {"current_mps", map.motion.current_mps}};
+                 {"speed_error", map.motion.speed_error}};
   if (map.motion.max_leg_length_m) motion["max_leg_length_m"] = *map.motion.max_leg_length_m;
   const PlanParameters& p = plan.parameters;
+  // The current the plan is certified for (omitted in still water, as plans always were).
+  if (p.current_mps > 0) motion["current_mps"] = p.current_mps;
   j["parameters"] = {{"heading_cell_deg", p.heading_cell_deg},
                      {"k", p.k},
                      {"tol_m", p.tol_m},

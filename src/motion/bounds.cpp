@@ -103,7 +103,7 @@ const std::vector<Vec2>& Bounds::goal_back_hull(int i, const CourseCell& k) cons
     // the reach). Sweeping along directions a little INSIDE the cell (1e-6 rad) gives a
     // larger intersection, which absorbs the doubles' rounding: still a superset.
     const ConvexRing& h = slice_hull(i, cell.sensor);
-    const registration::HeadingCell c = scene_.grid().cell(cell.cell);
+    const registration::HeadingCell c = scene_.grid().courses(cell);
     ConvexRing result;
     bool first = true;
     for (double phi : {c.lo_deg.get_d() * M_PI / 180 + 1e-6, c.hi_deg.get_d() * M_PI / 180 - 1e-6}) {
@@ -148,8 +148,8 @@ const std::vector<Vec2>& Bounds::departure_hull(int i, long k, DepartureMethod m
 /// length enough for the far edge to lie beyond the certified cone's far vertices (which are
 /// at most L / cos(w/2) · (1 + 1e-5) from the apex) — each grown to a square of half-side
 /// m + 1 cm, far more than the doubles' rounding. For quick rejections only.
-std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull, long j) const {
-  const registration::HeadingCell c = scene_.grid().cell(j);
+std::vector<Vec2> Bounds::wback_hull_of(const std::vector<Vec2>& hull,
+                                        const registration::HeadingCell& c) const {
   const double lo = c.lo_deg.get_d() * M_PI / 180 - 1e-6, hi = c.hi_deg.get_d() * M_PI / 180 + 1e-6;
   const double half = (hi - lo) / 2;
   const double length = scene_.reach().length_m / std::cos(half) / std::cos(half) * (1 + 1e-4) + 1;
@@ -187,13 +187,13 @@ const std::vector<Vec2>& Bounds::seen_core(int i, const CellSpan& span) const {
 }
 
 std::vector<Vec2> Bounds::goal_wback_hull(int to, const CourseCell& c) const {
-  return wback_hull_of(slice_hull(to, c.sensor), c.cell);
+  return wback_hull_of(slice_hull(to, c.sensor), scene_.grid().courses(c));
 }
 
 const std::vector<Vec2>& Bounds::shadow_hull(int i, const CourseCell& k) const {
   const CourseCell cell = scene_.grid().reduce(k);
   return cached(shadow_hulls_, CellKey{i, cell},
-                [&] { return wback_hull_of(outer_slice_hull(i, cell.sensor), cell.cell); });
+                [&] { return wback_hull_of(outer_slice_hull(i, cell.sensor), scene_.grid().courses(cell)); });
 }
 
 bool heading_may_link(const Scene& scene, std::optional<int> from, int to, long cell) {

@@ -34,8 +34,25 @@ HeadingGrid::HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_err
   offset_ = alpha_ - cell_ * floor_to_long(alpha_ / cell_);
   if (!(drift_deg >= 0 && drift_deg < 90))
     throw InternalError("heading grid: a drift angle of " + std::to_string(drift_deg) + " degrees");
-  // Exactly: b = ⌈β / w⌉ for the double β, already rounded up by its maker.
-  drift_cells_ = drift_deg > 0 ? ceil_to_long(mpq_class(drift_deg) / cell_) : 0;
+  if (drift_deg > 0) {
+    // β' ≥ β (the double, already rounded up by its maker), a millionth of a degree: short
+    // rationals, and no wider than needed.
+    drift_ = mpq_class(ceil_to_long(mpq_class(drift_deg) * 1000000), 1000000);
+    drift_.canonicalize();  // GMP's arithmetic and comparisons want lowest terms
+    drift_cells_ = ceil_to_long(drift_ / cell_);
+    // The cone [θd − α, θd + α] starts on a cell boundary (commanded_deg), so where the
+    // widened cone's ends fall in their cells is the same for every commanded heading.
+    clip_below_ = cell_ * drift_cells_ - drift_;
+    const mpq_class top = 2 * alpha_ + drift_;  // from the cone's first cell's start
+    clip_above_ = top - cell_ * (ceil_to_long(top / cell_) - 1);
+  }
+}
+
+registration::HeadingCell HeadingGrid::courses(const CourseCell& c) const {
+  registration::HeadingCell h = cell(c.cell);
+  if (c.clipped_below) h.lo_deg = h.lo_deg + clip_below_;
+  if (c.clipped_above) h.hi_deg = cell_ * c.cell + clip_above_;
+  return h;
 }
 
 registration::HeadingCell HeadingGrid::span(const CellSpan& s) const {
@@ -44,7 +61,10 @@ registration::HeadingCell HeadingGrid::span(const CellSpan& s) const {
 
 CourseCell HeadingGrid::reduce(const CourseCell& c) const {
   const long shift = reduce(c.cell) - c.cell;
-  return {c.cell + shift, {c.sensor.first + shift, c.sensor.count}};
+  CourseCell r = c;
+  r.cell += shift;
+  r.sensor.first += shift;
+  return r;
 }
 
 registration::HeadingCell HeadingGrid::cell(long k) const { return {cell_ * k, cell_ * (k + 1)}; }
@@ -73,12 +93,22 @@ std::vector<long> HeadingGrid::cone_cells(long k) const {
 std::vector<CourseCell> HeadingGrid::course_cells(long k) const {
   const std::vector<long> cone = cone_cells(k);
   const long first = cone.front(), last = cone.back(), b = drift_cells_;
-  // A course ψ of cell j comes from a heading θ of the cone with |ψ − θ| ≤ β ≤ b·w, so θ lies
-  // in a cone cell within b cells of j: cells [max(j − b, first), min(j + b, last)].
   std::vector<CourseCell> cells;
-  for (long j = first - b; j <= last + b; ++j) {
+  if (b == 0) {
+    for (long j : cone) cells.push_back({j, {j, 1}});
+    return cells;
+  }
+  // The widened cone [k0·w − β', k0·w + 2α + β'] (k0 = first: the cone starts on its
+  // boundary) meets cells first − b … top. A course ψ of cell j comes from a heading θ of the
+  // cone with |ψ − θ| ≤ β' ≤ b·w, so θ lies in a cone cell within b cells of j: cells
+  // [max(j − b, first), min(j + b, last)].
+  const long top = first + ceil_to_long((2 * alpha_ + drift_) / cell_) - 1;
+  for (long j = first - b; j <= top; ++j) {
     const long lo = std::max(j - b, first), hi = std::min(j + b, last);
-    cells.push_back({j, {lo, hi - lo + 1}});
+    CourseCell c{j, {lo, hi - lo + 1}};
+    c.clipped_below = j == first - b && clip_below_ > 0;
+    c.clipped_above = j == top && clip_above_ < cell_;
+    cells.push_back(c);
   }
   return cells;
 }

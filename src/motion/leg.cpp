@@ -114,7 +114,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
                     PolygonSet& running) {
   const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
   const PolygonSet clip_box = box_set(merge(box_of(running), box_of(goal)).grown(1), 0);
-  const registration::HeadingCell cell = scene.grid().cell(c.cell);
+  const registration::HeadingCell cell = scene.grid().courses(c);
   const OuterSet* front_region = nullptr;  // fetched (and built) only when needed
   for (int i : cell_areas.areas) {
     if (i >= 0 && clip(scene.bounds().shadow_hull(i, c), cell_areas.around_running).empty()) continue;
@@ -274,7 +274,7 @@ LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   PolygonSet running = region_box;
   bool first_cell = true;
   for (const CourseCell& j : cells) {
-    const registration::HeadingCell cell = grid.cell(j.cell);
+    const registration::HeadingCell cell = grid.courses(j);
     const InnerSet& goal = scene.sets().slice(q.to, j.sensor).inner;
     const OuterSet o_out = forbidden_in(scene, out.forbidden_landmarks, j, box);
     running = geometry::intersection(running,

@@ -147,8 +147,10 @@ CourseCell key_of(const HeadingGrid& grid, const CellSpan& span) {
 /// The key of the sets of the commanded heading of cell k, reduced.
 CourseCell key_of(const HeadingGrid& grid, long k) { return key_of(grid, CellSpan{k, 1}); }
 /// `c` moved by `cells` cells, its sensor span with it.
-CourseCell shifted(const CourseCell& c, long cells) {
-  return {c.cell + cells, {c.sensor.first + cells, c.sensor.count}};
+CourseCell shifted(CourseCell c, long cells) {
+  c.cell += cells;
+  c.sensor.first += cells;
+  return c;
 }
 
 }  // namespace
@@ -264,7 +266,7 @@ InnerSet PrototypeSets::back(int c, const CourseCell& cell, const Vector& v) con
   return read(
       backs_, c, cell,
       [&](const CourseCell& k) {
-        return strong_backprojection(slice_copy(c, k.sensor).inner, problem_.grid().cell(k.cell), reach_);
+        return strong_backprojection(slice_copy(c, k.sensor).inner, problem_.grid().courses(k), reach_);
       },
       [&](const InnerSet& p) { return geometry::translated(p, v); });
 }
@@ -273,7 +275,7 @@ OuterSet PrototypeSets::front_region(int c, const CourseCell& cell, const Vector
   return read(
       front_regions_, c, cell,
       [&](const CourseCell& k) {
-        return motion::front_region(slice_copy(c, k.sensor).inner, problem_.grid().cell(k.cell), reach_,
+        return motion::front_region(slice_copy(c, k.sensor).inner, problem_.grid().courses(k), reach_,
                                     problem_.margin_m());
       },
       [&](const OuterSet& p) { return geometry::translated(p, v); });
@@ -344,7 +346,7 @@ const InnerSet& SetCache::goal_back(int i, const CourseCell& k) const {
     if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->back(c, cell, offset(i));
     // Clipping to the domain only removes points: still an inner set.
     return geometry::clipped(
-        strong_backprojection(slice(i, cell.sensor).inner, scene_.grid().cell(cell.cell), scene_.reach()),
+        strong_backprojection(slice(i, cell.sensor).inner, scene_.grid().courses(cell), scene_.reach()),
         detail::box_set(scene_.domain(), 0));
   });
 }
@@ -353,7 +355,7 @@ const OuterSet& SetCache::front_region(int i, const CourseCell& k) const {
   const CourseCell cell = scene_.grid().reduce(k);
   return lru_cached(front_regions_, CellKey{i, cell}, [&] {
     if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->front_region(c, cell, offset(i));
-    return motion::front_region(slice(i, cell.sensor).inner, scene_.grid().cell(cell.cell), scene_.reach(),
+    return motion::front_region(slice(i, cell.sensor).inner, scene_.grid().courses(cell), scene_.reach(),
                                 scene_.margin_m());
   });
 }

@@ -72,7 +72,8 @@ class Bounds {
   const Scene& scene_;
   std::vector<Box> reach_boxes_;
 
-  std::vector<Vec2> wback_hull_of(const std::vector<Vec2>& hull, long j) const;
+  std::vector<Vec2> wback_hull_of(const std::vector<Vec2>& hull,
+                                  const registration::HeadingCell& courses) const;
   template <class Key, class Value, class Compute>
   const Value& cached(std::map<Key, std::unique_ptr<Value>>& cache, const Key& key, Compute compute) const;
   // Sets of a span are keyed by the course cell {span.first, span}, reduced.

@@ -26,9 +26,10 @@ struct CellSpan {
 /// ψ = arg g, at the ground speed |g| ∈ [v − c, v + c]. The angle between v·u(θ) and g is at
 /// most asin(|w| / v) (largest when w ⟂ g), so |ψ − θ| ≤ β = asin(c / v_min), and every such
 /// course occurs. The sonar looks along θ, not ψ. So a leg's rays have the courses of the cone
-/// widened by β, and on a course ψ the sonar's heading is some θ ∈ [ψ − β, ψ + β] ∩ cone. With
-/// b = ⌈β / w⌉ whole cells, a course of cell j has its heading in the span S_j of the cone's
-/// cells within b of j. Then, per course cell j, the first-hit set G_j of DESIGN §2.5 with
+/// widened by β (β' ≥ β, to a millionth of a degree: the course cells that meet it, the first
+/// and last clipped to it), and on a course ψ the sonar's heading is some θ ∈ [ψ − β, ψ + β] ∩
+/// cone. With b = ⌈β' / w⌉ whole cells, a course of cell j has its heading in the span S_j of the
+/// cone's cells within b of j. Then, per course cell j, the first-hit set G_j of DESIGN §2.5 with
 ///  * the cone of cell j's courses for every backprojection (the rays' directions);
 ///  * the goal's INNER slice over S_j: P_in(S_j) ⊆ P_in(θ) for the true heading θ ∈ S_j, so a
 ///    ray that reaches it has the goal detected, whatever the heading;
@@ -37,17 +38,22 @@ struct CellSpan {
 ///    that may see one at t = 0;
 /// and BACKF = ⋂_j G_j over the widened cone's course cells. The departure sets (method 1) are
 /// seen at departure along the heading: ⋂ P_in over the cone's heading cells, as in still water.
-/// Rounding β up to whole cells only adds headings to each span: the inner slices shrink and
-/// the outer ones grow, so every set keeps its side. In still water (b = 0) S_j is cell j
+/// Rounding β up only adds courses and, to each span, headings: the inner slices and sets shrink
+/// and the outer ones grow, so every set keeps its side. In still water (b = 0) S_j is cell j
 /// itself, and nothing changes.
 struct CourseCell {
   long cell = 0;
   CellSpan sensor;
+  /// The first and last course cells of a cone in a current end where the widened cone does
+  /// (HeadingGrid::courses): their courses are a part of the cell.
+  bool clipped_below = false;
+  bool clipped_above = false;
 };
 
 /// A total order, for cache keys.
 inline bool operator<(const CourseCell& a, const CourseCell& b) {
-  return std::tie(a.cell, a.sensor.first, a.sensor.count) < std::tie(b.cell, b.sensor.first, b.sensor.count);
+  return std::tie(a.cell, a.sensor.first, a.sensor.count, a.clipped_below, a.clipped_above) <
+         std::tie(b.cell, b.sensor.first, b.sensor.count, b.clipped_below, b.clipped_above);
 }
 
 /// Cells [k·w, (k+1)·w] of internal angles (degrees counter-clockwise from East),
@@ -60,7 +66,7 @@ class HeadingGrid {
  public:
   /// Throws Error unless 0 < w ≤ 45, 360/w is an integer and 0 ≤ α < 90. `drift_deg` is β, the
   /// largest angle between the course and the heading in a current (0 in still water): it is
-  /// rounded up to b whole cells, b·w ≥ β.
+  /// rounded up to a millionth of a degree, β', and to b whole cells, b·w ≥ β'.
   HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_error_deg, double drift_deg = 0);
 
   /// Number of cells in a turn.
@@ -75,6 +81,9 @@ class HeadingGrid {
   registration::HeadingCell cell(long k) const;
   /// The headings of a span of cells, [first·w, (first + count)·w].
   registration::HeadingCell span(const CellSpan& s) const;
+  /// The courses of a course cell: its cell, or the part of it within the widened cone when
+  /// it is clipped.
+  registration::HeadingCell courses(const CourseCell& c) const;
   /// `c` turned by a whole number of turns so that its cell lies in [0, count()) (its sensor
   /// span moves with it).
   CourseCell reduce(const CourseCell& c) const;
@@ -87,10 +96,11 @@ class HeadingGrid {
   /// The cells (unreduced indices, in order) that meet [θd − α, θd + α] for the commanded
   /// heading of cell k. Over-covering the cone is sound: every true course lies in one.
   std::vector<long> cone_cells(long k) const;
-  /// The course cells of the commanded heading of cell k: the cone's cells widened by b on
-  /// each side (every course θ + δ, |δ| ≤ β, of a heading θ of the cone lies in one), each with
-  /// the cone cells within b of it — the headings whose course may lie in it. In still water
-  /// (b = 0), the cone's cells, each with itself.
+  /// The course cells of the commanded heading of cell k: the cells that meet the cone
+  /// widened by β' on each side, [θd − α − β', θd + α + β'] (every course θ + δ, |δ| ≤ β, of a
+  /// heading θ of the cone lies in one), the first and last clipped to it, each with the cone
+  /// cells within b of it — the headings whose course may lie in it. In still water, the cone's
+  /// cells, each with itself.
   std::vector<CourseCell> course_cells(long k) const;
 
  private:
@@ -98,7 +108,10 @@ class HeadingGrid {
   mpq_class alpha_;
   mpq_class offset_;  ///< α mod w: where in its cell a commanded heading lies
   long count_;
-  long drift_cells_ = 0;
+  mpq_class drift_;       ///< β', degrees
+  long drift_cells_ = 0;  ///< b = ⌈β' / w⌉
+  mpq_class clip_below_;  ///< where a clipped first course cell starts, from its cell's start
+  mpq_class clip_above_;  ///< where a clipped last course cell ends, from its cell's start
 };
 
 }  // namespace revisit::motion
