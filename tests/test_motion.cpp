@@ -584,9 +584,19 @@ TEST(HeadingGrid, InACurrentTheCoursesWidenByTheDriftInWholeCellsAndTheSonarKeep
     }
     const long k0 = cone.front();
     const std::vector<CourseCell> courses = drift.course_cells(k);
-    ASSERT_EQ(courses.size(), cone.size() + 4);
+    // Cells k0 − 2 … k0 + 5, the two with the whole cone as their span (k0 + 1, k0 + 2) merged.
+    ASSERT_EQ(courses.size(), cone.size() + 3);
     EXPECT_EQ(courses.front().cell, k0 - 2);
     EXPECT_EQ(courses.back().cell, cone.back() + 2);
+    long covered = 0;
+    for (std::size_t i = 0; i < courses.size(); ++i) {
+      covered += courses[i].count;
+      if (i > 0) EXPECT_EQ(courses[i].cell, courses[i - 1].cell + courses[i - 1].count);
+    }
+    EXPECT_EQ(covered, static_cast<long>(cone.size()) + 4);
+    EXPECT_EQ(courses[3].cell, k0 + 1);
+    EXPECT_EQ(courses[3].count, 2);
+    EXPECT_EQ(drift.courses(courses[3]).hi_deg, drift.cell(k0 + 2).hi_deg);
     // The widened cone is exactly [θd − α − 3°, θd + α + 3°]: its first and last course cells
     // are clipped to it, the others are whole cells.
     const mpq_class theta = drift.commanded_deg(k);
@@ -597,8 +607,8 @@ TEST(HeadingGrid, InACurrentTheCoursesWidenByTheDriftInWholeCellsAndTheSonarKeep
     for (std::size_t i = 1; i + 1 < courses.size(); ++i)
       EXPECT_EQ(drift.courses(courses[i]).lo_deg, drift.cell(courses[i].cell).lo_deg);
     for (const CourseCell& c : courses) {
-      // Every heading of the cone within b cells of the course cell, and no other.
-      const long lo = std::max(c.cell - 2, k0), hi = std::min(c.cell + 2, cone.back());
+      // Every heading of the cone within b cells of the course cells, and no other.
+      const long lo = std::max(c.cell - 2, k0), hi = std::min(c.cell + c.count - 1 + 2, cone.back());
       EXPECT_EQ(c.sensor.first, lo) << c.cell;
       EXPECT_EQ(c.sensor.count, hi - lo + 1) << c.cell;
     }

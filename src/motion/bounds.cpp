@@ -55,7 +55,7 @@ const std::vector<int>& Bounds::leg_forbidden(int from, int to, const Box& leg_b
 namespace {
 
 CourseCell key_of(const HeadingGrid& grid, const CellSpan& span) {
-  return grid.reduce(CourseCell{span.first, span});
+  return grid.reduce(CourseCell{span.first, 1, span});
 }
 
 }  // namespace

@@ -35,9 +35,11 @@ HeadingGrid::HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_err
   if (!(drift_deg >= 0 && drift_deg < 90))
     throw InternalError("heading grid: a drift angle of " + std::to_string(drift_deg) + " degrees");
   if (drift_deg > 0) {
-    // β' ≥ β (the double, already rounded up by its maker), a millionth of a degree: short
-    // rationals, and no wider than needed.
-    drift_ = mpq_class(ceil_to_long(mpq_class(drift_deg) * 1000000), 1000000);
+    // β' ≥ β (the double, already rounded up by its maker) on a grid of 2^-20 degrees (about a
+    // millionth): short rationals, no wider than needed, and every clipped course cell's ends
+    // exact doubles, as the interval cross-check wants them.
+    constexpr long kSteps = 1L << 20;
+    drift_ = mpq_class(ceil_to_long(mpq_class(drift_deg) * kSteps), kSteps);
     drift_.canonicalize();  // GMP's arithmetic and comparisons want lowest terms
     drift_cells_ = ceil_to_long(drift_ / cell_);
     // The cone [θd − α, θd + α] starts on a cell boundary (commanded_deg), so where the
@@ -45,13 +47,19 @@ HeadingGrid::HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_err
     clip_below_ = cell_ * drift_cells_ - drift_;
     const mpq_class top = 2 * alpha_ + drift_;  // from the cone's first cell's start
     clip_above_ = top - cell_ * (ceil_to_long(top / cell_) - 1);
+    // A sliver of a course cell (under 0.01°) stays whole, over-covering by that much (sound):
+    // the double-precision bounds step 1e-6 rad inside a cell's ends, and need the room.
+    const mpq_class sliver(1, 100);
+    if (cell_ - clip_below_ < sliver) clip_below_ = 0;
+    if (clip_above_ < sliver) clip_above_ = cell_;
   }
 }
 
 registration::HeadingCell HeadingGrid::courses(const CourseCell& c) const {
   registration::HeadingCell h = cell(c.cell);
   if (c.clipped_below) h.lo_deg = h.lo_deg + clip_below_;
-  if (c.clipped_above) h.hi_deg = cell_ * c.cell + clip_above_;
+  h.hi_deg = cell_ * (c.cell + c.count);
+  if (c.clipped_above) h.hi_deg = cell_ * (c.cell + c.count - 1) + clip_above_;
   return h;
 }
 
@@ -95,7 +103,12 @@ std::vector<CourseCell> HeadingGrid::course_cells(long k) const {
   const long first = cone.front(), last = cone.back(), b = drift_cells_;
   std::vector<CourseCell> cells;
   if (b == 0) {
-    for (long j : cone) cells.push_back({j, {j, 1}});
+    for (long j : cone) {
+      CourseCell c;
+      c.cell = j;
+      c.sensor = {j, 1};
+      cells.push_back(c);
+    }
     return cells;
   }
   // The widened cone [k0·w − β', k0·w + 2α + β'] (k0 = first: the cone starts on its
@@ -105,10 +118,18 @@ std::vector<CourseCell> HeadingGrid::course_cells(long k) const {
   const long top = first + ceil_to_long((2 * alpha_ + drift_) / cell_) - 1;
   for (long j = first - b; j <= top; ++j) {
     const long lo = std::max(j - b, first), hi = std::min(j + b, last);
-    CourseCell c{j, {lo, hi - lo + 1}};
-    c.clipped_below = j == first - b && clip_below_ > 0;
-    c.clipped_above = j == top && clip_above_ < cell_;
-    cells.push_back(c);
+    const CellSpan span{lo, hi - lo + 1};
+    if (!cells.empty() && cells.back().sensor.first == span.first &&
+        cells.back().sensor.count == span.count) {
+      ++cells.back().count;
+    } else {
+      CourseCell c;
+      c.cell = j;
+      c.sensor = span;
+      c.clipped_below = j == first - b && clip_below_ > 0;
+      cells.push_back(c);
+    }
+    cells.back().clipped_above = j == top && clip_above_ < cell_;
   }
   return cells;
 }

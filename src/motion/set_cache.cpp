@@ -142,7 +142,7 @@ namespace {
 
 /// The key of the sets of a span of headings: the course cell {first, span}, reduced.
 CourseCell key_of(const HeadingGrid& grid, const CellSpan& span) {
-  return grid.reduce(CourseCell{span.first, span});
+  return grid.reduce(CourseCell{span.first, 1, span});
 }
 /// The key of the sets of the commanded heading of cell k, reduced.
 CourseCell key_of(const HeadingGrid& grid, long k) { return key_of(grid, CellSpan{k, 1}); }

@@ -26,7 +26,7 @@ struct CellSpan {
 /// ψ = arg g, at the ground speed |g| ∈ [v − c, v + c]. The angle between v·u(θ) and g is at
 /// most asin(|w| / v) (largest when w ⟂ g), so |ψ − θ| ≤ β = asin(c / v_min), and every such
 /// course occurs. The sonar looks along θ, not ψ. So a leg's rays have the courses of the cone
-/// widened by β (β' ≥ β, to a millionth of a degree: the course cells that meet it, the first
+/// widened by β (β' ≥ β, to 2^-20 of a degree: the course cells that meet it, the first
 /// and last clipped to it), and on a course ψ the sonar's heading is some θ ∈ [ψ − β, ψ + β] ∩
 /// cone. With b = ⌈β' / w⌉ whole cells, a course of cell j has its heading in the span S_j of the
 /// cone's cells within b of j. Then, per course cell j, the first-hit set G_j of DESIGN §2.5 with
@@ -42,7 +42,8 @@ struct CellSpan {
 /// and the outer ones grow, so every set keeps its side. In still water (b = 0) S_j is cell j
 /// itself, and nothing changes.
 struct CourseCell {
-  long cell = 0;
+  long cell = 0;   ///< the first cell of its courses
+  long count = 1;  ///< how many cells of courses, [cell, cell + count)
   CellSpan sensor;
   /// The first and last course cells of a cone in a current end where the widened cone does
   /// (HeadingGrid::courses): their courses are a part of the cell.
@@ -52,8 +53,8 @@ struct CourseCell {
 
 /// A total order, for cache keys.
 inline bool operator<(const CourseCell& a, const CourseCell& b) {
-  return std::tie(a.cell, a.sensor.first, a.sensor.count, a.clipped_below, a.clipped_above) <
-         std::tie(b.cell, b.sensor.first, b.sensor.count, b.clipped_below, b.clipped_above);
+  return std::tie(a.cell, a.count, a.sensor.first, a.sensor.count, a.clipped_below, a.clipped_above) <
+         std::tie(b.cell, b.count, b.sensor.first, b.sensor.count, b.clipped_below, b.clipped_above);
 }
 
 /// Cells [k·w, (k+1)·w] of internal angles (degrees counter-clockwise from East),
@@ -66,7 +67,7 @@ class HeadingGrid {
  public:
   /// Throws Error unless 0 < w ≤ 45, 360/w is an integer and 0 ≤ α < 90. `drift_deg` is β, the
   /// largest angle between the course and the heading in a current (0 in still water): it is
-  /// rounded up to a millionth of a degree, β', and to b whole cells, b·w ≥ β'.
+  /// rounded up to 2^-20 of a degree, β', and to b whole cells, b·w ≥ β'.
   HeadingGrid(const mpq_class& cell_deg, const mpq_class& heading_error_deg, double drift_deg = 0);
 
   /// Number of cells in a turn.
@@ -81,7 +82,7 @@ class HeadingGrid {
   registration::HeadingCell cell(long k) const;
   /// The headings of a span of cells, [first·w, (first + count)·w].
   registration::HeadingCell span(const CellSpan& s) const;
-  /// The courses of a course cell: its cell, or the part of it within the widened cone when
+  /// The courses of a course cell: its cells, less what lies outside the widened cone when
   /// it is clipped.
   registration::HeadingCell courses(const CourseCell& c) const;
   /// `c` turned by a whole number of turns so that its cell lies in [0, count()) (its sensor
@@ -99,8 +100,11 @@ class HeadingGrid {
   /// The course cells of the commanded heading of cell k: the cells that meet the cone
   /// widened by β' on each side, [θd − α − β', θd + α + β'] (every course θ + δ, |δ| ≤ β, of a
   /// heading θ of the cone lies in one), the first and last clipped to it, each with the cone
-  /// cells within b of it — the headings whose course may lie in it. In still water, the cone's
-  /// cells, each with itself.
+  /// cells within b of it — the headings whose course may lie in it. Neighbours with the same
+  /// span are one course cell (in a strong current most see the whole cone): the first-hit
+  /// condition holds for every course of both, with the same slices, so one set over their
+  /// union is the intersection of theirs, at half the work. In still water, the cone's cells,
+  /// each with itself.
   std::vector<CourseCell> course_cells(long k) const;
 
  private:

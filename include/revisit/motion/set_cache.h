@@ -135,8 +135,8 @@ class SetCache {
   /// sensor span (outer): where the forbidden areas that cast shadows lie.
   const OuterSet& front_region(int i, const CourseCell& c) const;
   /// The same over grid cell k in still water: its directions and its own headings.
-  const InnerSet& goal_back(int i, long k) const { return goal_back(i, CourseCell{k, {k, 1}}); }
-  const OuterSet& front_region(int i, long k) const { return front_region(i, CourseCell{k, {k, 1}}); }
+  const InnerSet& goal_back(int i, long k) const { return goal_back(i, CourseCell{k, 1, {k, 1}}); }
+  const OuterSet& front_region(int i, long k) const { return front_region(i, CourseCell{k, 1, {k, 1}}); }
   /// Dep of landmark i at the commanded heading of cell k (inner): method 1 ⋂_j P_in over
   /// the cone's cells, method 2 A2D_in.
   const InnerSet& departure(int i, long k, DepartureMethod method) const;
