@@ -82,6 +82,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py)
   add_test(NAME include_layers_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+  # run_dives' log analysis on made-up dives (no MOOS-IvP needed): what must pass and fail.
+  add_test(NAME moos_run_dives_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/moos/run_dives --self-test)
 endif()
 
 # In the loop (tests/moos/run_dives): exported missions flown in the vendored MOOS-IvP helm,
