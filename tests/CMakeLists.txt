@@ -98,6 +98,6 @@ execute_process(COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/build-moos --print
                 OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(revisit_moos_missing EQUAL 0 AND Python3_Interpreter_FOUND)
   add_test(NAME moos_dives COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/moos/run_dives)
-  set_tests_properties(moos_dives PROPERTIES LABELS moos RUN_SERIAL TRUE TIMEOUT 2400 SKIP_RETURN_CODE 77)
+  set_tests_properties(moos_dives PROPERTIES LABELS moos RUN_SERIAL TRUE TIMEOUT 1800 SKIP_RETURN_CODE 77)
   message(STATUS "MOOS-IvP in ${REVISIT_MOOS_DIR}: test moos_dives (ctest -L moos)")
 endif()
