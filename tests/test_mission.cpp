@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -362,6 +363,179 @@ TEST_F(Mission, MethodTwoTimeoutsAllowForTheTurnOnTheSpot) {
   for (std::size_t i = 0; i < legs.size(); ++i)
     EXPECT_NEAR(legs[i].duration_s, plan.legs[i].duration_s[1] + (i == 0 ? 0 : 12.5), 5e-4)
         << "leg " << i + 1;
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 33, the exporter's items: the values of plan.json it turns into timeouts and capture
+// radii are checked against the map (as the planner writes them), its flags are bounded like a
+// map's fields, and what it copies into comments and Markdown is escaped.
+class ExportInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("revisit_export_input_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ifstream in(kSource + "/tests/data/mission/plan.json");
+    plan_ = nlohmann::json::parse(in);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  /// `revisit export` of `plan` (written to `name` in the scratch folder) with the Key West map.
+  revisit::testing::RunResult export_plan(const nlohmann::json& plan, const std::string& flags = "",
+                                          const std::string& name = "plan.json") {
+    std::ofstream(dir_ / name) << plan.dump(2);
+    return revisit::testing::run_revisit("export '" + (dir_ / name).string() + "' --map " + kSource +
+                                         "/maps/keywest.json --format moos-ivp " + flags + " --out " + out());
+  }
+  std::string out() const { return (dir_ / "mission").string(); }
+  fs::path dir_;
+  nlohmann::json plan_;
+};
+
+TEST_F(ExportInput, ThePlansValuesAreCheckedAgainstTheMap) {
+  ASSERT_EQ(export_plan(plan_).code, 0);  // the untampered plan exports
+  fs::remove_all(out());
+  struct Case {
+    const char* what;
+    const char* key;
+    nlohmann::json value;
+    const char* needle;
+  };
+  const std::vector<Case> cases{
+      // A 35 m leg's timeout of 1e30 s, and 1e308 written as a 63-digit number.
+      {"a timeout of 1e30 s",
+       "duration_s",
+       {7.232, 1e30},
+       "legs[1].duration_s: [7.232, 1e+30] s is not distance_m"},
+      {"a timeout of 1e308 s", "duration_s", {7.232, 1e308}, "legs[1].duration_s"},
+      {"a timeout shorter than the distance at the slowest speed",
+       "duration_s",
+       {7.232, 30},
+       "expected [7.232, 37.982]"},
+      {"negative distances",
+       "distance_m",
+       {-5, -10},
+       "legs[1].distance_m: [-5.0, -10.0] is not 0 <= min <= max"},
+      {"inverted distances", "distance_m", {34.183, 7.956}, "legs[1].distance_m"},
+      {"a distance of 1e30 m", "distance_m", {7.956, 1e30}, "four times the extent of map"},
+      {"a clearance of 1e30 m", "clearance_m", 1e30,
+       "legs[1].clearance_m: 1e+30 m is more than the sonar's range"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json p = plan_;
+    p["legs"][1][c.key] = c.value;
+    const auto r = export_plan(p);
+    EXPECT_EQ(r.code, 2) << c.what << "\n" << r.output;
+    EXPECT_NE(r.output.find("plan.json: legs[1]."), std::string::npos) << c.what << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << c.what << "\n" << r.output;
+    EXPECT_NE(r.output.find("give the plan.json that `revisit plan` wrote for this map"), std::string::npos)
+        << c.what << "\n"
+        << r.output;
+    EXPECT_FALSE(fs::exists(out())) << c.what;
+  }
+}
+
+TEST_F(ExportInput, FlagsAreBoundedLikeTheMapsFields) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"--speed-mps 1e308", "in [0.001, 1000], got 1e+308"},   // every timeout was 0.001 s
+      {"--speed-mps 5e-324", "in [0.001, 1000], got 5e-324"},  // wrote duration = inf
+      {"--speed-mps 0.0005", "in [0.001, 1000]"},
+      {"--depth-m 1e308", "in [0, 11000], got 1e+308"},
+      {"--lead-in-m 1e9", "in (0, 10000], got 1000000000"},
+      {"--lead-in-m 0", "in (0, 10000], got 0"},
+      {"--turn-s 1e12", "in [0, 86400]"},
+      {"--dive-timeout-s 1e12", "in [0, 86400]"},
+  };
+  for (const auto& [flag, needle] : cases) {
+    const auto r = export_plan(plan_, flag);
+    EXPECT_EQ(r.code, 2) << flag << "\n" << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << flag << "\n" << r.output;
+    // The message names the flag as it is typed.
+    EXPECT_NE(r.output.find("revisit: error: " + flag.substr(0, flag.find(' ')) + ": must be "),
+              std::string::npos)
+        << flag << "\n"
+        << r.output;
+    EXPECT_FALSE(fs::exists(out())) << flag;
+  }
+  // The bounds themselves are accepted.
+  EXPECT_EQ(export_plan(plan_, "--speed-mps 1000 --depth-m 11000").code, 0);
+}
+
+TEST_F(ExportInput, APathWithNewlinesStaysInItsComment) {
+  // Issue 33: a plan path containing newlines landed raw in the .bhv header, so a
+  // `Behavior = BHV_Waypoint {…}` block in the path became a live behaviour.
+  const std::string name = "p\nBehavior = BHV_Waypoint\n{\n  name = evil\n  points = 0,0\n}\n.json";
+  const auto good = export_plan(plan_);
+  ASSERT_EQ(good.code, 0) << good.output;
+  const std::string clean = file_text(dir_ / "mission" / "keywest.bhv");
+  fs::remove_all(out());
+  const auto r = export_plan(plan_, "", name);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string text = file_text(dir_ / "mission" / "keywest.bhv");
+  const auto count = [](const std::string& t, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = t.find(what); at != std::string::npos; at = t.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(text, "\nBehavior = "), count(clean, "\nBehavior = "));
+  EXPECT_NE(text.find("\\n  name = evil"), std::string::npos);  // escaped, inside the comment
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("evil") != std::string::npos) {
+      EXPECT_EQ(line.rfind("//", 0), 0u) << line;
+    }
+  const std::string sheet = file_text(dir_ / "mission" / "mission.md");
+  EXPECT_EQ(sheet.find("\n  name = evil"), std::string::npos);
+}
+
+TEST_F(ExportInput, IdsWithPipesAndHtmlAreEscapedInMissionMd) {
+  // Issue 33: ids with `|` or HTML landed raw in mission.md's table.
+  const std::string from = "OBSTRN_0226267F3B821CCC", id = "A|B<img src=x onerror=alert(1)>&_*";
+  std::ifstream in(kSource + "/maps/keywest.json");
+  nlohmann::json map = nlohmann::json::parse(in);
+  for (auto& l : map["landmarks"])
+    if (l["id"] == from) l["id"] = id;
+  std::ofstream(dir_ / "keywest.json") << map.dump(2);
+  nlohmann::json plan = plan_;
+  for (auto& l : plan["legs"]) {
+    if (l["from"] == from) l["from"] = id;
+    if (l["to"] == from) l["to"] = id;
+  }
+  std::ofstream(dir_ / "plan.json") << plan.dump(2);
+  const auto r =
+      revisit::testing::run_revisit("export " + (dir_ / "plan.json").string() + " --map " +
+                                    (dir_ / "keywest.json").string() + " --format moos-ivp --out " + out());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string sheet = file_text(dir_ / "mission" / "mission.md");
+  EXPECT_EQ(sheet.find("<img"), std::string::npos) << sheet;
+  EXPECT_NE(sheet.find("A\\|B&lt;img src=x onerror=alert(1)&gt;&amp;\\_\\*"), std::string::npos) << sheet;
+  // Every row of the legs table has as many cell separators (unescaped `|`) as its header.
+  const auto cells = [](const std::string& row) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < row.size(); ++i)
+      if (row[i] == '|' && (i == 0 || row[i - 1] != '\\')) ++n;
+    return n;
+  };
+  std::istringstream lines(sheet);
+  std::size_t header = 0, rows = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| leg |", 0) == 0)
+      header = cells(line);
+    else if (header && line.rfind("| ", 0) == 0) {
+      EXPECT_EQ(cells(line), header) << line;
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, plan["legs"].size());
+  // The .bhv has the id in its comments only, as it is (no control characters to escape).
+  const std::string bhv = file_text(dir_ / "mission" / "keywest.bhv");
+  std::istringstream bl(bhv);
+  for (std::string line; std::getline(bl, line);)
+    if (line.find("A|B") != std::string::npos) {
+      EXPECT_EQ(line.rfind("//", 0), 0u) << line;
+    }
 }
 
 }  // namespace

@@ -5,11 +5,13 @@
 #include <GeographicLib/UTMUPS.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "revisit/core/error.h"
+#include "revisit/io/user_file.h"
 
 namespace revisit::io {
 namespace {
@@ -157,6 +159,86 @@ Params with(Params p, const Params& more) {
 
 std::string point(const Vec2& p) { return num(p.x) + "," + num(p.y); }
 
+/// Text for a .bhv comment line: control characters and invalid UTF-8 as escapes, never
+/// shortened. A newline in a plan path or a name would end the comment, and the rest of the
+/// line would be read as MOOS syntax (a `Behavior = …` block in a path, a live behaviour).
+std::string comment(const std::string& s) { return printable(s, s.size()); }
+
+/// Text for mission.md prose and table cells: printable, and every character that Markdown or
+/// HTML would read as markup escaped (`|` would split a table cell, `<b>` would be a tag). An
+/// underscore inside a word stays as it is (CommonMark reads no emphasis there), so that ids
+/// like OBSTRN_0226… read and copy as they are.
+std::string md(const std::string& s) {
+  const std::string t = printable(s, s.size());
+  const auto word = [&t](std::size_t i) {
+    return i < t.size() && std::isalnum(static_cast<unsigned char>(t[i]));
+  };
+  std::string out;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '\\' || c == '`' || c == '|' || c == '*' || c == '[' || c == ']' || c == '~' ||
+             (c == '_' && !(i > 0 && word(i - 1) && word(i + 1))))
+      out += std::string("\\") + c;
+    else
+      out += c;
+  }
+  return out;
+}
+
+/// A Markdown code span of `s` (printable): fenced with one backtick more than its longest run
+/// of backticks, so that no backtick in a path ends it early (CommonMark; HTML is not read in
+/// a code span).
+std::string code(const std::string& s) {
+  const std::string t = printable(s, s.size());
+  std::size_t longest = 0, run = 0;
+  for (const char c : t) longest = std::max(longest, run = c == '`' ? run + 1 : 0);
+  const std::string fence(longest + 1, '`');
+  const bool pad = !t.empty() && (t.front() == '`' || t.back() == '`' || t.front() == ' ');
+  return fence + (pad ? " " : "") + t + (pad ? " " : "") + fence;
+}
+
+/// A round bound as it reads best in a message (1000, 0.001).
+std::string fixed_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// A flag's value within [lo, hi] (finite), else an error naming the flag and its bounds.
+void bounded(double v, double lo, double hi, bool lo_open, const std::string& name, const std::string& what) {
+  if (!(std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi))
+    throw Error(Parameter{name}, "must be " + what + " in " + (lo_open ? "(" : "[") + fixed_g(lo) + ", " +
+                                     fixed_g(hi) + "], got " + num(v));
+}
+
+/// How far any leg can travel to its detection on `map`: four times the extent of its
+/// features and the start, plus the sonar's range (the planner's rays are twice the domain's
+/// diameter), or the map's max_leg_length_m if larger. A bound to refuse nonsense, not a
+/// certificate.
+double reach_m(const Map& map) {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool any = false;
+  const auto add = [&](const Vec2& p) {
+    if (!any) x0 = x1 = p.x, y0 = y1 = p.y, any = true;
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  };
+  for (const Vec2& p : map.start.shape) add(p);
+  for (const Landmark& l : map.landmarks)
+    for (const Vec2& p : l.shape) add(p);
+  for (const Landmark& l : map.targets)
+    for (const Vec2& p : l.shape) add(p);
+  for (const Obstacle& o : map.obstacles)
+    for (const Vec2& p : o.polygon) add(p);
+  const double r = 4 * (std::hypot(x1 - x0, y1 - y0) + map.start.radius_m + map.sensor.range_max_m);
+  return std::max(r, map.motion.max_leg_length_m.value_or(0));
+}
+
 }  // namespace
 
 Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string& source,
@@ -165,21 +247,13 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
     throw Error(source + ": status: the plan file holds no plan (" +
                 (plan.reason.empty() ? "no_plan" : plan.reason) +
                 "); there is no mission to export: plan again (another map, method or heading cell)");
-  if (!(std::isfinite(o.speed_mps) && o.speed_mps > 0))
-    throw Error(Parameter{"speed_mps"}, "must be a finite speed > 0 (m/s), got " + num(o.speed_mps));
-  if (!(std::isfinite(o.depth_m) && o.depth_m >= 0))
-    throw Error(Parameter{"depth_m"},
-                "must be a finite depth >= 0 (metres, positive down), got " + num(o.depth_m));
-  if (!(std::isfinite(o.turn_s) && o.turn_s >= 0))
-    throw Error(Parameter{"turn_s"}, "must be a finite time >= 0 (seconds), got " + num(o.turn_s));
-  if (!(std::isfinite(o.lead_in_m) && o.lead_in_m > 0))
-    throw Error(
-        Parameter{"lead_in_m"},
-        "must be a finite distance > 0 (metres behind each departure point), got " + num(o.lead_in_m));
-  if (!(std::isfinite(o.dive_timeout_s) && o.dive_timeout_s >= 0))
-    throw Error(
-        Parameter{"dive_timeout_s"},
-        "must be a finite time >= 0 (seconds; 0: leg 1's longest duration), got " + num(o.dive_timeout_s));
+  // The flags' bounds are the map's where a map has the same field (motion.speed_mps).
+  bounded(o.speed_mps, 1e-3, 1e3, false, "speed_mps", "a speed (m/s, as a map's motion.speed_mps)");
+  bounded(o.depth_m, 0, 11000, false, "depth_m", "a depth (metres, positive down)");
+  bounded(o.turn_s, 0, 86400, false, "turn_s", "a time (seconds)");
+  bounded(o.lead_in_m, 0, 10000, true, "lead_in_m", "a distance (metres behind each departure point)");
+  bounded(o.dive_timeout_s, 0, 86400, false, "dive_timeout_s",
+          "a time (seconds; 0: leg 1's longest duration)");
   Mission m;
   m.turn_s = plan.method == 2 ? o.turn_s : 0;
   m.name = map.name;
@@ -205,13 +279,32 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
   std::vector<double> headings;
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
     const io::PlanLeg& l = plan.legs[i];
-    const std::string w = source + ": legs[" + std::to_string(i) + "]";
+    const std::string w = printable(source, source.size()) + ": legs[" + std::to_string(i) + "]";
     MissionLeg leg;
     leg.number = static_cast<int>(i) + 1;
     leg.from = io::node_name(map, l.from);
     leg.to = io::node_name(map, l.to);
     leg.heading_deg = l.heading_deg;
     headings.push_back(l.heading_deg);
+    // The bounds the timeouts come from, checked as the planner writes them (plan.json is
+    // the operator's input too): 0 <= min <= max within the map's reach, and durations that
+    // are the distances at the map's speed bounds, rounded outward to a millisecond.
+    const double d0 = l.distance_m[0], d1 = l.distance_m[1], reach = reach_m(map);
+    if (!(d0 >= 0 && d0 <= d1 && d1 > 0 && d1 <= reach))
+      throw Error(w + ".distance_m: [" + num(d0) + ", " + num(d1) +
+                  "] is not 0 <= min <= max with 0 < max <= " + fixed_g(std::round(reach)) +
+                  " m (four times the extent of map " + comment(map.source) +
+                  " plus the sonar's range); give the plan.json that `revisit plan` wrote for this map");
+    if (l.duration_s[1] > 0) {
+      const double v = map.motion.speed_mps, e = map.motion.speed_error;
+      const double t0 = std::floor(d0 / (v * (1 + e)) * 1e3) / 1e3,
+                   t1 = std::ceil(d1 / (v * (1 - e)) * 1e3) / 1e3;
+      if (!(std::fabs(l.duration_s[0] - t0) <= 1.01e-3 && std::fabs(l.duration_s[1] - t1) <= 1.01e-3))
+        throw Error(w + ".duration_s: [" + num(l.duration_s[0]) + ", " + num(l.duration_s[1]) +
+                    "] s is not distance_m [" + num(d0) + ", " + num(d1) + "] at the map's speed " + num(v) +
+                    " m/s +/- " + num(e * 100) + " % (expected [" + num(t0) + ", " + num(t1) +
+                    "] s); give the plan.json that `revisit plan` wrote for this map");
+    }
     leg.distance_max_m = l.distance_m[1];
     if (o.speed_mps == map.motion.speed_mps && l.duration_s[1] > 0) {
       leg.duration_min_s = l.duration_s[0];
@@ -235,6 +328,12 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
                     "relocates to (with clearance_m and from_landmark); plan again with this revisit "
                     "(`revisit plan`), which writes them");
       const io::Relocation& r = *l.relocation;
+      // The departure disk lies where the departure landmark is in the sonar's range.
+      if (!(r.clearance_m <= map.sensor.range_max_m))
+        throw Error(w + ".clearance_m: " + num(r.clearance_m) + " m is more than the sonar's range " +
+                    num(map.sensor.range_max_m) +
+                    " m, so no departure disk has it (the capture radius would be " + num(r.clearance_m / 2) +
+                    " m); give the plan.json that `revisit plan` wrote for this map");
       MissionRelocation rel;
       rel.point_local = r.point;
       rel.clearance_m = r.clearance_m;
@@ -281,7 +380,8 @@ std::string moos_behaviour_file(const Mission& m) {
   const int n = static_cast<int>(m.legs.size());
   std::string s;
   s += "//---------------------------------------------------------------------------------------\n";
-  s += "// revisit mission \"" + m.name + "\": " + std::to_string(n) + " legs, from " + m.plan_source + "\n";
+  s += "// revisit mission \"" + comment(m.name) + "\": " + std::to_string(n) + " legs, from " +
+       comment(m.plan_source) + "\n";
   s += "// Written by `revisit export --format moos-ivp` for pHelmIvP; mission.md beside it is the\n";
   s += "// operator's contract (helm domain, what the detector and the navigator post, the error\n";
   s += "// budget). Do not edit: each heading, point and timeout is what the plan was certified for.\n";
@@ -324,7 +424,7 @@ std::string moos_behaviour_file(const Mission& m) {
     char line[160];
     std::snprintf(line, sizeof line, "// %3d  %11s  %9s  ", l.number, num(l.helm_heading_deg).c_str(),
                   num(l.duration_max_s).c_str());
-    s += line + l.from + " -> " + l.to + "\n";
+    s += line + comment(l.from) + " -> " + comment(l.to) + "\n";
   }
   s += "//---------------------------------------------------------------------------------------\n\n";
   s += "initialize REVISIT_PHASE = dive\n";
@@ -375,10 +475,10 @@ std::string moos_behaviour_file(const Mission& m) {
     const int k = l.number;
     const std::string ks = std::to_string(k);
     if (const auto& r = l.relocation) {
-      s += "//----- relocate to leg " + ks + " (" + l.from + " -> " + l.to + "): departure point " +
-           point(r->point_helm) + " (helm x,y), clearance " + num(r->clearance_m) + " m, " + num(r->range_m) +
-           " m at " + num(r->bearing_deg) + " deg true from " + l.from + "'s " +
-           (r->reference == "point" ? "point" : "first vertex") + "\n";
+      s += "//----- relocate to leg " + ks + " (" + comment(l.from) + " -> " + comment(l.to) +
+           "): departure point " + point(r->point_helm) + " (helm x,y), clearance " + num(r->clearance_m) +
+           " m, " + num(r->range_m) + " m at " + num(r->bearing_deg) + " deg true from " + comment(l.from) +
+           "'s " + (r->reference == "point" ? "point" : "first vertex") + "\n";
       // The relocation, in two parts. First one waypoint behaviour (phase relocate) flies the leg's
       // line twice: out to a point two lead-ins behind the lead-in point (so that the
       // track following has converged on the line when it reaches the lead-in point), along the line (track
@@ -431,7 +531,7 @@ std::string moos_behaviour_file(const Mission& m) {
                                     {"duration_idle_decay", "false"},
                                     {"endflag", "REVISIT_ABORT = relocate" + ks + "_timeout"}}));
     }
-    s += "//----- leg " + ks + ": " + l.from + " -> " + l.to + "\n";
+    s += "//----- leg " + ks + ": " + comment(l.from) + " -> " + comment(l.to) + "\n";
     s += block("BHV_ConstantHeading", with(phase("leg" + ks + "_heading", "leg", k),
                                            {{"heading", num(l.helm_heading_deg)},
                                             {"peakwidth", "0"},
@@ -471,16 +571,16 @@ std::string moos_behaviour_file(const Mission& m) {
 
 std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
   const int n = static_cast<int>(m.legs.size());
-  std::string s = "# Mission " + m.name + " — operator's contract\n\n";
-  s += "From `" + m.plan_source + "` (method " + std::to_string(m.method) + "); behaviours in `" + bhv_name +
-       "` for MOOS-IvP's pHelmIvP, flown as written. Speed " + num(m.speed_mps) + " m/s (± " +
+  std::string s = "# Mission " + md(m.name) + " — operator's contract\n\n";
+  s += "From " + code(m.plan_source) + " (method " + std::to_string(m.method) + "); behaviours in " +
+       code(bhv_name) + " for MOOS-IvP's pHelmIvP, flown as written. Speed " + num(m.speed_mps) + " m/s (± " +
        num(m.speed_error * 100) + " %), depth " + num(m.depth_m) + " m, sonar " + num(m.sensor.range_min_m) +
        "–" + num(m.sensor.range_max_m) + " m, ±" + num(m.sensor.half_aperture_deg) + "°.\n\n";
 
   s += "## The helm\n\npHelmIvP's configuration block must have these domain lines (depth included; the "
        "course resolution holds every heading of the plan";
   s += m.heading_rounding_deg > 0 ? ", rounded by at most " + num(m.heading_rounding_deg) + "°" : " exactly";
-  s += "):\n\n```\nBehaviors = " + bhv_name + "\n";
+  s += "):\n\n```\nBehaviors = " + printable(bhv_name, bhv_name.size()) + "\n";
   for (const std::string& d : helm_domain(m)) s += d + "\n";
   s += "```\n\n";
   s += "**Start**: with the vehicle at the start point, post `MOOS_MANUAL_OVERRIDE = false` (it engages "
@@ -532,9 +632,9 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
        "| clearance (m) | from landmark |\n";
   s += "|---:|---|---|---:|---:|---:|---|---:|---|\n";
   for (const MissionLeg& l : m.legs) {
-    s += "| " + std::to_string(l.number) + " | " + l.from + " | " + l.to + " | " + num(l.helm_heading_deg) +
-         " | " + num(l.duration_max_s) + " | " + num(l.duration_min_s) + " – " + num(l.duration_max_s) +
-         " | ";
+    s += "| " + std::to_string(l.number) + " | " + md(l.from) + " | " + md(l.to) + " | " +
+         num(l.helm_heading_deg) + " | " + num(l.duration_max_s) + " | " + num(l.duration_min_s) + " – " +
+         num(l.duration_max_s) + " | ";
     if (const auto& r = l.relocation)
       s += fixed(r->point_helm.x, 3) + ", " + fixed(r->point_helm.y, 3) + " | " + num(r->clearance_m) +
            " | " + fixed(r->range_m, 3) + " m at " + fixed(r->bearing_deg, 3) + "° (" + r->reference +
@@ -564,7 +664,7 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
        "= none, and\nevery behaviour comes back. Do not set the variables by hand: completed behaviours are "
        "deleted by the\nhelm, so a restarted phase would run without its heading or its timeout.\n\n";
   s += "## Arrival\n\nThe first detection on leg " + std::to_string(n) + " is the target (" +
-       m.legs.back().to + "): REVISIT_PHASE = arrived, the vehicle stops and surfaces.\n";
+       md(m.legs.back().to) + "): REVISIT_PHASE = arrived, the vehicle stops and surfaces.\n";
   return s;
 }
 
