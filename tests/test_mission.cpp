@@ -303,6 +303,42 @@ TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
   }
 }
 
+TEST_F(Mission, APlanForACurrentTimesOutAtTheSlowestGroundSpeedAndSaysSo) {
+  // Real water (#27): plan.json's durations are over the ground; the export checks them in
+  // the plan's current, writes them as the timeouts, and mission.md names the current.
+  const revisit::Map m = map();
+  const fs::path planned = dir_ / "wet-plan", out = dir_ / "wet";
+  const auto p = revisit::testing::run_revisit("plan " + (dir_ / "keywest.json").string() +
+                                               " --current-mps 0.05 --quiet --out " + planned.string());
+  ASSERT_EQ(p.code, 0) << p.output;
+  const revisit::io::PlanFile wet = revisit::io::read_plan((planned / "plan.json").string(), m);
+  EXPECT_EQ(wet.parameters.current_mps, 0.05);
+  const auto r = revisit::testing::run_revisit("export " + (planned / "plan.json").string() +
+                                               " --format moos-ivp --depth-m 3 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<Flown> legs = flown_legs(read_bhv(file_text(out / "keywest.bhv")));
+  ASSERT_EQ(legs.size(), wet.legs.size());
+  const double slowest_ground = m.motion.speed_mps * (1 - m.motion.speed_error) - 0.05;
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    EXPECT_GE(legs[i].duration_s, wet.legs[i].distance_m[1] / slowest_ground) << i;
+    EXPECT_LT(legs[i].duration_s, wet.legs[i].distance_m[1] / slowest_ground + 0.002) << i;
+  }
+  EXPECT_NE(file_text(out / "mission.md").find("current of up to 0.05 m/s"), std::string::npos);
+  // Still-water durations in a plan that says 0.05 m/s are refused (exit 2), not flown.
+  std::string text = file_text(planned / "plan.json");
+  const std::size_t at = text.find("\"current_mps\": 0.05");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("\"current_mps\": 0.05").size(), "\"current_mps\": 0.0");
+  {
+    std::ofstream f(planned / "plan.json", std::ios::trunc);
+    f << text;
+  }
+  const auto refused = revisit::testing::run_revisit("export " + (planned / "plan.json").string() +
+                                                     " --format moos-ivp --out " + (dir_ / "wet2").string());
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("duration_s"), std::string::npos) << refused.output;
+}
+
 TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {
   const fs::path out = fs::temp_directory_path() / ("revisit_mission_no_plan_" + std::to_string(::getpid()));
   fs::remove_all(out);

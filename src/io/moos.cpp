@@ -262,6 +262,7 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
   m.speed_mps = o.speed_mps;
   m.speed_error = map.motion.speed_error;
   m.heading_error_deg = map.motion.heading_error_deg;
+  m.current_mps = plan.parameters.current_mps;
   m.depth_m = o.depth_m;
   // The dive ends a little above the commanded depth: a depth controller settles from above.
   m.depth_tolerance_m = std::max(0.25, 0.02 * o.depth_m);
@@ -303,13 +304,17 @@ Mission make_mission(const Map& map, const io::PlanFile& plan, const std::string
                   " m (four times the extent of map " + comment(map.source) +
                   " plus the sonar's range); give the plan.json that `revisit plan` wrote for this map");
     if (l.duration_s[1] > 0) {
-      const double v = map.motion.speed_mps, e = map.motion.speed_error;
-      const double t0 = std::floor(d0 / (v * (1 + e)) * 1e3) / 1e3,
-                   t1 = std::ceil(d1 / (v * (1 - e)) * 1e3) / 1e3;
+      // Over the ground, in the plan's current (as the planner writes them).
+      Motion ground = map.motion;
+      ground.current_mps = current;
+      const double t0 = std::floor(d0 / ground.fastest_ground_speed_mps() * 1e3) / 1e3,
+                   t1 = std::ceil(d1 / ground.slowest_ground_speed_mps() * 1e3) / 1e3;
       if (!(std::fabs(l.duration_s[0] - t0) <= 1.01e-3 && std::fabs(l.duration_s[1] - t1) <= 1.01e-3))
         throw Error(w + ".duration_s: [" + num(l.duration_s[0]) + ", " + num(l.duration_s[1]) +
-                    "] s is not distance_m [" + num(d0) + ", " + num(d1) + "] at the map's speed " + num(v) +
-                    " m/s +/- " + num(e * 100) + " % (expected [" + num(t0) + ", " + num(t1) +
+                    "] s is not distance_m [" + num(d0) + ", " + num(d1) + "] at the map's speed " +
+                    num(map.motion.speed_mps) + " m/s +/- " + num(map.motion.speed_error * 100) + " %" +
+                    (current > 0 ? " in a current of " + num(current) + " m/s" : std::string()) +
+                    " (expected [" + num(t0) + ", " + num(t1) +
                     "] s); give the plan.json that `revisit plan` wrote for this map");
     }
     leg.distance_max_m = l.distance_m[1];
@@ -622,6 +627,17 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
        "shape) minus\n  range·(sin, cos)(compass + bearing). plan.json's `from_landmark` gives the departure "
        "point the same\n  way: `range_m` at `bearing_deg` (true) from the reference point.\n\n";
 
+  s += "## The water\n\n";
+  s += m.current_mps > 0
+           ? "The plan is certified for a current of up to " + num(m.current_mps) +
+                 " m/s in any direction, constant during a leg: the legs' timeouts are at the slowest "
+                 "speed over the ground, " +
+                 num(m.speed_mps * (1 - m.speed_error) - m.current_mps) +
+                 " m/s. Do not fly it in a stronger current.\n\n"
+           : std::string(
+                 "The plan is certified for still water (`plan --current-mps 0`): a current turns the "
+                 "vehicle's course away from its heading, and no leg is then certified. Plan with "
+                 "`--current-mps` for the water you fly in.\n\n");
   s += "## What α = ±" + num(m.heading_error_deg) + "° must cover\n\n";
   s += "The compass error **plus** the heading-control error (how far the vehicle's heading strays from the "
        "commanded\none on a leg, turns included)";
@@ -655,12 +671,12 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
        "vehicle stops, holds its heading and surfaces.\n\n";
   s += "- `dive_timeout`: the vehicle did not reach " + num(m.depth_m - m.depth_tolerance_m) + " m within " +
        num(m.dive_timeout_s) + " s of the start: check the depth control.\n";
-  s +=
-      "- `legK_timeout`: leg K's goal was not detected within its timeout. An assumption of the plan "
-      "failed\n  (compass worse than ±" +
-      num(m.heading_error_deg) + "°, speed below " + num(m.speed_mps * (1 - m.speed_error)) +
-      " m/s, a current, a missed detection, a landmark\n  not where the chart says, a relocation outside its "
-      "clearance). The vehicle no longer knows where it is.\n";
+  s += "- `legK_timeout`: leg K's goal was not detected within its timeout. An assumption of the plan "
+       "failed\n  (compass worse than ±" +
+       num(m.heading_error_deg) + "°, speed below " + num(m.speed_mps * (1 - m.speed_error)) + " m/s, " +
+       (m.current_mps > 0 ? "a current above " + num(m.current_mps) + " m/s" : std::string("a current")) +
+       ", a missed detection, a landmark\n  not where the chart says, a relocation outside its "
+       "clearance). The vehicle no longer knows where it is.\n";
   s += "- `relocateK_timeout`: the relocation to leg K's departure point took longer than its limit (the "
        "fix was lost\n  or the vehicle could not get within the capture radius).\n\n";
   s += "After any abort: take a GPS fix and recover the vehicle or bring it back to the start point; report "

@@ -63,6 +63,7 @@ struct Mission {
   double speed_mps = 1;     ///< commanded speed
   double speed_error = 0;   ///< relative speed error of the map
   double heading_error_deg = 0;  ///< α of the map
+  double current_mps = 0;        ///< the current the plan is certified for (plan.json)
   double depth_m = 0;            ///< commanded depth while the legs are flown
   double depth_tolerance_m = 0;  ///< the dive ends when NAV_DEPTH >= depth_m − this
   double turn_s = 0;             ///< method 2: time allowed for the turn on the spot
