@@ -86,7 +86,8 @@ add_library(revisit_motion STATIC
   src/motion/scene.cpp
   src/motion/set_cache.cpp
   src/motion/bounds.cpp
-  src/motion/leg.cpp)
+  src/motion/leg.cpp
+  src/motion/sweep.cpp)
 target_link_libraries(revisit_motion PUBLIC revisit_registration)
 revisit_target_options(revisit_motion)
 

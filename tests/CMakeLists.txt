@@ -23,6 +23,7 @@ endfunction()
 set(REVISIT_SLOW_test_planning
   "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*")
 set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*")
+set(REVISIT_SLOW_test_miss "TimeoutRegion.*:MissRate.*")
 set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*")
 set(REVISIT_SLOW_test_interval_sets "PolygonSlice.CShape*:PolygonSlice.Star*")
 set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*")
@@ -46,6 +47,7 @@ add_dependencies(test_cli revisit)
 revisit_test(test_sim revisit_sim revisit_planning revisit_io)
 add_dependencies(test_sim revisit)
 revisit_test(test_sim_plans revisit_sim revisit_planning revisit_io)
+revisit_test(test_miss revisit_sim revisit_planning revisit_io)
 
 # Bad maps and bad command lines against the executable, and against its sanitizer build
 # (ASan + UBSan) when ${REVISIT_ASAN_BINARY} exists: scripts/test builds only the `revisit`

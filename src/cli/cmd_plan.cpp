@@ -60,7 +60,8 @@ struct PlanCliOptions {
   double time_limit_s = 0;            ///< --time-limit-s (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
   bool html = false;
-  bool quiet = false;  ///< --quiet: no progress lines
+  bool quiet = false;        ///< --quiet: no progress lines
+  bool miss_robust = false;  ///< --miss-robust: plan only with miss-robust legs
 };
 
 std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
@@ -73,6 +74,7 @@ io::PlanFile plan_file(const motion::Scene& scene, const planning::Plan& plan, c
                   scene.tol_m(),        o.margin_m,
                   o.relocation_error_m, static_cast<long long>(o.memory_mb),
                   o.full_graph,         scene.map().motion.current_mps};
+  f.parameters.miss_robust = o.miss_robust;
   return f;
 }
 
@@ -107,13 +109,21 @@ void warn_relocations(const motion::Scene& scene, const planning::Plan& plan, do
 }
 
 void print_table(const motion::Scene& scene, const planning::Plan& plan) {
-  std::printf("%-8s %-8s %12s %14s %12s %19s %19s\n", "from", "to", "heading_deg", "departure_m2",
-              "clearance_m", "distance_m", "duration_s");
-  for (const planning::Leg& leg : plan.legs)
-    std::printf("%-8s %-8s %12.2f %14.3f %12s %8.1f .. %7.1f %8.1f .. %7.1f\n",
+  std::printf("%-8s %-8s %12s %14s %12s %19s %19s  %s\n", "from", "to", "heading_deg", "departure_m2",
+              "clearance_m", "distance_m", "duration_s", "miss_robust");
+  int robust = 0;
+  for (const planning::Leg& leg : plan.legs) {
+    robust += leg.miss_robust;
+    std::printf("%-8s %-8s %12.2f %14.3f %12s %8.1f .. %7.1f %8.1f .. %7.1f  %s\n",
                 node_id(scene, leg.from).c_str(), node_id(scene, leg.to).c_str(), leg.heading_deg,
                 leg.departure_area_m2, leg.from < 0 ? "-" : fixed(leg.clearance_m, 3).c_str(),
-                leg.distance_m[0], leg.distance_m[1], leg.duration_s[0], leg.duration_s[1]);
+                leg.distance_m[0], leg.distance_m[1], leg.duration_s[0], leg.duration_s[1],
+                leg.miss_robust ? "yes" : ("no (a miss may detect " + leg.miss_risk + ")").c_str());
+  }
+  std::printf(
+      "%d of %zu legs are miss-robust (a missed goal then ends in a timeout, never in a wrong "
+      "association)\n",
+      robust, plan.legs.size());
   if (plan.tour.size() > 1) {
     std::string tour;
     for (int t : plan.tour) tour += (tour.empty() ? "" : " -> ") + scene.landmark(t).id;
@@ -182,6 +192,13 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
       dp.insert(dp.end(), p.begin(), p.end());
       layers.add_point(leg.departure_point, dp);
     }
+    // Where the vehicle may be at the leg's timeout (issue #28): an outer set.
+    io::Properties tr{{"layer", "timeout_region"},
+                      {"side", "outer"},
+                      {"duration_max_s", leg.duration_s[1]},
+                      {"miss_robust", leg.miss_robust ? "yes" : "no"}};
+    tr.insert(tr.end(), p.begin(), p.end());
+    layers.add_polygon_set(leg.written_timeout_region, tr);
     io::Properties l{{"layer", "leg"},
                      {"distance_min_m", leg.distance_m[0]},
                      {"distance_max_m", leg.distance_m[1]},
@@ -317,6 +334,7 @@ std::unique_ptr<Search> prepare(const PlanCliOptions& o) {
   options.relocation_error_m = o.relocation_error_m;
   options.in_order = o.in_order;
   options.memory_mb = static_cast<std::size_t>(o.memory_mb);
+  options.miss_robust = o.miss_robust;
   s->progress = std::make_shared<Progress>(o.quiet);
   options.progress = [progress = s->progress](int evaluated, int valid, int candidates, double seconds) {
     g_done = evaluated, g_found = valid;
@@ -510,6 +528,11 @@ void add_plan(CLI::App& app, Runner& run) {
   sub->add_option("--simulate", o->simulate,
                   "then simulate the plan: trajectories per leg (0: no simulation, at most 1000000)")
       ->check(CLI::Range(0, 1000000));
+  sub->add_flag(
+      "--miss-robust", o->miss_robust,
+      "plan only with miss-robust legs: should a leg's goal be missed, nothing else can be detected "
+      "(nor an obstacle entered) before its timeout, so a miss ends in a timeout, never in a wrong "
+      "association");
   sub->add_flag("--html", o->html,
                 "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });

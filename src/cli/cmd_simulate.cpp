@@ -36,6 +36,7 @@ struct SimulateCliOptions {
   std::optional<double> current_mps;      ///< --current-mps (nothing: the plan's)
   std::vector<double> current_xy;         ///< replay: the current met, m/s East and North
   std::optional<double> water_speed_mps;  ///< replay: the speed through the water
+  double miss_rate = 0;                   ///< --miss-rate: each goal missed with this probability
 };
 
 /// The current a simulation meets: --current-mps, or the one the plan is certified for.
@@ -250,6 +251,9 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
   options.first_dive = o.first_dive;
   options.switch_at_detection = o.switch_at_detection;
   options.current_mps = water_current_mps(map, plan, o.current_mps);
+  if (!(o.miss_rate >= 0 && o.miss_rate <= 1))
+    throw Error("--miss-rate: must be a probability in [0, 1] (got " + shortest(o.miss_rate) + "); e.g. 0.1");
+  options.miss_rate = o.miss_rate;
   const auto started = std::chrono::steady_clock::now();
   const sim::DiveReport report = sim::simulate_dives(map, plan, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -282,7 +286,22 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
               report.dives, seconds, report.seed, rule, report.dives - report.failed, report.failed,
               100.0 * static_cast<double>(report.failed) / static_cast<double>(report.dives),
               out.final_path("dives.local.geojson").string().c_str());
-  return report.failed == 0 ? 0 : 1;
+  if (o.miss_rate <= 0) return report.failed == 0 ? 0 : 1;
+  // With misses a dive may end short of the target: what matters is how.
+  const auto share = [&](long n) {
+    return fixed(100.0 * static_cast<double>(n) / static_cast<double>(report.dives), 1);
+  };
+  const long reached = report.ended(sim::DiveEnd::Reached),
+             aborted = report.ended(sim::DiveEnd::CertifiedAbort),
+             wrong = report.ended(sim::DiveEnd::WrongAssociation),
+             other = report.ended(sim::DiveEnd::OtherFailure);
+  std::printf(
+      "miss rate %s: %ld goals missed; %ld dives reached the target (%s %%), %ld ended in a certified "
+      "abort (timeout or a detection outside the goal's window: %s %%), %ld in a wrong association "
+      "(%s %%), %ld in another failure (%s %%)\n",
+      shortest(o.miss_rate).c_str(), report.misses, reached, share(reached).c_str(), aborted,
+      share(aborted).c_str(), wrong, share(wrong).c_str(), other, share(other).c_str());
+  return wrong == 0 && other == 0 ? 0 : 1;
 }
 
 int run_simulate(const SimulateCliOptions& o) {
@@ -292,10 +311,10 @@ int run_simulate(const SimulateCliOptions& o) {
                 "); each trajectory is simulated and drawn, and a million already bounds the failure rate "
                 "to about 1e-6; use e.g. 2000");
   const io::PlanFile plan = io::read_plan(o.plan, map);
-  if (o.dives || o.switch_at_detection || o.first_dive != 0) {
+  if (o.dives || o.switch_at_detection || o.first_dive != 0 || o.miss_rate != 0) {
     if (o.leg >= 0 || !o.point.empty())
       throw Error("--dive: flies whole dives; --leg and --point replay one leg: give one or the other");
-    if (!o.dives) throw Error("--switch-at-detection and --first-dive go with --dive N");
+    if (!o.dives) throw Error("--switch-at-detection, --first-dive and --miss-rate go with --dive N");
     return run_dives(map, plan, o);
   }
   if (o.leg >= 0 || !o.point.empty()) return run_replay(map, plan, o);
@@ -399,6 +418,10 @@ void add_simulate(CLI::App& app, Runner& run) {
                   "circle (default: the current the plan is certified for)");
   sub->add_option("--current-xy", o->current_xy, "replay: the current met, m/s East and North")->expected(2);
   sub->add_option("--water-speed-mps", o->water_speed_mps, "replay: the speed through the water, m/s");
+  sub->add_option("--miss-rate", o->miss_rate,
+                  "with --dive: each leg's goal is missed with this probability, independently; the leg runs "
+                  "on to its timeout or another detection (exit 1 on any wrong association)")
+      ->capture_default_str();
   sub->add_flag(
       "--switch-at-detection", o->switch_at_detection,
       "with --dive: the naive rule, turn to the next heading at the first detection (no relocation)");

@@ -213,7 +213,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     const json& p = j.at("parameters");
     r.keys(p, "parameters",
            {"heading_cell_deg", "k", "tol_m", "margin_m", "relocation_error_m", "memory_mb", "full_graph",
-            "sensor", "motion"});
+            "sensor", "motion", "miss_robust"});
     PlanParameters& q = plan.parameters;
     for (const auto& [key, value] :
          {std::pair{"heading_cell_deg", &q.heading_cell_deg}, std::pair{"tol_m", &q.tol_m},
@@ -228,6 +228,12 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
         r.fail("parameters.full_graph", "must be true or false",
                "give a plan.json written by `revisit plan`");
       q.full_graph = p.at("full_graph").get<bool>();
+    }
+    if (p.contains("miss_robust")) {
+      if (!p.at("miss_robust").is_boolean())
+        r.fail("parameters.miss_robust", "must be true or false",
+               "give a plan.json written by `revisit plan`");
+      q.miss_robust = p.at("miss_robust").get<bool>();
     }
     if (p.contains("sensor"))
       r.keys(p.at("sensor"), "parameters.sensor", {"range_min_m", "range_max_m", "half_aperture_deg"});
@@ -333,7 +339,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     PlanLeg leg;
     r.keys(l, w,
            {"from", "to", "heading_deg", "departure", "departure_area_m2", "distance_m", "duration_s",
-            "departure_point", "clearance_m", "from_landmark"});
+            "departure_point", "clearance_m", "from_landmark", "timeout_region", "miss_robust", "miss_risk"});
     const std::string from = r.id(r.member(l, w, "from"), w + ".from");
     const std::string to = r.id(r.member(l, w, "to"), w + ".to");
     auto known = [&](const std::string& id, const std::string& where) {
@@ -446,6 +452,46 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
       if (!(leg.duration_s[0] >= 0 && leg.duration_s[0] <= leg.duration_s[1]))
         r.fail(w + ".duration_s", "is not 0 <= min <= max", "give a plan.json written by `revisit plan`");
     }
+    if (l.contains("timeout_region")) {
+      const json& t = l.at("timeout_region");
+      r.keys(t, w + ".timeout_region", {"type", "coordinates"});
+      if (r.text(r.member(t, w + ".timeout_region", "type"), w + ".timeout_region.type") != "MultiPolygon")
+        r.fail(w + ".timeout_region.type", "must be \"MultiPolygon\"",
+               "write the timeout region as a GeoJSON MultiPolygon in local metres");
+      leg.timeout_region = r.multipolygon(t, w + ".timeout_region");
+      if (leg.timeout_region.empty())
+        r.fail(w + ".timeout_region", "is empty",
+               "a leg's timeout region holds where its timeout may find it");
+      for (std::size_t p = 0; p < leg.timeout_region.size(); ++p)
+        if (leg.timeout_region[p].outer.size() < 3)
+          r.fail(w + ".timeout_region.coordinates[" + std::to_string(p) + "]",
+                 "has an outer ring of fewer than 3 distinct positions",
+                 "give a plan.json written by `revisit plan`");
+      if (!(leg.duration_s[1] > 0))
+        r.fail(w + ".timeout_region", "is given without a duration_s [min, max > 0] (the timeout it is for)",
+               "give a plan.json written by `revisit plan`");
+    }
+    if (l.contains("miss_robust")) {
+      const json& m = l.at("miss_robust");
+      if (!m.is_boolean())
+        r.fail(w + ".miss_robust", "is not true or false (got " + Reader::type_of(m) + ")",
+               "give a plan.json written by `revisit plan`");
+      leg.miss_robust = m.get<bool>();
+    }
+    if (l.contains("miss_risk")) {
+      if (leg.miss_robust.value_or(true))
+        r.fail(w + ".miss_risk", "is given but the leg is not marked \"miss_robust\": false",
+               "give a plan.json written by `revisit plan`");
+      leg.miss_risk = r.id(l.at("miss_risk"), w + ".miss_risk");
+      bool obstacle = false;
+      for (const Obstacle& o : map.obstacles) obstacle = obstacle || o.id == leg.miss_risk;
+      if (!obstacle && index_of(map, leg.miss_risk) == -2)
+        r.fail(w + ".miss_risk", "\"" + leg.miss_risk + "\" is no landmark nor obstacle of map " + map.source,
+               "simulate the plan with the map it was made for");
+    }
+    if (plan.parameters.miss_robust && leg.miss_robust != std::optional<bool>(true))
+      r.fail(w + ".miss_robust", "must be true in a plan made with parameters.miss_robust",
+             "give a plan.json written by `revisit plan --miss-robust`");
     plan.legs.push_back(std::move(leg));
   }
   if (!plan.found && !plan.legs.empty())
@@ -522,6 +568,7 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
                        {"range_max_m", map.sensor.range_max_m},
                        {"half_aperture_deg", map.sensor.half_aperture_deg}}},
                      {"motion", motion}};
+  if (p.miss_robust) j["parameters"]["miss_robust"] = true;  // omitted otherwise, as plans always were
   json legs = json::array();
   for (const PlanLeg& leg : plan.legs) {
     json l = {{"from", node_name(map, leg.from)},
@@ -531,6 +578,9 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
               {"departure_area_m2", leg.departure_area_m2},
               {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
               {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}};
+    if (!leg.timeout_region.empty()) l["timeout_region"] = multipolygon(leg.timeout_region);
+    if (leg.miss_robust) l["miss_robust"] = *leg.miss_robust;
+    if (!leg.miss_risk.empty()) l["miss_risk"] = leg.miss_risk;
     if (const auto& c = leg.relocation) {
       l["departure_point"] = {c->point.x, c->point.y};
       l["clearance_m"] = c->clearance_m;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/geometry/shapes.h"
 
 namespace revisit::planning::detail {
 namespace {
@@ -68,6 +69,33 @@ std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonS
   if (scene.reach().bounded) far = std::min(far, scene.reach().length_m);
   // Not before it enters an outer slice.
   return {min_distance(from_set, geometry::join_all(outer)), far};
+}
+
+PolygonSet leg_start_region(const motion::Scene& scene, int from, const InnerSet& departure,
+                            const Vec2& departure_point, double clearance_m, double relocation_error_m) {
+  if (from < 0) {
+    if (!scene.start_outer()->is_empty()) return scene.start_outer();
+    const Point s = scene.start_point();
+    return PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));
+  }
+  if (relocation_error_m <= 0 || !(clearance_m > 0)) return departure;
+  // The tangent polygon holds the disk (outer).
+  const Polygon disk =
+      geometry::disk(geometry::exact_point(departure_point), clearance_m, scene.tol_m()).outer.get();
+  return geometry::join(departure, PolygonSet(disk));
+}
+
+LegTimes leg_times(const motion::Scene& scene, const PolygonSet& from_set, int to, long cell) {
+  const double slowest = scene.map().motion.slowest_ground_speed_mps(),
+               fastest = scene.map().motion.fastest_ground_speed_mps();
+  // Bounds rounded outward to a millimetre and a millisecond: still bounds, and the last
+  // bits of the doubles they come from (which may depend on earlier exact work) vanish.
+  const std::array<double, 2> d = distance_bounds(scene, from_set, to, cell);
+  LegTimes t;
+  t.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
+  t.duration_s = {std::floor(t.distance_m[0] / fastest * 1e3) / 1e3,
+                  std::ceil(t.distance_m[1] / slowest * 1e3) / 1e3};
+  return t;
 }
 
 }  // namespace revisit::planning::detail

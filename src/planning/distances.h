@@ -21,4 +21,21 @@ double min_distance(const PolygonSet& a, const PolygonSet& b);
 std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonSet& from_set, int to,
                                       long cell);
 
+/// The region a leg may start from, for its times, its timeout region and its miss check: the
+/// start set (a micrometre box at a point start) for the start leg; else the departure set,
+/// joined with the outer polygon of the departure point's clearance disk when the relocation
+/// error is > 0 (that disk lies in Dep ∩ BACKF, not always in the eroded departure set, and a
+/// certified relocation lands in it).
+PolygonSet leg_start_region(const motion::Scene& scene, int from, const InnerSet& departure,
+                            const Vec2& departure_point, double clearance_m, double relocation_error_m);
+
+/// A leg's travel bounds to the goal's detection, rounded outward to a millimetre, and its
+/// durations at the ground speeds, rounded outward to a millisecond (plan.json distance_m and
+/// duration_s).
+struct LegTimes {
+  std::array<double, 2> distance_m{};
+  std::array<double, 2> duration_s{};
+};
+LegTimes leg_times(const motion::Scene& scene, const PolygonSet& from_set, int to, long cell);
+
 }  // namespace revisit::planning::detail

@@ -1,5 +1,7 @@
 #include "edge_store.h"
 
+#include "distances.h"
+
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +18,7 @@
 #include "revisit/geometry/clearance.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/motion/leg.h"
+#include "revisit/motion/sweep.h"
 
 namespace revisit::planning {
 namespace detail {
@@ -89,6 +92,33 @@ geometry::Disk departure_disk(const motion::Scene& scene, const Query& query, lo
   return *disk;
 }
 
+/// With --miss-robust: whether the link at `cell` (its departure set `departure`) is
+/// miss-robust — the leg's start region (planning/distances.h, with the departure disk when the
+/// relocation error is > 0), its timeout (duration_s[1], as the plan writes it) and
+/// motion::miss_check, as add_legs computes them. Without the option, true. A link that is not
+/// robust is recorded in `record` (the first one's risk) for the no-plan reason.
+template <class Query>
+bool robust_link(const motion::Scene& scene, const Query& query, long cell, const InnerSet& departure,
+                 EdgeResult& record) {
+  if (!query.options->miss_robust) return true;
+  const motion::LegQuery q = query(cell);
+  const int from = q.from ? *q.from : -1;
+  Vec2 point;
+  double clearance = 0;
+  if (q.from && q.relocation_error_m > 0) {
+    const geometry::Disk disk = departure_disk(scene, query, cell, departure);
+    point = disk.centre, clearance = disk.radius_m;
+  }
+  const PolygonSet from_set =
+      detail::leg_start_region(scene, from, departure, point, clearance, q.relocation_error_m);
+  const detail::LegTimes times = detail::leg_times(scene, from_set, q.to, cell);
+  const motion::MissCheck miss = motion::miss_check(scene, q.from, q.to, from_set, cell, times.duration_s[1]);
+  if (miss.robust) return true;
+  if (!record.lost_robustness) record.miss_risk = miss.risk;
+  record.lost_robustness = true;
+  return false;
+}
+
 /// The rank of `cell` among the candidates.
 long rank_of(const std::vector<std::pair<double, long>>& candidates, long cell) {
   const auto it =
@@ -138,6 +168,7 @@ void largest_link(const motion::Scene& scene, const std::vector<std::pair<double
     if (leg.departure->is_empty()) continue;
     FT area = geometry::area(leg.departure);
     if (!best.valid || area > best_area) {
+      if (!robust_link(scene, query, k, leg.departure, best)) continue;
       keep(k, std::move(leg.departure), best);
       best_area = std::move(area);
     }
@@ -176,8 +207,9 @@ void widest_clearance(const motion::Scene& scene, const std::vector<std::pair<do
     if (leg.departure->is_empty()) continue;
     const geometry::Disk disk = departure_disk(scene, query, k, leg.departure);
     // Ties to the lower rank: the order above is by bound, not by rank.
-    if (disk.radius_m > best.clearance_m ||
-        (disk.radius_m == best.clearance_m && static_cast<long>(rank) < rank_of(candidates, best.cell)))
+    if ((disk.radius_m > best.clearance_m ||
+         (disk.radius_m == best.clearance_m && static_cast<long>(rank) < rank_of(candidates, best.cell))) &&
+        robust_link(scene, query, k, leg.departure, best))
       keep(k, std::move(leg.departure), disk, best);
   }
 }
@@ -235,12 +267,14 @@ bool try_heading(const motion::Scene& scene, const EdgeHeadings& edge, std::size
   const long k = edge.candidates[rank].second;
   motion::LegLink leg = motion::leg_link(scene, edge(k));
   if (!edge.works(leg)) return false;
+  if (!robust_link(scene, edge, k, leg.departure, best)) return false;
   keep(k, std::move(leg.departure), best);
   return true;
 }
 
 void finish(const EdgeHeadings& edge, EdgeResult& best) {
   if (best.valid && edge.departure) best.departure_area_m2 = geometry::area_approx(best.departure);
+  if (best.valid) best.lost_robustness = false, best.miss_risk.clear();
 }
 
 }  // namespace
@@ -302,6 +336,8 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
   const int workers = static_cast<int>(scenes.size());
   std::mutex mutex;
   std::size_t found = edge.candidates.size();  // the lowest working rank so far (under mutex)
+  // The lowest rank that lost its robustness (0: one of the first, tried alone).
+  std::size_t lost_rank = best.lost_robustness ? 0 : edge.candidates.size();
   run_parallel(scenes.size(), workers, [&](std::size_t w, int worker) {
     const motion::Scene& scene = *scenes[static_cast<std::size_t>(worker)];
     for (std::size_t rank = first_shared; rank < edge.candidates.size(); ++rank) {
@@ -312,7 +348,15 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
         if (rank > found) return;
       }
       EdgeResult mine;
-      if (!try_heading(scene, edge, rank, mine)) continue;
+      if (!try_heading(scene, edge, rank, mine)) {
+        if (mine.lost_robustness) {
+          std::lock_guard<std::mutex> lock(mutex);
+          // The risk of the lowest rank that lost it, whatever the timing.
+          if (!best.lost_robustness || rank < lost_rank) best.miss_risk = mine.miss_risk, lost_rank = rank;
+          best.lost_robustness = true;
+        }
+        continue;
+      }
       std::lock_guard<std::mutex> lock(mutex);
       if (rank < found) {
         found = rank;

@@ -28,6 +28,9 @@ io::PlanFile plan_file(const motion::Scene& scene, const Plan& plan, int method)
     leg.departure_area_m2 = l.departure_area_m2;
     leg.distance_m = l.distance_m;
     leg.duration_s = l.duration_s;
+    leg.timeout_region = l.written_timeout_region;
+    leg.miss_robust = l.miss_robust;
+    leg.miss_risk = l.miss_robust ? std::string() : l.miss_risk;
     f.legs.push_back(std::move(leg));
   }
   f.tour = plan.tour;

@@ -12,6 +12,7 @@
 #include "revisit/core/plain_geometry.h"
 #include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
+#include "revisit/motion/sweep.h"
 #include "tour.h"
 
 namespace revisit::planning {
@@ -165,7 +166,8 @@ struct Search {
     if (!start_links) {
       why.kind = NoPlan::Kind::StartReachesNoLandmark;
       why.count = static_cast<int>(store.out[0].size());
-      if (!options.explain_with_launch || scene.target_count() > 1) return why;
+      // The launch region does not ask for miss-robust legs: not searched then.
+      if (!options.explain_with_launch || scene.target_count() > 1 || options.miss_robust) return why;
       // Where it could start instead.
       result.launch = launch_region(scene, options);
       why.launch_searched = true;
@@ -201,9 +203,6 @@ struct Search {
           *std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
                         [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
     const std::vector<EdgeResult> best = store.best_headings(path_edges);
-    // Over the ground: in a current the ground speed lies in [v_min − c, v_max + c].
-    const double slowest = scene.map().motion.slowest_ground_speed_mps(),
-                 fastest = scene.map().motion.fastest_ground_speed_mps();
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const int u = path[i], w = path[i + 1];
       const EdgeResult& r = best[i];
@@ -220,17 +219,21 @@ struct Search {
         leg.clearance_m = r.clearance_m;
       }
       leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
-      PolygonSet from_set = u == 0 ? scene.start_outer().get() : r.departure.get();
-      if (from_set.is_empty()) {
-        const Point s = scene.start_point();
-        from_set = PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));
-      }
-      // Bounds rounded outward to a millimetre and a millisecond: still bounds, and the last
-      // bits of the doubles they come from (which may depend on earlier exact work) vanish.
-      const std::array<double, 2> d = distance_bounds(scene, from_set, leg.to, leg.cell);
-      leg.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
-      leg.duration_s = {std::floor(leg.distance_m[0] / fastest * 1e3) / 1e3,
-                        std::ceil(leg.distance_m[1] / slowest * 1e3) / 1e3};
+      const PolygonSet from_set = leg_start_region(scene, leg.from, r.departure, r.departure_point,
+                                                   r.clearance_m, options.relocation_error_m);
+      const LegTimes times = leg_times(scene, from_set, leg.to, leg.cell);
+      leg.distance_m = times.distance_m;
+      leg.duration_s = times.duration_s;
+      // Where a miss leaves the vehicle, and what it may detect instead (issue #28).
+      leg.timeout_region = motion::timeout_region(scene, from_set, leg.cell, leg.duration_s[1]);
+      leg.written_timeout_region = geometry::to_plain_around(leg.timeout_region);
+      const std::optional<int> departure = leg.from >= 0 ? std::optional<int>(leg.from) : std::nullopt;
+      const motion::MissCheck miss =
+          motion::miss_check(scene, departure, leg.to, from_set, leg.cell, leg.duration_s[1]);
+      leg.miss_robust = miss.robust;
+      leg.miss_risk = miss.risk;
+      if (options.miss_robust && !miss.robust)
+        throw InternalError("a leg planned with --miss-robust is not miss-robust");
       result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
       result.legs.push_back(std::move(leg));
     }
@@ -392,7 +395,22 @@ Plan no_plan(Plan result, NoPlan why) {
 
 }  // namespace
 
+namespace {
+std::string describe_search(const NoPlan& why);
+}  // namespace
+
 std::string describe(const NoPlan& why) {
+  std::string reason = describe_search(why);
+  if (!why.miss_robust) return reason;
+  reason += "; with --miss-robust only miss-robust legs count";
+  if (why.lost_links == 0) return reason + " (no evaluated link lost its heading to that)";
+  return reason + ": " + std::to_string(why.lost_links) +
+         " evaluated links work but are not miss-robust (e.g. " + why.lost_from + " -> " + why.lost_to +
+         ": if " + why.lost_to + " is missed, " + why.lost_risk + " may be detected before the timeout)";
+}
+
+namespace {
+std::string describe_search(const NoPlan& why) {
   const auto metres = [](double d) { return std::to_string(static_cast<int>(std::round(d))); };
   switch (why.kind) {
     case NoPlan::Kind::TargetOutOfReach:
@@ -438,6 +456,7 @@ std::string describe(const NoPlan& why) {
   }
   return "no plan";
 }
+}  // namespace
 
 Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   if (options.k < 1) throw Error(Parameter{"k"}, "must be at least 1");
@@ -457,7 +476,22 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
     search.store.evaluate(all);
   }
 
-  return scene.target_count() > 1 ? search.tour(std::move(result)) : search.single(std::move(result));
+  Plan found = scene.target_count() > 1 ? search.tour(std::move(result)) : search.single(std::move(result));
+  if (found.status != PlanStatus::Found && options.miss_robust && found.why) {
+    // Say that robustness was asked for, and which links it cost.
+    NoPlan& why = *found.why;
+    why.miss_robust = true;
+    for (const EdgeResult& e : found.edges)
+      if (e.lost_robustness) {
+        if (why.lost_links++ == 0) {
+          why.lost_from = e.from < 0 ? "start" : scene.landmark(e.from).id;
+          why.lost_to = scene.landmark(e.to).id;
+          why.lost_risk = e.miss_risk;
+        }
+      }
+    found.reason = describe(why);
+  }
+  return found;
 }
 
 }  // namespace revisit::planning

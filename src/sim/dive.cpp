@@ -58,13 +58,15 @@ Vec2 draw_start(const Start& start, Random& rng) {
 
 /// Flies one leg from x on course θ until the first detection of anything (or the timeout).
 FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& leg, const TrueMap& world,
-                 const Vec2& x, double theta, const Water& water, bool relocated) {
+                 const Vec2& x, double theta, const Water& water, bool relocated, bool goal_missed) {
   const Sonar sonar = sonar_of(map.sensor);
   FlownLeg out;
   out.departure = x;
   out.heading_rad = theta;
   const auto [course_rad, ground_speed_mps] = course_in(water, theta);
   out.course_rad = course_rad;
+  out.ground_speed_mps = ground_speed_mps;
+  out.goal_missed = goal_missed;
   out.current_mps = water.current_mps;
   auto fail = [&](double at, Outcome o, std::string detail) {
     out.end_m = at;
@@ -83,7 +85,8 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
   }
   const Course course{x, course_rad, std::remainder(theta - course_rad, 2 * kPi)};
   const std::string goal = io::landmark_at(map, leg.to).id;
-  const double t_goal = first_detection(sonar, course, world.shapes[leg.to], 0);
+  // A missed goal is never detected on this leg: its pass goes unseen.
+  const double t_goal = goal_missed ? kNever : first_detection(sonar, course, world.shapes[leg.to], 0);
   // The first other thing the sonar detects (or the vehicle enters), the departure landmark
   // aside; at the goal's time or before, it is taken for the goal (a tie is ambiguous too).
   double other = kNever;
@@ -104,18 +107,33 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
   const double limit_m = std::min(timeout_m, map.motion.max_leg_length_m.value_or(kNever));
   if (!(first <= limit_m)) {
     const bool by_length = map.motion.max_leg_length_m && limit_m == *map.motion.max_leg_length_m;
-    return fail(std::isfinite(limit_m) ? limit_m : 4 * map.sensor.range_max_m,
-                by_length ? Outcome::BeyondMaxLength : Outcome::Timeout,
-                std::isfinite(first) ? (t_goal <= other ? "the goal " + goal : other_name) +
-                                           " would be detected at " + metres(first) + ", after the " +
-                                           (by_length ? "max_leg_length_m " : "timeout at ") + metres(limit_m)
-                                     : "nothing is ever detected (the goal " + goal + " is missed)");
+    return fail(
+        std::isfinite(limit_m) ? limit_m : 4 * map.sensor.range_max_m,
+        by_length ? Outcome::BeyondMaxLength : Outcome::Timeout,
+        (goal_missed ? "the goal " + goal + " was missed; " : std::string()) +
+            (std::isfinite(first) ? (t_goal <= other ? "the goal " + goal : other_name) +
+                                        " would be detected at " + metres(first) + ", after the " +
+                                        (by_length ? "max_leg_length_m " : "timeout at ") + metres(limit_m)
+                                  : "nothing is ever detected"));
+  }
+  if (other <= t_goal + kTieTolerance_m && other_is_obstacle)
+    return fail(other, Outcome::Obstacle, "enters obstacle " + other_name + " at " + metres(other));
+  // The goal's detection window (issue #28): a detection before duration_s[0] is certainly not
+  // the goal (the plan bounds the goal's detection time from below), so the vehicle takes it
+  // for no landmark and aborts — it does not relocate on it. One after duration_s[1] cannot
+  // happen: the timeout ends the leg first.
+  if (leg.duration_s[1] > 0 && first / ground_speed_mps < leg.duration_s[0]) {
+    char when[96];
+    std::snprintf(when, sizeof when, " at %.3f s, before the goal's earliest time %.3f s",
+                  first / ground_speed_mps, leg.duration_s[0]);
+    return fail(first, Outcome::RejectedDetection,
+                (t_goal <= other ? "the goal " + goal : other_name) + " detected" + when +
+                    ": not the goal, the vehicle aborts" + (goal_missed ? " (the goal was missed)" : ""));
   }
   if (other <= t_goal + kTieTolerance_m) {
-    if (other_is_obstacle)
-      return fail(other, Outcome::Obstacle, "enters obstacle " + other_name + " at " + metres(other));
     return fail(other, std::abs(other - t_goal) <= kTieTolerance_m ? Outcome::Tie : Outcome::ForbiddenFirst,
-                other_name + " detected first, at " + metres(other) + ", taken for the goal " + goal);
+                other_name + " detected first, at " + metres(other) + ", taken for the goal " + goal +
+                    (goal_missed ? " (the goal was missed)" : ""));
   }
   out.end_m = t_goal;
   return out;
@@ -123,8 +141,30 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
 
 }  // namespace
 
+DiveEnd Dive::end() const {
+  if (ok()) return DiveEnd::Reached;
+  switch (legs.back().outcome) {
+    case Outcome::Timeout:
+    case Outcome::RejectedDetection:
+    case Outcome::BeyondMaxLength:  // the leg's length flown, nothing detected: known, as a timeout
+      return DiveEnd::CertifiedAbort;
+    case Outcome::ForbiddenFirst:
+    case Outcome::Tie:
+      return DiveEnd::WrongAssociation;
+    default:
+      return DiveEnd::OtherFailure;
+  }
+}
+
+Vec2 timeout_position(const Map& map, const io::PlanLeg& leg, const Vec2& x, double heading_rad,
+                      const Water& water) {
+  const auto [course, ground_speed] = course_in(water, heading_rad);
+  const double d = std::min(leg.duration_s[1] * ground_speed, map.motion.max_leg_length_m.value_or(kNever));
+  return {x.x + d * std::cos(course), x.y + d * std::sin(course)};
+}
+
 Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
-              bool switch_at_detection, double current_mps) {
+              bool switch_at_detection, double current_mps, double miss_rate, int missed_leg) {
   Random rng{seed ^ (0x9E6C63D0676A9A99ULL * static_cast<std::uint64_t>(index + 1))};
   Dive dive;
   dive.index = index;
@@ -152,7 +192,11 @@ Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long
       const double direction = rng.uniform(-kPi, kPi);
       water.current_mps = {current_mps * std::cos(direction), current_mps * std::sin(direction)};
     }
-    dive.legs.push_back(fly_leg(map, plan, leg, world, x, theta, water, !switch_at_detection));
+    // A miss of the goal (drawn only when misses are asked for, so that other dives draw what
+    // they always drew).
+    bool missed = static_cast<int>(k) == missed_leg;
+    if (miss_rate > 0 && rng.uniform() < miss_rate) missed = true;
+    dive.legs.push_back(fly_leg(map, plan, leg, world, x, theta, water, !switch_at_detection, missed));
     const FlownLeg& flown = dive.legs.back();
     if (flown.outcome != Outcome::Ok) break;
     x = {x.x + flown.end_m * std::cos(flown.course_rad), x.y + flown.end_m * std::sin(flown.course_rad)};
@@ -164,6 +208,8 @@ DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOp
   if (o.dives < 1 || o.dives > 10000000)
     throw Error(Parameter{"dives"}, "must be from 1 to 10,000,000 dives");
   if (o.first_dive < 0) throw Error(Parameter{"first_dive"}, "must be a dive index >= 0");
+  if (!(o.miss_rate >= 0 && o.miss_rate <= 1))
+    throw Error(Parameter{"miss_rate"}, "must be a probability in [0, 1]");
   Motion water_motion = map.motion;
   water_motion.current_mps = o.current_mps;
   check_current_mps(water_motion);
@@ -179,8 +225,10 @@ DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOp
   r.first_dive = o.first_dive;
   r.failures_per_leg.assign(plan.legs.size(), 0);
   for (long i = o.first_dive; i < o.first_dive + o.dives; ++i) {
-    Dive d = fly_dive(map, plan, o.seed, i, o.switch_at_detection, o.current_mps);
+    Dive d = fly_dive(map, plan, o.seed, i, o.switch_at_detection, o.current_mps, o.miss_rate, o.missed_leg);
     ++r.dives;
+    ++r.ends[static_cast<std::size_t>(d.end())];
+    for (const FlownLeg& l : d.legs) r.misses += l.goal_missed;
     const bool keep = static_cast<long>(r.kept.size()) < o.kept_dives;
     if (!d.ok()) {
       ++r.failed;

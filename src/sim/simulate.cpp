@@ -124,6 +124,8 @@ std::string outcome_name(Outcome o) {
       return "departure landmark not seen at departure";
     case Outcome::Timeout:
       return "the leg's longest duration passed before the goal was detected";
+    case Outcome::RejectedDetection:
+      return "a detection before the goal's earliest time: not the goal, the vehicle aborts";
   }
   return "?";
 }

@@ -42,6 +42,14 @@ struct PlanLeg {
   double departure_area_m2 = 0;          ///< the area of the (exact) departure set, square metres
   std::array<double, 2> distance_m{0, 0};  ///< the planner's bounds on the travel to detection
   std::array<double, 2> duration_s{0, 0};  ///< the same in seconds at speed_mps·[1 ± speed_error]
+  /// plan.json `timeout_region` (issue #28): where the vehicle may be when duration_s[1] has
+  /// passed with nothing detected, an outer set written around (every such position lies in
+  /// it); empty in plans written before it existed.
+  PlainPolygonSet timeout_region;
+  /// plan.json `miss_robust`: with the goal missed, nothing else may be detected (nor an
+  /// obstacle entered) before the timeout; nothing in plans written before it existed.
+  std::optional<bool> miss_robust;
+  std::string miss_risk;  ///< plan.json `miss_risk`: not robust, the id of what may be detected
 };
 
 /// The resolution and search options a plan was made with (plan.json's "parameters"; the
@@ -57,6 +65,8 @@ struct PlanParameters {
   /// The current the plan is certified for, m/s (parameters.motion.current_mps): `plan
   /// --current-mps` may set it apart from the map's; 0 when absent (plans of still water).
   double current_mps = 0;
+  /// `plan --miss-robust` (parameters.miss_robust, written when true): every leg is miss-robust.
+  bool miss_robust = false;
 };
 
 /// A plan as written in plan.json.

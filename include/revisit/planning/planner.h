@@ -29,6 +29,10 @@ struct PlanOptions {
   /// heading cell) evict their least recently used entries to stay within it (evicted sets
   /// are recomputed on demand; the plan does not change).
   std::size_t memory_mb = 2048;
+  /// Plan only with miss-robust legs (issue #28, motion::miss_check): an edge is valid only at
+  /// a working heading where, should the goal be missed, nothing else may be detected (nor an
+  /// obstacle entered) before the leg's timeout.
+  bool miss_robust = false;
   /// Called now and then from the searching thread: work done so far, how much of it found
   /// something, the most work there can be (plan: candidate edges; launch: first legs),
   /// seconds.
@@ -46,6 +50,10 @@ struct EdgeResult {
   /// HeadingChoice::Largest: the departure point and its clearance (see Leg).
   Vec2 departure_point;
   double clearance_m = 0;
+  /// With PlanOptions::miss_robust: some heading links but none is miss-robust (`valid` is
+  /// then false), and what a miss may detect at the first such heading.
+  bool lost_robustness = false;
+  std::string miss_risk;
 };
 
 /// One leg of a plan.
@@ -66,7 +74,17 @@ struct Leg {
   Vec2 departure_point;
   double clearance_m = 0;
   std::array<double, 2> distance_m{};  ///< travel until the goal's detection: bounds
-  std::array<double, 2> duration_s{};  ///< the same at speed v·[1 ± speed_error]
+  std::array<double, 2> duration_s{};  ///< the same at the ground speeds [v_min − c, v_max + c]
+  /// R_k (issue #28): where the vehicle may be when duration_s[1] has passed with nothing
+  /// detected — the leg's start region (the start set; the departure set, joined with the
+  /// departure point's clearance disk when the relocation error is > 0) swept along the
+  /// cone of courses over the ground distances of that time (motion::timeout_region). Outer.
+  OuterSet timeout_region;
+  PlainPolygonSet written_timeout_region;  ///< its doubles, around it (to_plain_around)
+  /// With the goal missed, nothing else may be detected (nor an obstacle entered) before the
+  /// timeout (motion::miss_check); else `miss_risk` names what may be.
+  bool miss_robust = false;
+  std::string miss_risk;
 };
 
 /// One part of the launch region: the points from which a first leg at the commanded heading
@@ -120,6 +138,11 @@ struct NoPlan {
   std::optional<Vec2> launch_point;
   double launch_distance_m = 0;
   double launch_heading_deg = 0;
+  /// With --miss-robust: the evaluated edges that link at some heading but at no miss-robust
+  /// one, and one of them (ids and what a miss may detect there).
+  bool miss_robust = false;
+  int lost_links = 0;
+  std::string lost_from, lost_to, lost_risk;
 };
 
 /// The one wording of a no-plan reason (plan.json's "reason", the CLI's message).

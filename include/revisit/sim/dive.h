@@ -13,6 +13,7 @@
 // goal was detected, with no relocation. A certified plan fails no dive. No CGAL.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -34,15 +35,31 @@ struct DiveOptions {
   long first_dive = 0;     ///< fly dives first_dive … first_dive + dives − 1
   bool switch_at_detection = false;  ///< the naive rule: turn at the first detection, no relocation
   int kept_dives = 20;               ///< dives whose tracks are kept for the layers (and every failure's)
+  /// Issue #28: each leg's goal is missed with this probability, independently (its pass through
+  /// the goal's detection area goes unseen); the leg then runs on until the timeout or another
+  /// detection. 0: no miss, and nothing more is drawn (the dives of 0 are the dives as before).
+  double miss_rate = 0;
+  /// A test's forced miss: the goal of this leg (0-based) is missed in every dive (−1: none).
+  int missed_leg = -1;
+};
+
+/// How a dive ends (issue #28).
+enum class DiveEnd {
+  Reached,           ///< every leg detected its goal: the target is reached
+  CertifiedAbort,    ///< a timeout, or a detection outside the goal's window (certainly not the goal)
+  WrongAssociation,  ///< another landmark detected inside the window and taken for the goal
+  OtherFailure,      ///< an obstacle entered, the departure landmark not seen, …
 };
 
 /// One leg as flown in a dive.
 struct FlownLeg {
-  Vec2 departure;          ///< where the leg started (after the relocation)
-  double heading_rad = 0;  ///< heading θd + δ, internal radians: the sonar's axis
-  double course_rad = 0;   ///< the course over the ground (the heading, in still water)
-  Vec2 current_mps{0, 0};  ///< the current met on this leg
-  double end_m = 0;        ///< metres flown until the leg ended (detection or failure)
+  Vec2 departure;               ///< where the leg started (after the relocation)
+  double heading_rad = 0;       ///< heading θd + δ, internal radians: the sonar's axis
+  double course_rad = 0;        ///< the course over the ground (the heading, in still water)
+  Vec2 current_mps{0, 0};       ///< the current met on this leg
+  double end_m = 0;             ///< metres flown until the leg ended (detection or failure)
+  double ground_speed_mps = 0;  ///< the speed over the ground on this leg
+  bool goal_missed = false;     ///< the goal went unseen on this leg (DiveOptions::miss_rate)
   Outcome outcome = Outcome::Ok;
   std::string detail;  ///< what went wrong (empty when Ok)
 };
@@ -56,6 +73,7 @@ struct Dive {
   bool ok() const { return !legs.empty() && legs.back().outcome == Outcome::Ok; }
   /// The leg that failed (−1: none).
   int failed_leg() const { return ok() ? -1 : static_cast<int>(legs.size()) - 1; }
+  DiveEnd end() const;
 };
 
 /// The dives of a plan.
@@ -66,12 +84,21 @@ struct DiveReport {
   long failed = 0;
   std::vector<long> failures_per_leg;  ///< dives that failed on each leg of the plan
   std::optional<Dive> first_failure;
-  std::vector<Dive> kept;  ///< the first kept_dives dives, then the failures (at most kept_dives more)
+  std::vector<Dive> kept;      ///< the first kept_dives dives, then the failures (at most kept_dives more)
+  long misses = 0;             ///< legs whose goal was missed
+  std::array<long, 4> ends{};  ///< dives per DiveEnd
+  long ended(DiveEnd e) const { return ends[static_cast<std::size_t>(e)]; }
 };
+
+/// Where a vehicle that left `x` on `leg` with heading `heading_rad` (internal radians) in
+/// `water` is when the leg's timeout passes with nothing detected: duration_s[1] at its ground
+/// speed along its course, or max_leg_length_m if that comes first.
+Vec2 timeout_position(const Map& map, const io::PlanLeg& leg, const Vec2& x, double heading_rad,
+                      const Water& water);
 
 /// Flies dive `index` of `seed` (DiveOptions: switch_at_detection).
 Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
-              bool switch_at_detection, double current_mps = 0);
+              bool switch_at_detection, double current_mps = 0, double miss_rate = 0, int missed_leg = -1);
 
 /// Flies the dives of `options`. Throws revisit::Error for a plan with no plan in it, a leg
 /// after the first without a departure point (relocation) when relocating, or out-of-range

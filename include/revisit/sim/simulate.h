@@ -74,6 +74,9 @@ enum class Outcome {
   Obstacle,
   DepartureNotSeen,
   Timeout,  ///< a dive: the leg's longest duration passed before any detection
+  /// A dive: a detection before the goal's earliest time (duration_s[0]): certainly not the
+  /// goal, so the vehicle aborts (issue #28).
+  RejectedDetection,
 };
 
 /// One simulated trajectory.

@@ -1,0 +1,295 @@
+// When a detection is missed (issue #28): the timeout regions hold every position a timeout may
+// find the vehicle at, a detection outside the goal's window is rejected, the miss-robust check
+// catches a map where a miss leads to a wrong association, and dives with misses end as the
+// check says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
+#include "revisit/core/units.h"
+#include "revisit/io/map_reader.h"
+#include "revisit/io/plan_file.h"
+#include "revisit/planning/plan_output.h"
+#include "revisit/planning/planner.h"
+#include "revisit/sim/dive.h"
+#include "revisit/sim/simulate.h"
+
+#include "sim_maps.h"
+
+namespace revisit::sim {
+namespace {
+
+bool in_set(const PlainPolygonSet& set, const Vec2& p) {
+  for (const PlainPolygon& poly : set)
+    if (in_polygon(poly, p)) return true;
+  return false;
+}
+
+struct Made {
+  planning::Plan plan;
+  io::PlanFile file;
+};
+
+Made make_plan(const Map& map, bool miss_robust, double cell_deg = 2.5, int method = 1) {
+  const motion::Scene scene(motion::Problem(map, {cell_deg, 0.01}));
+  planning::PlanOptions options;
+  options.threads = 2;
+  options.miss_robust = miss_robust;
+  options.method =
+      method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+  Made m;
+  m.plan = planning::plan(scene, options);
+  m.file = plan_file(scene, m.plan, method);
+  m.file.parameters.miss_robust = miss_robust;
+  m.file.parameters.current_mps = map.motion.current_mps;
+  // Through plan.json, as the simulator reads it.
+  m.file = io::parse_plan(io::plan_json(m.file, map), "plan.json", map);
+  return m;
+}
+
+/// Every position at the timeout, from the vertices and edge points of the departure set and
+/// random interior points, at both extreme heading errors and a random one, the slowest and
+/// fastest speeds, and (in a current) the current across the heading on both sides, along and
+/// against it, and in random directions: each must lie in the written timeout region.
+long check_timeout_region(const Map& map, const io::PlanFile& plan, std::size_t k, std::uint64_t seed) {
+  const io::PlanLeg& leg = plan.legs[k];
+  EXPECT_FALSE(leg.timeout_region.empty()) << "leg " << k;
+  Rng rng(seed);
+  std::vector<Vec2> points = structured_points(leg, 200);
+  if (map.start.radius_m > 0 && leg.from < 0)
+    for (int i = 0; i < 16; ++i) {
+      const Vec2 s = map.start.shape.front();
+      points.push_back({s.x + map.start.radius_m * std::cos(2 * kPi * i / 16),
+                        s.y + map.start.radius_m * std::sin(2 * kPi * i / 16)});
+    }
+  if (leg.relocation) {
+    points.push_back(leg.relocation->point);
+    for (int i = 0; i < 16; ++i)
+      points.push_back({leg.relocation->point.x + leg.relocation->clearance_m * std::cos(2 * kPi * i / 16),
+                        leg.relocation->point.y + leg.relocation->clearance_m * std::sin(2 * kPi * i / 16)});
+  }
+  const double alpha = map.motion.heading_error_deg, c = map.motion.current_mps;
+  const double v_min = map.motion.slowest_speed_mps(),
+               v_max = map.motion.speed_mps * (1 + map.motion.speed_error);
+  long checked = 0;
+  for (const Vec2& x : points)
+    for (double delta : {-alpha, alpha, rng.uniform(-alpha, alpha)})
+      for (double v : {v_min, v_max, rng.uniform(v_min, v_max)}) {
+        const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + delta);
+        std::vector<double> directions{rng.uniform(-kPi, kPi)};
+        if (c > 0)
+          for (double turn : {kPi / 2 + std::asin(c / v), -kPi / 2 - std::asin(c / v), 0.0, kPi})
+            directions.push_back(theta + turn);
+        for (double dir : directions) {
+          Water w{v, {0, 0}};
+          if (c > 0) w.current_mps = {c * std::cos(dir), c * std::sin(dir)};
+          const Vec2 p = timeout_position(map, leg, x, theta, w);
+          ++checked;
+          EXPECT_TRUE(in_set(leg.timeout_region, p))
+              << "leg " << k << ": from (" << x.x << ", " << x.y << ") delta " << delta << " speed " << v
+              << " at timeout (" << p.x << ", " << p.y << ") is outside the timeout region";
+        }
+      }
+  // Not the whole domain either: within the fastest ground distance (and a tolerance) of the
+  // start region's box.
+  Box from = Box::empty();
+  for (const Vec2& x : points) from.extend(x.x, x.y);
+  const double reach = leg.duration_s[1] * map.motion.fastest_ground_speed_mps() + 0.1;
+  for (const PlainPolygon& poly : leg.timeout_region)
+    for (const Vec2& v : poly.outer)
+      EXPECT_TRUE(from.grown(reach).contains(Box::corners(v.x, v.y, v.x, v.y)))
+          << "leg " << k << ": timeout region vertex (" << v.x << ", " << v.y << ") beyond the reach";
+  return checked;
+}
+
+/// Dives whose goal of leg k is missed: those that time out end inside R_k. Returns how many
+/// timed out (on a leg that is not miss-robust, maybe none: another landmark comes first).
+long check_timeout_dives(const Map& map, const io::PlanFile& plan, std::size_t k, long dives) {
+  long timeouts = 0;
+  for (long i = 0; i < dives; ++i) {
+    const Dive d = fly_dive(map, plan, 7, i, false, map.motion.current_mps, 0, static_cast<int>(k));
+    EXPECT_EQ(d.legs.size(), k + 1) << "dive " << i << ": " << d.legs.back().detail;
+    if (d.legs.size() != k + 1) return timeouts;
+    const FlownLeg& f = d.legs.back();
+    EXPECT_TRUE(f.goal_missed);
+    if (f.outcome != Outcome::Timeout) continue;
+    ++timeouts;
+    const Vec2 p{f.departure.x + f.end_m * std::cos(f.course_rad),
+                 f.departure.y + f.end_m * std::sin(f.course_rad)};
+    EXPECT_TRUE(in_set(plan.legs[k].timeout_region, p))
+        << "dive " << i << " leg " << k << " at (" << p.x << ", " << p.y << ")";
+  }
+  if (plan.legs[k].miss_robust == std::optional<bool>(true)) {
+    EXPECT_EQ(timeouts, dives) << "leg " << k << " is miss-robust: every miss must time out";
+  }
+  return timeouts;
+}
+
+TEST(TimeoutRegion, HoldsEveryPositionAtTheTimeoutOnTheDefaultMap) {
+  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const Made m = make_plan(map, false);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found);
+  long checked = 0, timeouts = 0;
+  for (std::size_t k = 0; k < m.file.legs.size(); ++k) {
+    checked += check_timeout_region(map, m.file, k, 11 + k);
+    timeouts += check_timeout_dives(map, m.file, k, 200);
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(timeouts, 200);
+}
+
+TEST(TimeoutRegion, HoldsEveryPositionAtTheTimeoutInACurrentAndFromAStartDisk) {
+  Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  map.motion.current_mps = 0.2;
+  map.start.radius_m = 1;
+  const Made m = make_plan(map, false);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found) << m.plan.reason;
+  long timeouts = 0;
+  for (std::size_t k = 0; k < m.file.legs.size(); ++k) {
+    check_timeout_region(map, m.file, k, 31 + k);
+    timeouts += check_timeout_dives(map, m.file, k, 200);
+  }
+  EXPECT_GT(timeouts, 200);
+}
+
+// ---- the goal's detection window ----------------------------------------------------------------
+
+TEST(Window, ADetectionBeforeTheEarliestTimeIsRejectedNotTakenForTheGoal) {
+  const Map map = line_map();
+  Made m = make_plan(map, false, 5);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found);
+  DiveOptions o;
+  o.dives = 200;
+  EXPECT_EQ(simulate_dives(map, m.file, o).failed, 0);
+  // The last leg's window starts after every detection of its goal: each is rejected, and the
+  // dive ends in a certified abort, never at the target.
+  io::PlanFile late = m.file;
+  io::PlanLeg& last = late.legs.back();
+  last.duration_s = {last.duration_s[1] * 0.999, last.duration_s[1]};
+  const DiveReport r = simulate_dives(map, late, o);
+  EXPECT_EQ(r.ended(DiveEnd::Reached), 0);
+  EXPECT_EQ(r.ended(DiveEnd::CertifiedAbort), 200);
+  for (const Dive& d : r.kept)
+    EXPECT_EQ(d.legs.back().outcome, Outcome::RejectedDetection) << d.legs.back().detail;
+}
+
+// ---- miss-robust legs ---------------------------------------------------------------------------
+
+/// The line map with a landmark B just beyond the target, on the course: if T is missed, the
+/// vehicle flies on and may detect B inside the window, and take it for T.
+Map beyond_map() {
+  Map m = line_map();
+  Landmark b;
+  b.id = "B";
+  b.shape = {{0, -4}};
+  m.landmarks.push_back(b);
+  return m;
+}
+
+TEST(MissRobust, AMissThatLeadsToAWrongAssociationIsCaughtAndFlown) {
+  const Map map = beyond_map();
+  const Made m = make_plan(map, false, 5);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found) << m.plan.reason;
+  // The check: the leg into T is not miss-robust, and B is what a miss may detect.
+  const io::PlanLeg& last = m.file.legs.back();
+  ASSERT_TRUE(last.miss_robust.has_value());
+  EXPECT_FALSE(*last.miss_robust);
+  EXPECT_EQ(last.miss_risk, "B");
+  // The simulation agrees: with T missed, some dives take B for T.
+  DiveOptions o;
+  o.dives = 500;
+  o.missed_leg = static_cast<int>(m.file.legs.size()) - 1;
+  const DiveReport r = simulate_dives(map, m.file, o);
+  EXPECT_GT(r.ended(DiveEnd::WrongAssociation), 0);
+  // Without B the leg into T is robust: a miss ends in a timeout. (The start leg is not: if
+  // L1 is missed, T itself may be detected and taken for L1.)
+  const Made clean = make_plan(line_map(), false, 5);
+  ASSERT_EQ(clean.plan.status, planning::PlanStatus::Found);
+  EXPECT_EQ(clean.file.legs.back().miss_robust, std::optional<bool>(true));
+  EXPECT_EQ(clean.file.legs.front().miss_risk, "T");
+  o.missed_leg = static_cast<int>(clean.file.legs.size()) - 1;
+  const DiveReport c = simulate_dives(line_map(), clean.file, o);
+  EXPECT_EQ(c.ended(DiveEnd::WrongAssociation), 0);
+  EXPECT_EQ(c.ended(DiveEnd::CertifiedAbort), 500);
+}
+
+TEST(MissRobust, PlanningWithTheFlagUsesOnlyRobustLegsOrSaysWhyNot) {
+  const Map map = beyond_map();
+  const Made m = make_plan(map, true, 5);
+  if (m.plan.status == planning::PlanStatus::Found) {
+    for (const io::PlanLeg& leg : m.file.legs) EXPECT_EQ(leg.miss_robust, std::optional<bool>(true));
+    DiveOptions o;
+    o.dives = 500;
+    o.miss_rate = 0.5;
+    EXPECT_EQ(simulate_dives(map, m.file, o).ended(DiveEnd::WrongAssociation), 0);
+  } else {
+    EXPECT_NE(m.plan.reason.find("miss-robust"), std::string::npos) << m.plan.reason;
+    EXPECT_NE(m.plan.reason.find("may be detected before the timeout"), std::string::npos) << m.plan.reason;
+  }
+}
+
+TEST(MissRate, NoWrongAssociationOnAMissRobustDefaultPlanAndSomeOnANonRobustOne) {
+  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const Made robust = make_plan(map, true);
+  ASSERT_EQ(robust.plan.status, planning::PlanStatus::Found) << robust.plan.reason;
+  DiveOptions o;
+  o.dives = 2000;
+  o.miss_rate = 0.1;
+  const DiveReport r = simulate_dives(map, robust.file, o);
+  EXPECT_EQ(r.ended(DiveEnd::WrongAssociation), 0);
+  EXPECT_EQ(r.ended(DiveEnd::OtherFailure), 0);
+  EXPECT_GT(r.misses, 0);
+  EXPECT_EQ(r.ended(DiveEnd::Reached) + r.ended(DiveEnd::CertifiedAbort), 2000);
+  EXPECT_GT(r.ended(DiveEnd::CertifiedAbort), 0);
+  // The constructed non-robust case: wrong associations occur.
+  const Map beyond = beyond_map();
+  const Made weak = make_plan(beyond, false, 5);
+  ASSERT_EQ(weak.plan.status, planning::PlanStatus::Found);
+  const DiveReport w = simulate_dives(beyond, weak.file, o);
+  EXPECT_GT(w.ended(DiveEnd::WrongAssociation), 0);
+}
+
+// ---- plan.json --------------------------------------------------------------------------------
+
+TEST(PlanFile, TheTimeoutRegionAndMissRobustnessReadBackAndAreChecked) {
+  const Map map = beyond_map();
+  const Made m = make_plan(map, false, 5);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found);
+  const std::string text = io::plan_json(m.file, map);
+  const io::PlanFile back = io::parse_plan(text, "plan.json", map);
+  ASSERT_EQ(back.legs.size(), m.file.legs.size());
+  for (std::size_t k = 0; k < back.legs.size(); ++k) {
+    EXPECT_EQ(back.legs[k].timeout_region.size(), m.file.legs[k].timeout_region.size());
+    EXPECT_EQ(back.legs[k].miss_robust, m.file.legs[k].miss_robust);
+    EXPECT_EQ(back.legs[k].miss_risk, m.file.legs[k].miss_risk);
+  }
+  auto refused = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const std::size_t at = t.find(from);
+    if (at == std::string::npos) return false;
+    t.replace(at, from.size(), to);
+    try {
+      io::parse_plan(t, "plan.json", map);
+    } catch (const Error&) {
+      return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused("\"miss_risk\": \"B\"", "\"miss_risk\": \"nowhere\""));
+  EXPECT_TRUE(refused("\"miss_robust\": false", "\"miss_robust\": 0"));
+  EXPECT_TRUE(refused("\"miss_robust\": false", "\"miss_robust\": true"));  // a risk on a robust leg
+  EXPECT_TRUE(refused("\"timeout_region\": {", "\"timeout_region\": {\"x\": 1, "));
+  EXPECT_TRUE(refused("\"full_graph\": false", "\"full_graph\": false, \"miss_robust\": true"));
+  // A plan written before these keys still reads.
+  io::PlanFile old = m.file;
+  for (io::PlanLeg& leg : old.legs)
+    leg.timeout_region.clear(), leg.miss_robust.reset(), leg.miss_risk.clear();
+  EXPECT_NO_THROW(io::parse_plan(io::plan_json(old, map), "plan.json", map));
+}
+
+}  // namespace
+}  // namespace revisit::sim
