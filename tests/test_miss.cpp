@@ -293,3 +293,80 @@ TEST(PlanFile, TheTimeoutRegionAndMissRobustnessReadBackAndAreChecked) {
 
 }  // namespace
 }  // namespace revisit::sim
+
+namespace revisit::sim {
+namespace {
+
+// ---- recovery from the timeout region -------------------------------------------------------------
+
+/// Every found recovery passes the simulator from its start polygon (the timeout region's hull:
+/// its vertices first) and from the timeout region's own vertices, and its dives fly.
+int check_recoveries(const Map& map, double cell_deg) {
+  const motion::Scene scene(motion::Problem(map, {cell_deg, 0.01}));
+  planning::PlanOptions options;
+  options.threads = 2;
+  const planning::Plan plan = planning::plan(scene, options);
+  EXPECT_EQ(plan.status, planning::PlanStatus::Found);
+  int found = 0;
+  io::PlanFile main = plan_file(scene, plan, 1);
+  for (std::size_t k = 0; k < plan.legs.size(); ++k) {
+    const planning::Recovery r = planning::recover(scene, plan.legs[k].written_timeout_region, options);
+    // The start polygon holds the timeout region.
+    for (const PlainPolygon& p : plan.legs[k].written_timeout_region)
+      for (const Vec2& v : p.outer) {
+        const std::vector<Vec2> ring = r.start;
+        const PlainPolygon hull{ring, {}};
+        bool on = in_polygon(hull, v);
+        for (std::size_t i = 0; i < ring.size() && !on; ++i) on = v.x == ring[i].x && v.y == ring[i].y;
+        EXPECT_TRUE(on) << "leg " << k << ": timeout region vertex outside the recovery's start";
+      }
+    if (r.plan.status != planning::PlanStatus::Found) {
+      EXPECT_FALSE(r.plan.reason.empty());
+      continue;
+    }
+    ++found;
+    const Map& rmap = r.scene->map();
+    const io::PlanFile file =
+        io::parse_plan(io::plan_json(plan_file(*r.scene, r.plan, 1), rmap), "plan.json", rmap);
+    SimOptions o;
+    o.samples = 2000;
+    const SimReport report = simulate(rmap, file, o);
+    EXPECT_EQ(report.failures(), 0) << describe(rmap, file, report);
+    const double alpha = map.motion.heading_error_deg;
+    for (const PlainPolygon& p : plan.legs[k].written_timeout_region)
+      for (const Vec2& v : p.outer)
+        for (double delta : {-alpha, alpha}) {
+          const Trajectory t = simulate_trajectory(rmap, file, 0, v, delta);
+          EXPECT_TRUE(t.ok()) << "leg " << k << " recovery from (" << v.x << ", " << v.y << "): " << t.detail;
+        }
+    // In plan.json, and flown: every dive whose goal of leg k is missed and times out recovers.
+    main.legs[k].recovery = file.legs;
+    main.legs[k].resumes_at = r.plan.tour.back();
+    const io::PlanFile with = io::parse_plan(io::plan_json(main, map), "plan.json", map);
+    EXPECT_EQ(with.legs[k].recovery.size(), file.legs.size());
+    EXPECT_EQ(with.legs[k].resumes_at, scene.target_index());
+    DiveOptions d;
+    d.dives = 300;
+    d.missed_leg = static_cast<int>(k);
+    const DiveReport dives = simulate_dives(map, with, d);
+    long timeouts = 0;
+    for (long i = 0; i < d.dives; ++i) {
+      const Dive one = fly_dive(map, with, d.seed, i, false, 0, 0, static_cast<int>(k));
+      timeouts += one.legs.back().outcome == Outcome::Timeout;
+    }
+    EXPECT_GT(timeouts, 0);
+    EXPECT_EQ(dives.ended(DiveEnd::Recovered), timeouts);
+    main.legs[k].recovery.clear();
+  }
+  return found;
+}
+
+TEST(Recovery, EveryRecoveryFromATimeoutRegionPassesTheSimulator) {
+  const int line = check_recoveries(line_map(), 5);
+  const int def = check_recoveries(io::read_map(REVISIT_SOURCE_DIR "/maps/default.json"), 2.5);
+  std::printf("recoveries found: line map %d, default map %d\n", line, def);
+  EXPECT_GT(line + def, 0);
+}
+
+}  // namespace
+}  // namespace revisit::sim

@@ -62,6 +62,7 @@ struct PlanCliOptions {
   bool html = false;
   bool quiet = false;        ///< --quiet: no progress lines
   bool miss_robust = false;  ///< --miss-robust: plan only with miss-robust legs
+  bool recovery = false;     ///< --recovery: a certified recovery from every leg's timeout region
 };
 
 std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
@@ -360,7 +361,23 @@ int run_plan(const PlanCliOptions& o) {
       reporting_stop(*search->progress, [&] { return planning::plan(scene, options); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  const io::PlanFile file = plan_file(scene, plan, o);
+  io::PlanFile file = plan_file(scene, plan, o);
+  if (o.recovery && file.found) {
+    // Per leg, the planner from its timeout region (issue #28): a certified chain to the
+    // target, or a certified none.
+    for (std::size_t k = 0; k < plan.legs.size(); ++k) {
+      const planning::Recovery r = reporting_stop(*search->progress, [&] {
+        return planning::recover(scene, plan.legs[k].written_timeout_region, options);
+      });
+      io::PlanLeg& leg = file.legs[k];
+      if (r.plan.status == planning::PlanStatus::Found) {
+        leg.recovery = planning::plan_file(*r.scene, r.plan, o.method).legs;
+        leg.resumes_at = r.plan.tour.back();
+      } else {
+        leg.no_recovery = "from the timeout region (its convex hull as the start): " + r.plan.reason;
+      }
+    }
+  }
   out.write("plan.json", io::plan_json(file, scene.map()));
   io::FeatureCollection layers;
   try {
@@ -387,6 +404,20 @@ int run_plan(const PlanCliOptions& o) {
   out.commit();
   if (plan.status == planning::PlanStatus::Found) {
     print_table(scene, plan);
+    if (o.recovery) {
+      int covered = 0;
+      for (std::size_t k = 0; k < file.legs.size(); ++k) {
+        const io::PlanLeg& leg = file.legs[k];
+        covered += !leg.recovery.empty();
+        if (!leg.recovery.empty())
+          std::printf("leg %zu recovery from its timeout region: %zu legs to %s\n", k, leg.recovery.size(),
+                      node_id(scene, leg.resumes_at).c_str());
+        else
+          std::printf("leg %zu: no recovery from its timeout region: %s\n", k, leg.no_recovery.c_str());
+      }
+      std::printf("%d of %zu legs have a certified recovery from their timeout region\n", covered,
+                  file.legs.size());
+    }
     warn_relocations(scene, plan, o.relocation_error_m);
   } else {
     std::printf("no plan at this resolution: %s\n", plan.reason.c_str());
@@ -533,6 +564,9 @@ void add_plan(CLI::App& app, Runner& run) {
       "plan only with miss-robust legs: should a leg's goal be missed, nothing else can be detected "
       "(nor an obstacle entered) before its timeout, so a miss ends in a timeout, never in a wrong "
       "association");
+  sub->add_flag("--recovery", o->recovery,
+                "also plan, per leg, a certified recovery from its timeout region (the convex hull of where "
+                "the vehicle may be when the leg times out) to the target, or say why there is none");
   sub->add_flag("--html", o->html,
                 "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });

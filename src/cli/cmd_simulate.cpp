@@ -291,15 +291,17 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
   const auto share = [&](long n) {
     return fixed(100.0 * static_cast<double>(n) / static_cast<double>(report.dives), 1);
   };
-  const long reached = report.ended(sim::DiveEnd::Reached),
+  const long recovered = report.ended(sim::DiveEnd::Recovered);
+  const long reached = report.ended(sim::DiveEnd::Reached) + recovered,
              aborted = report.ended(sim::DiveEnd::CertifiedAbort),
              wrong = report.ended(sim::DiveEnd::WrongAssociation),
              other = report.ended(sim::DiveEnd::OtherFailure);
   std::printf(
-      "miss rate %s: %ld goals missed; %ld dives reached the target (%s %%), %ld ended in a certified "
+      "miss rate %s: %ld goals missed; %ld dives reached the target (%s %%; %ld through a recovery), %ld "
+      "ended in a certified "
       "abort (timeout or a detection outside the goal's window: %s %%), %ld in a wrong association "
       "(%s %%), %ld in another failure (%s %%)\n",
-      shortest(o.miss_rate).c_str(), report.misses, reached, share(reached).c_str(), aborted,
+      shortest(o.miss_rate).c_str(), report.misses, reached, share(reached).c_str(), recovered, aborted,
       share(aborted).c_str(), wrong, share(wrong).c_str(), other, share(other).c_str());
   return wrong == 0 && other == 0 ? 0 : 1;
 }
@@ -352,6 +354,23 @@ io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, cons
                                         {"dive", static_cast<double>(d.index)},
                                         {"to", io::node_name(map, plan.legs[k + 1].from)}});
       }
+    }
+    // The recovery flown after a timeout (plan --recovery), one line per leg.
+    for (std::size_t k = 0; k < d.recovery.size(); ++k) {
+      const sim::FlownLeg& f = d.recovery[k];
+      const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(d.recovered_from)].recovery[k];
+      const Vec2 end{f.departure.x + f.end_m * std::cos(f.course_rad),
+                     f.departure.y + f.end_m * std::sin(f.course_rad)};
+      io::Properties p{{"layer", "recovery_track"},
+                       {"dive", static_cast<double>(d.index)},
+                       {"from", io::node_name(map, leg.from)},
+                       {"to", io::node_name(map, leg.to)},
+                       {"heading_deg", leg.heading_deg},
+                       {"leg", static_cast<double>(d.recovered_from)},
+                       {"recovery_leg", static_cast<double>(k)},
+                       {"label", f.outcome == sim::Outcome::Ok ? "ok" : "failure"}};
+      if (f.outcome != sim::Outcome::Ok) p.push_back({"failure", f.detail});
+      layers.add_line({f.departure, end}, p);
     }
   }
   return layers;

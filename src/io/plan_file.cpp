@@ -156,6 +156,202 @@ int index_of(const Map& map, const std::string& id) {
   return -2;
 }
 
+/// The legs of a plan (or of a recovery, `depth` 1): a chain from "start" through `tour`'s
+/// targets, each leg checked against `map`.
+std::vector<PlanLeg> parse_legs(const Reader& r, const json& legs, const std::string& prefix, const Map& map,
+                                const std::vector<int>& tour, const PlanParameters& parameters, int depth) {
+  std::vector<PlanLeg> out;
+  std::size_t next_target = 0;  // the tour's next target to reach
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const std::string w = prefix + "[" + std::to_string(i) + "]";
+    const json& l = legs[i];
+    PlanLeg leg;
+    r.keys(l, w,
+           {"from", "to", "heading_deg", "departure", "departure_area_m2", "distance_m", "duration_s",
+            "departure_point", "clearance_m", "from_landmark", "timeout_region", "miss_robust", "miss_risk",
+            "recovery", "no_recovery"});
+    const std::string from = r.id(r.member(l, w, "from"), w + ".from");
+    const std::string to = r.id(r.member(l, w, "to"), w + ".to");
+    auto known = [&](const std::string& id, const std::string& where) {
+      const int k = index_of(map, id);
+      if (k == -2)
+        r.fail(where, "unknown landmark id \"" + id + "\" in map " + map.source,
+               "simulate the plan with the map it was made for");
+      return k;
+    };
+    if (i == 0) {
+      if (from != "start")
+        r.fail(w + ".from", "the first leg must leave from \"start\" (got \"" + from + "\")",
+               "give the whole plan");
+      leg.from = -1;
+    } else {
+      leg.from = known(from, w + ".from");
+      if (leg.from != out.back().to)
+        r.fail(
+            w + ".from",
+            "\"" + from + "\" is not where the previous leg ends (\"" + node_name(map, out.back().to) + "\")",
+            "give the legs in order");
+    }
+    leg.to = known(to, w + ".to");
+    if (leg.to == leg.from)
+      r.fail(w + ".to", "a leg must go to another landmark", "give a plan.json written by `revisit plan`");
+    if (leg.to >= static_cast<int>(map.landmarks.size()) && next_target < tour.size()) {
+      // A target is only a goal when it is the tour's next one (others are landmarks there).
+      if (leg.to == tour[next_target]) ++next_target;
+    }
+    if (next_target == tour.size() && i + 1 != legs.size())
+      r.fail(w + ".to", "the last target is reached before the last leg",
+             "give a plan.json written by `revisit plan`");
+    if (i + 1 == legs.size() && next_target != tour.size())
+      r.fail(w + ".to",
+             "the last leg ends at \"" + to + "\" but the tour's target \"" +
+                 node_name(map, tour[std::min(next_target, tour.size() - 1)]) + "\" is not reached",
+             "give the whole plan");
+    leg.heading_deg = r.number(r.member(l, w, "heading_deg"), w + ".heading_deg");
+    if (!(leg.heading_deg >= -360 && leg.heading_deg <= 360))
+      r.fail(w + ".heading_deg", "must be a compass heading in degrees, in [-360, 360]",
+             "give a plan.json written by `revisit plan`");
+    if (l.contains("departure_area_m2")) {
+      leg.departure_area_m2 = r.number(l.at("departure_area_m2"), w + ".departure_area_m2");
+      if (leg.departure_area_m2 < 0)
+        r.fail(w + ".departure_area_m2", "is negative", "give a plan.json written by `revisit plan`");
+    }
+    const json& dep = r.member(l, w, "departure");
+    r.keys(dep, w + ".departure", {"type", "coordinates"});
+    const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");
+    if (type == "Point") {
+      if (leg.from >= 0)
+        r.fail(w + ".departure", "is a Point but only the start leg may leave from a point",
+               "write the departure set as a MultiPolygon");
+      leg.start_point =
+          r.position(r.member(dep, w + ".departure", "coordinates"), w + ".departure.coordinates");
+      const Vec2 s = map.start.shape.front();
+      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.start_point->x ||
+          s.y != leg.start_point->y)
+        r.fail(w + ".departure", "the start point differs from the map's start",
+               "simulate the plan with the map it was made for");
+    } else if (type == "MultiPolygon") {
+      leg.departure = r.multipolygon(dep, w + ".departure");
+      if (leg.departure.empty())
+        r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
+    } else {
+      r.fail(w + ".departure.type",
+             "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + printable(type) + "\"",
+             "write the departure set as a GeoJSON MultiPolygon in local metres");
+    }
+    if (l.contains("departure_point") || l.contains("clearance_m") || l.contains("from_landmark")) {
+      if (leg.from < 0)
+        r.fail(w + ".departure_point", "the start leg has no relocation (it leaves from the start)",
+               "give a plan.json written by `revisit plan`");
+      const Vec2 c = r.position(r.member(l, w, "departure_point"), w + ".departure_point");
+      const double clearance = r.number(r.member(l, w, "clearance_m"), w + ".clearance_m");
+      if (!(clearance > 0))
+        r.fail(w + ".clearance_m", "must be a radius > 0 (metres)",
+               "give a plan.json written by `revisit plan`");
+      const json& f = r.member(l, w, "from_landmark");
+      r.keys(f, w + ".from_landmark", {"range_m", "bearing_deg", "reference"});
+      const Relocation expected = relocation_at(landmark_at(map, leg.from), c, clearance);
+      const double range =
+          r.number(r.member(f, w + ".from_landmark", "range_m"), w + ".from_landmark.range_m");
+      const double bearing =
+          r.number(r.member(f, w + ".from_landmark", "bearing_deg"), w + ".from_landmark.bearing_deg");
+      const std::string reference =
+          r.text(r.member(f, w + ".from_landmark", "reference"), w + ".from_landmark.reference");
+      // The fix and the point must agree (to a micrometre): the vehicle flies the fix.
+      const double turn = std::remainder(bearing - expected.bearing_deg, 360.0);
+      if (reference != expected.reference || !(std::abs(range - expected.range_m) <= 1e-6) ||
+          !(std::abs(turn) * kPi / 180 * expected.range_m <= 1e-6))
+        r.fail(w + ".from_landmark",
+               "does not place departure_point from landmark " + landmark_at(map, leg.from).id +
+                   " (expected " + expected.reference + ", range_m " + json(expected.range_m).dump() +
+                   ", bearing_deg " + json(expected.bearing_deg).dump() + ")",
+               "give a plan.json written by `revisit plan` with the map it was made for");
+      leg.relocation = expected;
+    }
+    if (l.contains("distance_m")) {
+      const json& d = l.at("distance_m");
+      if (!d.is_array() || d.size() != 2)
+        r.fail(w + ".distance_m", "is not [min, max]", "write the bounds as [min, max]");
+      leg.distance_m = {r.number(d[0], w + ".distance_m[0]"), r.number(d[1], w + ".distance_m[1]")};
+    }
+    if (l.contains("duration_s")) {
+      const json& d = l.at("duration_s");
+      if (!d.is_array() || d.size() != 2)
+        r.fail(w + ".duration_s", "is not [min, max]", "write the bounds as [min, max]");
+      leg.duration_s = {r.number(d[0], w + ".duration_s[0]"), r.number(d[1], w + ".duration_s[1]")};
+      if (!(leg.duration_s[0] >= 0 && leg.duration_s[0] <= leg.duration_s[1]))
+        r.fail(w + ".duration_s", "is not 0 <= min <= max", "give a plan.json written by `revisit plan`");
+    }
+    if (l.contains("timeout_region")) {
+      const json& t = l.at("timeout_region");
+      r.keys(t, w + ".timeout_region", {"type", "coordinates"});
+      if (r.text(r.member(t, w + ".timeout_region", "type"), w + ".timeout_region.type") != "MultiPolygon")
+        r.fail(w + ".timeout_region.type", "must be \"MultiPolygon\"",
+               "write the timeout region as a GeoJSON MultiPolygon in local metres");
+      leg.timeout_region = r.multipolygon(t, w + ".timeout_region");
+      if (leg.timeout_region.empty())
+        r.fail(w + ".timeout_region", "is empty",
+               "a leg's timeout region holds where its timeout may find it");
+      for (std::size_t p = 0; p < leg.timeout_region.size(); ++p)
+        if (leg.timeout_region[p].outer.size() < 3)
+          r.fail(w + ".timeout_region.coordinates[" + std::to_string(p) + "]",
+                 "has an outer ring of fewer than 3 distinct positions",
+                 "give a plan.json written by `revisit plan`");
+      if (!(leg.duration_s[1] > 0))
+        r.fail(w + ".timeout_region", "is given without a duration_s [min, max > 0] (the timeout it is for)",
+               "give a plan.json written by `revisit plan`");
+    }
+    if (l.contains("miss_robust")) {
+      const json& m = l.at("miss_robust");
+      if (!m.is_boolean())
+        r.fail(w + ".miss_robust", "is not true or false (got " + Reader::type_of(m) + ")",
+               "give a plan.json written by `revisit plan`");
+      leg.miss_robust = m.get<bool>();
+    }
+    if (l.contains("miss_risk")) {
+      if (leg.miss_robust.value_or(true))
+        r.fail(w + ".miss_risk", "is given but the leg is not marked \"miss_robust\": false",
+               "give a plan.json written by `revisit plan`");
+      leg.miss_risk = r.id(l.at("miss_risk"), w + ".miss_risk");
+      bool obstacle = false;
+      for (const Obstacle& o : map.obstacles) obstacle = obstacle || o.id == leg.miss_risk;
+      if (!obstacle && index_of(map, leg.miss_risk) == -2)
+        r.fail(w + ".miss_risk", "\"" + leg.miss_risk + "\" is no landmark nor obstacle of map " + map.source,
+               "simulate the plan with the map it was made for");
+    }
+    if (l.contains("recovery") && l.contains("no_recovery"))
+      r.fail(w + ".recovery", "is given with no_recovery", "give a plan.json written by `revisit plan`");
+    if (l.contains("recovery")) {
+      if (depth > 0)
+        r.fail(w + ".recovery", "a recovery leg has no recovery of its own",
+               "give a plan.json written by `revisit plan`");
+      const json& rec = l.at("recovery");
+      r.keys(rec, w + ".recovery", {"legs", "resumes_at"});
+      const std::string at = r.id(r.member(rec, w + ".recovery", "resumes_at"), w + ".recovery.resumes_at");
+      leg.resumes_at = index_of(map, at);
+      if (leg.resumes_at < static_cast<int>(map.landmarks.size()))
+        r.fail(w + ".recovery.resumes_at", "\"" + at + "\" is not a target of map " + map.source,
+               "give a plan.json written by `revisit plan` for this map");
+      const json& rl = r.member(rec, w + ".recovery", "legs");
+      if (!rl.is_array() || rl.empty())
+        r.fail(w + ".recovery.legs", "is not a non-empty array of legs",
+               "give a plan.json written by `revisit plan`");
+      PlanParameters none = parameters;
+      none.miss_robust = false;  // a recovery is certified; its own misses are not planned for
+      leg.recovery = parse_legs(r, rl, w + ".recovery.legs", map, {leg.resumes_at}, none, depth + 1);
+      if (leg.recovery.front().start_point)
+        r.fail(w + ".recovery.legs[0].departure", "a recovery starts from the timeout region, not a point",
+               "give a plan.json written by `revisit plan`");
+    }
+    if (l.contains("no_recovery")) leg.no_recovery = r.text(l.at("no_recovery"), w + ".no_recovery");
+    if (parameters.miss_robust && leg.miss_robust != std::optional<bool>(true))
+      r.fail(w + ".miss_robust", "must be true in a plan made with parameters.miss_robust",
+             "give a plan.json written by `revisit plan --miss-robust`");
+    out.push_back(std::move(leg));
+  }
+  return out;
+}
+
 }  // namespace
 
 const Landmark& landmark_at(const Map& map, int i) {
@@ -332,168 +528,7 @@ PlanFile parse_plan(const std::string& text, const std::string& source, const Ma
     tour.push_back(static_cast<int>(map.landmarks.size()));
   }
   plan.tour = tour;
-  std::size_t next_target = 0;  // the tour's next target to reach
-  for (std::size_t i = 0; i < legs.size(); ++i) {
-    const std::string w = "legs[" + std::to_string(i) + "]";
-    const json& l = legs[i];
-    PlanLeg leg;
-    r.keys(l, w,
-           {"from", "to", "heading_deg", "departure", "departure_area_m2", "distance_m", "duration_s",
-            "departure_point", "clearance_m", "from_landmark", "timeout_region", "miss_robust", "miss_risk"});
-    const std::string from = r.id(r.member(l, w, "from"), w + ".from");
-    const std::string to = r.id(r.member(l, w, "to"), w + ".to");
-    auto known = [&](const std::string& id, const std::string& where) {
-      const int k = index_of(map, id);
-      if (k == -2)
-        r.fail(where, "unknown landmark id \"" + id + "\" in map " + map.source,
-               "simulate the plan with the map it was made for");
-      return k;
-    };
-    if (i == 0) {
-      if (from != "start")
-        r.fail(w + ".from", "the first leg must leave from \"start\" (got \"" + from + "\")",
-               "give the whole plan");
-      leg.from = -1;
-    } else {
-      leg.from = known(from, w + ".from");
-      if (leg.from != plan.legs.back().to)
-        r.fail(w + ".from",
-               "\"" + from + "\" is not where the previous leg ends (\"" +
-                   node_name(map, plan.legs.back().to) + "\")",
-               "give the legs in order");
-    }
-    leg.to = known(to, w + ".to");
-    if (leg.to == leg.from)
-      r.fail(w + ".to", "a leg must go to another landmark", "give a plan.json written by `revisit plan`");
-    if (leg.to >= static_cast<int>(map.landmarks.size()) && next_target < tour.size()) {
-      // A target is only a goal when it is the tour's next one (others are landmarks there).
-      if (leg.to == tour[next_target]) ++next_target;
-    }
-    if (next_target == tour.size() && i + 1 != legs.size())
-      r.fail(w + ".to", "the last target is reached before the last leg",
-             "give a plan.json written by `revisit plan`");
-    if (i + 1 == legs.size() && next_target != tour.size())
-      r.fail(w + ".to",
-             "the last leg ends at \"" + to + "\" but the tour's target \"" +
-                 node_name(map, tour[std::min(next_target, tour.size() - 1)]) + "\" is not reached",
-             "give the whole plan");
-    leg.heading_deg = r.number(r.member(l, w, "heading_deg"), w + ".heading_deg");
-    if (!(leg.heading_deg >= -360 && leg.heading_deg <= 360))
-      r.fail(w + ".heading_deg", "must be a compass heading in degrees, in [-360, 360]",
-             "give a plan.json written by `revisit plan`");
-    if (l.contains("departure_area_m2")) {
-      leg.departure_area_m2 = r.number(l.at("departure_area_m2"), w + ".departure_area_m2");
-      if (leg.departure_area_m2 < 0)
-        r.fail(w + ".departure_area_m2", "is negative", "give a plan.json written by `revisit plan`");
-    }
-    const json& dep = r.member(l, w, "departure");
-    r.keys(dep, w + ".departure", {"type", "coordinates"});
-    const std::string type = r.text(r.member(dep, w + ".departure", "type"), w + ".departure.type");
-    if (type == "Point") {
-      if (leg.from >= 0)
-        r.fail(w + ".departure", "is a Point but only the start leg may leave from a point",
-               "write the departure set as a MultiPolygon");
-      leg.start_point =
-          r.position(r.member(dep, w + ".departure", "coordinates"), w + ".departure.coordinates");
-      const Vec2 s = map.start.shape.front();
-      if (!map.start.is_point() || map.start.radius_m > 0 || s.x != leg.start_point->x ||
-          s.y != leg.start_point->y)
-        r.fail(w + ".departure", "the start point differs from the map's start",
-               "simulate the plan with the map it was made for");
-    } else if (type == "MultiPolygon") {
-      leg.departure = r.multipolygon(dep, w + ".departure");
-      if (leg.departure.empty())
-        r.fail(w + ".departure", "is empty", "a found plan's legs have non-empty departure sets");
-    } else {
-      r.fail(w + ".departure.type",
-             "must be \"MultiPolygon\" (or \"Point\" for a point start), got \"" + printable(type) + "\"",
-             "write the departure set as a GeoJSON MultiPolygon in local metres");
-    }
-    if (l.contains("departure_point") || l.contains("clearance_m") || l.contains("from_landmark")) {
-      if (leg.from < 0)
-        r.fail(w + ".departure_point", "the start leg has no relocation (it leaves from the start)",
-               "give a plan.json written by `revisit plan`");
-      const Vec2 c = r.position(r.member(l, w, "departure_point"), w + ".departure_point");
-      const double clearance = r.number(r.member(l, w, "clearance_m"), w + ".clearance_m");
-      if (!(clearance > 0))
-        r.fail(w + ".clearance_m", "must be a radius > 0 (metres)",
-               "give a plan.json written by `revisit plan`");
-      const json& f = r.member(l, w, "from_landmark");
-      r.keys(f, w + ".from_landmark", {"range_m", "bearing_deg", "reference"});
-      const Relocation expected = relocation_at(landmark_at(map, leg.from), c, clearance);
-      const double range =
-          r.number(r.member(f, w + ".from_landmark", "range_m"), w + ".from_landmark.range_m");
-      const double bearing =
-          r.number(r.member(f, w + ".from_landmark", "bearing_deg"), w + ".from_landmark.bearing_deg");
-      const std::string reference =
-          r.text(r.member(f, w + ".from_landmark", "reference"), w + ".from_landmark.reference");
-      // The fix and the point must agree (to a micrometre): the vehicle flies the fix.
-      const double turn = std::remainder(bearing - expected.bearing_deg, 360.0);
-      if (reference != expected.reference || !(std::abs(range - expected.range_m) <= 1e-6) ||
-          !(std::abs(turn) * kPi / 180 * expected.range_m <= 1e-6))
-        r.fail(w + ".from_landmark",
-               "does not place departure_point from landmark " + landmark_at(map, leg.from).id +
-                   " (expected " + expected.reference + ", range_m " + json(expected.range_m).dump() +
-                   ", bearing_deg " + json(expected.bearing_deg).dump() + ")",
-               "give a plan.json written by `revisit plan` with the map it was made for");
-      leg.relocation = expected;
-    }
-    if (l.contains("distance_m")) {
-      const json& d = l.at("distance_m");
-      if (!d.is_array() || d.size() != 2)
-        r.fail(w + ".distance_m", "is not [min, max]", "write the bounds as [min, max]");
-      leg.distance_m = {r.number(d[0], w + ".distance_m[0]"), r.number(d[1], w + ".distance_m[1]")};
-    }
-    if (l.contains("duration_s")) {
-      const json& d = l.at("duration_s");
-      if (!d.is_array() || d.size() != 2)
-        r.fail(w + ".duration_s", "is not [min, max]", "write the bounds as [min, max]");
-      leg.duration_s = {r.number(d[0], w + ".duration_s[0]"), r.number(d[1], w + ".duration_s[1]")};
-      if (!(leg.duration_s[0] >= 0 && leg.duration_s[0] <= leg.duration_s[1]))
-        r.fail(w + ".duration_s", "is not 0 <= min <= max", "give a plan.json written by `revisit plan`");
-    }
-    if (l.contains("timeout_region")) {
-      const json& t = l.at("timeout_region");
-      r.keys(t, w + ".timeout_region", {"type", "coordinates"});
-      if (r.text(r.member(t, w + ".timeout_region", "type"), w + ".timeout_region.type") != "MultiPolygon")
-        r.fail(w + ".timeout_region.type", "must be \"MultiPolygon\"",
-               "write the timeout region as a GeoJSON MultiPolygon in local metres");
-      leg.timeout_region = r.multipolygon(t, w + ".timeout_region");
-      if (leg.timeout_region.empty())
-        r.fail(w + ".timeout_region", "is empty",
-               "a leg's timeout region holds where its timeout may find it");
-      for (std::size_t p = 0; p < leg.timeout_region.size(); ++p)
-        if (leg.timeout_region[p].outer.size() < 3)
-          r.fail(w + ".timeout_region.coordinates[" + std::to_string(p) + "]",
-                 "has an outer ring of fewer than 3 distinct positions",
-                 "give a plan.json written by `revisit plan`");
-      if (!(leg.duration_s[1] > 0))
-        r.fail(w + ".timeout_region", "is given without a duration_s [min, max > 0] (the timeout it is for)",
-               "give a plan.json written by `revisit plan`");
-    }
-    if (l.contains("miss_robust")) {
-      const json& m = l.at("miss_robust");
-      if (!m.is_boolean())
-        r.fail(w + ".miss_robust", "is not true or false (got " + Reader::type_of(m) + ")",
-               "give a plan.json written by `revisit plan`");
-      leg.miss_robust = m.get<bool>();
-    }
-    if (l.contains("miss_risk")) {
-      if (leg.miss_robust.value_or(true))
-        r.fail(w + ".miss_risk", "is given but the leg is not marked \"miss_robust\": false",
-               "give a plan.json written by `revisit plan`");
-      leg.miss_risk = r.id(l.at("miss_risk"), w + ".miss_risk");
-      bool obstacle = false;
-      for (const Obstacle& o : map.obstacles) obstacle = obstacle || o.id == leg.miss_risk;
-      if (!obstacle && index_of(map, leg.miss_risk) == -2)
-        r.fail(w + ".miss_risk", "\"" + leg.miss_risk + "\" is no landmark nor obstacle of map " + map.source,
-               "simulate the plan with the map it was made for");
-    }
-    if (plan.parameters.miss_robust && leg.miss_robust != std::optional<bool>(true))
-      r.fail(w + ".miss_robust", "must be true in a plan made with parameters.miss_robust",
-             "give a plan.json written by `revisit plan --miss-robust`");
-    plan.legs.push_back(std::move(leg));
-  }
+  plan.legs = parse_legs(r, legs, "legs", map, tour, plan.parameters, 0);
   if (!plan.found && !plan.legs.empty())
     r.fail("legs", "a no_plan file has legs", "give a plan.json written by `revisit plan`");
   return plan;
@@ -541,6 +576,32 @@ json departure(const PlanLeg& leg) {
   return {{"type", "Point"}, {"coordinates", {leg.start_point->x, leg.start_point->y}}};
 }
 
+json leg_json(const PlanLeg& leg, const Map& map) {
+  json l = {{"from", node_name(map, leg.from)},
+            {"to", node_name(map, leg.to)},
+            {"heading_deg", leg.heading_deg},
+            {"departure", departure(leg)},
+            {"departure_area_m2", leg.departure_area_m2},
+            {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
+            {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}};
+  if (!leg.timeout_region.empty()) l["timeout_region"] = multipolygon(leg.timeout_region);
+  if (leg.miss_robust) l["miss_robust"] = *leg.miss_robust;
+  if (!leg.miss_risk.empty()) l["miss_risk"] = leg.miss_risk;
+  if (const auto& c = leg.relocation) {
+    l["departure_point"] = {c->point.x, c->point.y};
+    l["clearance_m"] = c->clearance_m;
+    l["from_landmark"] = {
+        {"range_m", c->range_m}, {"bearing_deg", c->bearing_deg}, {"reference", c->reference}};
+  }
+  if (!leg.recovery.empty()) {
+    json rl = json::array();
+    for (const PlanLeg& x : leg.recovery) rl.push_back(leg_json(x, map));
+    l["recovery"] = {{"legs", rl}, {"resumes_at", node_name(map, leg.resumes_at)}};
+  }
+  if (!leg.no_recovery.empty()) l["no_recovery"] = leg.no_recovery;
+  return l;
+}
+
 }  // namespace
 
 std::string plan_json(const PlanFile& plan, const Map& map) {
@@ -570,25 +631,7 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
                      {"motion", motion}};
   if (p.miss_robust) j["parameters"]["miss_robust"] = true;  // omitted otherwise, as plans always were
   json legs = json::array();
-  for (const PlanLeg& leg : plan.legs) {
-    json l = {{"from", node_name(map, leg.from)},
-              {"to", node_name(map, leg.to)},
-              {"heading_deg", leg.heading_deg},
-              {"departure", departure(leg)},
-              {"departure_area_m2", leg.departure_area_m2},
-              {"distance_m", {leg.distance_m[0], leg.distance_m[1]}},
-              {"duration_s", {leg.duration_s[0], leg.duration_s[1]}}};
-    if (!leg.timeout_region.empty()) l["timeout_region"] = multipolygon(leg.timeout_region);
-    if (leg.miss_robust) l["miss_robust"] = *leg.miss_robust;
-    if (!leg.miss_risk.empty()) l["miss_risk"] = leg.miss_risk;
-    if (const auto& c = leg.relocation) {
-      l["departure_point"] = {c->point.x, c->point.y};
-      l["clearance_m"] = c->clearance_m;
-      l["from_landmark"] = {
-          {"range_m", c->range_m}, {"bearing_deg", c->bearing_deg}, {"reference", c->reference}};
-    }
-    legs.push_back(std::move(l));
-  }
+  for (const PlanLeg& leg : plan.legs) legs.push_back(leg_json(leg, map));
   if (plan.found) {
     json tour = json::array();
     for (int t : plan.tour) tour.push_back(landmark_at(map, t).id);

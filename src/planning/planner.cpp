@@ -494,4 +494,44 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   return found;
 }
 
+Recovery recover(const motion::Scene& scene, const PlainPolygonSet& region, const PlanOptions& options) {
+  if (scene.target_count() > 1) throw Error("a recovery is planned for a map with one target");
+  // The convex hull of every written vertex (Andrew's monotone chain on exact orientations:
+  // the hull's vertices are written doubles, and every written point lies in it).
+  std::vector<Vec2> v;
+  for (const PlainPolygon& p : region) v.insert(v.end(), p.outer.begin(), p.outer.end());
+  if (v.size() < 3) throw Error("a recovery needs a timeout region");
+  std::sort(v.begin(), v.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  v.erase(
+      std::unique(v.begin(), v.end(), [](const Vec2& a, const Vec2& b) { return a.x == b.x && a.y == b.y; }),
+      v.end());
+  const auto left = [](const Vec2& a, const Vec2& b, const Vec2& c) {
+    return CGAL::orientation(geometry::exact_point(a), geometry::exact_point(b), geometry::exact_point(c)) ==
+           CGAL::LEFT_TURN;
+  };
+  std::vector<Vec2> hull(2 * v.size());
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    while (n >= 2 && !left(hull[n - 2], hull[n - 1], v[i])) --n;
+    hull[n++] = v[i];
+  }
+  for (std::size_t i = v.size() - 1, lower = n + 1; i-- > 0;) {
+    while (n >= lower && !left(hull[n - 2], hull[n - 1], v[i])) --n;
+    hull[n++] = v[i];
+  }
+  hull.resize(n - 1);
+  Recovery r;
+  r.start = hull;
+  Map map = scene.map();
+  map.start.shape = hull;
+  map.start.radius_m = 0;
+  r.scene = std::make_unique<motion::Scene>(motion::Problem(map, scene.problem().resolution()));
+  PlanOptions o = options;
+  o.explain_with_launch = false;
+  o.progress = nullptr;
+  r.plan = plan(*r.scene, o);
+  return r;
+}
+
 }  // namespace revisit::planning

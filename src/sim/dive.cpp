@@ -143,7 +143,8 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
 
 DiveEnd Dive::end() const {
   if (ok()) return DiveEnd::Reached;
-  switch (legs.back().outcome) {
+  if (!recovery.empty() && recovery.back().outcome == Outcome::Ok) return DiveEnd::Recovered;
+  switch ((recovery.empty() ? legs : recovery).back().outcome) {
     case Outcome::Timeout:
     case Outcome::RejectedDetection:
     case Outcome::BeyondMaxLength:  // the leg's length flown, nothing detected: known, as a timeout
@@ -174,32 +175,46 @@ Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long
   dive.speed_factor = index == 0 ? 1 - e : index == 1 ? 1 + e : rng.uniform(1 - e, 1 + e);
   const TrueMap world = draw_true_map(map, rng);
   const double speed = map.motion.speed_mps * dive.speed_factor;
-  Vec2 x = draw_start(map.start, rng);
-  for (std::size_t k = 0; k < plan.legs.size(); ++k) {
-    const io::PlanLeg& leg = plan.legs[k];
-    if (k > 0 && !switch_at_detection) {
-      // The relocation on the sonar fix: the departure point measured from the landmark where
-      // it truly is, missed by up to the relocation error.
-      const Vec2 miss = rng.in_disk(plan.parameters.relocation_error_m);
-      const Vec2 off = world.offsets[leg.from];
-      x = {leg.relocation->point.x + off.x + miss.x, leg.relocation->point.y + off.y + miss.y};
+  // Flies `legs` from x (the first from where the vehicle is), leg after leg, into `flown`,
+  // until one fails.
+  auto fly = [&](const std::vector<io::PlanLeg>& legs, Vec2 x, std::vector<FlownLeg>& flown_legs, bool main) {
+    for (std::size_t k = 0; k < legs.size(); ++k) {
+      const io::PlanLeg& leg = legs[k];
+      if (k > 0 && !switch_at_detection) {
+        // The relocation on the sonar fix: the departure point measured from the landmark where
+        // it truly is, missed by up to the relocation error.
+        const Vec2 miss = rng.in_disk(plan.parameters.relocation_error_m);
+        const Vec2 off = world.offsets[leg.from];
+        x = {leg.relocation->point.x + off.x + miss.x, leg.relocation->point.y + off.y + miss.y};
+      }
+      const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + dive.bias_deg);
+      // A current of the bound's magnitude, in a direction of the leg's own (none drawn in still
+      // water, so that a dive of still water draws what it always drew).
+      Water water{speed, {0, 0}};
+      if (current_mps > 0) {
+        const double direction = rng.uniform(-kPi, kPi);
+        water.current_mps = {current_mps * std::cos(direction), current_mps * std::sin(direction)};
+      }
+      // A miss of the goal (drawn only when misses are asked for, so that other dives draw what
+      // they always drew).
+      bool missed = main && static_cast<int>(k) == missed_leg;
+      if (miss_rate > 0 && rng.uniform() < miss_rate) missed = true;
+      flown_legs.push_back(fly_leg(map, plan, leg, world, x, theta, water, !switch_at_detection, missed));
+      const FlownLeg& flown = flown_legs.back();
+      if (flown.outcome != Outcome::Ok) return;
+      x = {x.x + flown.end_m * std::cos(flown.course_rad), x.y + flown.end_m * std::sin(flown.course_rad)};
     }
-    const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + dive.bias_deg);
-    // A current of the bound's magnitude, in a direction of the leg's own (none drawn in still
-    // water, so that a dive of still water draws what it always drew).
-    Water water{speed, {0, 0}};
-    if (current_mps > 0) {
-      const double direction = rng.uniform(-kPi, kPi);
-      water.current_mps = {current_mps * std::cos(direction), current_mps * std::sin(direction)};
-    }
-    // A miss of the goal (drawn only when misses are asked for, so that other dives draw what
-    // they always drew).
-    bool missed = static_cast<int>(k) == missed_leg;
-    if (miss_rate > 0 && rng.uniform() < miss_rate) missed = true;
-    dive.legs.push_back(fly_leg(map, plan, leg, world, x, theta, water, !switch_at_detection, missed));
-    const FlownLeg& flown = dive.legs.back();
-    if (flown.outcome != Outcome::Ok) break;
-    x = {x.x + flown.end_m * std::cos(flown.course_rad), x.y + flown.end_m * std::sin(flown.course_rad)};
+  };
+  fly(plan.legs, draw_start(map.start, rng), dive.legs, true);
+  // A timeout with a recovery (plan --recovery): from where the timeout finds the vehicle (in
+  // the timeout region, so in the recovery's start polygon), the recovery's legs.
+  const std::size_t last = dive.legs.size() - 1;
+  if (!dive.ok() && dive.legs.back().outcome == Outcome::Timeout && !plan.legs[last].recovery.empty()) {
+    const FlownLeg& t = dive.legs.back();
+    dive.recovered_from = static_cast<int>(last);
+    fly(plan.legs[last].recovery,
+        {t.departure.x + t.end_m * std::cos(t.course_rad), t.departure.y + t.end_m * std::sin(t.course_rad)},
+        dive.recovery, false);
   }
   return dive;
 }
@@ -229,6 +244,7 @@ DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOp
     ++r.dives;
     ++r.ends[static_cast<std::size_t>(d.end())];
     for (const FlownLeg& l : d.legs) r.misses += l.goal_missed;
+    for (const FlownLeg& l : d.recovery) r.misses += l.goal_missed;
     const bool keep = static_cast<long>(r.kept.size()) < o.kept_dives;
     if (!d.ok()) {
       ++r.failed;

@@ -50,6 +50,12 @@ struct PlanLeg {
   /// obstacle entered) before the timeout; nothing in plans written before it existed.
   std::optional<bool> miss_robust;
   std::string miss_risk;  ///< plan.json `miss_risk`: not robust, the id of what may be detected
+  /// plan.json `recovery` {legs, resumes_at} (`plan --recovery`): a certified chain from the
+  /// convex hull of the timeout region (its first leg's departure, a polygon start) to the
+  /// landmark `resumes_at` (a target), legs like any other; empty when there is none.
+  std::vector<PlanLeg> recovery;
+  int resumes_at = -1;      ///< landmark index where the recovery ends (−1: no recovery)
+  std::string no_recovery;  ///< plan.json `no_recovery`: why there is none (a certified no-plan)
 };
 
 /// The resolution and search options a plan was made with (plan.json's "parameters"; the

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -196,6 +197,20 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options);
 /// launch box certainly detects it first. `options.progress` is called with (parts computed,
 /// parts non-empty, seconds) during the second stage.
 LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options);
+
+/// A recovery from a leg's timeout region (issue #28, item 2): the planner run on the same map
+/// and resolution with the start replaced by the convex hull of the written timeout region (a
+/// polygon start: its hull holds every position at the timeout), to the same target. A found
+/// plan is a certified chain from every point of the timeout region; a no-plan is a certified
+/// "no recovery at this resolution", with its reason.
+struct Recovery {
+  std::vector<Vec2> start;               ///< the hull, counter-clockwise (local metres)
+  std::unique_ptr<motion::Scene> scene;  ///< the recovery's Scene: its map's start is `start`
+  Plan plan;
+};
+/// Throws Error for a tour (one target only) or an empty region.
+Recovery recover(const motion::Scene& scene, const PlainPolygonSet& timeout_region,
+                 const PlanOptions& options);
 
 /// The point of the written launch region nearest to p and its distance (doubles, a report),
 /// or nothing for an empty region.

@@ -46,6 +46,7 @@ struct DiveOptions {
 /// How a dive ends (issue #28).
 enum class DiveEnd {
   Reached,           ///< every leg detected its goal: the target is reached
+  Recovered,         ///< a leg timed out, and its recovery (plan --recovery) reached the target
   CertifiedAbort,    ///< a timeout, or a detection outside the goal's window (certainly not the goal)
   WrongAssociation,  ///< another landmark detected inside the window and taken for the goal
   OtherFailure,      ///< an obstacle entered, the departure landmark not seen, …
@@ -70,6 +71,9 @@ struct Dive {
   double bias_deg = 0;      ///< the compass bias δ of the whole dive, degrees (counter-clockwise positive)
   double speed_factor = 1;  ///< the speed of the whole dive over the commanded one
   std::vector<FlownLeg> legs;  ///< the legs flown, the last one the failure if the dive failed
+  /// After a timeout on leg `recovered_from` (−1: none), the recovery's legs flown from there.
+  std::vector<FlownLeg> recovery;
+  int recovered_from = -1;
   bool ok() const { return !legs.empty() && legs.back().outcome == Outcome::Ok; }
   /// The leg that failed (−1: none).
   int failed_leg() const { return ok() ? -1 : static_cast<int>(legs.size()) - 1; }
@@ -86,7 +90,7 @@ struct DiveReport {
   std::optional<Dive> first_failure;
   std::vector<Dive> kept;      ///< the first kept_dives dives, then the failures (at most kept_dives more)
   long misses = 0;             ///< legs whose goal was missed
-  std::array<long, 4> ends{};  ///< dives per DiveEnd
+  std::array<long, 5> ends{};  ///< dives per DiveEnd
   long ended(DiveEnd e) const { return ends[static_cast<std::size_t>(e)]; }
 };
 
