@@ -23,7 +23,7 @@ endfunction()
 set(REVISIT_SLOW_test_planning
   "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*")
 set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*")
-set(REVISIT_SLOW_test_miss "MissRate.*:Recovery.*")
+set(REVISIT_SLOW_test_miss "MissRate.*:Recovery.*:MissCli.*")
 set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*")
 set(REVISIT_SLOW_test_interval_sets "PolygonSlice.CShape*:PolygonSlice.Star*")
 set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*")

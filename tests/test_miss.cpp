@@ -18,6 +18,11 @@
 #include "revisit/sim/dive.h"
 #include "revisit/sim/simulate.h"
 
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "run_binary.h"
 #include "sim_maps.h"
 
 namespace revisit::sim {
@@ -366,6 +371,48 @@ TEST(Recovery, EveryRecoveryFromATimeoutRegionPassesTheSimulator) {
   const int def = check_recoveries(io::read_map(REVISIT_SOURCE_DIR "/maps/default.json"), 2.5);
   std::printf("recoveries found: line map %d, default map %d\n", line, def);
   EXPECT_GT(line + def, 0);
+}
+
+}  // namespace
+}  // namespace revisit::sim
+
+namespace revisit::sim {
+namespace {
+
+// ---- the command line ----------------------------------------------------------------------------
+
+TEST(MissCli, KeyWestWithAndWithoutMissRobustFliesMisses) {
+  const std::string out = ::testing::TempDir() + "revisit-miss-cli-" + std::to_string(::getpid());
+  const std::string map = REVISIT_SOURCE_DIR "/maps/keywest.json";
+  auto run = [&](const std::string& args) { return revisit::testing::run_revisit(args); };
+  const auto robust = run("plan " + map + " --threads 2 --miss-robust --out " + out + "/robust");
+  ASSERT_EQ(robust.code, 0) << robust.output;
+  EXPECT_NE(robust.output.find("4 of 4 legs are miss-robust"), std::string::npos) << robust.output;
+  const Map m = io::read_map(map);
+  const io::PlanFile file = io::read_plan(out + "/robust/plan.json", m);
+  EXPECT_TRUE(file.parameters.miss_robust);
+  for (const io::PlanLeg& leg : file.legs) {
+    EXPECT_EQ(leg.miss_robust, std::optional<bool>(true));
+    EXPECT_FALSE(leg.timeout_region.empty());
+  }
+  const auto flown = run("simulate " + map + " " + out +
+                         "/robust/plan.json --dive 2000 --miss-rate 0.2 --out " + out + "/sim-robust");
+  EXPECT_EQ(flown.code, 0) << flown.output;
+  EXPECT_NE(flown.output.find(" 0 in a wrong association"), std::string::npos) << flown.output;
+  // The default plan of the same map: some misses end on the wrong landmark, and the exit says so.
+  const auto plain = run("plan " + map + " --threads 2 --out " + out + "/plain");
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("2 of 4 legs are miss-robust"), std::string::npos) << plain.output;
+  const auto weak = run("simulate " + map + " " + out +
+                        "/plain/plan.json --dive 2000 --miss-rate 0.2 --out " + out + "/sim-plain");
+  EXPECT_EQ(weak.code, 1) << weak.output;
+  EXPECT_EQ(weak.output.find(" 0 in a wrong association"), std::string::npos) << weak.output;
+  // A probability out of range is bad input.
+  EXPECT_EQ(
+      run("simulate " + map + " " + out + "/plain/plan.json --dive 10 --miss-rate 1.5 --out " + out + "/x")
+          .code,
+      2);
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace
