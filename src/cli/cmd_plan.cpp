@@ -366,6 +366,11 @@ int run_plan(const PlanCliOptions& o) {
     // Per leg, the planner from its timeout region (issue #28): a certified chain to the
     // target, or a certified none.
     for (std::size_t k = 0; k < plan.legs.size(); ++k) {
+      if (scene.target_count() > 1) {
+        file.legs[k].no_recovery =
+            "not searched: recoveries are planned on maps with one target, not tours, for now";
+        continue;
+      }
       const planning::Recovery r = reporting_stop(*search->progress, [&] {
         return planning::recover(scene, plan.legs[k].written_timeout_region, options);
       });
