@@ -20,7 +20,8 @@ void check_current_mps(const Motion& motion) {
   std::ostringstream s;
   s.precision(12);
   if (!(std::isfinite(c) && c >= 0)) {
-    s << "must be a finite current magnitude >= 0 m/s (got " << c << ")";
+    s << "must be a finite current magnitude >= 0 m/s (got " << c
+      << "); give the largest current a leg may meet, 0 for still water";
     throw Error(Parameter{"current_mps"}, s.str());
   }
   if (!(c < v_min)) {

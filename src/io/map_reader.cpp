@@ -251,9 +251,7 @@ class MapReader : public FeatureReader {
         try {
           check_current_mps(m);
         } catch (const Error& e) {
-          fail("motion.current_mps", e.detail(),
-               "give the largest current the leg may meet, in m/s (0 for still water), below the slowest "
-               "speed through the water");
+          fail("motion.current_mps", e.detail(), "or remove motion.current_mps for still water");
         }
       });
     return m;
