@@ -5,8 +5,9 @@
   'use strict';
 
   // Stacking order, bottom first: big sets under small ones, lines and points on top.
-  const ORDER = ['paving', 'launch', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle', 'departure', 'edge',
-    'trajectory', 'relocation', 'track', 'leg', 'departure_point', 'landmark', 'start'];
+  const ORDER = ['paving', 'launch', 'timeout_region', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle',
+    'departure', 'edge', 'trajectory', 'relocation', 'track', 'recovery_track', 'leg', 'departure_point',
+    'landmark', 'start'];
 
   // Per layer, one style per variant: the feature's `side` (inner/outer) or `label`
   // (target, ok, in, ...); `_` is the layer's default. `text` is the legend's words.
@@ -41,6 +42,10 @@
       failure: { text: 'failed leg (dive)', color: '#d62728', weight: 2, opacity: 1, dashArray: '4 3' },
     },
     relocation: { _: { text: 'relocation (dive)', color: '#8a6d00', weight: 1, opacity: 0.7, dashArray: '2 2' } },
+    // After a timeout (simulate --dive --miss-rate with plan --recovery): the recovery's legs.
+    recovery_track: { _: { text: 'recovery leg (dive, after a timeout)', color: '#1f5fbf', weight: 1.5, opacity: 0.8, dashArray: '5 3' } },
+    // Where a missed goal leaves the vehicle at the leg's timeout (an outer set).
+    timeout_region: { _: { text: 'timeout region (where a miss leaves the vehicle)', color: '#7a4fa3', weight: 0.8, dashArray: '4 3', fillColor: '#b79ad6', fillOpacity: 0.12 } },
     leg: { _: { text: 'plan leg', color: '#d62728', weight: 3, opacity: 0.9 } },
     // plan.svg's magenta: where the relocation brings the vehicle, and its clearance disk.
     departure_point: { _: { text: 'departure point', color: '#b0008c', weight: 1.5, fillColor: '#ffffff', fillOpacity: 1 } },
