@@ -615,6 +615,21 @@ TEST(HeadingGrid, InACurrentTheCoursesWidenByTheDriftInWholeCellsAndTheSonarKeep
   }
 }
 
+TEST(HeadingGrid, InAStrongCurrentNoCourseCellIsWiderThanTheWidestGridCell) {
+  // β = 70° (a current of 0.94·v_min): 36 course cells on each side share the whole cone as
+  // their span, but are merged into cells of at most 45°, and together cover the widened cone.
+  const HeadingGrid grid(mpq_class(5, 2), 5, 70.0);
+  const std::vector<CourseCell> courses = grid.course_cells(0);
+  mpq_class covered = 0;
+  for (const CourseCell& c : courses) {
+    const registration::HeadingCell h = grid.courses(c);
+    EXPECT_LE(h.hi_deg - h.lo_deg, 45);
+    EXPECT_GT(h.hi_deg - h.lo_deg, 0);
+    covered += h.hi_deg - h.lo_deg;
+  }
+  EXPECT_EQ(covered, 2 * 5 + 2 * 70);
+}
+
 TEST(Motion, TheDriftAngleIsNeverBelowTheTruthAndACurrentAtTheSlowestSpeedIsRefused) {
   Motion m;
   m.speed_mps = 1;

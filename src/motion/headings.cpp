@@ -119,8 +119,10 @@ std::vector<CourseCell> HeadingGrid::course_cells(long k) const {
   for (long j = first - b; j <= top; ++j) {
     const long lo = std::max(j - b, first), hi = std::min(j + b, last);
     const CellSpan span{lo, hi - lo + 1};
+    // At most 45° of courses per cell, the widest a grid cell may be: the cone triangles and the
+    // double-precision bounds of a cell assume a cone well under 180°.
     if (!cells.empty() && cells.back().sensor.first == span.first &&
-        cells.back().sensor.count == span.count) {
+        cells.back().sensor.count == span.count && cell_ * (cells.back().count + 1) <= 45) {
       ++cells.back().count;
     } else {
       CourseCell c;
