@@ -5,10 +5,13 @@ option(REVISIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(REVISIT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 option(REVISIT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(REVISIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz)" OFF)
+option(REVISIT_BUILD_PYTHON "Build the Python module revisit (pybind11, src/python)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# Every library is also linked into the Python module (a shared object): position-independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -53,7 +56,8 @@ endfunction()
 add_library(revisit_core STATIC src/core/map.cpp src/core/plain_geometry.cpp src/core/time_limit.cpp src/io/user_file.cpp)
 # revisit/core/version.h, from project(VERSION): one owner of the version number.
 configure_file(include/revisit/core/version.h.in ${PROJECT_BINARY_DIR}/include/revisit/core/version.h @ONLY)
-target_include_directories(revisit_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+target_include_directories(revisit_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(revisit_core PUBLIC PkgConfig::GMPXX)
 revisit_target_options(revisit_core)
 
@@ -153,6 +157,7 @@ set(REVISIT_IO_SOURCES
   src/io/geojson.cpp
   src/io/svg.cpp
   src/io/output.cpp
+  src/io/figures.cpp
   src/io/geo.cpp)
 add_library(revisit_io STATIC ${REVISIT_IO_SOURCES})
 target_link_libraries(revisit_io PUBLIC revisit_core
@@ -168,6 +173,15 @@ revisit_target_options(revisit_chart)
 add_library(revisit_mission STATIC src/io/moos.cpp)
 target_link_libraries(revisit_mission PUBLIC revisit_plan_file revisit_sim PRIVATE PkgConfig::GEOGRAPHICLIB)
 revisit_target_options(revisit_mission)
+
+# ---- api: the front door, revisit/revisit.h (plain values in and out, no CGAL type) ----------
+# The command line and the Python module are written on it; `find_package(revisit)` gives it
+# as revisit::revisit.
+add_library(revisit_api STATIC src/api/revisit.cpp src/api/outputs.cpp)
+target_link_libraries(revisit_api PUBLIC revisit_core revisit_plan_file
+  PRIVATE revisit_planning revisit_io revisit_sim revisit_mission)
+set_target_properties(revisit_api PROPERTIES EXPORT_NAME revisit)
+revisit_target_options(revisit_api)
 
 # ---- the revisit executable ------------------------------------------------------------------
 set(REVISIT_CLI_SOURCES
@@ -186,10 +200,39 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_plan.cpp
   src/cli/cmd_simulate.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_api revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
 revisit_target_options(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
 add_subdirectory(viz)
+
+# ---- the installed package: cmake --install build [--prefix P] --------------------------------
+# The executable, the front door's headers (revisit/revisit.h and the plain headers it
+# includes: no CGAL type), the static libraries behind it and revisitConfig.cmake, so that
+# find_package(revisit) gives revisit::revisit.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(REVISIT_API_LIBRARIES revisit_api revisit_core revisit_plan_file revisit_planning revisit_motion
+    revisit_registration revisit_sensor revisit_geometry revisit_io revisit_sim revisit_mission)
+install(TARGETS revisit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${REVISIT_API_LIBRARIES} EXPORT revisitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/revisit/revisit.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit)
+install(FILES include/revisit/core/certainty.h include/revisit/core/error.h include/revisit/core/map.h
+              include/revisit/core/plain_polygon.h include/revisit/core/sided.h
+              include/revisit/core/time_limit.h ${PROJECT_BINARY_DIR}/include/revisit/core/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit/core)
+install(FILES include/revisit/io/plan_file.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit/io)
+set(REVISIT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/revisit)
+install(EXPORT revisitTargets NAMESPACE revisit:: DESTINATION ${REVISIT_CMAKE_DIR})
+configure_package_config_file(src/api/revisitConfig.cmake.in ${PROJECT_BINARY_DIR}/revisitConfig.cmake
+                              INSTALL_DESTINATION ${REVISIT_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/revisitConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/revisitConfig.cmake ${PROJECT_BINARY_DIR}/revisitConfigVersion.cmake
+        DESTINATION ${REVISIT_CMAKE_DIR})
+
+if(REVISIT_BUILD_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(REVISIT_BUILD_TESTS)
   enable_testing()

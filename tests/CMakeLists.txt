@@ -103,3 +103,29 @@ if(revisit_moos_missing EQUAL 0 AND Python3_Interpreter_FOUND)
   set_tests_properties(moos_dives PROPERTIES LABELS moos RUN_SERIAL TRUE TIMEOUT 1800 SKIP_RETURN_CODE 77)
   message(STATUS "MOOS-IvP in ${REVISIT_MOOS_DIR}: test moos_dives (ctest -L moos)")
 endif()
+
+# The Python module (tests/python, pytest): the same plan.json bytes as the executable, typed
+# errors, the time limit, progress, the GIL released, Ctrl-C. The Key West comparisons are
+# marked slow (label slow).
+if(REVISIT_BUILD_PYTHON)
+  set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "REVISIT_EXE=$<TARGET_FILE:revisit>"
+      "REVISIT_SOURCE=${PROJECT_SOURCE_DIR}")
+  add_test(NAME python_module
+           COMMAND ${REVISIT_PYTHON} -m pytest -q -p no:cacheprovider -m "not slow" ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_module_slow
+           COMMAND ${REVISIT_PYTHON} -m pytest -q -p no:cacheprovider -m slow ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600)
+  set_tests_properties(python_module_slow PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 900 LABELS slow)
+  # README's example study (examples/notebook.py): Key West planned, plotted, flown.
+  add_test(NAME python_example COMMAND ${REVISIT_PYTHON} ${PROJECT_SOURCE_DIR}/examples/notebook.py
+                                       ${CMAKE_CURRENT_BINARY_DIR}/python-keywest.png)
+  set_tests_properties(python_example PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 600 LABELS slow)
+endif()
+
+# An installed package used by another project: cmake --install, then find_package(revisit)
+# in tests/consumer (label slow: it installs and builds a project).
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -DMAP=${PROJECT_SOURCE_DIR}/maps/default.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 600 LABELS slow)

@@ -32,7 +32,7 @@ int run_backproject(const BackprojectOptions& o) {
   const Map map = io::read_map(o.map);
   if (o.method != 1 && o.method != 2)
     throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
-  check_relocation_error_m(o.relocation_error_m);
+  motion::check_relocation_error_m(o.relocation_error_m);
   const motion::Scene scene(problem_of(map, {o.cell_deg, o.tol_m, o.margin_m}, "--cell-deg"));
   const motion::HeadingGrid& grid = scene.grid();
   const int to = scene.index_of(o.to);

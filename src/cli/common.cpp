@@ -7,6 +7,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "revisit/core/error.h"
@@ -23,8 +24,10 @@ std::string flag_of(const std::string& parameter) {
       {"cell_deg", "--cell-deg"},
       {"current_mps", "--current-mps"},
       {"depth_m", "--depth-m"},
+      {"dives", "--dive"},
       {"dive_timeout_s", "--dive-timeout-s"},
       {"from", "--from"},
+      {"heading_cell_deg", "--heading-cell-deg"},
       {"heading_deg", "--heading-deg"},
       {"in_order", "--in-order"},
       {"k", "--k"},
@@ -32,9 +35,15 @@ std::string flag_of(const std::string& parameter) {
       {"landmark", "--landmark"},
       {"lead_in_m", "--lead-in-m"},
       {"margin_m", "--margin-m"},
+      {"memory_mb", "--memory-mb"},
+      {"method", "--method"},
+      {"miss_rate", "--miss-rate"},
+      {"relocation_error_m", "--relocation-error-m"},
       {"samples", "--samples"},
       {"speed_mps", "--speed-mps"},
       {"target", "--target"},
+      {"threads", "--threads"},
+      {"time_limit_s", "--time-limit-s"},
       {"to", "--to"},
       {"tol_m", "--tol-m"},
       {"turn_s", "--turn-s"},
@@ -93,12 +102,6 @@ motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
   return naming_flags({{"cell_deg", cell_flag}}, [&] { return motion::Problem(map, resolution); });
 }
 
-std::string shortest(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
 void refuse_non_finite_flags(const CLI::App& app) {
   for (const CLI::App* sub : app.get_subcommands())
     for (const CLI::Option* option : sub->get_options()) {
@@ -147,67 +150,10 @@ void start_time_limit(double seconds) {
   if (!(seconds >= 0 && std::isfinite(seconds)))
     throw Error("--time-limit-s: must be a finite number of seconds >= 0 (got " + shortest(seconds) +
                 "); give 0 for no limit");
-  set_time_limit(seconds);
-}
-
-void check_relocation_error_m(double v) {
-  if (!(v >= 0 && v <= kMaxRelocationErrorM))
-    throw Error("--relocation-error-m: must be in [0, 1000] metres (got " + shortest(v) +
-                "); it is the radius of the position error after a relocation, less than a sonar's range");
-  if (v > 0 && v < 1e-6)
-    throw Error("--relocation-error-m: " + shortest(v) +
-                " is more than 0 but below 1e-6 m; give 0, or at least 1e-6 m (arcs of a smaller radius "
-                "cannot be certified)");
-}
-
-io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity) {
-  io::Style s;
-  s.fill = fill;
-  s.stroke = stroke;
-  s.stroke_width_px = width_px;
-  s.fill_opacity = fill_opacity;
-  return s;
-}
-
-std::string fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-void add_landmark_feature(io::FeatureCollection& layers, const Landmark& l, const std::string& role) {
-  io::Properties p{{"layer", "landmark"}, {"landmark_id", l.id}, {"label", role}};
-  if (l.position_error_m > 0) p.push_back({"position_error_m", l.position_error_m});
-  if (l.is_point())
-    layers.add_point(l.shape.front(), p);
-  else
-    layers.add_polygon_set({PlainPolygon{l.shape, {}}}, p);
-}
-
-void draw_landmark(io::SvgFigure& fig, const Landmark& l, const std::string& colour, bool label) {
-  if (l.is_point()) {
-    fig.add_marker(l.shape.front(), io::Marker::Dot, 7, colour);
-  } else {
-    io::Style s;
-    s.fill = colour;
-    s.fill_opacity = 0.35;
-    s.stroke = colour;
-    s.stroke_width_px = 1.5;
-    fig.add_polygon(l.shape, s);
-  }
-  if (label) fig.add_text(l.shape.front(), l.id);
-}
-
-Box figure_box(const std::vector<Box>& boxes, double margin) {
-  Box b = Box::empty();
-  for (const auto& x : boxes) {
-    b.xmin = std::min(b.xmin, x.xmin);
-    b.ymin = std::min(b.ymin, x.ymin);
-    b.xmax = std::max(b.xmax, x.xmax);
-    b.ymax = std::max(b.ymax, x.ymax);
-  }
-  if (!(b.xmin <= b.xmax)) b = Box::corners(-1, -1, 1, 1);
-  return b.grown(margin);
+  // For the rest of the command, on its main thread (the workers it starts inherit it).
+  static std::optional<StopScope> command;
+  command.reset();
+  command.emplace(StopCondition::after(seconds));
 }
 
 std::vector<Vec2> interior_points(const PolygonSet& set, int n) {

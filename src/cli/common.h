@@ -14,11 +14,21 @@
 #include "revisit/core/error.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
+#include "revisit/io/figures.h"
 #include "revisit/io/geojson.h"
 #include "revisit/io/svg.h"
 #include "revisit/motion/problem.h"
+#include "revisit/revisit.h"
 
 namespace revisit::cli {
+
+// The pieces of figures and layers every command draws with (revisit/io/figures.h).
+using io::add_landmark_feature;
+using io::draw_landmark;
+using io::figure_box;
+using io::fixed;
+using io::paint;
+using io::shortest;
 
 /// The help of every command's --tol-m (motion::default_tol_m).
 inline constexpr const char* kTolHelp =
@@ -69,12 +79,6 @@ motion::Problem problem_of(const Map& map, const motion::Resolution& resolution,
 PlainPolygonSet written(const InnerSet& set);
 PlainPolygonSet written(const OuterSet& set);
 
-/// Largest --relocation-error-m (metres).
-constexpr double kMaxRelocationErrorM = 1000;
-
-/// Throws Error naming --relocation-error-m unless it is 0 or in [1e-6, 1000] metres.
-void check_relocation_error_m(double v);
-
 /// Progress of long work on stderr: on a terminal one live line, rewritten in place; to a file
 /// or a pipe one full line every 5 s at most (a log, not thousands of carriage returns);
 /// nothing at all when quiet (--quiet).
@@ -102,10 +106,6 @@ void add_quiet_option(CLI::App* sub, bool& quiet);
 /// before any work (a NaN reached the map an import writes, and was reported as its key).
 void refuse_non_finite_flags(const CLI::App& app);
 
-/// Most worker threads: this many per core. More only add memory and switching (100000
-/// threads aborted the process).
-constexpr int kMaxThreadsPerCore = 4;
-
 /// The worker threads to use for `--threads requested` (0: all cores): at most
 /// kMaxThreadsPerCore per core, with a warning on stderr when capped.
 int capped_threads(int requested);
@@ -129,22 +129,6 @@ void add_margin_option(CLI::App* sub, double& margin_m);
 void add_current_option(CLI::App* sub, std::optional<double>& current_mps);
 /// `map` with its current set to `current_mps` when given (checked: Error about --current-mps).
 Map with_current(Map map, const std::optional<double>& current_mps);
-
-/// A figure style: fill colour, stroke colour, stroke width (px), fill opacity.
-io::Style paint(const std::string& fill, const std::string& stroke, double width_px, double fill_opacity);
-
-/// Number for printing: up to 10 significant digits (1e-17 stays 1e-17).
-std::string shortest(double v);
-
-/// Number for printing: 3 decimals.
-std::string fixed(double v, int decimals = 3);
-
-/// The landmark as features and drawn on a figure.
-void add_landmark_feature(io::FeatureCollection& layers, const Landmark& l, const std::string& role);
-void draw_landmark(io::SvgFigure& fig, const Landmark& l, const std::string& colour, bool label);
-
-/// A figure box around a set of boxes (xmin, ymin, xmax, ymax), with a margin in metres.
-Box figure_box(const std::vector<Box>& boxes, double margin);
 
 /// Up to n points of the set's interior (deterministic: a grid scan from the box centre).
 std::vector<Vec2> interior_points(const PolygonSet& set, int n);

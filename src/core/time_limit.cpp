@@ -7,10 +7,7 @@
 namespace revisit {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-std::atomic<long long> g_deadline_ns{0};  // 0: no limit
-std::atomic<long long> g_started_ns{0};
-double g_limit_s = 0;
+thread_local const StopCondition* t_current = nullptr;
 
 std::string seconds_text(double s) {
   char buf[32];
@@ -19,28 +16,38 @@ std::string seconds_text(double s) {
 }
 
 long long now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace
 
-void set_time_limit(double seconds) {
-  const long long now = now_ns();
-  g_started_ns = now;
+StopCondition StopCondition::after(double seconds, const std::atomic<bool>* flag) {
+  StopCondition c;
+  c.flag = flag;
   // Beyond 100 years is no limit (and would overflow the nanosecond count).
-  const bool none = !std::isfinite(seconds) || seconds <= 0 || seconds > 3.2e9;
-  g_limit_s = none ? 0 : seconds;
-  g_deadline_ns = none ? 0 : now + static_cast<long long>(seconds * 1e9);
+  if (std::isfinite(seconds) && seconds > 0 && seconds <= 3.2e9) {
+    c.limit_s = seconds;
+    c.deadline_ns = now_ns() + static_cast<long long>(seconds * 1e9);
+  }
+  return c;
 }
 
-double time_limit_s() { return g_limit_s; }
+StopScope::StopScope(const StopCondition& condition) : condition_(condition), previous_(t_current) {
+  t_current = &condition_;
+}
 
-double seconds_since_time_limit_set() { return static_cast<double>(now_ns() - g_started_ns) * 1e-9; }
+StopScope::~StopScope() { t_current = previous_; }
+
+const StopCondition* current_stop() { return t_current; }
 
 void check_time_limit() {
-  const long long deadline = g_deadline_ns.load(std::memory_order_relaxed);
-  if (deadline != 0 && now_ns() >= deadline)
-    throw Stopped("the time limit of " + seconds_text(g_limit_s) + " s was reached");
+  const StopCondition* c = t_current;
+  if (!c) return;
+  if (c->flag && c->flag->load(std::memory_order_relaxed)) throw Stopped("stopped by the caller");
+  if (c->deadline_ns != 0 && now_ns() >= c->deadline_ns)
+    throw Stopped("the time limit of " + seconds_text(c->limit_s) + " s was reached");
 }
 
 }  // namespace revisit

@@ -203,30 +203,36 @@ std::string FeatureCollection::to_rfc7946(const GeoOrigin& origin) const {
       /*geographic=*/true);
 }
 
+LayerTexts layer_texts(const FeatureCollection& layers, const std::optional<GeoOrigin>& origin) {
+  LayerTexts t;
+  t.local = layers.to_string();
+  // The WGS-84 copy is a convenience: where it cannot be drawn (a geometry across the
+  // antimeridian or around a pole, e.g. an origin at a pole or on longitude ±180) it is
+  // skipped with a warning, never the run's failure — validate accepted the map.
+  if (!origin) return t;
+  try {
+    t.wgs84 = layers.to_rfc7946(*origin);
+  } catch (const Error& e) {
+    t.wgs84_refused = e.what();
+  }
+  return t;
+}
+
 std::vector<std::string> write_layers(OutputDir& out, const std::string& stem,
                                       const FeatureCollection& layers,
                                       const std::optional<GeoOrigin>& origin) {
+  // Both texts before writing either, so a refused WGS-84 layer leaves no pending file.
+  const LayerTexts t = layer_texts(layers, origin);
   std::vector<std::string> names{stem + ".local.geojson"};
-  // Build both texts before writing either, so a refused WGS-84 layer leaves no pending file.
-  const std::string local = layers.to_string();
-  std::string geographic;
-  bool drawn = false;
-  if (origin) {
-    // The WGS-84 copy is a convenience: where it cannot be drawn (a geometry across the
-    // antimeridian or around a pole, e.g. an origin at a pole or on longitude ±180) it is
-    // skipped with a warning, never the run's failure — validate accepted the map.
-    try {
-      geographic = layers.to_rfc7946(*origin);
-      names.push_back(stem + ".geojson");
-      drawn = true;
-    } catch (const Error& e) {
-      std::cerr << "revisit: warning: " << (out.path() / (stem + ".geojson")).string()
-                << " not written: " << e.what() << " (the local layer " << names[0]
-                << " has every feature)\n";
-    }
+  if (!t.wgs84_refused.empty())
+    std::cerr << "revisit: warning: " << (out.path() / (stem + ".geojson")).string()
+              << " not written: " << t.wgs84_refused << " (the local layer " << names[0]
+              << " has every feature)\n";
+  out.write(names[0], t.local);
+  if (t.wgs84) {
+    names.push_back(stem + ".geojson");
+    out.write(names[1], *t.wgs84);
   }
-  out.write(names[0], local);
-  if (drawn) out.write(names[1], geographic);
   return names;
 }
 

@@ -40,6 +40,19 @@ void check_margin_m(double margin_m) {
                 "must be in (0, 0.5] metres (a guarantee is never read on a boundary: 0 is not allowed)");
 }
 
+void check_relocation_error_m(double v) {
+  if (!(v >= 0 && v <= kMaxRelocationError_m))
+    throw Error(
+        Parameter{"relocation_error_m"},
+        "must be in [0, 1000] metres (got " + shortest(v) +
+            "); it is the radius of the position error after a relocation, less than a sonar's range");
+  if (v > 0 && v < 1e-6)
+    throw Error(Parameter{"relocation_error_m"},
+                shortest(v) +
+                    " is more than 0 but below 1e-6 m; give 0, or at least 1e-6 m (arcs of a smaller radius "
+                    "cannot be certified)");
+}
+
 mpq_class exact_cell_width(double cell_deg, bool must_divide_360) {
   if (!std::isfinite(cell_deg) || cell_deg <= 0 || cell_deg > 45)
     throw Error(Parameter{"cell_deg"}, "must be a number of degrees in [0.1, 45] (got " + shortest(cell_deg) +

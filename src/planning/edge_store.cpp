@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <optional>
 
 #include <unistd.h>
 
@@ -50,9 +51,13 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
     }
   };
   std::vector<std::thread> pool;
+  // Every worker stops with the caller (its time limit or stop flag).
+  const StopCondition* stop = current_stop();
   // MPFR keeps per-thread caches (of π, for mpfr_cos): freed before each worker ends.
   for (int t = 1; t < workers; ++t)
-    pool.emplace_back([&work, t] {
+    pool.emplace_back([&work, t, stop] {
+      std::optional<StopScope> inherited;
+      if (stop) inherited.emplace(*stop);
       work(t);
       mpfr_free_cache();
     });

@@ -4,8 +4,8 @@ file in src/ or include/ must name a module its own module may use, so that depe
 one way, down. Prints each upward include and exits 1 if there is one; --self-test checks that
 a planted upward include is caught.
 
-A module is a folder of src/ and include/revisit/, except in io/, whose files are five
-modules: the plain formats (plan.json, user files) that planning and sim build on, geodesy,
+A module is a folder of src/ and include/revisit/ (revisit/revisit.h is the front door's,
+api), except in io/, whose files are five modules: the plain formats (plan.json, user files) that planning and sim build on, geodesy,
 the mission export, the importers, and the rest of io (the map reader, layers, SVG, outputs)."""
 import pathlib
 import re
@@ -28,6 +28,11 @@ ALLOWED = {
     "import": {"core", "formats", "geodesy"},
     "mission": {"core", "formats", "sim"},
     "viz": {"core"},
+    # The front door (include/revisit/revisit.h, src/api): plain values over every module that
+    # plans, simulates and writes; the Python module sees nothing else.
+    "api": {"core", "geometry", "sensor", "registration", "motion", "planning", "formats", "sim",
+            "geodesy", "io", "mission"},
+    "python": {"api", "core", "formats"},
 }
 
 IO_MODULES = {
@@ -47,6 +52,8 @@ def module_of(path: pathlib.PurePosixPath) -> str:
     """The module of a file given relative to the project (src/…, include/revisit/…, or an
     include target revisit/…)."""
     parts = path.parts
+    if parts[:2] == ("include", "revisit") and len(parts) == 3 or parts[0] == "revisit" and len(parts) == 2:
+        return "api"  # revisit/revisit.h
     if parts[0] == "src":
         folder, name = parts[1], path.stem
     elif parts[0] == "include":

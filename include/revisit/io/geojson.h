@@ -103,6 +103,16 @@ class FeatureCollection {
   std::vector<Feature> features_;
 };
 
+/// The texts of a layer file: in local metres, and in RFC 7946 (WGS-84) when `origin` is
+/// given — unless the layers cannot be drawn there (FeatureCollection::to_rfc7946 throws: the
+/// antimeridian, a pole), which `wgs84_refused` then says.
+struct LayerTexts {
+  std::string local;
+  std::optional<std::string> wgs84;
+  std::string wgs84_refused;
+};
+LayerTexts layer_texts(const FeatureCollection& layers, const std::optional<GeoOrigin>& origin);
+
 /// Writes `<stem>.local.geojson` (local metres) and, when `origin` is given, `<stem>.geojson`
 /// (RFC 7946, WGS-84) into `out` (committed with the other files of the run); returns the
 /// file names written. Where the WGS-84 copy cannot be drawn (FeatureCollection::to_rfc7946

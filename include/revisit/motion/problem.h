@@ -35,6 +35,10 @@ struct Resolution {
 /// error.h), saying what is allowed and why.
 void check_tol_m(double tol_m);
 void check_margin_m(double margin_m);
+/// Largest relocation error radius, metres.
+inline constexpr double kMaxRelocationError_m = 1000;
+/// 0, or in [1e-6, 1000] metres (arcs of a smaller radius cannot be certified).
+void check_relocation_error_m(double relocation_error_m);
 /// The exact cell width for `cell_deg` degrees: in [0.1, 45] and, for a grid, dividing 360.
 mpq_class exact_cell_width(double cell_deg, bool must_divide_360 = true);
 

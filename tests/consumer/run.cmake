@@ -1,0 +1,31 @@
+# The consumer-project test: installs the build tree into a fresh prefix, configures and
+# builds tests/consumer against it with find_package(revisit), runs it on a map. Arguments:
+# -DBUILD= (the build tree) -DSOURCE= (tests/consumer) -DWORK= (a scratch folder) -DMAP=.
+file(REMOVE_RECURSE ${WORK})
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${WORK}/prefix)
+if(NOT EXISTS ${WORK}/prefix/lib/cmake/revisit/revisitConfig.cmake)
+  message(FATAL_ERROR "no revisitConfig.cmake installed")
+endif()
+# Only the front door's headers are installed: none of CGAL's types come with them.
+file(GLOB_RECURSE installed RELATIVE ${WORK}/prefix/include ${WORK}/prefix/include/*.h)
+foreach(h IN LISTS installed)
+  file(READ ${WORK}/prefix/include/${h} text)
+  if(text MATCHES "#include <CGAL/")
+    message(FATAL_ERROR "installed header ${h} includes CGAL")
+  endif()
+endforeach()
+run(${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build -G Ninja -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${WORK}/prefix)
+run(${CMAKE_COMMAND} --build ${WORK}/build)
+run(${WORK}/build/consumer ${MAP})
+message(STATUS "${last_output}")
+if(NOT last_output MATCHES "found, [0-9]+ legs")
+  message(FATAL_ERROR "the consumer did not plan: ${last_output}")
+endif()
