@@ -771,6 +771,19 @@ TEST(Bounds, SeenCoresLieInsideTheStartsThatMaySeeTheLandmark) {
   }
 }
 
+TEST(Bounds, ForbiddenLandmarksAreCachedPerLegBoxToo) {
+  // The same (from, to) with another box: the cache must not answer with the first box's list.
+  Map m = mixed_map();
+  Scene scene(Problem(m, {2.5, 0.01}));
+  const int to = scene.target_index();
+  const Box whole = scene.domain();
+  const Box around_start = {-31, -29, -31, -29};  // the start (−30, −30): no landmark reaches it
+  const std::vector<int> everything = scene.bounds().leg_forbidden(std::nullopt, to, whole);
+  EXPECT_EQ(everything.size(), static_cast<std::size_t>(scene.landmark_count() - 1));
+  EXPECT_TRUE(scene.bounds().leg_forbidden(std::nullopt, to, around_start).empty());
+  EXPECT_EQ(scene.bounds().leg_forbidden(std::nullopt, to, whole), everything);
+}
+
 TEST(Bounds, TheBoundLessStartsHoldsEveryDepartureSetAndRejectsHeadings) {
   // Where the cores cut link_area_bound, the full computation (every G_j over the whole leg
   // box, no bound or filter) must still find a departure set no larger than the cut bound; and

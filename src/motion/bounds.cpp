@@ -43,8 +43,9 @@ Box Bounds::launch_box(int i) const {
       std::min(scene_.domain().xmax, b.xmax + grow), std::min(scene_.domain().ymax, b.ymax + grow));
 }
 
-const std::vector<int>& Bounds::leg_forbidden(int from, int to, const Box& leg_box) const {
-  return cached(leg_forbidden_, std::pair<int, int>{from, to}, [&] {
+const std::vector<int>& Bounds::leg_forbidden(std::optional<int> from, int to, const Box& leg_box) const {
+  const LegKey key{from, to, {leg_box.xmin, leg_box.xmax, leg_box.ymin, leg_box.ymax}};
+  return cached(leg_forbidden_, key, [&] {
     std::vector<int> forbidden;
     for (int i = 0; i < scene_.landmark_count(); ++i)
       if (i != to && i != from && overlap(reach_boxes_[i], leg_box)) forbidden.push_back(i);

@@ -206,17 +206,16 @@ Box leg_box(const Scene& scene, const LegQuery& q, bool whole_domain) {
 bool start_sees_a_forbidden_landmark(const Scene& scene, const LegQuery& q) {
   if (q.from || q.launch_box)
     throw InternalError("start_sees_a_forbidden_landmark is for legs from the start");
-  return start_sees_a_forbidden_landmark(scene, scene.grid().course_cells(q.cell),
-                                         scene.bounds().leg_forbidden(-1, q.to, leg_box(scene, q, false)));
+  return start_sees_a_forbidden_landmark(
+      scene, scene.grid().course_cells(q.cell),
+      scene.bounds().leg_forbidden(std::nullopt, q.to, leg_box(scene, q, false)));
 }
 
 LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>& area_to_beat) {
   LegLink out;
   const std::vector<CourseCell> cells = scene.grid().course_cells(q.cell);
   const double r = q.relocation_error_m;
-  // Cached per (from, to): −1 is the map's start, −2 the launch box of `to`.
-  out.forbidden_landmarks = scene.bounds().leg_forbidden(q.from ? *q.from : (q.launch_box ? -2 : -1), q.to,
-                                                         leg_box(scene, q, false));
+  out.forbidden_landmarks = scene.bounds().leg_forbidden(q.from, q.to, leg_box(scene, q, false));
   // A reference into the SetCache (no trimming happens during a leg).
   const InnerSet* dep = nullptr;
   if (q.from) {
@@ -259,12 +258,7 @@ LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   const std::vector<CourseCell> cells = grid.course_cells(q.cell);
   const double r = q.relocation_error_m;
   const Box box = leg_box(scene, q, true);
-  if (q.from || q.launch_box) {
-    out.forbidden_landmarks = scene.bounds().leg_forbidden(q.from ? *q.from : -2, q.to, box);
-  } else {
-    for (int i = 0; i < scene.landmark_count(); ++i)
-      if (i != q.to && overlap(scene.bounds().reach_box(i), box)) out.forbidden_landmarks.push_back(i);
-  }
+  out.forbidden_landmarks = scene.bounds().leg_forbidden(q.from, q.to, box);
   if (q.from) {
     out.dep = scene.sets().departure(*q.from, q.cell, q.method);
     if (out.dep->is_empty()) return out;

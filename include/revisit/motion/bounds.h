@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -37,10 +38,10 @@ class Bounds {
   /// grown by range_max_m (so the first leg detects it within about two sonar ranges), within
   /// the domain.
   Box launch_box(int i) const;
-  /// The landmarks that may be met first on a leg from `from` (−1: the start, −2: the launch
-  /// box of `to`) to `to`: every other landmark whose reach box meets the leg's box (cached
-  /// per (from, to)).
-  const std::vector<int>& leg_forbidden(int from, int to, const Box& leg_box) const;
+  /// The landmarks that may be met first on a leg from `from` (nothing: the start, or a
+  /// launch box) to `to` whose trajectories lie in `leg_box`: every other landmark whose reach
+  /// box meets it (cached per (from, to, leg_box)).
+  const std::vector<int>& leg_forbidden(std::optional<int> from, int to, const Box& leg_box) const;
   /// Convex hull of landmark i's inner slice over a span of headings (cached).
   const std::vector<Vec2>& slice_hull(int i, const CellSpan& span) const;
   const std::vector<Vec2>& slice_hull(int i, long k) const { return slice_hull(i, CellSpan{k, 1}); }
@@ -79,7 +80,8 @@ class Bounds {
   // Sets of a span are keyed by the course cell {span.first, span}, reduced.
   using CellKey = std::pair<int, CourseCell>;
   mutable std::mutex mutex_;
-  mutable std::map<std::pair<int, int>, std::unique_ptr<std::vector<int>>> leg_forbidden_;
+  using LegKey = std::tuple<std::optional<int>, int, std::array<double, 4>>;  // from, to, leg box
+  mutable std::map<LegKey, std::unique_ptr<std::vector<int>>> leg_forbidden_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> slice_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> back_hulls_;
   mutable std::map<CellKey, std::unique_ptr<std::vector<Vec2>>> outer_slice_hulls_;
