@@ -71,9 +71,10 @@ std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonS
   return {min_distance(from_set, geometry::join_all(outer)), far};
 }
 
-PolygonSet leg_start_region(const motion::Scene& scene, int from, const InnerSet& departure,
-                            const Vec2& departure_point, double clearance_m, double relocation_error_m) {
-  if (from < 0) {
+PolygonSet leg_start_region(const motion::Scene& scene, std::optional<int> departure_landmark,
+                            const InnerSet& departure, const Vec2& departure_point, double clearance_m,
+                            double relocation_error_m) {
+  if (!departure_landmark) {
     if (!scene.start_outer()->is_empty()) return scene.start_outer();
     const Point s = scene.start_point();
     return PolygonSet(geometry::box_polygon(s.x(), s.y(), s.x() + FT(1e-6), s.y() + FT(1e-6)));

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include "revisit/core/kernel.h"
 #include "revisit/core/plain_polygon.h"
@@ -22,12 +23,13 @@ std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonS
                                       long cell);
 
 /// The region a leg may start from, for its times, its timeout region and its miss check: the
-/// start set (a micrometre box at a point start) for the start leg; else the departure set,
-/// joined with the outer polygon of the departure point's clearance disk when the relocation
-/// error is > 0 (that disk lies in Dep ∩ BACKF, not always in the eroded departure set, and a
-/// certified relocation lands in it).
-PolygonSet leg_start_region(const motion::Scene& scene, int from, const InnerSet& departure,
-                            const Vec2& departure_point, double clearance_m, double relocation_error_m);
+/// start set (a micrometre box at a point start) for the start leg (no departure landmark);
+/// else the departure set, joined with the outer polygon of the departure point's clearance
+/// disk when the relocation error is > 0 (that disk lies in Dep ∩ BACKF, not always in the
+/// eroded departure set, and a certified relocation lands in it).
+PolygonSet leg_start_region(const motion::Scene& scene, std::optional<int> departure_landmark,
+                            const InnerSet& departure, const Vec2& departure_point, double clearance_m,
+                            double relocation_error_m);
 
 /// A leg's travel bounds to the goal's detection, rounded outward to a millimetre, and its
 /// durations at the ground speeds, rounded outward to a millisecond (plan.json distance_m and

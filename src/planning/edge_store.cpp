@@ -102,7 +102,6 @@ bool robust_link(const motion::Scene& scene, const Query& query, long cell, cons
                  EdgeResult& record) {
   if (!query.options->miss_robust) return true;
   const motion::LegQuery q = query(cell);
-  const int from = q.from ? *q.from : -1;
   Vec2 point;
   double clearance = 0;
   if (q.from && q.relocation_error_m > 0) {
@@ -110,7 +109,7 @@ bool robust_link(const motion::Scene& scene, const Query& query, long cell, cons
     point = disk.centre, clearance = disk.radius_m;
   }
   const PolygonSet from_set =
-      detail::leg_start_region(scene, from, departure, point, clearance, q.relocation_error_m);
+      detail::leg_start_region(scene, q.from, departure, point, clearance, q.relocation_error_m);
   const detail::LegTimes times = detail::leg_times(scene, from_set, q.to, cell);
   const motion::MissCheck miss = motion::miss_check(scene, q.from, q.to, from_set, cell, times.duration_s[1]);
   if (miss.robust) return true;
@@ -367,6 +366,59 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
   });
   finish(edge, best);
   return best;
+}
+
+EdgeStore::EdgeStore(const motion::Scene& scene, const PlanOptions& options, Sources sources)
+    : options_(options) {
+  scenes_.push_back(&scene);
+  for (int t = 1; t < threads(); ++t) {
+    owned_.push_back(motion::Scene::worker_of(scene));
+    scenes_.push_back(owned_.back().get());
+  }
+  // The caches' share of what the budget leaves above the memory held now, split evenly
+  // between the workers' Scenes (each trims its own, so no lock is shared).
+  const double budget = static_cast<double>(options.memory_mb) * 1024 * 1024;
+  const double room = std::max(0.0, budget - static_cast<double>(resident_bytes()));
+  cache_bytes_per_scene_ = static_cast<std::size_t>(room * kCacheShareOfBudget / threads());
+  budget_bytes_ = budget;
+
+  const int n = scene.landmark_count();
+  points_.push_back(centroid(scene.map().start.shape));
+  for (int i = 0; i < n; ++i) points_.push_back(centroid(scene.landmark(i).shape));
+  for (int t = 0; t < scene.target_count(); ++t) targets_.push_back(Node::landmark(scene.target_index(t)));
+  out_.resize(node_count());
+  if (sources == Sources::StartAndLandmarks) {
+    const Box start_box = *geometry::bounding_box(scene.start_guard());
+    std::vector<Node> extra = targets_;
+    for (int i = 0; i < n; ++i)
+      if (scene.bounds().launch_box(i).contains(start_box)) extra.push_back(Node::landmark(i));
+    add_candidates(Node::start(), options.k, extra);
+  }
+  const bool tour = scene.target_count() > 1;
+  for (int i = 0; i < n; ++i)
+    if (tour || Node::landmark(i) != targets_.front()) add_candidates(Node::landmark(i), options.k, targets_);
+  result_.resize(edges_.size());
+}
+
+void EdgeStore::add_candidates(Node u, int k, const std::vector<Node>& extra) {
+  std::vector<std::pair<double, Node>> near;
+  for (int i = 0; i < static_cast<int>(node_count()) - 1; ++i)
+    if (Node::landmark(i) != u) near.push_back({distance(u, Node::landmark(i)), Node::landmark(i)});
+  std::sort(near.begin(), near.end());
+  std::vector<Node> chosen;
+  for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < k; ++i)
+    chosen.push_back(near[i].second);
+  // Never an edge to itself: the last node's own edge (a tour whose last target is u) made
+  // the out-of-reach certificate (planner.cpp, may_reach) see a way in to every last target.
+  for (Node v : extra)
+    if (v != u) chosen.push_back(v);
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  for (Node v : chosen) {
+    out_[u.vertex()].push_back(edges_.size());
+    edges_.push_back({u, v});
+    weight_.push_back(distance(u, v));
+  }
 }
 
 }  // namespace detail

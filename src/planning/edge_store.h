@@ -27,6 +27,8 @@
 #include <malloc.h>
 #endif
 
+#include "revisit/core/error.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/planning/planner.h"
 
 namespace revisit::planning::detail {
@@ -58,8 +60,49 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
 EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& scenes, int from, int to,
                                     const PlanOptions& options);
 
-/// The lazy edge store: candidate edges with optimistic weights (centroid distances), made
-/// exact (the distance, or +∞ for no link) the first time the search reaches them.
+/// A vertex of the landmark graph: the start or a landmark. The one place where its
+/// numberings meet: Boost.Graph's vertex() (0 the start, i + 1 landmark i, split vertices
+/// after them), the public results' index() (EdgeResult, Leg, evaluate_edge: −1 the start)
+/// and motion's departure() (LegQuery::from: nothing for the start).
+class Node {
+ public:
+  static Node start() { return Node(0); }
+  static Node landmark(int i) { return Node(static_cast<Vertex>(i) + 1); }
+  /// The node of a graph vertex below EdgeStore::node_count() (split vertices are no nodes).
+  static Node of_vertex(Vertex v) { return Node(v); }
+
+  bool is_start() const { return vertex_ == 0; }
+  /// The landmark's Scene index.
+  int landmark() const {
+    if (is_start()) throw InternalError("the start node has no landmark index");
+    return index();
+  }
+  /// −1 for the start, else the landmark's Scene index.
+  int index() const { return static_cast<int>(vertex_) - 1; }
+  /// Nothing for the start, else the landmark's Scene index.
+  std::optional<int> departure() const { return is_start() ? std::nullopt : std::optional<int>(index()); }
+  Vertex vertex() const { return vertex_; }
+
+  bool operator==(const Node& other) const { return vertex_ == other.vertex_; }
+  bool operator!=(const Node& other) const { return vertex_ != other.vertex_; }
+  /// The graph's order: the start, then the landmarks by index.
+  bool operator<(const Node& other) const { return vertex_ < other.vertex_; }
+
+ private:
+  explicit Node(Vertex v) : vertex_(v) {}
+  Vertex vertex_;
+};
+
+/// A candidate edge of the landmark graph.
+struct CandidateEdge {
+  Node from;
+  Node to;
+};
+
+/// The candidate graph and its lazily evaluated edges: candidate edges with optimistic
+/// weights (centroid distances), made exact (the distance, or +∞ for no link) the first time
+/// a search reaches them. The one builder of the candidate graph, for plan (forward, from the
+/// start) and launch_region (backward, to the target, from every landmark).
 ///
 /// Each worker thread has a Scene of its own: CGAL's polygon sets are not safe to share
 /// between threads (an overlay writes into its operands: one reading a cached set from two
@@ -69,55 +112,77 @@ EdgeResult first_heading_that_works(const std::vector<const motion::Scene*>& sce
 /// the thread count.
 class EdgeStore {
  public:
-  EdgeStore(const motion::Scene& scene, const PlanOptions& options) : options_(options) {
-    scenes_.push_back(&scene);
-    for (int t = 1; t < threads(); ++t) {
-      owned_.push_back(motion::Scene::worker_of(scene));
-      scenes_.push_back(owned_.back().get());
-    }
-    // The caches' share of what the budget leaves above the memory held now, split evenly
-    // between the workers' Scenes (each trims its own, so no lock is shared).
-    const double budget = static_cast<double>(options.memory_mb) * 1024 * 1024;
-    const double room = std::max(0.0, budget - static_cast<double>(resident_bytes()));
-    cache_bytes_per_scene_ = static_cast<std::size_t>(room * kCacheShareOfBudget / threads());
-    budget_bytes_ = budget;
-  }
+  /// Which nodes have candidate edges out of them: the landmarks always, the start only for
+  /// a search from it (the launch region's backward search never reaches the start).
+  enum class Sources { StartAndLandmarks, LandmarksOnly };
 
-  std::vector<std::pair<int, int>> edges;  ///< (from, to) in node numbering: 0 start, i + 1 landmark i
-  std::vector<double> weight;
-  std::vector<std::optional<EdgeResult>> result;
-  std::vector<std::vector<std::size_t>> out;  ///< per node: its candidate edge indices
-  int valid = 0;
-  Clock::time_point started = Clock::now();
+  /// The candidate graph of `scene`: every source node's K nearest landmarks and every
+  /// target, and for the start also every landmark whose launch box holds it (so a point
+  /// start in the launch region gets its first leg whatever K). With one target no edge
+  /// leaves it: every search ends there.
+  EdgeStore(const motion::Scene& scene, const PlanOptions& options, Sources sources);
+
+  /// The start and the landmarks: graph vertices [0, node_count()).
+  std::size_t node_count() const { return points_.size(); }
+  /// A node's point: its centroid.
+  const Vec2& point(Node u) const { return points_[u.vertex()]; }
+  /// The centroid distance of two nodes: a candidate edge's optimistic weight.
+  double distance(Node u, Node v) const {
+    const Vec2 &a = point(u), &b = point(v);
+    return std::hypot(a.x - b.x, a.y - b.y);
+  }
+  /// The target nodes, in the map's order.
+  const std::vector<Node>& targets() const { return targets_; }
+
+  std::size_t edge_count() const { return edges_.size(); }
+  const CandidateEdge& edge(std::size_t e) const { return edges_[e]; }
+  /// Node u's candidate edges (indices), by increasing index of their end.
+  const std::vector<std::size_t>& out(Node u) const { return out_[u.vertex()]; }
+  /// The index of the candidate edge u → v (it must be one).
+  std::size_t edge_between(Node u, Node v) const {
+    for (std::size_t e : out(u))
+      if (edges_[e].to == v) return e;
+    throw InternalError("a chain uses an edge that is not a candidate");
+  }
+  /// Per edge: its centroid distance, or +∞ once it is known not to link. A search's weight
+  /// map reads it while evaluate() updates it.
+  const std::vector<double>& weights() const { return weight_; }
+  /// The edge's evaluation (FirstThatWorks), once evaluated.
+  const std::optional<EdgeResult>& result(std::size_t e) const { return result_[e]; }
+  int evaluated() const {
+    return static_cast<int>(
+        std::count_if(result_.begin(), result_.end(), [](const auto& r) { return r.has_value(); }));
+  }
 
   /// The search only needs to know which edges are valid (their cost is the centroid
   /// distance), so any working heading will do there.
   void evaluate(const std::vector<std::size_t>& which) {
     std::vector<std::size_t> todo;
     for (std::size_t e : which)
-      if (!result[e]) todo.push_back(e);
+      if (!result_[e]) todo.push_back(e);
     if (todo.size() == 1 && scenes_.size() > 1) {
       // One edge (as the search asks): its headings are shared out among the workers.
       for (const motion::Scene* scene : scenes_) keep_within_budget(*scene);
-      const auto [from, to] = edges[todo.front()];
-      result[todo.front()] = first_heading_that_works(scenes_, from - 1, to - 1, options_);
+      const CandidateEdge& edge = edges_[todo.front()];
+      result_[todo.front()] =
+          first_heading_that_works(scenes_, edge.from.index(), edge.to.landmark(), options_);
     } else {
       run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
-        const auto [from, to] = edges[todo[i]];
+        const CandidateEdge& edge = edges_[todo[i]];
         // Between two edges no reference into the worker's Scene is held, and no other
         // thread uses it: the one moment its least recently used sets may be evicted.
         keep_within_budget(*scenes_[worker]);
-        result[todo[i]] =
-            evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::FirstThatWorks);
+        result_[todo[i]] = evaluate_edge(*scenes_[worker], edge.from.index(), edge.to.landmark(), options_,
+                                         HeadingChoice::FirstThatWorks);
       });
     }
     for (std::size_t e : todo) {
-      valid += result[e]->valid;
-      if (!result[e]->valid) weight[e] = kInfinity;
+      valid_ += result_[e]->valid;
+      if (!result_[e]->valid) weight_[e] = kInfinity;
     }
-    const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    const double seconds = std::chrono::duration<double>(Clock::now() - started_).count();
     if (options_.progress && seconds > 1)
-      options_.progress(evaluated(), valid, static_cast<int>(edges.size()), seconds);
+      options_.progress(evaluated(), valid_, static_cast<int>(edges_.size()), seconds);
   }
 
   /// The plan's legs: the heading with the largest link set, or with the clearance a
@@ -125,18 +190,14 @@ class EdgeStore {
   std::vector<EdgeResult> best_headings(const std::vector<std::size_t>& which) {
     std::vector<EdgeResult> best(which.size());
     run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {
-      const auto [from, to] = edges[which[i]];
+      const CandidateEdge& edge = edges_[which[i]];
       keep_within_budget(*scenes_[worker]);
       // The search's result of the edge saves the headings before it (and its own).
-      const EdgeResult* known = result[which[i]] ? &*result[which[i]] : nullptr;
-      best[i] = evaluate_edge(*scenes_[worker], from - 1, to - 1, options_, HeadingChoice::Largest, known);
+      const EdgeResult* known = result_[which[i]] ? &*result_[which[i]] : nullptr;
+      best[i] = evaluate_edge(*scenes_[worker], edge.from.index(), edge.to.landmark(), options_,
+                              HeadingChoice::Largest, known);
     });
     return best;
-  }
-
-  int evaluated() const {
-    return static_cast<int>(
-        std::count_if(result.begin(), result.end(), [](const auto& r) { return r.has_value(); }));
   }
 
   /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
@@ -145,31 +206,6 @@ class EdgeStore {
       keep_within_budget(*scenes_[worker]);
       job(i, *scenes_[worker]);
     });
-  }
-
-  /// Adds the candidate edges of node u (0 the start, i + 1 landmark i; `nodes` = n + 1):
-  /// its k nearest other nodes (the start excluded), the target, and `extra`; never u itself.
-  void add_candidates(int u, const std::vector<Vec2>& points, int k, const std::vector<int>& extra = {}) {
-    const int target = static_cast<int>(points.size()) - 1;
-    std::vector<std::pair<double, int>> near;
-    for (int v = 1; v <= target; ++v)
-      if (v != u) near.push_back({std::hypot(points[u].x - points[v].x, points[u].y - points[v].y), v});
-    std::sort(near.begin(), near.end());
-    std::vector<int> chosen;
-    for (std::size_t i = 0; i < near.size() && static_cast<int>(chosen.size()) < k; ++i)
-      chosen.push_back(near[i].second);
-    for (int v : extra)
-      if (v != u) chosen.push_back(v);
-    // Never an edge to itself: the last node's own edge (a tour whose last target is u) made
-    // the out-of-reach certificate (planner.cpp, may_reach) see a way in to every last target.
-    if (target != u) chosen.push_back(target);
-    std::sort(chosen.begin(), chosen.end());
-    chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
-    for (int v : chosen) {
-      out[u].push_back(edges.size());
-      edges.push_back({u, v});
-      weight.push_back(std::hypot(points[u].x - points[v].x, points[u].y - points[v].y));
-    }
   }
 
  private:
@@ -191,7 +227,18 @@ class EdgeStore {
 #endif
   }
 
+  /// Adds the candidate edges of node u: its k nearest landmarks and `extra`, never u itself.
+  void add_candidates(Node u, int k, const std::vector<Node>& extra);
+
   const PlanOptions& options_;
+  std::vector<Vec2> points_;  ///< per node (Node::vertex())
+  std::vector<Node> targets_;
+  std::vector<CandidateEdge> edges_;
+  std::vector<double> weight_;
+  std::vector<std::optional<EdgeResult>> result_;
+  std::vector<std::vector<std::size_t>> out_;  ///< per node: its candidate edge indices
+  int valid_ = 0;
+  Clock::time_point started_ = Clock::now();
   std::vector<const motion::Scene*> scenes_;
   std::vector<std::unique_ptr<motion::Scene>> owned_;
   std::size_t cache_bytes_per_scene_ = 0;

@@ -36,32 +36,24 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
                 ": targets: the launch region is computed for one target, and this map is a tour of " +
                 std::to_string(scene.target_count()) +
                 " targets; give a map with \"target\" (e.g. the tour's first target)");
-  const int n = scene.landmark_count();
-  const int target = n;  // node numbering as in plan(): 0 the start (unused here), i + 1 landmark i
-  std::vector<Vec2> points(n + 1);
-  points[0] = scene.map().start.shape.front();
-  for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i).shape);
-
   // Backward from the target over the same candidate edges as a forward search from any
   // landmark, evaluated lazily: a Dijkstra search on the reversed graph whose vertices
   // evaluate their in-edges when they are examined (before their weights are read).
   PlanOptions backward = options;
   backward.progress = nullptr;  // the progress callback reports the second stage
-  EdgeStore store(scene, backward);
-  store.out.resize(n + 1);
-  for (int u = 1; u < n; ++u) store.add_candidates(u, points, options.k);
-  store.result.resize(store.edges.size());
-  std::vector<std::vector<std::size_t>> in(n + 1);
-  Graph reversed(n + 1);
-  for (std::size_t e = 0; e < store.edges.size(); ++e) {
-    in[store.edges[e].second].push_back(e);
-    boost::add_edge(store.edges[e].second, store.edges[e].first, e, reversed);
+  EdgeStore store(scene, backward, EdgeStore::Sources::LandmarksOnly);
+  std::vector<std::vector<std::size_t>> in(store.node_count());
+  Graph reversed(store.node_count());
+  for (std::size_t e = 0; e < store.edge_count(); ++e) {
+    const CandidateEdge& edge = store.edge(e);
+    in[edge.to.vertex()].push_back(e);
+    boost::add_edge(edge.to.vertex(), edge.from.vertex(), e, reversed);
   }
-  std::vector<double> cost(n + 1, kInfinity);
-  boost::dijkstra_shortest_paths(reversed, Vertex(target),
+  std::vector<double> cost(store.node_count(), kInfinity);  // by Node::vertex()
+  boost::dijkstra_shortest_paths(reversed, store.targets().front().vertex(),
                                  boost::visitor(LazyBackwardVisitor(&store, &in))
                                      .weight_map(boost::make_iterator_property_map(
-                                         store.weight.begin(), boost::get(boost::edge_index, reversed)))
+                                         store.weights().begin(), boost::get(boost::edge_index, reversed)))
                                      .distance_map(boost::make_iterator_property_map(
                                          cost.begin(), boost::get(boost::vertex_index, reversed)))
                                      .distance_inf(kInfinity));
@@ -71,10 +63,10 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   // Every (reachable landmark, commanded heading): the first leg's BACKF over the landmark's
   // launch box, in parallel on the workers' Scenes.
   std::vector<std::pair<int, long>> jobs;
-  for (int v = 1; v <= n; ++v) {
-    if (!std::isfinite(cost[v])) continue;
+  for (int i = 0; i < scene.landmark_count(); ++i) {
+    if (!std::isfinite(cost[Node::landmark(i).vertex()])) continue;
     ++region.reachable_landmarks;
-    for (long k = 0; k < scene.grid().count(); ++k) jobs.push_back({v - 1, k});
+    for (long k = 0; k < scene.grid().count(); ++k) jobs.push_back({i, k});
   }
   std::vector<std::optional<LaunchPart>> found(jobs.size());
   std::atomic<int> done{0}, non_empty{0};
@@ -97,7 +89,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       p.landmark = landmark;
       p.cell = cell;
       p.heading_deg = s.problem().heading_deg(cell);
-      p.cost_m = cost[landmark + 1];
+      p.cost_m = cost[Node::landmark(landmark).vertex()];
       p.written = geometry::to_plain_inside(part);
       p.region = std::move(part);
       found[i] = std::move(p);

@@ -55,27 +55,38 @@ class DistanceToTarget : public boost::astar_heuristic<Graph, double> {
   Vertex target_;
 };
 
-/// The graph of the candidate edges, the node points (0 the start, i + 1 landmark i) and the
-/// lazily evaluated edges they share; every search of a plan (one per pair of a tour) reuses
-/// the edges evaluated before it.
+/// The searches of a plan (one per pair of a tour) over the candidate graph (EdgeStore),
+/// each reusing the edges evaluated before it.
 ///
-/// Every candidate edge e = (u, v) is split at a node of its own, x_e = nodes + e: u → x_e
-/// weighs the centroid distance |uv|, x_e → v nothing when e links and +∞ when it does not.
-/// A* settles x_e in the order of g(u) + |uv| + h(v), and evaluates e then: only when a chain
-/// through e may still be the cheapest, so the edges that lead away from the target are never
-/// evaluated; the chain found is the same cheapest one (h(x_e) = h(v) keeps the heuristic
-/// consistent: |u t| ≤ |u v| + |v t|).
+/// Every candidate edge e = (u, v) is split at a vertex of its own, x_e = node_count + e:
+/// u → x_e weighs the centroid distance |uv|, x_e → v nothing when e links and +∞ when it
+/// does not. A* settles x_e in the order of g(u) + |uv| + h(v), and evaluates e then: only
+/// when a chain through e may still be the cheapest, so the edges that lead away from the
+/// target are never evaluated; the chain found is the same cheapest one (h(x_e) = h(v) keeps
+/// the heuristic consistent: |u t| ≤ |u v| + |v t|).
 struct Search {
   Search(const motion::Scene& scene, const PlanOptions& options)
-      : scene(scene), options(options), store(scene, options) {}
+      : scene(scene), options(options), store(scene, options, EdgeStore::Sources::StartAndLandmarks) {
+    const std::size_t nodes = store.node_count();
+    graph = Graph(nodes + store.edge_count());
+    for (std::size_t u = 0; u < nodes; ++u) vertex_points.push_back(store.point(Node::of_vertex(u)));
+    split_weight.assign(2 * store.edge_count(), 0);
+    for (std::size_t e = 0; e < store.edge_count(); ++e) {
+      const CandidateEdge& edge = store.edge(e);
+      boost::add_edge(edge.from.vertex(), nodes + e, 2 * e, graph);
+      boost::add_edge(nodes + e, edge.to.vertex(), 2 * e + 1, graph);
+      split_weight[2 * e] = store.weights()[e];
+      vertex_points.push_back(store.point(edge.to));  // h(x_e) = h(v)
+    }
+  }
   const motion::Scene& scene;
   const PlanOptions& options;
   EdgeStore store;
-  std::vector<Vec2> points;  ///< per graph node: its point (a split node: its edge's end)
-  std::size_t nodes = 0;     ///< the start and the landmarks; the split nodes follow
-  std::vector<int> targets;  ///< target nodes, in the map's order
-  Graph graph;
+  Graph graph;                       ///< the nodes, then the split vertices
+  std::vector<Vec2> vertex_points;   ///< per graph vertex: its point (a split vertex: its edge's end)
   std::vector<double> split_weight;  ///< per graph edge: 2e is u → x_e, 2e + 1 is x_e → v
+
+  const std::string& id(Node v) const { return scene.landmark(v.landmark()).id; }
 
   /// Evaluates candidate edge e (if it is not yet): settling x_e → v costs nothing or +∞.
   /// One edge at a time: evaluating a source's other edges alongside, for the second worker,
@@ -83,20 +94,20 @@ struct Search {
   /// sets).
   void evaluate_split(std::size_t e) {
     store.evaluate({e});
-    if (!store.result[e]->valid) split_weight[2 * e + 1] = kInfinity;
+    if (!store.result(e)->valid) split_weight[2 * e + 1] = kInfinity;
   }
 
   /// The node path of the cheapest certified chain from `source` to `goal` (A*), or empty;
-  /// `distance` gets the cost of every node (not split node) settled on the way.
-  std::vector<int> chain(int source, int goal, std::vector<double>& distance) {
-    const std::size_t all = points.size();
-    std::vector<Vertex> predecessor(all);
-    distance.assign(all, kInfinity);
+  /// `distance` gets the cost of every node settled on the way (by Node::vertex()).
+  std::vector<Node> chain(Node source, Node goal, std::vector<double>& distance) {
+    const std::size_t nodes = store.node_count();
+    std::vector<Vertex> predecessor(vertex_points.size());
+    distance.assign(vertex_points.size(), kInfinity);
     bool reached = false;
     try {
       boost::astar_search(
-          graph, Vertex(source), DistanceToTarget(&points, goal),
-          boost::visitor(LazyVisitor([this](std::size_t e) { evaluate_split(e); }, nodes, goal))
+          graph, source.vertex(), DistanceToTarget(&vertex_points, goal.vertex()),
+          boost::visitor(LazyVisitor([this](std::size_t e) { evaluate_split(e); }, nodes, goal.vertex()))
               .weight_map(boost::make_iterator_property_map(split_weight.begin(),
                                                             boost::get(boost::edge_index, graph)))
               .predecessor_map(boost::make_iterator_property_map(predecessor.begin(),
@@ -107,12 +118,12 @@ struct Search {
     } catch (const TargetReached&) {
       reached = true;
     }
-    const bool found = reached && std::isfinite(distance[goal]);
-    std::vector<int> path;
+    const bool found = reached && std::isfinite(distance[goal.vertex()]);
+    std::vector<Node> path;
     if (found) {
-      for (Vertex x = static_cast<Vertex>(goal);; x = predecessor[x]) {
-        if (x < nodes) path.push_back(static_cast<int>(x));
-        if (x == static_cast<Vertex>(source)) break;
+      for (Vertex x = goal.vertex();; x = predecessor[x]) {
+        if (x < nodes) path.push_back(Node::of_vertex(x));
+        if (x == source.vertex()) break;
       }
       std::reverse(path.begin(), path.end());
     }
@@ -122,104 +133,107 @@ struct Search {
 
   /// A certified quick answer: the target node cannot be reached by any search when no
   /// candidate edge into it has a single heading that may link (a sound necessary condition).
-  bool may_reach(int goal) const {
-    for (std::size_t u = 0; u < store.out.size(); ++u)
-      for (std::size_t e : store.out[u])
-        if (store.edges[e].second == goal && static_cast<int>(u) != goal)
-          for (long k = 0; k < scene.grid().count(); ++k) {
-            motion::LegQuery q;
-            q.from = u == 0 ? std::nullopt : std::optional<int>(static_cast<int>(u) - 1);
-            q.to = goal - 1;
-            q.cell = k;
-            q.method = options.method;
-            if (motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0)
-              return true;
-          }
+  bool may_reach(Node goal) const {
+    for (std::size_t e = 0; e < store.edge_count(); ++e) {
+      const CandidateEdge& edge = store.edge(e);
+      if (edge.to != goal || edge.from == goal) continue;
+      for (long k = 0; k < scene.grid().count(); ++k) {
+        motion::LegQuery q;
+        q.from = edge.from.departure();
+        q.to = goal.landmark();
+        q.cell = k;
+        q.method = options.method;
+        if (motion::heading_may_link(scene, q.from, q.to, k) && motion::link_area_bound(scene, q) > 0)
+          return true;
+      }
+    }
     return false;
   }
 
   /// No landmark (nor the start) can see the goal at any commanded heading.
-  NoPlan out_of_reach(int goal) const {
+  NoPlan out_of_reach(Node goal) const {
     NoPlan why;
     why.kind = NoPlan::Kind::TargetOutOfReach;
-    why.target = scene.landmark(goal - 1).id;
-    int nearest = -1;
+    why.target = id(goal);
+    std::optional<Node> nearest;
     double nearest_d = kInfinity;
-    for (int v = 1; v < static_cast<int>(nodes); ++v) {
+    for (int i = 0; i < scene.landmark_count(); ++i) {
+      const Node v = Node::landmark(i);
       if (v == goal) continue;
-      const double d = std::hypot(points[v].x - points[goal].x, points[v].y - points[goal].y);
+      const double d = store.distance(v, goal);
       if (d < nearest_d) nearest_d = d, nearest = v;
     }
-    if (nearest > 0) why.nearest = scene.landmark(nearest - 1).id, why.nearest_m = nearest_d;
+    if (nearest) why.nearest = id(*nearest), why.nearest_m = nearest_d;
     return why;
   }
 
-  /// Why a search from the start to `goal` failed, `distance` being what it settled. When
-  /// the start reaches no landmark, the launch region is computed (if the options ask for it)
-  /// and kept in `result`.
-  NoPlan no_chain(int goal, const std::vector<double>& distance, Plan& result) {
+  /// Why a search from the start to `goal` failed, `distance` being what it settled.
+  NoPlan no_chain(Node goal, const std::vector<double>& distance) const {
     NoPlan why;
-    why.target = scene.landmark(goal - 1).id;
+    why.target = id(goal);
     bool start_links = false;
-    for (std::size_t e : store.out[0])
-      start_links = start_links || (store.result[e] && store.result[e]->valid);
+    for (std::size_t e : store.out(Node::start()))
+      start_links = start_links || (store.result(e) && store.result(e)->valid);
     if (!start_links) {
       why.kind = NoPlan::Kind::StartReachesNoLandmark;
-      why.count = static_cast<int>(store.out[0].size());
-      // The launch region does not ask for miss-robust legs: not searched then.
-      if (!options.explain_with_launch || scene.target_count() > 1 || options.miss_robust) return why;
-      // Where it could start instead.
-      result.launch = launch_region(scene, options);
-      why.launch_searched = true;
-      const Vec2 s0 = points[0];
-      if (auto nearest = nearest_launch_point(*result.launch, s0)) {
-        const Vec2 q = nearest->first;
-        why.launch_point = q;
-        why.launch_distance_m = nearest->second;
-        why.launch_heading_deg =
-            heading_deg_from_internal_approx(degrees(std::atan2(q.y - s0.y, q.x - s0.x)));
-      }
+      why.count = static_cast<int>(store.out(Node::start()).size());
       return why;
     }
     why.kind = NoPlan::Kind::NoChainToTarget;
-    int closest = -1;
+    std::optional<Node> closest;
     double closest_d = kInfinity;
-    for (int v = 1; v < static_cast<int>(nodes); ++v)
-      if (std::isfinite(distance[v])) {
-        ++why.count;
-        const double d = std::hypot(points[v].x - points[goal].x, points[v].y - points[goal].y);
-        if (d < closest_d) closest_d = d, closest = v;
-      }
-    if (closest > 0) why.nearest = scene.landmark(closest - 1).id, why.nearest_m = closest_d;
+    for (int i = 0; i < scene.landmark_count(); ++i) {
+      const Node v = Node::landmark(i);
+      if (!std::isfinite(distance[v.vertex()])) continue;
+      ++why.count;
+      const double d = store.distance(v, goal);
+      if (d < closest_d) closest_d = d, closest = v;
+    }
+    if (closest) why.nearest = id(*closest), why.nearest_m = closest_d;
     return why;
+  }
+
+  /// When the start of a one-target map reaches no landmark: the launch region (as long as
+  /// `launch_region`, seconds on small maps), unless the options leave it out, kept in
+  /// `result`, and its point nearest the start in `why`. The launch region does not ask for
+  /// miss-robust legs: not searched then.
+  void add_launch_region(NoPlan& why, Plan& result) const {
+    if (!options.explain_with_launch || options.miss_robust) return;
+    result.launch = launch_region(scene, options);
+    why.launch_searched = true;
+    const Vec2 s0 = store.point(Node::start());
+    if (auto nearest = nearest_launch_point(*result.launch, s0)) {
+      const Vec2 q = nearest->first;
+      why.launch_point = q;
+      why.launch_distance_m = nearest->second;
+      why.launch_heading_deg = heading_deg_from_internal_approx(degrees(std::atan2(q.y - s0.y, q.x - s0.x)));
+    }
   }
 
   /// The legs of a node path, each at the heading with the largest link set, or with the
   /// clearance its relocation wants (HeadingChoice::Largest).
-  void add_legs(const std::vector<int>& path, Plan& result) {
+  void add_legs(const std::vector<Node>& path, Plan& result) {
     std::vector<std::size_t> path_edges;
     for (std::size_t i = 0; i + 1 < path.size(); ++i)
-      path_edges.push_back(
-          *std::find_if(store.out[path[i]].begin(), store.out[path[i]].end(),
-                        [&](std::size_t x) { return store.edges[x].second == path[i + 1]; }));
+      path_edges.push_back(store.edge_between(path[i], path[i + 1]));
     const std::vector<EdgeResult> best = store.best_headings(path_edges);
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-      const int u = path[i], w = path[i + 1];
+      const Node u = path[i], w = path[i + 1];
       const EdgeResult& r = best[i];
       if (!r.valid) throw InternalError("a valid edge lost its link when re-evaluated");
       Leg leg;
-      leg.from = u - 1;
-      leg.to = w - 1;
+      leg.from = u.index();
+      leg.to = w.landmark();
       leg.cell = r.cell;
       leg.heading_deg = scene.problem().heading_deg(r.cell);
       leg.departure = r.departure;
-      if (u != 0) {
+      if (!u.is_start()) {
         leg.written_departure = geometry::to_plain_inside(r.departure);
         leg.departure_point = r.departure_point;
         leg.clearance_m = r.clearance_m;
+        leg.departure_area_m2 = r.departure_area_m2;
       }
-      leg.departure_area_m2 = u == 0 ? 0 : r.departure_area_m2;
-      const PolygonSet from_set = leg_start_region(scene, leg.from, r.departure, r.departure_point,
+      const PolygonSet from_set = leg_start_region(scene, u.departure(), r.departure, r.departure_point,
                                                    r.clearance_m, options.relocation_error_m);
       const LegTimes times = leg_times(scene, from_set, leg.to, leg.cell);
       leg.distance_m = times.distance_m;
@@ -227,68 +241,30 @@ struct Search {
       // Where a miss leaves the vehicle, and what it may detect instead (issue #28).
       leg.timeout_region = motion::timeout_region(scene, from_set, leg.cell, leg.duration_s[1]);
       leg.written_timeout_region = geometry::to_plain_around(leg.timeout_region);
-      const std::optional<int> departure = leg.from >= 0 ? std::optional<int>(leg.from) : std::nullopt;
       const motion::MissCheck miss =
-          motion::miss_check(scene, departure, leg.to, from_set, leg.cell, leg.duration_s[1]);
+          motion::miss_check(scene, u.departure(), leg.to, from_set, leg.cell, leg.duration_s[1]);
       leg.miss_robust = miss.robust;
       leg.miss_risk = miss.risk;
       if (options.miss_robust && !miss.robust)
         throw InternalError("a leg planned with --miss-robust is not miss-robust");
-      result.cost_m += std::hypot(points[u].x - points[w].x, points[u].y - points[w].y);
+      result.cost_m += store.distance(u, w);
       result.legs.push_back(std::move(leg));
-    }
-  }
-
-  /// The candidate graph: node points, every node's candidate edges (its K nearest, every
-  /// target, and for the start every landmark whose launch box holds it), the graph.
-  void add_candidate_graph() {
-    const int n = scene.landmark_count();
-    points.resize(n + 1);
-    points[0] = centroid(scene.map().start.shape);
-    for (int i = 0; i < n; ++i) points[i + 1] = centroid(scene.landmark(i).shape);
-    for (int t = 0; t < scene.target_count(); ++t) targets.push_back(scene.target_index(t) + 1);
-    const bool tour = scene.target_count() > 1;
-
-    store.out.resize(n + 1);
-    // The start also considers every landmark whose launch box holds it: a point of the
-    // launch region gets its first leg whatever K.
-    const Box start_box = *geometry::bounding_box(scene.start_guard());
-    std::vector<int> launchable;
-    for (int i = 0; i < n; ++i) {
-      const Box b = scene.bounds().launch_box(i);
-      if (b.xmin <= start_box.xmin && b.ymin <= start_box.ymin && start_box.xmax <= b.xmax &&
-          start_box.ymax <= b.ymax)
-        launchable.push_back(i + 1);
-    }
-    for (int u = 0; u < n + 1; ++u) {
-      if (!tour && u == n) continue;     // one target: the search ends there
-      std::vector<int> extra = targets;  // every target is a candidate of every node
-      if (u == 0) extra.insert(extra.end(), launchable.begin(), launchable.end());
-      store.add_candidates(u, points, options.k, extra);
-    }
-    store.result.resize(store.edges.size());
-
-    nodes = points.size();
-    graph = Graph(nodes + store.edges.size());
-    split_weight.assign(2 * store.edges.size(), 0);
-    for (std::size_t e = 0; e < store.edges.size(); ++e) {
-      const auto [u, v] = store.edges[e];
-      boost::add_edge(static_cast<Vertex>(u), nodes + e, 2 * e, graph);
-      boost::add_edge(nodes + e, static_cast<Vertex>(v), 2 * e + 1, graph);
-      split_weight[2 * e] = store.weight[e];
-      points.push_back(points[static_cast<std::size_t>(v)]);  // h(x_e) = h(v)
     }
   }
 
   /// One target: the cheapest certified chain from the start, and its legs.
   Plan single(Plan result) {
-    const int n = scene.landmark_count();
+    const Node target = store.targets().front();
     std::vector<double> distance;
-    const std::vector<int> path = chain(0, n, distance);
+    const std::vector<Node> path = chain(Node::start(), target, distance);
     record_edges(result);
-    if (path.empty()) return no_plan(std::move(result), no_chain(n, distance, result));
+    if (path.empty()) {
+      NoPlan why = no_chain(target, distance);
+      if (why.kind == NoPlan::Kind::StartReachesNoLandmark) add_launch_region(why, result);
+      return no_plan(std::move(result), why);
+    }
     add_legs(path, result);
-    result.tour = {n - 1};
+    result.tour = {target.landmark()};
     record_edges(result);
     result.status = PlanStatus::Found;
     return result;
@@ -297,20 +273,20 @@ struct Search {
   /// A tour: the certified chain between every pair (start → target, target → target), then
   /// the order of least total cost (or the map's, with in_order), and its legs.
   Plan tour(Plan result) {
-    // the order of least total cost (or the map's, with in_order).
     const int m = scene.target_count();
+    // The stops as tour_order numbers them: 0 the start, j the j-th target of the map.
+    const auto stop = [&](int i) { return i == 0 ? Node::start() : store.targets()[i - 1]; };
     std::vector<std::vector<double>> cost(m + 1, std::vector<double>(m + 1, kInfinity));
-    std::vector<std::vector<std::vector<int>>> paths(m + 1, std::vector<std::vector<int>>(m + 1));
+    std::vector<std::vector<std::vector<Node>>> paths(m + 1, std::vector<std::vector<Node>>(m + 1));
     std::vector<std::vector<double>> settled(m + 1);  // what each search from the start settled
     for (int i = 0; i <= m; ++i) {
-      const int source = i == 0 ? 0 : targets[i - 1];
       for (int j = 1; j <= m; ++j) {
         if (j == i) continue;
         // With in_order only consecutive pairs matter.
         if (options.in_order && j != i + 1) continue;
         std::vector<double> distance;
-        paths[i][j] = chain(source, targets[j - 1], distance);
-        if (!paths[i][j].empty()) cost[i][j] = distance[targets[j - 1]];
+        paths[i][j] = chain(stop(i), stop(j), distance);
+        if (!paths[i][j].empty()) cost[i][j] = distance[stop(j).vertex()];
         if (i == 0) settled[j] = distance;
       }
     }
@@ -332,33 +308,33 @@ struct Search {
         if (!into && !options.in_order) {
           NoPlan why;
           why.kind = NoPlan::Kind::TargetCutOff;
-          why.target = scene.landmark(targets[j - 1] - 1).id;
+          why.target = id(stop(j));
           return no_plan(std::move(result), why);
         }
       }
       bool from_start = false;
       for (int j = 1; j <= m; ++j) from_start = from_start || std::isfinite(cost[0][j]);
-      if (!from_start) return no_plan(std::move(result), no_chain(targets[0], settled[1], result));
+      if (!from_start) return no_plan(std::move(result), no_chain(stop(1), settled[1]));
       if (options.in_order) {
-        for (int j = 0, from = 0; j < m; ++j) {
-          if (!std::isfinite(cost[from][j + 1])) {
+        for (int j = 1, from = 0; j <= m; ++j) {
+          if (!std::isfinite(cost[from][j])) {
             NoPlan why;
             why.kind = NoPlan::Kind::MapOrderFails;
-            why.from = from == 0 ? std::string() : scene.landmark(targets[from - 1] - 1).id;
-            why.target = scene.landmark(targets[j] - 1).id;
+            why.from = from == 0 ? std::string() : id(stop(from));
+            why.target = id(stop(j));
             // Whether another order could reach it at all: a chain into it from the start or
             // from any other target (only on this failure, so the searches cost nothing else).
             for (int i = 0; i <= m && why.reached_from.empty(); ++i) {
-              if (i == from || i == j + 1) continue;
+              if (i == from || i == j) continue;
               std::vector<double> distance;
-              if (!chain(i == 0 ? 0 : targets[i - 1], targets[j], distance).empty())
-                why.reached_from = i == 0 ? std::string("the start") : scene.landmark(targets[i - 1] - 1).id;
+              if (!chain(stop(i), stop(j), distance).empty())
+                why.reached_from = i == 0 ? std::string("the start") : id(stop(i));
             }
             record_edges(result);
             if (why.reached_from.empty()) why.kind = NoPlan::Kind::TargetCutOff;
             return no_plan(std::move(result), why);
           }
-          from = j + 1;
+          from = j;
         }
       }
       NoPlan why;
@@ -369,7 +345,7 @@ struct Search {
     for (int from = 0, idx = 0; idx < m; ++idx) {
       const int j = order[static_cast<std::size_t>(idx)] + 1;
       add_legs(paths[from][j], result);
-      result.tour.push_back(targets[j - 1] - 1);
+      result.tour.push_back(stop(j).landmark());
       from = j;
     }
     record_edges(result);
@@ -378,11 +354,11 @@ struct Search {
   }
 
   void record_edges(Plan& result) const {
-    result.candidate_edges = static_cast<int>(store.edges.size());
+    result.candidate_edges = static_cast<int>(store.edge_count());
     result.evaluated_edges = store.evaluated();
     result.edges.clear();
-    for (std::size_t e = 0; e < store.edges.size(); ++e)
-      if (store.result[e]) result.edges.push_back(*store.result[e]);
+    for (std::size_t e = 0; e < store.edge_count(); ++e)
+      if (store.result(e)) result.edges.push_back(*store.result(e));
   }
 };
 
@@ -461,17 +437,16 @@ std::string describe_search(const NoPlan& why) {
 Plan plan(const motion::Scene& scene, const PlanOptions& options) {
   if (options.k < 1) throw Error(Parameter{"k"}, "must be at least 1");
   Search search(scene, options);
-  search.add_candidate_graph();
   // The certificate first: a target that no candidate edge may reach has no plan, whatever
   // the search would evaluate.
   Plan result;
-  for (int t : search.targets)
+  for (Node t : search.store.targets())
     if (!search.may_reach(t)) {
-      result.candidate_edges = static_cast<int>(search.store.edges.size());
+      result.candidate_edges = static_cast<int>(search.store.edge_count());
       return no_plan(std::move(result), search.out_of_reach(t));
     }
   if (options.full_graph) {
-    std::vector<std::size_t> all(search.store.edges.size());
+    std::vector<std::size_t> all(search.store.edge_count());
     for (std::size_t e = 0; e < all.size(); ++e) all[e] = e;
     search.store.evaluate(all);
   }
