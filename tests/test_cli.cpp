@@ -145,37 +145,6 @@ TEST(Cli, RegmapOnAGeoreferencedMapAlsoWritesAnRfc7946Layer) {
   EXPECT_NE(file_text(out / "regmap.geojson").find("\"layer\":\"regmap\""), std::string::npos);
 }
 
-TEST(Cli, PlanFilesAreByteIdenticalWithOneAndTwoThreads) {
-  std::string plan[2], layers[2];
-  for (int t : {1, 2}) {
-    const fs::path out = fresh_dir("plan_threads_" + std::to_string(t));
-    const Result r = run("plan " + kSource + "/maps/default.json --threads " + std::to_string(t) + " --out " +
-                         out.string());
-    ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_NE(r.output.find("total cost 113.9 m over 6 legs"), std::string::npos) << r.output;
-    plan[t - 1] = file_text(out / "plan.json");
-    layers[t - 1] = file_text(out / "layers.local.geojson");
-  }
-  ASSERT_FALSE(plan[0].empty());
-  EXPECT_TRUE(plan[0] == plan[1]);
-  EXPECT_TRUE(layers[0] == layers[1]);
-}
-
-// Regression: the extra worker threads' Scenes were built with the default margin, so a
-// --margin-m plan depended on which thread evaluated which edge.
-TEST(Cli, PlanWithAMarginIsByteIdenticalWithOneAndTwoThreads) {
-  std::string plan[2];
-  for (int t : {1, 2}) {
-    const fs::path out = fresh_dir("plan_margin_threads_" + std::to_string(t));
-    const Result r = run("plan " + kSource + "/maps/default.json --margin-m 0.05 --threads " +
-                         std::to_string(t) + " --out " + out.string());
-    ASSERT_EQ(r.code, 0) << r.output;
-    plan[t - 1] = file_text(out / "plan.json");
-  }
-  ASSERT_FALSE(plan[0].empty());
-  EXPECT_TRUE(plan[0] == plan[1]);
-}
-
 TEST(Cli, BadMemoryBudgetExitsTwoAndSaysWhy) {
   const fs::path out = fresh_dir("plan_memory");
   for (const char* mb : {"10", "100.5", "-1", "9999999"}) {

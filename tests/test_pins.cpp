@@ -2,6 +2,7 @@
 // default map, Key West and a 100-landmark field. A refactoring must leave them identical; a
 // change that is meant to change a plan (a tighter set, a cheaper search) updates the pins in
 // the same commit and says why. To update: REVISIT_UPDATE_PINS=1 ctest -R Pins.
+// Also the suite's one thread-count test: every file written on one thread and on two.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -89,13 +90,16 @@ TEST(Pins, PlanAndLayersAreByteIdenticalToThePinnedOnes) {
   if (!HasFailure()) fs::remove_all(out);
 }
 
+// With a margin other than the default: the worker threads' Scenes were once built with the
+// default margin, so such a plan depended on which thread evaluated which edge.
 TEST(Pins, OneThreadWritesTheSameBytesAsTwo) {
   const fs::path out = fs::temp_directory_path() / ("revisit-pins-threads-" + std::to_string(getpid()));
   fs::remove_all(out);
   for (const char* threads : {"1", "2"}) {
-    const revisit::testing::RunResult r = revisit::testing::run_revisit(
-        std::string("plan maps/default.json --threads ") + threads + " --out " + (out / threads).string(),
-        kSource.string());
+    const revisit::testing::RunResult r =
+        revisit::testing::run_revisit(std::string("plan maps/default.json --margin-m 0.05 --threads ") +
+                                          threads + " --out " + (out / threads).string(),
+                                      kSource.string());
     ASSERT_EQ(r.code, 0) << r.output;
   }
   const auto one = digests(out, "1"), two = digests(out, "2");

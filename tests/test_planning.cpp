@@ -237,20 +237,6 @@ TEST(Planner, TargetBehindAWallOfIndistinguishableLandmarksHasNoPlan) {
   EXPECT_FALSE(p.reason.empty());
 }
 
-TEST(Planner, OneAndTwoThreadsGiveTheSamePlan) {
-  Map m = default_map();
-  const Plan a = plan_with(m, DepartureMethod::SeeWhileLeaving, 1);
-  const Plan b = plan_with(m, DepartureMethod::SeeWhileLeaving, 2);
-  ASSERT_EQ(a.legs.size(), b.legs.size());
-  EXPECT_EQ(a.cost_m, b.cost_m);
-  EXPECT_EQ(a.evaluated_edges, b.evaluated_edges);
-  for (std::size_t i = 0; i < a.legs.size(); ++i) {
-    EXPECT_EQ(a.legs[i].to, b.legs[i].to);
-    EXPECT_EQ(a.legs[i].cell, b.legs[i].cell);
-    EXPECT_TRUE(geometry::symmetric_difference(a.legs[i].departure, b.legs[i].departure).is_empty());
-  }
-}
-
 /// Cost of the cheapest chain from the start (node 0; landmark i is node i + 1) to every node,
 /// over the valid edges of a full graph, each weighing its centroid distance (Dijkstra).
 std::vector<double> cheapest_from_start(const std::vector<Vec2>& points,
