@@ -10,10 +10,10 @@
 #include "commands.h"
 #include "revisit/core/error.h"
 #include "revisit/io/map_reader.h"
-#include "revisit/io/moos.h"
 #include "revisit/io/output.h"
 #include "revisit/io/plan_file.h"
 #include "revisit/io/user_file.h"
+#include "revisit/revisit.h"
 
 namespace revisit::cli {
 namespace {
@@ -84,25 +84,24 @@ int run_export(const ExportOptions& o) {
         << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
     return kNoPlan;
   }
-  io::MissionOptions options;
-  options.speed_mps = o.speed_mps.value_or(map.motion.speed_mps);
-  options.depth_m = o.depth_m.value_or(0);
-  options.turn_s = o.turn_s;
-  options.lead_in_m = o.lead_in_m;
-  options.dive_timeout_s = o.dive_timeout_s;
-  const io::Mission mission = io::make_mission(map, plan, o.plan, options);
-  const std::string text = io::moos_behaviour_file(mission);
+  ExportRequest request;
+  request.speed_mps = o.speed_mps;
+  request.depth_m = o.depth_m.value_or(0);
+  request.turn_s = o.turn_s;
+  request.lead_in_m = o.lead_in_m;
+  request.dive_timeout_s = o.dive_timeout_s;
+  request.plan_source = o.plan;
+  const std::vector<std::pair<std::string, std::string>> files = export_mission(map, plan, request);
+  const auto& [bhv, text] = files.front();
   std::size_t behaviours = 0;
   for (std::size_t at = text.find("\nBehavior = "); at != std::string::npos;
        at = text.find("\nBehavior = ", at + 1))
     ++behaviours;
-  const std::string bhv = (map.name.empty() ? std::string("mission") : map.name) + ".bhv";
   io::OutputDir dir(o.out);
-  dir.write(bhv, text);
-  dir.write("mission.md", io::operator_sheet(mission, bhv));
+  for (const auto& [name, content] : files) dir.write(name, content);
   dir.commit();
-  std::cout << "wrote " << dir.final_path(bhv).string() << " (" << mission.legs.size() << " legs, "
-            << behaviours << " behaviours) and " << dir.final_path("mission.md").string() << "\n";
+  std::cout << "wrote " << dir.final_path(bhv).string() << " (" << plan.legs.size() << " legs, " << behaviours
+            << " behaviours) and " << dir.final_path(files.back().first).string() << "\n";
   return 0;
 }
 
