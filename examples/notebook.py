@@ -43,16 +43,29 @@ for leg in plan.legs:
         ax.add_patch(Circle(leg.departure_point, leg.clearance_m, fill=False, ec="#d400d4", lw=0.8))
 centres = {lm["id"]: tuple(sum(c) / len(lm["shape"]) for c in zip(*lm["shape"])) for lm in m.landmarks}
 centres["start"] = m.start[0]
+# Each leg from where it starts (the start, or its departure point after the relocation) to
+# its goal.
 for leg in plan.legs:
-    (x0, y0), (x1, y1) = centres[leg.from_id], centres[leg.to_id]
+    (x0, y0) = leg.departure_point or centres["start"]
+    (x1, y1) = centres[leg.to_id]
     ax.annotate("", (x1, y1), (x0, y0), arrowprops=dict(arrowstyle="->", color="#d62728", lw=1.8))
+ax.plot(*centres["start"], "^", color="#1f5fbf", ms=9)
+# Framed on the plan: its timeout regions hold every position the legs may reach.
+xmin, ymin = xmax, ymax = centres["start"]
+for leg in plan.legs:
+    b = leg.timeout_shape.bounds
+    xmin, ymin, xmax, ymax = min(xmin, b[0]), min(ymin, b[1]), max(xmax, b[2]), max(ymax, b[3])
+ax.set_xlim(xmin - 10, xmax + 10)
+ax.set_ylim(ymin - 10, ymax + 10)
+for leg in plan.legs:
+    ax.annotate(leg.to_id, centres[leg.to_id], textcoords="offset points", xytext=(4, 4), fontsize=8)
 ax.set_aspect("equal")
 ax.set_xlabel("east (m)")
 ax.set_ylabel("north (m)")
-ax.set_title(f"Key West from Python: {len(plan.legs)} legs, {plan.cost_m:.0f} m; "
-             "departure sets (green), timeout regions (blue)")
+ax.set_title(f"Key West from Python: {len(plan.legs)} legs, {plan.cost_m:.0f} m\n"
+             "departure sets (green), clearance disks (magenta), timeout regions (blue)")
 fig.tight_layout()
-fig.savefig(out, dpi=110)
+fig.savefig(out, dpi=110, bbox_inches="tight")
 print(f"wrote {out}")
 
 dives = revisit.simulate_dives(m, plan, dives=200)

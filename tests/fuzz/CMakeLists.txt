@@ -37,4 +37,10 @@ target_include_directories(fuzz_paving_reader SYSTEM PRIVATE ${Boost_INCLUDE_DIR
 
 revisit_fuzz_target(fuzz_csv_import ${PROJECT_SOURCE_DIR}/src/io/csv_points.cpp)
 
-add_custom_target(fuzz_targets DEPENDS fuzz_map_reader fuzz_plan_reader fuzz_paving_reader fuzz_csv_import)
+# The chart reader and GDAL's S-57 driver behind it (not instrumented itself: Debian's library;
+# a crash inside it is still caught, and a cell it reads must come out as plain values).
+revisit_fuzz_target(fuzz_s57_chart ${PROJECT_SOURCE_DIR}/src/io/chart.cpp)
+target_link_libraries(fuzz_s57_chart PRIVATE GDAL::GDAL)
+
+add_custom_target(fuzz_targets DEPENDS fuzz_map_reader fuzz_plan_reader fuzz_paving_reader fuzz_csv_import
+                                       fuzz_s57_chart)
