@@ -170,7 +170,7 @@ def test_no_plan_is_a_status_with_a_reason(source):
     doc["target"]["point"] = [400, -300]  # far from every landmark
     p = revisit.plan(revisit.load_map(doc))
     assert p.status == "no_plan" and p.legs == []
-    assert "no candidate edge into" in p.no_plan_reason or "T" in p.no_plan_reason
+    assert p.no_plan_reason.startswith("the target T is out of reach")
 
 
 def test_regmap_and_backproject(source):
