@@ -82,7 +82,7 @@ struct PlanRequest {
   int k = 8;                           ///< candidate edges per landmark: the K nearest, plus the target
   std::optional<double> tol_m;         ///< arc tolerance, metres (nothing: the sonar's default)
   double margin_m = kDefaultMargin_m;  ///< how far inside its exact set a guarantee is read, metres
-  int threads = 0;  ///< edge evaluations in parallel (0: all cores; at most kMaxThreadsPerCore per core)
+  int threads = 0;  ///< worker threads (0: all cores; at most kMaxThreadsPerCore per core)
   double memory_mb = 2048;            ///< the caches' memory budget, MiB (a whole number)
   bool full_graph = false;            ///< evaluate every candidate edge (the graph of Fig. 8)
   bool in_order = false;              ///< a tour visits its targets in the map's order

@@ -1,5 +1,6 @@
 // The planner (paper §IV-D-2, DESIGN.md §3): a landmark graph searched with Boost.Graph A*,
-// its edges (certified links of revisit::motion) evaluated lazily and in parallel.
+// its edges (certified links of revisit::motion) evaluated lazily on worker threads: the
+// search's one edge at a time with its headings shared out, or several edges at once.
 #pragma once
 
 #include <array>
@@ -18,7 +19,7 @@ namespace revisit::planning {
 struct PlanOptions {
   motion::DepartureMethod method = motion::DepartureMethod::SeeWhileLeaving;
   int k = 8;                      ///< candidate edges: the K nearest landmarks, plus the target
-  int threads = 0;                ///< edge evaluations in parallel; 0 = all cores
+  int threads = 0;                ///< worker threads (see the file comment); 0 = all cores
   bool full_graph = false;        ///< evaluate every candidate edge (for the Fig. 8 picture)
   double relocation_error_m = 0;  ///< D = Dep ∩ (BACKF ⊖ disk(r))
   /// A tour visits its targets in the map's order instead of the cheapest order.
@@ -185,7 +186,7 @@ EdgeResult evaluate_edge(const motion::Scene& scene, int from, int to, const Pla
                          const EdgeResult* first_that_works = nullptr);
 
 /// Searches the landmark graph from the start to the target. The start's candidate edges go to
-/// its K nearest landmarks, the target, and every landmark whose launch box (Scene::launch_box)
+/// its K nearest landmarks, the target, and every landmark whose launch box (Bounds::launch_box)
 /// holds the start — so a point start in the launch region gets a plan whatever K. When the
 /// start reaches no landmark, the plan carries the launch region and its reason names the
 /// nearest launch point.
