@@ -185,9 +185,11 @@ revisit_target_options(revisit_mission)
 # ---- api: the front door, revisit/revisit.h (plain values in and out, no CGAL type) ----------
 # The command line and the Python module are written on it; `find_package(revisit)` gives it
 # as revisit::revisit.
-add_library(revisit_api STATIC src/api/revisit.cpp src/api/outputs.cpp)
+add_library(revisit_api STATIC src/api/revisit.cpp src/api/outputs.cpp src/api/chart.cpp)
 target_link_libraries(revisit_api PUBLIC revisit_core revisit_plan_file
-  PRIVATE revisit_planning revisit_io revisit_sim revisit_mission)
+  PRIVATE revisit_planning revisit_io revisit_sim revisit_mission revisit_chart revisit_import)
+# revisit_viewer (viz/CMakeLists.txt) is linked below, once it is defined: the front door's
+# html_page.
 set_target_properties(revisit_api PROPERTIES EXPORT_NAME revisit)
 revisit_target_options(revisit_api)
 
@@ -206,12 +208,14 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_check.cpp
   src/cli/set_options.cpp
   src/cli/cmd_plan.cpp
-  src/cli/cmd_simulate.cpp)
+  src/cli/cmd_simulate.cpp
+  src/cli/cmd_campaign.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
 target_link_libraries(revisit PRIVATE revisit_api revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
 revisit_target_options(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
 add_subdirectory(viz)
+target_link_libraries(revisit_api PRIVATE revisit_viewer)
 
 # ---- the installed package: cmake --install build [--prefix P] --------------------------------
 # The executable, the front door's headers (revisit/revisit.h and the plain headers it
@@ -220,7 +224,8 @@ add_subdirectory(viz)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(REVISIT_API_LIBRARIES revisit_api revisit_core revisit_plan_file revisit_planning revisit_motion
-    revisit_registration revisit_sensor revisit_geometry revisit_io revisit_sim revisit_mission)
+    revisit_registration revisit_sensor revisit_geometry revisit_io revisit_sim revisit_mission
+    revisit_chart revisit_import revisit_viewer)
 install(TARGETS revisit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${REVISIT_API_LIBRARIES} EXPORT revisitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/revisit/revisit.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit)
@@ -240,6 +245,9 @@ install(FILES ${PROJECT_BINARY_DIR}/revisitConfig.cmake ${PROJECT_BINARY_DIR}/re
 
 if(REVISIT_BUILD_PYTHON)
   add_subdirectory(src/python)
+  # revisit campaign runs `python3 -m revisit.campaign` with the interpreter the module is built for.
+  set_source_files_properties(src/cli/cmd_campaign.cpp PROPERTIES COMPILE_DEFINITIONS
+    "REVISIT_PYTHON=\"${REVISIT_PYTHON}\";REVISIT_PYTHON_DIR=\"${REVISIT_PYTHON_DIR}\"")
 endif()
 
 if(REVISIT_BUILD_TESTS)

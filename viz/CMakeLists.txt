@@ -53,7 +53,7 @@ add_library(revisit_viewer STATIC cpp/html_page.cpp ${page_cpp})
 # The template is one string of ~230 kB: longer than the 64 kB ISO C++ guarantees (-Wpedantic
 # says so), well within what g++ and clang accept.
 set_source_files_properties(${page_cpp} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
-target_include_directories(revisit_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+target_include_directories(revisit_viewer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp>)
 target_link_libraries(revisit_viewer PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
 revisit_target_options(revisit_viewer)
 target_link_libraries(revisit PRIVATE revisit_viewer)

@@ -48,6 +48,67 @@ Map load_map(const std::string& path);
 /// The same from JSON text; `source` names it in messages and in plan.json's "map".
 Map load_map_json(const std::string& json_text, const std::string& source = "<json>");
 
+// ---- charts ------------------------------------------------------------------------------
+
+/// What a map made from charted features says besides them (the flags of `revisit
+/// import-csv` and `import-chart`, same names and defaults).
+struct MapSettings {
+  std::string target;               ///< the target's id (import_chart: empty gives the first point by id)
+  std::vector<double> start_lonlat; ///< the start: LON LAT (degrees, WGS-84) …
+  std::vector<double> start_m;      ///< … or X Y (local metres): exactly one of the two
+  double start_radius_m = 0;
+  std::string name;  ///< the map's name (empty: the input's file name)
+  double range_min_m = 2, range_max_m = 15, half_aperture_deg = 20;
+  double heading_error_deg = 5, speed_mps = 1, speed_error = 0.1;
+  std::optional<double> max_leg_length_m;
+  double current_mps = 0;
+  std::string areas_as = "obstacles";  ///< what the areas become: obstacles or landmarks
+};
+
+/// The options of `revisit import-chart`.
+struct ChartRequest {
+  std::string cell;            ///< an S-57 ENC cell (.000), read by GDAL
+  std::vector<double> window;  ///< LON0 LAT0 LON1 LAT1 (degrees), empty: the whole cell
+  std::optional<double> position_error_m;  ///< every point's (nothing: from the zones of confidence)
+  MapSettings map;
+  std::string map_file = "<chart>";  ///< names the map in the map reader's messages
+  /// Called with each line of the report (counts per class, errors used), also when the import
+  /// then fails on the features it read.
+  std::function<void(const std::string&)> report;
+};
+
+struct ChartResult {
+  std::string json;                 ///< the map file's text (judged valid by the map reader)
+  Map map;                          ///< the map, as read back
+  GeoOrigin origin;                 ///< the local frame's origin, as computed (the window's south-west corner)
+  std::vector<std::string> points;  ///< the ids of every point kept (the target among them), by id
+  std::vector<std::string> report;  ///< the report's lines
+};
+
+/// Throws Error for bad options of `request` (window, position error, start, areas_as), before
+/// anything is read.
+void check_chart_request(const ChartRequest& request);
+
+/// The map of an S-57 cell (`revisit import-chart`): its WRECKS, OBSTRN and UWTROC points in
+/// the window as landmarks, OBSTRN areas as obstacles (or landmarks), each point's position
+/// error from its zone of confidence (CATZOC A1 5 m, A2 20 m, B 50 m, C 500 m). Throws Error
+/// naming the cell, the feature and the fix.
+ChartResult import_chart(const ChartRequest& request);
+
+/// WGS-84 positions [lon, lat] (degrees) of local points (metres) of a map with an origin.
+/// Throws Error if the map has none.
+std::vector<std::pair<double, double>> to_wgs84(const Map& map, const std::vector<Vec2>& local);
+
+// ---- the browser viewer ------------------------------------------------------------------
+
+/// Whether this build holds the browser viewer (viz/).
+bool viewer_available();
+
+/// One self-contained HTML page of the viewer showing `layers` ((file name, text) of layer
+/// files in local metres, "revisit:frame": "local-enu-metres"), titled `title`. Throws Error
+/// saying what to install when the viewer is not available.
+std::string html_page(const std::string& title, const std::vector<std::pair<std::string, std::string>>& layers);
+
 // ---- what every long call takes ----------------------------------------------------------
 
 /// How far a long call has got: `done` of at most `total` units of `stage` ("edges": the

@@ -31,6 +31,7 @@ void add_check(CLI::App& app, Runner& run);
 void add_plan(CLI::App& app, Runner& run);
 void add_launch(CLI::App& app, Runner& run);
 void add_simulate(CLI::App& app, Runner& run);
+void add_campaign(CLI::App& app, Runner& run);
 
 /// Simulates the plan file `plan_path` on `map` (read from `map_path`, named in messages),
 /// `samples` trajectories per leg from `seed`; prints the per-leg report and every leg's first

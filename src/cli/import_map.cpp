@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "revisit/api/import.h"
 #include "revisit/core/error.h"
 #include "revisit/io/map_reader.h"
 #include "revisit/io/output.h"
@@ -46,13 +47,7 @@ void add_map_options(CLI::App& sub, MapOptions& o) {
       ->capture_default_str();
 }
 
-void check_map_options(const MapOptions& o) {
-  if (o.areas_as != "obstacles" && o.areas_as != "landmarks")
-    throw Error("--areas-as: must be obstacles or landmarks (got " + o.areas_as + ")");
-  if (o.start_lonlat.empty() == o.start_m.empty())
-    throw Error(
-        "--start-lonlat / --start-m: give exactly one: the start as LON LAT (degrees) or X Y (local metres)");
-}
+void check_map_options(const MapOptions& o) { api::check_map_settings(o); }
 
 void refuse_overwriting_input(const std::string& out, const std::string& input, const std::string& flag) {
   std::error_code ec, ec_out, ec_in;
@@ -76,43 +71,15 @@ std::unique_ptr<io::OutputDir> open_map_output(const MapOptions& o) {
 Map write_imported_map(const MapOptions& o, io::OutputDir& out, const GeoOrigin& origin,
                        std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
                        const std::string& source, const std::string& what, const std::string& default_name) {
-  const auto target_it =
-      std::find_if(points.begin(), points.end(), [&](const io::Charted& c) { return c.id == o.target; });
-  if (target_it == points.end())
-    throw Error(source + ": --target " + o.target + ": no " + what +
-                " has this id; give the id (or name) of a charted feature, e.g. " +
-                (points.empty() ? std::string("WRECKS_02261104C63D1CCC") : points.front().id));
-  const io::Charted target = *target_it;
-  points.erase(target_it);
-
-  io::ImportedMap m;
-  m.name = o.name.empty() ? default_name : o.name;
-  m.origin = origin;
-  if (!o.start_lonlat.empty())
-    m.start_lonlat = io::LonLat{o.start_lonlat[0], o.start_lonlat[1]};
-  else
-    m.start_m = Vec2{o.start_m[0], o.start_m[1]};
-  m.start_radius_m = o.start_radius_m;
-  m.sensor = {o.range_min_m, o.range_max_m, o.half_aperture_deg};
-  m.motion = {o.heading_error_deg, o.speed_mps, o.speed_error, o.max_leg_length_m, o.current_mps};
-  m.areas_as_landmarks = o.areas_as == "landmarks";
-  const std::string text = io::imported_map_text(m, target, points, areas);
-  // The map reader is the judge: what it refuses is not written (every problem is listed,
-  // named by the output file and the feature).
-  io::MapDiagnosis diagnosis = io::diagnose_map_text(text, o.out);
-  if (!diagnosis.map) {
-    std::string message = "the imported map would not be valid:";
-    for (const std::string& p : diagnosis.problems) message += "\n" + p;
-    throw Error(message);
-  }
-  out.write(fs::path(o.out).filename().string(), text);
+  ChartResult made = api::imported_map(o, origin, std::move(points), areas, source, what, default_name, o.out);
+  out.write(fs::path(o.out).filename().string(), made.json);
   out.commit();
-  const Map& map = *diagnosis.map;
+  const Map& map = made.map;
   std::cout << "wrote " << o.out << ": " << map.landmarks.size() << " landmarks, target " << map.target().id
             << ", " << map.obstacles.size() << " obstacles; origin lat " << decimals(origin.lat_deg, 7)
             << ", lon " << decimals(origin.lon_deg, 7) << "; start at [" << decimals(map.start.shape[0].x, 1)
             << ", " << decimals(map.start.shape[0].y, 1) << "] m\n";
-  return std::move(*diagnosis.map);
+  return std::move(made.map);
 }
 
 }  // namespace revisit::cli

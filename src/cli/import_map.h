@@ -14,20 +14,13 @@
 #include "revisit/io/geo.h"
 #include "revisit/io/import.h"
 #include "revisit/io/output.h"
+#include "revisit/revisit.h"
 
 namespace revisit::cli {
 
-/// The options of a map made from a chart, other than where the features come from.
-struct MapOptions {
-  std::string target;
-  std::vector<double> start_lonlat, start_m;
-  double start_radius_m = 0;
-  std::string name;
-  double range_min_m = 2, range_max_m = 15, half_aperture_deg = 20;
-  double heading_error_deg = 5, speed_mps = 1, speed_error = 0.1;
-  std::optional<double> max_leg_length_m;
-  double current_mps = 0;
-  std::string areas_as = "obstacles";
+/// The options of a map made from a chart, other than where the features come from: the front
+/// door's MapSettings and the map file to write.
+struct MapOptions : MapSettings {
   std::string out;
 };
 

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   revisit::cli::add_launch(app, run);
   revisit::cli::add_simulate(app, run);
   revisit::cli::add_export(app, run);
+  revisit::cli::add_campaign(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

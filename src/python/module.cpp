@@ -305,6 +305,61 @@ PYBIND11_MODULE(_revisit, m) {
       py::arg("miss_robust") = false, py::arg("time_limit_s") = py::none(), py::arg("progress") = py::none());
 
   m.def(
+      "import_chart",
+      [](const std::string& cell, std::vector<double> window, std::optional<double> position_error_m,
+         const std::string& target, std::vector<double> start_lonlat, std::vector<double> start_m,
+         double start_radius_m, const std::string& name, double range_min_m, double range_max_m,
+         double half_aperture_deg, double heading_error_deg, double speed_mps, double speed_error,
+         std::optional<double> max_leg_length_m, double current_mps, const std::string& areas_as) {
+        ChartRequest r;
+        r.cell = cell;
+        r.window = std::move(window);
+        r.position_error_m = position_error_m;
+        r.map.target = target;
+        r.map.start_lonlat = std::move(start_lonlat);
+        r.map.start_m = std::move(start_m);
+        r.map.start_radius_m = start_radius_m;
+        r.map.name = name;
+        r.map.range_min_m = range_min_m;
+        r.map.range_max_m = range_max_m;
+        r.map.half_aperture_deg = half_aperture_deg;
+        r.map.heading_error_deg = heading_error_deg;
+        r.map.speed_mps = speed_mps;
+        r.map.speed_error = speed_error;
+        r.map.max_leg_length_m = max_leg_length_m;
+        r.map.current_mps = current_mps;
+        r.map.areas_as = areas_as;
+        r.map_file = cell;
+        ChartResult result;
+        {
+          py::gil_scoped_release release;
+          result = import_chart(r);
+        }
+        py::dict d;
+        d["json"] = result.json;
+        d["points"] = result.points;
+        d["report"] = result.report;
+        return d;
+      },
+      py::arg("cell"), py::arg("window") = std::vector<double>{}, py::arg("position_error_m") = py::none(),
+      py::arg("target") = "", py::arg("start_lonlat") = std::vector<double>{},
+      py::arg("start_m") = std::vector<double>{}, py::arg("start_radius_m") = 0.0, py::arg("name") = "",
+      py::arg("range_min_m") = 2.0, py::arg("range_max_m") = 15.0, py::arg("half_aperture_deg") = 20.0,
+      py::arg("heading_error_deg") = 5.0, py::arg("speed_mps") = 1.0, py::arg("speed_error") = 0.1,
+      py::arg("max_leg_length_m") = py::none(), py::arg("current_mps") = 0.0, py::arg("areas_as") = "obstacles");
+
+  m.def(
+      "to_wgs84",
+      [](const Map& map, const std::vector<std::pair<double, double>>& points) {
+        std::vector<Vec2> local;
+        for (const auto& [x, y] : points) local.push_back(Vec2{x, y});
+        return to_wgs84(map, local);
+      },
+      py::arg("map"), py::arg("points"));
+  m.def("viewer_available", &viewer_available);
+  m.def("html_page", &html_page, py::arg("title"), py::arg("layers"), py::call_guard<py::gil_scoped_release>());
+
+  m.def(
       "write_plan", [](const PlanResult& r, const std::string& out) { return write_plan(r, out); },
       py::arg("result"), py::arg("out"), py::call_guard<py::gil_scoped_release>());
   m.def("write_launch", &write_launch, py::arg("result"), py::arg("out"),

@@ -7,7 +7,7 @@
   // Stacking order, bottom first: big sets under small ones, lines and points on top.
   const ORDER = ['paving', 'launch', 'timeout_region', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle',
     'departure', 'edge', 'trajectory', 'relocation', 'track', 'recovery_track', 'leg', 'departure_point',
-    'landmark', 'start'];
+    'landmark', 'campaign', 'start'];
 
   // Per layer, one style per variant: the feature's `side` (inner/outer) or `label`
   // (target, ok, in, ...); `_` is the layer's default. `text` is the legend's words.
@@ -58,6 +58,19 @@
       forbidden: { text: 'forbidden landmark', color: '#b3541e', weight: 1, fillColor: '#e8743b', fillOpacity: 0.9 },
       _: { text: 'landmark', color: '#1a661a', weight: 1, fillColor: '#2ca02c', fillOpacity: 0.9 },
     },
+  };
+
+  // A campaign's targets (revisit campaign, campaign.html), coloured by the largest swept
+  // compass error alpha with a certified plan: `label` is its place in the sweep, in fifths.
+  STYLES.campaign = {
+    none: { text: 'campaign target: no plan at any swept alpha', color: '#5a0000', weight: 1, fillColor: '#d62728', fillOpacity: 0.9 },
+    alpha1: { text: 'campaign target: plan up to the smallest swept alpha', color: '#7a4a00', weight: 1, fillColor: '#ff7f0e', fillOpacity: 0.9 },
+    alpha2: { text: 'campaign target: plan up to a low swept alpha', color: '#7a6a00', weight: 1, fillColor: '#ffd21f', fillOpacity: 0.9 },
+    alpha3: { text: 'campaign target: plan up to a middle swept alpha', color: '#4a6a00', weight: 1, fillColor: '#bcd630', fillOpacity: 0.9 },
+    alpha4: { text: 'campaign target: plan up to a high swept alpha', color: '#1a5a1a', weight: 1, fillColor: '#5bbf3a', fillOpacity: 0.9 },
+    alpha5: { text: 'campaign target: plan up to the largest swept alpha', color: '#0a3a0a', weight: 1, fillColor: '#1a8a1a', fillOpacity: 0.9 },
+    error: { text: 'campaign target: bad input (see its message)', color: '#000000', weight: 1, fillColor: '#7f7f7f', fillOpacity: 0.9 },
+    _: { text: 'campaign target', color: '#000000', weight: 1, fillColor: '#7f7f7f', fillOpacity: 0.9 },
   };
 
   // What plan-view.js and replay.js draw beside the features (their legend entries too).

@@ -35,7 +35,7 @@ __version__: str = _revisit.__version__
 __all__ = [
     "BadInput", "Stopped", "InternalError", "Map", "Progress", "Leg", "Plan", "Launch",
     "load_map", "plan", "launch", "regmap", "backproject", "simulate", "simulate_dives",
-    "export", "__version__",
+    "export", "import_chart", "campaign", "viewer_available", "__version__",
 ]
 
 
@@ -248,3 +248,32 @@ def export(map: Map, plan: Union[Plan, str], **options: Any) -> Dict[str, str]:
     """The MOOS-IvP mission of a found plan (`revisit export --format moos-ivp`): file name ->
     text. Options: speed_mps, depth_m, turn_s, lead_in_m, dive_timeout_s, plan_source."""
     return dict(_revisit.export_mission(map, _plan_json(plan), **options))
+
+
+def import_chart(cell: Union[str, os.PathLike], window: Optional[List[float]] = None, target: str = "",
+                 start_lonlat: Optional[List[float]] = None, start_m: Optional[List[float]] = None,
+                 position_error_m: Optional[float] = None, **options: Any) -> Dict[str, Any]:
+    """The map of an S-57 ENC cell (`revisit import-chart`, the same text): {"json": the map
+    file's text, "map": it parsed (a dict for load_map), "points": the ids of every point kept,
+    "report": the report's lines}. `target` empty: the first point by id. Options: the other
+    flags of import-chart with underscores (start_radius_m, name, range_min_m, range_max_m,
+    half_aperture_deg, heading_error_deg, speed_mps, speed_error, max_leg_length_m,
+    current_mps, areas_as)."""
+    r = _revisit.import_chart(os.fspath(cell), window=list(window or []), position_error_m=position_error_m,
+                              target=target, start_lonlat=list(start_lonlat or []),
+                              start_m=list(start_m or []), **options)
+    r["map"] = json.loads(r["json"])
+    return r
+
+
+def viewer_available() -> bool:
+    """Whether this build holds the browser viewer (campaign.html, plan --html)."""
+    return _revisit.viewer_available()
+
+
+def campaign(map: Union[str, os.PathLike, Dict[str, Any], None] = None, **options: Any) -> Dict[str, Any]:
+    """A campaign (`revisit campaign`) on Dask: which of the map's (or cell's) points can be
+    revisited, swept over alpha_deg ("1:10:1"), sonar ("map,imaging" or files) and method
+    ("1,2"); outputs into `out`. Returns campaign.json's table. See revisit.campaigns."""
+    from .campaigns import campaign as run
+    return run(map, **options)
