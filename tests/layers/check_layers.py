@@ -29,9 +29,10 @@ ALLOWED = {
     "mission": {"core", "formats", "sim"},
     "viz": {"core"},
     # The front door (include/revisit/revisit.h, src/api): plain values over every module that
-    # plans, simulates and writes; the Python module sees nothing else.
+    # plans, simulates, imports charts and writes (viewer pages too); the Python module sees
+    # nothing else.
     "api": {"core", "geometry", "sensor", "registration", "motion", "planning", "formats", "sim",
-            "geodesy", "io", "mission"},
+            "geodesy", "io", "mission", "import", "viz"},
     "python": {"api", "core", "formats"},
 }
 

@@ -214,6 +214,27 @@ def test_a_campaign_survives_a_killed_worker(source, tmp_path):
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
         log.close()
+    # Both workers worked (the killed one before its death), and every task has one result.
+    pids = {json.loads(p.read_text())["worker_pid"] for p in store.glob("*.json")}
+    assert {procs[1].pid, procs[2].pid} <= pids
+    assert len(list(store.glob("*.json"))) == 12
     one = run(source, tmp_path / "one", workers=1, alpha_deg="2,3,5")
     assert result["table"] == one
     assert outputs(tmp_path / "killed") == outputs(tmp_path / "one")
+
+
+@pytest.mark.slow
+def test_the_campaign_page_opens_in_chromium(source, tmp_path):
+    import shutil
+    if not revisit.viewer_available() or not shutil.which("node") or not os.path.exists("/usr/bin/chromium"):
+        pytest.skip("no viewer, Node.js or Chromium")
+    ids = ["WRECKS_02261104C63D1CCC", "WRECKS_02260AE8EB411CCC", "UWTROC_02263789D94F1CCC"]
+    revisit.campaign(str(source / "maps" / "keywest.json"), targets=ids, alpha_deg="3,5", workers=1,
+                     out=tmp_path / "c", quiet=True)
+    r = subprocess.run(["node", str(source / "tests" / "viewer" / "test_campaign_page.js"), "--page",
+                        str(tmp_path / "c" / "campaign.html"), "--source", str(source), "--png",
+                        str(tmp_path / "campaign.png")], capture_output=True, text=True)
+    if r.returncode == 77:
+        pytest.skip(r.stdout)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "3 targets drawn" in r.stdout

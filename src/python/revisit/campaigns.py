@@ -315,7 +315,7 @@ def _client(scheduler: Optional[str], workers: int):
     if workers < 1:
         raise CampaignError(f"--workers {workers}: give at least 1")
     # The workers plan on one thread each: more threads would only share their cores.
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.ERROR)
     return Client(cluster), cluster
 
