@@ -53,9 +53,9 @@ Map load_map_json(const std::string& json_text, const std::string& source = "<js
 /// What a map made from charted features says besides them (the flags of `revisit
 /// import-csv` and `import-chart`, same names and defaults).
 struct MapSettings {
-  std::string target;               ///< the target's id (import_chart: empty gives the first point by id)
-  std::vector<double> start_lonlat; ///< the start: LON LAT (degrees, WGS-84) …
-  std::vector<double> start_m;      ///< … or X Y (local metres): exactly one of the two
+  std::string target;                ///< the target's id (import_chart: empty gives the first point by id)
+  std::vector<double> start_lonlat;  ///< the start: LON LAT (degrees, WGS-84) …
+  std::vector<double> start_m;       ///< … or X Y (local metres): exactly one of the two
   double start_radius_m = 0;
   std::string name;  ///< the map's name (empty: the input's file name)
   double range_min_m = 2, range_max_m = 15, half_aperture_deg = 20;
@@ -67,8 +67,8 @@ struct MapSettings {
 
 /// The options of `revisit import-chart`.
 struct ChartRequest {
-  std::string cell;            ///< an S-57 ENC cell (.000), read by GDAL
-  std::vector<double> window;  ///< LON0 LAT0 LON1 LAT1 (degrees), empty: the whole cell
+  std::string cell;                        ///< an S-57 ENC cell (.000), read by GDAL
+  std::vector<double> window;              ///< LON0 LAT0 LON1 LAT1 (degrees), empty: the whole cell
   std::optional<double> position_error_m;  ///< every point's (nothing: from the zones of confidence)
   MapSettings map;
   std::string map_file = "<chart>";  ///< names the map in the map reader's messages
@@ -78,9 +78,9 @@ struct ChartRequest {
 };
 
 struct ChartResult {
-  std::string json;                 ///< the map file's text (judged valid by the map reader)
-  Map map;                          ///< the map, as read back
-  GeoOrigin origin;                 ///< the local frame's origin, as computed (the window's south-west corner)
+  std::string json;  ///< the map file's text (judged valid by the map reader)
+  Map map;           ///< the map, as read back
+  GeoOrigin origin;  ///< the local frame's origin, as computed (the window's south-west corner)
   std::vector<std::string> points;  ///< the ids of every point kept (the target among them), by id
   std::vector<std::string> report;  ///< the report's lines
 };
@@ -107,7 +107,8 @@ bool viewer_available();
 /// One self-contained HTML page of the viewer showing `layers` ((file name, text) of layer
 /// files in local metres, "revisit:frame": "local-enu-metres"), titled `title`. Throws Error
 /// saying what to install when the viewer is not available.
-std::string html_page(const std::string& title, const std::vector<std::pair<std::string, std::string>>& layers);
+std::string html_page(const std::string& title,
+                      const std::vector<std::pair<std::string, std::string>>& layers);
 
 // ---- what every long call takes ----------------------------------------------------------
 

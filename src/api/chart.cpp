@@ -134,8 +134,9 @@ void check_map_settings(const MapSettings& o) {
 }
 
 ChartResult imported_map(const MapSettings& o, const GeoOrigin& origin, std::vector<io::Charted> points,
-                         const std::vector<io::Charted>& areas, const std::string& source, const std::string& what,
-                         const std::string& default_name, const std::string& map_file) {
+                         const std::vector<io::Charted>& areas, const std::string& source,
+                         const std::string& what, const std::string& default_name,
+                         const std::string& map_file) {
   const auto target_it =
       std::find_if(points.begin(), points.end(), [&](const io::Charted& c) { return c.id == o.target; });
   if (target_it == points.end())
@@ -275,10 +276,11 @@ ChartResult import_chart(const ChartRequest& o) {
     const ClassCount& c = counts[cls];
     std::string line = cls + ": " + std::to_string(c.points) + " points" +
                        (cls == kAreaClass ? ", " + std::to_string(c.areas) + " areas" : "") + " kept; " +
-                       std::to_string(c.outside) + " outside the window left out; " + std::to_string(c.lines) +
-                       " lines skipped";
+                       std::to_string(c.outside) + " outside the window left out; " +
+                       std::to_string(c.lines) + " lines skipped";
     if (c.other_areas)
-      line += "; " + std::to_string(c.other_areas) + " areas skipped (only " + kAreaClass + " areas are imported)";
+      line += "; " + std::to_string(c.other_areas) + " areas skipped (only " + kAreaClass +
+              " areas are imported)";
     if (c.empty) line += "; " + std::to_string(c.empty) + " without geometry skipped";
     say(line);
   }
@@ -328,17 +330,18 @@ ChartResult import_chart(const ChartRequest& o) {
   }
   MapSettings settings = o.map;
   if (settings.target.empty()) settings.target = points.front().id;
-  ChartResult result =
-      api::imported_map(settings, origin, std::move(points), areas, o.cell,
-                        "WRECKS, OBSTRN or UWTROC point of the window", fs::path(o.cell).stem().string(), o.map_file);
+  ChartResult result = api::imported_map(settings, origin, std::move(points), areas, o.cell,
+                                         "WRECKS, OBSTRN or UWTROC point of the window",
+                                         fs::path(o.cell).stem().string(), o.map_file);
   result.report = std::move(report);
   return result;
 }
 
 std::vector<std::pair<double, double>> to_wgs84(const Map& map, const std::vector<Vec2>& local) {
   if (!map.origin)
-    throw Error(map.source + ": the map has no \"origin\", so its local metres have no WGS-84 position; give the "
-                             "map an \"origin\": {\"lat\": …, \"lon\": …}");
+    throw Error(map.source +
+                ": the map has no \"origin\", so its local metres have no WGS-84 position; give the "
+                "map an \"origin\": {\"lat\": …, \"lon\": …}");
   const io::LocalFrame frame(*map.origin);
   std::vector<std::pair<double, double>> out;
   out.reserve(local.size());
@@ -351,7 +354,8 @@ std::vector<std::pair<double, double>> to_wgs84(const Map& map, const std::vecto
 
 bool viewer_available() { return viz::viewer_available(); }
 
-std::string html_page(const std::string& title, const std::vector<std::pair<std::string, std::string>>& layers) {
+std::string html_page(const std::string& title,
+                      const std::vector<std::pair<std::string, std::string>>& layers) {
   std::vector<viz::LayerFile> files;
   for (const auto& [name, text] : layers) files.push_back({name, text});
   return viz::html_page(title, files);

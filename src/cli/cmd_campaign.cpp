@@ -35,9 +35,10 @@ fs::path package_folder() {
   const fs::path dir = exe.parent_path();
   for (const fs::path& candidate : {dir / "python", dir.parent_path() / REVISIT_PYTHON_DIR})
     if (fs::is_regular_file(candidate / "revisit" / "campaigns.py", ec)) return candidate;
-  throw Error("revisit campaign: the Python package revisit is not beside " + exe.string() + " (looked in " +
-              (dir / "python").string() + " and " + (dir.parent_path() / REVISIT_PYTHON_DIR).string() +
-              "); build it (cmake -DREVISIT_BUILD_PYTHON=ON, the default) or install it with cmake --install");
+  throw Error(
+      "revisit campaign: the Python package revisit is not beside " + exe.string() + " (looked in " +
+      (dir / "python").string() + " and " + (dir.parent_path() / REVISIT_PYTHON_DIR).string() +
+      "); build it (cmake -DREVISIT_BUILD_PYTHON=ON, the default) or install it with cmake --install");
 }
 
 int run_campaign(const std::vector<std::string>& args) {

@@ -46,10 +46,11 @@ int run_import_chart(const ChartOptions& o) {
   out->write(fs::path(o.map.out).filename().string(), made.json);
   out->commit();
   const Map& map = made.map;
-  std::cout << "wrote " << o.map.out << ": " << map.landmarks.size() << " landmarks, target " << map.target().id
-            << ", " << map.obstacles.size() << " obstacles; origin lat " << decimals(made.origin.lat_deg, 7)
-            << ", lon " << decimals(made.origin.lon_deg, 7) << "; start at [" << decimals(map.start.shape[0].x, 1)
-            << ", " << decimals(map.start.shape[0].y, 1) << "] m\n";
+  std::cout << "wrote " << o.map.out << ": " << map.landmarks.size() << " landmarks, target "
+            << map.target().id << ", " << map.obstacles.size() << " obstacles; origin lat "
+            << decimals(made.origin.lat_deg, 7) << ", lon " << decimals(made.origin.lon_deg, 7)
+            << "; start at [" << decimals(map.start.shape[0].x, 1) << ", "
+            << decimals(map.start.shape[0].y, 1) << "] m\n";
   return 0;
 }
 

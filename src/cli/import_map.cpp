@@ -71,7 +71,8 @@ std::unique_ptr<io::OutputDir> open_map_output(const MapOptions& o) {
 Map write_imported_map(const MapOptions& o, io::OutputDir& out, const GeoOrigin& origin,
                        std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
                        const std::string& source, const std::string& what, const std::string& default_name) {
-  ChartResult made = api::imported_map(o, origin, std::move(points), areas, source, what, default_name, o.out);
+  ChartResult made =
+      api::imported_map(o, origin, std::move(points), areas, source, what, default_name, o.out);
   out.write(fs::path(o.out).filename().string(), made.json);
   out.commit();
   const Map& map = made.map;

@@ -346,7 +346,8 @@ PYBIND11_MODULE(_revisit, m) {
       py::arg("start_m") = std::vector<double>{}, py::arg("start_radius_m") = 0.0, py::arg("name") = "",
       py::arg("range_min_m") = 2.0, py::arg("range_max_m") = 15.0, py::arg("half_aperture_deg") = 20.0,
       py::arg("heading_error_deg") = 5.0, py::arg("speed_mps") = 1.0, py::arg("speed_error") = 0.1,
-      py::arg("max_leg_length_m") = py::none(), py::arg("current_mps") = 0.0, py::arg("areas_as") = "obstacles");
+      py::arg("max_leg_length_m") = py::none(), py::arg("current_mps") = 0.0,
+      py::arg("areas_as") = "obstacles");
 
   m.def(
       "to_wgs84",
@@ -357,7 +358,8 @@ PYBIND11_MODULE(_revisit, m) {
       },
       py::arg("map"), py::arg("points"));
   m.def("viewer_available", &viewer_available);
-  m.def("html_page", &html_page, py::arg("title"), py::arg("layers"), py::call_guard<py::gil_scoped_release>());
+  m.def("html_page", &html_page, py::arg("title"), py::arg("layers"),
+        py::call_guard<py::gil_scoped_release>());
 
   m.def(
       "write_plan", [](const PlanResult& r, const std::string& out) { return write_plan(r, out); },

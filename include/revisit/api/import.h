@@ -18,8 +18,9 @@ void check_map_settings(const MapSettings& settings);
 /// `areas` around `origin`: `source` names the input in messages, `what` a feature of it
 /// ("row"), `default_name` the map name when settings.name is empty, `map_file` the map in
 /// the map reader's messages. Throws revisit::Error (every problem listed) for an invalid map.
-ChartResult imported_map(const MapSettings& settings, const GeoOrigin& origin, std::vector<io::Charted> points,
-                         const std::vector<io::Charted>& areas, const std::string& source, const std::string& what,
-                         const std::string& default_name, const std::string& map_file);
+ChartResult imported_map(const MapSettings& settings, const GeoOrigin& origin,
+                         std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
+                         const std::string& source, const std::string& what, const std::string& default_name,
+                         const std::string& map_file);
 
 }  // namespace revisit::api
