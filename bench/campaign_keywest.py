@@ -30,7 +30,7 @@ def main() -> int:
     for w in (1, 2):
         folder = os.path.join(out, f"workers{w}")
         t = time.monotonic()
-        table = revisit.campaign(cell=CELL, window=WINDOW, start_lonlat=START, start_radius_m=1,
+        revisit.campaign(cell=CELL, window=WINDOW, start_lonlat=START, start_radius_m=1,
                                  position_error_m=0, alpha_deg="2:8:2", workers=w, out=folder,
                                  store=os.path.join(folder, "store"), quiet=True)
         walls[w] = time.monotonic() - t

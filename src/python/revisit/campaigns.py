@@ -219,9 +219,22 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
 
 # ---- the store ---------------------------------------------------------------------------
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _open_temporary(folder: str, name: str):
+    """A temporary beside `name` in `folder` with the mode a new file gets (mkstemp's is 0600)."""
+    fd, tmp = tempfile.mkstemp(prefix="." + name + ".", suffix=".tmp", dir=folder)
+    os.fchmod(fd, 0o666 & ~_umask())
+    return fd, tmp
+
+
 def _atomic_write(path: str, text: str) -> None:
     folder = os.path.dirname(path) or "."
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
+    fd, tmp = _open_temporary(folder, os.path.basename(path))
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
@@ -300,7 +313,6 @@ def _client(scheduler: Optional[str], workers: int):
     """A dask.distributed Client: on the scheduler at `scheduler`, or on an embedded LocalCluster
     of `workers` one-thread processes."""
     try:
-        import dask
         from dask.distributed import Client, LocalCluster
     except ImportError as e:
         raise CampaignError(f"the campaign runs on Dask distributed, which this Python lacks ({e}); install "
@@ -576,7 +588,7 @@ def _write_outputs(out: str, table, base, base_map, alphas) -> List[str]:
     tmps = []
     try:
         for name, text in files.items():
-            fd, tmp = tempfile.mkstemp(prefix="." + name + ".", suffix=".tmp", dir=out)
+            fd, tmp = _open_temporary(out, name)
             tmps.append((tmp, os.path.join(out, name)))
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 f.write(text)
