@@ -144,14 +144,14 @@ struct PlanRequest {
   int k = 8;                           ///< candidate edges per landmark: the K nearest, plus the target
   std::optional<double> tol_m;         ///< arc tolerance, metres (nothing: the sonar's default)
   double margin_m = kDefaultMargin_m;  ///< how far inside its exact set a guarantee is read, metres
-  int threads = 0;  ///< worker threads (0: all cores; at most kMaxThreadsPerCore per core)
-  double memory_mb = 2048;            ///< the caches' memory budget, MiB (a whole number)
-  bool full_graph = false;            ///< evaluate every candidate edge (the graph of Fig. 8)
-  bool in_order = false;              ///< a tour visits its targets in the map's order
-  double relocation_error_m = 0;      ///< the relocation error radius, metres
-  std::optional<double> current_mps;  ///< the current the plan must hold in (nothing: the map's)
-  bool miss_robust = false;           ///< only miss-robust legs
-  bool recovery = false;              ///< also a certified recovery from every leg's timeout region
+  int threads = 0;                     ///< worker threads (0: all cores; at most kMaxThreadsPerCore per core)
+  double memory_mb = 2048;             ///< the caches' memory budget, MiB (a whole number)
+  bool full_graph = false;             ///< evaluate every candidate edge (the graph of Fig. 8)
+  bool in_order = false;               ///< a tour visits its targets in the map's order
+  double relocation_error_m = 0;       ///< the relocation error radius, metres
+  std::optional<double> current_mps;   ///< the current the plan must hold in (nothing: the map's)
+  bool miss_robust = false;            ///< only miss-robust legs
+  bool recovery = false;               ///< also a certified recovery from every leg's timeout region
   /// plan.json's "map" (nothing: the map's source, as load_map was given it).
   std::optional<std::string> map_file;
   Control control;

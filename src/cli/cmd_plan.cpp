@@ -255,7 +255,9 @@ void add_search_options(CLI::App* sub, PlanCliOptions& o) {
       ->capture_default_str();
   sub->add_option("--tol-m", o.tol_m, kTolHelp);
   add_margin_option(sub, o.margin_m);
-  sub->add_option("--threads", o.threads, "worker threads: the search's edge with its headings shared out, or several edges at once (0: all cores)")
+  sub->add_option("--threads", o.threads,
+                  "worker threads: the search's edge with its headings shared out, or several edges at once "
+                  "(0: all cores)")
       ->capture_default_str();
   sub->add_option("--relocation-error-m", o.relocation_error_m, "relocation error radius, metres")
       ->capture_default_str();
