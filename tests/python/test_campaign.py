@@ -238,3 +238,31 @@ def test_the_campaign_page_opens_in_chromium(source, tmp_path):
         pytest.skip(r.stdout)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "3 targets drawn" in r.stdout
+
+
+@pytest.mark.slow
+def test_a_whole_cell_campaign_finishes_and_its_page_opens(source, tmp_path):
+    # Every charted point of US5FL4DQ as the target in turn, alpha in 2:8:2, on two workers,
+    # through the executable as a user runs it; then campaign.html in Chromium.
+    import shutil
+    out = tmp_path / "dq"
+    r = subprocess.run([os.environ.get("REVISIT_EXE", "revisit"), "campaign", "--cell",
+                        str(source / "tests" / "data" / "enc" / "US5FL4DQ.000"), "--start-lonlat", "-81.8270",
+                        "24.5900", "--position-error-m", "3", "--alpha-deg", "2:8:2", "--workers", "2",
+                        "--time-limit-s", "120", "--out", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    table = json.loads((out / "campaign.json").read_text())
+    assert len(table["targets"]) == 40
+    assert all(len(t["results"]) == 4 for t in table["targets"])
+    assert all(res["status"] in ("found", "no_plan") for t in table["targets"] for res in t["results"])
+    # A log gets whole lines, not a bar of carriage returns.
+    assert "\r" not in r.stderr and "campaign: 160 of 160 tasks" in r.stderr
+    if not revisit.viewer_available() or not shutil.which("node") or not os.path.exists("/usr/bin/chromium"):
+        pytest.skip("no viewer, Node.js or Chromium")
+    page = subprocess.run(["node", str(source / "tests" / "viewer" / "test_campaign_page.js"), "--page",
+                           str(out / "campaign.html"), "--source", str(source), "--png",
+                           str(tmp_path / "dq.png")], capture_output=True, text=True)
+    if page.returncode == 77:
+        pytest.skip(page.stdout)
+    assert page.returncode == 0, page.stdout + page.stderr
+    assert "40 targets drawn" in page.stdout

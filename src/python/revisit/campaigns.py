@@ -298,13 +298,36 @@ def _bin(value: Optional[float], alphas: List[float], status_error: bool) -> str
     return "alpha%d" % (1 + (round(4 * i / (len(alphas) - 1)) if len(alphas) > 1 else 4))
 
 
+class _LogProgress:
+    """Progress for a log (a file or a pipe): one full line every 5 s at most, and the last,
+    as the executable's progress (README, "Command line") — not thousands of carriage
+    returns."""
+
+    def __init__(self, total: int, initial: int):
+        self.total, self.done = total, initial
+        self.started = self.last = time.monotonic()
+
+    def update(self, n: int) -> None:
+        self.done += n
+        now = time.monotonic()
+        if now - self.last >= 5 or self.done == self.total:
+            self.last = now
+            elapsed = now - self.started
+            print(f"campaign: {self.done} of {self.total} tasks, {elapsed:.0f} s", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        pass
+
+
 def _progress_bar(total: int, initial: int, quiet: bool):
     if quiet:
         return None
+    if not sys.stderr.isatty():
+        return _LogProgress(total, initial)
     try:
         from tqdm import tqdm
     except ImportError:
-        return None
+        return _LogProgress(total, initial)
     return tqdm(total=total, initial=initial, unit="task", file=sys.stderr, dynamic_ncols=True,
                 desc="campaign", smoothing=0.1)
 
