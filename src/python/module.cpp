@@ -149,6 +149,35 @@ Control control_of(std::optional<double> time_limit_s) {
   return c;
 }
 
+/// The options plan and launch share (revisit plan's flags).
+PlanRequest search_request(int method, double heading_cell_deg, int k, std::optional<double> tol_m,
+                           double margin_m, int threads, double memory_mb, double relocation_error_m,
+                           std::optional<double> current_mps, bool miss_robust) {
+  PlanRequest r;
+  r.method = method;
+  r.heading_cell_deg = heading_cell_deg;
+  r.k = k;
+  r.tol_m = tol_m;
+  r.margin_m = margin_m;
+  r.threads = threads;
+  r.memory_mb = memory_mb;
+  r.relocation_error_m = relocation_error_m;
+  r.current_mps = current_mps;
+  r.miss_robust = miss_robust;
+  return r;
+}
+
+/// `call(request)` interruptibly (see the file comment), the request with the call's control.
+template <class Result, class Call>
+Result run_search(const PlanRequest& request, std::optional<double> time_limit_s, const py::object& progress,
+                  Call call) {
+  return interruptible<Result>(control_of(time_limit_s), progress, [&](const Control& c) {
+    PlanRequest with = request;
+    with.control = c;
+    return call(with);
+  });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_revisit, m) {
@@ -248,26 +277,14 @@ PYBIND11_MODULE(_revisit, m) {
          double relocation_error_m, std::optional<double> current_mps, bool miss_robust, bool recovery,
          std::optional<std::string> map_file, std::optional<double> time_limit_s,
          const py::object& progress) {
-        PlanRequest r;
-        r.method = method;
-        r.heading_cell_deg = heading_cell_deg;
-        r.k = k;
-        r.tol_m = tol_m;
-        r.margin_m = margin_m;
-        r.threads = threads;
-        r.memory_mb = memory_mb;
+        PlanRequest r = search_request(method, heading_cell_deg, k, tol_m, margin_m, threads, memory_mb,
+                                       relocation_error_m, current_mps, miss_robust);
         r.full_graph = full_graph;
         r.in_order = in_order;
-        r.relocation_error_m = relocation_error_m;
-        r.current_mps = current_mps;
-        r.miss_robust = miss_robust;
         r.recovery = recovery;
         r.map_file = map_file;
-        return interruptible<PlanResult>(control_of(time_limit_s), progress, [&](const Control& c) {
-          PlanRequest with = r;
-          with.control = c;
-          return plan(map, with);
-        });
+        return run_search<PlanResult>(r, time_limit_s, progress,
+                                      [&](const PlanRequest& with) { return plan(map, with); });
       },
       py::arg("map"), py::arg("method") = 1, py::arg("heading_cell_deg") = 2.5, py::arg("k") = 8,
       py::arg("tol_m") = py::none(), py::arg("margin_m") = kDefaultMargin_m, py::arg("threads") = 0,
@@ -282,22 +299,10 @@ PYBIND11_MODULE(_revisit, m) {
          double margin_m, int threads, double memory_mb, double relocation_error_m,
          std::optional<double> current_mps, bool miss_robust, std::optional<double> time_limit_s,
          const py::object& progress) {
-        PlanRequest r;
-        r.method = method;
-        r.heading_cell_deg = heading_cell_deg;
-        r.k = k;
-        r.tol_m = tol_m;
-        r.margin_m = margin_m;
-        r.threads = threads;
-        r.memory_mb = memory_mb;
-        r.relocation_error_m = relocation_error_m;
-        r.current_mps = current_mps;
-        r.miss_robust = miss_robust;
-        return interruptible<LaunchResult>(control_of(time_limit_s), progress, [&](const Control& c) {
-          PlanRequest with = r;
-          with.control = c;
-          return launch(map, with);
-        });
+        const PlanRequest r = search_request(method, heading_cell_deg, k, tol_m, margin_m, threads, memory_mb,
+                                             relocation_error_m, current_mps, miss_robust);
+        return run_search<LaunchResult>(r, time_limit_s, progress,
+                                        [&](const PlanRequest& with) { return launch(map, with); });
       },
       py::arg("map"), py::arg("method") = 1, py::arg("heading_cell_deg") = 2.5, py::arg("k") = 8,
       py::arg("tol_m") = py::none(), py::arg("margin_m") = kDefaultMargin_m, py::arg("threads") = 0,
