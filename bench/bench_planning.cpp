@@ -1,6 +1,7 @@
 // Plan time and peak memory: the default map (both methods), Key West with the paper's
 // sonar and with an imaging sonar, generated maps at the paper's density (about one point
-// landmark per 360 m², 2–15 m sonar) and an imaging-sonar field (issue #11).
+// landmark per 360 m², 2–15 m sonar) and an imaging-sonar field (issue #11); the launch
+// region on the default map and Key West (issue #32).
 //
 // peak_rss_MB is the process's peak (getrusage), so it is cumulative over the benchmarks
 // of one process: scripts/bench-planning runs each benchmark in a process of its own.
@@ -66,6 +67,37 @@ void BM_ImagingField(benchmark::State& state) {
       motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_ImagingField)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The launch region (issue #32): where a plan exists from, against the plans above.
+void run_launch(benchmark::State& state, const Map& m) {
+  planning::LaunchRegion r;
+  for (auto _ : state) {
+    motion::Scene scene(motion::Problem(m, motion::Resolution{}));
+    planning::PlanOptions o;
+    o.threads = 2;
+    r = planning::launch_region(scene, o);
+  }
+  state.counters["area_m2"] = r.area_m2;
+  state.counters["first_landmarks"] = static_cast<double>(r.landmarks.size());
+  state.counters["parts"] = r.part_count;
+  state.counters["edges_evaluated"] = r.evaluated_edges;
+  state.counters["peak_rss_MB"] = peak_rss_mb();
+}
+
+void BM_LaunchDefaultMap(benchmark::State& state) {
+  run_launch(state, io::read_map(REVISIT_SOURCE_DIR "/maps/default.json"));
+}
+BENCHMARK(BM_LaunchDefaultMap)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_LaunchKeyWest(benchmark::State& state) {
+  run_launch(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest.json"));
+}
+BENCHMARK(BM_LaunchKeyWest)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_LaunchKeyWestImaging(benchmark::State& state) {
+  run_launch(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest-imaging.json"));
+}
+BENCHMARK(BM_LaunchKeyWestImaging)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_GeneratedMap(benchmark::State& state) {
   run(state, testing::field_map(static_cast<int>(state.range(0)), 42),

@@ -188,7 +188,7 @@ TEST(Cli, PlanOnAGeoreferencedMapAlsoWritesRfc7946Layers) {
     EXPECT_NE(file_text(out / "layers.geojson").find(layer), std::string::npos) << layer;
 }
 
-TEST(Cli, LaunchOnKeyWestWritesItsPartsInBothFrames) {
+TEST(Cli, LaunchOnKeyWestWritesItsRegionByLandmarkInBothFramesAndAnswersForAPoint) {
   const fs::path out = fresh_dir("launch");
   const Result r = run("launch " + kSource + "/maps/keywest.json --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -197,25 +197,57 @@ TEST(Cli, LaunchOnKeyWestWritesItsPartsInBothFrames) {
   ASSERT_TRUE(fs::exists(out / "launch.svg"));
   const std::vector<std::string> problems = rfc7946::problems(file_text(out / "launch.geojson"));
   EXPECT_TRUE(problems.empty()) << ::testing::PrintToString(problems);
-  // Every part names its first landmark, its heading and its cost; the target (cost 0) is one
-  // of the first landmarks.
+  // One feature for the union; per first landmark one with its headings and cost, the target
+  // (cost 0) among them; no per-heading parts without --parts.
   const nlohmann::json layers = nlohmann::json::parse(file_text(out / "launch.local.geojson"));
-  int parts = 0;
+  int unions = 0, landmarks = 0;
+  double union_area = 0, largest = 0;
   bool target = false;
+  std::vector<double> vertex;  // of the union's first ring
   for (const nlohmann::json& f : layers.at("features")) {
     const nlohmann::json& p = f.at("properties");
-    if (p.at("layer") != "launch") continue;
-    ++parts;
+    EXPECT_NE(p.at("layer"), "launch_part");
+    if (p.at("layer") == "launch") {
+      ++unions;
+      EXPECT_EQ(p.at("side"), "inner");
+      union_area = p.at("area_m2").get<double>();
+      vertex = f.at("geometry").at("coordinates").at(0).at(0).at(0).get<std::vector<double>>();
+    }
+    if (p.at("layer") != "launch_landmark") continue;
+    ++landmarks;
     EXPECT_EQ(p.at("side"), "inner");
     EXPECT_TRUE(p.at("landmark_id").is_string());
-    EXPECT_GE(p.at("heading_deg").get<double>(), 0);
-    EXPECT_LT(p.at("heading_deg").get<double>(), 360);
+    EXPECT_TRUE(p.at("headings_deg").is_string());
+    EXPECT_GT(p.at("heading_count").get<int>(), 0);
     EXPECT_GE(p.at("cost_m").get<double>(), 0);
+    largest = std::max(largest, p.at("area_m2").get<double>());
     target =
         target || (p.at("landmark_id") == "WRECKS_02261104C63D1CCC" && p.at("cost_m").get<double>() == 0);
   }
-  EXPECT_GT(parts, 0);
+  EXPECT_EQ(unions, 1);
+  EXPECT_GT(landmarks, 0);
   EXPECT_TRUE(target);
+  EXPECT_GE(union_area, largest);
+  // A written vertex of the union (inside the exact region) has a plan; the answer writes
+  // nothing and names its first landmark.
+  ASSERT_EQ(vertex.size(), 2u);
+  const fs::path at_out = fresh_dir("launch-at");
+  const auto exact = [](double v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", v);  // the written double itself
+    return std::string(text);
+  };
+  const Result at = run("launch " + kSource + "/maps/keywest.json --out " + at_out.string() + " --at " +
+                        exact(vertex[0]) + " " + exact(vertex[1]));
+  ASSERT_EQ(at.code, 0) << at.output;
+  EXPECT_NE(at.output.find("first landmark "), std::string::npos) << at.output;
+  EXPECT_NE(at.output.find("chain cost "), std::string::npos) << at.output;
+  EXPECT_FALSE(fs::exists(at_out)) << "launch --at wrote files";
+  // Far outside every launch box: a certified no-plan, exit 1.
+  const Result none = run("launch " + kSource + "/maps/keywest.json --at -5000 -5000");
+  EXPECT_EQ(none.code, 1) << none.output;
+  EXPECT_NE(none.output.find("no certified plan from (-5000.000, -5000.000)"), std::string::npos)
+      << none.output;
 }
 
 TEST(Cli, ATourPlanNamesItsTourAndSimulates) {

@@ -109,37 +109,38 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
     EXPECT_NE(none.reason.find("the start reaches no landmark"), std::string::npos) << none.reason;
     ASSERT_TRUE(none.launch.has_value());
     const planning::LaunchRegion& region = *none.launch;
-    if (region.parts.empty()) continue;  // a field whose target no chain reaches: nothing to launch from
+    if (region.landmarks.empty()) continue;  // a field whose target no chain reaches: nothing to launch from
     ++maps;
     EXPECT_NE(none.reason.find("the nearest launch point is"), std::string::npos) << none.reason;
     ASSERT_TRUE(none.why && none.why->launch_point);
     EXPECT_TRUE(none.why->launch_searched);
-    std::printf("%s method %d: launch region %.1f m2 in %zu parts from %d landmarks\n", map.name.c_str(),
-                method, region.area_m2, region.parts.size(), region.reachable_landmarks);
+    std::printf("%s method %d: launch region %.1f m2 in %d parts from %zu first landmarks\n",
+                map.name.c_str(), method, region.area_m2, region.part_count, region.landmarks.size());
     double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
-    for (const planning::LaunchPart& part : region.parts)
-      for (const PlainPolygon& poly : part.written)
-        for (const Vec2& v : poly.outer)
-          x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
+    for (const PlainPolygon& poly : region.written)
+      for (const Vec2& v : poly.outer)
+        x0 = std::min(x0, v.x), y0 = std::min(y0, v.y), x1 = std::max(x1, v.x), y1 = std::max(y1, v.y);
     Rng rng(seed);
     int drawn = 0, tries = 0;
-    // The first five are written vertices (the region's edge), the others random points.
+    // The first five are written vertices (the region's edge: of the union and of the first
+    // landmarks' unions), the others random points.
     std::vector<Vec2> vertices;
     for (int i = 0; i < 5; ++i) {
-      const planning::LaunchPart& part =
-          region.parts[static_cast<std::size_t>(rng.integer(0, static_cast<int>(region.parts.size()) - 1))];
-      vertices.push_back(part.written.front().outer.front());
+      const PlainPolygonSet& written = i == 0 ? region.written
+                                              : region
+                                                    .landmarks[static_cast<std::size_t>(rng.integer(
+                                                        0, static_cast<int>(region.landmarks.size()) - 1))]
+                                                    .written;
+      const std::vector<Vec2>& ring = written.front().outer;
+      vertices.push_back(ring[static_cast<std::size_t>(rng.integer(0, static_cast<int>(ring.size()) - 1))]);
     }
     while (drawn < 20 && ++tries < 200000) {
       const Vec2 p = drawn < 5 ? vertices[static_cast<std::size_t>(drawn)]
                                : Vec2{rng.uniform(x0, x1), rng.uniform(y0, y1)};
-      bool inside = false;
-      for (const planning::LaunchPart& part : region.parts)
-        if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside) {
-          inside = true;
-          break;
-        }
-      if (!inside) continue;
+      // The written vertices lie inside the exact region (written inward); a random point counts
+      // when it is strictly inside the exact union.
+      if (drawn >= 5 && geometry::locate(region.region, geometry::exact_point(p)) != Certainty::Inside)
+        continue;
       ++drawn;
       Map from_there = map;
       from_there.start = {{p}, 0};

@@ -152,6 +152,7 @@ struct PlanRequest {
   std::optional<double> current_mps;   ///< the current the plan must hold in (nothing: the map's)
   bool miss_robust = false;            ///< only miss-robust legs
   bool recovery = false;               ///< also a certified recovery from every leg's timeout region
+  bool launch_parts = false;           ///< launch: also every (landmark, heading) part (--parts)
   /// plan.json's "map" (nothing: the map's source, as load_map was given it).
   std::optional<std::string> map_file;
   Control control;
@@ -178,7 +179,7 @@ PlanResult plan(const Map& map, const PlanRequest& request);
 
 /// One part of the launch region: from every point of `region` a first leg at `heading_deg`
 /// certainly detects `landmark_id` first, and a certified chain of cost `cost_m` goes on
-/// from there to the target.
+/// from there to the target (PlanRequest::launch_parts only).
 struct LaunchPart {
   std::string landmark_id;
   double heading_deg = 0;
@@ -186,19 +187,23 @@ struct LaunchPart {
   PlainPolygonSet region;  ///< written inside the exact part
 };
 
-/// The parts of one first landmark, together.
+/// The launch region's points whose first leg goes to one landmark: the union of its parts.
 struct LaunchLandmark {
   std::string id;
-  int headings = 0;    ///< its parts, one per commanded heading
-  double cost_m = 0;   ///< its certified chain's cost to the target
-  double area_m2 = 0;  ///< the area of the union of its parts
+  int headings = 0;                  ///< its non-empty parts, one per commanded heading
+  std::vector<double> headings_deg;  ///< those headings, degrees clockwise from North
+  double cost_m = 0;                 ///< its certified chain's cost to the target
+  double area_m2 = 0;                ///< the area of the union of its parts
+  PlainPolygonSet region;            ///< that union, written inside it
 };
 
 /// The certified launch region: every point from which a certified plan exists.
 struct LaunchResult {
-  std::vector<LaunchPart> parts;          ///< by landmark, then heading
-  std::vector<LaunchLandmark> landmarks;  ///< the first landmarks, in the order of `parts`
+  PlainPolygonSet region;                 ///< the union of every part, written inside it
+  std::vector<LaunchLandmark> landmarks;  ///< the first landmarks, by the map's order
+  std::vector<LaunchPart> parts;          ///< PlanRequest::launch_parts: every part, by landmark then heading
   double area_m2 = 0;                     ///< the union's area
+  int part_count = 0;                     ///< non-empty (landmark, heading) parts
   int reachable_landmarks = 0;            ///< landmarks with a certified chain to the target
   int evaluated_edges = 0;
   std::string layers;                       ///< launch.local.geojson
@@ -211,6 +216,25 @@ struct LaunchResult {
 /// The launch region of `map` (the request's plan-only fields are ignored: full_graph,
 /// in_order, recovery, map_file).
 LaunchResult launch(const Map& map, const PlanRequest& request);
+
+/// Where one point leads (`revisit launch --at`): the plan from that point as the start,
+/// which needs only that point's first legs and the chain search from them, not the region.
+struct LaunchAt {
+  Vec2 point;               ///< local metres
+  bool found = false;       ///< a certified plan from `point`
+  std::string landmark_id;  ///< its first landmark
+  double heading_deg = 0;   ///< its first leg's commanded heading, clockwise from North
+  double chain_cost_m = 0;  ///< the chain's cost from the first landmark on (the region's cost_m)
+  double cost_m = 0;        ///< the whole plan's cost, the first leg included
+  int legs = 0;
+  std::string reason;  ///< no plan: why (PlanResult::no_plan_reason)
+  double seconds = 0;
+};
+/// Throws Error for a point outside the map's domain or a tour.
+LaunchAt launch_at(const Map& map, const Vec2& point, const PlanRequest& request);
+/// The local metres of a WGS-84 position (longitude, latitude) on a map with an origin; throws
+/// Error without one.
+Vec2 to_local(const Map& map, double longitude, double latitude);
 
 /// The files of a result, (name, text), as write_plan and write_launch write them.
 std::vector<std::pair<std::string, std::string>> plan_files(const PlanResult& result);

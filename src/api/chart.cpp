@@ -337,12 +337,25 @@ ChartResult import_chart(const ChartRequest& o) {
   return result;
 }
 
-std::vector<std::pair<double, double>> to_wgs84(const Map& map, const std::vector<Vec2>& local) {
+namespace {
+
+/// The map's local frame; throws Error for a map without an origin.
+io::LocalFrame frame_of(const Map& map) {
   if (!map.origin)
     throw Error(map.source +
                 ": the map has no \"origin\", so its local metres have no WGS-84 position; give the "
                 "map an \"origin\": {\"lat\": …, \"lon\": …}");
-  const io::LocalFrame frame(*map.origin);
+  return io::LocalFrame(*map.origin);
+}
+
+}  // namespace
+
+Vec2 to_local(const Map& map, double longitude, double latitude) {
+  return frame_of(map).to_local({longitude, latitude});
+}
+
+std::vector<std::pair<double, double>> to_wgs84(const Map& map, const std::vector<Vec2>& local) {
+  const io::LocalFrame frame = frame_of(map);
   std::vector<std::pair<double, double>> out;
   out.reserve(local.size());
   for (const Vec2& v : local) {

@@ -23,15 +23,54 @@ Vec2 node_point(const motion::Scene& scene, int i) {
   return i < 0 ? scene.map().start.shape.front() : centroid(scene.landmark(i).shape);
 }
 
-/// The launch region's parts as features of layer "launch".
+/// A landmark's commanded headings as runs of consecutive grid cells, round the compass:
+/// "350 to 20, 40 to 55" (degrees clockwise from North), or "every heading".
+std::string heading_runs(const motion::Scene& scene, const std::vector<long>& cells) {
+  const long n = scene.grid().count();
+  if (static_cast<long>(cells.size()) == n) return "every heading";
+  std::vector<bool> in(static_cast<std::size_t>(n), false);
+  for (long k : cells) in[static_cast<std::size_t>(k)] = true;
+  // Start after a cell that is out, so that no run is cut at cell 0.
+  long first = 0;
+  while (in[static_cast<std::size_t>(first)]) ++first;
+  std::string out;
+  for (long step = 1; step <= n; ++step) {
+    const long k = (first + step) % n;
+    if (!in[static_cast<std::size_t>(k)] || in[static_cast<std::size_t>((k + n - 1) % n)]) continue;
+    long last = k;
+    while (in[static_cast<std::size_t>((last + 1) % n)]) last = (last + 1) % n;
+    if (!out.empty()) out += ", ";
+    out += io::shortest(scene.problem().heading_deg(k));
+    if (last != k) out += " to " + io::shortest(scene.problem().heading_deg(last));
+  }
+  return out;
+}
+
+/// The launch region as features: the union (layer "launch"), each first landmark's union
+/// with its headings and cost ("launch_landmark"), and every part when it was kept
+/// ("launch_part", `launch --parts`).
 void add_launch_features(io::FeatureCollection& layers, const motion::Scene& scene,
                          const planning::LaunchRegion& r) {
+  const auto rounded = [](double v) { return std::round(v * 1e3) / 1e3; };
+  if (!r.landmarks.empty())
+    layers.add_polygon_set(r.written, {{"layer", "launch"},
+                                       {"side", "inner"},
+                                       {"area_m2", rounded(r.area_m2)},
+                                       {"landmarks", static_cast<int>(r.landmarks.size())}});
+  for (const planning::LaunchLandmark& l : r.landmarks)
+    layers.add_polygon_set(l.written, {{"layer", "launch_landmark"},
+                                       {"side", "inner"},
+                                       {"landmark_id", scene.landmark(l.landmark).id},
+                                       {"headings_deg", heading_runs(scene, l.cells)},
+                                       {"heading_count", static_cast<int>(l.cells.size())},
+                                       {"cost_m", rounded(l.cost_m)},
+                                       {"area_m2", rounded(l.area_m2)}});
   for (const planning::LaunchPart& p : r.parts)
-    layers.add_polygon_set(p.written, {{"layer", "launch"},
+    layers.add_polygon_set(p.written, {{"layer", "launch_part"},
                                        {"side", "inner"},
                                        {"landmark_id", scene.landmark(p.landmark).id},
                                        {"heading_deg", p.heading_deg},
-                                       {"cost_m", std::round(p.cost_m * 1e3) / 1e3}});
+                                       {"cost_m", rounded(p.cost_m)}});
 }
 
 /// Landmarks, obstacles and the start: the background of every map figure and layer file.
@@ -144,7 +183,7 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, int
   for (const planning::EdgeResult& e : plan.edges)
     if (e.valid && full_graph) fig.add_arrow(node_point(scene, e.from), node_point(scene, e.to), edge, 6);
   const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
-  if (plan.launch) fig.add_polygon_set(plan.launch->outline, launch);
+  if (plan.launch) fig.add_polygon_set(plan.launch->written, launch);
   for (const planning::Leg& l : plan.legs)
     if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
   for (const planning::Leg& l : plan.legs)
@@ -185,12 +224,12 @@ std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion&
   std::vector<Box> boxes;
   for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.bounds().launch_box(i));
   io::SvgFigure fig(figure_box(boxes, 2), 900);
-  fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " +
-                std::to_string(r.parts.size()) + " parts");
+  fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 from " +
+                std::to_string(r.landmarks.size()) + " first landmarks");
   const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
   const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
   for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
-  fig.add_polygon_set(r.outline, launch);  // the union: the parts overlap
+  fig.add_polygon_set(r.written, launch);
   for (int i = 0; i < scene.landmark_count(); ++i)
     draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
   const Vec2 s = m.start.shape.front();

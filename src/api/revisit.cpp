@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "outputs.h"
+#include "revisit/core/plain_geometry.h"
 #include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/io/figures.h"
@@ -273,28 +274,66 @@ LaunchResult launch(const Map& map, const PlanRequest& request) {
   const auto started = std::chrono::steady_clock::now();
   const std::unique_ptr<Search> search = prepare(map, request, "first legs");
   const motion::Scene& scene = *search->scene;
+  const planning::LaunchParts keep =
+      request.launch_parts ? planning::LaunchParts::Every : planning::LaunchParts::ByLandmark;
   const planning::LaunchRegion region =
-      reporting_stop(*search, [&] { return planning::launch_region(scene, search->options); });
+      reporting_stop(*search, [&] { return planning::launch_region(scene, search->options, keep); });
   LaunchResult result;
   result.seconds = seconds_since(started);
+  result.region = region.written;
+  for (const planning::LaunchLandmark& l : region.landmarks) {
+    LaunchLandmark out{
+        scene.landmark(l.landmark).id, static_cast<int>(l.cells.size()), {}, l.cost_m, l.area_m2, l.written};
+    for (long k : l.cells) out.headings_deg.push_back(scene.problem().heading_deg(k));
+    result.landmarks.push_back(std::move(out));
+  }
   for (const planning::LaunchPart& p : region.parts)
     result.parts.push_back({scene.landmark(p.landmark).id, p.heading_deg, p.cost_m, p.written});
-  for (std::size_t i = 0; i < region.parts.size();) {
-    std::size_t j = i;
-    std::vector<const PolygonSet*> sets;
-    for (; j < region.parts.size() && region.parts[j].landmark == region.parts[i].landmark; ++j)
-      sets.push_back(&region.parts[j].region.get());
-    result.landmarks.push_back({result.parts[i].landmark_id, static_cast<int>(j - i), region.parts[i].cost_m,
-                                geometry::area_approx(geometry::join_all(sets))});
-    i = j;
-  }
   result.area_m2 = region.area_m2;
+  result.part_count = region.part_count;
   result.reachable_landmarks = region.reachable_landmarks;
   result.evaluated_edges = region.evaluated_edges;
   set_layers(api::launch_layers(scene, region), scene.map().origin, "launch", result.layers,
              result.layers_wgs84, result.warnings);
   result.svg = api::launch_svg(scene, region);
   return result;
+}
+
+LaunchAt launch_at(const Map& map, const Vec2& point, const PlanRequest& request) {
+  if (!std::isfinite(point.x) || !std::isfinite(point.y))
+    throw Error(Parameter{"at"}, "must be a finite point in local metres (got " + io::shortest(point.x) +
+                                     ", " + io::shortest(point.y) + ")");
+  if (map.is_tour())
+    throw Error(map.source +
+                ": targets: launch --at answers for a map with one \"target\", and this map is a "
+                "tour; give a map with \"target\" (e.g. the tour's first target)");
+  const StopScope stop(stop_condition(request.control));
+  const auto started = std::chrono::steady_clock::now();
+  Map from_there = map;
+  from_there.start = Start{{point}, 0};
+  const std::unique_ptr<Search> search = prepare(from_there, request, "edges");
+  // The point's own answer: no launch region behind a no-plan (that is `launch` itself).
+  search->options.explain_with_launch = false;
+  const motion::Scene& scene = *search->scene;
+  const planning::Plan plan = reporting_stop(*search, [&] { return planning::plan(scene, search->options); });
+  LaunchAt at;
+  at.point = point;
+  at.seconds = seconds_since(started);
+  at.found = plan.status == planning::PlanStatus::Found;
+  if (!at.found) {
+    at.reason = plan.reason;
+    return at;
+  }
+  const planning::Leg& first = plan.legs.front();
+  at.landmark_id = scene.landmark(first.to).id;
+  at.heading_deg = first.heading_deg;
+  at.cost_m = plan.cost_m;
+  // The plan's cost is the sum of its legs' centroid distances: from the first landmark on,
+  // the first leg's is left out (what the region's cost_m counts).
+  const Vec2 a = point, b = centroid(scene.landmark(first.to).shape);
+  at.chain_cost_m = std::max(0.0, plan.cost_m - std::hypot(b.x - a.x, b.y - a.y));
+  at.legs = static_cast<int>(plan.legs.size());
+  return at;
 }
 
 std::vector<std::pair<std::string, std::string>> plan_files(const PlanResult& result) {

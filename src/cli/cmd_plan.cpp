@@ -55,9 +55,12 @@ struct PlanCliOptions {
   double time_limit_s = 0;            ///< --time-limit-s (0: none)
   /// Also write plan.html, the layers in the browser viewer (viz/).
   bool html = false;
-  bool quiet = false;        ///< --quiet: no progress lines
-  bool miss_robust = false;  ///< --miss-robust: plan only with miss-robust legs
-  bool recovery = false;     ///< --recovery: a certified recovery from every leg's timeout region
+  bool quiet = false;             ///< --quiet: no progress lines
+  bool miss_robust = false;       ///< --miss-robust: plan only with miss-robust legs
+  bool recovery = false;          ///< --recovery: a certified recovery from every leg's timeout region
+  bool launch_parts = false;      ///< launch --parts: every (landmark, heading) part in the layers
+  std::vector<double> at;         ///< launch --at X Y: one point's answer (local metres)
+  std::vector<double> at_lonlat;  ///< launch --at-lonlat LON LAT: the same in WGS-84 degrees
 };
 
 /// The library's request for these flags, with the progress line.
@@ -76,6 +79,7 @@ PlanRequest request_of(const PlanCliOptions& o, const std::shared_ptr<Progress>&
   r.current_mps = o.current_mps;
   r.miss_robust = o.miss_robust;
   r.recovery = o.recovery;
+  r.launch_parts = o.launch_parts;
   r.map_file = o.map;
   r.control.time_limit_s = o.time_limit_s;
   r.control.progress = [progress](const revisit::Progress& p) {
@@ -205,8 +209,29 @@ int run_plan(const PlanCliOptions& o) {
   return 0;
 }
 
+/// `launch --at X Y` (or `--at-lonlat`): where one point leads, from a plan of that point
+/// alone; writes nothing. Exit 0 with a plan, 1 without.
+int run_launch_at(const PlanCliOptions& o, const Map& map) {
+  const Vec2 p = o.at.empty() ? to_local(map, o.at_lonlat[0], o.at_lonlat[1]) : Vec2{o.at[0], o.at[1]};
+  auto progress = std::make_shared<Progress>(o.quiet);
+  const LaunchAt at = run_search(*progress, [&] { return launch_at(map, p, request_of(o, progress)); });
+  const std::string where = "(" + fixed(p.x, 3) + ", " + fixed(p.y, 3) + ")";
+  if (!at.found) {
+    std::printf("no certified plan from %s: %s (computed in %.2f s)\n", where.c_str(), at.reason.c_str(),
+                at.seconds);
+    return 1;
+  }
+  std::printf(
+      "from %s: first landmark %s at heading %.1f deg; chain cost %.1f m from %s on (the plan: %d %s, "
+      "%.1f m); computed in %.2f s\n",
+      where.c_str(), at.landmark_id.c_str(), at.heading_deg, at.chain_cost_m, at.landmark_id.c_str(), at.legs,
+      at.legs == 1 ? "leg" : "legs", at.cost_m, at.seconds);
+  return 0;
+}
+
 int run_launch(const PlanCliOptions& o) {
   const Map map = io::read_map(o.map);
+  if (!o.at.empty() || !o.at_lonlat.empty()) return run_launch_at(o, map);
   io::OutputDir out(o.out, launch_outputs());  // before the search, as in run_plan
   auto progress = std::make_shared<Progress>(o.quiet);
   const LaunchResult region =
@@ -224,14 +249,15 @@ int run_launch(const PlanCliOptions& o) {
   for (const LaunchLandmark& l : region.landmarks)
     std::printf("%-28s %9d %10.1f %12.1f\n", l.id.c_str(), l.headings, l.cost_m, l.area_m2);
   std::printf(
-      "launch region: %.1f m2 in %zu parts; %d landmarks (the target included) have a certified chain to the "
-      "target (%d edges evaluated)\n",
-      region.area_m2, region.parts.size(), region.reachable_landmarks, region.evaluated_edges);
+      "launch region: %.1f m2 from %zu first landmarks (%d parts); %d landmarks (the target included) have "
+      "a certified chain to the target (%d edges evaluated)\n",
+      region.area_m2, region.landmarks.size(), region.part_count, region.reachable_landmarks,
+      region.evaluated_edges);
   std::string written;
   for (const std::string& f : files) written += (written.empty() ? "" : ", ") + f;
   std::printf("computed in %.2f s; wrote %s\n", region.seconds, written.c_str());
   warn_memory_budget(peak_resident_mib(), o.memory_mb);
-  if (region.parts.empty()) {
+  if (region.landmarks.empty()) {
     std::printf(
         "no launch point at this resolution: no first leg certainly detects a landmark that reaches the "
         "target\n");
@@ -305,6 +331,17 @@ void add_launch(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand(
       "launch", "The certified launch region: every point from which a certified plan to the target exists");
   add_search_options(sub, *o);
+  sub->add_flag("--parts", o->launch_parts,
+                "also write every (first landmark, heading) part as its own feature (layer launch_part); "
+                "by default the union and one feature per first landmark");
+  CLI::Option* at = sub->add_option("--at", o->at,
+                                    "X Y (local metres): only where this point leads (its first landmark, "
+                                    "heading and chain cost), from a plan of that point; writes nothing")
+                        ->expected(2);
+  CLI::Option* at_lonlat =
+      sub->add_option("--at-lonlat", o->at_lonlat, "LON LAT (WGS-84 degrees, a map with an origin): as --at")
+          ->expected(2);
+  at->excludes(at_lonlat);
   sub->callback([&run, o] { run = [o] { return run_launch(*o); }; });
 }
 

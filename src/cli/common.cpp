@@ -21,6 +21,7 @@ namespace revisit::cli {
 std::string flag_of(const std::string& parameter) {
   // Library parameter (field or argument name) → the flag that sets it, in every command.
   static const std::pair<const char*, const char*> kFlags[] = {
+      {"at", "--at"},
       {"cell_deg", "--cell-deg"},
       {"current_mps", "--current-mps"},
       {"depth_m", "--depth-m"},

@@ -15,21 +15,85 @@ namespace {
 
 using namespace detail;
 
-/// Evaluates a node's in-edges when the backward search reaches it.
+/// Evaluates a reversed split edge's candidate edge when the backward search settles it, if
+/// it may still lower its source's cost (see landmark_costs).
 class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
  public:
-  LazyBackwardVisitor(EdgeStore* store, const std::vector<std::vector<std::size_t>>* in)
-      : store_(store), in_(in) {}
-  void examine_vertex(Vertex v, const Graph&) { store_->evaluate((*in_)[v]); }
+  LazyBackwardVisitor(EdgeStore* store, std::vector<double>* split_weight, const std::vector<double>* cost)
+      : store_(store), split_weight_(split_weight), cost_(cost) {}
+  void examine_vertex(Vertex x, const Graph&) {
+    const std::size_t nodes = store_->node_count();
+    if (x < nodes) return;
+    const std::size_t e = x - nodes;
+    // Through e, u's cost would be cost(x_e); once u holds that or less already, e cannot
+    // lower it (every vertex settled later costs at least as much): e is not needed.
+    if (!((*cost_)[x] < (*cost_)[store_->edge(e).from.vertex()])) return;
+    store_->evaluate({e});
+    if (!store_->result(e)->valid) (*split_weight_)[2 * e + 1] = kInfinity;
+  }
 
  private:
   EdgeStore* store_;
-  const std::vector<std::vector<std::size_t>>* in_;
+  std::vector<double>* split_weight_;
+  const std::vector<double>* cost_;
 };
+
+/// Every node's certified chain cost to the target (+∞: no chain), by Node::vertex(): Dijkstra
+/// from the target over the reversed candidate edges, each split at a vertex of its own,
+/// x_e = node_count + e for e = (u, v): v → x_e weighs the centroid distance |uv|, x_e → u
+/// nothing while e may link and +∞ once it is known not to. The search settles x_e in the
+/// order of cost(v) + |uv| and evaluates e then, only if that is below u's cost so far: a
+/// landmark's cost is the cheapest of its links, so once it is settled its other out-edges
+/// are never evaluated. The costs are those of evaluating every edge.
+std::vector<double> landmark_costs(EdgeStore& store) {
+  const std::size_t nodes = store.node_count();
+  Graph reversed(nodes + store.edge_count());
+  std::vector<double> split_weight(2 * store.edge_count(), 0);
+  for (std::size_t e = 0; e < store.edge_count(); ++e) {
+    const CandidateEdge& edge = store.edge(e);
+    boost::add_edge(edge.to.vertex(), nodes + e, 2 * e, reversed);
+    boost::add_edge(nodes + e, edge.from.vertex(), 2 * e + 1, reversed);
+    split_weight[2 * e] = store.weights()[e];
+  }
+  std::vector<double> cost(nodes + store.edge_count(), kInfinity);
+  boost::dijkstra_shortest_paths(reversed, store.targets().front().vertex(),
+                                 boost::visitor(LazyBackwardVisitor(&store, &split_weight, &cost))
+                                     .weight_map(boost::make_iterator_property_map(
+                                         split_weight.begin(), boost::get(boost::edge_index, reversed)))
+                                     .distance_map(boost::make_iterator_property_map(
+                                         cost.begin(), boost::get(boost::vertex_index, reversed)))
+                                     .distance_inf(kInfinity));
+  cost.resize(nodes);
+  return cost;
+}
+
+/// A first leg's part: BACKF over the landmark's launch box at the commanded heading of
+/// `cell`, eroded by the margin square. A point start x passes the planner's check when its
+/// margin square lies in one heading's BACKF: exactly the points of that BACKF eroded by the
+/// square. Not the union of the BACKFs eroded: a square across two headings' sets has no one
+/// heading that holds it, so no plan. (Building BACKF ⊖ Q from eroded BACKs and removals
+/// dilated once more — erosion distributes over ∩, and (A \ C) ⊖ Q = (A ⊖ Q) \ (C ⊕ Q) —
+/// gives the same set exactly, but measured no faster: the eroded blocks cost what the
+/// erosions of the parts did.)
+InnerSet first_leg_part(const motion::Scene& s, int landmark, long cell, const PlanOptions& options) {
+  motion::LegQuery q;
+  q.to = landmark;
+  q.cell = cell;
+  q.method = options.method;
+  q.launch_box = s.bounds().launch_box(landmark);
+  const InnerSet backf = motion::leg_link(s, q).backf;
+  return backf->is_empty() ? InnerSet() : geometry::erode_square(backf, s.margin_m());
+}
+
+InnerSet union_of(const std::vector<const InnerSet*>& sets) {
+  std::vector<const PolygonSet*> exact;
+  for (const InnerSet* s : sets) exact.push_back(&s->get());
+  return InnerSet(geometry::join_all(exact));  // a union of inner sets is inner
+}
 
 }  // namespace
 
-LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options) {
+LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options, LaunchParts keep) {
   if (options.k < 1) throw Error(Parameter{"k"}, "must be at least 1");
   if (scene.target_count() > 1)
     throw Error(scene.map().source +
@@ -37,63 +101,35 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
                 std::to_string(scene.target_count()) +
                 " targets; give a map with \"target\" (e.g. the tour's first target)");
   // Backward from the target over the same candidate edges as a forward search from any
-  // landmark, evaluated lazily: a Dijkstra search on the reversed graph whose vertices
-  // evaluate their in-edges when they are examined (before their weights are read).
+  // landmark, evaluated lazily.
   PlanOptions backward = options;
   backward.progress = nullptr;  // the progress callback reports the second stage
   EdgeStore store(scene, backward, EdgeStore::Sources::LandmarksOnly);
-  std::vector<std::vector<std::size_t>> in(store.node_count());
-  Graph reversed(store.node_count());
-  for (std::size_t e = 0; e < store.edge_count(); ++e) {
-    const CandidateEdge& edge = store.edge(e);
-    in[edge.to.vertex()].push_back(e);
-    boost::add_edge(edge.to.vertex(), edge.from.vertex(), e, reversed);
-  }
-  std::vector<double> cost(store.node_count(), kInfinity);  // by Node::vertex()
-  boost::dijkstra_shortest_paths(reversed, store.targets().front().vertex(),
-                                 boost::visitor(LazyBackwardVisitor(&store, &in))
-                                     .weight_map(boost::make_iterator_property_map(
-                                         store.weights().begin(), boost::get(boost::edge_index, reversed)))
-                                     .distance_map(boost::make_iterator_property_map(
-                                         cost.begin(), boost::get(boost::vertex_index, reversed)))
-                                     .distance_inf(kInfinity));
+  const std::vector<double> cost = landmark_costs(store);  // by Node::vertex()
 
   LaunchRegion region;
   region.evaluated_edges = store.evaluated();
-  // Every (reachable landmark, commanded heading): the first leg's BACKF over the landmark's
-  // launch box, in parallel on the workers' Scenes.
+  // Every (reachable landmark, commanded heading): the first leg's part, in parallel on the
+  // workers' Scenes. Every heading adds area to its landmark's union (measured on Key West: 4
+  // to 8 of 144 are covered by the others), so none is skipped.
   std::vector<std::pair<int, long>> jobs;
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (!std::isfinite(cost[Node::landmark(i).vertex()])) continue;
     ++region.reachable_landmarks;
     for (long k = 0; k < scene.grid().count(); ++k) jobs.push_back({i, k});
   }
-  std::vector<std::optional<LaunchPart>> found(jobs.size());
+  region.first_legs = static_cast<int>(jobs.size());
+  std::vector<InnerSet> part(jobs.size());
+  std::vector<PlainPolygonSet> written_part(keep == LaunchParts::Every ? jobs.size() : 0);
   std::atomic<int> done{0}, non_empty{0};
   const Clock::time_point started = Clock::now();
   std::mutex progress_mutex;
   double reported = 0;
   store.run(jobs.size(), [&](std::size_t i, const motion::Scene& s) {
-    const auto [landmark, cell] = jobs[i];
-    motion::LegQuery q;
-    q.to = landmark;
-    q.cell = cell;
-    q.method = options.method;
-    q.launch_box = s.bounds().launch_box(landmark);
-    const motion::LegLink leg = motion::leg_link(s, q);
-    // A point start x passes the planner's check when its margin square lies in BACKF:
-    // exactly the points of BACKF eroded by that square.
-    InnerSet part = leg.backf->is_empty() ? InnerSet() : geometry::erode_square(leg.backf, s.margin_m());
-    if (!part->is_empty()) {
-      LaunchPart p;
-      p.landmark = landmark;
-      p.cell = cell;
-      p.heading_deg = s.problem().heading_deg(cell);
-      p.cost_m = cost[Node::landmark(landmark).vertex()];
-      p.written = geometry::to_plain_inside(part);
-      p.region = std::move(part);
-      found[i] = std::move(p);
+    part[i] = first_leg_part(s, jobs[i].first, jobs[i].second, options);
+    if (!part[i]->is_empty()) {
       ++non_empty;
+      if (keep == LaunchParts::Every) written_part[i] = geometry::to_plain_inside(part[i]);
     }
     ++done;
     const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
@@ -103,35 +139,70 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       options.progress(done, non_empty, static_cast<int>(jobs.size()), seconds);
     }
   });
-  std::vector<const PolygonSet*> sets;
-  for (std::optional<LaunchPart>& p : found)
-    if (p) region.parts.push_back(std::move(*p));
-  for (const LaunchPart& p : region.parts) sets.push_back(&p.region.get());
-  if (!sets.empty()) {
-    const PolygonSet all = geometry::join_all(sets);
-    region.area_m2 = geometry::area_approx(all);
-    region.outline = geometry::to_plain(all);
+  region.part_count = non_empty;
+
+  // Each landmark's union, written once (not once per part: the certified writing is an
+  // erosion and a check of its own), in parallel over the landmarks. Every part is read by
+  // the one job of its landmark, after the parts' run.
+  std::vector<std::size_t> first_job;  // per landmark kept: its first job
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (i == 0 || jobs[i].first != jobs[i - 1].first) first_job.push_back(i);
+  region.landmarks.resize(first_job.size());
+  store.run(first_job.size(), [&](std::size_t l, const motion::Scene&) {
+    const std::size_t begin = first_job[l], end = l + 1 < first_job.size() ? first_job[l + 1] : jobs.size();
+    LaunchLandmark& landmark = region.landmarks[l];
+    landmark.landmark = jobs[begin].first;
+    landmark.cost_m = cost[Node::landmark(landmark.landmark).vertex()];
+    std::vector<const InnerSet*> sets;
+    for (std::size_t i = begin; i < end; ++i)
+      if (!part[i]->is_empty()) sets.push_back(&part[i]), landmark.cells.push_back(jobs[i].second);
+    if (sets.empty()) return;
+    landmark.region = union_of(sets);
+    landmark.written = geometry::to_plain_inside(landmark.region);
+    landmark.area_m2 = geometry::area_approx(landmark.region.get());
+  });
+  // A landmark with a chain but no first leg into it adds nothing to the region.
+  region.landmarks.erase(std::remove_if(region.landmarks.begin(), region.landmarks.end(),
+                                        [](const LaunchLandmark& l) { return l.cells.empty(); }),
+                         region.landmarks.end());
+  if (keep == LaunchParts::Every)
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (part[i]->is_empty()) continue;
+      LaunchPart p;
+      p.landmark = jobs[i].first;
+      p.cell = jobs[i].second;
+      p.heading_deg = scene.problem().heading_deg(p.cell);
+      p.cost_m = cost[Node::landmark(p.landmark).vertex()];
+      p.region = std::move(part[i]);
+      p.written = std::move(written_part[i]);
+      region.parts.push_back(std::move(p));
+    }
+  if (!region.landmarks.empty()) {
+    std::vector<const InnerSet*> sets;
+    for (const LaunchLandmark& l : region.landmarks) sets.push_back(&l.region);
+    region.region = union_of(sets);
+    region.written = geometry::to_plain_inside(region.region);
+    region.area_m2 = geometry::area_approx(region.region.get());
   }
   return region;
 }
 
 std::optional<std::pair<Vec2, double>> nearest_launch_point(const LaunchRegion& region, const Vec2& p) {
+  if (region.landmarks.empty()) return std::nullopt;
+  // Inside the region: the start itself (distance 0).
+  if (geometry::locate(region.region, geometry::exact_point(p)) == Certainty::Inside)
+    return std::pair{p, 0.0};
+  // Outside it, the nearest point lies on a ring of the written union (a hole's when p is in it).
   std::optional<std::pair<Vec2, double>> best;
-  for (const LaunchPart& part : region.parts) {
-    // Inside a part: the start itself (distance 0).
-    if (geometry::locate(part.region, geometry::exact_point(p)) == Certainty::Inside)
-      return std::pair{p, 0.0};
-    // Outside every part, the nearest point lies on a ring of one (a hole's when p is in it).
-    for (const PlainPolygon& poly : part.written) {
-      std::vector<const std::vector<Vec2>*> rings{&poly.outer};
-      for (const auto& h : poly.holes) rings.push_back(&h);
-      for (const std::vector<Vec2>* ring : rings)
-        for (std::size_t i = 0; i < ring->size(); ++i) {
-          Vec2 c;
-          const double d = segment_point_distance((*ring)[i], (*ring)[(i + 1) % ring->size()], p, &c);
-          if (!best || d < best->second) best = std::pair{c, d};
-        }
-    }
+  for (const PlainPolygon& poly : region.written) {
+    std::vector<const std::vector<Vec2>*> rings{&poly.outer};
+    for (const auto& h : poly.holes) rings.push_back(&h);
+    for (const std::vector<Vec2>* ring : rings)
+      for (std::size_t i = 0; i < ring->size(); ++i) {
+        Vec2 c;
+        const double d = segment_point_distance((*ring)[i], (*ring)[(i + 1) % ring->size()], p, &c);
+        if (!best || d < best->second) best = std::pair{c, d};
+      }
   }
   return best;
 }

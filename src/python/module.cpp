@@ -257,6 +257,22 @@ PYBIND11_MODULE(_revisit, m) {
       .def_readonly("svg", &LaunchResult::svg)
       .def_readonly("seconds", &LaunchResult::seconds)
       .def_readonly("warnings", &LaunchResult::warnings)
+      .def_readonly("part_count", &LaunchResult::part_count)
+      .def_property_readonly("region", [](const LaunchResult& r) { return multipolygon(r.region); })
+      .def_property_readonly("landmarks",
+                             [](const LaunchResult& r) {
+                               py::list out;
+                               for (const LaunchLandmark& l : r.landmarks) {
+                                 py::dict d;
+                                 d["landmark"] = l.id;
+                                 d["headings_deg"] = l.headings_deg;
+                                 d["cost_m"] = l.cost_m;
+                                 d["area_m2"] = l.area_m2;
+                                 d["region"] = multipolygon(l.region);
+                                 out.append(d);
+                               }
+                               return out;
+                             })
       .def_property_readonly("parts", [](const LaunchResult& r) {
         py::list parts;
         for (const LaunchPart& p : r.parts) {
@@ -269,6 +285,17 @@ PYBIND11_MODULE(_revisit, m) {
         }
         return parts;
       });
+
+  py::class_<LaunchAt>(m, "LaunchAt")
+      .def_readonly("found", &LaunchAt::found)
+      .def_property_readonly("point", [](const LaunchAt& a) { return py::make_tuple(a.point.x, a.point.y); })
+      .def_readonly("landmark", &LaunchAt::landmark_id)
+      .def_readonly("heading_deg", &LaunchAt::heading_deg)
+      .def_readonly("chain_cost_m", &LaunchAt::chain_cost_m)
+      .def_readonly("cost_m", &LaunchAt::cost_m)
+      .def_readonly("legs", &LaunchAt::legs)
+      .def_readonly("reason", &LaunchAt::reason)
+      .def_readonly("seconds", &LaunchAt::seconds);
 
   m.def(
       "plan",
@@ -298,16 +325,36 @@ PYBIND11_MODULE(_revisit, m) {
       [](const Map& map, int method, double heading_cell_deg, int k, std::optional<double> tol_m,
          double margin_m, int threads, double memory_mb, double relocation_error_m,
          std::optional<double> current_mps, bool miss_robust, std::optional<double> time_limit_s,
-         const py::object& progress) {
-        const PlanRequest r = search_request(method, heading_cell_deg, k, tol_m, margin_m, threads, memory_mb,
-                                             relocation_error_m, current_mps, miss_robust);
+         const py::object& progress, bool parts) {
+        PlanRequest r = search_request(method, heading_cell_deg, k, tol_m, margin_m, threads, memory_mb,
+                                       relocation_error_m, current_mps, miss_robust);
+        r.launch_parts = parts;
         return run_search<LaunchResult>(r, time_limit_s, progress,
                                         [&](const PlanRequest& with) { return launch(map, with); });
       },
       py::arg("map"), py::arg("method") = 1, py::arg("heading_cell_deg") = 2.5, py::arg("k") = 8,
       py::arg("tol_m") = py::none(), py::arg("margin_m") = kDefaultMargin_m, py::arg("threads") = 0,
       py::arg("memory_mb") = 2048.0, py::arg("relocation_error_m") = 0.0, py::arg("current_mps") = py::none(),
-      py::arg("miss_robust") = false, py::arg("time_limit_s") = py::none(), py::arg("progress") = py::none());
+      py::arg("miss_robust") = false, py::arg("time_limit_s") = py::none(), py::arg("progress") = py::none(),
+      py::arg("parts") = false);
+
+  m.def(
+      "launch_at",
+      [](const Map& map, double x, double y, int method, double heading_cell_deg, int k,
+         std::optional<double> tol_m, double margin_m, int threads, double memory_mb,
+         double relocation_error_m, std::optional<double> current_mps, bool miss_robust,
+         std::optional<double> time_limit_s, const py::object& progress) {
+        const PlanRequest r = search_request(method, heading_cell_deg, k, tol_m, margin_m, threads, memory_mb,
+                                             relocation_error_m, current_mps, miss_robust);
+        return run_search<LaunchAt>(r, time_limit_s, progress, [&](const PlanRequest& with) {
+          return launch_at(map, {x, y}, with);
+        });
+      },
+      py::arg("map"), py::arg("x"), py::arg("y"), py::arg("method") = 1, py::arg("heading_cell_deg") = 2.5,
+      py::arg("k") = 8, py::arg("tol_m") = py::none(), py::arg("margin_m") = kDefaultMargin_m,
+      py::arg("threads") = 0, py::arg("memory_mb") = 2048.0, py::arg("relocation_error_m") = 0.0,
+      py::arg("current_mps") = py::none(), py::arg("miss_robust") = false,
+      py::arg("time_limit_s") = py::none(), py::arg("progress") = py::none());
 
   m.def(
       "import_chart",

@@ -192,7 +192,7 @@ def test_regmap_and_backproject(source):
 def test_launch_is_the_cli_launch(cli, source, tmp_path):
     m = revisit.load_map(source / "maps/default.json")
     launch = revisit.launch(m, threads=2)
-    assert launch.area_m2 > 0 and launch.parts and launch.shape.area <= launch.area_m2 * (1 + 1e-9)
+    assert launch.area_m2 > 0 and launch.landmarks and launch.shape.area <= launch.area_m2 * (1 + 1e-9)
     launch.write(tmp_path / "py")
     cli("launch", "maps/default.json", "--out", tmp_path / "cli", "--quiet", "--threads", "2")
     for name in ("launch.local.geojson", "launch.svg"):

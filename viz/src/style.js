@@ -5,7 +5,7 @@
   'use strict';
 
   // Stacking order, bottom first: big sets under small ones, lines and points on top.
-  const ORDER = ['paving', 'launch', 'timeout_region', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle',
+  const ORDER = ['paving', 'launch', 'launch_part', 'launch_landmark', 'timeout_region', 'a2d', 'regmap', 'wback', 'back', 'backf', 'obstacle',
     'departure', 'edge', 'trajectory', 'relocation', 'track', 'recovery_track', 'leg', 'departure_point',
     'landmark', 'campaign', 'start'];
 
@@ -31,6 +31,10 @@
     backf: { _: { text: 'BACKF (goal detected first)', color: '#555555', weight: 0.8, fillColor: '#a9a9a9', fillOpacity: 0.9 } },
     departure: { _: { text: 'departure set', color: '#1a661a', weight: 1, fillColor: '#2ca02c', fillOpacity: 0.5 } },
     launch: { _: { text: 'launch region (a certified plan from every point)', color: '#b35900', weight: 0.4, fillColor: '#ff7f0e', fillOpacity: 0.25 } },
+    // Over the union: each first landmark's share (its headings and cost on hover), and with
+    // `launch --parts` every (landmark, heading) part.
+    launch_landmark: { _: { text: 'launch region by first landmark', color: '#8a4500', weight: 0.8, dashArray: '3 2', fillColor: '#ff7f0e', fillOpacity: 0.02 } },
+    launch_part: { _: { text: 'launch part (one first landmark and heading)', color: '#c76d1a', weight: 0.3, fill: false, opacity: 0.5 } },
     edge: { _: { text: 'valid edge (certified link)', color: '#1f77b4', weight: 1, opacity: 0.6 } },
     trajectory: {
       ok: { text: 'simulated trajectory', color: '#e6b800', weight: 1, opacity: 0.8 },

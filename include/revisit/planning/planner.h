@@ -101,13 +101,33 @@ struct LaunchPart {
   PlainPolygonSet written;  ///< `region` in doubles, every point inside it (to_plain_inside)
 };
 
+/// The launch region's points whose first leg goes to one landmark: the union of that
+/// landmark's parts (at the commanded headings in `cells`), written once.
+struct LaunchLandmark {
+  int landmark = 0;         ///< Scene index (the target included)
+  double cost_m = 0;        ///< centroid-distance cost of its certified chain to the target
+  std::vector<long> cells;  ///< the commanded headings whose part is not empty, by grid cell
+  InnerSet region;          ///< the union of its parts (a union of inner sets is inner)
+  PlainPolygonSet written;  ///< `region` in doubles, every point inside it (to_plain_inside)
+  double area_m2 = 0;
+};
+
+/// Which parts launch_region keeps: the union and each landmark's (enough to say where to
+/// launch and towards what), or also every (landmark, heading) part (`launch --parts`: a
+/// layer of thousands of overlapping features, each written on its own).
+enum class LaunchParts { ByLandmark, Every };
+
 /// The certified launch region (DESIGN.md §10): every point from which a certified plan to
 /// the target exists at this resolution, as the union of its parts.
 struct LaunchRegion {
-  std::vector<LaunchPart> parts;  ///< by landmark, then cell
-  double area_m2 = 0;             ///< area of the union of the parts
-  PlainPolygonSet outline;        ///< the union of the parts in doubles: a display copy, for figures
-  int reachable_landmarks = 0;    ///< landmarks with a certified chain to the target (target included)
+  std::vector<LaunchLandmark> landmarks;  ///< by Scene index
+  std::vector<LaunchPart> parts;          ///< LaunchParts::Every only: by landmark, then cell
+  InnerSet region;                        ///< the union of every part
+  PlainPolygonSet written;                ///< `region` in doubles, every point inside it
+  double area_m2 = 0;                     ///< area of the union
+  int part_count = 0;                     ///< non-empty (landmark, heading) parts
+  int first_legs = 0;                     ///< (landmark, heading) first legs computed
+  int reachable_landmarks = 0;  ///< landmarks with a certified chain to the target (target included)
   int evaluated_edges = 0;
 };
 
@@ -195,9 +215,10 @@ Plan plan(const motion::Scene& scene, const PlanOptions& options);
 /// The launch region: a search backward from the target over certified links (the same
 /// candidate edges as `plan`: K nearest and the target) gives every landmark with a chain to
 /// the target and its cost; then, for each, every commanded heading whose first leg from its
-/// launch box certainly detects it first. `options.progress` is called with (parts computed,
-/// parts non-empty, seconds) during the second stage.
-LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options);
+/// launch box certainly detects it first. `options.progress` is called with (first legs
+/// computed, non-empty, total, seconds) during the second stage.
+LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options,
+                           LaunchParts parts = LaunchParts::ByLandmark);
 
 /// A recovery from a leg's timeout region (issue #28, item 2): the planner run on the same map
 /// and resolution with the start replaced by the convex hull of the written timeout region (a

@@ -34,7 +34,7 @@ from ._revisit import BadInput, InternalError, Map, Stopped
 __version__: str = _revisit.__version__
 __all__ = [
     "BadInput", "Stopped", "InternalError", "Map", "Progress", "Leg", "Plan", "Launch",
-    "load_map", "plan", "launch", "regmap", "backproject", "simulate", "simulate_dives",
+    "load_map", "plan", "launch", "launch_at", "regmap", "backproject", "simulate", "simulate_dives",
     "export", "import_chart", "campaign", "viewer_available", "__version__",
 ]
 
@@ -157,7 +157,8 @@ class Launch:
 
     def __init__(self, result: "_revisit.LaunchResult"):
         self._result = result
-        self.parts: List[Dict[str, Any]] = result.parts
+        self.landmarks: List[Dict[str, Any]] = result.landmarks
+        self.parts: List[Dict[str, Any]] = result.parts  # launch(..., parts=True) only
         self.area_m2: float = result.area_m2
         self.reachable_landmarks: int = result.reachable_landmarks
         self.seconds: float = result.seconds
@@ -166,12 +167,9 @@ class Launch:
 
     @property
     def shape(self):
-        """The union of the parts as a shapely geometry (None without shapely)."""
-        try:
-            from shapely.ops import unary_union
-        except ImportError:
-            return None
-        return unary_union([_shape(p["region"]) for p in self.parts])
+        """The region (the union of every part, written inside it) as a shapely geometry (None
+        without shapely)."""
+        return _shape(self._result.region)
 
     @property
     def layers(self) -> Dict[str, Any]:
@@ -211,6 +209,17 @@ def launch(map: Map, method: int = 1, heading_cell_deg: float = 2.5, threads: in
     return Launch(_revisit.launch(map, method=method, heading_cell_deg=heading_cell_deg,
                                   threads=threads, time_limit_s=time_limit_s,
                                   progress=_progress_adapter(progress), **options))
+
+
+def launch_at(map: Map, x: float, y: float, method: int = 1, heading_cell_deg: float = 2.5,
+              threads: int = 0, time_limit_s: Optional[float] = None,
+              progress: Optional[Callable[[Progress], Any]] = None,
+              **options: Any) -> "_revisit.LaunchAt":
+    """Where one point (local metres) leads (`revisit launch --at X Y`): its first landmark,
+    heading and chain cost, from a plan of that point alone."""
+    return _revisit.launch_at(map, x, y, method=method, heading_cell_deg=heading_cell_deg,
+                              threads=threads, time_limit_s=time_limit_s,
+                              progress=_progress_adapter(progress), **options)
 
 
 def regmap(map: Map, landmark: str, heading_deg: float, cell_deg: float = 2.5,

@@ -45,7 +45,21 @@ class LaunchResult:
     svg: str
     seconds: float
     warnings: List[str]
+    part_count: int
+    region: Dict[str, Any]
+    landmarks: List[Dict[str, Any]]
     parts: List[Dict[str, Any]]
+
+class LaunchAt:
+    found: bool
+    point: Tuple[float, float]
+    landmark: str
+    heading_deg: float
+    chain_cost_m: float
+    cost_m: float
+    legs: int
+    reason: str
+    seconds: float
 
 def load_map(path: str) -> Map: ...
 def load_map_json(text: str, source: str = ...) -> Map: ...
@@ -61,7 +75,14 @@ def launch(map: Map, method: int = ..., heading_cell_deg: float = ..., k: int = 
            memory_mb: float = ..., relocation_error_m: float = ...,
            current_mps: Optional[float] = ..., miss_robust: bool = ...,
            time_limit_s: Optional[float] = ...,
-           progress: Optional[Callable[[Dict[str, Any]], Any]] = ...) -> LaunchResult: ...
+           progress: Optional[Callable[[Dict[str, Any]], Any]] = ...,
+           parts: bool = ...) -> LaunchResult: ...
+def launch_at(map: Map, x: float, y: float, method: int = ..., heading_cell_deg: float = ...,
+              k: int = ..., tol_m: Optional[float] = ..., margin_m: float = ..., threads: int = ...,
+              memory_mb: float = ..., relocation_error_m: float = ...,
+              current_mps: Optional[float] = ..., miss_robust: bool = ...,
+              time_limit_s: Optional[float] = ...,
+              progress: Optional[Callable[[Dict[str, Any]], Any]] = ...) -> LaunchAt: ...
 def write_plan(result: PlanResult, out: str) -> List[str]: ...
 def write_launch(result: LaunchResult, out: str) -> List[str]: ...
 def regmap(map: Map, landmark: str, heading_deg: float, cell_deg: float = ...,
