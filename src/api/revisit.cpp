@@ -45,7 +45,8 @@ const std::vector<std::string> kPlanFiles{"plan.json",
                                           "simulate.svg",
                                           "trajectories.local.geojson",
                                           "trajectories.geojson"};
-const std::vector<std::string> kLaunchFiles{"launch.local.geojson", "launch.geojson", "launch.svg"};
+const std::vector<std::string> kLaunchFiles{"launch.local.geojson", "launch.geojson", "launch.svg",
+                                            "launch.html"};
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

@@ -230,14 +230,19 @@ int run_launch_at(const PlanCliOptions& o, const Map& map) {
 }
 
 int run_launch(const PlanCliOptions& o) {
+  if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());  // as in run_plan
   const Map map = io::read_map(o.map);
   if (!o.at.empty() || !o.at_lonlat.empty()) return run_launch_at(o, map);
   io::OutputDir out(o.out, launch_outputs());  // before the search, as in run_plan
   auto progress = std::make_shared<Progress>(o.quiet);
   const LaunchResult region =
       run_search(*progress, [&] { return revisit::launch(map, request_of(o, progress)); });
+  std::vector<std::pair<std::string, std::string>> outputs = launch_files(region);
+  if (o.html)
+    outputs.emplace_back("launch.html",
+                         viz::html_page("launch " + map.name, {{"launch.local.geojson", region.layers}}));
   std::vector<std::string> files;
-  for (const auto& [name, text] : launch_files(region)) {
+  for (const auto& [name, text] : outputs) {
     out.write(name, text);
     files.push_back(out.final_path(name).string());
   }
@@ -331,6 +336,9 @@ void add_launch(CLI::App& app, Runner& run) {
   CLI::App* sub = app.add_subcommand(
       "launch", "The certified launch region: every point from which a certified plan to the target exists");
   add_search_options(sub, *o);
+  sub->add_flag("--html", o->html,
+                "also write launch.html: the region in the browser viewer, where a click says where a point "
+                "leads");
   sub->add_flag("--parts", o->launch_parts,
                 "also write every (first landmark, heading) part as its own feature (layer launch_part); "
                 "by default the union and one feature per first landmark");

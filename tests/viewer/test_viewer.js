@@ -628,6 +628,63 @@ async function testNoPlanPage(browser) {
   await page.close();
 }
 
+/** launch --html: a click inside the region says where the point leads, as `launch --at` does
+ * (the same first landmark, found; its chain cost), and outside it that there is none. */
+async function testLaunchPage(browser) {
+  const map = JSON.parse(fs.readFileSync(path.join(source, 'maps', 'default.json'), 'utf8'));
+  // Two first landmarks (L19 and the target) and coarse headings: a quick region.
+  map.name = 'launch-two';
+  map.landmarks = map.landmarks.filter(function (l) { return l.id === 'L19'; });
+  map.motion.max_leg_length_m = 20;
+  const mapFile = path.join(work, 'launch-two.json');
+  fs.writeFileSync(mapFile, JSON.stringify(map));
+  const dir = path.join(work, 'launch');
+  runOk(revisit, ['launch', mapFile, '--heading-cell-deg', '10', '--html', '--out', dir, '--quiet']);
+  const html = path.join(dir, 'launch.html');
+  const files = pageFiles(html);
+  check(featuresOf(files, 'launch').length === 1 && featuresOf(files, 'launch_landmark').length > 0,
+    'launch.html: one union and the first landmarks\' shares');
+  const { page, problems } = await open(browser, html);
+  // Points of a grid over the union's box until three fall inside it.
+  const ring = featuresOf(files, 'launch')[0].geometry.coordinates[0][0];
+  const box = boxOf(ring);
+  const inside = await page.evaluate(function (box) {
+    const out = [];
+    for (let i = 1; i < 40 && out.length < 3; ++i)
+      for (let j = 1; j < 40 && out.length < 3; ++j) {
+        const p = [box.x0 + (box.x1 - box.x0) * i / 40, box.y0 + (box.y1 - box.y0) * j / 40];
+        const a = window.revisitViewer.launchQuery(p);
+        if (a) out.push({ p: p, a: a });
+      }
+    return out;
+  }, box);
+  checkEqual(inside.length, 3, 'launch.html: points inside the region get an answer');
+  inside.forEach(function (q, i) {
+    const r = run(revisit, ['launch', mapFile, '--heading-cell-deg', '10', '--at', String(q.p[0]), String(q.p[1])]);
+    checkEqual(r.status, 0, 'launch.html: point ' + i + ' has a plan (' + r.stdout.trim() + ')');
+    const m = /first landmark (\S+) at heading ([\d.]+) deg; chain cost ([\d.]+) m/.exec(r.stdout);
+    check(m !== null, 'launch --at names the first landmark: ' + r.stdout);
+    checkEqual(q.a.landmark, m[1], 'launch.html: point ' + i + ' leads to launch --at\'s first landmark');
+    check(Math.abs(q.a.chain_cost_m - Number(m[3])) < 0.06, 'launch.html: point ' + i + ': the same chain cost');
+  });
+  // A click opens the answer (the point brought into view first); far outside the region,
+  // there is none.
+  await page.evaluate(function (p) {
+    const v = window.revisitViewer;
+    v.map.setView(v.frame.toLatLng(p), v.map.getZoom(), { animate: false });
+  }, inside[0].p);
+  const at = await screenPoint(page, inside[0].p);
+  await page.mouse.click(at[0], at[1]);
+  await page.locator('.rv-launch-query').waitFor({ timeout: 5000 });
+  check((await page.locator('.rv-launch-query').textContent()).includes('first landmark ' + inside[0].a.landmark),
+    'launch.html: the click\'s popup names the first landmark');
+  checkEqual(await page.evaluate(function (b) { return window.revisitViewer.launchQuery([b.x1 + 500, b.y1 + 500]); }, box),
+    null, 'launch.html: no answer outside the region');
+  await page.screenshot({ path: path.join(work, 'viewer-launch.png') });
+  checkEqual(problems, [], 'launch.html: no console error, page error or outside request');
+  await page.close();
+}
+
 async function testOtherRuns(browser, planJson) {
   const files = [];
   for (const heading of [90, 180]) {
@@ -739,6 +796,7 @@ async function main() {
     const planJson = await testPlanPage(browser);
     await testGeoPage(browser);
     await testNoPlanPage(browser);
+    await testLaunchPage(browser);
     const files = await testOtherRuns(browser, planJson);
     await testPickerPage(browser, files, planJson);
   } finally {

@@ -2,7 +2,8 @@
 // drawn on the Earth over OpenStreetMap's tiles (basemap.js; without a network the page still
 // works and says so); one without, in local metres (L.CRS.Simple: x East → right, y North → up,
 // one map unit = one metre). It opens framed on the plan (plan-view.js) and replays a dive
-// when the files hold simulated dives (replay.js). The files come inlined in the page
+// when the files hold simulated dives (replay.js); on a launch region a click says where the
+// point leads (launch-query.js). The files come inlined in the page
 // (plan.html, make-page.js) or from the file picker. `#local` in the page's address draws a
 // map with an origin in local metres too.
 (function (root) {
@@ -91,6 +92,15 @@
         { color: '#b35900' })).bindTooltip('nearest launch point: ' + Math.hypot(q[0] - s[0], q[1] - s[1]).toFixed(1) + ' m from the start at ' +
         heading.toFixed(1) + '\u00b0', { permanent: true, direction: 'right', className: 'rv-launch-label' }).addTo(map);
     }
+    // A launch region by first landmark: a click asks where that point leads.
+    const launchQuery = R.launchQuery.makeLaunchQuery(byLayer);
+    if (launchQuery) {
+      map.on('click', function (e) {
+        const p = frame.toLocal(e.latlng);
+        L.popup({ className: 'rv-launch-query' }).setLatLng(e.latlng)
+          .setContent(R.launchQuery.describe(launchQuery(p), p)).openOn(map);
+      });
+    }
     const entries = [];
     built.overlays.forEach(function (o) {
       o.variants.forEach(function (v) { entries.push({ layer: o.layer, style: v.style }); });
@@ -113,6 +123,8 @@
       map: map, frame: frame, overlays: built.overlays, headings: built.headings, scale: scale,
       initialView: first ? first.kind : 'whole map', launchPoint: first ? first.launchPoint || null : null,
       legs: planView.legs, basemap: basemap, replay: replay,
+      // launchQuery([x, y]) (local metres): the click's answer, or null; absent without a region.
+      launchQuery: launchQuery,
       stop: function () { if (replay) replay.stop(); map.remove(); },
     };
   }
