@@ -21,16 +21,23 @@ namespace {
 using namespace detail;
 
 struct TargetReached {};
+struct NothingLeftToReach {};
 
 Plan no_plan(Plan result, NoPlan why);
 
 /// Evaluates a candidate edge when the search settles its split node (Search::graph); stops
-/// at the target.
+/// at the target, or at the first vertex at an infinite distance: Boost's breadth-first
+/// skeleton queues every vertex it discovers, also through an edge of weight +∞ (one known
+/// not to link), and pops them last; once one is popped no vertex left is reachable, and
+/// evaluating their edges (as the search did until #32: on a no-plan, the whole candidate
+/// graph) could not change the answer.
 class LazyVisitor : public boost::default_astar_visitor {
  public:
-  LazyVisitor(std::function<void(std::size_t)> evaluate, std::size_t nodes, Vertex target)
-      : evaluate_(std::move(evaluate)), nodes_(nodes), target_(target) {}
+  LazyVisitor(std::function<void(std::size_t)> evaluate, std::size_t nodes, Vertex target,
+              const std::vector<double>* distance)
+      : evaluate_(std::move(evaluate)), nodes_(nodes), target_(target), distance_(distance) {}
   void examine_vertex(Vertex x, const Graph&) {
+    if (!std::isfinite((*distance_)[x])) throw NothingLeftToReach{};
     if (x == target_) throw TargetReached{};
     if (x >= nodes_) evaluate_(x - nodes_);
   }
@@ -39,6 +46,7 @@ class LazyVisitor : public boost::default_astar_visitor {
   std::function<void(std::size_t)> evaluate_;
   std::size_t nodes_;
   Vertex target_;
+  const std::vector<double>* distance_;
 };
 
 /// Straight distance to the target's centroid: never more than the remaining cost.
@@ -105,18 +113,19 @@ struct Search {
     distance.assign(vertex_points.size(), kInfinity);
     bool reached = false;
     try {
-      boost::astar_search(
-          graph, source.vertex(), DistanceToTarget(&vertex_points, goal.vertex()),
-          boost::visitor(LazyVisitor([this](std::size_t e) { evaluate_split(e); }, nodes, goal.vertex()))
-              .weight_map(boost::make_iterator_property_map(split_weight.begin(),
-                                                            boost::get(boost::edge_index, graph)))
-              .predecessor_map(boost::make_iterator_property_map(predecessor.begin(),
-                                                                 boost::get(boost::vertex_index, graph)))
-              .distance_map(
-                  boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, graph)))
-              .distance_inf(kInfinity));
+      boost::astar_search(graph, source.vertex(), DistanceToTarget(&vertex_points, goal.vertex()),
+                          boost::visitor(LazyVisitor([this](std::size_t e) { evaluate_split(e); }, nodes,
+                                                     goal.vertex(), &distance))
+                              .weight_map(boost::make_iterator_property_map(
+                                  split_weight.begin(), boost::get(boost::edge_index, graph)))
+                              .predecessor_map(boost::make_iterator_property_map(
+                                  predecessor.begin(), boost::get(boost::vertex_index, graph)))
+                              .distance_map(boost::make_iterator_property_map(
+                                  distance.begin(), boost::get(boost::vertex_index, graph)))
+                              .distance_inf(kInfinity));
     } catch (const TargetReached&) {
       reached = true;
+    } catch (const NothingLeftToReach&) {
     }
     const bool found = reached && std::isfinite(distance[goal.vertex()]);
     std::vector<Node> path;

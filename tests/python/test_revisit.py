@@ -218,3 +218,18 @@ def test_simulate_and_export(cli, source, tmp_path):
 
 def test_version_is_the_executables(cli):
     assert cli("--version").stdout.strip().endswith(revisit.__version__)
+
+
+def test_launch_at_is_the_cli_launch_at(cli, source):
+    m = revisit.load_map(source / "maps/default.json")
+    a = revisit.launch_at(m, 10.0, 10.0, threads=2)
+    r = cli("launch", "maps/default.json", "--at", "10", "10", "--threads", "2")
+    assert a.found and a.point == (10.0, 10.0)
+    assert f"first landmark {a.landmark} at heading {a.heading_deg:.1f} deg" in r.stdout
+    assert f"chain cost {a.chain_cost_m:.1f} m" in r.stdout and a.cost_m >= a.chain_cost_m
+    far = revisit.launch_at(m, -5000.0, -5000.0, threads=2)
+    assert not far.found and "no landmark" in far.reason
+    r = cli("launch", "maps/default.json", "--at", "-5000", "-5000", check=False)
+    assert r.returncode == 1
+    with pytest.raises(revisit.BadInput, match="at"):
+        revisit.launch_at(m, float("nan"), 0.0)
