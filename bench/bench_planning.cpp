@@ -67,6 +67,18 @@ void BM_ImagingField(benchmark::State& state) {
 }
 BENCHMARK(BM_ImagingField)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
 
+// Issue #32: the same field with its target walled in by 16 landmarks 8 m around it, so that no
+// certified link reaches it: a certified no-plan, to be compared with BM_ImagingField (the
+// plan on the field with a reachable target). Forward alone, A* has to evaluate every edge
+// reachable from the start to prove it.
+void BM_ImagingFieldNoPlan(benchmark::State& state) {
+  run(state,
+      testing::walled_target(testing::field_map(testing::imaging_field(static_cast<int>(state.range(0))), 42),
+                             16, 8),
+      motion::DepartureMethod::SeeWhileLeaving);
+}
+BENCHMARK(BM_ImagingFieldNoPlan)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
+
 void BM_GeneratedMap(benchmark::State& state) {
   run(state, testing::field_map(static_cast<int>(state.range(0)), 42),
       motion::DepartureMethod::SeeWhileLeaving);

@@ -75,4 +75,20 @@ inline FieldSpec imaging_field(int n) {
   return spec;
 }
 
+/// The target walled in (issue #32's certified no-plan): `count` landmarks on a circle of
+/// `radius_m` around it, with the target's position error. Every course meets a ring
+/// landmark before the target or together with it, so no certified link leads to the target,
+/// though the cheap bounds of its candidate edges allow one (no TargetOutOfReach quick answer:
+/// the search must certify it). The rest of the map is unchanged.
+inline Map walled_target(Map m, int count, double radius_m) {
+  const Vec2 t = m.target().shape.front();
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * M_PI * i / count;
+    m.landmarks.push_back({"W" + std::to_string(i + 1),
+                           {{t.x + radius_m * std::cos(a), t.y + radius_m * std::sin(a)}},
+                           m.target().position_error_m});
+  }
+  return m;
+}
+
 }  // namespace revisit::testing

@@ -1,8 +1,8 @@
 // Pinned outputs: plan.json and the layers that `revisit plan` writes, byte for byte, on the
-// default map, Key West and a 100-landmark field. A refactoring must leave them identical; a
-// change that is meant to change a plan (a tighter set, a cheaper search) updates the pins in
-// the same commit and says why. To update: REVISIT_UPDATE_PINS=1 ctest -R Pins.
-// Also the suite's one thread-count test: every file written on one thread and on two.
+// default map, Key West, a 100-landmark field and the default tour. A refactoring must leave them identical;
+// a change that is meant to change a plan (a tighter set, a cheaper search) updates the pins in the same
+// commit and says why. To update: REVISIT_UPDATE_PINS=1 ctest -R Pins. Also the suite's one thread-count
+// test: every file written on one thread and on two.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -31,6 +31,7 @@ const std::vector<std::pair<std::string, std::string>> kCases = {
     {"default", "maps/default.json"},
     {"keywest", "maps/keywest.json"},
     {"field-100", "tests/data/pins/field-100.json"},
+    {"default-tour", "maps/default-tour.json"},
 };
 
 /// Output of a shell command (stdout only).
