@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <optional>
+#include <queue>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "distances.h"
 #include "edge_store.h"
@@ -20,25 +25,118 @@ namespace {
 
 using namespace detail;
 
+// MEASURING ONLY (to be fixed): the interleaving of the two sides of a chain search.
+int turn_setting(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? std::max(1, std::atoi(v)) : 1;
+}
+const int kForwardEvaluationsPerTurn = turn_setting("REVISIT_FORWARD_PER_TURN");
+const int kBackwardEvaluationsPerTurn = turn_setting("REVISIT_BACKWARD_PER_TURN");
+
 struct TargetReached {};
+/// Ends the forward search once the backward one has proved the goal unreachable.
+struct GoalUnreachable {};
 
 Plan no_plan(Plan result, NoPlan why);
 
-/// Evaluates a candidate edge when the search settles its split node (Search::graph); stops
-/// at the target.
+/// The forward half of a chain search: hands every vertex A* examines to `examine` (Search::
+/// chain), which stops the search at the goal and evaluates a split vertex's edge.
 class LazyVisitor : public boost::default_astar_visitor {
  public:
-  LazyVisitor(std::function<void(std::size_t)> evaluate, std::size_t nodes, Vertex target)
-      : evaluate_(std::move(evaluate)), nodes_(nodes), target_(target) {}
-  void examine_vertex(Vertex x, const Graph&) {
-    if (x == target_) throw TargetReached{};
-    if (x >= nodes_) evaluate_(x - nodes_);
+  explicit LazyVisitor(std::function<void(Vertex)> examine) : examine_(std::move(examine)) {}
+  void examine_vertex(Vertex x, const Graph&) { examine_(x); }
+
+ private:
+  std::function<void(Vertex)> examine_;
+};
+
+/// The backward half of a chain search: a lazy A* from the goal over the reversed candidate
+/// graph, toward the source. Its frontier holds candidate edges u → v whose end v is known to
+/// reach the goal (settled), keyed by cost(v) + |uv| + |u source| (a consistent heuristic:
+/// the node nearest the source first, where the forward search will be); an edge is evaluated
+/// when it leaves the frontier, unless its source is settled already (it adds nothing then),
+/// and a valid one settles its source.
+///
+/// It runs out when the frontier is empty: then every node with a chain of certified links to
+/// the goal is settled, since every candidate edge into a settled node was either evaluated
+/// or came from a settled node. If the source is not among them, no chain exists — the
+/// certificate. It meets the forward search when it settles a node the forward one has
+/// reached (or the source): a chain exists, and A* alone finds the cheapest one.
+class BackwardSearch {
+ public:
+  enum class State { Running, Met, RanOut };
+
+  BackwardSearch(const EdgeStore& store, const std::vector<std::vector<std::size_t>>& in,
+                 std::function<void(std::size_t)> evaluate, Node source, Node goal)
+      : store_(store),
+        in_(in),
+        evaluate_(std::move(evaluate)),
+        source_(source),
+        cost_(store.node_count(), kInfinity),
+        forward_reached_(store.node_count(), false) {
+    settle(goal, 0);
+  }
+
+  State state() const { return state_; }
+  /// Whether u has a chain of certified links to the goal, as far as the search has got.
+  bool reaches_goal(Node u) const { return std::isfinite(cost_[u.vertex()]); }
+
+  /// The forward search has reached u (a chain from the source leads there).
+  void forward_reached(Node u) {
+    forward_reached_[u.vertex()] = true;
+    if (state_ == State::Running && reaches_goal(u)) state_ = State::Met;
+  }
+
+  /// Advances by one edge evaluated afresh (edges already evaluated, by either side, are
+  /// free), then on until the next edge would need one: so running out is known as soon as
+  /// it can be.
+  State step() {
+    bool evaluated_one = false;
+    while (state_ == State::Running) {
+      if (frontier_.empty()) {
+        state_ = State::RanOut;
+        break;
+      }
+      const std::size_t e = frontier_.top().second;
+      const CandidateEdge& edge = store_.edge(e);
+      if (reaches_goal(edge.from)) {  // an entry left behind: its source is settled already
+        frontier_.pop();
+        continue;
+      }
+      if (!store_.result(e)) {
+        if (evaluated_one) break;
+        evaluated_one = true;
+      }
+      frontier_.pop();
+      evaluate_(e);
+      if (store_.result(e)->valid) settle(edge.from, cost_[edge.to.vertex()] + store_.distance(edge.from, edge.to));
+    }
+    return state_;
   }
 
  private:
+  void settle(Node u, double cost) {
+    cost_[u.vertex()] = cost;
+    if (u == source_ || forward_reached_[u.vertex()]) {
+      state_ = State::Met;
+      return;
+    }
+    for (std::size_t e : in_[u.vertex()]) {
+      const Node w = store_.edge(e).from;
+      if (!reaches_goal(w)) frontier_.push({cost + store_.distance(w, u) + store_.distance(w, source_), e});
+    }
+  }
+
+  const EdgeStore& store_;
+  const std::vector<std::vector<std::size_t>>& in_;
   std::function<void(std::size_t)> evaluate_;
-  std::size_t nodes_;
-  Vertex target_;
+  Node source_;
+  std::vector<double> cost_;  ///< per node (Node::vertex()): its chain's cost to the goal, or +∞
+  std::vector<bool> forward_reached_;
+  /// (key, edge), the least key first; ties by the edge's index, so the order is fixed.
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> frontier_;
+  State state_ = State::Running;
 };
 
 /// Straight distance to the target's centroid: never more than the remaining cost.
@@ -61,13 +159,16 @@ class DistanceToTarget : public boost::astar_heuristic<Graph, double> {
 /// Every candidate edge e = (u, v) is split at a vertex of its own, x_e = node_count + e:
 /// u → x_e weighs the centroid distance |uv|, x_e → v nothing when e links and +∞ when it
 /// does not. A* settles x_e in the order of g(u) + |uv| + h(v), and evaluates e then: only
-/// when a chain through e may still be the cheapest, so the edges that lead away from the
-/// target are never evaluated; the chain found is the same cheapest one (h(x_e) = h(v) keeps
-/// the heuristic consistent: |u t| ≤ |u v| + |v t|).
+/// when a chain through e may still be the cheapest, so A* never evaluates the edges that
+/// lead away from the target; the chain found is the same cheapest one (h(x_e) = h(v) keeps
+/// the heuristic consistent: |u t| ≤ |u v| + |v t|). A backward search from the goal runs
+/// alongside (BackwardSearch, chain()): when the goal is unreachable, it certifies that as
+/// soon as the target's side is exhausted, rather than after all the start's.
 struct Search {
   Search(const motion::Scene& scene, const PlanOptions& options)
       : scene(scene), options(options), store(scene, options, EdgeStore::Sources::StartAndLandmarks) {
     const std::size_t nodes = store.node_count();
+    in_edges.resize(nodes);
     graph = Graph(nodes + store.edge_count());
     for (std::size_t u = 0; u < nodes; ++u) vertex_points.push_back(store.point(Node::of_vertex(u)));
     split_weight.assign(2 * store.edge_count(), 0);
@@ -77,6 +178,7 @@ struct Search {
       boost::add_edge(nodes + e, edge.to.vertex(), 2 * e + 1, graph);
       split_weight[2 * e] = store.weights()[e];
       vertex_points.push_back(store.point(edge.to));  // h(x_e) = h(v)
+      in_edges[edge.to.vertex()].push_back(e);
     }
   }
   const motion::Scene& scene;
@@ -85,6 +187,16 @@ struct Search {
   Graph graph;                       ///< the nodes, then the split vertices
   std::vector<Vec2> vertex_points;   ///< per graph vertex: its point (a split vertex: its edge's end)
   std::vector<double> split_weight;  ///< per graph edge: 2e is u → x_e, 2e + 1 is x_e → v
+  std::vector<std::vector<std::size_t>> in_edges;  ///< per node: the candidate edges into it
+
+  /// What a chain search found: the cheapest certified chain, or which side proved there is
+  /// none.
+  struct ChainResult {
+    std::vector<Node> path;        ///< the chain's nodes, source to goal; empty: no chain
+    std::vector<double> distance;  ///< the forward search's cost of every node it settled
+    NoPlan::Side ran_out = NoPlan::Side::Start;  ///< no chain: whose frontier ran out first
+    std::vector<Node> reach_goal;  ///< ran_out Target: every node with a chain to the goal
+  };
 
   const std::string& id(Node v) const { return scene.landmark(v.landmark()).id; }
 
@@ -97,38 +209,63 @@ struct Search {
     if (!store.result(e)->valid) split_weight[2 * e + 1] = kInfinity;
   }
 
-  /// The node path of the cheapest certified chain from `source` to `goal` (A*), or empty;
-  /// `distance` gets the cost of every node settled on the way (by Node::vertex()).
-  std::vector<Node> chain(Node source, Node goal, std::vector<double>& distance) {
+  /// The cheapest certified chain from `source` to `goal`, or a certificate that there is
+  /// none. A* decides the chain; before each edge A* evaluates afresh (every
+  /// kForwardEvaluationsPerTurn-th), the backward search gets one evaluation of its own, so
+  /// whichever side is the smaller runs out first and settles a no-plan, and the interleaving
+  /// depends on counts only, never on timing. The backward side only ever adds evaluations
+  /// (shared through the EdgeStore), and stops once it meets the forward side: the chain, its
+  /// ties and its legs are A*'s alone.
+  ChainResult chain(Node source, Node goal) {
     const std::size_t nodes = store.node_count();
+    ChainResult result;
+    result.distance.assign(vertex_points.size(), kInfinity);
     std::vector<Vertex> predecessor(vertex_points.size());
-    distance.assign(vertex_points.size(), kInfinity);
+    BackwardSearch backward(
+        store, in_edges, [this](std::size_t e) { evaluate_split(e); }, source, goal);
+    int forward_evaluations = 0;
+    const auto examine = [&](Vertex x) {
+      if (x == goal.vertex()) throw TargetReached{};
+      if (x < nodes) {
+        backward.forward_reached(Node::of_vertex(x));
+        return;
+      }
+      const std::size_t e = x - nodes;
+      if (!store.result(e) && forward_evaluations++ % kForwardEvaluationsPerTurn == 0)
+        for (int i = 0; i < kBackwardEvaluationsPerTurn && backward.state() == BackwardSearch::State::Running; ++i)
+          if (backward.step() == BackwardSearch::State::RanOut) throw GoalUnreachable{};
+      evaluate_split(e);
+      // A* reached the edge's source, and a valid edge leads on: the source reaches its end.
+      if (store.result(e)->valid) backward.forward_reached(store.edge(e).to);
+    };
     bool reached = false;
     try {
       boost::astar_search(
           graph, source.vertex(), DistanceToTarget(&vertex_points, goal.vertex()),
-          boost::visitor(LazyVisitor([this](std::size_t e) { evaluate_split(e); }, nodes, goal.vertex()))
+          boost::visitor(LazyVisitor(examine))
               .weight_map(boost::make_iterator_property_map(split_weight.begin(),
                                                             boost::get(boost::edge_index, graph)))
               .predecessor_map(boost::make_iterator_property_map(predecessor.begin(),
                                                                  boost::get(boost::vertex_index, graph)))
-              .distance_map(
-                  boost::make_iterator_property_map(distance.begin(), boost::get(boost::vertex_index, graph)))
+              .distance_map(boost::make_iterator_property_map(result.distance.begin(),
+                                                              boost::get(boost::vertex_index, graph)))
               .distance_inf(kInfinity));
     } catch (const TargetReached&) {
       reached = true;
+    } catch (const GoalUnreachable&) {
+      result.ran_out = NoPlan::Side::Target;
+      for (std::size_t v = 0; v < nodes; ++v)
+        if (backward.reaches_goal(Node::of_vertex(v))) result.reach_goal.push_back(Node::of_vertex(v));
     }
-    const bool found = reached && std::isfinite(distance[goal.vertex()]);
-    std::vector<Node> path;
-    if (found) {
+    if (reached && std::isfinite(result.distance[goal.vertex()])) {
       for (Vertex x = goal.vertex();; x = predecessor[x]) {
-        if (x < nodes) path.push_back(Node::of_vertex(x));
+        if (x < nodes) result.path.push_back(Node::of_vertex(x));
         if (x == source.vertex()) break;
       }
-      std::reverse(path.begin(), path.end());
+      std::reverse(result.path.begin(), result.path.end());
     }
-    distance.resize(nodes);
-    return path;
+    result.distance.resize(nodes);
+    return result;
   }
 
   /// A certified quick answer: the target node cannot be reached by any search when no
@@ -167,27 +304,54 @@ struct Search {
     return why;
   }
 
-  /// Why a search from the start to `goal` failed, `distance` being what it settled.
-  NoPlan no_chain(Node goal, const std::vector<double>& distance) const {
+  /// Why the search from the start to `goal` found no chain.
+  NoPlan no_chain(Node goal, const ChainResult& searched) {
     NoPlan why;
     why.target = id(goal);
+    // When the target's side ran out first, the start's own edges may not all be evaluated:
+    // whether it reaches any landmark at all (and so whether the launch region explains the
+    // no-plan) needs them, and they are few. When the start's side ran out they all are.
+    store.evaluate(store.out(Node::start()));
     bool start_links = false;
-    for (std::size_t e : store.out(Node::start()))
-      start_links = start_links || (store.result(e) && store.result(e)->valid);
+    for (std::size_t e : store.out(Node::start())) start_links = start_links || store.result(e)->valid;
     if (!start_links) {
       why.kind = NoPlan::Kind::StartReachesNoLandmark;
       why.count = static_cast<int>(store.out(Node::start()).size());
       return why;
     }
     why.kind = NoPlan::Kind::NoChainToTarget;
+    why.side = searched.ran_out;
+    if (why.side == NoPlan::Side::Target) return target_side_ran_out(why, goal, searched.reach_goal);
     std::optional<Node> closest;
     double closest_d = kInfinity;
     for (int i = 0; i < scene.landmark_count(); ++i) {
       const Node v = Node::landmark(i);
-      if (!std::isfinite(distance[v.vertex()])) continue;
+      if (!std::isfinite(searched.distance[v.vertex()])) continue;
       ++why.count;
       const double d = store.distance(v, goal);
       if (d < closest_d) closest_d = d, closest = v;
+    }
+    if (closest) why.nearest = id(*closest), why.nearest_m = closest_d;
+    return why;
+  }
+
+  /// The target's side ran out: `reach_goal` are all the nodes with a chain to `goal`. Names
+  /// the one nearest the start, or with none but the goal itself, the landmark nearest it.
+  NoPlan target_side_ran_out(NoPlan why, Node goal, const std::vector<Node>& reach_goal) const {
+    std::optional<Node> closest;
+    double closest_d = kInfinity;
+    for (Node v : reach_goal) {
+      if (v == goal || v.is_start()) continue;
+      ++why.count;
+      const double d = store.distance(v, Node::start());
+      if (d < closest_d) closest_d = d, closest = v;
+    }
+    if (!closest) {
+      for (int i = 0; i < scene.landmark_count(); ++i) {
+        const Node v = Node::landmark(i);
+        const double d = store.distance(v, goal);
+        if (v != goal && d < closest_d) closest_d = d, closest = v;
+      }
     }
     if (closest) why.nearest = id(*closest), why.nearest_m = closest_d;
     return why;
@@ -255,15 +419,15 @@ struct Search {
   /// One target: the cheapest certified chain from the start, and its legs.
   Plan single(Plan result) {
     const Node target = store.targets().front();
-    std::vector<double> distance;
-    const std::vector<Node> path = chain(Node::start(), target, distance);
-    record_edges(result);
-    if (path.empty()) {
-      NoPlan why = no_chain(target, distance);
+    const ChainResult searched = chain(Node::start(), target);
+    if (searched.path.empty()) {
+      NoPlan why = no_chain(target, searched);
+      record_edges(result);
       if (why.kind == NoPlan::Kind::StartReachesNoLandmark) add_launch_region(why, result);
       return no_plan(std::move(result), why);
     }
-    add_legs(path, result);
+    record_edges(result);
+    add_legs(searched.path, result);
     result.tour = {target.landmark()};
     record_edges(result);
     result.status = PlanStatus::Found;
@@ -278,16 +442,16 @@ struct Search {
     const auto stop = [&](int i) { return i == 0 ? Node::start() : store.targets()[i - 1]; };
     std::vector<std::vector<double>> cost(m + 1, std::vector<double>(m + 1, kInfinity));
     std::vector<std::vector<std::vector<Node>>> paths(m + 1, std::vector<std::vector<Node>>(m + 1));
-    std::vector<std::vector<double>> settled(m + 1);  // what each search from the start settled
+    std::vector<ChainResult> start_searches(m + 1);  // each search from the start
     for (int i = 0; i <= m; ++i) {
       for (int j = 1; j <= m; ++j) {
         if (j == i) continue;
         // With in_order only consecutive pairs matter.
         if (options.in_order && j != i + 1) continue;
-        std::vector<double> distance;
-        paths[i][j] = chain(stop(i), stop(j), distance);
-        if (!paths[i][j].empty()) cost[i][j] = distance[stop(j).vertex()];
-        if (i == 0) settled[j] = distance;
+        ChainResult searched = chain(stop(i), stop(j));
+        paths[i][j] = searched.path;
+        if (!paths[i][j].empty()) cost[i][j] = searched.distance[stop(j).vertex()];
+        if (i == 0) start_searches[j] = std::move(searched);
       }
     }
     std::vector<int> order;
@@ -314,7 +478,11 @@ struct Search {
       }
       bool from_start = false;
       for (int j = 1; j <= m; ++j) from_start = from_start || std::isfinite(cost[0][j]);
-      if (!from_start) return no_plan(std::move(result), no_chain(stop(1), settled[1]));
+      if (!from_start) {
+        NoPlan why = no_chain(stop(1), start_searches[1]);
+        record_edges(result);
+        return no_plan(std::move(result), why);
+      }
       if (options.in_order) {
         for (int j = 1, from = 0; j <= m; ++j) {
           if (!std::isfinite(cost[from][j])) {
@@ -326,8 +494,7 @@ struct Search {
             // from any other target (only on this failure, so the searches cost nothing else).
             for (int i = 0; i <= m && why.reached_from.empty(); ++i) {
               if (i == from || i == j) continue;
-              std::vector<double> distance;
-              if (!chain(stop(i), stop(j), distance).empty())
+              if (!chain(stop(i), stop(j)).path.empty())
                 why.reached_from = i == 0 ? std::string("the start") : id(stop(i));
             }
             record_edges(result);
@@ -386,8 +553,29 @@ std::string describe(const NoPlan& why) {
 }
 
 namespace {
+std::string metres(double d) { return std::to_string(static_cast<int>(std::round(d))); }
+
+/// NoChainToTarget: which side of the search ran out first, and what it settled.
+std::string describe_side(const NoPlan& why) {
+  if (why.side == NoPlan::Side::Start)
+    return "the start's side ran out first: " + std::to_string(why.count) +
+           " landmarks are reachable from the start, none links to the target" +
+           (why.nearest.empty()
+                ? std::string()
+                : " (the nearest reachable, " + why.nearest + ", is " + metres(why.nearest_m) + " m from it)");
+  if (why.count == 0)
+    return "the target's side ran out first: no landmark (nor the start) has a certified link to it" +
+           (why.nearest.empty()
+                ? std::string()
+                : " (the nearest landmark, " + why.nearest + ", is " + metres(why.nearest_m) + " m away)");
+  return "the target's side ran out first: " + std::to_string(why.count) +
+         " landmarks have a chain to the target, the start reaches none of them" +
+         (why.nearest.empty() ? std::string()
+                              : " (the nearest to the start, " + why.nearest + ", is " + metres(why.nearest_m) +
+                                    " m from it)");
+}
+
 std::string describe_search(const NoPlan& why) {
-  const auto metres = [](double d) { return std::to_string(static_cast<int>(std::round(d))); };
   switch (why.kind) {
     case NoPlan::Kind::TargetOutOfReach:
       return "the target " + why.target +
@@ -411,11 +599,7 @@ std::string describe_search(const NoPlan& why) {
       return reason + buf;
     }
     case NoPlan::Kind::NoChainToTarget:
-      return "no chain of certified links reaches the target " + why.target + ": " +
-             std::to_string(why.count) + " landmarks are reachable from the start, none links to the target" +
-             (why.nearest.empty() ? std::string()
-                                  : " (the nearest reachable, " + why.nearest + ", is " +
-                                        metres(why.nearest_m) + " m from it)");
+      return "no chain of certified links reaches the target " + why.target + ": " + describe_side(why);
     case NoPlan::Kind::TargetCutOff:
       return "no chain of certified links reaches the target " + why.target +
              ", from the start or from any other target";

@@ -119,12 +119,21 @@ struct NoPlan {
   enum class Kind {
     TargetOutOfReach,        ///< no candidate edge into `target` has a heading that may link
     StartReachesNoLandmark,  ///< the start lies in no candidate's BACKF (`count` candidates)
-    NoChainToTarget,         ///< `count` landmarks are reachable from the start, none links to `target`
+    NoChainToTarget,         ///< no chain to `target`; what `count` counts depends on `side`
     TargetCutOff,            ///< a tour: no chain reaches `target` from the start or another target
     MapOrderFails,           ///< in order: no chain from `from` (empty: the start) to `target`
     NoTourOrder,             ///< no order of the `count` targets is linked
   };
   Kind kind = Kind::NoChainToTarget;
+  /// NoChainToTarget: which frontier of the search ran out first, and so certified it.
+  enum class Side {
+    Start,   ///< the forward search: `count` landmarks are reachable from the start, none links
+             ///< to the target; `nearest` the reachable one nearest the target
+    Target,  ///< the backward search: `count` landmarks have a chain to the target, the start
+             ///< reaches none of them; `nearest` the one of them nearest the start (none: the
+             ///< landmark nearest the target)
+  };
+  Side side = Side::Start;
   std::string target;  ///< the target's id
   std::string from;    ///< MapOrderFails: the failing pair's first target (empty: the start)
   /// MapOrderFails: where a chain into `target` starts outside the map's order ("the start"
@@ -132,7 +141,7 @@ struct NoPlan {
   std::string reached_from;
   int count = 0;        ///< see Kind
   std::string nearest;  ///< TargetOutOfReach: the landmark nearest the target; NoChainToTarget:
-                        ///< the reachable landmark nearest it (empty: none)
+                        ///< see Side (empty: none)
   double nearest_m = 0;
   /// StartReachesNoLandmark: whether the launch region was computed, and its point nearest
   /// the start (distance, compass heading from the start) if it has one.
