@@ -22,6 +22,7 @@ endfunction()
 # The slow tests (5 s or more on 2 cores), per executable: the full suite runs them all.
 set(REVISIT_SLOW_test_planning
   "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*")
+set(REVISIT_SLOW_test_noplan "NoPlanCertificate.TheTargetsSideRunsOutFirstWithFarFewer*:NoPlanCertificate.OneThread*")
 set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*")
 set(REVISIT_SLOW_test_miss "MissRate.*:Recovery.*:MissCli.*")
 set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*")

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -32,11 +31,11 @@ Plan plan_with(const Map& m, int threads, bool full_graph = false) {
 /// A 40-landmark field at the paper's density whose target is walled in by 16 landmarks
 /// 6 m around it (the paper's 2–15 m sonar): no certified link reaches the target, while the
 /// start reaches most of the field.
-Map walled_field() {
-  const char* n = std::getenv("N");
-  const char* w = std::getenv("W");
-  return testing::walled_target(testing::field_map(n ? std::atoi(n) : 40, 3), w ? std::atoi(w) : 16, 6);
-}
+Map walled_field() { return testing::walled_target(testing::field_map(40, 3), 16, 6); }
+
+/// A smaller one, quicker to plan: 20 landmarks, the target walled in by 6 landmarks 0.7 m
+/// around it.
+Map small_walled_field() { return testing::walled_target(testing::field_map(20, 3), 6, 0.7); }
 
 /// The edges a forward search alone evaluates before it can certify a no-plan: every
 /// candidate edge out of every node reachable from the start (the full graph's valid edges
@@ -93,6 +92,23 @@ TEST(NoPlanCertificate, TheTargetsSideRunsOutFirstWithFarFewerEdgesThanTheForwar
   }
 }
 
+TEST(NoPlanCertificate, TheReasonSaysTheTargetsSideRanOutAndNamesTheLandmarkNearestTheTarget) {
+  const Map m = small_walled_field();
+  const Plan p = plan_with(m, 2);
+  ASSERT_EQ(p.status, PlanStatus::NoPlan);
+  ASSERT_TRUE(p.why.has_value());
+  EXPECT_EQ(p.why->kind, NoPlan::Kind::NoChainToTarget) << p.reason;
+  EXPECT_EQ(p.why->side, NoPlan::Side::Target) << p.reason;
+  EXPECT_EQ(p.why->count, 0);
+  EXPECT_EQ(p.why->nearest.substr(0, 1), "W") << "a wall landmark, 0.7 m from the target";
+  EXPECT_NEAR(p.why->nearest_m, 0.7, 1e-9);
+  EXPECT_EQ(p.reason, describe(*p.why));
+  EXPECT_NE(
+      p.reason.find("the target's side ran out first: no landmark (nor the start) has a certified link"),
+      std::string::npos)
+      << p.reason;
+}
+
 TEST(NoPlanCertificate, TheStartsSideRunsOutFirstWhenTheStartsIslandIsSmall) {
   // The default field, with the start far away next to one landmark A of its own: the start
   // reaches A, and A reaches nothing, long before the target's side (every node has a
@@ -116,10 +132,13 @@ TEST(NoPlanCertificate, TheStartsSideRunsOutFirstWhenTheStartsIslandIsSmall) {
 TEST(NoPlanCertificate, OneThreadGivesTheSameNoPlanAsTwo) {
   // The two sides take turns by counts of evaluations, never by time: the same edges are
   // evaluated and the same side runs out, whatever the thread count.
-  const Map m = walled_field();
+  const Map m = small_walled_field();
   const Plan one = plan_with(m, 1), two = plan_with(m, 2);
   ASSERT_EQ(one.status, PlanStatus::NoPlan);
   ASSERT_EQ(two.status, PlanStatus::NoPlan);
+  ASSERT_TRUE(two.why.has_value());
+  EXPECT_EQ(two.why->side, NoPlan::Side::Target) << two.reason;
+  std::printf("%s (%d edges evaluated)\n", two.reason.c_str(), two.evaluated_edges);
   EXPECT_EQ(one.reason, two.reason);
   EXPECT_EQ(one.evaluated_edges, two.evaluated_edges);
   ASSERT_EQ(one.edges.size(), two.edges.size());

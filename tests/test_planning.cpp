@@ -259,6 +259,19 @@ std::vector<double> cheapest_from_start(const std::vector<Vec2>& points,
   return g;
 }
 
+/// Per node (the start 0, landmark i at i + 1): whether a chain of valid edges of a full graph
+/// leads from it to the target (the last node).
+std::vector<bool> reaches_target(std::size_t nodes, const std::vector<EdgeResult>& edges) {
+  std::vector<bool> reaches(nodes, false);
+  reaches.back() = true;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const EdgeResult& e : edges)
+      if (e.valid && reaches[e.to + 1] && !reaches[e.from + 1]) reaches[e.from + 1] = grew = true;
+  }
+  return reaches;
+}
+
 TEST(Planner, AnImagingSonarsEdgesAreTheSameOnOneAndTwoThreads) {
   // With a 130° / 100 m sonar an edge that fails takes a tenth of a second or more, so the
   // search shares its headings out between the two workers' Scenes (and their shared
@@ -284,7 +297,7 @@ TEST(Planner, AnImagingSonarsEdgesAreTheSameOnOneAndTwoThreads) {
   }
 }
 
-TEST(Planner, LazySearchEvaluatesOnlyEdgesACheapestChainMayUseForTheSameCost) {
+TEST(Planner, LazySearchEvaluatesOnlyEdgesOneOfItsSidesNeedsForTheSameCost) {
   // 200 point landmarks at the paper's density; one Scene, so the full graph reuses the
   // slices the lazy search computed (the edges themselves are evaluated again).
   const Map m = testing::field_map(200, 7);
@@ -300,19 +313,29 @@ TEST(Planner, LazySearchEvaluatesOnlyEdgesACheapestChainMayUseForTheSameCost) {
   EXPECT_EQ(lazy.candidate_edges, full.candidate_edges);
   EXPECT_LT(3 * lazy.evaluated_edges, full.evaluated_edges);
   EXPECT_NEAR(lazy.cost_m, full.cost_m, 1e-9 * full.cost_m);
-  // An edge is evaluated only when the search reaches it: g(u) + |uv| + |vt| (the cheapest
-  // chain to its source, the edge, the straight line on to the target) is at most the plan's
-  // cost. Nothing the search evaluates could be left out without the risk of a dearer plan.
+  // A* evaluates an edge only when it reaches it: g(u) + |uv| + |vt| (the cheapest chain to
+  // its source, the edge, the straight line on to the target) is at most the plan's cost.
+  // Nothing A* evaluates could be left out without the risk of a dearer plan. The backward
+  // search (issue #32) adds at most one evaluation per A* evaluation, each of an edge into a
+  // node with a chain to the target, until it meets A*.
   std::vector<Vec2> points{centroid(m.start.shape)};
   for (int i = 0; i < scene.landmark_count(); ++i) points.push_back(centroid(scene.landmark(i).shape));
   const std::vector<double> g = cheapest_from_start(points, full.edges);
+  const std::vector<bool> to_target = reaches_target(points.size(), full.edges);
   const Vec2 t = points.back();
   EXPECT_NEAR(g.back(), full.cost_m, 1e-9 * full.cost_m);
+  int within_bound = 0, backward_only = 0;
   for (const EdgeResult& e : lazy.edges) {
     const Vec2 u = points[e.from + 1], v = points[e.to + 1];
     const double f = g[e.from + 1] + std::hypot(u.x - v.x, u.y - v.y) + std::hypot(v.x - t.x, v.y - t.y);
-    EXPECT_LE(f, full.cost_m * (1 + 1e-9)) << e.from << " -> " << e.to << " was evaluated";
+    if (f <= full.cost_m * (1 + 1e-9)) {
+      ++within_bound;
+      continue;
+    }
+    ++backward_only;
+    EXPECT_TRUE(to_target[e.to + 1]) << e.from << " -> " << e.to << " was evaluated";
   }
+  EXPECT_LE(backward_only, within_bound);
   // Every edge the lazy search evaluated has the same verdict in the full graph.
   for (const EdgeResult& e : lazy.edges) {
     const auto same = std::find_if(full.edges.begin(), full.edges.end(),
@@ -320,9 +343,12 @@ TEST(Planner, LazySearchEvaluatesOnlyEdgesACheapestChainMayUseForTheSameCost) {
     ASSERT_NE(same, full.edges.end());
     EXPECT_EQ(same->valid, e.valid) << e.from << " -> " << e.to;
   }
-  std::printf("200 landmarks: lazy %d, full graph %d of %d edges evaluated; cost %.1f m over %zu legs\n",
-              lazy.evaluated_edges, full.evaluated_edges, full.candidate_edges, lazy.cost_m,
-              lazy.legs.size());
+  std::printf(
+      "200 landmarks: lazy %d (%d outside A*'s bound), full graph %d of %d edges evaluated; cost %.1f m over "
+      "%zu "
+      "legs\n",
+      lazy.evaluated_edges, backward_only, full.evaluated_edges, full.candidate_edges, lazy.cost_m,
+      lazy.legs.size());
 }
 
 /// A map file for the revisit executable: the generated field, positions to the last bit.

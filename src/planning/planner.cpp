@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <optional>
 #include <queue>
@@ -24,14 +23,6 @@ namespace revisit::planning {
 namespace {
 
 using namespace detail;
-
-// MEASURING ONLY (to be fixed): the interleaving of the two sides of a chain search.
-int turn_setting(const char* name) {
-  const char* v = std::getenv(name);
-  return v ? std::max(1, std::atoi(v)) : 1;
-}
-const int kForwardEvaluationsPerTurn = turn_setting("REVISIT_FORWARD_PER_TURN");
-const int kBackwardEvaluationsPerTurn = turn_setting("REVISIT_BACKWARD_PER_TURN");
 
 struct TargetReached {};
 /// Ends the forward search once the backward one has proved the goal unreachable.
@@ -109,7 +100,8 @@ class BackwardSearch {
       }
       frontier_.pop();
       evaluate_(e);
-      if (store_.result(e)->valid) settle(edge.from, cost_[edge.to.vertex()] + store_.distance(edge.from, edge.to));
+      if (store_.result(e)->valid)
+        settle(edge.from, cost_[edge.to.vertex()] + store_.distance(edge.from, edge.to));
     }
     return state_;
   }
@@ -192,10 +184,10 @@ struct Search {
   /// What a chain search found: the cheapest certified chain, or which side proved there is
   /// none.
   struct ChainResult {
-    std::vector<Node> path;        ///< the chain's nodes, source to goal; empty: no chain
-    std::vector<double> distance;  ///< the forward search's cost of every node it settled
+    std::vector<Node> path;                      ///< the chain's nodes, source to goal; empty: no chain
+    std::vector<double> distance;                ///< the forward search's cost of every node it settled
     NoPlan::Side ran_out = NoPlan::Side::Start;  ///< no chain: whose frontier ran out first
-    std::vector<Node> reach_goal;  ///< ran_out Target: every node with a chain to the goal
+    std::vector<Node> reach_goal;                ///< ran_out Target: every node with a chain to the goal
   };
 
   const std::string& id(Node v) const { return scene.landmark(v.landmark()).id; }
@@ -210,12 +202,17 @@ struct Search {
   }
 
   /// The cheapest certified chain from `source` to `goal`, or a certificate that there is
-  /// none. A* decides the chain; before each edge A* evaluates afresh (every
-  /// kForwardEvaluationsPerTurn-th), the backward search gets one evaluation of its own, so
-  /// whichever side is the smaller runs out first and settles a no-plan, and the interleaving
-  /// depends on counts only, never on timing. The backward side only ever adds evaluations
-  /// (shared through the EdgeStore), and stops once it meets the forward side: the chain, its
-  /// ties and its legs are A*'s alone.
+  /// none. A* decides the chain; before each edge A* evaluates afresh, the backward search
+  /// gets one fresh evaluation of its own, so whichever side is the smaller runs out first and
+  /// settles a no-plan, and the turns depend on counts only, never on timing (the same edges
+  /// whatever the thread count). One for one: not knowing which side will run out first, a
+  /// ratio r of backward to forward evaluations costs up to (1 + r) times the forward side's
+  /// own work or (1 + 1/r) times the backward side's, and r = 1 bounds both by 2 (measured on
+  /// the walled-in imaging field of 100 landmarks, BM_ImagingFieldNoPlan: 215 edges one for
+  /// one, 299 with one backward evaluation per two of A*'s, 171 with two per one; the plan on
+  /// that field, BM_ImagingField: 286, 278 and 286 edges, against A*'s 268 alone). The backward
+  /// side only ever adds evaluations (shared through the EdgeStore), and stops once it meets
+  /// the forward side: the chain, its ties and its legs are A*'s alone.
   ChainResult chain(Node source, Node goal) {
     const std::size_t nodes = store.node_count();
     ChainResult result;
@@ -223,7 +220,6 @@ struct Search {
     std::vector<Vertex> predecessor(vertex_points.size());
     BackwardSearch backward(
         store, in_edges, [this](std::size_t e) { evaluate_split(e); }, source, goal);
-    int forward_evaluations = 0;
     const auto examine = [&](Vertex x) {
       if (x == goal.vertex()) throw TargetReached{};
       if (x < nodes) {
@@ -231,25 +227,24 @@ struct Search {
         return;
       }
       const std::size_t e = x - nodes;
-      if (!store.result(e) && forward_evaluations++ % kForwardEvaluationsPerTurn == 0)
-        for (int i = 0; i < kBackwardEvaluationsPerTurn && backward.state() == BackwardSearch::State::Running; ++i)
-          if (backward.step() == BackwardSearch::State::RanOut) throw GoalUnreachable{};
+      if (!store.result(e) && backward.state() == BackwardSearch::State::Running &&
+          backward.step() == BackwardSearch::State::RanOut)
+        throw GoalUnreachable{};
       evaluate_split(e);
       // A* reached the edge's source, and a valid edge leads on: the source reaches its end.
       if (store.result(e)->valid) backward.forward_reached(store.edge(e).to);
     };
     bool reached = false;
     try {
-      boost::astar_search(
-          graph, source.vertex(), DistanceToTarget(&vertex_points, goal.vertex()),
-          boost::visitor(LazyVisitor(examine))
-              .weight_map(boost::make_iterator_property_map(split_weight.begin(),
-                                                            boost::get(boost::edge_index, graph)))
-              .predecessor_map(boost::make_iterator_property_map(predecessor.begin(),
-                                                                 boost::get(boost::vertex_index, graph)))
-              .distance_map(boost::make_iterator_property_map(result.distance.begin(),
-                                                              boost::get(boost::vertex_index, graph)))
-              .distance_inf(kInfinity));
+      boost::astar_search(graph, source.vertex(), DistanceToTarget(&vertex_points, goal.vertex()),
+                          boost::visitor(LazyVisitor(examine))
+                              .weight_map(boost::make_iterator_property_map(
+                                  split_weight.begin(), boost::get(boost::edge_index, graph)))
+                              .predecessor_map(boost::make_iterator_property_map(
+                                  predecessor.begin(), boost::get(boost::vertex_index, graph)))
+                              .distance_map(boost::make_iterator_property_map(
+                                  result.distance.begin(), boost::get(boost::vertex_index, graph)))
+                              .distance_inf(kInfinity));
     } catch (const TargetReached&) {
       reached = true;
     } catch (const GoalUnreachable&) {
@@ -560,9 +555,9 @@ std::string describe_side(const NoPlan& why) {
   if (why.side == NoPlan::Side::Start)
     return "the start's side ran out first: " + std::to_string(why.count) +
            " landmarks are reachable from the start, none links to the target" +
-           (why.nearest.empty()
-                ? std::string()
-                : " (the nearest reachable, " + why.nearest + ", is " + metres(why.nearest_m) + " m from it)");
+           (why.nearest.empty() ? std::string()
+                                : " (the nearest reachable, " + why.nearest + ", is " +
+                                      metres(why.nearest_m) + " m from it)");
   if (why.count == 0)
     return "the target's side ran out first: no landmark (nor the start) has a certified link to it" +
            (why.nearest.empty()
@@ -571,8 +566,8 @@ std::string describe_side(const NoPlan& why) {
   return "the target's side ran out first: " + std::to_string(why.count) +
          " landmarks have a chain to the target, the start reaches none of them" +
          (why.nearest.empty() ? std::string()
-                              : " (the nearest to the start, " + why.nearest + ", is " + metres(why.nearest_m) +
-                                    " m from it)");
+                              : " (the nearest to the start, " + why.nearest + ", is " +
+                                    metres(why.nearest_m) + " m from it)");
 }
 
 std::string describe_search(const NoPlan& why) {
