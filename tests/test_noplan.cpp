@@ -109,6 +109,30 @@ TEST(NoPlanCertificate, TheReasonSaysTheTargetsSideRanOutAndNamesTheLandmarkNear
       << p.reason;
 }
 
+TEST(NoPlanCertificate, TheTargetsSideCountsTheLandmarksWithAChainToTheTarget) {
+  // The default field, with the target moved 155 m south of it onto an island of two
+  // landmarks that link to it: nothing in the field links to the island, and the backward
+  // side has settled the island long before A* has been through the field.
+  Map m = io::read_map(kSource + "/maps/default.json");
+  m.target().shape = {{30, -150}};
+  m.landmarks.push_back({"I1", {{30, -140}}, 0});
+  m.landmarks.push_back({"I2", {{40, -135}}, 0});
+  const Plan p = plan_with(m, 2);
+  ASSERT_EQ(p.status, PlanStatus::NoPlan);
+  ASSERT_TRUE(p.why.has_value());
+  EXPECT_EQ(p.why->kind, NoPlan::Kind::NoChainToTarget) << p.reason;
+  EXPECT_EQ(p.why->side, NoPlan::Side::Target) << p.reason;
+  EXPECT_EQ(p.why->count, 2) << p.reason;
+  EXPECT_EQ(p.why->nearest, "I2") << "of the two, the one nearest the start";
+  EXPECT_NE(
+      p.reason.find("the target's side ran out first: 2 landmarks have a chain to the target, the start "
+                    "reaches none of them (the nearest to the start, I2, is 253 m from it)"),
+      std::string::npos)
+      << p.reason;
+  // A* alone would have evaluated the out-edges of all 21 field landmarks and the start.
+  EXPECT_LT(p.evaluated_edges, p.candidate_edges / 3);
+}
+
 TEST(NoPlanCertificate, TheStartsSideRunsOutFirstWhenTheStartsIslandIsSmall) {
   // The default field, with the start far away next to one landmark A of its own: the start
   // reaches A, and A reaches nothing, long before the target's side (every node has a
@@ -124,7 +148,7 @@ TEST(NoPlanCertificate, TheStartsSideRunsOutFirstWhenTheStartsIslandIsSmall) {
   EXPECT_EQ(p.why->count, 1) << "the start reaches A alone";
   EXPECT_EQ(p.why->nearest, "A");
   EXPECT_EQ(p.reason, describe(*p.why));
-  EXPECT_NE(p.reason.find("the start's side ran out first: 1 landmarks are reachable from the start"),
+  EXPECT_NE(p.reason.find("the start's side ran out first: 1 landmark is reachable from the start"),
             std::string::npos)
       << p.reason;
 }

@@ -553,8 +553,9 @@ std::string metres(double d) { return std::to_string(static_cast<int>(std::round
 /// NoChainToTarget: which side of the search ran out first, and what it settled.
 std::string describe_side(const NoPlan& why) {
   if (why.side == NoPlan::Side::Start)
-    return "the start's side ran out first: " + std::to_string(why.count) +
-           " landmarks are reachable from the start, none links to the target" +
+    return "the start's side ran out first: " +
+           (why.count == 1 ? std::string("1 landmark is") : std::to_string(why.count) + " landmarks are") +
+           " reachable from the start, none links to the target" +
            (why.nearest.empty() ? std::string()
                                 : " (the nearest reachable, " + why.nearest + ", is " +
                                       metres(why.nearest_m) + " m from it)");
@@ -563,8 +564,9 @@ std::string describe_side(const NoPlan& why) {
            (why.nearest.empty()
                 ? std::string()
                 : " (the nearest landmark, " + why.nearest + ", is " + metres(why.nearest_m) + " m away)");
-  return "the target's side ran out first: " + std::to_string(why.count) +
-         " landmarks have a chain to the target, the start reaches none of them" +
+  return "the target's side ran out first: " +
+         (why.count == 1 ? std::string("1 landmark has") : std::to_string(why.count) + " landmarks have") +
+         " a chain to the target, the start reaches none of them" +
          (why.nearest.empty() ? std::string()
                               : " (the nearest to the start, " + why.nearest + ", is " +
                                     metres(why.nearest_m) + " m from it)");
