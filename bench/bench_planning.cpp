@@ -39,6 +39,10 @@ void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) 
   state.counters["cost_m"] = p.cost_m;
   state.counters["edges_evaluated"] = p.evaluated_edges;
   state.counters["peak_rss_MB"] = peak_rss_mb();
+  // Which side of the search certified a no-plan (issue #32).
+  if (p.why && p.why->kind == planning::NoPlan::Kind::NoChainToTarget)
+    state.SetLabel(p.why->side == planning::NoPlan::Side::Target ? "the target's side ran out"
+                                                                 : "the start's side ran out");
 }
 
 void BM_DefaultMap(benchmark::State& state) {
