@@ -411,16 +411,21 @@ struct Search {
     }
   }
 
+  /// The no-plan of the search from the start to `goal`: its reason (which may evaluate the
+  /// start's own edges), every edge evaluated, and with `launch` (one target) the launch region
+  /// when the start reaches no landmark.
+  Plan no_chain_plan(Plan result, Node goal, const ChainResult& searched, bool launch) {
+    NoPlan why = no_chain(goal, searched);
+    record_edges(result);
+    if (launch && why.kind == NoPlan::Kind::StartReachesNoLandmark) add_launch_region(why, result);
+    return no_plan(std::move(result), why);
+  }
+
   /// One target: the cheapest certified chain from the start, and its legs.
   Plan single(Plan result) {
     const Node target = store.targets().front();
     const ChainResult searched = chain(Node::start(), target);
-    if (searched.path.empty()) {
-      NoPlan why = no_chain(target, searched);
-      record_edges(result);
-      if (why.kind == NoPlan::Kind::StartReachesNoLandmark) add_launch_region(why, result);
-      return no_plan(std::move(result), why);
-    }
+    if (searched.path.empty()) return no_chain_plan(std::move(result), target, searched, true);
     record_edges(result);
     add_legs(searched.path, result);
     result.tour = {target.landmark()};
@@ -473,11 +478,7 @@ struct Search {
       }
       bool from_start = false;
       for (int j = 1; j <= m; ++j) from_start = from_start || std::isfinite(cost[0][j]);
-      if (!from_start) {
-        NoPlan why = no_chain(stop(1), start_searches[1]);
-        record_edges(result);
-        return no_plan(std::move(result), why);
-      }
+      if (!from_start) return no_chain_plan(std::move(result), stop(1), start_searches[1], false);
       if (options.in_order) {
         for (int j = 1, from = 0; j <= m; ++j) {
           if (!std::isfinite(cost[from][j])) {
