@@ -40,6 +40,10 @@ void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) 
   state.counters["cost_m"] = p.cost_m;
   state.counters["edges_evaluated"] = p.evaluated_edges;
   state.counters["peak_rss_MB"] = peak_rss_mb();
+  // Which side of the search certified a no-plan (issue #32).
+  if (p.why && p.why->kind == planning::NoPlan::Kind::NoChainToTarget)
+    state.SetLabel(p.why->side == planning::NoPlan::Side::Target ? "the target's side ran out"
+                                                                 : "the start's side ran out");
 }
 
 void BM_DefaultMap(benchmark::State& state) {
@@ -67,6 +71,18 @@ void BM_ImagingField(benchmark::State& state) {
       motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_ImagingField)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
+
+// Issue #32: the same field with its target walled in by 16 landmarks 8 m around it, so that no
+// certified link reaches it: a certified no-plan, to be compared with BM_ImagingField (the
+// plan on the field with a reachable target). Forward alone, A* has to evaluate every edge
+// reachable from the start to prove it.
+void BM_ImagingFieldNoPlan(benchmark::State& state) {
+  run(state,
+      testing::walled_target(testing::field_map(testing::imaging_field(static_cast<int>(state.range(0))), 42),
+                             16, 8),
+      motion::DepartureMethod::SeeWhileLeaving);
+}
+BENCHMARK(BM_ImagingFieldNoPlan)->Arg(100)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The launch region (issue #32): where a plan exists from, against the plans above.
 void run_launch(benchmark::State& state, const Map& m) {
