@@ -62,9 +62,11 @@ function(revisit_target_options target)
 endfunction()
 
 # ---- core: kernel types, Error, Certainty, InOut, the parsed Map --------------------------
-# src/io/user_file.cpp (namespace revisit::io) lives here: every reader, in every library and
-# in the fuzz targets, opens user files through it, and it needs nothing but POSIX.
-add_library(revisit_core STATIC src/core/map.cpp src/core/plain_geometry.cpp src/core/time_limit.cpp src/io/user_file.cpp)
+# src/io/files/ (namespace revisit::io::files: user files read, outputs written) lives here:
+# every reader, in every library and in the fuzz targets, opens user files through it, every
+# command writes through its OutputDir, and it needs nothing but POSIX.
+add_library(revisit_core STATIC src/core/map.cpp src/core/plain_geometry.cpp src/core/time_limit.cpp
+  src/io/files/user_file.cpp src/io/files/output.cpp)
 # revisit/core/version.h, from project(VERSION): one owner of the version number.
 configure_file(include/revisit/core/version.h.in ${PROJECT_BINARY_DIR}/include/revisit/core/version.h @ONLY)
 target_include_directories(revisit_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -136,17 +138,17 @@ add_library(revisit_check STATIC
 target_link_libraries(revisit_check PUBLIC revisit_motion revisit_interval)
 revisit_target_options(revisit_check)
 
-# ---- plan_file: plan.json written and read, in plain values (io/plan_file.h; no CGAL inside)
-add_library(revisit_plan_file STATIC src/io/plan_file.cpp)
+# ---- plan_file: plan.json written and read, in plain values (io/plan/plan_file.h; no CGAL inside)
+add_library(revisit_plan_file STATIC src/io/plan/plan_file.cpp)
 target_link_libraries(revisit_plan_file PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
 revisit_target_options(revisit_plan_file)
 
-# ---- import: CSV points and GeoJSON areas of other tools, made into map text (io/import.h;
-# no CGAL inside: the map reader, in revisit_io, judges the text)
+# ---- import: CSV points and GeoJSON areas of other tools, made into map text (io/import/import.h;
+# no CGAL inside: the map reader, revisit_map, judges the text)
 add_library(revisit_import STATIC
-  src/io/csv_points.cpp
-  src/io/geojson_areas.cpp
-  src/io/imported_map.cpp)
+  src/io/import/csv_points.cpp
+  src/io/import/geojson_areas.cpp
+  src/io/import/imported_map.cpp)
 target_link_libraries(revisit_import PUBLIC revisit_core PRIVATE nlohmann_json::nlohmann_json)
 revisit_target_options(revisit_import)
 
@@ -159,29 +161,37 @@ add_library(revisit_sim STATIC
 target_link_libraries(revisit_sim PUBLIC revisit_core revisit_plan_file)
 revisit_target_options(revisit_sim)
 
-# ---- io: map reader, GeoJSON and SVG writers, atomic outputs, unit conversions -------------
-set(REVISIT_IO_SOURCES
-  src/io/map_reader.cpp
-  src/io/map_json.cpp
-  src/io/feature_reader.cpp
-  src/io/exact_predicates.cpp
-  src/io/geojson.cpp
-  src/io/svg.cpp
-  src/io/output.cpp
-  src/io/figures.cpp
-  src/io/geo.cpp)
-add_library(revisit_io STATIC ${REVISIT_IO_SOURCES})
-target_link_libraries(revisit_io PUBLIC revisit_core
-  PRIVATE revisit_geometry nlohmann_json::nlohmann_json PkgConfig::GEOGRAPHICLIB)
-revisit_target_options(revisit_io)
+# ---- geodesy: local ENU metres <-> WGS-84 through GeographicLib (io/geodesy; no CGAL) ------
+add_library(revisit_geodesy STATIC src/io/geodesy/geo.cpp)
+target_link_libraries(revisit_geodesy PUBLIC revisit_core PRIVATE PkgConfig::GEOGRAPHICLIB)
+revisit_target_options(revisit_geodesy)
+
+# ---- map: the map reader (io/map: the schema, its feature kit, the JSON DOM builder, exact
+# predicates) ---------------------------------------------------------------------------------
+add_library(revisit_map STATIC
+  src/io/map/map_reader.cpp
+  src/io/map/map_json.cpp
+  src/io/map/feature_reader.cpp
+  src/io/map/exact_predicates.cpp)
+target_link_libraries(revisit_map PUBLIC revisit_core
+  PRIVATE revisit_geodesy revisit_geometry nlohmann_json::nlohmann_json)
+revisit_target_options(revisit_map)
+
+# ---- layers: GeoJSON layers, SVG figures and the pieces they are drawn with (io/layers) -----
+add_library(revisit_layers STATIC
+  src/io/layers/geojson.cpp
+  src/io/layers/svg.cpp
+  src/io/layers/figures.cpp)
+target_link_libraries(revisit_layers PUBLIC revisit_core PRIVATE revisit_geodesy nlohmann_json::nlohmann_json)
+revisit_target_options(revisit_layers)
 
 # ---- chart: S-57 ENC cells through GDAL/OGR (no CGAL inside) --------------------------------
-add_library(revisit_chart STATIC src/io/chart.cpp)
+add_library(revisit_chart STATIC src/io/import/chart.cpp)
 target_link_libraries(revisit_chart PUBLIC revisit_core PRIVATE GDAL::GDAL)
 revisit_target_options(revisit_chart)
 
 # ---- mission: plans out as vehicle missions (MOOS-IvP behaviours, operator sheet; no CGAL) --
-add_library(revisit_mission STATIC src/io/moos.cpp)
+add_library(revisit_mission STATIC src/io/mission/moos.cpp)
 target_link_libraries(revisit_mission PUBLIC revisit_plan_file revisit_sim PRIVATE PkgConfig::GEOGRAPHICLIB)
 revisit_target_options(revisit_mission)
 
@@ -190,7 +200,7 @@ revisit_target_options(revisit_mission)
 # as revisit::revisit.
 add_library(revisit_api STATIC src/api/revisit.cpp src/api/outputs.cpp src/api/chart.cpp)
 target_link_libraries(revisit_api PUBLIC revisit_core revisit_plan_file
-  PRIVATE revisit_planning revisit_io revisit_sim revisit_mission revisit_chart revisit_import)
+  PRIVATE revisit_planning revisit_map revisit_layers revisit_geodesy revisit_sim revisit_mission revisit_chart revisit_import)
 # revisit_viewer (viz/CMakeLists.txt) is linked below, once it is defined: the front door's
 # html_page.
 set_target_properties(revisit_api PROPERTIES EXPORT_NAME revisit)
@@ -214,7 +224,7 @@ set(REVISIT_CLI_SOURCES
   src/cli/cmd_simulate.cpp
   src/cli/cmd_campaign.cpp)
 add_executable(revisit ${REVISIT_CLI_SOURCES})
-target_link_libraries(revisit PRIVATE revisit_api revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_io revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
+target_link_libraries(revisit PRIVATE revisit_api revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_map revisit_layers revisit_geodesy revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
 revisit_target_options(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
 add_subdirectory(viz)
@@ -227,7 +237,7 @@ target_link_libraries(revisit_api PRIVATE revisit_viewer)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(REVISIT_API_LIBRARIES revisit_api revisit_core revisit_plan_file revisit_planning revisit_motion
-    revisit_registration revisit_sensor revisit_geometry revisit_io revisit_sim revisit_mission
+    revisit_registration revisit_sensor revisit_geometry revisit_map revisit_layers revisit_geodesy revisit_sim revisit_mission
     revisit_chart revisit_import revisit_viewer)
 install(TARGETS revisit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${REVISIT_API_LIBRARIES} EXPORT revisitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -236,7 +246,7 @@ install(FILES include/revisit/core/certainty.h include/revisit/core/error.h incl
               include/revisit/core/plain_polygon.h include/revisit/core/sided.h
               include/revisit/core/time_limit.h ${PROJECT_BINARY_DIR}/include/revisit/core/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit/core)
-install(FILES include/revisit/io/plan_file.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit/io)
+install(FILES include/revisit/io/plan/plan_file.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/revisit/io/plan)
 set(REVISIT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/revisit)
 install(EXPORT revisitTargets NAMESPACE revisit:: DESTINATION ${REVISIT_CMAKE_DIR})
 configure_package_config_file(src/api/revisitConfig.cmake.in ${PROJECT_BINARY_DIR}/revisitConfig.cmake

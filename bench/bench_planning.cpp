@@ -8,7 +8,7 @@
 #include <sys/resource.h>
 
 #include "field_map.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/map/map_reader.h"
 #include "revisit/planning/planner.h"
 
 namespace revisit {
@@ -42,20 +42,21 @@ void run(benchmark::State& state, const Map& m, motion::DepartureMethod method) 
 }
 
 void BM_DefaultMap(benchmark::State& state) {
-  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/default.json"),
+  run(state, io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json"),
       state.range(0) == 2 ? motion::DepartureMethod::TurnOnTheSpot
                           : motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_DefaultMap)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_KeyWest(benchmark::State& state) {
-  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest.json"), motion::DepartureMethod::SeeWhileLeaving);
+  run(state, io::map::read_map(REVISIT_SOURCE_DIR "/maps/keywest.json"),
+      motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_KeyWest)->Iterations(1)->Unit(benchmark::kSecond);
 
 // The same chart with a 130°-wide, 1–100 m imaging sonar.
 void BM_KeyWestImaging(benchmark::State& state) {
-  run(state, io::read_map(REVISIT_SOURCE_DIR "/maps/keywest-imaging.json"),
+  run(state, io::map::read_map(REVISIT_SOURCE_DIR "/maps/keywest-imaging.json"),
       motion::DepartureMethod::SeeWhileLeaving);
 }
 BENCHMARK(BM_KeyWestImaging)->Iterations(1)->Unit(benchmark::kSecond);

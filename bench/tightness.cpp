@@ -15,8 +15,8 @@
 #include <string>
 
 #include "revisit/core/error.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/sim/tightness.h"
 
 namespace {
@@ -51,8 +51,8 @@ int main(int argc, char** argv) {
       return usage();
   }
   try {
-    const revisit::Map map = revisit::io::read_map(argv[1]);
-    const revisit::io::PlanFile plan = revisit::io::read_plan(argv[2], map);
+    const revisit::Map map = revisit::io::map::read_map(argv[1]);
+    const revisit::io::plan::PlanFile plan = revisit::io::plan::read_plan(argv[2], map);
     if (!plan.found) {
       std::cerr << argv[2] << ": no plan (" << plan.reason << ")\n";
       return 1;
@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
       failing += t.certified_failing;
       certified += t.certified_samples;
       std::printf("| %s → %s | %.2f m² | %.2f ± %.2f m² | %.2f |\n",
-                  revisit::io::node_name(map, plan.legs[leg].from).c_str(),
-                  revisit::io::node_name(map, plan.legs[leg].to).c_str(), t.certified_m2, t.true_m2,
+                  revisit::io::plan::node_name(map, plan.legs[leg].from).c_str(),
+                  revisit::io::plan::node_name(map, plan.legs[leg].to).c_str(), t.certified_m2, t.true_m2,
                   t.true_se_m2, t.true_m2 > 0 ? t.certified_m2 / t.true_m2 : 0.0);
     }
     std::fflush(stdout);

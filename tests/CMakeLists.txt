@@ -32,22 +32,22 @@ revisit_test(test_core revisit_core)
 revisit_test(test_geometry revisit_geometry)
 revisit_test(test_registration revisit_registration)
 revisit_test(test_motion revisit_motion)
-revisit_test(test_planning revisit_planning revisit_io nlohmann_json::nlohmann_json)
+revisit_test(test_planning revisit_planning revisit_map revisit_layers revisit_geodesy nlohmann_json::nlohmann_json)
 add_dependencies(test_planning revisit)
 revisit_test(test_interval revisit_interval)
 revisit_test(test_interval_sets revisit_interval)
 revisit_test(test_pins)
 add_dependencies(test_pins revisit)
-revisit_test(test_check revisit_check revisit_motion revisit_io)
+revisit_test(test_check revisit_check revisit_motion revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_check revisit)
-revisit_test(test_io revisit_io revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
-revisit_test(test_io_outputs revisit_io revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
+revisit_test(test_io revisit_map revisit_layers revisit_geodesy revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
+revisit_test(test_io_outputs revisit_map revisit_layers revisit_geodesy revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
 revisit_test(test_cli revisit_core)
 add_dependencies(test_cli revisit)
-revisit_test(test_sim revisit_sim revisit_planning revisit_io)
+revisit_test(test_sim revisit_sim revisit_planning revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_sim revisit)
-revisit_test(test_sim_plans revisit_sim revisit_planning revisit_io)
-revisit_test(test_miss revisit_sim revisit_planning revisit_io)
+revisit_test(test_sim_plans revisit_sim revisit_planning revisit_map revisit_layers revisit_geodesy)
+revisit_test(test_miss revisit_sim revisit_planning revisit_map revisit_layers revisit_geodesy)
 
 # Bad maps and bad command lines against the executable, and against its sanitizer build
 # (ASan + UBSan) when ${REVISIT_ASAN_BINARY} exists: scripts/test builds only the `revisit`
@@ -72,9 +72,9 @@ set_tests_properties(test_viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Charts in (S-57 through GDAL) and missions out (MOOS-IvP), against the library and the
 # executable.
-revisit_test(test_chart revisit_chart revisit_io)
+revisit_test(test_chart revisit_chart revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_chart revisit)
-revisit_test(test_mission revisit_mission revisit_io)
+revisit_test(test_mission revisit_mission revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_mission revisit)
 
 # The include direction of the modules (tests/layers/check_layers.py): every include points

@@ -16,8 +16,8 @@
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
 #include "revisit/planning/plan_output.h"
@@ -148,7 +148,7 @@ inline Map generated_map(std::uint64_t seed) {
 using planning::plan_file;  // the planner's plan as the simulator reads plan.json
 
 struct Planned {
-  io::PlanFile file;
+  io::plan::PlanFile file;
   double seconds = 0;
 };
 
@@ -167,7 +167,7 @@ inline Planned plan_map(const Map& map, int method) {
   return p;
 }
 
-inline std::string describe(const Map& map, const io::PlanFile& plan, const SimReport& report) {
+inline std::string describe(const Map& map, const io::plan::PlanFile& plan, const SimReport& report) {
   std::ostringstream s;
   for (const LegReport& r : report.legs)
     if (r.first_failure) {
@@ -177,8 +177,9 @@ inline std::string describe(const Map& map, const io::PlanFile& plan, const SimR
                     "map %s method %d seed %llu leg %d (%s -> %s, heading %.17g): point (%.17g, %.17g), "
                     "delta_deg %.17g: %s (%ld of %ld fail)\n",
                     map.name.c_str(), plan.method, static_cast<unsigned long long>(report.seed), r.leg,
-                    io::node_name(map, r.from).c_str(), io::node_name(map, r.to).c_str(), r.heading_deg,
-                    t.departure.x, t.departure.y, t.delta_deg, t.detail.c_str(), r.failures, r.trajectories);
+                    io::plan::node_name(map, r.from).c_str(), io::plan::node_name(map, r.to).c_str(),
+                    r.heading_deg, t.departure.x, t.departure.y, t.delta_deg, t.detail.c_str(), r.failures,
+                    r.trajectories);
       s << buf;
     }
   return s.str();

@@ -1,4 +1,4 @@
-// S-57 ENC cells in (io/chart.h, `revisit import-chart`): the real Key West cell gives the
+// S-57 ENC cells in (io/import/chart.h, `revisit import-chart`): the real Key West cell gives the
 // features of its chart exports (maps/data/keywest), the position errors come from the zones
 // of confidence, and every bad cell or window is refused with exit 2 and nothing written.
 #include <gtest/gtest.h>
@@ -15,8 +15,8 @@
 #include <string>
 
 #include "revisit/core/error.h"
-#include "revisit/io/chart.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/import/chart.h"
+#include "revisit/io/map/map_reader.h"
 #include "run_binary.h"
 
 namespace {
@@ -52,10 +52,11 @@ std::map<std::string, const revisit::Landmark*> by_id(const Map& m) {
 }
 
 TEST(ChartReader, ReadsTheKeyWestCellWithItsLongNames) {
-  const revisit::io::Chart chart = revisit::io::read_s57_chart(kCell, {"WRECKS", "OBSTRN", "UWTROC"});
+  const revisit::io::import::Chart chart =
+      revisit::io::import::read_s57_chart(kCell, {"WRECKS", "OBSTRN", "UWTROC"});
   std::map<std::string, int> per_class;
-  const revisit::io::ChartFeature* wreck = nullptr;
-  for (const revisit::io::ChartFeature& f : chart.features) {
+  const revisit::io::import::ChartFeature* wreck = nullptr;
+  for (const revisit::io::import::ChartFeature& f : chart.features) {
     ++per_class[f.object_class];
     if (f.id() == "WRECKS_02261104C63D1CCC") wreck = &f;
   }
@@ -65,7 +66,7 @@ TEST(ChartReader, ReadsTheKeyWestCellWithItsLongNames) {
   EXPECT_EQ(per_class["UWTROC"], 79);
   EXPECT_EQ(chart.zone_count, 40);
   ASSERT_NE(wreck, nullptr);
-  ASSERT_EQ(wreck->geometry, revisit::io::ChartGeometry::Point);
+  ASSERT_EQ(wreck->geometry, revisit::io::import::ChartGeometry::Point);
   // The charted position of the keywest target, as in maps/data/keywest/landmarks.csv.
   EXPECT_EQ(wreck->rings[0][0].lon_deg, -81.813425);
   EXPECT_EQ(wreck->rings[0][0].lat_deg, 24.567648);
@@ -77,7 +78,7 @@ TEST(ChartReader, RefusesWhatIsNoCell) {
   for (const std::string& path : {kSource + "/maps/keywest.json", kSource + "/tests/data/enc/truncated.000",
                                   kSource + "/tests/data/enc/missing.000", kSource + "/tests/data/enc"}) {
     try {
-      revisit::io::read_s57_chart(path, {"WRECKS"});
+      revisit::io::import::read_s57_chart(path, {"WRECKS"});
       ADD_FAILURE() << path << " was read";
     } catch (const revisit::Error& e) {
       EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
@@ -91,9 +92,9 @@ TEST(ImportChart, TheKeyWestWindowGivesTheSixtyEightChartedPointsOfTheCsv) {
   const auto r =
       import_chart(kKeyWestWindow + kKeyWestMission + " --position-error-m 0", out / "keywest.json");
   ASSERT_EQ(r.code, 0) << r.output;
-  const Map chart = revisit::io::read_map((out / "keywest.json").string());
+  const Map chart = revisit::io::map::read_map((out / "keywest.json").string());
   // maps/keywest.json is what import-csv makes of maps/data/keywest/landmarks.csv (test_cli).
-  const Map csv = revisit::io::read_map(kSource + "/maps/keywest.json");
+  const Map csv = revisit::io::map::read_map(kSource + "/maps/keywest.json");
   ASSERT_TRUE(chart.origin && csv.origin);
   EXPECT_EQ(chart.origin->lat_deg, csv.origin->lat_deg);
   EXPECT_EQ(chart.origin->lon_deg, csv.origin->lon_deg);
@@ -133,7 +134,7 @@ TEST(ImportChart, PositionErrorsComeFromTheZonesOfConfidence) {
   const fs::path out = fresh_dir("zones");
   const auto r = import_chart(kNorthWindow + kKeyWestMission, out / "north.json");
   ASSERT_EQ(r.code, 0) << r.output;
-  const Map m = revisit::io::read_map((out / "north.json").string());
+  const Map m = revisit::io::map::read_map((out / "north.json").string());
   const auto l = by_id(m);
   EXPECT_EQ(l.size(), 42u);
   // The zone of each (read off the cell's M_QUAL polygons): C, C, A1, A1 and B.
@@ -156,7 +157,7 @@ TEST(ImportChart, PositionErrorsComeFromTheZonesOfConfidence) {
   const auto o =
       import_chart(kNorthWindow + kKeyWestMission + " --position-error-m 7.5", out / "override.json");
   ASSERT_EQ(o.code, 0) << o.output;
-  for (const auto& [id, landmark] : by_id(revisit::io::read_map((out / "override.json").string())))
+  for (const auto& [id, landmark] : by_id(revisit::io::map::read_map((out / "override.json").string())))
     EXPECT_EQ(landmark->position_error_m, 7.5) << id;
 }
 
@@ -182,7 +183,7 @@ TEST(ImportChart, AreasCanBeLandmarks) {
   const auto r = import_chart(kKeyWestWindow + kKeyWestMission + " --position-error-m 0 --areas-as landmarks",
                               out / "areas.json");
   ASSERT_EQ(r.code, 0) << r.output;
-  const Map m = revisit::io::read_map((out / "areas.json").string());
+  const Map m = revisit::io::map::read_map((out / "areas.json").string());
   EXPECT_TRUE(m.obstacles.empty());
   int polygons = 0;
   for (const revisit::Landmark& l : m.landmarks) polygons += l.is_point() ? 0 : 1;
@@ -268,8 +269,8 @@ TEST(ImportChart, GdalMessagesAreQuotedPrintable) {
 TEST(ChartReader, AnAreaCrossingTheWindowMeetsItWithoutAVertexInside) {
   // An OBSTRN area with about 361 m2 inside the window but no vertex in it was left out as
   // "outside the window".
-  using revisit::io::LonLat;
-  using revisit::io::ring_meets_box;
+  using revisit::io::geodesy::LonLat;
+  using revisit::io::import::ring_meets_box;
   const LonLat sw{0, 0}, ne{1, 1};
   // A long thin strip through the box, its vertices far on either side.
   EXPECT_TRUE(ring_meets_box({{-5, 0.4}, {5, 0.4}, {5, 0.6}, {-5, 0.6}}, sw, ne));

@@ -20,7 +20,7 @@
 #include "revisit/interval/box_tests.h"
 #include "revisit/interval/paver.h"
 #include "revisit/interval/ray_tests.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/map/map_reader.h"
 #include "run_binary.h"
 
 namespace {
@@ -96,7 +96,7 @@ std::vector<Case> catalogue() {
                     std::vector<revisit::Obstacle> obstacles = {}) {
     return make_map(s, 2, std::move(others), point("T", 0, 0), {0, 16}, std::move(obstacles));
   };
-  const Map default_map = revisit::io::read_map(std::string(REVISIT_SOURCE_DIR) + "/maps/default.json");
+  const Map default_map = revisit::io::map::read_map(std::string(REVISIT_SOURCE_DIR) + "/maps/default.json");
   const revisit::Obstacle wall{"W", {{-6, 9}, {-2, 9}, {-2, 10}, {-6, 10}}};
   // Real water (issue #27): a current of 0.15 m/s at 1 m/s ± 10 % turns the courses up to
   // asin(0.15 / 0.9) = 9.6° off the heading, and the sonar looks along the heading.

@@ -23,14 +23,14 @@
 
 #include "io_test_util.h"
 #include "revisit/core/error.h"
-#include "revisit/io/geo.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/import.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
-#include "revisit/io/plan_file.h"
-#include "revisit/io/svg.h"
-#include "revisit/io/user_file.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/files/user_file.h"
+#include "revisit/io/geodesy/geo.h"
+#include "revisit/io/import/import.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/layers/svg.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "rfc7946_check.h"
 
 namespace fs = std::filesystem;
@@ -142,7 +142,7 @@ class BadMapTest : public ::testing::TestWithParam<BadMap> {};
 TEST_P(BadMapTest, IsRejectedWithFileFeatureAndFix) {
   const BadMap& c = GetParam();
   const std::string path = kBadDir + c.file;
-  const std::string message = error_message([&] { io::read_map(path); });
+  const std::string message = error_message([&] { io::map::read_map(path); });
   // "<file>: <feature>: <what is wrong>; <how to fix>"
   EXPECT_EQ(message.rfind(path + ": ", 0), 0u) << message;
   EXPECT_NE(message.find(c.feature), std::string::npos) << message;
@@ -169,7 +169,7 @@ TEST(BadMaps, EveryFileHasARowAndEveryRowAFile) {
 TEST(BadMaps, EachHasExactlyOneProblemExceptTheMultiProblemOne) {
   for (const BadMap& c : kBadMaps) {
     if (c.file == kManyProblems) continue;
-    const io::MapDiagnosis d = io::diagnose_map(kBadDir + c.file);
+    const io::map::MapDiagnosis d = io::map::diagnose_map(kBadDir + c.file);
     EXPECT_FALSE(d.map.has_value()) << c.file;
     EXPECT_EQ(d.problems.size(), 1u) << c.file << ":\n" << ::testing::PrintToString(d.problems);
   }
@@ -177,7 +177,7 @@ TEST(BadMaps, EachHasExactlyOneProblemExceptTheMultiProblemOne) {
 
 TEST(MapReader, EveryProblemIsListedOnePerLine) {
   const std::string path = kBadDir + kManyProblems;
-  const io::MapDiagnosis d = io::diagnose_map(path);
+  const io::map::MapDiagnosis d = io::map::diagnose_map(path);
   ASSERT_FALSE(d.map.has_value());
   // In file order: half aperture 0, speed -1, duplicate id L1, a one-number target point,
   // and the typo start.pointt (once: not also "the start has no point").
@@ -193,7 +193,7 @@ TEST(MapReader, EveryProblemIsListedOnePerLine) {
     EXPECT_NE(d.problems[i].find("; ", path.size()), std::string::npos) << "no fix in: " << d.problems[i];
   }
   // read_map throws one Error listing the same lines.
-  const std::string message = error_message([&] { io::read_map(path); });
+  const std::string message = error_message([&] { io::map::read_map(path); });
   std::string joined;
   for (const std::string& p : d.problems) joined += (joined.empty() ? "" : "\n") + p;
   EXPECT_EQ(message, joined);
@@ -201,12 +201,12 @@ TEST(MapReader, EveryProblemIsListedOnePerLine) {
 
 TEST(MapReader, MissingFileNamesThePath) {
   const std::string path = kBadDir + "does_not_exist.json";
-  const std::string message = error_message([&] { io::read_map(path); });
+  const std::string message = error_message([&] { io::map::read_map(path); });
   EXPECT_NE(message.find(path + ": cannot open"), std::string::npos) << message;
 }
 
 TEST(MapReader, ParseMapUsesTheSourceName) {
-  const std::string message = error_message([] { io::parse_map("{\"name\": 3}", "inline"); });
+  const std::string message = error_message([] { io::map::parse_map("{\"name\": 3}", "inline"); });
   EXPECT_EQ(message.rfind("inline: name: must be a string", 0), 0u) << message;
 }
 
@@ -216,13 +216,13 @@ TEST(MapReader, ObstacleIdsShareTheLandmarkIdSpace) {
     "motion": {"heading_error_deg": 5, "speed_mps": 1, "speed_error": 0.1},
     "landmarks": [{"id": "A", "point": [0, 0]}], "target": {"id": "T", "point": [0, -10]},
     "start": {"point": [0, 10]}, "obstacles": [{"id": "A", "polygon": [[5, 5], [6, 5], [6, 6]]}]})";
-  const std::string message = error_message([&] { io::parse_map(text, "m.json"); });
+  const std::string message = error_message([&] { io::map::parse_map(text, "m.json"); });
   EXPECT_NE(message.find("m.json: obstacles[0] (id \"A\").id: duplicate id"), std::string::npos) << message;
 }
 
 TEST(MapReader, UnrelatedUnknownKeyListsTheAllowedKeys) {
   const std::string text = R"({"name": "m", "zzzzzzzzzzzz": 1})";
-  const std::string message = error_message([&] { io::parse_map(text, "m.json"); });
+  const std::string message = error_message([&] { io::map::parse_map(text, "m.json"); });
   EXPECT_NE(message.find("zzzzzzzzzzzz: unknown key"), std::string::npos) << message;
   EXPECT_EQ(message.find("did you mean"), std::string::npos) << message;
   EXPECT_NE(message.find("landmarks"), std::string::npos) << message;
@@ -239,8 +239,8 @@ TEST(MapReader, LonLatPositionsBecomeLocalMetresThroughTheOrigin) {
     "target": {"id": "T", "lonlat": [-81.8, 24.55]},
     "start": {"lonlat": [-81.802, 24.548], "radius_m": 2},
     "obstacles": [{"id": "O", "lonlat_polygon": [[-81.803, 24.547], [-81.803, 24.5465], [-81.8025, 24.5465]]}]})";
-  const Map map = io::parse_map(text, "geo.json");
-  const io::LocalFrame frame(*map.origin);
+  const Map map = io::map::parse_map(text, "geo.json");
+  const io::geodesy::LocalFrame frame(*map.origin);
   const Vec2 w = frame.to_local({-81.7994, 24.5512});
   EXPECT_EQ(map.landmarks[0].shape[0].x, w.x);
   EXPECT_EQ(map.landmarks[0].shape[0].y, w.y);
@@ -257,7 +257,7 @@ TEST(MapReader, LonLatPositionsBecomeLocalMetresThroughTheOrigin) {
 }
 
 TEST(MapReader, GoodMapWithEveryOptionalFeature) {
-  const Map map = io::read_map(kGoodDir + "every_feature.json");
+  const Map map = io::map::read_map(kGoodDir + "every_feature.json");
   EXPECT_EQ(map.name, "every optional feature");
   EXPECT_EQ(map.source, kGoodDir + "every_feature.json");
   ASSERT_TRUE(map.origin.has_value());
@@ -316,7 +316,7 @@ TEST(MapReader, GoodMapWithEveryOptionalFeature) {
 }
 
 TEST(MapReader, GoodMapWithPolygonStartAndDefaults) {
-  const Map map = io::read_map(kGoodDir + "start_polygon.json");
+  const Map map = io::map::read_map(kGoodDir + "start_polygon.json");
   EXPECT_FALSE(map.origin.has_value());
   EXPECT_FALSE(map.motion.max_leg_length_m.has_value());
   EXPECT_FALSE(map.start.is_point());
@@ -339,7 +339,7 @@ Vec2 centre(const std::vector<Vec2>& shape) {
 }
 
 TEST(DefaultMap, HasThePaperLikeScenario) {
-  const Map map = io::read_map(kSourceDir + "/maps/default.json");
+  const Map map = io::map::read_map(kSourceDir + "/maps/default.json");
   EXPECT_DOUBLE_EQ(map.sensor.range_min_m, 2);
   EXPECT_DOUBLE_EQ(map.sensor.range_max_m, 15);
   EXPECT_DOUBLE_EQ(map.sensor.half_aperture_deg, 20);
@@ -437,25 +437,26 @@ bool tags_balanced(const std::string& svg, std::string& why) {
 }
 
 TEST(Svg, WellFormedFigureWithEveryElement) {
-  io::SvgFigure fig(Box::corners(-10, -20, 50, 100), 600);
+  io::layers::SvgFigure fig(Box::corners(-10, -20, 50, 100), 600);
   fig.set_title("Default map & <plan>");
   PlainPolygon ring;
   ring.outer = {{0, 0}, {20, 0}, {20, 20}, {0, 20}};
   ring.holes = {{{5, 5}, {5, 15}, {15, 15}, {15, 5}}};
-  io::Style fill;
+  io::layers::Style fill;
   fill.fill = "#3b7dd8";
   fill.fill_opacity = 0.3;
   fill.stroke = "#1f4e8c";
   fill.stroke_width_px = 0.8;
   fig.add_polygon_set({ring}, fill);
   fig.add_polygon({{30, 30}, {35, 30}, {32, 34}}, fill);
-  io::Style outline;
+  io::layers::Style outline;
   outline.dash = "4 3";
   fig.add_circle({10, 50}, 15, outline);
   fig.add_polyline({{0, 0}, {10, 10}, {20, 5}}, outline);
-  fig.add_arrow({0, 90}, {10, 60}, io::Style{"none", "#d62728", 1.5, 1, 1, ""});
-  for (io::Marker m :
-       {io::Marker::Dot, io::Marker::Square, io::Marker::Triangle, io::Marker::Diamond, io::Marker::Cross})
+  fig.add_arrow({0, 90}, {10, 60}, io::layers::Style{"none", "#d62728", 1.5, 1, 1, ""});
+  for (io::layers::Marker m :
+       {io::layers::Marker::Dot, io::layers::Marker::Square, io::layers::Marker::Triangle,
+        io::layers::Marker::Diamond, io::layers::Marker::Cross})
     fig.add_marker({40, 40}, m, 7, "#2ca02c");
   fig.add_text({40, 40}, "L1 <&>");
   fig.add_scale_bar();
@@ -479,7 +480,7 @@ TEST(Svg, WellFormedFigureWithEveryElement) {
 }
 
 TEST(Svg, FlipsYAndScales) {
-  io::SvgFigure fig(Box::corners(0, 0, 100, 50), 532);  // 500 px of plot + 2 × 16 px margins
+  io::layers::SvgFigure fig(Box::corners(0, 0, 100, 50), 532);  // 500 px of plot + 2 × 16 px margins
   EXPECT_DOUBLE_EQ(fig.scale_px_per_m(), 5.0);
   const Vec2 top_left = fig.to_pixel({0, 50});
   const Vec2 bottom_right = fig.to_pixel({100, 0});
@@ -488,36 +489,36 @@ TEST(Svg, FlipsYAndScales) {
   EXPECT_DOUBLE_EQ(bottom_right.x, 500);
   EXPECT_DOUBLE_EQ(bottom_right.y, 250);
   EXPECT_LT(fig.to_pixel({0, 40}).y, fig.to_pixel({0, 10}).y);  // North is up
-  EXPECT_THROW(io::SvgFigure(Box::corners(0, 0, 0, 10), 500), Error);
-  EXPECT_THROW(io::SvgFigure(Box::corners(0, 0, 10, 10), 10), Error);
+  EXPECT_THROW(io::layers::SvgFigure(Box::corners(0, 0, 0, 10), 500), Error);
+  EXPECT_THROW(io::layers::SvgFigure(Box::corners(0, 0, 10, 10), 10), Error);
 }
 
 TEST(Svg, DefaultMapFigure) {
   // The figure a command would draw for the default map; written to $REVISIT_IO_FIGURE when
   // set, to look at it.
-  const Map map = io::read_map(kSourceDir + "/maps/default.json");
-  io::SvgFigure fig(Box::corners(-5, -5, 65, 125), 520);
+  const Map map = io::map::read_map(kSourceDir + "/maps/default.json");
+  io::layers::SvgFigure fig(Box::corners(-5, -5, 65, 125), 520);
   fig.set_title("maps/default.json");
-  io::Style ring;
+  io::layers::Style ring;
   ring.stroke = "#2ca02c";
   ring.stroke_width_px = 0.6;
   ring.stroke_opacity = 0.6;
-  io::Style shape;
+  io::layers::Style shape;
   shape.fill = "#1f77b4";
   shape.fill_opacity = 0.6;
   shape.stroke = "#1f4e8c";
   for (const Landmark& l : map.landmarks) {
     if (l.is_point()) {
       fig.add_circle(l.shape[0], map.sensor.range_max_m, ring);
-      fig.add_marker(l.shape[0], io::Marker::Dot, 6, "#2ca02c");
+      fig.add_marker(l.shape[0], io::layers::Marker::Dot, 6, "#2ca02c");
     } else {
       fig.add_polygon(l.shape, shape);
     }
     fig.add_text(centre(l.shape), l.id);
   }
-  fig.add_marker(map.target().shape[0], io::Marker::Dot, 8, "#d62728");
+  fig.add_marker(map.target().shape[0], io::layers::Marker::Dot, 8, "#d62728");
   fig.add_text(map.target().shape[0], map.target().id);
-  fig.add_marker(map.start.shape[0], io::Marker::Triangle, 10, "#1f77b4");
+  fig.add_marker(map.start.shape[0], io::layers::Marker::Triangle, 10, "#1f77b4");
   fig.add_scale_bar();
   fig.add_legend_entry("#2ca02c", "point landmark (R_max circle)");
   fig.add_legend_entry(shape, "shape landmark");

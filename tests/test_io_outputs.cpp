@@ -23,14 +23,14 @@
 
 #include "io_test_util.h"
 #include "revisit/core/error.h"
-#include "revisit/io/geo.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/import.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
-#include "revisit/io/plan_file.h"
-#include "revisit/io/svg.h"
-#include "revisit/io/user_file.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/files/user_file.h"
+#include "revisit/io/geodesy/geo.h"
+#include "revisit/io/import/import.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/layers/svg.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "rfc7946_check.h"
 
 namespace fs = std::filesystem;
@@ -74,7 +74,7 @@ class OutputDirTest : public ::testing::Test {
 TEST_F(OutputDirTest, NothingIsLeftWhenNotCommitted) {
   const fs::path out = root_ / "a" / "b";
   {
-    io::OutputDir dir(out.string());
+    io::files::OutputDir dir(out.string());
     EXPECT_TRUE(fs::is_directory(out));
     dir.write("plan.json", "{}");
     dir.write("figure.svg", "<svg/>");
@@ -88,7 +88,7 @@ TEST_F(OutputDirTest, NothingIsLeftWhenNotCommitted) {
 TEST_F(OutputDirTest, ExistingFolderAndFilesAreUntouchedWhenNotCommitted) {
   { std::ofstream(root_ / "plan.json") << "old"; }
   {
-    io::OutputDir dir(root_.string());
+    io::files::OutputDir dir(root_.string());
     dir.write("plan.json", "new");
     dir.write("other.json", "x");
   }
@@ -99,7 +99,7 @@ TEST_F(OutputDirTest, ExistingFolderAndFilesAreUntouchedWhenNotCommitted) {
 TEST_F(OutputDirTest, CommitLeavesExactlyTheFiles) {
   const fs::path out = root_ / "out";
   {
-    io::OutputDir dir(out.string() + "/");
+    io::files::OutputDir dir(out.string() + "/");
     dir.write("plan.json", "first");
     dir.write("plan.json", "{\"status\": \"found\"}");  // rewritten: the last content wins
     dir.write("layers.local.geojson", std::string(100000, 'x'));
@@ -118,7 +118,7 @@ TEST_F(OutputDirTest, SigtermWhileWritingLeavesNoTemporaryAndNoNewFolder) {
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    io::OutputDir dir(out.string(), {"simulate.svg"});
+    io::files::OutputDir dir(out.string(), {"simulate.svg"});
     dir.write("simulate.svg", std::string(1000, 'x'));
     ::raise(SIGTERM);
     ::_exit(0);  // not reached: the handler ends the process with the signal
@@ -134,7 +134,7 @@ TEST_F(OutputDirTest, AFailedRunRemovesTheEarlierOutputsOfItsCommand) {
   { std::ofstream(root_ / "plan.json") << "old"; }
   { std::ofstream(root_ / "notes.txt") << "mine"; }
   {
-    io::OutputDir dir(root_.string(), {"plan.json", "plan.svg"});
+    io::files::OutputDir dir(root_.string(), {"plan.json", "plan.svg"});
     dir.write("plan.json", "new");
   }                                                                    // not committed: failed
   EXPECT_EQ(listing(root_), (std::vector<std::string>{"notes.txt"}));  // other files untouched
@@ -144,7 +144,7 @@ TEST_F(OutputDirTest, CommitRemovesEarlierOutputsItDidNotRewrite) {
   { std::ofstream(root_ / "plan.json") << "old"; }
   { std::ofstream(root_ / "plan.html") << "old"; }  // an earlier run with --html
   {
-    io::OutputDir dir(root_.string(), {"plan.json", "plan.html"});
+    io::files::OutputDir dir(root_.string(), {"plan.json", "plan.html"});
     dir.write("plan.json", "new");
     dir.commit();
   }
@@ -155,13 +155,13 @@ TEST_F(OutputDirTest, CommitRemovesEarlierOutputsItDidNotRewrite) {
 TEST_F(OutputDirTest, UncreatableFolderIsNamedInTheError) {
   { std::ofstream(root_ / "file") << "x"; }
   const std::string bad = (root_ / "file" / "sub").string();
-  const std::string message = error_message([&] { io::OutputDir dir(bad); });
+  const std::string message = error_message([&] { io::files::OutputDir dir(bad); });
   EXPECT_NE(message.find(bad), std::string::npos) << message;
   EXPECT_NE(message.find("cannot create"), std::string::npos) << message;
 }
 
 TEST_F(OutputDirTest, NamesWithFoldersAreRefused) {
-  io::OutputDir dir(root_.string());
+  io::files::OutputDir dir(root_.string());
   EXPECT_THROW(dir.write("../escape.json", "x"), Error);
   EXPECT_THROW(dir.write("", "x"), Error);
   EXPECT_FALSE(fs::exists(root_.parent_path() / "escape.json"));
@@ -170,7 +170,7 @@ TEST_F(OutputDirTest, NamesWithFoldersAreRefused) {
 // ---- GeoJSON -------------------------------------------------------------------------------
 
 TEST(GeoJson, ParsesBackWithClosedOrientedRingsFrameAndProperties) {
-  io::FeatureCollection fc;
+  io::layers::FeatureCollection fc;
   fc.set_name("layers");
   fc.set_origin(GeoOrigin{48.39, -4.49});
   PlainPolygon square;
@@ -245,7 +245,7 @@ TEST(GeoJson, ParsesBackWithClosedOrientedRingsFrameAndProperties) {
 }
 
 TEST(GeoJson, NoOriginMemberWithoutOriginAndBadInputThrows) {
-  io::FeatureCollection fc;
+  io::layers::FeatureCollection fc;
   const nlohmann::json j = nlohmann::json::parse(fc.to_string());
   EXPECT_FALSE(j.contains("revisit:origin"));
   EXPECT_EQ(j["revisit:frame"], "local-enu-metres");
@@ -258,14 +258,14 @@ TEST(GeoJson, NoOriginMemberWithoutOriginAndBadInputThrows) {
 // ---- geo-referencing ----------------------------------------------------------------------
 
 TEST(Geo, RoundTripLocalToWgs84ToLocalWithinOneMillimetreOver5Km) {
-  const io::LocalFrame frame(GeoOrigin{24.542070, -81.814640});
+  const io::geodesy::LocalFrame frame(GeoOrigin{24.542070, -81.814640});
   std::mt19937_64 random(20240607);
   std::uniform_real_distribution<double> radius(0, 5000), angle(-M_PI, M_PI);
   double worst = 0;
   for (int i = 0; i < 20000; ++i) {
     const double r = radius(random), a = angle(random);
     const Vec2 p{r * std::cos(a), r * std::sin(a)};
-    const io::LonLat g = frame.to_wgs84(p);
+    const io::geodesy::LonLat g = frame.to_wgs84(p);
     const Vec2 back = frame.to_local(g);
     worst = std::max(worst, std::hypot(back.x - p.x, back.y - p.y));
   }
@@ -275,12 +275,12 @@ TEST(Geo, RoundTripLocalToWgs84ToLocalWithinOneMillimetreOver5Km) {
 
 TEST(Geo, RoundTripHoldsAtHighLatitudeAndAcrossTheAntimeridian) {
   for (const GeoOrigin& origin : {GeoOrigin{78.2, 15.6}, GeoOrigin{-65.0, 179.99}, GeoOrigin{0, 0}}) {
-    const io::LocalFrame frame(origin);
+    const io::geodesy::LocalFrame frame(origin);
     std::mt19937_64 random(7);
     std::uniform_real_distribution<double> coordinate(-5000, 5000);
     for (int i = 0; i < 2000; ++i) {
       const Vec2 p{coordinate(random), coordinate(random)};
-      const io::LonLat g = frame.to_wgs84(p);
+      const io::geodesy::LonLat g = frame.to_wgs84(p);
       EXPECT_GE(g.lon_deg, -180);
       EXPECT_LE(g.lon_deg, 180);
       const Vec2 back = frame.to_local(g);
@@ -292,7 +292,7 @@ TEST(Geo, RoundTripHoldsAtHighLatitudeAndAcrossTheAntimeridian) {
 TEST(Geo, OneArcMinuteAtTheEquatorHasItsKnownLength) {
   // WGS-84: one minute of latitude at the equator is 1842.90 m of meridian, one minute of
   // longitude 1855.32 m of equator (the tangent plane differs by micrometres at this range).
-  const io::LocalFrame frame(GeoOrigin{0, 0});
+  const io::geodesy::LocalFrame frame(GeoOrigin{0, 0});
   const Vec2 north = frame.to_local({0, 1.0 / 60});
   const Vec2 east = frame.to_local({1.0 / 60, 0});
   EXPECT_NEAR(north.y, 1842.90, 0.01);
@@ -302,9 +302,9 @@ TEST(Geo, OneArcMinuteAtTheEquatorHasItsKnownLength) {
 }
 
 TEST(Geo, BadPositionsAndFarPointsThrow) {
-  EXPECT_THROW(io::LocalFrame(GeoOrigin{91, 0}), Error);
-  EXPECT_THROW(io::LocalFrame(GeoOrigin{0, std::nan("")}), Error);
-  const io::LocalFrame frame(GeoOrigin{24.5, -81.8});
+  EXPECT_THROW(io::geodesy::LocalFrame(GeoOrigin{91, 0}), Error);
+  EXPECT_THROW(io::geodesy::LocalFrame(GeoOrigin{0, std::nan("")}), Error);
+  const io::geodesy::LocalFrame frame(GeoOrigin{24.5, -81.8});
   EXPECT_THROW(frame.to_local({-81.8, 95}), Error);
   EXPECT_THROW(frame.to_local({100, 24.5}), Error);  // the far side of the Earth
   EXPECT_THROW(frame.to_wgs84({2e6, 0}), Error);
@@ -312,8 +312,8 @@ TEST(Geo, BadPositionsAndFarPointsThrow) {
 }
 
 /// Polygon with a hole (both given with the "wrong" winding), a point and a line, in metres.
-io::FeatureCollection sample_layers() {
-  io::FeatureCollection fc;
+io::layers::FeatureCollection sample_layers() {
+  io::layers::FeatureCollection fc;
   fc.set_name("sample");
   PlainPolygon square;
   square.outer = {{0, 0}, {0, 4000}, {4000, 4000}, {4000, 0}};                // clockwise on purpose
@@ -337,10 +337,10 @@ TEST(GeoJson, Rfc7946LayerIsValidAndMapsBackToTheLocalLayer) {
   const fs::path dir = fs::temp_directory_path() / ("revisit_test_geo_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const GeoOrigin origin{24.542070, -81.814640};
-  const io::FeatureCollection fc = sample_layers();
+  const io::layers::FeatureCollection fc = sample_layers();
   {
-    io::OutputDir out(dir.string());
-    const std::vector<std::string> names = io::write_layers(out, "layers", fc, origin);
+    io::files::OutputDir out(dir.string());
+    const std::vector<std::string> names = io::layers::write_layers(out, "layers", fc, origin);
     EXPECT_EQ(names, (std::vector<std::string>{"layers.local.geojson", "layers.geojson"}));
     out.commit();
   }
@@ -356,7 +356,7 @@ TEST(GeoJson, Rfc7946LayerIsValidAndMapsBackToTheLocalLayer) {
   const nlohmann::json g = nlohmann::json::parse(geo), l = nlohmann::json::parse(local);
   EXPECT_EQ(g["name"], "sample");
   ASSERT_EQ(g["features"].size(), l["features"].size());
-  const io::LocalFrame frame(origin);
+  const io::geodesy::LocalFrame frame(origin);
   std::size_t compared = 0;
   std::function<void(const nlohmann::json&, const nlohmann::json&)> compare = [&](const nlohmann::json& a,
                                                                                   const nlohmann::json& b) {
@@ -382,8 +382,8 @@ TEST(GeoJson, WithoutAnOriginOnlyTheLocalLayerIsWritten) {
   const fs::path dir = fs::temp_directory_path() / ("revisit_test_geo_local_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   {
-    io::OutputDir out(dir.string());
-    EXPECT_EQ(io::write_layers(out, "x", sample_layers(), std::nullopt),
+    io::files::OutputDir out(dir.string());
+    EXPECT_EQ(io::layers::write_layers(out, "x", sample_layers(), std::nullopt),
               std::vector<std::string>{"x.local.geojson"});
     out.commit();
   }
@@ -417,7 +417,7 @@ TEST(GeoJson, Rfc7946CheckerCatchesBrokenFiles) {
 }
 
 TEST(GeoJson, AntimeridianCrossingIsRefused) {
-  io::FeatureCollection fc;
+  io::layers::FeatureCollection fc;
   fc.add_line({{-2000, 0}, {2000, 0}}, {{"layer", "leg"}});
   EXPECT_THROW(fc.to_rfc7946(GeoOrigin{0, 180}), Error);
   EXPECT_NO_THROW(fc.to_rfc7946(GeoOrigin{0, 179}));
@@ -429,11 +429,11 @@ TEST(PlanFile, WritesBackTheFileItRead) {
   // A plan.json written by `revisit plan`: read into plain values and written again, byte for
   // byte (the writer and the reader agree on every field).
   const std::string path = kSourceDir + "/tests/data/plans/default.plan.json";
-  const Map map = io::read_map(kSourceDir + "/maps/default.json");
-  const std::string text = io::read_user_file(path, "plan file", io::kMaxPlanBytes);
-  const io::PlanFile plan = io::parse_plan(text, path, map);
-  EXPECT_EQ(io::plan_json(plan, map), text);
-  const io::PlanFile again = io::parse_plan(io::plan_json(plan, map), "again", map);
+  const Map map = io::map::read_map(kSourceDir + "/maps/default.json");
+  const std::string text = io::files::read_user_file(path, "plan file", io::files::kMaxPlanBytes);
+  const io::plan::PlanFile plan = io::plan::parse_plan(text, path, map);
+  EXPECT_EQ(io::plan::plan_json(plan, map), text);
+  const io::plan::PlanFile again = io::plan::parse_plan(io::plan::plan_json(plan, map), "again", map);
   ASSERT_EQ(again.legs.size(), plan.legs.size());
   EXPECT_EQ(again.parameters.k, plan.parameters.k);
   EXPECT_EQ(again.parameters.memory_mb, plan.parameters.memory_mb);
@@ -442,18 +442,18 @@ TEST(PlanFile, WritesBackTheFileItRead) {
 }
 
 TEST(PlanFile, WritesANoPlanWithItsReasonAndANullCost) {
-  const Map map = io::read_map(kSourceDir + "/maps/default.json");
-  io::PlanFile plan;
+  const Map map = io::map::read_map(kSourceDir + "/maps/default.json");
+  io::plan::PlanFile plan;
   plan.reason = "the target is never detected";
   plan.cost_m = HUGE_VAL;
   plan.map_file = "maps/default.json";
-  const std::string text = io::plan_json(plan, map);
+  const std::string text = io::plan::plan_json(plan, map);
   const nlohmann::json j = nlohmann::json::parse(text);
   EXPECT_EQ(j.at("status"), "no_plan");
   EXPECT_EQ(j.at("reason"), plan.reason);
   EXPECT_TRUE(j.at("cost_m").is_null());
   EXPECT_FALSE(j.contains("tour"));
-  const io::PlanFile back = io::parse_plan(text, "plan.json", map);
+  const io::plan::PlanFile back = io::plan::parse_plan(text, "plan.json", map);
   EXPECT_FALSE(back.found);
   EXPECT_EQ(back.reason, plan.reason);
   EXPECT_EQ(back.cost_m, HUGE_VAL);
@@ -462,16 +462,16 @@ TEST(PlanFile, WritesANoPlanWithItsReasonAndANullCost) {
 // ---- importers -----------------------------------------------------------------------------
 
 TEST(Import, MapTextIsAValidMap) {
-  const std::vector<io::Charted> points =
-      io::parse_csv_points("lon,lat,id\n-81.8,24.55,W1\n-81.801,24.551,T\n", "p.csv");
-  io::ImportedMap m;
+  const std::vector<io::import::Charted> points =
+      io::import::parse_csv_points("lon,lat,id\n-81.8,24.55,W1\n-81.801,24.551,T\n", "p.csv");
+  io::import::ImportedMap m;
   m.name = "mine";
   m.origin = {24.5, -81.9};
   m.start_m = Vec2{0, 0};
   m.sensor = {2, 15, 20};
   m.motion = {5, 1, 0.1, std::nullopt};
-  const std::string text = io::imported_map_text(m, points[1], {points[0]}, {});
-  const Map map = io::parse_map(text, "m.json");
+  const std::string text = io::import::imported_map_text(m, points[1], {points[0]}, {});
+  const Map map = io::map::parse_map(text, "m.json");
   EXPECT_EQ(map.name, "mine");
   ASSERT_EQ(map.landmarks.size(), 1u);
   EXPECT_EQ(map.landmarks[0].id, "W1");
@@ -483,11 +483,11 @@ TEST(Import, GeoJsonAreasBecomeOpenRings) {
   const std::string text =
       R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"name": "reef"},
           "geometry": {"type": "Polygon", "coordinates": [[[0, 0], [1, 0], [1, 1], [0, 0]]]}}]})";
-  const std::vector<io::Charted> areas = io::parse_geojson_areas(text, "a.geojson");
+  const std::vector<io::import::Charted> areas = io::import::parse_geojson_areas(text, "a.geojson");
   ASSERT_EQ(areas.size(), 1u);
   EXPECT_EQ(areas[0].id, "reef");
   EXPECT_EQ(areas[0].shape.size(), 3u);  // the closing position is dropped
-  EXPECT_THROW(io::parse_geojson_areas("[]", "a.geojson"), Error);
+  EXPECT_THROW(io::import::parse_geojson_areas("[]", "a.geojson"), Error);
 }
 
 }  // namespace

@@ -11,8 +11,8 @@
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
 #include "revisit/core/units.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/planning/plan_output.h"
 #include "revisit/planning/planner.h"
 #include "revisit/sim/dive.h"
@@ -36,7 +36,7 @@ bool in_set(const PlainPolygonSet& set, const Vec2& p) {
 
 struct Made {
   planning::Plan plan;
-  io::PlanFile file;
+  io::plan::PlanFile file;
 };
 
 Made make_plan(const Map& map, bool miss_robust, double cell_deg = 2.5, int method = 1) {
@@ -52,7 +52,7 @@ Made make_plan(const Map& map, bool miss_robust, double cell_deg = 2.5, int meth
   m.file.parameters.miss_robust = miss_robust;
   m.file.parameters.current_mps = map.motion.current_mps;
   // Through plan.json, as the simulator reads it.
-  m.file = io::parse_plan(io::plan_json(m.file, map), "plan.json", map);
+  m.file = io::plan::parse_plan(io::plan::plan_json(m.file, map), "plan.json", map);
   return m;
 }
 
@@ -60,8 +60,8 @@ Made make_plan(const Map& map, bool miss_robust, double cell_deg = 2.5, int meth
 /// random interior points, at both extreme heading errors and a random one, the slowest and
 /// fastest speeds, and (in a current) the current across the heading on both sides, along and
 /// against it, and in random directions: each must lie in the written timeout region.
-long check_timeout_region(const Map& map, const io::PlanFile& plan, std::size_t k, std::uint64_t seed) {
-  const io::PlanLeg& leg = plan.legs[k];
+long check_timeout_region(const Map& map, const io::plan::PlanFile& plan, std::size_t k, std::uint64_t seed) {
+  const io::plan::PlanLeg& leg = plan.legs[k];
   EXPECT_FALSE(leg.timeout_region.empty()) << "leg " << k;
   Rng rng(seed);
   std::vector<Vec2> points = structured_points(leg, 200);
@@ -113,7 +113,7 @@ long check_timeout_region(const Map& map, const io::PlanFile& plan, std::size_t 
 
 /// Dives whose goal of leg k is missed: those that time out end inside R_k. Returns how many
 /// timed out (on a leg that is not miss-robust, maybe none: another landmark comes first).
-long check_timeout_dives(const Map& map, const io::PlanFile& plan, std::size_t k, long dives) {
+long check_timeout_dives(const Map& map, const io::plan::PlanFile& plan, std::size_t k, long dives) {
   long timeouts = 0;
   for (long i = 0; i < dives; ++i) {
     const Dive d = fly_dive(map, plan, 7, i, false, map.motion.current_mps, 0, static_cast<int>(k));
@@ -135,7 +135,7 @@ long check_timeout_dives(const Map& map, const io::PlanFile& plan, std::size_t k
 }
 
 TEST(TimeoutRegion, HoldsEveryPositionAtTheTimeoutOnTheDefaultMap) {
-  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
   const Made m = make_plan(map, false);
   ASSERT_EQ(m.plan.status, planning::PlanStatus::Found);
   long checked = 0, timeouts = 0;
@@ -148,7 +148,7 @@ TEST(TimeoutRegion, HoldsEveryPositionAtTheTimeoutOnTheDefaultMap) {
 }
 
 TEST(TimeoutRegion, HoldsEveryPositionAtTheTimeoutInACurrentAndFromAStartDisk) {
-  Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
   map.motion.current_mps = 0.2;
   map.start.radius_m = 1;
   const Made m = make_plan(map, false);
@@ -172,8 +172,8 @@ TEST(Window, ADetectionBeforeTheEarliestTimeIsRejectedNotTakenForTheGoal) {
   EXPECT_EQ(simulate_dives(map, m.file, o).failed, 0);
   // The last leg's window starts after every detection of its goal: each is rejected, and the
   // dive ends in a certified abort, never at the target.
-  io::PlanFile late = m.file;
-  io::PlanLeg& last = late.legs.back();
+  io::plan::PlanFile late = m.file;
+  io::plan::PlanLeg& last = late.legs.back();
   last.duration_s = {last.duration_s[1] * 0.999, last.duration_s[1]};
   const DiveReport r = simulate_dives(map, late, o);
   EXPECT_EQ(r.ended(DiveEnd::Reached), 0);
@@ -200,7 +200,7 @@ TEST(MissRobust, AMissThatLeadsToAWrongAssociationIsCaughtAndFlown) {
   const Made m = make_plan(map, false, 5);
   ASSERT_EQ(m.plan.status, planning::PlanStatus::Found) << m.plan.reason;
   // The check: the leg into T is not miss-robust, and B is what a miss may detect.
-  const io::PlanLeg& last = m.file.legs.back();
+  const io::plan::PlanLeg& last = m.file.legs.back();
   ASSERT_TRUE(last.miss_robust.has_value());
   EXPECT_FALSE(*last.miss_robust);
   EXPECT_EQ(last.miss_risk, "B");
@@ -226,7 +226,7 @@ TEST(MissRobust, PlanningWithTheFlagUsesOnlyRobustLegsOrSaysWhyNot) {
   const Map map = beyond_map();
   const Made m = make_plan(map, true, 5);
   if (m.plan.status == planning::PlanStatus::Found) {
-    for (const io::PlanLeg& leg : m.file.legs) EXPECT_EQ(leg.miss_robust, std::optional<bool>(true));
+    for (const io::plan::PlanLeg& leg : m.file.legs) EXPECT_EQ(leg.miss_robust, std::optional<bool>(true));
     DiveOptions o;
     o.dives = 500;
     o.miss_rate = 0.5;
@@ -238,7 +238,7 @@ TEST(MissRobust, PlanningWithTheFlagUsesOnlyRobustLegsOrSaysWhyNot) {
 }
 
 TEST(MissRate, NoWrongAssociationOnAMissRobustDefaultPlanAndSomeOnANonRobustOne) {
-  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
   const Made robust = make_plan(map, true);
   ASSERT_EQ(robust.plan.status, planning::PlanStatus::Found) << robust.plan.reason;
   DiveOptions o;
@@ -264,8 +264,8 @@ TEST(PlanFile, TheTimeoutRegionAndMissRobustnessReadBackAndAreChecked) {
   const Map map = beyond_map();
   const Made m = make_plan(map, false, 5);
   ASSERT_EQ(m.plan.status, planning::PlanStatus::Found);
-  const std::string text = io::plan_json(m.file, map);
-  const io::PlanFile back = io::parse_plan(text, "plan.json", map);
+  const std::string text = io::plan::plan_json(m.file, map);
+  const io::plan::PlanFile back = io::plan::parse_plan(text, "plan.json", map);
   ASSERT_EQ(back.legs.size(), m.file.legs.size());
   for (std::size_t k = 0; k < back.legs.size(); ++k) {
     EXPECT_EQ(back.legs[k].timeout_region.size(), m.file.legs[k].timeout_region.size());
@@ -278,7 +278,7 @@ TEST(PlanFile, TheTimeoutRegionAndMissRobustnessReadBackAndAreChecked) {
     if (at == std::string::npos) return false;
     t.replace(at, from.size(), to);
     try {
-      io::parse_plan(t, "plan.json", map);
+      io::plan::parse_plan(t, "plan.json", map);
     } catch (const Error&) {
       return true;
     }
@@ -290,10 +290,10 @@ TEST(PlanFile, TheTimeoutRegionAndMissRobustnessReadBackAndAreChecked) {
   EXPECT_TRUE(refused("\"timeout_region\": {", "\"timeout_region\": {\"x\": 1, "));
   EXPECT_TRUE(refused("\"full_graph\": false", "\"full_graph\": false, \"miss_robust\": true"));
   // A plan written before these keys still reads.
-  io::PlanFile old = m.file;
-  for (io::PlanLeg& leg : old.legs)
+  io::plan::PlanFile old = m.file;
+  for (io::plan::PlanLeg& leg : old.legs)
     leg.timeout_region.clear(), leg.miss_robust.reset(), leg.miss_risk.clear();
-  EXPECT_NO_THROW(io::parse_plan(io::plan_json(old, map), "plan.json", map));
+  EXPECT_NO_THROW(io::plan::parse_plan(io::plan::plan_json(old, map), "plan.json", map));
 }
 
 }  // namespace
@@ -313,7 +313,7 @@ int check_recoveries(const Map& map, double cell_deg) {
   const planning::Plan plan = planning::plan(scene, options);
   EXPECT_EQ(plan.status, planning::PlanStatus::Found);
   int found = 0;
-  io::PlanFile main = plan_file(scene, plan, 1);
+  io::plan::PlanFile main = plan_file(scene, plan, 1);
   for (std::size_t k = 0; k < plan.legs.size(); ++k) {
     const planning::Recovery r = planning::recover(scene, plan.legs[k].written_timeout_region, options);
     // The start polygon holds the timeout region.
@@ -331,8 +331,8 @@ int check_recoveries(const Map& map, double cell_deg) {
     }
     ++found;
     const Map& rmap = r.scene->map();
-    const io::PlanFile file =
-        io::parse_plan(io::plan_json(plan_file(*r.scene, r.plan, 1), rmap), "plan.json", rmap);
+    const io::plan::PlanFile file =
+        io::plan::parse_plan(io::plan::plan_json(plan_file(*r.scene, r.plan, 1), rmap), "plan.json", rmap);
     SimOptions o;
     o.samples = 2000;
     const SimReport report = simulate(rmap, file, o);
@@ -347,7 +347,7 @@ int check_recoveries(const Map& map, double cell_deg) {
     // In plan.json, and flown: every dive whose goal of leg k is missed and times out recovers.
     main.legs[k].recovery = file.legs;
     main.legs[k].resumes_at = r.plan.tour.back();
-    const io::PlanFile with = io::parse_plan(io::plan_json(main, map), "plan.json", map);
+    const io::plan::PlanFile with = io::plan::parse_plan(io::plan::plan_json(main, map), "plan.json", map);
     EXPECT_EQ(with.legs[k].recovery.size(), file.legs.size());
     EXPECT_EQ(with.legs[k].resumes_at, scene.target_index());
     DiveOptions d;
@@ -368,7 +368,7 @@ int check_recoveries(const Map& map, double cell_deg) {
 
 TEST(Recovery, EveryRecoveryFromATimeoutRegionPassesTheSimulator) {
   const int line = check_recoveries(line_map(), 5);
-  const int def = check_recoveries(io::read_map(REVISIT_SOURCE_DIR "/maps/default.json"), 2.5);
+  const int def = check_recoveries(io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json"), 2.5);
   std::printf("recoveries found: line map %d, default map %d\n", line, def);
   EXPECT_GT(line + def, 0);
 }
@@ -388,10 +388,10 @@ TEST(MissCli, KeyWestWithAndWithoutMissRobustFliesMisses) {
   const auto robust = run("plan " + map + " --threads 2 --miss-robust --out " + out + "/robust");
   ASSERT_EQ(robust.code, 0) << robust.output;
   EXPECT_NE(robust.output.find("4 of 4 legs are miss-robust"), std::string::npos) << robust.output;
-  const Map m = io::read_map(map);
-  const io::PlanFile file = io::read_plan(out + "/robust/plan.json", m);
+  const Map m = io::map::read_map(map);
+  const io::plan::PlanFile file = io::plan::read_plan(out + "/robust/plan.json", m);
   EXPECT_TRUE(file.parameters.miss_robust);
-  for (const io::PlanLeg& leg : file.legs) {
+  for (const io::plan::PlanLeg& leg : file.legs) {
     EXPECT_EQ(leg.miss_robust, std::optional<bool>(true));
     EXPECT_FALSE(leg.timeout_region.empty());
   }

@@ -1,4 +1,4 @@
-// Missions out (io/moos.h, `revisit export --format moos-ivp`): from a chart cell to a
+// Missions out (io/mission/moos.h, `revisit export --format moos-ivp`): from a chart cell to a
 // behaviour file, end to end (import-chart → plan → export). The .bhv is read back by a small
 // reader of its own, its legs must be plan.json's, and the simulator flies the mission as read
 // back (headings, order, durations) with zero failures, every detection within the timeout.
@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "revisit/io/map_reader.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/sim/simulate.h"
 #include "run_binary.h"
 
@@ -137,9 +137,9 @@ class Mission : public ::testing::Test {
     ASSERT_EQ(plan_.code, 0) << plan_.output;
     ASSERT_EQ(export_.code, 0) << export_.output;
   }
-  static revisit::Map map() { return revisit::io::read_map((dir_ / "keywest.json").string()); }
-  static revisit::io::PlanFile plan(const revisit::Map& m) {
-    return revisit::io::read_plan((dir_ / "plan" / "plan.json").string(), m);
+  static revisit::Map map() { return revisit::io::map::read_map((dir_ / "keywest.json").string()); }
+  static revisit::io::plan::PlanFile plan(const revisit::Map& m) {
+    return revisit::io::plan::read_plan((dir_ / "plan" / "plan.json").string(), m);
   }
   static inline fs::path dir_;
   static inline revisit::testing::RunResult import_, plan_, export_;
@@ -168,7 +168,7 @@ std::vector<Flown> flown_legs(const BehaviourFile& f) {
 
 TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   const revisit::Map m = map();
-  const revisit::io::PlanFile p = plan(m);
+  const revisit::io::plan::PlanFile p = plan(m);
   ASSERT_TRUE(p.found);
   const BehaviourFile f = read_bhv(file_text(dir_ / "mission" / "keywest.bhv"));
   EXPECT_TRUE(f.problems.empty()) << ::testing::PrintToString(f.problems);
@@ -251,8 +251,9 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   // the fix, α's budget, the aborts and the restart.
   const std::string sheet = file_text(dir_ / "mission" / "mission.md");
   for (std::size_t i = 0; i < p.legs.size(); ++i) {
-    const std::string row = "| " + std::to_string(i + 1) + " | " + revisit::io::node_name(m, p.legs[i].from) +
-                            " | " + revisit::io::node_name(m, p.legs[i].to) + " | ";
+    const std::string row = "| " + std::to_string(i + 1) + " | " +
+                            revisit::io::plan::node_name(m, p.legs[i].from) + " | " +
+                            revisit::io::plan::node_name(m, p.legs[i].to) + " | ";
     EXPECT_NE(sheet.find(row), std::string::npos) << row << "\n" << sheet;
   }
   for (const char* needle :
@@ -264,11 +265,11 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
 
 TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
   const revisit::Map m = map();
-  const revisit::io::PlanFile p = plan(m);
+  const revisit::io::plan::PlanFile p = plan(m);
   const std::vector<Flown> legs = flown_legs(read_bhv(file_text(dir_ / "mission" / "keywest.bhv")));
   ASSERT_EQ(legs.size(), p.legs.size());
   // The plan's departure sets, the mission's headings in the mission's order.
-  revisit::io::PlanFile flown = p;
+  revisit::io::plan::PlanFile flown = p;
   for (std::size_t i = 0; i < legs.size(); ++i) flown.legs[i].heading_deg = legs[i].heading_deg;
   revisit::sim::SimOptions options;
   options.samples = 600;
@@ -283,14 +284,14 @@ TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
     EXPECT_LE(report.legs[i].max_detection_m / slowest, legs[i].duration_s) << "leg " << i + 1;
   }
   // The check has teeth: the same mission with the headings of two legs swapped fails.
-  revisit::io::PlanFile swapped = flown;
+  revisit::io::plan::PlanFile swapped = flown;
   std::swap(swapped.legs[1].heading_deg, swapped.legs[2].heading_deg);
   EXPECT_GT(revisit::sim::simulate(m, swapped, options).failures(), 0);
 }
 
 TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
   const revisit::Map m = map();
-  const revisit::io::PlanFile p = plan(m);
+  const revisit::io::plan::PlanFile p = plan(m);
   const fs::path out = dir_ / "slow";
   const auto r = revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() +
                                                " --format moos-ivp --speed-mps 0.5 --out " + out.string());
@@ -311,7 +312,7 @@ TEST_F(Mission, APlanForACurrentTimesOutAtTheSlowestGroundSpeedAndSaysSo) {
   const auto p = revisit::testing::run_revisit("plan " + (dir_ / "keywest.json").string() +
                                                " --current-mps 0.05 --quiet --out " + planned.string());
   ASSERT_EQ(p.code, 0) << p.output;
-  const revisit::io::PlanFile wet = revisit::io::read_plan((planned / "plan.json").string(), m);
+  const revisit::io::plan::PlanFile wet = revisit::io::plan::read_plan((planned / "plan.json").string(), m);
   EXPECT_EQ(wet.parameters.current_mps, 0.05);
   const auto r = revisit::testing::run_revisit("export " + (planned / "plan.json").string() +
                                                " --format moos-ivp --depth-m 3 --out " + out.string());
@@ -385,7 +386,7 @@ TEST_F(Mission, MethodTwoTimeoutsAllowForTheTurnOnTheSpot) {
   const auto p = revisit::testing::run_revisit("plan " + (dir_ / "keywest.json").string() +
                                                " --method 2 --out " + plan2.string());
   ASSERT_EQ(p.code, 0) << p.output;
-  const revisit::io::PlanFile plan = revisit::io::read_plan((plan2 / "plan.json").string(), m);
+  const revisit::io::plan::PlanFile plan = revisit::io::plan::read_plan((plan2 / "plan.json").string(), m);
   ASSERT_EQ(plan.method, 2);
   const auto r =
       revisit::testing::run_revisit("export " + (plan2 / "plan.json").string() +

@@ -21,7 +21,7 @@
 #include "revisit/core/units.h"
 #include "revisit/geometry/clearance.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/map/map_reader.h"
 #include "revisit/motion/bounds.h"
 #include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
@@ -33,7 +33,7 @@ using motion::DepartureMethod;
 
 const std::string kSource = REVISIT_SOURCE_DIR;
 
-Map default_map() { return io::read_map(kSource + "/maps/default.json"); }
+Map default_map() { return io::map::read_map(kSource + "/maps/default.json"); }
 
 Plan plan_with(const Map& m, DepartureMethod method, int threads = 2, bool full = false, int k = 8) {
   motion::Scene scene(motion::Problem(m, {2.5, 0.01}));
@@ -263,7 +263,7 @@ TEST(Planner, AnImagingSonarsEdgesAreTheSameOnOneAndTwoThreads) {
   // With a 130° / 100 m sonar an edge that fails takes a tenth of a second or more, so the
   // search shares its headings out between the two workers' Scenes (and their shared
   // prototypes): every evaluated edge must come out as on one thread.
-  const Map m = io::read_map(kSource + "/maps/keywest-imaging.json");
+  const Map m = io::map::read_map(kSource + "/maps/keywest-imaging.json");
   const Plan a = plan_with(m, DepartureMethod::SeeWhileLeaving, 1);
   const Plan b = plan_with(m, DepartureMethod::SeeWhileLeaving, 2);
   ASSERT_EQ(a.status, PlanStatus::Found) << a.reason;
@@ -410,7 +410,7 @@ TEST(Planner, EveryDeparturePointsClearanceDiskLiesInsideTheExactDepartureSet) {
                                 {"default.json", DepartureMethod::TurnOnTheSpot},
                                 {"keywest-imaging.json", DepartureMethod::SeeWhileLeaving}};
   for (const Case& c : cases) {
-    const Map m = io::read_map(kSource + "/maps/" + c.map);
+    const Map m = io::map::read_map(kSource + "/maps/" + c.map);
     const Plan p = plan_with(m, c.method);
     ASSERT_EQ(p.status, PlanStatus::Found) << c.map << ": " << p.reason;
     ASSERT_GE(p.legs.size(), 2u) << c.map;

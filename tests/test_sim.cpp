@@ -14,8 +14,8 @@
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
@@ -277,10 +277,10 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   Landmark l2;
   l2.id = "L2";
   l2.shape = {{0, 30}};
-  io::PlanFile p;
+  io::plan::PlanFile p;
   p.found = true;
   p.method = 1;
-  io::PlanLeg start;
+  io::plan::PlanLeg start;
   start.from = -1;
   start.to = 0;
   start.heading_deg = 180;
@@ -315,7 +315,7 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   EXPECT_EQ(now.outcome, Outcome::ForbiddenFirst);
   EXPECT_EQ(now.end_m, 0);
   // The goal missed, beyond max_leg_length_m, an obstacle on the way.
-  io::PlanFile east = p;
+  io::plan::PlanFile east = p;
   east.legs[0].heading_deg = 90;
   EXPECT_EQ(simulate_trajectory(m, east, 0, {0, 40}, 0).outcome, Outcome::GoalMissed);
   Map short_legs = m;
@@ -325,8 +325,8 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
   rock.obstacles.push_back({"rock", {{-1, 37}, {1, 37}, {1, 38}, {-1, 38}}});
   EXPECT_EQ(simulate_trajectory(rock, p, 0, {0, 40}, 0).outcome, Outcome::Obstacle);
   // Method 1: the departure landmark must be seen at departure, for every δ.
-  io::PlanFile two = p;
-  io::PlanLeg second;
+  io::plan::PlanFile two = p;
+  io::plan::PlanLeg second;
   second.from = 0;
   second.to = 1;
   second.heading_deg = 180;
@@ -341,9 +341,9 @@ TEST(Simulation, EveryKindOfFailureIsReported) {
 
 TEST(Simulation, PositionErrorsAreWorstCase) {
   Map m = line_map();
-  io::PlanFile p;
+  io::plan::PlanFile p;
   p.found = true;
-  io::PlanLeg start;
+  io::plan::PlanLeg start;
   start.to = 0;
   start.heading_deg = 180;
   start.start_point = m.start.shape.front();
@@ -378,7 +378,7 @@ const std::string kGoodLegs =
 
 TEST(PlanFile, ReadsAPlan) {
   const Map m = line_map();
-  const io::PlanFile p = io::parse_plan(plan_text(kGoodLegs), "plan.json", m);
+  const io::plan::PlanFile p = io::plan::parse_plan(plan_text(kGoodLegs), "plan.json", m);
   ASSERT_TRUE(p.found);
   ASSERT_EQ(p.legs.size(), 2u);
   EXPECT_EQ(p.legs[0].from, -1);
@@ -394,7 +394,7 @@ TEST(PlanFile, RejectsPlansThatDoNotMatchTheMap) {
   const Map m = line_map();
   auto rejects = [&](const std::string& text, const std::string& fragment) {
     try {
-      io::parse_plan(text, "plan.json", m);
+      io::plan::parse_plan(text, "plan.json", m);
       ADD_FAILURE() << "accepted: " << text;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
@@ -436,7 +436,7 @@ TEST(PlanFile, RejectsPlansThatDoNotMatchTheMap) {
       "range_max_m");
   Map renamed = m;
   renamed.name = "other";
-  EXPECT_THROW(io::parse_plan(plan_text(kGoodLegs), "plan.json", renamed), Error);
+  EXPECT_THROW(io::plan::parse_plan(plan_text(kGoodLegs), "plan.json", renamed), Error);
 }
 
 // ---- the command line ---------------------------------------------------------------------------

@@ -14,8 +14,8 @@
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/leg.h"
 #include "revisit/planning/planner.h"
@@ -151,7 +151,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
         SimOptions so;
         so.samples = 300;
         so.seed = 3;
-        const io::PlanFile file = plan_file(s, plan, method);
+        const io::plan::PlanFile file = plan_file(s, plan, method);
         const SimReport report = simulate(from_there, file, so);
         EXPECT_EQ(report.failures(), 0) << describe(from_there, file, report);
       }
@@ -164,7 +164,7 @@ TEST(Launch, EveryPointOfTheRegionGetsAPlanThatPassesSimulation) {
 // ---- tours (issue #14): several targets in one dive --------------------------------------
 
 TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
-  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   ASSERT_EQ(map.targets.size(), 3u);
   const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
@@ -193,7 +193,7 @@ TEST(Tour, ThreeTargetsOnTheDefaultFieldAreAllVisitedCheaperThanTheMapOrder) {
     EXPECT_EQ(next, 3u);
     EXPECT_EQ(p->legs.back().to, p->tour.back());
     // The simulator checks every leg (other targets are forbidden landmarks there).
-    const io::PlanFile file = plan_file(scene, *p, 1);
+    const io::plan::PlanFile file = plan_file(scene, *p, 1);
     SimOptions so;
     so.samples = 1000;
     const SimReport report = simulate(map, file, so);
@@ -206,13 +206,13 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
   // Issue #17: at the default resolution every leg's certified departure set is close to the
   // true one (Monte Carlo over the raw model); before the cone-aligned headings and the
   // goal's core the ratios were 0.18–0.65. And no sampled certified point fails.
-  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
   const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   const planning::Plan plan = planning::plan(scene, options);
   ASSERT_EQ(plan.status, planning::PlanStatus::Found) << plan.reason;
-  io::PlanFile file = plan_file(scene, plan, 1);
+  io::plan::PlanFile file = plan_file(scene, plan, 1);
   std::vector<double> ratios;
   for (int leg = 0; leg < static_cast<int>(file.legs.size()); ++leg) {
     if (file.legs[leg].from < 0) continue;
@@ -230,7 +230,7 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
 
   // The measurement can fail: a departure set grown to a box around it holds points whose
   // courses fail, and says so.
-  io::PlanLeg& middle = file.legs[2];
+  io::plan::PlanLeg& middle = file.legs[2];
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   for (const PlainPolygon& p : middle.departure)
     for (const Vec2& v : p.outer)
@@ -243,8 +243,8 @@ TEST(Tightness, DefaultPlanDepartureSetsAreWithinTenPercentOfTheTruth) {
 
 // ---- real water (issue #27) ------------------------------------------------------------------
 
-planning::Plan default_plan(double current_mps, io::PlanFile& file) {
-  Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+planning::Plan default_plan(double current_mps, io::plan::PlanFile& file) {
+  Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
   map.motion.current_mps = current_mps;
   const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
@@ -255,8 +255,8 @@ planning::Plan default_plan(double current_mps, io::PlanFile& file) {
 }
 
 TEST(RealWater, ADefaultPlanForACurrentFliesInItAndAStillWaterPlanDoesNot) {
-  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
-  io::PlanFile wet, still;
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  io::plan::PlanFile wet, still;
   ASSERT_EQ(default_plan(0.2, wet).status, planning::PlanStatus::Found);
   ASSERT_EQ(default_plan(0, still).status, planning::PlanStatus::Found);
   EXPECT_EQ(wet.parameters.current_mps, 0.2);
@@ -280,13 +280,13 @@ TEST(RealWater, ADefaultPlanForACurrentFliesInItAndAStillWaterPlanDoesNot) {
   std::printf("still-water plan in 0.2 m/s: %ld of %ld trajectories fail, %ld of %ld dives\n",
               naive.failures(), trajectories, naive_dives.failed, naive_dives.dives);
   // The durations are over the ground: the slowest ground speed is 0.9 - 0.2 m/s.
-  for (const io::PlanLeg& leg : wet.legs)
+  for (const io::plan::PlanLeg& leg : wet.legs)
     EXPECT_NEAR(leg.duration_s[1], std::ceil(leg.distance_m[1] / 0.7 * 1e3) / 1e3, 1e-9);
 }
 
 TEST(RealWater, TightnessInACurrentStaysAboveEightTenths) {
-  const Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
-  io::PlanFile wet;
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  io::plan::PlanFile wet;
   ASSERT_EQ(default_plan(0.2, wet).status, planning::PlanStatus::Found);
   TightnessOptions t;
   t.current_mps = 0.2;
@@ -305,7 +305,7 @@ TEST(RealWater, TightnessInACurrentStaysAboveEightTenths) {
 }
 
 TEST(Tour, AnUnreachableTargetIsNamed) {
-  Map map = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
+  Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   map.targets.push_back({"FAR", {{400, 400}}, 0});
   const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
   planning::PlanOptions options;
@@ -320,7 +320,7 @@ TEST(Tour, AnUnreachableTargetIsFoundUpFrontWhateverItsPlaceInTheList) {
   // passed the out-of-reach certificate) and the answer was "cut off"; first, it was found
   // before the search. Now the same answer, with few evaluated edges, in every position, and
   // with --in-order too (which said "in another order the targets may still be linked").
-  const Map base = io::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
+  const Map base = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default-tour.json");
   ASSERT_EQ(base.targets.size(), 3u);
   for (bool in_order : {false, true})
     for (std::size_t at = 0; at <= base.targets.size(); ++at) {
@@ -348,21 +348,21 @@ class PlannedLine : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     map_ = new Map(line_map());
-    for (int method : {1, 2}) plans_[method] = new io::PlanFile(plan_map(*map_, method).file);
+    for (int method : {1, 2}) plans_[method] = new io::plan::PlanFile(plan_map(*map_, method).file);
   }
   static void TearDownTestSuite() {
     delete map_;
     for (int method : {1, 2}) delete plans_[method];
   }
   static Map* map_;
-  static io::PlanFile* plans_[3];
+  static io::plan::PlanFile* plans_[3];
 };
 Map* PlannedLine::map_ = nullptr;
-io::PlanFile* PlannedLine::plans_[3] = {nullptr, nullptr, nullptr};
+io::plan::PlanFile* PlannedLine::plans_[3] = {nullptr, nullptr, nullptr};
 
 TEST_F(PlannedLine, RealPlanPasses) {
   for (int method : {1, 2}) {
-    const io::PlanFile& p = *plans_[method];
+    const io::plan::PlanFile& p = *plans_[method];
     ASSERT_TRUE(p.found) << "method " << method;
     SimOptions o;
     o.samples = 2000;
@@ -374,13 +374,13 @@ TEST_F(PlannedLine, RealPlanPasses) {
 TEST_F(PlannedLine, DepartureMovedThreeMetresFails) {
   int tested = 0;
   for (int method : {1, 2}) {
-    const io::PlanFile& p = *plans_[method];
+    const io::plan::PlanFile& p = *plans_[method];
     ASSERT_TRUE(p.found);
     for (std::size_t li = 0; li < p.legs.size(); ++li) {
       if (p.legs[li].from < 0) continue;  // the start is a point of the map, not of the plan
       ++tested;
       for (Vec2 shift : {Vec2{3, 0}, Vec2{-3, 0}, Vec2{0, 3}, Vec2{0, -3}}) {
-        io::PlanFile moved = p;
+        io::plan::PlanFile moved = p;
         for (PlainPolygon& poly : moved.legs[li].departure)
           for (Vec2& v : poly.outer) v = {v.x + shift.x, v.y + shift.y};
         SimOptions o;
@@ -397,11 +397,11 @@ TEST_F(PlannedLine, HeadingTurnedByTwoAlphaFails) {
   // Every leg with a departure set fails: its vertices were certified for the extreme δ only.
   // (A point start may survive a 2α turn when its goal is dead ahead; the plan still fails.)
   for (int method : {1, 2}) {
-    const io::PlanFile& p = *plans_[method];
+    const io::plan::PlanFile& p = *plans_[method];
     ASSERT_TRUE(p.found);
     for (double sign : {-1.0, 1.0}) {
-      io::PlanFile all = p;
-      for (io::PlanLeg& leg : all.legs) leg.heading_deg += sign * 2 * map_->motion.heading_error_deg;
+      io::plan::PlanFile all = p;
+      for (io::plan::PlanLeg& leg : all.legs) leg.heading_deg += sign * 2 * map_->motion.heading_error_deg;
       SimOptions o;
       o.samples = 500;
       EXPECT_GT(simulate(*map_, all, o).failures(), 0) << "method " << method;
@@ -409,7 +409,7 @@ TEST_F(PlannedLine, HeadingTurnedByTwoAlphaFails) {
     for (std::size_t li = 0; li < p.legs.size(); ++li)
       for (double sign : {-1.0, 1.0}) {
         if (p.legs[li].from < 0) continue;
-        io::PlanFile turned = p;
+        io::plan::PlanFile turned = p;
         turned.legs[li].heading_deg += sign * 2 * map_->motion.heading_error_deg;
         SimOptions o;
         o.samples = 500;

@@ -29,12 +29,12 @@
 #include "revisit/core/plain_polygon.h"
 #include "revisit/core/time_limit.h"
 #include "revisit/core/version.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/plan/plan_file.h"
 
 namespace revisit {
 
-using io::PlanFile;
-using io::PlanLeg;
+using io::plan::PlanFile;
+using io::plan::PlanLeg;
 
 /// The library's version ("0.1.0"), from the project's.
 std::string version();
@@ -319,7 +319,7 @@ struct DiveResult {
 /// departure point (sim::simulate_dives).
 DiveResult simulate_dives(const Map& map, const PlanFile& plan, const DiveRequest& request);
 
-/// The `revisit export` flags (io::MissionOptions).
+/// The `revisit export` flags (io::mission::MissionOptions).
 struct ExportRequest {
   std::optional<double> speed_mps;  ///< commanded speed (nothing: the map's)
   double depth_m = 0;

@@ -1,5 +1,5 @@
 // The charts of the front door: revisit::import_chart (an S-57 ENC cell, read by GDAL through
-// io/chart.h, made into a map: `revisit import-chart` is written on it) and the one maker of
+// io/import/chart.h, made into a map: `revisit import-chart` is written on it) and the one maker of
 // an imported map (revisit/api/import.h, import-csv's too), and the geodesy and viewer pages
 // the front door gives.
 #include <algorithm>
@@ -12,9 +12,9 @@
 
 #include "revisit/api/import.h"
 #include "revisit/core/error.h"
-#include "revisit/io/chart.h"
-#include "revisit/io/geo.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/geodesy/geo.h"
+#include "revisit/io/import/chart.h"
+#include "revisit/io/map/map_reader.h"
 #include "revisit/revisit.h"
 #include "revisit/viz/html_page.h"
 
@@ -56,7 +56,7 @@ std::string number(double v) {
 
 struct Window {
   double lon0 = -180, lat0 = -90, lon1 = 180, lat1 = 90;
-  bool contains(const io::LonLat& p) const {
+  bool contains(const io::geodesy::LonLat& p) const {
     return p.lon_deg >= lon0 && p.lon_deg <= lon1 && p.lat_deg >= lat0 && p.lat_deg <= lat1;
   }
   std::string text() const {
@@ -83,9 +83,9 @@ Window parse_window(const std::vector<double>& w) {
   const double lat = std::min(std::fabs(r.lat0), std::fabs(r.lat1));
   const double across = (r.lat0 < 0 && r.lat1 > 0) ? 1 : std::cos(lat * M_PI / 180);
   const double km = std::hypot((r.lon1 - r.lon0) * 111.32 * across, (r.lat1 - r.lat0) * 110.57);
-  if (!(km * 1000 <= io::kMaxGeoDistanceM))
+  if (!(km * 1000 <= io::geodesy::kMaxGeoDistanceM))
     throw Error("--window " + r.text() + ": spans about " + number(std::round(km)) + " km, more than the " +
-                number(io::kMaxGeoDistanceM / 1000) +
+                number(io::geodesy::kMaxGeoDistanceM / 1000) +
                 " km a map's local frame covers from its origin (the window's south-west corner); give a "
                 "window of a few km around the features to plan on");
   return r;
@@ -99,13 +99,13 @@ struct ClassCount {
 /// The position error of one point from its zones: the largest over every zone that contains
 /// or touches it (a point on a boundary gets the worse zone). Empty with `why` set if a zone
 /// has no error (D, U, not set) or there is none.
-std::optional<double> point_error(const io::ChartFeature& f, std::string& why) {
+std::optional<double> point_error(const io::import::ChartFeature& f, std::string& why) {
   if (f.zones.empty()) {
     why = "lies in no zone of confidence (M_QUAL), so its position error is unknown";
     return std::nullopt;
   }
   double worst = 0;
-  for (const io::ZoneOfConfidence& z : f.zones) {
+  for (const io::import::ZoneOfConfidence& z : f.zones) {
     const std::optional<double> e = catzoc_error_m(z.catzoc);
     if (!e) {
       why = "lies in the zone of confidence M_QUAL_" + z.lnam + " with CATZOC " + std::to_string(z.catzoc) +
@@ -133,37 +133,38 @@ void check_map_settings(const MapSettings& o) {
                   std::to_string(v->size()));
 }
 
-ChartResult imported_map(const MapSettings& o, const GeoOrigin& origin, std::vector<io::Charted> points,
-                         const std::vector<io::Charted>& areas, const std::string& source,
+ChartResult imported_map(const MapSettings& o, const GeoOrigin& origin,
+                         std::vector<io::import::Charted> points,
+                         const std::vector<io::import::Charted>& areas, const std::string& source,
                          const std::string& what, const std::string& default_name,
                          const std::string& map_file) {
-  const auto target_it =
-      std::find_if(points.begin(), points.end(), [&](const io::Charted& c) { return c.id == o.target; });
+  const auto target_it = std::find_if(points.begin(), points.end(),
+                                      [&](const io::import::Charted& c) { return c.id == o.target; });
   if (target_it == points.end())
     throw Error(source + ": --target " + o.target + ": no " + what +
                 " has this id; give the id (or name) of a charted feature, e.g. " +
                 (points.empty() ? std::string("WRECKS_02261104C63D1CCC") : points.front().id));
   ChartResult result;
-  for (const io::Charted& c : points) result.points.push_back(c.id);
+  for (const io::import::Charted& c : points) result.points.push_back(c.id);
   std::sort(result.points.begin(), result.points.end());
-  const io::Charted target = *target_it;
+  const io::import::Charted target = *target_it;
   points.erase(target_it);
 
-  io::ImportedMap m;
+  io::import::ImportedMap m;
   m.name = o.name.empty() ? default_name : o.name;
   m.origin = origin;
   if (!o.start_lonlat.empty())
-    m.start_lonlat = io::LonLat{o.start_lonlat[0], o.start_lonlat[1]};
+    m.start_lonlat = io::geodesy::LonLat{o.start_lonlat[0], o.start_lonlat[1]};
   else
     m.start_m = Vec2{o.start_m[0], o.start_m[1]};
   m.start_radius_m = o.start_radius_m;
   m.sensor = {o.range_min_m, o.range_max_m, o.half_aperture_deg};
   m.motion = {o.heading_error_deg, o.speed_mps, o.speed_error, o.max_leg_length_m, o.current_mps};
   m.areas_as_landmarks = o.areas_as == "landmarks";
-  result.json = io::imported_map_text(m, target, points, areas);
+  result.json = io::import::imported_map_text(m, target, points, areas);
   // The map reader is the judge: what it refuses is not written (every problem is listed,
   // named by the output file and the feature).
-  io::MapDiagnosis diagnosis = io::diagnose_map_text(result.json, map_file);
+  io::map::MapDiagnosis diagnosis = io::map::diagnose_map_text(result.json, map_file);
   if (!diagnosis.map) {
     std::string message = "the imported map would not be valid:";
     for (const std::string& p : diagnosis.problems) message += "\n" + p;
@@ -188,10 +189,10 @@ ChartResult import_chart(const ChartRequest& o) {
   check_chart_request(o);
   const bool windowed = !o.window.empty();
   const Window window = windowed ? parse_window(o.window) : Window{};
-  const io::Chart chart = io::read_s57_chart(o.cell, kPointClasses);
+  const io::import::Chart chart = io::import::read_s57_chart(o.cell, kPointClasses);
 
   std::map<std::string, ClassCount> counts;
-  std::vector<io::Charted> points, areas;
+  std::vector<io::import::Charted> points, areas;
   std::vector<std::string> refused;
   std::map<double, int> errors_used;
   std::set<std::string> ids;
@@ -201,27 +202,27 @@ ChartResult import_chart(const ChartRequest& o) {
     return u;
   };
   int holes_filled = 0;
-  for (const io::ChartFeature& f : chart.features) {
+  for (const io::import::ChartFeature& f : chart.features) {
     ClassCount& count = counts[f.object_class];
-    if (f.geometry == io::ChartGeometry::Line) {
+    if (f.geometry == io::import::ChartGeometry::Line) {
       ++count.lines;
       continue;
     }
-    if (f.geometry == io::ChartGeometry::None) {
+    if (f.geometry == io::import::ChartGeometry::None) {
       ++count.empty;
       continue;
     }
-    if (f.geometry == io::ChartGeometry::Area && f.object_class != kAreaClass) {
+    if (f.geometry == io::import::ChartGeometry::Area && f.object_class != kAreaClass) {
       ++count.other_areas;
       continue;
     }
-    if (f.geometry == io::ChartGeometry::Point) {
+    if (f.geometry == io::import::ChartGeometry::Point) {
       if (!window.contains(f.rings[0][0])) {
         ++count.outside;
         continue;
       }
       ++count.points;
-      io::Charted c;
+      io::import::Charted c;
       c.id = unique_id(f.id());
       c.shape = f.rings[0];
       c.where = o.cell + ": " + c.id;
@@ -241,9 +242,10 @@ ChartResult import_chart(const ChartRequest& o) {
     // An area: kept whole when it reaches into the window (an obstacle cut at the window edge
     // would let a leg cross it), found by intersection: an area may cross the window with no
     // vertex in it.
-    const bool inside = std::any_of(f.rings.begin(), f.rings.end(), [&](const std::vector<io::LonLat>& ring) {
-      return io::ring_meets_box(ring, {window.lon0, window.lat0}, {window.lon1, window.lat1});
-    });
+    const bool inside =
+        std::any_of(f.rings.begin(), f.rings.end(), [&](const std::vector<io::geodesy::LonLat>& ring) {
+          return io::import::ring_meets_box(ring, {window.lon0, window.lat0}, {window.lon1, window.lat1});
+        });
     if (!inside) {
       ++count.outside;
       continue;
@@ -258,7 +260,7 @@ ChartResult import_chart(const ChartRequest& o) {
     }
     ++count.areas;
     for (std::size_t k = 0; k < f.rings.size(); ++k) {
-      io::Charted c;
+      io::import::Charted c;
       c.id = unique_id(f.rings.size() == 1 ? f.id() : f.id() + "_part" + std::to_string(k + 1));
       c.shape = f.rings[k];
       c.where = o.cell + ": " + c.id;
@@ -312,7 +314,7 @@ ChartResult import_chart(const ChartRequest& o) {
     say(std::to_string(holes_filled) + " hole(s) of obstruction areas filled (obstacles only forbid more)");
 
   // In id order (as the chart exports in maps/data/keywest list them), whatever the cell's order.
-  const auto by_id = [](const io::Charted& a, const io::Charted& b) { return a.id < b.id; };
+  const auto by_id = [](const io::import::Charted& a, const io::import::Charted& b) { return a.id < b.id; };
   std::sort(points.begin(), points.end(), by_id);
   std::sort(areas.begin(), areas.end(), by_id);
 
@@ -321,9 +323,9 @@ ChartResult import_chart(const ChartRequest& o) {
   GeoOrigin origin{window.lat0, window.lon0};
   if (!windowed) {
     origin = {HUGE_VAL, HUGE_VAL};
-    for (const std::vector<io::Charted>* list : {&points, &areas})
-      for (const io::Charted& c : *list)
-        for (const io::LonLat& p : c.shape) {
+    for (const std::vector<io::import::Charted>* list : {&points, &areas})
+      for (const io::import::Charted& c : *list)
+        for (const io::geodesy::LonLat& p : c.shape) {
           origin.lat_deg = std::min(origin.lat_deg, p.lat_deg);
           origin.lon_deg = std::min(origin.lon_deg, p.lon_deg);
         }
@@ -342,11 +344,11 @@ std::vector<std::pair<double, double>> to_wgs84(const Map& map, const std::vecto
     throw Error(map.source +
                 ": the map has no \"origin\", so its local metres have no WGS-84 position; give the "
                 "map an \"origin\": {\"lat\": …, \"lon\": …}");
-  const io::LocalFrame frame(*map.origin);
+  const io::geodesy::LocalFrame frame(*map.origin);
   std::vector<std::pair<double, double>> out;
   out.reserve(local.size());
   for (const Vec2& v : local) {
-    const io::LonLat p = frame.to_wgs84(v);
+    const io::geodesy::LonLat p = frame.to_wgs84(v);
     out.emplace_back(p.lon_deg, p.lat_deg);
   }
   return out;

@@ -6,16 +6,16 @@
 #include "revisit/core/time_limit.h"
 #include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/figures.h"
+#include "revisit/io/layers/figures.h"
 
 namespace revisit::api {
 namespace {
 
-using io::add_landmark_feature;
-using io::draw_landmark;
-using io::figure_box;
-using io::fixed;
-using io::paint;
+using io::layers::add_landmark_feature;
+using io::layers::draw_landmark;
+using io::layers::figure_box;
+using io::layers::fixed;
+using io::layers::paint;
 
 std::string node_id(const motion::Scene& scene, int i) { return i < 0 ? "start" : scene.landmark(i).id; }
 
@@ -24,7 +24,7 @@ Vec2 node_point(const motion::Scene& scene, int i) {
 }
 
 /// The launch region's parts as features of layer "launch".
-void add_launch_features(io::FeatureCollection& layers, const motion::Scene& scene,
+void add_launch_features(io::layers::FeatureCollection& layers, const motion::Scene& scene,
                          const planning::LaunchRegion& r) {
   for (const planning::LaunchPart& p : r.parts)
     layers.add_polygon_set(p.written, {{"layer", "launch"},
@@ -35,7 +35,7 @@ void add_launch_features(io::FeatureCollection& layers, const motion::Scene& sce
 }
 
 /// Landmarks, obstacles and the start: the background of every map figure and layer file.
-void add_map_features(io::FeatureCollection& layers, const motion::Scene& scene) {
+void add_map_features(io::layers::FeatureCollection& layers, const motion::Scene& scene) {
   for (int i = 0; i < scene.landmark_count(); ++i)
     add_landmark_feature(layers, scene.landmark(i), scene.is_target(i) ? "target" : "landmark");
   for (const Obstacle& o : scene.map().obstacles)
@@ -49,9 +49,9 @@ void add_map_features(io::FeatureCollection& layers, const motion::Scene& scene)
 
 }  // namespace
 
-io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan,
-                                  double heading_cell_deg, bool full_graph) {
-  io::FeatureCollection layers;
+io::layers::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Plan& plan,
+                                          double heading_cell_deg, bool full_graph) {
+  io::layers::FeatureCollection layers;
   layers.set_name("plan " + scene.map().name);
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
   layers.set_sensor(scene.map().sensor);
@@ -67,31 +67,31 @@ io::FeatureCollection plan_layers(const motion::Scene& scene, const planning::Pl
   }
   if (plan.launch) add_launch_features(layers, scene, *plan.launch);
   for (const planning::Leg& leg : plan.legs) {
-    const io::Properties p{{"from", node_id(scene, leg.from)},
-                           {"to", node_id(scene, leg.to)},
-                           {"heading_deg", leg.heading_deg},
-                           {"cell_deg", heading_cell_deg}};
+    const io::layers::Properties p{{"from", node_id(scene, leg.from)},
+                                   {"to", node_id(scene, leg.to)},
+                                   {"heading_deg", leg.heading_deg},
+                                   {"cell_deg", heading_cell_deg}};
     if (leg.from >= 0) {
-      io::Properties d{{"layer", "departure"}, {"side", "inner"}};
+      io::layers::Properties d{{"layer", "departure"}, {"side", "inner"}};
       d.insert(d.end(), p.begin(), p.end());
       layers.add_polygon_set(leg.written_departure, d);
       // Where the relocation brings the vehicle, and the disk it may land in.
-      io::Properties dp{{"layer", "departure_point"}, {"clearance_m", leg.clearance_m}};
+      io::layers::Properties dp{{"layer", "departure_point"}, {"clearance_m", leg.clearance_m}};
       dp.insert(dp.end(), p.begin(), p.end());
       layers.add_point(leg.departure_point, dp);
     }
     // Where the vehicle may be at the leg's timeout (issue #28): an outer set.
-    io::Properties tr{{"layer", "timeout_region"},
-                      {"side", "outer"},
-                      {"duration_max_s", leg.duration_s[1]},
-                      {"miss_robust", leg.miss_robust ? "yes" : "no"}};
+    io::layers::Properties tr{{"layer", "timeout_region"},
+                              {"side", "outer"},
+                              {"duration_max_s", leg.duration_s[1]},
+                              {"miss_robust", leg.miss_robust ? "yes" : "no"}};
     tr.insert(tr.end(), p.begin(), p.end());
     layers.add_polygon_set(leg.written_timeout_region, tr);
-    io::Properties l{{"layer", "leg"},
-                     {"distance_min_m", leg.distance_m[0]},
-                     {"distance_max_m", leg.distance_m[1]},
-                     {"duration_min_s", leg.duration_s[0]},
-                     {"duration_max_s", leg.duration_s[1]}};
+    io::layers::Properties l{{"layer", "leg"},
+                             {"distance_min_m", leg.distance_m[0]},
+                             {"distance_max_m", leg.distance_m[1]},
+                             {"duration_min_s", leg.duration_s[0]},
+                             {"duration_max_s", leg.duration_s[1]}};
     if (leg.from >= 0) {
       l.push_back({"departure_area_m2", leg.departure_area_m2});
       l.push_back({"clearance_m", leg.clearance_m});
@@ -119,18 +119,18 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, int
     boxes.push_back(*geometry::bounding_box(scene.sets().projection(i).outer));
   const Vec2 s = m.start.shape.front();
   boxes.push_back(Box::corners(s.x, s.y, s.x, s.y));
-  io::SvgFigure fig(figure_box(boxes, 2), 900);
+  io::layers::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Plan on " + m.name + " (method " + std::to_string(method) + "): " +
                 (plan.status == planning::PlanStatus::Found
                      ? std::to_string(plan.legs.size()) + " legs, " + fixed(plan.cost_m, 1) + " m"
                      : "no plan"));
-  const io::Style ring = paint("none", "#9a9a9a", 0.5, 0);
-  const io::Style contour = paint("none", "#2ca02c", 1.2, 0);
-  const io::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.45);
-  io::Style edge = paint("none", "#1f77b4", 0.8, 0);
+  const io::layers::Style ring = paint("none", "#9a9a9a", 0.5, 0);
+  const io::layers::Style contour = paint("none", "#2ca02c", 1.2, 0);
+  const io::layers::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.45);
+  io::layers::Style edge = paint("none", "#1f77b4", 0.8, 0);
   edge.stroke_opacity = 0.6;
-  const io::Style leg = paint("none", "#d62728", 2.2, 0);
-  const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
+  const io::layers::Style leg = paint("none", "#d62728", 2.2, 0);
+  const io::layers::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
   for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
   for (int i = 0; i < scene.landmark_count(); ++i) {
     const Landmark& l = scene.landmark(i);
@@ -143,21 +143,21 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, int
   }
   for (const planning::EdgeResult& e : plan.edges)
     if (e.valid && full_graph) fig.add_arrow(node_point(scene, e.from), node_point(scene, e.to), edge, 6);
-  const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
+  const io::layers::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
   if (plan.launch) fig.add_polygon_set(plan.launch->outline, launch);
   for (const planning::Leg& l : plan.legs)
     if (l.from >= 0) fig.add_polygon_set(geometry::to_plain(l.departure), departure);
   for (const planning::Leg& l : plan.legs)
     fig.add_arrow(node_point(scene, l.from), node_point(scene, l.to), leg, 10);
-  const io::Style clearance = paint("none", "#d400d4", 1.0, 0);
+  const io::layers::Style clearance = paint("none", "#d400d4", 1.0, 0);
   for (const planning::Leg& l : plan.legs)
     if (l.from >= 0) {
       fig.add_circle(l.departure_point, l.clearance_m, clearance);
-      fig.add_marker(l.departure_point, io::Marker::Dot, 4, "#d400d4");
+      fig.add_marker(l.departure_point, io::layers::Marker::Dot, 4, "#d400d4");
     }
   for (int i = 0; i < scene.landmark_count(); ++i)
     draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
-  fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
+  fig.add_marker(s, io::layers::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(s, "start");
   fig.add_legend_entry(ring, "Rmin and Rmax circles of the point landmarks");
   if (!m.obstacles.empty()) fig.add_legend_entry(obstacle, "obstacles (never crossed)");
@@ -171,8 +171,9 @@ std::string plan_svg(const motion::Scene& scene, const planning::Plan& plan, int
   return fig.to_string();
 }
 
-io::FeatureCollection launch_layers(const motion::Scene& scene, const planning::LaunchRegion& region) {
-  io::FeatureCollection layers;
+io::layers::FeatureCollection launch_layers(const motion::Scene& scene,
+                                            const planning::LaunchRegion& region) {
+  io::layers::FeatureCollection layers;
   layers.set_name("launch " + scene.map().name);
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
   add_map_features(layers, scene);
@@ -184,17 +185,17 @@ std::string launch_svg(const motion::Scene& scene, const planning::LaunchRegion&
   const Map& m = scene.map();
   std::vector<Box> boxes;
   for (int i = 0; i < scene.landmark_count(); ++i) boxes.push_back(scene.bounds().launch_box(i));
-  io::SvgFigure fig(figure_box(boxes, 2), 900);
+  io::layers::SvgFigure fig(figure_box(boxes, 2), 900);
   fig.set_title("Launch region on " + m.name + ": " + fixed(r.area_m2, 1) + " m2 in " +
                 std::to_string(r.parts.size()) + " parts");
-  const io::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
-  const io::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
+  const io::layers::Style launch = paint("#ff7f0e", "#b35900", 0.8, 0.35);
+  const io::layers::Style obstacle = paint("#8c6d46", "#5a3d1e", 0.8, 0.6);
   for (const Obstacle& ob : m.obstacles) fig.add_polygon_set({PlainPolygon{ob.polygon, {}}}, obstacle);
   fig.add_polygon_set(r.outline, launch);  // the union: the parts overlap
   for (int i = 0; i < scene.landmark_count(); ++i)
     draw_landmark(fig, scene.landmark(i), scene.is_target(i) ? "#d62728" : "#2ca02c", true);
   const Vec2 s = m.start.shape.front();
-  fig.add_marker(s, io::Marker::Triangle, 12, "#1f5fbf");
+  fig.add_marker(s, io::layers::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(s, "start (of the map)");
   fig.add_legend_entry(launch, "launch region: a certified plan exists from every point");
   if (!m.obstacles.empty()) fig.add_legend_entry(obstacle, "obstacles (never crossed)");

@@ -11,11 +11,11 @@
 #include "outputs.h"
 #include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/figures.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/moos.h"
-#include "revisit/io/output.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/layers/figures.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/mission/moos.h"
 #include "revisit/motion/leg.h"
 #include "revisit/motion/problem.h"
 #include "revisit/motion/scene.h"
@@ -28,7 +28,7 @@
 namespace revisit {
 namespace {
 
-using io::fixed;
+using io::layers::fixed;
 
 // memory_mb bounds: under 64 MiB the process (libraries, map, prototypes) barely fits.
 constexpr double kMinMemoryMb = 64;
@@ -84,7 +84,8 @@ int worker_threads(int requested) {
 StopCondition stop_condition(const Control& control) {
   if (!(control.time_limit_s >= 0 && std::isfinite(control.time_limit_s)))
     throw Error(Parameter{"time_limit_s"}, "must be a finite number of seconds >= 0 (got " +
-                                               io::shortest(control.time_limit_s) + "); give 0 for no limit");
+                                               io::layers::shortest(control.time_limit_s) +
+                                               "); give 0 for no limit");
   return StopCondition::after(control.time_limit_s, control.stop);
 }
 
@@ -142,9 +143,9 @@ auto reporting_stop(const Search& search, F&& work) {
   }
 }
 
-io::PlanFile plan_file_of(const motion::Scene& scene, const planning::Plan& plan, const PlanRequest& r,
-                          const Map& map) {
-  io::PlanFile f = planning::plan_file(scene, plan, r.method);
+io::plan::PlanFile plan_file_of(const motion::Scene& scene, const planning::Plan& plan, const PlanRequest& r,
+                                const Map& map) {
+  io::plan::PlanFile f = planning::plan_file(scene, plan, r.method);
   f.map_file = r.map_file.value_or(map.source);
   f.parameters = {r.heading_cell_deg,   r.k,
                   scene.tol_m(),        r.margin_m,
@@ -156,10 +157,10 @@ io::PlanFile plan_file_of(const motion::Scene& scene, const planning::Plan& plan
 
 /// Per leg, the planner from its timeout region (issue #28): a certified chain to the target,
 /// or a certified none.
-void add_recoveries(io::PlanFile& file, const Search& search, const planning::Plan& plan, int method) {
+void add_recoveries(io::plan::PlanFile& file, const Search& search, const planning::Plan& plan, int method) {
   const motion::Scene& scene = *search.scene;
   for (std::size_t k = 0; k < plan.legs.size(); ++k) {
-    io::PlanLeg& leg = file.legs[k];
+    io::plan::PlanLeg& leg = file.legs[k];
     if (scene.target_count() > 1) {
       leg.no_recovery = "not searched: recoveries are planned on maps with one target, not tours, for now";
       continue;
@@ -177,9 +178,10 @@ void add_recoveries(io::PlanFile& file, const Search& search, const planning::Pl
 }
 
 /// The layer texts into a result, or a warning where the WGS-84 copy cannot be drawn.
-void set_layers(const io::FeatureCollection& layers, const std::optional<GeoOrigin>& origin, const char* stem,
-                std::string& local, std::optional<std::string>& wgs84, std::vector<std::string>& warnings) {
-  io::LayerTexts t = io::layer_texts(layers, origin);
+void set_layers(const io::layers::FeatureCollection& layers, const std::optional<GeoOrigin>& origin,
+                const char* stem, std::string& local, std::optional<std::string>& wgs84,
+                std::vector<std::string>& warnings) {
+  io::layers::LayerTexts t = io::layers::layer_texts(layers, origin);
   local = std::move(t.local);
   wgs84 = std::move(t.wgs84);
   if (!t.wgs84_refused.empty())
@@ -190,15 +192,15 @@ void set_layers(const io::FeatureCollection& layers, const std::optional<GeoOrig
 /// Legs whose relocation may miss their departure point by more than the clearance: the
 /// relocation error, plus the departure landmark's position error (the sonar fix measures the
 /// vehicle from where the landmark truly is). Those dives are not certified: say so by leg.
-void warn_relocations(const Map& map, const io::PlanFile& plan, double relocation_error_m,
+void warn_relocations(const Map& map, const io::plan::PlanFile& plan, double relocation_error_m,
                       std::vector<std::string>& warnings) {
-  for (const io::PlanLeg& leg : plan.legs) {
+  for (const io::plan::PlanLeg& leg : plan.legs) {
     if (leg.from < 0 || !leg.relocation) continue;
     const double clearance = leg.relocation->clearance_m;
-    const double e = io::landmark_at(map, leg.from).position_error_m;
+    const double e = io::plan::landmark_at(map, leg.from).position_error_m;
     if (relocation_error_m + e <= clearance) continue;
-    const std::string from = io::node_name(map, leg.from);
-    const std::string name = from + " -> " + io::node_name(map, leg.to);
+    const std::string from = io::plan::node_name(map, leg.from);
+    const std::string name = from + " -> " + io::plan::node_name(map, leg.to);
     if (e >= clearance)
       warnings.push_back(
           "leg " + name + " cannot be relocated with certainty: its clearance is " + fixed(clearance, 3) +
@@ -222,7 +224,7 @@ InnerOuter inner_outer(const InnerSet& inner, const OuterSet& outer) {
 
 std::vector<std::string> write_files(const std::string& out, const std::vector<std::string>& outputs,
                                      const std::vector<std::pair<std::string, std::string>>& files) {
-  io::OutputDir dir(out, outputs);
+  io::files::OutputDir dir(out, outputs);
   std::vector<std::string> written;
   for (const auto& [name, text] : files) {
     dir.write(name, text);
@@ -236,10 +238,10 @@ std::vector<std::string> write_files(const std::string& out, const std::vector<s
 
 std::string version() { return kVersion; }
 
-Map load_map(const std::string& path) { return io::read_map(path); }
+Map load_map(const std::string& path) { return io::map::read_map(path); }
 
 Map load_map_json(const std::string& json_text, const std::string& source) {
-  return io::parse_map(json_text, source);
+  return io::map::parse_map(json_text, source);
 }
 
 PlanResult plan(const Map& map, const PlanRequest& request) {
@@ -252,8 +254,8 @@ PlanResult plan(const Map& map, const PlanRequest& request) {
   result.seconds = seconds_since(started);
   result.file = plan_file_of(scene, plan, request, map);
   if (request.recovery && result.file.found) add_recoveries(result.file, *search, plan, request.method);
-  result.json = io::plan_json(result.file, scene.map());
-  io::FeatureCollection layers;
+  result.json = io::plan::plan_json(result.file, scene.map());
+  io::layers::FeatureCollection layers;
   try {
     layers = api::plan_layers(scene, plan, request.heading_cell_deg, request.full_graph);
   } catch (const Stopped& stopped) {
@@ -327,7 +329,7 @@ std::vector<std::string> write_launch(const LaunchResult& result, const std::str
 }
 
 PlanFile read_plan_json(const std::string& json_text, const Map& map, const std::string& source) {
-  return io::parse_plan(json_text, source, map);
+  return io::plan::parse_plan(json_text, source, map);
 }
 
 RegmapResult regmap(const Map& map, const RegmapRequest& r) {
@@ -399,7 +401,7 @@ SimulateResult simulate(const Map& map, const PlanFile& plan, const SimulateRequ
   const sim::SimReport report = sim::simulate(map, plan, o);
   SimulateResult result;
   for (const sim::LegReport& l : report.legs) {
-    result.legs.push_back({io::node_name(map, l.from), io::node_name(map, l.to), l.heading_deg,
+    result.legs.push_back({io::plan::node_name(map, l.from), io::plan::node_name(map, l.to), l.heading_deg,
                            l.trajectories, l.failures, l.failures < l.trajectories ? l.min_detection_m : 0,
                            l.max_detection_m});
     result.failures += l.failures;
@@ -425,15 +427,16 @@ DiveResult simulate_dives(const Map& map, const PlanFile& plan, const DiveReques
 std::vector<std::pair<std::string, std::string>> export_mission(const Map& map, const PlanFile& plan,
                                                                 const ExportRequest& r) {
   check_found(plan);
-  io::MissionOptions options;
+  io::mission::MissionOptions options;
   options.speed_mps = r.speed_mps.value_or(map.motion.speed_mps);
   options.depth_m = r.depth_m;
   options.turn_s = r.turn_s;
   options.lead_in_m = r.lead_in_m;
   options.dive_timeout_s = r.dive_timeout_s;
-  const io::Mission mission = io::make_mission(map, plan, r.plan_source, options);
+  const io::mission::Mission mission = io::mission::make_mission(map, plan, r.plan_source, options);
   const std::string bhv = (map.name.empty() ? std::string("mission") : map.name) + ".bhv";
-  return {{bhv, io::moos_behaviour_file(mission)}, {"mission.md", io::operator_sheet(mission, bhv)}};
+  return {{bhv, io::mission::moos_behaviour_file(mission)},
+          {"mission.md", io::mission::operator_sheet(mission, bhv)}};
 }
 
 }  // namespace revisit

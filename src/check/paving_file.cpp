@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "revisit/core/error.h"
-#include "revisit/io/user_file.h"
+#include "revisit/io/files/user_file.h"
 
 namespace revisit::check {
 namespace {
@@ -61,8 +61,10 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
       char* end = nullptr;
       errno = 0;
       v[i] = std::strtod(s, &end);
-      if (end == s || *end != '\0') fail(source, number, "'" + io::printable(f[i]) + "' is not a number");
-      if (!std::isfinite(v[i])) fail(source, number, "'" + io::printable(f[i]) + "' is not a finite number");
+      if (end == s || *end != '\0')
+        fail(source, number, "'" + io::files::printable(f[i]) + "' is not a number");
+      if (!std::isfinite(v[i]))
+        fail(source, number, "'" + io::files::printable(f[i]) + "' is not a finite number");
       // ERANGE also flags subnormals (1e-310): finite and exact, a box edge may be there; only a
       // value that underflows to 0 although it is not 0 (1e-400) was read wrong.
       bool nonzero_digit = false;
@@ -72,7 +74,7 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
       }
       if (errno == ERANGE && v[i] == 0 && nonzero_digit)
         fail(source, number,
-             "'" + io::printable(f[i]) + "' underflows to 0 (it is below the smallest double)");
+             "'" + io::files::printable(f[i]) + "' underflows to 0 (it is below the smallest double)");
     }
     const Box b{v[0], v[1], v[2], v[3]};
     if (!(b.xmin <= b.xmax) || !(b.ymin <= b.ymax))
@@ -88,7 +90,7 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
       p.unknown.push_back(b);
       p.unknown_area_m2 += b.area();
     } else {
-      fail(source, number, "unknown label '" + io::printable(label) + "' (use in, out or boundary)");
+      fail(source, number, "unknown label '" + io::files::printable(label) + "' (use in, out or boundary)");
     }
   }
   if (p.inside.empty() && p.outside.empty() && p.unknown.empty())
@@ -99,7 +101,7 @@ interval::Paving parse_paving(const std::string& text, const std::string& source
 }
 
 interval::Paving read_paving(const std::string& path) {
-  return parse_paving(io::read_user_file(path, "paving file", io::kMaxPavingBytes), path);
+  return parse_paving(io::files::read_user_file(path, "paving file", io::files::kMaxPavingBytes), path);
 }
 
 }  // namespace revisit::check

@@ -8,8 +8,8 @@
 #include "revisit/core/error.h"
 #include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
 #include "revisit/motion/leg.h"
 
 namespace revisit::cli {
@@ -29,7 +29,7 @@ struct BackprojectOptions {
 };
 
 int run_backproject(const BackprojectOptions& o) {
-  const Map map = io::read_map(o.map);
+  const Map map = io::map::read_map(o.map);
   if (o.method != 1 && o.method != 2)
     throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
   motion::check_relocation_error_m(o.relocation_error_m);
@@ -46,7 +46,7 @@ int run_backproject(const BackprojectOptions& o) {
   if (heading != o.heading_deg)
     std::cerr << "revisit: heading " << o.heading_deg << " deg is not on the heading grid; using the nearest"
               << " commanded heading, " << heading << " deg (cell " << grid.reduce(k) << ")\n";
-  io::OutputDir out(o.out, {"backproject.local.geojson", "backproject.geojson", "backproject.svg"});
+  io::files::OutputDir out(o.out, {"backproject.local.geojson", "backproject.geojson", "backproject.svg"});
 
   motion::LegQuery q;
   q.from = from;
@@ -73,7 +73,7 @@ int run_backproject(const BackprojectOptions& o) {
   else
     std::cout << "  start " << (leg.start_inside ? "lies" : "does NOT lie") << " in BACKF\n";
 
-  io::FeatureCollection layers;
+  io::layers::FeatureCollection layers;
   layers.set_name("backproject " + scene.landmark(to).id);
   if (map.origin) layers.set_origin(*map.origin);
   for (int i = 0; i < scene.landmark_count(); ++i) {
@@ -87,18 +87,18 @@ int run_backproject(const BackprojectOptions& o) {
   }
   const std::string to_id = scene.landmark(to).id, from_id = from ? scene.landmark(*from).id : "start";
   auto props = [&](const char* layer, const char* side) {
-    return io::Properties{{"layer", layer}, {"side", side},           {"from", from_id},
-                          {"to", to_id},    {"heading_deg", heading}, {"cell_deg", o.cell_deg}};
+    return io::layers::Properties{{"layer", layer}, {"side", side},           {"from", from_id},
+                                  {"to", to_id},    {"heading_deg", heading}, {"cell_deg", o.cell_deg}};
   };
   layers.add_polygon_set(written(leg.back), props("back", "inner"));
   layers.add_polygon_set(written(leg.wback), props("wback", "outer"));
   layers.add_polygon_set(written(leg.backf), props("backf", "inner"));
   if (from) {
-    io::Properties p = props("departure", "inner");
+    io::layers::Properties p = props("departure", "inner");
     p.push_back({"method", o.method});
     layers.add_polygon_set(written(leg.departure), p);
   }
-  io::write_layers(out, "backproject", layers, map.origin);
+  io::layers::write_layers(out, "backproject", layers, map.origin);
 
   // The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
   // departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.
@@ -108,16 +108,16 @@ int run_backproject(const BackprojectOptions& o) {
   else
     boxes.push_back(
         Box::corners(map.start.shape[0].x, map.start.shape[0].y, map.start.shape[0].x, map.start.shape[0].y));
-  io::SvgFigure fig(figure_box(boxes, 5));
+  io::layers::SvgFigure fig(figure_box(boxes, 5));
   fig.set_title("Leg " + from_id + " -> " + to_id + " at heading " + fixed(heading, 2) + " deg (method " +
                 std::to_string(o.method) + ")");
-  const io::Style wback = paint("#f4b6b0", "none", 0, 0.6);
-  const io::Style forbidden = paint("#e8743b", "#b3541e", 0.6, 0.7);
-  const io::Style back = paint("#e6e6e6", "#999999", 0.6, 1);
-  const io::Style backf = paint("#a9a9a9", "#555555", 0.8, 1);
-  const io::Style departure = paint("#2ca02c", "#1a661a", 1, 0.7);
-  const io::Style goal = paint("#d62728", "#8c1a1b", 0.6, 0.45);
-  const io::Style course = paint("none", "#e6b800", 1, 1);
+  const io::layers::Style wback = paint("#f4b6b0", "none", 0, 0.6);
+  const io::layers::Style forbidden = paint("#e8743b", "#b3541e", 0.6, 0.7);
+  const io::layers::Style back = paint("#e6e6e6", "#999999", 0.6, 1);
+  const io::layers::Style backf = paint("#a9a9a9", "#555555", 0.8, 1);
+  const io::layers::Style departure = paint("#2ca02c", "#1a661a", 1, 0.7);
+  const io::layers::Style goal = paint("#d62728", "#8c1a1b", 0.6, 0.45);
+  const io::layers::Style course = paint("none", "#e6b800", 1, 1);
   fig.add_polygon_set(geometry::to_plain(leg.back), back);
   fig.add_polygon_set(geometry::to_plain(leg.wback), wback);
   fig.add_polygon_set(geometry::to_plain(leg.backf), backf);
@@ -127,7 +127,7 @@ int run_backproject(const BackprojectOptions& o) {
   const PolygonSet& starts = from ? leg.departure : leg.backf;
   const double alpha = map.motion.heading_error_deg * M_PI / 180;
   for (const Vec2& p : interior_points(starts, 3)) {
-    fig.add_marker(p, io::Marker::Triangle, 8, "#1f5fbf");
+    fig.add_marker(p, io::layers::Marker::Triangle, 8, "#1f5fbf");
     for (int s = -2; s <= 2; ++s) {
       const double phi = theta.get_d() * M_PI / 180 + alpha * s / 2;
       // The goal's slice for the cell this course lies in.

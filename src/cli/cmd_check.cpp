@@ -12,8 +12,8 @@
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/interval/paver.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
 #include "set_options.h"
 
 namespace revisit::cli {
@@ -48,7 +48,7 @@ bool covers(const std::vector<interval::Box>& all, const PolygonSet& inner) {
 }
 
 int run_check(const CheckOptions& o) {
-  const Map map = io::read_map(o.set.map);
+  const Map map = io::map::read_map(o.set.map);
   const bool external = !o.paving.empty();
   const double eps = external ? 0 : checked_eps(o.set.eps);
   const check::SetProblem problem = check::build_references(map, to_query(o.set));
@@ -105,9 +105,9 @@ int run_check(const CheckOptions& o) {
   }
 
   if (!o.set.out.empty()) {
-    io::OutputDir out(o.set.out, {"check.local.geojson", "check.svg"});
+    io::files::OutputDir out(o.set.out, {"check.local.geojson", "check.svg"});
     const std::string kind = check::set_kind_name(problem.query.kind);
-    io::FeatureCollection layers;
+    io::layers::FeatureCollection layers;
     layers.set_name("check " + kind);
     if (map.origin) layers.set_origin(*map.origin);
     layers.add_polygon_set(geometry::to_plain(pair.inner), {{"layer", kind}, {"side", "inner"}});
@@ -123,11 +123,12 @@ int run_check(const CheckOptions& o) {
     layers.add_polygon_set(bad, {{"layer", "paving"}, {"label", "contradiction"}});
     out.write("check.local.geojson", layers.to_string());
     const auto& d = problem.domain;
-    io::SvgFigure fig(d);
+    io::layers::SvgFigure fig(d);
     fig.set_title("Check of " + problem.description + " against " + pavings.front().first);
     draw_paving(fig, pavings.front().second);
-    const io::Style inner = paint("none", "#1f5fbf", 1.2, 1), outer = paint("none", "#2ca02c", 1.2, 1);
-    const io::Style red = paint("#d62728", "#8c1a1b", 1, 0.8);
+    const io::layers::Style inner = paint("none", "#1f5fbf", 1.2, 1),
+                            outer = paint("none", "#2ca02c", 1.2, 1);
+    const io::layers::Style red = paint("#d62728", "#8c1a1b", 1, 0.8);
     fig.add_polygon_set(geometry::to_plain(pair.outer), outer);
     fig.add_polygon_set(geometry::to_plain(pair.inner), inner);
     fig.add_polygon_set(bad, red);

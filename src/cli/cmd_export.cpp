@@ -1,5 +1,5 @@
 // revisit export: a plan.json as a mission for a vehicle — MOOS-IvP behaviours and an
-// operator's sheet (io/moos.h), written atomically.
+// operator's sheet (io/mission/moos.h), written atomically.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,10 +9,10 @@
 
 #include "commands.h"
 #include "revisit/core/error.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
-#include "revisit/io/plan_file.h"
-#include "revisit/io/user_file.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/files/user_file.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/revisit.h"
 
 namespace revisit::cli {
@@ -37,7 +37,7 @@ constexpr int kNoPlan = 1;
 
 /// The map file the plan names (plan.json's map.file), if it has one.
 std::string map_named_by(const std::string& plan_path) {
-  const std::string text = io::read_user_file(plan_path, "plan file", io::kMaxPlanBytes);
+  const std::string text = io::files::read_user_file(plan_path, "plan file", io::files::kMaxPlanBytes);
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded())
     throw Error(plan_path + ": not valid JSON; give a plan.json written by `revisit plan`");
@@ -63,20 +63,20 @@ int run_export(const ExportOptions& o) {
         fs::is_regular_file(beside, ec))
       map_path = beside.string();
     if (!fs::exists(map_path, ec))
-      throw Error(o.plan + ": map.file: \"" + io::printable(map_path, 200) +
+      throw Error(o.plan + ": map.file: \"" + io::files::printable(map_path, 200) +
                   "\" (the map the plan was made with) is not found from here; "
                   "give the map with --map MAP (or run from where the plan was made)");
     // It exists: a folder, a device, a FIFO or a kernel file is named as what it is, by the
     // same check as every reader (never opened as a map).
     try {
-      io::check_user_file(map_path, "map file", io::kMaxMapBytes);
+      io::files::check_user_file(map_path, "map file", io::files::kMaxMapBytes);
     } catch (const Error& e) {
       throw Error(o.plan + ": map.file: " + e.what() +
                   "; or give the map the plan was made with as --map MAP");
     }
   }
-  const Map map = io::read_map(map_path);
-  const io::PlanFile plan = io::read_plan(o.plan, map);
+  const Map map = io::map::read_map(map_path);
+  const io::plan::PlanFile plan = io::plan::read_plan(o.plan, map);
   if (!plan.found) {
     std::cerr
         << "revisit: " << o.plan << ": status: no_plan ("
@@ -97,7 +97,7 @@ int run_export(const ExportOptions& o) {
   for (std::size_t at = text.find("\nBehavior = "); at != std::string::npos;
        at = text.find("\nBehavior = ", at + 1))
     ++behaviours;
-  io::OutputDir dir(o.out);
+  io::files::OutputDir dir(o.out);
   for (const auto& [name, content] : files) dir.write(name, content);
   dir.commit();
   std::cout << "wrote " << dir.final_path(bhv).string() << " (" << plan.legs.size() << " legs, " << behaviours

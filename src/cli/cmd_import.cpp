@@ -8,9 +8,9 @@
 #include "commands.h"
 #include "import_map.h"
 #include "revisit/core/error.h"
-#include "revisit/io/geo.h"
-#include "revisit/io/import.h"
-#include "revisit/io/user_file.h"
+#include "revisit/io/files/user_file.h"
+#include "revisit/io/geodesy/geo.h"
+#include "revisit/io/import/import.h"
 
 namespace revisit::cli {
 namespace {
@@ -29,22 +29,22 @@ int run_import(const ImportOptions& o) {
   check_map_options(o.map);
   refuse_overwriting_input(o.map.out, o.csv, "csv");
   if (!o.areas.empty()) refuse_overwriting_input(o.map.out, o.areas, "--areas");
-  const std::unique_ptr<io::OutputDir> out = open_map_output(o.map);
-  std::vector<io::Charted> points =
-      io::parse_csv_points(io::read_user_file(o.csv, "CSV file", io::kMaxMapBytes), o.csv);
-  const std::vector<io::Charted> areas =
-      o.areas.empty() ? std::vector<io::Charted>{} : io::read_geojson_areas(o.areas);
-  for (io::Charted& c : points) c.position_error_m = o.position_error_m;
+  const std::unique_ptr<io::files::OutputDir> out = open_map_output(o.map);
+  std::vector<io::import::Charted> points = io::import::parse_csv_points(
+      io::files::read_user_file(o.csv, "CSV file", io::files::kMaxMapBytes), o.csv);
+  const std::vector<io::import::Charted> areas =
+      o.areas.empty() ? std::vector<io::import::Charted>{} : io::import::read_geojson_areas(o.areas);
+  for (io::import::Charted& c : points) c.position_error_m = o.position_error_m;
 
   // Default origin: the south-west corner of the charted points, so local metres are positive.
   GeoOrigin origin;
   origin.lat_deg = o.origin_lat.value_or(HUGE_VAL);
   origin.lon_deg = o.origin_lon.value_or(HUGE_VAL);
-  for (const io::Charted& c : points) {
+  for (const io::import::Charted& c : points) {
     if (!o.origin_lat) origin.lat_deg = std::min(origin.lat_deg, c.shape[0].lat_deg);
     if (!o.origin_lon) origin.lon_deg = std::min(origin.lon_deg, c.shape[0].lon_deg);
   }
-  const io::LocalFrame frame(origin);  // throws for a bad --origin-lat/--origin-lon
+  const io::geodesy::LocalFrame frame(origin);  // throws for a bad --origin-lat/--origin-lon
   write_imported_map(o.map, *out, origin, std::move(points), areas, o.csv, "row",
                      fs::path(o.csv).stem().string());
   return 0;

@@ -1,4 +1,4 @@
-// revisit import-chart: turns an S-57 ENC cell (read by GDAL, io/chart.h) into a map file:
+// revisit import-chart: turns an S-57 ENC cell (read by GDAL, io/import/chart.h) into a map file:
 // the charted wrecks, obstructions and underwater rocks of a window as point landmarks, the
 // obstruction areas as obstacles (or landmarks), each point's position error from the zone of
 // confidence it lies in. The work is the front door's revisit::import_chart (src/api/chart.cpp,
@@ -41,7 +41,7 @@ int run_import_chart(const ChartOptions& o) {
   request.report = [](const std::string& line) { std::cerr << line << "\n"; };
   check_chart_request(request);
   refuse_overwriting_input(o.map.out, o.cell, "the chart cell");
-  const std::unique_ptr<io::OutputDir> out = open_map_output(o.map);
+  const std::unique_ptr<io::files::OutputDir> out = open_map_output(o.map);
   const ChartResult made = import_chart(request);
   out->write(fs::path(o.map.out).filename().string(), made.json);
   out->commit();

@@ -10,26 +10,26 @@
 #include "revisit/check/sets.h"
 #include "revisit/core/error.h"
 #include "revisit/interval/paver.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
 #include "set_options.h"
 
 namespace revisit::cli {
 namespace {
 
 int run_pave(SetOptions o, bool quiet) {
-  const Map map = io::read_map(o.map);
+  const Map map = io::map::read_map(o.map);
   const double eps = checked_eps(o.eps);
   const check::SetProblem problem = check::build_references(map, to_query(o));
   std::vector<std::string> outputs{"paving.local.geojson"};
   for (const check::Reference& ref : problem.references)
     for (const char* ext : {".txt", ".svg"}) outputs.push_back(paving_stem(problem, ref) + ext);
-  io::OutputDir out(o.out, outputs);
+  io::files::OutputDir out(o.out, outputs);
   std::cout << "pave " << problem.description << "\n  domain [" << fixed(problem.domain.xmin) << ", "
             << fixed(problem.domain.xmax) << "] x [" << fixed(problem.domain.ymin) << ", "
             << fixed(problem.domain.ymax) << "] m, eps " << eps << " m\n";
 
-  io::FeatureCollection layers;
+  io::layers::FeatureCollection layers;
   layers.set_name("paving " + check::set_kind_name(problem.query.kind));
   if (map.origin) layers.set_origin(*map.origin);
   std::vector<std::string> written;
@@ -62,7 +62,7 @@ int run_pave(SetOptions o, bool quiet) {
                                                ref.name + ", eps " + fixed(eps, 6) + " m"));
     add_paving_features(layers, paving, check::set_kind_name(problem.query.kind), ref.name, eps);
     const auto& d = problem.domain;
-    io::SvgFigure fig(d);
+    io::layers::SvgFigure fig(d);
     fig.set_title("Paving of " + ref.name + ": " + problem.description + ", eps " + fixed(eps, 3) + " m");
     draw_paving(fig, paving);
     for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);

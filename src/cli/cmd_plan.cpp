@@ -10,9 +10,9 @@
 #include "common.h"
 #include "revisit/core/error.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/revisit.h"
 #include "revisit/sim/dive.h"
 #include "revisit/viz/html_page.h"
@@ -111,17 +111,18 @@ void print_warnings(const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings) std::fprintf(stderr, "revisit: warning: %s\n", w.c_str());
 }
 
-void print_table(const Map& map, const io::PlanFile& plan) {
+void print_table(const Map& map, const io::plan::PlanFile& plan) {
   std::printf("%-8s %-8s %12s %14s %12s %19s %19s  %s\n", "from", "to", "heading_deg", "departure_m2",
               "clearance_m", "distance_m", "duration_s", "miss_robust");
   int robust = 0;
-  for (const io::PlanLeg& leg : plan.legs) {
+  for (const io::plan::PlanLeg& leg : plan.legs) {
     const bool miss_robust = leg.miss_robust.value_or(false);
     robust += miss_robust;
     std::printf("%-8s %-8s %12.2f %14.3f %12s %8.1f .. %7.1f %8.1f .. %7.1f  %s\n",
-                io::node_name(map, leg.from).c_str(), io::node_name(map, leg.to).c_str(), leg.heading_deg,
-                leg.departure_area_m2, leg.relocation ? fixed(leg.relocation->clearance_m, 3).c_str() : "-",
-                leg.distance_m[0], leg.distance_m[1], leg.duration_s[0], leg.duration_s[1],
+                io::plan::node_name(map, leg.from).c_str(), io::plan::node_name(map, leg.to).c_str(),
+                leg.heading_deg, leg.departure_area_m2,
+                leg.relocation ? fixed(leg.relocation->clearance_m, 3).c_str() : "-", leg.distance_m[0],
+                leg.distance_m[1], leg.duration_s[0], leg.duration_s[1],
                 miss_robust ? "yes" : ("no (a miss may detect " + leg.miss_risk + ")").c_str());
   }
   std::printf(
@@ -130,21 +131,21 @@ void print_table(const Map& map, const io::PlanFile& plan) {
       robust, plan.legs.size());
   if (plan.tour.size() > 1) {
     std::string tour;
-    for (int t : plan.tour) tour += (tour.empty() ? "" : " -> ") + io::node_name(map, t);
+    for (int t : plan.tour) tour += (tour.empty() ? "" : " -> ") + io::plan::node_name(map, t);
     std::printf("tour: start -> %s\n", tour.c_str());
   }
   std::printf("total cost %.1f m over %zu legs (%d of %d candidate edges evaluated)\n", plan.cost_m,
               plan.legs.size(), plan.evaluated_edges, plan.candidate_edges);
 }
 
-void print_recoveries(const Map& map, const io::PlanFile& plan) {
+void print_recoveries(const Map& map, const io::plan::PlanFile& plan) {
   int covered = 0;
   for (std::size_t k = 0; k < plan.legs.size(); ++k) {
-    const io::PlanLeg& leg = plan.legs[k];
+    const io::plan::PlanLeg& leg = plan.legs[k];
     covered += !leg.recovery.empty();
     if (!leg.recovery.empty())
       std::printf("leg %zu recovery from its timeout region: %zu legs to %s\n", k, leg.recovery.size(),
-                  io::node_name(map, leg.resumes_at).c_str());
+                  io::plan::node_name(map, leg.resumes_at).c_str());
     else
       std::printf("leg %zu: no recovery from its timeout region: %s\n", k, leg.no_recovery.c_str());
   }
@@ -155,14 +156,14 @@ void print_recoveries(const Map& map, const io::PlanFile& plan) {
 int run_plan(const PlanCliOptions& o) {
   // Before any output folder exists: a build without the viewer must not leave half a run.
   if (o.html && !viz::viewer_available()) throw Error(viz::viewer_missing_reason());
-  const Map map = io::read_map(o.map);
+  const Map map = io::map::read_map(o.map);
   // Before the search: a folder that cannot be written is said at once, and a run that stops
   // leaves no plan of an earlier run there to be taken for its answer.
-  io::OutputDir out(o.out, plan_outputs());
+  io::files::OutputDir out(o.out, plan_outputs());
   auto progress = std::make_shared<Progress>(o.quiet);
   const PlanResult result =
       run_search(*progress, [&] { return revisit::plan(map, request_of(o, progress)); });
-  const io::PlanFile& file = result.file;
+  const io::plan::PlanFile& file = result.file;
   std::vector<std::pair<std::string, std::string>> page;
   if (o.html) {
     std::vector<viz::LayerFile> layers{{"layers.local.geojson", result.layers}};
@@ -206,8 +207,8 @@ int run_plan(const PlanCliOptions& o) {
 }
 
 int run_launch(const PlanCliOptions& o) {
-  const Map map = io::read_map(o.map);
-  io::OutputDir out(o.out, launch_outputs());  // before the search, as in run_plan
+  const Map map = io::map::read_map(o.map);
+  io::files::OutputDir out(o.out, launch_outputs());  // before the search, as in run_plan
   auto progress = std::make_shared<Progress>(o.quiet);
   const LaunchResult region =
       run_search(*progress, [&] { return revisit::launch(map, request_of(o, progress)); });

@@ -6,8 +6,8 @@
 #include "revisit/core/error.h"
 #include "revisit/core/units.h"
 #include "revisit/geometry/polygon_ops.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
 #include "revisit/registration/registration.h"
 
 namespace revisit::cli {
@@ -24,7 +24,7 @@ struct RegmapOptions {
 };
 
 int run_regmap(const RegmapOptions& o) {
-  const Map map = io::read_map(o.map);
+  const Map map = io::map::read_map(o.map);
   const Landmark& landmark = map.landmark(o.landmark);
   const double tol_m = o.tol_m.value_or(motion::default_tol_m(map.sensor));
   motion::check_tol_m(tol_m);
@@ -33,7 +33,7 @@ int run_regmap(const RegmapOptions& o) {
   const mpq_class theta = internal_angle_deg(o.heading_deg);
   const mpq_class w = cell_width(o.cell_deg, "--cell-deg");
   const registration::HeadingCell cell{theta - w / 2, theta + w / 2};
-  io::OutputDir out(o.out, {"regmap.local.geojson", "regmap.geojson", "regmap.svg"});
+  io::files::OutputDir out(o.out, {"regmap.local.geojson", "regmap.geojson", "regmap.svg"});
 
   const auto slice = registration::registration_slice(map.sensor, landmark, cell, tol_m, o.margin_m);
   const auto a2d = registration::projection_2d(map.sensor, landmark, tol_m, o.margin_m);
@@ -49,14 +49,14 @@ int run_regmap(const RegmapOptions& o) {
             << "  A2D   (range only, any heading): inner " << fixed(geometry::area_approx(a2d.inner))
             << " m2, outer " << fixed(geometry::area_approx(a2d.outer)) << " m2\n";
 
-  io::FeatureCollection layers;
+  io::layers::FeatureCollection layers;
   layers.set_name("regmap " + landmark.id);
   if (map.origin) layers.set_origin(*map.origin);
   add_landmark_feature(layers, landmark, "landmark");
-  const io::Properties common{
+  const io::layers::Properties common{
       {"landmark_id", landmark.id}, {"heading_deg", o.heading_deg}, {"cell_deg", o.cell_deg}};
   auto add_regmap = [&](const auto& set, const char* side) {
-    io::Properties p{{"layer", "regmap"}, {"side", side}};
+    io::layers::Properties p{{"layer", "regmap"}, {"side", side}};
     p.insert(p.end(), common.begin(), common.end());
     p.push_back({"area_m2", geometry::area_approx(set)});
     layers.add_polygon_set(written(set), p);
@@ -68,21 +68,21 @@ int run_regmap(const RegmapOptions& o) {
   };
   add_a2d(a2d.inner, "inner");
   add_a2d(a2d.outer, "outer");
-  io::write_layers(out, "regmap", layers, map.origin);
+  io::layers::write_layers(out, "regmap", layers, map.origin);
 
   // The figure, like the paper's Fig. 3: the inner set light grey, the uncertain band dark
   // grey, the landmark red, a few poses of the inner set with their sonar sectors in blue.
-  io::SvgFigure fig(figure_box({*geometry::bounding_box(slice.outer)}, 3));
+  io::layers::SvgFigure fig(figure_box({*geometry::bounding_box(slice.outer)}, 3));
   fig.set_title("Registration map of " + landmark.id + " at heading " + fixed(o.heading_deg, 1) +
                 " deg (cell " + fixed(o.cell_deg, 2) + " deg)");
-  io::Style band = paint("#6e6e6e", "none", 0, 1);
-  io::Style inner = paint("#d0d0d0", "#555555", 0.6, 1);
+  io::layers::Style band = paint("#6e6e6e", "none", 0, 1);
+  io::layers::Style inner = paint("#d0d0d0", "#555555", 0.6, 1);
   fig.add_polygon_set(geometry::to_plain(geometry::difference(slice.outer, slice.inner)), band);
   fig.add_polygon_set(geometry::to_plain(slice.inner), inner);
-  io::Style sector = paint("#1f5fbf", "#1f5fbf", 1, 0.12);
+  io::layers::Style sector = paint("#1f5fbf", "#1f5fbf", 1, 0.12);
   for (const Vec2& pose : interior_points(slice.inner, 4)) {
     fig.add_polygon_set(sector_at(map.sensor, pose, theta), sector);
-    fig.add_marker(pose, io::Marker::Triangle, 9, "#f2c500");
+    fig.add_marker(pose, io::layers::Marker::Triangle, 9, "#f2c500");
   }
   draw_landmark(fig, landmark, "#d62728", true);
   fig.add_legend_entry(inner, "P_in: sees the landmark at every heading of the cell");

@@ -12,9 +12,9 @@
 #include "common.h"
 #include "revisit/core/error.h"
 #include "revisit/core/units.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/sim/dive.h"
 #include "revisit/sim/simulate.h"
 
@@ -40,7 +40,8 @@ struct SimulateCliOptions {
 };
 
 /// The current a simulation meets: --current-mps, or the one the plan is certified for.
-double water_current_mps(const Map& map, const io::PlanFile& plan, const std::optional<double>& current_mps) {
+double water_current_mps(const Map& map, const io::plan::PlanFile& plan,
+                         const std::optional<double>& current_mps) {
   const double c = current_mps.value_or(plan.parameters.current_mps);
   Motion motion = map.motion;
   motion.current_mps = c;
@@ -54,22 +55,22 @@ std::string g17(double v) {
   return buf;
 }
 
-std::string leg_name(const Map& map, const io::PlanLeg& leg) {
-  return io::node_name(map, leg.from) + " -> " + io::node_name(map, leg.to);
+std::string leg_name(const Map& map, const io::plan::PlanLeg& leg) {
+  return io::plan::node_name(map, leg.from) + " -> " + io::plan::node_name(map, leg.to);
 }
 
 Vec2 point_on(const sim::Trajectory& t, double s) {
   return {t.departure.x + s * std::cos(t.course_rad), t.departure.y + s * std::sin(t.course_rad)};
 }
 
-io::FeatureCollection trajectory_layers(const Map& map, const io::PlanFile& plan,
-                                        const sim::SimReport& report) {
-  io::FeatureCollection layers;
+io::layers::FeatureCollection trajectory_layers(const Map& map, const io::plan::PlanFile& plan,
+                                                const sim::SimReport& report) {
+  io::layers::FeatureCollection layers;
   layers.set_name("simulate " + map.name);
   if (map.origin) layers.set_origin(*map.origin);
   for (const sim::LegReport& r : report.legs) {
-    const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
-    const std::string from = io::node_name(map, leg.from), to = io::node_name(map, leg.to);
+    const io::plan::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const std::string from = io::plan::node_name(map, leg.from), to = io::plan::node_name(map, leg.to);
     if (!leg.departure.empty())
       layers.add_polygon_set(leg.departure, {{"layer", "departure"},
                                              {"side", "inner"},
@@ -77,12 +78,12 @@ io::FeatureCollection trajectory_layers(const Map& map, const io::PlanFile& plan
                                              {"to", to},
                                              {"heading_deg", leg.heading_deg}});
     for (const sim::Trajectory& t : r.all) {
-      io::Properties p{{"layer", "trajectory"},
-                       {"from", from},
-                       {"to", to},
-                       {"label", t.ok() ? "ok" : "failure"},
-                       {"heading_deg", leg.heading_deg},
-                       {"delta_deg", t.delta_deg}};
+      io::layers::Properties p{{"layer", "trajectory"},
+                               {"from", from},
+                               {"to", to},
+                               {"label", t.ok() ? "ok" : "failure"},
+                               {"heading_deg", leg.heading_deg},
+                               {"delta_deg", t.delta_deg}};
       if (t.ok())
         p.push_back({"detection_m", t.detection_m});
       else
@@ -94,35 +95,35 @@ io::FeatureCollection trajectory_layers(const Map& map, const io::PlanFile& plan
   return layers;
 }
 
-std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::SimReport& report) {
+std::string simulate_svg(const Map& map, const io::plan::PlanFile& plan, const sim::SimReport& report) {
   const sim::Sonar sonar = sim::sonar_of(map.sensor);
   std::vector<Box> boxes;
   auto grow = [&](const Vec2& v) { boxes.push_back(Box::corners(v.x, v.y, v.x, v.y)); };
-  for (int i = 0; i < io::landmark_count(map); ++i)
-    for (const Vec2& v : io::landmark_at(map, i).shape) grow(v);
+  for (int i = 0; i < io::plan::landmark_count(map); ++i)
+    for (const Vec2& v : io::plan::landmark_at(map, i).shape) grow(v);
   for (const Vec2& v : map.start.shape) grow(v);
   for (const sim::LegReport& r : report.legs)
     for (const sim::Trajectory& t : r.kept) grow(point_on(t, t.end_m));
-  io::SvgFigure fig(figure_box(boxes, map.sensor.range_max_m * 0.5), 900);
+  io::layers::SvgFigure fig(figure_box(boxes, map.sensor.range_max_m * 0.5), 900);
   fig.set_title("Simulation of the plan on " + map.name + " (method " + std::to_string(plan.method) +
                 "): " + std::to_string(report.samples) + " trajectories per leg, " +
                 std::to_string(report.failures()) + " failures");
-  const io::Style ring = paint("none", "#9a9a9a", 0.5, 0);
-  const io::Style obstacle = paint("#7f7f7f", "#404040", 0.8, 0.6);
-  const io::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.35);
-  const io::Style yellow = paint("none", "#e6b800", 1.0, 0);
-  const io::Style failure = paint("none", "#d62728", 1.8, 0);
-  const io::Style sector = paint("#1f5fbf", "#1f5fbf", 0.8, 0.10);
-  const io::Style magenta = paint("none", "#d400d4", 1.2, 0);
-  for (int i = 0; i < io::landmark_count(map); ++i) {
-    const Landmark& l = io::landmark_at(map, i);
+  const io::layers::Style ring = paint("none", "#9a9a9a", 0.5, 0);
+  const io::layers::Style obstacle = paint("#7f7f7f", "#404040", 0.8, 0.6);
+  const io::layers::Style departure = paint("#2ca02c", "#1a661a", 0.8, 0.35);
+  const io::layers::Style yellow = paint("none", "#e6b800", 1.0, 0);
+  const io::layers::Style failure = paint("none", "#d62728", 1.8, 0);
+  const io::layers::Style sector = paint("#1f5fbf", "#1f5fbf", 0.8, 0.10);
+  const io::layers::Style magenta = paint("none", "#d400d4", 1.2, 0);
+  for (int i = 0; i < io::plan::landmark_count(map); ++i) {
+    const Landmark& l = io::plan::landmark_at(map, i);
     if (l.is_point()) {
       fig.add_circle(l.shape.front(), map.sensor.range_min_m, ring);
       fig.add_circle(l.shape.front(), map.sensor.range_max_m, ring);
     }
   }
   for (const Obstacle& o : map.obstacles) fig.add_polygon(o.polygon, obstacle);
-  for (const io::PlanLeg& leg : plan.legs)
+  for (const io::plan::PlanLeg& leg : plan.legs)
     if (!leg.departure.empty()) fig.add_polygon_set(leg.departure, departure);
   for (std::size_t li = 0; li < report.legs.size(); ++li) {
     const sim::LegReport& r = report.legs[li];
@@ -144,15 +145,15 @@ std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::Si
       // The sector for the extreme heading errors only, or the figure drowns in blue.
       if (std::abs(std::abs(t.delta_deg) - alpha) < 1e-9)
         fig.add_polygon(sim::sector_outline(sonar, pose, t.heading_rad), sector);
-      fig.add_marker(pose, io::Marker::Dot, 4, "#1f5fbf");
+      fig.add_marker(pose, io::layers::Marker::Dot, 4, "#1f5fbf");
     }
     for (std::size_t k = 0; k < r.departure_points.size(); ++k)
-      fig.add_marker(r.departure_points[k], io::Marker::Dot, 2.5, "#b30000");
+      fig.add_marker(r.departure_points[k], io::layers::Marker::Dot, 2.5, "#b30000");
   }
-  for (int i = 0; i < io::landmark_count(map); ++i)
-    draw_landmark(fig, io::landmark_at(map, i),
+  for (int i = 0; i < io::plan::landmark_count(map); ++i)
+    draw_landmark(fig, io::plan::landmark_at(map, i),
                   i >= static_cast<int>(map.landmarks.size()) ? "#d62728" : "#2ca02c", true);
-  fig.add_marker(map.start.shape.front(), io::Marker::Triangle, 12, "#1f5fbf");
+  fig.add_marker(map.start.shape.front(), io::layers::Marker::Triangle, 12, "#1f5fbf");
   fig.add_text(map.start.shape.front(), "start");
   fig.add_legend_entry(departure, "departure sets of the legs");
   fig.add_legend_entry("#b30000", "departure points (vertices, edge midpoints, random)");
@@ -165,15 +166,16 @@ std::string simulate_svg(const Map& map, const io::PlanFile& plan, const sim::Si
   return fig.to_string();
 }
 
-void print_report(const Map& map, const io::PlanFile& plan, const sim::SimReport& report) {
+void print_report(const Map& map, const io::plan::PlanFile& plan, const sim::SimReport& report) {
   const double v = map.motion.speed_mps, ev = map.motion.speed_error;
   std::printf("%-4s %-8s %-8s %11s %12s %9s %23s %21s\n", "leg", "from", "to", "heading_deg", "trajectories",
               "failures", "first detection (m)", "duration (s)");
   for (const sim::LegReport& r : report.legs) {
-    const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const io::plan::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
     const bool any = std::isfinite(r.min_detection_m);
-    std::printf("%-4d %-8s %-8s %11.2f %12ld %9ld %23s %21s\n", r.leg, io::node_name(map, leg.from).c_str(),
-                io::node_name(map, leg.to).c_str(), leg.heading_deg, r.trajectories, r.failures,
+    std::printf("%-4d %-8s %-8s %11.2f %12ld %9ld %23s %21s\n", r.leg,
+                io::plan::node_name(map, leg.from).c_str(), io::plan::node_name(map, leg.to).c_str(),
+                leg.heading_deg, r.trajectories, r.failures,
                 any ? (fixed(r.min_detection_m, 2) + " .. " + fixed(r.max_detection_m, 2)).c_str() : "-",
                 any ? (fixed(r.min_detection_m / (v * (1 + ev)), 1) + " .. " +
                        fixed(r.max_detection_m / (v * (1 - ev)), 1))
@@ -185,12 +187,12 @@ void print_report(const Map& map, const io::PlanFile& plan, const sim::SimReport
   }
 }
 
-void print_failures(const Map& map, const io::PlanFile& plan, const sim::SimReport& report,
+void print_failures(const Map& map, const io::plan::PlanFile& plan, const sim::SimReport& report,
                     const std::string& map_path, const std::string& plan_path) {
   for (const sim::LegReport& r : report.legs) {
     if (!r.first_failure) continue;
     const sim::Trajectory& t = *r.first_failure;
-    const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
+    const io::plan::PlanLeg& leg = plan.legs[static_cast<std::size_t>(r.leg)];
     std::printf("FAILURE seed %" PRIu64
                 " leg %d (%s, heading %s deg): point (%s, %s), delta_deg %s: %s: %s\n",
                 report.seed, r.leg, leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(),
@@ -207,7 +209,7 @@ void print_failures(const Map& map, const io::PlanFile& plan, const sim::SimRepo
   }
 }
 
-int run_replay(const Map& map, const io::PlanFile& plan, const SimulateCliOptions& o) {
+int run_replay(const Map& map, const io::plan::PlanFile& plan, const SimulateCliOptions& o) {
   if (o.leg < 0 || o.leg >= static_cast<int>(plan.legs.size()))
     throw Error("--leg: the plan has legs 0 to " + std::to_string(static_cast<int>(plan.legs.size()) - 1));
   if (o.point.size() != 2 || !std::isfinite(o.point[0]) || !std::isfinite(o.point[1]))
@@ -226,7 +228,7 @@ int run_replay(const Map& map, const io::PlanFile& plan, const SimulateCliOption
     throw Error("--water-speed-mps: must be a speed > 0, m/s");
   const sim::Trajectory t =
       sim::simulate_trajectory(map, plan, o.leg, {o.point[0], o.point[1]}, o.delta_deg, 64, water);
-  const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
+  const io::plan::PlanLeg& leg = plan.legs[static_cast<std::size_t>(o.leg)];
   std::printf("leg %d (%s), heading %s deg, delta %s deg, course %s deg (internal): %s%s%s\n", o.leg,
               leg_name(map, leg).c_str(), g17(leg.heading_deg).c_str(), g17(o.delta_deg).c_str(),
               g17(degrees(t.course_rad)).c_str(), sim::outcome_name(t.outcome).c_str(),
@@ -235,7 +237,7 @@ int run_replay(const Map& map, const io::PlanFile& plan, const SimulateCliOption
   return t.ok() ? 0 : 1;
 }
 
-int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions& o) {
+int run_dives(const Map& map, const io::plan::PlanFile& plan, const SimulateCliOptions& o) {
   if (!plan.found) {
     std::printf("no plan to fly (%s): %s\n", o.plan.c_str(), plan.reason.c_str());
     return 1;
@@ -244,7 +246,7 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
     throw Error("--dive: must be from 1 to 10000000 dives (got " + std::to_string(*o.dives) +
                 "); use e.g. 1000");
   if (o.first_dive < 0) throw Error("--first-dive: must be a dive index >= 0");
-  io::OutputDir out(o.out, {"dives.local.geojson", "dives.geojson"});
+  io::files::OutputDir out(o.out, {"dives.local.geojson", "dives.geojson"});
   sim::DiveOptions options;
   options.dives = *o.dives;
   options.seed = o.seed;
@@ -257,16 +259,16 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
   const auto started = std::chrono::steady_clock::now();
   const sim::DiveReport report = sim::simulate_dives(map, plan, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  io::write_layers(out, "dives", dive_layers(map, plan, report), map.origin);
+  io::layers::write_layers(out, "dives", dive_layers(map, plan, report), map.origin);
   out.commit();
   const char* rule = o.switch_at_detection ? "switching legs at the first detection (no relocation)"
                                            : "relocating to each leg's departure point";
   std::printf("%-4s %-8s %-8s %11s %12s %14s\n", "leg", "from", "to", "heading_deg", "clearance_m",
               "failed dives");
   for (std::size_t k = 0; k < plan.legs.size(); ++k) {
-    const io::PlanLeg& leg = plan.legs[k];
-    std::printf("%-4zu %-8s %-8s %11.2f %12s %14ld\n", k, io::node_name(map, leg.from).c_str(),
-                io::node_name(map, leg.to).c_str(), leg.heading_deg,
+    const io::plan::PlanLeg& leg = plan.legs[k];
+    std::printf("%-4zu %-8s %-8s %11.2f %12s %14ld\n", k, io::plan::node_name(map, leg.from).c_str(),
+                io::plan::node_name(map, leg.to).c_str(), leg.heading_deg,
                 leg.relocation ? fixed(leg.relocation->clearance_m, 3).c_str() : "-",
                 report.failures_per_leg[k]);
   }
@@ -307,12 +309,12 @@ int run_dives(const Map& map, const io::PlanFile& plan, const SimulateCliOptions
 }
 
 int run_simulate(const SimulateCliOptions& o) {
-  const Map map = io::read_map(o.map);
+  const Map map = io::map::read_map(o.map);
   if (o.samples < 1 || o.samples > 1000000)
     throw Error("--samples: must be in [1, 1000000] trajectories per leg (got " + std::to_string(o.samples) +
                 "); each trajectory is simulated and drawn, and a million already bounds the failure rate "
                 "to about 1e-6; use e.g. 2000");
-  const io::PlanFile plan = io::read_plan(o.plan, map);
+  const io::plan::PlanFile plan = io::plan::read_plan(o.plan, map);
   if (o.dives || o.switch_at_detection || o.first_dive != 0 || o.miss_rate != 0) {
     if (o.leg >= 0 || !o.point.empty())
       throw Error("--dive: flies whole dives; --leg and --point replay one leg: give one or the other");
@@ -325,26 +327,27 @@ int run_simulate(const SimulateCliOptions& o) {
 
 }  // namespace
 
-io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, const sim::DiveReport& report) {
-  io::FeatureCollection layers;
+io::layers::FeatureCollection dive_layers(const Map& map, const io::plan::PlanFile& plan,
+                                          const sim::DiveReport& report) {
+  io::layers::FeatureCollection layers;
   layers.set_name("dives " + map.name);
   if (map.origin) layers.set_origin(*map.origin);
   layers.set_sensor(map.sensor);
   for (const sim::Dive& d : report.kept) {
     for (std::size_t k = 0; k < d.legs.size(); ++k) {
       const sim::FlownLeg& f = d.legs[k];
-      const io::PlanLeg& leg = plan.legs[k];
+      const io::plan::PlanLeg& leg = plan.legs[k];
       const Vec2 end{f.departure.x + f.end_m * std::cos(f.course_rad),
                      f.departure.y + f.end_m * std::sin(f.course_rad)};
-      io::Properties p{{"layer", "track"},
-                       {"dive", static_cast<double>(d.index)},
-                       {"from", io::node_name(map, leg.from)},
-                       {"to", io::node_name(map, leg.to)},
-                       {"heading_deg", leg.heading_deg},
-                       {"leg", static_cast<double>(k)},
-                       {"speed_mps", map.motion.speed_mps * d.speed_factor},
-                       {"bias_deg", d.bias_deg},
-                       {"label", f.outcome == sim::Outcome::Ok ? "ok" : "failure"}};
+      io::layers::Properties p{{"layer", "track"},
+                               {"dive", static_cast<double>(d.index)},
+                               {"from", io::plan::node_name(map, leg.from)},
+                               {"to", io::plan::node_name(map, leg.to)},
+                               {"heading_deg", leg.heading_deg},
+                               {"leg", static_cast<double>(k)},
+                               {"speed_mps", map.motion.speed_mps * d.speed_factor},
+                               {"bias_deg", d.bias_deg},
+                               {"label", f.outcome == sim::Outcome::Ok ? "ok" : "failure"}};
       if (f.outcome != sim::Outcome::Ok) p.push_back({"failure", f.detail});
       layers.add_line({f.departure, end}, p);
       if (k + 1 < d.legs.size() && plan.legs[k + 1].relocation) {
@@ -352,23 +355,23 @@ io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, cons
         if (next.x != end.x || next.y != end.y)
           layers.add_line({end, next}, {{"layer", "relocation"},
                                         {"dive", static_cast<double>(d.index)},
-                                        {"to", io::node_name(map, plan.legs[k + 1].from)}});
+                                        {"to", io::plan::node_name(map, plan.legs[k + 1].from)}});
       }
     }
     // The recovery flown after a timeout (plan --recovery), one line per leg.
     for (std::size_t k = 0; k < d.recovery.size(); ++k) {
       const sim::FlownLeg& f = d.recovery[k];
-      const io::PlanLeg& leg = plan.legs[static_cast<std::size_t>(d.recovered_from)].recovery[k];
+      const io::plan::PlanLeg& leg = plan.legs[static_cast<std::size_t>(d.recovered_from)].recovery[k];
       const Vec2 end{f.departure.x + f.end_m * std::cos(f.course_rad),
                      f.departure.y + f.end_m * std::sin(f.course_rad)};
-      io::Properties p{{"layer", "recovery_track"},
-                       {"dive", static_cast<double>(d.index)},
-                       {"from", io::node_name(map, leg.from)},
-                       {"to", io::node_name(map, leg.to)},
-                       {"heading_deg", leg.heading_deg},
-                       {"leg", static_cast<double>(d.recovered_from)},
-                       {"recovery_leg", static_cast<double>(k)},
-                       {"label", f.outcome == sim::Outcome::Ok ? "ok" : "failure"}};
+      io::layers::Properties p{{"layer", "recovery_track"},
+                               {"dive", static_cast<double>(d.index)},
+                               {"from", io::plan::node_name(map, leg.from)},
+                               {"to", io::plan::node_name(map, leg.to)},
+                               {"heading_deg", leg.heading_deg},
+                               {"leg", static_cast<double>(d.recovered_from)},
+                               {"recovery_leg", static_cast<double>(k)},
+                               {"label", f.outcome == sim::Outcome::Ok ? "ok" : "failure"}};
       if (f.outcome != sim::Outcome::Ok) p.push_back({"failure", f.detail});
       layers.add_line({f.departure, end}, p);
     }
@@ -378,12 +381,12 @@ io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, cons
 
 int simulate_plan_file(const Map& map, const std::string& map_path, const std::string& plan_path, int samples,
                        std::uint64_t seed, const std::string& out_dir, std::optional<double> current_mps) {
-  const io::PlanFile plan = io::read_plan(plan_path, map);
+  const io::plan::PlanFile plan = io::plan::read_plan(plan_path, map);
   if (!plan.found) {
     std::printf("no plan to simulate (%s): %s\n", plan_path.c_str(), plan.reason.c_str());
     return 1;
   }
-  io::OutputDir out(out_dir, {"simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
+  io::files::OutputDir out(out_dir, {"simulate.svg", "trajectories.local.geojson", "trajectories.geojson"});
   sim::SimOptions options;
   options.samples = samples;
   options.seed = seed;
@@ -393,7 +396,7 @@ int simulate_plan_file(const Map& map, const std::string& map_path, const std::s
   const sim::SimReport report = sim::simulate(map, plan, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   out.write("simulate.svg", simulate_svg(map, plan, report));
-  io::write_layers(out, "trajectories", trajectory_layers(map, plan, report), map.origin);
+  io::layers::write_layers(out, "trajectories", trajectory_layers(map, plan, report), map.origin);
   out.commit();
   print_report(map, plan, report);
   print_failures(map, plan, report, map_path, plan_path);

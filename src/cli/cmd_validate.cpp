@@ -8,8 +8,8 @@
 #include "common.h"
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
-#include "revisit/io/geo.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/geodesy/geo.h"
+#include "revisit/io/map/map_reader.h"
 
 namespace revisit::cli {
 namespace {
@@ -32,7 +32,7 @@ struct Extent {
   }
 };
 
-std::string lonlat_text(const io::LonLat& g) {
+std::string lonlat_text(const io::geodesy::LonLat& g) {
   return "[" + fixed(g.lon_deg, 7) + ", " + fixed(g.lat_deg, 7) + "]";
 }
 
@@ -96,7 +96,7 @@ std::vector<double> nearest_neighbour_distances(const std::vector<Vec2>& centres
 }
 
 int run_validate(const ValidateOptions& o) {
-  const io::MapDiagnosis diagnosis = io::diagnose_map(o.map);
+  const io::map::MapDiagnosis diagnosis = io::map::diagnose_map(o.map);
   if (!diagnosis.map) {
     for (const std::string& problem : diagnosis.problems) std::cerr << "revisit: error: " << problem << "\n";
     std::cerr << "revisit: " << o.map << ": not a valid map (" << diagnosis.problems.size()
@@ -138,7 +138,7 @@ int run_validate(const ValidateOptions& o) {
             << fixed(extent.xmax - extent.xmin, 1) << " m x " << fixed(extent.ymax - extent.ymin, 1)
             << " m)\n";
   if (map.origin) {
-    const io::LocalFrame frame(*map.origin);
+    const io::geodesy::LocalFrame frame(*map.origin);
     std::cout << "  origin:    lat " << fixed(map.origin->lat_deg, 7) << ", lon "
               << fixed(map.origin->lon_deg, 7) << " (WGS-84); extent from "
               << lonlat_text(frame.to_wgs84({extent.xmin, extent.ymin})) << " to "

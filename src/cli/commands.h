@@ -10,8 +10,8 @@
 #include <string>
 
 #include "revisit/core/map.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/sim/dive.h"
 
 namespace revisit::cli {
@@ -46,6 +46,7 @@ int simulate_plan_file(const Map& map, const std::string& map_path, const std::s
 /// Dives flown for a picture: layer "track" (one line per leg flown: dive, leg, from, to,
 /// heading_deg, speed_mps (the dive's), bias_deg, label ok|failure, failure) and layer "relocation" (from a
 /// detection to where the next leg started), for the dives `report` kept.
-io::FeatureCollection dive_layers(const Map& map, const io::PlanFile& plan, const sim::DiveReport& report);
+io::layers::FeatureCollection dive_layers(const Map& map, const io::plan::PlanFile& plan,
+                                          const sim::DiveReport& report);
 
 }  // namespace revisit::cli

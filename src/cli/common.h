@@ -14,21 +14,21 @@
 #include "revisit/core/error.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
-#include "revisit/io/figures.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/svg.h"
+#include "revisit/io/layers/figures.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/layers/svg.h"
 #include "revisit/motion/problem.h"
 #include "revisit/revisit.h"
 
 namespace revisit::cli {
 
-// The pieces of figures and layers every command draws with (revisit/io/figures.h).
-using io::add_landmark_feature;
-using io::draw_landmark;
-using io::figure_box;
-using io::fixed;
-using io::paint;
-using io::shortest;
+// The pieces of figures and layers every command draws with (revisit/io/layers/figures.h).
+using io::layers::add_landmark_feature;
+using io::layers::draw_landmark;
+using io::layers::figure_box;
+using io::layers::fixed;
+using io::layers::paint;
+using io::layers::shortest;
 
 /// The help of every command's --tol-m (motion::default_tol_m).
 inline constexpr const char* kTolHelp =

@@ -7,8 +7,8 @@
 
 #include "revisit/api/import.h"
 #include "revisit/core/error.h"
-#include "revisit/io/map_reader.h"
-#include "revisit/io/output.h"
+#include "revisit/io/files/output.h"
+#include "revisit/io/map/map_reader.h"
 
 namespace revisit::cli {
 namespace {
@@ -58,18 +58,18 @@ void refuse_overwriting_input(const std::string& out, const std::string& input, 
                 "); writing the map there would overwrite it; give another --out, e.g. maps/mine.json");
 }
 
-std::unique_ptr<io::OutputDir> open_map_output(const MapOptions& o) {
+std::unique_ptr<io::files::OutputDir> open_map_output(const MapOptions& o) {
   const fs::path out_path(o.out);
   const std::string file = out_path.filename().string();
   if (!out_path.has_filename() || file == "." || file == "..")
     throw Error("--out: " + o.out + " is a folder; give the map file name, e.g. maps/mine.json");
-  return std::make_unique<io::OutputDir>(
+  return std::make_unique<io::files::OutputDir>(
       out_path.has_parent_path() ? out_path.parent_path().string() : std::string("."),
       std::vector<std::string>{file});
 }
 
-Map write_imported_map(const MapOptions& o, io::OutputDir& out, const GeoOrigin& origin,
-                       std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
+Map write_imported_map(const MapOptions& o, io::files::OutputDir& out, const GeoOrigin& origin,
+                       std::vector<io::import::Charted> points, const std::vector<io::import::Charted>& areas,
                        const std::string& source, const std::string& what, const std::string& default_name) {
   ChartResult made =
       api::imported_map(o, origin, std::move(points), areas, source, what, default_name, o.out);

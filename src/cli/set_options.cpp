@@ -72,13 +72,13 @@ PlainPolygonSet boxes_as_polygons(const std::vector<interval::Box>& boxes) {
   return set;
 }
 
-const io::Style kInside = paint("#d3d3d3", "#9a9a9a", 0.2, 1);
-const io::Style kUnknown = paint("#696969", "#4a4a4a", 0.2, 1);
-const io::Style kOutside = paint("#ffffff", "#cfcfcf", 0.2, 1);
+const io::layers::Style kInside = paint("#d3d3d3", "#9a9a9a", 0.2, 1);
+const io::layers::Style kUnknown = paint("#696969", "#4a4a4a", 0.2, 1);
+const io::layers::Style kOutside = paint("#ffffff", "#cfcfcf", 0.2, 1);
 
 }  // namespace
 
-void add_paving_features(io::FeatureCollection& layers, const interval::Paving& paving,
+void add_paving_features(io::layers::FeatureCollection& layers, const interval::Paving& paving,
                          const std::string& set, const std::string& reference, double eps) {
   for (const auto& [label, boxes] : {std::pair{"in", &paving.inside}, std::pair{"out", &paving.outside},
                                      std::pair{"boundary", &paving.unknown}})
@@ -90,14 +90,14 @@ void add_paving_features(io::FeatureCollection& layers, const interval::Paving& 
                                                        {"boxes", boxes->size()}});
 }
 
-void draw_paving(io::SvgFigure& fig, const interval::Paving& paving) {
+void draw_paving(io::layers::SvgFigure& fig, const interval::Paving& paving) {
   // Outside boxes are white on white: only their thin outlines show the bisection.
   fig.add_polygon_set(boxes_as_polygons(paving.outside), kOutside);
   fig.add_polygon_set(boxes_as_polygons(paving.inside), kInside);
   fig.add_polygon_set(boxes_as_polygons(paving.unknown), kUnknown);
 }
 
-void add_paving_legend(io::SvgFigure& fig) {
+void add_paving_legend(io::layers::SvgFigure& fig) {
   fig.add_legend_entry(kInside, "Inside: proven in the set");
   fig.add_legend_entry(kUnknown, "Unknown (boundary): undecided at eps");
   fig.add_legend_entry(kOutside, "Outside: proven disjoint from the set");

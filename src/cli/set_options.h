@@ -9,8 +9,8 @@
 
 #include "revisit/check/sets.h"
 #include "revisit/interval/paver.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/svg.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/layers/svg.h"
 
 namespace revisit::cli {
 
@@ -42,13 +42,13 @@ std::string paving_stem(const check::SetProblem& p, const check::Reference& r);
 
 /// Adds a paving to a GeoJSON collection: one MultiPolygon of boxes per label (in, out,
 /// boundary) with layer "paving".
-void add_paving_features(io::FeatureCollection& layers, const interval::Paving& paving,
+void add_paving_features(io::layers::FeatureCollection& layers, const interval::Paving& paving,
                          const std::string& set, const std::string& reference, double eps);
 
 /// Draws a paving like the paper: Inside light grey, Unknown dark grey, Outside white.
-void draw_paving(io::SvgFigure& fig, const interval::Paving& paving);
+void draw_paving(io::layers::SvgFigure& fig, const interval::Paving& paving);
 
 /// The legend entries of draw_paving.
-void add_paving_legend(io::SvgFigure& fig);
+void add_paving_legend(io::layers::SvgFigure& fig);
 
 }  // namespace revisit::cli

@@ -6,14 +6,14 @@
 
 namespace revisit::planning {
 
-io::PlanFile plan_file(const motion::Scene& scene, const Plan& plan, int method) {
-  io::PlanFile f;
+io::plan::PlanFile plan_file(const motion::Scene& scene, const Plan& plan, int method) {
+  io::plan::PlanFile f;
   f.found = plan.status == PlanStatus::Found;
   f.reason = plan.reason;
   f.method = method;
   f.parameters.current_mps = scene.map().motion.current_mps;
   for (const Leg& l : plan.legs) {
-    io::PlanLeg leg;
+    io::plan::PlanLeg leg;
     leg.from = l.from;
     leg.to = l.to;
     leg.heading_deg = l.heading_deg;
@@ -24,7 +24,7 @@ io::PlanFile plan_file(const motion::Scene& scene, const Plan& plan, int method)
     else
       leg.start_point = scene.map().start.shape.front();
     if (l.from >= 0)
-      leg.relocation = io::relocation_at(scene.landmark(l.from), l.departure_point, l.clearance_m);
+      leg.relocation = io::plan::relocation_at(scene.landmark(l.from), l.departure_point, l.clearance_m);
     leg.departure_area_m2 = l.departure_area_m2;
     leg.distance_m = l.distance_m;
     leg.duration_s = l.duration_s;

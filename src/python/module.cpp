@@ -49,8 +49,8 @@ py::dict multipolygon(const PlainPolygonSet& set) {
 
 py::dict leg_dict(const Map& map, const PlanLeg& leg) {
   py::dict d;
-  d["from"] = io::node_name(map, leg.from);
-  d["to"] = io::node_name(map, leg.to);
+  d["from"] = io::plan::node_name(map, leg.from);
+  d["to"] = io::plan::node_name(map, leg.to);
   d["heading_deg"] = leg.heading_deg;
   d["departure"] = multipolygon(leg.departure);
   d["start_point"] = leg.start_point ? py::object(py::make_tuple(leg.start_point->x, leg.start_point->y))
@@ -194,8 +194,8 @@ PYBIND11_MODULE(_revisit, m) {
       .def_property_readonly("landmark_ids",
                              [](const Map& map) {
                                std::vector<std::string> ids;
-                               for (int i = 0; i < io::landmark_count(map); ++i)
-                                 ids.push_back(io::landmark_at(map, i).id);
+                               for (int i = 0; i < io::plan::landmark_count(map); ++i)
+                                 ids.push_back(io::plan::landmark_at(map, i).id);
                                return ids;
                              })
       .def_property_readonly("target_ids",
@@ -207,8 +207,8 @@ PYBIND11_MODULE(_revisit, m) {
       .def_property_readonly("landmarks",
                              [](const Map& map) {
                                py::list out;
-                               for (int i = 0; i < io::landmark_count(map); ++i) {
-                                 const Landmark& l = io::landmark_at(map, i);
+                               for (int i = 0; i < io::plan::landmark_count(map); ++i) {
+                                 const Landmark& l = io::plan::landmark_at(map, i);
                                  py::list shape;
                                  for (const Vec2& v : l.shape) shape.append(py::make_tuple(v.x, v.y));
                                  py::dict d;

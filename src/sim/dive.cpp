@@ -29,8 +29,8 @@ struct TrueMap {
 
 TrueMap draw_true_map(const Map& map, Random& rng) {
   TrueMap w;
-  for (int i = 0; i < io::landmark_count(map); ++i) {
-    const Landmark& l = io::landmark_at(map, i);
+  for (int i = 0; i < io::plan::landmark_count(map); ++i) {
+    const Landmark& l = io::plan::landmark_at(map, i);
     const Vec2 d = rng.in_disk(l.position_error_m);
     std::vector<Vec2> shape = l.shape;
     for (Vec2& v : shape) v = {v.x + d.x, v.y + d.y};
@@ -57,8 +57,9 @@ Vec2 draw_start(const Start& start, Random& rng) {
 }
 
 /// Flies one leg from x on course θ until the first detection of anything (or the timeout).
-FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& leg, const TrueMap& world,
-                 const Vec2& x, double theta, const Water& water, bool relocated, bool goal_missed) {
+FlownLeg fly_leg(const Map& map, const io::plan::PlanFile& plan, const io::plan::PlanLeg& leg,
+                 const TrueMap& world, const Vec2& x, double theta, const Water& water, bool relocated,
+                 bool goal_missed) {
   const Sonar sonar = sonar_of(map.sensor);
   FlownLeg out;
   out.departure = x;
@@ -80,11 +81,11 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
     const Sonar at_departure = plan.method == 1 ? sonar : ring_of(sonar);
     if (!sees_region(at_departure, x, theta, world.shapes[leg.from]))
       return fail(0, Outcome::DepartureNotSeen,
-                  "the departure landmark " + io::landmark_at(map, leg.from).id + " is not " +
+                  "the departure landmark " + io::plan::landmark_at(map, leg.from).id + " is not " +
                       (plan.method == 1 ? "in the sonar sector" : "within range") + " at departure");
   }
   const Course course{x, course_rad, std::remainder(theta - course_rad, 2 * kPi)};
-  const std::string goal = io::landmark_at(map, leg.to).id;
+  const std::string goal = io::plan::landmark_at(map, leg.to).id;
   // A missed goal is never detected on this leg: its pass goes unseen.
   const double t_goal = goal_missed ? kNever : first_detection(sonar, course, world.shapes[leg.to], 0);
   // The first other thing the sonar detects (or the vehicle enters), the departure landmark
@@ -92,10 +93,10 @@ FlownLeg fly_leg(const Map& map, const io::PlanFile& plan, const io::PlanLeg& le
   double other = kNever;
   std::string other_name;
   bool other_is_obstacle = false;
-  for (int i = 0; i < io::landmark_count(map); ++i) {
+  for (int i = 0; i < io::plan::landmark_count(map); ++i) {
     if (i == leg.from || i == leg.to) continue;
     const double t = first_detection(sonar, course, world.shapes[i], 0);
-    if (t < other) other = t, other_name = io::landmark_at(map, i).id;
+    if (t < other) other = t, other_name = io::plan::landmark_at(map, i).id;
   }
   for (const Obstacle& o : map.obstacles) {
     const double t = first_entry(course, o.polygon);
@@ -157,14 +158,14 @@ DiveEnd Dive::end() const {
   }
 }
 
-Vec2 timeout_position(const Map& map, const io::PlanLeg& leg, const Vec2& x, double heading_rad,
+Vec2 timeout_position(const Map& map, const io::plan::PlanLeg& leg, const Vec2& x, double heading_rad,
                       const Water& water) {
   const auto [course, ground_speed] = course_in(water, heading_rad);
   const double d = std::min(leg.duration_s[1] * ground_speed, map.motion.max_leg_length_m.value_or(kNever));
   return {x.x + d * std::cos(course), x.y + d * std::sin(course)};
 }
 
-Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
+Dive fly_dive(const Map& map, const io::plan::PlanFile& plan, std::uint64_t seed, long index,
               bool switch_at_detection, double current_mps, double miss_rate, int missed_leg) {
   Random rng{seed ^ (0x9E6C63D0676A9A99ULL * static_cast<std::uint64_t>(index + 1))};
   Dive dive;
@@ -177,9 +178,10 @@ Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long
   const double speed = map.motion.speed_mps * dive.speed_factor;
   // Flies `legs` from x (the first from where the vehicle is), leg after leg, into `flown`,
   // until one fails.
-  auto fly = [&](const std::vector<io::PlanLeg>& legs, Vec2 x, std::vector<FlownLeg>& flown_legs, bool main) {
+  auto fly = [&](const std::vector<io::plan::PlanLeg>& legs, Vec2 x, std::vector<FlownLeg>& flown_legs,
+                 bool main) {
     for (std::size_t k = 0; k < legs.size(); ++k) {
-      const io::PlanLeg& leg = legs[k];
+      const io::plan::PlanLeg& leg = legs[k];
       if (k > 0 && !switch_at_detection) {
         // The relocation on the sonar fix: the departure point measured from the landmark where
         // it truly is, missed by up to the relocation error.
@@ -219,7 +221,7 @@ Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long
   return dive;
 }
 
-DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOptions& o) {
+DiveReport simulate_dives(const Map& map, const io::plan::PlanFile& plan, const DiveOptions& o) {
   if (o.dives < 1 || o.dives > 10000000)
     throw Error(Parameter{"dives"}, "must be from 1 to 10,000,000 dives");
   if (o.first_dive < 0) throw Error(Parameter{"first_dive"}, "must be a dive index >= 0");

@@ -137,9 +137,9 @@ std::array<double, 2> course_in(const Water& water, double heading_rad) {
   return {std::atan2(g.y, g.x), std::hypot(g.x, g.y)};
 }
 
-Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg_index, const Vec2& x,
+Trajectory simulate_trajectory(const Map& map, const io::plan::PlanFile& plan, int leg_index, const Vec2& x,
                                double delta_deg, int error_samples, const Water& water) {
-  const io::PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
+  const io::plan::PlanLeg& leg = plan.legs.at(static_cast<std::size_t>(leg_index));
   const Sonar sonar = sonar_of(map.sensor);
   Trajectory tr;
   tr.departure = x;
@@ -150,10 +150,10 @@ Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg
   tr.heading_rad = radians(internal_angle_deg_approx(leg.heading_deg) + delta_deg);
   tr.course_rad = course_in(water, tr.heading_rad)[0];
   const Course course{x, tr.course_rad, std::remainder(tr.heading_rad - tr.course_rad, 2 * kPi)};
-  const Landmark& goal = io::landmark_at(map, leg.to);
+  const Landmark& goal = io::plan::landmark_at(map, leg.to);
 
   if (leg.from >= 0) {
-    const Landmark& dep = io::landmark_at(map, leg.from);
+    const Landmark& dep = io::plan::landmark_at(map, leg.from);
     const bool seen = plan.method == 1
                           ? certainly_seen(sonar, x, tr.heading_rad, dep, error_samples)
                           : certainly_seen(ring_of(sonar), x, tr.heading_rad, dep, error_samples);
@@ -178,9 +178,9 @@ Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg
       tr.detail = std::move(detail);
     }
   };
-  for (int i = 0; i < io::landmark_count(map); ++i) {
+  for (int i = 0; i < io::plan::landmark_count(map); ++i) {
     if (i == leg.from || i == leg.to) continue;
-    const Landmark& l = io::landmark_at(map, i);
+    const Landmark& l = io::plan::landmark_at(map, i);
     const double t = earliest_detection(sonar, course, l);
     if (!std::isfinite(t) || !(t <= t_goal + kTieTolerance_m)) continue;
     const bool tie = std::abs(t - t_goal) <= kTieTolerance_m;
@@ -214,7 +214,7 @@ Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg
   return tr;
 }
 
-std::vector<Vec2> structured_points(const io::PlanLeg& leg, int limit) {
+std::vector<Vec2> structured_points(const io::plan::PlanLeg& leg, int limit) {
   if (leg.start_point) return {*leg.start_point};
   if (limit <= 0) return {};
   // The vertices first (a guarantee that only holds on a closed boundary fails there first),
@@ -245,7 +245,7 @@ std::vector<Vec2> structured_points(const io::PlanLeg& leg, int limit) {
   return points;
 }
 
-SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o) {
+SimReport simulate(const Map& map, const io::plan::PlanFile& plan, const SimOptions& o) {
   if (o.samples < 1) throw Error(Parameter{"samples"}, "must be at least 1 trajectory per leg");
   if (o.error_samples < 8) throw Error("error_samples: must be at least 8 positions on the error circle");
   Motion water_motion = map.motion;
@@ -256,7 +256,7 @@ SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o
   report.samples = o.samples;
   const double alpha = map.motion.heading_error_deg;
   for (std::size_t li = 0; li < plan.legs.size(); ++li) {
-    const io::PlanLeg& leg = plan.legs[li];
+    const io::plan::PlanLeg& leg = plan.legs[li];
     LegReport r;
     r.leg = static_cast<int>(li);
     r.from = leg.from;
@@ -267,8 +267,8 @@ SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& o
     auto random_point = [&]() -> Vec2 {
       if (leg.start_point) return *leg.start_point;
       if (auto z = sampler.draw(rng)) return *z;
-      throw Error("leg " + std::to_string(li) + " (" + io::node_name(map, leg.from) + " -> " +
-                  io::node_name(map, leg.to) +
+      throw Error("leg " + std::to_string(li) + " (" + io::plan::node_name(map, leg.from) + " -> " +
+                  io::plan::node_name(map, leg.to) +
                   "): no interior point found in its departure set (empty or degenerate)");
     };
     const std::vector<Vec2> structured = structured_points(leg, o.samples / 4);

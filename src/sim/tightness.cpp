@@ -12,11 +12,11 @@
 
 namespace revisit::sim {
 
-Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
+Tightness departure_tightness(const Map& map, const io::plan::PlanFile& plan, int leg,
                               const TightnessOptions& options) {
   if (leg < 0 || leg >= static_cast<int>(plan.legs.size()))
     throw Error("tightness: no leg " + std::to_string(leg));
-  const io::PlanLeg& l = plan.legs[leg];
+  const io::plan::PlanLeg& l = plan.legs[leg];
   if (l.from < 0)
     throw Error("tightness: leg " + std::to_string(leg) + " departs from the map's start, a given set");
   if (options.samples < 1 || options.headings < 1 || !(options.grow_m >= 0) || options.current_directions < 0)

@@ -8,7 +8,7 @@ endif()
 
 set(REVISIT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -g)
 set(REVISIT_FUZZ_COMMON ${PROJECT_SOURCE_DIR}/src/core/map.cpp ${PROJECT_SOURCE_DIR}/src/core/time_limit.cpp
-                        ${PROJECT_SOURCE_DIR}/src/io/user_file.cpp)
+                        ${PROJECT_SOURCE_DIR}/src/io/files/user_file.cpp)
 
 function(revisit_fuzz_target name)
   add_executable(${name} ${name}.cpp ${REVISIT_FUZZ_COMMON} ${ARGN})
@@ -20,26 +20,26 @@ function(revisit_fuzz_target name)
 endfunction()
 
 revisit_fuzz_target(fuzz_map_reader
-  ${PROJECT_SOURCE_DIR}/src/io/map_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/map_json.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/feature_reader.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/exact_predicates.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/geo.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/map/map_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/map/map_json.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/map/feature_reader.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/map/exact_predicates.cpp
+  ${PROJECT_SOURCE_DIR}/src/io/geodesy/geo.cpp
   ${PROJECT_SOURCE_DIR}/src/geometry/polygon_check.cpp)
 target_link_libraries(fuzz_map_reader PRIVATE CGAL::CGAL PkgConfig::MPFR nlohmann_json::nlohmann_json
                       PkgConfig::GEOGRAPHICLIB)
 
-revisit_fuzz_target(fuzz_plan_reader ${PROJECT_SOURCE_DIR}/src/io/plan_file.cpp)
+revisit_fuzz_target(fuzz_plan_reader ${PROJECT_SOURCE_DIR}/src/io/plan/plan_file.cpp)
 target_link_libraries(fuzz_plan_reader PRIVATE nlohmann_json::nlohmann_json)
 
 revisit_fuzz_target(fuzz_paving_reader ${PROJECT_SOURCE_DIR}/src/check/paving_file.cpp)
 target_include_directories(fuzz_paving_reader SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
-revisit_fuzz_target(fuzz_csv_import ${PROJECT_SOURCE_DIR}/src/io/csv_points.cpp)
+revisit_fuzz_target(fuzz_csv_import ${PROJECT_SOURCE_DIR}/src/io/import/csv_points.cpp)
 
 # The chart reader and GDAL's S-57 driver behind it (not instrumented itself: Debian's library;
 # a crash inside it is still caught, and a cell it reads must come out as plain values).
-revisit_fuzz_target(fuzz_s57_chart ${PROJECT_SOURCE_DIR}/src/io/chart.cpp)
+revisit_fuzz_target(fuzz_s57_chart ${PROJECT_SOURCE_DIR}/src/io/import/chart.cpp)
 target_link_libraries(fuzz_s57_chart PRIVATE GDAL::GDAL)
 
 add_custom_target(fuzz_targets DEPENDS fuzz_map_reader fuzz_plan_reader fuzz_paving_reader fuzz_csv_import

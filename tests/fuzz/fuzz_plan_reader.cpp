@@ -1,13 +1,13 @@
-// libFuzzer target: the plan.json reader (io::parse_plan) against a fixed small map. A plan
+// libFuzzer target: the plan.json reader (io::plan::parse_plan) against a fixed small map. A plan
 // is read or refused with revisit::Error; any other exception or a crash is a bug, and so is a
-// plan that io::plan_json writes and the reader then refuses or reads differently.
+// plan that io::plan::plan_json writes and the reader then refuses or reads differently.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 
 #include "revisit/core/error.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/plan/plan_file.h"
 
 namespace {
 
@@ -35,13 +35,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const revisit::Map map = line_map();
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const revisit::io::PlanFile plan = revisit::io::parse_plan(text, "plan.json", map);
-    for (const revisit::io::PlanLeg& leg : plan.legs)
-      if (leg.to < 0 || leg.to >= revisit::io::landmark_count(map)) std::abort();
+    const revisit::io::plan::PlanFile plan = revisit::io::plan::parse_plan(text, "plan.json", map);
+    for (const revisit::io::plan::PlanLeg& leg : plan.legs)
+      if (leg.to < 0 || leg.to >= revisit::io::plan::landmark_count(map)) std::abort();
     // The writer and the reader agree: what was read is written, read back and written again
     // to the same text (a refusal of the written text would be a bug, thrown out of here).
-    const std::string written = revisit::io::plan_json(plan, map);
-    if (revisit::io::plan_json(revisit::io::parse_plan(written, "written", map), map) != written)
+    const std::string written = revisit::io::plan::plan_json(plan, map);
+    if (revisit::io::plan::plan_json(revisit::io::plan::parse_plan(written, "written", map), map) != written)
       std::abort();
   } catch (const revisit::Error& e) {
     if (std::string(e.what()).rfind("plan.json: ", 0) != 0) std::abort();

@@ -1,5 +1,5 @@
 // libFuzzer target: S-57 cells through GDAL's S-57 driver as `revisit import-chart` reads
-// them (io::read_s57_chart). A cell is read or refused with revisit::Error naming the file;
+// them (io::import::read_s57_chart). A cell is read or refused with revisit::Error naming the file;
 // any other exception or a crash is a bug (ours, or GDAL's on a cell we let it open), and so
 // is a feature without an id or a point outside [-180, 180] x [-90, 90].
 //
@@ -14,7 +14,7 @@
 #include <string>
 
 #include "revisit/core/error.h"
-#include "revisit/io/chart.h"
+#include "revisit/io/import/chart.h"
 
 namespace {
 
@@ -34,12 +34,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();
   std::fclose(f);
   try {
-    const revisit::io::Chart chart =
-        revisit::io::read_s57_chart(path, {"WRECKS", "OBSTRN", "UWTROC", "M_QUAL"});
-    for (const revisit::io::ChartFeature& feature : chart.features) {
+    const revisit::io::import::Chart chart =
+        revisit::io::import::read_s57_chart(path, {"WRECKS", "OBSTRN", "UWTROC", "M_QUAL"});
+    for (const revisit::io::import::ChartFeature& feature : chart.features) {
       if (feature.lnam.empty()) std::abort();
       for (const auto& ring : feature.rings)
-        for (const revisit::io::LonLat& p : ring)
+        for (const revisit::io::geodesy::LonLat& p : ring)
           if (!(std::fabs(p.lon_deg) <= 180 && std::fabs(p.lat_deg) <= 90)) std::abort();
     }
   } catch (const revisit::Error& e) {

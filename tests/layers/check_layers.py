@@ -5,8 +5,9 @@ one way, down. Prints each upward include and exits 1 if there is one; --self-te
 a planted upward include is caught.
 
 A module is a folder of src/ and include/revisit/ (revisit/revisit.h is the front door's,
-api), except in io/, whose files are five modules: the plain formats (plan.json, user files) that planning and sim build on, geodesy,
-the mission export, the importers, and the rest of io (the map reader, layers, SVG, outputs)."""
+api), except io/, whose folders are modules of their own: files (user files read, outputs
+written) and plan (plan.json), which planning and sim build on, geodesy, map (the map reader),
+import, mission (the export) and layers (GeoJSON, SVG)."""
 import pathlib
 import re
 import sys
@@ -14,39 +15,32 @@ import sys
 # What each module may include (itself always). cli, the executable, may include anything.
 ALLOWED = {
     "core": set(),
-    "formats": {"core"},
+    "files": {"core"},
+    "plan": {"core", "files"},
     "geometry": {"core"},
     "sensor": {"core", "geometry"},
     "registration": {"core", "geometry", "sensor"},
     "motion": {"core", "geometry", "sensor", "registration"},
-    "planning": {"core", "geometry", "sensor", "registration", "motion", "formats"},
+    "planning": {"core", "geometry", "sensor", "registration", "motion", "files", "plan"},
     "interval": {"core"},
-    "check": {"core", "geometry", "sensor", "registration", "motion", "interval", "formats"},
-    "sim": {"core", "formats"},
+    "check": {"core", "geometry", "sensor", "registration", "motion", "interval", "files", "plan"},
+    "sim": {"core", "files", "plan"},
     "geodesy": {"core"},
-    "io": {"core", "geometry", "formats", "geodesy"},
-    "import": {"core", "formats", "geodesy"},
-    "mission": {"core", "formats", "sim"},
+    "map": {"core", "geometry", "files", "geodesy"},
+    "layers": {"core", "files", "geodesy"},
+    "import": {"core", "files", "geodesy"},
+    "mission": {"core", "files", "plan", "sim"},
     "viz": {"core"},
     # The front door (include/revisit/revisit.h, src/api): plain values over every module that
     # plans, simulates, imports charts and writes (viewer pages too); the Python module sees
     # nothing else.
-    "api": {"core", "geometry", "sensor", "registration", "motion", "planning", "formats", "sim",
-            "geodesy", "io", "mission", "import", "viz"},
-    "python": {"api", "core", "formats"},
+    "api": {"core", "geometry", "sensor", "registration", "motion", "planning", "files", "plan", "sim",
+            "geodesy", "map", "layers", "mission", "import", "viz"},
+    "python": {"api", "core", "files", "plan"},
 }
 
-IO_MODULES = {
-    "plan_file": "formats",
-    "user_file": "formats",
-    "moos": "mission",
-    "import": "import",
-    "chart": "import",
-    "csv_points": "import",
-    "geojson_areas": "import",
-    "imported_map": "import",
-    "geo": "geodesy",
-}
+# The modules of io/: one folder each.
+IO_MODULES = {"files", "plan", "geodesy", "map", "layers", "import", "mission"}
 
 
 def module_of(path: pathlib.PurePosixPath) -> str:
@@ -56,17 +50,20 @@ def module_of(path: pathlib.PurePosixPath) -> str:
     if parts[:2] == ("include", "revisit") and len(parts) == 3 or parts[0] == "revisit" and len(parts) == 2:
         return "api"  # revisit/revisit.h
     if parts[0] == "src":
-        folder, name = parts[1], path.stem
+        folder = parts[1]
     elif parts[0] == "include":
-        folder, name = parts[2], path.stem
+        folder = parts[2]
     elif parts[0] == "revisit":
-        folder, name = parts[1], path.stem
+        folder = parts[1]
     elif parts[0] == "viz":
         return "viz"
     else:
         raise ValueError(f"not a module file: {path}")
     if folder == "io":
-        return IO_MODULES.get(name, "io")
+        sub = parts[-2]
+        if sub not in IO_MODULES:
+            raise ValueError(f"io file outside the modules of io/: {path}")
+        return sub
     return folder
 
 

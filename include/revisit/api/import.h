@@ -1,12 +1,12 @@
 // revisit api import — the one maker of an imported map (import-csv and import-chart, and
-// revisit::import_chart): the target found among the points, the text made (io/import.h) and
+// revisit::import_chart): the target found among the points, the text made (io/import/import.h) and
 // judged by the map reader. Not installed: the command line and src/api use it.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "revisit/io/import.h"
+#include "revisit/io/import/import.h"
 #include "revisit/revisit.h"
 
 namespace revisit::api {
@@ -19,8 +19,9 @@ void check_map_settings(const MapSettings& settings);
 /// ("row"), `default_name` the map name when settings.name is empty, `map_file` the map in
 /// the map reader's messages. Throws revisit::Error (every problem listed) for an invalid map.
 ChartResult imported_map(const MapSettings& settings, const GeoOrigin& origin,
-                         std::vector<io::Charted> points, const std::vector<io::Charted>& areas,
-                         const std::string& source, const std::string& what, const std::string& default_name,
+                         std::vector<io::import::Charted> points,
+                         const std::vector<io::import::Charted>& areas, const std::string& source,
+                         const std::string& what, const std::string& default_name,
                          const std::string& map_file);
 
 }  // namespace revisit::api

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "revisit/core/map.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/sim/simulate.h"
 
 namespace revisit::sim {
@@ -97,16 +97,16 @@ struct DiveReport {
 /// Where a vehicle that left `x` on `leg` with heading `heading_rad` (internal radians) in
 /// `water` is when the leg's timeout passes with nothing detected: duration_s[1] at its ground
 /// speed along its course, or max_leg_length_m if that comes first.
-Vec2 timeout_position(const Map& map, const io::PlanLeg& leg, const Vec2& x, double heading_rad,
+Vec2 timeout_position(const Map& map, const io::plan::PlanLeg& leg, const Vec2& x, double heading_rad,
                       const Water& water);
 
 /// Flies dive `index` of `seed` (DiveOptions: switch_at_detection).
-Dive fly_dive(const Map& map, const io::PlanFile& plan, std::uint64_t seed, long index,
+Dive fly_dive(const Map& map, const io::plan::PlanFile& plan, std::uint64_t seed, long index,
               bool switch_at_detection, double current_mps = 0, double miss_rate = 0, int missed_leg = -1);
 
 /// Flies the dives of `options`. Throws revisit::Error for a plan with no plan in it, a leg
 /// after the first without a departure point (relocation) when relocating, or out-of-range
 /// options.
-DiveReport simulate_dives(const Map& map, const io::PlanFile& plan, const DiveOptions& options);
+DiveReport simulate_dives(const Map& map, const io::plan::PlanFile& plan, const DiveOptions& options);
 
 }  // namespace revisit::sim

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "revisit/core/map.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/plan/plan_file.h"
 #include "revisit/sim/detection.h"
 
 namespace revisit::sim {
@@ -121,17 +121,17 @@ struct SimReport {
 
 /// Simulates one trajectory of leg `leg` from `departure` with heading error `delta_deg`, in
 /// `water` (still by default).
-Trajectory simulate_trajectory(const Map& map, const io::PlanFile& plan, int leg, const Vec2& departure,
+Trajectory simulate_trajectory(const Map& map, const io::plan::PlanFile& plan, int leg, const Vec2& departure,
                                double delta_deg, int error_samples = 64, const Water& water = {});
 
 /// The departure points of a leg before random ones: the start point, or the vertices of the
 /// departure set (outer rings and holes) and then points at 1/4, 1/2 and 3/4 of every edge, at
 /// most `limit` of them (vertices first; each kind evenly spread when there are too many).
-std::vector<Vec2> structured_points(const io::PlanLeg& leg, int limit);
+std::vector<Vec2> structured_points(const io::plan::PlanLeg& leg, int limit);
 
 /// Simulates `options.samples` trajectories per leg (see the file comment). Throws
 /// revisit::Error if options are out of range or a departure set is empty.
-SimReport simulate(const Map& map, const io::PlanFile& plan, const SimOptions& options);
+SimReport simulate(const Map& map, const io::plan::PlanFile& plan, const SimOptions& options);
 
 /// A name for an outcome ("ok", "forbidden landmark first", …).
 std::string outcome_name(Outcome outcome);

@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "revisit/core/map.h"
-#include "revisit/io/plan_file.h"
+#include "revisit/io/plan/plan_file.h"
 
 namespace revisit::sim {
 
@@ -37,7 +37,7 @@ struct Tightness {
 /// (and, in a current, every sampled course of it) is good by simulate_trajectory: a lower bound on the truth
 /// only up to that sampling (a point failing between two sampled courses still counts) and to the box. Throws
 /// revisit::Error for a leg from the start or bad options.
-Tightness departure_tightness(const Map& map, const io::PlanFile& plan, int leg,
+Tightness departure_tightness(const Map& map, const io::plan::PlanFile& plan, int leg,
                               const TightnessOptions& options);
 
 }  // namespace revisit::sim
