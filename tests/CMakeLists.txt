@@ -84,6 +84,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py)
   add_test(NAME include_layers_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+  # No function over 80 lines in io and cli unless its comment says why; the self-test plants one.
+  add_test(NAME function_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_function_length.py)
+  add_test(NAME function_length_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_function_length.py --self-test)
   # run_dives' log analysis on made-up dives (no MOOS-IvP needed): what must pass and fail.
   add_test(NAME moos_run_dives_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/moos/run_dives --self-test)

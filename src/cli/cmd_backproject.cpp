@@ -28,35 +28,25 @@ struct BackprojectOptions {
   std::string out = "out";
 };
 
-int run_backproject(const BackprojectOptions& o) {
-  const Map map = io::map::read_map(o.map);
-  if (o.method != 1 && o.method != 2)
-    throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
-  motion::check_relocation_error_m(o.relocation_error_m);
-  const motion::Scene scene(problem_of(map, {o.cell_deg, o.tol_m, o.margin_m}, "--cell-deg"));
-  const motion::HeadingGrid& grid = scene.grid();
-  const int to = scene.index_of(o.to);
+/// One leg at one commanded heading, and its outputs: the areas printed, the layers, the figure.
+struct Backprojection {
+  const Map& map;
+  const motion::Scene& scene;
+  const BackprojectOptions& o;
   std::optional<int> from;
-  if (!o.from.empty()) from = scene.index_of(o.from);
-  if (from && *from == to) throw Error("--from and --to name the same landmark '" + o.to + "'");
+  int to = 0;
+  long k = 0;          ///< the commanded heading's cell
+  mpq_class theta;     ///< the commanded heading, internal degrees
+  double heading = 0;  ///< the commanded heading, compass degrees
+  motion::LegLayers leg;
 
-  const long k = grid.nearest_cell(internal_angle_deg(o.heading_deg));
-  const mpq_class theta = grid.commanded_deg(k);
-  const double heading = heading_deg_from_internal(theta);
-  if (heading != o.heading_deg)
-    std::cerr << "revisit: heading " << o.heading_deg << " deg is not on the heading grid; using the nearest"
-              << " commanded heading, " << heading << " deg (cell " << grid.reduce(k) << ")\n";
-  io::files::OutputDir out(o.out, {"backproject.local.geojson", "backproject.geojson", "backproject.svg"});
+  void print_areas() const;
+  io::layers::FeatureCollection features() const;
+  std::string svg() const;
+};
 
-  motion::LegQuery q;
-  q.from = from;
-  q.to = to;
-  q.cell = k;
-  q.method =
-      o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
-  q.relocation_error_m = o.relocation_error_m;
-  const motion::LegLayers leg = motion::leg_layers(scene, q);
-
+void Backprojection::print_areas() const {
+  const motion::HeadingGrid& grid = scene.grid();
   std::cout << "leg " << (from ? scene.landmark(*from).id : std::string("start")) << " -> "
             << scene.landmark(to).id << " at commanded heading " << fixed(heading, 2) << " deg (+/- "
             << map.motion.heading_error_deg << " deg, " << grid.course_cells(k).size() << " course cells of "
@@ -72,7 +62,9 @@ int run_backproject(const BackprojectOptions& o) {
               << " m2" << (leg.departure->is_empty() ? "  -- no link at this heading" : "") << "\n";
   else
     std::cout << "  start " << (leg.start_inside ? "lies" : "does NOT lie") << " in BACKF\n";
+}
 
+io::layers::FeatureCollection Backprojection::features() const {
   io::layers::FeatureCollection layers;
   layers.set_name("backproject " + scene.landmark(to).id);
   if (map.origin) layers.set_origin(*map.origin);
@@ -98,10 +90,14 @@ int run_backproject(const BackprojectOptions& o) {
     p.push_back({"method", o.method});
     layers.add_polygon_set(written(leg.departure), p);
   }
-  io::layers::write_layers(out, "backproject", layers, map.origin);
+  return layers;
+}
 
-  // The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
-  // departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.
+// The figure: forbidden areas and what they remove (red), BACK and BACKF (greys), the
+// departure set (green), sampled uncertain trajectories (yellow) up to the goal's slice.
+std::string Backprojection::svg() const {
+  const motion::HeadingGrid& grid = scene.grid();
+  const std::string to_id = scene.landmark(to).id, from_id = from ? scene.landmark(*from).id : "start";
   std::vector<Box> boxes{*geometry::bounding_box(scene.sets().projection(to).outer)};
   if (from)
     boxes.push_back(*geometry::bounding_box(scene.sets().projection(*from).outer));
@@ -151,7 +147,40 @@ int run_backproject(const BackprojectOptions& o) {
   fig.add_legend_entry(goal, "goal's inner registration slice");
   fig.add_legend_entry(course, "sampled courses (heading error within +/- alpha)");
   fig.add_scale_bar();
-  out.write("backproject.svg", fig.to_string());
+  return fig.to_string();
+}
+
+int run_backproject(const BackprojectOptions& o) {
+  const Map map = io::map::read_map(o.map);
+  if (o.method != 1 && o.method != 2)
+    throw Error("--method: must be 1 (leave while seeing) or 2 (turn on the spot)");
+  motion::check_relocation_error_m(o.relocation_error_m);
+  const motion::Scene scene(problem_of(map, {o.cell_deg, o.tol_m, o.margin_m}, "--cell-deg"));
+  const motion::HeadingGrid& grid = scene.grid();
+  const int to = scene.index_of(o.to);
+  std::optional<int> from;
+  if (!o.from.empty()) from = scene.index_of(o.from);
+  if (from && *from == to) throw Error("--from and --to name the same landmark '" + o.to + "'");
+
+  const long k = grid.nearest_cell(internal_angle_deg(o.heading_deg));
+  const mpq_class theta = grid.commanded_deg(k);
+  const double heading = heading_deg_from_internal(theta);
+  if (heading != o.heading_deg)
+    std::cerr << "revisit: heading " << o.heading_deg << " deg is not on the heading grid; using the nearest"
+              << " commanded heading, " << heading << " deg (cell " << grid.reduce(k) << ")\n";
+  io::files::OutputDir out(o.out, {"backproject.local.geojson", "backproject.geojson", "backproject.svg"});
+
+  motion::LegQuery q;
+  q.from = from;
+  q.to = to;
+  q.cell = k;
+  q.method =
+      o.method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
+  q.relocation_error_m = o.relocation_error_m;
+  const Backprojection b{map, scene, o, from, to, k, theta, heading, motion::leg_layers(scene, q)};
+  b.print_areas();
+  io::layers::write_layers(out, "backproject", b.features(), map.origin);
+  out.write("backproject.svg", b.svg());
   out.commit();
   std::cout << "wrote " << out.final_path("backproject.local.geojson").string() << ", "
             << out.final_path("backproject.svg").string() << "\n";

@@ -47,33 +47,13 @@ bool covers(const std::vector<interval::Box>& all, const PolygonSet& inner) {
   return hull.xmin <= (*b).xmin && (*b).xmax <= hull.xmax && hull.ymin <= (*b).ymin && (*b).ymax <= hull.ymax;
 }
 
-int run_check(const CheckOptions& o) {
-  const Map map = io::map::read_map(o.set.map);
-  const bool external = !o.paving.empty();
-  const double eps = external ? 0 : checked_eps(o.set.eps);
-  const check::SetProblem problem = check::build_references(map, to_query(o.set));
-  // Read the file before the slow polygons: a malformed file fails fast.
-  std::vector<std::pair<std::string, interval::Paving>> pavings;
-  if (external) pavings.emplace_back("file " + o.paving, check::read_paving(o.paving));
+using Pavings = std::vector<std::pair<std::string, interval::Paving>>;
 
-  std::cout << "check " << problem.description << " (tol "
-            << o.set.tol_m.value_or(motion::default_tol_m(map.sensor)) << " m)\n";
-  auto start = std::chrono::steady_clock::now();
-  std::cerr << "revisit: computing the polygons ...\n";
-  const InOut<PolygonSet> pair = check::build_polygons(map, problem);
-  std::cout << "  polygons: " << fixed(seconds_since(start), 3) << " s\n";
-  if (!external) {
-    for (const check::Reference& ref : problem.references) {
-      std::cerr << "revisit: paving " << ref.name << " ...\n";
-      start = std::chrono::steady_clock::now();
-      pavings.emplace_back(ref.name, interval::pave(problem.domain, eps, ref.test));
-      std::cout << "  paving " << ref.name << " (eps " << eps << " m): " << fixed(seconds_since(start), 3)
-                << " s\n";
-    }
-  }
-
+/// The polygons against each paving, printed: the number of contradictions (X_in not in X_out
+/// counts one), each also added to `shown`.
+std::size_t cross_check_all(const InOut<PolygonSet>& pair, const Pavings& pavings,
+                            std::vector<check::Contradiction>& shown) {
   std::size_t problems = 0;
-  std::vector<check::Contradiction> shown;
   for (const auto& [name, paving] : pavings) {
     const check::CrossCheck c = check::cross_check(pair, paving);
     std::cout << "  against " << name << ": " << paving.inside.size() << " in, " << paving.outside.size()
@@ -103,52 +83,91 @@ int run_check(const CheckOptions& o) {
       std::cout << "    ... " << c.contradictions.size() - 50 << " more contradictions\n";
     problems += c.contradictions.size();
   }
+  return problems;
+}
 
-  if (!o.set.out.empty()) {
-    io::files::OutputDir out(o.set.out, {"check.local.geojson", "check.svg"});
-    const std::string kind = check::set_kind_name(problem.query.kind);
-    io::layers::FeatureCollection layers;
-    layers.set_name("check " + kind);
-    if (map.origin) layers.set_origin(*map.origin);
-    layers.add_polygon_set(geometry::to_plain(pair.inner), {{"layer", kind}, {"side", "inner"}});
-    layers.add_polygon_set(geometry::to_plain(pair.outer), {{"layer", kind}, {"side", "outer"}});
-    for (const auto& [name, paving] : pavings) add_paving_features(layers, paving, kind, name, eps);
-    PlainPolygonSet bad;
-    for (const check::Contradiction& k : shown)
-      bad.push_back({{{k.box.xmin, k.box.ymin},
-                      {k.box.xmax, k.box.ymin},
-                      {k.box.xmax, k.box.ymax},
-                      {k.box.xmin, k.box.ymax}},
-                     {}});
-    layers.add_polygon_set(bad, {{"layer", "paving"}, {"label", "contradiction"}});
-    out.write("check.local.geojson", layers.to_string());
-    const auto& d = problem.domain;
-    io::layers::SvgFigure fig(d);
-    fig.set_title("Check of " + problem.description + " against " + pavings.front().first);
-    draw_paving(fig, pavings.front().second);
-    const io::layers::Style inner = paint("none", "#1f5fbf", 1.2, 1),
-                            outer = paint("none", "#2ca02c", 1.2, 1);
-    const io::layers::Style red = paint("#d62728", "#8c1a1b", 1, 0.8);
-    fig.add_polygon_set(geometry::to_plain(pair.outer), outer);
-    fig.add_polygon_set(geometry::to_plain(pair.inner), inner);
-    fig.add_polygon_set(bad, red);
-    for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);
-    draw_landmark(fig, map.target(), "#d62728", true);
-    add_paving_legend(fig);
-    fig.add_legend_entry(inner, "X_in (inner polygon)");
-    fig.add_legend_entry(outer, "X_out (outer polygon)");
-    fig.add_legend_entry(red, "contradictions");
-    fig.add_scale_bar();
-    out.write("check.svg", fig.to_string());
-    if (!external)
-      for (std::size_t i = 0; i < problem.references.size(); ++i)
-        out.write(paving_stem(problem, problem.references[i]) + ".txt",
-                  check::format_paving(pavings[i].second, "revisit check: " + problem.description +
-                                                              "\nreference " + problem.references[i].name +
-                                                              ", eps " + fixed(eps, 6) + " m"));
-    out.commit();
-    std::cout << "wrote " << out.final_path("check.svg").string() << ", "
-              << out.final_path("check.local.geojson").string() << "\n";
+/// check.local.geojson, check.svg and (with our pavings) each paving as a box list.
+void write_check(io::files::OutputDir& out, const Map& map, const check::SetProblem& problem,
+                 const InOut<PolygonSet>& pair, const Pavings& pavings,
+                 const std::vector<check::Contradiction>& shown, double eps, bool external) {
+  const std::string kind = check::set_kind_name(problem.query.kind);
+  io::layers::FeatureCollection layers;
+  layers.set_name("check " + kind);
+  if (map.origin) layers.set_origin(*map.origin);
+  layers.add_polygon_set(geometry::to_plain(pair.inner), {{"layer", kind}, {"side", "inner"}});
+  layers.add_polygon_set(geometry::to_plain(pair.outer), {{"layer", kind}, {"side", "outer"}});
+  for (const auto& [name, paving] : pavings) add_paving_features(layers, paving, kind, name, eps);
+  PlainPolygonSet bad;
+  for (const check::Contradiction& k : shown)
+    bad.push_back({{{k.box.xmin, k.box.ymin},
+                    {k.box.xmax, k.box.ymin},
+                    {k.box.xmax, k.box.ymax},
+                    {k.box.xmin, k.box.ymax}},
+                   {}});
+  layers.add_polygon_set(bad, {{"layer", "paving"}, {"label", "contradiction"}});
+  out.write("check.local.geojson", layers.to_string());
+  const auto& d = problem.domain;
+  io::layers::SvgFigure fig(d);
+  fig.set_title("Check of " + problem.description + " against " + pavings.front().first);
+  draw_paving(fig, pavings.front().second);
+  const io::layers::Style inner = paint("none", "#1f5fbf", 1.2, 1), outer = paint("none", "#2ca02c", 1.2, 1);
+  const io::layers::Style red = paint("#d62728", "#8c1a1b", 1, 0.8);
+  fig.add_polygon_set(geometry::to_plain(pair.outer), outer);
+  fig.add_polygon_set(geometry::to_plain(pair.inner), inner);
+  fig.add_polygon_set(bad, red);
+  for (const Landmark& l : map.landmarks) draw_landmark(fig, l, "#d62728", true);
+  draw_landmark(fig, map.target(), "#d62728", true);
+  add_paving_legend(fig);
+  fig.add_legend_entry(inner, "X_in (inner polygon)");
+  fig.add_legend_entry(outer, "X_out (outer polygon)");
+  fig.add_legend_entry(red, "contradictions");
+  fig.add_scale_bar();
+  out.write("check.svg", fig.to_string());
+  if (!external)
+    for (std::size_t i = 0; i < problem.references.size(); ++i)
+      out.write(paving_stem(problem, problem.references[i]) + ".txt",
+                check::format_paving(pavings[i].second, "revisit check: " + problem.description +
+                                                            "\nreference " + problem.references[i].name +
+                                                            ", eps " + fixed(eps, 6) + " m"));
+}
+
+int run_check(const CheckOptions& o) {
+  const Map map = io::map::read_map(o.set.map);
+  const bool external = !o.paving.empty();
+  const double eps = external ? 0 : checked_eps(o.set.eps);
+  const check::SetProblem problem = check::build_references(map, to_query(o.set));
+  // Read the file before the slow polygons: a malformed file fails fast.
+  Pavings pavings;
+  if (external) pavings.emplace_back("file " + o.paving, check::read_paving(o.paving));
+
+  // The output folder is probed before the work, like every command's.
+  std::optional<io::files::OutputDir> out;
+  if (!o.set.out.empty())
+    out.emplace(o.set.out, std::vector<std::string>{"check.local.geojson", "check.svg"});
+
+  std::cout << "check " << problem.description << " (tol "
+            << o.set.tol_m.value_or(motion::default_tol_m(map.sensor)) << " m)\n";
+  auto start = std::chrono::steady_clock::now();
+  std::cerr << "revisit: computing the polygons ...\n";
+  const InOut<PolygonSet> pair = check::build_polygons(map, problem);
+  std::cout << "  polygons: " << fixed(seconds_since(start), 3) << " s\n";
+  if (!external) {
+    for (const check::Reference& ref : problem.references) {
+      std::cerr << "revisit: paving " << ref.name << " ...\n";
+      start = std::chrono::steady_clock::now();
+      pavings.emplace_back(ref.name, interval::pave(problem.domain, eps, ref.test));
+      std::cout << "  paving " << ref.name << " (eps " << eps << " m): " << fixed(seconds_since(start), 3)
+                << " s\n";
+    }
+  }
+
+  std::vector<check::Contradiction> shown;
+  const std::size_t problems = cross_check_all(pair, pavings, shown);
+  if (out) {
+    write_check(*out, map, problem, pair, pavings, shown, eps, external);
+    out->commit();
+    std::cout << "wrote " << out->final_path("check.svg").string() << ", "
+              << out->final_path("check.local.geojson").string() << "\n";
   }
   std::cout << (problems == 0 ? "agreement: no contradiction\n"
                               : "FAILED: " + std::to_string(problems) + " contradiction(s)\n");

@@ -95,20 +95,7 @@ std::vector<double> nearest_neighbour_distances(const std::vector<Vec2>& centres
   return nearest;
 }
 
-int run_validate(const ValidateOptions& o) {
-  const io::map::MapDiagnosis diagnosis = io::map::diagnose_map(o.map);
-  if (!diagnosis.map) {
-    for (const std::string& problem : diagnosis.problems) std::cerr << "revisit: error: " << problem << "\n";
-    std::cerr << "revisit: " << o.map << ": not a valid map (" << diagnosis.problems.size()
-              << (diagnosis.problems.size() == 1 ? " problem" : " problems") << ")\n";
-    return 2;
-  }
-  const Map& map = *diagnosis.map;
-  std::size_t points = 0, polygons = 0, uncertain = 0;
-  for (const Landmark& l : map.landmarks) {
-    (l.is_point() ? points : polygons) += 1;
-    if (l.position_error_m > 0) ++uncertain;
-  }
+Extent extent_of(const Map& map) {
   Extent extent;
   for (const Landmark& l : map.landmarks) extent.add(l.shape);
   for (const Landmark& t : map.targets) extent.add(t.shape);
@@ -117,8 +104,18 @@ int run_validate(const ValidateOptions& o) {
     extent.add(map.start.shape.front(), map.start.radius_m);
   else
     extent.add(map.start.shape);
+  return extent;
+}
 
-  std::cout << o.map << ": valid map \"" << map.name << "\"\n"
+/// The landmarks, targets, start, obstacles, extent and origin of the map read from `path`.
+void print_features(const std::string& path, const Map& map) {
+  std::size_t points = 0, polygons = 0, uncertain = 0;
+  for (const Landmark& l : map.landmarks) {
+    (l.is_point() ? points : polygons) += 1;
+    if (l.position_error_m > 0) ++uncertain;
+  }
+  const Extent extent = extent_of(map);
+  std::cout << path << ": valid map \"" << map.name << "\"\n"
             << "  landmarks: " << map.landmarks.size() << " (" << points << " points, " << polygons
             << " polygons; " << uncertain << " with a position error)\n";
   for (std::size_t t = 0; t < map.targets.size(); ++t)
@@ -146,6 +143,9 @@ int run_validate(const ValidateOptions& o) {
   } else {
     std::cout << "  origin:    none (layers are written in local metres only)\n";
   }
+}
+
+void print_sensor_and_motion(const Map& map) {
   std::cout << "  sensor:    range " << map.sensor.range_min_m << " to " << map.sensor.range_max_m
             << " m, half aperture " << map.sensor.half_aperture_deg << " deg (beam "
             << 2 * map.sensor.half_aperture_deg << " deg)\n"
@@ -162,9 +162,11 @@ int run_validate(const ValidateOptions& o) {
                           shortest(map.motion.fastest_ground_speed_mps()) + " m/s"
                     : std::string("none (still water)"))
             << "\n";
+}
 
-  // Spacing of the relocation chain (landmarks and the target): a leg can only be certified
-  // between features whose registration maps are close, so this is the first thing to know.
+// Spacing of the relocation chain (landmarks and the target): a leg can only be certified
+// between features whose registration maps are close, so this is the first thing to know.
+void print_spacing(const Map& map) {
   std::vector<Vec2> centres;
   for (const Landmark& l : map.landmarks) centres.push_back(centroid(l.shape));
   for (const Landmark& t : map.targets) centres.push_back(centroid(t.shape));
@@ -181,6 +183,20 @@ int run_validate(const ValidateOptions& o) {
               << fixed(nearest.back(), 1) << " m; " << isolated << " of " << nearest.size()
               << " have no other within range_max_m (" << map.sensor.range_max_m << " m)\n";
   }
+}
+
+int run_validate(const ValidateOptions& o) {
+  const io::map::MapDiagnosis diagnosis = io::map::diagnose_map(o.map);
+  if (!diagnosis.map) {
+    for (const std::string& problem : diagnosis.problems) std::cerr << "revisit: error: " << problem << "\n";
+    std::cerr << "revisit: " << o.map << ": not a valid map (" << diagnosis.problems.size()
+              << (diagnosis.problems.size() == 1 ? " problem" : " problems") << ")\n";
+    return 2;
+  }
+  const Map& map = *diagnosis.map;
+  print_features(o.map, map);
+  print_sensor_and_motion(map);
+  print_spacing(map);
   return 0;
 }
 

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <memory>
 #include <mutex>
@@ -186,21 +187,21 @@ bool ring_meets_box(const std::vector<geodesy::LonLat>& ring, const geodesy::Lon
   return false;
 }
 
-Chart read_s57_chart(const std::string& path, const std::vector<std::string>& object_classes) {
-  // A regular file within the size limit, or refused at once (a FIFO would block GDAL).
-  io::files::check_user_file(path, "chart cell", io::files::kMaxChartBytes);
-  static std::once_flag registered;
-  std::call_once(registered, [] { GDALAllRegister(); });
+namespace {
 
-  ErrorCollector errors;
+using Dataset = std::unique_ptr<void, DatasetCloser>;
+using Zones = std::vector<std::pair<Geometry, ZoneOfConfidence>>;
+
+/// The cell at `path` opened with its `updates`, or a refusal that says whether the cell or
+/// an update is damaged (`errors` holds GDAL's first complaint).
+Dataset open_cell(const std::string& path, const std::vector<std::string>& updates,
+                  const ErrorCollector& errors) {
   // Features as whole objects (no primitives), each with its LNAM; a multi-point feature as
   // points; no depth appended to soundings; no linkage fields.
-  const std::vector<std::string> updates = update_files(path);
   const char* const open_options[] = {"RETURN_PRIMITIVES=OFF", "SPLIT_MULTIPOINT=ON", "ADD_SOUNDG_DEPTH=OFF",
                                       "LNAM_REFS=ON",          "RETURN_LINKAGES=OFF", nullptr};
   const char* const drivers[] = {"S57", nullptr};
-  const std::unique_ptr<void, DatasetCloser> ds(
-      GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers, open_options, nullptr));
+  Dataset ds(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers, open_options, nullptr));
   if (!ds && !updates.empty()) {
     // Is it the cell or its updates? Without the updates, a good cell opens.
     const char* const without_updates[] = {"RETURN_PRIMITIVES=OFF", "UPDATES=IGNORE", nullptr};
@@ -220,20 +221,13 @@ Chart read_s57_chart(const std::string& path, const std::vector<std::string>& ob
     throw Error(path +
                 ": not an S-57 ENC cell; give the cell's .000 file (IHO S-57, e.g. a NOAA ENC US5FL4DR.000)");
   }
-  const std::string with_updates =
-      updates.empty() ? std::string() : " or its update files " + joined(updates);
-  const auto fail_on_error = [&](const std::string& where) {
-    if (!errors.first.empty())
-      throw Error(path + ": " + where + ": GDAL could not read the cell" + with_updates + " (" +
-                  errors.first + "); the file is damaged or truncated: download the ENC cell again");
-  };
-  fail_on_error("opening");
+  return ds;
+}
 
-  Chart chart;
-  chart.path = path;
-  // The zones of confidence, kept as OGR geometries for the containment tests.
-  std::vector<std::pair<Geometry, ZoneOfConfidence>> zones;
-  if (OGRLayerH layer = GDALDatasetGetLayerByName(ds.get(), "M_QUAL")) {
+/// The zones of confidence (M_QUAL), kept as OGR geometries for the containment tests.
+Zones read_zones(void* ds, const std::function<void(const std::string&)>& fail_on_error) {
+  Zones zones;
+  if (OGRLayerH layer = GDALDatasetGetLayerByName(ds, "M_QUAL")) {
     OGR_L_ResetReading(layer);
     while (Feature f{OGR_L_GetNextFeature(layer)}) {
       OGRGeometryH g = OGR_F_GetGeometryRef(f.get());
@@ -246,6 +240,32 @@ Chart read_s57_chart(const std::string& path, const std::vector<std::string>& ob
     }
     fail_on_error("M_QUAL");
   }
+  return zones;
+}
+
+}  // namespace
+
+Chart read_s57_chart(const std::string& path, const std::vector<std::string>& object_classes) {
+  // A regular file within the size limit, or refused at once (a FIFO would block GDAL).
+  io::files::check_user_file(path, "chart cell", io::files::kMaxChartBytes);
+  static std::once_flag registered;
+  std::call_once(registered, [] { GDALAllRegister(); });
+
+  ErrorCollector errors;
+  const std::vector<std::string> updates = update_files(path);
+  const Dataset ds = open_cell(path, updates, errors);
+  const std::string with_updates =
+      updates.empty() ? std::string() : " or its update files " + joined(updates);
+  const auto fail_on_error = [&](const std::string& where) {
+    if (!errors.first.empty())
+      throw Error(path + ": " + where + ": GDAL could not read the cell" + with_updates + " (" +
+                  errors.first + "); the file is damaged or truncated: download the ENC cell again");
+  };
+  fail_on_error("opening");
+
+  Chart chart;
+  chart.path = path;
+  const Zones zones = read_zones(ds.get(), fail_on_error);
   chart.zone_count = static_cast<int>(zones.size());
   // Without GEOS, OGR's Intersects only compares bounding boxes: a point would get the
   // zones whose box holds it, which is not the zone it lies in.

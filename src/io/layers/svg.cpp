@@ -221,6 +221,42 @@ void SvgFigure::add_legend_entry(const std::string& colour, const std::string& l
   add_legend_entry(style, label);
 }
 
+namespace {
+
+/// The scale bar (a quarter of the plot's `width_m`, rounded) and the north arrow, below the
+/// plot whose bottom is at `plot_bottom` (px).
+std::string scale_bar_svg(double width_m, double scale_px_per_m, double plot_width_px, double plot_bottom) {
+  std::string svg;
+  const double length_m = round_length(0.25 * width_m);
+  const double length_px = length_m * scale_px_per_m;
+  const double x0 = kMarginPx;
+  const double y0 = plot_bottom + 22;
+  // Two-tone bar (halves), the cartographic habit: readable on print and screen.
+  svg += "<g stroke=\"#222222\" stroke-width=\"0.8\">";
+  svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y0) + "\" width=\"" + px(length_px / 2) +
+         "\" height=\"5\" fill=\"#222222\"/>";
+  svg += "<rect x=\"" + px(x0 + length_px / 2) + "\" y=\"" + px(y0) + "\" width=\"" + px(length_px / 2) +
+         "\" height=\"5\" fill=\"#ffffff\"/></g>\n";
+  TextStyle t;
+  t.size_px = 11;
+  t.halo = false;
+  t.anchor = Anchor::Middle;
+  svg += text_element(x0, y0 - 4, "0", t) + "\n";
+  char label[32];
+  std::snprintf(label, sizeof label, "%g m", length_m);
+  svg += text_element(x0 + length_px, y0 - 4, label, t) + "\n";
+  // North arrow: y is North in the local frame, so it always points up.
+  const double nx = kMarginPx + plot_width_px - 10;
+  svg += "<path d=\"M" + px(nx) + " " + px(plot_bottom + 8) + " L" + px(nx + 5) + " " + px(plot_bottom + 24) +
+         " L" + px(nx) + " " + px(plot_bottom + 20) + " L" + px(nx - 5) + " " + px(plot_bottom + 24) +
+         " Z\" fill=\"#222222\"/>\n";
+  t.anchor = Anchor::End;
+  svg += text_element(nx - 9, plot_bottom + 22, "N", t) + "\n";
+  return svg;
+}
+
+}  // namespace
+
 std::string SvgFigure::to_string() const {
   const double top = kMarginPx + (title_.empty() ? 0 : kTitleBandPx);
   const double plot_bottom = top + plot_height_px_;
@@ -267,33 +303,7 @@ std::string SvgFigure::to_string() const {
          "\" height=\"" + px(plot_height_px_) +
          "\" fill=\"none\" stroke=\"#888888\" stroke-width=\"0.8\"/>\n";
 
-  if (scale_bar_) {
-    const double length_m = round_length(0.25 * (box_.xmax - box_.xmin));
-    const double length_px = length_m * scale_;
-    const double x0 = kMarginPx;
-    const double y0 = plot_bottom + 22;
-    // Two-tone bar (halves), the cartographic habit: readable on print and screen.
-    svg += "<g stroke=\"#222222\" stroke-width=\"0.8\">";
-    svg += "<rect x=\"" + px(x0) + "\" y=\"" + px(y0) + "\" width=\"" + px(length_px / 2) +
-           "\" height=\"5\" fill=\"#222222\"/>";
-    svg += "<rect x=\"" + px(x0 + length_px / 2) + "\" y=\"" + px(y0) + "\" width=\"" + px(length_px / 2) +
-           "\" height=\"5\" fill=\"#ffffff\"/></g>\n";
-    TextStyle t;
-    t.size_px = 11;
-    t.halo = false;
-    t.anchor = Anchor::Middle;
-    svg += text_element(x0, y0 - 4, "0", t) + "\n";
-    char label[32];
-    std::snprintf(label, sizeof label, "%g m", length_m);
-    svg += text_element(x0 + length_px, y0 - 4, label, t) + "\n";
-    // North arrow: y is North in the local frame, so it always points up.
-    const double nx = kMarginPx + plot_width_px_ - 10;
-    svg += "<path d=\"M" + px(nx) + " " + px(plot_bottom + 8) + " L" + px(nx + 5) + " " +
-           px(plot_bottom + 24) + " L" + px(nx) + " " + px(plot_bottom + 20) + " L" + px(nx - 5) + " " +
-           px(plot_bottom + 24) + " Z\" fill=\"#222222\"/>\n";
-    t.anchor = Anchor::End;
-    svg += text_element(nx - 9, plot_bottom + 22, "N", t) + "\n";
-  }
+  if (scale_bar_) svg += scale_bar_svg(box_.xmax - box_.xmin, scale_, plot_width_px_, plot_bottom);
 
   for (std::size_t i = 0; i < legend_.size(); ++i) {
     const double x = kMarginPx + placed[i].x;

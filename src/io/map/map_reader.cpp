@@ -41,27 +41,7 @@ class MapReader : public FeatureReader {
         root, "",
         {"name", "origin", "sensor", "motion", "landmarks", "target", "targets", "start", "obstacles"});
 
-    guard([&] {
-      const json& name = required(root, "", "name", "add \"name\": \"my map\"");
-      if (!name.is_string())
-        fail("name", "must be a string (got " + describe(name) + ")", "write \"name\": \"my map\"");
-      map.name = name.get<std::string>();
-      if (map.name.empty()) fail("name", "is empty", "give the map a name");
-      for (const char c : map.name)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
-          fail("name",
-               "the name " + quote_json(map.name) + " holds a control character (NUL, newline, tab …)",
-               "remove it: the name titles the figures and names the mission files");
-      if (map.name.find('/') != std::string::npos || map.name == "." || map.name == "..")
-        fail("name", "the name " + quote_json(map.name) + " is not a file name (it holds '/', or is . or ..)",
-             "remove the '/': the name names the mission files (export writes <name>.bhv)");
-      if (map.name.size() > files::kMaxIdBytes)
-        fail("name",
-             "the name " + quote_json(map.name) + " is longer than " + std::to_string(files::kMaxIdBytes) +
-                 " bytes",
-             "give the map a shorter name");
-    });
-
+    read_name(root, map);
     // Before everything else: lonlat positions need it.
     if (root.contains("origin")) {
       origin_ = Origin::Invalid;
@@ -82,6 +62,43 @@ class MapReader : public FeatureReader {
                                         "\"speed_mps\": 1, \"speed_error\": 0.1}"));
     });
 
+    read_landmarks(root, map);
+    read_targets(root, map);
+    const bool start_ok = guard(
+        [&] { map.start = read_start(required(root, "", "start", "add \"start\": {\"point\": [x, y]}")); });
+
+    const std::vector<std::string> obstacle_paths = read_obstacles(root, map);
+    if (start_ok)
+      for (std::size_t i = 0; i < map.obstacles.size(); ++i)
+        check_start_clear(map.start, map.obstacles[i], obstacle_paths[i]);
+    return map;
+  }
+
+ private:
+  void read_name(const json& root, Map& map) {
+    guard([&] {
+      const json& name = required(root, "", "name", "add \"name\": \"my map\"");
+      if (!name.is_string())
+        fail("name", "must be a string (got " + describe(name) + ")", "write \"name\": \"my map\"");
+      map.name = name.get<std::string>();
+      if (map.name.empty()) fail("name", "is empty", "give the map a name");
+      for (const char c : map.name)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+          fail("name",
+               "the name " + quote_json(map.name) + " holds a control character (NUL, newline, tab …)",
+               "remove it: the name titles the figures and names the mission files");
+      if (map.name.find('/') != std::string::npos || map.name == "." || map.name == "..")
+        fail("name", "the name " + quote_json(map.name) + " is not a file name (it holds '/', or is . or ..)",
+             "remove the '/': the name names the mission files (export writes <name>.bhv)");
+      if (map.name.size() > files::kMaxIdBytes)
+        fail("name",
+             "the name " + quote_json(map.name) + " is longer than " + std::to_string(files::kMaxIdBytes) +
+                 " bytes",
+             "give the map a shorter name");
+    });
+  }
+
+  void read_landmarks(const json& root, Map& map) {
     guard([&] {
       const json& landmarks =
           required(root, "", "landmarks", "add \"landmarks\": [{\"id\": \"L1\", \"point\": [x, y]}]");
@@ -99,9 +116,11 @@ class MapReader : public FeatureReader {
       for (std::size_t i = 0; i < landmarks.size(); ++i)
         guard([&] { map.landmarks.push_back(read_landmark(landmarks[i], "landmarks", i)); });
     });
+  }
 
+  /// Exactly one of "target" (one object) and "targets" (a tour: an array of such objects).
+  void read_targets(const json& root, Map& map) {
     guard([&] {
-      // Exactly one of "target" (one object) and "targets" (a tour: an array of such objects).
       if (root.contains("target") && root.contains("targets"))
         fail("targets", "the map has both \"target\" and \"targets\"",
              "keep one: \"target\" for one target, \"targets\": [ … ] for a tour");
@@ -123,10 +142,11 @@ class MapReader : public FeatureReader {
         guard([&] { map.targets.push_back(read_landmark(targets[i], "targets", i)); });
       if (map.targets.empty()) map.targets.resize(1);  // every target had a problem (reported)
     });
-    const bool start_ok = guard(
-        [&] { map.start = read_start(required(root, "", "start", "add \"start\": {\"point\": [x, y]}")); });
+  }
 
-    std::vector<std::string> obstacle_paths;  // of the obstacles read, for messages
+  /// The obstacles, and the path of each read (for messages).
+  std::vector<std::string> read_obstacles(const json& root, Map& map) {
+    std::vector<std::string> obstacle_paths;
     if (root.contains("obstacles")) {
       guard([&] {
         const json& obstacles = root.at("obstacles");
@@ -140,13 +160,9 @@ class MapReader : public FeatureReader {
           });
       });
     }
-    if (start_ok)
-      for (std::size_t i = 0; i < map.obstacles.size(); ++i)
-        check_start_clear(map.start, map.obstacles[i], obstacle_paths[i]);
-    return map;
+    return obstacle_paths;
   }
 
- private:
   GeoOrigin read_origin(const json& j) {
     require_object(j, "origin", "{\"lat\": 48.38, \"lon\": -4.49}");
     check_keys(j, "origin", {"lat", "lon"});

@@ -239,14 +239,66 @@ double reach_m(const Map& map) {
   return std::max(r, map.motion.max_leg_length_m.value_or(0));
 }
 
-}  // namespace
+/// The legs' timeouts come from plan.json's bounds, checked as the planner writes them
+/// (plan.json is the operator's input too): 0 <= min <= max within the map's reach, and
+/// durations that are the distances at the map's speed bounds (over the ground, in the plan's
+/// `current`), rounded outward to a millisecond. `w` names the leg in messages.
+void check_leg_bounds(const Map& map, const io::plan::PlanLeg& l, const std::string& w, double current) {
+  const double d0 = l.distance_m[0], d1 = l.distance_m[1], reach = reach_m(map);
+  if (!(d0 >= 0 && d0 <= d1 && d1 > 0 && d1 <= reach))
+    throw Error(w + ".distance_m: [" + num(d0) + ", " + num(d1) +
+                "] is not 0 <= min <= max with 0 < max <= " + fixed_g(std::round(reach)) +
+                " m (four times the extent of map " + comment(map.source) +
+                " plus the sonar's range); give the plan.json that `revisit plan` wrote for this map");
+  if (l.duration_s[1] > 0) {
+    // Over the ground, in the plan's current (as the planner writes them).
+    Motion ground = map.motion;
+    ground.current_mps = current;
+    const double t0 = std::floor(d0 / ground.fastest_ground_speed_mps() * 1e3) / 1e3,
+                 t1 = std::ceil(d1 / ground.slowest_ground_speed_mps() * 1e3) / 1e3;
+    if (!(std::fabs(l.duration_s[0] - t0) <= 1.01e-3 && std::fabs(l.duration_s[1] - t1) <= 1.01e-3))
+      throw Error(w + ".duration_s: [" + num(l.duration_s[0]) + ", " + num(l.duration_s[1]) +
+                  "] s is not distance_m [" + num(d0) + ", " + num(d1) + "] at the map's speed " +
+                  num(map.motion.speed_mps) + " m/s +/- " + num(map.motion.speed_error * 100) + " %" +
+                  (current > 0 ? " in a current of " + num(current) + " m/s" : std::string()) +
+                  " (expected [" + num(t0) + ", " + num(t1) +
+                  "] s); give the plan.json that `revisit plan` wrote for this map");
+  }
+}
 
-Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::string& source,
-                     const MissionOptions& o) {
-  if (!plan.found || plan.legs.empty())
-    throw Error(source + ": status: the plan file holds no plan (" +
-                (plan.reason.empty() ? "no_plan" : plan.reason) +
-                "); there is no mission to export: plan again (another map, method or heading cell)");
+/// The relocation flown to the departure point of leg `l` (after the first), in the helm's
+/// frame; `slow` is the slowest speed over the ground.
+MissionRelocation mission_relocation(const Map& map, const io::plan::PlanLeg& l, const std::string& w,
+                                     const HelmProjection& frame, const MissionOptions& o, double slow) {
+  const io::plan::Relocation& r = *l.relocation;
+  // The departure disk lies where the departure landmark is in the sonar's range.
+  if (!(r.clearance_m <= map.sensor.range_max_m))
+    throw Error(w + ".clearance_m: " + num(r.clearance_m) + " m is more than the sonar's range " +
+                num(map.sensor.range_max_m) +
+                " m, so no departure disk has it (the capture radius would be " + num(r.clearance_m / 2) +
+                " m); give the plan.json that `revisit plan` wrote for this map");
+  MissionRelocation rel;
+  rel.point_local = r.point;
+  rel.clearance_m = r.clearance_m;
+  rel.capture_radius_m = r.clearance_m / 2;
+  rel.range_m = r.range_m;
+  rel.bearing_deg = r.bearing_deg;
+  rel.reference = r.reference;
+  rel.point_helm = frame.helm(r.point, w + ".departure_point");
+  const Vec2 u = unit(frame.helm_heading(r.point, l.heading_deg, w + ".departure_point"));
+  rel.lead_in_helm = {rel.point_helm.x - o.lead_in_m * u.x, rel.point_helm.y - o.lead_in_m * u.y};
+  rel.pre_helm = {rel.point_helm.x - 3 * o.lead_in_m * u.x, rel.point_helm.y - 3 * o.lead_in_m * u.y};
+  rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 5 * u.x, rel.point_helm.y + o.lead_in_m / 5 * u.y};
+  // From wherever the goal was detected (within the sonar's range of it) out to 3 lead-ins
+  // behind the point and past it, twice, three times over at the slowest speed: a relocation
+  // that takes longer is lost, not slow.
+  rel.timeout_s = std::ceil(3 * (map.sensor.range_max_m + r.range_m + 13 * o.lead_in_m) / slow * 1e3) / 1e3;
+  return rel;
+}
+
+/// The mission's own fields (not its legs) from the map, the plan and the flags (checked here).
+Mission mission_fields(const Map& map, const io::plan::PlanFile& plan, const std::string& source,
+                       const MissionOptions& o, const HelmProjection& frame) {
   // The flags' bounds are the map's where a map has the same field (motion.speed_mps).
   bounded(o.speed_mps, 1e-3, 1e3, false, "speed_mps", "a speed (m/s, as a map's motion.speed_mps)");
   bounded(o.depth_m, 0, 11000, false, "depth_m", "a depth (metres, positive down)");
@@ -268,13 +320,25 @@ Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::
   m.depth_tolerance_m = std::max(0.25, 0.02 * o.depth_m);
   m.lead_in_m = o.lead_in_m;
   m.sensor = map.sensor;
-  const HelmProjection frame(map.origin);
   m.geo = frame.geo();
   if (m.geo) {
     m.origin = *map.origin;
     m.utm_zone = frame.zone();
     m.meridian_convergence_deg = frame.convergence_deg();
   }
+  return m;
+}
+
+}  // namespace
+
+Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::string& source,
+                     const MissionOptions& o) {
+  if (!plan.found || plan.legs.empty())
+    throw Error(source + ": status: the plan file holds no plan (" +
+                (plan.reason.empty() ? "no_plan" : plan.reason) +
+                "); there is no mission to export: plan again (another map, method or heading cell)");
+  const HelmProjection frame(map.origin);
+  Mission m = mission_fields(map, plan, source, o, frame);
   // Over the ground, in the current the plan is certified for: [v_min − c, v_max + c].
   const double current = plan.parameters.current_mps;
   const double slow = o.speed_mps * (1 - map.motion.speed_error) - current,
@@ -294,29 +358,7 @@ Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::
     leg.to = io::plan::node_name(map, l.to);
     leg.heading_deg = l.heading_deg;
     headings.push_back(l.heading_deg);
-    // The bounds the timeouts come from, checked as the planner writes them (plan.json is
-    // the operator's input too): 0 <= min <= max within the map's reach, and durations that
-    // are the distances at the map's speed bounds, rounded outward to a millisecond.
-    const double d0 = l.distance_m[0], d1 = l.distance_m[1], reach = reach_m(map);
-    if (!(d0 >= 0 && d0 <= d1 && d1 > 0 && d1 <= reach))
-      throw Error(w + ".distance_m: [" + num(d0) + ", " + num(d1) +
-                  "] is not 0 <= min <= max with 0 < max <= " + fixed_g(std::round(reach)) +
-                  " m (four times the extent of map " + comment(map.source) +
-                  " plus the sonar's range); give the plan.json that `revisit plan` wrote for this map");
-    if (l.duration_s[1] > 0) {
-      // Over the ground, in the plan's current (as the planner writes them).
-      Motion ground = map.motion;
-      ground.current_mps = current;
-      const double t0 = std::floor(d0 / ground.fastest_ground_speed_mps() * 1e3) / 1e3,
-                   t1 = std::ceil(d1 / ground.slowest_ground_speed_mps() * 1e3) / 1e3;
-      if (!(std::fabs(l.duration_s[0] - t0) <= 1.01e-3 && std::fabs(l.duration_s[1] - t1) <= 1.01e-3))
-        throw Error(w + ".duration_s: [" + num(l.duration_s[0]) + ", " + num(l.duration_s[1]) +
-                    "] s is not distance_m [" + num(d0) + ", " + num(d1) + "] at the map's speed " +
-                    num(map.motion.speed_mps) + " m/s +/- " + num(map.motion.speed_error * 100) + " %" +
-                    (current > 0 ? " in a current of " + num(current) + " m/s" : std::string()) +
-                    " (expected [" + num(t0) + ", " + num(t1) +
-                    "] s); give the plan.json that `revisit plan` wrote for this map");
-    }
+    check_leg_bounds(map, l, w, current);
     leg.distance_max_m = l.distance_m[1];
     if (o.speed_mps == map.motion.speed_mps && l.duration_s[1] > 0) {
       leg.duration_min_s = l.duration_s[0];
@@ -339,32 +381,8 @@ Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::
                     ".departure_point: missing: a leg after the first needs the point the vehicle "
                     "relocates to (with clearance_m and from_landmark); plan again with this revisit "
                     "(`revisit plan`), which writes them");
-      const io::plan::Relocation& r = *l.relocation;
-      // The departure disk lies where the departure landmark is in the sonar's range.
-      if (!(r.clearance_m <= map.sensor.range_max_m))
-        throw Error(w + ".clearance_m: " + num(r.clearance_m) + " m is more than the sonar's range " +
-                    num(map.sensor.range_max_m) +
-                    " m, so no departure disk has it (the capture radius would be " + num(r.clearance_m / 2) +
-                    " m); give the plan.json that `revisit plan` wrote for this map");
-      MissionRelocation rel;
-      rel.point_local = r.point;
-      rel.clearance_m = r.clearance_m;
-      rel.capture_radius_m = r.clearance_m / 2;
-      rel.range_m = r.range_m;
-      rel.bearing_deg = r.bearing_deg;
-      rel.reference = r.reference;
-      rel.point_helm = frame.helm(r.point, w + ".departure_point");
-      const Vec2 u = unit(frame.helm_heading(r.point, l.heading_deg, w + ".departure_point"));
-      rel.lead_in_helm = {rel.point_helm.x - o.lead_in_m * u.x, rel.point_helm.y - o.lead_in_m * u.y};
-      rel.pre_helm = {rel.point_helm.x - 3 * o.lead_in_m * u.x, rel.point_helm.y - 3 * o.lead_in_m * u.y};
-      rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 5 * u.x, rel.point_helm.y + o.lead_in_m / 5 * u.y};
-      // From wherever the goal was detected (within the sonar's range of it) out to 3 lead-ins
-      // behind the point and past it, twice, three times over at the slowest speed: a relocation
-      // that takes longer is lost, not slow.
-      rel.timeout_s =
-          std::ceil(3 * (map.sensor.range_max_m + r.range_m + 13 * o.lead_in_m) / slow * 1e3) / 1e3;
-      leg.relocation = rel;
-      start = r.point;
+      leg.relocation = mission_relocation(map, l, w, frame, o, slow);
+      start = l.relocation->point;
     }
     m.frame_north_error_deg =
         std::max(m.frame_north_error_deg,
@@ -388,7 +406,11 @@ std::vector<std::string> helm_domain(const Mission& m) {
           "domain = speed:0:" + num(2 * m.speed_mps) + ":201", "domain = depth:0:" + num(depth_max) + ":201"};
 }
 
-std::string moos_behaviour_file(const Mission& m) {
+namespace {
+
+/// The .bhv's head: what the phases are, what the vehicle must post, the legs; the variables'
+/// initial values.
+std::string behaviour_header(const Mission& m) {
   const int n = static_cast<int>(m.legs.size());
   std::string s;
   s += "//---------------------------------------------------------------------------------------\n";
@@ -444,12 +466,20 @@ std::string moos_behaviour_file(const Mission& m) {
   s += "initialize REVISIT_ABORT = none\n";
   s += "initialize SONAR_DETECTION = none\n\n";
 
+  return s;
+}
+
+/// A constant depth at the mission's depth in phase `ph` of leg `leg`.
+std::string hold_depth(const Mission& m, const std::string& name, const std::string& ph, int leg) {
+  return block("BHV_ConstantDepth",
+               with(phase(name, ph, leg), {{"depth", num(m.depth_m)}, {"duration", "no-time-limit"}}));
+}
+
+/// The weak course and speed held through every phase switch, and the dive.
+std::string dive_behaviours(const Mission& m) {
+  std::string s;
   const MissionLeg& first = m.legs.front();
-  const std::string speed = num(m.speed_mps), depth = num(m.depth_m);
-  const auto hold_depth = [&](const std::string& name, const std::string& ph, int leg) {
-    return block("BHV_ConstantDepth",
-                 with(phase(name, ph, leg), {{"depth", depth}, {"duration", "no-time-limit"}}));
-  };
+  const std::string speed = num(m.speed_mps);
   // A behaviour that completes (a waypoint reached, a timeout) gives no objective in the
   // iteration where it completes, and the next phase's start only in the next one: without
   // these the helm would post MissingDecVars and all-stop at every such switch. Their weight
@@ -478,95 +508,114 @@ std::string moos_behaviour_file(const Mission& m) {
                                                      {"endflag", "REVISIT_ABORT = dive_timeout"}}));
   s += block("BHV_ConstantSpeed",
              with(phase("dive_speed", "dive", 1), {{"speed", speed}, {"duration", "no-time-limit"}}));
-  s += hold_depth("dive_depth", "dive", 1);
+  s += hold_depth(m, "dive_depth", "dive", 1);
   s += block("BHV_Timer", with(phase("dive_done", "dive", 1),
                                {{"condition", "NAV_DEPTH >= " + num(m.depth_m - m.depth_tolerance_m)},
                                 {"duration", "no-time-limit"},
                                 {"runflag", "REVISIT_PHASE = leg"}}));
-  for (const MissionLeg& l : m.legs) {
-    const int k = l.number;
-    const std::string ks = std::to_string(k);
-    if (const auto& r = l.relocation) {
-      s += "//----- relocate to leg " + ks + " (" + comment(l.from) + " -> " + comment(l.to) +
-           "): departure point " + point(r->point_helm) + " (helm x,y), clearance " + num(r->clearance_m) +
-           " m, " + num(r->range_m) + " m at " + num(r->bearing_deg) + " deg true from " + comment(l.from) +
-           "'s " + (r->reference == "point" ? "point" : "first vertex") + "\n";
-      // The relocation, in two parts. First one waypoint behaviour (phase relocate) flies the leg's
-      // line twice: out to a point two lead-ins behind the lead-in point (so that the
-      // track following has converged on the line when it reaches the lead-in point), along the line (track
-      // following, `lead`) over the departure point to a fifth of a lead-in past it, with the
-      // departure landmark in the sonar ahead, so that the navigator's last fix before the vehicle
-      // turns away is taken there; then out and back along the line to the lead-in point, crossed
-      // on the line across the leg (capture_line). Dead reckoning from that last fix brings the
-      // vehicle back with an error that grows with the distance from it, not with the way flown.
-      // Then the approach (phase approach): the leg's own constant heading for the last lead-in
-      // metres, so that the heading has settled when the leg starts and a late position fix no
-      // longer makes the vehicle steer on the way in; a weightless marker at the departure point
-      // ends it when the vehicle crosses the line through the point across the leg.
-      s += block(
-          "BHV_Waypoint",
-          with(phase("relocate" + ks + "_waypoint", "relocate", k),
-               {{"points", point(r->pre_helm) + ":" + point(r->lead_in_helm) + ":" + point(r->beyond_helm) +
-                               ":" + point(r->pre_helm) + ":" + point(r->lead_in_helm)},
-                {"speed", speed},
-                {"lead", num(m.lead_in_m / 5)},
-                {"capture_radius", num(m.lead_in_m / 10)},
-                {"slip_radius", num(m.lead_in_m / 4)},
-                {"capture_line", "true"},
-                {"duration", "no-time-limit"},
-                {"endflag", "REVISIT_PHASE = approach"}}));
-      s += block("BHV_ConstantHeading", with(phase("approach" + ks + "_heading", "approach", k),
-                                             {{"heading", num(l.helm_heading_deg)},
-                                              {"peakwidth", "0"},
-                                              {"basewidth", "180"},
-                                              {"duration", "no-time-limit"}}));
-      s += block("BHV_ConstantSpeed", with(phase("approach" + ks + "_speed", "approach", k),
-                                           {{"speed", speed}, {"duration", "no-time-limit"}}));
-      Params depth_c = phase("relocate" + ks + "_depth", "", k);
-      depth_c.push_back({"condition", "REVISIT_PHASE != leg"});
-      depth_c.push_back({"condition", "REVISIT_PHASE != arrived"});
-      s += block("BHV_ConstantDepth", with(depth_c, {{"depth", depth}, {"duration", "no-time-limit"}}));
-      Params marker = phase("approach" + ks + "_marker", "approach", k);
-      marker[1].second = "0";  // pwt 0: it only watches for the crossing
-      s += block("BHV_Waypoint", with(marker, {{"points", point(r->point_helm)},
-                                               {"speed", speed},
-                                               {"capture_radius", num(r->capture_radius_m)},
-                                               {"slip_radius", num(r->capture_radius_m)},
-                                               {"capture_line", "true"},
-                                               {"duration", "no-time-limit"},
-                                               {"endflag", "SONAR_DETECTION = none"},
-                                               {"endflag", "REVISIT_PHASE = leg"}}));
-      s += block("BHV_Timer", with(phase("relocate" + ks + "_time", "", k),
-                                   {{"condition", "REVISIT_PHASE != leg"},
-                                    {"condition", "REVISIT_PHASE != arrived"},
-                                    {"duration", num(r->timeout_s)},
-                                    {"duration_idle_decay", "false"},
-                                    {"endflag", "REVISIT_ABORT = relocate" + ks + "_timeout"}}));
-    }
-    s += "//----- leg " + ks + ": " + comment(l.from) + " -> " + comment(l.to) + "\n";
-    s += block("BHV_ConstantHeading", with(phase("leg" + ks + "_heading", "leg", k),
-                                           {{"heading", num(l.helm_heading_deg)},
-                                            {"peakwidth", "0"},
-                                            {"basewidth", "180"},
-                                            {"duration", num(l.duration_max_s)},
-                                            {"duration_idle_decay", "false"},
-                                            {"endflag", "REVISIT_ABORT = leg" + ks + "_timeout"}}));
-    s += block("BHV_ConstantSpeed", with(phase("leg" + ks + "_speed", "leg", k),
-                                         {{"speed", speed}, {"duration", "no-time-limit"}}));
-    s += hold_depth("leg" + ks + "_depth", "leg", k);
-    // The first detection on the leg is its goal. Leg 1's may come during the dive.
-    Params detected = phase("leg" + ks + "_detected", k == 1 ? "" : "leg", k);
-    if (k == 1) detected.push_back({"condition", "REVISIT_PHASE != arrived"});
-    detected.push_back({"condition", "SONAR_DETECTION != none"});
-    detected.push_back({"duration", "no-time-limit"});
-    if (k < n) {
-      detected.push_back({"runflag", "REVISIT_LEG = " + std::to_string(k + 1)});
-      detected.push_back({"runflag", "REVISIT_PHASE = relocate"});
-    } else {
-      detected.push_back({"runflag", "REVISIT_PHASE = arrived"});
-    }
-    s += block("BHV_Timer", detected);
+  return s;
+}
+
+/// The relocation to leg `l` (after the first): along its line over the departure point and
+/// back to the lead-in point, then the approach on the leg's heading.
+std::string relocation_behaviours(const Mission& m, const MissionLeg& l, const MissionRelocation& r) {
+  const int k = l.number;
+  const std::string ks = std::to_string(k);
+  const std::string speed = num(m.speed_mps), depth = num(m.depth_m);
+  std::string s;
+  s += "//----- relocate to leg " + ks + " (" + comment(l.from) + " -> " + comment(l.to) +
+       "): departure point " + point(r.point_helm) + " (helm x,y), clearance " + num(r.clearance_m) + " m, " +
+       num(r.range_m) + " m at " + num(r.bearing_deg) + " deg true from " + comment(l.from) + "'s " +
+       (r.reference == "point" ? "point" : "first vertex") + "\n";
+  // The relocation, in two parts. First one waypoint behaviour (phase relocate) flies the leg's
+  // line twice: out to a point two lead-ins behind the lead-in point (so that the
+  // track following has converged on the line when it reaches the lead-in point), along the line (track
+  // following, `lead`) over the departure point to a fifth of a lead-in past it, with the
+  // departure landmark in the sonar ahead, so that the navigator's last fix before the vehicle
+  // turns away is taken there; then out and back along the line to the lead-in point, crossed
+  // on the line across the leg (capture_line). Dead reckoning from that last fix brings the
+  // vehicle back with an error that grows with the distance from it, not with the way flown.
+  // Then the approach (phase approach): the leg's own constant heading for the last lead-in
+  // metres, so that the heading has settled when the leg starts and a late position fix no
+  // longer makes the vehicle steer on the way in; a weightless marker at the departure point
+  // ends it when the vehicle crosses the line through the point across the leg.
+  s += block("BHV_Waypoint",
+             with(phase("relocate" + ks + "_waypoint", "relocate", k),
+                  {{"points", point(r.pre_helm) + ":" + point(r.lead_in_helm) + ":" + point(r.beyond_helm) +
+                                  ":" + point(r.pre_helm) + ":" + point(r.lead_in_helm)},
+                   {"speed", speed},
+                   {"lead", num(m.lead_in_m / 5)},
+                   {"capture_radius", num(m.lead_in_m / 10)},
+                   {"slip_radius", num(m.lead_in_m / 4)},
+                   {"capture_line", "true"},
+                   {"duration", "no-time-limit"},
+                   {"endflag", "REVISIT_PHASE = approach"}}));
+  s += block("BHV_ConstantHeading",
+             with(phase("approach" + ks + "_heading", "approach", k), {{"heading", num(l.helm_heading_deg)},
+                                                                       {"peakwidth", "0"},
+                                                                       {"basewidth", "180"},
+                                                                       {"duration", "no-time-limit"}}));
+  s += block("BHV_ConstantSpeed", with(phase("approach" + ks + "_speed", "approach", k),
+                                       {{"speed", speed}, {"duration", "no-time-limit"}}));
+  Params depth_c = phase("relocate" + ks + "_depth", "", k);
+  depth_c.push_back({"condition", "REVISIT_PHASE != leg"});
+  depth_c.push_back({"condition", "REVISIT_PHASE != arrived"});
+  s += block("BHV_ConstantDepth", with(depth_c, {{"depth", depth}, {"duration", "no-time-limit"}}));
+  Params marker = phase("approach" + ks + "_marker", "approach", k);
+  marker[1].second = "0";  // pwt 0: it only watches for the crossing
+  s += block("BHV_Waypoint", with(marker, {{"points", point(r.point_helm)},
+                                           {"speed", speed},
+                                           {"capture_radius", num(r.capture_radius_m)},
+                                           {"slip_radius", num(r.capture_radius_m)},
+                                           {"capture_line", "true"},
+                                           {"duration", "no-time-limit"},
+                                           {"endflag", "SONAR_DETECTION = none"},
+                                           {"endflag", "REVISIT_PHASE = leg"}}));
+  s += block("BHV_Timer", with(phase("relocate" + ks + "_time", "", k),
+                               {{"condition", "REVISIT_PHASE != leg"},
+                                {"condition", "REVISIT_PHASE != arrived"},
+                                {"duration", num(r.timeout_s)},
+                                {"duration_idle_decay", "false"},
+                                {"endflag", "REVISIT_ABORT = relocate" + ks + "_timeout"}}));
+  return s;
+}
+
+/// Leg `l` itself: constant heading (its timeout), speed and depth, until the first detection.
+std::string leg_behaviours(const Mission& m, const MissionLeg& l) {
+  const int n = static_cast<int>(m.legs.size());
+  const int k = l.number;
+  const std::string ks = std::to_string(k);
+  const std::string speed = num(m.speed_mps);
+  std::string s;
+  s += "//----- leg " + ks + ": " + comment(l.from) + " -> " + comment(l.to) + "\n";
+  s += block("BHV_ConstantHeading", with(phase("leg" + ks + "_heading", "leg", k),
+                                         {{"heading", num(l.helm_heading_deg)},
+                                          {"peakwidth", "0"},
+                                          {"basewidth", "180"},
+                                          {"duration", num(l.duration_max_s)},
+                                          {"duration_idle_decay", "false"},
+                                          {"endflag", "REVISIT_ABORT = leg" + ks + "_timeout"}}));
+  s += block("BHV_ConstantSpeed",
+             with(phase("leg" + ks + "_speed", "leg", k), {{"speed", speed}, {"duration", "no-time-limit"}}));
+  s += hold_depth(m, "leg" + ks + "_depth", "leg", k);
+  // The first detection on the leg is its goal. Leg 1's may come during the dive.
+  Params detected = phase("leg" + ks + "_detected", k == 1 ? "" : "leg", k);
+  if (k == 1) detected.push_back({"condition", "REVISIT_PHASE != arrived"});
+  detected.push_back({"condition", "SONAR_DETECTION != none"});
+  detected.push_back({"duration", "no-time-limit"});
+  if (k < n) {
+    detected.push_back({"runflag", "REVISIT_LEG = " + std::to_string(k + 1)});
+    detected.push_back({"runflag", "REVISIT_PHASE = relocate"});
+  } else {
+    detected.push_back({"runflag", "REVISIT_PHASE = arrived"});
   }
+  s += block("BHV_Timer", detected);
+  return s;
+}
+
+/// Arrival and abort: stop, hold the heading, come to the surface.
+std::string surface_behaviours() {
+  std::string s;
   const auto surface = [&s](const std::string& tag, const std::string& condition, const std::string& why) {
     s += "//----- " + why + ": stop, hold the heading, come to the surface\n";
     Params c{{"pwt", "100"}, {"condition", condition}, {"duration", "no-time-limit"}};
@@ -581,14 +630,22 @@ std::string moos_behaviour_file(const Mission& m) {
   return s;
 }
 
-std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
-  const int n = static_cast<int>(m.legs.size());
-  std::string s = "# Mission " + md(m.name) + " — operator's contract\n\n";
-  s += "From " + code(m.plan_source) + " (method " + std::to_string(m.method) + "); behaviours in " +
-       code(bhv_name) + " for MOOS-IvP's pHelmIvP, flown as written. Speed " + num(m.speed_mps) + " m/s (± " +
-       num(m.speed_error * 100) + " %), depth " + num(m.depth_m) + " m, sonar " + num(m.sensor.range_min_m) +
-       "–" + num(m.sensor.range_max_m) + " m, ±" + num(m.sensor.half_aperture_deg) + "°.\n\n";
+}  // namespace
 
+std::string moos_behaviour_file(const Mission& m) {
+  std::string s = behaviour_header(m) + dive_behaviours(m);
+  for (const MissionLeg& l : m.legs) {
+    if (const auto& r = l.relocation) s += relocation_behaviours(m, l, *r);
+    s += leg_behaviours(m, l);
+  }
+  return s + surface_behaviours();
+}
+
+namespace {
+
+/// mission.md: the helm's domain lines, the start, the helm's frame.
+std::string helm_section(const Mission& m, const std::string& bhv_name) {
+  std::string s;
   s += "## The helm\n\npHelmIvP's configuration block must have these domain lines (depth included; the "
        "course resolution holds every heading of the plan";
   s += m.heading_rounding_deg > 0 ? ", rounded by at most " + num(m.heading_rounding_deg) + "°" : " exactly";
@@ -611,6 +668,12 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
     s += "The map has no origin: the points of the .bhv are the map's own local metres (x East, y North), "
          "and the\nnavigator's NAV_X/NAV_Y must be in that frame (any LatOrigin/LongOrigin).\n\n";
 
+  return s;
+}
+
+/// mission.md: what the detector and the navigator must post.
+std::string posts_section() {
+  std::string s;
   s += "## What the vehicle posts\n\n";
   s +=
       "- **Detector** (the forward-looking sonar): `SONAR_DETECTION = \"range=R,bearing=B\"` (a string), "
@@ -627,6 +690,12 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
        "shape) minus\n  range·(sin, cos)(compass + bearing). plan.json's `from_landmark` gives the departure "
        "point the same\n  way: `range_m` at `bearing_deg` (true) from the reference point.\n\n";
 
+  return s;
+}
+
+/// mission.md: the current the plan is certified for, what α covers, the legs.
+std::string water_and_legs_section(const Mission& m) {
+  std::string s;
   s += "## The water\n\n";
   s += m.current_mps > 0
            ? "The plan is certified for a current of up to " + num(m.current_mps) +
@@ -666,6 +735,13 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
       s += "the start point | | |\n";
   }
 
+  return s;
+}
+
+/// mission.md: aborts, restart, arrival.
+std::string aborts_section(const Mission& m) {
+  const int n = static_cast<int>(m.legs.size());
+  std::string s;
   s += "\n## Aborts (REVISIT_ABORT)\n\nAn abort is latched: every mission behaviour requires "
        "`REVISIT_ABORT = none`, so nothing posted later\n(a late detection included) resumes the dive. The "
        "vehicle stops, holds its heading and surfaces.\n\n";
@@ -689,6 +765,18 @@ std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
   s += "## Arrival\n\nThe first detection on leg " + std::to_string(n) + " is the target (" +
        md(m.legs.back().to) + "): REVISIT_PHASE = arrived, the vehicle stops and surfaces.\n";
   return s;
+}
+
+}  // namespace
+
+std::string operator_sheet(const Mission& m, const std::string& bhv_name) {
+  std::string s = "# Mission " + md(m.name) + " — operator's contract\n\n";
+  s += "From " + code(m.plan_source) + " (method " + std::to_string(m.method) + "); behaviours in " +
+       code(bhv_name) + " for MOOS-IvP's pHelmIvP, flown as written. Speed " + num(m.speed_mps) + " m/s (± " +
+       num(m.speed_error * 100) + " %), depth " + num(m.depth_m) + " m, sonar " + num(m.sensor.range_min_m) +
+       "–" + num(m.sensor.range_max_m) + " m, ±" + num(m.sensor.half_aperture_deg) + "°.\n\n";
+
+  return s + helm_section(m, bhv_name) + posts_section() + water_and_legs_section(m) + aborts_section(m);
 }
 
 }  // namespace revisit::io::mission
