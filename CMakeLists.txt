@@ -28,18 +28,25 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# The libraries' versions, checked here (README, "The two commands"): at least Debian 12's, and
+# CGAL 5.5.x exactly: PolygonSet's move swaps the protected members of CGAL 5.5's
+# General_polygon_set_2 (include/revisit/core/kernel.h, which static_asserts it too).
 find_package(CGAL 5.5 REQUIRED)
+if(CGAL_VERSION VERSION_GREATER_EQUAL 5.6)
+  message(FATAL_ERROR "revisit needs CGAL 5.5.x, found ${CGAL_VERSION}: PolygonSet's move "
+                      "(include/revisit/core/kernel.h) relies on CGAL 5.5's General_polygon_set_2")
+endif()
 find_package(Boost 1.74 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
-pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr>=4.2)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx>=6.2)
 # Debian's libgeographiclib-dev ships a pkg-config file (its FindGeographicLib.cmake only sets
 # variables, no imported target).
-pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib>=2.1)
 # S-57 ENC cells are read through GDAL/OGR (CMake's FindGDAL gives GDAL::GDAL).
-find_package(GDAL REQUIRED)
+find_package(GDAL 3.6 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Warnings and rounding-mode safety on our own targets only.
