@@ -115,7 +115,7 @@ add_library(revisit_motion STATIC
 target_link_libraries(revisit_motion PUBLIC revisit_registration)
 revisit_target_options(revisit_motion)
 
-# ---- planning: landmark graph, lazy parallel edge evaluation, Boost.Graph A* ------------
+# ---- planning: landmark graph, lazy edge evaluation on the workers, Boost.Graph A* -------
 add_library(revisit_planning STATIC
   src/planning/edge_store.cpp
   src/planning/distances.cpp

@@ -32,7 +32,7 @@ using io::layers::shortest;
 
 /// The help of every command's --tol-m (motion::default_tol_m).
 inline constexpr const char* kTolHelp =
-    "arc tolerance, metres (default: 0.01, or the sonar's range_max_m / 1500 when larger)";
+    "arc tolerance, metres (default: 0.01, or the sonar's range_max_m / 1500 when larger, at most 0.5)";
 
 /// The flag of a library parameter (revisit::Parameter, e.g. "tol_m" → "--tol-m"), from the
 /// one table of them; a parameter missing from it is printed as the library names it.
