@@ -19,14 +19,29 @@ function(revisit_test name)
   endif()
 endfunction()
 
-# The slow tests (5 s or more on 2 cores), per executable: the full suite runs them all.
+# The slow tests (5 s or more each on 2 cores), per executable: the full suite runs them all,
+# `scripts/test --quick` leaves them out so that it stays under 3 minutes on 2 cores. The pins
+# (Pins.*, every output byte for byte) stay in the quick loop although above 5 s. Added for
+# that budget (#31): the bad-map and bad-command-line catalogues through the executable
+# (test_io reads the same bad maps in the process; EveryBadPlanIsRefused stays), the time-limit,
+# thread-cap, pole and pipe refusals (Cli.EveryExitCodeMeansWhatTheReadmeSays keeps exits 0-4),
+# the pipe progress, two of the paving catalogue's entries and one sampled region (the others
+# stay), the three-target tour (Cli.ATourPlanNamesItsTourAndSimulates keeps a tour), two planner
+# cases, the certified snap of every kind and the random-box bearing claims; and in pytest the
+# three campaign tests that start a Dask cluster (15 s each).
 set(REVISIT_SLOW_test_planning
-  "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*")
-set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*")
+  "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*:Planner.StartReachingNoLandmark*:Planner.ALegWhoseLargestLink*")
+set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*:Tour.ThreeTargetsOnTheDefaultField*")
 set(REVISIT_SLOW_test_miss "MissRate.*:Recovery.*:MissCli.*")
-set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*")
+set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*:WrittenSets.TheCertifiedSnap*")
+set(REVISIT_SLOW_test_interval "Bearing.ClaimsHoldOnRandomBoxes*")
 set(REVISIT_SLOW_test_interval_sets "PolygonSlice.CShape*:PolygonSlice.Star*")
-set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*")
+set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*:Cli.ProgressToAPipe*")
+set(REVISIT_SLOW_test_sim "Shapes/RegionDetection.AgreesWithDenseSampling/dilated_polygon")
+set(REVISIT_SLOW_test_check
+  "EverySetKind/Catalogue.PolygonsAndPavingsAgreeAtTwoTolerances/backf_default_map_L1_to_L2:EverySetKind/Catalogue.PolygonsAndPavingsAgreeAtTwoTolerances/backf_forbidden_in_front_in_a_current")
+set(REVISIT_SLOW_test_bad_input
+  "*BadInput.EveryBadMapIsRefusedByValidateAndRegmap/*:*BadInput.EveryBadCommandLineIsRefused/*:*BadInput.TimeLimitStops*:*BadInput.ThreadsAreCapped*:*BadInput.PolesAndTheAntimeridian*:*BadInput.PipesAndDevices*")
 
 revisit_test(test_core revisit_core)
 revisit_test(test_geometry revisit_geometry)

@@ -47,6 +47,7 @@ def test_sweep_syntax():
         campaigns.parse_methods("3")
 
 
+@pytest.mark.slow  # a Dask cluster each, 15 s on 2 cores: the full suite runs it
 def test_one_and_two_workers_write_the_same_campaign(source, tmp_path):
     one = run(source, tmp_path / "one", workers=1)
     two = run(source, tmp_path / "two", workers=2)
@@ -84,6 +85,7 @@ def test_a_bad_target_is_reported_and_the_others_go_on(source, tmp_path):
     assert [f["properties"]["id"] for f in geo["features"]] == ["L3", "T"]  # NOPE has no position
 
 
+@pytest.mark.slow  # a Dask cluster each, 15 s on 2 cores: the full suite runs it
 def test_an_interrupted_campaign_resumes_from_its_store(source, tmp_path):
     store = tmp_path / "store"
     part = run(source, tmp_path / "c", store=str(store), workers=1, max_tasks=3)
@@ -116,6 +118,7 @@ def test_bad_options_exit_2_naming_the_fix(revisit_exe, source, tmp_path):
     assert r.returncode == 0 and "--alpha-deg" in r.stdout and "--scheduler" in r.stdout
 
 
+@pytest.mark.slow  # a Dask cluster each, 15 s on 2 cores: the full suite runs it
 def test_the_command_line_campaign_is_the_python_one(revisit_exe, source, tmp_path):
     r = subprocess.run([revisit_exe, "campaign", "--map", default_map(source), "--targets", ",".join(TARGETS),
                         "--alpha-deg", ALPHAS, "--workers", "1", "--quiet", "--out", str(tmp_path / "cli")],
