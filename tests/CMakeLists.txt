@@ -19,37 +19,52 @@ function(revisit_test name)
   endif()
 endfunction()
 
-# The slow tests (5 s or more on 2 cores), per executable: the full suite runs them all.
+# The slow tests (5 s or more each on 2 cores), per executable: the full suite runs them all,
+# `scripts/test --quick` leaves them out so that it stays under 3 minutes on 2 cores. The pins
+# (Pins.*, every output byte for byte) stay in the quick loop although above 5 s. Added for
+# that budget (#31): the bad-map and bad-command-line catalogues through the executable
+# (test_io reads the same bad maps in the process; EveryBadPlanIsRefused stays), the time-limit,
+# thread-cap, pole and pipe refusals (Cli.EveryExitCodeMeansWhatTheReadmeSays keeps exits 0-4),
+# the pipe progress, two of the paving catalogue's entries and one sampled region (the others
+# stay), the three-target tour (Cli.ATourPlanNamesItsTourAndSimulates keeps a tour), two planner
+# cases, the certified snap of every kind and the random-box bearing claims; and in pytest the
+# three campaign tests that start a Dask cluster (15 s each).
 set(REVISIT_SLOW_test_planning
-  "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*")
+  "Planner.TheLargestLinkIsTheExhaustiveMaximum:Planner.LazySearch*:Planner.MemoryBudget*:Planner.TargetBehindAWall*:Planner.AnImagingSonars*:Planner.EveryDeparturePoints*:Planner.StartReachingNoLandmark*:Planner.ALegWhoseLargestLink*")
 set(REVISIT_SLOW_test_noplan "NoPlanCertificate.TheTargetsSideRunsOutFirstWithFarFewer*:NoPlanCertificate.OneThread*")
-set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*")
+set(REVISIT_SLOW_test_sim_plans "Simulation.GeneratedMaps*:Launch.EveryPointOfTheRegion*:Tour.AnUnreachableTarget*:RealWater.*:Tour.ThreeTargetsOnTheDefaultField*")
 set(REVISIT_SLOW_test_miss "MissRate.*:Recovery.*:MissCli.*")
-set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*")
+set(REVISIT_SLOW_test_motion "Bounds.TheBoundLessStarts*:WrittenSets.TheCertifiedSnap*")
+set(REVISIT_SLOW_test_interval "Bearing.ClaimsHoldOnRandomBoxes*")
 set(REVISIT_SLOW_test_interval_sets "PolygonSlice.CShape*:PolygonSlice.Star*")
-set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*")
+set(REVISIT_SLOW_test_cli "Cli.LaunchOnKeyWest*:Cli.EveryBadMapExits*:Cli.ProgressToAPipe*")
+set(REVISIT_SLOW_test_sim "Shapes/RegionDetection.AgreesWithDenseSampling/dilated_polygon")
+set(REVISIT_SLOW_test_check
+  "EverySetKind/Catalogue.PolygonsAndPavingsAgreeAtTwoTolerances/backf_default_map_L1_to_L2:EverySetKind/Catalogue.PolygonsAndPavingsAgreeAtTwoTolerances/backf_forbidden_in_front_in_a_current")
+set(REVISIT_SLOW_test_bad_input
+  "*BadInput.EveryBadMapIsRefusedByValidateAndRegmap/*:*BadInput.EveryBadCommandLineIsRefused/*:*BadInput.TimeLimitStops*:*BadInput.ThreadsAreCapped*:*BadInput.PolesAndTheAntimeridian*:*BadInput.PipesAndDevices*")
 
 revisit_test(test_core revisit_core)
 revisit_test(test_geometry revisit_geometry)
 revisit_test(test_registration revisit_registration)
 revisit_test(test_motion revisit_motion)
-revisit_test(test_planning revisit_planning revisit_io nlohmann_json::nlohmann_json)
+revisit_test(test_planning revisit_planning revisit_map revisit_layers revisit_geodesy nlohmann_json::nlohmann_json)
 add_dependencies(test_planning revisit)
-revisit_test(test_noplan revisit_planning revisit_io)
+revisit_test(test_noplan revisit_planning revisit_map revisit_layers revisit_geodesy)
 revisit_test(test_interval revisit_interval)
 revisit_test(test_interval_sets revisit_interval)
 revisit_test(test_pins)
 add_dependencies(test_pins revisit)
-revisit_test(test_check revisit_check revisit_motion revisit_io)
+revisit_test(test_check revisit_check revisit_motion revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_check revisit)
-revisit_test(test_io revisit_io revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
-revisit_test(test_io_outputs revisit_io revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
+revisit_test(test_io revisit_map revisit_layers revisit_geodesy revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
+revisit_test(test_io_outputs revisit_map revisit_layers revisit_geodesy revisit_geometry revisit_plan_file revisit_import nlohmann_json::nlohmann_json)
 revisit_test(test_cli revisit_core)
 add_dependencies(test_cli revisit)
-revisit_test(test_sim revisit_sim revisit_planning revisit_io)
+revisit_test(test_sim revisit_sim revisit_planning revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_sim revisit)
-revisit_test(test_sim_plans revisit_sim revisit_planning revisit_io)
-revisit_test(test_miss revisit_sim revisit_planning revisit_io)
+revisit_test(test_sim_plans revisit_sim revisit_planning revisit_map revisit_layers revisit_geodesy)
+revisit_test(test_miss revisit_sim revisit_planning revisit_map revisit_layers revisit_geodesy)
 
 # Bad maps and bad command lines against the executable, and against its sanitizer build
 # (ASan + UBSan) when ${REVISIT_ASAN_BINARY} exists: scripts/test builds only the `revisit`
@@ -74,9 +89,9 @@ set_tests_properties(test_viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Charts in (S-57 through GDAL) and missions out (MOOS-IvP), against the library and the
 # executable.
-revisit_test(test_chart revisit_chart revisit_io)
+revisit_test(test_chart revisit_chart revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_chart revisit)
-revisit_test(test_mission revisit_mission revisit_io)
+revisit_test(test_mission revisit_mission revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_mission revisit)
 
 # The include direction of the modules (tests/layers/check_layers.py): every include points
@@ -86,6 +101,10 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME include_layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py)
   add_test(NAME include_layers_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+  # No function over 80 lines in io and cli unless its comment says why; the self-test plants one.
+  add_test(NAME function_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_function_length.py)
+  add_test(NAME function_length_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_function_length.py --self-test)
   # run_dives' log analysis on made-up dives (no MOOS-IvP needed): what must pass and fail.
   add_test(NAME moos_run_dives_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/moos/run_dives --self-test)

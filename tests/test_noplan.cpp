@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "field_map.h"
-#include "revisit/io/map_reader.h"
+#include "revisit/io/map/map_reader.h"
 #include "revisit/planning/planner.h"
 
 namespace revisit::planning {
@@ -113,7 +113,7 @@ TEST(NoPlanCertificate, TheTargetsSideCountsTheLandmarksWithAChainToTheTarget) {
   // The default field, with the target moved 155 m south of it onto an island of two
   // landmarks that link to it: nothing in the field links to the island, and the backward
   // side has settled the island long before A* has been through the field.
-  Map m = io::read_map(kSource + "/maps/default.json");
+  Map m = io::map::read_map(kSource + "/maps/default.json");
   m.target().shape = {{30, -150}};
   m.landmarks.push_back({"I1", {{30, -140}}, 0});
   m.landmarks.push_back({"I2", {{40, -135}}, 0});
@@ -137,7 +137,7 @@ TEST(NoPlanCertificate, TheStartsSideRunsOutFirstWhenTheStartsIslandIsSmall) {
   // The default field, with the start far away next to one landmark A of its own: the start
   // reaches A, and A reaches nothing, long before the target's side (every node has a
   // candidate edge into the target) is exhausted.
-  Map m = io::read_map(kSource + "/maps/default.json");
+  Map m = io::map::read_map(kSource + "/maps/default.json");
   m.start.shape = {{-300, 400}};
   m.landmarks.push_back({"A", {{-300, 392}}, 0});
   const Plan p = plan_with(m, 2);

@@ -14,25 +14,25 @@
 #include "revisit/core/error.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
-#include "revisit/io/figures.h"
-#include "revisit/io/geojson.h"
-#include "revisit/io/svg.h"
+#include "revisit/io/layers/figures.h"
+#include "revisit/io/layers/geojson.h"
+#include "revisit/io/layers/svg.h"
 #include "revisit/motion/problem.h"
 #include "revisit/revisit.h"
 
 namespace revisit::cli {
 
-// The pieces of figures and layers every command draws with (revisit/io/figures.h).
-using io::add_landmark_feature;
-using io::draw_landmark;
-using io::figure_box;
-using io::fixed;
-using io::paint;
-using io::shortest;
+// The pieces of figures and layers every command draws with (revisit/io/layers/figures.h).
+using io::layers::add_landmark_feature;
+using io::layers::draw_landmark;
+using io::layers::figure_box;
+using io::layers::fixed;
+using io::layers::paint;
+using io::layers::shortest;
 
 /// The help of every command's --tol-m (motion::default_tol_m).
 inline constexpr const char* kTolHelp =
-    "arc tolerance, metres (default: 0.01, or the sonar's range_max_m / 1500 when larger)";
+    "arc tolerance, metres (default: 0.01, or the sonar's range_max_m / 1500 when larger, at most 0.5)";
 
 /// The flag of a library parameter (revisit::Parameter, e.g. "tol_m" → "--tol-m"), from the
 /// one table of them; a parameter missing from it is printed as the library names it.
