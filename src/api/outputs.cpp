@@ -46,17 +46,22 @@ std::string heading_runs(const motion::Scene& scene, const std::vector<long>& ce
   return out;
 }
 
+/// Which launch features a layer file gets: a no-plan's layers the union alone (where to go
+/// instead), `revisit launch`'s also each first landmark's share and, when kept, every part.
+enum class LaunchDetail { Union, ByLandmark };
+
 /// The launch region as features: the union (layer "launch"), each first landmark's union
 /// with its headings and cost ("launch_landmark"), and every part when it was kept
 /// ("launch_part", `launch --parts`).
 void add_launch_features(io::layers::FeatureCollection& layers, const motion::Scene& scene,
-                         const planning::LaunchRegion& r) {
+                         const planning::LaunchRegion& r, LaunchDetail detail) {
   const auto rounded = [](double v) { return std::round(v * 1e3) / 1e3; };
   if (!r.landmarks.empty())
     layers.add_polygon_set(r.written, {{"layer", "launch"},
                                        {"side", "inner"},
                                        {"area_m2", rounded(r.area_m2)},
                                        {"landmarks", static_cast<int>(r.landmarks.size())}});
+  if (detail == LaunchDetail::Union) return;
   for (const planning::LaunchLandmark& l : r.landmarks)
     layers.add_polygon_set(l.written, {{"layer", "launch_landmark"},
                                        {"side", "inner"},
@@ -104,7 +109,7 @@ io::layers::FeatureCollection plan_layers(const motion::Scene& scene, const plan
       layers.add_polygon_set(geometry::to_plain(*set),
                              {{"layer", "a2d"}, {"side", side}, {"landmark_id", l.id}});
   }
-  if (plan.launch) add_launch_features(layers, scene, *plan.launch);
+  if (plan.launch) add_launch_features(layers, scene, *plan.launch, LaunchDetail::Union);
   for (const planning::Leg& leg : plan.legs) {
     const io::layers::Properties p{{"from", node_id(scene, leg.from)},
                                    {"to", node_id(scene, leg.to)},
@@ -216,7 +221,7 @@ io::layers::FeatureCollection launch_layers(const motion::Scene& scene,
   layers.set_name("launch " + scene.map().name);
   if (scene.map().origin) layers.set_origin(*scene.map().origin);
   add_map_features(layers, scene);
-  add_launch_features(layers, scene, region);
+  add_launch_features(layers, scene, region, LaunchDetail::ByLandmark);
   return layers;
 }
 

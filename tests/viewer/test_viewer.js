@@ -645,8 +645,18 @@ async function testLaunchPage(browser) {
   check(featuresOf(files, 'launch').length === 1 && featuresOf(files, 'launch_landmark').length > 0,
     'launch.html: one union and the first landmarks\' shares');
   const { page, problems } = await open(browser, html);
+  // It opens framed on the region: every vertex of the union in view, at most 3 times its box.
+  const union = featuresOf(files, 'launch')[0];
+  const region = boxOf(positionsOf(union.geometry));
+  checkEqual(await page.evaluate(function () { return window.revisitViewer.initialView; }), 'launch region',
+    'launch.html: opens on the region');
+  const view = await viewBox(page);
+  check(view.x0 <= region.x0 && view.y0 <= region.y0 && view.x1 >= region.x1 && view.y1 >= region.y1,
+    'launch.html: the first view holds the region');
+  check(Math.min(view.x1 - view.x0, view.y1 - view.y0) <= 3 * Math.max(region.x1 - region.x0, region.y1 - region.y0),
+    'launch.html: the first view is framed on the region');
   // Points of a grid over the union's box until three fall inside it.
-  const ring = featuresOf(files, 'launch')[0].geometry.coordinates[0][0];
+  const ring = union.geometry.coordinates[0][0];
   const box = boxOf(ring);
   const inside = await page.evaluate(function (box) {
     const out = [];

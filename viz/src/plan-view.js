@@ -193,12 +193,17 @@
     }
 
     /**
-     * The initial view: the plan; with no plan, the start and the nearest launch point; with
-     * neither, null (the page then shows the whole map). Returns {kind, bounds, start, launchPoint}.
+     * The initial view: the plan; on a launch page (`revisit launch --html`: the region by first
+     * landmark) the region; with no plan, the start and the nearest launch point; with none of
+     * them, null (the page then shows the whole map). Returns {kind, bounds, start, launchPoint}.
      */
     function initialView() {
       const plan = planPositions();
       if (plan.length) return { kind: 'plan', bounds: L.latLngBounds(plan.map(frame.toLatLng)) };
+      if ((byLayer.launch_landmark || []).length) {
+        const region = [].concat.apply([], byLayer.launch.map(function (f) { return positions(f.geometry); }));
+        return { kind: 'launch region', bounds: L.latLngBounds(region.map(frame.toLatLng)) };
+      }
       const s = startPoint();
       if (s) {
         const q = nearestLaunchPoint(byLayer.launch, s);

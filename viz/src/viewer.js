@@ -77,7 +77,7 @@
     };
     const fitWhole = function () { fitFree(whole); };
     const views = [{ name: 'whole', title: 'whole map', tip: 'fit every feature of the map', fit: fitWhole }];
-    if (first) views.unshift({ name: 'first', title: first.kind === 'plan' ? 'plan' : 'start', tip: 'back to the ' + first.kind, fit: fitFirst });
+    if (first) views.unshift({ name: 'first', title: first.kind === 'plan' ? 'plan' : first.kind === 'launch region' ? 'region' : 'start', tip: 'back to the ' + first.kind, fit: fitFirst });
     R.planView.fitControl(views).addTo(map);
     if (built.headings.length > 1) {
       R.headingSlider(built.headings, built.showHeading).addTo(map);
