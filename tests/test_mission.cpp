@@ -351,6 +351,31 @@ TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(MissionExport, ANoPlanOrRefusedPlanRemovesAnEarlierMissionFromTheFolder) {
+  // An operator must not fly the mission an earlier export left where this one failed.
+  const fs::path out = fs::temp_directory_path() / ("revisit_mission_stale_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string good = "export " + kSource + "/tests/data/mission/plan.json --format moos-ivp --out ";
+  ASSERT_EQ(revisit::testing::run_revisit(good + out.string()).code, 0);
+  ASSERT_TRUE(fs::exists(out / "keywest.bhv") && fs::exists(out / "mission.md"));
+  { std::ofstream(out / "notes.txt") << "the operator's own file"; }
+  const auto none = revisit::testing::run_revisit(
+      "export " + kSource + "/tests/data/mission/no_plan.json --format moos-ivp --out " + out.string());
+  EXPECT_EQ(none.code, 1) << none.output;
+  EXPECT_FALSE(fs::exists(out / "keywest.bhv"));
+  EXPECT_FALSE(fs::exists(out / "mission.md"));
+  EXPECT_TRUE(fs::exists(out / "notes.txt")) << "a file of another name was touched";
+  // The same after a refused plan (exit 2).
+  ASSERT_EQ(revisit::testing::run_revisit(good + out.string()).code, 0);
+  const auto refused =
+      revisit::testing::run_revisit("export " + kSource + "/tests/data/mission/plan.json --format moos-ivp " +
+                                    "--speed-mps 1e308 --out " + out.string());
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_FALSE(fs::exists(out / "keywest.bhv"));
+  EXPECT_FALSE(fs::exists(out / "mission.md"));
+  fs::remove_all(out);
+}
+
 TEST(MissionExport, TheMapIsFoundBesideThePlan) {
   // tests/data/mission/plan.json names ../../../maps/keywest.json, relative to itself.
   const fs::path out = fs::temp_directory_path() / ("revisit_mission_beside_" + std::to_string(::getpid()));

@@ -356,5 +356,8 @@ struct ExportRequest {
 /// The MOOS-IvP mission of a found plan: file name → contents (revisit.bhv, mission.md).
 std::vector<std::pair<std::string, std::string>> export_mission(const Map& map, const PlanFile& plan,
                                                                 const ExportRequest& request);
+/// The files export_mission writes for `map`, (the .bhv named after the map, mission.md): the
+/// names `revisit export` clears of an earlier run when it fails (as plan_outputs).
+std::vector<std::string> export_outputs(const Map& map);
 
 }  // namespace revisit

@@ -475,9 +475,13 @@ std::vector<std::pair<std::string, std::string>> export_mission(const Map& map, 
   options.lead_in_m = r.lead_in_m;
   options.dive_timeout_s = r.dive_timeout_s;
   const io::mission::Mission mission = io::mission::make_mission(map, plan, r.plan_source, options);
-  const std::string bhv = (map.name.empty() ? std::string("mission") : map.name) + ".bhv";
+  const std::string bhv = export_outputs(map).front();
   return {{bhv, io::mission::moos_behaviour_file(mission)},
           {"mission.md", io::mission::operator_sheet(mission, bhv)}};
+}
+
+std::vector<std::string> export_outputs(const Map& map) {
+  return {(map.name.empty() ? std::string("mission") : map.name) + ".bhv", "mission.md"};
 }
 
 }  // namespace revisit

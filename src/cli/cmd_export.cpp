@@ -76,12 +76,17 @@ int run_export(const ExportOptions& o) {
     }
   }
   const Map map = io::map::read_map(map_path);
+  // The output rule (README): before the plan is read, so that a refused or no_plan plan
+  // removes an earlier export's mission from the folder rather than leave it to be flown as
+  // this plan's (the map names the .bhv).
+  io::files::OutputDir dir(o.out, export_outputs(map));
   const io::plan::PlanFile plan = io::plan::read_plan(o.plan, map);
   if (!plan.found) {
     std::cerr
         << "revisit: " << o.plan << ": status: no_plan ("
         << (plan.reason.empty() ? "no reason given" : plan.reason)
-        << "): no mission to export, nothing written; plan again (another map, method or heading cell)\n";
+        << "): no mission to export, nothing written (an earlier mission in the folder is removed); plan "
+           "again (another map, method or heading cell)\n";
     return kNoPlan;
   }
   ExportRequest request;
@@ -97,7 +102,6 @@ int run_export(const ExportOptions& o) {
   for (std::size_t at = text.find("\nBehavior = "); at != std::string::npos;
        at = text.find("\nBehavior = ", at + 1))
     ++behaviours;
-  io::files::OutputDir dir(o.out);
   for (const auto& [name, content] : files) dir.write(name, content);
   dir.commit();
   std::cout << "wrote " << dir.final_path(bhv).string() << " (" << plan.legs.size() << " legs, " << behaviours
