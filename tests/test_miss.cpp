@@ -4,6 +4,7 @@
 // check says.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -371,6 +372,120 @@ TEST(Recovery, EveryRecoveryFromATimeoutRegionPassesTheSimulator) {
   const int def = check_recoveries(io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json"), 2.5);
   std::printf("recoveries found: line map %d, default map %d\n", line, def);
   EXPECT_GT(line + def, 0);
+}
+
+/// The recovery of `leg` (to `rmap`'s target) as a plan of `rmap`: `map` with the landmark where
+/// the recovery ends as the target, the target as a landmark, and the hull as the start.
+io::plan::PlanFile recovery_plan(const Map& map, const io::plan::PlanLeg& leg, Map& rmap) {
+  rmap = map;
+  const std::string goal = io::plan::node_name(map, leg.resumes_at);
+  const auto g = std::find_if(rmap.landmarks.begin(), rmap.landmarks.end(),
+                              [&](const Landmark& l) { return l.id == goal; });
+  const Landmark resume = *g;
+  rmap.landmarks.erase(g);
+  rmap.landmarks.push_back(rmap.target());
+  rmap.targets = {resume};
+  rmap.start.shape = leg.recovery.front().departure.front().outer;
+  rmap.start.radius_m = 0;
+  const auto index_in_rmap = [&](int i) {
+    const std::string id = io::plan::node_name(map, i);
+    for (int j = 0; j < io::plan::landmark_count(rmap); ++j)
+      if (io::plan::landmark_at(rmap, j).id == id) return j;
+    return -2;
+  };
+  io::plan::PlanFile f;
+  f.found = true;
+  f.legs = leg.recovery;
+  for (io::plan::PlanLeg& l : f.legs) {  // into rmap's indices, by id
+    if (l.from >= 0) l.from = index_in_rmap(l.from);
+    l.to = index_in_rmap(l.to);
+  }
+  f.tour = {static_cast<int>(rmap.landmarks.size())};
+  return io::plan::parse_plan(io::plan::plan_json(f, rmap), "recovery.json", rmap);
+}
+
+// A recovery may end where a later leg starts (issue #28, item 2's fallback): the plan resumes
+// there with that leg's relocation. The planner searches one only where the hull's first legs
+// were not tried for the target (a landmark beyond its K nearest), which the maps here never
+// need; so the resume is made from a real recovery to the target that passes a later leg's
+// departure landmark: its legs up to there are certified (each from its own departure set). It
+// reads back, is refused where no later leg starts, passes the simulator from the timeout
+// region's vertices, and every dive whose goal is missed there recovers, resumes and reaches
+// the target.
+TEST(Recovery, ARecoveryToALaterLegsLandmarkResumesThePlanThere) {
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const motion::Scene scene(motion::Problem(map, {2.5, 0.01}));
+  planning::PlanOptions options;
+  options.threads = 2;
+  const planning::Plan plan = planning::plan(scene, options);
+  ASSERT_EQ(plan.status, planning::PlanStatus::Found);
+  io::plan::PlanFile main = plan_file(scene, plan, 1);
+  int resumed_legs = 0;
+  for (std::size_t k = 0; k < plan.legs.size() && resumed_legs == 0; ++k) {
+    const planning::Recovery r = planning::recover(scene, plan.legs[k].written_timeout_region, options);
+    if (r.plan.status != planning::PlanStatus::Found) continue;
+    std::vector<io::plan::PlanLeg> legs = plan_file(*r.scene, r.plan, 1).legs;
+    // The first recovery leg that ends where a later leg of the plan starts.
+    std::size_t cut = legs.size(), resume = 0;
+    for (std::size_t i = 0; i + 1 < legs.size() && cut == legs.size(); ++i)
+      for (std::size_t j = k + 1; j < main.legs.size() && cut == legs.size(); ++j)
+        if (main.legs[j].from == legs[i].to) cut = i, resume = j;
+    if (cut == legs.size()) continue;
+    ++resumed_legs;
+    legs.resize(cut + 1);
+    main.legs[k].recovery = legs;
+    main.legs[k].resumes_at = legs.back().to;
+    const io::plan::PlanFile with = io::plan::parse_plan(io::plan::plan_json(main, map), "plan.json", map);
+    ASSERT_EQ(with.legs[k].resumes_at, legs.back().to);
+    // Refused where no later leg starts (a landmark none of the later legs leaves from).
+    io::plan::PlanFile bad = main;
+    int elsewhere = 0;
+    const auto later = [&](int id) {
+      for (std::size_t j = k + 1; j < main.legs.size(); ++j)
+        if (main.legs[j].from == id) return true;
+      return false;
+    };
+    while (later(elsewhere)) ++elsewhere;
+    bad.legs[k].recovery.back().to = bad.legs[k].resumes_at = elsewhere;
+    try {
+      io::plan::parse_plan(io::plan::plan_json(bad, map), "plan.json", map);
+      ADD_FAILURE() << "a recovery resuming where no later leg starts was read";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("neither the target nor where a later leg starts"),
+                std::string::npos)
+          << e.what();
+    }
+    // The recovery's legs hold from every vertex of the timeout region at ±α (the simulator,
+    // on the recovery's map with the landmark it ends at as the target).
+    Map rmap;
+    const io::plan::PlanFile recovery = recovery_plan(map, with.legs[k], rmap);
+    const double alpha = map.motion.heading_error_deg;
+    for (const PlainPolygon& p : with.legs[k].timeout_region)
+      for (const Vec2& v : p.outer)
+        for (double delta : {-alpha, alpha}) {
+          const Trajectory t = simulate_trajectory(rmap, recovery, 0, v, delta);
+          EXPECT_TRUE(t.ok()) << "leg " << k << " recovery from (" << v.x << ", " << v.y << "): " << t.detail;
+        }
+    // Every dive whose goal of leg k is missed times out, recovers, resumes at leg `resume`.
+    DiveOptions d;
+    d.dives = 300;
+    d.missed_leg = static_cast<int>(k);
+    const DiveReport dives = simulate_dives(map, with, d);
+    long timeouts = 0, resumed = 0;
+    for (long i = 0; i < d.dives; ++i) {
+      const Dive one = fly_dive(map, with, d.seed, i, false, 0, 0, static_cast<int>(k));
+      if (one.legs.back().outcome != Outcome::Timeout) continue;
+      ++timeouts;
+      resumed += one.resumed_from == static_cast<int>(resume) &&
+                 one.resumed.size() == main.legs.size() - resume && one.resumed.back().outcome == Outcome::Ok;
+    }
+    EXPECT_GT(timeouts, 0);
+    EXPECT_EQ(resumed, timeouts);
+    EXPECT_EQ(dives.ended(DiveEnd::Recovered), timeouts);
+    EXPECT_EQ(dives.ended(DiveEnd::WrongAssociation), 0);
+  }
+  EXPECT_GT(resumed_legs, 0)
+      << "no recovery passes a later leg's departure landmark: the test checks nothing";
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -51,6 +52,7 @@ struct BehaviourFile {
   std::vector<std::pair<std::string, std::string>> initialize;
   std::vector<Block> blocks;
   std::vector<std::string> problems;
+  std::string text;  ///< the whole file
 };
 
 std::pair<std::string, std::string> split_assignment(const std::string& line) {
@@ -61,6 +63,7 @@ std::pair<std::string, std::string> split_assignment(const std::string& line) {
 
 BehaviourFile read_bhv(const std::string& text) {
   BehaviourFile f;
+  f.text = text;
   std::istringstream in(text);
   BehaviourFile::Block* open = nullptr;
   bool braced = false;
@@ -104,6 +107,21 @@ std::set<std::string> conditions(const BehaviourFile::Block& b) {
   const auto [lo, hi] = b.params.equal_range("condition");
   for (auto it = lo; it != hi; ++it) c.insert(it->second);
   return c;
+}
+
+/// The block named `name` of `f`, or nothing.
+const BehaviourFile::Block* block_named(const BehaviourFile& f, const std::string& name) {
+  for (const BehaviourFile::Block& b : f.blocks)
+    if (b.get("name") == name) return &b;
+  return nullptr;
+}
+
+/// Every value of `key` in block `b`, in order.
+std::vector<std::string> values(const BehaviourFile::Block& b, const std::string& key) {
+  std::vector<std::string> v;
+  const auto [lo, hi] = b.params.equal_range(key);
+  for (auto it = lo; it != hi; ++it) v.push_back(it->second);
+  return v;
 }
 
 struct Flown {
@@ -177,7 +195,8 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
   const std::vector<std::pair<std::string, std::string>> init{{"REVISIT_PHASE", "dive"},
                                                               {"REVISIT_LEG", "1"},
                                                               {"REVISIT_ABORT", "none"},
-                                                              {"SONAR_DETECTION", "none"}};
+                                                              {"SONAR_DETECTION", "none"},
+                                                              {"REVISIT_WINDOW", "0"}};
   EXPECT_EQ(f.initialize, init);
 
   const std::vector<Flown> legs = flown_legs(f);
@@ -197,10 +216,12 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
       EXPECT_EQ(c.count("REVISIT_ABORT != none"), 1u) << name;
     else
       EXPECT_EQ(c.count("REVISIT_ABORT = none"), 1u) << name;
-    // A timed behaviour's clock runs only while it runs, and its end is an abort.
+    // A timed behaviour's clock runs only while it runs, and its end is an abort, or the opening
+    // of its leg's detection window (no recoveries in this plan).
     if (b.get("duration") != "no-time-limit") {
       EXPECT_EQ(b.get("duration_idle_decay"), "false") << name;
-      EXPECT_EQ(b.get("endflag").rfind("REVISIT_ABORT = ", 0), 0u) << name;
+      const bool window = name.find("_window") != std::string::npos;
+      EXPECT_EQ(b.get("endflag").rfind(window ? "REVISIT_WINDOW = " : "REVISIT_ABORT = ", 0), 0u) << name;
     }
     if (b.type == "BHV_ConstantHeading") EXPECT_EQ(b.get("peakwidth"), "0") << name;
     if (b.type == "BHV_ConstantDepth")
@@ -225,10 +246,32 @@ TEST_F(Mission, TheBehaviourFileHoldsThePlansLegs) {
     for (const BehaviourFile::Block& b : f.blocks)
       if (b.get("name") == "approach" + std::to_string(i + 1) + "_marker") marker = &b;
     ASSERT_NE(marker, nullptr) << "leg " << i + 1;
-    const std::string xy = marker->get("points");
+    // The departure point, as the relocation's comment gives it in the helm's grid.
+    const std::string tag = "//----- relocate to leg " + std::to_string(i + 1) + " ";
+    const std::size_t at = f.text.find(tag);
+    ASSERT_NE(at, std::string::npos) << tag;
+    const std::size_t from = f.text.find("departure point ", at) + 16;
+    const std::string xy = f.text.substr(from, f.text.find(' ', from) - from);
     const revisit::Vec2 helm{std::stod(xy.substr(0, xy.find(','))), std::stod(xy.substr(xy.find(',') + 1))};
+    // The approach's line is crossed a little before it (the helm's latency), on the leg's line,
+    // by a quarter of the clearance at most.
+    const std::string mxy = marker->get("points");
+    const revisit::Vec2 mark{std::stod(mxy.substr(0, mxy.find(','))),
+                             std::stod(mxy.substr(mxy.find(',') + 1))};
+    const double early = std::hypot(helm.x - mark.x, helm.y - mark.y);
+    EXPECT_GT(early, 0) << "leg " << i + 1;
+    EXPECT_LE(early, p.legs[i].relocation->clearance_m / 4 + 1e-9) << "leg " << i + 1;
+    const double h =
+        std::stod(block_named(f, "leg" + std::to_string(i + 1) + "_heading")->get("heading")) * M_PI / 180;
+    EXPECT_NEAR((helm.x - mark.x) * std::sin(h) + (helm.y - mark.y) * std::cos(h), early, 1e-3)
+        << "leg " << i + 1;
     EXPECT_EQ(marker->get("capture_line"), "true");
-    EXPECT_LT(std::stod(marker->get("capture_radius")), p.legs[i].relocation->clearance_m);
+    // The approach ends on the crossing; its radius (and the slip radius, which must not exceed
+    // it) may end it early along the leg by a tenth of the clearance at most: the rest is the
+    // navigator's.
+    const double radius = std::stod(marker->get("capture_radius"));
+    EXPECT_LE(radius, p.legs[i].relocation->clearance_m / 10 * (1 + 1e-9));
+    EXPECT_LE(std::stod(marker->get("slip_radius")), radius);
     points.push_back({p.legs[i].relocation->point, helm});
   }
   for (std::size_t a = 0; a < points.size(); ++a)
@@ -289,6 +332,40 @@ TEST_F(Mission, TheSimulatorFliesTheMissionAsReadBackWithoutFailure) {
   EXPECT_GT(revisit::sim::simulate(m, swapped, options).failures(), 0);
 }
 
+// Issue 33: a map whose places moved is not the map planned on, whichever place moved (a leg
+// from the start alone, the target, an obstacle): export refuses it by the plan's fingerprint.
+TEST_F(Mission, AMapWithMovedPlacesIsRefused) {
+  const nlohmann::json original = nlohmann::json::parse(file_text(dir_ / "keywest.json"));
+  ASSERT_TRUE(original.contains("obstacles") && !original["obstacles"].empty());
+  const auto moved = [&](const std::string& what, nlohmann::json map) {
+    const fs::path path = dir_ / ("moved-" + what + ".json");
+    std::ofstream(path) << map.dump(2);
+    return revisit::testing::run_revisit("export " + (dir_ / "plan" / "plan.json").string() + " --map " +
+                                         path.string() + " --format moos-ivp --out " +
+                                         (dir_ / ("moved-" + what)).string());
+  };
+  // The untouched map, written the same way, exports.
+  EXPECT_EQ(moved("none", original).code, 0);
+  const auto shift = [](nlohmann::json& point) { point[0] = point[0].get<double>() + 1e-5; };
+  // A map names a place in WGS-84 (lonlat, lonlat_polygon) or in local metres (point, polygon).
+  const auto place = [](nlohmann::json& o, std::initializer_list<const char*> keys) -> nlohmann::json& {
+    for (const char* k : keys)
+      if (o.contains(k)) return o[k];
+    ADD_FAILURE() << "none of the keys in " << o.dump();
+    return o;
+  };
+  nlohmann::json target = original;
+  shift(place(target["target"], {"lonlat", "point"}));
+  nlohmann::json obstacle = original;
+  for (nlohmann::json& p : place(obstacle["obstacles"][0], {"lonlat_polygon", "polygon"})) shift(p);
+  for (const auto& [what, map] : {std::pair{"target", target}, std::pair{"obstacle", obstacle}}) {
+    const auto r = moved(what, map);
+    EXPECT_EQ(r.code, 2) << what << ": " << r.output;
+    EXPECT_NE(r.output.find("map.fingerprint"), std::string::npos) << what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / ("moved-" + std::string(what)) / "keywest.bhv")) << what;
+  }
+}
+
 TEST_F(Mission, AnotherSpeedRescalesTheTimeouts) {
   const revisit::Map m = map();
   const revisit::io::plan::PlanFile p = plan(m);
@@ -338,6 +415,159 @@ TEST_F(Mission, APlanForACurrentTimesOutAtTheSlowestGroundSpeedAndSaysSo) {
                                                      " --format moos-ivp --out " + (dir_ / "wet2").string());
   EXPECT_EQ(refused.code, 2) << refused.output;
   EXPECT_NE(refused.output.find("duration_s"), std::string::npos) << refused.output;
+}
+
+// Issue 28, item 3 in the helm: a detection before a leg's earliest time to detection is
+// certainly not its goal. The window opens at duration_s[0] (leg 1's from the dive's start),
+// the goal is taken only inside it, and a detection before it aborts.
+TEST_F(Mission, EachLegTakesItsGoalOnlyInsideItsDetectionWindow) {
+  const revisit::io::plan::PlanFile p = plan(map());
+  const BehaviourFile f = read_bhv(file_text(dir_ / "mission" / "keywest.bhv"));
+  int windows = 0;
+  for (std::size_t i = 0; i < p.legs.size(); ++i) {
+    const std::string k = std::to_string(i + 1);
+    const BehaviourFile::Block* detected = block_named(f, "leg" + k + "_detected");
+    ASSERT_NE(detected, nullptr) << "leg " << k;
+    const BehaviourFile::Block* window = block_named(f, "leg" + k + "_window");
+    const BehaviourFile::Block* early = block_named(f, "leg" + k + "_early");
+    if (p.legs[i].duration_s[0] == 0) {  // the goal may be in view at once: no window
+      EXPECT_EQ(window, nullptr) << "leg " << k;
+      EXPECT_EQ(conditions(*detected).count("REVISIT_WINDOW = " + k), 0u) << "leg " << k;
+      continue;
+    }
+    ++windows;
+    ASSERT_NE(window, nullptr) << "leg " << k;
+    ASSERT_NE(early, nullptr) << "leg " << k;
+    EXPECT_EQ(std::stod(window->get("duration")), p.legs[i].duration_s[0]) << "leg " << k;
+    EXPECT_EQ(window->get("endflag"), "REVISIT_WINDOW = " + k);
+    // Leg 1's window counts from the dive's start, the others' from the leg's start.
+    EXPECT_EQ(conditions(*window).count("REVISIT_PHASE = leg"), i == 0 ? 0u : 1u) << "leg " << k;
+    EXPECT_EQ(conditions(*detected).count("REVISIT_WINDOW = " + k), 1u) << "leg " << k;
+    const std::set<std::string> c = conditions(*early);
+    EXPECT_EQ(c.count("SONAR_DETECTION != none"), 1u);
+    EXPECT_EQ(c.count("REVISIT_WINDOW != " + k), 1u);
+    EXPECT_EQ(early->get("runflag"), "REVISIT_ABORT = leg" + k + "_early_detection");
+  }
+  EXPECT_GT(windows, 0) << "no leg of the plan has a window: the test checks nothing";
+  const std::string sheet = file_text(dir_ / "mission" / "mission.md");
+  EXPECT_NE(sheet.find("legK_early_detection"), std::string::npos) << sheet;
+  EXPECT_NE(sheet.find("never before"), std::string::npos) << sheet;
+}
+
+/// Exports `plan` (written to DIR/NAME.json) with the default map; the .bhv, mission.md and the
+/// plan as read.
+struct Exported {
+  revisit::testing::RunResult run;
+  BehaviourFile bhv;
+  std::string sheet;
+  revisit::io::plan::PlanFile plan;
+};
+Exported export_default(const fs::path& dir, const std::string& name, const nlohmann::json& plan) {
+  const std::string map = kSource + "/maps/default.json";
+  fs::create_directories(dir);
+  std::ofstream(dir / (name + ".json")) << plan.dump(1);
+  Exported e;
+  e.run = revisit::testing::run_revisit("export " + (dir / (name + ".json")).string() + " --map " + map +
+                                        " --format moos-ivp --out " + (dir / name).string());
+  if (e.run.code != 0) return e;
+  e.bhv = read_bhv(file_text(dir / name / "default.bhv"));
+  e.sheet = file_text(dir / name / "mission.md");
+  e.plan = revisit::io::plan::read_plan((dir / (name + ".json")).string(), revisit::io::map::read_map(map));
+  return e;
+}
+
+// Issue 28, item 6: a leg's recovery is flown after its timeout, as legs numbered on from the
+// plan's: the turn onto its first heading (for the plan's recovery_turn_m at the fastest speed),
+// then its legs, the last one arriving or relocating to the leg where the plan resumes. Leg 1's
+// is not flown (its timeout counts from depth, after a dive the plan does not bound), nor any
+// when the plan allows no turn; mission.md says which and why.
+// tests/data/mission/recovery-plan.json: `revisit plan ../../../maps/default.json --miss-robust
+// --recovery --recovery-turn-m 1` (legs 1, 2 and 4 have a recovery to the target).
+TEST(MissionExport, RecoveriesAreFlownAfterTheirLegsTimeouts) {
+  const fs::path dir = fs::temp_directory_path() / ("revisit_mission_recovery_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const nlohmann::json stored =
+      nlohmann::json::parse(file_text(fs::path(kSource) / "tests/data/mission/recovery-plan.json"));
+  // The recovery of leg 2 cut where it meets the plan again: it resumes at that leg.
+  nlohmann::json resuming = stored;
+  nlohmann::json& cut = resuming["legs"][1]["recovery"];
+  std::size_t meets = 0, resume_leg = 0;
+  for (std::size_t i = 0; i < cut["legs"].size() && resume_leg == 0; ++i)
+    for (std::size_t j = 2; j < resuming["legs"].size() && resume_leg == 0; ++j)
+      if (resuming["legs"][j]["from"] == cut["legs"][i]["to"]) meets = i, resume_leg = j + 1;
+  ASSERT_GT(resume_leg, 0u) << "leg 2's recovery never meets the plan again";
+  cut["legs"].erase(cut["legs"].begin() + static_cast<long>(meets) + 1, cut["legs"].end());
+  cut["resumes_at"] = cut["legs"].back()["to"];
+  for (const bool resumes : {false, true}) {
+    const Exported e = export_default(dir, resumes ? "resuming" : "stored", resumes ? resuming : stored);
+    ASSERT_EQ(e.run.code, 0) << e.run.output;
+    EXPECT_TRUE(e.bhv.problems.empty()) << ::testing::PrintToString(e.bhv.problems);
+    const revisit::io::plan::PlanFile& p = e.plan;
+    ASSERT_EQ(p.parameters.recovery_turn_m, 1);
+    const revisit::Map m = revisit::io::map::read_map(kSource + "/maps/default.json");
+    const double fast = m.motion.speed_mps * (1 + m.motion.speed_error);
+    int next = static_cast<int>(p.legs.size()) + 1, flown = 0;
+    for (std::size_t i = 0; i < p.legs.size(); ++i) {
+      const revisit::io::plan::PlanLeg& leg = p.legs[i];
+      const std::string k = std::to_string(i + 1);
+      const BehaviourFile::Block* heading = block_named(e.bhv, "leg" + k + "_heading");
+      ASSERT_NE(heading, nullptr);
+      const std::vector<std::string> ends = values(*heading, "endflag");
+      if (leg.recovery.empty() || i == 0) {
+        EXPECT_EQ(ends, std::vector<std::string>{"REVISIT_ABORT = leg" + k + "_timeout"}) << "leg " << k;
+        continue;
+      }
+      ++flown;
+      const std::string r = std::to_string(next);
+      EXPECT_EQ(ends, (std::vector<std::string>{"REVISIT_LEG = " + r, "REVISIT_PHASE = turn"}))
+          << "leg " << k;
+      const BehaviourFile::Block* turn = block_named(e.bhv, "turn" + r + "_time");
+      ASSERT_NE(turn, nullptr) << "leg " << k;
+      EXPECT_NEAR(std::stod(turn->get("duration")), 1 / fast, 1e-3);
+      EXPECT_LE(std::stod(turn->get("duration")) * fast, 1.0)
+          << "the turn may go farther than the plan allows";
+      EXPECT_EQ(values(*turn, "endflag"),
+                (std::vector<std::string>{"SONAR_DETECTION = none", "REVISIT_PHASE = leg"}));
+      ASSERT_NE(block_named(e.bhv, "turn" + r + "_heading"), nullptr);
+      EXPECT_EQ(std::stod(block_named(e.bhv, "turn" + r + "_heading")->get("heading")),
+                leg.recovery[0].heading_deg);
+      // The recovery's legs, numbered on; each after the first with its relocation.
+      for (std::size_t j = 0; j < leg.recovery.size(); ++j, ++next) {
+        const std::string n = std::to_string(next);
+        const BehaviourFile::Block* h = block_named(e.bhv, "leg" + n + "_heading");
+        ASSERT_NE(h, nullptr) << "recovery leg " << n;
+        EXPECT_EQ(std::stod(h->get("heading")), leg.recovery[j].heading_deg);
+        EXPECT_EQ(std::stod(h->get("duration")), leg.recovery[j].duration_s[1]);
+        EXPECT_EQ(block_named(e.bhv, "approach" + n + "_marker") != nullptr, j > 0) << "recovery leg " << n;
+      }
+      const std::vector<std::string> last =
+          values(*block_named(e.bhv, "leg" + std::to_string(next - 1) + "_detected"), "runflag");
+      if (resumes && i == 1)
+        EXPECT_EQ(last, (std::vector<std::string>{"REVISIT_LEG = " + std::to_string(resume_leg),
+                                                  "REVISIT_PHASE = relocate"}));
+      else
+        EXPECT_EQ(last, std::vector<std::string>{"REVISIT_PHASE = arrived"});
+      EXPECT_NE(e.sheet.find("- leg " + k + "'s timeout: turn for"), std::string::npos) << e.sheet;
+    }
+    EXPECT_GT(flown, 0);
+    EXPECT_EQ(block_named(e.bhv, "leg" + std::to_string(next) + "_heading"), nullptr)
+        << "more legs than recoveries";
+    EXPECT_NE(e.sheet.find("## Recoveries"), std::string::npos);
+    EXPECT_NE(e.sheet.find("Not flown (the leg's timeout aborts): leg 1"), std::string::npos) << e.sheet;
+    if (resumes)
+      EXPECT_NE(
+          e.sheet.find("where the plan resumes with the relocation to leg " + std::to_string(resume_leg)),
+          std::string::npos)
+          << e.sheet;
+  }
+  // With no turn allowed, no recovery is flown, and mission.md says why.
+  nlohmann::json flat = stored;
+  flat["parameters"].erase("recovery_turn_m");
+  const Exported e = export_default(dir, "flat", flat);
+  ASSERT_EQ(e.run.code, 0) << e.run.output;
+  EXPECT_EQ(file_text(dir / "flat" / "default.bhv").find("REVISIT_PHASE = turn"), std::string::npos);
+  EXPECT_NE(e.sheet.find("plan --recovery-turn-m is 0"), std::string::npos) << e.sheet;
+  fs::remove_all(dir);
 }
 
 TEST(MissionExport, ANoPlanFileExitsOneAndWritesNothing) {

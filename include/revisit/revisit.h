@@ -152,6 +152,7 @@ struct PlanRequest {
   std::optional<double> current_mps;   ///< the current the plan must hold in (nothing: the map's)
   bool miss_robust = false;            ///< only miss-robust legs
   bool recovery = false;               ///< also a certified recovery from every leg's timeout region
+  double recovery_turn_m = 0;          ///< with `recovery`: how far the turn onto a recovery may go, metres
   bool launch_parts = false;           ///< launch: also every (landmark, heading) part (--parts)
   /// plan.json's "map" (nothing: the map's source, as load_map was given it).
   std::optional<std::string> map_file;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -106,6 +107,12 @@ std::unique_ptr<Search> prepare(const Map& map, const PlanRequest& r, const char
   o.method = departure_method(r.method);
   o.threads = worker_threads(r.threads);
   motion::check_relocation_error_m(r.relocation_error_m);
+  if (!(r.recovery_turn_m >= 0 && r.recovery_turn_m <= io::plan::kMaxRecoveryTurn_m))
+    throw Error(Parameter{"recovery_turn_m"},
+                "must be a distance from 0 to " + std::to_string(io::plan::kMaxRecoveryTurn_m) +
+                    " metres: how far the vehicle may move while it turns onto a recovery's first heading");
+  if (r.recovery_turn_m > 0 && !r.recovery)
+    throw Error(Parameter{"recovery_turn_m"}, "is only for recoveries: give recovery (--recovery) too");
   if (!(r.memory_mb >= kMinMemoryMb && r.memory_mb <= kMaxMemoryMb && r.memory_mb == std::floor(r.memory_mb)))
     throw Error(Parameter{"memory_mb"},
                 "must be a whole number of MiB from 64 to " +
@@ -154,11 +161,51 @@ io::plan::PlanFile plan_file_of(const motion::Scene& scene, const planning::Plan
                   r.relocation_error_m, static_cast<long long>(r.memory_mb),
                   r.full_graph,         scene.map().motion.current_mps};
   f.parameters.miss_robust = r.miss_robust;
+  f.parameters.recovery_turn_m = r.recovery ? r.recovery_turn_m : 0;
   return f;
 }
 
-/// Per leg, the planner from its timeout region (issue #28): a certified chain to the target,
-/// or a certified none.
+/// The map of a recovery that resumes the plan where a later leg starts (issue #28, item 2's
+/// fallback): the same map, with that leg's departure landmark `resume` as the target and the
+/// target a landmark like the others (a landmark of its own legs, as targets are).
+Map resuming_map(const Map& map, int resume) {
+  Map m = map;
+  const Landmark goal = m.landmarks[static_cast<std::size_t>(resume)];
+  m.landmarks.erase(m.landmarks.begin() + resume);
+  m.landmarks.push_back(m.target());
+  m.targets = {goal};
+  return m;
+}
+
+/// `legs` written against `from` (Scene indices of that map), re-indexed into `to` by id.
+void reindex(std::vector<io::plan::PlanLeg>& legs, const Map& from, const Map& to) {
+  std::map<std::string, int> index;
+  for (int i = 0; i < io::plan::landmark_count(to); ++i) index[io::plan::landmark_at(to, i).id] = i;
+  for (io::plan::PlanLeg& l : legs) {
+    if (l.from >= 0) l.from = index.at(io::plan::landmark_at(from, l.from).id);
+    l.to = index.at(io::plan::landmark_at(from, l.to).id);
+  }
+}
+
+/// Where a recovery may start: the written timeout region grown by `turn_m`, the turn onto the
+/// recovery's first heading, as points whose convex hull holds it (planning::recover takes that
+/// hull). Each vertex becomes the 16 vertices of a polygon around the disk of radius turn_m
+/// about it (radius turn_m / cos(π/16), rounded up by a micrometre against the doubles'
+/// rounding), and the hull of a set grown by a disk is the hull of its vertices grown by it.
+PlainPolygonSet recovery_start(const PlainPolygonSet& timeout_region, double turn_m) {
+  if (turn_m <= 0) return timeout_region;
+  const double r = turn_m / std::cos(kPi / 16) + 1e-6;
+  PlainPolygon points;
+  for (const PlainPolygon& p : timeout_region)
+    for (const Vec2& v : p.outer)
+      for (int i = 0; i < 16; ++i)
+        points.outer.push_back({v.x + r * std::cos(kPi * i / 8), v.y + r * std::sin(kPi * i / 8)});
+  return {points};
+}
+
+/// Per leg, the planner from its timeout region (issue #28): a certified chain to the target;
+/// failing that, one to the departure landmark of a later leg, where the plan resumes with the
+/// relocation to that leg's departure point; failing both, a certified none.
 void add_recoveries(io::plan::PlanFile& file, const Search& search, const planning::Plan& plan, int method) {
   const motion::Scene& scene = *search.scene;
   for (std::size_t k = 0; k < plan.legs.size(); ++k) {
@@ -167,15 +214,43 @@ void add_recoveries(io::plan::PlanFile& file, const Search& search, const planni
       leg.no_recovery = "not searched: recoveries are planned on maps with one target, not tours, for now";
       continue;
     }
-    const planning::Recovery r = reporting_stop(search, [&] {
-      return planning::recover(scene, plan.legs[k].written_timeout_region, search.options);
-    });
+    const PlainPolygonSet region =
+        recovery_start(plan.legs[k].written_timeout_region, file.parameters.recovery_turn_m);
+    const planning::Recovery r =
+        reporting_stop(search, [&] { return planning::recover(scene, region, search.options); });
     if (r.plan.status == planning::PlanStatus::Found) {
       leg.recovery = planning::plan_file(*r.scene, r.plan, method).legs;
       leg.resumes_at = r.plan.tour.back();
-    } else {
-      leg.no_recovery = "from the timeout region (its convex hull as the start): " + r.plan.reason;
+      continue;
     }
+    leg.no_recovery = std::string("from the timeout region (") +
+                      (file.parameters.recovery_turn_m > 0 ? "grown by the turn's recovery_turn_m, " : "") +
+                      "its convex hull as the start): " + r.plan.reason;
+    // The latest leg first: a recovery that resumes there leaves the least of the plan to fly.
+    // A landmark the search above tried as a first goal is skipped: that first leg is the same
+    // (the same goal among the same others), and had it been valid the plan's own legs from
+    // there would have reached the target. So only landmarks beyond the hull's candidates (its
+    // K nearest) can give a recovery that resumes.
+    const auto tried = [&](int landmark) {
+      return std::any_of(r.plan.edges.begin(), r.plan.edges.end(),
+                         [&](const planning::EdgeResult& e) { return e.from < 0 && e.to == landmark; });
+    };
+    for (std::size_t j = plan.legs.size() - 1; j > k; --j) {
+      const int resume = plan.legs[j].from;
+      if (tried(resume)) continue;
+      const motion::Scene resuming(
+          motion::Problem(resuming_map(scene.map(), resume), scene.problem().resolution()));
+      const planning::Recovery back =
+          reporting_stop(search, [&] { return planning::recover(resuming, region, search.options); });
+      if (back.plan.status != planning::PlanStatus::Found) continue;
+      leg.recovery = planning::plan_file(*back.scene, back.plan, method).legs;
+      reindex(leg.recovery, back.scene->map(), scene.map());
+      leg.resumes_at = resume;
+      leg.no_recovery.clear();
+      break;
+    }
+    if (leg.recovery.empty() && k + 1 < plan.legs.size())
+      leg.no_recovery += "; nor to the departure landmark of a later leg, to resume the plan there";
   }
 }
 

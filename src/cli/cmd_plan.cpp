@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "commands.h"
 #include "common.h"
@@ -58,6 +59,7 @@ struct PlanCliOptions {
   bool quiet = false;             ///< --quiet: no progress lines
   bool miss_robust = false;       ///< --miss-robust: plan only with miss-robust legs
   bool recovery = false;          ///< --recovery: a certified recovery from every leg's timeout region
+  double recovery_turn_m = 0;     ///< --recovery-turn-m: how far the turn onto a recovery may go
   bool launch_parts = false;      ///< launch --parts: every (landmark, heading) part in the layers
   std::vector<double> at;         ///< launch --at X Y: one point's answer (local metres)
   std::vector<double> at_lonlat;  ///< launch --at-lonlat LON LAT: the same in WGS-84 degrees
@@ -79,6 +81,7 @@ PlanRequest request_of(const PlanCliOptions& o, const std::shared_ptr<Progress>&
   r.current_mps = o.current_mps;
   r.miss_robust = o.miss_robust;
   r.recovery = o.recovery;
+  r.recovery_turn_m = o.recovery_turn_m;
   r.launch_parts = o.launch_parts;
   r.map_file = o.map;
   r.control.time_limit_s = o.time_limit_s;
@@ -147,9 +150,13 @@ void print_recoveries(const Map& map, const io::plan::PlanFile& plan) {
   for (std::size_t k = 0; k < plan.legs.size(); ++k) {
     const io::plan::PlanLeg& leg = plan.legs[k];
     covered += !leg.recovery.empty();
+    std::string resume;  // a recovery to where a later leg starts: the plan resumes there
+    for (std::size_t j = k + 1; j < plan.legs.size() && resume.empty(); ++j)
+      if (leg.resumes_at >= 0 && plan.legs[j].from == leg.resumes_at)
+        resume = ", where leg " + std::to_string(j) + " starts: the plan resumes there";
     if (!leg.recovery.empty())
-      std::printf("leg %zu recovery from its timeout region: %zu legs to %s\n", k, leg.recovery.size(),
-                  io::plan::node_name(map, leg.resumes_at).c_str());
+      std::printf("leg %zu recovery from its timeout region: %zu legs to %s%s\n", k, leg.recovery.size(),
+                  io::plan::node_name(map, leg.resumes_at).c_str(), resume.c_str());
     else
       std::printf("leg %zu: no recovery from its timeout region: %s\n", k, leg.no_recovery.c_str());
   }
@@ -323,9 +330,15 @@ void add_plan(CLI::App& app, Runner& run) {
       "plan only with miss-robust legs: should a leg's goal be missed, nothing else can be detected "
       "(nor an obstacle entered) before its timeout, so a miss ends in a timeout, never in a wrong "
       "association");
-  sub->add_flag("--recovery", o->recovery,
-                "also plan, per leg, a certified recovery from its timeout region (the convex hull of where "
-                "the vehicle may be when the leg times out) to the target, or say why there is none");
+  sub->add_flag(
+      "--recovery", o->recovery,
+      "also plan, per leg, a certified recovery from its timeout region (the convex hull of where "
+      "the vehicle may be when the leg times out) to the target, or failing that to where a later leg "
+      "starts (the plan resumes there), or say why there is none");
+  sub->add_option("--recovery-turn-m", o->recovery_turn_m,
+                  "with --recovery: how far the vehicle may move while it turns, at a timeout, onto the "
+                  "recovery's first heading (metres; each recovery holds from the timeout region grown by "
+                  "it; the MOOS-IvP export flies recoveries only when it is > 0)");
   sub->add_flag("--html", o->html,
                 "also write plan.html: the layers in the browser viewer, one self-contained page");
   sub->callback([&run, o] { run = [o] { return run_plan(*o); }; });

@@ -39,6 +39,7 @@ std::string flag_of(const std::string& parameter) {
       {"memory_mb", "--memory-mb"},
       {"method", "--method"},
       {"miss_rate", "--miss-rate"},
+      {"recovery_turn_m", "--recovery-turn-m"},
       {"relocation_error_m", "--relocation-error-m"},
       {"samples", "--samples"},
       {"speed_mps", "--speed-mps"},

@@ -302,13 +302,14 @@ PYBIND11_MODULE(_revisit, m) {
       [](const Map& map, int method, double heading_cell_deg, int k, std::optional<double> tol_m,
          double margin_m, int threads, double memory_mb, bool full_graph, bool in_order,
          double relocation_error_m, std::optional<double> current_mps, bool miss_robust, bool recovery,
-         std::optional<std::string> map_file, std::optional<double> time_limit_s,
+         double recovery_turn_m, std::optional<std::string> map_file, std::optional<double> time_limit_s,
          const py::object& progress) {
         PlanRequest r = search_request(method, heading_cell_deg, k, tol_m, margin_m, threads, memory_mb,
                                        relocation_error_m, current_mps, miss_robust);
         r.full_graph = full_graph;
         r.in_order = in_order;
         r.recovery = recovery;
+        r.recovery_turn_m = recovery_turn_m;
         r.map_file = map_file;
         return run_search<PlanResult>(r, time_limit_s, progress,
                                       [&](const PlanRequest& with) { return plan(map, with); });
@@ -317,8 +318,9 @@ PYBIND11_MODULE(_revisit, m) {
       py::arg("tol_m") = py::none(), py::arg("margin_m") = kDefaultMargin_m, py::arg("threads") = 0,
       py::arg("memory_mb") = 2048.0, py::arg("full_graph") = false, py::arg("in_order") = false,
       py::arg("relocation_error_m") = 0.0, py::arg("current_mps") = py::none(),
-      py::arg("miss_robust") = false, py::arg("recovery") = false, py::arg("map_file") = py::none(),
-      py::arg("time_limit_s") = py::none(), py::arg("progress") = py::none());
+      py::arg("miss_robust") = false, py::arg("recovery") = false, py::arg("recovery_turn_m") = 0.0,
+      py::arg("map_file") = py::none(), py::arg("time_limit_s") = py::none(),
+      py::arg("progress") = py::none());
 
   m.def(
       "launch",

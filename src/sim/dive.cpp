@@ -144,8 +144,9 @@ FlownLeg fly_leg(const Map& map, const io::plan::PlanFile& plan, const io::plan:
 
 DiveEnd Dive::end() const {
   if (ok()) return DiveEnd::Reached;
-  if (!recovery.empty() && recovery.back().outcome == Outcome::Ok) return DiveEnd::Recovered;
-  switch ((recovery.empty() ? legs : recovery).back().outcome) {
+  const std::vector<FlownLeg>& last = !resumed.empty() ? resumed : !recovery.empty() ? recovery : legs;
+  if (&last != &legs && last.back().outcome == Outcome::Ok) return DiveEnd::Recovered;
+  switch (last.back().outcome) {
     case Outcome::Timeout:
     case Outcome::RejectedDetection:
     case Outcome::BeyondMaxLength:  // the leg's length flown, nothing detected: known, as a timeout
@@ -177,10 +178,11 @@ Dive fly_dive(const Map& map, const io::plan::PlanFile& plan, std::uint64_t seed
   const TrueMap world = draw_true_map(map, rng);
   const double speed = map.motion.speed_mps * dive.speed_factor;
   // Flies `legs` from x (the first from where the vehicle is), leg after leg, into `flown`,
-  // until one fails.
-  auto fly = [&](const std::vector<io::plan::PlanLeg>& legs, Vec2 x, std::vector<FlownLeg>& flown_legs,
-                 bool main) {
-    for (std::size_t k = 0; k < legs.size(); ++k) {
+  // until one fails; legs[first] onward, the first flown from x unless `first` > 0, when it
+  // starts, as every later one, with its relocation.
+  auto fly = [&](const std::vector<io::plan::PlanLeg>& legs, std::size_t first, Vec2 x,
+                 std::vector<FlownLeg>& flown_legs, bool main) {
+    for (std::size_t k = first; k < legs.size(); ++k) {
       const io::plan::PlanLeg& leg = legs[k];
       if (k > 0 && !switch_at_detection) {
         // The relocation on the sonar fix: the departure point measured from the landmark where
@@ -207,16 +209,34 @@ Dive fly_dive(const Map& map, const io::plan::PlanFile& plan, std::uint64_t seed
       x = {x.x + flown.end_m * std::cos(flown.course_rad), x.y + flown.end_m * std::sin(flown.course_rad)};
     }
   };
-  fly(plan.legs, draw_start(map.start, rng), dive.legs, true);
+  fly(plan.legs, 0, draw_start(map.start, rng), dive.legs, true);
   // A timeout with a recovery (plan --recovery): from where the timeout finds the vehicle (in
   // the timeout region, so in the recovery's start polygon), the recovery's legs.
   const std::size_t last = dive.legs.size() - 1;
   if (!dive.ok() && dive.legs.back().outcome == Outcome::Timeout && !plan.legs[last].recovery.empty()) {
     const FlownLeg& t = dive.legs.back();
     dive.recovered_from = static_cast<int>(last);
-    fly(plan.legs[last].recovery,
-        {t.departure.x + t.end_m * std::cos(t.course_rad), t.departure.y + t.end_m * std::sin(t.course_rad)},
-        dive.recovery, false);
+    const io::plan::PlanLeg& timed_out = plan.legs[last];
+    Vec2 x{t.departure.x + t.end_m * std::cos(t.course_rad),
+           t.departure.y + t.end_m * std::sin(t.course_rad)};
+    // The turn onto the recovery's first heading ends anywhere within recovery_turn_m (drawn
+    // only when there is a turn, so that other dives draw what they always drew).
+    if (plan.parameters.recovery_turn_m > 0) {
+      const Vec2 turn = rng.in_disk(plan.parameters.recovery_turn_m);
+      x = {x.x + turn.x, x.y + turn.y};
+    }
+    fly(timed_out.recovery, 0, x, dive.recovery, false);
+    // A recovery to the departure landmark of a later leg: the plan resumes there.
+    if (dive.recovery.back().outcome == Outcome::Ok &&
+        timed_out.resumes_at < static_cast<int>(map.landmarks.size())) {
+      for (std::size_t j = last + 1; j < plan.legs.size() && dive.resumed_from < 0; ++j)
+        if (plan.legs[j].from == timed_out.resumes_at) dive.resumed_from = static_cast<int>(j);
+      if (dive.resumed_from < 0)  // the plan reader refuses such a plan
+        throw InternalError("a recovery resumes at " +
+                            map.landmarks[static_cast<std::size_t>(timed_out.resumes_at)].id +
+                            ", where no later leg starts");
+      fly(plan.legs, static_cast<std::size_t>(dive.resumed_from), {0, 0}, dive.resumed, false);
+    }
   }
   return dive;
 }
@@ -247,6 +267,7 @@ DiveReport simulate_dives(const Map& map, const io::plan::PlanFile& plan, const 
     ++r.ends[static_cast<std::size_t>(d.end())];
     for (const FlownLeg& l : d.legs) r.misses += l.goal_missed;
     for (const FlownLeg& l : d.recovery) r.misses += l.goal_missed;
+    for (const FlownLeg& l : d.resumed) r.misses += l.goal_missed;
     const bool keep = static_cast<long>(r.kept.size()) < o.kept_dives;
     if (!d.ok()) {
       ++r.failed;

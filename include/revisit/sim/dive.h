@@ -46,7 +46,8 @@ struct DiveOptions {
 /// How a dive ends (issue #28).
 enum class DiveEnd {
   Reached,           ///< every leg detected its goal: the target is reached
-  Recovered,         ///< a leg timed out, and its recovery (plan --recovery) reached the target
+  Recovered,         ///< a leg timed out, and its recovery (plan --recovery) reached the target, or
+                     ///< the landmark where the plan resumes and then the plan the target
   CertifiedAbort,    ///< a timeout, or a detection outside the goal's window (certainly not the goal)
   WrongAssociation,  ///< another landmark detected inside the window and taken for the goal
   OtherFailure,      ///< an obstacle entered, the departure landmark not seen, …
@@ -74,6 +75,10 @@ struct Dive {
   /// After a timeout on leg `recovered_from` (−1: none), the recovery's legs flown from there.
   std::vector<FlownLeg> recovery;
   int recovered_from = -1;
+  /// After a recovery that resumes the plan at leg `resumed_from` (0-based; −1: none), the
+  /// plan's legs flown from there, the first after its relocation.
+  std::vector<FlownLeg> resumed;
+  int resumed_from = -1;
   bool ok() const { return !legs.empty() && legs.back().outcome == Outcome::Ok; }
   /// The leg that failed (−1: none).
   int failed_leg() const { return ok() ? -1 : static_cast<int>(legs.size()) - 1; }

@@ -268,6 +268,9 @@ void check_leg_bounds(const Map& map, const io::plan::PlanLeg& l, const std::str
 
 /// The relocation flown to the departure point of leg `l` (after the first), in the helm's
 /// frame; `slow` is the slowest speed over the ground.
+/// How long after the crossing of the approach's line a leg starts in pHelmIvP at AppTick 4.
+constexpr double kHelmLatency_s = 0.3;
+
 MissionRelocation mission_relocation(const Map& map, const io::plan::PlanLeg& l, const std::string& w,
                                      const HelmProjection& frame, const MissionOptions& o, double slow) {
   const io::plan::Relocation& r = *l.relocation;
@@ -275,12 +278,14 @@ MissionRelocation mission_relocation(const Map& map, const io::plan::PlanLeg& l,
   if (!(r.clearance_m <= map.sensor.range_max_m))
     throw Error(w + ".clearance_m: " + num(r.clearance_m) + " m is more than the sonar's range " +
                 num(map.sensor.range_max_m) +
-                " m, so no departure disk has it (the capture radius would be " + num(r.clearance_m / 2) +
-                " m); give the plan.json that `revisit plan` wrote for this map");
+                " m, so no departure disk has it; give the plan.json that `revisit plan` wrote for this map");
   MissionRelocation rel;
   rel.point_local = r.point;
   rel.clearance_m = r.clearance_m;
-  rel.capture_radius_m = r.clearance_m / 2;
+  // The approach ends where the vehicle crosses the line through the point across the leg
+  // (capture_line), so the radius only bounds how early it may end along the leg: a tenth of the
+  // clearance, which leaves nine tenths for the navigator's error and the cross-track error.
+  rel.capture_radius_m = r.clearance_m / 10;
   rel.range_m = r.range_m;
   rel.bearing_deg = r.bearing_deg;
   rel.reference = r.reference;
@@ -289,6 +294,17 @@ MissionRelocation mission_relocation(const Map& map, const io::plan::PlanLeg& l,
   rel.lead_in_helm = {rel.point_helm.x - o.lead_in_m * u.x, rel.point_helm.y - o.lead_in_m * u.y};
   rel.pre_helm = {rel.point_helm.x - 3 * o.lead_in_m * u.x, rel.point_helm.y - 3 * o.lead_in_m * u.y};
   rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 5 * u.x, rel.point_helm.y + o.lead_in_m / 5 * u.y};
+  // The approach holds the leg's compass heading, so the true course drifts from the line by
+  // sin(compass bias) per metre, unseen by the helm: a short approach keeps that drift small
+  // (the heading settles within it: the track following before it holds about the same one).
+  rel.approach_helm = {rel.point_helm.x - o.lead_in_m / 3 * u.x, rel.point_helm.y - o.lead_in_m / 3 * u.y};
+  // The helm ends the approach at its first iteration after the crossing, and the leg starts
+  // at the next: at AppTick 4 with MOOS's comms, about 0.3 s later (measured in tests/moos:
+  // 0.34 m past the point at 1 m/s, at the median). Crossing that much before the point puts the
+  // leg's start about on it; a quarter of the clearance at most, so a helm without the latency
+  // still starts inside the disk.
+  const double early = std::min(kHelmLatency_s * o.speed_mps, r.clearance_m / 4);
+  rel.marker_helm = {rel.point_helm.x - early * u.x, rel.point_helm.y - early * u.y};
   // From wherever the goal was detected (within the sonar's range of it) out to 3 lead-ins
   // behind the point and past it, twice, three times over at the slowest speed: a relocation
   // that takes longer is lost, not slow.
@@ -311,6 +327,7 @@ Mission mission_fields(const Map& map, const io::plan::PlanFile& plan, const std
   m.name = map.name;
   m.plan_source = source;
   m.method = plan.method;
+  m.recovery_turn_m = plan.parameters.recovery_turn_m;
   m.speed_mps = o.speed_mps;
   m.speed_error = map.motion.speed_error;
   m.heading_error_deg = map.motion.heading_error_deg;
@@ -331,6 +348,98 @@ Mission mission_fields(const Map& map, const io::plan::PlanFile& plan, const std
 
 }  // namespace
 
+namespace {
+
+/// The speeds over the ground of a mission, in the current the plan is certified for:
+/// [v_min − c, v_max + c] at the commanded speed.
+struct GroundSpeeds {
+  double slow = 0, fast = 0;
+};
+
+/// Plan leg `l` (at `w`) as mission leg `number`. `start` is where it starts (its departure
+/// point, or for a first leg a point of its start), for the frame's north.
+MissionLeg mission_leg(const Map& map, const io::plan::PlanLeg& l, const std::string& w, int number,
+                       const HelmProjection& frame, const MissionOptions& o, const GroundSpeeds& v,
+                       double current, Mission& m) {
+  MissionLeg leg;
+  leg.number = number;
+  leg.from = io::plan::node_name(map, l.from);
+  leg.to = io::plan::node_name(map, l.to);
+  leg.heading_deg = l.heading_deg;
+  check_leg_bounds(map, l, w, current);
+  leg.distance_max_m = l.distance_m[1];
+  if (o.speed_mps == map.motion.speed_mps && l.duration_s[1] > 0) {
+    leg.duration_min_s = l.duration_s[0];
+    leg.duration_max_s = l.duration_s[1];
+  } else {
+    // Rounded outward, as the planner does: still bounds.
+    leg.duration_min_s = std::floor(l.distance_m[0] / v.fast * 1e3) / 1e3;
+    leg.duration_max_s = std::ceil(l.distance_m[1] / v.slow * 1e3) / 1e3;
+  }
+  if (l.relocation) leg.duration_max_s += m.turn_s;
+  if (!(leg.duration_max_s > 0))
+    throw Error(w +
+                ".distance_m: no positive longest distance, so the leg has no timeout; give a "
+                "plan.json written by `revisit plan`");
+  Vec2 start = l.departure.empty() ? map.start.shape.front() : l.departure.front().outer.front();
+  if (l.relocation) {
+    leg.relocation = mission_relocation(map, l, w, frame, o, v.slow);
+    start = l.relocation->point;
+  }
+  m.frame_north_error_deg =
+      std::max(m.frame_north_error_deg,
+               std::fabs(angle_diff(frame.true_heading(start, l.heading_deg), l.heading_deg)));
+  return leg;
+}
+
+/// Why the recovery of plan leg `i` (0-based) is not flown, or nothing when it is.
+std::string recovery_not_flown(const Mission& m, std::size_t i) {
+  if (i == 0)
+    return "leg 1: its timeout counts from depth, after a dive whose length the plan does not bound, so "
+           "the vehicle may be beyond the timeout region the recovery starts from";
+  if (m.method == 2)
+    return "leg " + std::to_string(i + 1) + ": method 2's turn on the spot is in its timeout";
+  if (m.recovery_turn_m <= 0)
+    return "leg " + std::to_string(i + 1) +
+           ": the plan allows no turn onto the recovery (plan --recovery-turn-m is 0)";
+  return {};
+}
+
+/// The recoveries of the plan's legs as mission legs after the plan's: each one's first leg
+/// follows its leg's timeout (after the turn), its last ends at the target or relocates to the
+/// plan's leg it resumes.
+void add_recoveries(const Map& map, const io::plan::PlanFile& plan, const std::string& where,
+                    const HelmProjection& frame, const MissionOptions& o, const GroundSpeeds& v, Mission& m) {
+  for (std::size_t i = 0; i < plan.legs.size(); ++i) {
+    const io::plan::PlanLeg& l = plan.legs[i];
+    if (l.recovery.empty()) continue;
+    if (const std::string why = recovery_not_flown(m, i); !why.empty()) {
+      m.recoveries_not_flown.push_back(why);
+      continue;
+    }
+    int resumes = 0;  // the plan's leg it resumes (1-based), 0: the target
+    for (std::size_t j = i + 1; j < plan.legs.size() && l.resumes_at < static_cast<int>(map.landmarks.size());
+         ++j)
+      if (plan.legs[j].from == l.resumes_at && resumes == 0) resumes = static_cast<int>(j) + 1;
+    m.legs[i].after_timeout = static_cast<int>(m.legs.size()) + 1;
+    for (std::size_t r = 0; r < l.recovery.size(); ++r) {
+      const std::string w = where + "[" + std::to_string(i) + "].recovery.legs[" + std::to_string(r) + "]";
+      if (r > 0 && !l.recovery[r].relocation)
+        throw Error(w +
+                    ".departure_point: missing: a recovery's leg after its first needs the point the "
+                    "vehicle relocates to; plan again with this revisit (`revisit plan --recovery`)");
+      MissionLeg leg = mission_leg(map, l.recovery[r], w, static_cast<int>(m.legs.size()) + 1, frame, o, v,
+                                   plan.parameters.current_mps, m);
+      leg.recovery_of = static_cast<int>(i) + 1;
+      if (r == 0) leg.turn_time_s = std::floor(m.recovery_turn_m / v.fast * 1e3) / 1e3;
+      leg.after_detection = r + 1 < l.recovery.size() ? leg.number + 1 : resumes;
+      m.legs.push_back(std::move(leg));
+    }
+  }
+}
+
+}  // namespace
+
 Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::string& source,
                      const MissionOptions& o) {
   if (!plan.found || plan.legs.empty())
@@ -341,54 +450,29 @@ Mission make_mission(const Map& map, const io::plan::PlanFile& plan, const std::
   Mission m = mission_fields(map, plan, source, o, frame);
   // Over the ground, in the current the plan is certified for: [v_min − c, v_max + c].
   const double current = plan.parameters.current_mps;
-  const double slow = o.speed_mps * (1 - map.motion.speed_error) - current,
-               fast = o.speed_mps * (1 + map.motion.speed_error) + current;
-  if (!(slow > 0))
+  const GroundSpeeds v{o.speed_mps * (1 - map.motion.speed_error) - current,
+                       o.speed_mps * (1 + map.motion.speed_error) + current};
+  if (!(v.slow > 0))
     throw Error(Parameter{"speed_mps"}, "must keep the slowest speed through the water, " +
                                             num(o.speed_mps * (1 - map.motion.speed_error)) +
                                             " m/s, above the plan's current of " + num(current) +
                                             " m/s, or the vehicle may never make way");
-  std::vector<double> headings;
+  const std::string where = files::printable(source, source.size()) + ": legs";
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
     const io::plan::PlanLeg& l = plan.legs[i];
-    const std::string w = files::printable(source, source.size()) + ": legs[" + std::to_string(i) + "]";
-    MissionLeg leg;
-    leg.number = static_cast<int>(i) + 1;
-    leg.from = io::plan::node_name(map, l.from);
-    leg.to = io::plan::node_name(map, l.to);
-    leg.heading_deg = l.heading_deg;
-    headings.push_back(l.heading_deg);
-    check_leg_bounds(map, l, w, current);
-    leg.distance_max_m = l.distance_m[1];
-    if (o.speed_mps == map.motion.speed_mps && l.duration_s[1] > 0) {
-      leg.duration_min_s = l.duration_s[0];
-      leg.duration_max_s = l.duration_s[1];
-    } else {
-      // Rounded outward, as the planner does: still bounds.
-      leg.duration_min_s = std::floor(l.distance_m[0] / fast * 1e3) / 1e3;
-      leg.duration_max_s = std::ceil(l.distance_m[1] / slow * 1e3) / 1e3;
-    }
-    if (i > 0) leg.duration_max_s += m.turn_s;
-    if (!(leg.duration_max_s > 0))
+    const std::string w = where + "[" + std::to_string(i) + "]";
+    if (i > 0 && !l.relocation)
       throw Error(w +
-                  ".distance_m: no positive longest distance, so the leg has no timeout; give a "
-                  "plan.json written by `revisit plan`");
-    // Where the leg starts: the start point for the first leg, the departure point for the others.
-    Vec2 start = map.start.shape.front();
-    if (i > 0) {
-      if (!l.relocation)
-        throw Error(w +
-                    ".departure_point: missing: a leg after the first needs the point the vehicle "
-                    "relocates to (with clearance_m and from_landmark); plan again with this revisit "
-                    "(`revisit plan`), which writes them");
-      leg.relocation = mission_relocation(map, l, w, frame, o, slow);
-      start = l.relocation->point;
-    }
-    m.frame_north_error_deg =
-        std::max(m.frame_north_error_deg,
-                 std::fabs(angle_diff(frame.true_heading(start, l.heading_deg), l.heading_deg)));
-    m.legs.push_back(std::move(leg));
+                  ".departure_point: missing: a leg after the first needs the point the vehicle "
+                  "relocates to (with clearance_m and from_landmark); plan again with this revisit "
+                  "(`revisit plan`), which writes them");
+    m.legs.push_back(mission_leg(map, l, w, static_cast<int>(i) + 1, frame, o, v, current, m));
+    m.legs.back().after_detection = i + 1 < plan.legs.size() ? static_cast<int>(i) + 2 : 0;
   }
+  m.plan_legs = static_cast<int>(m.legs.size());
+  add_recoveries(map, plan, where, frame, o, v, m);
+  std::vector<double> headings;
+  for (const MissionLeg& leg : m.legs) headings.push_back(leg.heading_deg);
   m.course_step_deg = course_step(headings);
   for (MissionLeg& leg : m.legs) {
     leg.helm_heading_deg = wrap360(std::round(leg.heading_deg / m.course_step_deg) * m.course_step_deg);
@@ -411,11 +495,13 @@ namespace {
 /// The .bhv's head: what the phases are, what the vehicle must post, the legs; the variables'
 /// initial values.
 std::string behaviour_header(const Mission& m) {
-  const int n = static_cast<int>(m.legs.size());
+  const int n = m.plan_legs;
+  const std::size_t recovery_legs = m.legs.size() - static_cast<std::size_t>(n);
   std::string s;
   s += "//---------------------------------------------------------------------------------------\n";
-  s += "// revisit mission \"" + comment(m.name) + "\": " + std::to_string(n) + " legs, from " +
-       comment(m.plan_source) + "\n";
+  s += "// revisit mission \"" + comment(m.name) + "\": " + std::to_string(n) + " legs" +
+       (recovery_legs > 0 ? " and " + std::to_string(recovery_legs) + " recovery legs" : std::string()) +
+       ", from " + comment(m.plan_source) + "\n";
   s += "// Written by `revisit export --format moos-ivp` for pHelmIvP; mission.md beside it is the\n";
   s += "// operator's contract (helm domain, what the detector and the navigator post, the error\n";
   s += "// budget). Do not edit: each heading, point and timeout is what the plan was certified for.\n";
@@ -427,14 +513,18 @@ std::string behaviour_header(const Mission& m) {
   s += "//              longest time to detection, counted from the leg's start at depth\n";
   s += "//   relocate   after leg k-1's goal is detected, on the navigator's fix from that landmark:\n";
   s += "//              along leg k's line over its departure point (the landmark in the sonar), then\n";
-  s += "//              out and back along the line to the lead-in point\n";
-  s += "//   approach   leg k's constant heading from the lead-in point to its departure point (the\n";
+  s += "//              out and back along the line to the approach point, a third of a lead-in behind\n";
+  s += "//   approach   leg k's constant heading from the approach point to its departure point (the\n";
   s += "//              heading settles before the leg; no steering on a late fix)\n";
+  s += "//   turn       after leg k's timeout, when it has a recovery: onto the recovery's first\n";
+  s += "//              heading, for the time the plan allows the turn (its legs are numbered on\n";
+  s += "//              from the plan's, and flown like them)\n";
   s += "//   arrived    the target is detected: stop and surface\n";
   s += "// The detector MUST post SONAR_DETECTION = \"range=R,bearing=B\" (a string) each time a\n";
   s += "// landmark or obstacle enters its beam; the mission writes SONAR_DETECTION = none when a\n";
   s += "// leg starts, and the first detection on leg k ends it (the plan guarantees it is leg k's\n";
-  s += "// goal: no identification is needed).\n";
+  s += "// goal: no identification is needed) once leg k's window is open (REVISIT_WINDOW = k, at its\n";
+  s += "// earliest time to detection); one before is certainly not the goal, and aborts.\n";
   s += "// REVISIT_ABORT (a string) is none until a time limit expires; then it names it, every\n";
   s += "// mission behaviour stops for good (a late detection does not resume the dive) and the\n";
   s += "// vehicle stops and surfaces. To fly again, restart pHelmIvP: it re-initializes these.\n";
@@ -464,7 +554,8 @@ std::string behaviour_header(const Mission& m) {
   s += "initialize REVISIT_PHASE = dive\n";
   s += "initialize REVISIT_LEG = 1\n";
   s += "initialize REVISIT_ABORT = none\n";
-  s += "initialize SONAR_DETECTION = none\n\n";
+  s += "initialize SONAR_DETECTION = none\n";
+  s += "initialize REVISIT_WINDOW = 0\n\n";
 
   return s;
 }
@@ -517,7 +608,7 @@ std::string dive_behaviours(const Mission& m) {
 }
 
 /// The relocation to leg `l` (after the first): along its line over the departure point and
-/// back to the lead-in point, then the approach on the leg's heading.
+/// back to the approach point, then the approach on the leg's heading.
 std::string relocation_behaviours(const Mission& m, const MissionLeg& l, const MissionRelocation& r) {
   const int k = l.number;
   const std::string ks = std::to_string(k);
@@ -532,17 +623,17 @@ std::string relocation_behaviours(const Mission& m, const MissionLeg& l, const M
   // track following has converged on the line when it reaches the lead-in point), along the line (track
   // following, `lead`) over the departure point to a fifth of a lead-in past it, with the
   // departure landmark in the sonar ahead, so that the navigator's last fix before the vehicle
-  // turns away is taken there; then out and back along the line to the lead-in point, crossed
-  // on the line across the leg (capture_line). Dead reckoning from that last fix brings the
-  // vehicle back with an error that grows with the distance from it, not with the way flown.
-  // Then the approach (phase approach): the leg's own constant heading for the last lead-in
-  // metres, so that the heading has settled when the leg starts and a late position fix no
+  // turns away is taken there; then out and back along the line, track following on the
+  // navigator's fixes, to the approach point a third of a lead-in behind the departure point,
+  // crossed on the line across the leg (capture_line).
+  // Then the approach (phase approach): the leg's own constant heading for the last third of a
+  // lead-in, so that the heading has settled when the leg starts and a late position fix no
   // longer makes the vehicle steer on the way in; a weightless marker at the departure point
   // ends it when the vehicle crosses the line through the point across the leg.
   s += block("BHV_Waypoint",
              with(phase("relocate" + ks + "_waypoint", "relocate", k),
                   {{"points", point(r.pre_helm) + ":" + point(r.lead_in_helm) + ":" + point(r.beyond_helm) +
-                                  ":" + point(r.pre_helm) + ":" + point(r.lead_in_helm)},
+                                  ":" + point(r.pre_helm) + ":" + point(r.approach_helm)},
                    {"speed", speed},
                    {"lead", num(m.lead_in_m / 5)},
                    {"capture_radius", num(m.lead_in_m / 10)},
@@ -563,7 +654,7 @@ std::string relocation_behaviours(const Mission& m, const MissionLeg& l, const M
   s += block("BHV_ConstantDepth", with(depth_c, {{"depth", depth}, {"duration", "no-time-limit"}}));
   Params marker = phase("approach" + ks + "_marker", "approach", k);
   marker[1].second = "0";  // pwt 0: it only watches for the crossing
-  s += block("BHV_Waypoint", with(marker, {{"points", point(r.point_helm)},
+  s += block("BHV_Waypoint", with(marker, {{"points", point(r.marker_helm)},
                                            {"speed", speed},
                                            {"capture_radius", num(r.capture_radius_m)},
                                            {"slip_radius", num(r.capture_radius_m)},
@@ -580,36 +671,99 @@ std::string relocation_behaviours(const Mission& m, const MissionLeg& l, const M
   return s;
 }
 
-/// Leg `l` itself: constant heading (its timeout), speed and depth, until the first detection.
+/// What follows leg `l`'s end: its goal's detection (to the next leg's relocation, or arrived)
+/// or its timeout (an abort, or the turn onto its recovery).
+Params after_detection(const MissionLeg& l) {
+  if (l.after_detection == 0) return {{"runflag", "REVISIT_PHASE = arrived"}};
+  return {{"runflag", "REVISIT_LEG = " + std::to_string(l.after_detection)},
+          {"runflag", "REVISIT_PHASE = relocate"}};
+}
+Params after_timeout(const MissionLeg& l) {
+  if (l.after_timeout == 0)
+    return {{"endflag", "REVISIT_ABORT = leg" + std::to_string(l.number) + "_timeout"}};
+  return {{"endflag", "REVISIT_LEG = " + std::to_string(l.after_timeout)},
+          {"endflag", "REVISIT_PHASE = turn"}};
+}
+
+/// Leg `l`'s detection window: a detection before its earliest time is certainly not its goal.
+/// The window opens (REVISIT_WINDOW = k) at the helm's first iteration after duration_min_s,
+/// never before, so a detection is taken for the goal only when it may be the goal. Leg 1's
+/// counts from the dive's start (the vehicle moves from there, at most at the fastest speed).
+std::string window_behaviours(const MissionLeg& l) {
+  const int k = l.number;
+  const std::string ks = std::to_string(k);
+  const std::string in = k == 1 ? "" : "leg";
+  std::string s;
+  Params window = phase("leg" + ks + "_window", in, k);
+  Params early = phase("leg" + ks + "_early", in, k);
+  if (k == 1) {
+    window.push_back({"condition", "REVISIT_PHASE != arrived"});
+    early.push_back({"condition", "REVISIT_PHASE != arrived"});
+  }
+  s += block("BHV_Timer", with(window, {{"duration", num(l.duration_min_s)},
+                                        {"duration_idle_decay", "false"},
+                                        {"endflag", "REVISIT_WINDOW = " + ks}}));
+  s += block("BHV_Timer", with(early, {{"condition", "SONAR_DETECTION != none"},
+                                       {"condition", "REVISIT_WINDOW != " + ks},
+                                       {"duration", "no-time-limit"},
+                                       {"runflag", "REVISIT_ABORT = leg" + ks + "_early_detection"}}));
+  return s;
+}
+
+/// Leg `l` itself: constant heading (its timeout), speed and depth, until the first detection
+/// inside its window.
 std::string leg_behaviours(const Mission& m, const MissionLeg& l) {
-  const int n = static_cast<int>(m.legs.size());
   const int k = l.number;
   const std::string ks = std::to_string(k);
   const std::string speed = num(m.speed_mps);
   std::string s;
-  s += "//----- leg " + ks + ": " + comment(l.from) + " -> " + comment(l.to) + "\n";
-  s += block("BHV_ConstantHeading", with(phase("leg" + ks + "_heading", "leg", k),
-                                         {{"heading", num(l.helm_heading_deg)},
-                                          {"peakwidth", "0"},
-                                          {"basewidth", "180"},
-                                          {"duration", num(l.duration_max_s)},
-                                          {"duration_idle_decay", "false"},
-                                          {"endflag", "REVISIT_ABORT = leg" + ks + "_timeout"}}));
+  s += "//----- leg " + ks + ": " + comment(l.from) + " -> " + comment(l.to) +
+       (l.recovery_of > 0 ? " (recovery of leg " + std::to_string(l.recovery_of) + ")" : std::string()) +
+       "\n";
+  s += block("BHV_ConstantHeading",
+             with(with(phase("leg" + ks + "_heading", "leg", k), {{"heading", num(l.helm_heading_deg)},
+                                                                  {"peakwidth", "0"},
+                                                                  {"basewidth", "180"},
+                                                                  {"duration", num(l.duration_max_s)},
+                                                                  {"duration_idle_decay", "false"}}),
+                  after_timeout(l)));
   s += block("BHV_ConstantSpeed",
              with(phase("leg" + ks + "_speed", "leg", k), {{"speed", speed}, {"duration", "no-time-limit"}}));
   s += hold_depth(m, "leg" + ks + "_depth", "leg", k);
-  // The first detection on the leg is its goal. Leg 1's may come during the dive.
+  const bool windowed = l.duration_min_s > 0;
+  if (windowed) s += window_behaviours(l);
+  // The first detection on the leg (in its window) is its goal. Leg 1's may come during the dive.
   Params detected = phase("leg" + ks + "_detected", k == 1 ? "" : "leg", k);
   if (k == 1) detected.push_back({"condition", "REVISIT_PHASE != arrived"});
   detected.push_back({"condition", "SONAR_DETECTION != none"});
+  if (windowed) detected.push_back({"condition", "REVISIT_WINDOW = " + ks});
   detected.push_back({"duration", "no-time-limit"});
-  if (k < n) {
-    detected.push_back({"runflag", "REVISIT_LEG = " + std::to_string(k + 1)});
-    detected.push_back({"runflag", "REVISIT_PHASE = relocate"});
-  } else {
-    detected.push_back({"runflag", "REVISIT_PHASE = arrived"});
-  }
-  s += block("BHV_Timer", detected);
+  s += block("BHV_Timer", with(detected, after_detection(l)));
+  return s;
+}
+
+/// The turn onto a recovery's first leg `l`, after its leg's timeout: its heading, for
+/// turn_time_s (the plan's recovery_turn_m at the fastest speed), with what the sonar saw
+/// meanwhile forgotten; then the leg.
+std::string turn_behaviours(const Mission& m, const MissionLeg& l) {
+  const int k = l.number;
+  const std::string ks = std::to_string(k);
+  std::string s;
+  s += "//----- turn onto leg " + ks + " (the recovery of leg " + std::to_string(l.recovery_of) +
+       ", after its timeout): " + num(l.turn_time_s) + " s\n";
+  s += block("BHV_ConstantHeading",
+             with(phase("turn" + ks + "_heading", "turn", k), {{"heading", num(l.helm_heading_deg)},
+                                                               {"peakwidth", "0"},
+                                                               {"basewidth", "180"},
+                                                               {"duration", "no-time-limit"}}));
+  s += block("BHV_ConstantSpeed", with(phase("turn" + ks + "_speed", "turn", k),
+                                       {{"speed", num(m.speed_mps)}, {"duration", "no-time-limit"}}));
+  s += hold_depth(m, "turn" + ks + "_depth", "turn", k);
+  s +=
+      block("BHV_Timer", with(phase("turn" + ks + "_time", "turn", k), {{"duration", num(l.turn_time_s)},
+                                                                        {"duration_idle_decay", "false"},
+                                                                        {"endflag", "SONAR_DETECTION = none"},
+                                                                        {"endflag", "REVISIT_PHASE = leg"}}));
   return s;
 }
 
@@ -636,6 +790,7 @@ std::string moos_behaviour_file(const Mission& m) {
   std::string s = behaviour_header(m) + dive_behaviours(m);
   for (const MissionLeg& l : m.legs) {
     if (const auto& r = l.relocation) s += relocation_behaviours(m, l, *r);
+    if (l.recovery_of > 0 && !l.relocation) s += turn_behaviours(m, l);
     s += leg_behaviours(m, l);
   }
   return s + surface_behaviours();
@@ -693,6 +848,39 @@ std::string posts_section() {
   return s;
 }
 
+/// mission.md: which legs' timeouts are followed by a recovery, and which recoveries of the plan
+/// are not flown, and why.
+std::string recoveries_section(const Mission& m) {
+  std::vector<const MissionLeg*> firsts;
+  for (const MissionLeg& l : m.legs)
+    if (l.recovery_of > 0 && !l.relocation) firsts.push_back(&l);
+  if (firsts.empty() && m.recoveries_not_flown.empty()) return {};
+  std::string s = "\n## Recoveries\n\n";
+  if (!firsts.empty())
+    s += "A leg's timeout with a recovery is not an abort: the vehicle turns onto the recovery's first "
+         "heading for\nthe time the plan allows the turn (REVISIT_PHASE = turn; its detections are "
+         "forgotten), then flies the\nrecovery's legs like the plan's, certified from anywhere in the leg's "
+         "timeout region grown by the\nturn (plan.json `recovery`, `recovery_turn_m` " +
+         num(m.recovery_turn_m) + " m). The vehicle must end any turn up to 180° within it.\n\n";
+  for (const MissionLeg* f : firsts) {
+    int last = f->number;
+    while (static_cast<std::size_t>(last) < m.legs.size() &&
+           m.legs[static_cast<std::size_t>(last)].recovery_of == f->recovery_of &&
+           m.legs[static_cast<std::size_t>(last)].relocation)
+      ++last;
+    const MissionLeg& end = m.legs[static_cast<std::size_t>(last) - 1];
+    s += "- leg " + std::to_string(f->recovery_of) + "'s timeout: turn for " + num(f->turn_time_s) +
+         " s, then legs " + std::to_string(f->number) + "–" + std::to_string(last) + " to " + md(end.to) +
+         (end.after_detection == 0 ? " (the target)"
+                                   : ", where the plan resumes with the relocation to leg " +
+                                         std::to_string(end.after_detection)) +
+         ".\n";
+  }
+  for (const std::string& why : m.recoveries_not_flown)
+    s += "- Not flown (the leg's timeout aborts): " + md(why) + ".\n";
+  return s;
+}
+
 /// mission.md: the current the plan is certified for, what α covers, the legs.
 std::string water_and_legs_section(const Mission& m) {
   std::string s;
@@ -715,9 +903,13 @@ std::string water_and_legs_section(const Mission& m) {
   if (m.frame_north_error_deg > 0)
     s += " plus " + fixed(m.frame_north_error_deg, 4) +
          "°, the largest angle between the plan frame's north and true north at a leg's start";
-  s += ". A relocation must end within `clearance_m` of the departure point: the capture radius is half "
-       "of it;\nthe other half is for the navigation error, which is about range_m·sin(compass error) from "
-       "the fix.\n\n";
+  s += ". A relocation must end within `clearance_m` of the departure point: the approach ends where the "
+       "vehicle\ncrosses the line across the leg " +
+       num(kHelmLatency_s) +
+       " s before the point at the commanded speed (at most a quarter of the clearance:\nthe helm's latency "
+       "at AppTick 4, so that the leg starts about on the point), or within the capture radius,\na tenth of "
+       "the clearance; the rest is for the navigation error, which is about range_m·sin(compass error)\nfrom "
+       "the fix, and the cross-track error.\n\n";
 
   s += "| leg | from | to | heading (° true) | timeout (s) | time to detection (s) | departure point (helm "
        "x, y) "
@@ -731,16 +923,22 @@ std::string water_and_legs_section(const Mission& m) {
       s += fixed(r->point_helm.x, 3) + ", " + fixed(r->point_helm.y, 3) + " | " + num(r->clearance_m) +
            " | " + fixed(r->range_m, 3) + " m at " + fixed(r->bearing_deg, 3) + "° (" + r->reference +
            ") |\n";
+    else if (l.recovery_of > 0)
+      s += "where leg " + std::to_string(l.recovery_of) + " timed out, after the turn | | |\n";
     else
       s += "the start point | | |\n";
   }
-
-  return s;
+  s += "\nThe time to detection is the leg's window: a detection before its earliest time is certainly not "
+       "the goal\n(`legK_early_detection`). The window opens at the helm's first iteration after that time, "
+       "never before;\nleg 1's counts from the dive's start, the others' from the leg's start. A goal that "
+       "enters the beam\nbefore its leg starts (during the approach) is not counted: the leg then times "
+       "out.\n";
+  return s + recoveries_section(m);
 }
 
 /// mission.md: aborts, restart, arrival.
 std::string aborts_section(const Mission& m) {
-  const int n = static_cast<int>(m.legs.size());
+  const int n = m.plan_legs;
   std::string s;
   s += "\n## Aborts (REVISIT_ABORT)\n\nAn abort is latched: every mission behaviour requires "
        "`REVISIT_ABORT = none`, so nothing posted later\n(a late detection included) resumes the dive. The "
@@ -753,17 +951,23 @@ std::string aborts_section(const Mission& m) {
        (m.current_mps > 0 ? "a current above " + num(m.current_mps) + " m/s" : std::string("a current")) +
        ", a missed detection, a landmark\n  not where the chart says, a relocation outside its "
        "clearance). The vehicle no longer knows where it is.\n";
+  s += "- `legK_early_detection`: something was detected on leg K before its earliest time to detection, "
+       "so it is\n  certainly not leg K's goal; the vehicle does not relocate on it. An assumption of the "
+       "plan "
+       "failed (as\n  above), or the detector reported something that is not on the chart.\n";
   s += "- `relocateK_timeout`: the relocation to leg K's departure point took longer than its limit (the "
-       "fix was lost\n  or the vehicle could not get within the capture radius).\n\n";
+       "fix was lost\n  or the vehicle never crossed the departure point's line across the leg).\n\n";
   s += "After any abort: take a GPS fix and recover the vehicle or bring it back to the start point; report "
        "which\nlimit expired.\n\n";
   s += "## Restart\n\nRestart **pHelmIvP** (with the vehicle at the start point, at the surface): its "
-       "`initialize` lines\nreset REVISIT_PHASE = dive, REVISIT_LEG = 1, REVISIT_ABORT = none and "
-       "SONAR_DETECTION "
-       "= none, and\nevery behaviour comes back. Do not set the variables by hand: completed behaviours are "
+       "`initialize` lines\nreset REVISIT_PHASE = dive, REVISIT_LEG = 1, REVISIT_ABORT = none, "
+       "SONAR_DETECTION = none\nand REVISIT_WINDOW = 0, and every behaviour comes back. Do not set the "
+       "variables by hand: completed behaviours are "
        "deleted by the\nhelm, so a restarted phase would run without its heading or its timeout.\n\n";
   s += "## Arrival\n\nThe first detection on leg " + std::to_string(n) + " is the target (" +
-       md(m.legs.back().to) + "): REVISIT_PHASE = arrived, the vehicle stops and surfaces.\n";
+       md(m.legs[static_cast<std::size_t>(n) - 1].to) +
+       ") (as is the last detection of a recovery that ends there): REVISIT_PHASE = arrived, the vehicle "
+       "stops and\nsurfaces.\n";
   return s;
 }
 

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -69,7 +71,7 @@ const Schema kPlanFields = {
     {"cost_m", Kind::NumberOrNull, false, 0},
     {"edges", Kind::Object},
 };
-const Schema kMapFields = {{"name", Kind::Text}, {"file", Kind::Text}};
+const Schema kMapFields = {{"name", Kind::Text}, {"file", Kind::Text}, {"fingerprint", Kind::Text}};
 const Schema kEdgeFields = {{"candidate", Kind::Whole, false, 0, kMaxInt},
                             {"evaluated", Kind::Whole, false, 0, kMaxInt}};
 const Schema kParameterFields = {
@@ -83,6 +85,7 @@ const Schema kParameterFields = {
     {"sensor", Kind::Object},
     {"motion", Kind::Object},
     {"miss_robust", Kind::Boolean},
+    {"recovery_turn_m", Kind::Number},
 };
 const Schema kSensorFields = {
     {"range_min_m", Kind::Number}, {"range_max_m", Kind::Number}, {"half_aperture_deg", Kind::Number}};
@@ -308,6 +311,45 @@ struct Reader {
   }
 };
 
+}  // namespace
+
+std::string map_fingerprint(const Map& map) {
+  // FNV-1a, 64 bits, over the places' exact doubles (their bits) and the ids: a change of any
+  // coordinate, radius or id changes it (a check that the map is the one planned on, not a
+  // secret: nothing here resists a forger).
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto bytes = [&h](const void* data, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= static_cast<const unsigned char*>(data)[i];
+      h *= 0x100000001b3ULL;
+    }
+  };
+  const auto number = [&](double v) { bytes(&v, sizeof v); };
+  const auto text = [&](const std::string& t) {
+    number(static_cast<double>(t.size()));
+    bytes(t.data(), t.size());
+  };
+  const auto points = [&](const std::vector<Vec2>& v) {
+    number(static_cast<double>(v.size()));
+    for (const Vec2& p : v) number(p.x), number(p.y);
+  };
+  number(map.origin ? 1 : 0);
+  if (map.origin) number(map.origin->lat_deg), number(map.origin->lon_deg);
+  points(map.start.shape);
+  number(map.start.radius_m);
+  for (const std::vector<Landmark>* list : {&map.landmarks, &map.targets}) {
+    number(static_cast<double>(list->size()));
+    for (const Landmark& l : *list) text(l.id), points(l.shape), number(l.position_error_m);
+  }
+  number(static_cast<double>(map.obstacles.size()));
+  for (const Obstacle& o : map.obstacles) text(o.id), points(o.polygon);
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+namespace {
+
 int index_of(const Map& map, const std::string& id) {
   for (std::size_t i = 0; i < map.landmarks.size(); ++i)
     if (map.landmarks[i].id == id) return static_cast<int>(i);
@@ -445,7 +487,8 @@ std::vector<PlanLeg> parse_legs(const Reader& r, const json& legs, const std::st
                                 const std::vector<int>& tour, const PlanParameters& parameters, int depth);
 
 /// leg.recovery and leg.resumes_at (or leg.no_recovery): the certified legs from the leg's
-/// timeout region to the target where the plan resumes.
+/// timeout region to the target, or to the departure landmark of a later leg where the plan
+/// resumes.
 void read_recovery(const Reader& r, const json& l, const std::string& w, const Map& map,
                    const PlanParameters& parameters, int depth, PlanLeg& leg) {
   if (l.contains("no_recovery")) leg.no_recovery = l.at("no_recovery").get<std::string>();
@@ -456,9 +499,9 @@ void read_recovery(const Reader& r, const json& l, const std::string& w, const M
   const json& rec = r.check(l.at("recovery"), rw, kRecoveryFields);
   const std::string at = rec.at("resumes_at").get<std::string>();
   leg.resumes_at = index_of(map, at);
-  if (leg.resumes_at < static_cast<int>(map.landmarks.size()))
-    r.fail(rw + ".resumes_at", "\"" + at + "\" is not a target of map " + map.source,
-           kRewrite + " for this map");
+  if (leg.resumes_at == -2)
+    r.fail(rw + ".resumes_at", "unknown landmark id \"" + at + "\" in map " + map.source, kSameMap);
+  // A landmark (not the target) must be where a later leg starts: parse_legs checks that.
   if (rec.at("legs").empty()) r.fail(rw + ".legs", "is empty (a recovery has legs)", kRewrite);
   PlanParameters none = parameters;
   none.miss_robust = false;  // a recovery is certified; its own misses are not planned for
@@ -494,6 +537,15 @@ std::vector<PlanLeg> parse_legs(const Reader& r, const json& legs, const std::st
              "give a plan.json written by `revisit plan --miss-robust`");
     out.push_back(std::move(leg));
   }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const int at = out[i].resumes_at;
+    if (at < 0 || at >= static_cast<int>(map.landmarks.size())) continue;  // none, or a target
+    bool later = false;
+    for (std::size_t j = i + 1; j < out.size(); ++j) later = later || out[j].from == at;
+    if (!later)
+      r.fail(prefix + "[" + std::to_string(i) + "].recovery.resumes_at",
+             "\"" + node_name(map, at) + "\" is neither the target nor where a later leg starts", kRewrite);
+  }
   return out;
 }
 
@@ -528,6 +580,14 @@ void read_parameters(const Reader& r, const json& p, const Map& map, PlanParamet
   if (p.contains("memory_mb")) q.memory_mb = p.at("memory_mb").get<long long>();
   if (p.contains("full_graph")) q.full_graph = p.at("full_graph").get<bool>();
   if (p.contains("miss_robust")) q.miss_robust = p.at("miss_robust").get<bool>();
+  if (p.contains("recovery_turn_m")) {
+    q.recovery_turn_m = p.at("recovery_turn_m").get<double>();
+    if (!(q.recovery_turn_m >= 0 && q.recovery_turn_m <= kMaxRecoveryTurn_m))
+      r.fail("parameters.recovery_turn_m",
+             "must be a distance from 0 to " + std::to_string(kMaxRecoveryTurn_m) + " m (got " +
+                 std::to_string(q.recovery_turn_m) + ")",
+             kRewrite);
+  }
   if (p.contains("sensor")) r.check(p.at("sensor"), "parameters.sensor", kSensorFields);
   if (!p.contains("motion")) return;
   const json& motion = r.check(p.at("motion"), "parameters.motion", kMotionFields);
@@ -541,8 +601,19 @@ void read_parameters(const Reader& r, const json& p, const Map& map, PlanParamet
   }
 }
 
-/// The plan must be for this map: the same name (if written) and the same sensor and motion.
+/// The plan must be for this map: the same name (if written), the same places (the fingerprint,
+/// if written) and the same sensor and motion.
 void check_same_map(const Reader& r, const json& j, const Map& map) {
+  if (j.contains("map") && j.at("map").contains("fingerprint")) {
+    const std::string written = j.at("map").at("fingerprint").get<std::string>();
+    if (written != map_fingerprint(map))
+      r.fail("map.fingerprint",
+             "the plan was made for a map whose start, landmarks, targets, obstacles or origin differ from "
+             "those of " +
+                 map.source + " (fingerprint " + files::printable(written) + ", this map's " +
+                 map_fingerprint(map) + ")",
+             kSameMap);
+  }
   if (j.contains("map") && j.at("map").contains("name")) {
     const std::string name = j.at("map").at("name").get<std::string>();
     if (name != map.name)
@@ -724,7 +795,7 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
   j["status"] = plan.found ? "found" : "no_plan";
   if (!plan.found) j["reason"] = plan.reason;
   j["method"] = plan.method;
-  j["map"] = {{"name", map.name}, {"file", plan.map_file}};
+  j["map"] = {{"name", map.name}, {"file", plan.map_file}, {"fingerprint", map_fingerprint(map)}};
   json motion = {{"heading_error_deg", map.motion.heading_error_deg},
                  {"speed_mps", map.motion.speed_mps},
                  {"speed_error", map.motion.speed_error}};
@@ -745,6 +816,7 @@ std::string plan_json(const PlanFile& plan, const Map& map) {
                        {"half_aperture_deg", map.sensor.half_aperture_deg}}},
                      {"motion", motion}};
   if (p.miss_robust) j["parameters"]["miss_robust"] = true;  // omitted otherwise, as plans always were
+  if (p.recovery_turn_m > 0) j["parameters"]["recovery_turn_m"] = p.recovery_turn_m;  // likewise
   json legs = json::array();
   for (const PlanLeg& leg : plan.legs) legs.push_back(leg_json(leg, map));
   if (plan.found) {

@@ -194,8 +194,8 @@ def plan(map: Map, method: int = 1, heading_cell_deg: float = 2.5, threads: int 
          progress: Optional[Callable[[Progress], Any]] = None, **options: Any) -> Plan:
     """Plans a certified revisit of the map's target (`revisit plan`). `options` are the
     other flags of `revisit plan` with underscores: k, tol_m, margin_m, memory_mb,
-    full_graph, in_order, relocation_error_m, current_mps, miss_robust, recovery, map_file
-    (plan.json's "map"; default: the path the map was loaded from)."""
+    full_graph, in_order, relocation_error_m, current_mps, miss_robust, recovery,
+    recovery_turn_m, map_file (plan.json's "map"; default: the path the map was loaded from)."""
     result = _revisit.plan(map, method=method, heading_cell_deg=heading_cell_deg,
                            threads=threads, time_limit_s=time_limit_s,
                            progress=_progress_adapter(progress), **options)

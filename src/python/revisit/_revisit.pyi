@@ -67,8 +67,8 @@ def plan(map: Map, method: int = ..., heading_cell_deg: float = ..., k: int = ..
          tol_m: Optional[float] = ..., margin_m: float = ..., threads: int = ...,
          memory_mb: float = ..., full_graph: bool = ..., in_order: bool = ...,
          relocation_error_m: float = ..., current_mps: Optional[float] = ...,
-         miss_robust: bool = ..., recovery: bool = ..., map_file: Optional[str] = ...,
-         time_limit_s: Optional[float] = ...,
+         miss_robust: bool = ..., recovery: bool = ..., recovery_turn_m: float = ...,
+         map_file: Optional[str] = ..., time_limit_s: Optional[float] = ...,
          progress: Optional[Callable[[Dict[str, Any]], Any]] = ...) -> PlanResult: ...
 def launch(map: Map, method: int = ..., heading_cell_deg: float = ..., k: int = ...,
            tol_m: Optional[float] = ..., margin_m: float = ..., threads: int = ...,

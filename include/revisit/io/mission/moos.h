@@ -20,13 +20,17 @@ namespace revisit::io::mission {
 /// How a leg after the first is reached: the relocation flown on the sonar fix of its
 /// departure landmark.
 struct MissionRelocation {
-  Vec2 point_local;             ///< plan.json departure_point (map-local ENU metres)
-  Vec2 point_helm;              ///< the same point in the helm's x/y (metres)
-  Vec2 lead_in_helm;            ///< lead_in_m behind point_helm along the leg's heading (helm x/y)
-  Vec2 pre_helm;                ///< 3 lead_in_m behind point_helm: where the vehicle turns onto the line
-  Vec2 beyond_helm;             ///< lead_in_m / 5 past point_helm: the end of the first pass (the last fix)
+  Vec2 point_local;    ///< plan.json departure_point (map-local ENU metres)
+  Vec2 point_helm;     ///< the same point in the helm's x/y (metres)
+  Vec2 lead_in_helm;   ///< lead_in_m behind point_helm along the leg's heading (helm x/y)
+  Vec2 pre_helm;       ///< 3 lead_in_m behind point_helm: where the vehicle turns onto the line
+  Vec2 beyond_helm;    ///< lead_in_m / 5 past point_helm: the end of the first pass (the last fix)
+  Vec2 approach_helm;  ///< lead_in_m / 3 behind point_helm: the constant-heading approach starts here
+  /// Where the approach ends, crossing the line through it across the leg: the helm's latency
+  /// before point_helm (at most a quarter of the clearance), so that the leg starts about on it.
+  Vec2 marker_helm;
   double clearance_m = 0;       ///< plan.json clearance_m: the leg is certified from this disk
-  double capture_radius_m = 0;  ///< the waypoint's capture radius: half the clearance
+  double capture_radius_m = 0;  ///< the approach's capture radius: a tenth of the clearance
   double range_m = 0;           ///< plan.json from_landmark.range_m
   double bearing_deg = 0;       ///< plan.json from_landmark.bearing_deg (true, from the landmark)
   std::string reference;        ///< "point" or "first_vertex"
@@ -40,9 +44,22 @@ struct MissionLeg {
   double heading_deg = 0;       ///< the plan's heading, degrees clockwise from true North
   double helm_heading_deg = 0;  ///< what the .bhv commands: heading_deg on the course domain's grid
   double distance_max_m = 0;    ///< longest travel until the goal is certainly detected
-  double duration_min_s = 0;    ///< earliest detection at the fastest speed (s)
-  double duration_max_s = 0;    ///< latest detection at the slowest speed: the leg's timeout (s)
-  std::optional<MissionRelocation> relocation;  ///< every leg but the first
+  /// Earliest detection at the fastest speed (s): an earlier one is certainly not the goal, and
+  /// aborts (legK_early_detection). Leg 1's counts from the dive's start.
+  double duration_min_s = 0;
+  double duration_max_s = 0;  ///< latest detection at the slowest speed: the leg's timeout (s)
+  std::optional<MissionRelocation> relocation;  ///< every leg but the first (and a recovery's first)
+  /// What follows the goal's detection: the number of the leg relocated to next, or 0 when the
+  /// goal is the target (arrived).
+  int after_detection = 0;
+  /// What follows the timeout: 0 an abort (legK_timeout), else the number of the first leg of
+  /// this leg's recovery, flown after the turn onto its heading.
+  int after_timeout = 0;
+  /// A recovery's leg: the number of the plan's leg whose timeout it follows (0: a plan's leg).
+  int recovery_of = 0;
+  /// A recovery's first leg: the turn onto its heading lasts this long (s) before the leg's clock
+  /// starts, at most the plan's recovery_turn_m at the fastest speed over the ground.
+  double turn_time_s = 0;
 };
 
 /// Choices of the export that are not in the plan.
@@ -81,7 +98,13 @@ struct Mission {
   /// and true North, for the leg's direction: headings are written true, as planned.
   double frame_north_error_deg = 0;
   double meridian_convergence_deg = 0;  ///< grid North from true North at the origin (when geo)
+  /// The plan's legs, then the recoveries' (numbered on from them, in the order of the legs whose
+  /// timeouts they follow).
   std::vector<MissionLeg> legs;
+  int plan_legs = 0;           ///< how many of `legs` are the plan's
+  double recovery_turn_m = 0;  ///< plan.json parameters.recovery_turn_m
+  /// The plan's recoveries the mission does not fly, and why (one line each).
+  std::vector<std::string> recoveries_not_flown;
 };
 
 /// The mission of a found plan on `map`. Durations are the plan's duration_s when the speed is

@@ -52,11 +52,15 @@ struct PlanLeg {
   std::string miss_risk;  ///< plan.json `miss_risk`: not robust, the id of what may be detected
   /// plan.json `recovery` {legs, resumes_at} (`plan --recovery`): a certified chain from the
   /// convex hull of the timeout region (its first leg's departure, a polygon start) to the
-  /// landmark `resumes_at` (a target), legs like any other; empty when there is none.
+  /// landmark `resumes_at`: the target, or else the departure landmark of a later leg, where the
+  /// plan resumes with that leg's relocation. Legs like any other; empty when there is none.
   std::vector<PlanLeg> recovery;
   int resumes_at = -1;      ///< landmark index where the recovery ends (−1: no recovery)
   std::string no_recovery;  ///< plan.json `no_recovery`: why there is none (a certified no-plan)
 };
+
+/// The largest `recovery_turn_m`, metres: a turn longer than a sonar's range is a manoeuvre.
+constexpr int kMaxRecoveryTurn_m = 1000;
 
 /// The resolution and search options a plan was made with (plan.json's "parameters"; the
 /// sensor and motion written beside them are the map's).
@@ -73,6 +77,10 @@ struct PlanParameters {
   double current_mps = 0;
   /// `plan --miss-robust` (parameters.miss_robust, written when true): every leg is miss-robust.
   bool miss_robust = false;
+  /// `plan --recovery-turn-m` (parameters.recovery_turn_m, written when > 0): how far the vehicle
+  /// may move while it turns, at a timeout, onto its recovery's first heading. Each recovery
+  /// starts from the timeout region grown by it, so a recovery holds after such a turn.
+  double recovery_turn_m = 0;
 };
 
 /// A plan as written in plan.json.
@@ -97,6 +105,11 @@ int landmark_count(const Map& map);
 
 /// The id of node i (−1: "start").
 std::string node_name(const Map& map, int i);
+
+/// plan.json `map.fingerprint`: a digest of the map's start, landmarks, targets, obstacles and
+/// origin ("fnv1a64:" and 16 hex digits). A plan read against a map of another fingerprint is
+/// refused, so a mission is never exported, nor a plan simulated, on a moved map.
+std::string map_fingerprint(const Map& map);
 
 /// The relocation to `point` from the departure landmark (its reference point: the charted
 /// point, or a shape's first vertex), with the certified `clearance_m`.
