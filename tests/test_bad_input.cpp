@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <thread>
 
 #include <fcntl.h>
@@ -154,10 +157,17 @@ TEST_P(BadInput, EveryBadCommandLineIsRefused) {
     }
     const Outcome r = run(GetParam().path, parts[0]);
     expect_clean_refusal(r, out_, parts[0]);
-    for (std::size_t i = 1; i < parts.size(); ++i)
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+      if (parts[i] == "{one line}") {
+        EXPECT_TRUE(!r.err.empty() && r.err.find('\n') == r.err.size() - 1)
+            << parts[0] << "\nwants a one-line message, got\n"
+            << r.err;
+        continue;
+      }
       EXPECT_NE((r.out + r.err).find(parts[i]), std::string::npos)
           << parts[0] << "\nwants: " << parts[i] << "\n"
           << r.err;
+    }
     ++count;
   }
   EXPECT_GE(count, 30);
@@ -515,6 +525,19 @@ TEST_P(BadInput, DevNullIsNeverReplacedByAnOutput) {
   struct stat st {};
   ASSERT_EQ(::lstat("/dev/null", &st), 0);
   EXPECT_TRUE(S_ISCHR(st.st_mode)) << "/dev/null was replaced";
+  // The command, import-chart, against a copy of /dev/null (c 1 3) made in a scratch
+  // folder, so that a regression replaces the copy, not the system's device.
+  const Scratch s("device");
+  const fs::path device = s.dir / "null.json";
+  ASSERT_EQ(::mknod(device.c_str(), S_IFCHR | 0666, ::makedev(1, 3)), 0) << std::strerror(errno);
+  const std::string chart = "import-chart " + kSource +
+                            "/tests/data/enc/US5FL4DR.000 --window -81.814640 24.542070 -81.785025 24.569151 "
+                            "--target WRECKS_02261104C63D1CCC --start-m 0 0 --position-error-m 0 --out " +
+                            device.string();
+  expect_refused(run(GetParam().path, chart), "null.json: is a character device", chart);
+  ASSERT_EQ(::lstat(device.c_str(), &st), 0) << "the device was removed";
+  EXPECT_TRUE(S_ISCHR(st.st_mode)) << "the device was replaced";
+  EXPECT_EQ(st.st_rdev, ::makedev(1, 3));
 }
 
 TEST_P(BadInput, FileNamesUpToTheSystemLimitWorkAndLongerOnesAreNamed) {
@@ -616,13 +639,22 @@ TEST_P(BadInput, AnInterruptedSimulationSaysWhatWasKept) {
 }
 
 TEST_P(BadInput, ThreadsAreCappedAndAMemoryBudgetBelowTheFloorIsSaid) {
-  // plan --threads 100000 aborted ("terminate called without an active exception", exit 134);
-  // --memory-mb 64 peaked at twice that without a word.
+  // plan --threads 100000 aborted ("terminate called without an active exception", exit 134),
+  // launch --threads 100000 took 2.5 times as long and 7 times the memory; --memory-mb 64
+  // peaked at twice that without a word.
   const Scratch s("threads");
   Outcome r = run(GetParam().path, "plan " + kSource + "/maps/default.json --threads 100000 --out " +
                                        (s.dir / "plan").string());
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: --threads 100000 is more than 4 per core"), std::string::npos) << r.err;
+  // launch shares the cap (cmd_plan.cpp's request_of): the same warning, exit 0. On a two-landmark
+  // map, 2.5 s on 2 cores (maps/default.json takes 25-40 s).
+  r = run(GetParam().path, "launch " + kSource +
+                               "/tests/data/good/start_polygon.json --threads 100000 --quiet --out " +
+                               (s.dir / "launch").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: --threads 100000 is more than 4 per core"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(s.dir / "launch" / "launch.local.geojson"));
   r = run(GetParam().path, "plan " + kSource + "/maps/keywest-imaging.json --memory-mb 64 --out " +
                                (s.dir / "budget").string());
   EXPECT_EQ(r.code, 0) << r.err;

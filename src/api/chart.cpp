@@ -12,6 +12,7 @@
 
 #include "revisit/api/import.h"
 #include "revisit/core/error.h"
+#include "revisit/io/files/user_file.h"
 #include "revisit/io/geodesy/geo.h"
 #include "revisit/io/import/chart.h"
 #include "revisit/io/map/map_reader.h"
@@ -131,6 +132,12 @@ void check_map_settings(const MapSettings& o) {
     if (!v->empty() && v->size() != 2)
       throw Error(std::string(v == &o.start_m ? "--start-m" : "--start-lonlat") + ": give 2 numbers, not " +
                   std::to_string(v->size()));
+  // The map reader refuses such a name too, but as the field `name` of a map not yet written,
+  // and only after the input is read: the flag is named here, before any work.
+  if (o.name.find('/') != std::string::npos || o.name == "." || o.name == "..")
+    throw Error("--name " + io::files::printable(o.name) +
+                ": is not a file name (it holds '/', or is . or ..); give a name without '/', e.g. --name " +
+                "mine: the name names the mission files (export writes <name>.bhv)");
 }
 
 ChartResult imported_map(const MapSettings& o, const GeoOrigin& origin,

@@ -28,7 +28,8 @@ struct MapOptions : MapSettings {
 /// motion options on `sub` (each command adds its own --target, --name and sources).
 void add_map_options(CLI::App& sub, MapOptions& o);
 
-/// Throws revisit::Error for a bad --areas-as or not exactly one of --start-lonlat / --start-m.
+/// Throws revisit::Error for a bad --areas-as, not exactly one of --start-lonlat / --start-m, or
+/// a --name with '/' (or . or ..).
 void check_map_options(const MapOptions& o);
 
 /// Throws revisit::Error if `out` names the same file as the input `input` (given as `flag`):

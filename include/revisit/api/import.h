@@ -11,7 +11,8 @@
 
 namespace revisit::api {
 
-/// Throws revisit::Error for a bad areas_as or not exactly one of start_lonlat / start_m.
+/// Throws revisit::Error for a bad areas_as, not exactly one of start_lonlat / start_m, or a
+/// name that is not a file name (a '/', . or ..), named as the flag --name.
 void check_map_settings(const MapSettings& settings);
 
 /// The judged map text of `points` (the target among them, found by `settings.target`) and
