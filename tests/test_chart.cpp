@@ -286,4 +286,27 @@ TEST(ChartReader, AnAreaCrossingTheWindowMeetsItWithoutAVertexInside) {
   EXPECT_FALSE(ring_meets_box({{-1, -0.5}, {0.4, -1.9}, {-1, -1.9}}, sw, ne));
 }
 
+TEST(ImportChart, AnAreaCrossingTheWindowWithoutAVertexInsideIsImported) {
+  // The import end to end: this window, 2.3 km by 510 m, holds about 21 m2 of the obstruction
+  // area OBSTRN_02262F3BE7671CCC and none of its vertices. Kept by its vertices only, the area
+  // was left out of the map.
+  const fs::path out = fresh_dir("crossing");
+  const auto r = import_chart(
+      "--window -81.814640 24.542070 -81.791859 24.546663 --target OBSTRN_0226009308E51CCC --start-m 0 0 "
+      "--position-error-m 0",
+      out / "m.json");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Map m = revisit::io::map::read_map((out / "m.json").string());
+  EXPECT_EQ(m.target().id, "OBSTRN_0226009308E51CCC");
+  const auto it = std::find_if(m.obstacles.begin(), m.obstacles.end(),
+                               [](const revisit::Obstacle& o) { return o.id == "OBSTRN_02262F3BE7671CCC"; });
+  ASSERT_NE(it, m.obstacles.end()) << r.output;
+  // Kept whole (README: areas reaching into the window are kept whole), so not one of its
+  // vertices lies in the window's [0, 2307] x [0, 510] m.
+  EXPECT_GE(it->polygon.size(), 3u);
+  for (const revisit::Vec2& p : it->polygon)
+    EXPECT_FALSE(p.x >= 0 && p.x <= 2300 && p.y >= 0 && p.y <= 505) << p.x << " " << p.y;
+  fs::remove_all(out);
+}
+
 }  // namespace
