@@ -2,7 +2,10 @@
 // (SIM_X, SIM_Y, SIM_HEADING: the helm's grid) it finds every landmark, target and obstacle of
 // the map in its beam (the map's sensor: range_min..range_max, ±half_aperture about the heading)
 // and posts, as mission.md says the vehicle's detector must:
-//   SONAR_DETECTION = "range=R,bearing=B"   when an object enters the beam (no identity)
+//   SONAR_DETECTION = "range=R,bearing=B"   when an object enters the beam (no identity); an
+//                   object back in the beam within kSameContact_s of leaving it is the same
+//                   contact, not a new detection (a detector's tracking: a contact at the beam's
+//                   edge flickers as the heading wavers by a tenth of a degree)
 // and for the navigator, every scan:
 //   SONAR_RETURNS = "range=R,bearing=B,ref_range=R,ref_bearing=B;…"   the nearest point and the
 //                   reference point (charted point or first
@@ -15,6 +18,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "MOOS/libMOOS/App/MOOSApp.h"
@@ -23,6 +27,9 @@
 using namespace revisit_moos;
 
 namespace {
+
+/// How long (simulated seconds) an object may be out of the beam and still be the same contact.
+constexpr double kSameContact_s = 2;
 
 struct Sighting {
   double range = 0, bearing = 0;  ///< of the nearest point of the object in the beam
@@ -81,7 +88,10 @@ class SonarApp : public CMOOSApp {
       const double rb = angle_diff(std::atan2(r.x - x_, r.y - y_) * 180 / M_PI, heading_);
       returns += (returns.empty() ? "" : ";") +
                  fmt("range=%.3f,bearing=%.3f,ref_range=%.4f,ref_bearing=%.4f", s.range, s.bearing, rr, rb);
-      if (in_beam_.count(o.id)) continue;
+      const auto last = last_seen_.find(o.id);
+      const bool same_contact = last != last_seen_.end() && MOOSTime() - last->second <= kSameContact_s;
+      last_seen_[o.id] = MOOSTime();
+      if (in_beam_.count(o.id) || same_contact) continue;
       // A new object in the beam: a detection.
       const bool silent = silent_after_leg_ > 0 && leg_ > silent_after_leg_;
       Notify("SONAR_TRUTH", fmt("id=%s,kind=%s,range=%.3f,bearing=%.3f,posted=%s", o.id.c_str(),
@@ -148,6 +158,7 @@ class SonarApp : public CMOOSApp {
   double silent_after_leg_ = 0, late_detection_s_ = 0, abort_time_ = -1;
   bool late_posted_ = false, started_ = false;
   std::set<std::string> in_beam_;
+  std::map<std::string, double> last_seen_;  ///< when each object was last in the beam (MOOSTime)
 };
 
 }  // namespace

@@ -295,9 +295,12 @@ MissionRelocation mission_relocation(const Map& map, const io::plan::PlanLeg& l,
   rel.pre_helm = {rel.point_helm.x - 3 * o.lead_in_m * u.x, rel.point_helm.y - 3 * o.lead_in_m * u.y};
   rel.beyond_helm = {rel.point_helm.x + o.lead_in_m / 5 * u.x, rel.point_helm.y + o.lead_in_m / 5 * u.y};
   // The approach holds the leg's compass heading, so the true course drifts from the line by
-  // sin(compass bias) per metre, unseen by the helm: a short approach keeps that drift small
-  // (the heading settles within it: the track following before it holds about the same one).
-  rel.approach_helm = {rel.point_helm.x - o.lead_in_m / 3 * u.x, rel.point_helm.y - o.lead_in_m / 3 * u.y};
+  // sin(compass bias) per metre, unseen by the helm; but the heading must settle within it after
+  // the track following, which held the line against that drift (a step of up to the bias).
+  // Two thirds of a lead-in: in tests/moos a third left up to 1° of heading error at the leg's
+  // start, a whole lead-in up to 0.09° but a drift of most of the clearance.
+  rel.approach_helm = {rel.point_helm.x - o.lead_in_m * 2 / 3 * u.x,
+                       rel.point_helm.y - o.lead_in_m * 2 / 3 * u.y};
   // The helm ends the approach at its first iteration after the crossing, and the leg starts
   // at the next: at AppTick 4 with MOOS's comms, about 0.3 s later (measured in tests/moos:
   // 0.34 m past the point at 1 m/s, at the median). Crossing that much before the point puts the
@@ -513,7 +516,7 @@ std::string behaviour_header(const Mission& m) {
   s += "//              longest time to detection, counted from the leg's start at depth\n";
   s += "//   relocate   after leg k-1's goal is detected, on the navigator's fix from that landmark:\n";
   s += "//              along leg k's line over its departure point (the landmark in the sonar), then\n";
-  s += "//              out and back along the line to the approach point, a third of a lead-in behind\n";
+  s += "//              out and back along the line to the approach point, 2/3 of a lead-in behind\n";
   s += "//   approach   leg k's constant heading from the approach point to its departure point (the\n";
   s += "//              heading settles before the leg; no steering on a late fix)\n";
   s += "//   turn       after leg k's timeout, when it has a recovery: onto the recovery's first\n";
@@ -624,10 +627,10 @@ std::string relocation_behaviours(const Mission& m, const MissionLeg& l, const M
   // following, `lead`) over the departure point to a fifth of a lead-in past it, with the
   // departure landmark in the sonar ahead, so that the navigator's last fix before the vehicle
   // turns away is taken there; then out and back along the line, track following on the
-  // navigator's fixes, to the approach point a third of a lead-in behind the departure point,
+  // navigator's fixes, to the approach point two thirds of a lead-in behind the departure point,
   // crossed on the line across the leg (capture_line).
-  // Then the approach (phase approach): the leg's own constant heading for the last third of a
-  // lead-in, so that the heading has settled when the leg starts and a late position fix no
+  // Then the approach (phase approach): the leg's own constant heading for the last two thirds
+  // of a lead-in, so that the heading has settled when the leg starts and a late position fix no
   // longer makes the vehicle steer on the way in; a weightless marker at the departure point
   // ends it when the vehicle crosses the line through the point across the leg.
   s += block("BHV_Waypoint",
@@ -833,7 +836,10 @@ std::string posts_section() {
   s +=
       "- **Detector** (the forward-looking sonar): `SONAR_DETECTION = \"range=R,bearing=B\"` (a string), "
       "each time a\n  landmark or obstacle *enters* its beam, from the start on (an object already in the "
-      "beam at the start\n  enters it then): R the range in metres, B the bearing in degrees "
+      "beam at the start\n  enters it then; one back in the beam within 2 s of leaving it is the same "
+      "contact, "
+      "not posted again:\n  at the beam's edge a contact flickers as the heading wavers): R the range in "
+      "metres, B the bearing in degrees "
       "clockwise\n  from the sonar's axis (the vehicle's heading). No identity: the first detection on leg k "
       "is leg k's\n  goal, which the plan guarantees. The mission writes `SONAR_DETECTION = none` when a leg "
       "starts.\n";

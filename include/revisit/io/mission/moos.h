@@ -25,7 +25,7 @@ struct MissionRelocation {
   Vec2 lead_in_helm;   ///< lead_in_m behind point_helm along the leg's heading (helm x/y)
   Vec2 pre_helm;       ///< 3 lead_in_m behind point_helm: where the vehicle turns onto the line
   Vec2 beyond_helm;    ///< lead_in_m / 5 past point_helm: the end of the first pass (the last fix)
-  Vec2 approach_helm;  ///< lead_in_m / 3 behind point_helm: the constant-heading approach starts here
+  Vec2 approach_helm;  ///< 2/3 lead_in_m behind point_helm: the constant-heading approach starts here
   /// Where the approach ends, crossing the line through it across the leg: the helm's latency
   /// before point_helm (at most a quarter of the clearance), so that the leg starts about on it.
   Vec2 marker_helm;
