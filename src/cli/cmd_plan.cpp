@@ -151,9 +151,8 @@ void print_recoveries(const Map& map, const io::plan::PlanFile& plan) {
     const io::plan::PlanLeg& leg = plan.legs[k];
     covered += !leg.recovery.empty();
     std::string resume;  // a recovery to where a later leg starts: the plan resumes there
-    for (std::size_t j = k + 1; j < plan.legs.size() && resume.empty(); ++j)
-      if (leg.resumes_at >= 0 && plan.legs[j].from == leg.resumes_at)
-        resume = ", where leg " + std::to_string(j) + " starts: the plan resumes there";
+    if (const auto j = io::plan::resumed_leg(plan.legs, k, map))
+      resume = ", where leg " + std::to_string(*j) + " starts: the plan resumes there";
     if (!leg.recovery.empty())
       std::printf("leg %zu recovery from its timeout region: %zu legs to %s%s\n", k, leg.recovery.size(),
                   io::plan::node_name(map, leg.resumes_at).c_str(), resume.c_str());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "random.h"
 #include "revisit/core/box.h"
@@ -229,13 +230,13 @@ Dive fly_dive(const Map& map, const io::plan::PlanFile& plan, std::uint64_t seed
     // A recovery to the departure landmark of a later leg: the plan resumes there.
     if (dive.recovery.back().outcome == Outcome::Ok &&
         timed_out.resumes_at < static_cast<int>(map.landmarks.size())) {
-      for (std::size_t j = last + 1; j < plan.legs.size() && dive.resumed_from < 0; ++j)
-        if (plan.legs[j].from == timed_out.resumes_at) dive.resumed_from = static_cast<int>(j);
-      if (dive.resumed_from < 0)  // the plan reader refuses such a plan
+      const std::optional<std::size_t> j = io::plan::resumed_leg(plan.legs, last, map);
+      if (!j)  // the plan reader refuses such a plan
         throw InternalError("a recovery resumes at " +
                             map.landmarks[static_cast<std::size_t>(timed_out.resumes_at)].id +
                             ", where no later leg starts");
-      fly(plan.legs, static_cast<std::size_t>(dive.resumed_from), {0, 0}, dive.resumed, false);
+      dive.resumed_from = static_cast<int>(*j);
+      fly(plan.legs, *j, {0, 0}, dive.resumed, false);
     }
   }
   return dive;

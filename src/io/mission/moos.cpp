@@ -420,10 +420,9 @@ void add_recoveries(const Map& map, const io::plan::PlanFile& plan, const std::s
       m.recoveries_not_flown.push_back(why);
       continue;
     }
-    int resumes = 0;  // the plan's leg it resumes (1-based), 0: the target
-    for (std::size_t j = i + 1; j < plan.legs.size() && l.resumes_at < static_cast<int>(map.landmarks.size());
-         ++j)
-      if (plan.legs[j].from == l.resumes_at && resumes == 0) resumes = static_cast<int>(j) + 1;
+    // The plan's leg it resumes (1-based), 0: the target.
+    const std::optional<std::size_t> resumed = io::plan::resumed_leg(plan.legs, i, map);
+    const int resumes = resumed ? static_cast<int>(*resumed) + 1 : 0;
     m.legs[i].after_timeout = static_cast<int>(m.legs.size()) + 1;
     for (std::size_t r = 0; r < l.recovery.size(); ++r) {
       const std::string w = where + "[" + std::to_string(i) + "].recovery.legs[" + std::to_string(r) + "]";

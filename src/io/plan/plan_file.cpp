@@ -313,6 +313,14 @@ struct Reader {
 
 }  // namespace
 
+std::optional<std::size_t> resumed_leg(const std::vector<PlanLeg>& legs, std::size_t k, const Map& map) {
+  const int at = legs[k].resumes_at;
+  if (at < 0 || at >= static_cast<int>(map.landmarks.size())) return std::nullopt;
+  for (std::size_t j = k + 1; j < legs.size(); ++j)
+    if (legs[j].from == at) return j;
+  return std::nullopt;
+}
+
 std::string map_fingerprint(const Map& map) {
   // FNV-1a, 64 bits, over the places' exact doubles (their bits) and the ids: a change of any
   // coordinate, radius or id changes it (a check that the map is the one planned on, not a
@@ -540,9 +548,7 @@ std::vector<PlanLeg> parse_legs(const Reader& r, const json& legs, const std::st
   for (std::size_t i = 0; i < out.size(); ++i) {
     const int at = out[i].resumes_at;
     if (at < 0 || at >= static_cast<int>(map.landmarks.size())) continue;  // none, or a target
-    bool later = false;
-    for (std::size_t j = i + 1; j < out.size(); ++j) later = later || out[j].from == at;
-    if (!later)
+    if (!resumed_leg(out, i, map))
       r.fail(prefix + "[" + std::to_string(i) + "].recovery.resumes_at",
              "\"" + node_name(map, at) + "\" is neither the target nor where a later leg starts", kRewrite);
   }

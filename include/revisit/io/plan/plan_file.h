@@ -106,6 +106,11 @@ int landmark_count(const Map& map);
 /// The id of node i (−1: "start").
 std::string node_name(const Map& map, int i);
 
+/// Where the recovery of legs[k] resumes the plan: the first later leg that leaves from its
+/// `resumes_at`, when that is a landmark (not a target); nothing otherwise, or when no later leg
+/// leaves from it (a plan the reader refuses).
+std::optional<std::size_t> resumed_leg(const std::vector<PlanLeg>& legs, std::size_t k, const Map& map);
+
 /// plan.json `map.fingerprint`: a digest of the map's start, landmarks, targets, obstacles and
 /// origin ("fnv1a64:" and 16 hex digits). A plan read against a map of another fingerprint is
 /// refused, so a mission is never exported, nor a plan simulated, on a moved map.
