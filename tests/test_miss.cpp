@@ -162,6 +162,34 @@ TEST(TimeoutRegion, HoldsEveryPositionAtTheTimeoutInACurrentAndFromAStartDisk) {
   EXPECT_GT(timeouts, 200);
 }
 
+// A bounded leg (max_leg_length_m): the dive simulation's vehicle stops at the bound, the
+// MOOS-IvP mission's flies on to its timer (it has no odometer). The timeout region, and so the
+// recovery from it, must hold both; it held only the first (the fastest distance was capped too).
+TEST(TimeoutRegion, HoldsWhereABoundedLegStopsAndWhereItsTimerEndsIt) {
+  Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  map.motion.max_leg_length_m = 40;
+  const Made m = make_plan(map, false);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found) << m.plan.reason;
+  const double alpha = map.motion.heading_error_deg;
+  const double v_max = map.motion.speed_mps * (1 + map.motion.speed_error);
+  int beyond = 0;  // legs whose timer ends beyond the bound at the fastest speed
+  for (std::size_t k = 0; k < m.file.legs.size(); ++k) {
+    const io::plan::PlanLeg& leg = m.file.legs[k];
+    beyond += leg.duration_s[1] * v_max > *map.motion.max_leg_length_m;
+    for (const Vec2& x : structured_points(leg, 100))
+      for (double delta : {-alpha, alpha})
+        for (double v : {map.motion.slowest_speed_mps(), v_max}) {
+          const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + delta);
+          const Vec2 stop = timeout_position(map, leg, x, theta, Water{v, {0, 0}});
+          const Vec2 timer{x.x + leg.duration_s[1] * v * std::cos(theta),
+                           x.y + leg.duration_s[1] * v * std::sin(theta)};
+          EXPECT_TRUE(in_set(leg.timeout_region, stop)) << "leg " << k << ": stopped at the bound";
+          EXPECT_TRUE(in_set(leg.timeout_region, timer)) << "leg " << k << ": at its timer";
+        }
+  }
+  EXPECT_GT(beyond, 0) << "no leg's timer outlasts the bound: the case is not exercised";
+}
+
 // ---- the goal's detection window ----------------------------------------------------------------
 
 TEST(Window, ADetectionBeforeTheEarliestTimeIsRejectedNotTakenForTheGoal) {

@@ -21,8 +21,9 @@ std::array<double, 2> ground_distances(const Motion& motion, double seconds) {
   // Rounded outward: the products are doubles within a relative 2^-52 of the true ones, and
   // the simulator's own arithmetic is as close; a relative 1e-9 and a micrometre hold both.
   double lo = motion.slowest_ground_speed_mps() * seconds, hi = motion.fastest_ground_speed_mps() * seconds;
-  if (motion.max_leg_length_m)
-    lo = std::min(lo, *motion.max_leg_length_m), hi = std::min(hi, *motion.max_leg_length_m);
+  // A bounded leg may stop at max_leg_length_m (the dive simulation's vehicle does) or fly on to
+  // its timer (the MOOS-IvP mission's: it has no odometer): both distances are held.
+  if (motion.max_leg_length_m) lo = std::min(lo, *motion.max_leg_length_m);
   lo = std::max(0.0, lo * (1 - 1e-9) - 1e-6);
   hi = hi * (1 + 1e-9) + 1e-6;
   return {lo, hi};

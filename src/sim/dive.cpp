@@ -212,9 +212,13 @@ Dive fly_dive(const Map& map, const io::plan::PlanFile& plan, std::uint64_t seed
   };
   fly(plan.legs, 0, draw_start(map.start, rng), dive.legs, true);
   // A timeout with a recovery (plan --recovery): from where the timeout finds the vehicle (in
-  // the timeout region, so in the recovery's start polygon), the recovery's legs.
+  // the timeout region, so in the recovery's start polygon), the recovery's legs. A bounded leg
+  // flown to its max_leg_length_m is known to have timed out too, and the timeout region holds
+  // where it stops (motion::ground_distances).
   const std::size_t last = dive.legs.size() - 1;
-  if (!dive.ok() && dive.legs.back().outcome == Outcome::Timeout && !plan.legs[last].recovery.empty()) {
+  const Outcome ended = dive.legs.back().outcome;
+  if (!dive.ok() && (ended == Outcome::Timeout || ended == Outcome::BeyondMaxLength) &&
+      !plan.legs[last].recovery.empty()) {
     const FlownLeg& t = dive.legs.back();
     dive.recovered_from = static_cast<int>(last);
     const io::plan::PlanLeg& timed_out = plan.legs[last];

@@ -21,9 +21,10 @@ namespace revisit::motion {
 registration::HeadingCell course_cone(const HeadingGrid& grid, long k);
 
 /// The ground distances of a leg flown for `seconds`: [v_min,ground·t, v_max,ground·t] (the
-/// ground speeds of "Real water", Motion::slowest/fastest_ground_speed_mps), each capped at
-/// max_leg_length_m (a bounded leg stops there), rounded outward (down by a relative 1e-9 and
-/// a micrometre, up by the same): every distance flown lies in it.
+/// ground speeds of "Real water", Motion::slowest/fastest_ground_speed_mps), the lower one
+/// capped at max_leg_length_m (a bounded leg may stop there; the upper one is not: a mission
+/// without an odometer flies on to its timer), rounded outward (down by a relative 1e-9 and a
+/// micrometre, up by the same): every distance flown lies in it.
 std::array<double, 2> ground_distances(const Motion& motion, double seconds);
 
 /// `from` ⊕ S, S the outer annular sector of course_cone(k) between the ground distances
