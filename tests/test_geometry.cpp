@@ -231,6 +231,23 @@ TEST(Margin, SquareErosionAndDilationAreExact) {
   EXPECT_TRUE(erode_square(PolygonSet(make_polygon({{0, 0}, {10, 0}, {10, 0.9}, {0, 0.9}})), 0.5).is_empty());
 }
 
+// Erosion sums the outside (a box with the set as holes) with the square. CGAL 5.5's own
+// minkowski_sum_2 first filters out the holes narrower than the square, erasing them from a
+// deque through iterators the first erase invalidated (CGAL issue 7304): with several such
+// holes it read freed memory, and threw on keywest-imaging (--relocation-error-m 10). Many thin
+// slivers and a wide square next to them: the slivers vanish, the square erodes exactly.
+TEST(Margin, ErosionOfManySliversNarrowerThanTheSquareIsExact) {
+  PolygonSet set(make_polygon({{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  for (int i = 0; i < 12; ++i) {
+    const double x = 12 + 1.5 * i;
+    set.join(PolygonSet(make_polygon({{x, 0}, {x + 0.5, 0}, {x + 0.5, 10}, {x, 10}})));
+    set.join(PolygonSet(
+        make_polygon({{0, 12 + 1.5 * i}, {10, 12 + 1.5 * i}, {10, 12.5 + 1.5 * i}, {0, 12.5 + 1.5 * i}})));
+  }
+  const PolygonSet inner(make_polygon({{1, 1}, {9, 1}, {9, 9}, {1, 9}}));
+  EXPECT_TRUE(symmetric_difference(erode_square(set, 1), inner).is_empty());
+}
+
 /// The exact region of written doubles (outer minus holes).
 PolygonSet region_of(const PlainPolygonSet& written) {
   PolygonSet r;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <list>
 
 #include "revisit/core/error.h"
 #include "revisit/geometry/shapes.h"
@@ -207,6 +208,25 @@ PolygonSet rotated_quarter_turns(const PolygonSet& set, int quarter_turns) {
   return moved(set, quarter_turns, nullptr);
 }
 
+namespace {
+
+/// p ⊕ b by reduced convolution, without the hole filter CGAL::minkowski_sum_2 runs first: in
+/// CGAL 5.5 Hole_filter_2 erases from a deque of holes through stale iterators (CGAL issue
+/// 7304, fixed in 5.6 by PR 7339) and threw std::bad_array_new_length eroding a part of
+/// keywest-imaging with --relocation-error-m 10. The filter only drops holes too small to
+/// survive the sum, so the sum is the same without it.
+PolygonWithHoles reduced_convolution_sum(const PolygonWithHoles& p, const Polygon& b) {
+  Polygon ccw = b;
+  if (ccw.is_clockwise_oriented()) ccw.reverse_orientation();
+  const CGAL::Minkowski_sum_by_reduced_convolution_2<Kernel, std::vector<Point>> sum;
+  Polygon outer;
+  std::list<Polygon> holes;
+  sum(ccw, p, outer, std::back_inserter(holes));
+  return PolygonWithHoles(outer, holes.begin(), holes.end());
+}
+
+}  // namespace
+
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {
   std::vector<PolygonWithHoles> parts;
   a.polygons_with_holes(std::back_inserter(parts));
@@ -214,7 +234,7 @@ PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod 
   sums.reserve(parts.size());
   for (const PolygonWithHoles& p : parts) {
     if (method == MinkowskiMethod::ReducedConvolution) {
-      sums.push_back(CGAL::minkowski_sum_2(p, b));
+      sums.push_back(reduced_convolution_sum(p, b));
     } else if (p.has_holes()) {
       sums.push_back(CGAL::minkowski_sum_2(p, b, CGAL::Polygon_triangulation_decomposition_2<Kernel>()));
     } else {
