@@ -558,5 +558,39 @@ TEST(MissCli, KeyWestWithAndWithoutMissRobustFliesMisses) {
   std::filesystem::remove_all(out);
 }
 
+// The map the in-the-loop recovery scenario flies (tests/moos/run_dives: an imaging sonar, a
+// 10 m relocation error): leg 2's goal is missed, and the plan's recovery turns onto the
+// target, certified from the timeout region grown by a 5 m turn (the dive simulation moves the
+// vehicle anywhere within it). Every dive whose leg 2 goal is missed, and nothing else, times
+// out and recovers.
+TEST(Recovery, TheRecoveryScenarioMapRecoversEveryMissOfLeg2AfterA5mTurn) {
+  const std::string out = ::testing::TempDir() + "revisit-recovery-map-" + std::to_string(::getpid());
+  const std::string map_file = REVISIT_SOURCE_DIR "/tests/data/moos/recovery.json";
+  const auto planned =
+      revisit::testing::run_revisit("plan " + map_file +
+                                    " --threads 2 --miss-robust --recovery --recovery-turn-m 5 "
+                                    "--relocation-error-m 10 --out " +
+                                    out);
+  ASSERT_EQ(planned.code, 0) << planned.output;
+  const Map map = io::map::read_map(map_file);
+  const io::plan::PlanFile plan = io::plan::read_plan(out + "/plan.json", map);
+  ASSERT_GE(plan.legs.size(), 3u);
+  const std::size_t k = 1;
+  ASSERT_FALSE(plan.legs[k].recovery.empty()) << planned.output;
+  EXPECT_EQ(plan.legs[k].resumes_at, io::plan::landmark_count(map) - 1) << "the recovery ends at the target";
+  for (const io::plan::PlanLeg& leg : plan.legs) {
+    EXPECT_EQ(leg.miss_robust, std::optional<bool>(true));
+    if (leg.relocation) {
+      EXPECT_GE(leg.relocation->clearance_m, plan.parameters.relocation_error_m) << leg.to;
+    }
+  }
+  DiveOptions d;
+  d.dives = 500;
+  d.missed_leg = static_cast<int>(k);
+  const DiveReport dives = simulate_dives(map, plan, d);
+  EXPECT_EQ(dives.ended(DiveEnd::Recovered), d.dives);
+  std::filesystem::remove_all(out);
+}
+
 }  // namespace
 }  // namespace revisit::sim

@@ -81,9 +81,8 @@ PolygonSet leg_start_region(const motion::Scene& scene, std::optional<int> depar
   }
   if (relocation_error_m <= 0 || !(clearance_m > 0)) return departure;
   // The tangent polygon holds the disk (outer).
-  const Polygon disk =
-      geometry::disk(geometry::exact_point(departure_point), clearance_m, scene.tol_m()).outer.get();
-  return geometry::join(departure, PolygonSet(disk));
+  return PolygonSet(
+      geometry::disk(geometry::exact_point(departure_point), clearance_m, scene.tol_m()).outer.get());
 }
 
 LegTimes leg_times(const motion::Scene& scene, const PolygonSet& from_set, int to, long cell) {

@@ -24,9 +24,11 @@ std::array<double, 2> distance_bounds(const motion::Scene& scene, const PolygonS
 
 /// The region a leg may start from, for its times, its timeout region and its miss check: the
 /// start set (a micrometre box at a point start) for the start leg (no departure landmark);
-/// else the departure set, joined with the outer polygon of the departure point's clearance
-/// disk when the relocation error is > 0 (that disk lies in Dep ∩ BACKF, not always in the
-/// eroded departure set, and a certified relocation lands in it).
+/// with a relocation error > 0, the outer polygon of the departure point's clearance disk: a
+/// whole dive relocates before every later leg, and a certified relocation lands in that disk
+/// (it lies in Dep ∩ BACKF, so the leg is certified from all of it); else (the plan promises no
+/// relocation error, so no disk to land in) the whole departure set, from anywhere in which the
+/// leg is certified.
 PolygonSet leg_start_region(const motion::Scene& scene, std::optional<int> departure_landmark,
                             const InnerSet& departure, const Vec2& departure_point, double clearance_m,
                             double relocation_error_m);
