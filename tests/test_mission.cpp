@@ -526,8 +526,11 @@ TEST(MissionExport, RecoveriesAreFlownAfterTheirLegsTimeouts) {
       EXPECT_NEAR(std::stod(turn->get("duration")), 1 / fast, 1e-3);
       EXPECT_LE(std::stod(turn->get("duration")) * fast, 1.0)
           << "the turn may go farther than the plan allows";
-      EXPECT_EQ(values(*turn, "endflag"),
-                (std::vector<std::string>{"SONAR_DETECTION = none", "REVISIT_PHASE = leg"}));
+      // The detector is reset as the recovery starts (the turn swept its beam), after the
+      // mission's own reset of SONAR_DETECTION, so that what it posts then is read on this leg.
+      EXPECT_EQ(
+          values(*turn, "endflag"),
+          (std::vector<std::string>{"SONAR_DETECTION = none", "SONAR_RESET = " + r, "REVISIT_PHASE = leg"}));
       ASSERT_NE(block_named(e.bhv, "turn" + r + "_heading"), nullptr);
       EXPECT_EQ(std::stod(block_named(e.bhv, "turn" + r + "_heading")->get("heading")),
                 leg.recovery[0].heading_deg);

@@ -6,13 +6,17 @@
 //                   object back in the beam within kSameContact_s of leaving it is the same
 //                   contact, not a new detection (a detector's tracking: a contact at the beam's
 //                   edge flickers as the heading wavers by a tenth of a degree)
+//   on SONAR_RESET (a recovery's first leg starts, after its turn): forgets its contacts, so that
+//                   whatever is in the beam is posted as entering it at the next scan
 // and for the navigator, every scan:
 //   SONAR_RETURNS = "range=R,bearing=B,ref_range=R,ref_bearing=B;…"   the nearest point and the
 //                   reference point (charted point or first
 //                   vertex, as registering the image on the chart gives it) of each object seen
 // and, for the test's checks only, SONAR_TRUTH = "id=…,range=…,bearing=…" with each detection.
 // Test switches: silent_after_leg = K stops SONAR_DETECTION once REVISIT_LEG > K; then, once
-// REVISIT_ABORT is set, late_detection_s later it posts one late detection anyway.
+// REVISIT_ABORT is set, late_detection_s later it posts one late detection anyway. miss_leg = K
+// with miss_object = ID misses that object's detections while REVISIT_LEG is K (a landmark the
+// detector does not see on that pass: the recovery scenario).
 // It starts scanning when the dive starts (MOOS_MANUAL_OVERRIDE = false), as mission.md says.
 #include <cmath>
 #include <cstdarg>
@@ -45,19 +49,21 @@ class SonarApp : public CMOOSApp {
     if (!m_MissionReader.GetConfigurationParam("map", map)) return fail("no map = FILE in its block");
     m_MissionReader.GetConfigurationParam("silent_after_leg", silent_after_leg_);
     m_MissionReader.GetConfigurationParam("late_detection_s", late_detection_s_);
+    m_MissionReader.GetConfigurationParam("miss_leg", miss_leg_);
+    m_MissionReader.GetConfigurationParam("miss_object", miss_object_);
     try {
       world_ = read_world(map, lat, lon);
     } catch (const std::exception& e) {
       return fail(e.what());
     }
-    for (const char* v :
-         {"SIM_X", "SIM_Y", "SIM_HEADING", "REVISIT_LEG", "REVISIT_ABORT", "MOOS_MANUAL_OVERRIDE"})
+    for (const char* v : {"SIM_X", "SIM_Y", "SIM_HEADING", "REVISIT_LEG", "REVISIT_ABORT",
+                          "MOOS_MANUAL_OVERRIDE", "SONAR_RESET"})
       Register(v, 0);
     return true;
   }
   bool OnConnectToServer() override {
-    for (const char* v :
-         {"SIM_X", "SIM_Y", "SIM_HEADING", "REVISIT_LEG", "REVISIT_ABORT", "MOOS_MANUAL_OVERRIDE"})
+    for (const char* v : {"SIM_X", "SIM_Y", "SIM_HEADING", "REVISIT_LEG", "REVISIT_ABORT",
+                          "MOOS_MANUAL_OVERRIDE", "SONAR_RESET"})
       Register(v, 0);
     return true;
   }
@@ -68,6 +74,7 @@ class SonarApp : public CMOOSApp {
       if (k == "SIM_Y") y_ = m.GetDouble(), have_ |= 2;
       if (k == "SIM_HEADING") heading_ = m.GetDouble(), have_ |= 4;
       if (k == "REVISIT_LEG" && m.IsDouble()) leg_ = m.GetDouble();
+      if (k == "SONAR_RESET") in_beam_.clear(), last_seen_.clear();
       // The dive starts when the operator engages the helm: the sonar reports from then on.
       if (k == "MOOS_MANUAL_OVERRIDE" && m.IsString()) started_ = m.GetString() == "false";
       if (k == "REVISIT_ABORT" && m.IsString() && m.GetString() != "none" && abort_time_ < 0)
@@ -93,7 +100,8 @@ class SonarApp : public CMOOSApp {
       last_seen_[o.id] = MOOSTime();
       if (in_beam_.count(o.id) || same_contact) continue;
       // A new object in the beam: a detection.
-      const bool silent = silent_after_leg_ > 0 && leg_ > silent_after_leg_;
+      const bool silent = (silent_after_leg_ > 0 && leg_ > silent_after_leg_) ||
+                          (miss_leg_ > 0 && leg_ == miss_leg_ && o.id == miss_object_);
       Notify("SONAR_TRUTH", fmt("id=%s,kind=%s,range=%.3f,bearing=%.3f,posted=%s", o.id.c_str(),
                                 o.kind.c_str(), s.range, s.bearing, silent ? "false" : "true"));
       if (!silent) Notify("SONAR_DETECTION", fmt("range=%.3f,bearing=%.3f", s.range, s.bearing));
@@ -155,7 +163,8 @@ class SonarApp : public CMOOSApp {
   World world_;
   double x_ = 0, y_ = 0, heading_ = 0, leg_ = 1;
   int have_ = 0;
-  double silent_after_leg_ = 0, late_detection_s_ = 0, abort_time_ = -1;
+  double silent_after_leg_ = 0, late_detection_s_ = 0, abort_time_ = -1, miss_leg_ = 0;
+  std::string miss_object_;
   bool late_posted_ = false, started_ = false;
   std::set<std::string> in_beam_;
   std::map<std::string, double> last_seen_;  ///< when each object was last in the beam (MOOSTime)

@@ -526,7 +526,9 @@ std::string behaviour_header(const Mission& m) {
   s += "// landmark or obstacle enters its beam; the mission writes SONAR_DETECTION = none when a\n";
   s += "// leg starts, and the first detection on leg k ends it (the plan guarantees it is leg k's\n";
   s += "// goal: no identification is needed) once leg k's window is open (REVISIT_WINDOW = k, at its\n";
-  s += "// earliest time to detection); one before is certainly not the goal, and aborts.\n";
+  s += "// earliest time to detection); one before is certainly not the goal, and aborts. At the\n";
+  s += "// start of a recovery (after its turn) the mission posts SONAR_RESET = k (a number): the\n";
+  s += "// detector then forgets its contacts and posts whatever is in its beam as entering it.\n";
   s += "// REVISIT_ABORT (a string) is none until a time limit expires; then it names it, every\n";
   s += "// mission behaviour stops for good (a late detection does not resume the dive) and the\n";
   s += "// vehicle stops and surfaces. To fly again, restart pHelmIvP: it re-initializes these.\n";
@@ -746,7 +748,10 @@ std::string leg_behaviours(const Mission& m, const MissionLeg& l) {
 
 /// The turn onto a recovery's first leg `l`, after its leg's timeout: its heading, for
 /// turn_time_s (the plan's recovery_turn_m at the fastest speed), with what the sonar saw
-/// meanwhile forgotten; then the leg.
+/// meanwhile forgotten; then the leg, with SONAR_RESET: the detector forgets its contacts and
+/// posts what is in its beam anew. The turn swept the beam, and the recovery's certificate counts
+/// a goal already in the beam at the leg's start as detected (its distance may start at 0); from
+/// anywhere in its start nothing else is in the beam then, so whatever is posted is the goal.
 std::string turn_behaviours(const Mission& m, const MissionLeg& l) {
   const int k = l.number;
   const std::string ks = std::to_string(k);
@@ -765,6 +770,7 @@ std::string turn_behaviours(const Mission& m, const MissionLeg& l) {
       block("BHV_Timer", with(phase("turn" + ks + "_time", "turn", k), {{"duration", num(l.turn_time_s)},
                                                                         {"duration_idle_decay", "false"},
                                                                         {"endflag", "SONAR_DETECTION = none"},
+                                                                        {"endflag", "SONAR_RESET = " + ks},
                                                                         {"endflag", "REVISIT_PHASE = leg"}}));
   return s;
 }
@@ -841,7 +847,11 @@ std::string posts_section() {
       "metres, B the bearing in degrees "
       "clockwise\n  from the sonar's axis (the vehicle's heading). No identity: the first detection on leg k "
       "is leg k's\n  goal, which the plan guarantees. The mission writes `SONAR_DETECTION = none` when a leg "
-      "starts.\n";
+      "starts.\n  When it posts `SONAR_RESET = k` (a number: a recovery's first leg k starts, after its "
+      "turn), "
+      "the\n  detector forgets its contacts and posts whatever is in its beam as entering it then: the turn "
+      "swept\n  the beam, a goal already in it at the leg's start counts as detected, and the recovery's "
+      "certificate\n  leaves nothing else in the beam there.\n";
   s += "- **Navigator**: `NAV_X`, `NAV_Y` (helm frame), `NAV_HEADING` (the compass, true), `NAV_SPEED`, "
        "`NAV_DEPTH`.\n  After leg k's goal is detected the relocation to leg k+1 is flown on NAV_X/NAV_Y, "
        "so the navigator\n  must reset its position on the sonar fix of that landmark (leg k+1's departure "
@@ -864,8 +874,10 @@ std::string recoveries_section(const Mission& m) {
   if (!firsts.empty())
     s += "A leg's timeout with a recovery is not an abort: the vehicle turns onto the recovery's first "
          "heading for\nthe time the plan allows the turn (REVISIT_PHASE = turn; its detections are "
-         "forgotten), then flies the\nrecovery's legs like the plan's, certified from anywhere in the leg's "
-         "timeout region grown by the\nturn (plan.json `recovery`, `recovery_turn_m` " +
+         "forgotten, and at its end\nthe detector is reset: `SONAR_RESET`), then flies the recovery's legs "
+         "like the plan's, certified from\nanywhere in the leg's timeout region grown by the turn (plan.json "
+         "`recovery`, "
+         "`recovery_turn_m` " +
          num(m.recovery_turn_m) + " m). The vehicle must end any turn up to 180° within it.\n\n";
   for (const MissionLeg* f : firsts) {
     int last = f->number;
@@ -874,8 +886,11 @@ std::string recoveries_section(const Mission& m) {
            m.legs[static_cast<std::size_t>(last)].relocation)
       ++last;
     const MissionLeg& end = m.legs[static_cast<std::size_t>(last) - 1];
+    const std::string legs = last == f->number
+                                 ? "leg " + std::to_string(last)
+                                 : "legs " + std::to_string(f->number) + "–" + std::to_string(last);
     s += "- leg " + std::to_string(f->recovery_of) + "'s timeout: turn for " + num(f->turn_time_s) +
-         " s, then legs " + std::to_string(f->number) + "–" + std::to_string(last) + " to " + md(end.to) +
+         " s, then " + legs + " to " + md(end.to) +
          (end.after_detection == 0 ? " (the target)"
                                    : ", where the plan resumes with the relocation to leg " +
                                          std::to_string(end.after_detection)) +
