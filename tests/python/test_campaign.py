@@ -198,9 +198,19 @@ def test_a_campaign_survives_a_killed_worker(source, tmp_path):
             table=run(source, tmp_path / "killed", scheduler=address, store=str(store),
                       alpha_deg="2,3,5")))
         t.start()
-        # Mid-way: once the first results are in, one worker dies (SIGKILL: no goodbye).
+        # Mid-way: once the worker to be killed has a result in (waiting for any two results
+        # let the other worker deliver both, and the killed one was then never seen working),
+        # it dies (SIGKILL: no goodbye).
+        def pids_in_store():
+            pids = set()
+            for p in store.glob("*.json"):
+                try:
+                    pids.add(json.loads(p.read_text())["worker_pid"])
+                except (OSError, ValueError, KeyError):
+                    pass  # being written
+            return pids
         deadline = time.monotonic() + 120
-        while len(list(store.glob("*.json"))) < 2 and time.monotonic() < deadline:
+        while procs[1].pid not in pids_in_store() and time.monotonic() < deadline:
             time.sleep(0.05)
         assert len(list(store.glob("*.json"))) < 12, "the campaign ended before the kill"
         os.killpg(procs[1].pid, signal.SIGKILL)

@@ -78,9 +78,10 @@ struct Leg {
   std::array<double, 2> distance_m{};  ///< travel until the goal's detection: bounds
   std::array<double, 2> duration_s{};  ///< the same at the ground speeds [v_min − c, v_max + c]
   /// R_k (issue #28): where the vehicle may be when duration_s[1] has passed with nothing
-  /// detected — the leg's start region (the start set; the departure set, joined with the
-  /// departure point's clearance disk when the relocation error is > 0) swept along the
-  /// cone of courses over the ground distances of that time (motion::timeout_region). Outer.
+  /// detected — the leg's start region (the start set; the departure point's clearance disk
+  /// when the relocation error is > 0, else the departure set: detail::leg_start_region)
+  /// swept along the cone of courses over the ground distances of that time
+  /// (motion::timeout_region). Outer.
   OuterSet timeout_region;
   PlainPolygonSet written_timeout_region;  ///< its doubles, around it (to_plain_around)
   /// With the goal missed, nothing else may be detected (nor an obstacle entered) before the
