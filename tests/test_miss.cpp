@@ -40,17 +40,20 @@ struct Made {
   io::plan::PlanFile file;
 };
 
-Made make_plan(const Map& map, bool miss_robust, double cell_deg = 2.5, int method = 1) {
+Made make_plan(const Map& map, bool miss_robust, double cell_deg = 2.5, int method = 1,
+               double relocation_error_m = 0) {
   const motion::Scene scene(motion::Problem(map, {cell_deg, 0.01}));
   planning::PlanOptions options;
   options.threads = 2;
   options.miss_robust = miss_robust;
+  options.relocation_error_m = relocation_error_m;
   options.method =
       method == 2 ? motion::DepartureMethod::TurnOnTheSpot : motion::DepartureMethod::SeeWhileLeaving;
   Made m;
   m.plan = planning::plan(scene, options);
   m.file = plan_file(scene, m.plan, method);
   m.file.parameters.miss_robust = miss_robust;
+  m.file.parameters.relocation_error_m = relocation_error_m;
   m.file.parameters.current_mps = map.motion.current_mps;
   // Through plan.json, as the simulator reads it.
   m.file = io::plan::parse_plan(io::plan::plan_json(m.file, map), "plan.json", map);
@@ -191,6 +194,49 @@ TEST(TimeoutRegion, HoldsWhereABoundedLegStopsAndWhereItsTimerEndsIt) {
 }
 
 // ---- the goal's detection window ----------------------------------------------------------------
+
+// With a relocation error, a leg after the first starts in its departure point's clearance
+// disk, and its window is the disk's: every trajectory from the disk (its centre and boundary,
+// at ±α and no error) detects the goal inside distance_m, and the timeout region holds where it
+// is at the timer; the whole departure set, which the vehicle never starts from, would need a
+// wider window (some of its trajectories fall outside this one: the disk's is tighter).
+TEST(Window, ARelocatedLegsWindowAndTimeoutRegionHoldFromItsClearanceDisk) {
+  const Map map = io::map::read_map(REVISIT_SOURCE_DIR "/maps/default.json");
+  const Made m = make_plan(map, false, 2.5, 1, 1.0);
+  ASSERT_EQ(m.plan.status, planning::PlanStatus::Found) << m.plan.reason;
+  const double alpha = map.motion.heading_error_deg;
+  long outside_from_the_set = 0, checked = 0;
+  for (std::size_t k = 1; k < m.file.legs.size(); ++k) {
+    const io::plan::PlanLeg& leg = m.file.legs[k];
+    ASSERT_TRUE(leg.relocation);
+    const Vec2 c = leg.relocation->point;
+    const double r = leg.relocation->clearance_m * (1 - 1e-9);
+    std::vector<Vec2> disk{c};
+    for (int i = 0; i < 32; ++i)
+      disk.push_back({c.x + r * std::cos(2 * kPi * i / 32), c.y + r * std::sin(2 * kPi * i / 32)});
+    for (const Vec2& x : disk)
+      for (double delta : {-alpha, 0.0, alpha}) {
+        const Trajectory t = simulate_trajectory(map, m.file, static_cast<int>(k), x, delta);
+        ASSERT_TRUE(t.ok()) << "leg " << k << ": " << t.detail;
+        ++checked;
+        EXPECT_GE(t.detection_m, leg.distance_m[0] - 1e-6) << "leg " << k;
+        EXPECT_LE(t.detection_m, leg.distance_m[1] + 1e-6) << "leg " << k;
+        for (double v :
+             {map.motion.slowest_speed_mps(), map.motion.speed_mps * (1 + map.motion.speed_error)}) {
+          const double theta = radians(internal_angle_deg_approx(leg.heading_deg) + delta);
+          EXPECT_TRUE(in_set(leg.timeout_region, timeout_position(map, leg, x, theta, Water{v, {0, 0}})))
+              << "leg " << k;
+        }
+      }
+    for (const Vec2& x : structured_points(leg, 100)) {
+      const Trajectory t = simulate_trajectory(map, m.file, static_cast<int>(k), x, 0);
+      outside_from_the_set +=
+          t.ok() && (t.detection_m < leg.distance_m[0] - 1e-6 || t.detection_m > leg.distance_m[1] + 1e-6);
+    }
+  }
+  EXPECT_GT(checked, 600);
+  EXPECT_GT(outside_from_the_set, 0) << "the disk's window is no tighter than the departure set's";
+}
 
 TEST(Window, ADetectionBeforeTheEarliestTimeIsRejectedNotTakenForTheGoal) {
   const Map map = line_map();

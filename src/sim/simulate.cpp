@@ -302,7 +302,12 @@ SimReport simulate(const Map& map, const io::plan::PlanFile& plan, const SimOpti
       if (t.ok()) {
         r.min_detection_m = std::min(r.min_detection_m, t.detection_m);
         r.max_detection_m = std::max(r.max_detection_m, t.detection_m);
-        const bool bounds = leg.distance_m[1] > 0;
+        // The bounds hold from the leg's start region: with a relocation error, the departure
+        // point's clearance disk (planning::detail::leg_start_region), not the whole set drawn here.
+        const bool bounds = leg.distance_m[1] > 0 &&
+                            (!leg.relocation || plan.parameters.relocation_error_m <= 0 ||
+                             std::hypot(x.x - leg.relocation->point.x, x.y - leg.relocation->point.y) <=
+                                 leg.relocation->clearance_m);
         if (bounds && (t.detection_m < leg.distance_m[0] - 1e-6 || t.detection_m > leg.distance_m[1] + 1e-6))
           ++r.outside_plan_bounds;
         if (keep) r.kept.push_back(t);
