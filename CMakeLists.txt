@@ -85,6 +85,7 @@ revisit_target_options(revisit_core)
 add_library(revisit_geometry STATIC
   src/geometry/directions.cpp
   src/geometry/polygon_ops.cpp
+  src/geometry/inset.cpp
   src/geometry/polygon_check.cpp
   src/geometry/shapes.cpp
   src/geometry/clearance.cpp)

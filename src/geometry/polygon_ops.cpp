@@ -412,9 +412,8 @@ std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
   return out;
 }
 
-/// The exact region a written polygon with holes stands for (outer minus holes), or nothing
-/// if a ring is not simple or a hole leaves the outer ring or meets another hole (then
-/// even-odd and union readings of the doubles could differ).
+}  // namespace
+
 std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
   p.outer = without_repeats(p.outer);
   if (polygon_problem(p.outer)) return std::nullopt;
@@ -439,8 +438,6 @@ std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
   p.holes = std::move(kept);
   return difference(outer, holes);
 }
-
-}  // namespace
 
 namespace {
 

@@ -252,6 +252,22 @@ LegLink leg_link(const Scene& scene, const LegQuery& q, const std::optional<FT>&
   return out;
 }
 
+InnerSet launch_cell_link(const Scene& scene, int to, const CourseCell& cell, const Box& launch_box) {
+  LegQuery q;
+  q.to = to;
+  q.launch_box = launch_box;
+  const std::vector<int>& forbidden = scene.bounds().leg_forbidden(std::nullopt, to, leg_box(scene, q, false));
+  // The steps of link_set for one cell. Its filters keep every area that may meet `running`,
+  // and running here holds what it is for any cone with this cell, so the set is the same.
+  PolygonSet running = within_backs(scene, q, {cell}, box_set(launch_box, 0));
+  if (running.is_empty()) return InnerSet();
+  const CellAreas areas = areas_of_cell(scene, q, forbidden, running, cell);
+  remove_seen_at_start(scene, areas, cell, running);
+  if (running.is_empty()) return InnerSet();
+  remove_shadows(scene, q, areas, cell, running);
+  return InnerSet(std::move(running));
+}
+
 LegLayers leg_layers(const Scene& scene, const LegQuery& q) {
   LegLayers out;
   const HeadingGrid& grid = scene.grid();

@@ -1,12 +1,14 @@
 // The launch region (DESIGN.md §10): a backward search from the target over certified links,
 // then every first leg's BACKF over each reachable landmark's launch box.
 #include <atomic>
+#include <map>
 #include <mutex>
 
 #include "distances.h"
 #include "edge_store.h"
 #include "revisit/core/error.h"
 #include "revisit/core/plain_geometry.h"
+#include "revisit/geometry/inset.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/sided_ops.h"
 
@@ -67,28 +69,28 @@ std::vector<double> landmark_costs(EdgeStore& store) {
   return cost;
 }
 
-/// A first leg's part: BACKF over the landmark's launch box at the commanded heading of
-/// `cell`, eroded by the margin square. A point start x passes the planner's check when its
-/// margin square lies in one heading's BACKF: exactly the points of that BACKF eroded by the
-/// square. Not the union of the BACKFs eroded: a square across two headings' sets has no one
-/// heading that holds it, so no plan. (Building BACKF ⊖ Q from eroded BACKs and removals
-/// dilated once more — erosion distributes over ∩, and (A \ C) ⊖ Q = (A ⊖ Q) \ (C ⊕ Q) —
-/// gives the same set exactly, but measured no faster: the eroded blocks cost what the
-/// erosions of the parts did.)
-InnerSet first_leg_part(const motion::Scene& s, int landmark, long cell, const PlanOptions& options) {
-  motion::LegQuery q;
-  q.to = landmark;
-  q.cell = cell;
-  q.method = options.method;
-  q.launch_box = s.bounds().launch_box(landmark);
-  const InnerSet backf = motion::leg_link(s, q).backf;
-  return backf->is_empty() ? InnerSet() : geometry::erode_square(backf, s.margin_m());
+/// A first leg's part: BACKF over the landmark's launch box at a commanded heading — the
+/// intersection of its cone's cells' G_j (`cells`, launch_cell_link) — eroded by the margin
+/// square and written. A point start x passes the planner's check when its margin square lies
+/// in one heading's BACKF: exactly the points of that BACKF eroded by the square. Not the union
+/// of the BACKFs eroded: a square across two headings' sets has no one heading that holds it,
+/// so no plan. The erosion and the writing are one offset of BACKF's rings certified exactly
+/// (written_inset): a CGAL erosion of each part was a third of the launch's time.
+geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells, double margin_m) {
+  for (const InnerSet* c : cells)
+    if ((*c)->is_empty()) return {};
+  PolygonSet backf = cells.size() == 1 ? cells[0]->get() : geometry::intersection(cells[0]->get(), cells[1]->get());
+  for (std::size_t j = 2; j < cells.size() && !backf.is_empty(); ++j) backf = geometry::intersection(backf, cells[j]->get());
+  if (backf.is_empty()) return {};
+  return geometry::written_inset(InnerSet(std::move(backf)), margin_m);  // ⋂ of inner sets: inner
 }
 
-InnerSet union_of(const std::vector<const InnerSet*>& sets) {
+/// The union of inner sets, written: what is written stands for the returned region, a
+/// subset of the union a micrometre inside it (inner, as a union of inner sets is).
+geometry::WrittenInset union_of(const std::vector<const InnerSet*>& sets) {
   std::vector<const PolygonSet*> exact;
   for (const InnerSet* s : sets) exact.push_back(&s->get());
-  return InnerSet(geometry::join_all(exact));  // a union of inner sets is inner
+  return geometry::written_inset(InnerSet(geometry::join_all(exact)), 0);
 }
 
 }  // namespace
@@ -111,32 +113,50 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   region.evaluated_edges = store.evaluated();
   // Every (reachable landmark, commanded heading): the first leg's part, in parallel on the
   // workers' Scenes. Every heading adds area to its landmark's union (measured on Key West: 4
-  // to 8 of 144 are covered by the others), so none is skipped.
-  std::vector<std::pair<int, long>> jobs;
+  // to 8 of 144 are covered by the others), so none is skipped. A part is the intersection of
+  // its cone's cells' G_j, and the ⌈2α/w⌉ headings whose cones hold a cell share it: a job
+  // takes a run of a landmark's headings and computes each G_j they need once. (Not one G_j
+  // for all jobs: CGAL's overlay of a set in two threads at once crashes.)
+  constexpr long kRunsPerLandmark = 4;  // enough jobs for both cores on a map of few landmarks
+  const long headings = scene.grid().count();
+  std::vector<std::pair<int, long>> jobs;  // (landmark, commanded heading), by landmark
+  std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of jobs
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (!std::isfinite(cost[Node::landmark(i).vertex()])) continue;
     ++region.reachable_landmarks;
-    for (long k = 0; k < scene.grid().count(); ++k) jobs.push_back({i, k});
+    for (long r = 0; r < kRunsPerLandmark; ++r) {
+      const long begin = r * headings / kRunsPerLandmark, end = (r + 1) * headings / kRunsPerLandmark;
+      if (begin == end) continue;
+      runs.push_back({jobs.size(), jobs.size() + (end - begin)});
+      for (long k = begin; k < end; ++k) jobs.push_back({i, k});
+    }
   }
   region.first_legs = static_cast<int>(jobs.size());
-  std::vector<InnerSet> part(jobs.size());
-  std::vector<PlainPolygonSet> written_part(keep == LaunchParts::Every ? jobs.size() : 0);
+  std::vector<geometry::WrittenInset> part(jobs.size());
   std::atomic<int> done{0}, non_empty{0};
   const Clock::time_point started = Clock::now();
   std::mutex progress_mutex;
   double reported = 0;
-  store.run(jobs.size(), [&](std::size_t i, const motion::Scene& s) {
-    part[i] = first_leg_part(s, jobs[i].first, jobs[i].second, options);
-    if (!part[i]->is_empty()) {
-      ++non_empty;
-      if (keep == LaunchParts::Every) written_part[i] = geometry::to_plain_inside(part[i]);
-    }
-    ++done;
-    const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    if (options.progress && seconds > 1 && seconds - reported >= 0.5) {
-      reported = seconds;
-      options.progress(done, non_empty, static_cast<int>(jobs.size()), seconds);
+  store.run(runs.size(), [&](std::size_t r, const motion::Scene& s) {
+    std::map<motion::CourseCell, InnerSet> cell_link;
+    for (std::size_t i = runs[r].first; i < runs[r].second; ++i) {
+      const int landmark = jobs[i].first;
+      std::vector<const InnerSet*> cells;
+      for (const motion::CourseCell& c : s.grid().course_cells(jobs[i].second)) {
+        auto at = cell_link.find(c);
+        if (at == cell_link.end())
+          at = cell_link.emplace(c, motion::launch_cell_link(s, landmark, c, s.bounds().launch_box(landmark))).first;
+        cells.push_back(&at->second);
+      }
+      part[i] = first_leg_part(cells, s.margin_m());
+      if (!part[i].region->is_empty()) ++non_empty;
+      ++done;
+      const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (options.progress && seconds > 1 && seconds - reported >= 0.5) {
+        reported = seconds;
+        options.progress(done, non_empty, static_cast<int>(jobs.size()), seconds);
+      }
     }
   });
   region.part_count = non_empty;
@@ -155,10 +175,11 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     landmark.cost_m = cost[Node::landmark(landmark.landmark).vertex()];
     std::vector<const InnerSet*> sets;
     for (std::size_t i = begin; i < end; ++i)
-      if (!part[i]->is_empty()) sets.push_back(&part[i]), landmark.cells.push_back(jobs[i].second);
+      if (!part[i].region->is_empty()) sets.push_back(&part[i].region), landmark.cells.push_back(jobs[i].second);
     if (sets.empty()) return;
-    landmark.region = union_of(sets);
-    landmark.written = geometry::to_plain_inside(landmark.region);
+    geometry::WrittenInset joined = union_of(sets);
+    landmark.region = std::move(joined.region);
+    landmark.written = std::move(joined.written);
     landmark.area_m2 = geometry::area_approx(landmark.region.get());
   });
   // A landmark with a chain but no first leg into it adds nothing to the region.
@@ -167,21 +188,22 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
                          region.landmarks.end());
   if (keep == LaunchParts::Every)
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-      if (part[i]->is_empty()) continue;
+      if (part[i].region->is_empty()) continue;
       LaunchPart p;
       p.landmark = jobs[i].first;
       p.cell = jobs[i].second;
       p.heading_deg = scene.problem().heading_deg(p.cell);
       p.cost_m = cost[Node::landmark(p.landmark).vertex()];
-      p.region = std::move(part[i]);
-      p.written = std::move(written_part[i]);
+      p.region = std::move(part[i].region);
+      p.written = std::move(part[i].written);
       region.parts.push_back(std::move(p));
     }
   if (!region.landmarks.empty()) {
     std::vector<const InnerSet*> sets;
     for (const LaunchLandmark& l : region.landmarks) sets.push_back(&l.region);
-    region.region = union_of(sets);
-    region.written = geometry::to_plain_inside(region.region);
+    geometry::WrittenInset joined = union_of(sets);
+    region.region = std::move(joined.region);
+    region.written = std::move(joined.written);
     region.area_m2 = geometry::area_approx(region.region.get());
   }
   return region;

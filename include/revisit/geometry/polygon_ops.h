@@ -108,6 +108,12 @@ PlainPolygonSet to_plain(const PolygonSet& set);
 /// the same set, whatever was computed before — for plan.json and the numbers derived from it.
 PlainPolygonSet to_plain_exact(const PolygonSet& set);
 
+/// The exact region a written polygon with holes stands for (outer minus holes), or nothing
+/// if a ring is not simple or a hole leaves the outer ring or meets another hole (then
+/// even-odd and union readings of the doubles could differ). Drops repeated consecutive
+/// vertices from `p`, and with `drop_bad_holes` its bad holes (which only adds points).
+std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes);
+
 /// Doubles for an INNER set that carries a guarantee: every point of the written polygons lies
 /// in `set`, checked exactly (the polygons are the exact set eroded by a micrometre and rounded
 /// to the nearest doubles; a component whose rounded rings are not simple, or whose holes leave

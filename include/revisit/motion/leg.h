@@ -49,6 +49,13 @@ struct LegLayers : LegLink {
 /// departure comes back empty.
 LegLink leg_link(const Scene& scene, const LegQuery& query, const std::optional<FT>& area_to_beat = {});
 
+/// G_j of a first leg into `to` over a launch box (Bounds::launch_box) for one course cell:
+/// the box within BACK_j, less the starts in a forbidden area of cell j and the weak
+/// backprojections of those in front of the goal. The BACKF of a first leg over that box (what
+/// leg_link computes with `launch_box`) is the intersection of the G_j of its cone's cells,
+/// so one G_j serves every commanded heading whose cone holds the cell. Inner.
+InnerSet launch_cell_link(const Scene& scene, int to, const CourseCell& cell, const Box& launch_box);
+
 /// From the map's start: true if its point lies in the starts-seen set O ⊕ Q (Q the margin
 /// square) of a forbidden landmark over a cell of the cone — seen at t = 0, so the start guard
 /// cannot lie in BACKF and the leg has no link. One exact point location per (landmark, cell):
