@@ -18,7 +18,6 @@
 // enough to pass, and a wrong one costs the fallback, never soundness.
 #include "revisit/geometry/inset.h"
 
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -101,12 +100,18 @@ std::optional<Vec2> crossing(const Vec2& p, const Vec2& q, const Vec2& r, const 
   return plus(p, times(t, pq));
 }
 
-/// The offset ring with its small loops cut out: where an edge shorter than the offset
-/// collapses, the moved edges around it cross within a few steps and enclose a loop of points
-/// the square sweeps from the ring, which the erosion does not keep. Each loop is replaced by
-/// the crossing. Decided in doubles: the certificate checks the result.
-std::vector<Vec2> without_small_loops(std::vector<Vec2> ring) {
+double signed_area(const std::vector<Vec2>& ring);
+
+/// The offset ring with its small loops cut out, or nothing where a loop is a piece the
+/// erosion keeps. Where an edge shorter than the offset collapses, the moved edges around it
+/// cross within a few steps and enclose a loop turning against the ring — points the square
+/// sweeps from the ring, which the erosion does not keep — and it is replaced by the crossing.
+/// A loop turning with the ring is where the erosion splits the ring at a neck (or joins two
+/// rings): that is left to the exact erosion. Decided in doubles: the certificate checks the
+/// result.
+std::optional<std::vector<Vec2>> without_small_loops(std::vector<Vec2> ring) {
   constexpr std::size_t kReach = 8;  // edges ahead that a loop may span
+  const bool counter_clockwise = signed_area(ring) > 0;
   for (std::size_t i = 0; ring.size() > kReach + 3 && i < ring.size();) {
     const std::size_t n = ring.size();
     bool cut = false;
@@ -114,6 +119,9 @@ std::vector<Vec2> without_small_loops(std::vector<Vec2> ring) {
       const std::size_t j = (i + k) % n;
       const std::optional<Vec2> x = crossing(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n]);
       if (!x) continue;
+      std::vector<Vec2> loop{*x};
+      for (std::size_t m = 1; m <= k; ++m) loop.push_back(ring[(i + m) % n]);
+      if ((signed_area(loop) > 0) == counter_clockwise) return std::nullopt;
       // Replace ring[i + 1 .. i + k] by x.
       std::vector<Vec2> next;
       next.reserve(n);
@@ -178,23 +186,25 @@ std::vector<Vec2> plain_vertices(const Polygon& ring) {
 }
 
 /// The offset polygons, or nothing where a ring does not offset into a ring of its own
-/// orientation. A component thinner than the square (area at most e times its perimeter,
-/// twice) is left out: its erosion is empty or a sliver, and leaving it out only removes
-/// points.
+/// orientation. A component thinner than the square (area at most e times half its
+/// perimeter: a polygon of inradius e at most) is left out: its erosion is empty or a sliver,
+/// and leaving it out only removes points.
 std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHoles>& parts, double e) {
   PlainPolygonSet out;
   for (const PolygonWithHoles& part : parts) {
     const std::vector<Vec2> outer = plain_vertices(part.outer_boundary());
     if (outer.size() < 3) return std::nullopt;
-    if (signed_area(outer) <= 2 * e * perimeter(outer)) continue;
+    if (signed_area(outer) <= e * perimeter(outer) / 2) continue;
     PlainPolygon p;
-    p.outer = without_small_loops(offset_ring(outer, e));
-    if (!(signed_area(p.outer) > 0)) return std::nullopt;
+    std::optional<std::vector<Vec2>> offset = without_small_loops(offset_ring(outer, e));
+    if (!offset || !(signed_area(*offset) > 0)) return std::nullopt;
+    p.outer = std::move(*offset);
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) {
       const std::vector<Vec2> hole = plain_vertices(*h);
       if (hole.size() < 3) return std::nullopt;
-      p.holes.push_back(without_small_loops(offset_ring(hole, e)));
-      if (!(signed_area(p.holes.back()) < 0)) return std::nullopt;  // CGAL's holes are clockwise
+      offset = without_small_loops(offset_ring(hole, e));
+      if (!offset || !(signed_area(*offset) < 0)) return std::nullopt;  // CGAL's holes are clockwise
+      p.holes.push_back(std::move(*offset));
     }
     out.push_back(std::move(p));
   }
@@ -217,7 +227,8 @@ std::array<std::array<Point, 4>, 3> swept_edge(const Vec2& a, const Vec2& b, dou
   auto square = [&](const Vec2& v) { return std::array<Point, 4>{at(v, 2), at(v, 1), at(v, 0), at(v, 3)}; };
   const Vec2 left{-(b.y - a.y), b.x - a.x};
   const int plus = supporting_corner(left), minus_corner = supporting_corner({-left.x, -left.y});
-  return {square(a), square(b), std::array<Point, 4>{at(a, minus_corner), at(b, minus_corner), at(b, plus), at(a, plus)}};
+  return {square(a), square(b),
+          std::array<Point, 4>{at(a, minus_corner), at(b, minus_corner), at(b, plus), at(a, plus)}};
 }
 
 /// Whether a segment meets a convex polygon (counter-clockwise, of positive area), closed:
@@ -259,14 +270,16 @@ bool for_overlapping(const std::vector<EdgeBox>& a, const std::vector<EdgeBox>& 
   auto by_xlo = [](const std::vector<EdgeBox>& boxes) {
     std::vector<std::size_t> order(boxes.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return boxes[l].xlo < boxes[r].xlo; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t l, std::size_t r) { return boxes[l].xlo < boxes[r].xlo; });
     return order;
   };
   const std::vector<std::size_t> oa = by_xlo(a), ob = by_xlo(b);
   std::vector<std::size_t> open_a, open_b;
   std::size_t i = 0, j = 0;
   auto close_before = [](std::vector<std::size_t>& open, const std::vector<EdgeBox>& boxes, double x) {
-    open.erase(std::remove_if(open.begin(), open.end(), [&](std::size_t k) { return boxes[k].xhi < x; }), open.end());
+    open.erase(std::remove_if(open.begin(), open.end(), [&](std::size_t k) { return boxes[k].xhi < x; }),
+               open.end());
   };
   auto y_overlap = [](const EdgeBox& l, const EdgeBox& r) { return l.ylo <= r.yhi && r.ylo <= l.yhi; };
   while (i < oa.size() || j < ob.size()) {
@@ -305,8 +318,8 @@ bool edges_apart(const std::vector<Segment>& set_edges, const PlainPolygonSet& w
                                     std::max(x0.second, x1.second), std::max(y0.second, y1.second)));
   }
   for (const auto& [a, b] : edges)
-    written_boxes.push_back(widened_box(std::min(a.x, b.x) - d, std::min(a.y, b.y) - d, std::max(a.x, b.x) + d,
-                                        std::max(a.y, b.y) + d));
+    written_boxes.push_back(widened_box(std::min(a.x, b.x) - d, std::min(a.y, b.y) - d,
+                                        std::max(a.x, b.x) + d, std::max(a.y, b.y) + d));
   std::vector<std::optional<std::array<std::array<Point, 4>, 3>>> swept(edges.size());
   return for_overlapping(set_boxes, written_boxes, [&](std::size_t s, std::size_t w) {
     const auto& [a, b] = edges[w];
@@ -319,8 +332,8 @@ bool edges_apart(const std::vector<Segment>& set_edges, const PlainPolygonSet& w
 }
 
 /// The certificate of the proof above for `written`, whose exact region is `region`.
-bool certified(const std::vector<PolygonWithHoles>& parts, const PolygonSet& set, const PlainPolygonSet& written,
-               const PolygonSet& region, double d) {
+bool certified(const std::vector<PolygonWithHoles>& parts, const PolygonSet& set,
+               const PlainPolygonSet& written, const PolygonSet& region, double d) {
   for (const PlainPolygon& p : written)  // 3
     if (locate(set, exact_point(p.outer.front())) != Certainty::Inside) return false;
   std::vector<Segment> set_edges;

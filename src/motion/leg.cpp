@@ -256,7 +256,8 @@ InnerSet launch_cell_link(const Scene& scene, int to, const CourseCell& cell, co
   LegQuery q;
   q.to = to;
   q.launch_box = launch_box;
-  const std::vector<int>& forbidden = scene.bounds().leg_forbidden(std::nullopt, to, leg_box(scene, q, false));
+  const std::vector<int>& forbidden =
+      scene.bounds().leg_forbidden(std::nullopt, to, leg_box(scene, q, false));
   // The steps of link_set for one cell. Its filters keep every area that may meet `running`,
   // and running here holds what it is for any cone with this cell, so the set is the same.
   PolygonSet running = within_backs(scene, q, {cell}, box_set(launch_box, 0));

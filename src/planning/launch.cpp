@@ -79,8 +79,10 @@ std::vector<double> landmark_costs(EdgeStore& store) {
 geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells, double margin_m) {
   for (const InnerSet* c : cells)
     if ((*c)->is_empty()) return {};
-  PolygonSet backf = cells.size() == 1 ? cells[0]->get() : geometry::intersection(cells[0]->get(), cells[1]->get());
-  for (std::size_t j = 2; j < cells.size() && !backf.is_empty(); ++j) backf = geometry::intersection(backf, cells[j]->get());
+  PolygonSet backf =
+      cells.size() == 1 ? cells[0]->get() : geometry::intersection(cells[0]->get(), cells[1]->get());
+  for (std::size_t j = 2; j < cells.size() && !backf.is_empty(); ++j)
+    backf = geometry::intersection(backf, cells[j]->get());
   if (backf.is_empty()) return {};
   return geometry::written_inset(InnerSet(std::move(backf)), margin_m);  // ⋂ of inner sets: inner
 }
@@ -119,7 +121,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   // for all jobs: CGAL's overlay of a set in two threads at once crashes.)
   constexpr long kRunsPerLandmark = 4;  // enough jobs for both cores on a map of few landmarks
   const long headings = scene.grid().count();
-  std::vector<std::pair<int, long>> jobs;  // (landmark, commanded heading), by landmark
+  std::vector<std::pair<int, long>> jobs;                 // (landmark, commanded heading), by landmark
   std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of jobs
   for (int i = 0; i < scene.landmark_count(); ++i) {
     if (!std::isfinite(cost[Node::landmark(i).vertex()])) continue;
@@ -145,7 +147,8 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       for (const motion::CourseCell& c : s.grid().course_cells(jobs[i].second)) {
         auto at = cell_link.find(c);
         if (at == cell_link.end())
-          at = cell_link.emplace(c, motion::launch_cell_link(s, landmark, c, s.bounds().launch_box(landmark))).first;
+          at = cell_link.emplace(c, motion::launch_cell_link(s, landmark, c, s.bounds().launch_box(landmark)))
+                   .first;
         cells.push_back(&at->second);
       }
       part[i] = first_leg_part(cells, s.margin_m());
@@ -175,7 +178,8 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     landmark.cost_m = cost[Node::landmark(landmark.landmark).vertex()];
     std::vector<const InnerSet*> sets;
     for (std::size_t i = begin; i < end; ++i)
-      if (!part[i].region->is_empty()) sets.push_back(&part[i].region), landmark.cells.push_back(jobs[i].second);
+      if (!part[i].region->is_empty())
+        sets.push_back(&part[i].region), landmark.cells.push_back(jobs[i].second);
     if (sets.empty()) return;
     geometry::WrittenInset joined = union_of(sets);
     landmark.region = std::move(joined.region);
