@@ -33,10 +33,12 @@ void expect_certified(const PolygonSet& set, double d) {
   const PolygonSet written = region_of(inset.written);
   EXPECT_TRUE(is_subset(written, inset.region.get())) << "what is written leaves the region";
   EXPECT_TRUE(is_subset(written, exact));
-  // Tight: the exact erosion less at most a band of 2e-6 m along its boundary and, at each
-  // corner where the ring turns right by less than a right angle (where the offset takes the
-  // crossing of the moved edges, beyond the square's corner), a notch under (d + 1e-6)²:
-  // a ring offset the wrong way or a component dropped wrongly would show here.
+  // Tight: the exact erosion less at most a band along its boundary (2e-6 m, or half the
+  // offset more where the rings had to be simplified first: by a quarter of it, then offset a
+  // quarter further) and, at each corner where the ring turns right by less than a right angle
+  // (the offset takes the moved edges' crossing there, beyond the square's corner), a notch
+  // under the offset squared: a ring offset the wrong way or a component dropped wrongly would
+  // show here.
   double perimeter = 0;
   std::size_t corners = 0;
   for (const PlainPolygon& p : to_plain(set)) {
@@ -53,9 +55,9 @@ void expect_certified(const PolygonSet& set, double d) {
   }
   const double lost = area_approx(exact) - area_approx(written);
   EXPECT_GE(lost, -1e-12);
-  EXPECT_LE(lost, 2e-6 * perimeter + corners * (d + 1e-6) * (d + 1e-6) + 1e-9)
-      << "square of half-side " << d << ": written " << inset.written.size() << " exact "
-      << exact.number_of_polygons_with_holes() << " set " << set.number_of_polygons_with_holes();
+  const double offset = 1.25 * (d + 1e-6);
+  EXPECT_LE(lost, (2e-6 + (d + 1e-6) / 2) * perimeter + corners * offset * offset + 1e-9)
+      << "square of half-side " << d;
 }
 
 PolygonSet ring(const std::vector<Vec2>& v) { return PolygonSet(make_polygon(v)); }
@@ -115,6 +117,10 @@ TEST(WrittenInset, ShortEdgesNecksAndSliversAreStillCertified) {
                          {0.49, 2},
                          {0.49, 1.0015},
                          {0, 1.0015}}),
+                   0.001);
+  // A sharp corner cut by an edge of 0.14 mm (as in a launch part of the default map).
+  expect_certified(ring({{0, 0}, {1, 0.56}, {1.0001, 0.5599}, {1.0001, 0.5621}, {1.0001, 2}, {0, 2}}), 0.001);
+  expect_certified(ring({{0, 0}, {2, 0}, {2, 1}, {1.0002, 1}, {1.0001, 0.9999}, {1, 1.0001}, {0, 1.5}}),
                    0.001);
   PolygonSet slivers = ring({{0, 0}, {5, 0}, {5, 0.0015}, {0, 0.0015}});
   slivers.join(ring({{0, 1}, {5, 1}, {5, 3}, {0, 3}}));

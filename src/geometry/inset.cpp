@@ -185,24 +185,71 @@ std::vector<Vec2> plain_vertices(const Polygon& ring) {
   return out;
 }
 
+/// The distance from p to segment ab.
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = minus(b, a), ap = minus(p, a);
+  const double length2 = dot(ab, ab);
+  const double t = length2 > 0 ? std::clamp(dot(ap, ab) / length2, 0.0, 1.0) : 0.0;
+  const Vec2 off = minus(ap, times(t, ab));
+  return std::hypot(off.x, off.y);
+}
+
+/// A closed ring simplified (Douglas–Peucker) so that every vertex left out lies within tau of
+/// the ring kept, and so every point of the ring: edges far shorter than an offset, whose
+/// collapse the offset's loop cut cannot always mend, are gone.
+std::vector<Vec2> simplified(const std::vector<Vec2>& ring, double tau) {
+  const std::size_t n = ring.size();
+  if (n < 4) return ring;
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (std::hypot(ring[i].x - ring[0].x, ring[i].y - ring[0].y) >
+        std::hypot(ring[far].x - ring[0].x, ring[far].y - ring[0].y))
+      far = i;
+  std::vector<bool> keep(n, false);
+  keep[0] = keep[far] = true;
+  std::vector<std::pair<std::size_t, std::size_t>> todo{{0, far}, {far, n}};  // index n stands for 0
+  while (!todo.empty()) {
+    const auto [a, b] = todo.back();
+    todo.pop_back();
+    double worst = tau;
+    std::size_t at = 0;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const double d = distance_to_segment(ring[i], ring[a], ring[b % n]);
+      if (d > worst) worst = d, at = i;
+    }
+    if (at == 0) continue;
+    keep[at] = true;
+    todo.push_back({a, at});
+    todo.push_back({at, b});
+  }
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) out.push_back(ring[i]);
+  return out;
+}
+
 /// The offset polygons, or nothing where a ring does not offset into a ring of its own
-/// orientation. A component thinner than the square (area at most e times half its
-/// perimeter: a polygon of inradius e at most) is left out: its erosion is empty or a sliver,
-/// and leaving it out only removes points.
-std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHoles>& parts, double e) {
+/// orientation. With tau > 0 the rings are first simplified by tau, and offset by e + tau. A component
+/// thinner than the square (area at most e times half its perimeter: a polygon of inradius e at most) is left
+/// out: its erosion is empty or a sliver, and leaving it out only removes points.
+std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHoles>& parts, double e,
+                                               double tau) {
+  auto offset_of = [&](const std::vector<Vec2>& ring) {
+    return without_small_loops(offset_ring(tau > 0 ? simplified(ring, tau) : ring, e + tau));
+  };
   PlainPolygonSet out;
   for (const PolygonWithHoles& part : parts) {
     const std::vector<Vec2> outer = plain_vertices(part.outer_boundary());
     if (outer.size() < 3) return std::nullopt;
     if (signed_area(outer) <= e * perimeter(outer) / 2) continue;
     PlainPolygon p;
-    std::optional<std::vector<Vec2>> offset = without_small_loops(offset_ring(outer, e));
+    std::optional<std::vector<Vec2>> offset = offset_of(outer);
     if (!offset || !(signed_area(*offset) > 0)) return std::nullopt;
     p.outer = std::move(*offset);
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) {
       const std::vector<Vec2> hole = plain_vertices(*h);
       if (hole.size() < 3) return std::nullopt;
-      offset = without_small_loops(offset_ring(hole, e));
+      offset = offset_of(hole);
       if (!offset || !(signed_area(*offset) < 0)) return std::nullopt;  // CGAL's holes are clockwise
       p.holes.push_back(std::move(*offset));
     }
@@ -348,13 +395,11 @@ bool certified(const std::vector<PolygonWithHoles>& parts, const PolygonSet& set
   return edges_apart(set_edges, written, d);  // 1
 }
 
-/// The fast way, or nothing where it does not certify.
-std::optional<WrittenInset> offset_inset(const PolygonSet& set, double d) {
-  std::vector<PolygonWithHoles> parts;
-  set.polygons_with_holes(std::back_inserter(parts));
-  for (const PolygonWithHoles& p : parts)
-    if (p.is_unbounded()) return std::nullopt;
-  std::optional<PlainPolygonSet> written = offset_polygons(parts, d + kSlack_m);
+/// The fast way from rings offset by e (simplified by tau first if tau > 0), or nothing where
+/// it does not certify.
+std::optional<WrittenInset> offset_inset(const std::vector<PolygonWithHoles>& parts, const PolygonSet& set,
+                                         double d, double tau) {
+  std::optional<PlainPolygonSet> written = offset_polygons(parts, d + kSlack_m, tau);
   if (!written) return std::nullopt;
   PolygonSet region;
   for (PlainPolygon& p : *written) {
@@ -373,7 +418,16 @@ std::optional<WrittenInset> offset_inset(const PolygonSet& set, double d) {
 
 WrittenInset written_inset(const InnerSet& set, double d) {
   if (set->is_empty()) return {};
-  if (std::optional<WrittenInset> fast = offset_inset(set.get(), d)) return std::move(*fast);
+  std::vector<PolygonWithHoles> parts;
+  set->polygons_with_holes(std::back_inserter(parts));
+  bool bounded = true;
+  for (const PolygonWithHoles& p : parts) bounded = bounded && !p.is_unbounded();
+  // The rings as they are; where that fails (mostly an edge far shorter than the square next
+  // to a sharp corner), once more from rings simplified by a quarter of the offset, which
+  // costs a band of that width.
+  if (bounded)
+    for (double tau : {0.0, (d + kSlack_m) / 4})
+      if (std::optional<WrittenInset> fast = offset_inset(parts, set.get(), d, tau)) return std::move(*fast);
   WrittenInset exact;
   exact.region = InnerSet(erode_square(set.get(), d));  // an erosion of an inner set is inner
   exact.written = to_plain_inside(exact.region);
