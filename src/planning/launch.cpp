@@ -118,7 +118,8 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   // to 8 of 144 are covered by the others), so none is skipped. A part is the intersection of
   // its cone's cells' G_j, and the ⌈2α/w⌉ headings whose cones hold a cell share it: a job
   // takes a run of a landmark's headings and computes each G_j they need once. (Not one G_j
-  // for all jobs: CGAL's overlay of a set in two threads at once crashes.)
+  // for all jobs: an overlay marks its operands' faces visited, a mutable flag of CGAL's, so
+  // two threads must not overlay one set at once — that crashed.)
   constexpr long kRunsPerLandmark = 4;  // enough jobs for both cores on a map of few landmarks
   const long headings = scene.grid().count();
   std::vector<std::pair<int, long>> jobs;                 // (landmark, commanded heading), by landmark
