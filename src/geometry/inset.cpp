@@ -39,6 +39,7 @@ Vec2 plus(const Vec2& a, const Vec2& b) { return {a.x + b.x, a.y + b.y}; }
 Vec2 minus(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
 Vec2 times(double s, const Vec2& a) { return {s * a.x, s * a.y}; }
 double cross(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
+double dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.y; }
 
 /// The corners of [−e, e]², clockwise from (e, e).
 Vec2 corner(int k, double e) {
@@ -52,16 +53,31 @@ int supporting_corner(const Vec2& n) {
   return n.y >= 0 ? 3 : 2;
 }
 
-double dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.y; }
+/// A moved edge of an offset ring: the line through `at` along `along` (an edge of the ring, or
+/// a side of the square where the ring turns sharply right).
+struct MovedEdge {
+  Vec2 at, along;
+};
+
+/// Where the lines of two consecutive moved edges cross; on collinear ones, the second's point.
+std::optional<Vec2> joint(const MovedEdge& a, const MovedEdge& b) {
+  const double turn = cross(a.along, b.along);
+  if (turn == 0) {
+    if (cross(a.along, minus(b.at, a.at)) != 0) return std::nullopt;  // parallel, apart
+    return b.at;
+  }
+  return plus(a.at, times(cross(minus(b.at, a.at), b.along) / turn, a.along));
+}
 
 /// A ring (interior on its left, no repeated vertex) offset inward by the square [−e, e]²:
-/// each edge moved by the corner supporting the square along its inward normal. Where the
-/// ring turns left the moved edges are cut where their lines cross (the erosion's vertex);
-/// where it turns right by less than a right angle too — the erosion would join them around
-/// the square, and the lines' crossing lies beyond that corner, inside the erosion, by less
-/// than e; where it turns right more sharply they are joined around the square (the moved
-/// vertex at each corner in between), as the erosion does.
-std::vector<Vec2> offset_ring(const std::vector<Vec2>& ring, double e) {
+/// each edge moved by the corner supporting the square along its inward normal, the moved
+/// edges cut where their lines cross — where the ring turns left, that is the erosion's
+/// vertex; where it turns right by less than a right angle it lies beyond the square's corner,
+/// inside the erosion, by less than e — and where it turns right more sharply joined around
+/// the square (its sides between the two corners become moved edges too), as the erosion does.
+/// A moved edge that comes out reversed (an edge shorter than the offset, collapsed) is left
+/// out and its neighbours cut anew, until none is; nothing where that leaves too few.
+std::optional<std::vector<Vec2>> offset_ring(const std::vector<Vec2>& ring, double e) {
   const std::size_t n = ring.size();
   std::vector<Vec2> along(n);
   std::vector<int> k(n);
@@ -69,25 +85,38 @@ std::vector<Vec2> offset_ring(const std::vector<Vec2>& ring, double e) {
     along[i] = minus(ring[(i + 1) % n], ring[i]);
     k[i] = supporting_corner({-along[i].y, along[i].x});  // the left normal's signs
   }
-  std::vector<Vec2> out;
+  std::vector<MovedEdge> moved;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t p = (i + n - 1) % n;
-    const double turn = cross(along[p], along[i]);
-    const Vec2 cp = corner(k[p], e);
-    if (turn == 0 && k[p] == k[i]) {
-      out.push_back(plus(ring[i], cp));
-    } else if (turn > 0 || (turn < 0 && dot(along[p], along[i]) > 0)) {
-      // v + c_p + λ·along_p = v + c_i + μ·along_i, solved for λ.
-      const double lambda = cross(minus(corner(k[i], e), cp), along[i]) / turn;
-      out.push_back(plus(ring[i], plus(cp, times(lambda, along[p]))));
-    } else {
-      for (int c = k[p];; c = (c + 1) % 4) {
-        out.push_back(plus(ring[i], corner(c, e)));
-        if (c == k[i]) break;
-      }
+    moved.push_back({plus(ring[i], corner(k[i], e)), along[i]});
+    const std::size_t next = (i + 1) % n;
+    const double turn = cross(along[i], along[next]);
+    if (turn > 0 || (turn < 0 && dot(along[i], along[next]) > 0) || (turn == 0 && k[i] == k[next])) continue;
+    for (int c = k[i]; c != k[next]; c = (c + 1) % 4)
+      moved.push_back({plus(ring[next], corner(c, e)), minus(corner((c + 1) % 4, e), corner(c, e))});
+  }
+  // vertex[j] joins moved[j − 1] and moved[j].
+  std::vector<Vec2> vertex(moved.size());
+  auto join_at = [&](std::size_t j) {
+    const std::optional<Vec2> v = joint(moved[(j + moved.size() - 1) % moved.size()], moved[j]);
+    if (v) vertex[j] = *v;
+    return v.has_value();
+  };
+  for (std::size_t j = 0; j < moved.size(); ++j)
+    if (!join_at(j)) return std::nullopt;
+  for (bool dropped = true; dropped;) {
+    dropped = false;
+    for (std::size_t j = 0; j < moved.size() && moved.size() >= 3; ++j) {
+      const std::size_t m = moved.size(), next = (j + 1) % m;
+      if (dot(minus(vertex[next], vertex[j]), moved[j].along) >= 0) continue;
+      moved.erase(moved.begin() + static_cast<std::ptrdiff_t>(j));
+      vertex.erase(vertex.begin() + static_cast<std::ptrdiff_t>(j));
+      if (moved.size() < 3 || !join_at(j % moved.size())) return std::nullopt;
+      dropped = true;
+      j = j > 0 ? j - 1 : 0;
     }
   }
-  return out;
+  if (moved.size() < 3) return std::nullopt;
+  return vertex;
 }
 
 /// Where segments pq and rs cross properly (in doubles), or nothing.
@@ -234,8 +263,10 @@ std::vector<Vec2> simplified(const std::vector<Vec2>& ring, double tau) {
 /// out: its erosion is empty or a sliver, and leaving it out only removes points.
 std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHoles>& parts, double e,
                                                double tau) {
-  auto offset_of = [&](const std::vector<Vec2>& ring) {
-    return without_small_loops(offset_ring(tau > 0 ? simplified(ring, tau) : ring, e + tau));
+  auto offset_of = [&](const std::vector<Vec2>& ring) -> std::optional<std::vector<Vec2>> {
+    std::optional<std::vector<Vec2>> offset = offset_ring(tau > 0 ? simplified(ring, tau) : ring, e + tau);
+    if (!offset) return std::nullopt;
+    return without_small_loops(std::move(*offset));
   };
   PlainPolygonSet out;
   for (const PolygonWithHoles& part : parts) {
