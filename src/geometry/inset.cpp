@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -289,24 +290,36 @@ std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHole
   return out;
 }
 
-/// A written edge ab swept by the square Q = [−d, d]² (d > 0), as three convex quadrilaterals
-/// (counter-clockwise) whose union it is: the squares a + Q and b + Q, and the band ab ⊕ [c₋, c₊]
-/// between them, c₊ and c₋ the corners of Q farthest to the left and to the right of ab (a
-/// point a + t·(b − a) + q lies in the band once q is moved along ab onto the diagonal
-/// [c₋, c₊], and in an end's square otherwise, Q being convex). Built from known orders: a
-/// convex hull of the corners would meet collinear corners, which only exact evaluation
-/// decides.
+/// A written edge ab swept by the square Q = [−d, d]² (d > 0), held by three convex
+/// quadrilaterals (counter-clockwise) with corners in doubles. Exactly, ab ⊕ Q is the union of
+/// the squares a + Q, b + Q and the band ab ⊕ [c₋, c₊] between them, c₊ and c₋ the corners of Q
+/// farthest to the left and to the right of ab (a point a + t·(b − a) + q lies in the band once
+/// q is moved along ab onto the diagonal [c₋, c₊], and in an end's square otherwise, Q being
+/// convex). Rounded so that they still hold it: the squares' sides with half-side d + 1e-9 m,
+/// each rounded outward; the band's corners each rounded away from the band along both axes —
+/// the way its corner of Q points, whose signs are those of the band's outward normal there,
+/// so its long sides only move out, and its ends move by an ulp or two, which the end squares'
+/// extra nanometre covers. Corners in doubles keep the tests' predicates on doubles (no lazy
+/// construction to evaluate), and a known order needs no convex hull, which would meet
+/// collinear corners only an exact evaluation decides.
 std::array<std::array<Point, 4>, 3> swept_edge(const Vec2& a, const Vec2& b, double d) {
-  const FT m(d);
-  auto at = [&](const Vec2& v, int corner_index) {
-    const Vec2 c = corner(corner_index, 1);
-    return Point(FT(v.x) + (c.x > 0 ? m : -m), FT(v.y) + (c.y > 0 ? m : -m));
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto outward = [&](double v, int sign, double by) {
+    return sign > 0 ? std::nextafter(v + by, kInf) : std::nextafter(v - by, -kInf);
   };
-  auto square = [&](const Vec2& v) { return std::array<Point, 4>{at(v, 2), at(v, 1), at(v, 0), at(v, 3)}; };
+  auto at = [&](const Vec2& v, int corner_index, double by) {
+    const Vec2 c = corner(corner_index, 1);
+    return Point(outward(v.x, c.x > 0 ? 1 : -1, by), outward(v.y, c.y > 0 ? 1 : -1, by));
+  };
+  const double grown = d + 1e-9;
+  auto square = [&](const Vec2& v) {
+    return std::array<Point, 4>{at(v, 2, grown), at(v, 1, grown), at(v, 0, grown), at(v, 3, grown)};
+  };
   const Vec2 left{-(b.y - a.y), b.x - a.x};
   const int plus = supporting_corner(left), minus_corner = supporting_corner({-left.x, -left.y});
-  return {square(a), square(b),
-          std::array<Point, 4>{at(a, minus_corner), at(b, minus_corner), at(b, plus), at(a, plus)}};
+  return {
+      square(a), square(b),
+      std::array<Point, 4>{at(a, minus_corner, d), at(b, minus_corner, d), at(b, plus, d), at(a, plus, d)}};
 }
 
 /// Whether a segment meets a convex polygon (counter-clockwise, of positive area), closed:
