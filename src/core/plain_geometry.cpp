@@ -33,6 +33,15 @@ double twice_signed_area(const std::vector<Vec2>& ring) {
   return sum;
 }
 
+double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2* closest) {
+  const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
+  double t = dd > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / dd : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  const Vec2 c{a.x + t * dx, a.y + t * dy};
+  if (closest) *closest = c;
+  return std::hypot(c.x - p.x, c.y - p.y);
+}
+
 Vec2 centroid(const std::vector<Vec2>& shape) {
   if (shape.size() == 1) return shape.front();
   double a = 0, cx = 0, cy = 0;

@@ -26,6 +26,7 @@
 #include <optional>
 #include <vector>
 
+#include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
 
 namespace revisit::geometry {
@@ -130,8 +131,6 @@ std::optional<Vec2> crossing(const Vec2& p, const Vec2& q, const Vec2& r, const 
   return plus(p, times(t, pq));
 }
 
-double signed_area(const std::vector<Vec2>& ring);
-
 /// The offset ring with its small loops cut out, or nothing where a loop is a piece the
 /// erosion keeps. Where an edge shorter than the offset collapses, the moved edges around it
 /// cross within a few steps and enclose a loop turning against the ring — points the square
@@ -141,7 +140,7 @@ double signed_area(const std::vector<Vec2>& ring);
 /// result.
 std::optional<std::vector<Vec2>> without_small_loops(std::vector<Vec2> ring) {
   constexpr std::size_t kReach = 8;  // edges ahead that a loop may span
-  const bool counter_clockwise = signed_area(ring) > 0;
+  const bool counter_clockwise = signed_ring_area(ring) > 0;
   for (std::size_t i = 0; ring.size() > kReach + 3 && i < ring.size();) {
     const std::size_t n = ring.size();
     bool cut = false;
@@ -151,7 +150,7 @@ std::optional<std::vector<Vec2>> without_small_loops(std::vector<Vec2> ring) {
       if (!x) continue;
       std::vector<Vec2> loop{*x};
       for (std::size_t m = 1; m <= k; ++m) loop.push_back(ring[(i + m) % n]);
-      if ((signed_area(loop) > 0) == counter_clockwise) return std::nullopt;
+      if ((signed_ring_area(loop) > 0) == counter_clockwise) return std::nullopt;
       // Replace ring[i + 1 .. i + k] by x.
       std::vector<Vec2> next;
       next.reserve(n);
@@ -170,12 +169,6 @@ std::optional<std::vector<Vec2>> without_small_loops(std::vector<Vec2> ring) {
       ++i;
   }
   return ring;
-}
-
-double signed_area(const std::vector<Vec2>& ring) {
-  double a = 0;
-  for (std::size_t i = 0; i < ring.size(); ++i) a += cross(ring[i], ring[(i + 1) % ring.size()]);
-  return a / 2;
 }
 
 double perimeter(const std::vector<Vec2>& ring) {
@@ -215,15 +208,6 @@ std::vector<Vec2> plain_vertices(const Polygon& ring) {
   return out;
 }
 
-/// The distance from p to segment ab.
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = minus(b, a), ap = minus(p, a);
-  const double length2 = dot(ab, ab);
-  const double t = length2 > 0 ? std::clamp(dot(ap, ab) / length2, 0.0, 1.0) : 0.0;
-  const Vec2 off = minus(ap, times(t, ab));
-  return std::hypot(off.x, off.y);
-}
-
 /// A closed ring simplified (Douglas–Peucker) so that every vertex left out lies within tau of
 /// the ring kept, and so every point of the ring: edges far shorter than an offset, whose
 /// collapse the offset's loop cut cannot always mend, are gone.
@@ -244,7 +228,7 @@ std::vector<Vec2> simplified(const std::vector<Vec2>& ring, double tau) {
     double worst = tau;
     std::size_t at = 0;
     for (std::size_t i = a + 1; i < b; ++i) {
-      const double d = distance_to_segment(ring[i], ring[a], ring[b % n]);
+      const double d = segment_point_distance(ring[a], ring[b % n], ring[i]);
       if (d > worst) worst = d, at = i;
     }
     if (at == 0) continue;
@@ -273,16 +257,16 @@ std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHole
   for (const PolygonWithHoles& part : parts) {
     const std::vector<Vec2> outer = plain_vertices(part.outer_boundary());
     if (outer.size() < 3) return std::nullopt;
-    if (signed_area(outer) <= e * perimeter(outer) / 2) continue;
+    if (signed_ring_area(outer) <= e * perimeter(outer) / 2) continue;
     PlainPolygon p;
     std::optional<std::vector<Vec2>> offset = offset_of(outer);
-    if (!offset || !(signed_area(*offset) > 0)) return std::nullopt;
+    if (!offset || !(signed_ring_area(*offset) > 0)) return std::nullopt;
     p.outer = std::move(*offset);
     for (auto h = part.holes_begin(); h != part.holes_end(); ++h) {
       const std::vector<Vec2> hole = plain_vertices(*h);
       if (hole.size() < 3) return std::nullopt;
       offset = offset_of(hole);
-      if (!offset || !(signed_area(*offset) < 0)) return std::nullopt;  // CGAL's holes are clockwise
+      if (!offset || !(signed_ring_area(*offset) < 0)) return std::nullopt;  // CGAL's holes are clockwise
       p.holes.push_back(std::move(*offset));
     }
     out.push_back(std::move(p));

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "revisit/core/plain_geometry.h"
 #include "revisit/geometry/polygon_ops.h"
 #include "revisit/geometry/shapes.h"
 
@@ -19,15 +20,6 @@ std::vector<Vec2> vertices_of(const PlainPolygonSet& set) {
 }
 
 }  // namespace
-
-double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2* closest) {
-  const double dx = b.x - a.x, dy = b.y - a.y, dd = dx * dx + dy * dy;
-  double t = dd > 0 ? ((p.x - a.x) * dx + (p.y - a.y) * dy) / dd : 0;
-  t = std::clamp(t, 0.0, 1.0);
-  const Vec2 c{a.x + t * dx, a.y + t * dy};
-  if (closest) *closest = c;
-  return std::hypot(c.x - p.x, c.y - p.y);
-}
 
 double min_distance(const PolygonSet& a, const PolygonSet& b) {
   if (!geometry::intersection(a, b).is_empty()) return 0;

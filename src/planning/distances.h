@@ -12,9 +12,6 @@
 
 namespace revisit::planning::detail {
 
-/// Distance from p to the segment ab, and the segment's point nearest to p.
-double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2* closest = nullptr);
-
 /// Smallest distance between two sets of polygons (0 if they meet).
 double min_distance(const PolygonSet& a, const PolygonSet& b);
 

@@ -36,6 +36,9 @@ Vec2 centroid(const std::vector<Vec2>& shape);
 /// an edge is inside. Crossing number; false for fewer than 3 vertices.
 bool in_ring(const std::vector<Vec2>& ring, const Vec2& p);
 
+/// Distance from p to the segment ab, and the segment's point nearest to p.
+double segment_point_distance(const Vec2& a, const Vec2& b, const Vec2& p, Vec2* closest = nullptr);
+
 /// True if p lies in the outer ring (closed) and in no hole (a point on a hole's edge is left
 /// out).
 bool in_polygon(const PlainPolygon& polygon, const Vec2& p);
