@@ -86,6 +86,7 @@ add_library(revisit_geometry STATIC
   src/geometry/directions.cpp
   src/geometry/polygon_ops.cpp
   src/geometry/inset.cpp
+  src/geometry/lazy_once.cpp
   src/geometry/polygon_check.cpp
   src/geometry/shapes.cpp
   src/geometry/clearance.cpp)

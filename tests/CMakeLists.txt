@@ -47,6 +47,7 @@ set(REVISIT_SLOW_test_bad_input
 revisit_test(test_core revisit_core)
 revisit_test(test_geometry revisit_geometry)
 revisit_test(test_inset revisit_geometry)
+revisit_test(test_lazy_once revisit_geometry)
 revisit_test(test_registration revisit_registration)
 revisit_test(test_motion revisit_motion)
 revisit_test(test_planning revisit_planning revisit_map revisit_layers revisit_geodesy nlohmann_json::nlohmann_json)
