@@ -48,6 +48,8 @@ pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib>=2.1)
 # S-57 ENC cells are read through GDAL/OGR (CMake's FindGDAL gives GDAL::GDAL).
 find_package(GDAL 3.6 REQUIRED)
 find_package(Threads REQUIRED)
+# The executables' allocator (revisit_fast_allocator below).
+find_package(TBB REQUIRED COMPONENTS tbbmalloc_proxy)
 
 # Warnings and rounding-mode safety on our own targets only.
 function(revisit_target_options target)
@@ -65,6 +67,21 @@ function(revisit_target_options target)
   if(REVISIT_SANITIZE_THREAD)
     target_compile_options(${target} PUBLIC -fsanitize=thread)
     target_link_options(${target} PUBLIC -fsanitize=thread)
+  endif()
+endfunction()
+
+# TBB's scalable allocator for a whole executable: linking libtbbmalloc_proxy replaces malloc,
+# free and operator new in the process (TBB's documented use). CGAL's boolean operations
+# allocate and free small arrangement records and lazy-exact nodes by the million, and glibc's
+# malloc took 28 % of `revisit launch`'s samples (perf: _int_malloc, _int_free and
+# malloc_consolidate, which walks the fast bins before each large request): with TBB's, the
+# default map's launch region takes 5.6 s instead of 6.2 s, the same bytes written. Only
+# executables: a library must not choose its host's allocator (the Python module keeps
+# Python's), and the sanitizers bring their own. --no-as-needed: nothing calls the proxy by
+# name, and the allocator only takes over if the library is loaded.
+function(revisit_fast_allocator target)
+  if(NOT REVISIT_SANITIZE AND NOT REVISIT_SANITIZE_THREAD AND NOT REVISIT_FUZZ)
+    target_link_libraries(${target} PRIVATE -Wl,--push-state,--no-as-needed TBB::tbbmalloc_proxy -Wl,--pop-state)
   endif()
 endfunction()
 
@@ -235,6 +252,7 @@ set(REVISIT_CLI_SOURCES
 add_executable(revisit ${REVISIT_CLI_SOURCES})
 target_link_libraries(revisit PRIVATE revisit_api revisit_check revisit_planning nlohmann_json::nlohmann_json revisit_map revisit_layers revisit_geodesy revisit_import revisit_plan_file revisit_interval revisit_sim revisit_chart revisit_mission CLI11::CLI11)
 revisit_target_options(revisit)
+revisit_fast_allocator(revisit)
 # The browser viewer, embedded for `revisit plan --html` (viz/CMakeLists.txt).
 add_subdirectory(viz)
 target_link_libraries(revisit_api PRIVATE revisit_viewer)

@@ -4,6 +4,7 @@ function(revisit_bench name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark_main)
   revisit_target_options(${name})
+  revisit_fast_allocator(${name})  # measured with the allocator the executable runs with
 endfunction()
 
 revisit_bench(bench_registration revisit_registration)

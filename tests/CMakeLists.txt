@@ -96,6 +96,13 @@ add_dependencies(test_chart revisit)
 revisit_test(test_mission revisit_mission revisit_map revisit_layers revisit_geodesy)
 add_dependencies(test_mission revisit)
 
+# The executable runs on TBB's allocator (revisit_fast_allocator): the dynamic loader loads
+# libtbbmalloc_proxy with it.
+if(NOT REVISIT_SANITIZE AND NOT REVISIT_SANITIZE_THREAD AND NOT REVISIT_FUZZ)
+  add_test(NAME revisit_allocator
+           COMMAND sh -c "LD_TRACE_LOADED_OBJECTS=1 '$<TARGET_FILE:revisit>' | grep -q libtbbmalloc_proxy")
+endif()
+
 # The include direction of the modules (tests/layers/check_layers.py): every include points
 # down; the self-test plants an upward one and must see it caught.
 find_package(Python3 COMPONENTS Interpreter)
