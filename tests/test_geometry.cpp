@@ -1,4 +1,5 @@
 // geometry: certified directions, sectors, rings, disks, hulls and pockets, erosion.
+#include <CGAL/convex_hull_2.h>
 #include <gtest/gtest.h>
 #include <mpfr.h>
 
@@ -356,6 +357,48 @@ TEST(Minkowski, ReducedConvolutionAgreesWithDecomposition) {
     EXPECT_TRUE(symmetric_difference(rc, dec).is_empty());
     EXPECT_GT(area_approx(rc), 0);
   }
+}
+
+TEST(Minkowski, ConvexSumsByEdgeMergeAgreeWithDecomposition) {
+  // The default method's merge of two convex boundaries, against CGAL's decomposition: random
+  // hulls, parallel and collinear edges (squares, a square with its edges' midpoints as
+  // vertices), a clockwise b, a needle, and a set of two convex components (joined).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-5, 5);
+  auto random_hull = [&](int n) {
+    std::vector<Point> points;
+    for (int i = 0; i < n; ++i) points.push_back(Point(u(rng), u(rng)));
+    Polygon hull;
+    CGAL::convex_hull_2(points.begin(), points.end(), std::back_inserter(hull.container()));
+    return hull;
+  };
+  std::vector<std::pair<Polygon, Polygon>> cases;
+  for (int k = 0; k < 40; ++k) cases.push_back({random_hull(3 + k % 9), random_hull(3 + (k * 5) % 7)});
+  const Polygon square = make_polygon({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+  const Polygon with_midpoints =
+      make_polygon({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}});
+  Polygon clockwise = make_polygon({{0, 0}, {3, 1}, {1, 2}});
+  clockwise.reverse_orientation();
+  const Polygon needle = make_polygon({{0, 0}, {10, 1e-9}, {0, 2e-9}});
+  cases.push_back({square, square});
+  cases.push_back({with_midpoints, square});
+  cases.push_back({square, with_midpoints});
+  cases.push_back({random_hull(8), clockwise});
+  cases.push_back({needle, square});
+  cases.push_back({square, needle});
+  for (const auto& [p, b] : cases) {
+    ASSERT_TRUE(p.is_convex() && b.is_convex());
+    const PolygonSet merged = minkowski_sum(PolygonSet(p), b);
+    const PolygonSet decomposed = minkowski_sum(PolygonSet(p), b, MinkowskiMethod::Decomposition);
+    EXPECT_TRUE(symmetric_difference(merged, decomposed).is_empty());
+  }
+  PolygonSet two(square);
+  two.join(PolygonSet(translated(PolygonSet(square), Vector(3, 0))));
+  const Polygon wide = make_polygon({{0, 0}, {2.5, 0}, {2.5, 0.5}, {0, 0.5}});
+  const PolygonSet merged = minkowski_sum(two, wide);
+  EXPECT_TRUE(
+      symmetric_difference(merged, minkowski_sum(two, wide, MinkowskiMethod::Decomposition)).is_empty());
+  EXPECT_EQ(merged.number_of_polygons_with_holes(), 1u);  // the two sums overlap: one polygon
 }
 
 // ---- clearance: the departure point's disk (issue #25) --------------------------------------

@@ -225,6 +225,37 @@ PolygonWithHoles reduced_convolution_sum(const PolygonWithHoles& p, const Polygo
   return PolygonWithHoles(outer, holes.begin(), holes.end());
 }
 
+/// The vertex where a counter-clockwise convex polygon's edge directions start their turn:
+/// the lowest (then leftmost), whose outgoing edge points at an angle in [0, π).
+std::size_t lowest_vertex(const Polygon& p) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (CGAL::compare_yx(p[i], p[best]) == CGAL::SMALLER) best = i;
+  return best;
+}
+
+/// p ⊕ b for two counter-clockwise convex polygons: the sums of their vertices along both
+/// boundaries, each step taking the edge that turns least (its direction comes first from the
+/// lowest vertices on), both when they are parallel. Two current edges are always less than a
+/// half turn apart (each boundary turns by less than π per vertex), so the sign of their cross
+/// product orders them. No arrangement: in `revisit launch` the shadows' fronts are convex
+/// about half the time, and their reduced convolutions were a sixth of its time.
+Polygon convex_sum(const Polygon& p, const Polygon& b) {
+  const std::size_t n = p.size(), m = b.size(), i0 = lowest_vertex(p), j0 = lowest_vertex(b);
+  auto pv = [&](std::size_t i) -> const Point& { return p[(i0 + i) % n]; };
+  auto bv = [&](std::size_t j) -> const Point& { return b[(j0 + j) % m]; };
+  Polygon sum;
+  for (std::size_t i = 0, j = 0; i < n || j < m;) {
+    sum.push_back(pv(i) + (bv(j) - CGAL::ORIGIN));
+    const CGAL::Sign turn = i == n   ? CGAL::NEGATIVE
+                            : j == m ? CGAL::POSITIVE
+                                     : CGAL::sign(CGAL::determinant(pv(i + 1) - pv(i), bv(j + 1) - bv(j)));
+    if (turn != CGAL::NEGATIVE) ++i;
+    if (turn != CGAL::POSITIVE) ++j;
+  }
+  return sum;
+}
+
 }  // namespace
 
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {
@@ -232,8 +263,17 @@ PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod 
   a.polygons_with_holes(std::back_inserter(parts));
   std::vector<PolygonWithHoles> sums;
   sums.reserve(parts.size());
+  Polygon ccw_b = b;
+  if (ccw_b.is_clockwise_oriented()) ccw_b.reverse_orientation();
+  const bool b_convex = ccw_b.is_convex();
+  bool all_convex = true;
   for (const PolygonWithHoles& p : parts) {
-    if (method == MinkowskiMethod::ReducedConvolution) {
+    const bool convex = method == MinkowskiMethod::ReducedConvolution && b_convex && !p.has_holes() &&
+                        p.outer_boundary().is_convex();
+    all_convex = all_convex && convex;
+    if (convex) {
+      sums.emplace_back(convex_sum(p.outer_boundary(), ccw_b));
+    } else if (method == MinkowskiMethod::ReducedConvolution) {
       sums.push_back(reduced_convolution_sum(p, b));
     } else if (p.has_holes()) {
       sums.push_back(CGAL::minkowski_sum_2(p, b, CGAL::Polygon_triangulation_decomposition_2<Kernel>()));
@@ -242,6 +282,8 @@ PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod 
                                            CGAL::Small_side_angle_bisector_decomposition_2<Kernel>()));
     }
   }
+  // One convex polygon is a valid set as it is; the other sums may overlap or touch: joined.
+  if (sums.size() == 1 && all_convex) return PolygonSet(sums.front());
   PolygonSet r;
   if (!sums.empty()) r.join(sums.begin(), sums.end());
   return r;

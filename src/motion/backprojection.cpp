@@ -2,10 +2,15 @@
 
 #include <cmath>
 #include <iterator>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
 #include <vector>
 
 #include <CGAL/convex_hull_2.h>
 
+#include "memo.h"
 #include "revisit/core/error.h"
 #include "revisit/geometry/directions.h"
 #include "revisit/geometry/polygon_ops.h"
@@ -100,9 +105,33 @@ PolygonSet component_back(const PolygonWithHoles& component, const HeadingCell& 
   return back;
 }
 
+/// A polygon that depends only on a heading cell and two lengths: cone_triangle's, and the
+/// kernel of wback_around. A search asks for the same few hundred cells thousands of times, and
+/// their certified directions (MPFR enclosures of sin and cos) were 3 % of a launch, the
+/// kernel's hull 2 %: each is computed once per process and shared. Reading one Polygon from
+/// several threads is safe (atomic counts, call_once exact values; only polygon sets' overlays
+/// mark their operands). As many entries as distinct cells and lengths, a few bytes each.
+using CellShapeKey = std::tuple<mpq_class, mpq_class, double, double>;
+using CellShapeCache = std::map<CellShapeKey, std::unique_ptr<Polygon>>;
+template <class Compute>
+const Polygon& per_cell(std::mutex& mutex, CellShapeCache& cache, const HeadingCell& cell, double a, double b,
+                        Compute compute) {
+  return detail::memoized(mutex, cache, CellShapeKey{cell.lo_deg, cell.hi_deg, a, b}, compute);
+}
+
+Polygon certified_cone_triangle(const HeadingCell& cell, double length_m);
+
 }  // namespace
 
 Polygon cone_triangle(const HeadingCell& cell, double length_m) {
+  static std::mutex mutex;
+  static CellShapeCache cache;
+  return per_cell(mutex, cache, cell, length_m, 0, [&] { return certified_cone_triangle(cell, length_m); });
+}
+
+namespace {
+
+Polygon certified_cone_triangle(const HeadingCell& cell, double length_m) {
   const auto [da, db] = widened(cell);
   const double width = mpq_class(cell.hi_deg - cell.lo_deg).get_d() * M_PI / 180 + 1e-6;
   if (width >= M_PI / 2) throw InternalError("cone cells must be narrower than 90 degrees");
@@ -124,22 +153,25 @@ Polygon cone_triangle(const HeadingCell& cell, double length_m) {
   throw InternalError("could not certify a cone triangle");
 }
 
-namespace {
-
 /// A ⊕ (−C(Θ)) (⊕ [−m, m]²) for the given A, widened: ⊇ WBACK(A, Θ) (⊕ the square).
 PolygonSet wback_around(const PolygonSet& a, const HeadingCell& cell, const Reach& reach, double margin_m) {
   if (a.is_empty()) return a;
-  // −C, or −C ⊕ [−m, m]²: a Minkowski sum of two convex polygons is the hull of the
-  // pairwise sums of their vertices.
-  const Polygon cone = cone_triangle(cell, reach.length_m);
-  std::vector<Point> reversed;
-  const Polygon square = margin_m > 0 ? geometry::margin_square(margin_m) : Polygon();
-  for (const Point& c : cone.vertices()) {
-    const Point r(-c.x(), -c.y());
-    if (square.is_empty()) reversed.push_back(r);
-    for (const Point& q : square.vertices()) reversed.push_back(r + (q - Point(0, 0)));
-  }
-  return geometry::minkowski_sum(a, convex_hull_of(std::move(reversed)));
+  static std::mutex mutex;
+  static CellShapeCache cache;
+  const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, margin_m, [&] {
+    // −C, or −C ⊕ [−m, m]²: a Minkowski sum of two convex polygons is the hull of the
+    // pairwise sums of their vertices.
+    const Polygon cone = cone_triangle(cell, reach.length_m);
+    std::vector<Point> reversed;
+    const Polygon square = margin_m > 0 ? geometry::margin_square(margin_m) : Polygon();
+    for (const Point& c : cone.vertices()) {
+      const Point r(-c.x(), -c.y());
+      if (square.is_empty()) reversed.push_back(r);
+      for (const Point& q : square.vertices()) reversed.push_back(r + (q - Point(0, 0)));
+    }
+    return convex_hull_of(std::move(reversed));
+  });
+  return geometry::minkowski_sum(a, kernel);
 }
 
 }  // namespace

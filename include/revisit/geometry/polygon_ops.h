@@ -53,7 +53,8 @@ PolygonSet reflected(const PolygonSet& set);
 /// (−y, x) per turn: negations and swaps, no rounding); any integer, taken modulo 4.
 PolygonSet rotated_quarter_turns(const PolygonSet& set, int quarter_turns);
 
-/// How minkowski_sum computes: reduced convolution (default, fastest) or CGAL's small-side
+/// How minkowski_sum computes: by default the edge merge when both are convex, else reduced
+/// convolution (the fastest), or CGAL's small-side
 /// angle-bisector decomposition (a second, independent method for tests).
 enum class MinkowskiMethod { ReducedConvolution, Decomposition };
 
