@@ -22,12 +22,21 @@ Point exact_point(const Vec2& p) {
   return Point(FT(p.x), FT(p.y));
 }
 
-Polygon make_polygon(const std::vector<Vec2>& vertices) {
-  if (auto problem = polygon_problem(vertices)) throw Error(*problem);
+namespace {
+
+/// The polygon of vertices that polygon_problem accepts, counter-clockwise.
+Polygon checked_polygon(const std::vector<Vec2>& vertices) {
   Polygon polygon;
   for (const Vec2& v : vertices) polygon.push_back(exact_point(v));
   if (polygon.is_clockwise_oriented()) polygon.reverse_orientation();
   return polygon;
+}
+
+}  // namespace
+
+Polygon make_polygon(const std::vector<Vec2>& vertices) {
+  if (auto problem = polygon_problem(vertices)) throw Error(*problem);
+  return checked_polygon(vertices);
 }
 
 FT area(const PolygonSet& set) {
@@ -459,7 +468,7 @@ std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
 std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
   p.outer = without_repeats(p.outer);
   if (polygon_problem(p.outer)) return std::nullopt;
-  const PolygonSet outer(make_polygon(p.outer));
+  const PolygonSet outer(checked_polygon(p.outer));
   std::vector<std::vector<Vec2>> kept;
   PolygonSet holes;
   for (std::vector<Vec2>& h : p.holes) {
@@ -467,7 +476,7 @@ std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
     bool good = !polygon_problem(h);
     PolygonSet hole;
     if (good) {
-      hole = PolygonSet(make_polygon(h));
+      hole = PolygonSet(checked_polygon(h));
       good = is_subset(hole, outer) && intersection(hole, holes).is_empty();
     }
     if (!good) {
