@@ -18,6 +18,9 @@
 // enough to pass, and a wrong one costs the fallback, never soundness.
 #include "revisit/geometry/inset.h"
 
+#include <CGAL/Interval_nt.h>
+#include <CGAL/Simple_cartesian.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -286,44 +289,77 @@ std::optional<PlainPolygonSet> offset_polygons(const std::vector<PolygonWithHole
 /// extra nanometre covers. Corners in doubles keep the tests' predicates on doubles (no lazy
 /// construction to evaluate), and a known order needs no convex hull, which would meet
 /// collinear corners only an exact evaluation decides.
-std::array<std::array<Point, 4>, 3> swept_edge(const Vec2& a, const Vec2& b, double d) {
+std::array<std::array<Vec2, 4>, 3> swept_edge(const Vec2& a, const Vec2& b, double d) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   auto outward = [&](double v, int sign, double by) {
     return sign > 0 ? std::nextafter(v + by, kInf) : std::nextafter(v - by, -kInf);
   };
   auto at = [&](const Vec2& v, int corner_index, double by) {
     const Vec2 c = corner(corner_index, 1);
-    return Point(outward(v.x, c.x > 0 ? 1 : -1, by), outward(v.y, c.y > 0 ? 1 : -1, by));
+    return Vec2{outward(v.x, c.x > 0 ? 1 : -1, by), outward(v.y, c.y > 0 ? 1 : -1, by)};
   };
   const double grown = d + 1e-9;
   auto square = [&](const Vec2& v) {
-    return std::array<Point, 4>{at(v, 2, grown), at(v, 1, grown), at(v, 0, grown), at(v, 3, grown)};
+    return std::array<Vec2, 4>{at(v, 2, grown), at(v, 1, grown), at(v, 0, grown), at(v, 3, grown)};
   };
   const Vec2 left{-(b.y - a.y), b.x - a.x};
   const int plus = supporting_corner(left), minus_corner = supporting_corner({-left.x, -left.y});
   return {
       square(a), square(b),
-      std::array<Point, 4>{at(a, minus_corner, d), at(b, minus_corner, d), at(b, plus, d), at(a, plus, d)}};
+      std::array<Vec2, 4>{at(a, minus_corner, d), at(b, minus_corner, d), at(b, plus, d), at(a, plus, d)}};
 }
 
-/// Whether a segment meets a convex polygon (counter-clockwise, of positive area), closed:
-/// they are apart exactly when the segment lies strictly outside one of the polygon's edges,
-/// or the polygon strictly on one side of the segment's line (the separating axes of two
-/// convex sets are their edges' normals).
-bool meets_convex(const Segment& s, const std::array<Point, 4>& hull) {
-  const std::size_t n = hull.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Point& p = hull[i];
-    const Point& q = hull[(i + 1) % n];
-    if (CGAL::orientation(p, q, s.source()) == CGAL::RIGHT_TURN &&
-        CGAL::orientation(p, q, s.target()) == CGAL::RIGHT_TURN)
-      return false;
+/// Whether a segment s0s1 meets a convex polygon (counter-clockwise, of positive area),
+/// closed: they are apart exactly when the segment lies strictly outside one of the polygon's
+/// edges, or the polygon strictly on one side of the segment's line (the separating axes of
+/// two convex sets are their edges' normals). On any points, with `orient` giving an
+/// orientation or nothing where it cannot tell: nothing where one that matters is unknown.
+template <class P, class Orient>
+std::optional<bool> segment_meets_hull(const P& s0, const P& s1, const std::array<P, 4>& hull, Orient orient) {
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const P& p = hull[i];
+    const P& q = hull[(i + 1) % hull.size()];
+    const auto o0 = orient(p, q, s0), o1 = orient(p, q, s1);
+    if (!o0 || !o1) return std::nullopt;
+    if (*o0 == CGAL::RIGHT_TURN && *o1 == CGAL::RIGHT_TURN) return false;
   }
-  const CGAL::Orientation side = CGAL::orientation(s.source(), s.target(), hull.front());
-  if (side == CGAL::COLLINEAR) return true;
-  for (const Point& h : hull)
-    if (CGAL::orientation(s.source(), s.target(), h) != side) return true;
+  const auto side = orient(s0, s1, hull.front());
+  if (!side) return std::nullopt;
+  if (*side == CGAL::COLLINEAR) return true;
+  for (const P& h : hull) {
+    const auto o = orient(s0, s1, h);
+    if (!o) return std::nullopt;
+    if (*o != *side) return true;
+  }
   return false;
+}
+
+/// Whether the set's edge s meets the convex quadrilateral `hull` (closed, corners in
+/// doubles). First on intervals — the lazy points' approximations hold their exact
+/// coordinates, and the corners are exact — which decide nearly every pair without making a
+/// lazy point of a corner; exactly where an orientation is too close to call.
+bool meets_convex(const Segment& s, const std::array<Vec2, 4>& hull) {
+  using IntervalPoint = CGAL::Simple_cartesian<CGAL::Interval_nt<false>>::Point_2;
+  {
+    CGAL::Protect_FPU_rounding<true> upward;  // Interval_nt<false> computes in this mode
+    std::array<IntervalPoint, 4> corners;
+    for (std::size_t i = 0; i < 4; ++i) corners[i] = IntervalPoint(hull[i].x, hull[i].y);
+    const auto on_intervals = [](const IntervalPoint& a, const IntervalPoint& b,
+                                 const IntervalPoint& c) -> std::optional<CGAL::Orientation> {
+      const CGAL::Uncertain<CGAL::Orientation> o = CGAL::orientation(a, b, c);
+      if (!o.is_certain()) return std::nullopt;
+      return o.make_certain();
+    };
+    if (const std::optional<bool> met =
+            segment_meets_hull(CGAL::approx(s.source()), CGAL::approx(s.target()), corners, on_intervals))
+      return *met;
+  }
+  std::array<Point, 4> corners;
+  for (std::size_t i = 0; i < 4; ++i) corners[i] = exact_point(hull[i]);
+  const auto exactly = [](const Point& a, const Point& b, const Point& c) -> std::optional<CGAL::Orientation> {
+    return CGAL::orientation(a, b, c);
+  };
+  return *segment_meets_hull(s.source(), s.target(), corners, exactly);
 }
 
 /// A box in doubles around an edge, widened past the rounding of its bounds: a prefilter that
@@ -395,12 +431,12 @@ bool edges_apart(const std::vector<Segment>& set_edges, const PlainPolygonSet& w
   for (const auto& [a, b] : edges)
     written_boxes.push_back(widened_box(std::min(a.x, b.x) - d, std::min(a.y, b.y) - d,
                                         std::max(a.x, b.x) + d, std::max(a.y, b.y) + d));
-  std::vector<std::optional<std::array<std::array<Point, 4>, 3>>> swept(edges.size());
+  std::vector<std::optional<std::array<std::array<Vec2, 4>, 3>>> swept(edges.size());
   return for_overlapping(set_boxes, written_boxes, [&](std::size_t s, std::size_t w) {
     const auto& [a, b] = edges[w];
     if (d == 0) return !CGAL::do_intersect(set_edges[s], Segment(exact_point(a), exact_point(b)));
     if (!swept[w]) swept[w] = swept_edge(a, b, d);
-    for (const std::array<Point, 4>& part : *swept[w])
+    for (const std::array<Vec2, 4>& part : *swept[w])
       if (meets_convex(set_edges[s], part)) return false;
     return true;
   });
