@@ -315,7 +315,8 @@ std::array<std::array<Vec2, 4>, 3> swept_edge(const Vec2& a, const Vec2& b, doub
 /// two convex sets are their edges' normals). On any points, with `orient` giving an
 /// orientation or nothing where it cannot tell: nothing where one that matters is unknown.
 template <class P, class Orient>
-std::optional<bool> segment_meets_hull(const P& s0, const P& s1, const std::array<P, 4>& hull, Orient orient) {
+std::optional<bool> segment_meets_hull(const P& s0, const P& s1, const std::array<P, 4>& hull,
+                                       Orient orient) {
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const P& p = hull[i];
     const P& q = hull[(i + 1) % hull.size()];
@@ -356,7 +357,8 @@ bool meets_convex(const Segment& s, const std::array<Vec2, 4>& hull) {
   }
   std::array<Point, 4> corners;
   for (std::size_t i = 0; i < 4; ++i) corners[i] = exact_point(hull[i]);
-  const auto exactly = [](const Point& a, const Point& b, const Point& c) -> std::optional<CGAL::Orientation> {
+  const auto exactly = [](const Point& a, const Point& b,
+                          const Point& c) -> std::optional<CGAL::Orientation> {
     return CGAL::orientation(a, b, c);
   };
   return *segment_meets_hull(s.source(), s.target(), corners, exactly);

@@ -200,6 +200,13 @@ class EdgeStore {
     return best;
   }
 
+  /// Empties every worker Scene's cache of sets, the Scenes in parallel: for a caller that
+  /// needs none of them any more, so that they are not freed one after another when the
+  /// Scenes end (a tenth of a second after a launch region on the default map).
+  void release_caches() {
+    run_parallel(scenes_.size(), threads(), [&](std::size_t i, int) { scenes_[i]->sets().trim(0); });
+  }
+
   /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
   void run(std::size_t n, const std::function<void(std::size_t, const motion::Scene&)>& job) {
     run_parallel(n, threads(), [&](std::size_t i, int worker) {

@@ -70,7 +70,8 @@ std::vector<double> landmark_costs(EdgeStore& store) {
 }
 
 /// A first leg's part: BACKF over the landmark's launch box at a commanded heading — the
-/// intersection of its cone's cells' G_j (`cells`, launch_cell_link) — eroded by the margin
+/// intersection of its cone's cells' G_j (launch_cell_link), given as the intersections of some
+/// of them (`cells`) — eroded by the margin
 /// square and written. A point start x passes the planner's check when its margin square lies
 /// in one heading's BACKF: exactly the points of that BACKF eroded by the square. Not the union
 /// of the BACKFs eroded: a square across two headings' sets has no one heading that holds it,
@@ -142,17 +143,34 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   double reported = 0;
   store.run(runs.size(), [&](std::size_t r, const motion::Scene& s) {
     std::map<motion::CourseCell, InnerSet> cell_link;
+    auto link_of = [&](int landmark, const motion::CourseCell& c) -> const InnerSet& {
+      auto at = cell_link.find(c);
+      if (at == cell_link.end())
+        at = cell_link.emplace(c, motion::launch_cell_link(s, landmark, c, s.bounds().launch_box(landmark)))
+                 .first;
+      return at->second;
+    };
+    // The cone's cells by pairs, (c0 ∩ c1) ∩ (c2 ∩ c3) ∩ …: heading k + 2 starts with the pair
+    // that heading k ends with, so each pair is intersected once and a part of four cells costs
+    // two intersections, not three.
+    std::map<std::pair<motion::CourseCell, motion::CourseCell>, InnerSet> pair_link;
     for (std::size_t i = runs[r].first; i < runs[r].second; ++i) {
       const int landmark = jobs[i].first;
-      std::vector<const InnerSet*> cells;
-      for (const motion::CourseCell& c : s.grid().course_cells(jobs[i].second)) {
-        auto at = cell_link.find(c);
-        if (at == cell_link.end())
-          at = cell_link.emplace(c, motion::launch_cell_link(s, landmark, c, s.bounds().launch_box(landmark)))
-                   .first;
-        cells.push_back(&at->second);
+      const std::vector<motion::CourseCell> cone = s.grid().course_cells(jobs[i].second);
+      std::vector<const InnerSet*> pieces;
+      for (std::size_t j = 0; j < cone.size(); j += 2) {
+        if (j + 1 == cone.size()) {
+          pieces.push_back(&link_of(landmark, cone[j]));
+          continue;
+        }
+        auto at = pair_link.find({cone[j], cone[j + 1]});
+        if (at == pair_link.end()) {
+          const InnerSet &a = link_of(landmark, cone[j]), &b = link_of(landmark, cone[j + 1]);
+          at = pair_link.emplace(std::pair{cone[j], cone[j + 1]}, geometry::intersection(a, b)).first;
+        }
+        pieces.push_back(&at->second);
       }
-      part[i] = first_leg_part(cells, s.margin_m());
+      part[i] = first_leg_part(pieces, s.margin_m());
       if (!part[i].region->is_empty()) ++non_empty;
       ++done;
       const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
@@ -164,6 +182,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
     }
   });
   region.part_count = non_empty;
+  store.release_caches();  // the parts hold all that the rest needs
 
   // Each landmark's union, written once (not once per part: the certified writing is an
   // erosion and a check of its own), in parallel over the landmarks. Every part is read by
