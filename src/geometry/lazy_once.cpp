@@ -7,7 +7,7 @@
 // futex wake system call, waiters or not. Every exact evaluation of a lazy node therefore
 // costs a system call, and on this machine a system call is slow: `revisit launch` on the
 // default map spent 19 % of its samples there (perf: __pthread_once_slow, futex_wake and the
-// hypervisor's pvm_irq_enable), 7.9 s -> 6.1 s of work with this file.
+// hypervisor's pvm_irq_enable); with this file it takes 6.2 s instead of 8.4 s.
 //
 // How: the definition is hidden, so the linker binds this binary's own references to it
 // (the inlined std::call_once of every CGAL header used here), and it is not exported: a

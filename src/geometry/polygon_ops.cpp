@@ -247,8 +247,8 @@ std::size_t lowest_vertex(const Polygon& p) {
 /// boundaries, each step taking the edge that turns least (its direction comes first from the
 /// lowest vertices on), both when they are parallel. Two current edges are always less than a
 /// half turn apart (each boundary turns by less than π per vertex), so the sign of their cross
-/// product orders them. No arrangement: in `revisit launch` the shadows' fronts are convex
-/// about half the time, and their reduced convolutions were a sixth of its time.
+/// product orders them. No arrangement: in `revisit launch` about 40 % of the Minkowski
+/// sums (most of them the shadows' fronts) have two convex operands.
 Polygon convex_sum(const Polygon& p, const Polygon& b) {
   const std::size_t n = p.size(), m = b.size(), i0 = lowest_vertex(p), j0 = lowest_vertex(b);
   auto pv = [&](std::size_t i) -> const Point& { return p[(i0 + i) % n]; };
