@@ -71,11 +71,12 @@ std::vector<double> landmark_costs(EdgeStore& store) {
 
 /// A first leg's part: BACKF over the landmark's launch box at a commanded heading — the
 /// intersection of its cone's cells' G_j (launch_cell_link), given as intersections of some of
-/// them (`cells`) — eroded by the margin square and written. A point start x passes the planner's check when its margin square lies
-/// in one heading's BACKF: exactly the points of that BACKF eroded by the square. Not the union
-/// of the BACKFs eroded: a square across two headings' sets has no one heading that holds it,
-/// so no plan. The erosion and the writing are one offset of BACKF's rings certified exactly
-/// (written_inset): a CGAL erosion of each part was a third of the launch's time.
+/// them (`cells`) — eroded by the margin square and written. A point start x passes the
+/// planner's check when its margin square lies in one heading's BACKF: exactly the points of
+/// that BACKF eroded by the square. Not the union of the BACKFs eroded: a square across two
+/// headings' sets has no one heading that holds it, so no plan. The erosion and the writing
+/// are one offset of BACKF's rings certified exactly (written_inset): a CGAL erosion of each
+/// part was a third of the launch's time.
 geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells, double margin_m) {
   for (const InnerSet* c : cells)
     if ((*c)->is_empty()) return {};
