@@ -297,6 +297,55 @@ TEST(Planner, AnImagingSonarsEdgesAreTheSameOnOneAndTwoThreads) {
   }
 }
 
+TEST(Launch, TheRegionIsTheSameOnOneAndThreeThreads) {
+  // The launch runs as one queue of jobs (the backward search queues each landmark's part
+  // jobs as it settles it, the last part job its union) whose order on the workers depends
+  // on the timing: every landmark, part and written ring must come out as on one thread, and
+  // in the order of the landmarks' indices, then of the headings.
+  const Map m = io::map::read_map(kSource + "/maps/keywest.json");
+  auto launch = [&](int threads) {
+    const motion::Scene scene(motion::Problem(m, motion::Resolution{}));
+    PlanOptions o;
+    o.threads = threads;
+    return launch_region(scene, o, LaunchParts::Every);
+  };
+  const LaunchRegion a = launch(1), b = launch(3);
+  ASSERT_FALSE(a.landmarks.empty());
+  EXPECT_EQ(a.area_m2, b.area_m2);
+  EXPECT_EQ(a.part_count, b.part_count);
+  EXPECT_EQ(a.reachable_landmarks, b.reachable_landmarks);
+  EXPECT_EQ(a.evaluated_edges, b.evaluated_edges);
+  auto same_doubles = [](const PlainPolygonSet& x, const PlainPolygonSet& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (x[i].outer.size() != y[i].outer.size() || x[i].holes.size() != y[i].holes.size()) return false;
+      for (std::size_t j = 0; j < x[i].outer.size(); ++j)
+        if (x[i].outer[j].x != y[i].outer[j].x || x[i].outer[j].y != y[i].outer[j].y) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(same_doubles(a.written, b.written));
+  ASSERT_EQ(a.landmarks.size(), b.landmarks.size());
+  for (std::size_t i = 0; i < a.landmarks.size(); ++i) {
+    if (i > 0) EXPECT_LT(a.landmarks[i - 1].landmark, a.landmarks[i].landmark);
+    EXPECT_EQ(a.landmarks[i].landmark, b.landmarks[i].landmark);
+    EXPECT_EQ(a.landmarks[i].cost_m, b.landmarks[i].cost_m);
+    EXPECT_EQ(a.landmarks[i].cells, b.landmarks[i].cells);
+    EXPECT_TRUE(same_doubles(a.landmarks[i].written, b.landmarks[i].written)) << a.landmarks[i].landmark;
+  }
+  ASSERT_EQ(a.parts.size(), b.parts.size());
+  EXPECT_EQ(static_cast<int>(a.parts.size()), a.part_count);
+  for (std::size_t i = 0; i < a.parts.size(); ++i) {
+    if (i > 0)
+      EXPECT_LT(std::pair(a.parts[i - 1].landmark, a.parts[i - 1].cell),
+                std::pair(a.parts[i].landmark, a.parts[i].cell));
+    EXPECT_EQ(a.parts[i].landmark, b.parts[i].landmark);
+    EXPECT_EQ(a.parts[i].cell, b.parts[i].cell);
+    EXPECT_TRUE(same_doubles(a.parts[i].written, b.parts[i].written))
+        << a.parts[i].landmark << " " << a.parts[i].cell;
+  }
+}
+
 TEST(Planner, LazySearchEvaluatesOnlyEdgesOneOfItsSidesNeedsForTheSameCost) {
   // 200 point landmarks at the paper's density; one Scene, so the full graph reuses the
   // slices the lazy search computed (the edges themselves are evaluated again).

@@ -66,6 +66,40 @@ void run_parallel(std::size_t n, int workers, const std::function<void(std::size
   if (failure) std::rethrow_exception(failure);
 }
 
+void JobQueue::push(Job job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    jobs_.push_back(std::move(job));
+  }
+  changed_.notify_one();
+}
+
+void JobQueue::work(const motion::Scene& scene, int worker, const std::function<void()>& before_each) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [&] { return failed_ || !jobs_.empty() || running_ == 0; });
+    if (failed_ || jobs_.empty()) return;  // a failure, or nothing queued and nothing running
+    Job job = std::move(jobs_.front());
+    jobs_.pop_front();
+    ++running_;
+    lock.unlock();
+    try {
+      check_time_limit();  // --time-limit-s: throws Stopped, rethrown by run_parallel
+      before_each();
+      job(scene, worker);
+    } catch (...) {
+      lock.lock();
+      failed_ = true;
+      --running_;
+      changed_.notify_all();
+      throw;
+    }
+    lock.lock();
+    --running_;
+    changed_.notify_all();  // the jobs it queued, or the end, for the waiting workers
+  }
+}
+
 }  // namespace detail
 
 namespace {

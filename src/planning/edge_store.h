@@ -16,9 +16,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -53,6 +56,28 @@ std::size_t resident_bytes();
 /// Runs job(i, worker) for i in [0, n) on `workers` threads (worker 0 is the calling
 /// thread); rethrows the first exception.
 void run_parallel(std::size_t n, int workers, const std::function<void(std::size_t, int)>& job);
+
+/// Jobs that may queue more jobs while they run, each run by one worker on its own Scene
+/// (EdgeStore::run): a worker takes the oldest job queued, waits while none is queued but
+/// some still run (they may queue more), and stops when none is queued and none runs. Where
+/// run_parallel needs every job known at its start, this lets a stage begin on what an
+/// earlier one has finished, so that no worker waits at a stage's end.
+class JobQueue {
+ public:
+  using Job = std::function<void(const motion::Scene&, int worker)>;
+  void push(Job job);
+
+ private:
+  friend class EdgeStore;
+  /// A worker's loop until the queue is done (or a job failed), `before_each` job.
+  void work(const motion::Scene& scene, int worker, const std::function<void()>& before_each);
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Job> jobs_;
+  int running_ = 0;
+  bool failed_ = false;
+};
 
 /// evaluate_edge(…, HeadingChoice::FirstThatWorks) with the candidate headings shared out
 /// among the Scenes of several workers (scenes[w] is used by worker w alone): the same result,
@@ -156,11 +181,64 @@ class EdgeStore {
 
   /// The search only needs to know which edges are valid (their cost is the centroid
   /// distance), so any working heading will do there.
-  void evaluate(const std::vector<std::size_t>& which) {
+  void evaluate(const std::vector<std::size_t>& which) { evaluate(which, std::nullopt); }
+  /// The same on one worker's Scene alone, from a job that worker runs (run(JobQueue&)).
+  void evaluate_on(int worker, const std::vector<std::size_t>& which) { evaluate(which, worker); }
+
+  /// The plan's legs: the heading with the largest link set, or with the clearance a
+  /// relocation wants (the same edges, so the search's result stands).
+  std::vector<EdgeResult> best_headings(const std::vector<std::size_t>& which) {
+    std::vector<EdgeResult> best(which.size());
+    run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {
+      const CandidateEdge& edge = edges_[which[i]];
+      keep_within_budget(*scenes_[worker]);
+      // The search's result of the edge saves the headings before it (and its own).
+      const EdgeResult* known = result_[which[i]] ? &*result_[which[i]] : nullptr;
+      best[i] = evaluate_edge(*scenes_[worker], edge.from.index(), edge.to.landmark(), options_,
+                              HeadingChoice::Largest, known);
+    });
+    return best;
+  }
+
+  /// Empties every worker Scene's cache of sets, the Scenes in parallel: for a caller that
+  /// needs none of them any more, so that they are not freed one after another when the
+  /// Scenes end (a tenth of a second after a launch region on the default map).
+  void release_caches() {
+    run_parallel(scenes_.size(), threads(), [&](std::size_t i, int) { scenes_[i]->sets().trim(0); });
+  }
+
+  /// Runs the queue's jobs on the worker threads, each with its worker's Scene; a worker that
+  /// finds no more work empties its Scene's cache with `release` (see release_caches).
+  void run(JobQueue& queue, bool release) {
+    run_parallel(scenes_.size(), threads(), [&](std::size_t, int worker) {
+      const motion::Scene& scene = *scenes_[worker];
+      queue.work(scene, worker, [&] { keep_within_budget(scene); });
+      if (release) scene.sets().trim(0);
+    });
+  }
+
+  /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
+  void run(std::size_t n, const std::function<void(std::size_t, const motion::Scene&)>& job) {
+    run_parallel(n, threads(), [&](std::size_t i, int worker) {
+      keep_within_budget(*scenes_[worker]);
+      job(i, *scenes_[worker]);
+    });
+  }
+
+ private:
+  /// evaluate(), on all the workers or on `alone`'s Scene only.
+  void evaluate(const std::vector<std::size_t>& which, std::optional<int> alone) {
     std::vector<std::size_t> todo;
     for (std::size_t e : which)
       if (!result_[e]) todo.push_back(e);
-    if (todo.size() == 1 && scenes_.size() > 1) {
+    if (alone) {
+      for (std::size_t e : todo) {
+        keep_within_budget(*scenes_[*alone]);
+        const CandidateEdge& edge = edges_[e];
+        result_[e] = evaluate_edge(*scenes_[*alone], edge.from.index(), edge.to.landmark(), options_,
+                                   HeadingChoice::FirstThatWorks);
+      }
+    } else if (todo.size() == 1 && scenes_.size() > 1) {
       // One edge (as the search asks): its headings are shared out among the workers.
       for (const motion::Scene* scene : scenes_) keep_within_budget(*scene);
       const CandidateEdge& edge = edges_[todo.front()];
@@ -185,37 +263,6 @@ class EdgeStore {
       options_.progress(evaluated(), valid_, static_cast<int>(edges_.size()), seconds);
   }
 
-  /// The plan's legs: the heading with the largest link set, or with the clearance a
-  /// relocation wants (the same edges, so the search's result stands).
-  std::vector<EdgeResult> best_headings(const std::vector<std::size_t>& which) {
-    std::vector<EdgeResult> best(which.size());
-    run_parallel(which.size(), threads(), [&](std::size_t i, int worker) {
-      const CandidateEdge& edge = edges_[which[i]];
-      keep_within_budget(*scenes_[worker]);
-      // The search's result of the edge saves the headings before it (and its own).
-      const EdgeResult* known = result_[which[i]] ? &*result_[which[i]] : nullptr;
-      best[i] = evaluate_edge(*scenes_[worker], edge.from.index(), edge.to.landmark(), options_,
-                              HeadingChoice::Largest, known);
-    });
-    return best;
-  }
-
-  /// Empties every worker Scene's cache of sets, the Scenes in parallel: for a caller that
-  /// needs none of them any more, so that they are not freed one after another when the
-  /// Scenes end (a tenth of a second after a launch region on the default map).
-  void release_caches() {
-    run_parallel(scenes_.size(), threads(), [&](std::size_t i, int) { scenes_[i]->sets().trim(0); });
-  }
-
-  /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
-  void run(std::size_t n, const std::function<void(std::size_t, const motion::Scene&)>& job) {
-    run_parallel(n, threads(), [&](std::size_t i, int worker) {
-      keep_within_budget(*scenes_[worker]);
-      job(i, *scenes_[worker]);
-    });
-  }
-
- private:
   int threads() const {
     if (options_.threads > 0) return options_.threads;
     return std::max(1u, std::thread::hardware_concurrency());

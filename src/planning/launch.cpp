@@ -1,6 +1,9 @@
 // The launch region (DESIGN.md §10): a backward search from the target over certified links,
 // then every first leg's BACKF over each reachable landmark's launch box.
+#include <algorithm>
 #include <atomic>
+#include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 
@@ -17,25 +20,36 @@ namespace {
 
 using namespace detail;
 
-/// Evaluates a reversed split edge's candidate edge when the backward search settles it, if
-/// it may still lower its source's cost (see landmark_costs).
+/// The backward search's visitor: evaluates a reversed split edge's candidate edge when the
+/// search settles it, if it may still lower its source's cost (see landmark_costs), and
+/// reports each landmark as it is settled, with its final cost.
 class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
  public:
-  LazyBackwardVisitor(EdgeStore* store, std::vector<double>* split_weight, const std::vector<double>* cost)
-      : store_(store), split_weight_(split_weight), cost_(cost) {}
+  using Evaluate = std::function<void(std::size_t edge)>;
+  using Settled = std::function<void(int landmark, double cost_m)>;
+  LazyBackwardVisitor(const EdgeStore* store, const Evaluate* evaluate, const Settled* settled,
+                      std::vector<double>* split_weight, const std::vector<double>* cost)
+      : store_(store), evaluate_(evaluate), settled_(settled), split_weight_(split_weight), cost_(cost) {}
   void examine_vertex(Vertex x, const Graph&) {
     const std::size_t nodes = store_->node_count();
-    if (x < nodes) return;
+    if (x < nodes) {
+      // Boost's search also examines the vertices that it reached over edges of weight +∞.
+      const Node u = Node::of_vertex(x);
+      if (!u.is_start() && std::isfinite((*cost_)[x])) (*settled_)(u.landmark(), (*cost_)[x]);
+      return;
+    }
     const std::size_t e = x - nodes;
     // Through e, u's cost would be cost(x_e); once u holds that or less already, e cannot
     // lower it (every vertex settled later costs at least as much): e is not needed.
     if (!((*cost_)[x] < (*cost_)[store_->edge(e).from.vertex()])) return;
-    store_->evaluate({e});
+    (*evaluate_)(e);
     if (!store_->result(e)->valid) (*split_weight_)[2 * e + 1] = kInfinity;
   }
 
  private:
-  EdgeStore* store_;
+  const EdgeStore* store_;
+  const Evaluate* evaluate_;
+  const Settled* settled_;
   std::vector<double>* split_weight_;
   const std::vector<double>* cost_;
 };
@@ -44,10 +58,12 @@ class LazyBackwardVisitor : public boost::default_dijkstra_visitor {
 /// from the target over the reversed candidate edges, each split at a vertex of its own,
 /// x_e = node_count + e for e = (u, v): v → x_e weighs the centroid distance |uv|, x_e → u
 /// nothing while e may link and +∞ once it is known not to. The search settles x_e in the
-/// order of cost(v) + |uv| and evaluates e then, only if that is below u's cost so far: a
-/// landmark's cost is the cheapest of its links, so once it is settled its other out-edges
-/// are never evaluated. The costs are those of evaluating every edge.
-std::vector<double> landmark_costs(EdgeStore& store) {
+/// order of cost(v) + |uv| and evaluates e then (with `evaluate`), only if that is below u's
+/// cost so far: a landmark's cost is the cheapest of its links, so once it is settled its
+/// other out-edges are never evaluated. The costs are those of evaluating every edge. Each
+/// landmark with a chain goes to `settled` as soon as its cost is final, cheapest first.
+std::vector<double> landmark_costs(const EdgeStore& store, const LazyBackwardVisitor::Evaluate& evaluate,
+                                   const LazyBackwardVisitor::Settled& settled) {
   const std::size_t nodes = store.node_count();
   Graph reversed(nodes + store.edge_count());
   std::vector<double> split_weight(2 * store.edge_count(), 0);
@@ -58,13 +74,14 @@ std::vector<double> landmark_costs(EdgeStore& store) {
     split_weight[2 * e] = store.weights()[e];
   }
   std::vector<double> cost(nodes + store.edge_count(), kInfinity);
-  boost::dijkstra_shortest_paths(reversed, store.targets().front().vertex(),
-                                 boost::visitor(LazyBackwardVisitor(&store, &split_weight, &cost))
-                                     .weight_map(boost::make_iterator_property_map(
-                                         split_weight.begin(), boost::get(boost::edge_index, reversed)))
-                                     .distance_map(boost::make_iterator_property_map(
-                                         cost.begin(), boost::get(boost::vertex_index, reversed)))
-                                     .distance_inf(kInfinity));
+  boost::dijkstra_shortest_paths(
+      reversed, store.targets().front().vertex(),
+      boost::visitor(LazyBackwardVisitor(&store, &evaluate, &settled, &split_weight, &cost))
+          .weight_map(boost::make_iterator_property_map(split_weight.begin(),
+                                                        boost::get(boost::edge_index, reversed)))
+          .distance_map(
+              boost::make_iterator_property_map(cost.begin(), boost::get(boost::vertex_index, reversed)))
+          .distance_inf(kInfinity));
   cost.resize(nodes);
   return cost;
 }
@@ -96,6 +113,104 @@ geometry::WrittenInset union_of(const std::vector<const InnerSet*>& sets) {
   return geometry::written_inset(InnerSet(geometry::join_all(exact)), 0);
 }
 
+/// How many jobs compute one landmark's parts: enough for both cores on a map of few
+/// landmarks.
+constexpr long kRunsPerLandmark = 4;
+
+/// A landmark with a chain to the target: its parts, then their union, filled by its jobs.
+struct LandmarkWork {
+  LandmarkWork(int landmark, double cost_m, long headings)
+      : landmark(landmark), cost_m(cost_m), part(static_cast<std::size_t>(headings)) {}
+  int landmark;
+  double cost_m;
+  std::vector<geometry::WrittenInset> part;  ///< by commanded heading
+  std::atomic<int> runs_left{0};             ///< of its part jobs still to end
+  LaunchLandmark joined;                     ///< once the last of them has ended
+};
+
+/// The parts of a landmark's commanded headings [begin, end), on one worker's Scene; `done`
+/// after each. The headings whose cones hold a cell share its G_j, computed here once. (Not
+/// one G_j for all jobs: an overlay marks its operands' faces visited, a mutable flag of
+/// CGAL's, so two threads must not overlay one set at once — that crashed.)
+void compute_parts(const motion::Scene& s, LandmarkWork& w, long begin, long end,
+                   const std::function<void(bool non_empty)>& done) {
+  const Box launch_box = s.bounds().launch_box(w.landmark);
+  std::map<motion::CourseCell, InnerSet> cell_link;
+  auto link_of = [&](const motion::CourseCell& c) -> const InnerSet& {
+    auto at = cell_link.find(c);
+    if (at == cell_link.end())
+      at = cell_link.emplace(c, motion::launch_cell_link(s, w.landmark, c, launch_box)).first;
+    return at->second;
+  };
+  // The cone's cells by pairs, (c0 ∩ c1) ∩ (c2 ∩ c3) ∩ …: heading k + 2 starts with the pair
+  // that heading k ends with, so each pair is intersected once and a part of four cells costs
+  // two intersections, not three.
+  std::map<std::pair<motion::CourseCell, motion::CourseCell>, InnerSet> pair_link;
+  for (long k = begin; k < end; ++k) {
+    const std::vector<motion::CourseCell> cone = s.grid().course_cells(k);
+    std::vector<const InnerSet*> pieces;
+    for (std::size_t j = 0; j < cone.size(); j += 2) {
+      if (j + 1 == cone.size()) {
+        pieces.push_back(&link_of(cone[j]));
+        continue;
+      }
+      auto at = pair_link.find({cone[j], cone[j + 1]});
+      if (at == pair_link.end()) {
+        const InnerSet &a = link_of(cone[j]), &b = link_of(cone[j + 1]);
+        at = pair_link.emplace(std::pair{cone[j], cone[j + 1]}, geometry::intersection(a, b)).first;
+      }
+      pieces.push_back(&at->second);
+    }
+    geometry::WrittenInset& part = w.part[static_cast<std::size_t>(k)];
+    part = first_leg_part(pieces, s.margin_m());
+    done(!part.region->is_empty());
+  }
+}
+
+/// A landmark's union of its parts, written once (not once per part: the certified writing
+/// is an erosion and a check of its own).
+void join_parts(LandmarkWork& w) {
+  LaunchLandmark& joined = w.joined;
+  joined.landmark = w.landmark;
+  joined.cost_m = w.cost_m;
+  std::vector<const InnerSet*> sets;
+  for (std::size_t k = 0; k < w.part.size(); ++k)
+    if (!w.part[k].region->is_empty())
+      sets.push_back(&w.part[k].region), joined.cells.push_back(static_cast<long>(k));
+  if (sets.empty()) return;
+  geometry::WrittenInset u = union_of(sets);
+  joined.region = std::move(u.region);
+  joined.written = std::move(u.written);
+  joined.area_m2 = geometry::area_approx(joined.region.get());
+}
+
+/// Progress of the parts, reported through PlanOptions::progress every half second past the
+/// first one; the total grows as the search finds landmarks.
+class PartProgress {
+ public:
+  explicit PartProgress(const PlanOptions& options) : options_(options) {}
+  void add(int parts) { total_ += parts; }
+  void done(bool non_empty) {
+    ++done_;
+    if (non_empty) ++non_empty_;
+    if (!options_.progress) return;
+    const double seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (seconds > 1 && seconds - reported_ >= 0.5) {
+      reported_ = seconds;
+      options_.progress(done_, non_empty_, total_, seconds);
+    }
+  }
+  int non_empty() const { return non_empty_; }
+
+ private:
+  const PlanOptions& options_;
+  std::atomic<int> done_{0}, non_empty_{0}, total_{0};
+  const Clock::time_point started_ = Clock::now();
+  std::mutex mutex_;
+  double reported_ = 0;
+};
+
 }  // namespace
 
 LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& options, LaunchParts keep) {
@@ -108,120 +223,69 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   // Backward from the target over the same candidate edges as a forward search from any
   // landmark, evaluated lazily.
   PlanOptions backward = options;
-  backward.progress = nullptr;  // the progress callback reports the second stage
+  backward.progress = nullptr;  // the progress callback reports the parts
   EdgeStore store(scene, backward, EdgeStore::Sources::LandmarksOnly);
-  const std::vector<double> cost = landmark_costs(store);  // by Node::vertex()
+
+  // One pipeline of jobs on the workers' Scenes, so that no worker waits for a stage to end:
+  // the backward search, on one worker, queues each landmark's part jobs as soon as it has a
+  // chain (its cost is final when it is settled); the last of a landmark's part jobs queues
+  // its union. (In stages — the search with its headings shared out, all parts, all unions —
+  // the second worker waited out the search and each stage's last job.) Every (landmark,
+  // commanded heading) gets its part: every heading adds area to its landmark's union
+  // (measured on Key West: 4 to 8 of 144 are covered by the others), so none is skipped.
+  const long headings = scene.grid().count();
+  JobQueue queue;
+  std::deque<LandmarkWork> work;  // appended by the search alone; its jobs hold pointers
+  PartProgress progress(options);
+  auto queue_parts = [&](int landmark, double cost_m) {
+    LandmarkWork& w = work.emplace_back(landmark, cost_m, headings);
+    progress.add(static_cast<int>(headings));
+    std::vector<std::pair<long, long>> runs;  // [begin, end) of headings
+    for (long r = 0; r < kRunsPerLandmark; ++r)
+      if (r * headings / kRunsPerLandmark < (r + 1) * headings / kRunsPerLandmark)
+        runs.push_back({r * headings / kRunsPerLandmark, (r + 1) * headings / kRunsPerLandmark});
+    w.runs_left = static_cast<int>(runs.size());
+    for (const auto& [begin, end] : runs)
+      queue.push([&, &w = w, begin = begin, end = end](const motion::Scene& s, int) {
+        compute_parts(s, w, begin, end, [&](bool non_empty) { progress.done(non_empty); });
+        if (--w.runs_left == 0)
+          queue.push([&w, keep](const motion::Scene&, int) {
+            join_parts(w);
+            if (keep != LaunchParts::Every) w.part.clear();  // only the union is kept
+          });
+      });
+  };
+  queue.push([&](const motion::Scene&, int worker) {
+    landmark_costs(
+        store, [&](std::size_t e) { store.evaluate_on(worker, {e}); }, queue_parts);
+  });
+  store.run(queue, /*release=*/true);  // a worker with no more jobs empties its Scene's cache
 
   LaunchRegion region;
   region.evaluated_edges = store.evaluated();
-  // Every (reachable landmark, commanded heading): the first leg's part, in parallel on the
-  // workers' Scenes. Every heading adds area to its landmark's union (measured on Key West: 4
-  // to 8 of 144 are covered by the others), so none is skipped. A part is the intersection of
-  // its cone's cells' G_j, and the ⌈2α/w⌉ headings whose cones hold a cell share it: a job
-  // takes a run of a landmark's headings and computes each G_j they need once. (Not one G_j
-  // for all jobs: an overlay marks its operands' faces visited, a mutable flag of CGAL's, so
-  // two threads must not overlay one set at once — that crashed.)
-  constexpr long kRunsPerLandmark = 4;  // enough jobs for both cores on a map of few landmarks
-  const long headings = scene.grid().count();
-  std::vector<std::pair<int, long>> jobs;                 // (landmark, commanded heading), by landmark
-  std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of jobs
-  for (int i = 0; i < scene.landmark_count(); ++i) {
-    if (!std::isfinite(cost[Node::landmark(i).vertex()])) continue;
-    ++region.reachable_landmarks;
-    for (long r = 0; r < kRunsPerLandmark; ++r) {
-      const long begin = r * headings / kRunsPerLandmark, end = (r + 1) * headings / kRunsPerLandmark;
-      if (begin == end) continue;
-      runs.push_back({jobs.size(), jobs.size() + (end - begin)});
-      for (long k = begin; k < end; ++k) jobs.push_back({i, k});
-    }
+  region.reachable_landmarks = static_cast<int>(work.size());
+  region.first_legs = static_cast<int>(work.size() * static_cast<std::size_t>(headings));
+  region.part_count = progress.non_empty();
+  std::vector<LandmarkWork*> by_index;  // the results by Scene index, whatever the timing
+  for (LandmarkWork& w : work) by_index.push_back(&w);
+  std::sort(by_index.begin(), by_index.end(),
+            [](const LandmarkWork* a, const LandmarkWork* b) { return a->landmark < b->landmark; });
+  for (LandmarkWork* w : by_index) {
+    // A landmark with a chain but no first leg into it adds nothing to the region.
+    if (!w->joined.cells.empty()) region.landmarks.push_back(std::move(w->joined));
+    if (keep == LaunchParts::Every)
+      for (std::size_t k = 0; k < w->part.size(); ++k) {
+        if (w->part[k].region->is_empty()) continue;
+        LaunchPart p;
+        p.landmark = w->landmark;
+        p.cell = static_cast<long>(k);
+        p.heading_deg = scene.problem().heading_deg(p.cell);
+        p.cost_m = w->cost_m;
+        p.region = std::move(w->part[k].region);
+        p.written = std::move(w->part[k].written);
+        region.parts.push_back(std::move(p));
+      }
   }
-  region.first_legs = static_cast<int>(jobs.size());
-  std::vector<geometry::WrittenInset> part(jobs.size());
-  std::atomic<int> done{0}, non_empty{0};
-  const Clock::time_point started = Clock::now();
-  std::mutex progress_mutex;
-  double reported = 0;
-  store.run(runs.size(), [&](std::size_t r, const motion::Scene& s) {
-    std::map<motion::CourseCell, InnerSet> cell_link;
-    auto link_of = [&](int landmark, const motion::CourseCell& c) -> const InnerSet& {
-      auto at = cell_link.find(c);
-      if (at == cell_link.end())
-        at = cell_link.emplace(c, motion::launch_cell_link(s, landmark, c, s.bounds().launch_box(landmark)))
-                 .first;
-      return at->second;
-    };
-    // The cone's cells by pairs, (c0 ∩ c1) ∩ (c2 ∩ c3) ∩ …: heading k + 2 starts with the pair
-    // that heading k ends with, so each pair is intersected once and a part of four cells costs
-    // two intersections, not three.
-    std::map<std::pair<motion::CourseCell, motion::CourseCell>, InnerSet> pair_link;
-    for (std::size_t i = runs[r].first; i < runs[r].second; ++i) {
-      const int landmark = jobs[i].first;
-      const std::vector<motion::CourseCell> cone = s.grid().course_cells(jobs[i].second);
-      std::vector<const InnerSet*> pieces;
-      for (std::size_t j = 0; j < cone.size(); j += 2) {
-        if (j + 1 == cone.size()) {
-          pieces.push_back(&link_of(landmark, cone[j]));
-          continue;
-        }
-        auto at = pair_link.find({cone[j], cone[j + 1]});
-        if (at == pair_link.end()) {
-          const InnerSet &a = link_of(landmark, cone[j]), &b = link_of(landmark, cone[j + 1]);
-          at = pair_link.emplace(std::pair{cone[j], cone[j + 1]}, geometry::intersection(a, b)).first;
-        }
-        pieces.push_back(&at->second);
-      }
-      part[i] = first_leg_part(pieces, s.margin_m());
-      if (!part[i].region->is_empty()) ++non_empty;
-      ++done;
-      const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      if (options.progress && seconds > 1 && seconds - reported >= 0.5) {
-        reported = seconds;
-        options.progress(done, non_empty, static_cast<int>(jobs.size()), seconds);
-      }
-    }
-  });
-  region.part_count = non_empty;
-  store.release_caches();  // the parts hold all that the rest needs
-
-  // Each landmark's union, written once (not once per part: the certified writing is an
-  // erosion and a check of its own), in parallel over the landmarks. Every part is read by
-  // the one job of its landmark, after the parts' run.
-  std::vector<std::size_t> first_job;  // per landmark kept: its first job
-  for (std::size_t i = 0; i < jobs.size(); ++i)
-    if (i == 0 || jobs[i].first != jobs[i - 1].first) first_job.push_back(i);
-  region.landmarks.resize(first_job.size());
-  store.run(first_job.size(), [&](std::size_t l, const motion::Scene&) {
-    const std::size_t begin = first_job[l], end = l + 1 < first_job.size() ? first_job[l + 1] : jobs.size();
-    LaunchLandmark& landmark = region.landmarks[l];
-    landmark.landmark = jobs[begin].first;
-    landmark.cost_m = cost[Node::landmark(landmark.landmark).vertex()];
-    std::vector<const InnerSet*> sets;
-    for (std::size_t i = begin; i < end; ++i)
-      if (!part[i].region->is_empty())
-        sets.push_back(&part[i].region), landmark.cells.push_back(jobs[i].second);
-    if (sets.empty()) return;
-    geometry::WrittenInset joined = union_of(sets);
-    landmark.region = std::move(joined.region);
-    landmark.written = std::move(joined.written);
-    landmark.area_m2 = geometry::area_approx(landmark.region.get());
-  });
-  // A landmark with a chain but no first leg into it adds nothing to the region.
-  region.landmarks.erase(std::remove_if(region.landmarks.begin(), region.landmarks.end(),
-                                        [](const LaunchLandmark& l) { return l.cells.empty(); }),
-                         region.landmarks.end());
-  if (keep == LaunchParts::Every)
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      if (part[i].region->is_empty()) continue;
-      LaunchPart p;
-      p.landmark = jobs[i].first;
-      p.cell = jobs[i].second;
-      p.heading_deg = scene.problem().heading_deg(p.cell);
-      p.cost_m = cost[Node::landmark(p.landmark).vertex()];
-      p.region = std::move(part[i].region);
-      p.written = std::move(part[i].written);
-      region.parts.push_back(std::move(p));
-    }
   if (!region.landmarks.empty()) {
     std::vector<const InnerSet*> sets;
     for (const LaunchLandmark& l : region.landmarks) sets.push_back(&l.region);
