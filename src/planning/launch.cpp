@@ -88,13 +88,14 @@ std::vector<double> landmark_costs(const EdgeStore& store, const LazyBackwardVis
 
 /// A first leg's part: BACKF over the landmark's launch box at a commanded heading — the
 /// intersection of its cone's cells' G_j (launch_cell_link), given as intersections of some of
-/// them (`cells`) — eroded by the margin square and written. A point start x passes the
-/// planner's check when its margin square lies in one heading's BACKF: exactly the points of
-/// that BACKF eroded by the square. Not the union of the BACKFs eroded: a square across two
+/// them (`cells`) — eroded by a square of half-side `erosion_m`, at least the margin, and
+/// written. A point start x passes the planner's check when its margin square lies in one
+/// heading's BACKF: exactly the points of that BACKF eroded by the square (eroded further,
+/// some of them). Not the union of the BACKFs eroded: a square across two
 /// headings' sets has no one heading that holds it, so no plan. The erosion and the writing
 /// are one offset of BACKF's rings certified exactly (written_inset): a CGAL erosion of each
 /// part was a third of the launch's time.
-geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells, double margin_m) {
+geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells, double erosion_m) {
   for (const InnerSet* c : cells)
     if ((*c)->is_empty()) return {};
   PolygonSet backf =
@@ -102,7 +103,7 @@ geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells,
   for (std::size_t j = 2; j < cells.size() && !backf.is_empty(); ++j)
     backf = geometry::intersection(backf, cells[j]->get());
   if (backf.is_empty()) return {};
-  return geometry::written_inset(InnerSet(std::move(backf)), margin_m);  // ⋂ of inner sets: inner
+  return geometry::written_inset(InnerSet(std::move(backf)), erosion_m);  // ⋂ of inner sets: inner
 }
 
 /// The union of inner sets, written: what is written stands for the returned region, a
@@ -112,6 +113,11 @@ geometry::WrittenInset union_of(const std::vector<const InnerSet*>& sets) {
   for (const InnerSet* s : sets) exact.push_back(&s->get());
   return geometry::written_inset(InnerSet(geometry::join_all(exact)), 0);
 }
+
+/// How much further than the margin a part is eroded per heading (see compute_parts),
+/// metres: far above the doubles' rounding of a written edge (2e-12 m at 10 km), far below
+/// anything that matters (a cone of 10 cells loses 1 µm around its part).
+constexpr double kApartStep_m = 1e-7;
 
 /// How many jobs compute one landmark's parts: enough for both cores on a map of few
 /// landmarks.
@@ -161,8 +167,15 @@ void compute_parts(const motion::Scene& s, LandmarkWork& w, long begin, long end
       }
       pieces.push_back(&at->second);
     }
+    // Headings whose cones share a cell share that cell's G_j edges, and their parts eroded
+    // alike would be written a rounding apart there: the union would then meet nearly
+    // parallel, overlapping edges at every shared stretch, which only exact arithmetic
+    // decides. A part eroded by a step more per heading in the cone's width sets them a
+    // clear 0.1 µm apart, which intervals decide (a twelfth of the launch's time on both
+    // maps); any erosion beyond the margin is as sound.
+    const double apart_m = kApartStep_m * static_cast<double>(k % static_cast<long>(cone.size()));
     geometry::WrittenInset& part = w.part[static_cast<std::size_t>(k)];
-    part = first_leg_part(pieces, s.margin_m());
+    part = first_leg_part(pieces, s.margin_m() + apart_m);
     done(!part.region->is_empty());
   }
 }
