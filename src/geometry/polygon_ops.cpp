@@ -468,7 +468,8 @@ std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
 std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
   p.outer = without_repeats(p.outer);
   if (polygon_problem(p.outer)) return std::nullopt;
-  const PolygonSet outer(checked_polygon(p.outer));
+  PolygonSet outer(checked_polygon(p.outer));
+  if (p.holes.empty()) return outer;  // not a copy of it (a difference with nothing copies)
   std::vector<std::vector<Vec2>> kept;
   PolygonSet holes;
   for (std::vector<Vec2>& h : p.holes) {
