@@ -469,9 +469,12 @@ std::optional<WrittenInset> offset_inset(const std::vector<PolygonWithHoles>& pa
   if (!written) return std::nullopt;
   PolygonSet region;
   for (PlainPolygon& p : *written) {
-    const std::optional<PolygonSet> r = written_region(p, false);
+    std::optional<PolygonSet> r = written_region(p, false);
     if (!r) return std::nullopt;
-    region.join(*r);
+    if (region.is_empty())
+      region = std::move(*r);  // a join into nothing copies
+    else
+      region.join(*r);
   }
   // Interior-disjoint polygons, as to_plain_inside writes them: two that overlap would have
   // been joined into one (as would two that touch, which is only left to the fallback).

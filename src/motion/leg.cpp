@@ -47,7 +47,8 @@ PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector
     first = false;
     if (running.is_empty()) return PolygonSet();
   }
-  return first ? region : running;
+  if (first) return region;
+  return running;  // moved, where a conditional expression copied it
 }
 
 /// The forbidden areas of cell j that may matter for `running` (−1 stands for the obstacles),
