@@ -90,11 +90,11 @@ std::vector<double> landmark_costs(const EdgeStore& store, const LazyBackwardVis
 /// intersection of its cone's cells' G_j (launch_cell_link), given as intersections of some of
 /// them (`cells`) — eroded by a square of half-side `erosion_m`, at least the margin, and
 /// written. A point start x passes the planner's check when its margin square lies in one
-/// heading's BACKF: exactly the points of that BACKF eroded by the square (eroded further,
-/// some of them). Not the union of the BACKFs eroded: a square across two
-/// headings' sets has no one heading that holds it, so no plan. The erosion and the writing
-/// are one offset of BACKF's rings certified exactly (written_inset): a CGAL erosion of each
-/// part was a third of the launch's time.
+/// heading's BACKF: exactly the points of that BACKF eroded by the margin square, of which a
+/// larger erosion keeps some (still inner). Not the union of the BACKFs eroded: a square
+/// across two headings' sets has no one heading that holds it, so no plan. The erosion and
+/// the writing are one offset of BACKF's rings certified exactly (written_inset): a CGAL
+/// erosion of each part was a third of the launch's time.
 geometry::WrittenInset first_leg_part(const std::vector<const InnerSet*>& cells, double erosion_m) {
   for (const InnerSet* c : cells)
     if ((*c)->is_empty()) return {};
