@@ -200,28 +200,15 @@ class EdgeStore {
     return best;
   }
 
-  /// Empties every worker Scene's cache of sets, the Scenes in parallel: for a caller that
-  /// needs none of them any more, so that they are not freed one after another when the
-  /// Scenes end (a tenth of a second after a launch region on the default map).
-  void release_caches() {
-    run_parallel(scenes_.size(), threads(), [&](std::size_t i, int) { scenes_[i]->sets().trim(0); });
-  }
-
-  /// Runs the queue's jobs on the worker threads, each with its worker's Scene; a worker that
-  /// finds no more work empties its Scene's cache with `release` (see release_caches).
+  /// Runs the queue's jobs on the worker threads, each with its worker's Scene. With
+  /// `release`, a worker that finds no more work empties its Scene's cache: for a caller that
+  /// needs none of the sets afterwards, so that they are freed in parallel, not one after
+  /// another when the Scenes end (a tenth of a second after a launch region on the default map).
   void run(JobQueue& queue, bool release) {
     run_parallel(scenes_.size(), threads(), [&](std::size_t, int worker) {
       const motion::Scene& scene = *scenes_[worker];
       queue.work(scene, worker, [&] { keep_within_budget(scene); });
       if (release) scene.sets().trim(0);
-    });
-  }
-
-  /// Runs job(i, scene) for i in [0, n) on the worker threads, each with its own Scene.
-  void run(std::size_t n, const std::function<void(std::size_t, const motion::Scene&)>& job) {
-    run_parallel(n, threads(), [&](std::size_t i, int worker) {
-      keep_within_budget(*scenes_[worker]);
-      job(i, *scenes_[worker]);
     });
   }
 
@@ -231,13 +218,16 @@ class EdgeStore {
     std::vector<std::size_t> todo;
     for (std::size_t e : which)
       if (!result_[e]) todo.push_back(e);
+    auto evaluate_one = [&](std::size_t e, int worker) {
+      // Between two edges no reference into the worker's Scene is held, and no other
+      // thread uses it: the one moment its least recently used sets may be evicted.
+      keep_within_budget(*scenes_[worker]);
+      const CandidateEdge& edge = edges_[e];
+      result_[e] = evaluate_edge(*scenes_[worker], edge.from.index(), edge.to.landmark(), options_,
+                                 HeadingChoice::FirstThatWorks);
+    };
     if (alone) {
-      for (std::size_t e : todo) {
-        keep_within_budget(*scenes_[*alone]);
-        const CandidateEdge& edge = edges_[e];
-        result_[e] = evaluate_edge(*scenes_[*alone], edge.from.index(), edge.to.landmark(), options_,
-                                   HeadingChoice::FirstThatWorks);
-      }
+      for (std::size_t e : todo) evaluate_one(e, *alone);
     } else if (todo.size() == 1 && scenes_.size() > 1) {
       // One edge (as the search asks): its headings are shared out among the workers.
       for (const motion::Scene* scene : scenes_) keep_within_budget(*scene);
@@ -245,14 +235,7 @@ class EdgeStore {
       result_[todo.front()] =
           first_heading_that_works(scenes_, edge.from.index(), edge.to.landmark(), options_);
     } else {
-      run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) {
-        const CandidateEdge& edge = edges_[todo[i]];
-        // Between two edges no reference into the worker's Scene is held, and no other
-        // thread uses it: the one moment its least recently used sets may be evicted.
-        keep_within_budget(*scenes_[worker]);
-        result_[todo[i]] = evaluate_edge(*scenes_[worker], edge.from.index(), edge.to.landmark(), options_,
-                                         HeadingChoice::FirstThatWorks);
-      });
+      run_parallel(todo.size(), threads(), [&](std::size_t i, int worker) { evaluate_one(todo[i], worker); });
     }
     for (std::size_t e : todo) {
       valid_ += result_[e]->valid;
