@@ -523,8 +523,11 @@ TEST(MissionExport, RecoveriesAreFlownAfterTheirLegsTimeouts) {
           << "leg " << k;
       const BehaviourFile::Block* turn = block_named(e.bhv, "turn" + r + "_time");
       ASSERT_NE(turn, nullptr) << "leg " << k;
-      EXPECT_NEAR(std::stod(turn->get("duration")), 1 / fast, 1e-3);
-      EXPECT_LE(std::stod(turn->get("duration")) * fast, 1.0)
+      // The helm flies a timed turn for at least two iterations more than its timer (0.5 s at
+      // AppTick 4: the turn starts an iteration after the timeout, and ends at the first
+      // iteration past its time); with them, it must stay within the plan's 1 m.
+      EXPECT_GT(std::stod(turn->get("duration")), 0);
+      EXPECT_LE((std::stod(turn->get("duration")) + 0.5) * fast, 1.0)
           << "the turn may go farther than the plan allows";
       // The detector is reset as the recovery starts (the turn swept its beam), after the
       // mission's own reset of SONAR_DETECTION, so that what it posts then is read on this leg.
@@ -570,6 +573,13 @@ TEST(MissionExport, RecoveriesAreFlownAfterTheirLegsTimeouts) {
   ASSERT_EQ(e.run.code, 0) << e.run.output;
   EXPECT_EQ(file_text(dir / "flat" / "default.bhv").find("REVISIT_PHASE = turn"), std::string::npos);
   EXPECT_NE(e.sheet.find("plan --recovery-turn-m is 0"), std::string::npos) << e.sheet;
+  // Nor with a turn shorter than the helm's latency.
+  nlohmann::json short_turn = stored;
+  short_turn["parameters"]["recovery_turn_m"] = 0.5;
+  const Exported s = export_default(dir, "short", short_turn);
+  ASSERT_EQ(s.run.code, 0) << s.run.output;
+  EXPECT_EQ(file_text(dir / "short" / "default.bhv").find("REVISIT_PHASE = turn"), std::string::npos);
+  EXPECT_NE(s.sheet.find("less than the helm's latency"), std::string::npos) << s.sheet;
   fs::remove_all(dir);
 }
 

@@ -395,8 +395,20 @@ MissionLeg mission_leg(const Map& map, const io::plan::PlanLeg& l, const std::st
   return leg;
 }
 
+/// How much longer than its timer a recovery's turn may last in pHelmIvP at AppTick 4 (an
+/// iteration, 0.25 s): the turn's behaviours start at the iteration after the timeout's, its
+/// timer ends at the first iteration past its duration, and one more iteration for a loaded
+/// helm (measured in tests/moos: 0.51 s at warp 20, four dives at once).
+constexpr double kTurnLatency_s = 0.75;
+
+/// The turn's timer: the plan's recovery_turn_m at the fastest ground speed, less the helm's
+/// latency, so that the whole turn stays within recovery_turn_m; rounded down to the ms.
+double recovery_turn_time_s(const Mission& m, double fastest_mps) {
+  return std::floor((m.recovery_turn_m / fastest_mps - kTurnLatency_s) * 1e3) / 1e3;
+}
+
 /// Why the recovery of plan leg `i` (0-based) is not flown, or nothing when it is.
-std::string recovery_not_flown(const Mission& m, std::size_t i) {
+std::string recovery_not_flown(const Mission& m, std::size_t i, double fastest_mps) {
   if (i == 0)
     return "leg 1: its timeout counts from depth, after a dive whose length the plan does not bound, so "
            "the vehicle may be beyond the timeout region the recovery starts from";
@@ -405,6 +417,11 @@ std::string recovery_not_flown(const Mission& m, std::size_t i) {
   if (m.recovery_turn_m <= 0)
     return "leg " + std::to_string(i + 1) +
            ": the plan allows no turn onto the recovery (plan --recovery-turn-m is 0)";
+  if (!(recovery_turn_time_s(m, fastest_mps) > 0))
+    return "leg " + std::to_string(i + 1) + ": the plan's turn onto the recovery, " + num(m.recovery_turn_m) +
+           " m, is flown at up to " + num(fastest_mps) + " m/s in less than the helm's latency of " +
+           num(kTurnLatency_s) + " s; plan with a larger --recovery-turn-m (more than " +
+           num(fastest_mps * kTurnLatency_s) + " m)";
   return {};
 }
 
@@ -416,7 +433,7 @@ void add_recoveries(const Map& map, const io::plan::PlanFile& plan, const std::s
   for (std::size_t i = 0; i < plan.legs.size(); ++i) {
     const io::plan::PlanLeg& l = plan.legs[i];
     if (l.recovery.empty()) continue;
-    if (const std::string why = recovery_not_flown(m, i); !why.empty()) {
+    if (const std::string why = recovery_not_flown(m, i, v.fast); !why.empty()) {
       m.recoveries_not_flown.push_back(why);
       continue;
     }
@@ -433,7 +450,7 @@ void add_recoveries(const Map& map, const io::plan::PlanFile& plan, const std::s
       MissionLeg leg = mission_leg(map, l.recovery[r], w, static_cast<int>(m.legs.size()) + 1, frame, o, v,
                                    plan.parameters.current_mps, m);
       leg.recovery_of = static_cast<int>(i) + 1;
-      if (r == 0) leg.turn_time_s = std::floor(m.recovery_turn_m / v.fast * 1e3) / 1e3;
+      if (r == 0) leg.turn_time_s = recovery_turn_time_s(m, v.fast);
       leg.after_detection = r + 1 < l.recovery.size() ? leg.number + 1 : resumes;
       m.legs.push_back(std::move(leg));
     }
@@ -747,11 +764,11 @@ std::string leg_behaviours(const Mission& m, const MissionLeg& l) {
 }
 
 /// The turn onto a recovery's first leg `l`, after its leg's timeout: its heading, for
-/// turn_time_s (the plan's recovery_turn_m at the fastest speed), with what the sonar saw
-/// meanwhile forgotten; then the leg, with SONAR_RESET: the detector forgets its contacts and
-/// posts what is in its beam anew. The turn swept the beam, and the recovery's certificate counts
-/// a goal already in the beam at the leg's start as detected (its distance may start at 0); from
-/// anywhere in its start nothing else is in the beam then, so whatever is posted is the goal.
+/// turn_time_s (the plan's recovery_turn_m at the fastest speed, less the helm's latency), with what the
+/// sonar saw meanwhile forgotten; then the leg, with SONAR_RESET: the detector forgets its contacts and posts
+/// what is in its beam anew. The turn swept the beam, and the recovery's certificate counts a goal already in
+/// the beam at the leg's start as detected (its distance may start at 0); from anywhere in its start nothing
+/// else is in the beam then, so whatever is posted is the goal.
 std::string turn_behaviours(const Mission& m, const MissionLeg& l) {
   const int k = l.number;
   const std::string ks = std::to_string(k);
@@ -878,7 +895,13 @@ std::string recoveries_section(const Mission& m) {
          "like the plan's, certified from\nanywhere in the leg's timeout region grown by the turn (plan.json "
          "`recovery`, "
          "`recovery_turn_m` " +
-         num(m.recovery_turn_m) + " m). The vehicle must end any turn up to 180° within it.\n\n";
+         num(m.recovery_turn_m) +
+         " m). The vehicle must end any turn up to 180° within it. The turn's time "
+         "is that\ndistance at the fastest speed over the ground less " +
+         num(kTurnLatency_s) +
+         " s, the helm's latency at AppTick 4 (its behaviours start an\niteration after the timeout, its "
+         "timer "
+         "ends at the first iteration past its time, and one iteration of slack).\n\n";
   for (const MissionLeg* f : firsts) {
     int last = f->number;
     while (static_cast<std::size_t>(last) < m.legs.size() &&

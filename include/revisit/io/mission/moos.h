@@ -58,7 +58,8 @@ struct MissionLeg {
   /// A recovery's leg: the number of the plan's leg whose timeout it follows (0: a plan's leg).
   int recovery_of = 0;
   /// A recovery's first leg: the turn onto its heading lasts this long (s) before the leg's clock
-  /// starts, at most the plan's recovery_turn_m at the fastest speed over the ground.
+  /// starts: the plan's recovery_turn_m at the fastest speed over the ground, less the helm's
+  /// latency (the turn flown, timer and latency, stays within recovery_turn_m).
   double turn_time_s = 0;
 };
 
