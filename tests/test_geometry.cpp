@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <mpfr.h>
 
+#include <array>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <type_traits>
 
@@ -230,6 +232,91 @@ TEST(Margin, SquareErosionAndDilationAreExact) {
   EXPECT_EQ(locate(eroded, Point(FT(3.6), FT(5))), Certainty::Outside);
   EXPECT_EQ(locate(eroded, Point(FT(3.4), FT(5))), Certainty::Inside);
   EXPECT_TRUE(erode_square(PolygonSet(make_polygon({{0, 0}, {10, 0}, {10, 0.9}, {0, 0.9}})), 0.5).is_empty());
+}
+
+// The grid (kGridStep_m) that shadows are summed on: sums of two grid points are exact doubles,
+// and every claim of the move's bound below would break if a coordinate were rounded wrongly.
+TEST(Grid, ACoordinateMovesToTheNearestStepWithinTheBound) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-5e5, 5e5);
+  for (int i = 0; i < 2000; ++i) {
+    const FT x = FT(u(rng)) / FT(3) + FT(1) / FT(7);  // not a double
+    const std::optional<double> g = on_grid(x);
+    ASSERT_TRUE(g);
+    EXPECT_EQ(std::nearbyint(*g / kGridStep_m) * kGridStep_m, *g);
+    EXPECT_LE(CGAL::abs(FT(*g) - x), FT(kOnGridMove_m / std::sqrt(2.0)));
+    EXPECT_LE(CGAL::abs(FT(*g) - x), FT(kGridStep_m / 2 + 1e-10));
+  }
+  EXPECT_EQ(on_grid(FT(1.5)), 1.5);  // a grid point stays
+  EXPECT_FALSE(on_grid(FT(5e6)));    // beyond 2^22 m
+  EXPECT_FALSE(on_grid(FT(-5e6)));
+}
+
+TEST(Grid, ComponentsOnTheGridLieWithinTheMoveOfTheSet) {
+  // Rational vertices: two turned squares and a triangle cut by each other, and a holed square.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-100, 100);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double cx = u(rng), cy = u(rng);
+    PolygonSet set(make_polygon({{cx, cy - 7}, {cx + 7.3, cy}, {cx, cy + 7.1}, {cx - 6.9, cy}}));
+    set.intersection(
+        PolygonSet(make_polygon({{cx - 5, cy - 5.3}, {cx + 5.1, cy - 4.7}, {cx + 4.9, cy + 5.2}})));
+    set.join(PolygonSet(make_polygon({{cx + 20, cy}, {cx + 23, cy}, {cx + 23, cy + 3}, {cx + 20, cy + 3}})));
+    ASSERT_FALSE(set.is_empty());
+    const std::vector<PolygonWithHoles> parts = components_on_grid(set);
+    PolygonSet moved;
+    for (const PolygonWithHoles& p : parts) {
+      for (auto v = p.outer_boundary().vertices_begin(); v != p.outer_boundary().vertices_end(); ++v) {
+        EXPECT_EQ(on_grid(v->x()), CGAL::to_double(v->x()));
+        EXPECT_EQ(on_grid(v->y()), CGAL::to_double(v->y()));
+      }
+      moved.join(p);
+    }
+    // Within kOnGridMove_m both ways (its square holds the disk).
+    EXPECT_TRUE(is_subset(set, dilate_square(moved, kOnGridMove_m)));
+    EXPECT_TRUE(is_subset(moved, dilate_square(set, kOnGridMove_m)));
+    EXPECT_FALSE(symmetric_difference(set, moved).is_empty()) << "nothing moved: the test tests nothing";
+  }
+  // A component with a hole stays exact.
+  const FT third = FT(10) / 3;  // not a double
+  Polygon outer;
+  for (const Point& p : {Point(0, 0), Point(third, 0), Point(third, 10), Point(0, 10)}) outer.push_back(p);
+  PolygonSet holed(outer);
+  holed.difference(PolygonSet(make_polygon({{1, 1}, {2, 1}, {2, 2}, {1, 2}})));
+  const std::vector<PolygonWithHoles> kept = components_on_grid(holed);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_TRUE(symmetric_difference(PolygonSet(kept[0]), holed).is_empty());
+}
+
+TEST(Grid, TheTurnedSquareHoldsTheGrownSquareAndNoSideIsAxisParallel) {
+  for (const double m : {0.0, 1e-6, 1e-3, 0.5}) {
+    const std::array<Point, 4> q = turned_square(m);
+    const Polygon turned(q.begin(), q.end());
+    ASSERT_TRUE(turned.is_convex() && turned.is_counterclockwise_oriented());
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_NE(q[i].x(), q[(i + 1) % 4].x()) << "m " << m << " side " << i;
+      EXPECT_NE(q[i].y(), q[(i + 1) % 4].y()) << "m " << m << " side " << i;
+    }
+    // Points kTurnedSquareClearance_m (less a hair) from [−m, m]²: around its corners and
+    // beside its sides, all strictly inside.
+    const double c = kTurnedSquareClearance_m * (1 - 1e-6);
+    for (const double sx : {-1.0, 1.0})
+      for (const double sy : {-1.0, 1.0})
+        for (int k = 0; k <= 32; ++k) {
+          const double a = kPi / 2 * k / 32;
+          const Point p(FT(sx * m) + FT(sx * c * std::cos(a)), FT(sy * m) + FT(sy * c * std::sin(a)));
+          EXPECT_EQ(turned.bounded_side(p), CGAL::ON_BOUNDED_SIDE) << "m " << m << " at " << p;
+        }
+  }
+  // The hull on the grid keeps what lies kOnGridMove_m inside the points' hull.
+  const std::array<Point, 4> q = turned_square(1e-3);
+  const Polygon on_grid_hull = hull_on_grid({q.begin(), q.end()});
+  const Polygon exact(q.begin(), q.end());
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Point shrunk = q[i] + (Point(0, 0) - q[i]) * FT(2 * kOnGridMove_m / 1e-3);
+    EXPECT_EQ(on_grid_hull.bounded_side(shrunk), CGAL::ON_BOUNDED_SIDE);
+    EXPECT_EQ(exact.bounded_side(shrunk), CGAL::ON_BOUNDED_SIDE);
+  }
 }
 
 // Erosion sums the outside (a box with the set as holes) with the square. CGAL 5.5's own

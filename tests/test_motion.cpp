@@ -1,5 +1,6 @@
 // motion: heading grid, WBACK/BACK, the first-hit rule (paper Fig. 6), BACKF, departure
 // sets (paper Fig. 7), each checked with ray tests from the definitions.
+#include <CGAL/convex_hull_2.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -201,6 +202,33 @@ TEST(ForbiddenAreas, PaperFigure6BehindDoesNotEmptyInFrontRemoves) {
   EXPECT_TRUE(is_subset(with_front, back));
   EXPECT_EQ(locate(with_front, Point(-30, -22)), Certainty::Outside);  // in front's shadow
   expect_first_hit(with_front, goal, geometry::join(behind, in_front), grid, k, 10000);
+}
+
+// A shadow is summed on the grid with a kernel grown to cover the move (backprojection.cpp):
+// it must hold the exact WBACK ⊕ [−m, m]², and by no more than micrometres.
+TEST(ForbiddenAreas, AShadowOnTheGridHoldsTheExactOneAndLittleMore) {
+  const double m = 0.01;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-40, 40);
+  for (int trial = 0; trial < 12; ++trial) {
+    // A front with rational vertices: a disk cut by a turned square.
+    const double x = u(rng), y = u(rng);
+    PolygonSet front = disk_goal(x, y, 3);
+    front.intersection(polygon({{x - 2.9, y - 0.3}, {x + 0.2, y - 3.1}, {x + 3.3, y + 0.1}, {x, y + 2.7}}));
+    const HeadingCell cell{mpq_class(trial * 30), mpq_class(trial * 30 + 5)};
+    const PolygonSet shadow = weak_backprojection(OuterSet(front), cell, kReach, m);
+    // The exact one: front ⊕ (−C ⊕ [−m, m]²), C the certified cone triangle.
+    const Polygon cone = cone_triangle(cell, kReach.length_m), square = geometry::margin_square(m);
+    std::vector<Point> sums;
+    for (const Point& c : cone.vertices())
+      for (const Point& q : square.vertices()) sums.push_back(Point(q.x() - c.x(), q.y() - c.y()));
+    Polygon kernel;
+    CGAL::convex_hull_2(sums.begin(), sums.end(), std::back_inserter(kernel.container()));
+    const PolygonSet exact = geometry::minkowski_sum(front, kernel);
+    EXPECT_TRUE(is_subset(exact, shadow)) << "trial " << trial;
+    // More by at most a few micrometres along a boundary of about 2 · 200 m.
+    EXPECT_LT(area_approx(geometry::difference(shadow, exact)), 400 * 5e-6) << "trial " << trial;
+  }
 }
 
 TEST(ForbiddenAreas, AreaMetOnlyInsideTheGoalCastsNoShadow) {

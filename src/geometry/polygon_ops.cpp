@@ -270,6 +270,61 @@ Polygon convex_sum(const Polygon& p, const Polygon& b) {
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod method) {
   std::vector<PolygonWithHoles> parts;
   a.polygons_with_holes(std::back_inserter(parts));
+  return minkowski_sum(parts, b, method);
+}
+
+std::optional<double> on_grid(const FT& x) {
+  const std::pair<double, double> i = CGAL::to_interval(x);
+  constexpr double kLimit_m = 1 << 22;
+  if (!(i.second - i.first <= 1e-10) || !(std::abs(i.first) < kLimit_m && std::abs(i.second) < kLimit_m))
+    return std::nullopt;
+  // Scaling by a power of two and rounding to an integer are exact, so is the way back.
+  return std::nearbyint((i.first + (i.second - i.first) / 2) / kGridStep_m) * kGridStep_m;
+}
+
+std::vector<PolygonWithHoles> components_on_grid(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> parts;
+  set.polygons_with_holes(std::back_inserter(parts));
+  for (PolygonWithHoles& p : parts) {
+    if (p.has_holes()) continue;
+    Polygon ring;
+    bool ok = true;
+    for (auto v = p.outer_boundary().vertices_begin(); v != p.outer_boundary().vertices_end() && ok; ++v) {
+      const std::optional<double> x = on_grid(v->x()), y = on_grid(v->y());
+      ok = x && y;
+      if (ok && (ring.is_empty() || ring[ring.size() - 1] != Point(*x, *y))) ring.push_back(Point(*x, *y));
+    }
+    if (ok && ring.size() > 1 && ring[0] == ring[ring.size() - 1]) ring.container().pop_back();
+    // A move of a nanometre keeps the ring simple unless two of its vertices or edges were
+    // that close: then the component stays exact.
+    if (ok && ring.size() >= 3 && ring.is_simple() && ring.is_counterclockwise_oriented())
+      p = PolygonWithHoles(std::move(ring));
+  }
+  return parts;
+}
+
+Polygon hull_on_grid(const std::vector<Point>& points) {
+  std::vector<Point> moved;
+  for (const Point& p : points) {
+    const std::optional<double> x = on_grid(p.x()), y = on_grid(p.y());
+    if (!x || !y) throw InternalError("a point beyond the grid's range (4,000 km) or not known to 1e-10 m");
+    moved.push_back(Point(*x, *y));
+  }
+  Polygon hull;
+  CGAL::convex_hull_2(moved.begin(), moved.end(), std::back_inserter(hull.container()));
+  return hull;
+}
+
+std::array<Point, 4> turned_square(double m) {
+  // A side from (m + 2δ, −m − δ) to (m + δ, m + 2δ) passes (2mδ + 5δ²)/(2m + 3δ) ≥ δ/2 from the
+  // square's nearest corner; the others are its quarter turns.
+  const FT h(m), d(2 * kTurnedSquareClearance_m);
+  return {Point(h + 2 * d, -h - d), Point(h + d, h + 2 * d), Point(-h - 2 * d, h + d),
+          Point(-h - d, -h - 2 * d)};
+}
+
+PolygonSet minkowski_sum(const std::vector<PolygonWithHoles>& parts, const Polygon& b,
+                         MinkowskiMethod method) {
   std::vector<PolygonWithHoles> sums;
   sums.reserve(parts.size());
   Polygon ccw_b = b;

@@ -1,5 +1,6 @@
 #include "revisit/motion/backprojection.h"
 
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <map>
@@ -153,22 +154,49 @@ Polygon certified_cone_triangle(const HeadingCell& cell, double length_m) {
   throw InternalError("could not certify a cone triangle");
 }
 
-/// A ⊕ (−C(Θ)) (⊕ [−m, m]²) for the given A, widened: ⊇ WBACK(A, Θ) (⊕ the square).
+/// The kernel of a shadow: −C ⊕ [−m, m]² grown into a convex polygon on the grid
+/// (geometry::kGridStep_m) that holds it grown by geometry::kOnGridMove_m more, so that a set
+/// moved onto the grid (by at most that) summed with it holds the set's exact sum with
+/// −C ⊕ [−m, m]². None of its edges is parallel to the axes (the margin squares' sides, in the
+/// fronts) or to C's sides (in the front regions): parallel edges made the convolution's
+/// direction tests exact. The cone's far vertices are moved apart along its far side by 1e-7
+/// of it (a larger triangle); with the turned square (kTurnedSquareClearance_m beyond
+/// [−m, m]²), their sums' hull on the grid still holds everything within
+/// kTurnedSquareClearance_m − kOnGridMove_m of −C ⊕ [−m, m]². A shadow holds at most 4 µm more
+/// than the exact one (at the far end of a 2.5° cone of 1 km; 0.2 µm near the front).
+Polygon shadow_kernel(const HeadingCell& cell, double length_m, double margin_m) {
+  static_assert(geometry::kTurnedSquareClearance_m - geometry::kOnGridMove_m >= geometry::kOnGridMove_m);
+  const Polygon cone = cone_triangle(cell, length_m);
+  const FT t(1e-7);
+  const Point a = cone[1] + t * (cone[1] - cone[2]), b = cone[2] + t * (cone[2] - cone[1]);
+  std::vector<Point> sums;
+  for (const Point& c : {cone[0], a, b})
+    for (const Point& q : geometry::turned_square(margin_m))
+      sums.push_back(Point(q.x() - c.x(), q.y() - c.y()));
+  return geometry::hull_on_grid(sums);
+}
+
+/// A ⊕ (−C(Θ)) (⊕ [−m, m]²) for the given A, widened: ⊇ WBACK(A, Θ) (⊕ the square). With a
+/// margin (a shadow), A moved onto the grid and summed with shadow_kernel, which covers the
+/// move: every vertex of the convolution is then an exact double, so the interval filters
+/// decide its comparisons (off the grid, a vertex built at the ends of two convolution
+/// segments compared equal only in exact arithmetic: two thirds of the shadows' time). Without
+/// one (a front region's), exact: grown, it would reach around the goal's far side too, where
+/// a landmark is met only after the goal, and its sliver of front would cast a whole shadow
+/// (1.5 % of the default map's launch region).
 PolygonSet wback_around(const PolygonSet& a, const HeadingCell& cell, const Reach& reach, double margin_m) {
   if (a.is_empty()) return a;
   static std::mutex mutex;
   static CellShapeCache cache;
-  const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, margin_m, [&] {
-    // −C, or −C ⊕ [−m, m]²: a Minkowski sum of two convex polygons is the hull of the
-    // pairwise sums of their vertices.
-    const Polygon cone = cone_triangle(cell, reach.length_m);
+  if (margin_m > 0) {
+    const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, margin_m,
+                                     [&] { return shadow_kernel(cell, reach.length_m, margin_m); });
+    return geometry::minkowski_sum(geometry::components_on_grid(a), kernel);
+  }
+  const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, 0, [&] {
+    const Polygon cone = cone_triangle(cell, reach.length_m);  // −C
     std::vector<Point> reversed;
-    const Polygon square = margin_m > 0 ? geometry::margin_square(margin_m) : Polygon();
-    for (const Point& c : cone.vertices()) {
-      const Point r(-c.x(), -c.y());
-      if (square.is_empty()) reversed.push_back(r);
-      for (const Point& q : square.vertices()) reversed.push_back(r + (q - Point(0, 0)));
-    }
+    for (const Point& c : cone.vertices()) reversed.push_back(Point(-c.x(), -c.y()));
     return convex_hull_of(std::move(reversed));
   });
   return geometry::minkowski_sum(a, kernel);

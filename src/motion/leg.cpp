@@ -110,15 +110,22 @@ void remove_seen_at_start(const Scene& scene, const CellAreas& cell_areas, const
 /// margin, one area at a time (a Minkowski sum distributes over a union), so the work stops
 /// once nothing is left. Only the parts of O in a box around `running` and the goal matter
 /// (the first-hit segments stay in their hull); a shadow that certainly misses running (hulls
-/// apart by a metre) would remove nothing.
+/// apart) would remove nothing.
 void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell_areas, const CourseCell& c,
                     PolygonSet& running) {
   const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
   const PolygonSet clip_box = box_set(merge(box_of(running), box_of(goal)).grown(1), 0);
   const registration::HeadingCell cell = scene.grid().courses(c);
   const OuterSet* front_region = nullptr;  // fetched (and built) only when needed
+  // running's hull as it shrinks (the areas were chosen for a larger one), grown by a
+  // millimetre for its vertices' rounding to doubles (1e-13 m; the shadow's hull holds the
+  // margin). Grown by a metre, as the areas' is, it met most shadows that remove nothing:
+  // they mostly miss running by about a metre (on the default map's launch region, 2,400 of
+  // 4,900 shadows removed nothing; 1,500 now, 1,000 fewer built).
+  auto hull_of_running = [&] { return hull_of_sums({Vec2{0, 0}}, plain_vertices(running), 1e-3); };
+  ConvexRing around_running = hull_of_running();
   for (int i : cell_areas.areas) {
-    if (i >= 0 && clip(scene.bounds().shadow_hull(i, c), cell_areas.around_running).empty()) continue;
+    if (i >= 0 && clip(scene.bounds().shadow_hull(i, c), around_running).empty()) continue;
     const OuterSet near =
         geometry::clipped(i < 0 ? scene.obstacles() : scene.sets().slice(i, c.sensor).outer, clip_box);
     if (near->is_empty()) continue;
@@ -127,6 +134,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
     if (front->is_empty()) continue;
     running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
     if (running.is_empty()) return;
+    around_running = hull_of_running();
   }
 }
 

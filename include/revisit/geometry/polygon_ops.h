@@ -61,6 +61,35 @@ enum class MinkowskiMethod { ReducedConvolution, Decomposition };
 /// Exact Minkowski sum a ⊕ b of a set and a simple polygon (union over a's components).
 PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b,
                          MinkowskiMethod method = MinkowskiMethod::ReducedConvolution);
+/// The same over polygons with holes (union of their sums; they may overlap).
+PolygonSet minkowski_sum(const std::vector<PolygonWithHoles>& parts, const Polygon& b,
+                         MinkowskiMethod method = MinkowskiMethod::ReducedConvolution);
+
+/// The grid of on_grid: multiples of 2^-30 m (about a nanometre). The sum of two of its points
+/// below 2^22 m (4,000 km) is an exact double, so every vertex of a Minkowski sum of two
+/// polygons on it is one: its interval is a single point and the filters decide every
+/// comparison (off the grid, the same vertex built at each end of two convolution segments
+/// needed exact arithmetic to compare equal: most of a shadow's time).
+constexpr double kGridStep_m = 1.0 / (1 << 30);
+/// How far on_grid may move a vertex, at most: half a step per coordinate from the nearest
+/// grid point to the vertex's interval midpoint, plus that interval's width (≤ 1e-10 m).
+constexpr double kOnGridMove_m = 1e-9;
+/// A coordinate on the grid (nearest to its interval's midpoint), or nothing when it is
+/// beyond 2^22 m or its interval wider than 1e-10 m.
+std::optional<double> on_grid(const FT& x);
+/// The set's components, each as a polygon with its vertices on the grid when that keeps its
+/// outer ring simple and counter-clockwise (a component with holes, or a coordinate on_grid
+/// refuses, stays exact): every point of the set lies within kOnGridMove_m of them.
+std::vector<PolygonWithHoles> components_on_grid(const PolygonSet& set);
+/// The convex hull of the points moved onto the grid (each by at most kOnGridMove_m): it holds
+/// everything at least kOnGridMove_m inside the points' own hull.
+Polygon hull_on_grid(const std::vector<Point>& points);
+/// How much farther than [−m, m]² turned_square reaches, at least: δ/2 of its δ = 0.1 µm.
+constexpr double kTurnedSquareClearance_m = 5e-8;
+/// [−m, m]² grown by δ = 0.1 µm and turned by about δ/2m (exact vertices, counter-clockwise):
+/// it holds the square grown by kTurnedSquareClearance_m, and no side is parallel to an axis
+/// (the sides of every margin square, whose parallel edges made sums and overlays exact).
+std::array<Point, 4> turned_square(double m);
 
 /// Convex hull of all vertices of the set (a convex counter-clockwise polygon).
 Polygon convex_hull(const PolygonSet& set);
