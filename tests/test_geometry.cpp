@@ -277,6 +277,11 @@ TEST(Grid, ComponentsOnTheGridLieWithinTheMoveOfTheSet) {
     EXPECT_TRUE(is_subset(moved, dilate_square(set, kOnGridMove_m)));
     EXPECT_FALSE(symmetric_difference(set, moved).is_empty()) << "nothing moved: the test tests nothing";
   }
+  // A component beyond the grid's range (a map may reach 1e7 m) stays exact.
+  const PolygonSet far(make_polygon({{5e6, 0}, {5e6 + 1, 0.5}, {5e6, 1}}));
+  const std::vector<PolygonWithHoles> far_parts = components_on_grid(far);
+  ASSERT_EQ(far_parts.size(), 1u);
+  EXPECT_TRUE(symmetric_difference(PolygonSet(far_parts[0]), far).is_empty());
   // A component with a hole stays exact.
   const FT third = FT(10) / 3;  // not a double
   Polygon outer;

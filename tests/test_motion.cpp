@@ -226,6 +226,19 @@ TEST(ForbiddenAreas, AShadowOnTheGridHoldsTheExactOneAndLittleMore) {
     CGAL::convex_hull_2(sums.begin(), sums.end(), std::back_inserter(kernel.container()));
     const PolygonSet exact = geometry::minkowski_sum(front, kernel);
     EXPECT_TRUE(is_subset(exact, shadow)) << "trial " << trial;
+    // A cone beyond the grid's range (a map of thousands of km) sums exactly.
+    if (trial == 0) {
+      const Reach long_reach{2e6, false};
+      const Polygon long_cone = cone_triangle(cell, long_reach.length_m);
+      std::vector<Point> long_sums;
+      for (const Point& c : long_cone.vertices())
+        for (const Point& q : square.vertices()) long_sums.push_back(Point(q.x() - c.x(), q.y() - c.y()));
+      Polygon long_kernel;
+      CGAL::convex_hull_2(long_sums.begin(), long_sums.end(), std::back_inserter(long_kernel.container()));
+      EXPECT_TRUE(geometry::symmetric_difference(weak_backprojection(OuterSet(front), cell, long_reach, m),
+                                                 geometry::minkowski_sum(front, long_kernel))
+                      .is_empty());
+    }
     // More by at most a few micrometres along a boundary of about 2 · 200 m.
     EXPECT_LT(area_approx(geometry::difference(shadow, exact)), 400 * 5e-6) << "trial " << trial;
   }

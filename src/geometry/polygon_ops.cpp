@@ -275,8 +275,8 @@ PolygonSet minkowski_sum(const PolygonSet& a, const Polygon& b, MinkowskiMethod 
 
 std::optional<double> on_grid(const FT& x) {
   const std::pair<double, double> i = CGAL::to_interval(x);
-  constexpr double kLimit_m = 1 << 22;
-  if (!(i.second - i.first <= 1e-10) || !(std::abs(i.first) < kLimit_m && std::abs(i.second) < kLimit_m))
+  if (!(i.second - i.first <= 1e-10) ||
+      !(std::abs(i.first) < kGridRange_m && std::abs(i.second) < kGridRange_m))
     return std::nullopt;
   // Scaling by a power of two and rounding to an integer are exact, so is the way back.
   return std::nearbyint((i.first + (i.second - i.first) / 2) / kGridStep_m) * kGridStep_m;

@@ -188,15 +188,26 @@ PolygonSet wback_around(const PolygonSet& a, const HeadingCell& cell, const Reac
   if (a.is_empty()) return a;
   static std::mutex mutex;
   static CellShapeCache cache;
-  if (margin_m > 0) {
+  // On the grid when the cone is shorter than a quarter of its range (a million metres; its
+  // far vertices lie within 1.1 of its length): the sums of a front on the grid and the kernel
+  // then stay below 2^23 m, exact doubles. A front beyond the range stays exact
+  // (components_on_grid); a longer cone (a map of more than 1,000 km) sums exactly.
+  if (margin_m > 0 && reach.length_m < geometry::kGridRange_m / 4) {
     const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, margin_m,
                                      [&] { return shadow_kernel(cell, reach.length_m, margin_m); });
     return geometry::minkowski_sum(geometry::components_on_grid(a), kernel);
   }
-  const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, 0, [&] {
-    const Polygon cone = cone_triangle(cell, reach.length_m);  // −C
+  const Polygon& kernel = per_cell(mutex, cache, cell, reach.length_m, margin_m, [&] {
+    // −C, or −C ⊕ [−m, m]²: a Minkowski sum of two convex polygons is the hull of the
+    // pairwise sums of their vertices.
+    const Polygon cone = cone_triangle(cell, reach.length_m);
+    const Polygon square = margin_m > 0 ? geometry::margin_square(margin_m) : Polygon();
     std::vector<Point> reversed;
-    for (const Point& c : cone.vertices()) reversed.push_back(Point(-c.x(), -c.y()));
+    for (const Point& c : cone.vertices()) {
+      const Point r(-c.x(), -c.y());
+      if (square.is_empty()) reversed.push_back(r);
+      for (const Point& q : square.vertices()) reversed.push_back(r + (q - Point(0, 0)));
+    }
     return convex_hull_of(std::move(reversed));
   });
   return geometry::minkowski_sum(a, kernel);

@@ -71,18 +71,21 @@ PolygonSet minkowski_sum(const std::vector<PolygonWithHoles>& parts, const Polyg
 /// comparison (off the grid, the same vertex built at each end of two convolution segments
 /// needed exact arithmetic to compare equal: most of a shadow's time).
 constexpr double kGridStep_m = 1.0 / (1 << 30);
+/// How far from the origin a coordinate may lie on the grid: 2^22 m.
+constexpr double kGridRange_m = 1 << 22;
 /// How far on_grid may move a vertex, at most: half a step per coordinate from the nearest
 /// grid point to the vertex's interval midpoint, plus that interval's width (≤ 1e-10 m).
 constexpr double kOnGridMove_m = 1e-9;
 /// A coordinate on the grid (nearest to its interval's midpoint), or nothing when it is
-/// beyond 2^22 m or its interval wider than 1e-10 m.
+/// beyond kGridRange_m or its interval wider than 1e-10 m.
 std::optional<double> on_grid(const FT& x);
 /// The set's components, each as a polygon with its vertices on the grid when that keeps its
 /// outer ring simple and counter-clockwise (a component with holes, or a coordinate on_grid
 /// refuses, stays exact): every point of the set lies within kOnGridMove_m of them.
 std::vector<PolygonWithHoles> components_on_grid(const PolygonSet& set);
 /// The convex hull of the points moved onto the grid (each by at most kOnGridMove_m): it holds
-/// everything at least kOnGridMove_m inside the points' own hull.
+/// everything at least kOnGridMove_m inside the points' own hull. The points must lie within
+/// kGridRange_m, known to 1e-10 m (InternalError otherwise).
 Polygon hull_on_grid(const std::vector<Point>& points);
 /// How much farther than [−m, m]² turned_square reaches, at least: δ/2 of its δ = 0.1 µm.
 constexpr double kTurnedSquareClearance_m = 5e-8;
