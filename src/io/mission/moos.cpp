@@ -764,11 +764,11 @@ std::string leg_behaviours(const Mission& m, const MissionLeg& l) {
 }
 
 /// The turn onto a recovery's first leg `l`, after its leg's timeout: its heading, for
-/// turn_time_s (the plan's recovery_turn_m at the fastest speed, less the helm's latency), with what the
-/// sonar saw meanwhile forgotten; then the leg, with SONAR_RESET: the detector forgets its contacts and posts
-/// what is in its beam anew. The turn swept the beam, and the recovery's certificate counts a goal already in
-/// the beam at the leg's start as detected (its distance may start at 0); from anywhere in its start nothing
-/// else is in the beam then, so whatever is posted is the goal.
+/// turn_time_s (recovery_turn_time_s), with what the sonar saw meanwhile forgotten; then the
+/// leg, with SONAR_RESET: the detector forgets its contacts and posts what is in its beam anew.
+/// The turn swept the beam, and the recovery's certificate counts a goal already in the beam
+/// at the leg's start as detected (its distance may start at 0); from anywhere in its start
+/// nothing else is in the beam then, so whatever is posted is the goal.
 std::string turn_behaviours(const Mission& m, const MissionLeg& l) {
   const int k = l.number;
   const std::string ks = std::to_string(k);
@@ -896,12 +896,12 @@ std::string recoveries_section(const Mission& m) {
          "`recovery`, "
          "`recovery_turn_m` " +
          num(m.recovery_turn_m) +
-         " m). The vehicle must end any turn up to 180° within it. The turn's time "
-         "is that\ndistance at the fastest speed over the ground less " +
+         " m). The vehicle must end any turn up to 180° within it. The turn's time is that\n"
+         "distance at the fastest speed over the ground less " +
          num(kTurnLatency_s) +
-         " s, the helm's latency at AppTick 4 (its behaviours start an\niteration after the timeout, its "
-         "timer "
-         "ends at the first iteration past its time, and one iteration of slack).\n\n";
+         " s, the helm's latency at AppTick 4 (its behaviours start an\n"
+         "iteration after the timeout, its timer ends at the first iteration past its time, and one "
+         "iteration of slack).\n\n";
   for (const MissionLeg* f : firsts) {
     int last = f->number;
     while (static_cast<std::size_t>(last) < m.legs.size() &&
