@@ -116,7 +116,10 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
   const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
   const PolygonSet clip_box = box_set(merge(box_of(running), box_of(goal)).grown(1), 0);
   const registration::HeadingCell cell = scene.grid().courses(c);
-  const OuterSet* front_region = nullptr;  // fetched (and built) only when needed
+  // F ⊕ Q within the box, clipped once for all areas: O ∩ (F ⊕ Q) ∩ box is each front, and
+  // F ⊕ Q runs the cone's length behind the goal, far beyond the box (clipping each O to
+  // the box first cost a second intersection per shadow). Fetched (and built) when needed.
+  std::optional<OuterSet> front_region;
   // running's hull as it shrinks (the areas were chosen for a larger one), grown by a
   // millimetre for its vertices' rounding to doubles (1e-13 m; the shadow's hull holds the
   // margin). Grown by a metre, as the areas' is, it met most shadows that remove nothing:
@@ -126,11 +129,12 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
   ConvexRing around_running = hull_of_running();
   for (int i : cell_areas.areas) {
     if (i >= 0 && clip(scene.bounds().shadow_hull(i, c), around_running).empty()) continue;
-    const OuterSet near =
-        geometry::clipped(i < 0 ? scene.obstacles() : scene.sets().slice(i, c.sensor).outer, clip_box);
-    if (near->is_empty()) continue;
-    if (!front_region) front_region = &scene.sets().front_region(q.to, c);
-    const OuterSet front = geometry::intersection(near, *front_region);
+    if (!front_region) {
+      front_region = geometry::clipped(scene.sets().front_region(q.to, c), clip_box);
+      if ((*front_region)->is_empty()) return;  // nothing in front of the goal: no shadow
+    }
+    const OuterSet front = geometry::intersection(
+        i < 0 ? scene.obstacles() : scene.sets().slice(i, c.sensor).outer, *front_region);
     if (front->is_empty()) continue;
     running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
     if (running.is_empty()) return;
