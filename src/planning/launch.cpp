@@ -119,9 +119,12 @@ geometry::WrittenInset union_of(const std::vector<const InnerSet*>& sets) {
 /// anything that matters (a cone of 10 cells loses 1 µm around its part).
 constexpr double kApartStep_m = 1e-7;
 
-/// How many jobs compute one landmark's parts: enough for both cores on a map of few
-/// landmarks.
-constexpr long kRunsPerLandmark = 4;
+/// How many jobs compute one landmark's parts: two, so that both cores stay busy at the end
+/// of a map of few landmarks. Each run computes the G_j of its own cones' cells, so a cell
+/// whose cones fall into two runs is computed twice: a landmark of the default map has 144
+/// cells, computed 156 times with four runs and 150 with two (four: the launch 3 % slower on
+/// two threads, 2 % on one).
+constexpr long kRunsPerLandmark = 2;
 
 /// A landmark with a chain to the target: its parts, then their union, filled by its jobs.
 struct LandmarkWork {
@@ -141,11 +144,14 @@ struct LandmarkWork {
 void compute_parts(const motion::Scene& s, LandmarkWork& w, long begin, long end,
                    const std::function<void(bool non_empty)>& done) {
   const Box launch_box = s.bounds().launch_box(w.landmark);
+  // By reduced cell: the cones of the first headings start below cell 0, on the last cells'
+  // courses.
   std::map<motion::CourseCell, InnerSet> cell_link;
   auto link_of = [&](const motion::CourseCell& c) -> const InnerSet& {
-    auto at = cell_link.find(c);
+    const motion::CourseCell key = s.grid().reduce(c);
+    auto at = cell_link.find(key);
     if (at == cell_link.end())
-      at = cell_link.emplace(c, motion::launch_cell_link(s, w.landmark, c, launch_box)).first;
+      at = cell_link.emplace(key, motion::launch_cell_link(s, w.landmark, key, launch_box)).first;
     return at->second;
   };
   // The cone's cells by pairs, (c0 ∩ c1) ∩ (c2 ∩ c3) ∩ …: heading k + 2 starts with the pair
@@ -160,11 +166,10 @@ void compute_parts(const motion::Scene& s, LandmarkWork& w, long begin, long end
         pieces.push_back(&link_of(cone[j]));
         continue;
       }
-      auto at = pair_link.find({cone[j], cone[j + 1]});
-      if (at == pair_link.end()) {
-        const InnerSet &a = link_of(cone[j]), &b = link_of(cone[j + 1]);
-        at = pair_link.emplace(std::pair{cone[j], cone[j + 1]}, geometry::intersection(a, b)).first;
-      }
+      const std::pair key{s.grid().reduce(cone[j]), s.grid().reduce(cone[j + 1])};
+      auto at = pair_link.find(key);
+      if (at == pair_link.end())
+        at = pair_link.emplace(key, geometry::intersection(link_of(key.first), link_of(key.second))).first;
       pieces.push_back(&at->second);
     }
     // Headings whose cones share a cell share that cell's G_j edges, and their parts eroded
