@@ -54,22 +54,22 @@ PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector
 /// The forbidden areas of cell j that may matter for `running` (−1 stands for the obstacles),
 /// the shadows most likely to cover running first (the largest overlap of their hulls), so
 /// that a heading that fails stops early; the obstacles last. Kept: the landmarks whose outer
-/// slice may meet the corridor — hull(running ∪ goal), grown by a metre for the doubles'
-/// rounding: the first-hit argument (see first_hit_set) only involves segments from a point
-/// of `running` to a point of the goal — and WBACK(A) ⊕ Q (which holds `running`, inside
-/// BACK, and every shadow's source).
+/// slice may meet the corridor — hull(running ∪ the goal's slice hull, which holds the goal),
+/// grown by a metre for the doubles' rounding: the first-hit argument (see first_hit_set) only
+/// involves segments from a point of `running` to a point of the goal — and WBACK(A) ⊕ Q
+/// (which holds `running`, inside BACK, and every shadow's source).
 struct CellAreas {
   std::vector<int> areas;
   ConvexRing around_running;  ///< hull(running) grown by a metre
 };
 CellAreas areas_of_cell(const Scene& scene, const LegQuery& q, const std::vector<int>& forbidden,
                         const PolygonSet& running, const CourseCell& c) {
-  const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
-  const Box box = merge(box_of(running), box_of(goal));
+  const ConvexRing& goal = scene.bounds().slice_hull(q.to, c.sensor);  // ⊇ the goal's slice
+  const Box box = goal.empty() ? box_of(running) : merge(box_of(running), box_of(goal));
   std::vector<Vec2> vertices = plain_vertices(running);
   CellAreas out;
   out.around_running = hull_of_sums({Vec2{0, 0}}, vertices, 1);
-  for (const Vec2& v : plain_vertices(goal)) vertices.push_back(v);
+  for (const Vec2& v : goal) vertices.push_back(v);
   const ConvexRing corridor = hull_of_sums({Vec2{0, 0}}, vertices, 1);
   const ConvexRing wback_hull = scene.bounds().goal_wback_hull(q.to, c);
   for (int i : forbidden) {
@@ -113,8 +113,11 @@ void remove_seen_at_start(const Scene& scene, const CellAreas& cell_areas, const
 /// apart) would remove nothing.
 void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell_areas, const CourseCell& c,
                     PolygonSet& running) {
-  const PolygonSet& goal = scene.sets().slice(q.to, c.sensor).inner;
-  const PolygonSet clip_box = box_set(merge(box_of(running), box_of(goal)).grown(1), 0);
+  // The goal's slice within its hull, computed in doubles: its exact set is not needed here
+  // (a point landmark's would be translated only for its box).
+  const ConvexRing& goal = scene.bounds().slice_hull(q.to, c.sensor);
+  const PolygonSet clip_box =
+      box_set((goal.empty() ? box_of(running) : merge(box_of(running), box_of(goal))).grown(1), 0);
   const registration::HeadingCell cell = scene.grid().courses(c);
   // F ⊕ Q within the box, clipped once for all areas: O ∩ (F ⊕ Q) ∩ box is each front, and
   // F ⊕ Q runs the cone's length behind the goal, far beyond the box (clipping each O to
@@ -134,7 +137,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
       if ((*front_region)->is_empty()) return;  // nothing in front of the goal: no shadow
     }
     const OuterSet front = geometry::intersection(
-        i < 0 ? scene.obstacles() : scene.sets().slice(i, c.sensor).outer, *front_region);
+        i < 0 ? scene.obstacles() : scene.sets().outer_slice(i, c.sensor), *front_region);
     if (front->is_empty()) continue;
     running.difference(weak_backprojection(front, cell, scene.reach(), scene.margin_m()));
     if (running.is_empty()) return;

@@ -129,8 +129,8 @@ const Value& SetCache::lru_cached(LruCache<Value>& cache, const CellKey& key, Co
 
 std::size_t SetCache::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return 2 * slices_.size() + backs_.size() + front_regions_.size() + departures_.size() +
-         seen_at_start_.size();
+  return 2 * slices_.size() + outer_slices_.size() + backs_.size() + front_regions_.size() +
+         departures_.size() + seen_at_start_.size();
 }
 
 std::size_t SetCache::cached_bytes() const {
@@ -178,6 +178,7 @@ std::size_t SetCache::trim(std::size_t max_bytes) const {
                          }});
   };
   collect(slices_);
+  collect(outer_slices_);
   collect(backs_);
   collect(front_regions_);
   collect(departures_);
@@ -262,6 +263,12 @@ InOut<PolygonSet> PrototypeSets::slice(int c, const CellSpan& span, const Vector
       });
 }
 
+OuterSet PrototypeSets::outer_slice(int c, const CellSpan& span, const Vector& v) const {
+  return read(
+      slices_, c, key_of(problem_.grid(), span), [&](const CourseCell& k) { return new_slice(c, k.sensor); },
+      [&](const InOut<PolygonSet>& p) { return OuterSet(geometry::translated(p.outer, v)); });
+}
+
 InnerSet PrototypeSets::back(int c, const CourseCell& cell, const Vector& v) const {
   return read(
       backs_, c, cell,
@@ -327,6 +334,14 @@ const InOut<PolygonSet>& SetCache::slice(int i, const CellSpan& span) const {
                                             scene_.grid().span(key.sensor), scene_.tol_m(),
                                             scene_.margin_m());
   });
+}
+
+const OuterSet& SetCache::outer_slice(int i, const CellSpan& span) const {
+  const int c = prototypes_->class_of(i);
+  if (c < 0) return slice(i, span).outer;  // built with its inner slice
+  const CourseCell key = key_of(scene_.grid(), span);
+  return lru_cached(outer_slices_, CellKey{i, key},
+                    [&] { return prototypes_->outer_slice(c, key.sensor, offset(i)); });
 }
 
 const InOut<PolygonSet>& SetCache::projection(int i) const {

@@ -57,6 +57,7 @@ class PrototypeSets {
   /// over a span of headings, BACK and the front region over a course cell (its directions,
   /// and its sensor span's slice), the departure set at the commanded heading of cell k.
   InOut<PolygonSet> slice(int c, const CellSpan& span, const Vector& v) const;
+  OuterSet outer_slice(int c, const CellSpan& span, const Vector& v) const;
   InnerSet back(int c, const CourseCell& cell, const Vector& v) const;
   OuterSet front_region(int c, const CourseCell& cell, const Vector& v) const;
   InnerSet departure(int c, long k, const Vector& v) const;
@@ -121,6 +122,10 @@ class SetCache {
   /// integers; cached per reduced span).
   const InOut<PolygonSet>& slice(int i, long k) const { return slice(i, CellSpan{k, 1}); }
   const InOut<PolygonSet>& slice(int i, const CellSpan& span) const;
+  /// The outer slice alone: for a point landmark, its class's translated without the inner
+  /// one (a launch region reads the forbidden landmarks' outer slices thousands of times and
+  /// none of their inner ones: translating both was half of its slices' time and memory).
+  const OuterSet& outer_slice(int i, const CellSpan& span) const;
   /// Landmark i's outer slice over a span of headings dilated by the margin square (outer):
   /// every start that may see i at t = 0 with such a heading, and every point within the
   /// margin of one.
@@ -191,6 +196,7 @@ class SetCache {
   mutable std::size_t evictable_bytes_ = 0;  // sum of the LruCache entries' bytes
   mutable std::size_t permanent_bytes_ = 0;  // A2Ds
   mutable LruCache<InOut<PolygonSet>> slices_;
+  mutable LruCache<OuterSet> outer_slices_;  ///< of the point landmarks (a polygon's: in slices_)
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
   mutable LruCache<InnerSet> backs_;
   mutable LruCache<OuterSet> front_regions_;
