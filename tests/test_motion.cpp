@@ -585,7 +585,23 @@ TEST(Scene, PrototypesAreTheDirectConstructionsTranslatedAndTurned) {
       const PolygonSet back = strong_backprojection(direct.inner, grid.cell(base), scene.reach());
       EXPECT_TRUE(same(scene.sets().goal_back(i, k), placed(back))) << i << " " << k;
       const PolygonSet region = front_region(direct.inner, grid.cell(base), scene.reach(), scene.margin_m());
-      EXPECT_TRUE(same(scene.sets().front_region(i, k), placed(region))) << i << " " << k;
+      // Within a box that holds it all, the whole region; within a smaller box, the region
+      // clipped to it (moved at the origin: its sides a rounding outward at most).
+      const PolygonSet placed_region = placed(region);
+      const Box everywhere = scene.domain().grown(2 * scene.reach().length_m);
+      EXPECT_TRUE(same(scene.sets().front_region_within(i, k, everywhere), placed_region)) << i << " " << k;
+      // Around a vertex of the region, so that the box meets it.
+      const Point corner = placed_region.arrangement().vertices_begin()->point();
+      const double cx = CGAL::to_double(corner.x()), cy = CGAL::to_double(corner.y());
+      const Box near = Box::corners(cx - 2.3, cy - 1.7, cx + 1.9, cy + 2.9);
+      const PolygonSet within = scene.sets().front_region_within(i, k, near);
+      EXPECT_FALSE(within.is_empty()) << i << " " << k;
+      auto box_of = [](const Box& b) {
+        return PolygonSet(geometry::box_polygon(FT(b.xmin), FT(b.ymin), FT(b.xmax), FT(b.ymax)));
+      };
+      EXPECT_TRUE(is_subset(geometry::intersection(placed_region, box_of(near)), within)) << i << " " << k;
+      EXPECT_TRUE(is_subset(within, geometry::intersection(placed_region, box_of(near.grown(1e-9)))))
+          << i << " " << k;
 
       // The departure set is the intersection of the (turned) slices over the cone, and
       // inside the intersection of the cell's own outer slices.
@@ -729,9 +745,11 @@ TEST(Scene, InACurrentTheCourseSetsAreTheDirectConstructionsOverTheSensorSpans) 
         EXPECT_TRUE(same(scene.sets().goal_back(i, c),
                          placed(strong_backprojection(direct.inner, base_courses, scene.reach()))))
             << i << " " << c.cell;
-        EXPECT_TRUE(same(scene.sets().front_region(i, c),
-                         placed(front_region(direct.inner, base_courses, scene.reach(), scene.margin_m()))))
+        EXPECT_TRUE(
+            same(scene.sets().front_region_within(i, c, scene.domain().grown(2 * scene.reach().length_m)),
+                 placed(front_region(direct.inner, base_courses, scene.reach(), scene.margin_m()))))
             << i << " " << c.cell;
+        EXPECT_TRUE(same(scene.sets().outer_slice(i, c.sensor), placed(direct.outer))) << i << " " << c.cell;
         // And certified for the landmark itself: between its own inner and outer slices.
         const auto own = registration::registration_slice(m.sensor, l, grid.span(c.sensor), 0.01);
         EXPECT_TRUE(is_subset(scene.sets().slice(i, c.sensor).inner, own.outer)) << i << " " << c.cell;

@@ -116,8 +116,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
   // The goal's slice within its hull, computed in doubles: its exact set is not needed here
   // (a point landmark's would be translated only for its box).
   const ConvexRing& goal = scene.bounds().slice_hull(q.to, c.sensor);
-  const PolygonSet clip_box =
-      box_set((goal.empty() ? box_of(running) : merge(box_of(running), box_of(goal))).grown(1), 0);
+  const Box clip_box = (goal.empty() ? box_of(running) : merge(box_of(running), box_of(goal))).grown(1);
   const registration::HeadingCell cell = scene.grid().courses(c);
   // F ⊕ Q within the box, clipped once for all areas: O ∩ (F ⊕ Q) ∩ box is each front, and
   // F ⊕ Q runs the cone's length behind the goal, far beyond the box (clipping each O to
@@ -133,7 +132,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
   for (int i : cell_areas.areas) {
     if (i >= 0 && clip(scene.bounds().shadow_hull(i, c), around_running).empty()) continue;
     if (!front_region) {
-      front_region = geometry::clipped(scene.sets().front_region(q.to, c), clip_box);
+      front_region = scene.sets().front_region_within(q.to, c, clip_box);
       if ((*front_region)->is_empty()) return;  // nothing in front of the goal: no shadow
     }
     const OuterSet front = geometry::intersection(

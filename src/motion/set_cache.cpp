@@ -1,6 +1,7 @@
 #include "revisit/motion/set_cache.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -130,7 +131,7 @@ const Value& SetCache::lru_cached(LruCache<Value>& cache, const CellKey& key, Co
 std::size_t SetCache::cached_sets() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return 2 * slices_.size() + outer_slices_.size() + backs_.size() + front_regions_.size() +
-         departures_.size() + seen_at_start_.size();
+         front_region_prototypes_.size() + departures_.size() + seen_at_start_.size();
 }
 
 std::size_t SetCache::cached_bytes() const {
@@ -181,6 +182,7 @@ std::size_t SetCache::trim(std::size_t max_bytes) const {
   collect(outer_slices_);
   collect(backs_);
   collect(front_regions_);
+  collect(front_region_prototypes_);
   collect(departures_);
   collect(seen_at_start_);
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -278,14 +280,14 @@ InnerSet PrototypeSets::back(int c, const CourseCell& cell, const Vector& v) con
       [&](const InnerSet& p) { return geometry::translated(p, v); });
 }
 
-OuterSet PrototypeSets::front_region(int c, const CourseCell& cell, const Vector& v) const {
+OuterSet PrototypeSets::front_region_copy(int c, const CourseCell& cell) const {
   return read(
       front_regions_, c, cell,
       [&](const CourseCell& k) {
         return motion::front_region(slice_copy(c, k.sensor).inner, problem_.grid().courses(k), reach_,
                                     problem_.margin_m());
       },
-      [&](const OuterSet& p) { return geometry::translated(p, v); });
+      CopyOf{});
 }
 
 InnerSet PrototypeSets::departure(int c, long cell, const Vector& v) const {
@@ -366,13 +368,27 @@ const InnerSet& SetCache::goal_back(int i, const CourseCell& k) const {
   });
 }
 
-const OuterSet& SetCache::front_region(int i, const CourseCell& k) const {
+OuterSet SetCache::front_region_within(int i, const CourseCell& k, const Box& box) const {
   const CourseCell cell = scene_.grid().reduce(k);
-  return lru_cached(front_regions_, CellKey{i, cell}, [&] {
-    if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->front_region(c, cell, offset(i));
-    return motion::front_region(slice(i, cell.sensor).inner, scene_.grid().courses(cell), scene_.reach(),
-                                scene_.margin_m());
-  });
+  const int c = prototypes_->class_of(i);
+  if (c < 0) {
+    const OuterSet& region = lru_cached(front_regions_, CellKey{i, cell}, [&] {
+      return motion::front_region(slice(i, cell.sensor).inner, scene_.grid().courses(cell), scene_.reach(),
+                                  scene_.margin_m());
+    });
+    return geometry::clipped(region, detail::box_set(box, 0));
+  }
+  // This cache's own copy of the class's region (an overlay marks its operands, so the shared
+  // one is only ever copied), clipped to the box moved to the origin, each side rounded
+  // outward (a subtraction of doubles is off by half an ulp at most), then moved back.
+  const OuterSet& at_origin = lru_cached(front_region_prototypes_, CellKey{c, cell},
+                                         [&] { return prototypes_->front_region_copy(c, cell); });
+  const Vec2 v = scene_.landmark(i).shape.front();
+  auto down = [](double x) { return std::nextafter(x, -HUGE_VAL); };
+  auto up = [](double x) { return std::nextafter(x, HUGE_VAL); };
+  const Box moved =
+      Box::corners(down(box.xmin - v.x), down(box.ymin - v.y), up(box.xmax - v.x), up(box.ymax - v.y));
+  return geometry::translated(geometry::clipped(at_origin, detail::box_set(moved, 0)), offset(i));
 }
 
 const InnerSet& SetCache::departure(int i, long k, DepartureMethod method) const {

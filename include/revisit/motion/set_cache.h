@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "revisit/core/box.h"
 #include "revisit/core/certainty.h"
 #include "revisit/core/kernel.h"
 #include "revisit/core/map.h"
@@ -54,12 +55,14 @@ class PrototypeSets {
   /// The error class of landmark i (−1: a polygon, which has no prototype).
   int class_of(int i) const { return point_class_[i]; }
   /// Class c's sets, translated by v; built first if need be: the slice and the starts seen
-  /// over a span of headings, BACK and the front region over a course cell (its directions,
-  /// and its sensor span's slice), the departure set at the commanded heading of cell k.
+  /// over a span of headings, BACK over a course cell (its directions, and its sensor span's
+  /// slice), the departure set at the commanded heading of cell k.
   InOut<PolygonSet> slice(int c, const CellSpan& span, const Vector& v) const;
   OuterSet outer_slice(int c, const CellSpan& span, const Vector& v) const;
   InnerSet back(int c, const CourseCell& cell, const Vector& v) const;
-  OuterSet front_region(int c, const CourseCell& cell, const Vector& v) const;
+  /// The front region at the origin (a copy of its own for the caller: see
+  /// SetCache::front_region_within).
+  OuterSet front_region_copy(int c, const CourseCell& cell) const;
   InnerSet departure(int c, long k, const Vector& v) const;
   OuterSet seen_at_start(int c, const CellSpan& span, const Vector& v) const;
   /// Estimated heap bytes of the prototypes built so far (never evicted).
@@ -137,11 +140,17 @@ class SetCache {
   /// within the domain (inner).
   const InnerSet& goal_back(int i, const CourseCell& c) const;
   /// front_region over course cell c's directions of landmark i's inner slice over c's
-  /// sensor span (outer): where the forbidden areas that cast shadows lie.
-  const OuterSet& front_region(int i, const CourseCell& c) const;
+  /// sensor span (outer: where the forbidden areas that cast shadows lie), within `box`
+  /// (rounded outward by an ulp or so). Shadows only ever need it within a box around their
+  /// leg, and the whole region runs the reach behind the goal: a point landmark's is its
+  /// class's clipped at the origin and then translated, not translated whole (which was 3 %
+  /// of a launch region and 50 MB of cache per worker).
+  OuterSet front_region_within(int i, const CourseCell& c, const Box& box) const;
   /// The same over grid cell k in still water: its directions and its own headings.
   const InnerSet& goal_back(int i, long k) const { return goal_back(i, CourseCell{k, 1, {k, 1}}); }
-  const OuterSet& front_region(int i, long k) const { return front_region(i, CourseCell{k, 1, {k, 1}}); }
+  OuterSet front_region_within(int i, long k, const Box& box) const {
+    return front_region_within(i, CourseCell{k, 1, {k, 1}}, box);
+  }
   /// Dep of landmark i at the commanded heading of cell k (inner): method 1 ⋂_j P_in over
   /// the cone's cells, method 2 A2D_in.
   const InnerSet& departure(int i, long k, DepartureMethod method) const;
@@ -199,7 +208,8 @@ class SetCache {
   mutable LruCache<OuterSet> outer_slices_;  ///< of the point landmarks (a polygon's: in slices_)
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
   mutable LruCache<InnerSet> backs_;
-  mutable LruCache<OuterSet> front_regions_;
+  mutable LruCache<OuterSet> front_regions_;            ///< of the polygons, by landmark
+  mutable LruCache<OuterSet> front_region_prototypes_;  ///< of the classes, this cache's copies
   mutable LruCache<InnerSet> departures_;
   mutable LruCache<OuterSet> seen_at_start_;
 };
