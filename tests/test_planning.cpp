@@ -299,9 +299,10 @@ TEST(Planner, AnImagingSonarsEdgesAreTheSameOnOneAndTwoThreads) {
 
 TEST(Launch, TheRegionIsTheSameOnOneAndThreeThreads) {
   // The launch runs as one queue of jobs (the backward search queues each landmark's part
-  // jobs as it settles it, the last part job its union) whose order on the workers depends
-  // on the timing: every landmark, part and written ring must come out as on one thread, and
-  // in the order of the landmarks' indices, then of the headings.
+  // jobs as it settles it, the last part job its union, which joins the region's union tree)
+  // whose order on the workers depends on the timing: every landmark, part and written ring
+  // must come out as on one thread, and in the order of the landmarks' indices, then of the
+  // headings.
   const Map m = io::map::read_map(kSource + "/maps/keywest.json");
   auto launch = [&](int threads) {
     const motion::Scene scene(motion::Problem(m, motion::Resolution{}));
@@ -325,6 +326,12 @@ TEST(Launch, TheRegionIsTheSameOnOneAndThreeThreads) {
     return true;
   };
   EXPECT_TRUE(same_doubles(a.written, b.written));
+  // The region is the union of every landmark's, written a micrometre inside it.
+  std::vector<const PolygonSet*> unions;
+  for (const LaunchLandmark& l : b.landmarks) unions.push_back(&l.region.get());
+  const PolygonSet every = geometry::join_all(unions);
+  EXPECT_TRUE(geometry::is_subset(b.region.get(), every));
+  EXPECT_NEAR(b.area_m2, geometry::area_approx(every), 1e-3);
   ASSERT_EQ(a.landmarks.size(), b.landmarks.size());
   for (std::size_t i = 0; i < a.landmarks.size(); ++i) {
     if (i > 0) EXPECT_LT(a.landmarks[i - 1].landmark, a.landmarks[i].landmark);

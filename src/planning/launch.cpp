@@ -6,6 +6,8 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <vector>
 
 #include "distances.h"
 #include "edge_store.h"
@@ -202,6 +204,52 @@ void join_parts(LandmarkWork& w) {
   joined.area_m2 = geometry::area_approx(joined.region.get());
 }
 
+/// The region's union, joined while the landmarks' unions end: a fixed binary tree over the
+/// landmarks' Scene indices, each node joined by the job that sets the second of its two
+/// children. Joined after the run, as one join of every landmark's union, it was 0.17 s on one
+/// core at the end of the default map's launch (5 % of it); the tree gives the same set
+/// whatever the timing, and the same arrangement too (each node joins its children in order).
+class UnionTree {
+ public:
+  explicit UnionTree(int leaves) {
+    while (width_ < static_cast<std::size_t>(leaves)) width_ *= 2;
+    node_.resize(2 * width_);
+    for (std::size_t leaf = static_cast<std::size_t>(leaves); leaf < width_; ++leaf) set(leaf, &none_);
+  }
+  /// Leaf i's set (which outlives the tree; &none() for none), then the joins it completes.
+  void set(std::size_t leaf, const PolygonSet* set) {
+    std::size_t n = width_ + leaf;
+    std::optional<PolygonSet> joined;
+    std::unique_lock<std::mutex> lock(mutex_);
+    node_[n].set = set;
+    while (n > 1 && node_[n ^ 1].set) {
+      // Both children are set, and no other job reads them: join them unlocked.
+      const PolygonSet &left = *node_[n & ~std::size_t{1}].set, &right = *node_[n | 1].set;
+      lock.unlock();
+      PolygonSet both = geometry::join(left, right);
+      lock.lock();
+      node_[n & ~std::size_t{1}] = {};
+      node_[n | 1] = {};
+      n /= 2;
+      node_[n].own = std::move(both);
+      node_[n].set = &node_[n].own;
+    }
+  }
+  const PolygonSet* none() const { return &none_; }
+  /// The union, once every leaf is set (else nothing).
+  const PolygonSet* root() const { return node_[1].set; }
+
+ private:
+  struct Node {
+    const PolygonSet* set = nullptr;  ///< once set: a leaf's own, or `own`
+    PolygonSet own;
+  };
+  const PolygonSet none_;
+  std::size_t width_ = 1;
+  std::vector<Node> node_;  ///< 1 the root, 2n and 2n + 1 the children of n, leaves from width_
+  std::mutex mutex_;
+};
+
 /// Progress of the parts, reported through PlanOptions::progress every half second past the
 /// first one; the total grows as the search finds landmarks.
 class PartProgress {
@@ -255,7 +303,10 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   JobQueue queue;
   std::deque<LandmarkWork> work;  // appended by the search alone; its jobs hold pointers
   PartProgress progress(options);
+  UnionTree all(scene.landmark_count());  // of the landmarks' unions, by Scene index
+  std::vector<char> queued(static_cast<std::size_t>(scene.landmark_count()), 0);  // by the search
   auto queue_parts = [&](int landmark, double cost_m) {
+    queued[static_cast<std::size_t>(landmark)] = 1;
     LandmarkWork& w = work.emplace_back(landmark, cost_m, headings);
     progress.add(static_cast<int>(headings));
     std::vector<std::pair<long, long>> runs;  // [begin, end) of headings
@@ -267,19 +318,31 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       queue.push([&, &w = w, begin = begin, end = end](const motion::Scene& s, int) {
         compute_parts(s, w, begin, end, [&](bool non_empty) { progress.done(non_empty); });
         if (--w.runs_left == 0)
-          queue.push([&w, keep](const motion::Scene&, int) {
+          queue.push([&w, &all, keep](const motion::Scene&, int) {
             join_parts(w);
             if (keep != LaunchParts::Every) w.part.clear();  // only the union is kept
+            all.set(static_cast<std::size_t>(w.landmark),
+                    w.joined.cells.empty() ? all.none() : &w.joined.region.get());
           });
       });
   };
   queue.push([&](const motion::Scene&, int worker) {
     landmark_costs(
         store, [&](std::size_t e) { store.evaluate_on(worker, {e}); }, queue_parts);
+    for (std::size_t i = 0; i < queued.size(); ++i)
+      if (!queued[i]) all.set(i, all.none());  // no chain to the target
   });
   store.run(queue, /*release=*/true);  // a worker with no more jobs empties its Scene's cache
+  if (!all.root()) throw InternalError("the launch region's union is missing landmarks");
 
   LaunchRegion region;
+  if (!all.root()->is_empty()) {
+    // Before the landmarks' unions move: the root may be one of them (a map of one landmark).
+    geometry::WrittenInset joined = geometry::written_inset(InnerSet(*all.root()), 0);
+    region.region = std::move(joined.region);
+    region.written = std::move(joined.written);
+    region.area_m2 = geometry::area_approx(region.region.get());
+  }
   region.evaluated_edges = store.evaluated();
   region.reachable_landmarks = static_cast<int>(work.size());
   region.first_legs = static_cast<int>(work.size() * static_cast<std::size_t>(headings));
@@ -303,14 +366,6 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
         p.written = std::move(w->part[k].written);
         region.parts.push_back(std::move(p));
       }
-  }
-  if (!region.landmarks.empty()) {
-    std::vector<const InnerSet*> sets;
-    for (const LaunchLandmark& l : region.landmarks) sets.push_back(&l.region);
-    geometry::WrittenInset joined = union_of(sets);
-    region.region = std::move(joined.region);
-    region.written = std::move(joined.written);
-    region.area_m2 = geometry::area_approx(region.region.get());
   }
   return region;
 }
