@@ -1,5 +1,6 @@
 // Pinned outputs: plan.json and the layers that `revisit plan` writes, byte for byte, on the
-// default map, Key West, a 100-landmark field and the default tour. A refactoring must leave them identical;
+// default map, Key West, a 100-landmark field and the default tour, and the launch regions of
+// the default map and Key West. A refactoring must leave them identical;
 // a change that is meant to change a plan (a tighter set, a cheaper search) updates the pins in the same
 // commit and says why. To update: REVISIT_UPDATE_PINS=1 ctest -R Pins. Also the suite's one thread-count
 // test: every file written on one thread and on two.
@@ -32,6 +33,11 @@ const std::vector<std::pair<std::string, std::string>> kCases = {
     {"keywest", "maps/keywest.json"},
     {"field-100", "tests/data/pins/field-100.json"},
     {"default-tour", "maps/default-tour.json"},
+};
+/// The pinned launch regions (`revisit launch`), the same way.
+const std::vector<std::pair<std::string, std::string>> kLaunchCases = {
+    {"default-launch", "maps/default.json"},
+    {"keywest-launch", "maps/keywest.json"},
 };
 
 /// Output of a shell command (stdout only).
@@ -67,13 +73,14 @@ TEST(Pins, PlanAndLayersAreByteIdenticalToThePinnedOnes) {
   const fs::path out = fs::temp_directory_path() / ("revisit-pins-" + std::to_string(getpid()));
   fs::remove_all(out);
   std::map<std::string, std::string> now;
-  for (const auto& [name, map] : kCases) {
-    const std::string dir = (out / name).string();
-    const revisit::testing::RunResult r =
-        revisit::testing::run_revisit("plan " + map + " --threads 2 --out " + dir, kSource.string());
-    ASSERT_EQ(r.code, 0) << name << ": " << r.output;
-    for (const auto& [file, hash] : digests(out, name)) now[file] = hash;
-  }
+  for (const auto& [command, cases] : {std::pair{"plan ", &kCases}, std::pair{"launch ", &kLaunchCases}})
+    for (const auto& [name, map] : *cases) {
+      const std::string dir = (out / name).string();
+      const revisit::testing::RunResult r =
+          revisit::testing::run_revisit(command + map + " --threads 2 --out " + dir, kSource.string());
+      ASSERT_EQ(r.code, 0) << name << ": " << r.output;
+      for (const auto& [file, hash] : digests(out, name)) now[file] = hash;
+    }
   if (std::getenv("REVISIT_UPDATE_PINS")) {
     std::ofstream pins(kPins);
     for (const auto& [file, hash] : now) pins << hash << "  " << file << "\n";

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "distances.h"
@@ -122,10 +123,8 @@ geometry::WrittenInset union_of(const std::vector<const InnerSet*>& sets) {
 constexpr double kApartStep_m = 1e-7;
 
 /// How many jobs compute one landmark's parts: two, so that both cores stay busy at the end
-/// of a map of few landmarks. Each run computes the G_j of its own cones' cells, so a cell
-/// whose cones fall into two runs is computed twice: a landmark of the default map has 144
-/// cells, computed 156 times with four runs and 150 with two (four: the launch 3 % slower on
-/// two threads, 2 % on one).
+/// of a map of few landmarks. A cell whose cones fall into both runs is computed by the first
+/// to need it and handed to the other (LandmarkWork::handover); four runs measured the same.
 constexpr long kRunsPerLandmark = 2;
 
 /// A landmark with a chain to the target: its parts, then their union, filled by its jobs.
@@ -137,12 +136,18 @@ struct LandmarkWork {
   std::vector<geometry::WrittenInset> part;  ///< by commanded heading
   std::atomic<int> runs_left{0};             ///< of its part jobs still to end
   LaunchLandmark joined;                     ///< once the last of them has ended
+  /// The cells (reduced) whose G_j more than one run needs (set before the runs start): the
+  /// first run to compute one leaves a copy in `handover` for the other to take.
+  std::set<motion::CourseCell> shared_cells;
+  std::mutex handover_mutex;
+  std::map<motion::CourseCell, InnerSet> handover;
 };
 
 /// The parts of a landmark's commanded headings [begin, end), on one worker's Scene; `done`
-/// after each. The headings whose cones hold a cell share its G_j, computed here once. (Not
-/// one G_j for all jobs: an overlay marks its operands' faces visited, a mutable flag of
-/// CGAL's, so two threads must not overlay one set at once — that crashed.)
+/// after each. The headings whose cones hold a cell share its G_j, computed here once, or
+/// taken from the landmark's other run. (A copy, made before any overlay reads the set: an
+/// overlay marks its operands' faces visited, a mutable flag of CGAL's, so two threads must
+/// not overlay one set at once — that crashed.)
 void compute_parts(const motion::Scene& s, LandmarkWork& w, long begin, long end,
                    const std::function<void(bool non_empty)>& done) {
   const Box launch_box = s.bounds().launch_box(w.landmark);
@@ -151,10 +156,22 @@ void compute_parts(const motion::Scene& s, LandmarkWork& w, long begin, long end
   std::map<motion::CourseCell, InnerSet> cell_link;
   auto link_of = [&](const motion::CourseCell& c) -> const InnerSet& {
     const motion::CourseCell key = s.grid().reduce(c);
-    auto at = cell_link.find(key);
-    if (at == cell_link.end())
-      at = cell_link.emplace(key, motion::launch_cell_link(s, w.landmark, key, launch_box)).first;
-    return at->second;
+    if (auto at = cell_link.find(key); at != cell_link.end()) return at->second;
+    if (!w.shared_cells.count(key))
+      return cell_link.emplace(key, motion::launch_cell_link(s, w.landmark, key, launch_box)).first->second;
+    std::unique_lock<std::mutex> lock(w.handover_mutex);
+    if (auto left = w.handover.find(key); left != w.handover.end()) {
+      InnerSet taken = std::move(left->second);
+      w.handover.erase(left);
+      return cell_link.emplace(key, std::move(taken)).first->second;
+    }
+    lock.unlock();
+    InnerSet link = motion::launch_cell_link(s, w.landmark, key, launch_box);
+    InnerSet copy = link;
+    lock.lock();
+    w.handover.emplace(key, std::move(copy));  // unless the other run computed it meanwhile
+    lock.unlock();
+    return cell_link.emplace(key, std::move(link)).first->second;
   };
   // The cone's cells by pairs, (c0 ∩ c1) ∩ (c2 ∩ c3) ∩ …: heading k + 2 starts with the pair
   // that heading k ends with, so each pair is intersected once and a part of four cells costs
@@ -314,6 +331,15 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       if (r * headings / kRunsPerLandmark < (r + 1) * headings / kRunsPerLandmark)
         runs.push_back({r * headings / kRunsPerLandmark, (r + 1) * headings / kRunsPerLandmark});
     w.runs_left = static_cast<int>(runs.size());
+    std::map<motion::CourseCell, int> runs_of_cell;
+    for (const auto& [begin, end] : runs) {
+      std::set<motion::CourseCell> cells;
+      for (long k = begin; k < end; ++k)
+        for (const motion::CourseCell& c : scene.grid().course_cells(k)) cells.insert(scene.grid().reduce(c));
+      for (const motion::CourseCell& c : cells) ++runs_of_cell[c];
+    }
+    for (const auto& [c, n] : runs_of_cell)
+      if (n > 1) w.shared_cells.insert(c);
     for (const auto& [begin, end] : runs)
       queue.push([&, &w = w, begin = begin, end = end](const motion::Scene& s, int) {
         compute_parts(s, w, begin, end, [&](bool non_empty) { progress.done(non_empty); });
