@@ -233,10 +233,10 @@ class UnionTree {
     node_.resize(2 * width_);
     for (std::size_t leaf = static_cast<std::size_t>(leaves); leaf < width_; ++leaf) set(leaf, &none_);
   }
-  /// Leaf i's set (which outlives the tree; &none() for none), then the joins it completes.
+  /// Leaf i's set (&none() for none; it must stay in place until the root is read), then the
+  /// joins it completes.
   void set(std::size_t leaf, const PolygonSet* set) {
     std::size_t n = width_ + leaf;
-    std::optional<PolygonSet> joined;
     std::unique_lock<std::mutex> lock(mutex_);
     node_[n].set = set;
     while (n > 1 && node_[n ^ 1].set) {
