@@ -51,6 +51,11 @@ PolygonSet within_backs(const Scene& scene, const LegQuery& q, const std::vector
   return running;  // moved, where a conditional expression copied it
 }
 
+/// The box of `running` and of the goal's slice hull (empty when the slice is).
+Box box_with_goal(const PolygonSet& running, const ConvexRing& goal_hull) {
+  return goal_hull.empty() ? box_of(running) : merge(box_of(running), box_of(goal_hull));
+}
+
 /// The forbidden areas of cell j that may matter for `running` (−1 stands for the obstacles),
 /// the shadows most likely to cover running first (the largest overlap of their hulls), so
 /// that a heading that fails stops early; the obstacles last. Kept: the landmarks whose outer
@@ -65,7 +70,7 @@ struct CellAreas {
 CellAreas areas_of_cell(const Scene& scene, const LegQuery& q, const std::vector<int>& forbidden,
                         const PolygonSet& running, const CourseCell& c) {
   const ConvexRing& goal = scene.bounds().slice_hull(q.to, c.sensor);  // ⊇ the goal's slice
-  const Box box = goal.empty() ? box_of(running) : merge(box_of(running), box_of(goal));
+  const Box box = box_with_goal(running, goal);
   std::vector<Vec2> vertices = plain_vertices(running);
   CellAreas out;
   out.around_running = hull_of_sums({Vec2{0, 0}}, vertices, 1);
@@ -116,7 +121,7 @@ void remove_shadows(const Scene& scene, const LegQuery& q, const CellAreas& cell
   // The goal's slice within its hull, computed in doubles: its exact set is not needed here
   // (a point landmark's would be translated only for its box).
   const ConvexRing& goal = scene.bounds().slice_hull(q.to, c.sensor);
-  const Box clip_box = (goal.empty() ? box_of(running) : merge(box_of(running), box_of(goal))).grown(1);
+  const Box clip_box = box_with_goal(running, goal).grown(1);
   const registration::HeadingCell cell = scene.grid().courses(c);
   // F ⊕ Q within the box, clipped once for all areas: O ∩ (F ⊕ Q) ∩ box is each front, and
   // F ⊕ Q runs the cone's length behind the goal, far beyond the box (clipping each O to
