@@ -431,6 +431,10 @@ TEST(PolygonProblem, NamesWhatIsWrong) {
   EXPECT_TRUE(polygon_problem({{0, 0}, {1, 1}}));
   EXPECT_TRUE(polygon_problem({{0, 0}, {2, 2}, {2, 0}, {0, 2}}));  // bow tie
   EXPECT_TRUE(polygon_problem({{0, 0}, {1, 0}, {2, 0}}));          // zero area
+  // Far from the origin the doubles' shoelace cannot tell a thin triangle (area 4) from a
+  // flat one: the exact area decides.
+  EXPECT_FALSE(polygon_problem({{1e16, 1e16}, {1e16 + 2, 1e16 + 2}, {1e16 + 4, 1e16 + 8}}));
+  EXPECT_TRUE(polygon_problem({{1e16, 1e16}, {1e16 + 2, 1e16 + 2}, {1e16 + 4, 1e16 + 4}}));
   EXPECT_TRUE(polygon_problem({{0, 0}, {1, 0}, {1, 1}, {0, 0}}));  // closed ring repeat
   EXPECT_TRUE(polygon_problem({{0, 0}, {NAN, 0}, {1, 1}}));
   // Clockwise is accepted and reversed.

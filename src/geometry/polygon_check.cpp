@@ -8,6 +8,10 @@
 #include <utility>
 #include <vector>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Interval_nt.h>
+#include <CGAL/Polygon_2.h>
+
 #include "revisit/geometry/polygon_ops.h"
 
 namespace revisit::geometry {
@@ -29,10 +33,25 @@ std::optional<std::string> polygon_problem(const std::vector<Vec2>& vertices) {
       return "vertices " + std::to_string(i) + " and " + std::to_string(j) +
              " are the same point (remove the repeat; do not close the ring)";
     }
-  Polygon polygon;
-  for (const Vec2& v : vertices) polygon.push_back(Point(FT(v.x), FT(v.y)));
+  // Predicates only, so the kernel of exact predicates on the doubles themselves: the same
+  // answers as the lazy exact kernel without a lazy node per point (every written set's rings
+  // pass here: 2.7 % of a launch region, its comparisons copying lazy handles).
+  using Fast = CGAL::Exact_predicates_inexact_constructions_kernel;
+  CGAL::Polygon_2<Fast> polygon;
+  for (const Vec2& v : vertices) polygon.push_back(Fast::Point_2(v.x, v.y));
   if (!polygon.is_simple()) return "the polygon intersects itself (edges cross or touch)";
-  if (polygon.area() == 0) return "the polygon has zero area";
+  // Zero area (CGAL's test passes a ring that runs to and fro along one line): twice the
+  // signed area in intervals, and exactly only when they cannot tell it from 0.
+  CGAL::Interval_nt<> twice_area = 0;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const Vec2 &a = vertices[i], &b = vertices[(i + 1) % vertices.size()];
+    twice_area += CGAL::Interval_nt<>(a.x) * b.y - CGAL::Interval_nt<>(b.x) * a.y;
+  }
+  if (twice_area.do_overlap(0)) {
+    Polygon exact;
+    for (const Vec2& v : vertices) exact.push_back(Point(FT(v.x), FT(v.y)));
+    if (exact.area() == 0) return "the polygon has zero area";
+  }
   return std::nullopt;
 }
 

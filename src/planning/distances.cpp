@@ -82,9 +82,14 @@ LegTimes leg_times(const motion::Scene& scene, const PolygonSet& from_set, int t
                fastest = scene.map().motion.fastest_ground_speed_mps();
   // Bounds rounded outward to a millimetre and a millisecond: still bounds, and the last
   // bits of the doubles they come from (which may depend on earlier exact work) vanish.
+  // distance_bounds works on the sets' vertices rounded to the nearest doubles, in doubles:
+  // off by about 1e-12 m at 10 km, so each bound is first moved outward by a nanometre, far
+  // above that, lest a bound within the rounding of a millimetre step round the wrong way.
+  constexpr double kRounding_m = 1e-9;
   const std::array<double, 2> d = distance_bounds(scene, from_set, to, cell);
   LegTimes t;
-  t.distance_m = {std::floor(d[0] * 1e3) / 1e3, std::ceil(d[1] * 1e3) / 1e3};
+  t.distance_m = {std::max(0.0, std::floor((d[0] - kRounding_m) * 1e3) / 1e3),
+                  std::ceil((d[1] + kRounding_m) * 1e3) / 1e3};
   t.duration_s = {std::floor(t.distance_m[0] / fastest * 1e3) / 1e3,
                   std::ceil(t.distance_m[1] / slowest * 1e3) / 1e3};
   return t;

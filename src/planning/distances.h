@@ -12,7 +12,8 @@
 
 namespace revisit::planning::detail {
 
-/// Smallest distance between two sets of polygons (0 if they meet).
+/// Smallest distance between two sets of polygons (0 if they meet), in doubles from their
+/// vertices rounded to the nearest: either way off by the rounding (leg_times rounds outward).
 double min_distance(const PolygonSet& a, const PolygonSet& b);
 
 /// Distance bounds from the leg's departure region to the goal's detection.

@@ -371,7 +371,6 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   }
   region.evaluated_edges = store.evaluated();
   region.reachable_landmarks = static_cast<int>(work.size());
-  region.first_legs = static_cast<int>(work.size() * static_cast<std::size_t>(headings));
   region.part_count = progress.non_empty();
   std::vector<LandmarkWork*> by_index;  // the results by Scene index, whatever the timing
   for (LandmarkWork& w : work) by_index.push_back(&w);

@@ -127,7 +127,6 @@ struct LaunchRegion {
   PlainPolygonSet written;                ///< `region` in doubles, every point inside it
   double area_m2 = 0;                     ///< area of the union
   int part_count = 0;                     ///< non-empty (landmark, heading) parts
-  int first_legs = 0;                     ///< (landmark, heading) first legs computed
   int reachable_landmarks = 0;  ///< landmarks with a certified chain to the target (target included)
   int evaluated_edges = 0;
 };
