@@ -74,6 +74,14 @@ void JobQueue::push(Job job) {
   changed_.notify_one();
 }
 
+void JobQueue::push_first(Job job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    jobs_.push_front(std::move(job));
+  }
+  changed_.notify_one();
+}
+
 void JobQueue::work(const motion::Scene& scene, int worker, const std::function<void()>& before_each) {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {

@@ -66,6 +66,8 @@ class JobQueue {
  public:
   using Job = std::function<void(const motion::Scene&, int worker)>;
   void push(Job job);
+  /// Queues `job` ahead of every job waiting: for work that ends what is already begun.
+  void push_first(Job job);
 
  private:
   friend class EdgeStore;

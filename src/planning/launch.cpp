@@ -312,7 +312,9 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   // One pipeline of jobs on the workers' Scenes, so that no worker waits for a stage to end:
   // the backward search, on one worker, queues each landmark's part jobs as soon as it has a
   // chain (its cost is final when it is settled); the last of a landmark's part jobs queues
-  // its union. (In stages — the search with its headings shared out, all parts, all unions —
+  // its union ahead of the parts still waiting, so that its parts are joined and freed while
+  // the others are computed, not all held until the last part ends (the default map's peak
+  // went from 310 to 266 MB). (In stages — the search with its headings shared out, all parts, all unions —
   // the second worker waited out the search and each stage's last job.) Every (landmark,
   // commanded heading) gets its part: every heading adds area to its landmark's union
   // (measured on Key West: 4 to 8 of 144 are covered by the others), so none is skipped.
@@ -344,7 +346,7 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
       queue.push([&, &w = w, begin = begin, end = end](const motion::Scene& s, int) {
         compute_parts(s, w, begin, end, [&](bool non_empty) { progress.done(non_empty); });
         if (--w.runs_left == 0)
-          queue.push([&w, &all, keep](const motion::Scene&, int) {
+          queue.push_first([&w, &all, keep](const motion::Scene&, int) {
             join_parts(w);
             if (keep != LaunchParts::Every) w.part.clear();  // only the union is kept
             all.set(static_cast<std::size_t>(w.landmark),
