@@ -441,6 +441,46 @@ TEST(PolygonProblem, NamesWhatIsWrong) {
   EXPECT_EQ(make_polygon({{0, 0}, {0, 1}, {1, 0}}).orientation(), CGAL::COUNTERCLOCKWISE);
 }
 
+/// The square [x, x + w] × [y, y + w], clockwise (as holes are written).
+std::vector<Vec2> square_cw(double x, double y, double w) {
+  return {{x, y}, {x, y + w}, {x + w, y + w}, {x + w, y}};
+}
+
+bool same_set(const PolygonSet& a, const PolygonSet& b) { return is_subset(a, b) && is_subset(b, a); }
+
+TEST(WrittenRegion, ManyHolesApartAreCutOutAndABadOneIsRefusedOrDropped) {
+  PlainPolygon p;
+  p.outer = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+  // 49 holes, two of them touching at a corner (apart: their interiors are disjoint).
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 7; ++j) p.holes.push_back(square_cw(5 + 13.0 * i, 5 + 13.0 * j, 3));
+  p.holes.push_back(square_cw(8, 8, 2));  // touches the first hole at its corner (8, 8)
+  PolygonSet holes;
+  for (const auto& h : p.holes) holes.join(PolygonSet(make_polygon(h)));
+  const PolygonSet expected = difference(PolygonSet(make_polygon(p.outer)), holes);
+
+  PlainPolygon good = p;
+  const std::optional<PolygonSet> r = written_region(good, false);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(same_set(*r, expected));
+  EXPECT_EQ(area(*r), FT(10000 - 49 * 9 - 4));
+  EXPECT_EQ(good.holes.size(), p.holes.size());
+
+  // A bad hole — overlapping another, leaving the outer ring, or not simple — refuses the
+  // polygon, or is dropped alone (the others still cut out) with drop_bad_holes.
+  for (const std::vector<Vec2>& bad :
+       {square_cw(6, 6, 3), square_cw(98, 50, 4), std::vector<Vec2>{{50, 1}, {52, 3}, {52, 1}, {50, 3}}}) {
+    PlainPolygon q = p;
+    q.holes.insert(q.holes.begin() + 20, bad);
+    PlainPolygon refused = q;
+    EXPECT_FALSE(written_region(refused, false));
+    const std::optional<PolygonSet> dropped = written_region(q, true);
+    ASSERT_TRUE(dropped);
+    EXPECT_TRUE(same_set(*dropped, expected));
+    EXPECT_EQ(q.holes.size(), p.holes.size());
+  }
+}
+
 TEST(Minkowski, ReducedConvolutionAgreesWithDecomposition) {
   const auto sector = annular_sector(2, 15, 60, 110, 0.01);
   const std::vector<std::vector<Vec2>> shapes = {

@@ -467,15 +467,15 @@ std::optional<WrittenInset> offset_inset(const std::vector<PolygonWithHoles>& pa
                                          double d, double tau) {
   std::optional<PlainPolygonSet> written = offset_polygons(parts, d + kSlack_m, tau);
   if (!written) return std::nullopt;
-  PolygonSet region;
+  std::vector<PolygonSet> regions;
   for (PlainPolygon& p : *written) {
     std::optional<PolygonSet> r = written_region(p, false);
     if (!r) return std::nullopt;
-    if (region.is_empty())
-      region = std::move(*r);  // a join into nothing copies
-    else
-      region.join(*r);
+    regions.push_back(std::move(*r));
   }
+  // One join of all of them (joined one by one into the growing region, a set of many
+  // components cost quadratic time); a single one as it is (a join into nothing copies).
+  PolygonSet region = regions.size() == 1 ? std::move(regions.front()) : join_all(regions);
   // Interior-disjoint polygons, as to_plain_inside writes them: two that overlap would have
   // been joined into one (as would two that touch, which is only left to the fallback).
   if (region.number_of_polygons_with_holes() != written->size()) return std::nullopt;

@@ -520,11 +520,37 @@ std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
 
 }  // namespace
 
+namespace {
+
+/// The union of `p`'s holes when every one is simple, inside `outer` and apart from the others
+/// (their interiors disjoint: the union's area is the sum of theirs), else nothing. One join
+/// and one subset test for all of them: tested one at a time against the holes joined so far,
+/// a set of many holes cost quadratic time (4.3 s on one core for the launch region of Key
+/// West with the imaging sonar, of about 400 holes).
+std::optional<PolygonSet> holes_apart_within(std::vector<std::vector<Vec2>>& holes, const PolygonSet& outer) {
+  std::vector<PolygonSet> each;
+  FT sum = 0;
+  for (std::vector<Vec2>& h : holes) {
+    h = without_repeats(h);
+    if (polygon_problem(h)) return std::nullopt;
+    Polygon ring = checked_polygon(h);
+    sum += CGAL::abs(ring.area());
+    each.emplace_back(std::move(ring));
+  }
+  PolygonSet all = join_all(each);
+  if (area(all) != sum || !is_subset(all, outer)) return std::nullopt;
+  return all;
+}
+
+}  // namespace
+
 std::optional<PolygonSet> written_region(PlainPolygon& p, bool drop_bad_holes) {
   p.outer = without_repeats(p.outer);
   if (polygon_problem(p.outer)) return std::nullopt;
   PolygonSet outer(checked_polygon(p.outer));
   if (p.holes.empty()) return outer;  // not a copy of it (a difference with nothing copies)
+  if (std::optional<PolygonSet> holes = holes_apart_within(p.holes, outer)) return difference(outer, *holes);
+  // One at a time: which holes are bad (dropped, or nothing).
   std::vector<std::vector<Vec2>> kept;
   PolygonSet holes;
   for (std::vector<Vec2>& h : p.holes) {
@@ -555,20 +581,21 @@ namespace {
 PlainPolygonSet certified_plain(const PolygonSet& set, bool inner) {
   for (double eps : {1e-6, 1e-5, 1e-4, 1e-3}) {
     PlainPolygonSet kept;
-    PolygonSet claimed;
+    std::vector<PolygonSet> regions;
     FT claimed_area = 0;
     bool whole = true;
     for (PlainPolygon& p : to_plain_exact(inner ? erode_square(set, eps) : dilate_square(set, eps))) {
-      const std::optional<PolygonSet> region = written_region(p, !inner);
+      std::optional<PolygonSet> region = written_region(p, !inner);
       if (!region) {
         if (inner) continue;
         whole = false;
         break;
       }
-      claimed.join(*region);
       claimed_area += area(*region);
+      regions.push_back(std::move(*region));
       kept.push_back(std::move(p));
     }
+    const PolygonSet claimed = join_all(regions);  // one join (one by one: quadratic time)
     const bool holds = inner ? is_subset(claimed, set) : is_subset(set, claimed);
     if (whole && holds && area(claimed) == claimed_area) return kept;
   }
