@@ -548,6 +548,30 @@ Map mixed_map() {
   return m;
 }
 
+TEST(Scene, PolygonSlicesShareTheirSectorsOnlyAtTheSamePositionError) {
+  // The polygons' slices over a span are sums with the span's sectors, kept once per span and
+  // position error: two polygons with the same error share them, one with another error must
+  // not (its sectors are eroded and dilated by its own). Each slice must be exactly the direct
+  // construction, in either order of first use.
+  Map m = mixed_map();
+  m.landmarks.push_back({"Q", {{-20, 10}, {-16, 10}, {-18, 13}}, 0.3});
+  m.landmarks.push_back({"R", {{0, 20}, {3, 20}, {3, 22}, {0, 22}}, 1.5});
+  const HeadingGrid grid(mpq_class(5, 2), 5);
+  Scene scene(Problem(m, {2.5, 0.01}));
+  auto same = [](const PolygonSet& a, const PolygonSet& b) {
+    return geometry::symmetric_difference(a, b).is_empty();
+  };
+  for (long k : {3L, 3L + grid.count() / 2, 40L})
+    for (int i = scene.landmark_count() - 1; i >= 0; --i) {
+      const Landmark& l = scene.landmark(i);
+      if (l.is_point()) continue;
+      const auto direct = registration::registration_slice(m.sensor, l, grid.cell(k), 0.01);
+      const auto& slice = scene.sets().slice(i, k);
+      EXPECT_TRUE(same(slice.inner, direct.inner)) << l.id << " " << k;
+      EXPECT_TRUE(same(slice.outer, direct.outer)) << l.id << " " << k;
+    }
+}
+
 TEST(Scene, PrototypesAreTheDirectConstructionsTranslatedAndTurned) {
   // Point landmarks share their sets up to a translation (per position error), and a cell of
   // the grid's second, third or fourth quarter takes the sets of the first quarter's cell

@@ -332,9 +332,20 @@ const InOut<PolygonSet>& SetCache::slice(int i, const CellSpan& span) const {
   const CourseCell key = key_of(scene_.grid(), span);
   return lru_cached(slices_, CellKey{i, key}, [&] {
     if (const int c = prototypes_->class_of(i); c >= 0) return prototypes_->slice(c, key.sensor, offset(i));
-    return registration::registration_slice(scene_.map().sensor, scene_.landmark(i),
-                                            scene_.grid().span(key.sensor), scene_.tol_m(),
-                                            scene_.margin_m());
+    return registration::registration_slice(scene_.landmark(i),
+                                            sectors(key.sensor, scene_.landmark(i).position_error_m));
+  });
+}
+
+const registration::SliceSectors& SetCache::sectors(const CellSpan& span, double position_error_m) const {
+  const CourseCell key = key_of(scene_.grid(), span);
+  return cached(sectors_, std::pair{key, position_error_m}, [&] {
+    registration::SliceSectors s =
+        registration::slice_sectors(scene_.map().sensor, scene_.grid().span(key.sensor), position_error_m,
+                                    scene_.tol_m(), scene_.margin_m());
+    count_permanent(s.every);
+    count_permanent(s.some);
+    return s;
   });
 }
 

@@ -57,27 +57,37 @@ PolygonSet landmark_shape(const Landmark& landmark) {
   return PolygonSet(geometry::make_polygon(landmark.shape));
 }
 
-InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
-                                     double tol_m, double apex_margin_m) {
+SliceSectors slice_sectors(const Sensor& sensor, const HeadingCell& cell, double position_error_m,
+                           double tol_m, double apex_margin_m) {
   const mpq_class half(sensor.half_aperture_deg);
-  const double e = landmark.position_error_m;
-  InOut<PolygonSet> result;
-
+  const double e = position_error_m;
+  SliceSectors sectors;
   // P_in: a bearing in [θb − θ3, θa + θ3] is inside V for every heading of the cell.
   // The sector is empty when the cell is wider than the aperture.
   InOut<PolygonSet> every =
       sensor::sector_at_origin(sensor, cell.hi_deg - half, cell.lo_deg + half, tol_m, apex_margin_m);
   // A position error e: the landmark must be seen wherever it is, so the sector shrinks by
   // a disk of radius e — erode_inner keeps less than the true erosion (inner side).
-  PolygonSet s_in = e > 0 ? geometry::erode_inner(every.inner, e, tol_m) : every.inner.get();
-  result.inner = InnerSet(s_in.is_empty() ? PolygonSet() : positions_seeing(landmark, s_in));
-
+  sectors.every = e > 0 ? InnerSet(geometry::erode_inner(every.inner, e, tol_m)) : every.inner;
   // P_out: a bearing in [θa − θ3, θb + θ3] is inside V for some heading of the cell.
   InOut<PolygonSet> some = sensor::sector_at_origin(sensor, cell.lo_deg - half, cell.hi_deg + half, tol_m);
   // The landmark may be anywhere within e: the sector grows by a disk (outer side).
-  PolygonSet s_out = e > 0 ? geometry::dilate_outer(some.outer, e, tol_m) : some.outer.get();
-  result.outer = OuterSet(s_out.is_empty() ? PolygonSet() : positions_seeing(landmark, s_out));
+  sectors.some = e > 0 ? OuterSet(geometry::dilate_outer(some.outer, e, tol_m)) : some.outer;
+  return sectors;
+}
+
+InOut<PolygonSet> registration_slice(const Landmark& landmark, const SliceSectors& sectors) {
+  InOut<PolygonSet> result;
+  // positions_seeing reads the sectors (it sums their reflections): a cache's stay as they are.
+  if (!sectors.every->is_empty()) result.inner = InnerSet(positions_seeing(landmark, sectors.every.get()));
+  if (!sectors.some->is_empty()) result.outer = OuterSet(positions_seeing(landmark, sectors.some.get()));
   return result;
+}
+
+InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
+                                     double tol_m, double apex_margin_m) {
+  return registration_slice(landmark,
+                            slice_sectors(sensor, cell, landmark.position_error_m, tol_m, apex_margin_m));
 }
 
 InOut<PolygonSet> projection_2d(const Sensor& sensor, const Landmark& landmark, double tol_m,

@@ -21,6 +21,7 @@
 #include "revisit/motion/backprojection.h"
 #include "revisit/motion/headings.h"
 #include "revisit/motion/problem.h"
+#include "revisit/registration/registration.h"
 
 namespace revisit::motion {
 
@@ -199,6 +200,10 @@ class SetCache {
 
   std::shared_ptr<const PrototypeSets> prototypes_;
   Vector offset(int i) const;
+  /// The sectors of the polygons' slices over `span` for a position error (kept: a few small
+  /// sets per span, rebuilt for every polygon and span they were 5 % of a launch region on a
+  /// map of polygons).
+  const registration::SliceSectors& sectors(const CellSpan& span, double position_error_m) const;
 
   mutable std::mutex mutex_;
   mutable std::uint64_t use_clock_ = 0;
@@ -207,6 +212,7 @@ class SetCache {
   mutable LruCache<InOut<PolygonSet>> slices_;
   mutable LruCache<OuterSet> outer_slices_;  ///< of the point landmarks (a polygon's: in slices_)
   mutable std::map<int, std::unique_ptr<InOut<PolygonSet>>> projections_;
+  mutable std::map<std::pair<CourseCell, double>, std::unique_ptr<registration::SliceSectors>> sectors_;
   mutable LruCache<InnerSet> backs_;
   mutable LruCache<OuterSet> front_regions_;            ///< of the polygons, by landmark
   mutable LruCache<OuterSet> front_region_prototypes_;  ///< of the classes, this cache's copies

@@ -31,6 +31,18 @@ PolygonSet landmark_shape(const Landmark& landmark);
 InOut<PolygonSet> registration_slice(const Sensor& sensor, const Landmark& landmark, const HeadingCell& cell,
                                      double tol_m, double apex_margin_m = kDefaultMargin_m);
 
+/// The sectors of registration_slice at the origin: S eroded and S' dilated by the position
+/// error e. The same for every landmark with that error over that cell, so a cache can build
+/// them once for all of them (a polygon's slice is a Minkowski sum with them).
+struct SliceSectors {
+  InnerSet every;  ///< ⊆ S ⊖ disk(e): seen for every heading of the cell
+  OuterSet some;   ///< ⊇ S' ⊕ disk(e): seen for some heading
+};
+SliceSectors slice_sectors(const Sensor& sensor, const HeadingCell& cell, double position_error_m,
+                           double tol_m, double apex_margin_m = kDefaultMargin_m);
+/// registration_slice from the sectors of the landmark's position error (read, not changed).
+InOut<PolygonSet> registration_slice(const Landmark& landmark, const SliceSectors& sectors);
+
 /// A2D (eq. 38): positions from which the landmark is within [Rmin, Rmax] at some bearing
 /// (the range-only ring of method 2): A2D = B ⊕ (−Ring). The inner side keeps the landmark
 /// at least `apex_margin_m` away (a landmark at distance 0 is not seen).
