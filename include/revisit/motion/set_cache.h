@@ -200,9 +200,9 @@ class SetCache {
 
   std::shared_ptr<const PrototypeSets> prototypes_;
   Vector offset(int i) const;
-  /// The sectors of the polygons' slices over `span` for a position error (kept: a few small
-  /// sets per span, rebuilt for every polygon and span they were 5 % of a launch region on a
-  /// map of polygons).
+  /// The sectors of the polygons' slices over `span` for a position error. Kept: a few small
+  /// sets per span, where building them for every polygon and span was 5 % of a launch region
+  /// on a map of polygons.
   const registration::SliceSectors& sectors(const CellSpan& span, double position_error_m) const;
 
   mutable std::mutex mutex_;
