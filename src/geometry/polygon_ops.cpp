@@ -518,11 +518,11 @@ std::vector<Vec2> without_repeats(const std::vector<Vec2>& ring) {
   return out;
 }
 
-/// The union of `holes` (their repeats dropped) when every one is simple, inside `outer` and apart from the
-/// others (their interiors disjoint: the union's area is the sum of theirs), else nothing. One join and one
-/// subset test for all of them: tested one at a time against the holes joined so far, a set of many holes
-/// cost quadratic time (4.3 s on one core for the launch region of Key West with the imaging sonar, of about
-/// 400 holes).
+/// The union of `holes` (their repeats dropped) when every one is simple, inside `outer` and
+/// apart from the others (their interiors disjoint: the union's area is the sum of theirs),
+/// else nothing. One join and one subset test for all of them: tested one at a time against
+/// the holes joined so far, a set of many holes cost quadratic time (4.3 s on one core for the
+/// launch region of Key West with the imaging sonar, of about 400 holes).
 std::optional<PolygonSet> holes_apart_within(std::vector<std::vector<Vec2>>& holes, const PolygonSet& outer) {
   std::vector<PolygonSet> each;
   FT sum = 0;

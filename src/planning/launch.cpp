@@ -314,10 +314,11 @@ LaunchRegion launch_region(const motion::Scene& scene, const PlanOptions& option
   // chain (its cost is final when it is settled); the last of a landmark's part jobs queues
   // its union ahead of the parts still waiting, so that its parts are joined and freed while
   // the others are computed, not all held until the last part ends (the default map's peak
-  // went from 310 to 266 MB). (In stages — the search with its headings shared out, all parts, all unions —
-  // the second worker waited out the search and each stage's last job.) Every (landmark,
-  // commanded heading) gets its part: every heading adds area to its landmark's union
-  // (measured on Key West: 4 to 8 of 144 are covered by the others), so none is skipped.
+  // went from 310 to 266 MB). (In stages — the search with its headings shared out, all
+  // parts, all unions — the second worker waited out the search and each stage's last job.)
+  // Every (landmark, commanded heading) gets its part: every heading adds area to its
+  // landmark's union (measured on Key West: 4 to 8 of 144 are covered by the others), so none
+  // is skipped.
   const long headings = scene.grid().count();
   JobQueue queue;
   std::deque<LandmarkWork> work;  // appended by the search alone; its jobs hold pointers
